@@ -1,0 +1,21 @@
+# jcsweep_add_library(NAME SOURCES ... DEPS ...)
+#   One static library per pipeline stage: jcsweep_<NAME>, includes rooted at src/
+#   (so code writes #include "sim/pendulum.h").
+function(jcsweep_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(jcsweep_${name} STATIC ${ARG_SOURCES})
+  target_include_directories(jcsweep_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(jcsweep_${name} PUBLIC ${ARG_DEPS})
+endfunction()
+
+# jcsweep_add_test(foo_test.cc DEPS ... [LABELS ...])
+#   Turns one *_test.cc into a GoogleTest executable registered with ctest.
+function(jcsweep_add_test source)
+  cmake_parse_arguments(ARG "" "" "DEPS;LABELS" ${ARGN})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name}
+    PROPERTIES LABELS "unit;${ARG_LABELS}"
+    DISCOVERY_TIMEOUT 60)
+endfunction()

@@ -1,0 +1,46 @@
+// Value types passed between the pipeline stages
+//   simulate -> Recording -> prepare -> PreparedRecording -> estimate -> Estimate
+//   -> score.
+// Everything inside is SI: s, m, m/s^2, rad, rad/s, rad/s^2.
+#ifndef JCSWEEP_CORE_TYPES_H_
+#define JCSWEEP_CORE_TYPES_H_
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace jcsweep {
+
+using Vec3 = Eigen::Vector3d;
+using Series3 = std::vector<Vec3>;
+
+// An IMU recording on a uniform time grid, t[i] = t[0] + i / sample_rate_hz.
+// acc is the accelerometer's specific force (acceleration minus gravity) and
+// gyr the angular rate, both in the sensor frame. true_r, where known
+// (simulation), is the joint centre -> IMU vector r in the sensor frame.
+struct Recording {
+  double sample_rate_hz = 0.0;
+  std::vector<double> t;
+  Series3 acc;
+  Series3 gyr;
+  std::optional<Series3> true_r;
+
+  std::size_t size() const { return t.size(); }
+};
+
+// A recording after preparation: low-passed f and omega, and alpha, the
+// analytic derivative of a spline through the low-passed omega.
+struct PreparedRecording {
+  double sample_rate_hz = 0.0;
+  std::vector<double> t;
+  Series3 f;
+  Series3 omega;
+  Series3 alpha;
+
+  std::size_t size() const { return t.size(); }
+};
+
+}  // namespace jcsweep
+
+#endif  // JCSWEEP_CORE_TYPES_H_

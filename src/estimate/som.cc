@@ -1,0 +1,97 @@
+#include "estimate/som.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <ceres/ceres.h>
+
+namespace jcsweep::estimate {
+namespace {
+
+// All N residuals of (S1) in one cost function: a dense N x 3 Jacobian is
+// what Ceres' DENSE_QR wants, and it avoids N tiny residual blocks.
+class StackedEq2Cost : public ceres::CostFunction {
+ public:
+  StackedEq2Cost(std::span<const Frame> frames, double g)
+      : frames_(frames), g_(g) {
+    set_num_residuals(static_cast<int>(frames.size()));
+    mutable_parameter_block_sizes()->push_back(3);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const Eigen::Map<const Vec3> r(parameters[0]);
+    double* jac = jacobians != nullptr ? jacobians[0] : nullptr;
+    for (std::size_t k = 0; k < frames_.size(); ++k) {
+      Vec3 gradient;
+      residuals[k] = Eq2Residual(frames_[k], r, g_, jac ? &gradient : nullptr);
+      if (!std::isfinite(residuals[k])) return false;
+      if (jac != nullptr) {
+        // Row-major N x 3, Ceres' layout.
+        for (int j = 0; j < 3; ++j) jac[3 * k + j] = gradient[j];
+      }
+    }
+    return true;
+  }
+
+ private:
+  std::span<const Frame> frames_;
+  double g_;
+};
+
+}  // namespace
+
+std::string SomOptions::Validate() const {
+  std::ostringstream out;
+  if (!initial.allFinite()) {
+    out << "SOM initial vector must be finite";
+  } else if (max_iterations < 1 || max_iterations > 100000) {
+    out << "SOM max iterations must be in [1, 100000], got " << max_iterations;
+  } else if (!(function_tolerance >= 0.0 && gradient_tolerance >= 0.0 &&
+               parameter_tolerance >= 0.0)) {
+    out << "SOM tolerances must be non-negative";
+  }
+  return out.str();
+}
+
+SomResult RunSom(std::span<const Frame> frames, double gravity_m_s2,
+                 const SomOptions& options) {
+  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  if (frames.size() < 3) throw std::invalid_argument("SOM needs at least 3 frames");
+
+  double r[3] = {options.initial.x(), options.initial.y(), options.initial.z()};
+  ceres::Problem problem;
+  problem.AddResidualBlock(new StackedEq2Cost(frames, gravity_m_s2), nullptr, r);
+  if (options.fix_z) {
+    problem.SetManifold(r, new ceres::SubsetManifold(3, {2}));
+  }
+
+  ceres::Solver::Options solver_options;
+  solver_options.minimizer_type = ceres::TRUST_REGION;
+  solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.function_tolerance = options.function_tolerance;
+  solver_options.gradient_tolerance = options.gradient_tolerance;
+  solver_options.parameter_tolerance = options.parameter_tolerance;
+  solver_options.num_threads = 1;  // parallelism lives in the sweep's pool
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.minimizer_progress_to_stdout = false;
+
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options, &problem, &summary);
+
+  SomResult result;
+  result.r = Vec3(r[0], r[1], r[2]);
+  result.iterations = static_cast<int>(summary.iterations.size());
+  result.final_cost = summary.final_cost;
+  result.converged = summary.termination_type == ceres::CONVERGENCE;
+  result.termination = ceres::TerminationTypeToString(summary.termination_type);
+  if (!summary.IsSolutionUsable() || !result.r.allFinite()) {
+    throw std::runtime_error("SOM failed: " + summary.message);
+  }
+  return result;
+}
+
+}  // namespace jcsweep::estimate

@@ -1,0 +1,182 @@
+#include "estimate/vmm.h"
+
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include <ceres/tiny_solver.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace jcsweep::estimate {
+namespace {
+
+constexpr int kParameters = 2;       // X and Y of the start vector
+constexpr int kCandidates = 1 + kParameters;  // trial point + perturbations
+
+// Solves every frame from `start` (in parallel) and writes the deviations of
+// the X-Y solutions from their mean into out[0 .. 2N).
+void EvaluateDeviations(std::span<const Frame> frames, const Vec3& start,
+                        double g, const FrameSolverOptions& options,
+                        std::size_t grain, double* out) {
+  const std::size_t n = frames.size();
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      FrameSolver solver(g, options);
+                      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                        const FrameSolution s = solver.Solve(frames[i], start);
+                        out[2 * i] = s.r.x();
+                        out[2 * i + 1] = s.r.y();
+                      }
+                    });
+  // The mean is summed in frame order so the result is thread-count free.
+  double mean_x = 0.0, mean_y = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mean_x += out[2 * i];
+    mean_y += out[2 * i + 1];
+  }
+  mean_x /= static_cast<double>(n);
+  mean_y /= static_cast<double>(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    out[2 * i] -= mean_x;
+    out[2 * i + 1] -= mean_y;
+  }
+}
+
+// (V1) as a TinySolver functor with a forward-difference Jacobian and a
+// cache of the last point's candidates.
+class VmmObjective {
+ public:
+  using Scalar = double;
+  enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = kParameters };
+
+  VmmObjective(std::span<const Frame> frames, double z, double g,
+               const VmmOptions& options)
+      : frames_(frames), z_(z), g_(g), options_(options),
+        candidates_(kCandidates, std::vector<double>(2 * frames.size())) {}
+
+  int NumResiduals() const { return static_cast<int>(2 * frames_.size()); }
+  int evaluations() const { return evaluations_; }
+
+  bool operator()(const double* x, double* residuals, double* jacobian) const {
+    if (!has_cache_ || x[0] != cached_x_[0] || x[1] != cached_x_[1]) {
+      EvaluateCandidates(x);
+    }
+    const std::vector<double>& base = candidates_[0];
+    const std::size_t m = base.size();
+    bool finite = true;
+    for (std::size_t i = 0; i < m; ++i) {
+      residuals[i] = base[i];
+      finite = finite && std::isfinite(base[i]);
+    }
+    if (jacobian != nullptr) {
+      for (int p = 0; p < kParameters; ++p) {
+        const std::vector<double>& moved = candidates_[1 + p];
+        for (std::size_t i = 0; i < m; ++i) {
+          jacobian[p * m + i] = (moved[i] - base[i]) / options_.fd_step_m;
+        }
+      }
+    }
+    return finite;
+  }
+
+ private:
+  void EvaluateCandidates(const double* x) const {
+    cached_x_[0] = x[0];
+    cached_x_[1] = x[1];
+    has_cache_ = true;
+    evaluations_ += kCandidates;
+    tbb::parallel_for(0, kCandidates, [&](int c) {
+      Vec3 start(x[0], x[1], z_);
+      if (c > 0) start[c - 1] += options_.fd_step_m;
+      EvaluateDeviations(frames_, start, g_, options_.frame,
+                         options_.frames_per_task, candidates_[c].data());
+    });
+  }
+
+  std::span<const Frame> frames_;
+  double z_;
+  double g_;
+  const VmmOptions& options_;
+  mutable std::vector<std::vector<double>> candidates_;
+  mutable double cached_x_[2] = {0.0, 0.0};
+  mutable bool has_cache_ = false;
+  mutable int evaluations_ = 0;
+};
+
+const char* StatusName(int status) {
+  switch (status) {
+    case 0: return "gradient too small";
+    case 1: return "relative step size too small";
+    case 2: return "cost too small";
+    case 3: return "hit max iterations";
+    case 4: return "cost change too small";
+  }
+  return "unknown";
+}
+
+}  // namespace
+
+std::string VmmOptions::Validate() const {
+  if (std::string e = frame.Validate(); !e.empty()) return e;
+  std::ostringstream out;
+  if (!(std::isfinite(fd_step_m) && fd_step_m > 0.0 && fd_step_m < 0.1)) {
+    out << "VMM finite-difference step must be in (0, 0.1) m, got " << fd_step_m;
+  } else if (max_iterations < 1 || max_iterations > 10000) {
+    out << "VMM max iterations must be in [1, 10000], got " << max_iterations;
+  } else if (!(parameter_tolerance > 0.0 && parameter_tolerance < 1.0)) {
+    out << "VMM parameter tolerance must be in (0, 1), got " << parameter_tolerance;
+  } else if (!(relative_function_tolerance >= 0.0 && relative_function_tolerance < 1.0)) {
+    out << "VMM relative function tolerance must be in [0, 1), got "
+        << relative_function_tolerance;
+  } else if (frames_per_task < 1) {
+    out << "VMM frames per task must be at least 1";
+  }
+  return out.str();
+}
+
+std::vector<double> VmmDeviations(std::span<const Frame> frames, const Vec3& x,
+                                  double gravity_m_s2,
+                                  const FrameSolverOptions& options) {
+  std::vector<double> out(2 * frames.size());
+  EvaluateDeviations(frames, x, gravity_m_s2, options, 128, out.data());
+  return out;
+}
+
+VmmResult RunVmm(std::span<const Frame> frames, const Vec3& initial_guess,
+                 double gravity_m_s2, const VmmOptions& options) {
+  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  if (frames.empty()) throw std::invalid_argument("VMM needs at least one frame");
+
+  VmmObjective objective(frames, initial_guess.z(), gravity_m_s2, options);
+  Eigen::Vector2d x = initial_guess.head<2>();
+
+  // The initial cost sets the absolute function tolerance TinySolver wants.
+  std::vector<double> residuals(2 * frames.size());
+  objective(x.data(), residuals.data(), nullptr);
+  double initial_cost = 0.0;
+  for (double v : residuals) initial_cost += 0.5 * v * v;
+
+  ceres::TinySolver<VmmObjective> solver;
+  solver.options.max_num_iterations = options.max_iterations;
+  solver.options.parameter_tolerance = options.parameter_tolerance;
+  solver.options.function_tolerance =
+      options.relative_function_tolerance * initial_cost;
+  solver.options.gradient_tolerance = 0.0;
+  solver.options.cost_threshold = 0.0;
+  const auto& summary = solver.Solve(objective, &x);
+
+  VmmResult result;
+  result.start = Vec3(x.x(), x.y(), initial_guess.z());
+  result.iterations = summary.iterations;
+  result.evaluations = objective.evaluations();
+  result.initial_cost_m2 = initial_cost;
+  result.final_cost_m2 = summary.final_cost;
+  result.termination = StatusName(summary.status);
+  if (!x.allFinite()) {
+    throw std::runtime_error("VMM diverged to a non-finite start vector");
+  }
+  return result;
+}
+
+}  // namespace jcsweep::estimate

@@ -1,0 +1,65 @@
+// Variance minimisation method (VMM), paper Sec. 2.4: the start vector IC_VMM
+// that minimises the spread of the per-frame solutions obtained when EVERY
+// frame starts from it.
+//
+// Outer problem (a nested optimisation): with r_k(x) = F1(frame k, x),
+//
+//   IC_VMM = argmin_x  sum_k || P (r_k(x) - mean_j r_j(x)) ||^2,       (V1)
+//
+// where P keeps the observable X-Y components (Z is unobservable in planar
+// motion: every r_k keeps x's Z, so Z is held at the initial guess's value).
+// Stacking the N deviations as 2N residuals (the reading notes) gives the
+// same optimum as minimising the per-axis variance, but a Jacobian that does
+// not vanish there, so LM converges in a few iterations instead of ~50.
+//
+// The outer solver is ceres::TinySolver with a forward-difference Jacobian
+// (as the paper: no analytic Jacobian for VMM). Every evaluation at a new
+// point computes the trial point and its two perturbations together, as
+// parallel oneTBB tasks, each solving its N frames in parallel too; the
+// perturbations are then already there when the step is accepted. The inner
+// solves are converged to ~1e-13 m, far below the difference step (1e-6 m),
+// so the difference quotients carry no solver noise. Results do not depend on
+// the thread count: every frame's solve is independent, and the mean is
+// summed in frame order.
+#ifndef JCSWEEP_ESTIMATE_VMM_H_
+#define JCSWEEP_ESTIMATE_VMM_H_
+
+#include <span>
+#include <string>
+
+#include "estimate/frame_solver.h"
+
+namespace jcsweep::estimate {
+
+struct VmmOptions {
+  FrameSolverOptions frame;
+  double fd_step_m = 1e-6;
+  int max_iterations = 100;
+  double parameter_tolerance = 1e-10;         // relative step (TinySolver)
+  double relative_function_tolerance = 1e-12;  // x the initial cost
+  std::size_t frames_per_task = 128;           // parallel grain
+
+  std::string Validate() const;
+};
+
+struct VmmResult {
+  Vec3 start = Vec3::Zero();  // IC_VMM
+  int iterations = 0;
+  int evaluations = 0;        // candidate points evaluated (N solves each)
+  double initial_cost_m2 = 0.0;  // 1/2 sum of squared deviations
+  double final_cost_m2 = 0.0;
+  std::string termination;
+};
+
+VmmResult RunVmm(std::span<const Frame> frames, const Vec3& initial_guess,
+                 double gravity_m_s2, const VmmOptions& options);
+
+// The stacked deviations of (V1) at x (2N values: X then Y per frame), for
+// tests and diagnostics; runs the N solves in parallel.
+std::vector<double> VmmDeviations(std::span<const Frame> frames, const Vec3& x,
+                                  double gravity_m_s2,
+                                  const FrameSolverOptions& options);
+
+}  // namespace jcsweep::estimate
+
+#endif  // JCSWEEP_ESTIMATE_VMM_H_

@@ -1,0 +1,96 @@
+#include "pipeline/case_runner.h"
+
+#include <chrono>
+#include <stdexcept>
+
+#include "estimate/eq2.h"
+
+namespace jcsweep::pipeline {
+namespace {
+
+class Stopwatch {
+ public:
+  Stopwatch() : start_(std::chrono::steady_clock::now()) {}
+  double Lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - start_).count();
+    start_ = now;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
+std::string EstimatorOptions::Validate(double sample_rate_hz) const {
+  if (!(std::isfinite(gravity_m_s2) && gravity_m_s2 > 0.0)) {
+    return "gravity must be positive and finite, got " + std::to_string(gravity_m_s2);
+  }
+  if (std::string e = prep.Validate(sample_rate_hz); !e.empty()) return e;
+  if (std::string e = frame.Validate(); !e.empty()) return e;
+  if (std::string e = vmm.Validate(); !e.empty()) return e;
+  if (std::string e = som.Validate(); !e.empty()) return e;
+  return post.Validate(sample_rate_hz);
+}
+
+Estimates RunEstimators(const Recording& recording, const EstimatorOptions& options,
+                        StageTimings* timings) {
+  if (std::string e = options.Validate(recording.sample_rate_hz); !e.empty()) {
+    throw std::invalid_argument(e);
+  }
+  StageTimings local;
+  StageTimings& time = timings != nullptr ? *timings : local;
+  const double g = options.gravity_m_s2;
+  Stopwatch watch;
+
+  const PreparedRecording prepared = prep::Prepare(recording, options.prep);
+  const std::vector<estimate::Frame> frames = estimate::MakeFrames(prepared);
+  time.prepare_s = watch.Lap();
+
+  Estimates out;
+  out.som_result = estimate::RunSom(frames, g, options.som);
+  out.som = out.som_result.r;
+  time.som_s = watch.Lap();
+
+  estimate::VmmOptions vmm_options = options.vmm;
+  vmm_options.frame = options.frame;
+  out.vmm = estimate::RunVmm(frames, out.som, g, vmm_options);
+  time.vmm_s = watch.Lap();
+
+  out.sfo_frames = estimate::RunSfo(frames, out.vmm.start, g, options.frame);
+  out.sfo_unfiltered = out.sfo_frames.Trajectory();
+  time.sfo_s = watch.Lap();
+
+  estimate::PostFilterResult post =
+      estimate::PostFilter(out.sfo_unfiltered, prepared, options.post);
+  out.sfo = std::move(post.r);
+  out.window_s = post.window_s;
+  out.window_samples = post.window_samples;
+  time.post_filter_s = watch.Lap();
+  return out;
+}
+
+Scores ScoreEstimates(const Estimates& estimates, const Series3& truth) {
+  Scores scores;
+  scores.sfo = score::ScoreSeries(estimates.sfo, truth);
+  scores.sfo_unfiltered = score::ScoreSeries(estimates.sfo_unfiltered, truth);
+  scores.som = score::ScoreSeries(Series3(truth.size(), estimates.som), truth);
+  return scores;
+}
+
+CaseResult RunSimulatedCase(const sim::SimulationParams& simulation,
+                            const EstimatorOptions& options, std::uint64_t seed) {
+  CaseResult result;
+  Stopwatch watch;
+  result.recording = sim::SimulateRecording(simulation, seed);
+  result.timings.simulate_s = watch.Lap();
+  result.estimates = RunEstimators(result.recording, options, &result.timings);
+  watch.Lap();
+  result.scores = ScoreEstimates(result.estimates, *result.recording.true_r);
+  result.timings.score_s = watch.Lap();
+  return result;
+}
+
+}  // namespace jcsweep::pipeline

@@ -1,0 +1,94 @@
+// One case through the whole pipeline:
+//   simulate -> prepare -> SOM -> VMM (seeded by SOM) -> SFO (seeded by VMM)
+//   -> post-filter -> score,
+// timing each stage. The stages know nothing of files, threads or the
+// command line; this is where they are put in order.
+//
+// Choices the paper leaves open, made here and named as options:
+//   - VMM's own initial guess is SOM's constant vector (data-only, cheap);
+//   - Z is held at 0: in SFO by the per-frame ridge, in SOM by a fixed
+//     manifold, in VMM by optimising X-Y only (planar motion leaves Z
+//     unobservable, and it is never scored);
+//   - g in Eq. (2) is the simulation's gravity, 9.8065 m/s^2 by default.
+#ifndef JCSWEEP_PIPELINE_CASE_RUNNER_H_
+#define JCSWEEP_PIPELINE_CASE_RUNNER_H_
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "estimate/frame_solver.h"
+#include "estimate/post_filter.h"
+#include "estimate/sfo.h"
+#include "estimate/som.h"
+#include "estimate/vmm.h"
+#include "prep/prepare.h"
+#include "score/score.h"
+#include "sim/imu.h"
+
+namespace jcsweep::pipeline {
+
+struct EstimatorOptions {
+  double gravity_m_s2 = 9.8065;
+  prep::PrepOptions prep;
+  estimate::FrameSolverOptions frame;  // SFO's and VMM's per-frame solves
+  estimate::VmmOptions vmm;            // vmm.frame is replaced by `frame`
+  estimate::SomOptions som;
+  estimate::PostFilterOptions post;
+
+  std::string Validate(double sample_rate_hz) const;
+};
+
+struct StageTimings {
+  double simulate_s = 0.0;
+  double prepare_s = 0.0;
+  double som_s = 0.0;
+  double vmm_s = 0.0;
+  double sfo_s = 0.0;
+  double post_filter_s = 0.0;
+  double score_s = 0.0;
+
+  double total_s() const {
+    return simulate_s + prepare_s + som_s + vmm_s + sfo_s + post_filter_s + score_s;
+  }
+};
+
+struct Estimates {
+  Series3 sfo;             // post-filtered SFO
+  Series3 sfo_unfiltered;  // the per-frame solutions
+  Vec3 som = Vec3::Zero();
+  estimate::SfoResult sfo_frames;  // residual and iterations per frame
+  estimate::VmmResult vmm;
+  estimate::SomResult som_result;
+  double window_s = 0.0;  // post-filter moving-average window used
+  int window_samples = 1;
+};
+
+struct Scores {
+  score::Score sfo;
+  score::Score sfo_unfiltered;
+  score::Score som;
+};
+
+// Prepare + SOM + VMM + SFO + post-filter on any recording. Fills the
+// corresponding fields of *timings when it is non-null. Throws
+// std::invalid_argument for invalid options and std::runtime_error when an
+// estimator fails.
+Estimates RunEstimators(const Recording& recording, const EstimatorOptions& options,
+                        StageTimings* timings = nullptr);
+
+Scores ScoreEstimates(const Estimates& estimates, const Series3& truth);
+
+struct CaseResult {
+  Recording recording;
+  Estimates estimates;
+  Scores scores;
+  StageTimings timings;
+};
+
+CaseResult RunSimulatedCase(const sim::SimulationParams& simulation,
+                            const EstimatorOptions& options, std::uint64_t seed);
+
+}  // namespace jcsweep::pipeline
+
+#endif  // JCSWEEP_PIPELINE_CASE_RUNNER_H_

@@ -1,0 +1,103 @@
+#include "sim/imu.h"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "sim/random.h"
+
+namespace jcsweep::sim {
+
+std::string SimulationParams::Validate() const {
+  if (std::string e = pendulum.Validate(); !e.empty()) return e;
+  std::ostringstream out;
+  if (!(std::isfinite(duration_s) && duration_s > 0.0)) {
+    out << "duration must be positive and finite, got " << duration_s << " s";
+  } else if (!(std::isfinite(sample_rate_hz) && sample_rate_hz > 0.0)) {
+    out << "sample rate must be positive and finite, got " << sample_rate_hz
+        << " Hz";
+  } else if (duration_s * sample_rate_hz < 3.0) {
+    out << "duration " << duration_s << " s at " << sample_rate_hz
+        << " Hz gives fewer than 4 samples";
+  } else if (duration_s * sample_rate_hz > 1e8) {
+    out << "duration " << duration_s << " s at " << sample_rate_hz
+        << " Hz gives more than 1e8 samples";
+  } else if (!(std::isfinite(noise.acc_sigma_m_s2) && noise.acc_sigma_m_s2 >= 0.0)) {
+    out << "accelerometer noise must be finite and non-negative, got "
+        << noise.acc_sigma_m_s2 << " m/s^2";
+  } else if (!(std::isfinite(noise.gyr_sigma_rad_s) && noise.gyr_sigma_rad_s >= 0.0)) {
+    out << "gyroscope noise must be finite and non-negative, got "
+        << noise.gyr_sigma_rad_s << " rad/s";
+  } else if (std::string e = sta.Validate(); !e.empty()) {
+    out << e;
+  }
+  return out.str();
+}
+
+SensorKinematics EvaluateSensor(const SimulationParams& params, double t,
+                                double theta, double theta_dot,
+                                double theta_ddot) {
+  const StaSample spring = EvaluateSta(params.sta.spring_m, t);
+  const StaSample phi = EvaluateSta(params.sta.rotation_rad, t);
+  const Eigen::Vector2d u(std::sin(theta), -std::cos(theta));
+  const Eigen::Vector2d n(std::cos(theta), std::sin(theta));
+  const double l = params.pendulum.link_length_m + spring.value;
+
+  SensorKinematics k;
+  k.position = l * u;
+  k.acceleration = (spring.accel - l * theta_dot * theta_dot) * u +
+                   (2.0 * spring.rate * theta_dot + l * theta_ddot) * n;
+  k.orientation_rad = theta + std::numbers::pi + phi.value;
+  k.rate_rad_s = theta_dot + phi.rate;
+  k.distance_m = l;
+  k.phi_rad = phi.value;
+  return k;
+}
+
+Recording SynthesizeRecording(const SimulationParams& params,
+                              const PendulumTrajectory& trajectory,
+                              std::uint64_t seed) {
+  const std::size_t n = trajectory.t.size();
+  Recording rec;
+  rec.sample_rate_hz = params.sample_rate_hz;
+  rec.t = trajectory.t;
+  rec.acc.resize(n);
+  rec.gyr.resize(n);
+  rec.true_r.emplace(n);
+  NormalStream noise(seed);
+  const double g = params.pendulum.gravity_m_s2;
+
+  for (std::size_t i = 0; i < n; ++i) {
+    const SensorKinematics k =
+        EvaluateSensor(params, trajectory.t[i], trajectory.theta[i],
+                       trajectory.theta_dot[i], trajectory.theta_ddot[i]);
+    const double c = std::cos(k.orientation_rad);
+    const double s = std::sin(k.orientation_rad);
+    // Specific force in the world frame, then R(psi)^T.
+    const double fx = k.acceleration.x();
+    const double fy = k.acceleration.y() + g;
+    rec.acc[i] = Vec3(c * fx + s * fy, -s * fx + c * fy, 0.0);
+    rec.gyr[i] = Vec3(0.0, 0.0, k.rate_rad_s);
+    (*rec.true_r)[i] = Vec3(k.distance_m * std::sin(k.phi_rad),
+                            k.distance_m * std::cos(k.phi_rad), 0.0);
+    for (int axis = 0; axis < 3; ++axis) {
+      rec.acc[i][axis] += params.noise.acc_sigma_m_s2 * noise.Next();
+    }
+    for (int axis = 0; axis < 3; ++axis) {
+      rec.gyr[i][axis] += params.noise.gyr_sigma_rad_s * noise.Next();
+    }
+  }
+  return rec;
+}
+
+Recording SimulateRecording(const SimulationParams& params, std::uint64_t seed) {
+  if (std::string e = params.Validate(); !e.empty()) {
+    throw std::invalid_argument(e);
+  }
+  const PendulumTrajectory trajectory = IntegratePendulum(
+      params.pendulum, UniformTimes(params.duration_s, params.sample_rate_hz),
+      params.integrator);
+  return SynthesizeRecording(params, trajectory, seed);
+}
+
+}  // namespace jcsweep::sim

@@ -1,0 +1,74 @@
+// IMU riding at the end of the pendulum, moved by STA, with white noise.
+//
+// Sensor frame (paper Fig. 4 and reading notes): y_s from the joint outward
+// along the link, z_s = Z, x_s = y_s x z_s; STA turns it by phi about Z about
+// the IMU's own origin. With u = (sin th, -cos th), n = du/dth = (cos th,
+// sin th) and l = L + s(t) the joint -> IMU distance:
+//
+//   p   = l u                                                  position
+//   p'' = (l'' - l th'^2) u + (2 l' th' + l th'') n            acceleration
+//   psi = th + pi + phi                                        orientation
+//   f   = R(psi)^T (p'' - g_world),  g_world = (0, -g, 0)      accelerometer
+//   omega = (0, 0, th' + phi')                                 gyroscope
+//   r   = R(psi)^T p = (l sin phi, l cos phi, 0)               truth
+//
+// f is the exact specific force of the moving sensor: it carries the STA's
+// own accelerations (l'', the Coriolis term 2 l' th'), which the rigid
+// Eq. (1) of the paper ignores. Noise is added after STA, on all six axes,
+// from a seeded NormalStream drawn in the fixed order acc x,y,z, gyr x,y,z
+// per sample.
+#ifndef JCSWEEP_SIM_IMU_H_
+#define JCSWEEP_SIM_IMU_H_
+
+#include <cstdint>
+#include <string>
+
+#include "core/types.h"
+#include "sim/pendulum.h"
+#include "sim/sta.h"
+
+namespace jcsweep::sim {
+
+struct NoiseParams {
+  double acc_sigma_m_s2 = 0.0076;    // per axis (Xsens MTw, paper Sec. 2.6)
+  double gyr_sigma_rad_s = 2.75e-5;  // per axis
+};
+
+struct SimulationParams {
+  PendulumParams pendulum;
+  double duration_s = 25.12;
+  double sample_rate_hz = 100.0;
+  StaModel sta;
+  NoiseParams noise;
+  IntegratorOptions integrator;
+
+  // Empty when valid, else a message naming the violated constraint.
+  std::string Validate() const;
+};
+
+// Planar pose of the sensor and its derivatives, world frame.
+struct SensorKinematics {
+  Eigen::Vector2d position;      // p, m
+  Eigen::Vector2d acceleration;  // p'', m/s^2
+  double orientation_rad = 0.0;  // psi
+  double rate_rad_s = 0.0;       // psi'
+  double distance_m = 0.0;       // l = L + s
+  double phi_rad = 0.0;          // relative rotation
+};
+
+SensorKinematics EvaluateSensor(const SimulationParams& params, double t,
+                                double theta, double theta_dot,
+                                double theta_ddot);
+
+// Sensor readings from an integrated trajectory (reusable across STA and
+// noise settings that share the pendulum). Noise-free when both sigmas are 0.
+Recording SynthesizeRecording(const SimulationParams& params,
+                              const PendulumTrajectory& trajectory,
+                              std::uint64_t seed);
+
+// Integrate the pendulum on the sample grid and synthesise the recording.
+Recording SimulateRecording(const SimulationParams& params, std::uint64_t seed);
+
+}  // namespace jcsweep::sim
+
+#endif  // JCSWEEP_SIM_IMU_H_

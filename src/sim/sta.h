@@ -1,0 +1,47 @@
+// Soft-tissue artifact (STA) as sums of sinusoids (paper Sec. 2.6, Eqs. 3-4).
+//
+// A term is  A sin(w t)  or  A cos(w t), with amplitude A (m for the spring,
+// rad for the rotation) and angular frequency w in rad/s. Two signals move
+// the IMU relative to the link:
+//   spring s(t):    sliding along the link, so the joint -> IMU distance is
+//                   L + s(t);
+//   rotation phi(t): turning the IMU about its own origin, about Z.
+// Each signal is evaluated with its exact first and second time derivatives,
+// which the accelerometer model needs.
+#ifndef JCSWEEP_SIM_STA_H_
+#define JCSWEEP_SIM_STA_H_
+
+#include <string>
+#include <vector>
+
+namespace jcsweep::sim {
+
+enum class Wave { kSin, kCos };
+
+struct StaTerm {
+  double amplitude = 0.0;
+  double angular_frequency_rad_s = 0.0;
+  Wave wave = Wave::kSin;
+};
+
+// Value and exact first and second derivatives of a signal at one instant.
+struct StaSample {
+  double value = 0.0;
+  double rate = 0.0;
+  double accel = 0.0;
+};
+
+StaSample EvaluateSta(const std::vector<StaTerm>& terms, double t);
+
+struct StaModel {
+  std::vector<StaTerm> spring_m;      // sliding along the link, m
+  std::vector<StaTerm> rotation_rad;  // relative rotation about Z, rad
+
+  bool empty() const { return spring_m.empty() && rotation_rad.empty(); }
+  // Empty when valid, else a message naming the offending term.
+  std::string Validate() const;
+};
+
+}  // namespace jcsweep::sim
+
+#endif  // JCSWEEP_SIM_STA_H_

@@ -1,0 +1,8 @@
+add_subdirectory(sim)
+add_subdirectory(prep)
+add_subdirectory(estimate)
+add_subdirectory(score)
+add_subdirectory(io)
+add_subdirectory(report)
+add_subdirectory(pipeline)
+add_subdirectory(cli)
