@@ -21,7 +21,7 @@
 // Tolerances are set deliberately: TinySolver's function_tolerance is an
 // absolute change of 1/2 ||residuals||^2 in (m/s^2)^2, so it is set far below
 // the costs met here; convergence is decided by the step size (relative
-// parameter_tolerance, i.e. about 1e-13 m for r ~ 0.4 m) so that the
+// parameter_tolerance, i.e. about 4e-11 m for r ~ 0.4 m) so that the
 // finite-difference Jacobian of VMM sees no solver noise.
 #ifndef JCSWEEP_ESTIMATE_FRAME_SOLVER_H_
 #define JCSWEEP_ESTIMATE_FRAME_SOLVER_H_
@@ -37,7 +37,7 @@ namespace jcsweep::estimate {
 struct FrameSolverOptions {
   double ridge_weight_s2 = 1e-2;       // lambda of (F1), 1/s^2
   int max_iterations = 100;            // the paper's fsolve allowed 400
-  double parameter_tolerance = 1e-12;  // relative step, TinySolver semantics
+  double parameter_tolerance = 1e-10;  // relative step, TinySolver semantics
   double function_tolerance = 1e-28;   // absolute cost change, (m/s^2)^2
   double gradient_tolerance = 1e-30;   // max-norm of the scaled gradient
 

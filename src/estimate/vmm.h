@@ -17,7 +17,7 @@
 // point computes the trial point and its two perturbations together, as
 // parallel oneTBB tasks, each solving its N frames in parallel too; the
 // perturbations are then already there when the step is accepted. The inner
-// solves are converged to ~1e-13 m, far below the difference step (1e-6 m),
+// solves are converged to ~1e-10 m, far below the difference step (1e-6 m),
 // so the difference quotients carry no solver noise. Results do not depend on
 // the thread count: every frame's solve is independent, and the mean is
 // summed in frame order.

@@ -1,0 +1,56 @@
+// jcsweep's subcommands. Each Register* adds its CLI11 subcommand, binds its
+// options and returns the function that runs it once parsing is done.
+#ifndef JCSWEEP_CLI_COMMANDS_H_
+#define JCSWEEP_CLI_COMMANDS_H_
+
+#include <functional>
+#include <stdexcept>
+
+#include <CLI/CLI.hpp>
+
+namespace jcsweep::cli {
+
+// Exit codes shared by every command.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;   // a run failed
+inline constexpr int kExitBadInput = 2;  // bad command line or input file
+
+// A user error found after parsing (a bad value, an unreadable input): main
+// prints it and exits with kExitBadInput.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct GlobalOptions {
+  int threads = 0;  // 0: all cores
+};
+
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+Command RegisterTable1(CLI::App& app, GlobalOptions& global);
+Command RegisterSimulate(CLI::App& app);
+Command RegisterEstimate(CLI::App& app, GlobalOptions& global);
+
+// Adds --threads to a subcommand (bound to the global value).
+void AddThreadsOption(CLI::App& sub, GlobalOptions& global);
+
+// Limits oneTBB to `threads` workers (0: no limit) while it lives.
+class ThreadLimit {
+ public:
+  explicit ThreadLimit(int threads);
+  ~ThreadLimit();
+  ThreadLimit(const ThreadLimit&) = delete;
+  ThreadLimit& operator=(const ThreadLimit&) = delete;
+
+ private:
+  struct Impl;
+  Impl* impl_ = nullptr;
+};
+
+}  // namespace jcsweep::cli
+
+#endif  // JCSWEEP_CLI_COMMANDS_H_

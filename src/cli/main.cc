@@ -1,0 +1,59 @@
+// jcsweep: joint-centre estimation from IMU data (Frick & Rahmatalla 2018)
+// and a harness that validates such estimators.
+#include <exception>
+#include <iostream>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <glog/logging.h>
+#include <opencv2/core.hpp>
+
+#include "cli/commands.h"
+#include "cli/version.h"
+#include "io/atomic_file.h"
+#include "io/recording_csv.h"
+
+int main(int argc, char** argv) {
+  using namespace jcsweep::cli;
+  // Ceres logs through glog: keep it on stderr, and quiet unless it matters.
+  FLAGS_logtostderr = true;
+  FLAGS_minloglevel = google::GLOG_WARNING;
+  google::InitGoogleLogging(argv[0]);
+  // jcsweep owns the parallelism (oneTBB); OpenCV's own pool would fight it.
+  cv::setNumThreads(1);
+
+  CLI::App app{"jcsweep: joint-centre estimation from IMU data with SFO, VMM and SOM "
+               "(Frick & Rahmatalla 2018), and a harness that validates estimators."};
+  app.set_version_flag("--version", std::string("jcsweep ") + kVersion);
+  app.require_subcommand(1);
+  GlobalOptions global;
+
+  const std::vector<Command> commands = {RegisterTable1(app, global),
+                                         RegisterSimulate(app),
+                                         RegisterEstimate(app, global)};
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+
+  try {
+    for (const Command& command : commands) {
+      if (command.app->parsed()) return command.run();
+    }
+  } catch (const UsageError& e) {
+    std::cerr << "jcsweep: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const jcsweep::io::InputError& e) {
+    std::cerr << "jcsweep: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "jcsweep: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "jcsweep: error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  return kExitFailure;
+}

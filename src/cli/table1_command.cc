@@ -1,0 +1,57 @@
+// jcsweep table1 [--out DIR] [--seed N] [--threads N]
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "cli/commands.h"
+#include "pipeline/table1.h"
+#include "report/table1_report.h"
+
+namespace jcsweep::cli {
+
+Command RegisterTable1(CLI::App& app, GlobalOptions& global) {
+  struct Options {
+    std::string out = "reports/table1";
+    std::uint64_t seed = 1;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand(
+      "table1", "Reproduce the paper's Table 1: cases 1, 2, 3, 4, 5 and 5hz, with CSVs, "
+                "figures and a README comparing with the paper");
+  sub->add_option("--out", options->out, "output directory")->capture_default_str();
+  sub->add_option("--seed", options->seed, "root seed of the sensor noise")
+      ->capture_default_str();
+  AddThreadsOption(*sub, global);
+
+  return {sub, [options, &global]() {
+            ThreadLimit limit(global.threads);
+            const auto start = std::chrono::steady_clock::now();
+            const auto cases = pipeline::RunTable1(options->seed);
+            report::WriteTable1Report(cases, options->out, options->seed);
+            const double seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            std::printf("%-5s %10s %7s %7s %10s\n", "case", "SFO_mm", "r_X", "r_Y",
+                        "SOM_mm");
+            for (const auto& c : cases) {
+              const auto& s = c.result.scores;
+              auto r = [](const score::Score& sc, int axis) {
+                const bool ok = axis == 0 ? sc.ReportedX() : sc.ReportedY();
+                if (!ok) return std::string("-");
+                char b[32];
+                std::snprintf(b, sizeof b, "%.3f", axis == 0 ? sc.r_x->r : sc.r_y->r);
+                return std::string(b);
+              };
+              std::printf("%-5s %10.3f %7s %7s %10.2f\n", c.name.c_str(), s.sfo.rmse_mm,
+                          r(s.sfo, 0).c_str(), r(s.sfo, 1).c_str(), s.som.rmse_mm);
+            }
+            std::printf("wrote %s/ (table1.csv, README.md, case_*.csv, case_*.png) in %.2f s\n",
+                        options->out.c_str(), seconds);
+            return kExitOk;
+          }};
+}
+
+}  // namespace jcsweep::cli

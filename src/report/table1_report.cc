@@ -1,0 +1,332 @@
+#include "report/table1_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "io/atomic_file.h"
+#include "io/csv.h"
+#include "report/paper_table1.h"
+#include "report/plot.h"
+#include "score/score.h"
+
+namespace jcsweep::report {
+namespace {
+
+constexpr double kMm = 1000.0;
+
+std::string Num(double v, int digits = 6) { return io::FormatNumber(v, digits); }
+std::string Opt(const std::optional<double>& v, int digits = 6) {
+  return io::FormatOptional(v, digits);
+}
+
+// r where the paper would report it (defined and p < 0.05), else empty.
+std::optional<double> ReportedR(const score::Score& s, int axis) {
+  if (axis == 0) return s.ReportedX() ? std::optional<double>(s.r_x->r) : std::nullopt;
+  return s.ReportedY() ? std::optional<double>(s.r_y->r) : std::nullopt;
+}
+std::optional<double> PValue(const std::optional<score::Correlation>& c, bool effective) {
+  if (!c) return std::nullopt;
+  return effective ? c->p_effective : c->p;
+}
+
+double MeanIterations(const estimate::SfoResult& sfo) {
+  double sum = 0.0;
+  for (const auto& f : sfo.frames) sum += f.iterations;
+  return sfo.frames.empty() ? 0.0 : sum / static_cast<double>(sfo.frames.size());
+}
+double RmsResidual(const estimate::SfoResult& sfo) {
+  double sum = 0.0;
+  for (const auto& f : sfo.frames) sum += f.residual_m_s2 * f.residual_m_s2;
+  return sfo.frames.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(sfo.frames.size()));
+}
+
+std::vector<double> Component(const Series3& s, int axis, double scale = kMm) {
+  std::vector<double> out(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) out[i] = scale * s[i][axis];
+  return out;
+}
+
+std::string Fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return "-";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
+  return buffer;
+}
+std::string FixedOpt(const std::optional<double>& v, int decimals) {
+  return v ? Fixed(*v, decimals) : "-";
+}
+// "12 % lower" / "3 % higher" for a measured value against the paper's.
+std::string Relative(double ours, double paper) {
+  const double change = 100.0 * (ours - paper) / paper;
+  if (std::abs(change) < 0.05) return "within 0.1 % of";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.1f %% %s", std::abs(change),
+                change < 0 ? "lower" : "higher");
+  return buffer;
+}
+
+}  // namespace
+
+std::string Table1Csv(const std::vector<pipeline::Table1Case>& cases) {
+  io::CsvTable table({"case", "sfo_rmse_mm", "sfo_r_x", "sfo_r_y",
+                      "sfo_unfiltered_rmse_mm", "som_rmse_mm", "paper_sfo_rmse_mm",
+                      "paper_som_rmse_mm",
+                      // diagnostics
+                      "sfo_unfiltered_r_x", "sfo_unfiltered_r_y", "sfo_p_x", "sfo_p_y",
+                      "sfo_p_effective_x", "sfo_p_effective_y", "sfo_max_error_mm",
+                      "som_r_x_mm", "som_r_y_mm", "vmm_start_x_mm", "vmm_start_y_mm",
+                      "vmm_iterations", "vmm_evaluations", "som_iterations",
+                      "sfo_mean_frame_iterations", "sfo_rms_frame_residual_m_s2",
+                      "post_filter_window_s", "seed",
+                      // timings
+                      "time_simulate_s", "time_prepare_s", "time_som_s", "time_vmm_s",
+                      "time_sfo_s", "time_post_filter_s", "time_score_s", "time_total_s"});
+  for (const pipeline::Table1Case& c : cases) {
+    const pipeline::Scores& s = c.result.scores;
+    const pipeline::Estimates& e = c.result.estimates;
+    const pipeline::StageTimings& t = c.result.timings;
+    const std::optional<PaperRow> paper = PaperTable1Row(c.name);
+    table.AddRow({c.name, Num(s.sfo.rmse_mm), Opt(ReportedR(s.sfo, 0)),
+                  Opt(ReportedR(s.sfo, 1)), Num(s.sfo_unfiltered.rmse_mm),
+                  Num(s.som.rmse_mm),
+                  paper ? Num(paper->sfo_rmse_mm) : "", paper ? Num(paper->som_rmse_mm) : "",
+                  Opt(ReportedR(s.sfo_unfiltered, 0)), Opt(ReportedR(s.sfo_unfiltered, 1)),
+                  Opt(PValue(s.sfo.r_x, false), 4), Opt(PValue(s.sfo.r_y, false), 4),
+                  Opt(PValue(s.sfo.r_x, true), 4), Opt(PValue(s.sfo.r_y, true), 4),
+                  Num(s.sfo.max_error_mm), Num(kMm * e.som.x()), Num(kMm * e.som.y()),
+                  Num(kMm * e.vmm.start.x()), Num(kMm * e.vmm.start.y()),
+                  std::to_string(e.vmm.iterations), std::to_string(e.vmm.evaluations),
+                  std::to_string(e.som_result.iterations),
+                  Num(MeanIterations(e.sfo_frames), 4), Num(RmsResidual(e.sfo_frames), 4),
+                  Num(e.window_s, 6), std::to_string(c.seed),
+                  Num(t.simulate_s, 3), Num(t.prepare_s, 3), Num(t.som_s, 3),
+                  Num(t.vmm_s, 3), Num(t.sfo_s, 3), Num(t.post_filter_s, 3),
+                  Num(t.score_s, 3), Num(t.total_s(), 3)});
+  }
+  return table.ToString();
+}
+
+std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
+                          const Series3& sfo_unfiltered, const Series3& sfo,
+                          const Vec3& som) {
+  std::vector<std::string> header = {"t"};
+  auto add = [&header](const std::string& prefix) {
+    for (const char* axis : {"x", "y", "z"}) header.push_back(prefix + "_" + axis + "_mm");
+  };
+  if (truth != nullptr) add("true");
+  add("sfo_unfiltered");
+  add("sfo");
+  add("som");
+  io::CsvTable table(header);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    std::vector<std::string> row = {Num(t[i], 10)};
+    auto put = [&row](const Vec3& v) {
+      for (int a = 0; a < 3; ++a) row.push_back(Num(kMm * v[a], 8));
+    };
+    if (truth != nullptr) put((*truth)[i]);
+    put(sfo_unfiltered[i]);
+    put(sfo[i]);
+    put(som);
+    table.AddRow(std::move(row));
+  }
+  return table.ToString();
+}
+
+cv::Mat CaseFigure(const pipeline::Table1Case& c) {
+  const Recording& rec = c.result.recording;
+  const pipeline::Estimates& e = c.result.estimates;
+  const Series3& truth = *rec.true_r;
+  const Series3 som(truth.size(), e.som);
+
+  auto component_panel = [&](int axis, const std::string& name,
+                             std::optional<std::pair<double, double>> x_range) {
+    Panel p;
+    p.title = name + " component of r";
+    p.x_label = "t (s)";
+    p.y_label = name + " (mm)";
+    p.x_range = x_range;
+    p.series = {
+        {"SFO unfiltered", rec.t, Component(e.sfo_unfiltered, axis), Colour{190, 190, 190},
+         LineStyle::kSolid, 1},
+        {"truth", rec.t, Component(truth, axis), kRed, LineStyle::kDashed, 2},
+        {"SFO", rec.t, Component(e.sfo, axis), kBlack, LineStyle::kDotted, 2},
+        {"SOM", rec.t, Component(som, axis), kBlue, LineStyle::kDashDot, 2},
+    };
+    return p;
+  };
+  auto error_panel = [&](std::optional<std::pair<double, double>> x_range) {
+    Panel p;
+    p.title = "error norm (X-Y)";
+    p.x_label = "t (s)";
+    p.y_label = "error (mm)";
+    p.x_range = x_range;
+    p.series = {
+        {"SFO unfiltered", rec.t, score::ErrorNormMm(e.sfo_unfiltered, truth),
+         Colour{190, 190, 190}, LineStyle::kSolid, 1},
+        {"SFO", rec.t, score::ErrorNormMm(e.sfo, truth), kBlack, LineStyle::kDotted, 2},
+        {"SOM", rec.t, score::ErrorNormMm(som, truth), kBlue, LineStyle::kDashDot, 2},
+    };
+    return p;
+  };
+
+  std::vector<Panel> panels = {component_panel(0, "X", std::nullopt),
+                               component_panel(1, "Y", std::nullopt),
+                               error_panel(std::nullopt)};
+  // The paper shows the multimodal case over its first ~6 s (Figs. 10-11).
+  const bool multimodal = c.name == "5" || c.name == "5hz";
+  if (multimodal) {
+    const std::pair<double, double> zoom{0.0, 6.3};
+    panels.push_back(component_panel(0, "X", zoom));
+    panels.push_back(component_panel(1, "Y", zoom));
+    panels.push_back(error_panel(zoom));
+    for (std::size_t i = 3; i < panels.size(); ++i) panels[i].title += ", first 6.3 s";
+  }
+  char title[160];
+  std::snprintf(title, sizeof title, "Case %s: SFO RMSE %.3f mm, SOM RMSE %.3f mm",
+                c.name.c_str(), c.result.scores.sfo.rmse_mm, c.result.scores.som.rmse_mm);
+  return RenderFigure(panels, 3, title);
+}
+
+std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases,
+                         std::uint64_t root_seed) {
+  std::ostringstream md;
+  md << "# Table 1 of Frick & Rahmatalla 2018, reproduced by jcsweep\n\n"
+     << "Written by `jcsweep table1 --seed " << root_seed
+     << "`; every file in this folder is that command's output (timings aside,"
+     << " the same for any thread count). RMSE is the root mean square of the"
+     << " X-Y error norm over all 2513 frames, in mm; r is Pearson's correlation of"
+     << " SFO with the true r(t), shown only where it is defined and p < 0.05, as in"
+     << " the paper (the series are so autocorrelated that p is always tiny; table1.csv"
+     << " also gives a p corrected for lag-1 autocorrelation, sfo_p_effective_*)."
+     << " Each cell reads jcsweep / paper.\n\n"
+     << "| case | SFO RMSE (mm) | SFO r_X | SFO r_Y | SOM RMSE (mm) | SFO cut vs SOM |"
+     << " unfiltered SFO RMSE (mm) |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (const pipeline::Table1Case& c : cases) {
+    const pipeline::Scores& s = c.result.scores;
+    const std::optional<PaperRow> p = PaperTable1Row(c.name);
+    auto pair = [](const std::string& ours, const std::string& paper) {
+      return ours + " / " + paper;
+    };
+    // The reduction is the paper's headline figure for the STA cases; with no
+    // STA (case 1) both errors are noise and their ratio means nothing.
+    const bool has_sta = c.name != "1";
+    const double cut = has_sta ? 100.0 * (1.0 - s.sfo.rmse_mm / s.som.rmse_mm) : NAN;
+    const double paper_cut =
+        p && has_sta ? 100.0 * (1.0 - p->sfo_rmse_mm / p->som_rmse_mm) : NAN;
+    auto percent = [](double v) { return std::isfinite(v) ? Fixed(v, 0) + " %" : "-"; };
+    md << "| " << c.name << " | "
+       << pair(Fixed(s.sfo.rmse_mm, 3), p ? Fixed(p->sfo_rmse_mm, 3) : "n/a") << " | "
+       << pair(FixedOpt(ReportedR(s.sfo, 0), 3), p ? FixedOpt(p->sfo_r_x, 3) : "n/a") << " | "
+       << pair(FixedOpt(ReportedR(s.sfo, 1), 3), p ? FixedOpt(p->sfo_r_y, 3) : "n/a") << " | "
+       << pair(Fixed(s.som.rmse_mm, 2), p ? Fixed(p->som_rmse_mm, 2) : "n/a") << " | "
+       << pair(percent(cut), p ? percent(paper_cut) : "n/a") << " | "
+       << pair(Fixed(s.sfo_unfiltered.rmse_mm, 2),
+               p ? FixedOpt(p->sfo_unfiltered_rmse_mm, 2) : "n/a")
+       << " |\n";
+  }
+  md << "\n\"-\" marks a correlation that is undefined because the true component is"
+     << " constant (X without rotation STA); the paper prints \"-\" there too, and its"
+     << " r_Y = 0.00 in case 1 is the same undefined value.\n\n"
+     << "Figures: `case_<C>.png` (X, Y and error norm against time: truth red dashed,"
+     << " SFO black dotted, SOM blue dash-dot, unfiltered SFO light grey), series in"
+     << " `case_<C>.csv`, all numbers and per-stage timings in `table1.csv`.\n\n"
+     << "## The cases\n\n";
+
+  for (const pipeline::Table1Case& c : cases) {
+    const pipeline::Scores& s = c.result.scores;
+    const std::optional<PaperRow> p = PaperTable1Row(c.name);
+    md << "**Case " << c.name << ".** ";
+    if (c.name == "1") {
+      md << "Rigid link, noise only. SFO " << Fixed(s.sfo.rmse_mm, 3) << " mm against the"
+         << " paper's 0.15 mm, SOM " << Fixed(s.som.rmse_mm, 3) << " mm against 0.10 mm:"
+         << " both are sub-millimetre, which is all this control case can show. What is"
+         << " left is the sensor noise and the filters' edges: with zero-phase"
+         << " filtering padded by " << "an odd extension of about 8.6/f_c seconds and the"
+         << " moving average shrinking at the ends, the error stays at a few tenths of a"
+         << " millimetre at any sample rate (the test suite checks 50, 200 and 400 Hz),"
+         << " and the digits below that depend on the noise draw (the seed).\n\n";
+    } else if (c.name == "2") {
+      md << "Spring STA, 30 mm along the link. SOM can only return the mean, so its RMSE"
+         << " is the RMS of the STA, 30/sqrt(2) = 21.21 mm; jcsweep's "
+         << Fixed(s.som.rmse_mm, 2) << " mm is " << Relative(s.som.rmse_mm, p->som_rmse_mm)
+         << " than the paper's. SFO tracks the sliding almost exactly ("
+         << Fixed(s.sfo.rmse_mm, 3) << " mm, " << Relative(s.sfo.rmse_mm, p->sfo_rmse_mm)
+         << " than the paper): a slow spring barely violates the rigid model, whose"
+         << " only error is the STA's own acceleration, 30 mm x 0.25^2 s^-2.\n\n";
+    } else if (c.name == "3" || c.name == "4") {
+      md << (c.name == "3" ? "Relative rotation, 5 deg about Z."
+                           : "Spring and rotation together.")
+         << " SOM " << Fixed(s.som.rmse_mm, 2) << " mm (" << Relative(s.som.rmse_mm, p->som_rmse_mm)
+         << " than the paper), SFO " << Fixed(s.sfo.rmse_mm, 2) << " mm ("
+         << Relative(s.sfo.rmse_mm, p->sfo_rmse_mm) << "). Rotation is what SFO finds"
+         << " hard: it tilts the IMU about its own origin, so X of r swings by about"
+         << " L sin(5 deg) = 35 mm, and it changes the measured rate and acceleration"
+         << " themselves. The per-frame solutions scatter (unfiltered RMSE "
+         << Fixed(s.sfo_unfiltered.rmse_mm, 1) << " mm) and the post-filter's one-swing"
+         << " moving average (" << Fixed(c.result.estimates.window_s, 2) << " s) recovers"
+         << " the trend with r_X = " << FixedOpt(ReportedR(s.sfo, 0), 3)
+         << ". That window is the main knob: averaging over exactly one swing cancels"
+         << " the swing-periodic part of the scatter, and shorter or longer windows leave"
+         << " millimetres more error. The noise draw moves the result by hundredths of a"
+         << " millimetre (try --seed), so the gap to the paper comes from the method's"
+         << " unstated details: the window, the edge handling, and the per-frame solver"
+         << " (the paper's fsolve against jcsweep's explicit nearest-realisation"
+         << " problem).\n\n";
+    } else if (c.name == "5") {
+      md << "Eqs. (3)-(4) exactly as printed, arguments in rad/s: the STA is slow (the"
+         << " fastest term is 4 rad/s = 0.64 Hz), so SFO follows it closely ("
+         << Fixed(s.sfo.rmse_mm, 2) << " mm) and SOM's error is the STA's own RMS ("
+         << Fixed(s.som.rmse_mm, 2) << " mm). These numbers match nothing in the paper's"
+         << " case-5 row, whose r and RMSE need the Hz reading below; the paper's text"
+         << " names its frequencies in Hz (0.125 to 4 Hz).\n\n";
+    } else if (c.name == "5hz") {
+      md << "Eqs. (3)-(4) with every argument multiplied by 2 pi, as the text's Hz"
+         << " frequencies say: this is the case the paper's case-5 row belongs to. SOM "
+         << Fixed(s.som.rmse_mm, 2) << " mm (" << Relative(s.som.rmse_mm, p->som_rmse_mm)
+         << " than the paper), SFO " << Fixed(s.sfo.rmse_mm, 2) << " mm ("
+         << Relative(s.sfo.rmse_mm, p->sfo_rmse_mm) << "), r_X "
+         << FixedOpt(ReportedR(s.sfo, 0), 3) << " and r_Y " << FixedOpt(ReportedR(s.sfo, 1), 3)
+         << " against 0.825 and 0.90. Unfiltered, SFO scores "
+         << Fixed(s.sfo_unfiltered.rmse_mm, 2) << " mm against the paper's 14.93 mm. The 2"
+         << " and 4 Hz terms put STA accelerations of about 0.5 m/s^2 into the"
+         << " accelerometer, which the rigid Eq. (1) ignores: that model error, not the"
+         << " sensor noise, sets SFO's remaining error.\n\n";
+    }
+  }
+  md << "## How the numbers were obtained\n\n"
+     << "Simulation: CVODE (Adams, rtol = atol = 1e-12), L = 0.4 m, release at 90 deg,"
+     << " 25.12 s at 100 Hz, g = 9.8065 m/s^2, white noise 0.0076 m/s^2 and 2.75e-5 rad/s"
+     << " per axis. Preparation: 4th-order Butterworth at 6 Hz run forward and backward"
+     << " (second-order sections, odd-extension padding, steady-state initial"
+     << " conditions), alpha from a not-a-knot spline through the filtered gyro. SOM:"
+     << " Ceres Levenberg-Marquardt on all frames, Z held at 0. VMM: TinySolver over the"
+     << " X-Y start vector, seeded with SOM's vector, minimising the stacked deviations"
+     << " of the per-frame solutions from their mean. SFO: each frame solved with"
+     << " TinySolver from the previous solution, as the nearest rigid realisation"
+     << " (a 1e-2 s^-2 ridge towards the start), then a 6 Hz low-pass and a centred"
+     << " moving average one swing period long (estimated from the gyro's zero"
+     << " crossings). Per-frame residuals, iterations and the stage timings are in"
+     << " table1.csv.\n";
+  return md.str();
+}
+
+void WriteTable1Report(const std::vector<pipeline::Table1Case>& cases,
+                       const std::filesystem::path& dir, std::uint64_t root_seed) {
+  io::EnsureDirectory(dir);
+  for (const pipeline::Table1Case& c : cases) {
+    const Recording& rec = c.result.recording;
+    const pipeline::Estimates& e = c.result.estimates;
+    io::WriteFileAtomically(dir / ("case_" + c.name + ".csv"),
+                            TimeSeriesCsv(rec.t, rec.true_r ? &*rec.true_r : nullptr,
+                                          e.sfo_unfiltered, e.sfo, e.som));
+    const std::vector<unsigned char> png = EncodePng(CaseFigure(c));
+    io::WriteFileAtomically(dir / ("case_" + c.name + ".png"), png);
+  }
+  io::WriteFileAtomically(dir / "README.md", Table1Readme(cases, root_seed));
+  // Last, so a table1.csv always comes with the files it describes.
+  io::WriteFileAtomically(dir / "table1.csv", Table1Csv(cases));
+}
+
+}  // namespace jcsweep::report

@@ -1,0 +1,63 @@
+// Scores a joint-centre estimate r(t) against the true series the way Frick &
+// Rahmatalla 2018 do: the RMSE of the position error and, per axis, Pearson's
+// r between estimate and truth, reported only where its p < 0.05. The motion
+// is planar, so only X and Y are scored; Z is unobservable and ignored.
+// Inputs are in metres (sensor frame); every *_mm output is in millimetres.
+//
+// Non-finite input is not dropped: a frame whose estimate (or truth) has a
+// non-finite X or Y makes rmse_mm, max_error_mm, the biases and that axis's
+// correlation non-finite (r_x / r_y then hold NaN fields, and Reported*()
+// is false), so a diverged estimator cannot score well by omission.
+#ifndef JCSWEEP_SCORE_SCORE_H_
+#define JCSWEEP_SCORE_SCORE_H_
+
+#include <cstddef>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "core/types.h"
+#include "score/stats.h"
+
+namespace jcsweep::score {
+
+inline constexpr double kMmPerMetre = 1000.0;
+// The paper reports r only where the correlation's p is below this.
+inline constexpr double kReportAlpha = 0.05;
+
+struct Score {
+  // sqrt(mean over frames of |e_xy|^2), e = estimate - truth.
+  double rmse_mm = std::numeric_limits<double>::quiet_NaN();
+  // max over frames of |e_xy|.
+  double max_error_mm = std::numeric_limits<double>::quiet_NaN();
+  // Mean signed error per axis, separating a constant offset from scatter.
+  double bias_x_mm = std::numeric_limits<double>::quiet_NaN();
+  double bias_y_mm = std::numeric_limits<double>::quiet_NaN();
+  std::size_t num_frames = 0;
+  // Pearson r between estimate and truth; nullopt where undefined (fewer than
+  // kMinCorrelationSamples frames, or either series numerically constant).
+  std::optional<Correlation> r_x;
+  std::optional<Correlation> r_y;
+
+  // True only where the correlation exists and its plain p < kReportAlpha
+  // (the paper's rule; p_effective is there for a stricter reading).
+  bool ReportedX() const { return IsReported(r_x); }
+  bool ReportedY() const { return IsReported(r_y); }
+
+ private:
+  static bool IsReported(const std::optional<Correlation>& c) {
+    return c.has_value() && c->p < kReportAlpha;  // NaN p is not reported.
+  }
+};
+
+// Scores estimate against truth frame by frame (see the file comment).
+// Throws std::invalid_argument, naming both sizes, if they differ or are 0.
+Score ScoreSeries(const Series3& estimate, const Series3& truth);
+
+// Per-frame X-Y error norm |e_xy| in mm, for plots. Same preconditions and
+// throws as ScoreSeries; non-finite frames give non-finite entries.
+std::vector<double> ErrorNormMm(const Series3& estimate, const Series3& truth);
+
+}  // namespace jcsweep::score
+
+#endif  // JCSWEEP_SCORE_SCORE_H_

@@ -1,0 +1,4 @@
+jcsweep_add_test(eq2_test.cc DEPS jcsweep_estimate jcsweep_sim)
+jcsweep_add_test(frame_solver_test.cc DEPS jcsweep_estimate jcsweep_sim)
+jcsweep_add_test(estimators_test.cc DEPS jcsweep_estimate jcsweep_sim jcsweep_prep)
+jcsweep_add_test(post_filter_test.cc DEPS jcsweep_estimate jcsweep_sim)

@@ -1,0 +1,1 @@
+jcsweep_add_test(case_runner_test.cc DEPS jcsweep_pipeline)

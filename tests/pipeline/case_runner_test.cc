@@ -1,0 +1,56 @@
+#include "pipeline/case_runner.h"
+
+#include <tbb/task_arena.h>
+
+#include <gtest/gtest.h>
+
+#include "pipeline/table1.h"
+#include "sim/paper_cases.h"
+
+namespace jcsweep::pipeline {
+namespace {
+
+// The rigid link must stay sub-millimetre whatever the sample rate: filter
+// edges and the SFO chain must not degrade with it (issue bound 0.5 mm).
+class SampleRateTest : public ::testing::TestWithParam<double> {};
+
+TEST_P(SampleRateTest, RigidLinkStaysBelowHalfAMillimetre) {
+  sim::SimulationParams params = sim::PaperCase("1");
+  params.sample_rate_hz = GetParam();
+  const CaseResult result = RunSimulatedCase(params, DefaultOptionsFor(params), 11);
+  EXPECT_LT(result.scores.sfo.rmse_mm, 0.5) << GetParam() << " Hz";
+  EXPECT_LT(result.scores.som.rmse_mm, 0.5) << GetParam() << " Hz";
+}
+
+INSTANTIATE_TEST_SUITE_P(Rates, SampleRateTest, ::testing::Values(50.0, 200.0, 400.0));
+
+TEST(Table1Test, ResultsAreBitIdenticalForOneAndTwoThreads) {
+  std::vector<Table1Case> one, two;
+  tbb::task_arena(1).execute([&] { one = RunTable1(5); });
+  tbb::task_arena(2).execute([&] { two = RunTable1(5); });
+  ASSERT_EQ(one.size(), two.size());
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    const Estimates& a = one[i].result.estimates;
+    const Estimates& b = two[i].result.estimates;
+    EXPECT_EQ(a.vmm.start, b.vmm.start) << one[i].name;
+    EXPECT_EQ(a.som, b.som) << one[i].name;
+    ASSERT_EQ(a.sfo.size(), b.sfo.size());
+    for (std::size_t k = 0; k < a.sfo.size(); ++k) ASSERT_EQ(a.sfo[k], b.sfo[k]);
+    EXPECT_EQ(one[i].result.scores.sfo.rmse_mm, two[i].result.scores.sfo.rmse_mm);
+  }
+}
+
+TEST(CaseRunnerTest, InvalidOptionsAreRejectedBeforeAnythingRuns) {
+  const sim::SimulationParams params = sim::PaperCase("1");
+  EstimatorOptions options = DefaultOptionsFor(params);
+  options.prep.cutoff_hz = 50.0;  // = Nyquist at 100 Hz
+  try {
+    RunSimulatedCase(params, options, 1);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("Nyquist"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace jcsweep::pipeline

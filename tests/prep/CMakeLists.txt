@@ -1,0 +1,2 @@
+jcsweep_add_test(butterworth_test.cc DEPS jcsweep_prep)
+jcsweep_add_test(spline_test.cc DEPS jcsweep_prep)

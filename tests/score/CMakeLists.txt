@@ -1,0 +1,2 @@
+jcsweep_add_test(stats_test.cc DEPS jcsweep_score)
+jcsweep_add_test(score_test.cc DEPS jcsweep_score)

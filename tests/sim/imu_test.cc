@@ -1,0 +1,174 @@
+#include "sim/imu.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "sim/paper_cases.h"
+#include "sim/random.h"
+
+namespace jcsweep::sim {
+namespace {
+
+SimulationParams NoiseFree(const std::string& name) {
+  SimulationParams p = PaperCase(name);
+  p.noise = {0.0, 0.0};
+  return p;
+}
+
+// The accelerometer and gyro must equal finite differences of the sensor's
+// own position and orientation: an independent check of the p'' formula,
+// including the STA's spring acceleration and Coriolis terms.
+class SensorFiniteDifferenceTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SensorFiniteDifferenceTest, ReadingsEqualDerivativesOfThePose) {
+  const SimulationParams params = NoiseFree(GetParam());
+  // 4th-order stencils: truncation ~h^4 |p^(6)| / 90 for the acceleration
+  // and h^4 |psi^(5)| / 30 (about 4e-7 rad/s) for the rate.
+  const double h = 5e-3;
+  std::vector<double> t;
+  const std::vector<double> centres = {0.37, 2.1, 5.55, 9.03, 13.4, 19.99, 24.6};
+  for (double c : centres) {
+    for (int k = -2; k <= 2; ++k) t.push_back(c + k * h);
+  }
+  // Integrate on the stencil grid; IntegratePendulum wants non-decreasing
+  // times that start at release.
+  t.insert(t.begin(), 0.0);
+  const PendulumTrajectory traj = IntegratePendulum(params.pendulum, t, params.integrator);
+  const Recording rec = SynthesizeRecording(params, traj, 0);
+
+  for (std::size_t c = 0; c < centres.size(); ++c) {
+    const std::size_t mid = 1 + 5 * c + 2;
+    Eigen::Vector2d pos[5];
+    double psi[5];
+    for (int k = 0; k < 5; ++k) {
+      const std::size_t i = mid - 2 + k;
+      // Only the pose is used: theta from the integrator, STA by value.
+      const SensorKinematics kin = EvaluateSensor(params, traj.t[i], traj.theta[i], 0.0, 0.0);
+      pos[k] = kin.position;
+      psi[k] = kin.orientation_rad;
+    }
+    const Eigen::Vector2d accel =
+        (-pos[0] + 16.0 * pos[1] - 30.0 * pos[2] + 16.0 * pos[3] - pos[4]) / (12.0 * h * h);
+    const double rate = (psi[0] - 8.0 * psi[1] + 8.0 * psi[3] - psi[4]) / (12.0 * h);
+    const double g = params.pendulum.gravity_m_s2;
+    const double cs = std::cos(psi[2]), sn = std::sin(psi[2]);
+    const Eigen::Vector2d specific(accel.x(), accel.y() + g);
+    const Vec3 f_fd(cs * specific.x() + sn * specific.y(), -sn * specific.x() + cs * specific.y(), 0.0);
+
+    // Tolerance: the stencil's truncation (~1e-5 m/s^2 here) plus the
+    // integrator's error amplified by 1/h^2.
+    EXPECT_LT((rec.acc[mid] - f_fd).norm(), 1e-4) << "t = " << traj.t[mid];
+    EXPECT_NEAR(rec.gyr[mid].z(), rate, 1e-6) << "t = " << traj.t[mid];
+    EXPECT_EQ(rec.gyr[mid].x(), 0.0);
+    // And the truth is the pose seen from the sensor: R(psi)^T p.
+    const Vec3 r_fd(cs * pos[2].x() + sn * pos[2].y(), -sn * pos[2].x() + cs * pos[2].y(), 0.0);
+    EXPECT_LT(((*rec.true_r)[mid] - r_fd).norm(), 1e-12);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperCases, SensorFiniteDifferenceTest,
+                         ::testing::Values("1", "2", "3", "4", "5hz"));
+
+TEST(ImuTest, RigidTruthIsTheLinkVector) {
+  const Recording rec = SimulateRecording(NoiseFree("1"), 0);
+  for (const Vec3& r : *rec.true_r) {
+    EXPECT_DOUBLE_EQ(r.x(), 0.0);
+    EXPECT_DOUBLE_EQ(r.y(), 0.4);
+  }
+}
+
+TEST(ImuTest, RigidLinkReadsCentripetalPlusGravityAtTheBottom) {
+  // At the bottom the centripetal acceleration L w^2 (towards the joint, up)
+  // adds to -g_world = +g: |f| = L w^2 + g = 3 g, since w^2 = 2 g / L from
+  // the release at 90 deg. It is the largest |f| of the swing.
+  const SimulationParams params = NoiseFree("1");
+  const Recording rec = SimulateRecording(params, 0);
+  double best = 0.0;
+  for (const Vec3& f : rec.acc) best = std::max(best, f.norm());
+  EXPECT_NEAR(best, 3.0 * params.pendulum.gravity_m_s2, 2e-3);
+}
+
+TEST(ImuTest, NoiseHasTheRequestedSpreadAndIsReproducible) {
+  SimulationParams params = PaperCase("1");
+  const Recording clean = SimulateRecording(NoiseFree("1"), 0);
+  const Recording noisy = SimulateRecording(params, 42);
+  const Recording again = SimulateRecording(params, 42);
+  const Recording other = SimulateRecording(params, 43);
+  double sum_acc = 0.0, sum_gyr = 0.0;
+  const std::size_t n = clean.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    sum_acc += (noisy.acc[i] - clean.acc[i]).squaredNorm();
+    sum_gyr += (noisy.gyr[i] - clean.gyr[i]).squaredNorm();
+    ASSERT_EQ(noisy.acc[i], again.acc[i]);
+    ASSERT_EQ(noisy.gyr[i], again.gyr[i]);
+  }
+  // 3n samples each: the sample standard deviation is within ~2 % (4 sigma).
+  EXPECT_NEAR(std::sqrt(sum_acc / (3.0 * n)), params.noise.acc_sigma_m_s2,
+              0.03 * params.noise.acc_sigma_m_s2);
+  EXPECT_NEAR(std::sqrt(sum_gyr / (3.0 * n)), params.noise.gyr_sigma_rad_s,
+              0.03 * params.noise.gyr_sigma_rad_s);
+  EXPECT_NE(noisy.acc[10], other.acc[10]);
+}
+
+TEST(ImuTest, PaperCasesHaveTheStatedStaCycles) {
+  // Cases 2-4 with the arguments in rad/s: one spring cycle and two rotation
+  // cycles over 25.12 s (0.25 * 25.12 = 6.28 = 2 pi).
+  const SimulationParams c4 = PaperCase("4");
+  ASSERT_EQ(c4.sta.spring_m.size(), 1u);
+  EXPECT_NEAR(c4.sta.spring_m[0].angular_frequency_rad_s * 25.12, 2.0 * std::numbers::pi, 1e-2);
+  EXPECT_NEAR(c4.sta.rotation_rad[0].angular_frequency_rad_s * 25.12, 4.0 * std::numbers::pi, 2e-2);
+  EXPECT_DOUBLE_EQ(c4.sta.rotation_rad[0].amplitude, 5.0 * std::numbers::pi / 180.0);
+  // 5hz is case 5 with every argument times 2 pi.
+  const SimulationParams c5 = PaperCase("5"), c5hz = PaperCase("5hz");
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_DOUBLE_EQ(c5hz.sta.spring_m[i].angular_frequency_rad_s,
+                     2.0 * std::numbers::pi * c5.sta.spring_m[i].angular_frequency_rad_s);
+    EXPECT_DOUBLE_EQ(c5hz.sta.rotation_rad[i].amplitude, c5.sta.rotation_rad[i].amplitude);
+  }
+  EXPECT_THROW(PaperCase("6"), std::invalid_argument);
+}
+
+TEST(ImuTest, StaDerivativesMatchFiniteDifferences) {
+  const std::vector<StaTerm> terms = {{0.01, 3.0, Wave::kSin}, {0.002, 11.0, Wave::kCos}};
+  const double h = 1e-4;
+  for (double t : {0.0, 0.3, 1.7}) {
+    const StaSample s = EvaluateSta(terms, t);
+    const double up = EvaluateSta(terms, t + h).value, down = EvaluateSta(terms, t - h).value;
+    EXPECT_NEAR(s.rate, (up - down) / (2 * h), 1e-8);
+    EXPECT_NEAR(s.accel, (up - 2 * s.value + down) / (h * h), 1e-5);
+  }
+}
+
+TEST(ImuTest, ValidationNamesTheProblem) {
+  SimulationParams p;
+  p.sample_rate_hz = -100.0;
+  EXPECT_NE(p.Validate().find("sample rate"), std::string::npos);
+  p = SimulationParams{};
+  p.duration_s = 0.0;
+  EXPECT_NE(p.Validate().find("duration"), std::string::npos);
+  p = SimulationParams{};
+  p.noise.acc_sigma_m_s2 = -1.0;
+  EXPECT_NE(p.Validate().find("accelerometer noise"), std::string::npos);
+  EXPECT_THROW(SimulateRecording(p, 0), std::invalid_argument);
+}
+
+TEST(RandomTest, NormalStreamMomentsAndSeedDerivation) {
+  NormalStream s(7);
+  double sum = 0.0, sum2 = 0.0;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const double x = s.Next();
+    sum += x;
+    sum2 += x * x;
+  }
+  EXPECT_NEAR(sum / n, 0.0, 0.01);  // 4.5 standard errors
+  EXPECT_NEAR(sum2 / n, 1.0, 0.015);
+  EXPECT_EQ(DeriveSeed(1, "a"), DeriveSeed(1, "a"));
+  EXPECT_NE(DeriveSeed(1, "a"), DeriveSeed(2, "a"));
+  EXPECT_NE(DeriveSeed(1, "a"), DeriveSeed(1, "b"));
+}
+
+}  // namespace
+}  // namespace jcsweep::sim
