@@ -67,8 +67,7 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
             const pipeline::Estimates estimates = pipeline::RunEstimators(rec, est);
 
             // Everything is computed before the first file is written.
-            std::string series = report::TimeSeriesCsv(rec.t, nullptr, estimates.sfo_unfiltered,
-                                                       estimates.sfo, estimates.som);
+            const std::string series = report::TimeSeriesCsv(rec.t, nullptr, estimates);
             std::string summary;
             if (rec.true_r) {
               summary = SummaryCsv(pipeline::ScoreEstimates(estimates, *rec.true_r));

@@ -108,8 +108,7 @@ std::string Table1Csv(const std::vector<pipeline::Table1Case>& cases) {
 }
 
 std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
-                          const Series3& sfo_unfiltered, const Series3& sfo,
-                          const Vec3& som) {
+                          const pipeline::Estimates& estimates) {
   std::vector<std::string> header = {"t"};
   auto add = [&header](const std::string& prefix) {
     for (const char* axis : {"x", "y", "z"}) header.push_back(prefix + "_" + axis + "_mm");
@@ -118,6 +117,8 @@ std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
   add("sfo_unfiltered");
   add("sfo");
   add("som");
+  header.push_back("sfo_residual_m_s2");
+  header.push_back("sfo_iterations");
   io::CsvTable table(header);
   for (std::size_t i = 0; i < t.size(); ++i) {
     std::vector<std::string> row = {Num(t[i], 10)};
@@ -125,9 +126,12 @@ std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
       for (int a = 0; a < 3; ++a) row.push_back(Num(kMm * v[a], 8));
     };
     if (truth != nullptr) put((*truth)[i]);
-    put(sfo_unfiltered[i]);
-    put(sfo[i]);
-    put(som);
+    put(estimates.sfo_unfiltered[i]);
+    put(estimates.sfo[i]);
+    put(estimates.som);
+    const estimate::FrameSolution& frame = estimates.sfo_frames.frames[i];
+    row.push_back(Num(frame.residual_m_s2, 6));
+    row.push_back(std::to_string(frame.iterations));
     table.AddRow(std::move(row));
   }
   return table.ToString();
@@ -319,8 +323,7 @@ void WriteTable1Report(const std::vector<pipeline::Table1Case>& cases,
     const Recording& rec = c.result.recording;
     const pipeline::Estimates& e = c.result.estimates;
     io::WriteFileAtomically(dir / ("case_" + c.name + ".csv"),
-                            TimeSeriesCsv(rec.t, rec.true_r ? &*rec.true_r : nullptr,
-                                          e.sfo_unfiltered, e.sfo, e.som));
+                            TimeSeriesCsv(rec.t, rec.true_r ? &*rec.true_r : nullptr, e));
     const std::vector<unsigned char> png = EncodePng(CaseFigure(c));
     io::WriteFileAtomically(dir / ("case_" + c.name + ".png"), png);
   }
