@@ -15,8 +15,10 @@
 // scale is sqrt(w^4 + a^2), about 25-50 s^-2 for the paper's pendulum). Its
 // minimiser is the nearest point of the solution set to r_start, offset
 // towards r_start by about lambda^2 d / (w^4 + a^2) for a distance d: 1e-10 m
-// per mm. The ridge also keeps unobservable directions (Z in planar motion)
-// exactly at their start value, which is how jcsweep handles Z in SFO.
+// per mm. The ridge also holds unobservable directions at their start value,
+// which is how jcsweep handles Z in SFO: exactly on noise-free planar data,
+// and within micrometres when gyro noise gives K a small Z column (the
+// Table 1 runs drift by at most 0.002 mm over 2513 frames).
 //
 // Tolerances are set deliberately: TinySolver's function_tolerance is an
 // absolute change of 1/2 ||residuals||^2 in (m/s^2)^2, so it is set far below

@@ -6,25 +6,50 @@
 namespace jcsweep::sim {
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kSpringAmplitudeM = 0.030;
-constexpr double kRotationAmplitudeRad = 5.0 * kDeg;
-constexpr double kMultimodalSpringM = 0.030;       // A_t, Eq. (3)
-constexpr double kMultimodalRotationRad = 2.0 * kDeg;  // A_theta, Eq. (4)
 
-StaModel MultimodalSta(double argument_scale) {
-  const double a_t = kMultimodalSpringM;
-  const double a_r = kMultimodalRotationRad;
+StaShape Shape(double amplitude, std::vector<StaTerm> unit_terms) {
+  return {amplitude, std::move(unit_terms)};
+}
+
+// Eqs. (3)-(4) with their arguments multiplied by argument_scale.
+PaperSta Multimodal(double argument_scale) {
   const double k = argument_scale;
-  StaModel sta;
-  sta.spring_m = {{0.5 * a_t, 0.25 * k, Wave::kSin},
-                  {0.1 * a_t, 2.0 * k, Wave::kCos},
-                  {0.025 * a_t, 4.0 * k, Wave::kCos}};
-  sta.rotation_rad = {{0.5 * a_r, 0.125 * k, Wave::kSin},
-                      {0.25 * a_r, 0.5 * k, Wave::kCos},
-                      {0.05 * a_r, 2.0 * k, Wave::kCos}};
-  return sta;
+  return {Shape(0.030, {{0.5, 0.25 * k, Wave::kSin},
+                        {0.1, 2.0 * k, Wave::kCos},
+                        {0.025, 4.0 * k, Wave::kCos}}),
+          Shape(2.0 * kDeg, {{0.5, 0.125 * k, Wave::kSin},
+                             {0.25, 0.5 * k, Wave::kCos},
+                             {0.05, 2.0 * k, Wave::kCos}})};
 }
 }  // namespace
+
+PaperSta PaperCaseSta(std::string_view name) {
+  // Cases 2-4: one spring cycle (0.25 rad/s) and two rotation cycles
+  // (0.5 rad/s) over 25.12 s.
+  const std::vector<StaTerm> spring_shape = {{1.0, 0.25, Wave::kSin}};
+  const std::vector<StaTerm> rotation_shape = {{1.0, 0.5, Wave::kSin}};
+  if (name == "1") return {Shape(0.0, spring_shape), Shape(0.0, rotation_shape)};
+  if (name == "2") return {Shape(0.030, spring_shape), Shape(0.0, rotation_shape)};
+  if (name == "3") return {Shape(0.0, spring_shape), Shape(5.0 * kDeg, rotation_shape)};
+  if (name == "4") return {Shape(0.030, spring_shape), Shape(5.0 * kDeg, rotation_shape)};
+  if (name == "5") return Multimodal(1.0);
+  if (name == "5hz") return Multimodal(2.0 * std::numbers::pi);
+  throw std::invalid_argument("unknown case '" + std::string(name) +
+                              "'; valid cases are 1, 2, 3, 4, 5, 5hz");
+}
+
+StaModel ToStaModel(const PaperSta& sta, double frequency_scale) {
+  auto expand = [frequency_scale](const StaShape& shape) {
+    std::vector<StaTerm> terms;
+    if (shape.amplitude == 0.0) return terms;  // no STA: no terms at all
+    for (const StaTerm& unit : shape.unit_terms) {
+      terms.push_back({shape.amplitude * unit.amplitude,
+                       frequency_scale * unit.angular_frequency_rad_s, unit.wave});
+    }
+    return terms;
+  };
+  return {expand(sta.spring), expand(sta.rotation)};
+}
 
 const std::vector<std::string>& PaperCaseNames() {
   static const std::vector<std::string> names = {"1", "2", "3", "4", "5", "5hz"};
@@ -40,24 +65,7 @@ bool IsPaperCase(std::string_view name) {
 
 SimulationParams PaperCase(std::string_view name) {
   SimulationParams params;
-  const StaTerm spring{kSpringAmplitudeM, 0.25, Wave::kSin};
-  const StaTerm rotation{kRotationAmplitudeRad, 0.5, Wave::kSin};
-  if (name == "1") {
-  } else if (name == "2") {
-    params.sta.spring_m = {spring};
-  } else if (name == "3") {
-    params.sta.rotation_rad = {rotation};
-  } else if (name == "4") {
-    params.sta.spring_m = {spring};
-    params.sta.rotation_rad = {rotation};
-  } else if (name == "5") {
-    params.sta = MultimodalSta(1.0);
-  } else if (name == "5hz") {
-    params.sta = MultimodalSta(2.0 * std::numbers::pi);
-  } else {
-    throw std::invalid_argument("unknown case '" + std::string(name) +
-                                "'; valid cases are 1, 2, 3, 4, 5, 5hz");
-  }
+  params.sta = ToStaModel(PaperCaseSta(name));
   return params;
 }
 

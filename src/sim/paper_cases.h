@@ -20,6 +20,28 @@
 
 namespace jcsweep::sim {
 
+// A STA signal as an amplitude times a unit shape: the paper writes every
+// case this way (Eqs. 3-4: A_t times weights 0.5, 0.1, 0.025), so a sweep
+// can vary the amplitude or scale every frequency of a case's STA.
+struct StaShape {
+  double amplitude = 0.0;           // m (spring) or rad (rotation)
+  std::vector<StaTerm> unit_terms;  // StaTerm::amplitude holds the weight
+};
+
+struct PaperSta {
+  StaShape spring;
+  StaShape rotation;
+};
+
+// The STA of a paper case as amplitude x shape. Case 1 has zero amplitudes
+// and the shapes of cases 2 and 3 (one sin(0.25 t) spring cycle, two
+// sin(0.5 t) rotation cycles), so giving it an amplitude yields those cases.
+PaperSta PaperCaseSta(std::string_view name);
+
+// amplitude x weight for every term, every angular frequency times
+// frequency_scale.
+StaModel ToStaModel(const PaperSta& sta, double frequency_scale = 1.0);
+
 // "1", "2", "3", "4", "5", "5hz".
 const std::vector<std::string>& PaperCaseNames();
 bool IsPaperCase(std::string_view name);
