@@ -8,17 +8,10 @@
 #include <string>
 #include <utility>
 
+#include "core/errors.h"
+
 namespace jcsweep::prep {
 namespace {
-
-// Formats its arguments into the message of a std::invalid_argument.
-template <typename... Args>
-[[noreturn]] void ThrowInvalid(const Args&... args) {
-  std::ostringstream message;
-  message.precision(17);
-  (message << ... << args);
-  throw std::invalid_argument(message.str());
-}
 
 // Roots of z^2 + a1 z + a2 (both when the section is second order, only the
 // one root -a1 when it is first order).

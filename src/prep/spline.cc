@@ -6,18 +6,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/errors.h"
+
 namespace jcsweep::prep {
-namespace {
-
-template <typename... Args>
-[[noreturn]] void ThrowInvalid(const Args&... args) {
-  std::ostringstream message;
-  message.precision(17);
-  (message << ... << args);
-  throw std::invalid_argument(message.str());
-}
-
-}  // namespace
 
 NotAKnotSpline::NotAKnotSpline(std::span<const double> t,
                                std::span<const double> y)

@@ -12,6 +12,14 @@
 namespace jcsweep::score {
 namespace {
 
+// std::lgamma writes the global signgam in glibc: a data race when scores
+// are computed on several threads. lgamma_r returns the sign instead.
+double LogGamma(double x) {
+  int sign = 0;
+  return ::lgamma_r(x, &sign);
+}
+
+
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 // Lentz's guard against zero denominators (Numerical Recipes 3rd ed. 6.4).
@@ -57,9 +65,9 @@ double LogBeta(double a, double b) {
     const double ratio = -(large - 0.5) * std::log1p(small / large) -
                          small * std::log(sum) + small +
                          StirlingCorrection(large) - StirlingCorrection(sum);
-    return std::lgamma(small) + ratio;
+    return LogGamma(small) + ratio;
   }
-  return std::lgamma(a) + std::lgamma(b) - std::lgamma(sum);
+  return LogGamma(a) + LogGamma(b) - LogGamma(sum);
 }
 
 // z - log1p(z) for z > -1 without cancellation at small |z|: with
