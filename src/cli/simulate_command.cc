@@ -1,5 +1,7 @@
 // jcsweep simulate --case C [--seed N] --out FILE.csv
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -18,6 +20,13 @@ Command RegisterSimulate(CLI::App& app) {
     std::string case_name;
     std::uint64_t seed = 1;
     std::string out;
+    sim::SimulationParams defaults;
+    double link_length_m = defaults.pendulum.link_length_m;
+    double release_angle_deg = defaults.pendulum.release_angle_rad * 180.0 / std::numbers::pi;
+    double duration_s = defaults.duration_s;
+    double sample_rate_hz = defaults.sample_rate_hz;
+    double gravity_m_s2 = defaults.pendulum.gravity_m_s2;
+    double noise_scale = 1.0;
   };
   auto options = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -29,9 +38,32 @@ Command RegisterSimulate(CLI::App& app) {
                   "root seed of the sensor noise (as for `jcsweep table1`)")
       ->capture_default_str();
   sub->add_option("--out", options->out, "recording CSV to write")->required();
+  sub->add_option("--link-length-m", options->link_length_m, "link length L")
+      ->capture_default_str();
+  sub->add_option("--release-angle-deg", options->release_angle_deg,
+                  "release angle from the downward vertical")
+      ->capture_default_str();
+  sub->add_option("--duration-s", options->duration_s, "duration")->capture_default_str();
+  sub->add_option("--sample-rate-hz", options->sample_rate_hz, "sample rate")
+      ->capture_default_str();
+  sub->add_option("--gravity", options->gravity_m_s2, "gravity, m/s^2")->capture_default_str();
+  sub->add_option("--noise-scale", options->noise_scale,
+                  "multiplies both noise levels (0.0076 m/s^2, 2.75e-5 rad/s)")
+      ->capture_default_str();
 
   return {sub, [options]() {
-            const sim::SimulationParams params = sim::PaperCase(options->case_name);
+            sim::SimulationParams params = sim::PaperCase(options->case_name);
+            params.pendulum.link_length_m = options->link_length_m;
+            params.pendulum.release_angle_rad = options->release_angle_deg * std::numbers::pi / 180.0;
+            params.duration_s = options->duration_s;
+            params.sample_rate_hz = options->sample_rate_hz;
+            params.pendulum.gravity_m_s2 = options->gravity_m_s2;
+            params.noise.acc_sigma_m_s2 *= options->noise_scale;
+            params.noise.gyr_sigma_rad_s *= options->noise_scale;
+            if (!(std::isfinite(options->noise_scale) && options->noise_scale >= 0.0)) {
+              throw UsageError("--noise-scale must be finite and >= 0");
+            }
+            if (std::string e = params.Validate(); !e.empty()) throw UsageError(e);
             const std::uint64_t seed = pipeline::PaperCaseSeed(options->seed, options->case_name);
             const Recording rec = sim::SimulateRecording(params, seed);
             const std::string comment =

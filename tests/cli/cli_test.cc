@@ -89,6 +89,10 @@ TEST(CliTest, CommandLineMistakesAreReportedWithExitCode2) {
   const CommandResult bad_case = RunJcsweep("simulate --case 7 --out /tmp/x.csv");
   EXPECT_EQ(bad_case.exit_code, 2);
   EXPECT_TRUE(Contains(bad_case.output, "--case")) << bad_case.output;
+  const CommandResult bad_rate = RunJcsweep("simulate --case 2 --sample-rate-hz -5 --out /tmp/never.csv");
+  EXPECT_EQ(bad_rate.exit_code, 2);
+  EXPECT_TRUE(Contains(bad_rate.output, "sample rate must be positive")) << bad_rate.output;
+  EXPECT_FALSE(std::filesystem::exists("/tmp/never.csv"));
   const CommandResult bad_threads = RunJcsweep("table1 --threads -1 --out /tmp/never");
   EXPECT_EQ(bad_threads.exit_code, 2);
   EXPECT_TRUE(Contains(bad_threads.output, "--threads")) << bad_threads.output;

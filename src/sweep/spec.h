@@ -1,0 +1,133 @@
+// Sweep specification for `jcsweep sweep SPEC.toml`: a TOML file naming a
+// base case and a grid of parameter values, validated completely before
+// anything runs and expanded into concrete cases, each with a deterministic
+// identity (case_id) and per-replicate seeds.
+//
+//   name = "smoke"          # required, non-empty string
+//   seed = 1                # root seed, integer >= 0 (default 1)
+//   replicates = 2          # integer >= 1 (default 1)
+//
+//   [base]                  # any parameter; unset ones take the defaults
+//   case = "4"
+//   sample_rate_hz = 100.0
+//
+//   [grid]                  # axis = non-empty array of distinct values
+//   spring_amplitude_m = [0.0, 0.01, 0.03]
+//   noise_scale = [0.1, 1.0, 10.0]
+//
+// Parameters (Parameters() lists them, in this, the canonical order): case,
+// spring_amplitude_m, rotation_amplitude_deg, sta_frequency_scale,
+// link_length_m, release_angle_deg, duration_s, sample_rate_hz, gravity_m_s2,
+// acc_noise_m_s2, gyr_noise_rad_s, noise_scale, cutoff_hz, filter_order,
+// window_s, post_low_pass, post_cutoff_hz, frame_ridge_s2,
+// frame_max_iterations, vmm_fd_step_m, vmm_max_iterations, som_max_iterations.
+// Defaults are read from sim::SimulationParams{} and
+// pipeline::EstimatorOptions{}, so `case = "4"` alone is exactly Table 1's
+// case 4. The amplitudes default to the selected case's; gravity_m_s2 sets
+// the simulation's g and Eq. (2)'s (as DefaultOptionsFor does);
+// filter_order sets the preparation's and the post-filter's Butterworth.
+// An integer may be written for a float, not the other way round.
+//
+// Every problem is a SpecError "FILE:LINE:COLUMN: key 'KEY': problem", KEY
+// being dotted ("base.cutoff_hz"). Constraints between parameters (cutoffs
+// below Nyquist, spring amplitude at most half the link length) are checked
+// on every grid point, and the message names the point.
+//
+// Identity: a case's canonical string lists every resolved parameter as
+// "name=value;" in registry order (numbers via io::FormatExact), except that
+// `case` appears as "sta_shape=" the STA shapes it selects (a signal with
+// zero amplitude has no shape, and the frequency scale is written as 1 when
+// there is no STA at all): only the physics counts, so case = "2" and
+// case = "1" with spring_amplitude_m = 0.03 are the same case, in any spec.
+// case_id is Hash64(canonical) in 16 lowercase hex digits.
+#ifndef JCSWEEP_SWEEP_SPEC_H_
+#define JCSWEEP_SWEEP_SPEC_H_
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "pipeline/case_runner.h"
+#include "sim/imu.h"
+
+namespace jcsweep::sweep {
+
+class SpecError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class ParamType { kString, kFloat, kInt, kBool };
+
+// A parameter's value; the alternative matches its ParamType.
+using Value = std::variant<std::string, double, std::int64_t, bool>;
+
+struct ParameterInfo {
+  std::string name;  // carries the unit, e.g. "cutoff_hz"
+  ParamType type;
+  std::string unit;  // "" when dimensionless
+  std::string description;
+};
+
+// The registry, in canonical order.
+const std::vector<ParameterInfo>& Parameters();
+// Position of `name` in Parameters(), or -1.
+int ParameterIndex(std::string_view name);
+
+// Strings as they are, numbers via io::FormatExact, bools true/false.
+std::string FormatValue(const Value& value);
+
+// What one case runs.
+struct CaseSpec {
+  sim::SimulationParams simulation;
+  pipeline::EstimatorOptions options;
+  std::string paper_case;
+};
+
+struct SweepCase {
+  std::size_t index = 0;                          // enumeration position
+  std::map<std::string, std::string> axis_values;  // axis -> FormatValue text
+  std::vector<Value> values;  // every resolved parameter, registry order
+  CaseSpec spec;
+  std::string canonical;
+  std::string case_id;
+
+  // FormatValue of any parameter's resolved value; throws
+  // std::invalid_argument for an unknown name.
+  std::string ValueText(std::string_view parameter) const;
+};
+
+struct SweepSpec {
+  std::string name;
+  std::string path;  // as given to the loader (used in messages)
+  std::uint64_t seed = 1;
+  int replicates = 1;
+  std::vector<std::string> axes;  // in file order
+  std::vector<SweepCase> cases;   // last axis varies fastest
+  std::string spec_hash;          // Hash64 of name, seed, replicates, axes
+                                  // and every case's canonical string
+};
+
+// FNV-1a 64 of the bytes, then sim::Mix64.
+std::uint64_t Hash64(std::string_view text);
+// 16 lowercase hex digits.
+std::string HexId(std::uint64_t value);
+
+// sim::DeriveSeed(root_seed, "case/" + case_id + "/replicate/" + replicate).
+std::uint64_t ReplicateSeed(std::uint64_t root_seed, const std::string& case_id,
+                            int replicate);
+
+// Throw SpecError (TOML syntax errors included, re-wrapped in the same form).
+SweepSpec LoadSweepSpec(const std::filesystem::path& path);
+// `name` is the file name used in messages and stored as path.
+SweepSpec ParseSweepSpec(std::string_view text, std::string_view name);
+
+}  // namespace jcsweep::sweep
+
+#endif  // JCSWEEP_SWEEP_SPEC_H_
