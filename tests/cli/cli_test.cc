@@ -84,28 +84,29 @@ TEST(CliTest, EstimateRejectsBadRecordingsWithFileLineAndProblem) {
 }
 
 TEST(CliTest, CommandLineMistakesAreReportedWithExitCode2) {
+  const auto dir = FreshDir("cli_mistakes");
+  const std::string never = (dir / "never").string();
   const CommandResult no_command = RunJcsweep("");
   EXPECT_EQ(no_command.exit_code, 2);
-  const CommandResult bad_case = RunJcsweep("simulate --case 7 --out /tmp/x.csv");
+  const CommandResult bad_case = RunJcsweep("simulate --case 7 --out " + never + ".csv");
   EXPECT_EQ(bad_case.exit_code, 2);
   EXPECT_TRUE(Contains(bad_case.output, "--case")) << bad_case.output;
-  const CommandResult bad_rate = RunJcsweep("simulate --case 2 --sample-rate-hz -5 --out /tmp/never.csv");
+  const CommandResult bad_rate = RunJcsweep("simulate --case 2 --sample-rate-hz -5 --out " + never + ".csv");
   EXPECT_EQ(bad_rate.exit_code, 2);
   EXPECT_TRUE(Contains(bad_rate.output, "sample rate must be positive")) << bad_rate.output;
-  EXPECT_FALSE(std::filesystem::exists("/tmp/never.csv"));
-  const CommandResult bad_threads = RunJcsweep("table1 --threads -1 --out /tmp/never");
+  EXPECT_FALSE(std::filesystem::exists(never + ".csv"));
+  const CommandResult bad_threads = RunJcsweep("table1 --threads -1 --out " + never);
   EXPECT_EQ(bad_threads.exit_code, 2);
   EXPECT_TRUE(Contains(bad_threads.output, "--threads")) << bad_threads.output;
-  const CommandResult missing = RunJcsweep("estimate --imu /nonexistent/rec.csv --out /tmp/never");
+  const CommandResult missing = RunJcsweep("estimate --imu /nonexistent/rec.csv --out " + never);
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_TRUE(Contains(missing.output, "/nonexistent/rec.csv: cannot open file")) << missing.output;
-  const auto dir = FreshDir("cli_mistakes");
   std::ofstream(dir / "rec.csv") << Recording(300);
   const CommandResult bad_cutoff =
-      RunJcsweep("estimate --imu " + (dir / "rec.csv").string() + " --cutoff-hz 80 --out /tmp/never");
+      RunJcsweep("estimate --imu " + (dir / "rec.csv").string() + " --cutoff-hz 80 --out " + never);
   EXPECT_EQ(bad_cutoff.exit_code, 2);
   EXPECT_TRUE(Contains(bad_cutoff.output, "Nyquist")) << bad_cutoff.output;
-  EXPECT_FALSE(std::filesystem::exists("/tmp/never"));
+  EXPECT_FALSE(std::filesystem::exists(never));
   const CommandResult help = RunJcsweep("table1 --help");
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_TRUE(Contains(help.output, "--seed")) << help.output;

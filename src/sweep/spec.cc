@@ -1,0 +1,593 @@
+#include "sweep/spec.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <utility>
+
+#include <toml++/toml.h>
+
+#include "io/csv.h"
+#include "pipeline/table1.h"
+#include "sim/paper_cases.h"
+#include "sim/random.h"
+
+namespace jcsweep::sweep {
+namespace {
+
+// Same conversion as sim/paper_cases.cc, so that e.g. 5 deg gives its bits.
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr std::size_t kMaxCases = 1000000;
+constexpr int kMaxReplicates = 1000000;
+
+// A case under construction: setters write here, in registry order.
+struct Builder {
+  CaseSpec spec;
+  sim::PaperSta sta;
+  double frequency_scale = 1.0;
+};
+
+struct Param {
+  ParameterInfo info;
+  // Reads the default from a builder holding the defaults (and, for the STA
+  // amplitudes, the selected case: `case` is set first).
+  Value (*get)(const Builder&);
+  void (*set)(const Value&, Builder&);
+  std::string (*check)(const Value&);  // "" when valid on its own
+};
+
+double D(const Value& v) { return std::get<double>(v); }
+int I(const Value& v) { return static_cast<int>(std::get<std::int64_t>(v)); }
+
+std::string Num(double v) { return io::FormatExact(v); }
+
+// Range checks; `lo`/`hi` bounds are inclusive unless `open`.
+std::string Above(double v, double lo, bool open) {
+  if (open ? v > lo : v >= lo) return "";
+  return std::string("must be ") + (open ? "> " : ">= ") + Num(lo) + " (got " + Num(v) + ")";
+}
+std::string Below(double v, double hi, bool open) {
+  if (open ? v < hi : v <= hi) return "";
+  return std::string("must be ") + (open ? "< " : "<= ") + Num(hi) + " (got " + Num(v) + ")";
+}
+std::string Positive(const Value& v) { return Above(D(v), 0.0, true); }
+std::string NonNegative(const Value& v) { return Above(D(v), 0.0, false); }
+std::string AtLeastOne(const Value& v) {
+  return Above(static_cast<double>(std::get<std::int64_t>(v)), 1.0, false);
+}
+std::string AnyValue(const Value&) { return ""; }
+std::string Both(std::string a, std::string b) { return a.empty() ? b : a; }
+
+std::string JoinCaseNames() {
+  std::string out;
+  for (const std::string& n : sim::PaperCaseNames()) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+Value Int(int v) { return std::int64_t{v}; }
+
+// clang-format off
+const std::vector<Param>& Registry() {
+  using B = Builder;
+  using V = Value;
+  static const std::vector<Param> registry = {
+    {{"case", ParamType::kString, "", "paper case whose STA is used (1, 2, 3, 4, 5, 5hz)"},
+     [](const B&) { return V{std::string("1")}; },
+     [](const V& v, B& b) { b.spec.paper_case = std::get<std::string>(v);
+                            b.sta = sim::PaperCaseSta(b.spec.paper_case); },
+     [](const V& v) { return sim::IsPaperCase(std::get<std::string>(v)) ? std::string()
+                        : "unknown paper case '" + std::get<std::string>(v) +
+                          "'; valid cases are " + JoinCaseNames(); }},
+    {{"spring_amplitude_m", ParamType::kFloat, "m", "spring STA amplitude (the case's shape)"},
+     [](const B& b) { return V{b.sta.spring.amplitude}; },
+     [](const V& v, B& b) { b.sta.spring.amplitude = D(v); },
+     NonNegative},
+    {{"rotation_amplitude_deg", ParamType::kFloat, "deg", "rotation STA amplitude (the case's shape)"},
+     [](const B& b) { return V{b.sta.rotation.amplitude / kDeg}; },
+     [](const V& v, B& b) { b.sta.rotation.amplitude = D(v) * kDeg; },
+     [](const V& v) { return Below(std::abs(D(v)), 90.0, false).empty() ? std::string()
+                        : "|value| must be <= 90 (got " + Num(D(v)) + ")"; }},
+    {{"sta_frequency_scale", ParamType::kFloat, "", "multiplies every STA frequency"},
+     [](const B& b) { return V{b.frequency_scale}; },
+     [](const V& v, B& b) { b.frequency_scale = D(v); },
+     Positive},
+    {{"link_length_m", ParamType::kFloat, "m", "joint to IMU distance without STA"},
+     [](const B& b) { return V{b.spec.simulation.pendulum.link_length_m}; },
+     [](const V& v, B& b) { b.spec.simulation.pendulum.link_length_m = D(v); },
+     Positive},
+    {{"release_angle_deg", ParamType::kFloat, "deg", "pendulum release angle (at rest)"},
+     [](const B& b) { return V{b.spec.simulation.pendulum.release_angle_rad / kDeg}; },
+     [](const V& v, B& b) { b.spec.simulation.pendulum.release_angle_rad = D(v) * kDeg; },
+     [](const V& v) { const double a = std::abs(D(v));
+                      return a > 0.0 && a <= 180.0 ? std::string()
+                        : "|value| must be in (0, 180] (got " + Num(D(v)) + ")"; }},
+    {{"duration_s", ParamType::kFloat, "s", "simulated duration"},
+     [](const B& b) { return V{b.spec.simulation.duration_s}; },
+     [](const V& v, B& b) { b.spec.simulation.duration_s = D(v); },
+     [](const V& v) { return Above(D(v), 2.0, false); }},
+    {{"sample_rate_hz", ParamType::kFloat, "Hz", "IMU sample rate"},
+     [](const B& b) { return V{b.spec.simulation.sample_rate_hz}; },
+     [](const V& v, B& b) { b.spec.simulation.sample_rate_hz = D(v); },
+     [](const V& v) { return Both(Positive(v), Below(D(v), 100000.0, false)); }},
+    {{"gravity_m_s2", ParamType::kFloat, "m/s^2", "gravity, in the simulation and in Eq. (2)"},
+     [](const B& b) { return V{b.spec.simulation.pendulum.gravity_m_s2}; },
+     [](const V& v, B& b) { b.spec.simulation.pendulum.gravity_m_s2 = D(v);
+                            b.spec.options.gravity_m_s2 = D(v); },
+     Positive},
+    {{"acc_noise_m_s2", ParamType::kFloat, "m/s^2", "accelerometer noise sigma per axis"},
+     [](const B& b) { return V{b.spec.simulation.noise.acc_sigma_m_s2}; },
+     [](const V& v, B& b) { b.spec.simulation.noise.acc_sigma_m_s2 = D(v); },
+     NonNegative},
+    {{"gyr_noise_rad_s", ParamType::kFloat, "rad/s", "gyroscope noise sigma per axis"},
+     [](const B& b) { return V{b.spec.simulation.noise.gyr_sigma_rad_s}; },
+     [](const V& v, B& b) { b.spec.simulation.noise.gyr_sigma_rad_s = D(v); },
+     NonNegative},
+    {{"noise_scale", ParamType::kFloat, "", "multiplies both noise sigmas"},
+     [](const B&) { return V{1.0}; },
+     [](const V& v, B& b) { b.spec.simulation.noise.acc_sigma_m_s2 *= D(v);
+                            b.spec.simulation.noise.gyr_sigma_rad_s *= D(v); },
+     NonNegative},
+    {{"cutoff_hz", ParamType::kFloat, "Hz", "preparation low-pass cutoff"},
+     [](const B& b) { return V{b.spec.options.prep.cutoff_hz}; },
+     [](const V& v, B& b) { b.spec.options.prep.cutoff_hz = D(v); },
+     Positive},
+    {{"filter_order", ParamType::kInt, "", "Butterworth order (preparation and post-filter)"},
+     [](const B& b) { return Int(b.spec.options.prep.filter_order); },
+     [](const V& v, B& b) { b.spec.options.prep.filter_order = I(v);
+                            b.spec.options.post.filter_order = I(v); },
+     [](const V& v) { return Both(AtLeastOne(v), Below(static_cast<double>(I(v)), 20, false)); }},
+    {{"window_s", ParamType::kFloat, "s", "post-filter moving average; 0 = one swing period"},
+     [](const B& b) { return V{b.spec.options.post.window_s}; },
+     [](const V& v, B& b) { b.spec.options.post.window_s = D(v); },
+     NonNegative},
+    {{"post_low_pass", ParamType::kBool, "", "low-pass the SFO series before averaging"},
+     [](const B& b) { return V{b.spec.options.post.low_pass}; },
+     [](const V& v, B& b) { b.spec.options.post.low_pass = std::get<bool>(v); },
+     AnyValue},
+    {{"post_cutoff_hz", ParamType::kFloat, "Hz", "post-filter low-pass cutoff"},
+     [](const B& b) { return V{b.spec.options.post.cutoff_hz}; },
+     [](const V& v, B& b) { b.spec.options.post.cutoff_hz = D(v); },
+     Positive},
+    {{"frame_ridge_s2", ParamType::kFloat, "1/s^2", "per-frame ridge weight lambda"},
+     [](const B& b) { return V{b.spec.options.frame.ridge_weight_s2}; },
+     [](const V& v, B& b) { b.spec.options.frame.ridge_weight_s2 = D(v); },
+     Positive},
+    {{"frame_max_iterations", ParamType::kInt, "", "per-frame solver iterations"},
+     [](const B& b) { return Int(b.spec.options.frame.max_iterations); },
+     [](const V& v, B& b) { b.spec.options.frame.max_iterations = I(v); },
+     AtLeastOne},
+    {{"vmm_fd_step_m", ParamType::kFloat, "m", "VMM finite-difference step"},
+     [](const B& b) { return V{b.spec.options.vmm.fd_step_m}; },
+     [](const V& v, B& b) { b.spec.options.vmm.fd_step_m = D(v); },
+     [](const V& v) { return Both(Positive(v), Below(D(v), 0.1, true)); }},
+    {{"vmm_max_iterations", ParamType::kInt, "", "VMM outer iterations"},
+     [](const B& b) { return Int(b.spec.options.vmm.max_iterations); },
+     [](const V& v, B& b) { b.spec.options.vmm.max_iterations = I(v); },
+     AtLeastOne},
+    {{"som_max_iterations", ParamType::kInt, "", "SOM iterations"},
+     [](const B& b) { return Int(b.spec.options.som.max_iterations); },
+     [](const V& v, B& b) { b.spec.options.som.max_iterations = I(v); },
+     AtLeastOne},
+  };
+  return registry;
+}
+// clang-format on
+
+// Constraints between two parameters, checked on every resolved case.
+struct CrossCheck {
+  const char* a;
+  const char* b;
+  std::string (*check)(double a, double b);
+};
+
+std::string BelowNyquist(const char* name, double cutoff, double rate) {
+  if (cutoff < rate / 2.0) return "";
+  return std::string(name) + " = " + Num(cutoff) + " Hz is at or above the Nyquist frequency " +
+         Num(rate / 2.0) + " Hz of sample_rate_hz = " + Num(rate);
+}
+
+const CrossCheck kCrossChecks[] = {
+    {"cutoff_hz", "sample_rate_hz",
+     [](double c, double r) { return BelowNyquist("cutoff_hz", c, r); }},
+    {"post_cutoff_hz", "sample_rate_hz",
+     [](double c, double r) { return BelowNyquist("post_cutoff_hz", c, r); }},
+    {"spring_amplitude_m", "link_length_m",
+     [](double s, double l) {
+       return s <= 0.5 * l ? std::string()
+                           : "spring_amplitude_m = " + Num(s) + " m exceeds half the link length (" +
+                                 Num(0.5 * l) + " m) of link_length_m = " + Num(l);
+     }},
+};
+
+std::size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string Suggest(std::string_view key, const std::vector<std::string>& known) {
+  std::string best;
+  std::size_t best_distance = std::max<std::size_t>(2, key.size() / 4) + 1;
+  for (const std::string& k : known) {
+    const std::size_t d = EditDistance(key, k);
+    if (d < best_distance) best_distance = d, best = k;
+  }
+  return best.empty() ? "" : "; did you mean '" + best + "'?";
+}
+
+std::string TypeName(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a float";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::table: return "a table";
+    default: return "a date/time";
+  }
+}
+
+std::string TypeName(ParamType type) {
+  switch (type) {
+    case ParamType::kString: return "a string";
+    case ParamType::kFloat: return "a number";
+    case ParamType::kInt: return "an integer";
+    case ParamType::kBool: return "a boolean";
+  }
+  return "";
+}
+
+// The value of `node` as `type`, or nullopt when the TOML type does not fit.
+std::optional<Value> Convert(const toml::node& node, ParamType type) {
+  switch (type) {
+    case ParamType::kString:
+      if (auto s = node.value_exact<std::string>()) return Value{*s};
+      break;
+    case ParamType::kFloat:
+      // + 0.0 turns -0 into 0, so equal physics prints equally.
+      if (auto d = node.value_exact<double>()) return Value{*d + 0.0};
+      if (auto i = node.value_exact<std::int64_t>()) return Value{static_cast<double>(*i)};
+      break;
+    case ParamType::kInt:
+      if (auto i = node.value_exact<std::int64_t>()) return Value{*i};
+      break;
+    case ParamType::kBool:
+      if (auto b = node.value_exact<bool>()) return Value{*b};
+      break;
+  }
+  return std::nullopt;
+}
+
+// A parameter value with where it was written.
+struct Setting {
+  Value value;
+  toml::source_position where;
+  std::string key;  // dotted, e.g. "grid.cutoff_hz"
+};
+
+struct Axis {
+  int param = 0;
+  std::vector<Setting> values;
+};
+
+class Parser {
+ public:
+  explicit Parser(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void Fail(const toml::source_position& where, std::string_view key,
+                         std::string_view problem) const {
+    throw SpecError(file_ + ":" + std::to_string(where.line) + ":" +
+                    std::to_string(where.column) + ": key '" + std::string(key) + "': " +
+                    std::string(problem));
+  }
+
+  // A table's entries in file order (toml::table iterates sorted by key).
+  static std::vector<std::pair<const toml::key*, const toml::node*>> Ordered(
+      const toml::table& table) {
+    std::vector<std::pair<const toml::key*, const toml::node*>> entries;
+    for (const auto& [k, v] : table) entries.emplace_back(&k, &v);
+    std::sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) {
+      const auto& a = x.first->source().begin;
+      const auto& b = y.first->source().begin;
+      return std::pair(a.line, a.column) < std::pair(b.line, b.column);
+    });
+    return entries;
+  }
+
+  int ParamOf(const toml::key& key, const std::string& dotted) const {
+    const int index = ParameterIndex(key.str());
+    if (index >= 0) return index;
+    std::vector<std::string> names;
+    for (const ParameterInfo& p : Parameters()) names.push_back(p.name);
+    Fail(key.source().begin, dotted, "unknown parameter" + Suggest(key.str(), names));
+  }
+
+  Setting ReadValue(const toml::node& node, int param, const std::string& dotted) const {
+    const Param& p = Registry()[param];
+    std::optional<Value> value = Convert(node, p.info.type);
+    if (!value) {
+      Fail(node.source().begin, dotted,
+           "expected " + TypeName(p.info.type) + ", got " + TypeName(node));
+    }
+    if (const double* d = std::get_if<double>(&*value); d && !std::isfinite(*d)) {
+      Fail(node.source().begin, dotted, "must be finite");
+    }
+    if (std::string problem = p.check(*value); !problem.empty()) {
+      Fail(node.source().begin, dotted, problem);
+    }
+    return {std::move(*value), node.source().begin, dotted};
+  }
+
+  SweepSpec Parse(std::string_view text) {
+    toml::table root;
+    try {
+      root = toml::parse(text, file_);
+    } catch (const toml::parse_error& e) {
+      throw SpecError(file_ + ":" + std::to_string(e.source().begin.line) + ":" +
+                      std::to_string(e.source().begin.column) + ": " +
+                      std::string(e.description()));
+    }
+    SweepSpec spec;
+    spec.path = file_;
+    const toml::table* base = nullptr;
+    const toml::table* grid = nullptr;
+    const toml::key* grid_key = nullptr;
+    bool has_name = false;
+    for (const auto& [key, node] : Ordered(root)) {
+      const std::string& k = key->str();
+      const toml::source_position at = node->source().begin;
+      if (k == "name") {
+        auto s = node->value_exact<std::string>();
+        if (!s || s->empty()) Fail(at, k, "expected a non-empty string, got " + TypeName(*node));
+        spec.name = *s;
+        has_name = true;
+      } else if (k == "seed") {
+        auto i = node->value_exact<std::int64_t>();
+        if (!i) Fail(at, k, "expected an integer, got " + TypeName(*node));
+        if (*i < 0) Fail(at, k, "must be >= 0 (got " + std::to_string(*i) + ")");
+        spec.seed = static_cast<std::uint64_t>(*i);
+      } else if (k == "replicates") {
+        auto i = node->value_exact<std::int64_t>();
+        if (!i) Fail(at, k, "expected an integer, got " + TypeName(*node));
+        if (*i < 1 || *i > kMaxReplicates) {
+          Fail(at, k, "must be in [1, " + std::to_string(kMaxReplicates) + "] (got " +
+                          std::to_string(*i) + ")");
+        }
+        spec.replicates = static_cast<int>(*i);
+      } else if (k == "base" || k == "grid") {
+        if (!node->is_table()) Fail(at, k, "expected a table, got " + TypeName(*node));
+        (k == "base" ? base : grid) = node->as_table();
+        if (k == "grid") grid_key = key;
+      } else {
+        Fail(key->source().begin, k,
+             "unknown key" + Suggest(k, {"name", "seed", "replicates", "base", "grid"}));
+      }
+    }
+    if (!has_name) Fail({1, 1}, "name", "is required (a non-empty string)");
+
+    std::map<int, Setting> fixed;
+    if (base) {
+      for (const auto& [key, node] : Ordered(*base)) {
+        const std::string dotted = "base." + key->str();
+        const int param = ParamOf(*key, dotted);
+        if (node->is_array()) {
+          Fail(node->source().begin, dotted,
+               "expected a single value, got an array (axes belong in [grid])");
+        }
+        fixed.emplace(param, ReadValue(*node, param, dotted));
+      }
+    }
+    std::vector<Axis> axes;
+    if (grid) {
+      for (const auto& [key, node] : Ordered(*grid)) {
+        const std::string dotted = "grid." + key->str();
+        const int param = ParamOf(*key, dotted);
+        if (auto it = fixed.find(param); it != fixed.end()) {
+          Fail(key->source().begin, dotted,
+               "is set in both [base] (line " + std::to_string(it->second.where.line) +
+                   ") and [grid]");
+        }
+        const toml::array* array = node->as_array();
+        if (!array) {
+          Fail(node->source().begin, dotted,
+               "a grid axis must be an array of values, got " + TypeName(*node));
+        }
+        if (array->empty()) Fail(node->source().begin, dotted, "axis is empty");
+        Axis axis{param, {}};
+        for (const toml::node& element : *array) {
+          Setting s = ReadValue(element, param, dotted);
+          for (const Setting& earlier : axis.values) {
+            if (earlier.value == s.value) {
+              Fail(s.where, dotted,
+                   "duplicate value " + FormatValue(s.value) + " (first at line " +
+                       std::to_string(earlier.where.line) + ", column " +
+                       std::to_string(earlier.where.column) + ")");
+            }
+          }
+          axis.values.push_back(std::move(s));
+        }
+        spec.axes.push_back(key->str());
+        axes.push_back(std::move(axis));
+      }
+    }
+
+    std::size_t count = 1;
+    for (const Axis& axis : axes) {
+      count *= axis.values.size();
+      if (count > kMaxCases) {
+        Fail(grid_key->source().begin, "grid",
+             "expands to more than " + std::to_string(kMaxCases) + " cases");
+      }
+    }
+    std::string all = "name=" + spec.name + "\nseed=" + std::to_string(spec.seed) +
+                      "\nreplicates=" + std::to_string(spec.replicates) + "\naxes=";
+    for (const std::string& a : spec.axes) all += a + ",";
+    all += "\n";
+    for (std::size_t index = 0; index < count; ++index) {
+      std::map<int, Setting> settings = fixed;
+      std::size_t rest = index;
+      for (std::size_t a = axes.size(); a-- > 0;) {  // last axis fastest
+        settings.insert_or_assign(axes[a].param, axes[a].values[rest % axes[a].values.size()]);
+        rest /= axes[a].values.size();
+      }
+      spec.cases.push_back(Resolve(index, settings, spec.axes.empty()));
+      all += spec.cases.back().canonical + "\n";
+    }
+    spec.spec_hash = HexId(Hash64(all));
+    return spec;
+  }
+
+ private:
+  SweepCase Resolve(std::size_t index, const std::map<int, Setting>& settings,
+                    bool single) const {
+    const std::vector<Param>& registry = Registry();
+    SweepCase c;
+    c.index = index;
+    Builder b;
+    b.spec.options = pipeline::DefaultOptionsFor(b.spec.simulation);
+    for (std::size_t i = 0; i < registry.size(); ++i) {
+      auto it = settings.find(static_cast<int>(i));
+      Value v = it != settings.end() ? it->second.value : registry[i].get(b);
+      registry[i].set(v, b);
+      c.values.push_back(std::move(v));
+      if (it != settings.end() && it->second.key.starts_with("grid.")) {
+        c.axis_values[registry[i].info.name] = FormatValue(c.values.back());
+      }
+    }
+    b.spec.simulation.sta = sim::ToStaModel(b.sta, b.frequency_scale);
+    c.spec = std::move(b.spec);
+
+    std::string point;
+    if (!single) {
+      point = " (grid point " + std::to_string(index);
+      for (const auto& [axis, text] : c.axis_values) point += ", " + axis + " = " + text;
+      point += ")";
+    }
+    for (const CrossCheck& x : kCrossChecks) {
+      const int ia = ParameterIndex(x.a), ib = ParameterIndex(x.b);
+      const std::string problem = x.check(D(c.values[ia]), D(c.values[ib]));
+      if (problem.empty()) continue;
+      auto it = settings.find(ia);
+      if (it == settings.end()) it = settings.find(ib);
+      if (it == settings.end()) Fail({1, 1}, x.a, problem + point);
+      Fail(it->second.where, it->second.key, problem + point);
+    }
+    // Backstop: the stages' own validation, in case it knows more than the
+    // registry.
+    std::string problem = c.spec.simulation.Validate();
+    if (problem.empty()) problem = c.spec.options.Validate(c.spec.simulation.sample_rate_hz);
+    if (!problem.empty()) Fail({1, 1}, "case", problem + point);
+
+    c.canonical = Canonical(c.values, c.spec.simulation.sta.empty());
+    c.case_id = HexId(Hash64(c.canonical));
+    return c;
+  }
+
+  static std::string Canonical(const std::vector<Value>& values, bool no_sta) {
+    const std::vector<Param>& registry = Registry();
+    const sim::PaperSta sta = sim::PaperCaseSta(std::get<std::string>(values[0]));
+    auto shape = [](const char* name, const sim::StaShape& s, double amplitude) {
+      std::string out = std::string(name) + "(";
+      if (amplitude != 0.0) {  // ToStaModel drops a zero-amplitude signal
+        for (std::size_t i = 0; i < s.unit_terms.size(); ++i) {
+          const sim::StaTerm& t = s.unit_terms[i];
+          out += (i ? "+" : "") + Num(t.amplitude) +
+                 (t.wave == sim::Wave::kSin ? "*sin(" : "*cos(") +
+                 Num(t.angular_frequency_rad_s) + "*t)";
+        }
+      }
+      return out + ")";
+    };
+    std::string out;
+    for (std::size_t i = 0; i < registry.size(); ++i) {
+      const std::string& name = registry[i].info.name;
+      if (name == "case") {
+        out += "sta_shape=" + shape("spring", sta.spring, D(values[1])) + "," +
+               shape("rotation", sta.rotation, D(values[2])) + ";";
+      } else if (name == "sta_frequency_scale" && no_sta) {
+        out += name + "=1;";
+      } else {
+        out += name + "=" + FormatValue(values[i]) + ";";
+      }
+    }
+    return out;
+  }
+
+  std::string file_;
+};
+
+}  // namespace
+
+const std::vector<ParameterInfo>& Parameters() {
+  static const std::vector<ParameterInfo> infos = [] {
+    std::vector<ParameterInfo> out;
+    for (const Param& p : Registry()) out.push_back(p.info);
+    return out;
+  }();
+  return infos;
+}
+
+int ParameterIndex(std::string_view name) {
+  const std::vector<ParameterInfo>& params = Parameters();
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    if (params[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::string FormatValue(const Value& value) {
+  if (const auto* s = std::get_if<std::string>(&value)) return *s;
+  if (const auto* d = std::get_if<double>(&value)) return io::FormatExact(*d);
+  if (const auto* i = std::get_if<std::int64_t>(&value)) return std::to_string(*i);
+  return std::get<bool>(value) ? "true" : "false";
+}
+
+std::string SweepCase::ValueText(std::string_view parameter) const {
+  const int index = ParameterIndex(parameter);
+  if (index < 0) throw std::invalid_argument("unknown parameter '" + std::string(parameter) + "'");
+  return FormatValue(values[index]);
+}
+
+std::uint64_t Hash64(std::string_view text) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ULL;
+  return sim::Mix64(h);
+}
+
+std::string HexId(std::uint64_t value) {
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(value));
+  return buffer;
+}
+
+std::uint64_t ReplicateSeed(std::uint64_t root_seed, const std::string& case_id,
+                            int replicate) {
+  return sim::DeriveSeed(root_seed, "case/" + case_id + "/replicate/" + std::to_string(replicate));
+}
+
+SweepSpec LoadSweepSpec(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SpecError(path.string() + ":1:1: cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseSweepSpec(text.str(), path.string());
+}
+
+SweepSpec ParseSweepSpec(std::string_view text, std::string_view name) {
+  return Parser(std::string(name)).Parse(text);
+}
+
+}  // namespace jcsweep::sweep
