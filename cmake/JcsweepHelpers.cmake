@@ -15,6 +15,8 @@ function(jcsweep_add_test source)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  # Tests that read shipped files (sweeps/, reports/) find them from here.
+  target_compile_definitions(${name} PRIVATE JCSWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name}
     PROPERTIES LABELS "unit;${ARG_LABELS}"
     DISCOVERY_TIMEOUT 60)

@@ -225,6 +225,10 @@ std::string Suggest(std::string_view key, const std::vector<std::string>& known)
     const std::size_t d = EditDistance(key, k);
     if (d < best_distance) best_distance = d, best = k;
   }
+  // A name written without its unit ("cutoff" for "cutoff_hz").
+  for (const std::string& k : known) {
+    if (best.empty() && !key.empty() && k.starts_with(std::string(key) + "_")) best = k;
+  }
   return best.empty() ? "" : "; did you mean '" + best + "'?";
 }
 
@@ -347,7 +351,7 @@ class Parser {
     const toml::key* grid_key = nullptr;
     bool has_name = false;
     for (const auto& [key, node] : Ordered(root)) {
-      const std::string& k = key->str();
+      const std::string k(key->str());
       const toml::source_position at = node->source().begin;
       if (k == "name") {
         auto s = node->value_exact<std::string>();
@@ -381,7 +385,7 @@ class Parser {
     std::map<int, Setting> fixed;
     if (base) {
       for (const auto& [key, node] : Ordered(*base)) {
-        const std::string dotted = "base." + key->str();
+        const std::string dotted = "base." + std::string(key->str());
         const int param = ParamOf(*key, dotted);
         if (node->is_array()) {
           Fail(node->source().begin, dotted,
@@ -393,7 +397,7 @@ class Parser {
     std::vector<Axis> axes;
     if (grid) {
       for (const auto& [key, node] : Ordered(*grid)) {
-        const std::string dotted = "grid." + key->str();
+        const std::string dotted = "grid." + std::string(key->str());
         const int param = ParamOf(*key, dotted);
         if (auto it = fixed.find(param); it != fixed.end()) {
           Fail(key->source().begin, dotted,
@@ -419,7 +423,7 @@ class Parser {
           }
           axis.values.push_back(std::move(s));
         }
-        spec.axes.push_back(key->str());
+        spec.axes.emplace_back(key->str());
         axes.push_back(std::move(axis));
       }
     }
@@ -443,7 +447,7 @@ class Parser {
         settings.insert_or_assign(axes[a].param, axes[a].values[rest % axes[a].values.size()]);
         rest /= axes[a].values.size();
       }
-      spec.cases.push_back(Resolve(index, settings, spec.axes.empty()));
+      spec.cases.push_back(Resolve(index, settings, spec.axes));
       all += spec.cases.back().canonical + "\n";
     }
     spec.spec_hash = HexId(Hash64(all));
@@ -452,7 +456,7 @@ class Parser {
 
  private:
   SweepCase Resolve(std::size_t index, const std::map<int, Setting>& settings,
-                    bool single) const {
+                    const std::vector<std::string>& axes) const {
     const std::vector<Param>& registry = Registry();
     SweepCase c;
     c.index = index;
@@ -471,9 +475,9 @@ class Parser {
     c.spec = std::move(b.spec);
 
     std::string point;
-    if (!single) {
+    if (!axes.empty()) {  // name the grid point, axes in file order
       point = " (grid point " + std::to_string(index);
-      for (const auto& [axis, text] : c.axis_values) point += ", " + axis + " = " + text;
+      for (const std::string& axis : axes) point += ", " + axis + " = " + c.axis_values[axis];
       point += ")";
     }
     for (const CrossCheck& x : kCrossChecks) {
@@ -498,15 +502,20 @@ class Parser {
 
   static std::string Canonical(const std::vector<Value>& values, bool no_sta) {
     const std::vector<Param>& registry = Registry();
-    const sim::PaperSta sta = sim::PaperCaseSta(std::get<std::string>(values[0]));
+    const sim::PaperSta sta =
+        sim::PaperCaseSta(std::get<std::string>(values[ParameterIndex("case")]));
+    const double spring = D(values[ParameterIndex("spring_amplitude_m")]);
+    const double rotation = D(values[ParameterIndex("rotation_amplitude_deg")]);
     auto shape = [](const char* name, const sim::StaShape& s, double amplitude) {
       std::string out = std::string(name) + "(";
       if (amplitude != 0.0) {  // ToStaModel drops a zero-amplitude signal
         for (std::size_t i = 0; i < s.unit_terms.size(); ++i) {
           const sim::StaTerm& t = s.unit_terms[i];
-          out += (i ? "+" : "") + Num(t.amplitude) +
-                 (t.wave == sim::Wave::kSin ? "*sin(" : "*cos(") +
-                 Num(t.angular_frequency_rad_s) + "*t)";
+          if (i > 0) out += '+';
+          out += Num(t.amplitude);
+          out += t.wave == sim::Wave::kSin ? "*sin(" : "*cos(";
+          out += Num(t.angular_frequency_rad_s);
+          out += "*t)";
         }
       }
       return out + ")";
@@ -515,8 +524,8 @@ class Parser {
     for (std::size_t i = 0; i < registry.size(); ++i) {
       const std::string& name = registry[i].info.name;
       if (name == "case") {
-        out += "sta_shape=" + shape("spring", sta.spring, D(values[1])) + "," +
-               shape("rotation", sta.rotation, D(values[2])) + ";";
+        out += "sta_shape=" + shape("spring", sta.spring, spring) + "," +
+               shape("rotation", sta.rotation, rotation) + ";";
       } else if (name == "sta_frequency_scale" && no_sta) {
         out += name + "=1;";
       } else {

@@ -1,0 +1,306 @@
+#include "sweep/spec.h"
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "io/csv.h"
+#include "pipeline/table1.h"
+#include "sim/paper_cases.h"
+#include "sim/random.h"
+
+namespace jcsweep::sweep {
+namespace {
+
+std::filesystem::path SweepsDir() {
+  return std::filesystem::path(JCSWEEP_SOURCE_DIR) / "sweeps";
+}
+
+SweepSpec Parse(const std::string& text) { return ParseSweepSpec(text, "t.toml"); }
+
+// The SpecError message for `text`, or "" when it parses.
+std::string ErrorOf(const std::string& text) {
+  try {
+    Parse(text);
+  } catch (const SpecError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+#define EXPECT_REJECTED(text, prefix)                           \
+  do {                                                          \
+    const std::string message = ErrorOf(text);                  \
+    EXPECT_EQ(message.substr(0, std::string(prefix).size()), prefix) << message; \
+  } while (0)
+
+void ExpectSameSimulation(const sim::SimulationParams& a, const sim::SimulationParams& b) {
+  auto same_terms = [](const std::vector<sim::StaTerm>& x, const std::vector<sim::StaTerm>& y) {
+    ASSERT_EQ(x.size(), y.size());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      EXPECT_EQ(x[i].amplitude, y[i].amplitude);  // bit for bit
+      EXPECT_EQ(x[i].angular_frequency_rad_s, y[i].angular_frequency_rad_s);
+      EXPECT_EQ(x[i].wave, y[i].wave);
+    }
+  };
+  same_terms(a.sta.spring_m, b.sta.spring_m);
+  same_terms(a.sta.rotation_rad, b.sta.rotation_rad);
+  EXPECT_EQ(a.pendulum.link_length_m, b.pendulum.link_length_m);
+  EXPECT_EQ(a.pendulum.release_angle_rad, b.pendulum.release_angle_rad);
+  EXPECT_EQ(a.pendulum.gravity_m_s2, b.pendulum.gravity_m_s2);
+  EXPECT_EQ(a.duration_s, b.duration_s);
+  EXPECT_EQ(a.sample_rate_hz, b.sample_rate_hz);
+  EXPECT_EQ(a.noise.acc_sigma_m_s2, b.noise.acc_sigma_m_s2);
+  EXPECT_EQ(a.noise.gyr_sigma_rad_s, b.noise.gyr_sigma_rad_s);
+}
+
+void ExpectSameOptions(const pipeline::EstimatorOptions& a, const pipeline::EstimatorOptions& b) {
+  EXPECT_EQ(a.gravity_m_s2, b.gravity_m_s2);
+  EXPECT_EQ(a.prep.cutoff_hz, b.prep.cutoff_hz);
+  EXPECT_EQ(a.prep.filter_order, b.prep.filter_order);
+  EXPECT_EQ(a.post.cutoff_hz, b.post.cutoff_hz);
+  EXPECT_EQ(a.post.filter_order, b.post.filter_order);
+  EXPECT_EQ(a.post.window_s, b.post.window_s);
+  EXPECT_EQ(a.post.low_pass, b.post.low_pass);
+  EXPECT_EQ(a.frame.ridge_weight_s2, b.frame.ridge_weight_s2);
+  EXPECT_EQ(a.frame.max_iterations, b.frame.max_iterations);
+  EXPECT_EQ(a.vmm.fd_step_m, b.vmm.fd_step_m);
+  EXPECT_EQ(a.vmm.max_iterations, b.vmm.max_iterations);
+  EXPECT_EQ(a.som.max_iterations, b.som.max_iterations);
+}
+
+TEST(SweepSpecTest, SmokeExpandsInOrder) {
+  const SweepSpec spec = LoadSweepSpec(SweepsDir() / "smoke.toml");
+  EXPECT_EQ(spec.name, "smoke");
+  EXPECT_EQ(spec.seed, 1u);
+  EXPECT_EQ(spec.replicates, 2);
+  ASSERT_EQ(spec.axes, (std::vector<std::string>{"spring_amplitude_m", "noise_scale"}));
+  ASSERT_EQ(spec.cases.size(), 4u);
+  const char* expected[4][2] = {{"0", "1"}, {"0", "10"}, {"0.03", "1"}, {"0.03", "10"}};
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const SweepCase& c = spec.cases[i];
+    EXPECT_EQ(c.index, i);
+    EXPECT_EQ(c.axis_values.at("spring_amplitude_m"), expected[i][0]);
+    EXPECT_EQ(c.axis_values.at("noise_scale"), expected[i][1]);
+    EXPECT_EQ(c.ValueText("spring_amplitude_m"), expected[i][0]);
+    EXPECT_EQ(c.spec.simulation.duration_s, 8.0);
+    EXPECT_EQ(c.spec.paper_case, "4");
+    ids.insert(c.case_id);
+  }
+  EXPECT_EQ(ids.size(), 4u);
+  EXPECT_TRUE(spec.cases[0].spec.simulation.sta.spring_m.empty());
+  EXPECT_EQ(spec.cases[3].spec.simulation.noise.acc_sigma_m_s2, 0.0076 * 10.0);
+  EXPECT_EQ(spec.spec_hash.size(), 16u);
+}
+
+TEST(SweepSpecTest, Table1MatchesThePaperCases) {
+  const SweepSpec spec = LoadSweepSpec(SweepsDir() / "table1.toml");
+  EXPECT_EQ(spec.name, "table1");
+  EXPECT_EQ(spec.replicates, 1);
+  ASSERT_EQ(spec.cases.size(), sim::PaperCaseNames().size());
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < spec.cases.size(); ++i) {
+    const std::string& name = sim::PaperCaseNames()[i];
+    const SweepCase& c = spec.cases[i];
+    EXPECT_EQ(c.spec.paper_case, name);
+    const sim::SimulationParams paper = sim::PaperCase(name);
+    ExpectSameSimulation(c.spec.simulation, paper);
+    ExpectSameOptions(c.spec.options, pipeline::DefaultOptionsFor(paper));
+    ids.insert(c.case_id);
+  }
+  EXPECT_EQ(ids.size(), spec.cases.size());
+}
+
+TEST(SweepSpecTest, BaseCase4IsTable1Case4) {
+  const SweepSpec spec = Parse("name = \"x\"\n[base]\ncase = \"4\"\n");
+  ASSERT_EQ(spec.cases.size(), 1u);
+  EXPECT_TRUE(spec.axes.empty());
+  EXPECT_TRUE(spec.cases[0].axis_values.empty());
+  const sim::SimulationParams paper = sim::PaperCase("4");
+  ASSERT_EQ(spec.cases[0].spec.simulation.sta.spring_m.size(), 1u);
+  ASSERT_EQ(spec.cases[0].spec.simulation.sta.rotation_rad.size(), 1u);
+  ExpectSameSimulation(spec.cases[0].spec.simulation, paper);
+  ExpectSameOptions(spec.cases[0].spec.options, pipeline::DefaultOptionsFor(paper));
+  EXPECT_EQ(spec.cases[0].ValueText("rotation_amplitude_deg"), "5");
+}
+
+TEST(SweepSpecTest, CanonicalTextAndId) {
+  const SweepSpec spec = Parse("name = \"x\"\n");
+  const SweepCase& c = spec.cases.at(0);
+  const std::string expected =
+      "sta_shape=spring(),rotation();spring_amplitude_m=0;rotation_amplitude_deg=0;"
+      "sta_frequency_scale=1;link_length_m=0.4;release_angle_deg=90;duration_s=25.12;"
+      "sample_rate_hz=100;gravity_m_s2=9.8065;acc_noise_m_s2=" + io::FormatExact(0.0076) +
+      ";gyr_noise_rad_s=" + io::FormatExact(2.75e-5) +
+      ";noise_scale=1;cutoff_hz=6;filter_order=4;window_s=0;post_low_pass=true;"
+      "post_cutoff_hz=6;frame_ridge_s2=" + io::FormatExact(1e-2) +
+      ";frame_max_iterations=100;vmm_fd_step_m=" + io::FormatExact(1e-6) +
+      ";vmm_max_iterations=100;som_max_iterations=200;";
+  EXPECT_EQ(c.canonical, expected);
+  std::uint64_t h = 14695981039346656037ULL;  // FNV-1a 64, independently
+  for (unsigned char ch : expected) h = (h ^ ch) * 1099511628211ULL;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(sim::Mix64(h)));
+  EXPECT_EQ(c.case_id, hex);
+
+  const SweepSpec four = Parse("name = \"x\"\n[base]\ncase = \"4\"\n");
+  EXPECT_NE(four.cases[0].canonical.find(
+                "sta_shape=spring(1*sin(0.25*t)),rotation(1*sin(0.5*t));"
+                "spring_amplitude_m=0.03;rotation_amplitude_deg=5;"),
+            std::string::npos)
+      << four.cases[0].canonical;
+}
+
+TEST(SweepSpecTest, EqualPhysicsGivesEqualIds) {
+  const SweepSpec a = Parse("name = \"a\"\n[base]\ncase = \"2\"\n");
+  const SweepSpec b = Parse("name = \"b\"\nseed = 7\n[base]\ncase = \"1\"\nspring_amplitude_m = 0.03\n");
+  EXPECT_EQ(a.cases[0].canonical, b.cases[0].canonical);
+  EXPECT_EQ(a.cases[0].case_id, b.cases[0].case_id);
+  ExpectSameSimulation(a.cases[0].spec.simulation, b.cases[0].spec.simulation);
+  EXPECT_NE(a.spec_hash, b.spec_hash);
+
+  // The same case inside a grid with other axes, integer spelling included.
+  const SweepSpec g = Parse(
+      "name = \"g\"\n[grid]\nnoise_scale = [0.5, 1]\ncase = [\"3\", \"2\"]\n");
+  ASSERT_EQ(g.cases.size(), 4u);
+  EXPECT_EQ(g.cases[3].axis_values.at("case"), "2");
+  EXPECT_EQ(g.cases[3].axis_values.at("noise_scale"), "1");
+  EXPECT_EQ(g.cases[3].case_id, a.cases[0].case_id);
+
+  // No STA at all: the case's shape and the frequency scale do not matter.
+  const SweepSpec none = Parse(
+      "name = \"n\"\n[base]\ncase = \"5\"\nspring_amplitude_m = 0\n"
+      "rotation_amplitude_deg = -0.0\nsta_frequency_scale = 3\n");
+  EXPECT_EQ(none.cases[0].case_id, Parse("name = \"x\"\n").cases[0].case_id);
+}
+
+TEST(SweepSpecTest, ChangedParameterChangesId) {
+  const std::string base_id = Parse("name = \"x\"\n[base]\ncase = \"4\"\n").cases[0].case_id;
+  for (const char* extra : {"cutoff_hz = 5.0", "noise_scale = 2", "post_low_pass = false",
+                            "filter_order = 2", "sta_frequency_scale = 2.0",
+                            "sample_rate_hz = 200", "release_angle_deg = -90"}) {
+    const SweepSpec s = Parse(std::string("name = \"x\"\n[base]\ncase = \"4\"\n") + extra + "\n");
+    EXPECT_NE(s.cases[0].case_id, base_id) << extra;
+  }
+}
+
+TEST(SweepSpecTest, OverridesReachTheCase) {
+  const SweepSpec s = Parse(
+      "name = \"x\"\n[base]\ncase = \"5hz\"\nrotation_amplitude_deg = 4\n"
+      "sta_frequency_scale = 2\ngravity_m_s2 = 9\nfilter_order = 2\nwindow_s = 1.5\n"
+      "sample_rate_hz = 200\n");
+  const CaseSpec& c = s.cases[0].spec;
+  const sim::StaModel expected = [] {
+    sim::PaperSta sta = sim::PaperCaseSta("5hz");
+    sta.rotation.amplitude = 4.0 * std::numbers::pi / 180.0;
+    return sim::ToStaModel(sta, 2.0);
+  }();
+  sim::SimulationParams want = sim::PaperCase("5hz");
+  want.sta = expected;
+  want.pendulum.gravity_m_s2 = 9.0;
+  want.sample_rate_hz = 200.0;
+  ExpectSameSimulation(c.simulation, want);
+  EXPECT_EQ(c.options.gravity_m_s2, 9.0);
+  EXPECT_EQ(c.options.prep.filter_order, 2);
+  EXPECT_EQ(c.options.post.filter_order, 2);
+  EXPECT_EQ(c.options.post.window_s, 1.5);
+}
+
+TEST(SweepSpecTest, ReplicateSeeds) {
+  const std::string id = Parse("name = \"x\"\n").cases[0].case_id;
+  EXPECT_NE(ReplicateSeed(1, id, 0), ReplicateSeed(1, id, 1));
+  EXPECT_NE(ReplicateSeed(1, id, 0), ReplicateSeed(2, id, 0));
+  EXPECT_EQ(ReplicateSeed(1, id, 1), sim::DeriveSeed(1, "case/" + id + "/replicate/1"));
+}
+
+TEST(SweepSpecTest, RegistryListsEveryParameter) {
+  EXPECT_EQ(Parameters().size(), 22u);
+  EXPECT_EQ(Parameters()[ParameterIndex("cutoff_hz")].unit, "Hz");
+  EXPECT_EQ(ParameterIndex("nope"), -1);
+  const SweepCase c = Parse("name = \"x\"\n").cases[0];
+  EXPECT_EQ(c.values.size(), Parameters().size());
+  EXPECT_THROW(c.ValueText("nope"), std::invalid_argument);
+}
+
+TEST(SweepSpecTest, RejectsWithPositions) {
+  EXPECT_REJECTED("name = \"x\"\nseed = \n", "t.toml:2:");  // TOML syntax
+  EXPECT_REJECTED("seed = 1\n", "t.toml:1:1: key 'name': is required");
+  EXPECT_REJECTED("name = \"x\"\nsed = 1\n",
+                  "t.toml:2:1: key 'sed': unknown key; did you mean 'seed'?");
+  EXPECT_REJECTED("name = \"x\"\n[base]\nsample_rat_hz = 1\n",
+                  "t.toml:3:1: key 'base.sample_rat_hz': unknown parameter; did you mean "
+                  "'sample_rate_hz'?");
+  EXPECT_REJECTED("name = \"x\"\n[grid]\ncutoff = [1]\n",
+                  "t.toml:3:1: key 'grid.cutoff': unknown parameter; did you mean 'cutoff_hz'?");
+  EXPECT_REJECTED("name = \"x\"\n[base]\nzzz = 1\n", "t.toml:3:1: key 'base.zzz': unknown parameter");
+  EXPECT_EQ(ErrorOf("name = \"x\"\n[base]\nzzz = 1\n").find("did you mean"), std::string::npos);
+  EXPECT_REJECTED("name = \"x\"\n[base]\nsample_rate_hz = \"100\"\n",
+                  "t.toml:3:18: key 'base.sample_rate_hz': expected a number, got a string");
+  EXPECT_REJECTED("name = \"x\"\n[base]\nfilter_order = 4.0\n",
+                  "t.toml:3:16: key 'base.filter_order': expected an integer, got a float");
+  EXPECT_REJECTED("name = \"x\"\n[base]\npost_low_pass = 1\n",
+                  "t.toml:3:17: key 'base.post_low_pass': expected a boolean");
+  EXPECT_REJECTED("name = \"x\"\n[base]\ncutoff_hz = [5.0]\n",
+                  "t.toml:3:13: key 'base.cutoff_hz': expected a single value");
+  EXPECT_REJECTED("name = \"x\"\n[grid]\ncutoff_hz = 5.0\n",
+                  "t.toml:3:13: key 'grid.cutoff_hz': a grid axis must be an array");
+  EXPECT_REJECTED("name = \"x\"\n[grid]\ncutoff_hz = []\n",
+                  "t.toml:3:13: key 'grid.cutoff_hz': axis is empty");
+  EXPECT_REJECTED("name = \"x\"\n[grid]\ncutoff_hz = [4.0, 5.0, 4]\n",
+                  "t.toml:3:24: key 'grid.cutoff_hz': duplicate value 4 (first at line 3, column 14)");
+  EXPECT_REJECTED("name = \"x\"\n[grid]\nnoise_scale = [1.0,\n  -2.0]\n",
+                  "t.toml:4:3: key 'grid.noise_scale': must be >= 0 (got -2)");
+  EXPECT_REJECTED("name = \"x\"\n[base]\nsample_rate_hz = -100.0\n",
+                  "t.toml:3:18: key 'base.sample_rate_hz': must be > 0 (got -100)");
+  EXPECT_REJECTED("name = \"x\"\n[base]\nduration_s = 0\n",
+                  "t.toml:3:14: key 'base.duration_s': must be >= 2 (got 0)");
+  EXPECT_REJECTED("name = \"x\"\n[base]\ncase = \"6\"\n",
+                  "t.toml:3:8: key 'base.case': unknown paper case '6'");
+  EXPECT_REJECTED("name = \"x\"\n[base]\ncutoff_hz = nan\n",
+                  "t.toml:3:13: key 'base.cutoff_hz': must be finite");
+  EXPECT_REJECTED("name = \"x\"\nreplicates = 0\n",
+                  "t.toml:2:14: key 'replicates': must be in [1, ");
+  EXPECT_REJECTED("name = \"x\"\nseed = -1\n", "t.toml:2:8: key 'seed': must be >= 0");
+  EXPECT_REJECTED("name = \"x\"\nseed = 1.0\n", "t.toml:2:8: key 'seed': expected an integer");
+  EXPECT_REJECTED("name = \"x\"\n[base]\ncutoff_hz = 5.0\n[grid]\ncutoff_hz = [4.0]\n",
+                  "t.toml:5:1: key 'grid.cutoff_hz': is set in both [base] (line 3) and [grid]");
+  EXPECT_REJECTED("name = \"x\"\n[base]\nlink_length_m = 0.05\ncase = \"2\"\n",
+                  "t.toml:3:17: key 'base.link_length_m': spring_amplitude_m = 0.03 m exceeds half "
+                  "the link length");
+  EXPECT_REJECTED("name = \"x\"\n[base]\npost_cutoff_hz = 50\n",
+                  "t.toml:3:18: key 'base.post_cutoff_hz': post_cutoff_hz = 50 Hz is at or above "
+                  "the Nyquist frequency 50 Hz of sample_rate_hz = 100");
+}
+
+TEST(SweepSpecTest, NyquistIsCheckedOnEveryGridPoint) {
+  const std::string text =
+      "name = \"x\"\n"
+      "[grid]\n"
+      "sample_rate_hz = [1000, 100]\n"
+      "cutoff_hz = [6, 60]\n";
+  EXPECT_EQ(ErrorOf(text),
+            "t.toml:4:17: key 'grid.cutoff_hz': cutoff_hz = 60 Hz is at or above the Nyquist "
+            "frequency 50 Hz of sample_rate_hz = 100 (grid point 3, sample_rate_hz = 100, "
+            "cutoff_hz = 60)");
+  // Each value is fine somewhere; only the combination fails.
+  EXPECT_EQ(ErrorOf("name = \"x\"\n[grid]\nsample_rate_hz = [1000, 100]\ncutoff_hz = [6, 40]\n"),
+            "");
+}
+
+TEST(SweepSpecTest, IntegersAreAcceptedForFloats) {
+  const SweepSpec s = Parse("name = \"x\"\n[base]\nsample_rate_hz = 200\n");
+  EXPECT_EQ(s.cases[0].spec.simulation.sample_rate_hz, 200.0);
+}
+
+TEST(SweepSpecTest, MissingFileIsASpecError) {
+  EXPECT_THROW(LoadSweepSpec("/nonexistent/spec.toml"), SpecError);
+}
+
+}  // namespace
+}  // namespace jcsweep::sweep
