@@ -11,13 +11,17 @@ std::uint64_t Mix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-std::uint64_t DeriveSeed(std::uint64_t root, std::string_view label) {
-  std::uint64_t hash = 0xCBF29CE484222325ULL;  // FNV-1a offset basis
-  for (unsigned char c : label) {
+std::uint64_t Fnv1a64(std::string_view text) {
+  std::uint64_t hash = 0xCBF29CE484222325ULL;  // offset basis
+  for (unsigned char c : text) {
     hash ^= c;
-    hash *= 0x100000001B3ULL;
+    hash *= 0x100000001B3ULL;  // FNV prime
   }
-  return Mix64(Mix64(root) ^ hash);
+  return hash;
+}
+
+std::uint64_t DeriveSeed(std::uint64_t root, std::string_view label) {
+  return Mix64(Mix64(root) ^ Fnv1a64(label));
 }
 
 NormalStream::NormalStream(std::uint64_t seed) {

@@ -17,6 +17,9 @@ namespace jcsweep::sim {
 // SplitMix64 finaliser: a bijective 64-bit mix.
 std::uint64_t Mix64(std::uint64_t x);
 
+// FNV-1a, 64 bits: a stable hash of text (identities, stream labels).
+std::uint64_t Fnv1a64(std::string_view text);
+
 // A seed for the stream named `label` under `root` (FNV-1a of the label,
 // mixed with the root).
 std::uint64_t DeriveSeed(std::uint64_t root, std::string_view label);

@@ -570,11 +570,7 @@ std::string SweepCase::ValueText(std::string_view parameter) const {
   return FormatValue(values[index]);
 }
 
-std::uint64_t Hash64(std::string_view text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ULL;
-  return sim::Mix64(h);
-}
+std::uint64_t Hash64(std::string_view text) { return sim::Mix64(sim::Fnv1a64(text)); }
 
 std::string HexId(std::uint64_t value) {
   char buffer[17];
