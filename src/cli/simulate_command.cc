@@ -9,7 +9,7 @@
 #include "cli/commands.h"
 #include "io/atomic_file.h"
 #include "io/recording_csv.h"
-#include "pipeline/table1.h"
+#include "sweep/table1_cases.h"
 #include "sim/imu.h"
 #include "sim/paper_cases.h"
 
@@ -64,7 +64,7 @@ Command RegisterSimulate(CLI::App& app) {
               throw UsageError("--noise-scale must be finite and >= 0");
             }
             if (std::string e = params.Validate(); !e.empty()) throw UsageError(e);
-            const std::uint64_t seed = pipeline::PaperCaseSeed(options->seed, options->case_name);
+            const std::uint64_t seed = sweep::PaperCaseSeed(options->seed, options->case_name);
             const Recording rec = sim::SimulateRecording(params, seed);
             const std::string comment =
                 "jcsweep simulate --case " + options->case_name + " --seed " +

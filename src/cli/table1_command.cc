@@ -10,6 +10,7 @@
 #include "cli/commands.h"
 #include "pipeline/table1.h"
 #include "report/table1_report.h"
+#include "sweep/table1_cases.h"
 
 namespace jcsweep::cli {
 
@@ -30,7 +31,8 @@ Command RegisterTable1(CLI::App& app, GlobalOptions& global) {
   return {sub, [options, &global]() {
             ThreadLimit limit(global.threads);
             const auto start = std::chrono::steady_clock::now();
-            const auto cases = pipeline::RunTable1(options->seed);
+            auto cases = sweep::Table1Cases(options->seed);
+            pipeline::RunCases(cases);
             report::WriteTable1Report(cases, options->out, options->seed);
             const double seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -306,4 +306,35 @@ std::optional<Correlation> PearsonCorrelation(std::span<const double> x,
   return result;
 }
 
+double StudentTQuantile(double p, double dof) {
+  if (!(p > 0.0 && p < 1.0)) {
+    throw std::invalid_argument("StudentTQuantile: p must lie in (0, 1), got " +
+                                std::to_string(p));
+  }
+  if (!(dof > 0.0)) {
+    throw std::invalid_argument("StudentTQuantile: dof must be > 0, got " +
+                                std::to_string(dof));
+  }
+  if (p == 0.5) return 0.0;
+  // Symmetry: solve in the upper half.
+  const double upper = p > 0.5 ? p : 1.0 - p;
+  double lo = 0.0, hi = 1.0;
+  while (StudentTCdf(hi, dof) < upper && hi < 1e300) {
+    lo = hi;
+    hi *= 2.0;
+  }
+  for (int i = 0; i < 200 && hi - lo > 1e-13 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (StudentTCdf(mid, dof) < upper ? lo : hi) = mid;
+  }
+  const double t = 0.5 * (lo + hi);
+  return p > 0.5 ? t : -t;
+}
+
+double ConfidenceHalfWidth95(double s, std::size_t n) {
+  if (n < 2) return std::numeric_limits<double>::quiet_NaN();
+  const double nn = static_cast<double>(n);
+  return StudentTQuantile(0.975, nn - 1.0) * s / std::sqrt(nn);
+}
+
 }  // namespace jcsweep::score

@@ -49,6 +49,15 @@ double RegularizedIncompleteBeta(double a, double b, double x);
 // 1 or 0. Throws std::invalid_argument unless dof > 0 (NaN dof throws).
 double StudentTCdf(double t, double dof);
 
+// The t with StudentTCdf(t, dof) = p, for p in (0, 1): by bracketing and
+// bisection on StudentTCdf to ~1e-12 relative (confidence intervals need no
+// more). Throws std::invalid_argument for p outside (0, 1) or dof <= 0.
+double StudentTQuantile(double p, double dof);
+
+// Half-width of the two-sided 95 % confidence interval of a mean of n values
+// with sample standard deviation s: t_{0.975, n-1} s / sqrt(n); NaN for n < 2.
+double ConfidenceHalfWidth95(double s, std::size_t n);
+
 // Two-sided p-value of the t-test for a Pearson r from n_effective samples:
 // t = r sqrt((n - 2) / (1 - r^2)) with n - 2 dof (n need not be an integer).
 // Evaluated as I_{1-r^2}((n - 2) / 2, 1 / 2), which equals

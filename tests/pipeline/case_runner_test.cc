@@ -24,10 +24,23 @@ TEST_P(SampleRateTest, RigidLinkStaysBelowHalfAMillimetre) {
 
 INSTANTIATE_TEST_SUITE_P(Rates, SampleRateTest, ::testing::Values(50.0, 200.0, 400.0));
 
+std::vector<Table1Case> PaperCases() {
+  std::vector<Table1Case> cases;
+  for (const std::string& name : sim::PaperCaseNames()) {
+    Table1Case c;
+    c.name = name;
+    c.seed = 1000 + cases.size();
+    c.simulation = sim::PaperCase(name);
+    c.options = DefaultOptionsFor(c.simulation);
+    cases.push_back(std::move(c));
+  }
+  return cases;
+}
+
 TEST(Table1Test, ResultsAreBitIdenticalForOneAndTwoThreads) {
-  std::vector<Table1Case> one, two;
-  tbb::task_arena(1).execute([&] { one = RunTable1(5); });
-  tbb::task_arena(2).execute([&] { two = RunTable1(5); });
+  std::vector<Table1Case> one = PaperCases(), two = PaperCases();
+  tbb::task_arena(1).execute([&] { RunCases(one); });
+  tbb::task_arena(2).execute([&] { RunCases(two); });
   ASSERT_EQ(one.size(), two.size());
   for (std::size_t i = 0; i < one.size(); ++i) {
     const Estimates& a = one[i].result.estimates;

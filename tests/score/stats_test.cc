@@ -546,5 +546,23 @@ TEST(PearsonCorrelationTest, BartlettClampsAtThree) {
   EXPECT_LT(c->p, 1e-100);
 }
 
+TEST(StudentTQuantileTest, InvertsTheClosedForms) {
+  for (double p : {0.6, 0.9, 0.975, 0.995, 0.025}) {
+    // dof 1 (Cauchy): t = tan(pi (p - 1/2)); dof 2: t = (2p - 1) / sqrt(2 p (1 - p)).
+    EXPECT_NEAR(StudentTQuantile(p, 1.0), std::tan(M_PI * (p - 0.5)), 1e-9) << p;
+    EXPECT_NEAR(StudentTQuantile(p, 2.0), (2 * p - 1) / std::sqrt(2 * p * (1 - p)), 1e-10) << p;
+  }
+  EXPECT_NEAR(StudentTQuantile(0.975, 1e7), 1.959963984540054, 1e-6);  // normal limit
+  EXPECT_NEAR(StudentTQuantile(0.975, 9.0), 2.262157162740992, 1e-9);  // tabulated t_{0.975,9}
+  EXPECT_EQ(StudentTQuantile(0.5, 3.0), 0.0);
+  EXPECT_THROW(StudentTQuantile(1.0, 3.0), std::invalid_argument);
+  EXPECT_THROW(StudentTQuantile(0.5, 0.0), std::invalid_argument);
+}
+
+TEST(StudentTQuantileTest, ConfidenceHalfWidth) {
+  EXPECT_TRUE(std::isnan(ConfidenceHalfWidth95(1.0, 1)));
+  EXPECT_NEAR(ConfidenceHalfWidth95(2.0, 10), 2.262157162740992 * 2.0 / std::sqrt(10.0), 1e-9);
+}
+
 }  // namespace
 }  // namespace jcsweep::score
