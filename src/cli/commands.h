@@ -34,6 +34,8 @@ struct Command {
 Command RegisterTable1(CLI::App& app, GlobalOptions& global);
 Command RegisterSimulate(CLI::App& app);
 Command RegisterEstimate(CLI::App& app, GlobalOptions& global);
+Command RegisterSweep(CLI::App& app, GlobalOptions& global);
+Command RegisterGate(CLI::App& app);
 
 // Adds --threads to a subcommand (bound to the global value).
 void AddThreadsOption(CLI::App& sub, GlobalOptions& global);

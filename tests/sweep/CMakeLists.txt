@@ -1,1 +1,9 @@
 jcsweep_add_test(spec_test.cc DEPS jcsweep_sweep)
+jcsweep_add_test(results_test.cc DEPS jcsweep_sweep)
+jcsweep_add_test(gate_test.cc DEPS jcsweep_sweep)
+
+# kill -9 at several moments, then --resume: equal to an uninterrupted run.
+add_test(NAME sweep_kill_resume
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume_test.sh $<TARGET_FILE:jcsweep>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/resume.toml ${CMAKE_CURRENT_BINARY_DIR}/kill_resume)
+set_tests_properties(sweep_kill_resume PROPERTIES LABELS "cli;sweep" TIMEOUT 300)

@@ -1,0 +1,85 @@
+// A sweep's tidy outputs: results.csv (one row per grid point and replicate)
+// and summary.csv (per grid point and method, statistics over replicates).
+//
+// results.csv columns:
+//   case_id, replicate, seed, <each axis of the spec>, status (ok|failed),
+//   message, then <method>_<metric> for the methods sfo, sfo_unfiltered, som
+//   and the metrics rmse_mm, r_x, r_y, then sfo_rmse_ratio_to_som,
+//   vmm_iterations, vmm_evaluations, and the time_*_s stage timings.
+//   r cells are empty where the correlation is undefined or p >= 0.05 (the
+//   paper's rule); a failed row has empty metric cells and says why.
+// summary.csv columns:
+//   case_id, <each axis>, method, metric, n, n_failed, mean, std, min, max,
+//   ci95_low, ci95_high
+//   with n the replicates that have a value, n_failed the failed ones, std
+//   the sample standard deviation and the 95 % interval mean +- t s / sqrt n
+//   (empty where n < 2). Failed replicates never enter the statistics.
+// The summary is always computed from results.csv, so a resumed or merged
+// run summarises exactly what its results file holds.
+#ifndef JCSWEEP_SWEEP_RESULTS_H_
+#define JCSWEEP_SWEEP_RESULTS_H_
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pipeline/case_runner.h"
+#include "sweep/spec.h"
+
+namespace jcsweep::sweep {
+
+// What one run (grid point x replicate) produced.
+struct RunOutcome {
+  bool ok = false;
+  std::string message;  // why it failed; empty when ok
+  pipeline::Scores scores;
+  int vmm_iterations = 0;
+  int vmm_evaluations = 0;
+  pipeline::StageTimings timings;
+};
+
+std::vector<std::string> ResultsHeader(const SweepSpec& spec);
+
+// One results.csv line, newline included.
+std::string ResultRow(const SweepSpec& spec, const SweepCase& grid_point, int replicate,
+                      std::uint64_t seed, const RunOutcome& outcome);
+
+// Splits one CSV line (RFC 4180 quoting, no embedded newlines).
+std::vector<std::string> SplitCsvLine(std::string_view line);
+
+// results.csv as read back. A last line without its newline (a write cut
+// short by a crash) is not a row: it is counted in dropped_bytes and
+// complete_bytes marks where the file should be cut.
+struct ResultsFile {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t complete_bytes = 0;
+  std::size_t dropped_bytes = 0;
+};
+
+// Throws std::runtime_error naming the file and line for a row whose field
+// count differs from the header's.
+ResultsFile ReadResultsCsv(const std::filesystem::path& path);
+
+// Where each row belongs in the spec: its grid point's index, from the
+// case_id and axis columns; throws std::runtime_error when the spec has no
+// such point (results of another spec).
+std::vector<std::size_t> GridIndices(const SweepSpec& spec, const ResultsFile& results);
+
+// The rows in enumeration order (grid point, then replicate), as CSV text.
+std::string SortedResultsCsv(const SweepSpec& spec, const ResultsFile& results);
+
+std::string SummaryCsv(const SweepSpec& spec, const ResultsFile& results);
+
+// Statistics of one metric over replicates (public for tests and plots).
+struct Stats {
+  std::size_t n = 0;
+  double mean = 0.0, std = 0.0, min = 0.0, max = 0.0, ci95_half_width = 0.0;
+};
+Stats ComputeStats(const std::vector<double>& values);
+
+}  // namespace jcsweep::sweep
+
+#endif  // JCSWEEP_SWEEP_RESULTS_H_

@@ -1,0 +1,333 @@
+#include "sweep/runner.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+#include <tbb/parallel_for.h>
+
+#include "io/atomic_file.h"
+#include "sweep/results.h"
+
+namespace jcsweep::sweep {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string UtcNow() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+std::string JsonString(std::string_view s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
+      out += buffer;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string Hostname() {
+  char buffer[256] = {0};
+  if (::gethostname(buffer, sizeof buffer - 1) != 0) return "unknown";
+  return buffer;
+}
+
+struct ProvenanceState {
+  std::string start_time;
+  std::string end_time;  // empty while running
+  RunReport report;
+};
+
+std::string ProvenanceJson(const SweepSpec& spec, const RunnerOptions& options,
+                           const ProvenanceState& state) {
+  std::ostringstream j;
+  j << "{\n"
+    << "  \"spec_name\": " << JsonString(spec.name) << ",\n"
+    << "  \"spec_path\": " << JsonString(spec.path) << ",\n"
+    << "  \"spec_hash\": " << JsonString(spec.spec_hash) << ",\n"
+    << "  \"seed\": " << spec.seed << ",\n"
+    << "  \"grid_points\": " << spec.cases.size() << ",\n"
+    << "  \"replicates\": " << spec.replicates << ",\n"
+    << "  \"jcsweep_version\": " << JsonString(options.version) << ",\n"
+    << "  \"dependencies\": {";
+  for (std::size_t i = 0; i < options.software.size(); ++i) {
+    j << (i ? ", " : "") << JsonString(options.software[i].first) << ": "
+      << JsonString(options.software[i].second);
+  }
+  j << "},\n"
+    << "  \"host\": " << JsonString(Hostname()) << ",\n"
+    << "  \"threads\": " << options.threads << ",\n"
+    << "  \"command\": " << JsonString(options.command_line) << ",\n"
+    << "  \"start_time\": " << JsonString(state.start_time) << ",\n"
+    << "  \"end_time\": " << (state.end_time.empty() ? "null" : JsonString(state.end_time))
+    << ",\n"
+    << "  \"runs_total\": " << state.report.runs_total << ",\n"
+    << "  \"runs_skipped_on_resume\": " << state.report.runs_skipped << ",\n"
+    << "  \"runs_done\": " << state.report.runs_done << ",\n"
+    << "  \"runs_failed\": " << state.report.runs_failed << "\n"
+    << "}\n";
+  return j.str();
+}
+
+// Reads "spec_hash" back from a provenance.json written above.
+std::string StoredSpecHash(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto key = line.find("\"spec_hash\": \"");
+    if (key == std::string::npos) continue;
+    const auto start = key + 14;
+    return line.substr(start, line.find('"', start) - start);
+  }
+  return "";
+}
+
+// done/total, failures, rate and ETA on a stream.
+class Progress {
+ public:
+  Progress(const SweepSpec& spec, const RunnerOptions& options, std::size_t to_run)
+      : name_(spec.name), options_(options), total_(to_run), start_(Clock::now()),
+        last_(start_) {}
+
+  void RunFinished(bool failed) {
+    ++done_;
+    failed_ += failed;
+    const auto now = Clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    const double wanted = options_.progress_is_terminal ? 0.1 : options_.progress_interval_s;
+    if (since >= wanted && done_ < total_) {  // Finish() prints the last line
+      last_ = now;
+      Print(false);
+    }
+  }
+
+  void Finish() { Print(true); }
+
+ private:
+  void Print(bool final_line) {
+    if (options_.progress == nullptr) return;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    const double rate = elapsed > 0 ? static_cast<double>(done_) / elapsed : 0.0;
+    const double eta = rate > 0 ? static_cast<double>(total_ - done_) / rate : NAN;
+    char line[256];
+    std::snprintf(line, sizeof line, "sweep %s: %zu/%zu runs, %zu failed, %.1f runs/s, %s %.0f s",
+                  name_.c_str(), done_, total_, failed_, rate, final_line ? "took" : "ETA",
+                  final_line ? elapsed : eta);
+    std::ostream& out = *options_.progress;
+    if (options_.progress_is_terminal) {
+      out << "\r" << line << "\x1b[K" << (final_line ? "\n" : "") << std::flush;
+    } else {
+      out << line << "\n" << std::flush;
+    }
+  }
+
+  std::string name_;
+  const RunnerOptions& options_;
+  std::size_t total_;
+  std::size_t done_ = 0;
+  std::size_t failed_ = 0;
+  Clock::time_point start_, last_;
+};
+
+// An append-only file written one whole row per write(2).
+class AppendFile {
+ public:
+  explicit AppendFile(const std::filesystem::path& path) : path_(path) {
+    fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw io::OutputError("cannot open " + path.string() + " for appending");
+  }
+  ~AppendFile() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  AppendFile(const AppendFile&) = delete;
+  AppendFile& operator=(const AppendFile&) = delete;
+
+  void Write(const std::string& text) {
+    std::size_t written = 0;
+    while (written < text.size()) {
+      const ssize_t n = ::write(fd_, text.data() + written, text.size() - written);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) throw io::OutputError("cannot write " + path_.string());
+      written += static_cast<std::size_t>(n);
+    }
+  }
+  void Sync() { ::fdatasync(fd_); }
+
+ private:
+  std::filesystem::path path_;
+  int fd_ = -1;
+};
+
+struct Run {
+  std::string case_id;
+  int replicate = 0;
+  std::vector<std::size_t> grid_points;  // rows this run still owes
+};
+
+RunOutcome RunOne(const SweepCase& c, std::uint64_t seed) {
+  RunOutcome outcome;
+  try {
+    pipeline::CaseResult result =
+        pipeline::RunSimulatedCase(c.spec.simulation, c.spec.options, seed);
+    outcome.scores = result.scores;
+    outcome.timings = result.timings;
+    outcome.vmm_iterations = result.estimates.vmm.iterations;
+    outcome.vmm_evaluations = result.estimates.vmm.evaluations;
+    const pipeline::Scores& s = result.scores;
+    if (!std::isfinite(s.sfo.rmse_mm) || !std::isfinite(s.sfo_unfiltered.rmse_mm) ||
+        !std::isfinite(s.som.rmse_mm)) {
+      outcome.message = "non-finite score (an estimator diverged)";
+    } else {
+      outcome.ok = true;
+    }
+  } catch (const std::exception& e) {
+    outcome.message = e.what();
+  }
+  return outcome;
+}
+
+}  // namespace
+
+void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& dir,
+                          bool draw_plots) {
+  const ResultsFile results = ReadResultsCsv(dir / "results.csv");
+  io::WriteFileAtomically(dir / "summary.csv", SummaryCsv(spec, results));
+  (void)draw_plots;
+}
+
+RunReport RunSweep(const SweepSpec& spec, const RunnerOptions& options) {
+  const auto start = Clock::now();
+  const std::filesystem::path& dir = options.out_dir;
+  const std::filesystem::path results_path = dir / "results.csv";
+  const std::vector<std::string> header = ResultsHeader(spec);
+  RunReport report;
+  report.runs_total = spec.cases.size() * static_cast<std::size_t>(spec.replicates);
+
+  // What is already there.
+  std::set<std::pair<std::size_t, int>> done;
+  bool write_header = true;
+  if (std::filesystem::exists(results_path)) {
+    if (!options.resume) {
+      throw RunnerError(results_path.string() +
+                        " exists: use --resume to continue that sweep, or choose another --out");
+    }
+    const std::string stored_hash = StoredSpecHash(dir / "provenance.json");
+    if (!stored_hash.empty() && stored_hash != spec.spec_hash) {
+      throw RunnerError(dir.string() + " holds sweep " + stored_hash + ", not this spec (" +
+                        spec.spec_hash + "): refusing to mix results");
+    }
+    ResultsFile existing = ReadResultsCsv(results_path);
+    if (!existing.header.empty() && existing.header != header) {
+      throw RunnerError(results_path.string() +
+                        " has other columns than this spec's results: refusing to mix results");
+    }
+    if (existing.dropped_bytes > 0) {
+      // The half-written last line of a killed run.
+      std::filesystem::resize_file(results_path, existing.complete_bytes);
+      report.dropped_bytes = existing.dropped_bytes;
+    }
+    write_header = existing.header.empty();
+    const std::vector<std::size_t> indices = GridIndices(spec, existing);
+    const std::size_t replicate_column = 1;
+    for (std::size_t r = 0; r < existing.rows.size(); ++r) {
+      done.insert({indices[r], std::stoi(existing.rows[r][replicate_column])});
+    }
+  } else {
+    io::EnsureDirectory(dir);
+  }
+
+  // The runs still owed, each case_id x replicate once.
+  std::vector<Run> runs;
+  {
+    std::map<std::string, std::vector<std::size_t>> points_of;
+    std::vector<std::string> order;
+    for (const SweepCase& c : spec.cases) {
+      auto [it, inserted] = points_of.try_emplace(c.case_id);
+      if (inserted) order.push_back(c.case_id);
+      it->second.push_back(c.index);
+    }
+    for (const std::string& id : order) {
+      for (int rep = 0; rep < spec.replicates; ++rep) {
+        Run run{id, rep, {}};
+        for (std::size_t point : points_of[id]) {
+          if (done.count({point, rep}) == 0) run.grid_points.push_back(point);
+        }
+        if (!run.grid_points.empty()) runs.push_back(std::move(run));
+      }
+    }
+  }
+  report.runs_skipped = done.size();
+
+  ProvenanceState provenance{UtcNow(), "", report};
+  io::WriteFileAtomically(dir / "provenance.json", ProvenanceJson(spec, options, provenance));
+
+  {
+  AppendFile results(results_path);
+  if (write_header) {
+    std::string line;
+    for (std::size_t i = 0; i < header.size(); ++i) line += (i ? "," : "") + header[i];
+    results.Write(line + "\n");
+  }
+
+  std::mutex mutex;
+  std::size_t rows_owed = 0;
+  for (const Run& run : runs) rows_owed += run.grid_points.size();
+  Progress progress(spec, options, rows_owed);
+  tbb::parallel_for(std::size_t{0}, runs.size(), [&](std::size_t i) {
+    const Run& run = runs[i];
+    const SweepCase& first = spec.cases[run.grid_points.front()];
+    const std::uint64_t seed = ReplicateSeed(spec.seed, run.case_id, run.replicate);
+    const RunOutcome outcome = RunOne(first, seed);
+    std::string rows;
+    for (std::size_t point : run.grid_points) {
+      rows += ResultRow(spec, spec.cases[point], run.replicate, seed, outcome);
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    results.Write(rows);  // one write: the run's rows land together
+    for (std::size_t k = 0; k < run.grid_points.size(); ++k) {
+      ++report.runs_done;
+      report.runs_failed += !outcome.ok;
+      progress.RunFinished(!outcome.ok);
+    }
+  });
+  results.Sync();
+  progress.Finish();
+  }
+
+  // Deterministic order for the final file, then what is derived from it.
+  const ResultsFile all = ReadResultsCsv(results_path);
+  io::WriteFileAtomically(results_path, SortedResultsCsv(spec, all));
+  WriteSummaryAndPlots(spec, dir, options.draw_plots);
+
+  report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  provenance.report = report;
+  provenance.end_time = UtcNow();
+  io::WriteFileAtomically(dir / "provenance.json", ProvenanceJson(spec, options, provenance));
+  return report;
+}
+
+}  // namespace jcsweep::sweep

@@ -1,0 +1,72 @@
+// Runs a sweep: every grid point x replicate on the oneTBB pool (VMM's own
+// parallelism nests in the same pool), streaming one results.csv row per run
+// as it finishes, then writing summary.csv, the plots and provenance.json.
+//
+// Crash safety: each row reaches the file in a single write(2) as its run
+// finishes, so after kill -9 the file holds every finished run, at worst
+// followed by one half-written line. With resume, that line is cut off, the
+// runs already in the file are skipped and the rest are run; at the end the
+// rows are rewritten (atomically) in enumeration order, so a resumed run's
+// results.csv equals an uninterrupted one's, timing columns aside.
+//
+// Determinism: a run's noise comes from ReplicateSeed(spec seed, case_id,
+// replicate) only, and every stage is thread-count independent.
+//
+// Grid points with the same physics share a case_id: they are run once per
+// replicate and get a row each.
+#ifndef JCSWEEP_SWEEP_RUNNER_H_
+#define JCSWEEP_SWEEP_RUNNER_H_
+
+#include <filesystem>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sweep/spec.h"
+
+namespace jcsweep::sweep {
+
+// A problem with the output directory (results of another spec, a results
+// file that exists without --resume): the user's to fix.
+class RunnerError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct RunnerOptions {
+  std::filesystem::path out_dir;
+  bool resume = false;
+  bool draw_plots = true;
+  // For provenance.json.
+  int threads = 0;
+  std::string version;
+  std::vector<std::pair<std::string, std::string>> software;  // name, version
+  std::string command_line;
+  // Progress on this stream: a live line when it is a terminal, else a plain
+  // line every progress_interval_s (a batch log). Null: silent.
+  std::ostream* progress = nullptr;
+  bool progress_is_terminal = false;
+  double progress_interval_s = 10.0;
+};
+
+struct RunReport {
+  std::size_t runs_total = 0;    // grid points x replicates
+  std::size_t runs_skipped = 0;  // already in results.csv (resume)
+  std::size_t runs_done = 0;     // run now
+  std::size_t runs_failed = 0;   // of those run now
+  std::size_t dropped_bytes = 0; // half-written line cut off on resume
+  double seconds = 0.0;
+};
+
+RunReport RunSweep(const SweepSpec& spec, const RunnerOptions& options);
+
+// Rewrites DIR/summary.csv and the plots from DIR/results.csv (also used
+// after a resume and by merge).
+void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& dir,
+                          bool draw_plots);
+
+}  // namespace jcsweep::sweep
+
+#endif  // JCSWEEP_SWEEP_RUNNER_H_

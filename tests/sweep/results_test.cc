@@ -1,0 +1,190 @@
+// The sweep runner and its outputs, in process: row order, summary
+// statistics, thread independence, resume after a cut-off results file.
+#include "sweep/results.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <tbb/task_arena.h>
+
+#include <gtest/gtest.h>
+
+#include "sweep/runner.h"
+#include "sweep/spec.h"
+
+namespace jcsweep::sweep {
+namespace {
+
+const char* kSpec = R"(name = "unit"
+seed = 7
+replicates = 2
+[base]
+case = "4"
+duration_s = 4.0
+[grid]
+spring_amplitude_m = [0.0, 0.02]
+rotation_amplitude_deg = [0.0, 5.0, 0.0001]
+)";
+
+std::filesystem::path FreshDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("jcsweep_results_test_" + name);
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+std::string Slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// results.csv without its time_* columns.
+std::string Untimed(const std::filesystem::path& p) {
+  const ResultsFile f = ReadResultsCsv(p);
+  std::string out;
+  auto keep = [&](std::size_t c) { return f.header[c].rfind("time_", 0) != 0; };
+  for (std::size_t c = 0; c < f.header.size(); ++c) {
+    if (keep(c)) out += f.header[c] + ",";
+  }
+  out += "\n";
+  for (const auto& row : f.rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      if (keep(c)) out += row[c] + ",";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+RunReport RunIn(const SweepSpec& spec, const std::filesystem::path& dir, bool resume, int threads) {
+  RunnerOptions options;
+  options.out_dir = dir;
+  options.resume = resume;
+  options.threads = threads;
+  RunReport report;
+  tbb::task_arena(threads).execute([&] { report = RunSweep(spec, options); });
+  return report;
+}
+
+TEST(RunnerTest, WritesOrderedResultsSummaryAndProvenance) {
+  const SweepSpec spec = ParseSweepSpec(kSpec, "unit.toml");
+  const auto dir = FreshDir("ordered");
+  const RunReport report = RunIn(spec, dir, false, 2);
+  EXPECT_EQ(report.runs_total, 12u);
+  EXPECT_EQ(report.runs_done, 12u);
+  EXPECT_EQ(report.runs_failed, 0u);
+  const ResultsFile results = ReadResultsCsv(dir / "results.csv");
+  ASSERT_EQ(results.rows.size(), 12u);
+  EXPECT_EQ(results.header, ResultsHeader(spec));
+  // Enumeration order: grid point (last axis fastest), then replicate.
+  const std::vector<std::size_t> indices = GridIndices(spec, results);
+  for (std::size_t r = 0; r < 12; ++r) {
+    EXPECT_EQ(indices[r], r / 2);
+    EXPECT_EQ(results.rows[r][1], std::to_string(r % 2));
+    EXPECT_EQ(results.rows[r][5], "ok");
+  }
+  // The seed column is the replicate seed of the case id.
+  EXPECT_EQ(results.rows[3][2], std::to_string(ReplicateSeed(7, results.rows[3][0], 1)));
+  // summary: 6 grid points x 10 method/metric rows.
+  const ResultsFile summary = ReadResultsCsv(dir / "summary.csv");
+  EXPECT_EQ(summary.rows.size(), 60u);
+  const std::string provenance = Slurp(dir / "provenance.json");
+  EXPECT_NE(provenance.find("\"spec_hash\": \"" + spec.spec_hash + "\""), std::string::npos);
+  EXPECT_NE(provenance.find("\"end_time\": \"20"), std::string::npos);
+}
+
+TEST(RunnerTest, ResultsDoNotDependOnTheThreadCount) {
+  const SweepSpec spec = ParseSweepSpec(kSpec, "unit.toml");
+  const auto one = FreshDir("threads1"), two = FreshDir("threads2");
+  RunIn(spec, one, false, 1);
+  RunIn(spec, two, false, 2);
+  EXPECT_EQ(Untimed(one / "results.csv"), Untimed(two / "results.csv"));
+  EXPECT_EQ(Slurp(one / "summary.csv"), Slurp(two / "summary.csv"));
+}
+
+TEST(RunnerTest, ResumeAfterAHalfWrittenLineEqualsAnUninterruptedRun) {
+  const SweepSpec spec = ParseSweepSpec(kSpec, "unit.toml");
+  const auto full = FreshDir("full"), cut = FreshDir("cut");
+  RunIn(spec, full, false, 2);
+  RunIn(spec, cut, false, 2);
+  // Keep the header and 5 rows, then half of the 6th row: what kill -9 in
+  // the middle of a write leaves.
+  const std::string text = Slurp(cut / "results.csv");
+  std::size_t pos = 0;
+  for (int line = 0; line < 6; ++line) pos = text.find('\n', pos) + 1;
+  const std::size_t next = text.find('\n', pos);
+  const std::string truncated = text.substr(0, pos + (next - pos) / 2);
+  std::ofstream(cut / "results.csv", std::ios::binary | std::ios::trunc) << truncated;
+  const ResultsFile before = ReadResultsCsv(cut / "results.csv");
+  EXPECT_EQ(before.rows.size(), 5u);
+  EXPECT_GT(before.dropped_bytes, 0u);
+
+  const RunReport report = RunIn(spec, cut, true, 2);
+  EXPECT_EQ(report.runs_skipped, 5u);
+  EXPECT_EQ(report.runs_done, 7u);
+  EXPECT_GT(report.dropped_bytes, 0u);
+  EXPECT_EQ(Untimed(cut / "results.csv"), Untimed(full / "results.csv"));
+  EXPECT_EQ(Slurp(cut / "summary.csv"), Slurp(full / "summary.csv"));
+  // Nothing left to do: a second resume runs nothing and changes nothing.
+  const RunReport again = RunIn(spec, cut, true, 2);
+  EXPECT_EQ(again.runs_done, 0u);
+  EXPECT_EQ(Untimed(cut / "results.csv"), Untimed(full / "results.csv"));
+}
+
+TEST(RunnerTest, RefusesToOverwriteOrMixResults) {
+  const SweepSpec spec = ParseSweepSpec(kSpec, "unit.toml");
+  const auto dir = FreshDir("refuse");
+  RunIn(spec, dir, false, 2);
+  EXPECT_THROW(RunIn(spec, dir, false, 2), RunnerError);  // exists, no --resume
+  std::string other_text = kSpec;
+  other_text.replace(other_text.find("seed = 7"), 8, "seed = 8");
+  const SweepSpec other = ParseSweepSpec(other_text, "other.toml");
+  EXPECT_THROW(RunIn(other, dir, true, 2), RunnerError);  // another spec's results
+}
+
+TEST(ResultsTest, FailedRowsAreRecordedAndKeptOutOfTheStatistics) {
+  const SweepSpec spec = ParseSweepSpec(kSpec, "unit.toml");
+  RunOutcome failed;
+  failed.message = "SOM failed: diverged,\nbadly";
+  RunOutcome ok;
+  ok.ok = true;
+  ok.scores.sfo.rmse_mm = 2.0;
+  ok.scores.sfo_unfiltered.rmse_mm = 3.0;
+  ok.scores.som.rmse_mm = 4.0;
+  RunOutcome ok2 = ok;
+  ok2.scores.sfo.rmse_mm = 4.0;
+  const SweepCase& c = spec.cases[0];
+  std::string text;
+  for (const std::string& h : ResultsHeader(spec)) text += (text.empty() ? "" : ",") + h;
+  text += "\n" + ResultRow(spec, c, 0, 1, ok) + ResultRow(spec, c, 1, 2, failed) +
+          ResultRow(spec, c, 2, 3, ok2);
+  const auto dir = FreshDir("failed");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "results.csv") << text;
+  const ResultsFile results = ReadResultsCsv(dir / "results.csv");
+  ASSERT_EQ(results.rows.size(), 3u);
+  EXPECT_EQ(results.rows[1][5], "failed");
+  EXPECT_EQ(results.rows[1][6], "SOM failed: diverged, badly");  // quoted comma survives
+  const std::string summary = SummaryCsv(spec, results);
+  // sfo rmse over the two ok replicates: mean 3, std sqrt(2), n 2, 1 failed.
+  const std::string expected_prefix = c.case_id + ",0,0,sfo,rmse_mm,2,1,3,1.414213562,2,4,";
+  EXPECT_NE(summary.find(expected_prefix), std::string::npos) << summary;
+  // The ratio column is per replicate: 2/4 and 4/4.
+  EXPECT_NE(summary.find(c.case_id + ",0,0,sfo,rmse_ratio_to_som,2,1,0.75,"), std::string::npos)
+      << summary;
+}
+
+TEST(ResultsTest, StatsAndCsvSplitting) {
+  const Stats s = ComputeStats({1.0, 2.0, 3.0, 4.0});
+  EXPECT_DOUBLE_EQ(s.mean, 2.5);
+  EXPECT_NEAR(s.std, std::sqrt(5.0 / 3.0), 1e-15);
+  EXPECT_NEAR(s.ci95_half_width, 3.182446305284263 * s.std / 2.0, 1e-9);  // t_{0.975,3}
+  EXPECT_TRUE(std::isnan(ComputeStats({1.0}).std));
+  EXPECT_EQ(SplitCsvLine("a,\"b,\"\"c\"\"\",,d"),
+            (std::vector<std::string>{"a", "b,\"c\"", "", "d"}));
+}
+
+}  // namespace
+}  // namespace jcsweep::sweep
