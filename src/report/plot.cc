@@ -8,6 +8,7 @@
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -276,6 +277,9 @@ double AxisValue(double x, bool log_x) {
 }
 
 void ValidatePanel(const Panel& panel) {
+  if (!panel.x_categories.empty() && panel.log_x) {
+    throw std::invalid_argument("plot: categorical x axis cannot be log_x");
+  }
   for (const Series& series : panel.series) {
     if (series.x.size() != series.y.size()) {
       throw std::invalid_argument("plot: series '" + series.label +
@@ -309,9 +313,11 @@ std::pair<Range, Range> PanelRanges(const Panel& panel) {
       }
     }
   }
-  const Range x_range = panel.x_range
-                            ? ExplicitRange(*panel.x_range, log_x, "x")
-                            : AutoRange(x_extent, kXMargin, log_x);
+  const auto categories = static_cast<double>(panel.x_categories.size());
+  const Range x_range =
+      panel.x_range      ? ExplicitRange(*panel.x_range, log_x, "x")
+      : categories > 0.0 ? Range{-0.5, categories - 0.5}
+                         : AutoRange(x_extent, kXMargin, log_x);
 
   const auto in_x = [&](double x) {
     const double v = AxisValue(x, log_x);
@@ -345,6 +351,7 @@ struct PanelGeometry {
   PanelLayout layout;
   std::vector<std::string> x_labels;
   std::vector<std::string> y_labels;
+  bool rotate_x_labels = false;  // categories reading bottom to top
 };
 
 struct Ticks {
@@ -379,6 +386,45 @@ Ticks FitXTicks(const PanelLayout& layout, const Fonts& fonts) {
           0.5 * (MeasureText(ticks.labels[i], fonts.tick).width +
                  MeasureText(ticks.labels[i - 1], fonts.tick).width) +
           gap;
+      fits = distance >= needed;
+    }
+    if (fits) break;
+  }
+  return ticks;
+}
+
+// Category i at x = i, every stride-th labelled, with the smallest stride
+// whose labels keep a gap; only the categories inside the x range.
+// With rotated labels, only their line heights need to fit side by side.
+Ticks FitCategoricalXTicks(const PanelLayout& layout,
+                           const std::vector<std::string>& categories,
+                           bool rotated, const Fonts& fonts) {
+  const double gap = 2.0 * fonts.pad;
+  const TextSize line = MeasureText("Xy", fonts.tick);
+  std::vector<std::size_t> visible;
+  for (std::size_t i = 0; i < categories.size(); ++i) {
+    const double x = static_cast<double>(i);
+    if (x >= layout.x_min - 1e-9 && x <= layout.x_max + 1e-9) {
+      visible.push_back(i);
+    }
+  }
+  Ticks ticks;
+  for (std::size_t stride = 1;
+       stride <= std::max<std::size_t>(1, visible.size()); ++stride) {
+    ticks = {};
+    for (std::size_t k = 0; k < visible.size(); k += stride) {
+      ticks.values.push_back(static_cast<double>(visible[k]));
+      ticks.labels.push_back(categories[visible[k]]);
+    }
+    bool fits = true;
+    for (std::size_t i = 1; i < ticks.values.size() && fits; ++i) {
+      const double distance = layout.ToPixelX(ticks.values[i]) -
+                              layout.ToPixelX(ticks.values[i - 1]);
+      const double needed =
+          rotated ? line.height + line.baseline + fonts.pad / 2.0
+                  : 0.5 * (MeasureText(ticks.labels[i], fonts.tick).width +
+                           MeasureText(ticks.labels[i - 1], fonts.tick).width) +
+                        gap;
       fits = distance >= needed;
     }
     if (fits) break;
@@ -427,49 +473,75 @@ PanelGeometry LayoutPanel(const Panel& panel, const cv::Rect& cell,
   const int top = panel.title.empty()
                       ? 2 * pad
                       : pad + title_text.height + title_text.baseline + pad;
-  int bottom =
-      fonts.tick_length + pad / 2 + tick_text.height + tick_text.baseline + pad;
-  if (!panel.x_label.empty()) {
-    bottom += label_text.height + label_text.baseline + pad / 2;
+  const int tick_line = tick_text.height + tick_text.baseline;
+  int category_width = 0;
+  std::size_t visible_categories = 0;
+  for (std::size_t i = 0; i < panel.x_categories.size(); ++i) {
+    category_width = std::max(
+        category_width, MeasureText(panel.x_categories[i], fonts.tick).width);
+    const double x = static_cast<double>(i);
+    visible_categories += x >= layout.x_min - 1e-9 && x <= layout.x_max + 1e-9;
   }
-  const int plot_height = cell.height - top - bottom;
   constexpr int kMinPlotSize = 16;
-  if (plot_height < kMinPlotSize) {
-    throw std::invalid_argument("plot: panel too small for its labels");
-  }
 
-  // The y ticks only depend on the plot height; their label widths then set
-  // the left margin, which sets the width available to the x ticks.
-  layout.plot_rect = cv::Rect(cell.x, cell.y + top, 1, plot_height);
-  const Ticks y_ticks = FitYTicks(layout, fonts);
-  int y_label_width = 0;
-  for (const std::string& label : y_ticks.labels) {
-    y_label_width =
-        std::max(y_label_width, MeasureText(label, fonts.tick).width);
-  }
-  int left = pad + y_label_width + pad / 2 + fonts.tick_length;
-  if (!panel.y_label.empty()) {
-    left += label_text.height + label_text.baseline + pad;
-  }
-
-  // The last x label is centred on the right edge of the axes at most;
-  // widen the right margin once if it would stick out of the panel.
-  int right = 2 * pad;
+  // Categories that cannot all be labelled side by side are labelled
+  // vertically instead (a second pass with a deeper bottom margin).
   Ticks x_ticks;
-  for (int attempt = 0; attempt < 2; ++attempt) {
-    layout.plot_rect = cv::Rect(cell.x + left, cell.y + top,
-                                cell.width - left - right, plot_height);
-    if (layout.plot_rect.width < kMinPlotSize) {
+  Ticks y_ticks;
+  for (int pass = 0; pass < 2; ++pass) {
+    const bool rotate = pass == 1;
+    int bottom = fonts.tick_length + pad / 2 +
+                 (rotate ? category_width : tick_line) + pad;
+    if (!panel.x_label.empty()) {
+      bottom += label_text.height + label_text.baseline + pad / 2;
+    }
+    const int plot_height = cell.height - top - bottom;
+    if (plot_height < kMinPlotSize) {
       throw std::invalid_argument("plot: panel too small for its labels");
     }
-    x_ticks = FitXTicks(layout, fonts);
-    if (x_ticks.values.empty()) break;
-    const double last_x = layout.ToPixelX(x_ticks.values.back());
-    const double overhang =
-        last_x + MeasureText(x_ticks.labels.back(), fonts.tick).width / 2.0 +
-        pad / 2.0 - (cell.x + cell.width);
-    if (overhang <= 0.0) break;
-    right += static_cast<int>(std::ceil(overhang));
+
+    // The y ticks only depend on the plot height; their label widths then
+    // set the left margin, which sets the width available to the x ticks.
+    layout.plot_rect = cv::Rect(cell.x, cell.y + top, 1, plot_height);
+    y_ticks = FitYTicks(layout, fonts);
+    int y_label_width = 0;
+    for (const std::string& label : y_ticks.labels) {
+      y_label_width =
+          std::max(y_label_width, MeasureText(label, fonts.tick).width);
+    }
+    int left = pad + y_label_width + pad / 2 + fonts.tick_length;
+    if (!panel.y_label.empty()) {
+      left += label_text.height + label_text.baseline + pad;
+    }
+
+    // The last x label is centred on the right edge of the axes at most;
+    // widen the right margin once if it would stick out of the panel.
+    int right = 2 * pad;
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      layout.plot_rect = cv::Rect(cell.x + left, cell.y + top,
+                                  cell.width - left - right, plot_height);
+      if (layout.plot_rect.width < kMinPlotSize) {
+        throw std::invalid_argument("plot: panel too small for its labels");
+      }
+      x_ticks =
+          panel.x_categories.empty()
+              ? FitXTicks(layout, fonts)
+              : FitCategoricalXTicks(layout, panel.x_categories, rotate, fonts);
+      if (x_ticks.values.empty()) break;
+      const double last_x = layout.ToPixelX(x_ticks.values.back());
+      const double half_label =
+          rotate ? tick_line / 2.0
+                 : MeasureText(x_ticks.labels.back(), fonts.tick).width / 2.0;
+      const double overhang =
+          last_x + half_label + pad / 2.0 - (cell.x + cell.width);
+      if (overhang <= 0.0) break;
+      right += static_cast<int>(std::ceil(overhang));
+    }
+    geometry.rotate_x_labels = rotate;
+    if (panel.x_categories.empty() || rotate ||
+        x_ticks.values.size() == visible_categories) {
+      break;
+    }
   }
 
   layout.x_ticks = x_ticks.values;
@@ -1043,10 +1115,16 @@ void DrawPanel(cv::Mat& image, const Panel& panel,
         static_cast<int>(std::lround(layout.ToPixelX(layout.x_ticks[i])));
     cv::line(image, {x, bottom}, {x, bottom + fonts.tick_length}, axis, 1,
              cv::LINE_8);
-    DrawText(
-        image, geometry.x_labels[i],
-        {static_cast<double>(x), bottom + fonts.tick_length + fonts.pad / 2.0},
-        HAlign::kCenter, VAlign::kTop, fonts.tick, kBlack);
+    const double label_top = bottom + fonts.tick_length + fonts.pad / 2.0;
+    if (geometry.rotate_x_labels) {
+      const TextSize size = MeasureText(geometry.x_labels[i], fonts.tick);
+      DrawVerticalText(image, geometry.x_labels[i],
+                       {static_cast<double>(x), label_top + size.width / 2.0},
+                       fonts.tick, kBlack);
+    } else {
+      DrawText(image, geometry.x_labels[i], {static_cast<double>(x), label_top},
+               HAlign::kCenter, VAlign::kTop, fonts.tick, kBlack);
+    }
   }
   const int left = plot_rect.x - 1;
   for (std::size_t i = 0; i < layout.y_ticks.size(); ++i) {
@@ -1083,6 +1161,540 @@ void DrawPanel(cv::Mat& image, const Panel& panel,
     DrawText(image, panel.title,
              {plot_centre_x, cell.y + static_cast<double>(fonts.pad)},
              HAlign::kCenter, VAlign::kTop, fonts.panel_title, kBlack);
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Heat maps.
+
+// ColorBrewer RdBu, 11 classes, from blue (low) through white to red (high).
+constexpr std::array<Colour, 11> kDiverging = {{{5, 48, 97},
+                                                {33, 102, 172},
+                                                {67, 147, 195},
+                                                {146, 197, 222},
+                                                {209, 229, 240},
+                                                {247, 247, 247},
+                                                {253, 219, 199},
+                                                {244, 165, 130},
+                                                {214, 96, 77},
+                                                {178, 24, 43},
+                                                {103, 0, 31}}};
+
+constexpr Colour kHatchColour{170, 170, 170};
+constexpr Colour kNoDataText{70, 70, 70};
+constexpr char kNoDataLabel[] = "no data";
+
+using ColourTable = std::array<Colour, 256>;
+
+// OpenCV's viridis table (matplotlib's), read back through applyColorMap on a
+// 0..255 ramp. applyColorMap builds its table per call: no shared state.
+ColourTable ViridisTable() {
+  cv::Mat ramp(1, 256, CV_8UC1);
+  for (int i = 0; i < 256; ++i) ramp.at<std::uint8_t>(0, i) = i;
+  cv::Mat bgr;
+  cv::applyColorMap(ramp, bgr, cv::COLORMAP_VIRIDIS);
+  ColourTable table;
+  for (int i = 0; i < 256; ++i) {
+    const cv::Vec3b p = bgr.at<cv::Vec3b>(0, i);
+    table[i] = {p[2], p[1], p[0]};
+  }
+  return table;
+}
+
+// Position of value along the scale: 0 at lo, 1 at hi, not clamped; NaN for
+// non-finite values and for values <= 0 on a log scale.
+double ScalePosition(HeatScale scale, double lo, double hi, double value) {
+  if (!std::isfinite(value)) return kNaN;
+  if (scale == HeatScale::kLinear) return (value - lo) / (hi - lo);
+  if (!(value > 0.0)) return kNaN;
+  return (std::log10(value) - std::log10(lo)) /
+         (std::log10(hi) - std::log10(lo));
+}
+
+// Colour at position t in [0, 1] along the scale's colour map.
+Colour ScaleColour(HeatScale scale, double t, const ColourTable& viridis) {
+  t = std::clamp(t, 0.0, 1.0);
+  if (scale != HeatScale::kRatio) {
+    return viridis[static_cast<std::size_t>(std::lround(t * 255.0))];
+  }
+  const double s = t * (kDiverging.size() - 1);
+  const std::size_t i =
+      std::min(static_cast<std::size_t>(s), kDiverging.size() - 2);
+  const double f = s - static_cast<double>(i);
+  const auto mix = [f](std::uint8_t a, std::uint8_t b) {
+    return static_cast<std::uint8_t>(std::lround(a + f * (b - a)));
+  };
+  const Colour& a = kDiverging[i];
+  const Colour& b = kDiverging[i + 1];
+  return {mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b)};
+}
+
+// Colour of a cell's value: values <= 0 on a log scale get the low end.
+Colour CellColour(HeatScale scale, double lo, double hi, double value,
+                  const ColourTable& viridis) {
+  if (!std::isfinite(value)) return kNoDataColour;
+  const double t = ScalePosition(scale, lo, hi, value);
+  return ScaleColour(scale, std::isfinite(t) ? t : 0.0, viridis);
+}
+
+// WCAG relative luminance; text is black on cells brighter than the point
+// where black and white text have equal contrast ratios.
+Colour ContrastingText(Colour background) {
+  const auto linear = [](std::uint8_t c) {
+    const double v = c / 255.0;
+    return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+  };
+  const double luminance = 0.2126 * linear(background.r) +
+                           0.7152 * linear(background.g) +
+                           0.0722 * linear(background.b);
+  return luminance > 0.179 ? kBlack : kWhite;
+}
+
+// value with `digits` significant digits ("12.3", "0.456", "1.20e6").
+std::string FormatSignificant(double value, int digits) {
+  if (value == 0.0) return "0";
+  int magnitude = static_cast<int>(std::floor(std::log10(std::abs(value))));
+  if (magnitude >= 6 || magnitude < -4) {
+    return TidyExponent(Format("%.*e", digits - 1, value));
+  }
+  std::string label =
+      Format("%.*f", std::max(0, digits - 1 - magnitude), value);
+  // Rounding up may add a digit (9.996 -> "10.00"): one decimal fewer.
+  const double rounded = std::abs(std::strtod(label.c_str(), nullptr));
+  if (rounded > 0.0 &&
+      static_cast<int>(std::floor(std::log10(rounded))) > magnitude) {
+    ++magnitude;
+    label = Format("%.*f", std::max(0, digits - 1 - magnitude), value);
+  }
+  DropNegativeZero(label);
+  return label;
+}
+
+void ValidateHeatMap(const HeatMap& map) {
+  if (map.x_labels.empty() || map.y_labels.empty()) {
+    throw std::invalid_argument("plot: heat map '" + map.title +
+                                "' needs at least one column and one row");
+  }
+  if (map.values.size() != map.x_labels.size() * map.y_labels.size()) {
+    throw std::invalid_argument("plot: heat map '" + map.title +
+                                "' values are not rows x columns");
+  }
+  if (map.significant_digits < 1 || map.significant_digits > 6) {
+    throw std::invalid_argument("plot: heat map significant_digits not 1..6");
+  }
+  if (map.range) {
+    const auto [lo, hi] = *map.range;
+    if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo < hi)) {
+      throw std::invalid_argument("plot: heat map range needs lo < hi");
+    }
+    if (map.scale != HeatScale::kLinear && !(lo > 0.0)) {
+      throw std::invalid_argument(
+          "plot: heat map range must be positive on a log or ratio scale");
+    }
+  }
+}
+
+// Colour range in data units.
+Range HeatRange(const HeatMap& map) {
+  if (map.range) return {map.range->first, map.range->second};
+  Extent extent;
+  for (double v : map.values) {
+    if (map.scale == HeatScale::kLinear) {
+      extent.Add(v);
+    } else if (v > 0.0) {
+      extent.Add(std::log10(v));
+    }
+  }
+  switch (map.scale) {
+    case HeatScale::kLinear:
+      if (!extent.any()) return {0.0, 1.0};
+      return WidenDegenerate(extent.lo(), extent.hi(), false);
+    case HeatScale::kLog: {
+      if (!extent.any()) return {1.0, 10.0};
+      const Range decades = WidenDegenerate(extent.lo(), extent.hi(), true);
+      return {std::pow(10.0, decades.lo), std::pow(10.0, decades.hi)};
+    }
+    case HeatScale::kRatio: {
+      constexpr double kMinFactor = 1.2;
+      double decades = std::log10(kMinFactor);
+      if (extent.any()) {
+        decades =
+            std::max({decades, std::abs(extent.lo()), std::abs(extent.hi())});
+      }
+      return {std::pow(10.0, -decades), std::pow(10.0, decades)};
+    }
+  }
+  return {0.0, 1.0};
+}
+
+struct HeatGeometry {
+  HeatMapLayout layout;
+  std::vector<std::string> bar_labels;  // one per colour_bar_ticks entry
+  std::vector<std::size_t> x_shown;     // columns whose label is drawn
+  std::vector<std::size_t> y_shown;     // rows whose label is drawn
+  bool rotate_x = false;                // x labels read bottom to top
+  int bar_label_width = 0;              // widest tick / "no data" label
+};
+
+// Every stride-th index of n, stride the smallest with spacing >= needed.
+std::vector<std::size_t> Thinned(std::size_t n, double spacing, double needed) {
+  std::size_t stride = 1;
+  if (spacing > 0.0 && needed > spacing) {
+    stride = static_cast<std::size_t>(std::ceil(needed / spacing));
+  }
+  std::vector<std::size_t> shown;
+  for (std::size_t i = 0; i < n; i += stride) shown.push_back(i);
+  return shown;
+}
+
+HeatGeometry LayoutHeatMap(const HeatMap& map, const cv::Rect& cell,
+                           const Fonts& fonts) {
+  ValidateHeatMap(map);
+  HeatGeometry geometry;
+  HeatMapLayout& layout = geometry.layout;
+  layout.panel_rect = cell;
+  layout.columns = static_cast<int>(map.x_labels.size());
+  layout.rows = static_cast<int>(map.y_labels.size());
+  layout.scale = map.scale;
+  const Range range = HeatRange(map);
+  layout.lo = range.lo;
+  layout.hi = range.hi;
+  const bool has_no_data =
+      std::any_of(map.values.begin(), map.values.end(),
+                  [](double v) { return !std::isfinite(v); });
+
+  const int pad = fonts.pad;
+  const TextSize tick_text = MeasureText("0123456789", fonts.tick);
+  const TextSize label_text = MeasureText("Xy(", fonts.label);
+  const TextSize title_text = MeasureText("Xy(", fonts.panel_title);
+  const int tick_line = tick_text.height + tick_text.baseline;
+  const int label_line = label_text.height + label_text.baseline;
+  const int bar_width =
+      std::max(8, static_cast<int>(std::lround(16 * fonts.tick.scale / 0.45)));
+  const int swatch_height = std::max(bar_width, tick_line + 4);
+
+  const int top = map.title.empty()
+                      ? 2 * pad
+                      : pad + title_text.height + title_text.baseline + pad;
+  int y_label_width = 0;
+  for (const std::string& label : map.y_labels) {
+    y_label_width =
+        std::max(y_label_width, MeasureText(label, fonts.tick).width);
+  }
+  int x_label_width = 0;
+  for (const std::string& label : map.x_labels) {
+    x_label_width =
+        std::max(x_label_width, MeasureText(label, fonts.tick).width);
+  }
+  const int left = pad + (map.y_label.empty() ? 0 : label_line + pad) +
+                   y_label_width + pad / 2 + fonts.tick_length;
+  const auto bottom_for = [&](bool rotate) {
+    return fonts.tick_length + pad / 2 + (rotate ? x_label_width : tick_line) +
+           pad + (map.x_label.empty() ? 0 : label_line + pad / 2);
+  };
+
+  constexpr int kMinGridSize = 16;
+  // The colour bar's tick labels set the right margin, and the bar's height
+  // (hence its ticks) depends on the bottom margin: lay out with horizontal
+  // x labels, then once more with rotated ones if they do not fit.
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const int bottom = bottom_for(geometry.rotate_x);
+    const int grid_height = cell.height - top - bottom;
+    const int bar_height =
+        grid_height - (has_no_data ? swatch_height + pad : 0);
+    if (bar_height < kMinGridSize) {
+      throw std::invalid_argument("plot: heat map panel too small");
+    }
+    // Colour-bar ticks far enough apart for their labels.
+    const double needed = tick_text.height + 1.5 * pad;
+    int target = std::clamp(static_cast<int>(bar_height / 45.0), 2, 10);
+    const double span_px = bar_height - 1.0;
+    for (; target >= 1; --target) {
+      const bool log = map.scale != HeatScale::kLinear;
+      const Ticks ticks = MakeTicks(layout.lo, layout.hi, target, log);
+      layout.colour_bar_ticks = ticks.values;
+      geometry.bar_labels = ticks.labels;
+      bool fits = true;
+      for (std::size_t i = 1; i < ticks.values.size() && fits; ++i) {
+        const double a =
+            ScalePosition(map.scale, layout.lo, layout.hi, ticks.values[i - 1]);
+        const double b =
+            ScalePosition(map.scale, layout.lo, layout.hi, ticks.values[i]);
+        fits = std::abs(b - a) * span_px >= needed;
+      }
+      if (fits) break;
+    }
+    geometry.bar_label_width =
+        has_no_data ? MeasureText(kNoDataLabel, fonts.tick).width : 0;
+    for (const std::string& label : geometry.bar_labels) {
+      geometry.bar_label_width = std::max(geometry.bar_label_width,
+                                          MeasureText(label, fonts.tick).width);
+    }
+    const int right = 2 * pad + bar_width + fonts.tick_length + pad / 2 +
+                      geometry.bar_label_width + pad +
+                      (map.value_label.empty() ? 0 : label_line + pad);
+    layout.grid_rect = cv::Rect(cell.x + left, cell.y + top,
+                                cell.width - left - right, grid_height);
+    if (layout.grid_rect.width < kMinGridSize) {
+      throw std::invalid_argument("plot: heat map panel too small");
+    }
+    layout.colour_bar_rect =
+        cv::Rect(layout.grid_rect.x + layout.grid_rect.width + 2 * pad,
+                 layout.grid_rect.y, bar_width, bar_height);
+    layout.no_data_rect =
+        has_no_data ? cv::Rect(layout.colour_bar_rect.x,
+                               layout.grid_rect.y + grid_height - swatch_height,
+                               bar_width, swatch_height)
+                    : cv::Rect();
+    const double cell_width =
+        static_cast<double>(layout.grid_rect.width) / layout.columns;
+    if (geometry.rotate_x || cell_width >= x_label_width + pad) break;
+    geometry.rotate_x = true;
+  }
+
+  const double cell_width =
+      static_cast<double>(layout.grid_rect.width) / layout.columns;
+  const double cell_height =
+      static_cast<double>(layout.grid_rect.height) / layout.rows;
+  geometry.x_shown =
+      geometry.rotate_x
+          ? Thinned(map.x_labels.size(), cell_width, tick_line + pad / 2.0)
+          : Thinned(map.x_labels.size(), cell_width, x_label_width + pad);
+  geometry.y_shown =
+      Thinned(map.y_labels.size(), cell_height, tick_line + pad / 2.0);
+  return geometry;
+}
+
+struct HeatFigureGeometry {
+  HeatMapFigureLayout layout;
+  std::vector<HeatGeometry> maps;
+  Fonts fonts;
+};
+
+HeatFigureGeometry LayoutHeatFigure(const std::vector<HeatMap>& maps,
+                                    int columns, const std::string& title,
+                                    const FigureOptions& options) {
+  if (maps.empty()) throw std::invalid_argument("plot: no heat maps");
+  if (columns < 1) throw std::invalid_argument("plot: columns < 1");
+  ValidateOptions(options);
+  HeatFigureGeometry geometry;
+  geometry.fonts = MakeFonts(options.font_scale);
+  const int cols = std::min<int>(columns, static_cast<int>(maps.size()));
+  const int rows = (static_cast<int>(maps.size()) + cols - 1) / cols;
+  const int title_height = title.empty() ? 0 : options.title_height;
+  HeatMapFigureLayout& layout = geometry.layout;
+  layout.size = cv::Size(cols * options.panel_width,
+                         rows * options.panel_height + title_height);
+  layout.title_rect =
+      cv::Rect(0, 0, title.empty() ? 0 : layout.size.width, title_height);
+  for (std::size_t i = 0; i < maps.size(); ++i) {
+    const int col = static_cast<int>(i) % cols;
+    const int row = static_cast<int>(i) / cols;
+    const cv::Rect cell(col * options.panel_width,
+                        title_height + row * options.panel_height,
+                        options.panel_width, options.panel_height);
+    geometry.maps.push_back(LayoutHeatMap(maps[i], cell, geometry.fonts));
+    layout.maps.push_back(geometry.maps.back().layout);
+  }
+  return geometry;
+}
+
+// Light grey with diagonal hatching, so "no data" never reads as a value.
+void FillNoData(cv::Mat& image, const cv::Rect& rect) {
+  const cv::Rect clipped = rect & cv::Rect(0, 0, image.cols, image.rows);
+  if (clipped.empty()) return;
+  cv::Mat area = image(clipped);
+  area.setTo(ToScalar(kNoDataColour));
+  const int spacing = 7;
+  for (int k = 0; k < area.cols + area.rows; k += spacing) {
+    cv::line(area, {k, 0}, {k - area.rows, area.rows}, ToScalar(kHatchColour),
+             1, cv::LINE_AA);
+  }
+}
+
+// The largest cell font (tick size or a little smaller) that fits every
+// value's text; nullopt if even the smallest does not.
+std::optional<Font> CellFont(const std::vector<std::string>& texts,
+                             const HeatMapLayout& layout, const Fonts& fonts) {
+  int min_width = std::numeric_limits<int>::max();
+  int min_height = std::numeric_limits<int>::max();
+  for (int row = 0; row < layout.rows; ++row) {
+    for (int col = 0; col < layout.columns; ++col) {
+      const cv::Rect rect = layout.CellRect(col, row);
+      min_width = std::min(min_width, rect.width);
+      min_height = std::min(min_height, rect.height);
+    }
+  }
+  for (double factor : {1.0, 0.85, 0.72}) {
+    Font font = fonts.tick;
+    font.scale *= factor;
+    bool fits = true;
+    for (const std::string& text : texts) {
+      const TextSize size = MeasureText(text, font);
+      fits = fits && size.width + 6 <= min_width &&
+             size.height + size.baseline + 4 <= min_height;
+    }
+    if (fits) return font;
+  }
+  return std::nullopt;
+}
+
+void DrawHeatMap(cv::Mat& image, const HeatMap& map,
+                 const HeatGeometry& geometry, const Fonts& fonts,
+                 const ColourTable& viridis, Colour background) {
+  const HeatMapLayout& layout = geometry.layout;
+  const cv::Rect& grid = layout.grid_rect;
+  const cv::Scalar axis = ToScalar(kAxisColour);
+  const std::size_t columns = map.x_labels.size();
+
+  // Cells, with their values.
+  std::vector<std::string> texts(map.values.size());
+  for (std::size_t i = 0; i < map.values.size(); ++i) {
+    if (std::isfinite(map.values[i])) {
+      texts[i] = FormatSignificant(map.values[i], map.significant_digits);
+    }
+  }
+  std::vector<std::string> value_texts;
+  for (const std::string& text : texts) {
+    if (!text.empty()) value_texts.push_back(text);
+  }
+  const std::optional<Font> cell_font =
+      map.show_values ? CellFont(value_texts, layout, fonts) : std::nullopt;
+  const std::optional<Font> no_data_font =
+      CellFont({kNoDataLabel}, layout, fonts);
+  for (int row = 0; row < layout.rows; ++row) {
+    for (int col = 0; col < layout.columns; ++col) {
+      const std::size_t i = static_cast<std::size_t>(row) * columns + col;
+      const cv::Rect rect = layout.CellRect(col, row);
+      const cv::Point2d centre(rect.x + rect.width / 2.0,
+                               rect.y + rect.height / 2.0);
+      const double value = map.values[i];
+      if (!std::isfinite(value)) {
+        FillNoData(image, rect);
+        if (no_data_font) {
+          DrawText(image, kNoDataLabel, centre, HAlign::kCenter,
+                   VAlign::kCenter, *no_data_font, kNoDataText);
+        }
+        continue;
+      }
+      const Colour colour =
+          CellColour(map.scale, layout.lo, layout.hi, value, viridis);
+      image(rect).setTo(ToScalar(colour));
+      if (cell_font) {
+        DrawText(image, texts[i], centre, HAlign::kCenter, VAlign::kCenter,
+                 *cell_font, ContrastingText(colour));
+      }
+    }
+  }
+  // Thin separators in the background colour keep neighbouring cells apart.
+  for (int col = 1; col < layout.columns; ++col) {
+    const int x = layout.CellRect(col, 0).x;
+    cv::line(image, {x, grid.y}, {x, grid.y + grid.height - 1},
+             ToScalar(background), 1, cv::LINE_8);
+  }
+  for (int row = 1; row < layout.rows; ++row) {
+    const cv::Rect rect = layout.CellRect(0, row);
+    const int y = rect.y + rect.height;
+    cv::line(image, {grid.x, y}, {grid.x + grid.width - 1, y},
+             ToScalar(background), 1, cv::LINE_8);
+  }
+  cv::rectangle(image, cv::Point(grid.x - 1, grid.y - 1),
+                cv::Point(grid.x + grid.width, grid.y + grid.height), axis, 1,
+                cv::LINE_8);
+
+  // Column and row labels at the cell centres.
+  const int bottom = grid.y + grid.height;
+  for (std::size_t col : geometry.x_shown) {
+    const cv::Rect rect = layout.CellRect(static_cast<int>(col), 0);
+    const int x = rect.x + rect.width / 2;
+    cv::line(image, {x, bottom}, {x, bottom + fonts.tick_length}, axis, 1,
+             cv::LINE_8);
+    const double label_top = bottom + fonts.tick_length + fonts.pad / 2.0;
+    if (geometry.rotate_x) {
+      const TextSize size = MeasureText(map.x_labels[col], fonts.tick);
+      DrawVerticalText(image, map.x_labels[col],
+                       {static_cast<double>(x), label_top + size.width / 2.0},
+                       fonts.tick, kBlack);
+    } else {
+      DrawText(image, map.x_labels[col], {static_cast<double>(x), label_top},
+               HAlign::kCenter, VAlign::kTop, fonts.tick, kBlack);
+    }
+  }
+  for (std::size_t row : geometry.y_shown) {
+    const cv::Rect rect = layout.CellRect(0, static_cast<int>(row));
+    const int y = rect.y + rect.height / 2;
+    const int x = grid.x - 1;
+    cv::line(image, {x - fonts.tick_length, y}, {x, y}, axis, 1, cv::LINE_8);
+    DrawText(image, map.y_labels[row],
+             {x - fonts.tick_length - fonts.pad / 2.0, static_cast<double>(y)},
+             HAlign::kRight, VAlign::kCenter, fonts.tick, kBlack);
+  }
+
+  // Colour bar: one colour per pixel row, low at the bottom.
+  const cv::Rect& bar = layout.colour_bar_rect;
+  for (int y = 0; y < bar.height; ++y) {
+    const double t =
+        bar.height > 1 ? (bar.height - 1.0 - y) / (bar.height - 1.0) : 0.5;
+    image(cv::Rect(bar.x, bar.y + y, bar.width, 1))
+        .setTo(ToScalar(ScaleColour(map.scale, t, viridis)));
+  }
+  cv::rectangle(image, cv::Point(bar.x - 1, bar.y - 1),
+                cv::Point(bar.x + bar.width, bar.y + bar.height), axis, 1,
+                cv::LINE_8);
+  const int bar_right = bar.x + bar.width;
+  const double label_x = bar_right + fonts.tick_length + fonts.pad / 2.0;
+  for (std::size_t i = 0; i < layout.colour_bar_ticks.size(); ++i) {
+    const int y = static_cast<int>(
+        std::lround(layout.ColourBarY(layout.colour_bar_ticks[i])));
+    cv::line(image, {bar_right, y}, {bar_right + fonts.tick_length, y}, axis, 1,
+             cv::LINE_8);
+    DrawText(image, geometry.bar_labels[i], {label_x, static_cast<double>(y)},
+             HAlign::kLeft, VAlign::kCenter, fonts.tick, kBlack);
+  }
+  if (!layout.no_data_rect.empty()) {
+    const cv::Rect& swatch = layout.no_data_rect;
+    FillNoData(image, swatch);
+    cv::rectangle(image, cv::Point(swatch.x - 1, swatch.y - 1),
+                  cv::Point(swatch.x + swatch.width, swatch.y + swatch.height),
+                  axis, 1, cv::LINE_8);
+    DrawText(image, kNoDataLabel, {label_x, swatch.y + swatch.height / 2.0},
+             HAlign::kLeft, VAlign::kCenter, fonts.tick, kBlack);
+  }
+
+  // Labels and title.
+  const cv::Rect& cell = layout.panel_rect;
+  const TextSize label = MeasureText("Xy(", fonts.label);
+  const int label_line = label.height + label.baseline;
+  if (!map.value_label.empty()) {
+    DrawVerticalText(
+        image, map.value_label,
+        {label_x + geometry.bar_label_width + fonts.pad + label_line / 2.0,
+         bar.y + bar.height / 2.0},
+        fonts.label, kBlack);
+  }
+  const double grid_centre_x = grid.x + grid.width / 2.0;
+  if (!map.x_label.empty()) {
+    DrawText(image, map.x_label,
+             {grid_centre_x,
+              cell.y + cell.height - fonts.pad / 2.0 - label.baseline},
+             HAlign::kCenter, VAlign::kBaseline, fonts.label, kBlack);
+  }
+  if (!map.y_label.empty()) {
+    DrawVerticalText(
+        image, map.y_label,
+        {cell.x + fonts.pad + label_line / 2.0, grid.y + grid.height / 2.0},
+        fonts.label, kBlack);
+  }
+  if (!map.title.empty()) {
+    // Centred over the grid, but kept inside the panel.
+    const double half = MeasureText(map.title, fonts.panel_title).width / 2.0;
+    const double centre =
+        std::clamp(grid_centre_x, cell.x + fonts.pad + half,
+                   std::max(cell.x + fonts.pad + half,
+                            cell.x + cell.width - fonts.pad - half));
+    DrawText(image, map.title,
+             {centre, cell.y + static_cast<double>(fonts.pad)}, HAlign::kCenter,
+             VAlign::kTop, fonts.panel_title, kBlack);
   }
 }
 
@@ -1260,6 +1872,59 @@ cv::Mat RenderFigure(const std::vector<Panel>& panels, int columns,
   cv::Mat image(geometry.layout.size, CV_8UC3, ToScalar(options.background));
   for (std::size_t i = 0; i < panels.size(); ++i) {
     DrawPanel(image, panels[i], geometry.panels[i], geometry.fonts);
+  }
+  if (!title.empty()) {
+    const cv::Rect& band = geometry.layout.title_rect;
+    DrawText(image, title,
+             {band.x + band.width / 2.0, band.y + band.height / 2.0 + 2.0},
+             HAlign::kCenter, VAlign::kCenter, geometry.fonts.figure_title,
+             kBlack);
+  }
+  return image;
+}
+
+cv::Rect HeatMapLayout::CellRect(int column, int row) const {
+  const auto edge = [](int origin, int length, int count, int i) {
+    return origin +
+           static_cast<int>(static_cast<long long>(length) * i / count);
+  };
+  const int x0 = edge(grid_rect.x, grid_rect.width, columns, column);
+  const int x1 = edge(grid_rect.x, grid_rect.width, columns, column + 1);
+  // Row 0 at the bottom: count rows from the top as rows - 1 - row.
+  const int top_index = rows - 1 - row;
+  const int y0 = edge(grid_rect.y, grid_rect.height, rows, top_index);
+  const int y1 = edge(grid_rect.y, grid_rect.height, rows, top_index + 1);
+  return cv::Rect(x0, y0, x1 - x0, y1 - y0);
+}
+
+double HeatMapLayout::ColourBarY(double value) const {
+  const double t = ScalePosition(scale, lo, hi, value);
+  return colour_bar_rect.y + (1.0 - t) * (colour_bar_rect.height - 1);
+}
+
+Colour HeatMapColour(HeatScale scale, double lo, double hi, double value) {
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(lo < hi) ||
+      (scale != HeatScale::kLinear && !(lo > 0.0))) {
+    throw std::invalid_argument("HeatMapColour: invalid range");
+  }
+  return CellColour(scale, lo, hi, value, ViridisTable());
+}
+
+HeatMapFigureLayout LayoutHeatMaps(const std::vector<HeatMap>& maps,
+                                   int columns, const std::string& title,
+                                   const FigureOptions& options) {
+  return LayoutHeatFigure(maps, columns, title, options).layout;
+}
+
+cv::Mat RenderHeatMaps(const std::vector<HeatMap>& maps, int columns,
+                       const std::string& title, const FigureOptions& options) {
+  const HeatFigureGeometry geometry =
+      LayoutHeatFigure(maps, columns, title, options);
+  const ColourTable viridis = ViridisTable();
+  cv::Mat image(geometry.layout.size, CV_8UC3, ToScalar(options.background));
+  for (std::size_t i = 0; i < maps.size(); ++i) {
+    DrawHeatMap(image, maps[i], geometry.maps[i], geometry.fonts, viridis,
+                options.background);
   }
   if (!title.empty()) {
     const cv::Rect& band = geometry.layout.title_rect;

@@ -9,6 +9,9 @@
 // separate pieces instead of being drawn. Text uses OpenCV's Hershey fonts,
 // which cover printable ASCII only.
 //
+// Heat maps (RenderHeatMaps, below) share the fonts, options and grid of
+// panels; see the comment above HeatMap for their colour scales.
+//
 // Rendering is pure: no files, no global OpenCV state. Different figures can
 // be rendered concurrently from several threads.
 //
@@ -109,6 +112,10 @@ struct Panel {
   std::optional<std::pair<double, double>> x_range = {};
   std::optional<std::pair<double, double>> y_range = {};
   bool log_x = false;  // points with x <= 0 are then treated as gaps
+  // Non-empty: a categorical x axis. Category i sits at x = i and the x ticks
+  // are 0 .. n-1 labelled with these names (every k-th if they would
+  // overlap); the automatic x range is [-0.5, n - 0.5]. Not with log_x.
+  std::vector<std::string> x_categories = {};
   bool show_legend = true;
   LegendPosition legend_position = LegendPosition::kBest;
 };
@@ -178,6 +185,93 @@ FigureLayout LayoutFigure(const std::vector<Panel>& panels, int columns,
 cv::Mat RenderFigure(const std::vector<Panel>& panels, int columns,
                      const std::string& title,
                      const FigureOptions& options = {});
+
+// ---------------------------------------------------------------------------
+// Heat maps.
+//
+// Each map is a grid of coloured cells under a title, with the column labels
+// below, the row labels on the left (row 0 at the bottom, like a y axis),
+// axis labels, and a colour bar with ticks and a label on the right. Cells
+// show their value when the text fits (black or white, whichever contrasts
+// more with the cell). Cells without a finite value are drawn light grey with
+// grey hatching, labelled "no data" when that fits, and the colour bar then
+// gets a "no data" swatch.
+//
+// Colour scales:
+//  - kLinear, kLog: viridis (perceptually uniform, colour-blind safe, dark =
+//    low), linear in the value or in log10(value).
+//  - kRatio: for ratios such as SFO / SOM, a diverging blue - white - red
+//    map (ColorBrewer RdBu) on log10(value), symmetric around 1: r and 1/r get
+//    equally strong colours, blue below 1 and red above. A ratio is
+//    multiplicative, so 0.5 and 2 are equally far from 1; a linear scale would
+//    squash everything below 1 into half the colour range. The automatic range
+//    is [1/f, f] with f the largest factor away from 1 in the data, at least
+//    1.2, so that ratios within a few percent of 1 stay near white.
+// Values outside the range get the colour of the nearest end; on kLog and
+// kRatio, values <= 0 get the low end.
+
+enum class HeatScale { kLinear, kLog, kRatio };
+
+struct HeatMap {
+  std::string title = {};
+  std::string x_label = {};  // with units, e.g. "noise scale (x)"
+  std::string y_label = {};
+  std::string value_label = {};  // the colour bar's label, e.g. "RMSE (mm)"
+  std::vector<std::string> x_labels = {};  // one per column, left to right
+  std::vector<std::string> y_labels = {};  // one per row, bottom to top
+  // Row-major, y_labels.size() rows of x_labels.size() columns:
+  // values[row * x_labels.size() + column]. Non-finite: no data.
+  std::vector<double> values = {};
+  HeatScale scale = HeatScale::kLinear;
+  // Colour range; unset: the finite data's range (kLog: positive data; kRatio:
+  // see above). Must be finite with lo < hi, and lo > 0 for kLog and kRatio.
+  std::optional<std::pair<double, double>> range = {};
+  int significant_digits = 3;  // of the values printed in cells, 1..6
+  bool show_values = true;
+};
+
+struct HeatMapLayout {
+  cv::Rect panel_rect;       // the whole panel cell, in figure pixels
+  cv::Rect grid_rect;        // all cells
+  cv::Rect colour_bar_rect;  // the gradient, low value at the bottom row
+  cv::Rect no_data_rect;     // the "no data" swatch; empty if not needed
+  int columns = 0;
+  int rows = 0;
+  HeatScale scale = HeatScale::kLinear;
+  double lo = 0.0;  // colour range in data units
+  double hi = 1.0;
+  std::vector<double> colour_bar_ticks;
+
+  // The cell of (column, row), row 0 at the bottom; cells tile grid_rect.
+  cv::Rect CellRect(int column, int row) const;
+  // Pixel row (figure coordinates, not rounded) of the colour bar where the
+  // colour of value is drawn; values outside [lo, hi] map past the ends.
+  double ColourBarY(double value) const;
+};
+
+struct HeatMapFigureLayout {
+  cv::Size size;
+  cv::Rect title_rect;              // empty when there is no title
+  std::vector<HeatMapLayout> maps;  // same order as the input maps
+};
+
+// The colour a cell of value gets on a scale over [lo, hi] (lo < hi; lo > 0
+// for kLog and kRatio); non-finite value: kNoDataColour.
+Colour HeatMapColour(HeatScale scale, double lo, double hi, double value);
+inline constexpr Colour kNoDataColour{222, 222, 222};
+
+// Maps fill a grid like panels in LayoutFigure, one panel_width x
+// panel_height cell each. Throws std::invalid_argument for no maps, columns
+// < 1, a map without columns or rows, values of the wrong size, an invalid
+// range or significant_digits, or panels too small for their labels.
+HeatMapFigureLayout LayoutHeatMaps(const std::vector<HeatMap>& maps,
+                                   int columns, const std::string& title,
+                                   const FigureOptions& options = {});
+
+// Draws the maps laid out by LayoutHeatMaps; returns a CV_8UC3 BGR image.
+cv::Mat RenderHeatMaps(const std::vector<HeatMap>& maps, int columns,
+                       const std::string& title,
+                       const FigureOptions& options = {});
 
 // PNG bytes of image (any type cv::imencode accepts for PNG). Throws
 // std::runtime_error on failure, e.g. for an empty image.

@@ -3,7 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <atomic>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +17,7 @@
 #include <tbb/parallel_for.h>
 
 #include "io/atomic_file.h"
+#include "report/sweep_plots.h"
 #include "sweep/results.h"
 
 namespace jcsweep::sweep {
@@ -216,7 +217,55 @@ void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& di
                           bool draw_plots) {
   const ResultsFile results = ReadResultsCsv(dir / "results.csv");
   io::WriteFileAtomically(dir / "summary.csv", SummaryCsv(spec, results));
-  (void)draw_plots;
+  if (!draw_plots || spec.axes.empty()) return;
+
+  // Each axis's values in grid order (first appearance in the enumeration).
+  std::vector<report::SweepAxis> axes;
+  std::vector<std::map<std::string, int>> position(spec.axes.size());
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    report::SweepAxis axis;
+    axis.name = spec.axes[a];
+    for (const SweepCase& c : spec.cases) {
+      const std::string& text = c.axis_values.at(axis.name);
+      if (position[a].emplace(text, static_cast<int>(axis.labels.size())).second) {
+        axis.labels.push_back(text);
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        axis.values.push_back(end != text.c_str() && *end == '\0' ? v : NAN);
+      }
+    }
+    axes.push_back(std::move(axis));
+  }
+  const std::vector<std::size_t> points = GridIndices(spec, results);
+  const auto column = [&](std::string_view name) {
+    return static_cast<std::size_t>(
+        std::find(results.header.begin(), results.header.end(), name) - results.header.begin());
+  };
+  const std::size_t status = column("status"), sfo = column("sfo_rmse_mm"),
+                    unfiltered = column("sfo_unfiltered_rmse_mm"), som = column("som_rmse_mm");
+  auto number = [](const std::string& cell) { return cell.empty() ? NAN : std::stod(cell); };
+  std::vector<report::SweepObservation> observations;
+  for (std::size_t r = 0; r < results.rows.size(); ++r) {
+    const auto& row = results.rows[r];
+    report::SweepObservation o;
+    const SweepCase& c = spec.cases[points[r]];
+    for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+      o.value_index.push_back(position[a].at(c.axis_values.at(spec.axes[a])));
+    }
+    o.ok = row[status] == "ok";
+    if (o.ok) {
+      o.sfo_rmse_mm = number(row[sfo]);
+      o.sfo_unfiltered_rmse_mm = number(row[unfiltered]);
+      o.som_rmse_mm = number(row[som]);
+    }
+    observations.push_back(std::move(o));
+  }
+  const std::filesystem::path plots = dir / "plots";
+  io::EnsureDirectory(plots);
+  for (const report::SweepFigure& figure :
+       report::RenderSweepFigures(axes, observations, spec.name)) {
+    io::WriteFileAtomically(plots / figure.file_name, report::EncodePng(figure.image));
+  }
 }
 
 RunReport RunSweep(const SweepSpec& spec, const RunnerOptions& options) {

@@ -7,3 +7,10 @@ add_test(NAME sweep_kill_resume
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume_test.sh $<TARGET_FILE:jcsweep>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/resume.toml ${CMAKE_CURRENT_BINARY_DIR}/kill_resume)
 set_tests_properties(sweep_kill_resume PROPERTIES LABELS "cli;sweep" TIMEOUT 300)
+
+# The shipped sweeps: smoke runs; table1.toml == `jcsweep table1` and passes
+# sweeps/gates/table1.toml.
+add_test(NAME sweep_shipped
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shipped_sweeps_test.sh $<TARGET_FILE:jcsweep>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/shipped)
+set_tests_properties(sweep_shipped PROPERTIES LABELS "cli;sweep;accuracy" TIMEOUT 300)

@@ -1,0 +1,346 @@
+#include "report/sweep_plots.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "report/plot.h"
+#include "score/stats.h"
+
+namespace jcsweep::report {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// A numeric axis spanning at least this factor is drawn on a log scale; so
+// are RMSE colour ranges.
+constexpr double kLogSpanFactor = 20.0;
+
+constexpr int kMethods = 3;
+enum Method { kSfo = 0, kSom = 1, kSfoUnfiltered = 2 };
+constexpr std::array<const char*, kMethods> kMethodNames = {"SFO", "SOM",
+                                                            "SFO unfiltered"};
+
+double Rmse(const SweepObservation& observation, int method) {
+  switch (method) {
+    case kSfo:
+      return observation.sfo_rmse_mm;
+    case kSom:
+      return observation.som_rmse_mm;
+    default:
+      return observation.sfo_unfiltered_rmse_mm;
+  }
+}
+
+struct Summary {
+  double mean = kNaN;
+  double half_width = kNaN;  // of the 95 % CI; NaN for fewer than 2 values
+  std::size_t n = 0;
+};
+
+// Finite values only.
+class Pool {
+ public:
+  void Add(double v) {
+    if (std::isfinite(v)) values_.push_back(v);
+  }
+
+  Summary Summarise() const {
+    Summary summary;
+    summary.n = values_.size();
+    if (values_.empty()) return summary;
+    double sum = 0.0;
+    for (double v : values_) sum += v;
+    summary.mean = sum / static_cast<double>(values_.size());
+    if (values_.size() >= 2) {
+      double squares = 0.0;
+      for (double v : values_)
+        squares += (v - summary.mean) * (v - summary.mean);
+      const double sd =
+          std::sqrt(squares / static_cast<double>(values_.size() - 1));
+      summary.half_width = score::ConfidenceHalfWidth95(sd, values_.size());
+    }
+    return summary;
+  }
+
+ private:
+  std::vector<double> values_;
+};
+
+void Validate(const std::vector<SweepAxis>& axes,
+              const std::vector<SweepObservation>& observations) {
+  for (const SweepAxis& axis : axes) {
+    if (axis.values.empty() || axis.labels.size() != axis.values.size()) {
+      throw std::invalid_argument(
+          "RenderSweepFigures: axis '" + axis.name +
+          "' needs as many labels as values, and at least one");
+    }
+  }
+  for (std::size_t k = 0; k < observations.size(); ++k) {
+    const std::vector<int>& index = observations[k].value_index;
+    bool valid = index.size() == axes.size();
+    for (std::size_t a = 0; a < index.size() && valid; ++a) {
+      valid = index[a] >= 0 &&
+              static_cast<std::size_t>(index[a]) < axes[a].values.size();
+    }
+    if (!valid) {
+      throw std::invalid_argument(
+          "RenderSweepFigures: observation " + std::to_string(k) +
+          " does not have one valid value index per axis");
+    }
+  }
+}
+
+// The name without its unit suffix, underscores as spaces, and the unit.
+std::pair<std::string, std::string> SplitUnit(const std::string& name) {
+  struct Suffix {
+    const char* suffix;
+    const char* unit;
+    bool keep_word;  // "noise_scale": "scale" stays in the title
+  };
+  // Longest first, so "_ms" is not read as "_s".
+  static constexpr std::array<Suffix, 15> kSuffixes = {{
+      {"_deg_s", "deg/s", false},
+      {"_rad_s", "rad/s", false},
+      {"_factor", "x", true},
+      {"_scale", "x", true},
+      {"_m_s2", "m/s^2", false},
+      {"_khz", "kHz", false},
+      {"_deg", "deg", false},
+      {"_rad", "rad", false},
+      {"_pct", "%", false},
+      {"_hz", "Hz", false},
+      {"_mm", "mm", false},
+      {"_cm", "cm", false},
+      {"_ms", "ms", false},
+      {"_m", "m", false},
+      {"_s", "s", false},
+  }};
+  std::string words = name;
+  std::string unit;
+  for (const Suffix& s : kSuffixes) {
+    const std::string suffix = s.suffix;
+    if (name.size() > suffix.size() &&
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      unit = s.unit;
+      if (!s.keep_word) words = name.substr(0, name.size() - suffix.size());
+      break;
+    }
+  }
+  std::replace(words.begin(), words.end(), '_', ' ');
+  return {words, unit};
+}
+
+std::string FileSafe(const std::string& name) {
+  std::string safe = name;
+  for (char& c : safe) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                    (c >= '0' && c <= '9') || c == '-' || c == '_';
+    if (!ok) c = '_';
+  }
+  return safe.empty() ? "axis" : safe;
+}
+
+bool IsCategorical(const SweepAxis& axis) {
+  return std::any_of(axis.values.begin(), axis.values.end(),
+                     [](double v) { return !std::isfinite(v); });
+}
+
+bool WantsLogX(const SweepAxis& axis) {
+  if (IsCategorical(axis)) return false;
+  const auto [lo, hi] =
+      std::minmax_element(axis.values.begin(), axis.values.end());
+  return *lo > 0.0 && *hi / *lo >= kLogSpanFactor;
+}
+
+std::string Prefix(const std::string& sweep_name) {
+  return sweep_name.empty() ? "" : sweep_name + ": ";
+}
+
+// --- RMSE against one axis --------------------------------------------------
+
+SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
+                       const std::vector<SweepObservation>& observations,
+                       std::size_t a, const std::string& sweep_name) {
+  const SweepAxis& axis = axes[a];
+  const std::size_t n = axis.values.size();
+  std::vector<std::array<Pool, kMethods>> pools(n);
+  for (const SweepObservation& observation : observations) {
+    if (!observation.ok) continue;
+    auto& pool = pools[static_cast<std::size_t>(observation.value_index[a])];
+    for (int m = 0; m < kMethods; ++m) pool[m].Add(Rmse(observation, m));
+  }
+
+  const bool categorical = IsCategorical(axis);
+  // Categorical axes: offset of method m from its category, and CI box size.
+  constexpr double kDodge = 0.22;
+  constexpr double kBoxHalfWidth = 0.09;
+  Panel panel{.title = "Mean over replicates and other axes; shaded: 95% CI",
+              .x_label = AxisTitle(axis.name),
+              .y_label = "RMSE (mm)"};
+  panel.log_x = WantsLogX(axis);
+  if (categorical) panel.x_categories = axis.labels;
+  struct Style {
+    Colour colour;
+    LineStyle line;
+    Marker marker;
+    double band_opacity;
+  };
+  constexpr std::array<Style, kMethods> kStyles = {{
+      {kBlack, LineStyle::kSolid, Marker::kCircle, 0.14},
+      {kBlue, LineStyle::kSolid, Marker::kSquare, 0.16},
+      {kGrey, LineStyle::kDashed, Marker::kTriangle, 0.11},
+  }};
+  double y_max = 0.0;
+  for (int m = 0; m < kMethods; ++m) {
+    const Style& style = kStyles[m];
+    Series series{.label = kMethodNames[m],
+                  .colour = style.colour,
+                  .style = style.line,
+                  .thickness = 2,
+                  .marker = style.marker,
+                  .marker_size = 9};
+    Band band{.colour = style.colour, .opacity = style.band_opacity};
+    for (std::size_t i = 0; i < n; ++i) {
+      const Summary summary = pools[i][m].Summarise();
+      const double lower = summary.mean - summary.half_width;
+      const double upper = summary.mean + summary.half_width;
+      if (categorical) {
+        // Categories have no order to draw lines along: a marker per
+        // category, methods side by side, each with a CI box; NaNs keep
+        // them apart.
+        const double x = static_cast<double>(i) + kDodge * (m - 1);
+        series.x.insert(series.x.end(), {x, kNaN});
+        series.y.insert(series.y.end(), {summary.mean, kNaN});
+        band.x.insert(band.x.end(),
+                      {x - kBoxHalfWidth, x + kBoxHalfWidth, kNaN});
+        band.lower.insert(band.lower.end(), {lower, lower, kNaN});
+        band.upper.insert(band.upper.end(), {upper, upper, kNaN});
+      } else {
+        series.x.push_back(axis.values[i]);
+        series.y.push_back(summary.mean);
+        band.x.push_back(axis.values[i]);
+        band.lower.push_back(lower);
+        band.upper.push_back(upper);
+      }
+      for (double v : {summary.mean, summary.mean + summary.half_width}) {
+        if (std::isfinite(v)) y_max = std::max(y_max, v);
+      }
+    }
+    panel.bands.push_back(std::move(band));
+    panel.series.push_back(std::move(series));
+  }
+  // RMSE is non-negative: start at 0 so that heights compare honestly.
+  if (y_max > 0.0) panel.y_range = {{0.0, 1.06 * y_max}};
+
+  const FigureOptions options{.panel_width = 760, .panel_height = 500};
+  const std::string title =
+      Prefix(sweep_name) + "RMSE against " + SplitUnit(axis.name).first;
+  SweepFigure figure;
+  figure.file_name = "rmse_vs_" + FileSafe(axis.name) + ".png";
+  figure.image = RenderFigure({panel}, 1, title, options);
+  figure.panels = LayoutFigure({panel}, 1, title, options).panels;
+  return figure;
+}
+
+// --- Heat maps over two axes ------------------------------------------------
+
+SweepFigure HeatFigure(const std::vector<SweepAxis>& axes,
+                       const std::vector<SweepObservation>& observations,
+                       std::size_t a, std::size_t b,
+                       const std::string& sweep_name) {
+  const SweepAxis& x_axis = axes[a];
+  const SweepAxis& y_axis = axes[b];
+  const std::size_t columns = x_axis.values.size();
+  const std::size_t rows = y_axis.values.size();
+  std::vector<std::array<Pool, kMethods>> pools(columns * rows);
+  for (const SweepObservation& observation : observations) {
+    if (!observation.ok) continue;
+    const auto column = static_cast<std::size_t>(observation.value_index[a]);
+    const auto row = static_cast<std::size_t>(observation.value_index[b]);
+    auto& pool = pools[row * columns + column];
+    for (int m = 0; m < kMethods; ++m) pool[m].Add(Rmse(observation, m));
+  }
+
+  HeatMap base{.x_label = AxisTitle(x_axis.name),
+               .y_label = AxisTitle(y_axis.name),
+               .value_label = "mean RMSE (mm)",
+               .x_labels = x_axis.labels,
+               .y_labels = y_axis.labels};
+  std::vector<HeatMap> maps(kMethods + 1, base);
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  for (int m = 0; m < kMethods; ++m) {
+    maps[m].title = std::string(kMethodNames[m]) + " RMSE";
+    for (const auto& pool : pools) {
+      const double mean = pool[m].Summarise().mean;
+      maps[m].values.push_back(mean);
+      if (std::isfinite(mean)) {
+        lo = std::min(lo, mean);
+        hi = std::max(hi, mean);
+      }
+    }
+  }
+  // One colour range for the three RMSE maps, so a colour means the same
+  // RMSE in each; log when RMSE spans orders of magnitude.
+  if (lo < hi) {
+    const bool log = lo > 0.0 && hi / lo >= kLogSpanFactor;
+    for (int m = 0; m < kMethods; ++m) {
+      maps[m].scale = log ? HeatScale::kLog : HeatScale::kLinear;
+      maps[m].range = {{lo, hi}};
+    }
+  }
+  HeatMap& ratio = maps[kMethods];
+  ratio.title = "SFO / SOM (ratio of means)";
+  ratio.value_label = "SFO / SOM  (< 1: SFO better)";
+  ratio.scale = HeatScale::kRatio;
+  for (std::size_t i = 0; i < pools.size(); ++i) {
+    const double sfo = maps[kSfo].values[i];
+    const double som = maps[kSom].values[i];
+    const double r = sfo / som;
+    ratio.values.push_back(std::isfinite(r) && r > 0.0 ? r : kNaN);
+  }
+
+  const FigureOptions options{.panel_width = 600, .panel_height = 460};
+  const std::string title =
+      Prefix(sweep_name) + "mean RMSE over replicates and other axes";
+  SweepFigure figure;
+  figure.file_name =
+      "heatmap_" + FileSafe(x_axis.name) + "_" + FileSafe(y_axis.name) + ".png";
+  figure.image = RenderHeatMaps(maps, 2, title, options);
+  figure.heat_maps = LayoutHeatMaps(maps, 2, title, options).maps;
+  return figure;
+}
+
+}  // namespace
+
+std::string AxisTitle(const std::string& parameter_name) {
+  const auto [words, unit] = SplitUnit(parameter_name);
+  return unit.empty() ? words : words + " (" + unit + ")";
+}
+
+std::vector<SweepFigure> RenderSweepFigures(
+    const std::vector<SweepAxis>& axes,
+    const std::vector<SweepObservation>& observations,
+    const std::string& sweep_name) {
+  Validate(axes, observations);
+  std::vector<SweepFigure> figures;
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    figures.push_back(LineFigure(axes, observations, a, sweep_name));
+  }
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    for (std::size_t b = a + 1; b < axes.size(); ++b) {
+      figures.push_back(HeatFigure(axes, observations, a, b, sweep_name));
+    }
+  }
+  return figures;
+}
+
+}  // namespace jcsweep::report

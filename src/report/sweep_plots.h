@@ -1,0 +1,90 @@
+// Figures of a parameter sweep: RMSE against each swept parameter, and heat
+// maps of RMSE over each pair of swept parameters, for SFO, SOM and
+// unfiltered SFO.
+//
+// Every figure pools observations: a point of "RMSE against noise scale" at
+// noise scale 3 is the mean over all ok observations with noise scale 3, i.e.
+// over replicates and over every value of the other swept parameters, and
+// its band is that mean's 95 % confidence interval
+// (score::ConfidenceHalfWidth95, Student t with n - 1 dof). The figures say
+// so in their titles. Observations that are not ok, and non-finite RMSEs,
+// are left out; a grid value or cell left with nothing is "no data".
+//
+// Example:
+//   std::vector<SweepAxis> axes = {
+//       {.name = "noise_scale", .labels = {"0.1", "1", "10"},
+//        .values = {0.1, 1.0, 10.0}}};
+//   std::vector<SweepObservation> observations = ...;  // one per run
+//   for (const SweepFigure& figure :
+//        RenderSweepFigures(axes, observations, "noise")) {
+//     Write(out_dir / figure.file_name, EncodePng(figure.image));
+//   }
+#ifndef JCSWEEP_REPORT_SWEEP_PLOTS_H_
+#define JCSWEEP_REPORT_SWEEP_PLOTS_H_
+
+#include <limits>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "report/plot.h"
+
+namespace jcsweep::report {
+
+struct SweepAxis {
+  // A parameter name carrying its unit: "spring_amplitude_m", "noise_scale",
+  // "sample_rate_hz", "rotation_amplitude_deg", "case".
+  std::string name = {};
+  std::vector<std::string> labels = {};  // the values as text, in grid order
+  // Numeric values, same size as labels; NaN for non-numeric ones (case
+  // names). An axis with any non-finite value is plotted as categorical.
+  std::vector<double> values = {};
+};
+
+struct SweepObservation {
+  std::vector<int> value_index = {};  // per axis: index into its values
+  bool ok = true;                     // false: the run failed; left out
+  double sfo_rmse_mm = std::numeric_limits<double>::quiet_NaN();
+  double sfo_unfiltered_rmse_mm = std::numeric_limits<double>::quiet_NaN();
+  double som_rmse_mm = std::numeric_limits<double>::quiet_NaN();
+};
+
+struct SweepFigure {
+  std::string file_name;  // e.g. "rmse_vs_noise_scale.png"
+  cv::Mat image;          // CV_8UC3 BGR
+  // Where the content landed in image: the line plot's panel, or the heat
+  // maps (SFO, SOM, SFO unfiltered, SFO / SOM); the other one is empty.
+  std::vector<PanelLayout> panels;
+  std::vector<HeatMapLayout> heat_maps;
+};
+
+// Figures, in this order:
+//  - per axis a: "rmse_vs_<a>.png", mean RMSE (mm) against a's values, one
+//    line per method (SFO black, SOM blue, SFO unfiltered grey dashed) with
+//    markers at the grid values and a shaded 95 % CI. Numeric axes whose
+//    values are all positive and span a factor >= 20 get a log x axis;
+//    categorical axes put value i at x = i, labelled.
+//  - per pair a < b: "heatmap_<a>_<b>.png", 2 x 2 heat maps with a across
+//    and b up: mean SFO, SOM and unfiltered SFO RMSE on one shared colour
+//    range (log if it spans a factor >= 20, else linear), and the ratio
+//    mean SFO / mean SOM on a diverging log scale centred on 1.
+// No axes: no figures. Characters of axis names other than letters, digits,
+// '-' and '_' become '_' in file names. Throws std::invalid_argument if an
+// axis has no values or labels and values of different sizes, or an
+// observation's value_index does not have one valid index per axis.
+std::vector<SweepFigure> RenderSweepFigures(
+    const std::vector<SweepAxis>& axes,
+    const std::vector<SweepObservation>& observations,
+    const std::string& sweep_name);
+
+// Axis title with the unit taken from the name's suffix:
+// "spring_amplitude_m" -> "spring amplitude (m)", "noise_scale" -> "noise
+// scale (x)", "sample_rate_hz" -> "sample rate (Hz)",
+// "rotation_amplitude_deg" -> "rotation amplitude (deg)", "case" -> "case".
+// Known suffixes: _m, _mm, _cm, _s, _ms, _hz, _khz, _deg, _rad, _deg_s,
+// _rad_s, _m_s2, _pct, _scale, _factor; otherwise underscores become spaces.
+std::string AxisTitle(const std::string& parameter_name);
+
+}  // namespace jcsweep::report
+
+#endif  // JCSWEEP_REPORT_SWEEP_PLOTS_H_

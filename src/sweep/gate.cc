@@ -1,0 +1,530 @@
+#include "sweep/gate.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <utility>
+
+#include <toml++/toml.h>
+
+#include "io/csv.h"
+
+namespace jcsweep::sweep {
+namespace {
+
+const std::vector<std::string> kMethods = {"sfo", "sfo_unfiltered", "som"};
+const std::vector<std::string> kMetrics = {"rmse_mm", "r_x", "r_y", "rmse_ratio_to_som"};
+const std::vector<std::string> kStatistics = {"mean", "max", "min"};
+const std::vector<std::string> kGateKeys = {"name",  "method", "metric", "statistic",
+                                            "max",   "min",    "where",  "allow_missing"};
+// summary.csv's columns after the axes.
+const std::vector<std::string> kStatColumns = {"method", "metric", "n",   "n_failed",
+                                               "mean",   "std",    "min", "max",
+                                               "ci95_low", "ci95_high"};
+
+std::string Num(double v) { return io::FormatExact(v); }
+
+std::string Join(const std::vector<std::string>& items, std::string_view separator) {
+  std::string out;
+  for (const std::string& s : items) out += (out.empty() ? "" : std::string(separator)) + s;
+  return out;
+}
+
+std::size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// "; did you mean 'x'?" for the closest of `known`, or "".
+std::string Suggest(std::string_view key, const std::vector<std::string>& known) {
+  std::string best;
+  std::size_t best_distance = std::max<std::size_t>(2, key.size() / 3) + 1;
+  for (const std::string& k : known) {
+    const std::size_t d = EditDistance(key, k);
+    if (d < best_distance) best_distance = d, best = k;
+  }
+  for (const std::string& k : known) {  // a prefix ("rmse" for "rmse_mm")
+    if (best.empty() && !key.empty() && k.starts_with(key)) best = k;
+  }
+  return best.empty() ? "" : "; did you mean '" + best + "'?";
+}
+
+// The whole text as a number, or nullopt.
+std::optional<double> ParseNumber(std::string_view text) {
+  double value = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc() || ptr != end) return std::nullopt;
+  return value;
+}
+
+std::string TypeName(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a float";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::table: return "a table";
+    default: return "a date/time";
+  }
+}
+
+std::optional<double> NumberOf(const toml::node& node) {
+  if (auto d = node.value_exact<double>()) return *d;
+  if (auto i = node.value_exact<std::int64_t>()) return static_cast<double>(*i);
+  return std::nullopt;
+}
+
+using Entries = std::vector<std::pair<const toml::key*, const toml::node*>>;
+
+// A table's entries in file order (toml::table iterates sorted by key).
+Entries Ordered(const toml::table& table) {
+  Entries entries;
+  for (const auto& [k, v] : table) entries.emplace_back(&k, &v);
+  std::sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) {
+    const auto& a = x.first->source().begin;
+    const auto& b = y.first->source().begin;
+    return std::pair(a.line, a.column) < std::pair(b.line, b.column);
+  });
+  return entries;
+}
+
+class Parser {
+ public:
+  explicit Parser(std::string file) : file_(std::move(file)) {}
+
+  std::string At(const toml::source_position& where) const {
+    return file_ + ":" + std::to_string(where.line) + ":" + std::to_string(where.column);
+  }
+
+  [[noreturn]] void Fail(const toml::source_position& where, std::string_view key,
+                         std::string_view problem) const {
+    throw GateError(At(where) + ": key '" + std::string(key) + "': " + std::string(problem));
+  }
+
+  std::vector<Gate> Parse(std::string_view text) const {
+    toml::table root;
+    try {
+      root = toml::parse(text, file_);
+    } catch (const toml::parse_error& e) {
+      throw GateError(At(e.source().begin) + ": " + std::string(e.description()));
+    }
+    const toml::array* array = nullptr;
+    toml::source_position array_at{1, 1};
+    for (const auto& [key, node] : Ordered(root)) {
+      if (key->str() != "gate") {
+        Fail(key->source().begin, key->str(), "unknown key" + Suggest(key->str(), {"gate"}));
+      }
+      array = node->as_array();
+      array_at = node->source().begin;
+      if (!array) Fail(array_at, "gate", "expected [[gate]] tables, got " + TypeName(*node));
+    }
+    if (!array || array->empty()) {
+      Fail(array_at, "gate", "no [[gate]] entries; a thresholds file needs at least one");
+    }
+    std::vector<Gate> gates;
+    for (const toml::node& element : *array) {
+      const std::string dotted = "gate[" + std::to_string(gates.size() + 1) + "]";
+      const toml::table* table = element.as_table();
+      if (!table) {
+        Fail(element.source().begin, dotted, "expected a table, got " + TypeName(element));
+      }
+      gates.push_back(ReadGate(*table, dotted, static_cast<int>(gates.size()) + 1));
+    }
+    return gates;
+  }
+
+ private:
+  std::string String(const toml::node& node, const std::string& dotted) const {
+    auto s = node.value_exact<std::string>();
+    if (!s) Fail(node.source().begin, dotted, "expected a string, got " + TypeName(node));
+    return *s;
+  }
+
+  std::string Choice(const toml::node& node, const std::string& dotted, const char* what,
+                     const std::vector<std::string>& valid) const {
+    std::string s = String(node, dotted);
+    if (std::find(valid.begin(), valid.end(), s) == valid.end()) {
+      Fail(node.source().begin, dotted,
+           "unknown " + std::string(what) + " '" + s + "'; expected one of " + Join(valid, ", ") +
+               Suggest(s, valid));
+    }
+    return s;
+  }
+
+  double Bound(const toml::node& node, const std::string& dotted) const {
+    const std::optional<double> v = NumberOf(node);
+    if (!v) Fail(node.source().begin, dotted, "expected a number, got " + TypeName(node));
+    if (!std::isfinite(*v)) {
+      Fail(node.source().begin, dotted, "must be finite (got " + Num(*v) + ")");
+    }
+    return *v;
+  }
+
+  Gate ReadGate(const toml::table& table, const std::string& dotted, int index) const {
+    Gate gate;
+    gate.index = index;
+    const toml::source_position at = table.source().begin;
+    std::map<std::string, toml::source_position> seen;
+    for (const auto& [key, node] : Ordered(table)) {
+      const std::string k(key->str());
+      const std::string d = dotted + "." + k;
+      const toml::source_position v = node->source().begin;
+      seen[k] = v;
+      if (k == "name") {
+        gate.name = String(*node, d);
+      } else if (k == "method") {
+        gate.method = Choice(*node, d, "method", kMethods);
+      } else if (k == "metric") {
+        gate.metric = Choice(*node, d, "metric", kMetrics);
+      } else if (k == "statistic") {
+        const std::string s = Choice(*node, d, "statistic", kStatistics);
+        gate.statistic = s == "max" ? Statistic::kMax
+                         : s == "min" ? Statistic::kMin : Statistic::kMean;
+      } else if (k == "max" || k == "min") {
+        (k == "max" ? gate.max : gate.min) = Bound(*node, d);
+      } else if (k == "allow_missing") {
+        auto b = node->value_exact<bool>();
+        if (!b) Fail(v, d, "expected a boolean, got " + TypeName(*node));
+        gate.allow_missing = *b;
+      } else if (k == "where") {
+        const toml::table* where = node->as_table();
+        if (!where) Fail(v, d, "expected a table, e.g. { case = \"1\" }, got " + TypeName(*node));
+        for (const auto& [wkey, wnode] : Ordered(*where)) {
+          gate.where.push_back(ReadWhere(*wkey, *wnode, d + "." + std::string(wkey->str())));
+        }
+      } else {
+        Fail(key->source().begin, d, "unknown key" + Suggest(k, kGateKeys));
+      }
+    }
+    if (gate.method.empty()) {
+      Fail(at, dotted + ".method", "is required (" + Join(kMethods, " | ") + ")");
+    }
+    if (gate.metric.empty()) {
+      Fail(at, dotted + ".metric", "is required (" + Join(kMetrics, " | ") + ")");
+    }
+    if (gate.metric == "rmse_ratio_to_som" && gate.method != "sfo") {
+      Fail(seen["metric"], dotted + ".metric",
+           "rmse_ratio_to_som is defined for method 'sfo' only (got '" + gate.method + "')");
+    }
+    if (!gate.min && !gate.max) Fail(at, dotted, "needs a bound: max and/or min");
+    if (gate.min && gate.max && *gate.min > *gate.max) {
+      Fail(seen["min"], dotted + ".min",
+           "min = " + Num(*gate.min) + " is greater than max = " + Num(*gate.max));
+    }
+    return gate;
+  }
+
+  WhereCondition ReadWhere(const toml::key& key, const toml::node& node,
+                           const std::string& dotted) const {
+    WhereCondition w;
+    w.column = std::string(key.str());
+    w.key = dotted;
+    w.location = At(key.source().begin);
+    const toml::source_position at = node.source().begin;
+    if (auto s = node.value_exact<std::string>()) {
+      w.text = *s;
+    } else if (const std::optional<double> v = NumberOf(node)) {
+      if (!std::isfinite(*v)) Fail(at, dotted, "must be finite (got " + Num(*v) + ")");
+      w.kind = WhereCondition::Kind::kNumber;
+      w.lo = w.hi = *v;
+    } else if (const toml::array* range = node.as_array()) {
+      std::vector<double> ends;
+      for (const toml::node& e : *range) {
+        const std::optional<double> v = NumberOf(e);
+        if (!v || !std::isfinite(*v)) break;
+        ends.push_back(*v);
+      }
+      if (ends.size() != 2 || range->size() != 2) {
+        Fail(at, dotted, "a range must be [lo, hi], two finite numbers");
+      }
+      if (ends[0] > ends[1]) {
+        Fail(at, dotted, "range [" + Num(ends[0]) + ", " + Num(ends[1]) + "] has lo > hi");
+      }
+      w.kind = WhereCondition::Kind::kRange;
+      w.lo = ends[0];
+      w.hi = ends[1];
+    } else {
+      Fail(at, dotted, "expected a string, a number or a [lo, hi] range, got " + TypeName(node));
+    }
+    return w;
+  }
+
+  std::string file_;
+};
+
+// One CSV line as cells (RFC 4180 quoting, as io::CsvEscape writes it).
+std::optional<std::vector<std::string>> SplitCsvLine(std::string_view line) {
+  std::vector<std::string> cells(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c != '"') {
+        cells.back() += c;
+      } else if (i + 1 < line.size() && line[i + 1] == '"') {
+        cells.back() += '"', ++i;
+      } else {
+        quoted = false;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      cells.emplace_back();
+    } else {
+      cells.back() += c;
+    }
+  }
+  if (quoted) return std::nullopt;
+  return cells;
+}
+
+[[noreturn]] void CsvFail(const std::string& path, int line, const std::string& problem) {
+  throw GateError(path + ":" + std::to_string(line) + ": " + problem);
+}
+
+bool IsCaseId(std::string_view s) {
+  return s.size() == 16 && std::all_of(s.begin(), s.end(), [](char c) {
+           return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+         });
+}
+
+// "case=4 noise_scale=0.1", or the case_id when the sweep has no axes.
+std::string PointText(const std::vector<std::string>& parameters, const SummaryRow& row) {
+  std::string out;
+  for (std::size_t i = 0; i < parameters.size(); ++i) {
+    out += (i ? " " : "") + parameters[i] + "=" + row.parameters[i];
+  }
+  return out.empty() ? row.case_id : out;
+}
+
+}  // namespace
+
+std::string_view StatisticName(Statistic statistic) {
+  return kStatistics[static_cast<int>(statistic)];
+}
+
+bool WhereCondition::Matches(std::string_view cell) const {
+  if (kind == Kind::kText) return cell == text;
+  const std::optional<double> v = ParseNumber(cell);
+  return v && *v >= lo && *v <= hi;
+}
+
+std::string Gate::Label() const {
+  return name.empty() ? "gate[" + std::to_string(index) + "]: " + method + " " + metric : name;
+}
+
+std::string Gate::BoundText() const {
+  if (min && max) return "in [" + Num(*min) + ", " + Num(*max) + "]";
+  return max ? "<= " + Num(*max) : ">= " + Num(*min);
+}
+
+std::vector<Gate> LoadGates(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw GateError(path.string() + ":1:1: cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseGates(text.str(), path.string());
+}
+
+std::vector<Gate> ParseGates(std::string_view text, std::string_view name) {
+  return Parser(std::string(name)).Parse(text);
+}
+
+const std::string& SummaryRow::Cell(Statistic statistic) const {
+  switch (statistic) {
+    case Statistic::kMax: return max;
+    case Statistic::kMin: return min;
+    case Statistic::kMean: break;
+  }
+  return mean;
+}
+
+SummaryTable ReadSummaryCsv(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw GateError(path.string() + ": cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseSummaryCsv(text.str(), path.string());
+}
+
+SummaryTable ParseSummaryCsv(std::string_view text, std::string_view name) {
+  SummaryTable table;
+  table.path = std::string(name);
+  int line_number = 0;
+  auto fail = [&](const std::string& problem) { CsvFail(table.path, line_number, problem); };
+  std::size_t columns = 0;
+  // Two grid points with the same physics share a case_id, not their axis
+  // values: a row is identified by all of them.
+  std::map<std::vector<std::string>, int> first_line;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(start, end - start);
+    start = end + 1;
+    ++line_number;
+    if (line.ends_with('\r')) line.remove_suffix(1);
+    if (line.empty() && line_number > 1) continue;
+    std::optional<std::vector<std::string>> cells = SplitCsvLine(line);
+    if (!cells) fail("unterminated quoted cell");
+    if (columns == 0) {  // the header
+      const std::vector<std::string>& h = *cells;
+      const std::size_t fixed = kStatColumns.size();
+      if (h.size() < fixed + 1 || h[0] != "case_id" ||
+          !std::equal(kStatColumns.begin(), kStatColumns.end(), h.end() - fixed)) {
+        fail("expected the header case_id,<parameters...>," + Join(kStatColumns, ",") + ", got '" +
+             std::string(line) + "'");
+      }
+      table.parameters.assign(h.begin() + 1, h.end() - fixed);
+      for (std::size_t i = 0; i < table.parameters.size(); ++i) {
+        const std::string& p = table.parameters[i];
+        if (p.empty() || std::count(h.begin(), h.end(), p) > 1) {
+          fail("parameter column " + std::to_string(i + 2) + " '" + p +
+               "' is empty or not unique");
+        }
+      }
+      columns = h.size();
+      continue;
+    }
+    if (cells->size() != columns) {
+      fail("expected " + std::to_string(columns) + " cells, got " + std::to_string(cells->size()));
+    }
+    const std::vector<std::string>& c = *cells;
+    const std::size_t p = table.parameters.size();
+    SummaryRow row;
+    row.line = line_number;
+    row.case_id = c[0];
+    if (!IsCaseId(row.case_id)) fail("case_id '" + row.case_id + "' is not 16 hex digits");
+    row.parameters.assign(c.begin() + 1, c.begin() + 1 + p);
+    row.method = c[p + 1];
+    row.metric = c[p + 2];
+    if (row.method.empty() || row.metric.empty()) fail("empty method or metric");
+    long long* counts[] = {&row.n, &row.n_failed};
+    for (int i = 0; i < 2; ++i) {
+      const std::string& cell = c[p + 3 + i];
+      const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), *counts[i]);
+      if (cell.empty() || ec != std::errc() || ptr != cell.data() + cell.size() || *counts[i] < 0) {
+        fail("column '" + kStatColumns[2 + i] + "': '" + cell + "' is not a count");
+      }
+    }
+    std::string* stats[] = {&row.mean, &row.sd, &row.min, &row.max, &row.ci95_low, &row.ci95_high};
+    for (int i = 0; i < 6; ++i) {
+      *stats[i] = c[p + 5 + i];
+      if (!stats[i]->empty() && !ParseNumber(*stats[i])) {
+        fail("column '" + kStatColumns[4 + i] + "': '" + *stats[i] + "' is not a number");
+      }
+    }
+    const auto [it, inserted] = first_line.emplace(
+        std::vector<std::string>(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(p + 3)),
+        line_number);
+    if (!inserted) {
+      fail("duplicate row for " + PointText(table.parameters, row) + ", " + row.method + " " +
+           row.metric + " (first at line " + std::to_string(it->second) + ")");
+    }
+    table.rows.push_back(std::move(row));
+  }
+  if (columns == 0) {
+    line_number = 1;
+    fail("empty file; expected a header");
+  }
+  return table;
+}
+
+GateReport EvaluateGates(const std::vector<Gate>& gates, const SummaryTable& summary) {
+  std::vector<std::string> columns = {"case_id"};
+  columns.insert(columns.end(), summary.parameters.begin(), summary.parameters.end());
+  GateReport report;
+  for (const Gate& gate : gates) {
+    // Column index of each condition: 0 is case_id, i + 1 parameter i.
+    std::vector<std::size_t> where_columns;
+    for (const WhereCondition& w : gate.where) {
+      const auto it = std::find(columns.begin(), columns.end(), w.column);
+      if (it == columns.end()) {
+        throw GateError(w.location + ": key '" + w.key + "': " + summary.path +
+                        " has no column '" + w.column + "' (it has " + Join(columns, ", ") + ")" +
+                        Suggest(w.column, columns));
+      }
+      where_columns.push_back(static_cast<std::size_t>(it - columns.begin()));
+    }
+    GateResult base;
+    base.gate = gate.Label();
+    base.statistic = std::string(StatisticName(gate.statistic)) + " " + gate.method + " " +
+                     gate.metric;
+    base.bound = gate.BoundText();
+    bool matched = false;
+    for (const SummaryRow& row : summary.rows) {
+      if (row.method != gate.method || row.metric != gate.metric) continue;
+      bool match = true;
+      for (std::size_t i = 0; i < gate.where.size() && match; ++i) {
+        const std::size_t c = where_columns[i];
+        match = gate.where[i].Matches(c == 0 ? row.case_id : row.parameters[c - 1]);
+      }
+      if (!match) continue;
+      matched = true;
+      GateResult r = base;
+      r.point = PointText(summary.parameters, row);
+      r.replicates = std::to_string(row.n) +
+                     (row.n_failed ? " (" + std::to_string(row.n_failed) + " failed)" : "");
+      r.value = row.Cell(gate.statistic);
+      if (r.value.empty()) {
+        r.value = "missing";
+        r.passed = gate.allow_missing;
+        r.note = gate.allow_missing ? "no value, allowed" : "no value (n = " +
+                                                                std::to_string(row.n) + ")";
+      } else {
+        const double v = *ParseNumber(r.value);
+        r.passed = (!gate.max || v <= *gate.max) && (!gate.min || v >= *gate.min);
+      }
+      report.rows.push_back(std::move(r));
+    }
+    if (!matched) {
+      GateResult r = base;
+      r.point = r.value = r.replicates = "-";
+      r.note = "no matching grid point";
+      report.rows.push_back(std::move(r));
+    }
+  }
+  for (const GateResult& r : report.rows) (r.passed ? report.passed : report.failed) += 1;
+  return report;
+}
+
+std::string GateReport::Table() const {
+  std::vector<std::vector<std::string>> lines = {
+      {"gate", "grid point", "statistic", "value", "bound", "n", "result"}};
+  for (const GateResult& r : rows) {
+    lines.push_back({r.gate, r.point, r.statistic, r.value, r.bound, r.replicates,
+                     std::string(r.passed ? "PASS" : "FAIL") +
+                         (r.note.empty() ? "" : ": " + r.note)});
+  }
+  std::vector<std::size_t> width(lines[0].size(), 0);
+  for (const auto& line : lines) {
+    for (std::size_t i = 0; i < line.size(); ++i) width[i] = std::max(width[i], line[i].size());
+  }
+  std::string out;
+  for (const auto& line : lines) {
+    std::string text;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      text += line[i];
+      if (i + 1 < line.size()) text += std::string(width[i] - line[i].size() + 2, ' ');
+    }
+    out += text + "\n";
+  }
+  return out + std::to_string(passed) + " passed, " + std::to_string(failed) + " failed\n";
+}
+
+}  // namespace jcsweep::sweep

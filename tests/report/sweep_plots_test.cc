@@ -1,0 +1,419 @@
+#include "report/sweep_plots.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "report/plot.h"
+#include "score/stats.h"
+
+namespace jcsweep::report {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+SweepAxis NumericAxis(const std::string& name, std::vector<double> values) {
+  SweepAxis axis{.name = name, .values = std::move(values)};
+  for (double v : axis.values) {
+    std::ostringstream label;
+    label << v;  // shortest form, as a sweep spec writes it: "0.1", "10"
+    axis.labels.push_back(label.str());
+  }
+  return axis;
+}
+
+// One ok observation per grid point of axes, with RMSEs from rmse(index).
+std::vector<SweepObservation> FullGrid(const std::vector<SweepAxis>& axes) {
+  std::vector<SweepObservation> observations;
+  std::vector<int> index(axes.size(), 0);
+  while (true) {
+    observations.push_back({.value_index = index,
+                            .sfo_rmse_mm = 1.0,
+                            .sfo_unfiltered_rmse_mm = 2.0,
+                            .som_rmse_mm = 3.0});
+    std::size_t a = 0;
+    for (; a < axes.size(); ++a) {
+      if (++index[a] < static_cast<int>(axes[a].values.size())) break;
+      index[a] = 0;
+    }
+    if (a == axes.size()) break;
+  }
+  return observations;
+}
+
+std::vector<std::string> Names(const std::vector<SweepFigure>& figures) {
+  std::vector<std::string> names;
+  for (const SweepFigure& figure : figures) {
+    names.push_back(figure.file_name);
+    EXPECT_FALSE(figure.image.empty()) << figure.file_name;
+    EXPECT_EQ(figure.image.type(), CV_8UC3) << figure.file_name;
+  }
+  return names;
+}
+
+TEST(SweepPlotsTest, OneLinePlotPerAxisAndOneHeatMapFigurePerPair) {
+  const SweepAxis amplitude =
+      NumericAxis("spring_amplitude_m", {0.0, 0.01, 0.02});
+  const SweepAxis noise = NumericAxis("noise_scale", {0.1, 1.0, 10.0});
+  const SweepAxis rate = NumericAxis("sample_rate_hz", {50.0, 100.0});
+
+  EXPECT_TRUE(RenderSweepFigures({}, {}, "empty").empty());
+
+  const auto one =
+      RenderSweepFigures({amplitude}, FullGrid({amplitude}), "one");
+  EXPECT_EQ(Names(one),
+            (std::vector<std::string>{"rmse_vs_spring_amplitude_m.png"}));
+  EXPECT_EQ(one[0].panels.size(), 1u);
+  EXPECT_TRUE(one[0].heat_maps.empty());
+
+  const auto two = RenderSweepFigures({amplitude, noise},
+                                      FullGrid({amplitude, noise}), "two");
+  EXPECT_EQ(Names(two),
+            (std::vector<std::string>{
+                "rmse_vs_spring_amplitude_m.png", "rmse_vs_noise_scale.png",
+                "heatmap_spring_amplitude_m_noise_scale.png"}));
+  EXPECT_EQ(two[2].heat_maps.size(), 4u);
+  EXPECT_TRUE(two[2].panels.empty());
+
+  const std::vector<SweepAxis> axes = {amplitude, noise, rate};
+  const auto three = RenderSweepFigures(axes, FullGrid(axes), "three");
+  EXPECT_EQ(Names(three),
+            (std::vector<std::string>{
+                "rmse_vs_spring_amplitude_m.png", "rmse_vs_noise_scale.png",
+                "rmse_vs_sample_rate_hz.png",
+                "heatmap_spring_amplitude_m_noise_scale.png",
+                "heatmap_spring_amplitude_m_sample_rate_hz.png",
+                "heatmap_noise_scale_sample_rate_hz.png"}));
+}
+
+TEST(SweepPlotsTest, RejectsMalformedInput) {
+  const SweepAxis axis = NumericAxis("noise_scale", {0.1, 1.0});
+  SweepAxis mismatched = axis;
+  mismatched.labels.pop_back();
+  EXPECT_THROW(RenderSweepFigures({mismatched}, {}, "x"),
+               std::invalid_argument);
+  EXPECT_THROW(RenderSweepFigures({axis}, {{.value_index = {2}}}, "x"),
+               std::invalid_argument);
+  EXPECT_THROW(RenderSweepFigures({axis}, {{.value_index = {0, 0}}}, "x"),
+               std::invalid_argument);
+  EXPECT_THROW(RenderSweepFigures({axis}, {{.value_index = {-1}}}, "x"),
+               std::invalid_argument);
+}
+
+TEST(SweepPlotsTest, AxisTitleSpellsOutTheUnit) {
+  EXPECT_EQ(AxisTitle("spring_amplitude_m"), "spring amplitude (m)");
+  EXPECT_EQ(AxisTitle("noise_scale"), "noise scale (x)");
+  EXPECT_EQ(AxisTitle("sample_rate_hz"), "sample rate (Hz)");
+  EXPECT_EQ(AxisTitle("rotation_amplitude_deg"), "rotation amplitude (deg)");
+  EXPECT_EQ(AxisTitle("case"), "case");
+  EXPECT_EQ(AxisTitle("window_ms"), "window (ms)");
+  EXPECT_EQ(AxisTitle("duration_s"), "duration (s)");
+  EXPECT_EQ(AxisTitle("gyro_bias_deg_s"), "gyro bias (deg/s)");
+  EXPECT_EQ(AxisTitle("filter_order"), "filter order");
+}
+
+bool IsDark(const cv::Vec3b& p) { return p[0] < 70 && p[1] < 70 && p[2] < 70; }
+
+// Band tint (or line) over the white / light-grid background.
+bool IsTinted(const cv::Vec3b& p) {
+  return p[0] < 225 || p[1] < 225 || p[2] < 225;
+}
+
+TEST(SweepPlotsTest, LinePlotMarksTheMeanAndShadesItsConfidenceInterval) {
+  const SweepAxis axis = NumericAxis("sample_rate_hz", {50.0, 100.0, 150.0});
+  // Each axis value: SFO 10, 12, 14 (mean 12, sd 2), SOM and unfiltered SFO
+  // far above, so nothing else is drawn near SFO.
+  std::vector<SweepObservation> observations;
+  for (int i = 0; i < 3; ++i) {
+    for (double sfo : {10.0, 12.0, 14.0}) {
+      observations.push_back({.value_index = {i},
+                              .sfo_rmse_mm = sfo,
+                              .sfo_unfiltered_rmse_mm = sfo + 48.0,
+                              .som_rmse_mm = sfo + 28.0});
+    }
+  }
+  // A failed run must not count.
+  observations.push_back({.value_index = {1},
+                          .ok = false,
+                          .sfo_rmse_mm = 1000.0,
+                          .sfo_unfiltered_rmse_mm = 1000.0,
+                          .som_rmse_mm = 1000.0});
+  const auto figures = RenderSweepFigures({axis}, observations, "rate");
+  ASSERT_EQ(figures.size(), 1u);
+  const cv::Mat& image = figures[0].image;
+  ASSERT_EQ(figures[0].panels.size(), 1u);
+  const PanelLayout& layout = figures[0].panels[0];
+  EXPECT_FALSE(layout.log_x);  // 50..150 spans a factor 3 only
+
+  const double mean = 12.0;
+  const double half_width = score::ConfidenceHalfWidth95(2.0, 3);
+  ASSERT_NEAR(half_width, 4.303 * 2.0 / std::sqrt(3.0), 0.01);
+
+  // The SFO marker at the middle value sits on the mean's row.
+  const int x = static_cast<int>(std::lround(layout.ToPixelX(100.0)));
+  const int y = static_cast<int>(std::lround(layout.ToPixelY(mean)));
+  EXPECT_TRUE(IsDark(image.at<cv::Vec3b>(y, x)));
+  for (int dy : {-3, 3}) {
+    EXPECT_TRUE(IsDark(image.at<cv::Vec3b>(y + dy, x))) << dy;  // marker
+  }
+  // Nothing dark at the mean +- 3 (the marker is 9 px across).
+  for (double v : {mean - 3.0, mean + 3.0}) {
+    const int row = static_cast<int>(std::lround(layout.ToPixelY(v)));
+    ASSERT_GT(std::abs(row - y), 8);
+    EXPECT_FALSE(IsDark(image.at<cv::Vec3b>(row, x))) << v;
+  }
+
+  // Scanning a column next to the marker over the SFO region, the tinted
+  // rows run from mean + half_width down to mean - half_width.
+  const int column = x + 20;
+  ASSERT_EQ(image.at<cv::Vec3b>(layout.plot_rect.y + 2, column),
+            cv::Vec3b(255, 255, 255));  // not a grid line
+  const int from = static_cast<int>(std::lround(layout.ToPixelY(25.0)));
+  const int to = static_cast<int>(std::lround(layout.ToPixelY(0.5)));
+  int first = -1;
+  int last = -1;
+  for (int row = from; row <= to; ++row) {
+    if (IsTinted(image.at<cv::Vec3b>(row, column))) {
+      if (first < 0) first = row;
+      last = row;
+    }
+  }
+  EXPECT_NEAR(first, layout.ToPixelY(mean + half_width), 2.0);
+  EXPECT_NEAR(last, layout.ToPixelY(mean - half_width), 2.0);
+}
+
+TEST(SweepPlotsTest, WideNumericAxesAreLogAndCaseAxesCategorical) {
+  const SweepAxis noise = NumericAxis("noise_scale", {0.1, 1.0, 10.0});
+  const SweepAxis cases{.name = "case",
+                        .labels = {"slow", "medium", "fast"},
+                        .values = std::vector<double>(3, kNaN)};
+  const std::vector<SweepAxis> axes = {noise, cases};
+  const auto figures = RenderSweepFigures(axes, FullGrid(axes), "mixed");
+  ASSERT_EQ(figures.size(), 3u);
+  EXPECT_TRUE(figures[0].panels.at(0).log_x);
+  const PanelLayout& categorical = figures[1].panels.at(0);
+  EXPECT_FALSE(categorical.log_x);
+  EXPECT_EQ(categorical.x_ticks, (std::vector<double>{0.0, 1.0, 2.0}));
+  EXPECT_DOUBLE_EQ(categorical.x_min, -0.5);
+  EXPECT_DOUBLE_EQ(categorical.x_max, 2.5);
+}
+
+// A pixel inside the cell but away from its centred value text and edges.
+cv::Vec3b CellPixel(const cv::Mat& image, const HeatMapLayout& layout,
+                    int column, int row) {
+  const cv::Rect cell = layout.CellRect(column, row);
+  return image.at<cv::Vec3b>(cell.y + 3, cell.x + 4);
+}
+
+cv::Vec3b BarPixel(const cv::Mat& image, const HeatMapLayout& layout,
+                   double value) {
+  const cv::Rect& bar = layout.colour_bar_rect;
+  const int y = static_cast<int>(std::lround(layout.ColourBarY(value)));
+  return image.at<cv::Vec3b>(y, bar.x + bar.width / 2);
+}
+
+int MaxChannelDifference(const cv::Vec3b& a, const cv::Vec3b& b) {
+  int d = 0;
+  for (int ch = 0; ch < 3; ++ch) d = std::max(d, std::abs(a[ch] - b[ch]));
+  return d;
+}
+
+TEST(SweepPlotsTest, HeatMapCellsTakeTheColourBarColourOfTheirMean) {
+  const SweepAxis amplitude =
+      NumericAxis("spring_amplitude_m", {0.0, 0.01, 0.02, 0.03});
+  const SweepAxis noise = NumericAxis("noise_scale", {0.5, 1.0, 2.0});
+  const std::vector<SweepAxis> axes = {amplitude, noise};
+  std::vector<SweepObservation> observations;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      // Two replicates per cell; SFO mean 2 + 3 i + j, SOM twice that.
+      for (double offset : {-0.5, 0.5}) {
+        const double sfo = 2.0 + 3.0 * i + j + offset;
+        observations.push_back({.value_index = {i, j},
+                                .sfo_rmse_mm = sfo,
+                                .sfo_unfiltered_rmse_mm = sfo + 1.0,
+                                .som_rmse_mm = 2.0 * (2.0 + 3.0 * i + j)});
+      }
+    }
+  }
+  const auto figures = RenderSweepFigures(axes, observations, "cells");
+  ASSERT_EQ(figures.size(), 3u);
+  const SweepFigure& heat = figures[2];
+  ASSERT_EQ(heat.heat_maps.size(), 4u);
+  const HeatMapLayout& sfo = heat.heat_maps[0];
+  EXPECT_EQ(sfo.columns, 4);
+  EXPECT_EQ(sfo.rows, 3);
+
+  const double low = 2.0;               // column 0, row 0
+  const double high = 2.0 + 9.0 + 2.0;  // column 3, row 2
+  const cv::Vec3b low_pixel = CellPixel(heat.image, sfo, 0, 0);
+  const cv::Vec3b high_pixel = CellPixel(heat.image, sfo, 3, 2);
+  EXPECT_GT(MaxChannelDifference(low_pixel, high_pixel), 80);
+  EXPECT_LE(MaxChannelDifference(low_pixel, BarPixel(heat.image, sfo, low)), 6);
+  EXPECT_LE(MaxChannelDifference(high_pixel, BarPixel(heat.image, sfo, high)),
+            6);
+  const Colour expected = HeatMapColour(sfo.scale, sfo.lo, sfo.hi, high);
+  EXPECT_LE(MaxChannelDifference(high_pixel,
+                                 cv::Vec3b(expected.b, expected.g, expected.r)),
+            1);
+
+  // The ratio map: SFO / SOM = 0.5 everywhere -> one colour, below 1 (blue).
+  const HeatMapLayout& ratio = heat.heat_maps[3];
+  EXPECT_EQ(ratio.scale, HeatScale::kRatio);
+  const cv::Vec3b half = CellPixel(heat.image, ratio, 2, 1);
+  EXPECT_LE(MaxChannelDifference(half, BarPixel(heat.image, ratio, 0.5)), 6);
+  EXPECT_GT(half[0], half[2] + 40);  // BGR: blue over red
+}
+
+bool IsNoDataGrey(const cv::Vec3b& p) {
+  return p[0] == p[1] && p[1] == p[2] && p[0] >= 150 && p[0] <= 235;
+}
+
+TEST(SweepPlotsTest, CellsWithoutOkObservationsAreDrawnAsNoData) {
+  const SweepAxis amplitude = NumericAxis("spring_amplitude_m", {0.0, 0.01});
+  const SweepAxis noise = NumericAxis("noise_scale", {1.0, 2.0});
+  std::vector<SweepObservation> observations;
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      // (1, 1) only has a failed run.
+      observations.push_back({.value_index = {i, j},
+                              .ok = !(i == 1 && j == 1),
+                              .sfo_rmse_mm = 1.0 + i + j,
+                              .sfo_unfiltered_rmse_mm = 2.0 + i + j,
+                              .som_rmse_mm = 3.0 + i + j});
+    }
+  }
+  const auto figures =
+      RenderSweepFigures({amplitude, noise}, observations, "gaps");
+  ASSERT_EQ(figures.size(), 3u);
+  const SweepFigure& heat = figures[2];
+  for (const HeatMapLayout& map : heat.heat_maps) {
+    EXPECT_FALSE(map.no_data_rect.empty());
+    const cv::Rect cell = map.CellRect(1, 1);
+    // Grey throughout: mostly kNoDataColour, with darker hatching.
+    const cv::Vec3b background(kNoDataColour.b, kNoDataColour.g,
+                               kNoDataColour.r);
+    int grey = 0;
+    int plain = 0;
+    int hatch = 0;
+    int total = 0;
+    for (int y = cell.y + 2; y < cell.y + cell.height - 2; ++y) {
+      for (int x = cell.x + 2; x < cell.x + cell.width - 2; ++x) {
+        const cv::Vec3b p = heat.image.at<cv::Vec3b>(y, x);
+        grey += IsNoDataGrey(p);
+        plain += p == background;
+        hatch += IsNoDataGrey(p) && p[0] < kNoDataColour.r - 20;
+        ++total;
+      }
+    }
+    EXPECT_GT(grey, 0.85 * total);
+    EXPECT_GT(plain, 0.4 * total);
+    EXPECT_GT(hatch, 0.05 * total);
+    EXPECT_FALSE(IsNoDataGrey(CellPixel(heat.image, map, 0, 1)));
+  }
+}
+
+// --- Demo ------------------------------------------------------------------
+
+// A realistic 3-axis sweep with made-up RMSEs; with JCSWEEP_PLOT_DEMO_DIR
+// set, writes its figures there as PNGs to look at.
+TEST(SweepPlotsDemo, ThreeAxisSweep) {
+  const std::vector<SweepAxis> axes = {
+      NumericAxis("spring_amplitude_m", {0.0, 0.01, 0.02, 0.03, 0.04, 0.05}),
+      NumericAxis("noise_scale", {0.1, 0.3, 1.0, 3.0, 10.0}),
+      NumericAxis("sample_rate_hz", {50.0, 100.0, 200.0, 400.0})};
+  ASSERT_EQ(axes[1].labels,
+            (std::vector<std::string>{"0.1", "0.3", "1", "3", "10"}));
+  std::mt19937 rng(11);
+  std::lognormal_distribution<double> scatter(0.0, 0.12);
+  std::vector<SweepObservation> observations;
+  for (int a = 0; a < 6; ++a) {
+    for (int n = 0; n < 5; ++n) {
+      for (int r = 0; r < 4; ++r) {
+        for (int replicate = 0; replicate < 5; ++replicate) {
+          const double amplitude = axes[0].values[a];
+          const double noise = axes[1].values[n];
+          const double rate = axes[2].values[r];
+          const double som = (amplitude / std::sqrt(2.0) * 1000.0 + 0.1) *
+                             (1.0 + 0.04 * noise) * (1.0 + 10.0 / rate);
+          const double sfo = 0.2 + 0.25 * som * std::sqrt(noise);
+          const double unfiltered = sfo * (1.6 + 0.25 * noise);
+          // One cell failed entirely, to show "no data".
+          const bool ok = !(a == 5 && n == 4 && r == 0);
+          observations.push_back(
+              {.value_index = {a, n, r},
+               .ok = ok,
+               .sfo_rmse_mm = sfo * scatter(rng),
+               .sfo_unfiltered_rmse_mm = unfiltered * scatter(rng),
+               .som_rmse_mm = som * scatter(rng)});
+        }
+      }
+    }
+  }
+  const auto figures = RenderSweepFigures(axes, observations, "demo sweep");
+  ASSERT_EQ(figures.size(), 6u);
+  const char* dir = std::getenv("JCSWEEP_PLOT_DEMO_DIR");
+  if (dir == nullptr) return;
+  for (const SweepFigure& figure : figures) {
+    const std::vector<unsigned char> png = EncodePng(figure.image);
+    std::ofstream out(std::string(dir) + "/sweep_demo_" + figure.file_name,
+                      std::ios::binary);
+    out.write(reinterpret_cast<const char*>(png.data()),
+              static_cast<std::streamsize>(png.size()));
+    ASSERT_TRUE(out.good()) << figure.file_name;
+  }
+}
+
+// Cases by name against noise, one case failing at high noise: a categorical
+// x axis, long labels and "no data" cells.
+TEST(SweepPlotsDemo, CasesAgainstNoise) {
+  const std::vector<std::string> names = {
+      "slow_pendulum", "fast_pendulum", "spring_light", "spring_heavy",
+      "table1_case_5", "table1_case_6", "table1_case_7"};
+  const std::vector<SweepAxis> axes = {
+      {.name = "case",
+       .labels = names,
+       .values = std::vector<double>(names.size(), kNaN)},
+      NumericAxis("noise_scale", {0.1, 1.0, 10.0})};
+  std::mt19937 rng(5);
+  std::lognormal_distribution<double> scatter(0.0, 0.15);
+  std::vector<SweepObservation> observations;
+  for (int c = 0; c < static_cast<int>(names.size()); ++c) {
+    for (int n = 0; n < 3; ++n) {
+      for (int replicate = 0; replicate < 4; ++replicate) {
+        const double som = 2.0 + 3.0 * c;
+        const double sfo = 0.3 + 0.3 * som * std::sqrt(axes[1].values[n]);
+        observations.push_back({.value_index = {c, n},
+                                .ok = !(c == 3 && n == 2),
+                                .sfo_rmse_mm = sfo * scatter(rng),
+                                .sfo_unfiltered_rmse_mm = 2.0 * sfo,
+                                .som_rmse_mm = som * scatter(rng)});
+      }
+    }
+  }
+  const auto figures = RenderSweepFigures(axes, observations, "cases");
+  ASSERT_EQ(figures.size(), 3u);
+  EXPECT_FALSE(figures[2].heat_maps.at(0).no_data_rect.empty());
+  const char* dir = std::getenv("JCSWEEP_PLOT_DEMO_DIR");
+  if (dir == nullptr) return;
+  for (const SweepFigure& figure : figures) {
+    const std::vector<unsigned char> png = EncodePng(figure.image);
+    std::ofstream out(
+        std::string(dir) + "/sweep_demo_cases_" + figure.file_name,
+        std::ios::binary);
+    out.write(reinterpret_cast<const char*>(png.data()),
+              static_cast<std::streamsize>(png.size()));
+    ASSERT_TRUE(out.good()) << figure.file_name;
+  }
+}
+
+}  // namespace
+}  // namespace jcsweep::report

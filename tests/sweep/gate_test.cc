@@ -1,0 +1,399 @@
+#include "sweep/gate.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace jcsweep::sweep {
+namespace {
+
+std::filesystem::path SourceDir() { return JCSWEEP_SOURCE_DIR; }
+
+std::vector<Gate> Parse(const std::string& text) { return ParseGates(text, "t.toml"); }
+
+// The GateError message of `f`, or "" when it succeeds.
+template <typename F>
+std::string ErrorOf(F&& f) {
+  try {
+    f();
+  } catch (const GateError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string ParseError(const std::string& text) {
+  return ErrorOf([&] { Parse(text); });
+}
+
+constexpr const char* kHeader =
+    "case_id,case,noise_scale,method,metric,n,n_failed,mean,std,min,max,ci95_low,ci95_high\n";
+
+// Two cases x two noise scales, 3 replicates; case 4 at noise 10 lost every
+// r_y replicate.
+const std::string kSummary = std::string(kHeader) +
+    "00000000000000a1,2,1,sfo,rmse_mm,3,0,0.36,0.01,0.35,0.37,0.34,0.38\n"
+    "00000000000000a1,2,1,som,rmse_mm,3,0,21.22,0.02,21.2,21.25,21.17,21.27\n"
+    "00000000000000a2,2,10,sfo,rmse_mm,3,0,0.9,0.1,0.8,1.2,0.65,1.15\n"
+    "00000000000000b1,4,1,sfo,rmse_mm,3,0,7.31,0.01,7.3,7.32,7.29,7.33\n"
+    "00000000000000b1,4,1,sfo,r_y,3,0,0.992,0.001,0.991,0.993,0.99,0.994\n"
+    "00000000000000b2,4,10,sfo,rmse_mm,2,1,8.5,0.5,8,9,4,13\n"
+    "00000000000000b2,4,10,sfo,r_y,0,3,,,,,,\n";
+
+SummaryTable Summary(const std::string& text = kSummary) {
+  return ParseSummaryCsv(text, "out/summary.csv");
+}
+
+GateReport Evaluate(const std::string& gates, const std::string& summary = kSummary) {
+  return EvaluateGates(Parse(gates), Summary(summary));
+}
+
+std::string Gate1(const std::string& body) {
+  return "[[gate]]\nmethod = \"sfo\"\nmetric = \"rmse_mm\"\n" + body;
+}
+
+TEST(GateTest, LoadsEveryKeyWithDefaults) {
+  const std::vector<Gate> gates = Parse(
+      "[[gate]]\n"
+      "name = \"SFO RMSE, case 1\"\n"
+      "method = \"sfo\"\n"
+      "metric = \"rmse_ratio_to_som\"\n"
+      "statistic = \"max\"\n"
+      "max = 0.30\n"
+      "min = 0\n"
+      "allow_missing = true\n"
+      "where = { case = \"1\", noise_scale = 10, spring_amplitude_m = [0.01, 0.03] }\n"
+      "[[gate]]\n"
+      "method = \"som\"\n"
+      "metric = \"r_x\"\n"
+      "min = 0.9\n");
+  ASSERT_EQ(gates.size(), 2u);
+  const Gate& g = gates[0];
+  EXPECT_EQ(g.index, 1);
+  EXPECT_EQ(g.Label(), "SFO RMSE, case 1");
+  EXPECT_EQ(g.metric, "rmse_ratio_to_som");
+  EXPECT_EQ(g.statistic, Statistic::kMax);
+  EXPECT_EQ(g.max, 0.30);
+  EXPECT_EQ(g.min, 0.0);
+  EXPECT_TRUE(g.allow_missing);
+  EXPECT_EQ(g.BoundText(), "in [0, 0.3]");
+  ASSERT_EQ(g.where.size(), 3u);  // in file order
+  EXPECT_EQ(g.where[0].column, "case");
+  EXPECT_EQ(g.where[0].kind, WhereCondition::Kind::kText);
+  EXPECT_EQ(g.where[0].location, "t.toml:9:11");
+  EXPECT_EQ(g.where[1].kind, WhereCondition::Kind::kNumber);
+  EXPECT_EQ(g.where[2].kind, WhereCondition::Kind::kRange);
+  EXPECT_EQ(g.where[2].key, "gate[1].where.spring_amplitude_m");
+  const Gate& h = gates[1];
+  EXPECT_EQ(h.Label(), "gate[2]: som r_x");
+  EXPECT_EQ(h.statistic, Statistic::kMean);
+  EXPECT_FALSE(h.max.has_value());
+  EXPECT_FALSE(h.allow_missing);
+  EXPECT_TRUE(h.where.empty());
+  EXPECT_EQ(h.BoundText(), ">= 0.9");
+}
+
+TEST(GateTest, RejectsEveryMistakeWithFileLineColumnAndKey) {
+  const std::string ok = "[[gate]]\nmethod = \"sfo\"\nmetric = \"rmse_mm\"\nmax = 1\n";
+  struct Case {
+    std::string text;
+    std::string message;
+  };
+  const Case cases[] = {
+      {"[[gate]\n", "t.toml:1:8: "},  // TOML syntax
+      {"", "t.toml:1:1: key 'gate': no [[gate]] entries"},
+      {"gate = []\n", "t.toml:1:8: key 'gate': no [[gate]] entries"},
+      {"[gate]\nmethod = \"sfo\"\n",
+       "t.toml:1:1: key 'gate': expected [[gate]] tables, got a table"},
+      {"gates = 1\n", "t.toml:1:1: key 'gates': unknown key; did you mean 'gate'?"},
+      {ok + "[[gate]]\nmethod = \"sfo\"\nmetric = \"rmse_mm\"\nmax = 1\nmetrc = \"r_x\"\n",
+       "t.toml:9:1: key 'gate[2].metrc': unknown key; did you mean 'metric'?"},
+      {ok + "alow_missing = true\n",
+       "t.toml:5:1: key 'gate[1].alow_missing': unknown key; did you mean 'allow_missing'?"},
+      {"[[gate]]\nmetric = \"rmse_mm\"\nmax = 1\n",
+       "t.toml:1:1: key 'gate[1].method': is required (sfo | sfo_unfiltered | som)"},
+      {"[[gate]]\nmethod = \"som\"\nmax = 1\n", "t.toml:1:1: key 'gate[1].metric': is required"},
+      {"[[gate]]\nmethod = \"sf\"\n",
+       "t.toml:2:10: key 'gate[1].method': unknown method 'sf'; expected one of sfo, "
+       "sfo_unfiltered, som; did you mean 'sfo'?"},
+      {ok + ok + ok + "metric = \"rmse\"\n",
+       "t.toml:13:10: "},  // a duplicate key is a TOML error
+      {"[[gate]]\nmethod = \"sfo\"\nmetric = \"rmse\"\nmax = 1\n",
+       "t.toml:3:10: key 'gate[1].metric': unknown metric 'rmse'; expected one of rmse_mm, r_x, "
+       "r_y, rmse_ratio_to_som; did you mean 'rmse_mm'?"},
+      {"[[gate]]\nmethod = \"som\"\nmetric = \"rmse_ratio_to_som\"\nmax = 1\n",
+       "t.toml:3:10: key 'gate[1].metric': rmse_ratio_to_som is defined for method 'sfo' only"},
+      {ok + "statistic = \"median\"\n",
+       "t.toml:5:13: key 'gate[1].statistic': unknown statistic 'median'; expected one of mean, "
+       "max, min"},
+      {ok + "statistic = 1\n",
+       "t.toml:5:13: key 'gate[1].statistic': expected a string, got an integer"},
+      {Gate1(""), "t.toml:1:1: key 'gate[1]': needs a bound: max and/or min"},
+      {Gate1("max = \"0.3\"\n"), "t.toml:4:7: key 'gate[1].max': expected a number, got a string"},
+      {Gate1("max = inf\n"), "t.toml:4:7: key 'gate[1].max': must be finite (got inf)"},
+      {Gate1("min = nan\n"), "t.toml:4:7: key 'gate[1].min': must be finite"},
+      {Gate1("max = 1\nmin = 2\n"),
+       "t.toml:5:7: key 'gate[1].min': min = 2 is greater than max = 1"},
+      {Gate1("max = 1\nname = 3\n"),
+       "t.toml:5:8: key 'gate[1].name': expected a string, got an integer"},
+      {Gate1("max = 1\nallow_missing = \"yes\"\n"),
+       "t.toml:5:17: key 'gate[1].allow_missing': expected a boolean, got a string"},
+      {Gate1("max = 1\nwhere = \"case=1\"\n"), "t.toml:5:9: key 'gate[1].where': expected a table"},
+      {Gate1("max = 1\nwhere = { case = true }\n"),
+       "t.toml:5:18: key 'gate[1].where.case': expected a string, a number or a [lo, hi] range, "
+       "got a boolean"},
+      {Gate1("max = 1\nwhere = { noise_scale = [10, 1] }\n"),
+       "t.toml:5:25: key 'gate[1].where.noise_scale': range [10, 1] has lo > hi"},
+      {Gate1("max = 1\nwhere = { noise_scale = [1, 2, 3] }\n"),
+       "t.toml:5:25: key 'gate[1].where.noise_scale': a range must be [lo, hi], two finite "
+       "numbers"},
+      {Gate1("max = 1\nwhere = { noise_scale = [1, \"2\"] }\n"),
+       "t.toml:5:25: key 'gate[1].where.noise_scale': a range must be [lo, hi]"},
+      {Gate1("max = 1\nwhere = { noise_scale = [1, inf] }\n"),
+       "t.toml:5:25: key 'gate[1].where.noise_scale': a range must be [lo, hi]"},
+      {Gate1("max = 1\nwhere = { noise_scale = -inf }\n"),
+       "t.toml:5:25: key 'gate[1].where.noise_scale': must be finite"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = ParseError(c.text);
+    EXPECT_EQ(message.substr(0, c.message.size()), c.message) << c.text;
+  }
+  EXPECT_EQ(ErrorOf([] { LoadGates("/nonexistent/g.toml"); }),
+            "/nonexistent/g.toml:1:1: cannot open the file");
+}
+
+TEST(GateTest, ReadsSummaryCsv) {
+  const SummaryTable t = Summary();
+  EXPECT_EQ(t.parameters, (std::vector<std::string>{"case", "noise_scale"}));
+  ASSERT_EQ(t.rows.size(), 7u);
+  const SummaryRow& r = t.rows[5];
+  EXPECT_EQ(r.line, 7);
+  EXPECT_EQ(r.case_id, "00000000000000b2");
+  EXPECT_EQ(r.parameters, (std::vector<std::string>{"4", "10"}));
+  EXPECT_EQ(r.method, "sfo");
+  EXPECT_EQ(r.n, 2);
+  EXPECT_EQ(r.n_failed, 1);
+  EXPECT_EQ(r.Cell(Statistic::kMean), "8.5");
+  EXPECT_EQ(r.Cell(Statistic::kMin), "8");
+  EXPECT_EQ(r.Cell(Statistic::kMax), "9");
+  EXPECT_EQ(r.ci95_high, "13");
+  EXPECT_EQ(t.rows[6].mean, "");
+  // No axis columns, CRLF line ends and a quoted cell are fine too.
+  const SummaryTable bare = Summary(
+      "case_id,method,metric,n,n_failed,mean,std,min,max,ci95_low,ci95_high\r\n"
+      "0123456789abcdef,\"sfo\",rmse_mm,1,0,7.31,,7.31,7.31,,\r\n");
+  EXPECT_TRUE(bare.parameters.empty());
+  ASSERT_EQ(bare.rows.size(), 1u);
+  EXPECT_EQ(bare.rows[0].method, "sfo");
+  EXPECT_EQ(bare.rows[0].ci95_high, "");
+}
+
+TEST(GateTest, RejectsMalformedSummaryWithFileAndLine) {
+  const std::string row = "0123456789abcdef,4,1,sfo,rmse_mm,1,0,7.31,,7.31,7.31,,\n";
+  struct Case {
+    std::string text;
+    std::string message;
+  };
+  const Case cases[] = {
+      {"", "out/summary.csv:1: empty file"},
+      {"case,method\n", "out/summary.csv:1: expected the header case_id,<parameters...>,method,"},
+      {"case_id,case,case,method,metric,n,n_failed,mean,std,min,max,ci95_low,ci95_high\n",
+       "out/summary.csv:1: parameter column 2 'case' is empty or not unique"},
+      {kHeader + row + "0123456789abcdef,4,1,sfo,rmse_mm,1,0,7.31\n",
+       "out/summary.csv:3: expected 13 cells, got 8"},
+      {kHeader + row + "0123456789ABCDEF,4,1,sfo,r_x,1,0,1,,1,1,,\n",
+       "out/summary.csv:3: case_id '0123456789ABCDEF' is not 16 hex digits"},
+      {kHeader + std::string("0123456789abcdef,4,1,sfo,rmse_mm,one,0,7.31,,7.31,7.31,,\n"),
+       "out/summary.csv:2: column 'n': 'one' is not a count"},
+      {kHeader + std::string("0123456789abcdef,4,1,sfo,rmse_mm,1,-1,7.31,,7.31,7.31,,\n"),
+       "out/summary.csv:2: column 'n_failed': '-1' is not a count"},
+      {kHeader + std::string("0123456789abcdef,4,1,sfo,rmse_mm,1,0,7.31,,7.31x,7.31,,\n"),
+       "out/summary.csv:2: column 'min': '7.31x' is not a number"},
+      {kHeader + std::string("0123456789abcdef,4,1,,rmse_mm,1,0,7.31,,7.31,7.31,,\n"),
+       "out/summary.csv:2: empty method or metric"},
+      {kHeader + std::string("0123456789abcdef,4,1,\"sfo,rmse_mm,1,0,7.31,,7.31,7.31,,\n"),
+       "out/summary.csv:2: unterminated quoted cell"},
+      {kHeader + row + "\n" + row,
+       "out/summary.csv:4: duplicate row for case=4 noise_scale=1, sfo rmse_mm (first at line 2)"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = ErrorOf([&] { Summary(c.text); });
+    EXPECT_EQ(message.substr(0, c.message.size()), c.message) << c.text;
+  }
+  // Grid points with the same physics share a case_id, not their axis values.
+  EXPECT_EQ(Summary(kHeader + row + "0123456789abcdef,4,1.0,sfo,rmse_mm,1,0,7.31,,7.31,7.31,,\n")
+                .rows.size(),
+            2u);
+  EXPECT_EQ(ErrorOf([] { ReadSummaryCsv("/nonexistent/summary.csv"); }),
+            "/nonexistent/summary.csv: cannot open the file");
+}
+
+// (gate, grid point, value, passed) of each report row.
+std::vector<std::string> Lines(const GateReport& report) {
+  std::vector<std::string> out;
+  for (const GateResult& r : report.rows) {
+    out.push_back(r.point + " " + r.value + " " + (r.passed ? "PASS" : "FAIL"));
+  }
+  return out;
+}
+
+TEST(GateTest, WhereSelectsByTextNumberAndRange) {
+  using V = std::vector<std::string>;
+  struct Case {
+    std::string where;
+    V lines;
+  };
+  const Case cases[] = {
+      {"", V{"case=2 noise_scale=1 0.36 PASS", "case=2 noise_scale=10 0.9 PASS",
+             "case=4 noise_scale=1 7.31 FAIL", "case=4 noise_scale=10 8.5 FAIL"}},
+      {"where = { case = \"2\" }\n",
+       V{"case=2 noise_scale=1 0.36 PASS", "case=2 noise_scale=10 0.9 PASS"}},
+      {"where = { case = 4 }\n",  // a number matches the cell read as a number
+       V{"case=4 noise_scale=1 7.31 FAIL", "case=4 noise_scale=10 8.5 FAIL"}},
+      {"where = { noise_scale = 10.0 }\n",
+       V{"case=2 noise_scale=10 0.9 PASS", "case=4 noise_scale=10 8.5 FAIL"}},
+      {"where = { noise_scale = \"10.0\" }\n", V{"- - FAIL"}},  // text is compared as written
+      {"where = { noise_scale = [0.5, 1] }\n",  // inclusive
+       V{"case=2 noise_scale=1 0.36 PASS", "case=4 noise_scale=1 7.31 FAIL"}},
+      {"where = { case = \"2\", noise_scale = [1, 100] }\n",
+       V{"case=2 noise_scale=1 0.36 PASS", "case=2 noise_scale=10 0.9 PASS"}},
+      {"where = { case_id = \"00000000000000b1\" }\n", V{"case=4 noise_scale=1 7.31 FAIL"}},
+  };
+  for (const Case& c : cases) {
+    EXPECT_EQ(Lines(Evaluate(Gate1("max = 1\n" + c.where))), c.lines) << c.where;
+  }
+}
+
+TEST(GateTest, StatisticSelectsMeanMaxOrMin) {
+  const std::string where = "where = { case = \"2\", noise_scale = 10 }\n";
+  // mean 0.9, min 0.8, max 1.2
+  EXPECT_EQ(Lines(Evaluate(Gate1("max = 1\n" + where))),
+            std::vector<std::string>{"case=2 noise_scale=10 0.9 PASS"});
+  EXPECT_EQ(Lines(Evaluate(Gate1("statistic = \"max\"\nmax = 1\n" + where))),
+            std::vector<std::string>{"case=2 noise_scale=10 1.2 FAIL"});
+  EXPECT_EQ(Lines(Evaluate(Gate1("statistic = \"min\"\nmin = 0.85\n" + where))),
+            std::vector<std::string>{"case=2 noise_scale=10 0.8 FAIL"});
+  EXPECT_EQ(Lines(Evaluate(Gate1("statistic = \"min\"\nmin = 0.8\nmax = 0.8\n" + where))),
+            std::vector<std::string>{"case=2 noise_scale=10 0.8 PASS"});  // inclusive
+}
+
+TEST(GateTest, MissingValueFailsUnlessAllowed) {
+  const std::string gate =
+      "[[gate]]\nmethod = \"sfo\"\nmetric = \"r_y\"\nmin = 0.99\n";
+  const GateReport report = Evaluate(gate);
+  EXPECT_EQ(Lines(report),
+            (std::vector<std::string>{"case=4 noise_scale=1 0.992 PASS",
+                                      "case=4 noise_scale=10 missing FAIL"}));
+  EXPECT_EQ(report.rows[1].note, "no value (n = 0)");
+  EXPECT_EQ(report.rows[1].replicates, "0 (3 failed)");
+  EXPECT_EQ(report.passed, 1);
+  EXPECT_EQ(report.failed, 1);
+  const GateReport allowed = Evaluate(gate + "allow_missing = true\n");
+  EXPECT_EQ(allowed.failed, 0);
+  EXPECT_EQ(allowed.rows[1].note, "no value, allowed");
+}
+
+TEST(GateTest, AGateMatchingNothingFails) {
+  for (const std::string& gate :
+       {std::string("[[gate]]\nmethod = \"som\"\nmetric = \"r_x\"\nmin = 0\n"),
+        Gate1("max = 1\nwhere = { case = \"5hz\" }\n")}) {
+    const GateReport report = Evaluate(gate);
+    ASSERT_EQ(report.rows.size(), 1u);
+    EXPECT_FALSE(report.rows[0].passed);
+    EXPECT_EQ(report.rows[0].note, "no matching grid point");
+    EXPECT_EQ(report.failed, 1);
+  }
+  // An empty summary matches nothing either.
+  EXPECT_EQ(Evaluate(Gate1("max = 1\n"), kHeader).failed, 1);
+}
+
+TEST(GateTest, WhereOnAColumnTheSummaryLacksIsAnInputError) {
+  EXPECT_EQ(ErrorOf([] { Evaluate(Gate1("max = 1\nwhere = { cas = \"2\" }\n")); }),
+            "t.toml:5:11: key 'gate[1].where.cas': out/summary.csv has no column 'cas' (it has "
+            "case_id, case, noise_scale); did you mean 'case'?");
+  EXPECT_NE(ErrorOf([] { Evaluate(Gate1("max = 1\nwhere = { method = \"sfo\" }\n")); }), "");
+}
+
+TEST(GateTest, TableListsEveryLineThenTheCounts) {
+  const GateReport report = Evaluate(
+      "[[gate]]\nname = \"SFO RMSE\"\nmethod = \"sfo\"\nmetric = \"rmse_mm\"\n"
+      "statistic = \"max\"\nmax = 1\nwhere = { noise_scale = 1 }\n"
+      "[[gate]]\nmethod = \"sfo\"\nmetric = \"r_y\"\nmin = 0.99\nmax = 1\n"
+      "[[gate]]\nmethod = \"som\"\nmetric = \"r_x\"\nmin = 0.9\n");
+  EXPECT_EQ(report.passed, 2);
+  EXPECT_EQ(report.failed, 3);
+  EXPECT_EQ(report.Table(),
+            "gate              grid point             statistic        value    bound         n"
+            "             result\n"
+            "SFO RMSE          case=2 noise_scale=1   max sfo rmse_mm  0.37     <= 1          3"
+            "             PASS\n"
+            "SFO RMSE          case=4 noise_scale=1   max sfo rmse_mm  7.32     <= 1          3"
+            "             FAIL\n"
+            "gate[2]: sfo r_y  case=4 noise_scale=1   mean sfo r_y     0.992    in [0.99, 1]  3"
+            "             PASS\n"
+            "gate[2]: sfo r_y  case=4 noise_scale=10  mean sfo r_y     missing  in [0.99, 1]  "
+            "0 (3 failed)  FAIL: no value (n = 0)\n"
+            "gate[3]: som r_x  -                      mean som r_x     -        >= 0.9        -"
+            "             FAIL: no matching grid point\n"
+            "2 passed, 3 failed\n");
+}
+
+// The shipped Table 1 gates pass on the committed reproduction
+// (reports/table1/table1.csv, written by `jcsweep table1 --seed 1`) recast
+// as a sweep summary, and each bound bites when its value moves past it.
+TEST(GateTest, ShippedTable1GatesPassOnTheCommittedTable1) {
+  std::ifstream in(SourceDir() / "reports/table1/table1.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::stringstream h(line);
+  for (std::string cell; std::getline(h, cell, ',');) header.push_back(cell);
+  std::string summary =
+      "case_id,case,method,metric,n,n_failed,mean,std,min,max,ci95_low,ci95_high\n";
+  int id = 0;
+  while (std::getline(in, line)) {
+    std::map<std::string, std::string> row;
+    std::stringstream s(line);
+    for (std::size_t i = 0; i < header.size(); ++i) std::getline(s, row[header[i]], ',');
+    char case_id[17];
+    std::snprintf(case_id, sizeof case_id, "%016x", ++id);
+    auto add = [&](const std::string& method, const std::string& metric, const std::string& v) {
+      summary += std::string(case_id) + "," + row["case"] + "," + method + "," + metric + "," +
+                 (v.empty() ? "0" : "1") + ",0," + v + ",," + v + "," + v + ",,\n";
+    };
+    add("sfo", "rmse_mm", row["sfo_rmse_mm"]);
+    add("sfo", "r_x", row["sfo_r_x"]);
+    add("sfo", "r_y", row["sfo_r_y"]);
+    add("sfo", "rmse_ratio_to_som",
+        std::to_string(std::stod(row["sfo_rmse_mm"]) / std::stod(row["som_rmse_mm"])));
+    add("sfo_unfiltered", "rmse_mm", row["sfo_unfiltered_rmse_mm"]);
+    add("som", "rmse_mm", row["som_rmse_mm"]);
+  }
+  ASSERT_EQ(id, 6) << "cases 1, 2, 3, 4, 5, 5hz";
+  const std::vector<Gate> gates = LoadGates(SourceDir() / "sweeps/gates/table1.toml");
+  ASSERT_EQ(gates.size(), 19u);
+  const GateReport report = EvaluateGates(gates, Summary(summary));
+  EXPECT_EQ(report.failed, 0) << report.Table();
+  EXPECT_EQ(report.passed, 19) << report.Table();
+  EXPECT_NE(report.Table().find("\n19 passed, 0 failed\n"), std::string::npos);
+  for (const Gate& g : gates) {
+    // One grid point each, named by case; SOM's bounds bracket the paper.
+    ASSERT_EQ(g.where.size(), 1u);
+    EXPECT_EQ(g.where[0].column, "case");
+    if (g.method == "som") {
+      EXPECT_TRUE(g.min && g.max) << g.Label();
+    } else {
+      EXPECT_EQ(g.statistic, g.max ? Statistic::kMax : Statistic::kMin) << g.Label();
+      EXPECT_NE(g.min.has_value(), g.max.has_value()) << g.Label();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace jcsweep::sweep
