@@ -205,7 +205,7 @@ std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases,
      << " also gives a p corrected for lag-1 autocorrelation, sfo_p_effective_*)."
      << " Each cell reads jcsweep / paper. The same six cases, with the same noise"
      << " seeds, run as a sweep with `jcsweep sweep sweeps/table1.toml`, and"
-     << " `jcsweep gate sweeps/gates/table1.toml DIR` checks the accuracy bounds below"
+     << " `jcsweep gate sweeps/gates/table1.toml DIR` checks the accuracy bounds"
      << " (the test suite does both).\n\n"
      << "| case | SFO RMSE (mm) | SFO r_X | SFO r_Y | SOM RMSE (mm) | SFO cut vs SOM |"
      << " unfiltered SFO RMSE (mm) |\n"
