@@ -36,6 +36,7 @@ Command RegisterSimulate(CLI::App& app);
 Command RegisterEstimate(CLI::App& app, GlobalOptions& global);
 Command RegisterSweep(CLI::App& app, GlobalOptions& global);
 Command RegisterGate(CLI::App& app);
+Command RegisterMerge(CLI::App& app);
 
 // Adds --threads to a subcommand (bound to the global value).
 void AddThreadsOption(CLI::App& sub, GlobalOptions& global);

@@ -31,7 +31,8 @@ int main(int argc, char** argv) {
   const std::vector<Command> commands = {RegisterTable1(app, global),
                                          RegisterSimulate(app),
                                          RegisterEstimate(app, global),
-                                         RegisterSweep(app, global), RegisterGate(app)};
+                                         RegisterSweep(app, global), RegisterMerge(app),
+                                         RegisterGate(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

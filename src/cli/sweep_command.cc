@@ -1,7 +1,9 @@
 // jcsweep sweep SPEC.toml [--out DIR] [--threads N] [--resume]
 #include <unistd.h>
 
+#include <cstdlib>
 #include <iostream>
+#include <tuple>
 #include <memory>
 #include <string>
 
@@ -14,6 +16,39 @@
 #include "sweep/spec.h"
 
 namespace jcsweep::cli {
+namespace {
+
+std::string Env(const char* name) {
+  const char* value = std::getenv(name);
+  return value != nullptr ? value : "";
+}
+
+// "K/N" from a Slurm job array's environment, or "" outside one.
+std::string SlurmArrayShard() {
+  const std::string id = Env("SLURM_ARRAY_TASK_ID"), count = Env("SLURM_ARRAY_TASK_COUNT");
+  if (id.empty() || count.empty()) return "";
+  const std::string min = Env("SLURM_ARRAY_TASK_MIN");
+  try {
+    const long k = std::stol(id) - (min.empty() ? 0 : std::stol(min));
+    return std::to_string(k) + "/" + count;
+  } catch (const std::exception&) {
+    throw UsageError("SLURM_ARRAY_TASK_ID '" + id + "' / SLURM_ARRAY_TASK_MIN '" + min +
+                     "' are not integers");
+  }
+}
+
+int SlurmCpusPerTask() {
+  const std::string cpus = Env("SLURM_CPUS_PER_TASK");
+  if (cpus.empty()) return 0;
+  try {
+    const int n = std::stoi(cpus);
+    if (n > 0 && n <= 4096) return n;
+  } catch (const std::exception&) {
+  }
+  throw UsageError("SLURM_CPUS_PER_TASK '" + cpus + "' is not a thread count");
+}
+
+}  // namespace
 
 Command RegisterSweep(CLI::App& app, GlobalOptions& global) {
   struct Options {
@@ -21,7 +56,7 @@ Command RegisterSweep(CLI::App& app, GlobalOptions& global) {
     std::string out;
     bool resume = false;
     bool no_plots = false;
-    std::string command_line;
+    std::string shard;
   };
   auto options = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -33,6 +68,9 @@ Command RegisterSweep(CLI::App& app, GlobalOptions& global) {
   sub->add_flag("--resume", options->resume,
                 "continue a sweep in --out: keep its finished runs, redo the rest");
   sub->add_flag("--no-plots", options->no_plots, "skip the PNG plots");
+  sub->add_option("--shard", options->shard,
+                  "run only shard K of N (grid positions = K mod N), e.g. 0/4; default from "
+                  "SLURM_ARRAY_TASK_ID/COUNT/MIN when those are set");
   AddThreadsOption(*sub, global);
 
   return {sub, [options, &global]() {
@@ -42,9 +80,22 @@ Command RegisterSweep(CLI::App& app, GlobalOptions& global) {
             } catch (const sweep::SpecError& e) {
               throw UsageError(e.what());
             }
-            ThreadLimit limit(global.threads);
             sweep::RunnerOptions runner;
-            runner.out_dir = options->out.empty() ? "runs/" + spec.name : options->out;
+            try {
+              std::string shard = options->shard;
+              if (shard.empty()) shard = SlurmArrayShard();
+              if (!shard.empty()) {
+                std::tie(runner.shard_index, runner.shard_count) = sweep::ParseShard(shard);
+              }
+            } catch (const sweep::RunnerError& e) {
+              throw UsageError(std::string("--shard: ") + e.what());
+            }
+            if (global.threads == 0) global.threads = SlurmCpusPerTask();
+            ThreadLimit limit(global.threads);
+            const std::string default_out =
+                "runs/" + spec.name +
+                (runner.shard_count > 1 ? "/shard-" + std::to_string(runner.shard_index) : "");
+            runner.out_dir = options->out.empty() ? default_out : options->out;
             runner.resume = options->resume;
             runner.draw_plots = !options->no_plots;
             runner.threads = global.threads > 0 ? global.threads
@@ -52,7 +103,9 @@ Command RegisterSweep(CLI::App& app, GlobalOptions& global) {
             runner.version = kVersion;
             runner.software = DependencyVersions();
             runner.command_line = "jcsweep sweep " + options->spec +
-                                  (options->resume ? " --resume" : "") + " --out " +
+                                  (options->resume ? " --resume" : "") + " --shard " +
+                                  std::to_string(runner.shard_index) + "/" +
+                                  std::to_string(runner.shard_count) + " --out " +
                                   runner.out_dir.string();
             runner.progress = &std::cerr;
             runner.progress_is_terminal = ::isatty(STDERR_FILENO) != 0;
@@ -62,9 +115,13 @@ Command RegisterSweep(CLI::App& app, GlobalOptions& global) {
             } catch (const sweep::RunnerError& e) {
               throw UsageError(e.what());
             }
-            std::cout << "sweep " << spec.name << ": " << report.runs_total << " runs ("
-                      << spec.cases.size() << " grid points x " << spec.replicates
-                      << " replicates), " << report.runs_done << " run now, "
+            std::cout << "sweep " << spec.name;
+            if (runner.shard_count > 1) {
+              std::cout << " shard " << runner.shard_index << "/" << runner.shard_count;
+            }
+            std::cout << ": " << report.runs_total << " runs (of " << spec.cases.size()
+                      << " grid points x " << spec.replicates << " replicates), "
+                      << report.runs_done << " run now, "
                       << report.runs_skipped << " kept from before, " << report.runs_failed
                       << " failed; wrote " << runner.out_dir.string() << "/\n";
             if (report.dropped_bytes > 0) {

@@ -247,6 +247,7 @@ std::string SummaryCsv(const SweepSpec& spec, const ResultsFile& results) {
   io::CsvTable table(header);
   for (const SweepCase& c : spec.cases) {
     const auto& rows = by_point[c.index];
+    if (rows.empty()) continue;  // not run (yet), or another shard's
     std::size_t failed = 0;
     for (const auto* row : rows) failed += row->at(status_column) != "ok";
     for (const MetricColumn& m : kMetrics) {

@@ -13,7 +13,8 @@
 //   ci95_low, ci95_high
 //   with n the replicates that have a value, n_failed the failed ones, std
 //   the sample standard deviation and the 95 % interval mean +- t s / sqrt n
-//   (empty where n < 2). Failed replicates never enter the statistics.
+//   (empty where n < 2). Failed replicates never enter the statistics; grid
+//   points without rows (another shard's, or not run yet) are left out.
 // The summary is always computed from results.csv, so a resumed or merged
 // run summarises exactly what its results file holds.
 #ifndef JCSWEEP_SWEEP_RESULTS_H_

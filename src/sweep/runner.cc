@@ -71,6 +71,8 @@ std::string ProvenanceJson(const SweepSpec& spec, const RunnerOptions& options,
     << "  \"spec_path\": " << JsonString(spec.path) << ",\n"
     << "  \"spec_hash\": " << JsonString(spec.spec_hash) << ",\n"
     << "  \"seed\": " << spec.seed << ",\n"
+    << "  \"shard\": " << JsonString(std::to_string(options.shard_index) + "/" +
+                                    std::to_string(options.shard_count)) << ",\n"
     << "  \"grid_points\": " << spec.cases.size() << ",\n"
     << "  \"replicates\": " << spec.replicates << ",\n"
     << "  \"jcsweep_version\": " << JsonString(options.version) << ",\n"
@@ -94,15 +96,19 @@ std::string ProvenanceJson(const SweepSpec& spec, const RunnerOptions& options,
   return j.str();
 }
 
-// Reads "spec_hash" back from a provenance.json written above.
-std::string StoredSpecHash(const std::filesystem::path& path) {
+// Reads a top-level string or number field back from a provenance.json
+// written above ("" when absent).
+std::string StoredField(const std::filesystem::path& path, const std::string& name) {
   std::ifstream in(path);
   std::string line;
+  const std::string key = "\"" + name + "\": ";
   while (std::getline(in, line)) {
-    const auto key = line.find("\"spec_hash\": \"");
-    if (key == std::string::npos) continue;
-    const auto start = key + 14;
-    return line.substr(start, line.find('"', start) - start);
+    const auto at = line.find(key);
+    if (at == std::string::npos || at != 2) continue;  // top level only
+    std::string value = line.substr(at + key.size());
+    if (!value.empty() && value.back() == ',') value.pop_back();
+    if (value.size() >= 2 && value.front() == '"') value = value.substr(1, value.size() - 2);
+    return value;
   }
   return "";
 }
@@ -273,8 +279,12 @@ RunReport RunSweep(const SweepSpec& spec, const RunnerOptions& options) {
   const std::filesystem::path& dir = options.out_dir;
   const std::filesystem::path results_path = dir / "results.csv";
   const std::vector<std::string> header = ResultsHeader(spec);
+  if (options.shard_count < 1 || options.shard_index < 0 ||
+      options.shard_index >= options.shard_count) {
+    throw RunnerError("shard " + std::to_string(options.shard_index) + "/" +
+                      std::to_string(options.shard_count) + " is not of the form K/N, 0 <= K < N");
+  }
   RunReport report;
-  report.runs_total = spec.cases.size() * static_cast<std::size_t>(spec.replicates);
 
   // What is already there.
   std::set<std::pair<std::size_t, int>> done;
@@ -284,10 +294,17 @@ RunReport RunSweep(const SweepSpec& spec, const RunnerOptions& options) {
       throw RunnerError(results_path.string() +
                         " exists: use --resume to continue that sweep, or choose another --out");
     }
-    const std::string stored_hash = StoredSpecHash(dir / "provenance.json");
+    const std::string stored_hash = StoredField(dir / "provenance.json", "spec_hash");
     if (!stored_hash.empty() && stored_hash != spec.spec_hash) {
       throw RunnerError(dir.string() + " holds sweep " + stored_hash + ", not this spec (" +
                         spec.spec_hash + "): refusing to mix results");
+    }
+    const std::string shard = std::to_string(options.shard_index) + "/" +
+                              std::to_string(options.shard_count);
+    const std::string stored_shard = StoredField(dir / "provenance.json", "shard");
+    if (!stored_shard.empty() && stored_shard != shard) {
+      throw RunnerError(dir.string() + " holds shard " + stored_shard + ", not shard " + shard +
+                        ": refusing to mix results");
     }
     ResultsFile existing = ReadResultsCsv(results_path);
     if (!existing.header.empty() && existing.header != header) {
@@ -320,6 +337,13 @@ RunReport RunSweep(const SweepSpec& spec, const RunnerOptions& options) {
       it->second.push_back(c.index);
     }
     for (const std::string& id : order) {
+      // The shard of a run is its case's first grid position modulo N.
+      const std::size_t first = points_of[id].front();
+      if (first % static_cast<std::size_t>(options.shard_count) !=
+          static_cast<std::size_t>(options.shard_index)) {
+        continue;
+      }
+      report.runs_total += points_of[id].size() * static_cast<std::size_t>(spec.replicates);
       for (int rep = 0; rep < spec.replicates; ++rep) {
         Run run{id, rep, {}};
         for (std::size_t point : points_of[id]) {
@@ -332,6 +356,7 @@ RunReport RunSweep(const SweepSpec& spec, const RunnerOptions& options) {
   report.runs_skipped = done.size();
 
   ProvenanceState provenance{UtcNow(), "", report};
+  io::WriteFileAtomically(dir / "spec.toml", spec.source_text);
   io::WriteFileAtomically(dir / "provenance.json", ProvenanceJson(spec, options, provenance));
 
   {
@@ -376,6 +401,130 @@ RunReport RunSweep(const SweepSpec& spec, const RunnerOptions& options) {
   provenance.report = report;
   provenance.end_time = UtcNow();
   io::WriteFileAtomically(dir / "provenance.json", ProvenanceJson(spec, options, provenance));
+  return report;
+}
+
+std::pair<int, int> ParseShard(const std::string& text) {
+  const auto slash = text.find('/');
+  auto parse = [](const std::string& part, int* out) {
+    if (part.empty() || part.size() > 9 ||
+        part.find_first_not_of("0123456789") != std::string::npos) {
+      return false;
+    }
+    *out = std::stoi(part);
+    return true;
+  };
+  int k = 0, n = 0;
+  if (slash == std::string::npos || !parse(text.substr(0, slash), &k) ||
+      !parse(text.substr(slash + 1), &n) || n < 1 || k >= n) {
+    throw RunnerError("shard '" + text + "': expected K/N with 0 <= K < N, e.g. 0/4");
+  }
+  return {k, n};
+}
+
+MergeReport MergeShards(const std::vector<std::filesystem::path>& shard_dirs,
+                        const RunnerOptions& options, bool allow_missing) {
+  if (shard_dirs.empty()) throw RunnerError("merge needs at least one shard directory");
+  auto slurp = [](const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw RunnerError(path.string() + ": missing; is this a jcsweep sweep output?");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+  };
+
+  // Every shard must come from the same spec and seed.
+  const std::filesystem::path first_spec = shard_dirs[0] / "spec.toml";
+  const SweepSpec spec = ParseSweepSpec(slurp(first_spec), first_spec.string());
+  for (const auto& dir : shard_dirs) {
+    const std::filesystem::path path = dir / "spec.toml";
+    const SweepSpec other = ParseSweepSpec(slurp(path), path.string());
+    if (other.spec_hash != spec.spec_hash) {
+      throw RunnerError(other.seed != spec.seed
+                            ? dir.string() + " was run with seed " + std::to_string(other.seed) +
+                                  ", " + shard_dirs[0].string() + " with seed " +
+                                  std::to_string(spec.seed) + ": refusing to merge"
+                            : dir.string() + " was run from another spec (" + other.spec_hash +
+                                  ") than " + shard_dirs[0].string() + " (" + spec.spec_hash +
+                                  "): refusing to merge");
+    }
+  }
+
+  ResultsFile merged;
+  merged.header = ResultsHeader(spec);
+  std::map<std::pair<std::size_t, int>, std::filesystem::path> owner;
+  for (const auto& dir : shard_dirs) {
+    slurp(dir / "results.csv");  // a clear message when it is missing
+    ResultsFile shard = ReadResultsCsv(dir / "results.csv");
+    if (shard.header != merged.header) {
+      throw RunnerError((dir / "results.csv").string() + " has other columns than its spec's");
+    }
+    const std::vector<std::size_t> points = GridIndices(spec, shard);
+    for (std::size_t r = 0; r < shard.rows.size(); ++r) {
+      const int replicate = std::stoi(shard.rows[r][1]);
+      const auto [it, fresh] = owner.try_emplace({points[r], replicate}, dir);
+      if (!fresh) {
+        throw RunnerError("case " + shard.rows[r][0] + " replicate " + std::to_string(replicate) +
+                          " is in both " + it->second.string() + " and " + dir.string() +
+                          ": refusing to merge duplicated runs");
+      }
+      merged.rows.push_back(std::move(shard.rows[r]));
+    }
+  }
+
+  MergeReport report;
+  report.shards = shard_dirs.size();
+  report.rows = merged.rows.size();
+  std::vector<std::string> missing;
+  for (const SweepCase& c : spec.cases) {
+    for (int rep = 0; rep < spec.replicates; ++rep) {
+      if (owner.count({c.index, rep}) == 0) {
+        missing.push_back("case " + c.case_id + " replicate " + std::to_string(rep));
+      }
+    }
+  }
+  report.missing = missing.size();
+  if (!missing.empty() && !allow_missing) {
+    std::string list;
+    for (std::size_t i = 0; i < missing.size() && i < 10; ++i) list += "\n  " + missing[i];
+    if (missing.size() > 10) list += "\n  ... and " + std::to_string(missing.size() - 10) + " more";
+    throw RunnerError(std::to_string(missing.size()) + " of " +
+                      std::to_string(spec.cases.size() * spec.replicates) +
+                      " runs are in no shard (rerun those shards with --resume, or merge with "
+                      "--allow-missing):" + list);
+  }
+
+  const std::filesystem::path& out = options.out_dir;
+  io::EnsureDirectory(out);
+  io::WriteFileAtomically(out / "results.csv", SortedResultsCsv(spec, merged));
+  io::WriteFileAtomically(out / "spec.toml", spec.source_text);
+  WriteSummaryAndPlots(spec, out, options.draw_plots);
+
+  std::ostringstream j;
+  j << "{\n"
+    << "  \"spec_name\": " << JsonString(spec.name) << ",\n"
+    << "  \"spec_hash\": " << JsonString(spec.spec_hash) << ",\n"
+    << "  \"seed\": " << spec.seed << ",\n"
+    << "  \"shard\": \"merged\",\n"
+    << "  \"jcsweep_version\": " << JsonString(options.version) << ",\n"
+    << "  \"merged_at\": " << JsonString(UtcNow()) << ",\n"
+    << "  \"merge_host\": " << JsonString(Hostname()) << ",\n"
+    << "  \"command\": " << JsonString(options.command_line) << ",\n"
+    << "  \"runs_total\": " << spec.cases.size() * spec.replicates << ",\n"
+    << "  \"runs_merged\": " << report.rows << ",\n"
+    << "  \"runs_missing\": " << report.missing << ",\n"
+    << "  \"shards\": [";
+  for (std::size_t i = 0; i < shard_dirs.size(); ++i) {
+    const std::filesystem::path p = shard_dirs[i] / "provenance.json";
+    j << (i ? "," : "") << "\n    {\"dir\": " << JsonString(shard_dirs[i].string());
+    for (const char* field : {"shard", "host", "start_time", "end_time", "threads",
+                              "jcsweep_version", "runs_done", "runs_failed"}) {
+      j << ", " << JsonString(field) << ": " << JsonString(StoredField(p, field));
+    }
+    j << "}";
+  }
+  j << "\n  ]\n}\n";
+  io::WriteFileAtomically(out / "provenance.json", j.str());
   return report;
 }
 

@@ -38,6 +38,10 @@ class RunnerError : public std::runtime_error {
 struct RunnerOptions {
   std::filesystem::path out_dir;
   bool resume = false;
+  // Run only the runs of grid points whose enumeration position is
+  // shard_index modulo shard_count (a grid point's replicates stay together).
+  int shard_index = 0;
+  int shard_count = 1;
   bool draw_plots = true;
   // For provenance.json.
   int threads = 0;
@@ -61,6 +65,22 @@ struct RunReport {
 };
 
 RunReport RunSweep(const SweepSpec& spec, const RunnerOptions& options);
+
+// Parses "K/N" (0 <= K < N); throws RunnerError naming the text otherwise.
+std::pair<int, int> ParseShard(const std::string& text);
+
+// Combines shard directories into out_dir: results.csv (sorted), summary.csv
+// and plots recomputed, spec.toml, and a provenance.json listing the shards.
+// Throws RunnerError for shards of different specs or seeds, a run present
+// in two shards, or (unless allow_missing) runs no shard has, naming them by
+// case id.
+struct MergeReport {
+  std::size_t shards = 0;
+  std::size_t rows = 0;
+  std::size_t missing = 0;
+};
+MergeReport MergeShards(const std::vector<std::filesystem::path>& shard_dirs,
+                        const RunnerOptions& options, bool allow_missing);
 
 // Rewrites DIR/summary.csv and the plots from DIR/results.csv (also used
 // after a resume and by merge).

@@ -592,7 +592,9 @@ SweepSpec LoadSweepSpec(const std::filesystem::path& path) {
 }
 
 SweepSpec ParseSweepSpec(std::string_view text, std::string_view name) {
-  return Parser(std::string(name)).Parse(text);
+  SweepSpec spec = Parser(std::string(name)).Parse(text);
+  spec.source_text = std::string(text);
+  return spec;
 }
 
 }  // namespace jcsweep::sweep

@@ -112,6 +112,7 @@ struct SweepSpec {
   std::vector<SweepCase> cases;   // last axis varies fastest
   std::string spec_hash;          // Hash64 of name, seed, replicates, axes
                                   // and every case's canonical string
+  std::string source_text;        // the TOML as parsed (copied next to results)
 };
 
 // FNV-1a 64 of the bytes, then sim::Mix64.

@@ -14,3 +14,9 @@ add_test(NAME sweep_shipped
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shipped_sweeps_test.sh $<TARGET_FILE:jcsweep>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/shipped)
 set_tests_properties(sweep_shipped PROPERTIES LABELS "cli;sweep;accuracy" TIMEOUT 300)
+
+# --shard K/N by hand (N = 1, 3, 7) and merge: equal to an unsharded run.
+add_test(NAME sweep_shards
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shard_test.sh $<TARGET_FILE:jcsweep>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/resume.toml ${CMAKE_CURRENT_BINARY_DIR}/shards)
+set_tests_properties(sweep_shards PROPERTIES LABELS "cli;sweep" TIMEOUT 300)
