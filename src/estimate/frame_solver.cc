@@ -55,9 +55,13 @@ FrameSolver::FrameSolver(double gravity_m_s2, const FrameSolverOptions& options)
 }
 
 FrameSolution FrameSolver::Solve(const Frame& frame, const Vec3& start) {
+  return Solve(frame, start, start);
+}
+
+FrameSolution FrameSolver::Solve(const Frame& frame, const Vec3& start, const Vec3& initial) {
   cost_.frame = &frame;
   cost_.start = start;
-  Vec3 r = start;
+  Vec3 r = initial;
   const auto& summary = solver_.Solve(cost_, &r);
   FrameSolution solution;
   solution.r = r;

@@ -20,11 +20,17 @@
 // and within micrometres when gyro noise gives K a small Z column (the
 // Table 1 runs drift by at most 0.002 mm over 2513 frames).
 //
-// Tolerances are set deliberately: TinySolver's function_tolerance is an
-// absolute change of 1/2 ||residuals||^2 in (m/s^2)^2, so it is set far below
-// the costs met here; convergence is decided by the step size (relative
-// parameter_tolerance, i.e. about 4e-11 m for r ~ 0.4 m) so that the
-// finite-difference Jacobian of VMM sees no solver noise.
+// Tolerances are set deliberately. Convergence is decided by the step size:
+// a relative parameter_tolerance of 2.5e-9 stops at steps of about 1e-9 m
+// for r ~ 0.4 m, a thousand times below VMM's finite-difference step
+// (1e-6 m), so the difference quotients carry no solver noise to speak of.
+// (Gauss-Newton converges only linearly here, by a factor of about d s / g
+// per iteration for a start d from the solution set, so every extra digit
+// costs an iteration.) TinySolver's function_tolerance is an absolute change
+// of 1/2 ||residuals||^2 in (m/s^2)^2: 1e-23 sits just above the rounding
+// noise of the costs met here (~1e-8 x 2e-16), so it ends the loop of
+// rejected steps that noise would otherwise cause, and never stops a solve
+// that is still moving.
 #ifndef JCSWEEP_ESTIMATE_FRAME_SOLVER_H_
 #define JCSWEEP_ESTIMATE_FRAME_SOLVER_H_
 
@@ -39,8 +45,8 @@ namespace jcsweep::estimate {
 struct FrameSolverOptions {
   double ridge_weight_s2 = 1e-2;       // lambda of (F1), 1/s^2
   int max_iterations = 100;            // the paper's fsolve allowed 400
-  double parameter_tolerance = 1e-10;  // relative step, TinySolver semantics
-  double function_tolerance = 1e-28;   // absolute cost change, (m/s^2)^2
+  double parameter_tolerance = 2.5e-9;  // relative step, TinySolver semantics
+  double function_tolerance = 1e-23;    // absolute cost change, (m/s^2)^2
   double gradient_tolerance = 1e-30;   // max-norm of the scaled gradient
 
   // Empty when valid, else a message naming the violated constraint.
@@ -74,6 +80,10 @@ class FrameSolver {
   FrameSolver(double gravity_m_s2, const FrameSolverOptions& options);
 
   FrameSolution Solve(const Frame& frame, const Vec3& start);
+  // The same minimiser of (F1) for the anchor `start`, iterated from
+  // `initial` (a nearby solution, e.g. for a neighbouring anchor): fewer
+  // iterations, the same answer to within the tolerances.
+  FrameSolution Solve(const Frame& frame, const Vec3& start, const Vec3& initial);
 
  private:
   ceres::TinySolver<FrameCost> solver_;

@@ -14,19 +14,25 @@ namespace {
 constexpr int kParameters = 2;       // X and Y of the start vector
 constexpr int kCandidates = 1 + kParameters;  // trial point + perturbations
 
-// Solves every frame from `start` (in parallel) and writes the deviations of
-// the X-Y solutions from their mean into out[0 .. 2N).
+// Solves every frame for the anchor `start` (in parallel), each iterated from
+// warm[i] when given (the solutions of a nearby anchor), and writes the
+// deviations of the X-Y solutions from their mean into out[0 .. 2N) and,
+// when solutions is non-null, the solutions themselves.
 void EvaluateDeviations(std::span<const Frame> frames, const Vec3& start,
                         double g, const FrameSolverOptions& options,
-                        std::size_t grain, double* out) {
+                        std::size_t grain, const std::vector<Vec3>* warm, double* out,
+                        std::vector<Vec3>* solutions = nullptr) {
   const std::size_t n = frames.size();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       FrameSolver solver(g, options);
                       for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                        const FrameSolution s = solver.Solve(frames[i], start);
+                        const FrameSolution s =
+                            warm != nullptr ? solver.Solve(frames[i], start, (*warm)[i])
+                                            : solver.Solve(frames[i], start);
                         out[2 * i] = s.r.x();
                         out[2 * i + 1] = s.r.y();
+                        if (solutions != nullptr) (*solutions)[i] = s.r;
                       }
                     });
   // The mean is summed in frame order so the result is thread-count free.
@@ -44,7 +50,10 @@ void EvaluateDeviations(std::span<const Frame> frames, const Vec3& start,
 }
 
 // (V1) as a TinySolver functor with a forward-difference Jacobian and a
-// cache of the last point's candidates.
+// cache of the last point's candidates. The per-frame solves of a new point
+// are iterated from the solutions at the last accepted point (TinySolver
+// asks for the Jacobian only at accepted points), which is deterministic and
+// saves most inner iterations: the minimisers move little between points.
 class VmmObjective {
  public:
   using Scalar = double;
@@ -53,7 +62,8 @@ class VmmObjective {
   VmmObjective(std::span<const Frame> frames, double z, double g,
                const VmmOptions& options)
       : frames_(frames), z_(z), g_(g), options_(options),
-        candidates_(kCandidates, std::vector<double>(2 * frames.size())) {}
+        candidates_(kCandidates, std::vector<double>(2 * frames.size())),
+        base_solutions_(frames.size()), warm_(frames.size()) {}
 
   int NumResiduals() const { return static_cast<int>(2 * frames_.size()); }
   int evaluations() const { return evaluations_; }
@@ -70,6 +80,8 @@ class VmmObjective {
       finite = finite && std::isfinite(base[i]);
     }
     if (jacobian != nullptr) {
+      warm_ = base_solutions_;
+      has_warm_ = true;
       for (int p = 0; p < kParameters; ++p) {
         const std::vector<double>& moved = candidates_[1 + p];
         for (std::size_t i = 0; i < m; ++i) {
@@ -86,11 +98,12 @@ class VmmObjective {
     cached_x_[1] = x[1];
     has_cache_ = true;
     evaluations_ += kCandidates;
+    const std::vector<Vec3>* warm = has_warm_ && options_.warm_start ? &warm_ : nullptr;
     tbb::parallel_for(0, kCandidates, [&](int c) {
       Vec3 start(x[0], x[1], z_);
       if (c > 0) start[c - 1] += options_.fd_step_m;
-      EvaluateDeviations(frames_, start, g_, options_.frame,
-                         options_.frames_per_task, candidates_[c].data());
+      EvaluateDeviations(frames_, start, g_, options_.frame, options_.frames_per_task, warm,
+                         candidates_[c].data(), c == 0 ? &base_solutions_ : nullptr);
     });
   }
 
@@ -99,6 +112,9 @@ class VmmObjective {
   double g_;
   const VmmOptions& options_;
   mutable std::vector<std::vector<double>> candidates_;
+  mutable std::vector<Vec3> base_solutions_;  // per-frame r at the cached point
+  mutable std::vector<Vec3> warm_;            // ... at the last accepted point
+  mutable bool has_warm_ = false;
   mutable double cached_x_[2] = {0.0, 0.0};
   mutable bool has_cache_ = false;
   mutable int evaluations_ = 0;
@@ -139,7 +155,7 @@ std::vector<double> VmmDeviations(std::span<const Frame> frames, const Vec3& x,
                                   double gravity_m_s2,
                                   const FrameSolverOptions& options) {
   std::vector<double> out(2 * frames.size());
-  EvaluateDeviations(frames, x, gravity_m_s2, options, 128, out.data());
+  EvaluateDeviations(frames, x, gravity_m_s2, options, 128, nullptr, out.data());
   return out;
 }
 

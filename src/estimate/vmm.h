@@ -17,8 +17,11 @@
 // point computes the trial point and its two perturbations together, as
 // parallel oneTBB tasks, each solving its N frames in parallel too; the
 // perturbations are then already there when the step is accepted. The inner
-// solves are converged to ~1e-10 m, far below the difference step (1e-6 m),
-// so the difference quotients carry no solver noise. Results do not depend on
+// solves are converged to ~1e-9 m, far below the difference step (1e-6 m),
+// so the difference quotients carry no solver noise to speak of, and the
+// outer loop stops at steps of ~1e-8 m (finer would chase that noise). The
+// per-frame solves of each new point start from the solutions at the last
+// accepted point, which saves inner iterations. Results do not depend on
 // the thread count: every frame's solve is independent, and the mean is
 // summed in frame order.
 #ifndef JCSWEEP_ESTIMATE_VMM_H_
@@ -35,9 +38,13 @@ struct VmmOptions {
   FrameSolverOptions frame;
   double fd_step_m = 1e-6;
   int max_iterations = 100;
-  double parameter_tolerance = 1e-10;         // relative step (TinySolver)
+  double parameter_tolerance = 2.5e-8;        // relative step (TinySolver): ~1e-8 m
   double relative_function_tolerance = 1e-12;  // x the initial cost
   std::size_t frames_per_task = 128;           // parallel grain
+  // Iterate each new point's per-frame solves from the solutions at the last
+  // accepted point instead of from the anchor (same minimisers, fewer
+  // iterations).
+  bool warm_start = true;
 
   std::string Validate() const;
 };

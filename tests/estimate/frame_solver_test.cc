@@ -40,8 +40,8 @@ TEST(FrameSolverTest, LandsOnTheNearestPointOfTheSolutionCircle) {
       const double d = (nearest - start).norm();
       const double s2 = std::abs(data.frames[i].k.topLeftCorner<2, 2>().determinant());
       const double lambda2 = FrameSolverOptions{}.ridge_weight_s2 * FrameSolverOptions{}.ridge_weight_s2;
-      EXPECT_LT(std::abs(s.residual_m_s2), 2.0 * lambda2 * d / std::sqrt(s2) + 1e-9) << "frame " << i;
-      EXPECT_LT((s.r - nearest).norm(), 2.0 * lambda2 * d / s2 + 1e-9) << "frame " << i;
+      EXPECT_LT(std::abs(s.residual_m_s2), 2.0 * lambda2 * d / std::sqrt(s2) + 2e-7) << "frame " << i;
+      EXPECT_LT((s.r - nearest).norm(), 2.0 * lambda2 * d / s2 + 5e-9) << "frame " << i;
       EXPECT_EQ(s.r.z(), start.z());  // unobservable Z stays where it started
       max_iterations = std::max(max_iterations, s.iterations);
     }
