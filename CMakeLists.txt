@@ -10,7 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(JCSWEEP_BUILD_TESTS "Build the test suite" ON)
-option(JCSWEEP_BUILD_BENCHMARKS "Build the benchmark target" OFF)
+option(JCSWEEP_BUILD_BENCHMARKS "Build the benchmark target (tests/bench)" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
@@ -33,4 +33,9 @@ endif()
 add_subdirectory(src)
 if(JCSWEEP_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+# Benchmarks are a target of their own, never timed tests.
+if(JCSWEEP_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(tests/bench)
 endif()

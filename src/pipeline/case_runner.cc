@@ -1,6 +1,7 @@
 #include "pipeline/case_runner.h"
 
 #include <chrono>
+#include <sstream>
 #include <stdexcept>
 
 #include "estimate/eq2.h"
@@ -80,11 +81,44 @@ Scores ScoreEstimates(const Estimates& estimates, const Series3& truth) {
   return scores;
 }
 
+std::shared_ptr<const sim::PendulumTrajectory> TrajectoryCache::Get(
+    const sim::SimulationParams& simulation) {
+  const sim::PendulumParams& p = simulation.pendulum;
+  const sim::IntegratorOptions& i = simulation.integrator;
+  std::ostringstream key;
+  key.precision(17);
+  key << p.link_length_m << ' ' << p.release_angle_rad << ' ' << p.release_rate_rad_s << ' '
+      << p.gravity_m_s2 << ' ' << simulation.duration_s << ' ' << simulation.sample_rate_hz << ' '
+      << i.relative_tolerance << ' ' << i.absolute_tolerance << ' ' << i.max_steps_per_output;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto it = entries_.begin(); it != entries_.end(); ++it) {
+      if (it->first == key.str()) {
+        entries_.splice(entries_.begin(), entries_, it);  // most recently used first
+        return it->second;
+      }
+    }
+  }
+  // Integrate outside the lock; a race computes the same trajectory twice.
+  auto trajectory = std::make_shared<const sim::PendulumTrajectory>(sim::IntegratePendulum(
+      p, sim::UniformTimes(simulation.duration_s, simulation.sample_rate_hz), i));
+  std::lock_guard<std::mutex> lock(mutex_);
+  entries_.emplace_front(key.str(), trajectory);
+  if (entries_.size() > capacity_) entries_.pop_back();
+  return trajectory;
+}
+
 CaseResult RunSimulatedCase(const sim::SimulationParams& simulation,
-                            const EstimatorOptions& options, std::uint64_t seed) {
+                            const EstimatorOptions& options, std::uint64_t seed,
+                            TrajectoryCache* cache) {
   CaseResult result;
   Stopwatch watch;
-  result.recording = sim::SimulateRecording(simulation, seed);
+  if (cache != nullptr) {
+    if (std::string e = simulation.Validate(); !e.empty()) throw std::invalid_argument(e);
+    result.recording = sim::SynthesizeRecording(simulation, *cache->Get(simulation), seed);
+  } else {
+    result.recording = sim::SimulateRecording(simulation, seed);
+  }
   result.timings.simulate_s = watch.Lap();
   result.estimates = RunEstimators(result.recording, options, &result.timings);
   watch.Lap();

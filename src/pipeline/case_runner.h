@@ -14,6 +14,9 @@
 #define JCSWEEP_PIPELINE_CASE_RUNNER_H_
 
 #include <cstdint>
+#include <list>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 
@@ -86,8 +89,28 @@ struct CaseResult {
   StageTimings timings;
 };
 
+// Integrated pendulum trajectories shared between cases that differ only in
+// STA, noise or estimator options (a sweep's usual axes): the trajectory
+// depends on the pendulum, the sample grid and the integrator alone.
+// Thread-safe; keeps the `capacity` most recently used trajectories.
+class TrajectoryCache {
+ public:
+  explicit TrajectoryCache(std::size_t capacity = 16) : capacity_(capacity) {}
+
+  std::shared_ptr<const sim::PendulumTrajectory> Get(const sim::SimulationParams& simulation);
+
+ private:
+  std::size_t capacity_;
+  std::mutex mutex_;
+  std::list<std::pair<std::string, std::shared_ptr<const sim::PendulumTrajectory>>> entries_;
+};
+
+// The whole pipeline on a simulated recording. With a cache, the pendulum is
+// integrated once per distinct pendulum and sample grid; the result is the
+// same bit for bit.
 CaseResult RunSimulatedCase(const sim::SimulationParams& simulation,
-                            const EstimatorOptions& options, std::uint64_t seed);
+                            const EstimatorOptions& options, std::uint64_t seed,
+                            TrajectoryCache* cache = nullptr);
 
 }  // namespace jcsweep::pipeline
 

@@ -11,9 +11,10 @@ EstimatorOptions DefaultOptionsFor(const sim::SimulationParams& simulation) {
 }
 
 void RunCases(std::vector<Table1Case>& cases) {
+  TrajectoryCache trajectories;  // the paper's cases share one pendulum
   tbb::parallel_for(std::size_t{0}, cases.size(), [&](std::size_t i) {
     Table1Case& c = cases[i];
-    c.result = RunSimulatedCase(c.simulation, c.options, c.seed);
+    c.result = RunSimulatedCase(c.simulation, c.options, c.seed, &trajectories);
   });
 }
 

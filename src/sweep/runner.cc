@@ -195,11 +195,11 @@ struct Run {
   std::vector<std::size_t> grid_points;  // rows this run still owes
 };
 
-RunOutcome RunOne(const SweepCase& c, std::uint64_t seed) {
+RunOutcome RunOne(const SweepCase& c, std::uint64_t seed, pipeline::TrajectoryCache* cache) {
   RunOutcome outcome;
   try {
     pipeline::CaseResult result =
-        pipeline::RunSimulatedCase(c.spec.simulation, c.spec.options, seed);
+        pipeline::RunSimulatedCase(c.spec.simulation, c.spec.options, seed, cache);
     outcome.scores = result.scores;
     outcome.timings = result.timings;
     outcome.vmm_iterations = result.estimates.vmm.iterations;
@@ -371,11 +371,12 @@ RunReport RunSweep(const SweepSpec& spec, const RunnerOptions& options) {
   std::size_t rows_owed = 0;
   for (const Run& run : runs) rows_owed += run.grid_points.size();
   Progress progress(spec, options, rows_owed);
+  pipeline::TrajectoryCache trajectories;
   tbb::parallel_for(std::size_t{0}, runs.size(), [&](std::size_t i) {
     const Run& run = runs[i];
     const SweepCase& first = spec.cases[run.grid_points.front()];
     const std::uint64_t seed = ReplicateSeed(spec.seed, run.case_id, run.replicate);
-    const RunOutcome outcome = RunOne(first, seed);
+    const RunOutcome outcome = RunOne(first, seed, &trajectories);
     std::string rows;
     for (std::size_t point : run.grid_points) {
       rows += ResultRow(spec, spec.cases[point], run.replicate, seed, outcome);

@@ -1,0 +1,405 @@
+// Per-stage benchmarks of the jcsweep pipeline on Table 1's case 4 (the
+// default case of a sweep: 25.12 s at 100 Hz, 2513 frames, spring + rotation
+// STA, noise), so that the cost of one sweep case can be split into its
+// stages and each stage compared with its budget:
+//
+//   one per-frame solve   median <= 0.5 us   (BM_FrameSolve)
+//   VMM on one thread     <= 50 ms per case  (BM_Vmm/threads:1)
+//
+// Inputs are built once, lazily (so a --benchmark_filter run pays only for
+// what it uses), outside every timed loop. Benchmarks that may run on more
+// than one thread measure wall time (UseRealTime): the CPU time Google
+// Benchmark reports is the calling thread's only.
+//
+// Run: jcsweep_bench [--benchmark_filter=REGEX] [--benchmark_repetitions=N]
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <tbb/task_arena.h>
+
+#include "core/types.h"
+#include "estimate/eq2.h"
+#include "estimate/frame_solver.h"
+#include "estimate/post_filter.h"
+#include "estimate/sfo.h"
+#include "estimate/som.h"
+#include "estimate/vmm.h"
+#include "pipeline/case_runner.h"
+#include "pipeline/table1.h"
+#include "prep/prepare.h"
+#include "report/plot.h"
+#include "report/sweep_plots.h"
+#include "report/table1_report.h"
+#include "sim/imu.h"
+#include "sim/paper_cases.h"
+#include "sim/pendulum.h"
+#include "sweep/table1_cases.h"
+
+namespace jcsweep {
+namespace {
+
+constexpr std::uint64_t kRootSeed = 1;  // `jcsweep table1`'s default
+
+// Everything the stage benchmarks start from, computed once by running the
+// pipeline exactly as pipeline::RunSimulatedCase does.
+struct CaseData {
+  sim::SimulationParams simulation;
+  pipeline::EstimatorOptions options;
+  std::uint64_t seed = 0;
+  std::vector<double> t;
+  sim::PendulumTrajectory trajectory;
+  Recording recording;
+  PreparedRecording prepared;
+  std::vector<estimate::Frame> frames;
+  pipeline::Estimates estimates;  // som, vmm.start and the SFO series
+  Vec3 true_mean = Vec3::Zero();
+};
+
+const CaseData& Case4() {
+  static const CaseData* const data = [] {
+    auto* d = new CaseData;
+    d->simulation = sim::PaperCase("4");
+    d->options = pipeline::DefaultOptionsFor(d->simulation);
+    // The seed `jcsweep table1` gives case 4, so the numbers here describe
+    // the very case the Table 1 target runs.
+    d->seed = sweep::PaperCaseSeed(kRootSeed, "4");
+    d->t = sim::UniformTimes(d->simulation.duration_s,
+                             d->simulation.sample_rate_hz);
+    d->trajectory = sim::IntegratePendulum(d->simulation.pendulum, d->t,
+                                           d->simulation.integrator);
+    d->recording = sim::SynthesizeRecording(d->simulation, d->trajectory, d->seed);
+    d->prepared = prep::Prepare(d->recording, d->options.prep);
+    d->frames = estimate::MakeFrames(d->prepared);
+    d->estimates = pipeline::RunEstimators(d->recording, d->options);
+    for (const Vec3& r : *d->recording.true_r) d->true_mean += r;
+    d->true_mean /= static_cast<double>(d->recording.size());
+    return d;
+  }();
+  return *data;
+}
+
+// The VMM options as RunEstimators builds them (vmm.frame <- frame).
+estimate::VmmOptions PipelineVmmOptions(const pipeline::EstimatorOptions& o) {
+  estimate::VmmOptions vmm = o.vmm;
+  vmm.frame = o.frame;
+  return vmm;
+}
+
+std::int64_t Frames(const CaseData& c) {
+  return static_cast<std::int64_t>(c.frames.size());
+}
+
+// Bytes of a recording's sample data: t plus six channels.
+std::int64_t RecordingBytes(const CaseData& c) {
+  return Frames(c) * 7 * static_cast<std::int64_t>(sizeof(double));
+}
+
+// --- Simulation --------------------------------------------------------------
+
+void BM_Simulate(benchmark::State& state) {
+  const CaseData& c = Case4();
+  for (auto _ : state) {
+    Recording rec = sim::SimulateRecording(c.simulation, c.seed);
+    benchmark::DoNotOptimize(rec.acc.data());
+  }
+  state.SetItemsProcessed(state.iterations() * Frames(c));
+}
+BENCHMARK(BM_Simulate)->Unit(benchmark::kMillisecond);
+
+void BM_IntegratePendulum(benchmark::State& state) {
+  const CaseData& c = Case4();
+  for (auto _ : state) {
+    sim::PendulumTrajectory traj = sim::IntegratePendulum(
+        c.simulation.pendulum, c.t, c.simulation.integrator);
+    benchmark::DoNotOptimize(traj.theta.data());
+  }
+  state.SetItemsProcessed(state.iterations() * Frames(c));
+}
+BENCHMARK(BM_IntegratePendulum)->Unit(benchmark::kMillisecond);
+
+// STA, the sensor model and noise on the precomputed trajectory: the part of
+// the simulation a sweep could share between cases with the same pendulum.
+void BM_SynthesizeRecording(benchmark::State& state) {
+  const CaseData& c = Case4();
+  for (auto _ : state) {
+    Recording rec = sim::SynthesizeRecording(c.simulation, c.trajectory, c.seed);
+    benchmark::DoNotOptimize(rec.acc.data());
+  }
+  state.SetItemsProcessed(state.iterations() * Frames(c));
+}
+BENCHMARK(BM_SynthesizeRecording)->Unit(benchmark::kMicrosecond);
+
+// --- Preparation -------------------------------------------------------------
+
+void BM_Prepare(benchmark::State& state) {
+  const CaseData& c = Case4();
+  for (auto _ : state) {
+    PreparedRecording p = prep::Prepare(c.recording, c.options.prep);
+    benchmark::DoNotOptimize(p.alpha.data());
+  }
+  state.SetItemsProcessed(state.iterations() * Frames(c));
+  state.SetBytesProcessed(state.iterations() * RecordingBytes(c));
+}
+BENCHMARK(BM_Prepare)->Unit(benchmark::kMicrosecond);
+
+// --- Per-frame solves --------------------------------------------------------
+
+// Repetitions give the median (and spread) over independent runs; the mean of
+// one run alone hides a noisy neighbour on a shared machine.
+constexpr int kFrameSolveRepetitions = 9;
+
+// One solve of a chained SFO pass per iteration: frame i starts from frame
+// i-1's solution, frame 0 from IC_VMM, cycling over the case's frames, so
+// the solver sees the starts (and iteration counts) SFO really gives it.
+void BM_FrameSolve(benchmark::State& state) {
+  const CaseData& c = Case4();
+  estimate::FrameSolver solver(c.options.gravity_m_s2, c.options.frame);
+  const std::size_t n = c.frames.size();
+  std::size_t i = 0;
+  Vec3 start = c.estimates.vmm.start;
+  std::int64_t iterations = 0;
+  for (auto _ : state) {
+    const estimate::FrameSolution s = solver.Solve(c.frames[i], start);
+    benchmark::DoNotOptimize(s);
+    iterations += s.iterations;
+    start = s.r;
+    if (++i == n) {
+      i = 0;
+      start = c.estimates.vmm.start;
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["lm_iterations"] = benchmark::Counter(
+      static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_FrameSolve)
+    ->Unit(benchmark::kNanosecond)
+    ->Repetitions(kFrameSolveRepetitions)
+    ->ReportAggregatesOnly(true);
+
+// Every frame from one common start 1 cm (in X) off the mean true r: what
+// each of VMM's evaluations does, and a harder start than SFO's chain.
+void BM_FrameSolveFromVmmStart(benchmark::State& state) {
+  const CaseData& c = Case4();
+  estimate::FrameSolver solver(c.options.gravity_m_s2, c.options.frame);
+  const Vec3 start = c.true_mean + Vec3(0.01, 0.0, 0.0);
+  const std::size_t n = c.frames.size();
+  std::size_t i = 0;
+  std::int64_t iterations = 0;
+  for (auto _ : state) {
+    const estimate::FrameSolution s = solver.Solve(c.frames[i], start);
+    benchmark::DoNotOptimize(s);
+    iterations += s.iterations;
+    if (++i == n) i = 0;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["lm_iterations"] = benchmark::Counter(
+      static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_FrameSolveFromVmmStart)
+    ->Unit(benchmark::kNanosecond)
+    ->Repetitions(kFrameSolveRepetitions)
+    ->ReportAggregatesOnly(true);
+
+// --- Estimators --------------------------------------------------------------
+
+// Arg: the arena's thread count. SFO is sequential by construction, so its
+// two-thread figure shows only what the arena itself costs.
+void BM_SfoPass(benchmark::State& state) {
+  const CaseData& c = Case4();
+  tbb::task_arena arena(static_cast<int>(state.range(0)));
+  arena.execute([&] {
+    for (auto _ : state) {
+      estimate::SfoResult r = estimate::RunSfo(
+          c.frames, c.estimates.vmm.start, c.options.gravity_m_s2, c.options.frame);
+      benchmark::DoNotOptimize(r.frames.data());
+    }
+  });
+  state.SetItemsProcessed(state.iterations() * Frames(c));
+}
+BENCHMARK(BM_SfoPass)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Seeded with SOM's vector, as the pipeline does. Items are frame solves
+// (evaluations x frames), so items/s compares directly with BM_FrameSolve.
+void BM_Vmm(benchmark::State& state) {
+  const CaseData& c = Case4();
+  const estimate::VmmOptions options = PipelineVmmOptions(c.options);
+  tbb::task_arena arena(static_cast<int>(state.range(0)));
+  estimate::VmmResult last;
+  arena.execute([&] {
+    for (auto _ : state) {
+      last = estimate::RunVmm(c.frames, c.estimates.som, c.options.gravity_m_s2,
+                              options);
+      benchmark::DoNotOptimize(last.start.data());
+    }
+  });
+  state.SetItemsProcessed(state.iterations() * last.evaluations * Frames(c));
+  state.counters["evaluations"] = last.evaluations;
+  state.counters["outer_iterations"] = last.iterations;
+}
+BENCHMARK(BM_Vmm)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_Som(benchmark::State& state) {
+  const CaseData& c = Case4();
+  estimate::SomResult last;
+  for (auto _ : state) {
+    last = estimate::RunSom(c.frames, c.options.gravity_m_s2, c.options.som);
+    benchmark::DoNotOptimize(last.r.data());
+  }
+  state.SetItemsProcessed(state.iterations() * Frames(c));
+  state.counters["lm_iterations"] = last.iterations;
+}
+BENCHMARK(BM_Som)->Unit(benchmark::kMillisecond);
+
+void BM_PostFilter(benchmark::State& state) {
+  const CaseData& c = Case4();
+  for (auto _ : state) {
+    estimate::PostFilterResult r = estimate::PostFilter(
+        c.estimates.sfo_unfiltered, c.prepared, c.options.post);
+    benchmark::DoNotOptimize(r.r.data());
+  }
+  state.SetItemsProcessed(state.iterations() * Frames(c));
+}
+BENCHMARK(BM_PostFilter)->Unit(benchmark::kMicrosecond);
+
+void BM_Score(benchmark::State& state) {
+  const CaseData& c = Case4();
+  for (auto _ : state) {
+    pipeline::Scores s = pipeline::ScoreEstimates(c.estimates, *c.recording.true_r);
+    benchmark::DoNotOptimize(s);
+  }
+  state.SetItemsProcessed(state.iterations() * Frames(c));
+}
+BENCHMARK(BM_Score)->Unit(benchmark::kMicrosecond);
+
+// --- Reports -----------------------------------------------------------------
+
+void BM_PlotCaseFigure(benchmark::State& state) {
+  // Case "4" of Table 1 (Table1Cases(1)[3]) run alone: RunCases on a
+  // one-element vector gives the same result without running the other five.
+  std::vector<pipeline::Table1Case> cases = sweep::Table1Cases(kRootSeed);
+  std::vector<pipeline::Table1Case> one{std::move(cases.at(3))};
+  pipeline::RunCases(one);
+  std::int64_t png_bytes = 0;
+  for (auto _ : state) {
+    const std::vector<unsigned char> png = report::EncodePng(report::CaseFigure(one[0]));
+    benchmark::DoNotOptimize(png.data());
+    png_bytes += static_cast<std::int64_t>(png.size());
+  }
+  state.SetBytesProcessed(png_bytes);
+  state.SetLabel("case " + one[0].name);
+}
+BENCHMARK(BM_PlotCaseFigure)->Unit(benchmark::kMillisecond);
+
+// Synthetic 10 x 10 x 10 grid, one observation per point: what a 1,000-case
+// sweep's plots pool. Arg 1 adds the PNG encoding the runner does.
+void BM_SweepFigures(benchmark::State& state) {
+  constexpr int kValues = 10;
+  std::vector<report::SweepAxis> axes(3);
+  axes[0].name = "spring_amplitude_m";
+  axes[1].name = "rotation_amplitude_deg";
+  axes[2].name = "noise_scale";
+  for (int v = 0; v < kValues; ++v) {
+    const double x[3] = {0.005 * v, 1.0 * v, 0.25 * (v + 1)};
+    for (int a = 0; a < 3; ++a) {
+      axes[a].values.push_back(x[a]);
+      axes[a].labels.push_back(std::to_string(x[a]));
+    }
+  }
+  std::vector<report::SweepObservation> observations;
+  for (int i = 0; i < kValues; ++i) {
+    for (int j = 0; j < kValues; ++j) {
+      for (int k = 0; k < kValues; ++k) {
+        report::SweepObservation o;
+        o.value_index = {i, j, k};
+        // Smooth in the parameters with a deterministic wobble, so the CIs
+        // and colour ranges are not degenerate.
+        const double wobble = 0.1 * std::sin(1.7 * i + 2.3 * j + 3.1 * k);
+        o.sfo_rmse_mm = 1.0 + 0.5 * i + 0.2 * j + 0.3 * k + wobble;
+        o.sfo_unfiltered_rmse_mm = 1.5 * o.sfo_rmse_mm;
+        o.som_rmse_mm = 2.0 + 1.5 * i + 0.8 * j + 0.1 * k - wobble;
+        observations.push_back(std::move(o));
+      }
+    }
+  }
+  const bool encode = state.range(0) != 0;
+  std::int64_t figures = 0;
+  std::int64_t png_bytes = 0;
+  for (auto _ : state) {
+    std::vector<report::SweepFigure> out =
+        report::RenderSweepFigures(axes, observations, "bench");
+    figures += static_cast<std::int64_t>(out.size());
+    if (encode) {
+      for (const report::SweepFigure& f : out) {
+        const std::vector<unsigned char> png = report::EncodePng(f.image);
+        benchmark::DoNotOptimize(png.data());
+        png_bytes += static_cast<std::int64_t>(png.size());
+      }
+    }
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(figures);  // figures per second
+  if (encode) state.SetBytesProcessed(png_bytes);
+}
+BENCHMARK(BM_SweepFigures)
+    ->ArgName("encode")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
+
+// --- Whole case --------------------------------------------------------------
+
+// One sweep case as a sweep worker runs it, on one thread; the counters split
+// its time by stage (ms per case, from the pipeline's own stopwatch).
+void BM_EndToEndCase(benchmark::State& state) {
+  const CaseData& c = Case4();
+  tbb::task_arena arena(1);
+  pipeline::StageTimings sum;
+  arena.execute([&] {
+    for (auto _ : state) {
+      pipeline::CaseResult r =
+          pipeline::RunSimulatedCase(c.simulation, c.options, c.seed);
+      benchmark::DoNotOptimize(r.scores);
+      sum.simulate_s += r.timings.simulate_s;
+      sum.prepare_s += r.timings.prepare_s;
+      sum.som_s += r.timings.som_s;
+      sum.vmm_s += r.timings.vmm_s;
+      sum.sfo_s += r.timings.sfo_s;
+      sum.post_filter_s += r.timings.post_filter_s;
+      sum.score_s += r.timings.score_s;
+    }
+  });
+  state.SetItemsProcessed(state.iterations());  // cases per second
+  const auto ms = [](double s) {
+    return benchmark::Counter(1e3 * s, benchmark::Counter::kAvgIterations);
+  };
+  state.counters["simulate_ms"] = ms(sum.simulate_s);
+  state.counters["prepare_ms"] = ms(sum.prepare_s);
+  state.counters["som_ms"] = ms(sum.som_s);
+  state.counters["vmm_ms"] = ms(sum.vmm_s);
+  state.counters["sfo_ms"] = ms(sum.sfo_s);
+  state.counters["post_ms"] = ms(sum.post_filter_s);
+  state.counters["score_ms"] = ms(sum.score_s);
+}
+BENCHMARK(BM_EndToEndCase)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace jcsweep
+
+BENCHMARK_MAIN();
