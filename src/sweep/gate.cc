@@ -10,6 +10,8 @@
 
 #include <toml++/toml.h>
 
+#include "core/suggest.h"
+
 #include "io/csv.h"
 
 namespace jcsweep::sweep {
@@ -33,34 +35,6 @@ std::string Join(const std::vector<std::string>& items, std::string_view separat
   return out;
 }
 
-std::size_t EditDistance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-// "; did you mean 'x'?" for the closest of `known`, or "".
-std::string Suggest(std::string_view key, const std::vector<std::string>& known) {
-  std::string best;
-  std::size_t best_distance = std::max<std::size_t>(2, key.size() / 3) + 1;
-  for (const std::string& k : known) {
-    const std::size_t d = EditDistance(key, k);
-    if (d < best_distance) best_distance = d, best = k;
-  }
-  for (const std::string& k : known) {  // a prefix ("rmse" for "rmse_mm")
-    if (best.empty() && !key.empty() && k.starts_with(key)) best = k;
-  }
-  return best.empty() ? "" : "; did you mean '" + best + "'?";
-}
 
 // The whole text as a number, or nullopt.
 std::optional<double> ParseNumber(std::string_view text) {
@@ -127,7 +101,7 @@ class Parser {
     toml::source_position array_at{1, 1};
     for (const auto& [key, node] : Ordered(root)) {
       if (key->str() != "gate") {
-        Fail(key->source().begin, key->str(), "unknown key" + Suggest(key->str(), {"gate"}));
+        Fail(key->source().begin, key->str(), "unknown key" + DidYouMean(key->str(), {"gate"}));
       }
       array = node->as_array();
       array_at = node->source().begin;
@@ -161,7 +135,7 @@ class Parser {
     if (std::find(valid.begin(), valid.end(), s) == valid.end()) {
       Fail(node.source().begin, dotted,
            "unknown " + std::string(what) + " '" + s + "'; expected one of " + Join(valid, ", ") +
-               Suggest(s, valid));
+               DidYouMean(s, valid));
     }
     return s;
   }
@@ -208,7 +182,7 @@ class Parser {
           gate.where.push_back(ReadWhere(*wkey, *wnode, d + "." + std::string(wkey->str())));
         }
       } else {
-        Fail(key->source().begin, d, "unknown key" + Suggest(k, kGateKeys));
+        Fail(key->source().begin, d, "unknown key" + DidYouMean(k, kGateKeys));
       }
     }
     if (gate.method.empty()) {
@@ -457,7 +431,7 @@ GateReport EvaluateGates(const std::vector<Gate>& gates, const SummaryTable& sum
       if (it == columns.end()) {
         throw GateError(w.location + ": key '" + w.key + "': " + summary.path +
                         " has no column '" + w.column + "' (it has " + Join(columns, ", ") + ")" +
-                        Suggest(w.column, columns));
+                        DidYouMean(w.column, columns));
       }
       where_columns.push_back(static_cast<std::size_t>(it - columns.begin()));
     }

@@ -11,6 +11,8 @@
 
 #include <toml++/toml.h>
 
+#include "core/suggest.h"
+
 #include "io/csv.h"
 #include "pipeline/table1.h"
 #include "sim/paper_cases.h"
@@ -203,34 +205,6 @@ const CrossCheck kCrossChecks[] = {
      }},
 };
 
-std::size_t EditDistance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-std::string Suggest(std::string_view key, const std::vector<std::string>& known) {
-  std::string best;
-  std::size_t best_distance = std::max<std::size_t>(2, key.size() / 4) + 1;
-  for (const std::string& k : known) {
-    const std::size_t d = EditDistance(key, k);
-    if (d < best_distance) best_distance = d, best = k;
-  }
-  // A name written without its unit ("cutoff" for "cutoff_hz").
-  for (const std::string& k : known) {
-    if (best.empty() && !key.empty() && k.starts_with(std::string(key) + "_")) best = k;
-  }
-  return best.empty() ? "" : "; did you mean '" + best + "'?";
-}
 
 std::string TypeName(const toml::node& node) {
   switch (node.type()) {
@@ -316,7 +290,7 @@ class Parser {
     if (index >= 0) return index;
     std::vector<std::string> names;
     for (const ParameterInfo& p : Parameters()) names.push_back(p.name);
-    Fail(key.source().begin, dotted, "unknown parameter" + Suggest(key.str(), names));
+    Fail(key.source().begin, dotted, "unknown parameter" + DidYouMean(key.str(), names));
   }
 
   Setting ReadValue(const toml::node& node, int param, const std::string& dotted) const {
@@ -377,7 +351,7 @@ class Parser {
         if (k == "grid") grid_key = key;
       } else {
         Fail(key->source().begin, k,
-             "unknown key" + Suggest(k, {"name", "seed", "replicates", "base", "grid"}));
+             "unknown key" + DidYouMean(k, {"name", "seed", "replicates", "base", "grid"}));
       }
     }
     if (!has_name) Fail({1, 1}, "name", "is required (a non-empty string)");

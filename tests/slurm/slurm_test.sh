@@ -9,7 +9,7 @@
 # 4-task array plus the merge job, waits for them (bounded), and compares the
 # merged results.csv with an unsharded local run's, time_* columns aside.
 # On exit, also on failure, it cancels its jobs and stops every process it
-# started, by pid. Needs third_party_notes/install-slurm-test.sh and root.
+# started, by pid. Needs third_party_notes/install-debian12.sh and root.
 #
 # Environment:
 #   SLURM_TEST_TIMEOUT  seconds to wait for the jobs (default 420)
@@ -43,7 +43,7 @@ daemons_alive() { kill -0 "$pid_ctld" 2> /dev/null && kill -0 "$pid_slurmd" 2> /
 [ "$(id -u)" -eq 0 ] || fail "must run as root (slurmd/slurmctld/munged run as root here)"
 for b in munged slurmctld slurmd sbatch squeue scontrol sinfo scancel; do
   command -v "$b" > /dev/null ||
-    fail "$b not found: run third_party_notes/install-slurm-test.sh"
+    fail "$b not found: run third_party_notes/install-debian12.sh"
 done
 [ -x "$JCSWEEP" ] || fail "jcsweep binary not executable: $JCSWEEP"
 [ -f "$SPEC" ] || fail "no spec $SPEC"
