@@ -58,6 +58,7 @@ std::string Hostname() {
 }
 
 struct ProvenanceState {
+  std::string first_start_time;  // of the first invocation, kept across resumes
   std::string start_time;
   std::string end_time;  // empty while running
   RunReport report;
@@ -85,6 +86,7 @@ std::string ProvenanceJson(const SweepSpec& spec, const RunnerOptions& options,
     << "  \"host\": " << JsonString(Hostname()) << ",\n"
     << "  \"threads\": " << options.threads << ",\n"
     << "  \"command\": " << JsonString(options.command_line) << ",\n"
+    << "  \"first_start_time\": " << JsonString(state.first_start_time) << ",\n"
     << "  \"start_time\": " << JsonString(state.start_time) << ",\n"
     << "  \"end_time\": " << (state.end_time.empty() ? "null" : JsonString(state.end_time))
     << ",\n"
@@ -355,7 +357,10 @@ RunReport RunSweep(const SweepSpec& spec, const RunnerOptions& options) {
   }
   report.runs_skipped = done.size();
 
-  ProvenanceState provenance{UtcNow(), "", report};
+  const std::string now = UtcNow();
+  std::string first_start = StoredField(dir / "provenance.json", "first_start_time");
+  if (first_start.empty()) first_start = now;
+  ProvenanceState provenance{first_start, now, "", report};
   io::WriteFileAtomically(dir / "spec.toml", spec.source_text);
   io::WriteFileAtomically(dir / "provenance.json", ProvenanceJson(spec, options, provenance));
 
