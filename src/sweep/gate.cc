@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include "core/suggest.h"
+#include "sweep/toml_helpers.h"
 
 #include "io/csv.h"
 
@@ -45,17 +46,6 @@ std::optional<double> ParseNumber(std::string_view text) {
   return value;
 }
 
-std::string TypeName(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    default: return "a date/time";
-  }
-}
 
 std::optional<double> NumberOf(const toml::node& node) {
   if (auto d = node.value_exact<double>()) return *d;
@@ -63,19 +53,6 @@ std::optional<double> NumberOf(const toml::node& node) {
   return std::nullopt;
 }
 
-using Entries = std::vector<std::pair<const toml::key*, const toml::node*>>;
-
-// A table's entries in file order (toml::table iterates sorted by key).
-Entries Ordered(const toml::table& table) {
-  Entries entries;
-  for (const auto& [k, v] : table) entries.emplace_back(&k, &v);
-  std::sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) {
-    const auto& a = x.first->source().begin;
-    const auto& b = y.first->source().begin;
-    return std::pair(a.line, a.column) < std::pair(b.line, b.column);
-  });
-  return entries;
-}
 
 class Parser {
  public:
@@ -99,13 +76,13 @@ class Parser {
     }
     const toml::array* array = nullptr;
     toml::source_position array_at{1, 1};
-    for (const auto& [key, node] : Ordered(root)) {
+    for (const auto& [key, node] : OrderedEntries(root)) {
       if (key->str() != "gate") {
         Fail(key->source().begin, key->str(), "unknown key" + DidYouMean(key->str(), {"gate"}));
       }
       array = node->as_array();
       array_at = node->source().begin;
-      if (!array) Fail(array_at, "gate", "expected [[gate]] tables, got " + TypeName(*node));
+      if (!array) Fail(array_at, "gate", "expected [[gate]] tables, got " + TomlTypeName(*node));
     }
     if (!array || array->empty()) {
       Fail(array_at, "gate", "no [[gate]] entries; a thresholds file needs at least one");
@@ -115,7 +92,7 @@ class Parser {
       const std::string dotted = "gate[" + std::to_string(gates.size() + 1) + "]";
       const toml::table* table = element.as_table();
       if (!table) {
-        Fail(element.source().begin, dotted, "expected a table, got " + TypeName(element));
+        Fail(element.source().begin, dotted, "expected a table, got " + TomlTypeName(element));
       }
       gates.push_back(ReadGate(*table, dotted, static_cast<int>(gates.size()) + 1));
     }
@@ -125,7 +102,7 @@ class Parser {
  private:
   std::string String(const toml::node& node, const std::string& dotted) const {
     auto s = node.value_exact<std::string>();
-    if (!s) Fail(node.source().begin, dotted, "expected a string, got " + TypeName(node));
+    if (!s) Fail(node.source().begin, dotted, "expected a string, got " + TomlTypeName(node));
     return *s;
   }
 
@@ -142,7 +119,7 @@ class Parser {
 
   double Bound(const toml::node& node, const std::string& dotted) const {
     const std::optional<double> v = NumberOf(node);
-    if (!v) Fail(node.source().begin, dotted, "expected a number, got " + TypeName(node));
+    if (!v) Fail(node.source().begin, dotted, "expected a number, got " + TomlTypeName(node));
     if (!std::isfinite(*v)) {
       Fail(node.source().begin, dotted, "must be finite (got " + Num(*v) + ")");
     }
@@ -154,7 +131,7 @@ class Parser {
     gate.index = index;
     const toml::source_position at = table.source().begin;
     std::map<std::string, toml::source_position> seen;
-    for (const auto& [key, node] : Ordered(table)) {
+    for (const auto& [key, node] : OrderedEntries(table)) {
       const std::string k(key->str());
       const std::string d = dotted + "." + k;
       const toml::source_position v = node->source().begin;
@@ -173,12 +150,12 @@ class Parser {
         (k == "max" ? gate.max : gate.min) = Bound(*node, d);
       } else if (k == "allow_missing") {
         auto b = node->value_exact<bool>();
-        if (!b) Fail(v, d, "expected a boolean, got " + TypeName(*node));
+        if (!b) Fail(v, d, "expected a boolean, got " + TomlTypeName(*node));
         gate.allow_missing = *b;
       } else if (k == "where") {
         const toml::table* where = node->as_table();
-        if (!where) Fail(v, d, "expected a table, e.g. { case = \"1\" }, got " + TypeName(*node));
-        for (const auto& [wkey, wnode] : Ordered(*where)) {
+        if (!where) Fail(v, d, "expected a table, e.g. { case = \"1\" }, got " + TomlTypeName(*node));
+        for (const auto& [wkey, wnode] : OrderedEntries(*where)) {
           gate.where.push_back(ReadWhere(*wkey, *wnode, d + "." + std::string(wkey->str())));
         }
       } else {
@@ -233,7 +210,7 @@ class Parser {
       w.lo = ends[0];
       w.hi = ends[1];
     } else {
-      Fail(at, dotted, "expected a string, a number or a [lo, hi] range, got " + TypeName(node));
+      Fail(at, dotted, "expected a string, a number or a [lo, hi] range, got " + TomlTypeName(node));
     }
     return w;
   }

@@ -12,6 +12,7 @@
 #include <toml++/toml.h>
 
 #include "core/suggest.h"
+#include "sweep/toml_helpers.h"
 
 #include "io/csv.h"
 #include "pipeline/table1.h"
@@ -206,17 +207,6 @@ const CrossCheck kCrossChecks[] = {
 };
 
 
-std::string TypeName(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    default: return "a date/time";
-  }
-}
 
 std::string TypeName(ParamType type) {
   switch (type) {
@@ -273,17 +263,6 @@ class Parser {
   }
 
   // A table's entries in file order (toml::table iterates sorted by key).
-  static std::vector<std::pair<const toml::key*, const toml::node*>> Ordered(
-      const toml::table& table) {
-    std::vector<std::pair<const toml::key*, const toml::node*>> entries;
-    for (const auto& [k, v] : table) entries.emplace_back(&k, &v);
-    std::sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) {
-      const auto& a = x.first->source().begin;
-      const auto& b = y.first->source().begin;
-      return std::pair(a.line, a.column) < std::pair(b.line, b.column);
-    });
-    return entries;
-  }
 
   int ParamOf(const toml::key& key, const std::string& dotted) const {
     const int index = ParameterIndex(key.str());
@@ -298,7 +277,7 @@ class Parser {
     std::optional<Value> value = Convert(node, p.info.type);
     if (!value) {
       Fail(node.source().begin, dotted,
-           "expected " + TypeName(p.info.type) + ", got " + TypeName(node));
+           "expected " + TypeName(p.info.type) + ", got " + TomlTypeName(node));
     }
     if (const double* d = std::get_if<double>(&*value); d && !std::isfinite(*d)) {
       Fail(node.source().begin, dotted, "must be finite");
@@ -324,29 +303,29 @@ class Parser {
     const toml::table* grid = nullptr;
     const toml::key* grid_key = nullptr;
     bool has_name = false;
-    for (const auto& [key, node] : Ordered(root)) {
+    for (const auto& [key, node] : OrderedEntries(root)) {
       const std::string k(key->str());
       const toml::source_position at = node->source().begin;
       if (k == "name") {
         auto s = node->value_exact<std::string>();
-        if (!s || s->empty()) Fail(at, k, "expected a non-empty string, got " + TypeName(*node));
+        if (!s || s->empty()) Fail(at, k, "expected a non-empty string, got " + TomlTypeName(*node));
         spec.name = *s;
         has_name = true;
       } else if (k == "seed") {
         auto i = node->value_exact<std::int64_t>();
-        if (!i) Fail(at, k, "expected an integer, got " + TypeName(*node));
+        if (!i) Fail(at, k, "expected an integer, got " + TomlTypeName(*node));
         if (*i < 0) Fail(at, k, "must be >= 0 (got " + std::to_string(*i) + ")");
         spec.seed = static_cast<std::uint64_t>(*i);
       } else if (k == "replicates") {
         auto i = node->value_exact<std::int64_t>();
-        if (!i) Fail(at, k, "expected an integer, got " + TypeName(*node));
+        if (!i) Fail(at, k, "expected an integer, got " + TomlTypeName(*node));
         if (*i < 1 || *i > kMaxReplicates) {
           Fail(at, k, "must be in [1, " + std::to_string(kMaxReplicates) + "] (got " +
                           std::to_string(*i) + ")");
         }
         spec.replicates = static_cast<int>(*i);
       } else if (k == "base" || k == "grid") {
-        if (!node->is_table()) Fail(at, k, "expected a table, got " + TypeName(*node));
+        if (!node->is_table()) Fail(at, k, "expected a table, got " + TomlTypeName(*node));
         (k == "base" ? base : grid) = node->as_table();
         if (k == "grid") grid_key = key;
       } else {
@@ -358,7 +337,7 @@ class Parser {
 
     std::map<int, Setting> fixed;
     if (base) {
-      for (const auto& [key, node] : Ordered(*base)) {
+      for (const auto& [key, node] : OrderedEntries(*base)) {
         const std::string dotted = "base." + std::string(key->str());
         const int param = ParamOf(*key, dotted);
         if (node->is_array()) {
@@ -370,7 +349,7 @@ class Parser {
     }
     std::vector<Axis> axes;
     if (grid) {
-      for (const auto& [key, node] : Ordered(*grid)) {
+      for (const auto& [key, node] : OrderedEntries(*grid)) {
         const std::string dotted = "grid." + std::string(key->str());
         const int param = ParamOf(*key, dotted);
         if (auto it = fixed.find(param); it != fixed.end()) {
@@ -381,7 +360,7 @@ class Parser {
         const toml::array* array = node->as_array();
         if (!array) {
           Fail(node->source().begin, dotted,
-               "a grid axis must be an array of values, got " + TypeName(*node));
+               "a grid axis must be an array of values, got " + TomlTypeName(*node));
         }
         if (array->empty()) Fail(node->source().begin, dotted, "axis is empty");
         Axis axis{param, {}};
