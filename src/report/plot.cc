@@ -563,6 +563,31 @@ void ValidateOptions(const FigureOptions& options) {
   }
 }
 
+// The figure's cells: min(columns, count) columns of panel-sized cells under
+// an optional title band, filled row by row.
+struct FigureGrid {
+  cv::Size size;
+  cv::Rect title_rect;
+  std::vector<cv::Rect> cells;
+};
+
+FigureGrid LayoutGrid(std::size_t count, int columns, const std::string& title,
+                      const FigureOptions& options) {
+  FigureGrid grid;
+  const int cols = std::min<int>(columns, static_cast<int>(count));
+  const int rows = (static_cast<int>(count) + cols - 1) / cols;
+  const int title_height = title.empty() ? 0 : options.title_height;
+  grid.size = cv::Size(cols * options.panel_width, rows * options.panel_height + title_height);
+  grid.title_rect = cv::Rect(0, 0, title.empty() ? 0 : grid.size.width, title_height);
+  for (std::size_t i = 0; i < count; ++i) {
+    const int col = static_cast<int>(i) % cols;
+    const int row = static_cast<int>(i) / cols;
+    grid.cells.emplace_back(col * options.panel_width, title_height + row * options.panel_height,
+                            options.panel_width, options.panel_height);
+  }
+  return grid;
+}
+
 struct FigureGeometry {
   FigureLayout layout;
   std::vector<PanelGeometry> panels;
@@ -578,21 +603,12 @@ FigureGeometry LayoutFigureGeometry(const std::vector<Panel>& panels,
 
   FigureGeometry geometry;
   geometry.fonts = MakeFonts(options.font_scale);
-  const int cols = std::min<int>(columns, static_cast<int>(panels.size()));
-  const int rows = (static_cast<int>(panels.size()) + cols - 1) / cols;
-  const int title_height = title.empty() ? 0 : options.title_height;
+  const FigureGrid grid = LayoutGrid(panels.size(), columns, title, options);
   FigureLayout& layout = geometry.layout;
-  layout.size = cv::Size(cols * options.panel_width,
-                         rows * options.panel_height + title_height);
-  layout.title_rect =
-      cv::Rect(0, 0, title.empty() ? 0 : layout.size.width, title_height);
+  layout.size = grid.size;
+  layout.title_rect = grid.title_rect;
   for (std::size_t i = 0; i < panels.size(); ++i) {
-    const int col = static_cast<int>(i) % cols;
-    const int row = static_cast<int>(i) / cols;
-    const cv::Rect cell(col * options.panel_width,
-                        title_height + row * options.panel_height,
-                        options.panel_width, options.panel_height);
-    geometry.panels.push_back(LayoutPanel(panels[i], cell, geometry.fonts));
+    geometry.panels.push_back(LayoutPanel(panels[i], grid.cells[i], geometry.fonts));
     layout.panels.push_back(geometry.panels.back().layout);
   }
   return geometry;
@@ -1479,21 +1495,12 @@ HeatFigureGeometry LayoutHeatFigure(const std::vector<HeatMap>& maps,
   ValidateOptions(options);
   HeatFigureGeometry geometry;
   geometry.fonts = MakeFonts(options.font_scale);
-  const int cols = std::min<int>(columns, static_cast<int>(maps.size()));
-  const int rows = (static_cast<int>(maps.size()) + cols - 1) / cols;
-  const int title_height = title.empty() ? 0 : options.title_height;
+  const FigureGrid grid = LayoutGrid(maps.size(), columns, title, options);
   HeatMapFigureLayout& layout = geometry.layout;
-  layout.size = cv::Size(cols * options.panel_width,
-                         rows * options.panel_height + title_height);
-  layout.title_rect =
-      cv::Rect(0, 0, title.empty() ? 0 : layout.size.width, title_height);
+  layout.size = grid.size;
+  layout.title_rect = grid.title_rect;
   for (std::size_t i = 0; i < maps.size(); ++i) {
-    const int col = static_cast<int>(i) % cols;
-    const int row = static_cast<int>(i) / cols;
-    const cv::Rect cell(col * options.panel_width,
-                        title_height + row * options.panel_height,
-                        options.panel_width, options.panel_height);
-    geometry.maps.push_back(LayoutHeatMap(maps[i], cell, geometry.fonts));
+    geometry.maps.push_back(LayoutHeatMap(maps[i], grid.cells[i], geometry.fonts));
     layout.maps.push_back(geometry.maps.back().layout);
   }
   return geometry;

@@ -4,15 +4,11 @@
 # the command-line errors of `jcsweep sweep`.
 # Usage: kill_resume_test.sh JCSWEEP SPEC WORKDIR
 set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/test_lib.sh"
 jcsweep=$1 spec=$2 work=$3
 rm -rf "$work"
 mkdir -p "$work"
 
-# results.csv without its time_* columns (no quoted cells in these runs).
-untimed() {
-  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) keep[i] = ($i !~ /^time_/) }
-           { line = ""; for (i = 1; i <= NF; i++) if (keep[i]) line = line $i ","; print line }' "$1"
-}
 
 start=$(date +%s.%N)
 "$jcsweep" sweep "$spec" --out "$work/full" --threads 2 --no-plots > /dev/null 2>&1
@@ -53,17 +49,6 @@ if [ "$mid_run" -eq 0 ]; then
 fi
 
 # Command-line errors: exit 2 and a message naming the problem.
-expect_exit() {
-  local want=$1 pattern=$2; shift 2
-  set +e
-  output=$("$@" 2>&1)
-  code=$?
-  set -e
-  if [ "$code" -ne "$want" ] || ! grep -q -- "$pattern" <<< "$output"; then
-    echo "FAIL: '$*' exited $code (want $want) with: $output"
-    exit 1
-  fi
-}
 expect_exit 2 "exists: use --resume" "$jcsweep" sweep "$spec" --out "$work/full"
 printf 'name = "bad"\n[base]\nsample_rate_hz = -5\n' > "$work/bad.toml"
 expect_exit 2 "bad.toml:3:18: key 'base.sample_rate_hz'" "$jcsweep" sweep "$work/bad.toml" --out "$work/bad"

@@ -4,14 +4,10 @@
 # reports missing ones.
 # Usage: shard_test.sh JCSWEEP SPEC WORKDIR
 set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/test_lib.sh"
 jcsweep=$1 spec=$2 work=$3
 rm -rf "$work"
 mkdir -p "$work"
-fail() { echo "FAIL: $*"; exit 1; }
-untimed() {
-  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) keep[i] = ($i !~ /^time_/) }
-           { line = ""; for (i = 1; i <= NF; i++) if (keep[i]) line = line $i ","; print line }' "$1"
-}
 
 "$jcsweep" sweep "$spec" --out "$work/full" --no-plots > /dev/null 2>&1 || fail "unsharded run"
 untimed "$work/full/results.csv" > "$work/full.untimed"
@@ -30,15 +26,6 @@ for n in 1 3 7; do
   echo "N = $n: merged shards equal the unsharded run"
 done
 
-expect_exit() {
-  local want=$1 pattern=$2; shift 2
-  set +e
-  output=$("$@" 2>&1)
-  code=$?
-  set -e
-  [ "$code" -eq "$want" ] && grep -q -- "$pattern" <<< "$output" \
-    || fail "'$*' exited $code (want $want): $output"
-}
 sed 's/^seed = .*/seed = 99/' "$spec" > "$work/other_seed.toml"
 "$jcsweep" sweep "$work/other_seed.toml" --shard 1/3 --out "$work/other" --no-plots > /dev/null 2>&1
 expect_exit 2 "with seed 99" "$jcsweep" merge "$work/n3/shard-0" "$work/other" --out "$work/bad1"

@@ -4,10 +4,10 @@
 # the Table 1 accuracy gates of sweeps/gates/table1.toml.
 # Usage: shipped_sweeps_test.sh JCSWEEP SOURCE_DIR WORKDIR
 set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/test_lib.sh"
 jcsweep=$1 source=$2 work=$3
 rm -rf "$work"
 mkdir -p "$work"
-fail() { echo "FAIL: $*"; exit 1; }
 
 "$jcsweep" sweep "$source/sweeps/smoke.toml" --out "$work/smoke" --threads 2 > "$work/smoke.log" 2>&1 \
   || { cat "$work/smoke.log"; fail "smoke sweep exited non-zero"; }
