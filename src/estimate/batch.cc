@@ -17,27 +17,47 @@
 namespace jcsweep::estimate {
 namespace {
 
-// e_k with the kinematic model on three consecutive blocks: r = x at
-// `centre`, r' and r'' = sum_j d1_j x_j and sum_j d2_j x_j, the central
-// differences inside the record and second-order one-sided ones (r') with
-// the three-point second difference (r'') at its two ends.
+// Frame k's three blocks under the kinematic model: first, first + 1,
+// first + 2, k at `centre`; r' = sum_j d1_j x_{first+j} and r'' = sum_j d2_j
+// x_{first+j}: central differences inside the record, second-order one-sided
+// ones (r') with the three-point second difference (r'') at its two ends.
+struct KinematicStencil {
+  std::size_t first = 0;
+  int centre = 1;
+  std::array<double, 3> d1{}, d2{};
+};
+
+KinematicStencil StencilOf(std::size_t k, std::size_t n, double h) {
+  KinematicStencil s;
+  s.first = std::clamp<std::size_t>(k, 1, n - 2) - 1;
+  s.centre = static_cast<int>(k - s.first);
+  s.d2 = {1.0 / (h * h), -2.0 / (h * h), 1.0 / (h * h)};
+  s.d1 = {-0.5 / h, 0.0, 0.5 / h};
+  if (s.centre == 0) s.d1 = {-1.5 / h, 2.0 / h, -0.5 / h};
+  if (s.centre == 2) s.d1 = {0.5 / h, -2.0 / h, 1.5 / h};
+  return s;
+}
+
+// e_k with the kinematic model on three consecutive blocks, for Ceres'
+// autodiff (the banded path differentiates by hand, DataModel below; the
+// tests check that the two reach the same solution).
 struct KinematicEq2 {
   Vec3 f, omega;
   Eigen::Matrix3d k;
   double g, z;
-  int centre;
-  std::array<double, 3> d1, d2;
+  KinematicStencil stencil;
 
   template <typename T>
   bool operator()(const T* x0, const T* x1, const T* x2, T* e) const {
     using V3 = Eigen::Matrix<T, 3, 1>;
     const T* x[3] = {x0, x1, x2};
+    const int centre = stencil.centre;
     const V3 r(x[centre][0], x[centre][1], T(z));
     V3 r_dot(T(0.0), T(0.0), T(0.0)), r_ddot(T(0.0), T(0.0), T(0.0));
     for (int j = 0; j < 3; ++j) {
       for (int a = 0; a < 2; ++a) {
-        r_dot[a] += d1[j] * x[j][a];
-        r_ddot[a] += d2[j] * x[j][a];
+        r_dot[a] += stencil.d1[j] * x[j][a];
+        r_ddot[a] += stencil.d2[j] * x[j][a];
       }
     }
     const V3 v = f.cast<T>() - KinematicAcceleration<T>(k, omega, r, r_dot, r_ddot);
@@ -61,6 +81,10 @@ struct RigidEq2 {
   }
 };
 
+// The widest half-bandwidth the banded routines take (the batch problem's is
+// at most 7).
+constexpr int kMaxBand = 64;
+
 // A symmetric banded matrix of order n and half-bandwidth b, lower band
 // stored row by row: entry (i, j), i - b <= j <= i, at i (b + 1) + (i - j).
 class LowerBand {
@@ -70,72 +94,259 @@ class LowerBand {
   int b() const { return b_; }
   double& at(int i, int j) { return a_[static_cast<std::size_t>(i) * (b_ + 1) + (i - j)]; }
   double at(int i, int j) const { return a_[static_cast<std::size_t>(i) * (b_ + 1) + (i - j)]; }
+  std::vector<double>& values() { return a_; }
+  const std::vector<double>& values() const { return a_; }
 
  private:
   int n_, b_;
   std::vector<double> a_;
 };
 
-// The upper band of a symmetric matrix, half-bandwidth w, stored by rows so
-// that a row's entries (i, i), ..., (i, i + w) are contiguous: entry (i, j),
-// i <= j <= i + w, at i (w + 1) + (j - i).
-class UpperBand {
- public:
-  UpperBand(int n, int w) : w_(w), a_(static_cast<std::size_t>(n) * (w + 1), 0.0) {}
-  double& at(int i, int j) { return a_[static_cast<std::size_t>(i) * (w_ + 1) + (j - i)]; }
-  double at(int i, int j) const { return a_[static_cast<std::size_t>(i) * (w_ + 1) + (j - i)]; }
-  const double* row(int i) const { return a_.data() + static_cast<std::size_t>(i) * (w_ + 1); }
-
- private:
-  int w_;
-  std::vector<double> a_;
-};
-
 // In place: H = L D L^T (L unit lower, same band), D on the diagonal, L below.
-// False when H is not numerically positive definite.
-bool BandLdlt(LowerBand& m) {
-  const int n = m.n(), b = m.b();
+// Column by column, each one's d_j and L_ij = H_ij / d_j then updating the
+// b x b block below it (so the next pivot waits only for one division and
+// one update). False when H is not numerically positive definite. kB, when
+// > 0, is b known at compile time.
+template <int kB>
+bool BandLdltImpl(LowerBand& m) {
+  const int n = m.n();
+  const int b = kB > 0 ? kB : m.b();
+  double column[kB > 0 ? kB : kMaxBand];
   for (int j = 0; j < n; ++j) {
-    double d = m.at(j, j);
-    for (int k = std::max(0, j - b); k < j; ++k) d -= m.at(j, k) * m.at(j, k) * m.at(k, k);
+    const double d = m.at(j, j);
     if (!(d > 0.0) || !std::isfinite(d)) return false;
-    m.at(j, j) = d;
-    for (int i = j + 1; i <= std::min(n - 1, j + b); ++i) {
-      double s = m.at(i, j);
-      for (int k = std::max(0, i - b); k < j; ++k) s -= m.at(i, k) * m.at(j, k) * m.at(k, k);
-      m.at(i, j) = s / d;
+    const double inverse_d = 1.0 / d;
+    const int below = std::min(b, n - 1 - j);
+    for (int t = 0; t < below; ++t) {
+      column[t] = m.at(j + 1 + t, j);  // L_ij d_j
+      m.at(j + 1 + t, j) = column[t] * inverse_d;
+    }
+    for (int t = 0; t < below; ++t) {
+      const double l = m.at(j + 1 + t, j);
+      for (int s = t; s < below; ++s) m.at(j + 1 + s, j + 1 + t) -= column[s] * l;
     }
   }
   return true;
 }
 
-// The entries of Z = H^-1 within w >= b of the diagonal, from H's banded
-// L D L^T (Takahashi, Fagan & Chen 1973): Z = D^-1 L^-1 + (I - L^T) Z gives,
-// for j > i, Z_ij = -sum_{k=i+1}^{i+b} L_ki Z_kj and
-// Z_ii = 1/d_i - sum_k L_ki Z_ki, solved from the last row up. Every Z_kj used
-// lies nearer the diagonal than w and in a row already done: O(n w b).
-UpperBand BandSelectedInverse(const LowerBand& ldlt, int w) {
-  const int n = ldlt.n(), b = ldlt.b();
-  UpperBand z(n, w);
-  std::vector<double> s(static_cast<std::size_t>(w) + 1);
+bool BandLdlt(LowerBand& m) {
+  switch (m.b()) {
+    case 2: return BandLdltImpl<2>(m);
+    case 4: return BandLdltImpl<4>(m);
+    case 5: return BandLdltImpl<5>(m);
+    case 6: return BandLdltImpl<6>(m);
+    default:
+      if (m.b() > kMaxBand) throw std::logic_error("BandLdlt: band wider than kMaxBand");
+      return BandLdltImpl<0>(m);
+  }
+}
+
+// In place: x <- H^-1 x from H's banded L D L^T. kB as for BandLdltImpl.
+template <int kB>
+void BandLdltSolveImpl(const LowerBand& ldlt, std::vector<double>& x) {
+  const int n = ldlt.n();
+  const int b = kB > 0 ? kB : ldlt.b();
+  for (int i = 0; i < n; ++i) {
+    double s = x[i];
+    for (int k = std::max(0, i - b); k < i; ++k) s -= ldlt.at(i, k) * x[k];
+    x[i] = s;
+  }
+  for (int i = 0; i < n; ++i) x[i] /= ldlt.at(i, i);
   for (int i = n - 1; i >= 0; --i) {
-    const int hi_b = std::min(n - 1, i + b);
+    // x[i + 1], the one just found, last: the next row waits on one product.
+    double s = x[i];
+    for (int k = std::min(n - 1, i + b); k > i; --k) s -= ldlt.at(k, i) * x[k];
+    x[i] = s;
+  }
+}
+
+void BandLdltSolve(const LowerBand& ldlt, std::vector<double>& x) {
+  switch (ldlt.b()) {
+    case 2: return BandLdltSolveImpl<2>(ldlt, x);
+    case 4: return BandLdltSolveImpl<4>(ldlt, x);
+    case 5: return BandLdltSolveImpl<5>(ldlt, x);
+    case 6: return BandLdltSolveImpl<6>(ldlt, x);
+    default: return BandLdltSolveImpl<0>(ldlt, x);
+  }
+}
+
+// The data rows of a Jacobian as dense runs: row k holds `stride` values
+// from column first[k] (those past last[k] are zero).
+struct DataRows {
+  int stride = 0;
+  std::vector<int> first, last;
+  std::vector<double> values;
+
+  int size() const { return static_cast<int>(first.size()); }
+  double* row(int k) { return values.data() + static_cast<std::size_t>(k) * stride; }
+  const double* row(int k) const { return values.data() + static_cast<std::size_t>(k) * stride; }
+};
+
+// tr A and tr(A R), A = J_d H^-1 J_d^T, from H's banded L D L^T and the data
+// rows J_d (first columns non-decreasing), R_kl = rho[|k - l|].
+//
+// A_kl for |k - l| <= L (rho's last lag) needs the entries of Z = H^-1 within
+// w of the diagonal, which the Takahashi recursion (Takahashi, Fagan & Chen
+// 1973) gives from the factors: Z = D^-1 L^-1 + (I - L^T) Z, so for j > i
+// Z_ij = -sum_{k=i+1}^{i+b} L_ki Z_kj and Z_ii = 1/d_i - sum_k L_ki Z_ki,
+// row by row from the last one up; every Z_kj used lies nearer the diagonal
+// than w and in one of the b rows below: O(n w b). Data row k needs rows
+// first[k]..last[k] of Z, so it is done as soon as row first[k] is: only a
+// ring of the last max(b, span) + 1 rows (or a few more) of Z is kept, which
+// stays in cache where all n rows of the band would not.
+//
+// kB and kS, when > 0, are b and data.stride known at compile time (the
+// inner sums then unroll and the long loops vectorise); the sums are the
+// same either way. b <= kMaxBand.
+template <int kB, int kS>
+InfluenceTraces TracesFromFactorImpl(const LowerBand& ldlt, const DataRows& data,
+                                     const std::vector<double>& rho) {
+  const int n = ldlt.n();
+  const int b = kB > 0 ? kB : ldlt.b();
+  const int stride = kS > 0 ? kS : data.stride;
+  const int rows = data.size();
+  const int max_lag = std::min(static_cast<int>(rho.size()) - 1, rows - 1);
+  // reach[k]: the last column any row l in [k, k + max_lag] touches, from
+  // first[k]; w: the band of Z that the A_kl need.
+  std::vector<int> reach(rows);
+  int w = b, span = 0;
+  for (int k = 0; k < rows; ++k) {
+    int far_column = data.last[k];
+    for (int l = k + 1; l <= std::min(k + max_lag, rows - 1); ++l) {
+      far_column = std::max(far_column, data.last[l]);
+    }
+    reach[k] = far_column - data.first[k];
+    w = std::max(w, reach[k]);
+    span = std::max(span, data.last[k] - data.first[k]);
+  }
+  w = std::min(w, n - 1);
+  // At least max(b, span) + 1 rows, a power of two (a mask, not a division,
+  // finds a row's slot).
+  int ring_rows = 1;
+  while (ring_rows < std::max(b, span) + 1) ring_rows *= 2;
+  std::vector<double> ring(static_cast<std::size_t>(ring_rows) * (w + 1), 0.0);
+  // Row i of Z's upper band, Z_ij at [j - i] for i <= j <= i + w.
+  auto z_row = [&](int i) {
+    return ring.data() + static_cast<std::size_t>(i & (ring_rows - 1)) * (w + 1);
+  };
+  auto z_at = [&](int i, int j) { return j >= i ? z_row(i)[j - i] : z_row(j)[i - j]; };
+
+  InfluenceTraces traces;
+  std::vector<double> y(static_cast<std::size_t>(w) + 1);
+  int next = rows - 1;  // the last data row not yet done
+  for (int i = n - 1; i >= 0; --i) {
+    // Row i of Z: Z_ij = -sum_t L_{k_t i} Z_{k_t j}, k_t = i + 1 + t.
+    const int below = std::min(b, n - 1 - i);
     const int hi_w = std::min(n - 1, i + w);
-    std::fill(s.begin(), s.end(), 0.0);
-    for (int k = i + 1; k <= hi_b; ++k) {
-      const double l = ldlt.at(k, i);
-      for (int j = i + 1; j < k; ++j) s[j - i] += l * z.at(j, k);  // Z_kj = Z_jk
-      const double* zk = z.row(k);
-      for (int j = k; j <= hi_w; ++j) s[j - i] += l * zk[j - k];
+    double* zi = z_row(i);
+    double l[kB > 0 ? kB : kMaxBand];
+    const double* zk[kB > 0 ? kB : kMaxBand];
+    const bool full = kB > 0 && below == b;
+    for (int t = 0; t < below; ++t) {
+      l[t] = ldlt.at(i + 1 + t, i);
+      zk[t] = z_row(i + 1 + t);
+    }
+    // Columns j <= i + below meet rows k_t > j (Z_kj = Z_jk); beyond, every
+    // k_t <= j and the sum reads Z_{k_t}[j - k_t]: the long, vectorised loop.
+    const int j_split = std::min(hi_w, i + below);
+    for (int j = i + 1; j <= j_split; ++j) {
+      const double* zj = zk[j - i - 1];  // row j = k_{j-i-1}
+      double s = 0.0;
+      for (int t = 0; t < below; ++t) {
+        const int k = i + 1 + t;
+        s += l[t] * (k <= j ? zk[t][j - k] : zj[k - j]);
+      }
+      zi[j - i] = -s;
+    }
+    if (full) {
+      const double* q[kB > 0 ? kB : 1];
+      for (int t = 0; t < b; ++t) q[t] = zk[t] + (j_split + 1 - (i + 1 + t));
+      double* out = zi + (j_split + 1 - i);
+      const int count = hi_w - j_split;
+      for (int jj = 0; jj < count; ++jj) {
+        double s = 0.0;
+        for (int t = 0; t < b; ++t) s += l[t] * q[t][jj];
+        out[jj] = -s;
+      }
+    } else {
+      for (int j = j_split + 1; j <= hi_w; ++j) {
+        double s = 0.0;
+        for (int t = 0; t < below; ++t) s += l[t] * zk[t][j - (i + 1 + t)];
+        zi[j - i] = -s;
+      }
     }
     double diagonal = 1.0 / ldlt.at(i, i);
-    for (int j = i + 1; j <= hi_w; ++j) {
-      z.at(i, j) = -s[j - i];
-      if (j <= hi_b) diagonal += ldlt.at(j, i) * s[j - i];
+    for (int t = 0; t < below; ++t) diagonal -= l[t] * zi[1 + t];
+    zi[0] = diagonal;
+
+    // The data rows that start at column c = i: y_d = sum_p j_k[p] Z(c + p,
+    // c + d); A_kk = sum_p j_k[p] y_p and A_kl = sum_q j_l[q] y_{first[l] - c + q}.
+    for (; next >= 0 && data.first[next] == i; --next) {
+      const int k = next, c = i;
+      const int width = data.last[k] - c;  // the row's last nonzero column, from c
+      const int far = std::min(k + max_lag, rows - 1);
+      const int reach_k = reach[k];
+      const double* jk = data.row(k);
+      if (kS > 0 && width == stride - 1) {
+        // d < width: the rows p > d read Z(c + d, c + p) from row c + d.
+        for (int d = 0; d < width; ++d) {
+          double s = 0.0;
+          for (int p = 0; p < stride; ++p) s += jk[p] * z_at(c + p, c + d);
+          y[d] = s;
+        }
+        const double* q[kS > 0 ? kS : 1];
+        for (int p = 0; p < stride; ++p) q[p] = z_row(c + p) + (width - p);
+        double* out = y.data() + width;
+        const int count = reach_k - width + 1;
+        for (int dd = 0; dd < count; ++dd) {
+          double s = 0.0;
+          for (int p = 0; p < stride; ++p) s += jk[p] * q[p][dd];
+          out[dd] = s;
+        }
+      } else {
+        for (int d = 0; d <= reach_k; ++d) {
+          double s = 0.0;
+          for (int p = 0; p <= width; ++p) {
+            if (jk[p] != 0.0) s += jk[p] * z_at(c + p, c + d);
+          }
+          y[d] = s;
+        }
+      }
+      double a_kk = 0.0;
+      for (int p = 0; p <= width; ++p) a_kk += jk[p] * y[p];
+      // sum_{l > k} rho_{l-k} A_kl in two interleaved partial sums (the
+      // lags are independent; one running sum would chain their additions).
+      double off_diagonal[2] = {0.0, 0.0};
+      for (int l_row = k + 1; l_row <= far; ++l_row) {
+        const double* jl = data.row(l_row);
+        const double* yl = y.data() + (data.first[l_row] - c);
+        double a_kl = 0.0;
+        if (kS > 0 && data.last[l_row] - data.first[l_row] == stride - 1) {
+          for (int q = 0; q < stride; ++q) a_kl += jl[q] * yl[q];
+        } else {
+          for (int q = 0; q <= data.last[l_row] - data.first[l_row]; ++q) a_kl += jl[q] * yl[q];
+        }
+        off_diagonal[(l_row - k) & 1] += rho[l_row - k] * a_kl;
+      }
+      traces.influence += a_kk;
+      // A and R symmetric: each l > k stands for l < k too.
+      traces.correlated += rho[0] * a_kk + 2.0 * (off_diagonal[0] + off_diagonal[1]);
     }
-    z.at(i, i) = diagonal;
   }
-  return z;
+  return traces;
+}
+
+InfluenceTraces TracesFromFactor(const LowerBand& ldlt, const DataRows& data,
+                                 const std::vector<double>& rho) {
+  const int b = ldlt.b(), s = data.stride;
+  // The kinematic model (6 values a row; b = 5 for m <= 2, 6 for m = 3) and
+  // the rigid one (2 a row; b = 2m).
+  if (b == 5 && s == 6) return TracesFromFactorImpl<5, 6>(ldlt, data, rho);
+  if (b == 6 && s == 6) return TracesFromFactorImpl<6, 6>(ldlt, data, rho);
+  if (b == 4 && s == 2) return TracesFromFactorImpl<4, 2>(ldlt, data, rho);
+  if (b == 2 && s == 2) return TracesFromFactorImpl<2, 2>(ldlt, data, rho);
+  if (b == 6 && s == 2) return TracesFromFactorImpl<6, 2>(ldlt, data, rho);
+  return TracesFromFactorImpl<0, 0>(ldlt, data, rho);
 }
 
 // Correlation of white noise after the preparation's zero-phase low-pass
@@ -177,23 +388,412 @@ std::vector<double> NoiseCorrelation(const prep::PrepOptions& preparation, doubl
   return rho;
 }
 
-// Median over frames of the data stiffness sigma(K) = g / radius.
-double MedianStiffness(const std::vector<Frame>& frames, double g) {
+// Median, over the frames of positive weight, of the weighted data stiffness
+// w_k sigma(K_k) = w_k g / radius_k.
+double MedianStiffness(const std::vector<Frame>& frames, const std::vector<double>& weights,
+                       double g) {
   std::vector<double> stiffness;
   stiffness.reserve(frames.size());
-  for (const Frame& frame : frames) {
-    const double radius = Informativeness(frame, g, 2).radius_m;
-    stiffness.push_back(std::isfinite(radius) ? g / radius : 0.0);
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    if (!(weights[k] > 0.0)) continue;
+    const double radius = Informativeness(frames[k], g, 2).radius_m;
+    stiffness.push_back(std::isfinite(radius) ? weights[k] * (g / radius) : 0.0);
   }
   const auto mid = stiffness.begin() + static_cast<std::ptrdiff_t>(stiffness.size() / 2);
   std::nth_element(stiffness.begin(), mid, stiffness.end());
   return *mid;
 }
 
+// V of (B2); +inf where tr(A R) >= N.
+double Gcv(double rss, double correlated_trace, double frames) {
+  const double fraction = correlated_trace / frames;
+  return std::isfinite(fraction) && fraction < 1.0
+             ? (rss / frames) / ((1.0 - fraction) * (1.0 - fraction))
+             : std::numeric_limits<double>::infinity();
+}
+
 struct Solve {
   BatchGridPoint point;
   double final_cost = 0.0;
   std::string termination;
+};
+
+// The data model of (B1) for the banded path: each frame's e_k and its
+// (weighted, loss-corrected) Jacobian row, by hand. A frame's term is
+// w_k^2 rho(e_k^2); as in Ceres, a Huber loss (rho'' <= 0) enters the
+// Gauss-Newton model as the factor sqrt(rho'(e_k^2)) on e_k and its row.
+class DataModel {
+ public:
+  DataModel(const PreparedRecording& prepared, const std::vector<Frame>& frames, double g,
+            const BatchOptions& options, const std::vector<double>& weights)
+      : frames_(frames),
+        omega_(prepared.omega),
+        weights_(weights),
+        g_(g),
+        z_(options.z_fixed),
+        kinematic_(options.kinematic),
+        huber_(options.robust_scale_m_s2 > 0.0
+                   ? std::make_unique<ceres::HuberLoss>(options.robust_scale_m_s2)
+                   : nullptr) {
+    const std::size_t n = frames.size();
+    const double h = 1.0 / prepared.sample_rate_hz;
+    rows_.stride = kinematic_ ? 6 : 2;
+    rows_.first.resize(n);
+    rows_.last.resize(n);
+    rows_.values.assign(n * rows_.stride, 0.0);
+    residuals_.assign(n, 0.0);
+    if (kinematic_) stencils_.reserve(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      std::size_t first = k;
+      if (kinematic_) {
+        stencils_.push_back(StencilOf(k, n, h));
+        first = stencils_.back().first;
+      }
+      rows_.first[k] = static_cast<int>(2 * first);
+      rows_.last[k] = rows_.first[k] + rows_.stride - 1;
+    }
+  }
+
+  int stride() const { return rows_.stride; }
+  const DataRows& rows() const { return rows_; }
+  // The corrected residuals w_k sqrt(rho'_k) e_k of the last Evaluate.
+  const std::vector<double>& residuals() const { return residuals_; }
+
+  // At x: the residuals and rows; returns sum_k w_k^2 rho(e_k^2) / 2.
+  double Evaluate(const std::vector<double>& x) {
+    double cost = 0.0;
+    for (std::size_t k = 0; k < frames_.size(); ++k) {
+      double* row = rows_.row(static_cast<int>(k));
+      const double e = kinematic_ ? KinematicRow(k, x, row) : RigidRow(k, x, row);
+      double rho[3] = {e * e, 1.0, 0.0};
+      if (huber_) huber_->Evaluate(e * e, rho);
+      const double w = weights_[k];
+      const double scale = w * std::sqrt(rho[1]);
+      residuals_[k] = scale * e;
+      for (int p = 0; p < rows_.stride; ++p) row[p] *= scale;
+      cost += 0.5 * w * w * rho[0];
+    }
+    return cost;
+  }
+
+ private:
+  // e_k, and de_k/dx over blocks first..first+2 into row: with
+  // v = f - (K r + 2 omega x r' + r''), u = v / |v|,
+  // de/dx_j = -(delta_jc K^T u + 2 d1_j (omega x e_a) . u + d2_j u_a)_a.
+  double KinematicRow(std::size_t k, const std::vector<double>& x, double* row) const {
+    const KinematicStencil& s = stencils_[k];
+    const double* xb = x.data() + 2 * s.first;
+    // r (its Z held), r' and r'' (no Z: the fixed Z does not move).
+    const double r[3] = {xb[2 * s.centre], xb[2 * s.centre + 1], z_};
+    double r_dot[2] = {0.0, 0.0}, r_ddot[2] = {0.0, 0.0};
+    for (int j = 0; j < 3; ++j) {
+      for (int a = 0; a < 2; ++a) {
+        r_dot[a] += s.d1[j] * xb[2 * j + a];
+        r_ddot[a] += s.d2[j] * xb[2 * j + a];
+      }
+    }
+    const Frame& frame = frames_[k];
+    const double* f = frame.f.data();
+    const double* kk = frame.k.data();  // column-major
+    const double* w = omega_[k].data();
+    // v = f - (K r + 2 omega x r' + r''), KinematicAcceleration written out.
+    const double coriolis_v[3] = {-w[2] * r_dot[1], w[2] * r_dot[0],
+                                  w[0] * r_dot[1] - w[1] * r_dot[0]};
+    double v[3];
+    for (int i = 0; i < 3; ++i) {
+      v[i] = f[i] - (kk[i] * r[0] + kk[3 + i] * r[1] + kk[6 + i] * r[2] + 2.0 * coriolis_v[i] +
+                     (i < 2 ? r_ddot[i] : 0.0));
+    }
+    const double norm = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    const double inverse = norm > 0.0 ? 1.0 / norm : 0.0;
+    const double u[3] = {v[0] * inverse, v[1] * inverse, v[2] * inverse};
+    // (K^T u)_a and (omega x e_a) . u.
+    const double ku[2] = {kk[0] * u[0] + kk[1] * u[1] + kk[2] * u[2],
+                          kk[3] * u[0] + kk[4] * u[1] + kk[5] * u[2]};
+    const double coriolis[2] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2]};
+    for (int j = 0; j < 3; ++j) {
+      for (int a = 0; a < 2; ++a) {
+        row[2 * j + a] = -((j == s.centre ? ku[a] : 0.0) + 2.0 * s.d1[j] * coriolis[a] +
+                           s.d2[j] * u[a]);
+      }
+    }
+    return norm - g_;
+  }
+
+  double RigidRow(std::size_t k, const std::vector<double>& x, double* row) const {
+    const Frame& frame = frames_[k];
+    const Vec3 v = frame.f - frame.k * Vec3(x[2 * k], x[2 * k + 1], z_);
+    const double norm = v.norm();
+    const Vec3 u = norm > 0.0 ? Vec3(v / norm) : Vec3::Zero();
+    const Vec3 ku = frame.k.transpose() * u;
+    row[0] = -ku.x();
+    row[1] = -ku.y();
+    return norm - g_;
+  }
+
+  const std::vector<Frame>& frames_;
+  const Series3& omega_;
+  const std::vector<double>& weights_;
+  double g_, z_;
+  bool kinematic_;
+  std::unique_ptr<ceres::HuberLoss> huber_;
+  std::vector<KinematicStencil> stencils_;
+  DataRows rows_;
+  std::vector<double> residuals_;
+};
+
+// (B1) solved by Gauss-Newton on its banded normal equations, with the
+// traces of (B2) from the last factorisation.
+class BandedSolver {
+ public:
+  BandedSolver(const PreparedRecording& prepared, const std::vector<Frame>& frames, double g,
+               const BatchOptions& options, const std::vector<double>& weights,
+               double positive_frames)
+      : model_(prepared, frames, g, options, weights),
+        n_(frames.size()),
+        cols_(static_cast<int>(2 * frames.size())),
+        m_(options.prior_order),
+        coefficients_(DifferencePrior(options.prior_order, 1.0, 1.0 / prepared.sample_rate_hz)
+                          .coefficients()),
+        b_(std::max(model_.stride() - 1, 2 * options.prior_order)),
+        prior_(cols_, b_),
+        h_(cols_, b_),
+        candidate_(cols_),
+        options_(options),
+        positive_frames_(positive_frames) {
+    // P^T P of the unit-weight prior, once: lambda^2 times it every solve.
+    for (std::size_t k = 0; k + m_ < n_; ++k) {
+      for (int a = 0; a < 2; ++a) {
+        for (int i = 0; i <= m_; ++i) {
+          for (int j = 0; j <= i; ++j) {
+            prior_.at(static_cast<int>(2 * (k + i)) + a, static_cast<int>(2 * (k + j)) + a) +=
+                coefficients_[i] * coefficients_[j];
+          }
+        }
+      }
+    }
+  }
+
+  // Solves at lambda from the values in x (left holding the solution) and
+  // scores the solution by (B2) with noise correlation rho. Gauss-Newton:
+  // at each iterate the banded H = J^T J is factored and the step solved; x
+  // is the solution once that step would lower (B1) by at most
+  // function_tolerance of its cost (g^T H^-1 g / 2, the model's prediction)
+  // or is within parameter_tolerance, and the traces come from that same
+  // factorisation. A step that does not lower the cost is halved (a guard:
+  // near the solution (B1) is nearly quadratic).
+  Solve SolveAt(double lambda, std::vector<double>& x, const std::vector<double>& rho) {
+    const double lambda_squared = lambda * lambda;
+    // The data part at x: kept from the last solve when x is where it ended
+    // (the continuation), as only the prior's weight has changed.
+    if (!(evaluated_ && x == evaluated_x_)) data_cost_ = model_.Evaluate(x);
+    double cost = data_cost_ + lambda_squared * PriorCost(x);
+    Solve out;
+    out.point.lambda = lambda;
+    bool converged = false;
+    int iterations = 0;
+    AssembleGradient(lambda_squared, x);
+    AssembleAndFactor(lambda);
+    bool factored_at_x = true;
+    double last_predicted = std::numeric_limits<double>::infinity();
+    for (;;) {
+      step_ = rhs_;
+      BandLdltSolve(h_, step_);
+      double predicted = 0.0;
+      for (int c = 0; c < cols_; ++c) predicted += step_[c] * rhs_[c];
+      predicted *= 0.5;
+      // A step from an older factorisation (a chord step) that has not cut
+      // the predicted decrease tenfold, or that says x has converged, is
+      // redone with H at x.
+      const bool small =
+          predicted <= options_.function_tolerance * cost || StepIsNegligible(step_, x);
+      if (!factored_at_x && (small || !(predicted < 0.1 * last_predicted))) {
+        AssembleAndFactor(lambda);
+        factored_at_x = true;
+        continue;
+      }
+      if (small) {
+        converged = true;  // step_: the (negligible) Gauss-Newton step at x
+        break;
+      }
+      if (iterations == options_.max_iterations) {
+        if (!factored_at_x) AssembleAndFactor(lambda);  // the traces need H at x
+        break;
+      }
+      double fraction = 1.0, new_cost = cost, new_data_cost = data_cost_;
+      bool lowered = false;
+      for (int halving = 0; halving < kMaxHalvings && !lowered; ++halving, fraction *= 0.5) {
+        for (int c = 0; c < cols_; ++c) candidate_[c] = x[c] + fraction * step_[c];
+        new_data_cost = model_.Evaluate(candidate_);
+        new_cost = new_data_cost + lambda_squared * PriorCost(candidate_);
+        lowered = new_cost <= cost;
+      }
+      if (!lowered) {
+        // No decrease along the Gauss-Newton direction: stop at x, converged
+        // if the decrease the model predicts is below what the summed cost
+        // resolves (a tolerance set below round-off).
+        converged = predicted <= kCostResolution * cost;
+        model_.Evaluate(x);
+        AssembleGradient(lambda_squared, x);
+        AssembleAndFactor(lambda);
+        if (converged) {
+          step_ = rhs_;
+          BandLdltSolve(h_, step_);
+        }
+        break;
+      }
+      ++iterations;
+      x.swap(candidate_);
+      cost = new_cost;
+      data_cost_ = new_data_cost;
+      last_predicted = predicted;
+      AssembleGradient(lambda_squared, x);
+      factored_at_x = false;
+    }
+    if (!converged) std::fill(step_.begin(), step_.end(), 0.0);
+    evaluated_x_ = x;
+    evaluated_ = true;
+    out.point.iterations = iterations;
+    out.point.converged = converged;
+    out.final_cost = cost;
+    for (const double e : model_.residuals()) out.point.rss += e * e;
+    const InfluenceTraces traces = TracesFromFactor(h_, model_.rows(), rho);
+    out.point.influence_trace = traces.influence;
+    out.point.correlated_trace = traces.correlated;
+    out.point.gcv = Gcv(out.point.rss, traces.correlated, positive_frames_);
+    return out;
+  }
+
+  // The Gauss-Newton step at the last solution (zero unless it converged):
+  // the step its convergence test found negligible.
+  const std::vector<double>& last_step() const { return step_; }
+
+  // (B1) at lambda and x.
+  double Cost(double lambda, const std::vector<double>& x) {
+    evaluated_ = false;
+    return model_.Evaluate(x) + lambda * lambda * PriorCost(x);
+  }
+
+ private:
+  static constexpr int kMaxHalvings = 30;
+  // The relative change of (B1), a sum of thousands of terms, that its
+  // evaluation still resolves.
+  static constexpr double kCostResolution = 1e-12;
+
+  // Ceres' parameter tolerance: |step| <= tol (|x| + tol).
+  bool StepIsNegligible(const std::vector<double>& step, const std::vector<double>& x) const {
+    double step_norm = 0.0, x_norm = 0.0;
+    for (int c = 0; c < cols_; ++c) {
+      step_norm += step[c] * step[c];
+      x_norm += x[c] * x[c];
+    }
+    const double tol = options_.parameter_tolerance;
+    return std::sqrt(step_norm) <= tol * (std::sqrt(x_norm) + tol);
+  }
+
+  // H = J^T J at the x of the last model_.Evaluate, factored into h_.
+  void AssembleAndFactor(double lambda) {
+    AssembleNormalMatrix(lambda * lambda);
+    if (!BandLdlt(h_)) {
+      std::ostringstream message;
+      message << "batch estimator: the normal matrix at lambda " << lambda
+              << " is not positive definite (too few informative frames?)";
+      throw std::runtime_error(message.str());
+    }
+  }
+
+  // sum over the prior's terms of |D^m x / h^m|^2 / 2.
+  double PriorCost(const std::vector<double>& x) const {
+    double c[4] = {0.0, 0.0, 0.0, 0.0};
+    for (int j = 0; j <= m_; ++j) c[j] = coefficients_[j];
+    const double* xp = x.data();
+    const int terms = static_cast<int>(2 * (n_ - m_));
+    double cost = 0.0;
+    for (int t = 0; t < terms; ++t) {  // term t: block t / 2, coordinate t % 2
+      double d = 0.0;
+      for (int j = 0; j <= m_; ++j) d += c[j] * xp[t + 2 * j];
+      cost += 0.5 * d * d;
+    }
+    return cost;
+  }
+
+  // rhs_ <- -g = -J^T e at x, the data rows those of the last
+  // model_.Evaluate (at x).
+  void AssembleGradient(double lambda_squared, const std::vector<double>& x) {
+    // The prior's part, -lambda^2 P^T (P x): P x first (into
+    // prior_residual_), the coefficients local (so the stores cannot alias
+    // them).
+    double c[4] = {0.0, 0.0, 0.0, 0.0};
+    for (int j = 0; j <= m_; ++j) c[j] = coefficients_[j];
+    const double* xp = x.data();
+    const int terms = static_cast<int>(2 * (n_ - m_));
+    prior_residual_.resize(terms);
+    double* d = prior_residual_.data();
+    for (int t = 0; t < terms; ++t) {
+      double sum = 0.0;
+      for (int j = 0; j <= m_; ++j) sum += c[j] * xp[t + 2 * j];
+      d[t] = lambda_squared * sum;
+    }
+    // Column i gathers -c_j d_t from the terms t = i - 2j it enters.
+    rhs_.resize(cols_);
+    double* r = rhs_.data();
+    for (int i = 0; i < cols_; ++i) {
+      double sum = 0.0;
+      for (int j = 0; j <= m_; ++j) {
+        const int t = i - 2 * j;
+        if (t >= 0 && t < terms) sum += c[j] * d[t];
+      }
+      r[i] = -sum;
+    }
+    const DataRows& rows = model_.rows();
+    const std::vector<double>& residuals = model_.residuals();
+    for (int k = 0; k < rows.size(); ++k) {
+      const double* row = rows.row(k);
+      for (int p = 0; p < rows.stride; ++p) r[rows.first[k] + p] -= row[p] * residuals[k];
+    }
+  }
+
+  // h_ <- H = J^T J, the data rows those of the last model_.Evaluate.
+  void AssembleNormalMatrix(double lambda_squared) {
+    switch (model_.stride()) {
+      case 6: return AssembleNormalMatrixImpl<6>(lambda_squared);
+      case 2: return AssembleNormalMatrixImpl<2>(lambda_squared);
+      default: return AssembleNormalMatrixImpl<0>(lambda_squared);
+    }
+  }
+
+  // kS, when > 0, is the data rows' stride known at compile time.
+  template <int kS>
+  void AssembleNormalMatrixImpl(double lambda_squared) {
+    double* h = h_.values().data();
+    const double* p = prior_.values().data();
+    const std::size_t band_size = h_.values().size();
+    for (std::size_t i = 0; i < band_size; ++i) h[i] = lambda_squared * p[i];
+    const DataRows& rows = model_.rows();
+    const int stride = kS > 0 ? kS : rows.stride;
+    for (int k = 0; k < rows.size(); ++k) {
+      const double* row = rows.row(k);
+      const int c = rows.first[k];
+      for (int pi = 0; pi < stride; ++pi) {
+        double* h_row = &h_.at(c + pi, c + pi);  // (c + pi, c + pi - t) at h_row[t]
+        for (int qi = 0; qi <= pi; ++qi) h_row[pi - qi] += row[pi] * row[qi];
+      }
+    }
+  }
+
+  DataModel model_;
+  std::size_t n_;
+  int cols_;
+  int m_;
+  std::vector<double> coefficients_;
+  int b_;
+  LowerBand prior_, h_;
+  std::vector<double> rhs_, step_, candidate_, prior_residual_;
+  std::vector<double> evaluated_x_;  // where model_ was last evaluated by a solve's end
+  bool evaluated_ = false;
+  double data_cost_ = 0.0;           // the data part of (B1) there
+  const BatchOptions& options_;
+  double positive_frames_;
 };
 
 // lambda^2 s on the prior's blocks: the corrector scales their residuals and
@@ -211,48 +811,57 @@ class PriorWeight : public ceres::LossFunction {
   double lambda_squared_ = 1.0;
 };
 
-// (B1) for every lambda: the data blocks first (so they are the first n rows
-// of the Jacobian), then the prior's, over the parameter blocks in x.
+// (B1) as one ceres::Problem for every lambda: the data blocks first (so they
+// are the first n rows of the Jacobian, one per frame, zero-weight frames
+// included), then the prior's, over the parameter blocks in x. Frame k's loss
+// is w_k^2 rho(s): the Huber loss (or none) scaled by w_k^2 where w_k != 1.
 class BatchProblem {
  public:
+  // single_solve: the Problem will be solved once, from a converged start.
   BatchProblem(const PreparedRecording& prepared, const std::vector<Frame>& frames, double g,
-               const BatchOptions& options, std::vector<double>& x)
+               const BatchOptions& options, const std::vector<double>& weights,
+               std::vector<double>& x, bool single_solve)
       : n_(frames.size()),
         huber_(options.robust_scale_m_s2 > 0.0
                    ? std::make_unique<ceres::HuberLoss>(options.robust_scale_m_s2)
                    : nullptr),
+        prior_(options.prior_order, 1.0, 1.0 / prepared.sample_rate_hz),
         problem_(ProblemOptions()) {
     const double h = 1.0 / prepared.sample_rate_hz;
     const int m = options.prior_order;
     for (std::size_t k = 0; k < n_; ++k) blocks_.push_back(x.data() + 2 * k);
     for (std::size_t k = 0; k < n_; ++k) {
       const Frame& frame = frames[k];
+      ceres::LossFunction* loss = huber_.get();
+      if (weights[k] != 1.0) {
+        data_losses_.push_back(std::make_unique<ceres::ScaledLoss>(
+            huber_.get(), weights[k] * weights[k], ceres::DO_NOT_TAKE_OWNERSHIP));
+        loss = data_losses_.back().get();
+      }
       if (options.kinematic) {
-        // Frame k's three blocks start at `first`; k sits at `centre`.
-        const std::size_t first = std::clamp<std::size_t>(k, 1, n_ - 2) - 1;
-        const int centre = static_cast<int>(k - first);
-        const std::array<double, 3> d2 = {1.0 / (h * h), -2.0 / (h * h), 1.0 / (h * h)};
-        std::array<double, 3> d1 = {-0.5 / h, 0.0, 0.5 / h};
-        if (centre == 0) d1 = {-1.5 / h, 2.0 / h, -0.5 / h};
-        if (centre == 2) d1 = {0.5 / h, -2.0 / h, 1.5 / h};
-        auto* cost = new ceres::AutoDiffCostFunction<KinematicEq2, 1, 2, 2, 2>(new KinematicEq2{
-            frame.f, prepared.omega[k], frame.k, g, options.z_fixed, centre, d1, d2});
-        problem_.AddResidualBlock(cost, huber_.get(), blocks_[first], blocks_[first + 1],
-                                  blocks_[first + 2]);
+        const KinematicStencil s = StencilOf(k, n_, h);
+        using KinematicCost = ceres::AutoDiffCostFunction<KinematicEq2, 1, 2, 2, 2>;
+        data_costs_.push_back(std::make_unique<KinematicCost>(
+            new KinematicEq2{frame.f, prepared.omega[k], frame.k, g, options.z_fixed, s}));
+        problem_.AddResidualBlock(data_costs_.back().get(), loss, blocks_[s.first],
+                                  blocks_[s.first + 1], blocks_[s.first + 2]);
       } else {
-        auto* cost = new ceres::AutoDiffCostFunction<RigidEq2, 1, 2>(
-            new RigidEq2{frame.f, frame.k, g, options.z_fixed});
-        problem_.AddResidualBlock(cost, huber_.get(), blocks_[k]);
+        data_costs_.push_back(std::make_unique<ceres::AutoDiffCostFunction<RigidEq2, 1, 2>>(
+            new RigidEq2{frame.f, frame.k, g, options.z_fixed}));
+        problem_.AddResidualBlock(data_costs_.back().get(), loss, blocks_[k]);
       }
     }
+    // One prior cost for every term (the Problem does not own it).
     for (std::size_t k = 0; k + m < n_; ++k) {
-      std::vector<double*> blocks(blocks_.begin() + static_cast<std::ptrdiff_t>(k),
-                                  blocks_.begin() + static_cast<std::ptrdiff_t>(k + m + 1));
-      problem_.AddResidualBlock(new DifferencePrior(m, 1.0, h), &prior_weight_, blocks);
+      problem_.AddResidualBlock(&prior_, &prior_weight_, blocks_.data() + k, m + 1);
     }
     solver_options_.minimizer_type = ceres::TRUST_REGION;
     solver_options_.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
     solver_options_.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    // A single solve from a converged start takes one iteration, where
+    // recomputing J^T J's structure costs less than the static structure's
+    // setup (which pays off over many iterations): about 1 ms of 6.
+    solver_options_.dynamic_sparsity = single_solve;
     // The normal equations join the prior's stiff directions to the data's
     // soft ones; Ceres' default first radius (1e4) damps the soft ones and
     // grows only 3x per step, which costs ~10 iterations from any start.
@@ -265,9 +874,10 @@ class BatchProblem {
     solver_options_.logging_type = ceres::SILENT;
   }
 
-  // Solves at lambda from the values in x (left holding the solution) and
-  // scores the solution by (B2) with noise correlation rho.
-  Solve SolveAt(double lambda, const std::vector<double>& rho) {
+  // Solves at lambda from the values in x (left holding the solution); with
+  // `score`, scores the solution by (B2) with noise correlation rho over
+  // `frames` frames of positive weight.
+  Solve SolveAt(double lambda, bool score, const std::vector<double>& rho, double frames) {
     prior_weight_.set_lambda(lambda);
     ceres::Solver::Summary summary;
     ceres::Solve(solver_options_, &problem_, &summary);
@@ -280,6 +890,7 @@ class BatchProblem {
     out.point.converged = summary.termination_type == ceres::CONVERGENCE;
     out.final_cost = summary.final_cost;
     out.termination = summary.BriefReport();
+    if (!score) return out;
 
     ceres::Problem::EvaluateOptions evaluate;
     evaluate.parameter_blocks = blocks_;  // columns in time order
@@ -292,25 +903,26 @@ class BatchProblem {
     const InfluenceTraces traces = BandedInfluenceTraces(jacobian, static_cast<int>(n_), rho);
     out.point.influence_trace = traces.influence;
     out.point.correlated_trace = traces.correlated;
-    const double fraction = traces.correlated / static_cast<double>(n_);
-    out.point.gcv = std::isfinite(fraction) && fraction < 1.0
-                        ? (out.point.rss / static_cast<double>(n_)) /
-                              ((1.0 - fraction) * (1.0 - fraction))
-                        : std::numeric_limits<double>::infinity();
+    out.point.gcv = Gcv(out.point.rss, traces.correlated, frames);
     return out;
   }
 
  private:
   static ceres::Problem::Options ProblemOptions() {
     ceres::Problem::Options o;
-    o.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // huber_, prior_weight_
+    o.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // the losses below
+    // data_costs_ and the shared prior_ own the costs.
+    o.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     return o;
   }
 
   std::size_t n_;
   std::vector<double*> blocks_;
   std::unique_ptr<ceres::HuberLoss> huber_;
+  std::vector<std::unique_ptr<ceres::LossFunction>> data_losses_;
+  std::vector<std::unique_ptr<ceres::CostFunction>> data_costs_;
   PriorWeight prior_weight_;
+  DifferencePrior prior_;
   ceres::Problem problem_;  // after the losses it uses, so destroyed before them
   ceres::Solver::Options solver_options_;
 };
@@ -337,13 +949,30 @@ InfluenceTraces BandedInfluenceTraces(const ceres::CRSMatrix& jacobian, int data
     first[row] = begin == end ? 0 : *std::min_element(begin, end);
     last[row] = begin == end ? -1 : *std::max_element(begin, end);
     b = std::max(b, last[row] - first[row]);
+    if (row > 0 && row < data_rows && first[row] < first[row - 1]) {
+      std::ostringstream out;
+      out << "BandedInfluenceTraces: the data rows must start at non-decreasing columns; row "
+          << row << " starts at " << first[row] << ", row " << row - 1 << " at "
+          << first[row - 1];
+      throw std::invalid_argument(out.str());
+    }
   }
-  std::vector<double> runs(static_cast<std::size_t>(data_rows) * (b + 1), 0.0);
-  auto run = [&](int row) { return runs.data() + static_cast<std::size_t>(row) * (b + 1); };
+  if (b > kMaxBand) {
+    std::ostringstream out;
+    out << "BandedInfluenceTraces: a row spans " << b + 1 << " columns, more than "
+        << kMaxBand + 1 << " (H's half-bandwidth must be at most " << kMaxBand << ")";
+    throw std::invalid_argument(out.str());
+  }
+  DataRows data;
+  data.stride = b + 1;
+  data.first.assign(first.begin(), first.begin() + data_rows);
+  data.last.assign(last.begin(), last.begin() + data_rows);
+  data.values.assign(static_cast<std::size_t>(data_rows) * data.stride, 0.0);
+  for (int row = 0; row < data_rows; ++row) data.last[row] = std::max(data.last[row], first[row]);
   LowerBand h(n, b);
   for (int row = 0; row < jacobian.num_rows; ++row) {
     for (int p = jacobian.rows[row]; p < jacobian.rows[row + 1]; ++p) {
-      if (row < data_rows) run(row)[jacobian.cols[p] - first[row]] += jacobian.values[p];
+      if (row < data_rows) data.row(row)[jacobian.cols[p] - first[row]] += jacobian.values[p];
       for (int q = jacobian.rows[row]; q < jacobian.rows[row + 1]; ++q) {
         if (jacobian.cols[p] >= jacobian.cols[q]) {
           h.at(jacobian.cols[p], jacobian.cols[q]) += jacobian.values[p] * jacobian.values[q];
@@ -351,48 +980,11 @@ InfluenceTraces BandedInfluenceTraces(const ceres::CRSMatrix& jacobian, int data
       }
     }
   }
-  InfluenceTraces traces;
   if (!BandLdlt(h)) {
-    traces.influence = traces.correlated = std::numeric_limits<double>::quiet_NaN();
-    return traces;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return InfluenceTraces{nan, nan};
   }
-  // The band of Z that A_kl needs for |k - l| <= max_lag.
-  const int max_lag = std::min(static_cast<int>(rho.size()) - 1, data_rows - 1);
-  int w = b;
-  for (int k = 0; k < data_rows; ++k) {
-    w = std::max(w, last[std::min(k + max_lag, data_rows - 1)] - first[k]);
-  }
-  w = std::min(w, n - 1);
-  const UpperBand z = BandSelectedInverse(h, w);
-  // Row k: y_d = sum_p j_k[p] Z(c + p, c + d), c = first[k]; then
-  // A_kl = sum_q j_l[q] y_{first[l] - c + q}.
-  std::vector<double> y(static_cast<std::size_t>(w) + 1);
-  for (int k = 0; k < data_rows; ++k) {
-    const int c = first[k];
-    const int span = last[k] - c;
-    const int far = std::min(k + max_lag, data_rows - 1);
-    const int reach = std::max(last[far], last[k]) - c;
-    std::fill(y.begin(), y.begin() + reach + 1, 0.0);
-    const double* jk = run(k);
-    for (int p = 0; p <= span; ++p) {
-      if (jk[p] == 0.0) continue;
-      for (int d = 0; d < p; ++d) y[d] += jk[p] * z.at(c + d, c + p);
-      const double* zr = z.row(c + p);
-      for (int d = p; d <= reach; ++d) y[d] += jk[p] * zr[d - p];
-    }
-    double diagonal = 0.0;
-    for (int p = 0; p <= span; ++p) diagonal += jk[p] * y[p];
-    traces.influence += diagonal;
-    traces.correlated += rho[0] * diagonal;
-    for (int l = k + 1; l <= far; ++l) {
-      const double* jl = run(l);
-      const int offset = first[l] - c;
-      double a = 0.0;
-      for (int q = 0; q <= last[l] - first[l]; ++q) a += jl[q] * y[offset + q];
-      traces.correlated += 2.0 * rho[l - k] * a;  // A and R symmetric
-    }
-  }
-  return traces;
+  return TracesFromFactor(h, data, rho);
 }
 
 DifferencePrior::DifferencePrior(int order, double weight, double h) {
@@ -459,6 +1051,8 @@ std::string BatchOptions::Validate(double sample_rate_hz) const {
     out << "batch robust scale must be finite and >= 0, got " << robust_scale_m_s2;
   } else if (!std::isfinite(z_fixed)) {
     out << "batch fixed Z must be finite, got " << z_fixed;
+  } else if (grid_solver != BatchGridSolver::kBanded && grid_solver != BatchGridSolver::kCeres) {
+    out << "batch grid solver must be kBanded or kCeres, got " << static_cast<int>(grid_solver);
   } else if (max_iterations < 1 || max_iterations > 10000) {
     out << "batch max iterations must be in [1, 10000], got " << max_iterations;
   } else if (!(std::isfinite(function_tolerance) && function_tolerance > 0.0)) {
@@ -470,7 +1064,8 @@ std::string BatchOptions::Validate(double sample_rate_hz) const {
 }
 
 BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>& frames,
-                     const Series3& initial, double gravity_m_s2, const BatchOptions& options) {
+                     const Series3& initial, double gravity_m_s2, const BatchOptions& options,
+                     std::span<const double> weights) {
   if (std::string e = options.Validate(prepared.sample_rate_hz); !e.empty()) {
     throw std::invalid_argument(e);
   }
@@ -492,17 +1087,44 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
     out << "RunBatch: gravity must be finite and > 0, got " << gravity_m_s2;
     throw std::invalid_argument(out.str());
   }
+  CheckFrameWeights(weights, n, static_cast<std::size_t>(m) + 3, "RunBatch");
+  const std::vector<double> w = weights.empty()
+                                    ? std::vector<double>(n, 1.0)
+                                    : std::vector<double>(weights.begin(), weights.end());
+  const double positive_frames =
+      static_cast<double>(std::count_if(w.begin(), w.end(), [](double v) { return v > 0.0; }));
+
+  // The start: as given where finite; a frame of weight 0 may have none (a
+  // gap), filled linearly from its nearest neighbours that have one.
   std::vector<double> x(2 * n);
+  std::vector<std::size_t> known;
   for (std::size_t k = 0; k < n; ++k) {
-    if (!(std::isfinite(initial[k].x()) && std::isfinite(initial[k].y()))) {
+    if (std::isfinite(initial[k].x()) && std::isfinite(initial[k].y())) {
+      x[2 * k] = initial[k].x();
+      x[2 * k + 1] = initial[k].y();
+      known.push_back(k);
+    } else if (w[k] > 0.0) {
       throw std::invalid_argument("RunBatch: the start series is not finite at frame " +
                                   std::to_string(k));
     }
-    x[2 * k] = initial[k].x();
-    x[2 * k + 1] = initial[k].y();
+  }
+  if (known.size() < n) {
+    std::size_t next = 0;  // index in known of the first known frame >= k
+    for (std::size_t k = 0; k < n; ++k) {
+      while (next < known.size() && known[next] < k) ++next;
+      if (next < known.size() && known[next] == k) continue;
+      const std::size_t after = next < known.size() ? known[next] : known.back();
+      const std::size_t before = next > 0 ? known[next - 1] : known.front();
+      const double t = after == before ? 0.0
+                                       : static_cast<double>(k - before) /
+                                             static_cast<double>(after - before);
+      for (int a = 0; a < 2; ++a) {
+        x[2 * k + a] = (1.0 - t) * x[2 * before + a] + t * x[2 * after + a];
+      }
+    }
   }
 
-  const double stiffness = MedianStiffness(frames, gravity_m_s2);
+  const double stiffness = MedianStiffness(frames, w, gravity_m_s2);
   if (!(stiffness > 0.0) || !std::isfinite(stiffness)) {
     std::ostringstream out;
     out << "RunBatch: the median data stiffness sigma(K) is " << stiffness
@@ -531,13 +1153,23 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
           : std::vector<double>{1.0};
 
   BatchResult result;
-  BatchProblem problem(prepared, frames, gravity_m_s2, options, x);
-  std::vector<double> best_x;
+  const bool banded = options.grid_solver == BatchGridSolver::kBanded;
+  std::unique_ptr<BandedSolver> banded_solver;
+  std::unique_ptr<BatchProblem> ceres_problem;
+  if (banded) {
+    banded_solver = std::make_unique<BandedSolver>(prepared, frames, gravity_m_s2, options, w,
+                                                   positive_frames);
+  } else {
+    ceres_problem =
+        std::make_unique<BatchProblem>(prepared, frames, gravity_m_s2, options, w, x, false);
+  }
+  std::vector<double> best_x, best_step;
   Solve best;
   std::size_t best_index = 0;
   int rises = 0;
   for (std::size_t i = 0; i < grid.size(); ++i) {
-    Solve s = problem.SolveAt(lambda_of(grid[i]), rho);
+    Solve s = banded ? banded_solver->SolveAt(lambda_of(grid[i]), x, rho)
+                     : ceres_problem->SolveAt(lambda_of(grid[i]), true, rho, positive_frames);
     s.point.bandwidth_hz = grid[i];
     result.iterations += s.point.iterations;
     result.grid.push_back(s.point);
@@ -545,6 +1177,7 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
     if (i == 0 || s.point.gcv < best.point.gcv) {
       best = s;
       best_x = x;
+      if (banded) best_step = banded_solver->last_step();
       best_index = i;
       rises = 0;
     } else if (options.stop_after_rises > 0 && ++rises >= options.stop_after_rises) {
@@ -559,9 +1192,35 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
   result.gcv = best.point.gcv;
   result.at_grid_edge = options.smoothing != BatchSmoothing::kFixedBandwidth &&
                         (best_index == 0 || best_index + 1 == grid.size());
-  result.final_cost = best.final_cost;
-  result.converged = best.point.converged;
-  result.termination = best.termination;
+  if (banded) {
+    // The chosen solution one Gauss-Newton step on (the one its convergence
+    // test found negligible: it costs one evaluation and leaves the result
+    // closer to the minimum than the test's tolerance), where it lowers the
+    // cost; then the one Ceres solve, at the chosen lambda from there.
+    std::vector<double> stepped = best_x;
+    for (std::size_t c = 0; c < 2 * n; ++c) stepped[c] += best_step[c];
+    if (banded_solver->Cost(best.point.lambda, stepped) <=
+        banded_solver->Cost(best.point.lambda, best_x)) {
+      best_x.swap(stepped);
+    }
+    std::vector<double> final_x = best_x;
+    BatchProblem problem(prepared, frames, gravity_m_s2, options, w, final_x, true);
+    const Solve final_solve = problem.SolveAt(best.point.lambda, false, rho, positive_frames);
+    result.iterations += final_solve.point.iterations;
+    result.final_cost = final_solve.final_cost;
+    result.converged = best.point.converged && final_solve.point.converged;
+    result.termination = final_solve.termination;
+    double shift = 0.0;
+    for (std::size_t c = 0; c < 2 * n; ++c) {
+      shift += (final_x[c] - best_x[c]) * (final_x[c] - best_x[c]);
+    }
+    result.ceres_shift_m = std::sqrt(shift / static_cast<double>(n));
+    best_x.swap(final_x);
+  } else {
+    result.final_cost = best.final_cost;
+    result.converged = best.point.converged;
+    result.termination = best.termination;
+  }
   result.r.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     result.r[k] = Vec3(best_x[2 * k], best_x[2 * k + 1], options.z_fixed);

@@ -2,13 +2,14 @@
 // continuity of r and use of the residual): every frame's r solved jointly in
 // one ceres::Problem,
 //
-//   min  sum_k rho(e_k^2)  +  lambda^2 sum_k || D^m x_k / h^m ||^2        (B1)
+//   min  sum_k w_k^2 rho(e_k^2)  +  lambda^2 sum_k || D^m x_k / h^m ||^2  (B1)
 //
 // with e_k the frame's Eq. (2) residual, x_k the observable X-Y part of r_k
 // (Z is unobservable in planar motion and held at z_fixed, so the parameter
 // blocks are 2-vectors), h the sample step, D^m the m-th forward difference
-// (a discrete m-th time derivative, DifferencePrior below) and rho an
-// optional Huber loss.
+// (a discrete m-th time derivative, DifferencePrior below), rho an optional
+// Huber loss and w_k >= 0 an optional frame weight (1 unless given; "Frame
+// weights" below).
 //
 // Two models of the sensor's acceleration:
 //   - rigid (Eq. (1) of the paper): a_k = K_k r_k;
@@ -27,7 +28,9 @@
 // (sqrt(w^4 + a^2) in planar motion) balance at the angular frequency w_c
 // where lambda w_c^m = s, so
 //
-//   lambda = median_k s_k / (2 pi bandwidth_hz)^m.
+//   lambda = median_k w_k s_k / (2 pi bandwidth_hz)^m,
+//
+// the median over the frames of positive weight.
 //
 // The bandwidth is either stated (kFixedBandwidth) or, by default, chosen from
 // the data alone by generalised cross-validation corrected for correlated
@@ -36,20 +39,22 @@
 //
 //   V(lambda) = (RSS / N) / (1 - tr(A R) / N)^2                          (B2)
 //
-// with RSS = sum_k e_k^2 at the solution, N the number of frames,
-// A = J_d H^-1 J_d^T the influence matrix of (B1) linearised at its solution
-// (J_d the Jacobian of the data residuals, H = J^T J the Gauss-Newton matrix
-// of all of (B1); with a robust loss both are Ceres' loss-corrected ones, the
-// final IRLS step) and R the correlation of white noise after the
-// preparation's zero-phase low-pass (`preparation`: order and cutoff; its
-// power response |H(f)|^4). kGcv takes R = I: plain GCV (Craven & Wahba
-// 1979). V is evaluated on a log grid of bandwidths, grid_points_per_octave
-// per octave from min_bandwidth_hz up to max_bandwidth_hz, solved by
-// continuation: the lowest bandwidth from `initial`, each next one from the
-// previous solution, so the stiff high-bandwidth problems start near their
-// answer. The grid stops once V has stayed above its running minimum for
-// stop_after_rises successive points, and the result is the solution of
-// least V: the first local minimum from the smooth end.
+// with RSS = sum_k w_k^2 e_k^2 at the solution, N the number of frames (of
+// positive weight), A = J_d H^-1 J_d^T the influence matrix of (B1)
+// linearised at its solution (J_d the Jacobian of the weighted data
+// residuals w_k e_k, H = J^T J the Gauss-Newton matrix of all of (B1); with
+// a robust loss both, and RSS, are loss-corrected as in Ceres, the final
+// IRLS step: sqrt(rho'(e_k^2)) on each frame's residual and row) and R the
+// correlation of white noise after the preparation's zero-phase low-pass
+// (`preparation`: order and cutoff; its power response |H(f)|^4). kGcv takes
+// R = I: plain GCV (Craven & Wahba 1979). V is evaluated on a log grid of
+// bandwidths, grid_points_per_octave per octave from min_bandwidth_hz up to
+// max_bandwidth_hz, solved by continuation: the lowest bandwidth from
+// `initial`, each next one from the previous solution, so the stiff
+// high-bandwidth problems start near their answer. The grid stops once V has
+// stayed above its running minimum for stop_after_rises successive points,
+// and the result is the solution of least V: the first local minimum from
+// the smooth end.
 //
 // Why R. The data reach the estimator low-passed (6 Hz at 100 Hz: the
 // noise's equivalent bandwidth, 5.4 Hz, leaves one independent sample in
@@ -78,14 +83,56 @@
 // 1.07-1.08 (worst 1.80) for plain GCV with the same rule, and 1.05-1.22
 // (worst 6.4) for the global minimum of V.
 //
-// tr A and tr(A R) are exact, not sampled: H is banded (each term couples at
-// most max(m, 2) + 1 consecutive blocks), so a banded LDL^T and the Takahashi
-// recursion give the entries of H^-1 within any band in O(N band), which is
-// all they need. Every solve is Ceres' Levenberg-Marquardt with
-// SPARSE_NORMAL_CHOLESKY on one thread, so results are deterministic. Cost
-// on the 2-core development machine (Table 1 case, 2513 frames): one solve
-// ~15-19 ms, the selection 9-11 of them, ~140 ms per case (case 5hz ~185 ms),
-// 6-8x VMM's ~22 ms (tests/bench: BM_Batch). Usage:
+// Frame weights (RunBatch's `weights`, one per frame, e.g.
+// estimate/diagnostics.h: FrameWeights; empty: all 1). A weight multiplies
+// the frame's residual, so its term in (B1) is w_k^2 rho(e_k^2): with a Huber
+// loss the scale stays a threshold on e_k itself, in m/s^2. A weight of 0
+// removes the frame's data term; the prior still spans it, so r there is the
+// prior's interpolation between its neighbours (and its start may be
+// non-finite, a gap: it is filled linearly for the start). The selection
+// counts only the frames of positive weight: N is their number, RSS and A are
+// the weighted ones above (A the weighted hat matrix), and R is Toeplitz in
+// the frame index, R_kl = rho[|k - l|], restricted to those frames (a
+// zero-weight frame's row and column of A vanish, so tr(A R) over all frames
+// is the restricted one; lags count samples, across gaps too). lambda uses
+// the median of w_k s_k: scaling every weight by c scales lambda by c and
+// (B1) by c^2, so a bandwidth means the same whatever the weights' scale
+// (and weights w_k proportional to s_k, the informativeness weighting, leave
+// the median stiffness as it was when no frame is rejected).
+//
+// How it is solved (kBanded, the default). Each term of (B1) couples at most
+// max(m, 2) + 1 consecutive blocks, so H = J^T J is banded (half-bandwidth
+// b = max(5, 2m) in the 2n unknowns; rigid: max(1, 2m)). Each grid point is
+// solved by Gauss-Newton on that band: the data rows differentiated by hand,
+// H assembled and factored by a banded L D L^T (O(n b^2)), the step found by
+// substitution; the next steps reuse that factorisation while it keeps
+// cutting the predicted decrease tenfold, and a point is solved once the
+// Gauss-Newton step at its x, with H factored there, would lower (B1) by at
+// most function_tolerance of its cost (or is within parameter_tolerance). A
+// step that does not lower the cost is halved. tr A and tr(A R) are exact,
+// not sampled, from that same factorisation: the Takahashi recursion gives
+// the entries of H^-1 within any band w from the factors in O(n w b), row by
+// row from the last, and each data row adds its share of the traces as soon
+// as the rows it needs are done, so only a few rows are ever kept. The
+// chosen grid point is then taken one step on (the step its test found
+// negligible) and handed, as the start, to the one ceres::Problem solve of
+// (B1) at its lambda (Levenberg-Marquardt, SPARSE_NORMAL_CHOLESKY, autodiff
+// Jacobians: a derivative independent of the hand-written one), whose
+// solution is returned; it usually stops after one iteration with nothing to
+// improve (ceres_shift_m: how far it moved). kCeres instead solves every grid
+// point by that Ceres solve: the reference kBanded is tested against. On the
+// Table 1 cases (root seed 1) the two choose the same bandwidths and their r
+// agree to 1e-5 mm (case 5hz: 4e-4 mm) at the default tolerances, to 2e-7 mm
+// at tight ones; kBanded's is the nearer the minimum. Everything runs on one
+// thread, so results are deterministic.
+//
+// Cost on the 2-core development machine (Table 1 case 4, 2513 frames,
+// tests/bench: BM_Batch, medians): ~24 ms per case with the default GCCV (9
+// grid points at ~1.7 ms, ~1 ms of each the traces; then ~6.5 ms for the
+// Ceres solve, ~1 ms of it building the Problem; case 5hz, 11 grid points:
+// ~29 ms), ~9 ms at one stated bandwidth; VMM on one thread ~21 ms, SFO
+// ~1 ms. kCeres: ~142 ms and ~18 ms (each grid point a 15-19 ms solve).
+// Usage:
 //
 //   const PreparedRecording prepared = prep::Prepare(recording, prep_options);
 //   const std::vector<Frame> frames = MakeFrames(prepared);
@@ -93,11 +140,14 @@
 //   options.preparation = prep_options;        // R: how f and omega were filtered
 //   const BatchResult batch = RunBatch(prepared, frames, sfo_post_filtered,
 //                                      gravity_m_s2, options);
+//   // or, weighting frames (0: left out):
+//   //   RunBatch(prepared, frames, sfo, gravity_m_s2, options, frame_weights);
 //   // batch.r: one r per frame; batch.bandwidth_hz: the bandwidth chosen;
 //   // batch.grid: V along the grid.
 #ifndef JCSWEEP_ESTIMATE_BATCH_H_
 #define JCSWEEP_ESTIMATE_BATCH_H_
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -116,6 +166,12 @@ enum class BatchSmoothing {
   kCorrelatedGcv,   // bandwidth chosen by (B2), R the prepared noise's correlation (default)
   kGcv,             // by (B2) with R = I: plain GCV
   kFixedBandwidth,  // bandwidth_hz as stated
+};
+
+// How the grid points are solved ("How it is solved" above).
+enum class BatchGridSolver {
+  kBanded,  // Gauss-Newton on the banded normal equations, then one Ceres solve (default)
+  kCeres,   // a Ceres solve at every grid point: the reference kBanded is tested against
 };
 
 struct BatchOptions {
@@ -137,8 +193,11 @@ struct BatchOptions {
   // edge transients leave residuals of several 0.01 m/s^2.
   double robust_scale_m_s2 = 0.0;
   double z_fixed = 0.0;             // r's unobservable Z, m
+  BatchGridSolver grid_solver = BatchGridSolver::kBanded;
   int max_iterations = 100;         // per solve
-  double function_tolerance = 1e-8;   // relative cost change; each solve starts close
+  // Relative cost change (kBanded: the Gauss-Newton step's predicted one);
+  // each solve starts close.
+  double function_tolerance = 1e-8;
   double parameter_tolerance = 1e-10;
 
   // Empty when valid for this sample rate, else a message naming the
@@ -150,11 +209,11 @@ struct BatchOptions {
 struct BatchGridPoint {
   double bandwidth_hz = 0.0;
   double lambda = 0.0;
-  double rss = 0.0;              // sum of the (loss-corrected) e_k^2, (m/s^2)^2
+  double rss = 0.0;              // sum of the weighted (loss-corrected) e_k^2, (m/s^2)^2
   double influence_trace = 0.0;  // tr A
   double correlated_trace = 0.0;  // tr(A R)
   double gcv = 0.0;              // V of (B2); +inf where tr(A R) >= N
-  int iterations = 0;
+  int iterations = 0;            // Gauss-Newton steps (kBanded) or LM iterations (kCeres)
   bool converged = false;
 };
 
@@ -166,20 +225,28 @@ struct BatchResult {
   double correlated_trace = 0.0;  // tr(A R) at the result (= tr A unless kCorrelatedGcv)
   double gcv = 0.0;              // V at the result
   bool at_grid_edge = false;     // V least at the grid's first or last bandwidth
-  int iterations = 0;            // LM iterations, summed over every solve
+  int iterations = 0;            // summed over the grid and the final Ceres solve
   double final_cost = 0.0;       // of (B1) at the result, (m/s^2)^2
-  bool converged = false;        // the result's own solve converged
-  std::string termination;       // its Ceres brief report
+  bool converged = false;        // the result's own solve(s) converged
+  std::string termination;       // its Ceres solve's brief report
+  // kBanded: RMS over frames of what the final Ceres solve moved the banded
+  // solution, m (0 for kCeres, and where Ceres found nothing to improve).
+  double ceres_shift_m = 0.0;
   std::vector<BatchGridPoint> grid;  // every solve, in order (one for kFixed)
 };
 
 // frames and prepared describe the same samples; initial is the start series
-// (e.g. the post-filtered SFO), one vector per frame. Throws
-// std::invalid_argument for invalid options or sizes, or a recording with no
-// informative frames; std::runtime_error when Ceres returns no usable
+// (e.g. the post-filtered SFO), one vector per frame, finite wherever the
+// weight is positive. weights: one multiplier per frame of its residual
+// (finite, >= 0, at least m + 3 of them positive); empty: every weight 1,
+// which gives bit for bit what weights of 1 give. Throws
+// std::invalid_argument for invalid options, sizes or weights (naming the
+// frame), or a recording with no informative frames; std::runtime_error when
+// the normal matrix is not positive definite or Ceres returns no usable
 // solution.
 BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>& frames,
-                     const Series3& initial, double gravity_m_s2, const BatchOptions& options);
+                     const Series3& initial, double gravity_m_s2, const BatchOptions& options,
+                     std::span<const double> weights = {});
 
 // The kinematic model's sensor acceleration in the sensor frame,
 //   a = K r + 2 omega x r' + r'',
@@ -211,14 +278,16 @@ class DifferencePrior : public ceres::CostFunction {
   std::vector<double> coefficients_;
 };
 
-// The traces of (B2), as RunBatch computes them: tr A and tr(A R) for
+// The traces of (B2), as RunBatch computes them (there from its own banded
+// Jacobian; with kCeres from Ceres'): tr A and tr(A R) for
 // A = J_d H^-1 J_d^T, H = J^T J, J_d the first data_rows rows of `jacobian`
-// (whose columns are ordered so that H is banded), and R the Toeplitz
-// correlation R_kl = rho[|k - l|], 0 beyond rho's last lag (rho = {1}: R = I).
-// Exact: a banded L D L^T of H and the Takahashi recursion for the band of
-// H^-1 that they need. NaN when H is not numerically positive definite.
-// Throws std::invalid_argument for an empty rho or data_rows outside
-// [1, rows].
+// (whose columns are ordered so that H is banded, and whose data rows start
+// at non-decreasing columns), and R the Toeplitz correlation
+// R_kl = rho[|k - l|], 0 beyond rho's last lag (rho = {1}: R = I). Exact: a
+// banded L D L^T of H and the Takahashi recursion for the band of H^-1 that
+// they need. NaN when H is not numerically positive definite. Throws
+// std::invalid_argument for an empty rho, data_rows outside [1, rows], data
+// rows out of column order or a half-bandwidth above 64.
 struct InfluenceTraces {
   double influence = 0.0;   // tr A
   double correlated = 0.0;  // tr(A R)

@@ -44,6 +44,63 @@ FrameDiagnostic DiagnoseFrame(const Frame& frame, double residual_m_s2, double g
   return d;
 }
 
+std::vector<double> FrameWeights(const std::vector<FrameDiagnostic>& diagnostics,
+                                 FrameWeighting weighting, NonViablePolicy policy) {
+  const bool reject = policy != NonViablePolicy::kKeep;
+  if (weighting == FrameWeighting::kNone &&
+      (!reject || std::all_of(diagnostics.begin(), diagnostics.end(),
+                              [](const FrameDiagnostic& d) { return d.viable; }))) {
+    return {};
+  }
+  std::vector<double> weights(diagnostics.size(), 1.0);
+  if (weighting == FrameWeighting::kInformativeness) {
+    std::vector<double> radii;
+    for (const FrameDiagnostic& d : diagnostics) {
+      if (std::isfinite(d.information.radius_m)) radii.push_back(d.information.radius_m);
+    }
+    if (radii.empty()) {  // K vanishes everywhere: no frame carries information
+      weights.assign(diagnostics.size(), 0.0);
+    } else {
+      const auto middle = radii.begin() + static_cast<std::ptrdiff_t>(radii.size() / 2);
+      std::nth_element(radii.begin(), middle, radii.end());
+      for (std::size_t k = 0; k < diagnostics.size(); ++k) {
+        const double radius = diagnostics[k].information.radius_m;
+        weights[k] = std::isfinite(radius) && radius > 0.0 ? *middle / radius : 0.0;
+      }
+    }
+  }
+  if (reject) {
+    for (std::size_t k = 0; k < diagnostics.size(); ++k) {
+      if (!diagnostics[k].viable) weights[k] = 0.0;
+    }
+  }
+  return weights;
+}
+
+void CheckFrameWeights(std::span<const double> weights, std::size_t frames,
+                       std::size_t min_positive, const char* who) {
+  if (weights.empty()) return;
+  std::ostringstream out;
+  if (weights.size() != frames) {
+    out << who << ": " << weights.size() << " frame weights for " << frames << " frames";
+    throw std::invalid_argument(out.str());
+  }
+  std::size_t positive = 0;
+  for (std::size_t k = 0; k < weights.size(); ++k) {
+    if (!(std::isfinite(weights[k]) && weights[k] >= 0.0)) {
+      out << who << ": the weight of frame " << k << " must be finite and >= 0, got "
+          << weights[k];
+      throw std::invalid_argument(out.str());
+    }
+    positive += weights[k] > 0.0;
+  }
+  if (positive < min_positive) {
+    out << who << ": needs at least " << min_positive << " frames of positive weight, got "
+        << positive << " (are most frames non-viable?)";
+    throw std::invalid_argument(out.str());
+  }
+}
+
 Suitability Summarise(const std::vector<FrameDiagnostic>& diagnostics,
                       const std::vector<double>& t, double sample_rate_hz) {
   Suitability s;

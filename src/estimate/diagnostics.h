@@ -26,6 +26,7 @@
 #ifndef JCSWEEP_ESTIMATE_DIAGNOSTICS_H_
 #define JCSWEEP_ESTIMATE_DIAGNOSTICS_H_
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -77,6 +78,29 @@ struct Suitability {
   bool supported = true;
   std::string reason;  // why not, when !supported
 };
+
+// Frame screening for every estimator (issue: weighting by informativeness
+// and rejection of non-viable frames). The weights are residual multipliers:
+// a least-squares method multiplies frame k's Eq. (2) residual by w_k (its
+// cost by w_k^2), SFO's moving average weights frame k by w_k^2.
+//   - kNone: w_k = 1;
+//   - kInformativeness: w_k = sigma_obs,k / median sigma_obs = median
+//     radius / radius_k, so a frame's cost weight is the precision of its own
+//     solution (g / sigma_obs is the gain from residual error to position
+//     error) relative to the median frame's; a frame where K vanishes gets 0.
+// With a policy other than kKeep, non-viable frames get w_k = 0: they are
+// left out of every fit (methods that return a series fill them from their
+// neighbours). Empty when every weight would be 1.
+enum class FrameWeighting { kNone, kInformativeness };
+
+std::vector<double> FrameWeights(const std::vector<FrameDiagnostic>& diagnostics,
+                                 FrameWeighting weighting, NonViablePolicy policy);
+
+// Throws std::invalid_argument, naming `who` and the frame, unless weights is
+// empty or holds `frames` finite values >= 0 of which at least min_positive
+// are positive.
+void CheckFrameWeights(std::span<const double> weights, std::size_t frames,
+                       std::size_t min_positive, const char* who);
 
 Suitability Summarise(const std::vector<FrameDiagnostic>& diagnostics,
                       const std::vector<double>& t, double sample_rate_hz);

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "estimate/diagnostics.h"
 #include "prep/butterworth.h"
 
 namespace jcsweep::estimate {
@@ -86,9 +87,50 @@ Series3 CentredMovingAverage(const Series3& x, int window) {
   return out;
 }
 
+Series3 CentredWeightedMovingAverage(const Series3& x, std::span<const double> weights,
+                                     int window) {
+  if (window < 1 || window % 2 == 0) {
+    throw std::invalid_argument("moving-average window must be odd and >= 1, got " +
+                                std::to_string(window));
+  }
+  if (weights.size() != x.size()) {
+    throw std::invalid_argument("weighted moving average: " + std::to_string(weights.size()) +
+                                " weights for " + std::to_string(x.size()) + " samples");
+  }
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(x.size());
+  const std::ptrdiff_t h = window / 2;
+  std::vector<Eigen::Matrix<long double, 3, 1>> prefix(x.size() + 1), weighted(x.size() + 1);
+  std::vector<long double> weight_sum(x.size() + 1, 0.0L);
+  prefix[0].setZero();
+  weighted[0].setZero();
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const long double w = weights[i];
+    if (!(std::isfinite(weights[i]) && w >= 0.0L)) {
+      throw std::invalid_argument("weighted moving average: weight " + std::to_string(i) +
+                                  " is not finite and >= 0");
+    }
+    prefix[i + 1] = prefix[i] + x[i].cast<long double>();
+    weighted[i + 1] = weighted[i] + w * x[i].cast<long double>();
+    weight_sum[i + 1] = weight_sum[i] + w;
+  }
+  Series3 out(x.size());
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const std::ptrdiff_t half = std::min({h, i, n - 1 - i});
+    const long double w = weight_sum[i + half + 1] - weight_sum[i - half];
+    if (w > 0.0L) {
+      out[i] = ((weighted[i + half + 1] - weighted[i - half]) / w).cast<double>();
+    } else {
+      out[i] = ((prefix[i + half + 1] - prefix[i - half]) /
+                static_cast<long double>(2 * half + 1)).cast<double>();
+    }
+  }
+  return out;
+}
+
 PostFilterResult PostFilter(const Series3& r_unfiltered,
                             const PreparedRecording& prepared,
-                            const PostFilterOptions& options) {
+                            const PostFilterOptions& options,
+                            std::span<const double> frame_weights) {
   if (std::string e = options.Validate(prepared.sample_rate_hz); !e.empty()) {
     throw std::invalid_argument(e);
   }
@@ -106,7 +148,14 @@ PostFilterResult PostFilter(const Series3& r_unfiltered,
   }
   result.window_samples = WindowSamples(window_s, prepared.sample_rate_hz);
   result.window_s = window_s;
-  result.r = CentredMovingAverage(result.r, result.window_samples);
+  if (frame_weights.empty()) {
+    result.r = CentredMovingAverage(result.r, result.window_samples);
+  } else {
+    CheckFrameWeights(frame_weights, r_unfiltered.size(), 0, "SFO post-filter");
+    std::vector<double> precision(frame_weights.begin(), frame_weights.end());
+    for (double& w : precision) w *= w;
+    result.r = CentredWeightedMovingAverage(result.r, precision, result.window_samples);
+  }
   return result;
 }
 

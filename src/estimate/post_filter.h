@@ -7,6 +7,7 @@
 #ifndef JCSWEEP_ESTIMATE_POST_FILTER_H_
 #define JCSWEEP_ESTIMATE_POST_FILTER_H_
 
+#include <span>
 #include <string>
 
 #include "core/types.h"
@@ -37,15 +38,25 @@ int WindowSamples(double window_s, double sample_rate_hz);
 // the ends (half-width min(h, i, n - 1 - i) at sample i).
 Series3 CentredMovingAverage(const Series3& x, int window);
 
+// The same window, each sample weighted: sum w_i x_i / sum w_i over the
+// window (weights >= 0, one per sample). Where every weight in a window is 0
+// the plain mean of the window is used.
+Series3 CentredWeightedMovingAverage(const Series3& x, std::span<const double> weights,
+                                     int window);
+
 struct PostFilterResult {
   Series3 r;
   double window_s = 0.0;  // the window actually used
   int window_samples = 1;
 };
 
+// With frame weights w_k (residual multipliers, estimate/diagnostics.h:
+// FrameWeights; empty: all 1), the moving average weights frame k by w_k^2,
+// the precision of its solution up to a constant.
 PostFilterResult PostFilter(const Series3& r_unfiltered,
                             const PreparedRecording& prepared,
-                            const PostFilterOptions& options);
+                            const PostFilterOptions& options,
+                            std::span<const double> frame_weights = {});
 
 }  // namespace jcsweep::estimate
 

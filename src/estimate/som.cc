@@ -6,6 +6,8 @@
 
 #include <ceres/ceres.h>
 
+#include "estimate/diagnostics.h"
+
 namespace jcsweep::estimate {
 namespace {
 
@@ -13,8 +15,8 @@ namespace {
 // what Ceres' DENSE_QR wants, and it avoids N tiny residual blocks.
 class StackedEq2Cost : public ceres::CostFunction {
  public:
-  StackedEq2Cost(std::span<const Frame> frames, double g)
-      : frames_(frames), g_(g) {
+  StackedEq2Cost(std::span<const Frame> frames, double g, std::span<const double> weights)
+      : frames_(frames), g_(g), weights_(weights) {
     set_num_residuals(static_cast<int>(frames.size()));
     mutable_parameter_block_sizes()->push_back(3);
   }
@@ -25,11 +27,12 @@ class StackedEq2Cost : public ceres::CostFunction {
     double* jac = jacobians != nullptr ? jacobians[0] : nullptr;
     for (std::size_t k = 0; k < frames_.size(); ++k) {
       Vec3 gradient;
-      residuals[k] = Eq2Residual(frames_[k], r, g_, jac ? &gradient : nullptr);
+      const double w = weights_.empty() ? 1.0 : weights_[k];
+      residuals[k] = w * Eq2Residual(frames_[k], r, g_, jac ? &gradient : nullptr);
       if (!std::isfinite(residuals[k])) return false;
       if (jac != nullptr) {
         // Row-major N x 3, Ceres' layout.
-        for (int j = 0; j < 3; ++j) jac[3 * k + j] = gradient[j];
+        for (int j = 0; j < 3; ++j) jac[3 * k + j] = w * gradient[j];
       }
     }
     return true;
@@ -38,6 +41,7 @@ class StackedEq2Cost : public ceres::CostFunction {
  private:
   std::span<const Frame> frames_;
   double g_;
+  std::span<const double> weights_;
 };
 
 }  // namespace
@@ -56,13 +60,14 @@ std::string SomOptions::Validate() const {
 }
 
 SomResult RunSom(std::span<const Frame> frames, double gravity_m_s2,
-                 const SomOptions& options) {
+                 const SomOptions& options, std::span<const double> weights) {
   if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
   if (frames.size() < 3) throw std::invalid_argument("SOM needs at least 3 frames");
+  CheckFrameWeights(weights, frames.size(), 3, "SOM");
 
   double r[3] = {options.initial.x(), options.initial.y(), options.initial.z()};
   ceres::Problem problem;
-  problem.AddResidualBlock(new StackedEq2Cost(frames, gravity_m_s2), nullptr, r);
+  problem.AddResidualBlock(new StackedEq2Cost(frames, gravity_m_s2, weights), nullptr, r);
   if (options.fix_z) {
     problem.SetManifold(r, new ceres::SubsetManifold(3, {2}));
   }

@@ -39,8 +39,12 @@ struct SomResult {
   std::string termination;
 };
 
+// weights: one residual multiplier per frame (estimate/diagnostics.h:
+// FrameWeights), 0 leaving the frame out; empty: all 1. Throws
+// std::invalid_argument for a wrong count, a negative or non-finite weight,
+// or fewer than 3 frames of positive weight.
 SomResult RunSom(std::span<const Frame> frames, double gravity_m_s2,
-                 const SomOptions& options);
+                 const SomOptions& options, std::span<const double> weights = {});
 
 }  // namespace jcsweep::estimate
 

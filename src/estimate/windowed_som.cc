@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "estimate/diagnostics.h"
 #include "estimate/post_filter.h"
 
 namespace jcsweep::estimate {
@@ -27,13 +28,15 @@ std::string WindowedSomOptions::Validate(double sample_rate_hz) const {
 
 WindowedSomResult RunWindowedSom(const PreparedRecording& prepared,
                                  std::span<const Frame> frames, double gravity_m_s2,
-                                 const WindowedSomOptions& options) {
+                                 const WindowedSomOptions& options,
+                                 std::span<const double> weights) {
   const double fs = prepared.sample_rate_hz;
   if (std::string e = options.Validate(fs); !e.empty()) throw std::invalid_argument(e);
   const std::size_t n = frames.size();
   if (prepared.size() != n) {
     throw std::invalid_argument("windowed SOM: frames and prepared data differ in size");
   }
+  CheckFrameWeights(weights, n, 3, "windowed SOM");
   WindowedSomResult result;
   result.window_s = options.window_s;
   if (result.window_s == 0.0) {
@@ -60,7 +63,13 @@ WindowedSomResult RunWindowedSom(const PreparedRecording& prepared,
   for (std::size_t c : centres) {
     const std::size_t half = length / 2;
     const std::size_t start = std::min(c > half ? c - half : 0, n - length);
-    const SomResult fit = RunSom(frames.subspan(start, length), gravity_m_s2, som);
+    std::span<const double> w = weights.empty() ? weights : weights.subspan(start, length);
+    if (!w.empty() && std::count_if(w.begin(), w.end(), [](double x) { return x > 0.0; }) < 3) {
+      fits.push_back(som.initial);  // nothing to fit: hold
+      ++result.held_windows;
+      continue;
+    }
+    const SomResult fit = RunSom(frames.subspan(start, length), gravity_m_s2, som, w);
     fits.push_back(fit.r);
     som.initial = fit.r;  // warm start
   }

@@ -35,16 +35,21 @@ struct WindowedSomOptions {
 struct WindowedSomResult {
   Series3 r;              // one vector per frame
   double window_s = 0.0;  // the window used
-  int windows = 0;        // fits made
+  int windows = 0;        // window centres
+  int held_windows = 0;   // of those, too few weighted frames: previous fit kept
 };
 
 // frames and prepared describe the same samples (prepared gives the time
-// base and the gyro for the swing period). Throws std::invalid_argument for
+// base and the gyro for the swing period). weights: one residual multiplier
+// per frame, as for RunSom (empty: all 1); a window with fewer than 3 frames
+// of positive weight keeps the previous window's fit (the first such window,
+// som.initial). Throws std::invalid_argument for
 // invalid options, a window longer than the recording or fewer than 3
 // frames; std::runtime_error when a window's fit fails.
 WindowedSomResult RunWindowedSom(const PreparedRecording& prepared,
                                  std::span<const Frame> frames, double gravity_m_s2,
-                                 const WindowedSomOptions& options);
+                                 const WindowedSomOptions& options,
+                                 std::span<const double> weights = {});
 
 }  // namespace jcsweep::estimate
 

@@ -270,8 +270,11 @@ BENCHMARK(BM_Som)->Unit(benchmark::kMillisecond);
 
 // The batch estimator (estimate/batch.h) started, as it would be in the
 // pipeline, from the post-filtered SFO series. Arg 0: its default, the
-// bandwidth chosen by correlated GCV over the grid (continuation, 9 solves);
-// arg 1: one solve at a stated 1 Hz, the cost of a single grid point.
+// bandwidth chosen by correlated GCV over the grid (continuation: 9 banded
+// Gauss-Newton grid points, then one Ceres solve at the chosen one); arg 1:
+// a stated 1 Hz, one grid point and the Ceres solve. Counters: the grid
+// points, the iterations (Gauss-Newton steps over the grid plus the Ceres
+// solve's LM iterations) and the bandwidth.
 void BM_Batch(benchmark::State& state) {
   const CaseData& c = Case4();
   estimate::BatchOptions options;
@@ -288,7 +291,7 @@ void BM_Batch(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * Frames(c));
   state.counters["grid_points"] = static_cast<double>(last.grid.size());
-  state.counters["lm_iterations"] = last.iterations;
+  state.counters["iterations"] = last.iterations;
   state.counters["bandwidth_hz"] = last.bandwidth_hz;
 }
 BENCHMARK(BM_Batch)->ArgName("fixed")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);

@@ -1,7 +1,8 @@
 // The batch time-varying estimator (estimate/batch.h): its kinematic model
 // against the simulator's own sensor acceleration, its prior, its exact
 // influence traces against dense linear algebra, noise-free recovery of a
-// time-varying r, option checks and determinism.
+// time-varying r, the banded grid against Ceres at every grid point, frame
+// weights, option checks and determinism.
 #include "estimate/batch.h"
 
 #include <algorithm>
@@ -289,6 +290,14 @@ TEST(BandedInfluenceTracesTest, MatchesDenseLinearAlgebra) {
 
   EXPECT_THROW(BandedInfluenceTraces(j, n, {}), std::invalid_argument);
   EXPECT_THROW(BandedInfluenceTraces(j, j.num_rows + 1, rho), std::invalid_argument);
+  // Data rows must come in column order (the lags count rows).
+  ceres::CRSMatrix unordered;
+  unordered.num_rows = 2;
+  unordered.num_cols = 3;
+  unordered.rows = {0, 1, 2};
+  unordered.cols = {2, 0};
+  unordered.values = {1.0, 1.0};
+  EXPECT_THROW(BandedInfluenceTraces(unordered, 2, rho), std::invalid_argument);
 }
 
 // --- GCV on noisy data -------------------------------------------------------
@@ -372,6 +381,246 @@ TEST(BatchTest, RobustLossResistsGlitches) {
   EXPECT_LT(huber_shift, 0.3 * ls_shift);
 }
 
+// --- Banded grid against Ceres --------------------------------------------------
+
+double MaxDifferenceMm(const Series3& a, const Series3& b) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a[i] - b[i]).norm());
+  return 1000.0 * worst;
+}
+
+TEST(BatchTest, BandedSolveAgreesWithCeresAtTheSameLambda) {
+  // One stated bandwidth, from the rigid vector (~30 mm off), solved both
+  // ways to tolerances of 1e-12: the banded Gauss-Newton (hand-written
+  // Jacobian) then Ceres, against Ceres alone (autodiff). Every band and row
+  // layout RunBatch specialises: the kinematic model (b = 5, 6) and the
+  // rigid one (b = 2, 4, 6), least squares and Huber (IRLS both ways). The
+  // solutions agree to 3e-5 mm (seen: up to 1e-5, m = 3), the cost to 1e-10,
+  // RSS to 1e-6 and the traces to 1e-7 relative (seen: 3e-7, 6e-8), and the
+  // final Ceres solve finds nothing to move.
+  const NoisyCase c = MakeNoisyCase("4", 10.0, 21);
+  struct Config {
+    bool kinematic;
+    int order;
+    double huber;
+  };
+  for (const Config& config : {Config{true, 2, 0.0}, Config{true, 3, 0.0}, Config{true, 1, 0.0},
+                               Config{false, 1, 0.0}, Config{false, 2, 0.0},
+                               Config{false, 3, 0.0}, Config{true, 2, 0.05}}) {
+    BatchOptions banded;
+    banded.kinematic = config.kinematic;
+    banded.prior_order = config.order;
+    banded.robust_scale_m_s2 = config.huber;
+    banded.smoothing = BatchSmoothing::kFixedBandwidth;
+    banded.bandwidth_hz = 1.0;
+    banded.function_tolerance = 1e-12;
+    banded.parameter_tolerance = 1e-12;
+    BatchOptions ceres = banded;
+    ceres.grid_solver = BatchGridSolver::kCeres;
+    const BatchResult a = RunBatch(c.prepared, c.frames, c.start, c.g, banded);
+    const BatchResult b = RunBatch(c.prepared, c.frames, c.start, c.g, ceres);
+    const std::string what = std::string(config.kinematic ? "kinematic" : "rigid") + ", m = " +
+                             std::to_string(config.order) +
+                             (config.huber > 0.0 ? ", Huber" : "");
+    EXPECT_LT(MaxDifferenceMm(a.r, b.r), 3e-5) << what;
+    ASSERT_EQ(a.grid.size(), 1u);
+    ASSERT_EQ(b.grid.size(), 1u);
+    EXPECT_NEAR(a.final_cost, b.final_cost, 1e-10 * b.final_cost) << what;
+    EXPECT_NEAR(a.grid[0].rss, b.grid[0].rss, 1e-6 * b.grid[0].rss) << what;
+    EXPECT_NEAR(a.influence_trace, b.influence_trace, 1e-7 * b.influence_trace) << what;
+    EXPECT_TRUE(a.grid[0].converged) << what;
+    EXPECT_TRUE(b.grid[0].converged) << what;
+    EXPECT_LT(a.ceres_shift_m, 1e-9) << what;
+    EXPECT_EQ(b.ceres_shift_m, 0.0);
+  }
+}
+
+TEST(BatchTest, BandedGridChoosesAsCeresDoes) {
+  // The default selection (GCCV over the grid, default tolerances) both
+  // ways: the same grid and bandwidth, the traces to 1e-5 and V to 1e-3
+  // relative (seen: 4e-4 at 0.18-0.25 Hz, where kCeres' solves stop furthest
+  // from the minimum), r to 1e-3 mm (seen: 1e-6).
+  const NoisyCase c = MakeNoisyCase("4", 25.12, 11);
+  BatchOptions ceres;
+  ceres.grid_solver = BatchGridSolver::kCeres;
+  const BatchResult a = RunBatch(c.prepared, c.frames, c.start, c.g, BatchOptions{});
+  const BatchResult b = RunBatch(c.prepared, c.frames, c.start, c.g, ceres);
+  EXPECT_EQ(a.bandwidth_hz, b.bandwidth_hz);
+  ASSERT_EQ(a.grid.size(), b.grid.size());
+  for (std::size_t i = 0; i < a.grid.size(); ++i) {
+    EXPECT_NEAR(a.grid[i].gcv, b.grid[i].gcv, 1e-3 * b.grid[i].gcv) << "grid point " << i;
+    EXPECT_NEAR(a.grid[i].correlated_trace, b.grid[i].correlated_trace,
+                1e-5 * b.grid[i].correlated_trace)
+        << "grid point " << i;
+  }
+  EXPECT_LT(MaxDifferenceMm(a.r, b.r), 1e-3);
+  EXPECT_NEAR(RmseMm(a.r, c.truth), RmseMm(b.r, c.truth), 1e-4);
+}
+
+// --- Frame weights --------------------------------------------------------------
+
+TEST(BatchWeightsTest, WeightsOfOneGiveBitForBitTheUnweightedResult) {
+  const NoisyCase c = MakeNoisyCase("5hz", 10.0, 13);
+  const std::vector<double> ones(c.frames.size(), 1.0);
+  for (BatchGridSolver solver : {BatchGridSolver::kBanded, BatchGridSolver::kCeres}) {
+    BatchOptions o;
+    o.grid_solver = solver;
+    if (solver == BatchGridSolver::kCeres) {  // one point is enough for the Ceres path
+      o.smoothing = BatchSmoothing::kFixedBandwidth;
+      o.bandwidth_hz = 2.0;
+    }
+    const BatchResult a = RunBatch(c.prepared, c.frames, c.start, c.g, o);
+    const BatchResult b = RunBatch(c.prepared, c.frames, c.start, c.g, o, ones);
+    ASSERT_EQ(a.r.size(), b.r.size());
+    EXPECT_EQ(std::memcmp(a.r.data(), b.r.data(), a.r.size() * sizeof(Vec3)), 0);
+    ASSERT_EQ(a.grid.size(), b.grid.size());
+    for (std::size_t i = 0; i < a.grid.size(); ++i) {
+      EXPECT_EQ(a.grid[i].gcv, b.grid[i].gcv);
+      EXPECT_EQ(a.grid[i].rss, b.grid[i].rss);
+      EXPECT_EQ(a.grid[i].correlated_trace, b.grid[i].correlated_trace);
+    }
+    EXPECT_EQ(a.lambda, b.lambda);
+    EXPECT_EQ(a.final_cost, b.final_cost);
+  }
+}
+
+TEST(BatchWeightsTest, ThePriorInterpolatesFramesOfWeightZero) {
+  // Exact rigid data (case 1: r = (0, L, 0) throughout) with the data term of
+  // 1.5 s of frames removed, their measurements corrupted (3 m/s^2 off: were
+  // they fitted, r would follow) and their start a gap (NaN): the prior
+  // bridges them, and the straight line between equal ends is the truth, so
+  // r is recovered there as everywhere (seen: round-off, 1e-16 m), with the
+  // kinematic model and the rigid one.
+  const auto data = testing::MakeExactData("1", 8.0);
+  const PreparedRecording prepared = ExactPrepared(data);
+  const std::size_t n = data.frames.size();
+  std::vector<Frame> frames = data.frames;
+  std::vector<double> weights(n, 1.0);
+  Series3 start(n, Vec3(0.01, 0.39, 0.0));
+  for (std::size_t k = 300; k < 450; ++k) {
+    weights[k] = 0.0;
+    frames[k].f += Vec3(3.0, -2.0, 0.0);
+    start[k] = Vec3(std::nan(""), std::nan(""), 0.0);
+  }
+  for (bool kinematic : {true, false}) {
+    BatchOptions options;
+    options.kinematic = kinematic;
+    const BatchResult result =
+        RunBatch(prepared, frames, start, data.params.pendulum.gravity_m_s2, options, weights);
+    double worst_inside = 0.0, worst = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double error = (result.r[k].head<2>() - Eigen::Vector2d(0.0, kL)).norm();
+      worst = std::max(worst, error);
+      if (weights[k] == 0.0) worst_inside = std::max(worst_inside, error);
+    }
+    EXPECT_LT(worst_inside, 1e-6) << (kinematic ? "kinematic" : "rigid");
+    EXPECT_LT(worst, 1e-6) << (kinematic ? "kinematic" : "rigid");
+    // The selection counts the 650 frames of positive weight.
+    for (const BatchGridPoint& p : result.grid) {
+      const double frames = static_cast<double>(n - 150);
+      const double fraction = p.correlated_trace / frames;
+      if (fraction < 1.0) {
+        EXPECT_NEAR(p.gcv, (p.rss / frames) / ((1.0 - fraction) * (1.0 - fraction)),
+                    1e-12 * p.gcv);
+      }
+    }
+  }
+}
+
+TEST(BatchWeightsTest, WeightZeroOnGlitchedFramesRemovesThem) {
+  // The glitches of RobustLossResistsGlitches, each frame given weight 0:
+  // its data term is multiplied by 0, so the glitched and the clean
+  // recording give the same estimate (bit for bit, the glitch never reaching
+  // the arithmetic), while unweighted the glitches move it by > 0.2 mm. And
+  // leaving five frames out of 1000 changes the clean estimate little.
+  const NoisyCase c = MakeNoisyCase("4", 10.0, 12);
+  std::vector<Frame> glitched = c.frames;
+  std::vector<double> weights(c.frames.size(), 1.0);
+  for (int k : {150, 400, 555, 700, 870}) {
+    glitched[k].f.x() += 1.0;
+    weights[k] = 0.0;
+  }
+  BatchOptions ls;
+  ls.smoothing = BatchSmoothing::kFixedBandwidth;
+  ls.bandwidth_hz = 1.0;
+  const Series3 clean = RunBatch(c.prepared, c.frames, c.start, c.g, ls).r;
+  const Series3 unweighted = RunBatch(c.prepared, glitched, c.start, c.g, ls).r;
+  const Series3 weighted = RunBatch(c.prepared, glitched, c.start, c.g, ls, weights).r;
+  const Series3 clean_weighted = RunBatch(c.prepared, c.frames, c.start, c.g, ls, weights).r;
+  EXPECT_GT(RmseMm(unweighted, clean), 0.2);
+  EXPECT_EQ(std::memcmp(weighted.data(), clean_weighted.data(), weighted.size() * sizeof(Vec3)),
+            0);
+  EXPECT_LT(RmseMm(weighted, clean), 0.05);
+}
+
+TEST(BatchWeightsTest, ScalingEveryWeightScalesOnlyTheCost) {
+  // w -> c w scales the data term by c^2 and, through the median weighted
+  // stiffness, lambda by c: (B1) scales by c^2, so r, the bandwidth and the
+  // traces stay and RSS and V scale by c^2, to round-off (c = 3, not a power
+  // of two, so that there is some: up to 1e-8 relative in the traces, at
+  // the smoothest grid point).
+  const NoisyCase c = MakeNoisyCase("4", 10.0, 14);
+  std::vector<double> weights(c.frames.size()), scaled(c.frames.size());
+  for (std::size_t k = 0; k < weights.size(); ++k) {
+    weights[k] = 0.5 + 0.5 * std::abs(std::sin(0.01 * static_cast<double>(k)));
+    scaled[k] = 3.0 * weights[k];
+  }
+  const BatchResult a = RunBatch(c.prepared, c.frames, c.start, c.g, BatchOptions{}, weights);
+  const BatchResult b = RunBatch(c.prepared, c.frames, c.start, c.g, BatchOptions{}, scaled);
+  EXPECT_EQ(a.bandwidth_hz, b.bandwidth_hz);
+  EXPECT_NEAR(b.lambda, 3.0 * a.lambda, 1e-12 * b.lambda);
+  EXPECT_LT(MaxDifferenceMm(a.r, b.r), 1e-6);
+  ASSERT_EQ(a.grid.size(), b.grid.size());
+  for (std::size_t i = 0; i < a.grid.size(); ++i) {
+    EXPECT_NEAR(b.grid[i].rss, 9.0 * a.grid[i].rss, 1e-9 * b.grid[i].rss);
+    EXPECT_NEAR(b.grid[i].gcv, 9.0 * a.grid[i].gcv, 1e-8 * b.grid[i].gcv);
+    EXPECT_NEAR(b.grid[i].correlated_trace, a.grid[i].correlated_trace,
+                1e-7 * a.grid[i].correlated_trace);
+  }
+}
+
+TEST(BatchWeightsTest, RejectsBadWeightsNamingTheFrame) {
+  const auto data = testing::MakeExactData("1", 2.0);
+  const PreparedRecording prepared = ExactPrepared(data);
+  const double g = data.params.pendulum.gravity_m_s2;
+  const std::size_t n = data.frames.size();
+  const Series3 start(n, Vec3(0.0, kL, 0.0));
+  auto message = [&](const std::vector<double>& weights, const Series3& s) -> std::string {
+    try {
+      RunBatch(prepared, data.frames, s, g, BatchOptions{}, weights);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "no exception";
+  };
+  const std::vector<double> ones(n, 1.0);
+  EXPECT_NE(message(std::vector<double>(n - 1, 1.0), start)
+                .find("RunBatch: " + std::to_string(n - 1) + " frame weights for " +
+                      std::to_string(n) + " frames"),
+            std::string::npos);
+  std::vector<double> negative = ones;
+  negative[17] = -0.5;
+  EXPECT_NE(
+      message(negative, start).find("the weight of frame 17 must be finite and >= 0, got -0.5"),
+      std::string::npos);
+  std::vector<double> nan = ones;
+  nan[42] = std::nan("");
+  EXPECT_NE(message(nan, start).find("the weight of frame 42 must be finite and >= 0"),
+            std::string::npos);
+  // m + 3 = 5 frames of positive weight at least.
+  std::vector<double> few(n, 0.0);
+  for (std::size_t k = 0; k < 4; ++k) few[10 * k] = 1.0;
+  EXPECT_NE(message(few, start).find("needs at least 5 frames of positive weight, got 4"),
+            std::string::npos);
+  // A gap in the start is allowed where the weight is 0, not elsewhere.
+  Series3 gap = start;
+  gap[17].x() = std::nan("");
+  EXPECT_NE(message(ones, gap).find("not finite at frame 17"), std::string::npos);
+  std::vector<double> zero_there = ones;
+  zero_there[17] = 0.0;
+  EXPECT_EQ(message(zero_there, gap), "no exception");
+}
+
 // --- (d) Option validation ----------------------------------------------------
 
 TEST(BatchOptionsTest, DefaultsAreValid) {
@@ -411,6 +660,8 @@ TEST(BatchOptionsTest, NamesTheViolatedConstraint) {
       {[](BatchOptions& o) { o.robust_scale_m_s2 = -1.0; },
        "robust scale must be finite and >= 0, got -1"},
       {[](BatchOptions& o) { o.z_fixed = INFINITY; }, "fixed Z must be finite, got inf"},
+      {[](BatchOptions& o) { o.grid_solver = static_cast<BatchGridSolver>(5); },
+       "grid solver must be kBanded or kCeres, got 5"},
       {[](BatchOptions& o) { o.max_iterations = 0; },
        "max iterations must be in [1, 10000], got 0"},
       {[](BatchOptions& o) { o.function_tolerance = 0.0; },
