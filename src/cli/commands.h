@@ -47,6 +47,10 @@ CLI::Validator NonNegativeNumber();
 CLI::Validator NumberIn(double lo, double hi, bool lo_open = false);  // [lo, hi] or (lo, hi]
 CLI::Validator Seed();  // an integer in [0, 2^64): no sign, no wrap-around
 CLI::Validator OneOf(const std::vector<std::string>& names);
+// A comma-separated list of method names (pipeline::SelectMethods).
+CLI::Validator MethodList();
+// Adds --methods to a subcommand; the help lists every method.
+CLI::Option* AddMethodsOption(CLI::App& sub, std::string& methods, const std::string& what);
 
 // Adds --threads to a subcommand (bound to the global value).
 void AddThreadsOption(CLI::App& sub, GlobalOptions& global);

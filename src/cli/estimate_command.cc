@@ -6,7 +6,7 @@
 //                    informative / viable flags
 //   suitability.csv  the summary (fraction informative, longest
 //                    uninformative span, verdict) and the time base read
-//   summary.csv      scores, where the file has truth columns
+//   summary.csv      scores of every method, where the file has truth columns
 // into DIR, or DIR/segment_K/ when there are several segments. Everything is
 // computed before the first file is written.
 #include <iostream>
@@ -23,6 +23,7 @@
 #include "io/csv.h"
 #include "io/recording_csv.h"
 #include "pipeline/case_runner.h"
+#include "pipeline/methods.h"
 #include "report/table1_report.h"
 
 namespace jcsweep::cli {
@@ -30,8 +31,8 @@ namespace {
 
 std::string SummaryCsv(const pipeline::Scores& scores) {
   io::CsvTable table({"method", "rmse_mm", "r_x", "r_y", "frames"});
-  auto add = [&table](const char* method, const score::Score& s) {
-    table.AddRow({method, io::FormatNumber(s.rmse_mm, 6),
+  auto add = [&table](std::string_view method, const score::Score& s) {
+    table.AddRow({std::string(method), io::FormatNumber(s.rmse_mm, 6),
                   s.ReportedX() ? io::FormatNumber(s.r_x->r, 6) : "",
                   s.ReportedY() ? io::FormatNumber(s.r_y->r, 6) : "",
                   std::to_string(s.num_frames)});
@@ -39,6 +40,7 @@ std::string SummaryCsv(const pipeline::Scores& scores) {
   add("sfo", scores.sfo);
   add("sfo_unfiltered", scores.sfo_unfiltered);
   add("som", scores.som);
+  for (const pipeline::MethodScore& m : scores.further) add(pipeline::Info(m.method).name, m.score);
   return table.ToString();
 }
 
@@ -69,6 +71,9 @@ const Choices<io::GyroUnit> kGyroUnits = {{"rad/s", io::GyroUnit::kRadianPerSeco
                                           {"deg/s", io::GyroUnit::kDegreePerSecond}};
 const Choices<io::GapPolicy> kGapPolicies = {{"reject", io::GapPolicy::kReject},
                                              {"split", io::GapPolicy::kSplit}};
+const Choices<estimate::FrameWeighting> kWeightings = {
+    {"none", estimate::FrameWeighting::kNone},
+    {"informativeness", estimate::FrameWeighting::kInformativeness}};
 const Choices<estimate::NonViablePolicy> kPolicies = {
     {"keep", estimate::NonViablePolicy::kKeep},
     {"hold", estimate::NonViablePolicy::kHold},
@@ -91,7 +96,8 @@ E ValueOf(const Choices<E>& choices, const std::string& name) {
 }
 
 std::string SuitabilityCsv(const estimate::Suitability& s, const estimate::ViabilityOptions& v,
-                           const io::RecordingFile& file, const std::string& policy) {
+                           const io::RecordingFile& file, const std::string& policy,
+                           const std::string& weighting) {
   io::CsvTable table({"key", "value"});
   auto add = [&table](const char* key, const std::string& value) { table.AddRow({key, value}); };
   add("frames", std::to_string(s.frames));
@@ -106,6 +112,7 @@ std::string SuitabilityCsv(const estimate::Suitability& s, const estimate::Viabi
   add("max_radius_m", io::FormatNumber(v.max_radius_m, 6));
   add("max_residual_m_s2", io::FormatNumber(v.max_residual_m_s2, 6));
   add("non_viable_policy", policy);
+  add("frame_weighting", weighting);
   add("time_step_s", io::FormatNumber(file.time_base.step_s, 10));
   add("max_jitter_s", io::FormatNumber(file.time_base.max_jitter_s, 6));
   add("resampled", file.resampled ? "yes" : "no");
@@ -129,13 +136,15 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
     std::string gyr_unit = "rad/s";
     std::string gaps = "reject";
     std::string policy = "keep";
+    std::string weighting = "none";
+    std::string methods = "all";
     estimate::ViabilityOptions viability;
   };
   auto options = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
-      "estimate", "Estimate the joint-centre vector of a recording with SFO (seeded by VMM) "
-                  "and SOM, with per-frame suitability diagnostics; scores them where the "
-                  "file has truth columns");
+      "estimate", "Estimate the joint-centre vector of a recording with SFO (seeded by VMM), "
+                  "SOM and the further methods, with per-frame suitability diagnostics; scores "
+                  "them where the file has truth columns");
   sub->add_option("--imu", options->imu,
                   "recording CSV: t,acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z"
                   "[,true_r_x,true_r_y,true_r_z], any column order")
@@ -169,8 +178,9 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
       ->check(NumberIn(0.1, 100.0))
       ->capture_default_str();
   sub->add_option("--non-viable", options->policy,
-                  "non-viable frames (uninformative or off the solution set): keep as solved, "
-                  "hold at the previous value, or leave as gaps")
+                  "non-viable frames (uninformative or off the solution set), for every method: "
+                  "keep them; hold (SFO holds the previous value, and every fit leaves them "
+                  "out); or gap (as hold, and every series has gaps there)")
       ->check(OneOfChoices(kPolicies))
       ->capture_default_str();
   sub->add_option("--max-radius-m", options->viability.max_radius_m,
@@ -182,6 +192,12 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
                   "a frame whose solve ends with a larger |Eq. (2) residual| is non-viable")
       ->check(PositiveNumber())
       ->capture_default_str();
+  sub->add_option("--frame-weighting", options->weighting,
+                  "frame weights of every method: none, or informativeness (a frame's residual "
+                  "weighted by sigma(K) / median sigma(K); SFO's moving average by its square)")
+      ->check(OneOfChoices(kWeightings))
+      ->capture_default_str();
+  AddMethodsOption(*sub, options->methods, "further methods to run")->capture_default_str();
   AddThreadsOption(*sub, global);
 
   return {sub, [options, &global]() {
@@ -208,6 +224,8 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
             est.post.window_s = options->window_s;
             est.viability = options->viability;
             est.viability.policy = ValueOf(kPolicies, options->policy);
+            est.weighting = ValueOf(kWeightings, options->weighting);
+            est.methods = pipeline::SelectMethods(options->methods);
 
             struct Output {
               std::filesystem::path dir;
@@ -243,14 +261,26 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
                                      DiagnosticsCsv(rec, estimates.sfo_frames));
               out.files.emplace_back(
                   "suitability.csv",
-                  SuitabilityCsv(suitability, est.viability, file, options->policy));
+                  SuitabilityCsv(suitability, est.viability, file, options->policy,
+                                 options->weighting));
               std::ostringstream report;
               if (split) report << "segment " << s + 1 << ": t = " << rec.t.front() << " to "
                                 << rec.t.back() << " s\n";
               report << "IC_VMM = (" << 1000.0 * estimates.vmm.start.x() << ", "
                      << 1000.0 * estimates.vmm.start.y() << ") mm, SOM = ("
                      << 1000.0 * estimates.som.x() << ", " << 1000.0 * estimates.som.y()
-                     << ") mm\n"
+                     << ") mm\n";
+              for (const pipeline::MethodEstimate& m : estimates.further) {
+                const pipeline::MethodInfo& info = pipeline::Info(m.method);
+                if (!m.error.empty()) {
+                  std::cerr << "warning: " << where << ": " << info.name
+                            << " could not estimate (its columns are empty): " << m.error << "\n";
+                  continue;
+                }
+                report << info.name << ": " << info.setting << " = " << m.setting << ", "
+                       << m.seconds << " s\n";
+              }
+              report
                      << io::FormatNumber(100.0 * suitability.informative_fraction, 4)
                      << " % of " << suitability.frames << " frames informative, longest "
                      << "uninformative span " << suitability.longest_uninformative_s << " s, "

@@ -1,4 +1,4 @@
-// jcsweep sweep SPEC.toml [--out DIR] [--threads N] [--resume]
+// jcsweep sweep SPEC.toml [--out DIR] [--threads N] [--resume] [--methods LIST]
 #include <unistd.h>
 
 #include <cstdlib>
@@ -57,6 +57,7 @@ Command RegisterSweep(CLI::App& app, GlobalOptions& global) {
     bool resume = false;
     bool no_plots = false;
     std::string shard;
+    std::string methods;
   };
   auto options = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -71,6 +72,9 @@ Command RegisterSweep(CLI::App& app, GlobalOptions& global) {
   sub->add_option("--shard", options->shard,
                   "run only shard K of N (grid positions = K mod N), e.g. 0/4; default from "
                   "SLURM_ARRAY_TASK_ID/COUNT/MIN when those are set");
+  AddMethodsOption(*sub, options->methods,
+                   "further methods, for a spec without a `methods` key (written into the "
+                   "spec.toml copied next to the results)");
   AddThreadsOption(*sub, global);
 
   return {sub, [options, &global]() {
@@ -79,6 +83,23 @@ Command RegisterSweep(CLI::App& app, GlobalOptions& global) {
               spec = sweep::LoadSweepSpec(options->spec);
             } catch (const sweep::SpecError& e) {
               throw UsageError(e.what());
+            }
+            if (!options->methods.empty()) {
+              if (spec.methods_line > 0) {
+                throw UsageError("--methods: " + options->spec + ":" +
+                                 std::to_string(spec.methods_line) +
+                                 " sets the methods already; change them there");
+              }
+              const std::vector<pipeline::Method> methods =
+                  pipeline::SelectMethods(options->methods);
+              // The copy next to the results must say what was run.
+              std::string list;
+              for (pipeline::Method m : methods) {
+                list += (list.empty() ? "\"" : ", \"") + std::string(pipeline::Info(m).name) + "\"";
+              }
+              spec.source_text = "methods = [" + list + "]  # from --methods\n" + spec.source_text;
+              spec.methods_line = 1;
+              sweep::SetMethods(spec, methods);
             }
             sweep::RunnerOptions runner;
             try {
@@ -103,7 +124,8 @@ Command RegisterSweep(CLI::App& app, GlobalOptions& global) {
             runner.version = kVersion;
             runner.software = DependencyVersions();
             runner.command_line = "jcsweep sweep " + options->spec +
-                                  (options->resume ? " --resume" : "") + " --shard " +
+                                  (options->resume ? " --resume" : "") +
+                                  (options->methods.empty() ? "" : " --methods " + options->methods) + " --shard " +
                                   std::to_string(runner.shard_index) + "/" +
                                   std::to_string(runner.shard_count) + " --out " +
                                   runner.out_dir.string();

@@ -1,4 +1,4 @@
-// jcsweep table1 [--out DIR] [--seed N] [--threads N]
+// jcsweep table1 [--out DIR] [--seed N] [--methods LIST] [--threads N]
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -18,6 +18,7 @@ Command RegisterTable1(CLI::App& app, GlobalOptions& global) {
   struct Options {
     std::string out = "reports/table1";
     std::uint64_t seed = 1;
+    std::string methods = "all";
   };
   auto options = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -27,18 +28,26 @@ Command RegisterTable1(CLI::App& app, GlobalOptions& global) {
   sub->add_option("--seed", options->seed, "root seed of the sensor noise")
       ->check(Seed())
       ->capture_default_str();
+  AddMethodsOption(*sub, options->methods,
+                   "further methods, as further columns of the report")
+      ->capture_default_str();
   AddThreadsOption(*sub, global);
 
   return {sub, [options, &global]() {
             ThreadLimit limit(global.threads);
             const auto start = std::chrono::steady_clock::now();
+            const std::vector<pipeline::Method> methods = pipeline::SelectMethods(options->methods);
             auto cases = sweep::Table1Cases(options->seed);
+            for (auto& c : cases) c.options.methods = methods;
             pipeline::RunCases(cases);
             report::WriteTable1Report(cases, options->out, options->seed);
             const double seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            std::printf("%-5s %10s %7s %7s %10s\n", "case", "SFO_mm", "r_X", "r_Y",
-                        "SOM_mm");
+            std::printf("%-5s %10s %7s %7s %10s", "case", "SFO_mm", "r_X", "r_Y", "SOM_mm");
+            for (pipeline::Method m : methods) {
+              std::printf(" %14s", (std::string(pipeline::Info(m).name) + "_mm").c_str());
+            }
+            std::printf("\n");
             for (const auto& c : cases) {
               const auto& s = c.result.scores;
               auto r = [](const score::Score& sc, int axis) {
@@ -48,8 +57,12 @@ Command RegisterTable1(CLI::App& app, GlobalOptions& global) {
                 std::snprintf(b, sizeof b, "%.3f", axis == 0 ? sc.r_x->r : sc.r_y->r);
                 return std::string(b);
               };
-              std::printf("%-5s %10.3f %7s %7s %10.2f\n", c.name.c_str(), s.sfo.rmse_mm,
+              std::printf("%-5s %10.3f %7s %7s %10.2f", c.name.c_str(), s.sfo.rmse_mm,
                           r(s.sfo, 0).c_str(), r(s.sfo, 1).c_str(), s.som.rmse_mm);
+              for (const pipeline::MethodScore& m : s.further) {
+                std::printf(" %14.3f", m.score.rmse_mm);
+              }
+              std::printf("\n");
             }
             std::printf("wrote %s/ (table1.csv, README.md, case_*.csv, case_*.png) in %.2f s\n",
                         options->out.c_str(), seconds);

@@ -6,6 +6,8 @@
 
 #include "cli/commands.h"
 
+#include "pipeline/methods.h"
+
 namespace jcsweep::cli {
 namespace {
 
@@ -85,6 +87,28 @@ CLI::Validator OneOf(const std::vector<std::string>& names) {
         return "'" + text + "' is not one of " + list;
       },
       "one of " + list);
+}
+
+CLI::Validator MethodList() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        try {
+          pipeline::SelectMethods(text);
+        } catch (const std::invalid_argument& e) {
+          return e.what();
+        }
+        return "";
+      },
+      "");
+}
+
+CLI::Option* AddMethodsOption(CLI::App& sub, std::string& methods, const std::string& what) {
+  std::string help = what + ": comma-separated names, 'all' (every further method) or 'paper' "
+                            "(sfo, sfo_unfiltered and som, which always run). Methods:";
+  for (const pipeline::MethodInfo& m : pipeline::AllMethods()) {
+    help += "\n  " + std::string(m.name) + ": " + std::string(m.description);
+  }
+  return sub.add_option("--methods", methods, help)->check(MethodList())->type_name("LIST");
 }
 
 }  // namespace jcsweep::cli

@@ -1,3 +1,3 @@
 jcsweep_add_library(pipeline
-  SOURCES case_runner.cc table1.cc
+  SOURCES case_runner.cc methods.cc table1.cc
   DEPS jcsweep_sim jcsweep_prep jcsweep_estimate jcsweep_score TBB::tbb)

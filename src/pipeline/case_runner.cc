@@ -1,6 +1,8 @@
 #include "pipeline/case_runner.h"
 
 #include <chrono>
+#include <cmath>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -24,6 +26,37 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_;
 };
 
+// One further method on the prepared data, after the paper's methods have
+// filled `out`.
+void RunFurtherMethod(const PreparedRecording& prepared, const std::vector<estimate::Frame>& frames,
+                      const Estimates& out, const EstimatorOptions& options, MethodEstimate& m) {
+  const double g = options.gravity_m_s2;
+  switch (m.method) {
+    case Method::kWindowedSom: {
+      estimate::WindowedSomOptions w = options.windowed_som;
+      w.som.initial = out.som;
+      estimate::WindowedSomResult result =
+          estimate::RunWindowedSom(prepared, frames, g, w, out.frame_weights);
+      m.r = std::move(result.r);
+      m.setting = result.window_s;
+      return;
+    }
+    case Method::kBatch:
+    case Method::kBatchRigid: {
+      estimate::BatchOptions b = options.batch;
+      b.preparation = options.prep;
+      b.kinematic = m.method == Method::kBatch;
+      estimate::BatchResult result =
+          estimate::RunBatch(prepared, frames, out.sfo, g, b, out.frame_weights);
+      m.r = std::move(result.r);
+      m.setting = result.bandwidth_hz;
+      return;
+    }
+    default:
+      throw std::logic_error("'" + std::string(Info(m.method).name) + "' is not a further method");
+  }
+}
+
 }  // namespace
 
 std::string EstimatorOptions::Validate(double sample_rate_hz) const {
@@ -35,6 +68,12 @@ std::string EstimatorOptions::Validate(double sample_rate_hz) const {
   if (std::string e = vmm.Validate(); !e.empty()) return e;
   if (std::string e = som.Validate(); !e.empty()) return e;
   if (std::string e = viability.Validate(); !e.empty()) return e;
+  if (std::string e = windowed_som.Validate(sample_rate_hz); !e.empty()) return e;
+  if (std::string e = batch.Validate(sample_rate_hz); !e.empty()) return e;
+  for (Method m : methods) {
+    if (Info(m).paper) return "the paper's method '" + std::string(Info(m).name) +
+                              "' always runs and is not a further method";
+  }
   return post.Validate(sample_rate_hz);
 }
 
@@ -64,46 +103,93 @@ Estimates RunEstimators(const Recording& recording, const EstimatorOptions& opti
 
   out.sfo_frames = estimate::RunSfo(frames, out.vmm.start, g, options.frame, options.viability);
   out.sfo_unfiltered = out.sfo_frames.Trajectory();
+  out.frame_weights = estimate::FrameWeights(out.sfo_frames.diagnostics, options.weighting,
+                                             options.viability.policy);
   time.sfo_s = watch.Lap();
 
   estimate::PostFilterResult post =
-      estimate::PostFilter(out.sfo_unfiltered, prepared, options.post);
+      estimate::PostFilter(out.sfo_unfiltered, prepared, options.post, out.frame_weights);
   out.sfo = std::move(post.r);
   out.window_s = post.window_s;
   out.window_samples = post.window_samples;
+  time.post_filter_s = watch.Lap();
+
+  if (!out.frame_weights.empty()) {  // screened SOM (the unweighted fit seeded VMM)
+    estimate::SomOptions som = options.som;
+    som.initial = out.som;
+    out.som_result = estimate::RunSom(frames, g, som, out.frame_weights);
+    out.som = out.som_result.r;
+    time.som_s += watch.Lap();
+  }
+
+  for (Method method : options.methods) {
+    MethodEstimate m;
+    m.method = method;
+    try {
+      RunFurtherMethod(prepared, frames, out, options, m);
+    } catch (const std::exception& e) {
+      m.error = e.what();
+      m.r.assign(frames.size(), Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
+      m.setting = std::numeric_limits<double>::quiet_NaN();
+    }
+    m.seconds = watch.Lap();
+    time.further_s += m.seconds;
+    out.further.push_back(std::move(m));
+  }
+
   if (options.viability.policy == estimate::NonViablePolicy::kGap) {
     const Vec3 gap = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
     for (std::size_t i = 0; i < frames.size(); ++i) {
-      if (!out.sfo_frames.diagnostics[i].viable) out.sfo[i] = out.sfo_unfiltered[i] = gap;
+      if (out.sfo_frames.diagnostics[i].viable) continue;
+      out.sfo[i] = out.sfo_unfiltered[i] = gap;
+      for (MethodEstimate& m : out.further) m.r[i] = gap;
     }
     out.gapped = true;
   }
-  time.post_filter_s = watch.Lap();
   return out;
 }
 
+const score::Score* Scores::Find(Method method) const {
+  switch (method) {
+    case Method::kSfo: return &sfo;
+    case Method::kSfoUnfiltered: return &sfo_unfiltered;
+    case Method::kSom: return &som;
+    default:
+      for (const MethodScore& m : further) {
+        if (m.method == method) return &m.score;
+      }
+      return nullptr;
+  }
+}
+
 Scores ScoreEstimates(const Estimates& estimates, const Series3& truth) {
-  const Series3* sfo = &estimates.sfo;
-  const Series3* sfo_unfiltered = &estimates.sfo_unfiltered;
-  const Series3* kept_truth = &truth;
-  Series3 sfo_kept, sfo_unfiltered_kept, truth_kept;  // the frames that are not gaps
+  Scores scores;
+  for (const MethodEstimate& m : estimates.further) scores.further.push_back({m.method, {}});
+  // The frames scored: all of them, or those that are not gaps.
+  std::function<Series3(const Series3&)> pick = [](const Series3& s) { return s; };
+  std::size_t frames = truth.size();
   if (estimates.gapped) {
+    std::vector<std::size_t> kept;
     const auto& diagnostics = estimates.sfo_frames.diagnostics;
     for (std::size_t i = 0; i < truth.size() && i < diagnostics.size(); ++i) {
-      if (!diagnostics[i].viable) continue;
-      sfo_kept.push_back(estimates.sfo[i]);
-      sfo_unfiltered_kept.push_back(estimates.sfo_unfiltered[i]);
-      truth_kept.push_back(truth[i]);
+      if (diagnostics[i].viable) kept.push_back(i);
     }
-    if (truth_kept.empty()) return {};  // every frame a gap: NaN scores over 0 frames
-    sfo = &sfo_kept;
-    sfo_unfiltered = &sfo_unfiltered_kept;
-    kept_truth = &truth_kept;
+    if (kept.empty()) return scores;  // every frame a gap: NaN scores over 0 frames
+    frames = kept.size();
+    pick = [kept](const Series3& series) {
+      Series3 out;
+      out.reserve(kept.size());
+      for (std::size_t i : kept) out.push_back(i < series.size() ? series[i] : Vec3::Constant(NAN));
+      return out;
+    };
   }
-  Scores scores;
-  scores.sfo = score::ScoreSeries(*sfo, *kept_truth);
-  scores.sfo_unfiltered = score::ScoreSeries(*sfo_unfiltered, *kept_truth);
-  scores.som = score::ScoreSeries(Series3(kept_truth->size(), estimates.som), *kept_truth);
+  const Series3 kept_truth = pick(truth);
+  scores.sfo = score::ScoreSeries(pick(estimates.sfo), kept_truth);
+  scores.sfo_unfiltered = score::ScoreSeries(pick(estimates.sfo_unfiltered), kept_truth);
+  scores.som = score::ScoreSeries(Series3(frames, estimates.som), kept_truth);
+  for (std::size_t m = 0; m < estimates.further.size(); ++m) {
+    scores.further[m].score = score::ScoreSeries(pick(estimates.further[m].r), kept_truth);
+  }
   return scores;
 }
 

@@ -23,10 +23,16 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // are RMSE colour ranges.
 constexpr double kLogSpanFactor = 20.0;
 
-constexpr int kMethods = 3;
+// The paper's methods come first; further method f is method kPaperMethods + f.
+constexpr int kPaperMethods = 3;
 enum Method { kSfo = 0, kSom = 1, kSfoUnfiltered = 2 };
-constexpr std::array<const char*, kMethods> kMethodNames = {"SFO", "SOM",
-                                                            "SFO unfiltered"};
+constexpr std::array<const char*, kPaperMethods> kPaperNames = {"SFO", "SOM", "SFO unfiltered"};
+
+std::vector<std::string> MethodLabels(const std::vector<std::string>& further) {
+  std::vector<std::string> labels(kPaperNames.begin(), kPaperNames.end());
+  labels.insert(labels.end(), further.begin(), further.end());
+  return labels;
+}
 
 double Rmse(const SweepObservation& observation, int method) {
   switch (method) {
@@ -34,8 +40,12 @@ double Rmse(const SweepObservation& observation, int method) {
       return observation.sfo_rmse_mm;
     case kSom:
       return observation.som_rmse_mm;
-    default:
+    case kSfoUnfiltered:
       return observation.sfo_unfiltered_rmse_mm;
+    default: {
+      const auto f = static_cast<std::size_t>(method - kPaperMethods);
+      return f < observation.further_rmse_mm.size() ? observation.further_rmse_mm[f] : kNaN;
+    }
   }
 }
 
@@ -168,20 +178,23 @@ std::string Prefix(const std::string& sweep_name) {
 
 SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
                        const std::vector<SweepObservation>& observations,
-                       std::size_t a, const std::string& sweep_name) {
+                       std::size_t a, const std::string& sweep_name,
+                       const std::vector<std::string>& labels) {
   const SweepAxis& axis = axes[a];
   const std::size_t n = axis.values.size();
-  std::vector<std::array<Pool, kMethods>> pools(n);
+  const int methods = static_cast<int>(labels.size());
+  std::vector<std::vector<Pool>> pools(n, std::vector<Pool>(labels.size()));
   for (const SweepObservation& observation : observations) {
     if (!observation.ok) continue;
     auto& pool = pools[static_cast<std::size_t>(observation.value_index[a])];
-    for (int m = 0; m < kMethods; ++m) pool[m].Add(Rmse(observation, m));
+    for (int m = 0; m < methods; ++m) pool[m].Add(Rmse(observation, m));
   }
 
   const bool categorical = IsCategorical(axis);
-  // Categorical axes: offset of method m from its category, and CI box size.
-  constexpr double kDodge = 0.22;
-  constexpr double kBoxHalfWidth = 0.09;
+  // Categorical axes: offset of method m from its category, and CI box size
+  // (the methods share 0.66 of a category's width).
+  const double dodge = 0.66 / methods;
+  const double box_half_width = 0.27 / methods;
   Panel panel{.title = "Mean over replicates and other axes; shaded: 95% CI",
               .x_label = AxisTitle(axis.name),
               .y_label = "RMSE (mm)"};
@@ -193,15 +206,19 @@ SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
     Marker marker;
     double band_opacity;
   };
-  constexpr std::array<Style, kMethods> kStyles = {{
+  constexpr std::array<Style, 7> kStyles = {{
       {kBlack, LineStyle::kSolid, Marker::kCircle, 0.14},
       {kBlue, LineStyle::kSolid, Marker::kSquare, 0.16},
       {kGrey, LineStyle::kDashed, Marker::kTriangle, 0.11},
+      {kBluishGreen, LineStyle::kDashDot, Marker::kCross, 0.14},
+      {kVermillion, LineStyle::kDashDot, Marker::kCircle, 0.14},
+      {kReddishPurple, LineStyle::kDashDot, Marker::kSquare, 0.14},
+      {kOrange, LineStyle::kDashDot, Marker::kTriangle, 0.14},
   }};
   double y_max = 0.0;
-  for (int m = 0; m < kMethods; ++m) {
-    const Style& style = kStyles[m];
-    Series series{.label = kMethodNames[m],
+  for (int m = 0; m < methods; ++m) {
+    const Style& style = kStyles[static_cast<std::size_t>(m) % kStyles.size()];
+    Series series{.label = labels[static_cast<std::size_t>(m)],
                   .colour = style.colour,
                   .style = style.line,
                   .thickness = 2,
@@ -216,11 +233,11 @@ SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
         // Categories have no order to draw lines along: a marker per
         // category, methods side by side, each with a CI box; NaNs keep
         // them apart.
-        const double x = static_cast<double>(i) + kDodge * (m - 1);
+        const double x = static_cast<double>(i) + dodge * (m - 0.5 * (methods - 1));
         series.x.insert(series.x.end(), {x, kNaN});
         series.y.insert(series.y.end(), {summary.mean, kNaN});
         band.x.insert(band.x.end(),
-                      {x - kBoxHalfWidth, x + kBoxHalfWidth, kNaN});
+                      {x - box_half_width, x + box_half_width, kNaN});
         band.lower.insert(band.lower.end(), {lower, lower, kNaN});
         band.upper.insert(band.upper.end(), {upper, upper, kNaN});
       } else {
@@ -255,18 +272,20 @@ SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
 SweepFigure HeatFigure(const std::vector<SweepAxis>& axes,
                        const std::vector<SweepObservation>& observations,
                        std::size_t a, std::size_t b,
-                       const std::string& sweep_name) {
+                       const std::string& sweep_name,
+                       const std::vector<std::string>& labels) {
   const SweepAxis& x_axis = axes[a];
   const SweepAxis& y_axis = axes[b];
   const std::size_t columns = x_axis.values.size();
   const std::size_t rows = y_axis.values.size();
-  std::vector<std::array<Pool, kMethods>> pools(columns * rows);
+  const int methods = static_cast<int>(labels.size());
+  std::vector<std::vector<Pool>> pools(columns * rows, std::vector<Pool>(labels.size()));
   for (const SweepObservation& observation : observations) {
     if (!observation.ok) continue;
     const auto column = static_cast<std::size_t>(observation.value_index[a]);
     const auto row = static_cast<std::size_t>(observation.value_index[b]);
     auto& pool = pools[row * columns + column];
-    for (int m = 0; m < kMethods; ++m) pool[m].Add(Rmse(observation, m));
+    for (int m = 0; m < methods; ++m) pool[m].Add(Rmse(observation, m));
   }
 
   HeatMap base{.x_label = AxisTitle(x_axis.name),
@@ -274,11 +293,11 @@ SweepFigure HeatFigure(const std::vector<SweepAxis>& axes,
                .value_label = "mean RMSE (mm)",
                .x_labels = x_axis.labels,
                .y_labels = y_axis.labels};
-  std::vector<HeatMap> maps(kMethods + 1, base);
+  std::vector<HeatMap> maps(labels.size() + 1, base);
   double lo = std::numeric_limits<double>::infinity();
   double hi = -lo;
-  for (int m = 0; m < kMethods; ++m) {
-    maps[m].title = std::string(kMethodNames[m]) + " RMSE";
+  for (int m = 0; m < methods; ++m) {
+    maps[m].title = labels[static_cast<std::size_t>(m)] + " RMSE";
     for (const auto& pool : pools) {
       const double mean = pool[m].Summarise().mean;
       maps[m].values.push_back(mean);
@@ -288,16 +307,16 @@ SweepFigure HeatFigure(const std::vector<SweepAxis>& axes,
       }
     }
   }
-  // One colour range for the three RMSE maps, so a colour means the same
-  // RMSE in each; log when RMSE spans orders of magnitude.
+  // One colour range for the RMSE maps, so a colour means the same RMSE in
+  // each; log when RMSE spans orders of magnitude.
   if (lo < hi) {
     const bool log = lo > 0.0 && hi / lo >= kLogSpanFactor;
-    for (int m = 0; m < kMethods; ++m) {
+    for (int m = 0; m < methods; ++m) {
       maps[m].scale = log ? HeatScale::kLog : HeatScale::kLinear;
       maps[m].range = {{lo, hi}};
     }
   }
-  HeatMap& ratio = maps[kMethods];
+  HeatMap& ratio = maps[labels.size()];
   ratio.title = "SFO / SOM (ratio of means)";
   ratio.value_label = "SFO / SOM  (< 1: SFO better)";
   ratio.scale = HeatScale::kRatio;
@@ -314,8 +333,9 @@ SweepFigure HeatFigure(const std::vector<SweepAxis>& axes,
   SweepFigure figure;
   figure.file_name =
       "heatmap_" + FileSafe(x_axis.name) + "_" + FileSafe(y_axis.name) + ".png";
-  figure.image = RenderHeatMaps(maps, 2, title, options);
-  figure.heat_maps = LayoutHeatMaps(maps, 2, title, options).maps;
+  const int per_row = methods > kPaperMethods ? 3 : 2;
+  figure.image = RenderHeatMaps(maps, per_row, title, options);
+  figure.heat_maps = LayoutHeatMaps(maps, per_row, title, options).maps;
   return figure;
 }
 
@@ -329,15 +349,17 @@ std::string AxisTitle(const std::string& parameter_name) {
 std::vector<SweepFigure> RenderSweepFigures(
     const std::vector<SweepAxis>& axes,
     const std::vector<SweepObservation>& observations,
-    const std::string& sweep_name) {
+    const std::string& sweep_name,
+    const std::vector<std::string>& further_methods) {
   Validate(axes, observations);
+  const std::vector<std::string> labels = MethodLabels(further_methods);
   std::vector<SweepFigure> figures;
   for (std::size_t a = 0; a < axes.size(); ++a) {
-    figures.push_back(LineFigure(axes, observations, a, sweep_name));
+    figures.push_back(LineFigure(axes, observations, a, sweep_name, labels));
   }
   for (std::size_t a = 0; a < axes.size(); ++a) {
     for (std::size_t b = a + 1; b < axes.size(); ++b) {
-      figures.push_back(HeatFigure(axes, observations, a, b, sweep_name));
+      figures.push_back(HeatFigure(axes, observations, a, b, sweep_name, labels));
     }
   }
   return figures;

@@ -47,6 +47,9 @@ struct SweepObservation {
   double sfo_rmse_mm = std::numeric_limits<double>::quiet_NaN();
   double sfo_unfiltered_rmse_mm = std::numeric_limits<double>::quiet_NaN();
   double som_rmse_mm = std::numeric_limits<double>::quiet_NaN();
+  // One per further method passed to RenderSweepFigures, in its order
+  // (missing entries count as NaN).
+  std::vector<double> further_rmse_mm = {};
 };
 
 struct SweepFigure {
@@ -60,14 +63,16 @@ struct SweepFigure {
 
 // Figures, in this order:
 //  - per axis a: "rmse_vs_<a>.png", mean RMSE (mm) against a's values, one
-//    line per method (SFO black, SOM blue, SFO unfiltered grey dashed) with
+//    line per method (SFO black, SOM blue, SFO unfiltered grey dashed, the
+//    further methods in the colour-blind-safe palette, dash-dotted) with
 //    markers at the grid values and a shaded 95 % CI. Numeric axes whose
 //    values are all positive and span a factor >= 20 get a log x axis;
 //    categorical axes put value i at x = i, labelled.
-//  - per pair a < b: "heatmap_<a>_<b>.png", 2 x 2 heat maps with a across
-//    and b up: mean SFO, SOM and unfiltered SFO RMSE on one shared colour
-//    range (log if it spans a factor >= 20, else linear), and the ratio
-//    mean SFO / mean SOM on a diverging log scale centred on 1.
+//  - per pair a < b: "heatmap_<a>_<b>.png", heat maps with a across and b
+//    up (two per row, three with further methods): mean SFO, SOM, unfiltered
+//    SFO and each further method's RMSE on one shared colour range (log if
+//    it spans a factor >= 20, else linear), and the ratio mean SFO / mean SOM
+//    on a diverging log scale centred on 1.
 // No axes: no figures. Characters of axis names other than letters, digits,
 // '-' and '_' become '_' in file names. Throws std::invalid_argument if an
 // axis has no values or labels and values of different sizes, or an
@@ -75,7 +80,8 @@ struct SweepFigure {
 std::vector<SweepFigure> RenderSweepFigures(
     const std::vector<SweepAxis>& axes,
     const std::vector<SweepObservation>& observations,
-    const std::string& sweep_name);
+    const std::string& sweep_name,
+    const std::vector<std::string>& further_methods = {});  // their labels
 
 // Axis title with the unit taken from the name's suffix:
 // "spring_amplitude_m" -> "spring amplitude (m)", "noise_scale" -> "noise

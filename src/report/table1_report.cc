@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <sstream>
 
 #include "io/atomic_file.h"
@@ -69,40 +70,71 @@ std::string Relative(double ours, double paper) {
 }  // namespace
 
 std::string Table1Csv(const std::vector<pipeline::Table1Case>& cases) {
-  io::CsvTable table({"case", "sfo_rmse_mm", "sfo_r_x", "sfo_r_y",
-                      "sfo_unfiltered_rmse_mm", "som_rmse_mm", "paper_sfo_rmse_mm",
-                      "paper_som_rmse_mm",
-                      // diagnostics
-                      "sfo_unfiltered_r_x", "sfo_unfiltered_r_y", "sfo_p_x", "sfo_p_y",
-                      "sfo_p_effective_x", "sfo_p_effective_y", "sfo_max_error_mm",
-                      "som_r_x_mm", "som_r_y_mm", "vmm_start_x_mm", "vmm_start_y_mm",
-                      "vmm_iterations", "vmm_evaluations", "som_iterations",
-                      "sfo_mean_frame_iterations", "sfo_rms_frame_residual_m_s2",
-                      "post_filter_window_s", "seed",
-                      // timings
-                      "time_simulate_s", "time_prepare_s", "time_som_s", "time_vmm_s",
-                      "time_sfo_s", "time_post_filter_s", "time_score_s", "time_total_s"});
+  // The further methods, as every case ran them (the same list for all).
+  std::vector<pipeline::Method> further;
+  if (!cases.empty()) {
+    for (const pipeline::MethodEstimate& m : cases.front().result.estimates.further) {
+      further.push_back(m.method);
+    }
+  }
+  std::vector<std::string> header = {"case", "sfo_rmse_mm", "sfo_r_x", "sfo_r_y",
+                                     "sfo_unfiltered_rmse_mm", "som_rmse_mm",
+                                     "paper_sfo_rmse_mm", "paper_som_rmse_mm"};
+  for (pipeline::Method m : further) {
+    const pipeline::MethodInfo& info = pipeline::Info(m);
+    for (const char* metric : {"rmse_mm", "r_x", "r_y"}) {
+      header.push_back(std::string(info.name) + "_" + metric);
+    }
+    if (!info.setting.empty()) header.push_back(std::string(info.name) + "_" + std::string(info.setting));
+  }
+  for (const char* h : {// diagnostics
+                        "sfo_unfiltered_r_x", "sfo_unfiltered_r_y", "sfo_p_x", "sfo_p_y",
+                        "sfo_p_effective_x", "sfo_p_effective_y", "sfo_max_error_mm",
+                        "som_r_x_mm", "som_r_y_mm", "vmm_start_x_mm", "vmm_start_y_mm",
+                        "vmm_iterations", "vmm_evaluations", "som_iterations",
+                        "sfo_mean_frame_iterations", "sfo_rms_frame_residual_m_s2",
+                        "post_filter_window_s", "seed",
+                        // timings
+                        "time_simulate_s", "time_prepare_s", "time_som_s", "time_vmm_s",
+                        "time_sfo_s", "time_post_filter_s", "time_score_s"}) {
+    header.emplace_back(h);
+  }
+  for (pipeline::Method m : further) header.push_back("time_" + std::string(pipeline::Info(m).name) + "_s");
+  header.emplace_back("time_total_s");
+  io::CsvTable table(header);
   for (const pipeline::Table1Case& c : cases) {
     const pipeline::Scores& s = c.result.scores;
     const pipeline::Estimates& e = c.result.estimates;
     const pipeline::StageTimings& t = c.result.timings;
     const std::optional<PaperRow> paper = PaperTable1Row(c.name);
-    table.AddRow({c.name, Num(s.sfo.rmse_mm), Opt(ReportedR(s.sfo, 0)),
-                  Opt(ReportedR(s.sfo, 1)), Num(s.sfo_unfiltered.rmse_mm),
-                  Num(s.som.rmse_mm),
-                  paper ? Num(paper->sfo_rmse_mm) : "", paper ? Num(paper->som_rmse_mm) : "",
-                  Opt(ReportedR(s.sfo_unfiltered, 0)), Opt(ReportedR(s.sfo_unfiltered, 1)),
-                  Opt(PValue(s.sfo.r_x, false), 4), Opt(PValue(s.sfo.r_y, false), 4),
-                  Opt(PValue(s.sfo.r_x, true), 4), Opt(PValue(s.sfo.r_y, true), 4),
-                  Num(s.sfo.max_error_mm), Num(kMm * e.som.x()), Num(kMm * e.som.y()),
-                  Num(kMm * e.vmm.start.x()), Num(kMm * e.vmm.start.y()),
-                  std::to_string(e.vmm.iterations), std::to_string(e.vmm.evaluations),
-                  std::to_string(e.som_result.iterations),
-                  Num(MeanIterations(e.sfo_frames), 4), Num(RmsResidual(e.sfo_frames), 4),
-                  Num(e.window_s, 6), std::to_string(c.seed),
-                  Num(t.simulate_s, 3), Num(t.prepare_s, 3), Num(t.som_s, 3),
-                  Num(t.vmm_s, 3), Num(t.sfo_s, 3), Num(t.post_filter_s, 3),
-                  Num(t.score_s, 3), Num(t.total_s(), 3)});
+    if (e.further.size() != further.size()) {
+      throw std::invalid_argument("Table1Csv: the cases ran different methods");
+    }
+    std::vector<std::string> row = {
+        c.name, Num(s.sfo.rmse_mm), Opt(ReportedR(s.sfo, 0)), Opt(ReportedR(s.sfo, 1)),
+        Num(s.sfo_unfiltered.rmse_mm), Num(s.som.rmse_mm),
+        paper ? Num(paper->sfo_rmse_mm) : "", paper ? Num(paper->som_rmse_mm) : ""};
+    for (std::size_t i = 0; i < further.size(); ++i) {
+      const score::Score& score = s.further.at(i).score;
+      row.insert(row.end(), {Num(score.rmse_mm), Opt(ReportedR(score, 0)), Opt(ReportedR(score, 1))});
+      if (!pipeline::Info(further[i]).setting.empty()) row.push_back(Num(e.further[i].setting));
+    }
+    row.insert(row.end(),
+               {Opt(ReportedR(s.sfo_unfiltered, 0)), Opt(ReportedR(s.sfo_unfiltered, 1)),
+                Opt(PValue(s.sfo.r_x, false), 4), Opt(PValue(s.sfo.r_y, false), 4),
+                Opt(PValue(s.sfo.r_x, true), 4), Opt(PValue(s.sfo.r_y, true), 4),
+                Num(s.sfo.max_error_mm), Num(kMm * e.som.x()), Num(kMm * e.som.y()),
+                Num(kMm * e.vmm.start.x()), Num(kMm * e.vmm.start.y()),
+                std::to_string(e.vmm.iterations), std::to_string(e.vmm.evaluations),
+                std::to_string(e.som_result.iterations),
+                Num(MeanIterations(e.sfo_frames), 4), Num(RmsResidual(e.sfo_frames), 4),
+                Num(e.window_s, 6), std::to_string(c.seed),
+                Num(t.simulate_s, 3), Num(t.prepare_s, 3), Num(t.som_s, 3),
+                Num(t.vmm_s, 3), Num(t.sfo_s, 3), Num(t.post_filter_s, 3),
+                Num(t.score_s, 3)});
+    for (const pipeline::MethodEstimate& m : e.further) row.push_back(Num(m.seconds, 3));
+    row.push_back(Num(t.total_s(), 3));
+    table.AddRow(std::move(row));
   }
   return table.ToString();
 }
@@ -117,6 +149,7 @@ std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
   add("sfo_unfiltered");
   add("sfo");
   add("som");
+  for (const pipeline::MethodEstimate& m : estimates.further) add(std::string(pipeline::Info(m.method).name));
   header.push_back("sfo_residual_m_s2");
   header.push_back("sfo_iterations");
   io::CsvTable table(header);
@@ -129,6 +162,7 @@ std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
     put(estimates.sfo_unfiltered[i]);
     put(estimates.sfo[i]);
     put(estimates.som);
+    for (const pipeline::MethodEstimate& m : estimates.further) put(m.r[i]);
     const estimate::FrameSolution& frame = estimates.sfo_frames.frames[i];
     row.push_back(Num(frame.residual_m_s2, 6));
     row.push_back(std::to_string(frame.iterations));
@@ -142,6 +176,21 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c) {
   const pipeline::Estimates& e = c.result.estimates;
   const Series3& truth = *rec.true_r;
   const Series3 som(truth.size(), e.som);
+  // The further methods, after the paper's: colour-blind-safe colours.
+  auto further_style = [](pipeline::Method m) {
+    switch (m) {
+      case pipeline::Method::kBatch: return std::pair{kVermillion, LineStyle::kSolid};
+      case pipeline::Method::kWindowedSom: return std::pair{kBluishGreen, LineStyle::kDashed};
+      default: return std::pair{kReddishPurple, LineStyle::kDashDot};
+    }
+  };
+  auto add_further = [&](Panel& p, const std::function<std::vector<double>(const Series3&)>& y) {
+    for (const pipeline::MethodEstimate& m : e.further) {
+      const auto [colour, style] = further_style(m.method);
+      p.series.push_back({std::string(pipeline::Info(m.method).label), rec.t, y(m.r), colour,
+                          style, 2});
+    }
+  };
 
   auto component_panel = [&](int axis, const std::string& name,
                              std::optional<std::pair<double, double>> x_range) {
@@ -157,6 +206,7 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c) {
         {"SFO", rec.t, Component(e.sfo, axis), kBlack, LineStyle::kDotted, 2},
         {"SOM", rec.t, Component(som, axis), kBlue, LineStyle::kDashDot, 2},
     };
+    add_further(p, [axis](const Series3& r) { return Component(r, axis); });
     return p;
   };
   auto error_panel = [&](std::optional<std::pair<double, double>> x_range) {
@@ -171,6 +221,7 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c) {
         {"SFO", rec.t, score::ErrorNormMm(e.sfo, truth), kBlack, LineStyle::kDotted, 2},
         {"SOM", rec.t, score::ErrorNormMm(som, truth), kBlue, LineStyle::kDashDot, 2},
     };
+    add_further(p, [&truth](const Series3& r) { return score::ErrorNormMm(r, truth); });
     return p;
   };
 
@@ -186,11 +237,101 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c) {
     panels.push_back(error_panel(zoom));
     for (std::size_t i = 3; i < panels.size(); ++i) panels[i].title += ", first 6.3 s";
   }
-  char title[160];
-  std::snprintf(title, sizeof title, "Case %s: SFO RMSE %.3f mm, SOM RMSE %.3f mm",
-                c.name.c_str(), c.result.scores.sfo.rmse_mm, c.result.scores.som.rmse_mm);
+  char buffer[160];
+  std::snprintf(buffer, sizeof buffer, "Case %s: RMSE SFO %.3f mm, SOM %.3f mm", c.name.c_str(),
+                c.result.scores.sfo.rmse_mm, c.result.scores.som.rmse_mm);
+  std::string title = buffer;
+  for (const pipeline::MethodScore& m : c.result.scores.further) {
+    std::snprintf(buffer, sizeof buffer, ", %s %.3f mm",
+                  std::string(pipeline::Info(m.method).label).c_str(), m.score.rmse_mm);
+    title += buffer;
+  }
   return RenderFigure(panels, 3, title);
 }
+
+namespace {
+
+// Issue 7's targets for the best further method, by case (RMSE, mm).
+std::optional<double> TargetRmseMm(const std::string& name) {
+  if (name == "2") return 0.35;
+  if (name == "3" || name == "4") return 2.0;
+  if (name == "5hz") return 6.0;
+  return std::nullopt;
+}
+
+std::string FurtherMethodsSection(const std::vector<pipeline::Table1Case>& cases) {
+  const std::vector<pipeline::MethodEstimate>& first = cases.front().result.estimates.further;
+  std::ostringstream md;
+  md << "## Beyond the paper: the further methods\n\n"
+     << "The same cases and noise, estimated by the methods jcsweep adds"
+     << " (`--methods`, `src/pipeline/methods.h`), scored on the same frames. RMSE in"
+     << " mm; for each method also r_X / r_Y (\"-\" where undefined) and what it chose"
+     << " from the data (the batch methods' smoothing bandwidth, windowed SOM's window)."
+     << " Nothing was tuned on the truth: every setting is a default or chosen by the"
+     << " method from the recording. Targets (issue 7) are for the best new method.\n\n"
+     << "| case | SFO | SFO r_X / r_Y |";
+  for (const pipeline::MethodEstimate& m : first) {
+    const pipeline::MethodInfo& info = pipeline::Info(m.method);
+    md << " " << info.label << " | " << info.label << " r_X / r_Y | " << info.label << " "
+       << (info.setting == "bandwidth_hz" ? "bandwidth (Hz)" : "window (s)") << " |";
+  }
+  md << " target |\n|---|---|---|";
+  for (std::size_t i = 0; i < first.size(); ++i) md << "---|---|---|";
+  md << "---|\n";
+  auto rs = [](const score::Score& s) {
+    return FixedOpt(ReportedR(s, 0), 3) + " / " + FixedOpt(ReportedR(s, 1), 3);
+  };
+  for (const pipeline::Table1Case& c : cases) {
+    const pipeline::Scores& s = c.result.scores;
+    md << "| " << c.name << " | " << Fixed(s.sfo.rmse_mm, 3) << " | " << rs(s.sfo) << " |";
+    for (std::size_t i = 0; i < s.further.size(); ++i) {
+      const pipeline::MethodEstimate& e = c.result.estimates.further.at(i);
+      md << " " << Fixed(s.further[i].score.rmse_mm, 3) << " | " << rs(s.further[i].score) << " | "
+         << (e.error.empty() ? Fixed(e.setting, 3) : "failed: " + e.error) << " |";
+    }
+    const std::optional<double> target = TargetRmseMm(c.name);
+    md << " " << (target ? "<= " + Fixed(*target, 2) : std::string("-")) << " |\n";
+  }
+  md << "\n";
+  // The verdict on the targets, for the batch estimator when it ran.
+  std::vector<std::string> met, missed;
+  for (const pipeline::Table1Case& c : cases) {
+    const std::optional<double> target = TargetRmseMm(c.name);
+    const score::Score* batch = c.result.scores.Find(pipeline::Method::kBatch);
+    if (!target || batch == nullptr) continue;
+    bool ok = batch->rmse_mm <= *target;
+    const score::Score& sfo = c.result.scores.sfo;
+    for (int axis = 0; axis < 2; ++axis) {
+      const std::optional<double> theirs = ReportedR(sfo, axis), ours = ReportedR(*batch, axis);
+      if (theirs && !(ours && *ours >= *theirs)) ok = false;
+    }
+    (ok ? met : missed).push_back(c.name);
+  }
+  auto list = [](const std::vector<std::string>& names) {
+    std::string out;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      out += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
+    }
+    return out;
+  };
+  if (!met.empty() || !missed.empty()) {
+    md << "The batch estimator " << (missed.empty() ? "meets" : "does not meet all of")
+       << " the targets: RMSE at or under the target with r_X and r_Y at least SFO's in case"
+       << (met.size() == 1 ? " " : "s ") << (met.empty() ? "none" : list(met));
+    if (!missed.empty()) md << ", not in case" << (missed.size() == 1 ? " " : "s ") << list(missed);
+    md << " (`sweeps/gates/table1.toml` gates them).";
+  }
+  md << " What makes the difference is the STA's own kinematics: SFO and the rigid"
+     << " batch variant model the sensor's acceleration with the rigid Eq. (1), whose"
+     << " error is the STA's own velocity and acceleration (2 w x r' + r''); the batch"
+     << " estimator puts those terms in the model and solves every frame at once with a"
+     << " smoothness prior, so its remaining error is the noise the smoothing lets"
+     << " through. The moving-window SOM follows slow STA without any model of it but"
+     << " averages over a whole swing, so fast STA (case 5hz) escapes it.\n\n";
+  return md.str();
+}
+
+}  // namespace
 
 std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases,
                          std::uint64_t root_seed) {
@@ -301,6 +442,9 @@ std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases,
          << " accelerometer, which the rigid Eq. (1) ignores: that model error, not the"
          << " sensor noise, sets SFO's remaining error.\n\n";
     }
+  }
+  if (!cases.empty() && !cases.front().result.estimates.further.empty()) {
+    md << FurtherMethodsSection(cases);
   }
   md << "## How the numbers were obtained\n\n"
      << "Simulation: CVODE (Adams, rtol = atol = 1e-12), L = 0.4 m, release at 90 deg,"

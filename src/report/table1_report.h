@@ -7,7 +7,8 @@
 //                     empty where the correlation is undefined or p >= 0.05
 //                     (the paper's rule), paper cells where it reports none.
 //   case_<C>.csv      per-frame series, mm: truth, unfiltered SFO, SFO, SOM,
-//                     and SFO's per-frame residual and iterations.
+//                     the further methods, and SFO's per-frame residual and
+//                     iterations.
 //   case_<C>.png      the paper's three panels (X, Y, error norm vs time).
 //   README.md         the table beside the paper's, a paragraph per case.
 // Every file is written atomically; nothing but the time_* columns depends on
@@ -29,7 +30,7 @@ namespace jcsweep::report {
 std::string Table1Csv(const std::vector<pipeline::Table1Case>& cases);
 
 // Per frame: t, the r series in mm (truth, when known, then unfiltered SFO,
-// SFO and SOM) and each SFO frame's final Eq. (2) residual and iteration
+// SFO, SOM and the further methods) and each SFO frame's final Eq. (2) residual and iteration
 // count. truth may be null (estimate on real data).
 std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
                           const pipeline::Estimates& estimates);

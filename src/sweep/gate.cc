@@ -14,11 +14,17 @@
 #include "sweep/toml_helpers.h"
 
 #include "io/csv.h"
+#include "pipeline/methods.h"
 
 namespace jcsweep::sweep {
 namespace {
 
-const std::vector<std::string> kMethods = {"sfo", "sfo_unfiltered", "som"};
+// Every registered method (pipeline/methods.h).
+const std::vector<std::string> kMethods = [] {
+  std::vector<std::string> names;
+  for (const pipeline::MethodInfo& m : pipeline::AllMethods()) names.emplace_back(m.name);
+  return names;
+}();
 const std::vector<std::string> kMetrics = {"rmse_mm", "r_x", "r_y", "rmse_ratio_to_som"};
 const std::vector<std::string> kStatistics = {"mean", "max", "min"};
 const std::vector<std::string> kGateKeys = {"name",  "method", "metric", "statistic",

@@ -15,11 +15,11 @@ namespace jcsweep::sweep {
 namespace {
 
 struct MetricColumn {
-  const char* method;
-  const char* metric;
+  std::string method;
+  std::string metric;
 };
-// The <method>_<metric> columns, in file order.
-constexpr MetricColumn kMetrics[] = {
+// The paper methods' <method>_<metric> columns, in file order.
+const MetricColumn kMetrics[] = {
     {"sfo", "rmse_mm"},           {"sfo", "r_x"},
     {"sfo", "r_y"},               {"sfo_unfiltered", "rmse_mm"},
     {"sfo_unfiltered", "r_x"},    {"sfo_unfiltered", "r_y"},
@@ -28,7 +28,21 @@ constexpr MetricColumn kMetrics[] = {
 };
 constexpr const char* kTimings[] = {"time_simulate_s", "time_prepare_s", "time_som_s",
                                     "time_vmm_s",      "time_sfo_s",     "time_post_filter_s",
-                                    "time_score_s",    "time_total_s"};
+                                    "time_score_s"};
+
+// Every metric column of a spec's results: the paper methods', then each
+// further method's.
+std::vector<MetricColumn> MetricColumns(const SweepSpec& spec) {
+  std::vector<MetricColumn> columns(std::begin(kMetrics), std::end(kMetrics));
+  for (pipeline::Method m : spec.methods) {
+    const pipeline::MethodInfo& info = pipeline::Info(m);
+    for (const char* metric : {"rmse_mm", "r_x", "r_y"}) {
+      columns.push_back({std::string(info.name), metric});
+    }
+    if (!info.setting.empty()) columns.push_back({std::string(info.name), std::string(info.setting)});
+  }
+  return columns;
+}
 
 std::string Num(double v) { return io::FormatNumber(v, 10); }
 
@@ -70,10 +84,14 @@ std::vector<std::string> ResultsHeader(const SweepSpec& spec) {
   for (const std::string& axis : spec.axes) header.push_back(axis);
   header.push_back("status");
   header.push_back("message");
-  for (const MetricColumn& m : kMetrics) header.push_back(std::string(m.method) + "_" + m.metric);
+  for (const MetricColumn& m : MetricColumns(spec)) header.push_back(m.method + "_" + m.metric);
   header.push_back("vmm_iterations");
   header.push_back("vmm_evaluations");
   for (const char* t : kTimings) header.push_back(t);
+  for (pipeline::Method m : spec.methods) {
+    header.push_back("time_" + std::string(pipeline::Info(m).name) + "_s");
+  }
+  header.push_back("time_total_s");
   return header;
 }
 
@@ -95,16 +113,32 @@ std::string ResultRow(const SweepSpec& spec, const SweepCase& grid_point, int re
       cells.push_back(ReportedR(*score, 1));
     }
     cells.push_back(Num(s.sfo.rmse_mm / s.som.rmse_mm));
+    for (std::size_t i = 0; i < spec.methods.size(); ++i) {
+      const score::Score* score = s.Find(spec.methods[i]);
+      if (score == nullptr) throw std::logic_error("a spec method was not run");
+      // Empty where the method could not estimate (the message says why).
+      auto finite = [](double v) { return std::isfinite(v) ? Num(v) : std::string(); };
+      cells.push_back(finite(score->rmse_mm));
+      cells.push_back(ReportedR(*score, 0));
+      cells.push_back(ReportedR(*score, 1));
+      if (!pipeline::Info(spec.methods[i]).setting.empty()) {
+        cells.push_back(i < outcome.further_settings.size() ? finite(outcome.further_settings[i])
+                                                            : "");
+      }
+    }
     cells.push_back(std::to_string(outcome.vmm_iterations));
     cells.push_back(std::to_string(outcome.vmm_evaluations));
   } else {
-    cells.insert(cells.end(), std::size(kMetrics) + 2, "");
+    cells.insert(cells.end(), MetricColumns(spec).size() + 2, "");
   }
   const pipeline::StageTimings& t = outcome.timings;
-  for (double v : {t.simulate_s, t.prepare_s, t.som_s, t.vmm_s, t.sfo_s, t.post_filter_s,
-                   t.score_s, t.total_s()}) {
-    cells.push_back(io::FormatNumber(v, 4));
+  std::vector<double> times = {t.simulate_s, t.prepare_s, t.som_s,  t.vmm_s,
+                               t.sfo_s,      t.post_filter_s, t.score_s};
+  for (std::size_t i = 0; i < spec.methods.size(); ++i) {
+    times.push_back(i < outcome.further_seconds.size() ? outcome.further_seconds[i] : 0.0);
   }
+  times.push_back(t.total_s());
+  for (double v : times) cells.push_back(io::FormatNumber(v, 4));
   std::string line;
   for (std::size_t i = 0; i < cells.size(); ++i) {
     if (i > 0) line += ',';
@@ -250,9 +284,8 @@ std::string SummaryCsv(const SweepSpec& spec, const ResultsFile& results) {
     if (rows.empty()) continue;  // not run (yet), or another shard's
     std::size_t failed = 0;
     for (const auto* row : rows) failed += row->at(status_column) != "ok";
-    for (const MetricColumn& m : kMetrics) {
-      const std::size_t column =
-          ColumnIndex(results.header, std::string(m.method) + "_" + m.metric);
+    for (const MetricColumn& m : MetricColumns(spec)) {
+      const std::size_t column = ColumnIndex(results.header, m.method + "_" + m.metric);
       std::vector<double> values;
       for (const auto* row : rows) {
         const std::string& cell = row->at(column);

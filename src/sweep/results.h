@@ -4,13 +4,20 @@
 // results.csv columns:
 //   case_id, replicate, seed, <each axis of the spec>, status (ok|failed),
 //   message, then <method>_<metric> for the methods sfo, sfo_unfiltered, som
-//   and the metrics rmse_mm, r_x, r_y, then sfo_rmse_ratio_to_som,
-//   vmm_iterations, vmm_evaluations, and the time_*_s stage timings.
+//   and the metrics rmse_mm, r_x, r_y, then sfo_rmse_ratio_to_som, then for
+//   each further method of the spec (`methods`, pipeline/methods.h)
+//   <method>_rmse_mm, <method>_r_x, <method>_r_y and <method>_<setting> (what
+//   it chose from the data), then vmm_iterations, vmm_evaluations, and the
+//   time_*_s stage timings (one time_<method>_s per further method before
+//   time_total_s).
 //   r cells are empty where the correlation is undefined or p >= 0.05 (the
-//   paper's rule); a failed row has empty metric cells and says why.
+//   paper's rule); a failed row (a paper method failed) has empty metric
+//   cells and says why; a further method that could not estimate has empty
+//   cells in an ok row, whose message says why.
 // summary.csv columns:
 //   case_id, <each axis>, method, metric, n, n_failed, mean, std, min, max,
 //   ci95_low, ci95_high
+//   for every metric column above (the further methods' settings included).
 //   with n the replicates that have a value, n_failed the failed ones, std
 //   the sample standard deviation and the 95 % interval mean +- t s / sqrt n
 //   (empty where n < 2). Failed replicates never enter the statistics; grid
@@ -39,6 +46,9 @@ struct RunOutcome {
   int vmm_iterations = 0;
   int vmm_evaluations = 0;
   pipeline::StageTimings timings;
+  // Per further method of the spec, in its order.
+  std::vector<double> further_seconds;
+  std::vector<double> further_settings;
 };
 
 std::vector<std::string> ResultsHeader(const SweepSpec& spec);

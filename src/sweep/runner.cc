@@ -197,8 +197,8 @@ struct Run {
   std::vector<std::size_t> grid_points;  // rows this run still owes
 };
 
-RunOutcome RunOne(const SweepCase& c, std::uint64_t seed, pipeline::TrajectoryCache* cache,
-                  const RunnerOptions& options) {
+RunOutcome RunOne(const SweepSpec& spec, const SweepCase& c, std::uint64_t seed,
+                  pipeline::TrajectoryCache* cache, const RunnerOptions& options) {
   RunOutcome outcome;
   try {
     pipeline::CaseResult result =
@@ -210,8 +210,25 @@ RunOutcome RunOne(const SweepCase& c, std::uint64_t seed, pipeline::TrajectoryCa
     outcome.vmm_iterations = result.estimates.vmm.iterations;
     outcome.vmm_evaluations = result.estimates.vmm.evaluations;
     const pipeline::Scores& s = result.scores;
-    if (!std::isfinite(s.sfo.rmse_mm) || !std::isfinite(s.sfo_unfiltered.rmse_mm) ||
-        !std::isfinite(s.som.rmse_mm)) {
+    std::string missing;
+    for (pipeline::Method m : spec.methods) {
+      if (s.Find(m) == nullptr) missing = std::string(pipeline::Info(m).name);
+      for (const pipeline::MethodEstimate& e : result.estimates.further) {
+        if (e.method != m) continue;
+        outcome.further_seconds.push_back(e.seconds);
+        outcome.further_settings.push_back(e.setting);
+        // A further method that could not estimate leaves its cells empty
+        // and says why; the run and the other methods stand.
+        if (!e.error.empty()) {
+          outcome.message += (outcome.message.empty() ? "" : "; ") +
+                             std::string(pipeline::Info(m).name) + ": " + e.error;
+        }
+      }
+    }
+    if (!missing.empty()) {
+      outcome.message = "method " + missing + " was not run";
+    } else if (!std::isfinite(s.sfo.rmse_mm) || !std::isfinite(s.sfo_unfiltered.rmse_mm) ||
+               !std::isfinite(s.som.rmse_mm)) {
       outcome.message = "non-finite score (an estimator diverged)";
     } else {
       outcome.ok = true;
@@ -257,6 +274,12 @@ void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& di
   };
   const std::size_t status = column("status"), sfo = column("sfo_rmse_mm"),
                     unfiltered = column("sfo_unfiltered_rmse_mm"), som = column("som_rmse_mm");
+  std::vector<std::size_t> further;
+  std::vector<std::string> further_labels;
+  for (pipeline::Method m : spec.methods) {
+    further.push_back(column(std::string(pipeline::Info(m).name) + "_rmse_mm"));
+    further_labels.emplace_back(pipeline::Info(m).label);
+  }
   auto number = [](const std::string& cell) { return cell.empty() ? NAN : std::stod(cell); };
   std::vector<report::SweepObservation> observations;
   for (std::size_t r = 0; r < results.rows.size(); ++r) {
@@ -271,13 +294,14 @@ void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& di
       o.sfo_rmse_mm = number(row[sfo]);
       o.sfo_unfiltered_rmse_mm = number(row[unfiltered]);
       o.som_rmse_mm = number(row[som]);
+      for (std::size_t f : further) o.further_rmse_mm.push_back(number(row[f]));
     }
     observations.push_back(std::move(o));
   }
   const std::filesystem::path plots = dir / "plots";
   io::EnsureDirectory(plots);
   for (const report::SweepFigure& figure :
-       report::RenderSweepFigures(axes, observations, spec.name)) {
+       report::RenderSweepFigures(axes, observations, spec.name, further_labels)) {
     io::WriteFileAtomically(plots / figure.file_name, report::EncodePng(figure.image));
   }
 }
@@ -387,7 +411,7 @@ RunReport RunSweep(const SweepSpec& spec, const RunnerOptions& options) {
     const Run& run = runs[i];
     const SweepCase& first = spec.cases[run.grid_points.front()];
     const std::uint64_t seed = ReplicateSeed(spec.seed, run.case_id, run.replicate);
-    const RunOutcome outcome = RunOne(first, seed, &trajectories, options);
+    const RunOutcome outcome = RunOne(spec, first, seed, &trajectories, options);
     std::string rows;
     for (std::size_t point : run.grid_points) {
       rows += ResultRow(spec, spec.cases[point], run.replicate, seed, outcome);

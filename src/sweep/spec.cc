@@ -84,6 +84,22 @@ std::string JoinCaseNames() {
 
 Value Int(int v) { return std::int64_t{v}; }
 
+const std::vector<std::string> kNonViableNames = {"keep", "hold", "gap"};
+const std::vector<std::string> kWeightingNames = {"none", "informativeness"};
+
+estimate::NonViablePolicy NonViablePolicyOf(const std::string& name) {
+  if (name == "hold") return estimate::NonViablePolicy::kHold;
+  if (name == "gap") return estimate::NonViablePolicy::kGap;
+  return estimate::NonViablePolicy::kKeep;
+}
+
+std::string CheckChoice(const std::string& value, const std::vector<std::string>& names) {
+  if (std::find(names.begin(), names.end(), value) != names.end()) return "";
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  return "unknown value '" + value + "'" + DidYouMean(value, names) + "; valid values are " + list;
+}
+
 // Parameters added to the registry after case ids were first published
 // start here: they enter a case's canonical text (so its id and seeds) only
 // when set away from their default, which keeps every earlier case id, seed
@@ -198,6 +214,15 @@ const std::vector<Param>& Registry() {
      [](const B& b) { return V{std::int64_t{b.spec.simulation.integrator.max_steps_per_output}}; },
      [](const V& v, B& b) { b.spec.simulation.integrator.max_steps_per_output = std::get<std::int64_t>(v); },
      AtLeastOne},
+    {{"non_viable", ParamType::kString, "", "non-viable frames, for every method: keep, hold (left out of every fit) or gap (also not scored)"},
+     [](const B&) { return V{std::string("keep")}; },
+     [](const V& v, B& b) { b.spec.options.viability.policy = NonViablePolicyOf(std::get<std::string>(v)); },
+     [](const V& v) { return CheckChoice(std::get<std::string>(v), kNonViableNames); }},
+    {{"frame_weighting", ParamType::kString, "", "frame weights of every method: none or informativeness"},
+     [](const B&) { return V{std::string("none")}; },
+     [](const V& v, B& b) { b.spec.options.weighting = std::get<std::string>(v) == "none"
+                              ? estimate::FrameWeighting::kNone : estimate::FrameWeighting::kInformativeness; },
+     [](const V& v) { return CheckChoice(std::get<std::string>(v), kWeightingNames); }},
   };
   return registry;
 }
@@ -347,13 +372,33 @@ class Parser {
                           std::to_string(*i) + ")");
         }
         spec.replicates = static_cast<int>(*i);
+      } else if (k == "methods") {
+        spec.methods_line = static_cast<int>(at.line);
+        const toml::array* array = node->as_array();
+        if (!array) Fail(at, k, "expected an array of method names, got " + TomlTypeName(*node));
+        std::vector<std::string> names;
+        for (const toml::node& element : *array) {
+          auto name = element.value_exact<std::string>();
+          if (!name) Fail(element.source().begin, k, "expected a method name, got " + TomlTypeName(element));
+          try {
+            pipeline::SelectMethods(std::vector<std::string>{*name});
+          } catch (const std::invalid_argument& e) {
+            Fail(element.source().begin, k, e.what());
+          }
+          names.push_back(*name);
+        }
+        try {
+          spec.methods = pipeline::SelectMethods(names);
+        } catch (const std::invalid_argument& e) {
+          Fail(at, k, e.what());
+        }
       } else if (k == "base" || k == "grid") {
         if (!node->is_table()) Fail(at, k, "expected a table, got " + TomlTypeName(*node));
         (k == "base" ? base : grid) = node->as_table();
         if (k == "grid") grid_key = key;
       } else {
         Fail(key->source().begin, k,
-             "unknown key" + DidYouMean(k, {"name", "seed", "replicates", "base", "grid"}));
+             "unknown key" + DidYouMean(k, {"name", "seed", "replicates", "methods", "base", "grid"}));
       }
     }
     if (!has_name) Fail({1, 1}, "name", "is required (a non-empty string)");
@@ -426,7 +471,8 @@ class Parser {
       spec.cases.push_back(Resolve(index, settings, spec.axes));
       all += spec.cases.back().canonical + "\n";
     }
-    spec.spec_hash = HexId(Hash64(all));
+    spec.identity_text = std::move(all);
+    SetMethods(spec, spec.methods);
     return spec;
   }
 
@@ -561,6 +607,16 @@ std::string HexId(std::uint64_t value) {
   char buffer[17];
   std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(value));
   return buffer;
+}
+
+void SetMethods(SweepSpec& spec, const std::vector<pipeline::Method>& methods) {
+  spec.methods = methods;
+  for (SweepCase& c : spec.cases) c.spec.options.methods = methods;
+  // Without further methods the hash is what it was before they existed, so
+  // earlier output directories still resume and merge.
+  spec.spec_hash = HexId(Hash64(
+      methods.empty() ? spec.identity_text
+                      : spec.identity_text + "methods=" + pipeline::MethodNames(methods) + "\n"));
 }
 
 std::uint64_t ReplicateSeed(std::uint64_t root_seed, const std::string& case_id,

@@ -6,6 +6,8 @@
 //   name = "smoke"          # required, non-empty string
 //   seed = 1                # root seed, integer >= 0 (default 1)
 //   replicates = 2          # integer >= 1 (default 1)
+//   methods = ["batch"]     # further methods (pipeline/methods.h; "all"):
+//                           # the paper's three always run (default none)
 //
 //   [base]                  # any parameter; unset ones take the defaults
 //   case = "4"
@@ -110,8 +112,12 @@ struct SweepSpec {
   int replicates = 1;
   std::vector<std::string> axes;  // in file order
   std::vector<SweepCase> cases;   // last axis varies fastest
-  std::string spec_hash;          // Hash64 of name, seed, replicates, axes
-                                  // and every case's canonical string
+  std::vector<pipeline::Method> methods;  // further methods, every case
+  int methods_line = 0;                   // of the `methods` key; 0: not in the file
+  std::string spec_hash;          // Hash64 of name, seed, replicates, axes,
+                                  // every case's canonical string and the
+                                  // methods (when there are any)
+  std::string identity_text;      // what spec_hash hashes, methods aside
   std::string source_text;        // the TOML as parsed (copied next to results)
 };
 
@@ -123,6 +129,11 @@ std::string HexId(std::uint64_t value);
 // sim::DeriveSeed(root_seed, "case/" + case_id + "/replicate/" + replicate).
 std::uint64_t ReplicateSeed(std::uint64_t root_seed, const std::string& case_id,
                             int replicate);
+
+// Sets the further methods of the spec and of every case, and the spec hash
+// (`jcsweep sweep --methods` overrides the spec's list this way). Case ids
+// and seeds do not depend on the methods.
+void SetMethods(SweepSpec& spec, const std::vector<pipeline::Method>& methods);
 
 // Throw SpecError (TOML syntax errors included, re-wrapped in the same form).
 SweepSpec LoadSweepSpec(const std::filesystem::path& path);

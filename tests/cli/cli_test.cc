@@ -1,5 +1,6 @@
 // The command line as a user meets it: simulate -> estimate round trip,
 // bad inputs, and mistakes on the command line.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -40,8 +41,13 @@ TEST(CliTest, EstimateOnASimulatedRecordingReproducesItsTable1Row) {
                      rows.at(c).at("sfo_unfiltered_rmse_mm"))) << c;
     EXPECT_TRUE(near(summary.at("sfo").at("r_x"), rows.at(c).at("sfo_r_x"))) << c;
     EXPECT_TRUE(near(summary.at("sfo").at("r_y"), rows.at(c).at("sfo_r_y"))) << c;
+    // The further methods, by default all of them in both commands.
+    for (const std::string m : {"windowed_som", "batch", "batch_rigid"}) {
+      EXPECT_TRUE(near(summary.at(m).at("rmse_mm"), rows.at(c).at(m + "_rmse_mm"))) << c << " " << m;
+    }
     const CsvRows series = ReadCsv(out / "estimate.csv");
     EXPECT_EQ(series.size(), 2514u);  // header + 2513 frames
+    EXPECT_EQ(series[0].size(), 1u + 6 * 3 + 2);  // t, six series, residual, iterations
   }
 }
 
@@ -228,6 +234,51 @@ TEST(CliTest, EstimateReportsSuitabilityAndScreensNonViableFrames) {
                                         "of the frames are informative"))
       << poor.output;
   EXPECT_EQ(CsvByKey(ReadCsv(dir / "small" / "suitability.csv")).at("supported").at("value"), "no");
+}
+
+TEST(CliTest, MethodsAreSelectedByNameInEveryCommand) {
+  const auto dir = FreshDir("cli_methods");
+  const auto rec = dir / "case4.csv";
+  ASSERT_EQ(RunJcsweep("simulate --case 4 --duration-s 8 --out " + rec.string()).exit_code, 0);
+  const CommandResult one = RunJcsweep("estimate --imu " + rec.string() +
+                                       " --methods windowed_som --out " + (dir / "one").string());
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  const auto summary = CsvByKey(ReadCsv(dir / "one" / "summary.csv"));
+  EXPECT_EQ(summary.size(), 4u);  // sfo, sfo_unfiltered, som, windowed_som
+  EXPECT_TRUE(summary.count("windowed_som"));
+  const CommandResult paper = RunJcsweep("estimate --imu " + rec.string() +
+                                         " --methods paper --out " + (dir / "paper").string());
+  ASSERT_EQ(paper.exit_code, 0) << paper.output;
+  EXPECT_EQ(ReadCsv(dir / "paper" / "estimate.csv")[0].size(), 1u + 3 * 3 + 2);
+  // Screening options reach every method: the suitability file records them.
+  const CommandResult weighted = RunJcsweep(
+      "estimate --imu " + rec.string() + " --frame-weighting informativeness --methods batch --out " +
+      (dir / "weighted").string());
+  ASSERT_EQ(weighted.exit_code, 0) << weighted.output;
+  EXPECT_EQ(CsvByKey(ReadCsv(dir / "weighted" / "suitability.csv")).at("frame_weighting").at("value"),
+            "informativeness");
+  EXPECT_TRUE(CsvByKey(ReadCsv(dir / "weighted" / "summary.csv")).count("batch"));
+
+  // sweep --methods writes the methods into the copied spec, so the copy
+  // reproduces the run (and resume and merge see the same spec).
+  const std::string smoke = (SourceDir() / "sweeps" / "smoke.toml").string();
+  const CommandResult swept = RunJcsweep("sweep " + smoke + " --no-plots --methods windowed_som --out " +
+                                         (dir / "sweep").string());
+  ASSERT_EQ(swept.exit_code, 0) << swept.output;
+  const CsvRows results = ReadCsv(dir / "sweep" / "results.csv");
+  EXPECT_NE(std::find(results[0].begin(), results[0].end(), "windowed_som_rmse_mm"),
+            results[0].end());
+  const CommandResult again = RunJcsweep("sweep " + (dir / "sweep" / "spec.toml").string() +
+                                         " --no-plots --resume --out " + (dir / "sweep").string());
+  EXPECT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_TRUE(Contains(again.output, "0 run now")) << again.output;
+  const CommandResult twice = RunJcsweep("sweep " + (dir / "sweep" / "spec.toml").string() +
+                                         " --methods batch --out " + (dir / "never").string());
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_TRUE(Contains(twice.output, "--methods: " + (dir / "sweep" / "spec.toml").string() +
+                                         ":1 sets the methods already; change them there"))
+      << twice.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "never"));
 }
 
 TEST(CliTest, CommandLineMistakesAreReportedWithExitCode2) {

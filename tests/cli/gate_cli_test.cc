@@ -26,16 +26,27 @@ constexpr const char* kTable1Summary =
     "0000000000000002,2,sfo,r_y,1,0,0.99995,,0.99995,0.99995,,\n"
     "0000000000000002,2,sfo,rmse_ratio_to_som,1,0,0.0167,,0.0167,0.0167,,\n"
     "0000000000000002,2,som,rmse_mm,1,0,21.22,,21.22,21.22,,\n"
+    "0000000000000002,2,batch,rmse_mm,1,0,0.100,,0.100,0.100,,\n"
+    "0000000000000002,2,batch,r_y,1,0,0.99999,,0.99999,0.99999,,\n"
     "0000000000000003,3,sfo,rmse_mm,1,0,7.31,,7.31,7.31,,\n"
     "0000000000000003,3,sfo,r_x,1,0,0.976,,0.976,0.976,,\n"
     "0000000000000003,3,sfo,rmse_ratio_to_som,1,0,0.296,,0.296,0.296,,\n"
     "0000000000000003,3,som,rmse_mm,1,0,24.67,,24.67,24.67,,\n"
+    "0000000000000003,3,batch,rmse_mm,1,0,0.099,,0.099,0.099,,\n"
+    "0000000000000003,3,batch,r_x,1,0,1.000,,1.000,1.000,,\n"
+    "0000000000000003,3,batch,r_y,1,0,0.988,,0.988,0.988,,\n"
     "0000000000000004,4,sfo,rmse_mm,1,0,7.31,,7.31,7.31,,\n"
     "0000000000000004,4,sfo,r_x,1,0,0.976,,0.976,0.976,,\n"
     "0000000000000004,4,sfo,r_y,1,0,0.992,,0.992,0.992,,\n"
     "0000000000000004,4,sfo,rmse_ratio_to_som,1,0,0.225,,0.225,0.225,,\n"
     "0000000000000004,4,som,rmse_mm,1,0,32.55,,32.55,32.55,,\n"
+    "0000000000000004,4,batch,rmse_mm,1,0,0.106,,0.106,0.106,,\n"
+    "0000000000000004,4,batch,r_x,1,0,1.000,,1.000,1.000,,\n"
+    "0000000000000004,4,batch,r_y,1,0,1.000,,1.000,1.000,,\n"
     "0000000000000005,5,sfo,rmse_mm,1,0,1.31,,1.31,1.31,,\n"
+    "0000000000000006,5hz,batch,rmse_mm,1,0,3.740,,3.740,3.740,,\n"
+    "0000000000000006,5hz,batch,r_x,1,0,0.971,,0.971,0.971,,\n"
+    "0000000000000006,5hz,batch,r_y,1,0,0.966,,0.966,0.966,,\n"
     "0000000000000006,5hz,sfo,rmse_mm,1,0,6.31,,6.31,6.31,,\n"
     "0000000000000006,5hz,sfo,r_x,1,0,0.847,,0.847,0.847,,\n"
     "0000000000000006,5hz,sfo,r_y,1,0,0.928,,0.928,0.928,,\n"
@@ -69,7 +80,7 @@ TEST(GateCliTest, ShippedTable1GatesPassWithExit0AndPrintTheTable) {
       << r.output;
   EXPECT_TRUE(Contains(r.output, "SFO r_x >= 0.78")) << r.output;
   EXPECT_FALSE(Contains(r.output, "FAIL")) << r.output;
-  EXPECT_TRUE(r.output.ends_with("\n19 passed, 0 failed\n")) << r.output;
+  EXPECT_TRUE(r.output.ends_with("\n30 passed, 0 failed\n")) << r.output;
 }
 
 TEST(GateCliTest, AFailedBoundGivesExit1) {
@@ -87,7 +98,7 @@ TEST(GateCliTest, AFailedBoundGivesExit1) {
   EXPECT_TRUE(LineOf(r.output, "SOM RMSE within 5 % of 13.85 mm ")
                   .ends_with(" FAIL: no matching grid point"))
       << r.output;
-  EXPECT_TRUE(r.output.ends_with("\n17 passed, 2 failed\n")) << r.output;
+  EXPECT_TRUE(r.output.ends_with("\n28 passed, 2 failed\n")) << r.output;
 }
 
 TEST(GateCliTest, MissingValuesFailUnlessAllowed) {
@@ -150,7 +161,7 @@ TEST(GateCliTest, BadInputsGiveExit2WithFileLineAndColumn) {
   const CommandResult malformed = RunJcsweep("gate " + gates.string() + " " + broken.string());
   EXPECT_EQ(malformed.exit_code, 2) << malformed.output;
   EXPECT_TRUE(Contains(malformed.output,
-                       (broken / "summary.csv").string() + ":23: expected 12 cells, got 3"))
+                       (broken / "summary.csv").string() + ":34: expected 12 cells, got 3"))
       << malformed.output;
 
   const CommandResult no_dir = RunJcsweep("gate " + gates.string());

@@ -96,6 +96,23 @@ TEST_F(Table1Test, CorrelationsReachThePapersLevels) {
   EXPECT_GE(Value("5hz", "sfo_r_y"), 0.85);
 }
 
+// Issue targets for the best further method (batch, defaults, nothing tuned
+// on the truth): RMSE <= 0.35 / 2.0 / 2.0 / 6.0 mm in cases 2 / 3 / 4 / 5hz,
+// and r_X, r_Y at least SFO's in the same run.
+TEST_F(Table1Test, TheBatchEstimatorMeetsTheTargets) {
+  EXPECT_LE(Value("2", "batch_rmse_mm"), 0.35);
+  EXPECT_LE(Value("3", "batch_rmse_mm"), 2.0);
+  EXPECT_LE(Value("4", "batch_rmse_mm"), 2.0);
+  EXPECT_LE(Value("5hz", "batch_rmse_mm"), 6.0);
+  for (const char* c : {"2", "3", "4", "5hz"}) {
+    for (const char* axis : {"r_x", "r_y"}) {
+      const std::string sfo = rows_.at(c).at(std::string("sfo_") + axis);
+      if (sfo.empty()) continue;  // undefined (constant true X): nothing to beat
+      EXPECT_GE(Value(c, std::string("batch_") + axis), std::stod(sfo)) << "case " << c << " " << axis;
+    }
+  }
+}
+
 TEST_F(Table1Test, OutputDoesNotDependOnTheThreadCount) {
   EXPECT_EQ(WithoutTimingColumns(ReadCsv(*one_thread_ / "table1.csv")),
             WithoutTimingColumns(ReadCsv(*two_threads_ / "table1.csv")));

@@ -1,1 +1,2 @@
 jcsweep_add_test(case_runner_test.cc DEPS jcsweep_pipeline)
+jcsweep_add_test(methods_test.cc DEPS jcsweep_pipeline)

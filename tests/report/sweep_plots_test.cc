@@ -190,6 +190,36 @@ TEST(SweepPlotsTest, LinePlotMarksTheMeanAndShadesItsConfidenceInterval) {
   EXPECT_NEAR(last, layout.ToPixelY(mean - half_width), 2.0);
 }
 
+TEST(SweepPlotsTest, FurtherMethodsGetTheirOwnLineAndHeatMap) {
+  const SweepAxis a = NumericAxis("sample_rate_hz", {50.0, 100.0, 150.0});
+  const SweepAxis b = NumericAxis("noise_scale", {1.0, 2.0});
+  std::vector<SweepObservation> observations;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      observations.push_back({.value_index = {i, j},
+                              .sfo_rmse_mm = 40.0,
+                              .sfo_unfiltered_rmse_mm = 60.0,
+                              .som_rmse_mm = 50.0,
+                              .further_rmse_mm = {5.0}});
+    }
+  }
+  const auto figures = RenderSweepFigures({a, b}, observations, "further", {"batch"});
+  ASSERT_EQ(figures.size(), 3u);
+  // The further method's marker (a bluish-green cross, the first further
+  // style) at 5 mm, where no paper method is drawn.
+  const PanelLayout& layout = figures[0].panels[0];
+  const cv::Vec3b p = figures[0].image.at<cv::Vec3b>(
+      static_cast<int>(std::lround(layout.ToPixelY(5.0))),
+      static_cast<int>(std::lround(layout.ToPixelX(100.0))));
+  EXPECT_EQ(p, cv::Vec3b(kBluishGreen.b, kBluishGreen.g, kBluishGreen.r));
+  // Heat maps: SFO, SOM, SFO unfiltered, batch and the ratio.
+  ASSERT_EQ(figures[2].heat_maps.size(), 5u);
+  EXPECT_EQ(figures[2].heat_maps[3].lo, 5.0);  // the shared range includes batch
+  EXPECT_EQ(figures[2].heat_maps[0].lo, 5.0);
+  // Without labels, the further values are ignored: the paper's four maps.
+  EXPECT_EQ(RenderSweepFigures({a, b}, observations, "paper")[2].heat_maps.size(), 4u);
+}
+
 TEST(SweepPlotsTest, WideNumericAxesAreLogAndCaseAxesCategorical) {
   const SweepAxis noise = NumericAxis("noise_scale", {0.1, 1.0, 10.0});
   const SweepAxis cases{.name = "case",

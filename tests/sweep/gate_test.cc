@@ -117,11 +117,12 @@ TEST(GateTest, RejectsEveryMistakeWithFileLineColumnAndKey) {
       {ok + "alow_missing = true\n",
        "t.toml:5:1: key 'gate[1].alow_missing': unknown key; did you mean 'allow_missing'?"},
       {"[[gate]]\nmetric = \"rmse_mm\"\nmax = 1\n",
-       "t.toml:1:1: key 'gate[1].method': is required (sfo | sfo_unfiltered | som)"},
+       "t.toml:1:1: key 'gate[1].method': is required (sfo | sfo_unfiltered | som | "
+       "windowed_som | batch | batch_rigid)"},
       {"[[gate]]\nmethod = \"som\"\nmax = 1\n", "t.toml:1:1: key 'gate[1].metric': is required"},
       {"[[gate]]\nmethod = \"sf\"\n",
        "t.toml:2:10: key 'gate[1].method': unknown method 'sf'; expected one of sfo, "
-       "sfo_unfiltered, som; did you mean 'sfo'?"},
+       "sfo_unfiltered, som, windowed_som, batch, batch_rigid; did you mean 'sfo'?"},
       {ok + ok + ok + "metric = \"rmse\"\n",
        "t.toml:13:10: "},  // a duplicate key is a TOML error
       {"[[gate]]\nmethod = \"sfo\"\nmetric = \"rmse\"\nmax = 1\n",
@@ -374,14 +375,17 @@ TEST(GateTest, ShippedTable1GatesPassOnTheCommittedTable1) {
         std::to_string(std::stod(row["sfo_rmse_mm"]) / std::stod(row["som_rmse_mm"])));
     add("sfo_unfiltered", "rmse_mm", row["sfo_unfiltered_rmse_mm"]);
     add("som", "rmse_mm", row["som_rmse_mm"]);
+    add("batch", "rmse_mm", row["batch_rmse_mm"]);
+    add("batch", "r_x", row["batch_r_x"]);
+    add("batch", "r_y", row["batch_r_y"]);
   }
   ASSERT_EQ(id, 6) << "cases 1, 2, 3, 4, 5, 5hz";
   const std::vector<Gate> gates = LoadGates(SourceDir() / "sweeps/gates/table1.toml");
-  ASSERT_EQ(gates.size(), 19u);
+  ASSERT_EQ(gates.size(), 30u);
   const GateReport report = EvaluateGates(gates, Summary(summary));
   EXPECT_EQ(report.failed, 0) << report.Table();
-  EXPECT_EQ(report.passed, 19) << report.Table();
-  EXPECT_NE(report.Table().find("\n19 passed, 0 failed\n"), std::string::npos);
+  EXPECT_EQ(report.passed, 30) << report.Table();
+  EXPECT_NE(report.Table().find("\n30 passed, 0 failed\n"), std::string::npos);
   for (const Gate& g : gates) {
     // One grid point each, named by case; SOM's bounds bracket the paper.
     ASSERT_EQ(g.where.size(), 1u);

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "io/csv.h"
 #include "sweep/runner.h"
 #include "sweep/spec.h"
 
@@ -95,6 +96,48 @@ TEST(RunnerTest, WritesOrderedResultsSummaryAndProvenance) {
   const std::string provenance = Slurp(dir / "provenance.json");
   EXPECT_NE(provenance.find("\"spec_hash\": \"" + spec.spec_hash + "\""), std::string::npos);
   EXPECT_NE(provenance.find("\"end_time\": \"20"), std::string::npos);
+}
+
+TEST(RunnerTest, FurtherMethodsGetColumnsStatisticsAndPlotLines) {
+  const SweepSpec spec = ParseSweepSpec(R"(name = "methods"
+seed = 3
+methods = ["batch", "windowed_som"]
+[base]
+case = "4"
+duration_s = 6.0
+[grid]
+spring_amplitude_m = [0.0, 0.02]
+)", "methods.toml");
+  const auto dir = FreshDir("methods");
+  const RunReport report = RunIn(spec, dir, false, 2);
+  EXPECT_EQ(report.runs_failed, 0u);
+  const ResultsFile results = ReadResultsCsv(dir / "results.csv");
+  const auto& h = results.header;
+  auto at = [&h](const std::string& name) {
+    return static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin());
+  };
+  // After the paper methods' metrics, in registry order; timings before the total.
+  EXPECT_EQ(at("windowed_som_rmse_mm"), at("sfo_rmse_ratio_to_som") + 1);
+  EXPECT_EQ(at("windowed_som_window_s"), at("windowed_som_rmse_mm") + 3);
+  EXPECT_EQ(at("batch_rmse_mm"), at("windowed_som_window_s") + 1);
+  EXPECT_EQ(at("batch_bandwidth_hz"), at("batch_rmse_mm") + 3);
+  EXPECT_EQ(at("vmm_iterations"), at("batch_bandwidth_hz") + 1);
+  EXPECT_EQ(at("time_total_s"), h.size() - 1);
+  EXPECT_EQ(at("time_batch_s"), h.size() - 2);
+  ASSERT_LT(at("time_windowed_som_s"), h.size());
+  // The runs are the pipeline's, scored as the pipeline scores them.
+  const SweepCase& point = spec.cases[1];
+  const pipeline::CaseResult direct = pipeline::RunSimulatedCase(
+      point.spec.simulation, point.spec.options, ReplicateSeed(3, point.case_id, 0));
+  EXPECT_EQ(results.rows[1][at("batch_rmse_mm")],
+            io::FormatNumber(direct.scores.Find(pipeline::Method::kBatch)->rmse_mm, 10));
+  EXPECT_EQ(results.rows[1][at("batch_bandwidth_hz")],
+            io::FormatNumber(direct.estimates.further[1].setting, 10));
+  // summary: 2 grid points x (10 paper rows + 4 per further method).
+  const ResultsFile summary = ReadResultsCsv(dir / "summary.csv");
+  EXPECT_EQ(summary.rows.size(), 2u * (10 + 4 + 4));
+  // The plots are drawn (tests/report/sweep_plots_test.cc checks their lines).
+  EXPECT_TRUE(std::filesystem::exists(dir / "plots" / "rmse_vs_spring_amplitude_m.png"));
 }
 
 TEST(RunnerTest, ResultsDoNotDependOnTheThreadCount) {

@@ -25,7 +25,7 @@ echo "smoke: $rows rows, $plots plots"
 "$jcsweep" sweep "$source/sweeps/table1.toml" --out "$work/t1sweep" --no-plots > /dev/null 2>&1 \
   || fail "table1 sweep exited non-zero"
 "$jcsweep" table1 --out "$work/t1" > /dev/null 2>&1 || fail "jcsweep table1 exited non-zero"
-columns="sfo_rmse_mm sfo_r_x sfo_r_y sfo_unfiltered_rmse_mm som_rmse_mm"
+columns="sfo_rmse_mm sfo_r_x sfo_r_y sfo_unfiltered_rmse_mm som_rmse_mm windowed_som_rmse_mm batch_rmse_mm batch_r_x batch_r_y batch_rigid_rmse_mm"
 pick() {  # pick FILE KEYCOLUMN: "key column=value(6 digits) ..." per row
   awk -F, -v key="$2" -v columns="$columns" '
     NR == 1 { for (i = 1; i <= NF; i++) index_of[$i] = i; next }

@@ -220,7 +220,7 @@ TEST(SweepSpecTest, ReplicateSeeds) {
 }
 
 TEST(SweepSpecTest, RegistryListsEveryParameter) {
-  EXPECT_EQ(Parameters().size(), 23u);
+  EXPECT_EQ(Parameters().size(), 25u);
   EXPECT_EQ(Parameters()[ParameterIndex("cutoff_hz")].unit, "Hz");
   EXPECT_EQ(ParameterIndex("nope"), -1);
   const SweepCase c = Parse("name = \"x\"\n").cases[0];
@@ -237,6 +237,55 @@ TEST(SweepSpecTest, ParametersAddedLaterLeaveEarlierCaseIdsAlone) {
   EXPECT_NE(Parse("name = \"x\"\n[base]\nintegrator_max_steps = 5000\n").cases[0].case_id, plain);
   EXPECT_REJECTED("name = \"x\"\n[base]\nintegrator_max_steps = 0\n",
                   "t.toml:3:24: key 'base.integrator_max_steps': must be >= 1 (got 0)");
+}
+
+TEST(SweepSpecTest, ScreeningParametersReachEveryMethodAndKeepDefaultIdsAlone) {
+  const std::string plain = Parse("name = \"x\"\n").cases[0].case_id;
+  EXPECT_EQ(Parse("name = \"x\"\n[base]\nnon_viable = \"keep\"\nframe_weighting = \"none\"\n")
+                .cases[0].case_id, plain);
+  const SweepSpec screened = Parse(
+      "name = \"x\"\n[base]\nframe_weighting = \"informativeness\"\n[grid]\n"
+      "non_viable = [\"keep\", \"hold\", \"gap\"]\n");
+  ASSERT_EQ(screened.cases.size(), 3u);
+  EXPECT_EQ(screened.cases[1].spec.options.viability.policy, estimate::NonViablePolicy::kHold);
+  EXPECT_EQ(screened.cases[2].spec.options.viability.policy, estimate::NonViablePolicy::kGap);
+  EXPECT_EQ(screened.cases[0].spec.options.weighting, estimate::FrameWeighting::kInformativeness);
+  EXPECT_NE(screened.cases[0].case_id, plain);
+  EXPECT_REJECTED("name = \"x\"\n[base]\nnon_viable = \"drop\"\n",
+                  "t.toml:3:14: key 'base.non_viable': unknown value 'drop'; valid values are "
+                  "keep, hold, gap");
+  EXPECT_REJECTED("name = \"x\"\n[base]\nframe_weighting = \"informative\"\n",
+                  "t.toml:3:19: key 'base.frame_weighting': unknown value 'informative'; did you "
+                  "mean 'informativeness'?");
+}
+
+TEST(SweepSpecTest, MethodsReachEveryCaseWithoutChangingIds) {
+  const SweepSpec plain = Parse("name = \"x\"\n[grid]\ncase = [\"1\", \"4\"]\n");
+  const SweepSpec paper =
+      Parse("name = \"x\"\nmethods = [\"paper\"]\n[grid]\ncase = [\"1\", \"4\"]\n");
+  EXPECT_EQ(paper.spec_hash, plain.spec_hash);  // no further methods: the hash of old
+  const SweepSpec with =
+      Parse("name = \"x\"\nmethods = [\"batch\", \"windowed_som\"]\n[grid]\ncase = [\"1\", \"4\"]\n");
+  EXPECT_EQ(with.methods, (std::vector<pipeline::Method>{pipeline::Method::kWindowedSom,
+                                                         pipeline::Method::kBatch}));
+  EXPECT_EQ(with.methods_line, 2);
+  EXPECT_NE(with.spec_hash, plain.spec_hash);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(with.cases[i].case_id, plain.cases[i].case_id);  // same seeds
+    EXPECT_EQ(with.cases[i].spec.options.methods, with.methods);
+  }
+  // Setting them afterwards (sweep --methods) gives the same spec.
+  SweepSpec set = plain;
+  SetMethods(set, with.methods);
+  EXPECT_EQ(set.spec_hash, with.spec_hash);
+  EXPECT_EQ(set.cases[1].spec.options.methods, with.methods);
+  EXPECT_REJECTED("name = \"x\"\nmethods = [\"batch\", \"bach\"]\n",
+                  "t.toml:2:21: key 'methods': unknown method 'bach'; did you mean 'batch'?");
+  EXPECT_REJECTED("name = \"x\"\nmethods = [1]\n",
+                  "t.toml:2:12: key 'methods': expected a method name, got an integer");
+  EXPECT_REJECTED("name = \"x\"\nmethods = \"batch\"\n",
+                  "t.toml:2:11: key 'methods': expected an array of method names, got a string");
+  EXPECT_REJECTED("name = \"x\"\nmethods = []\n", "t.toml:2:11: key 'methods': the method list is empty");
 }
 
 // toml++ 3.3.0 as Debian ships it reaches __builtin_unreachable on a
