@@ -138,6 +138,7 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
     std::string policy = "keep";
     std::string weighting = "none";
     std::string methods = "all";
+    double som_window_s = 0.0;
     estimate::ViabilityOptions viability;
   };
   auto options = std::make_shared<Options>();
@@ -198,6 +199,10 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
       ->check(OneOfChoices(kWeightings))
       ->capture_default_str();
   AddMethodsOption(*sub, options->methods, "further methods to run")->capture_default_str();
+  sub->add_option("--som-window-s", options->som_window_s,
+                  "windowed SOM's window (0: one swing period from the gyro)")
+      ->check(NonNegativeNumber())
+      ->capture_default_str();
   AddThreadsOption(*sub, global);
 
   return {sub, [options, &global]() {
@@ -226,6 +231,7 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
             est.viability.policy = ValueOf(kPolicies, options->policy);
             est.weighting = ValueOf(kWeightings, options->weighting);
             est.methods = pipeline::SelectMethods(options->methods);
+            est.windowed_som.window_s = options->som_window_s;
 
             struct Output {
               std::filesystem::path dir;

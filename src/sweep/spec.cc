@@ -223,6 +223,10 @@ const std::vector<Param>& Registry() {
      [](const V& v, B& b) { b.spec.options.weighting = std::get<std::string>(v) == "none"
                               ? estimate::FrameWeighting::kNone : estimate::FrameWeighting::kInformativeness; },
      [](const V& v) { return CheckChoice(std::get<std::string>(v), kWeightingNames); }},
+    {{"windowed_som_window_s", ParamType::kFloat, "s", "windowed SOM's window; 0 = one swing period"},
+     [](const B& b) { return V{b.spec.options.windowed_som.window_s}; },
+     [](const V& v, B& b) { b.spec.options.windowed_som.window_s = D(v); },
+     NonNegative},
   };
   return registry;
 }

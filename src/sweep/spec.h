@@ -22,7 +22,9 @@
 // link_length_m, release_angle_deg, duration_s, sample_rate_hz, gravity_m_s2,
 // acc_noise_m_s2, gyr_noise_rad_s, noise_scale, cutoff_hz, filter_order,
 // window_s, post_low_pass, post_cutoff_hz, frame_ridge_s2,
-// frame_max_iterations, vmm_fd_step_m, vmm_max_iterations, som_max_iterations.
+// frame_max_iterations, vmm_fd_step_m, vmm_max_iterations, som_max_iterations,
+// integrator_max_steps, non_viable (keep|hold|gap), frame_weighting
+// (none|informativeness), windowed_som_window_s.
 // Defaults are read from sim::SimulationParams{} and
 // pipeline::EstimatorOptions{}, so `case = "4"` alone is exactly Table 1's
 // case 4. The amplitudes default to the selected case's; gravity_m_s2 sets

@@ -31,6 +31,7 @@
 #include "estimate/sfo.h"
 #include "estimate/som.h"
 #include "estimate/vmm.h"
+#include "estimate/windowed_som.h"
 #include "pipeline/case_runner.h"
 #include "pipeline/table1.h"
 #include "prep/prepare.h"
@@ -295,6 +296,22 @@ void BM_Batch(benchmark::State& state) {
   state.counters["bandwidth_hz"] = last.bandwidth_hz;
 }
 BENCHMARK(BM_Batch)->ArgName("fixed")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The moving-window SOM (estimate/windowed_som.h) with its defaults: a
+// one-swing window every 50 ms, warm-started from SOM's vector.
+void BM_WindowedSom(benchmark::State& state) {
+  const CaseData& c = Case4();
+  estimate::WindowedSomOptions options;
+  options.som.initial = c.estimates.som;
+  estimate::WindowedSomResult last;
+  for (auto _ : state) {
+    last = estimate::RunWindowedSom(c.prepared, c.frames, c.options.gravity_m_s2, options);
+    benchmark::DoNotOptimize(last.r.data());
+  }
+  state.SetItemsProcessed(state.iterations() * Frames(c));
+  state.counters["windows"] = last.windows;
+}
+BENCHMARK(BM_WindowedSom)->Unit(benchmark::kMillisecond);
 
 void BM_PostFilter(benchmark::State& state) {
   const CaseData& c = Case4();

@@ -13,6 +13,18 @@
 
 namespace jcsweep::estimate::testing {
 
+// The recording as if prepared: its samples as they are (noise-free data need
+// no filter), alpha zero (unused by the window and swing-period logic).
+inline PreparedRecording AsPrepared(const Recording& rec) {
+  PreparedRecording p;
+  p.sample_rate_hz = rec.sample_rate_hz;
+  p.t = rec.t;
+  p.f = rec.acc;
+  p.omega = rec.gyr;
+  p.alpha.assign(rec.size(), Vec3::Zero());
+  return p;
+}
+
 struct ExactData {
   sim::SimulationParams params;
   Recording recording;

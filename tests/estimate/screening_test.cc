@@ -110,19 +110,9 @@ TEST(ScreenedSomTest, UnitWeightsChangeNothingAndZeroWeightsRemoveFrames) {
             1e-10);
 }
 
-PreparedRecording AsPrepared(const Recording& rec) {
-  PreparedRecording p;
-  p.sample_rate_hz = rec.sample_rate_hz;
-  p.t = rec.t;
-  p.f = rec.acc;
-  p.omega = rec.gyr;
-  p.alpha.assign(rec.size(), Vec3::Zero());
-  return p;
-}
-
 TEST(ScreenedWindowedSomTest, UnitWeightsChangeNothingAndZeroWeightsIgnoreGlitches) {
   const testing::ExactData d = testing::MakeExactData("1", 8.0);
-  const PreparedRecording prepared = AsPrepared(d.recording);
+  const PreparedRecording prepared = testing::AsPrepared(d.recording);
   WindowedSomOptions options;
   options.som.initial = Vec3(0.0, 0.35, 0.0);
   const WindowedSomResult plain = RunWindowedSom(prepared, d.frames, kG, options);

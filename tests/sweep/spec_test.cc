@@ -220,7 +220,7 @@ TEST(SweepSpecTest, ReplicateSeeds) {
 }
 
 TEST(SweepSpecTest, RegistryListsEveryParameter) {
-  EXPECT_EQ(Parameters().size(), 25u);
+  EXPECT_EQ(Parameters().size(), 26u);
   EXPECT_EQ(Parameters()[ParameterIndex("cutoff_hz")].unit, "Hz");
   EXPECT_EQ(ParameterIndex("nope"), -1);
   const SweepCase c = Parse("name = \"x\"\n").cases[0];
@@ -251,6 +251,9 @@ TEST(SweepSpecTest, ScreeningParametersReachEveryMethodAndKeepDefaultIdsAlone) {
   EXPECT_EQ(screened.cases[2].spec.options.viability.policy, estimate::NonViablePolicy::kGap);
   EXPECT_EQ(screened.cases[0].spec.options.weighting, estimate::FrameWeighting::kInformativeness);
   EXPECT_NE(screened.cases[0].case_id, plain);
+  EXPECT_EQ(Parse("name = \"x\"\n[base]\nwindowed_som_window_s = 0.0\n").cases[0].case_id, plain);
+  EXPECT_EQ(Parse("name = \"x\"\n[base]\nwindowed_som_window_s = 2.5\n")
+                .cases[0].spec.options.windowed_som.window_s, 2.5);
   EXPECT_REJECTED("name = \"x\"\n[base]\nnon_viable = \"drop\"\n",
                   "t.toml:3:14: key 'base.non_viable': unknown value 'drop'; valid values are "
                   "keep, hold, gap");
