@@ -59,9 +59,6 @@ std::string DiagnosticsCsv(const Recording& rec, const estimate::SfoResult& sfo)
 
 // The named choices of the enum options, in --help order: each table gives
 // both the check (OneOf its names) and the value.
-template <typename E>
-using Choices = std::vector<std::pair<std::string, E>>;
-
 const Choices<io::TimeUnit> kTimeUnits = {{"s", io::TimeUnit::kSecond},
                                           {"ms", io::TimeUnit::kMillisecond},
                                           {"us", io::TimeUnit::kMicrosecond}};
@@ -71,27 +68,18 @@ const Choices<io::GyroUnit> kGyroUnits = {{"rad/s", io::GyroUnit::kRadianPerSeco
                                           {"deg/s", io::GyroUnit::kDegreePerSecond}};
 const Choices<io::GapPolicy> kGapPolicies = {{"reject", io::GapPolicy::kReject},
                                              {"split", io::GapPolicy::kSplit}};
-const Choices<estimate::FrameWeighting> kWeightings = {
-    {"none", estimate::FrameWeighting::kNone},
-    {"informativeness", estimate::FrameWeighting::kInformativeness}};
-const Choices<estimate::NonViablePolicy> kPolicies = {
-    {"keep", estimate::NonViablePolicy::kKeep},
-    {"hold", estimate::NonViablePolicy::kHold},
-    {"gap", estimate::NonViablePolicy::kGap}};
+const Choices<estimate::FrameWeighting>& kWeightings = estimate::FrameWeightingChoices();
+const Choices<estimate::NonViablePolicy>& kPolicies = estimate::NonViablePolicyChoices();
 
 template <typename E>
 CLI::Validator OneOfChoices(const Choices<E>& choices) {
-  std::vector<std::string> names;
-  for (const auto& [name, value] : choices) names.push_back(name);
-  return OneOf(names);
+  return OneOf(ChoiceNames(choices));
 }
 
 // The value of a name the option's check has accepted.
 template <typename E>
 E ValueOf(const Choices<E>& choices, const std::string& name) {
-  for (const auto& [n, value] : choices) {
-    if (n == name) return value;
-  }
+  if (std::optional<E> value = ChoiceValue(choices, name)) return *value;
   throw std::logic_error("unchecked choice '" + name + "'");
 }
 

@@ -90,16 +90,8 @@ Command RegisterSweep(CLI::App& app, GlobalOptions& global) {
                                  std::to_string(spec.methods_line) +
                                  " sets the methods already; change them there");
               }
-              const std::vector<pipeline::Method> methods =
-                  pipeline::SelectMethods(options->methods);
-              // The copy next to the results must say what was run.
-              std::string list;
-              for (pipeline::Method m : methods) {
-                list += (list.empty() ? "\"" : ", \"") + std::string(pipeline::Info(m).name) + "\"";
-              }
-              spec.source_text = "methods = [" + list + "]  # from --methods\n" + spec.source_text;
-              spec.methods_line = 1;
-              sweep::SetMethods(spec, methods);
+              sweep::AddMethodsKey(spec, pipeline::SelectMethods(options->methods),
+                                   "from --methods");
             }
             sweep::RunnerOptions runner;
             try {

@@ -9,6 +9,19 @@
 
 namespace jcsweep::estimate {
 
+const Choices<NonViablePolicy>& NonViablePolicyChoices() {
+  static const Choices<NonViablePolicy> choices = {{"keep", NonViablePolicy::kKeep},
+                                                   {"hold", NonViablePolicy::kHold},
+                                                   {"gap", NonViablePolicy::kGap}};
+  return choices;
+}
+
+const Choices<FrameWeighting>& FrameWeightingChoices() {
+  static const Choices<FrameWeighting> choices = {
+      {"none", FrameWeighting::kNone}, {"informativeness", FrameWeighting::kInformativeness}};
+  return choices;
+}
+
 std::string ViabilityOptions::Validate() const {
   if (!(max_radius_m > 0.0)) return "max_radius_m must be positive";
   if (!(max_residual_m_s2 > 0.0)) return "max_residual_m_s2 must be positive";

@@ -30,11 +30,14 @@
 #include <string>
 #include <vector>
 
+#include "core/choices.h"
 #include "estimate/eq2.h"
 
 namespace jcsweep::estimate {
 
 enum class NonViablePolicy { kKeep, kHold, kGap };
+// Their option names: keep, hold, gap.
+const Choices<NonViablePolicy>& NonViablePolicyChoices();
 
 struct ViabilityOptions {
   double max_radius_m = 1.0;
@@ -92,6 +95,8 @@ struct Suitability {
 // left out of every fit (methods that return a series fill them from their
 // neighbours). Empty when every weight would be 1.
 enum class FrameWeighting { kNone, kInformativeness };
+// Their option names: none, informativeness.
+const Choices<FrameWeighting>& FrameWeightingChoices();
 
 std::vector<double> FrameWeights(const std::vector<FrameDiagnostic>& diagnostics,
                                  FrameWeighting weighting, NonViablePolicy policy);

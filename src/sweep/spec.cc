@@ -8,10 +8,12 @@
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
 
 #include <toml++/toml.h>
 
+#include "core/choices.h"
 #include "core/suggest.h"
 #include "sweep/toml_helpers.h"
 
@@ -84,17 +86,18 @@ std::string JoinCaseNames() {
 
 Value Int(int v) { return std::int64_t{v}; }
 
-const std::vector<std::string> kNonViableNames = {"keep", "hold", "gap"};
-const std::vector<std::string> kWeightingNames = {"none", "informativeness"};
-
-estimate::NonViablePolicy NonViablePolicyOf(const std::string& name) {
-  if (name == "hold") return estimate::NonViablePolicy::kHold;
-  if (name == "gap") return estimate::NonViablePolicy::kGap;
-  return estimate::NonViablePolicy::kKeep;
+// The value of a string parameter naming one of `choices` (its check has
+// accepted the name).
+template <typename E>
+E ChoiceOf(const Choices<E>& choices, const Value& v) {
+  return *ChoiceValue(choices, std::get<std::string>(v));
 }
 
-std::string CheckChoice(const std::string& value, const std::vector<std::string>& names) {
-  if (std::find(names.begin(), names.end(), value) != names.end()) return "";
+template <typename E>
+std::string CheckChoice(const Choices<E>& choices, const Value& v) {
+  const std::string& value = std::get<std::string>(v);
+  if (ChoiceValue(choices, value)) return "";
+  const std::vector<std::string> names = ChoiceNames(choices);
   std::string list;
   for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
   return "unknown value '" + value + "'" + DidYouMean(value, names) + "; valid values are " + list;
@@ -216,13 +219,12 @@ const std::vector<Param>& Registry() {
      AtLeastOne},
     {{"non_viable", ParamType::kString, "", "non-viable frames, for every method: keep, hold (left out of every fit) or gap (also not scored)"},
      [](const B&) { return V{std::string("keep")}; },
-     [](const V& v, B& b) { b.spec.options.viability.policy = NonViablePolicyOf(std::get<std::string>(v)); },
-     [](const V& v) { return CheckChoice(std::get<std::string>(v), kNonViableNames); }},
+     [](const V& v, B& b) { b.spec.options.viability.policy = ChoiceOf(estimate::NonViablePolicyChoices(), v); },
+     [](const V& v) { return CheckChoice(estimate::NonViablePolicyChoices(), v); }},
     {{"frame_weighting", ParamType::kString, "", "frame weights of every method: none or informativeness"},
      [](const B&) { return V{std::string("none")}; },
-     [](const V& v, B& b) { b.spec.options.weighting = std::get<std::string>(v) == "none"
-                              ? estimate::FrameWeighting::kNone : estimate::FrameWeighting::kInformativeness; },
-     [](const V& v) { return CheckChoice(std::get<std::string>(v), kWeightingNames); }},
+     [](const V& v, B& b) { b.spec.options.weighting = ChoiceOf(estimate::FrameWeightingChoices(), v); },
+     [](const V& v) { return CheckChoice(estimate::FrameWeightingChoices(), v); }},
     {{"windowed_som_window_s", ParamType::kFloat, "s", "windowed SOM's window; 0 = one swing period"},
      [](const B& b) { return V{b.spec.options.windowed_som.window_s}; },
      [](const V& v, B& b) { b.spec.options.windowed_som.window_s = D(v); },
@@ -621,6 +623,18 @@ void SetMethods(SweepSpec& spec, const std::vector<pipeline::Method>& methods) {
   spec.spec_hash = HexId(Hash64(
       methods.empty() ? spec.identity_text
                       : spec.identity_text + "methods=" + pipeline::MethodNames(methods) + "\n"));
+}
+
+void AddMethodsKey(SweepSpec& spec, const std::vector<pipeline::Method>& methods,
+                   const std::string& comment) {
+  if (spec.methods_line > 0) throw std::logic_error("AddMethodsKey: the spec names methods already");
+  std::string list;
+  for (pipeline::Method m : methods) {
+    list += (list.empty() ? "\"" : ", \"") + std::string(pipeline::Info(m).name) + "\"";
+  }
+  spec.source_text = "methods = [" + list + "]  # " + comment + "\n" + spec.source_text;
+  spec.methods_line = 1;
+  SetMethods(spec, methods);
 }
 
 std::uint64_t ReplicateSeed(std::uint64_t root_seed, const std::string& case_id,

@@ -137,6 +137,12 @@ std::uint64_t ReplicateSeed(std::uint64_t root_seed, const std::string& case_id,
 // and seeds do not depend on the methods.
 void SetMethods(SweepSpec& spec, const std::vector<pipeline::Method>& methods);
 
+// SetMethods for a spec that names no methods (methods_line == 0), also
+// writing the key into its source text as line 1, `comment` after it, so the
+// copy saved next to the results says what was run.
+void AddMethodsKey(SweepSpec& spec, const std::vector<pipeline::Method>& methods,
+                   const std::string& comment);
+
 // Throw SpecError (TOML syntax errors included, re-wrapped in the same form).
 SweepSpec LoadSweepSpec(const std::filesystem::path& path);
 // `name` is the file name used in messages and stored as path.
