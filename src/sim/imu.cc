@@ -30,6 +30,8 @@ std::string SimulationParams::Validate() const {
         << noise.gyr_sigma_rad_s << " rad/s";
   } else if (std::string e = sta.Validate(); !e.empty()) {
     out << e;
+  } else if (std::string e = errors.Validate(sample_rate_hz); !e.empty()) {
+    out << e;
   }
   return out.str();
 }
@@ -54,17 +56,45 @@ SensorKinematics EvaluateSensor(const SimulationParams& params, double t,
   return k;
 }
 
+std::vector<double> SampleInstants(double duration_s, double sample_rate_hz,
+                                   const SensorErrorParams& errors, std::uint64_t seed) {
+  std::vector<double> t = UniformTimes(duration_s, sample_rate_hz);
+  if (errors.jitter_s == 0.0) return t;
+  return JitteredTimes(t, errors.jitter_s, sample_rate_hz, seed);
+}
+
+void MeasureTruth(const NoiseParams& noise, const SensorErrorParams& errors, std::uint64_t seed,
+                  Recording* recording) {
+  Recording& rec = *recording;
+  const Series3 true_acc = errors.Active() ? rec.acc : Series3{};
+  const Series3 true_gyr = errors.Active() ? rec.gyr : Series3{};
+  NormalStream stream(seed);
+  for (std::size_t i = 0; i < rec.size(); ++i) {
+    for (int axis = 0; axis < 3; ++axis) rec.acc[i][axis] += noise.acc_sigma_m_s2 * stream.Next();
+    for (int axis = 0; axis < 3; ++axis) rec.gyr[i][axis] += noise.gyr_sigma_rad_s * stream.Next();
+  }
+  if (errors.Active()) {
+    ApplySensorErrors(errors, rec.sample_rate_hz, seed, true_acc, true_gyr, &rec.acc, &rec.gyr);
+  }
+}
+
 Recording SynthesizeRecording(const SimulationParams& params,
                               const PendulumTrajectory& trajectory,
                               std::uint64_t seed) {
   const std::size_t n = trajectory.t.size();
   Recording rec;
   rec.sample_rate_hz = params.sample_rate_hz;
-  rec.t = trajectory.t;
+  // With jitter the trajectory is at the actual instants; the recording
+  // carries the nominal ones, as a sensor's timestamps do.
+  rec.t = params.errors.jitter_s == 0.0 ? trajectory.t
+                                        : UniformTimes(params.duration_s, params.sample_rate_hz);
+  if (rec.t.size() != n) {
+    throw std::invalid_argument("trajectory has " + std::to_string(n) + " samples, the grid " +
+                                std::to_string(rec.t.size()));
+  }
   rec.acc.resize(n);
   rec.gyr.resize(n);
   rec.true_r.emplace(n);
-  NormalStream noise(seed);
   const double g = params.pendulum.gravity_m_s2;
 
   for (std::size_t i = 0; i < n; ++i) {
@@ -80,13 +110,8 @@ Recording SynthesizeRecording(const SimulationParams& params,
     rec.gyr[i] = Vec3(0.0, 0.0, k.rate_rad_s);
     (*rec.true_r)[i] = Vec3(k.distance_m * std::sin(k.phi_rad),
                             k.distance_m * std::cos(k.phi_rad), 0.0);
-    for (int axis = 0; axis < 3; ++axis) {
-      rec.acc[i][axis] += params.noise.acc_sigma_m_s2 * noise.Next();
-    }
-    for (int axis = 0; axis < 3; ++axis) {
-      rec.gyr[i][axis] += params.noise.gyr_sigma_rad_s * noise.Next();
-    }
   }
+  MeasureTruth(params.noise, params.errors, seed, &rec);
   return rec;
 }
 
@@ -94,9 +119,10 @@ Recording SimulateRecording(const SimulationParams& params, std::uint64_t seed) 
   if (std::string e = params.Validate(); !e.empty()) {
     throw std::invalid_argument(e);
   }
-  const PendulumTrajectory trajectory = IntegratePendulum(
-      params.pendulum, UniformTimes(params.duration_s, params.sample_rate_hz),
-      params.integrator);
+  const PendulumTrajectory trajectory =
+      IntegratePendulum(params.pendulum,
+                        SampleInstants(params.duration_s, params.sample_rate_hz, params.errors, seed),
+                        params.integrator);
   return SynthesizeRecording(params, trajectory, seed);
 }
 

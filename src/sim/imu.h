@@ -25,6 +25,7 @@
 
 #include "core/types.h"
 #include "sim/pendulum.h"
+#include "sim/sensor_errors.h"
 #include "sim/sta.h"
 
 namespace jcsweep::sim {
@@ -40,6 +41,7 @@ struct SimulationParams {
   double sample_rate_hz = 100.0;
   StaModel sta;
   NoiseParams noise;
+  SensorErrorParams errors;
   IntegratorOptions integrator;
 
   // Empty when valid, else a message naming the violated constraint.
@@ -60,13 +62,26 @@ SensorKinematics EvaluateSensor(const SimulationParams& params, double t,
                                 double theta, double theta_dot,
                                 double theta_ddot);
 
-// Sensor readings from an integrated trajectory (reusable across STA and
-// noise settings that share the pendulum). Noise-free when both sigmas are 0.
+// The instants a sensor samples at: the nominal grid UniformTimes(duration,
+// rate), moved by errors' sampling jitter (JitteredTimes) when there is any.
+std::vector<double> SampleInstants(double duration_s, double sample_rate_hz,
+                                   const SensorErrorParams& errors, std::uint64_t seed);
+
+// A true recording (acc, gyr and true_r noise-free, t the nominal grid) made
+// a measured one: white noise (NoiseParams), then the sensor errors, from
+// `seed`. Every simulated sensor goes through this.
+void MeasureTruth(const NoiseParams& noise, const SensorErrorParams& errors, std::uint64_t seed,
+                  Recording* recording);
+
+// Sensor readings from a trajectory integrated at SampleInstants(...,
+// seed) (reusable across STA, noise and sensor-error settings that share the
+// pendulum and, with jitter, the seed). Noise-free when both sigmas are 0
+// and no error is on.
 Recording SynthesizeRecording(const SimulationParams& params,
                               const PendulumTrajectory& trajectory,
                               std::uint64_t seed);
 
-// Integrate the pendulum on the sample grid and synthesise the recording.
+// Integrate the pendulum at the sample instants and synthesise the recording.
 Recording SimulateRecording(const SimulationParams& params, std::uint64_t seed);
 
 }  // namespace jcsweep::sim

@@ -25,9 +25,10 @@
 #define JCSWEEP_SIM_PENDULUM_H_
 
 #include <numbers>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "sim/ode.h"
 
 namespace jcsweep::sim {
 
@@ -41,12 +42,6 @@ struct PendulumParams {
   std::string Validate() const;
 };
 
-struct IntegratorOptions {
-  double relative_tolerance = 1e-12;
-  double absolute_tolerance = 1e-12;  // rad and rad/s
-  long max_steps_per_output = 100000;
-};
-
 // theta and its derivatives at the requested times; theta_ddot is (P1)
 // evaluated on the integrated state.
 struct PendulumTrajectory {
@@ -54,13 +49,6 @@ struct PendulumTrajectory {
   std::vector<double> theta;
   std::vector<double> theta_dot;
   std::vector<double> theta_ddot;
-};
-
-// Raised when CVODE fails; the message names the CVODE call, its return flag
-// and CVODE's own error text.
-class IntegrationError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
 };
 
 // Integrates (P1) from t[0] with the release state and reports it at every

@@ -24,8 +24,7 @@ StaSample EvaluateSta(const std::vector<StaTerm>& terms, double t) {
   return sample;
 }
 
-namespace {
-std::string ValidateTerms(const std::vector<StaTerm>& terms, const char* name) {
+std::string ValidateStaTerms(const std::vector<StaTerm>& terms, const char* name) {
   for (std::size_t i = 0; i < terms.size(); ++i) {
     const StaTerm& term = terms[i];
     if (!std::isfinite(term.amplitude) ||
@@ -40,11 +39,10 @@ std::string ValidateTerms(const std::vector<StaTerm>& terms, const char* name) {
   }
   return {};
 }
-}  // namespace
 
 std::string StaModel::Validate() const {
-  if (std::string e = ValidateTerms(spring_m, "spring STA"); !e.empty()) return e;
-  return ValidateTerms(rotation_rad, "rotation STA");
+  if (std::string e = ValidateStaTerms(spring_m, "spring STA"); !e.empty()) return e;
+  return ValidateStaTerms(rotation_rad, "rotation STA");
 }
 
 }  // namespace jcsweep::sim

@@ -33,6 +33,11 @@ struct StaSample {
 
 StaSample EvaluateSta(const std::vector<StaTerm>& terms, double t);
 
+// Empty when every term has a finite amplitude and a finite, non-negative
+// frequency; else a message naming the signal (`name`, e.g. "spring STA"),
+// the term and its values.
+std::string ValidateStaTerms(const std::vector<StaTerm>& terms, const char* name);
+
 struct StaModel {
   std::vector<StaTerm> spring_m;      // sliding along the link, m
   std::vector<StaTerm> rotation_rad;  // relative rotation about Z, rad

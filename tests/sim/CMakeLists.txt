@@ -1,2 +1,5 @@
 jcsweep_add_test(pendulum_test.cc DEPS jcsweep_sim)
 jcsweep_add_test(imu_test.cc DEPS jcsweep_sim)
+jcsweep_add_test(sensor_errors_test.cc DEPS jcsweep_sim)
+jcsweep_add_test(spherical_test.cc DEPS jcsweep_sim jcsweep_estimate)
+jcsweep_add_test(double_pendulum_test.cc DEPS jcsweep_sim jcsweep_estimate)

@@ -154,6 +154,57 @@ TEST(ImuTest, ValidationNamesTheProblem) {
   EXPECT_THROW(SimulateRecording(p, 0), std::invalid_argument);
 }
 
+TEST(ImuTest, SensorErrorsActOnTheMeasuredRecordingAndNothingElse) {
+  // With errors on, the recording is the error-free one passed through
+  // ApplySensorErrors (same seed, same truth): the white noise is the same
+  // draws, the truth is unchanged, and with errors off it is bit for bit the
+  // recording of before.
+  SimulationParams params = PaperCase("4");
+  const Recording plain = SimulateRecording(params, 9);
+  params.errors.gyr.bias = 0.01;
+  params.errors.acc.scale_factor = 0.02;
+  params.errors.acc.quantum = 0.01;
+  const Recording with_errors = SimulateRecording(params, 9);
+  const Recording truth = SimulateRecording(NoiseFree("4"), 0);
+  Series3 acc = plain.acc, gyr = plain.gyr;
+  ApplySensorErrors(params.errors, params.sample_rate_hz, 9, truth.acc, truth.gyr, &acc, &gyr);
+  ASSERT_EQ(with_errors.size(), plain.size());
+  for (std::size_t i = 0; i < plain.size(); ++i) {
+    ASSERT_EQ(with_errors.acc[i], acc[i]) << i;
+    ASSERT_EQ(with_errors.gyr[i], gyr[i]) << i;
+    ASSERT_EQ((*with_errors.true_r)[i], (*plain.true_r)[i]) << i;
+  }
+  EXPECT_NE(with_errors.gyr[100], plain.gyr[100]);
+  params.errors = {};
+  const Recording again = SimulateRecording(params, 9);
+  for (std::size_t i = 0; i < plain.size(); ++i) ASSERT_EQ(again.acc[i], plain.acc[i]);
+}
+
+TEST(ImuTest, JitterSamplesTheTruthAtTheActualInstantsUnderNominalTimes) {
+  // A recording with jitter carries the nominal times, and its readings are
+  // the noise-free model evaluated (EvaluateSensor) at the jittered instants
+  // of the same seed: an independent evaluation of the pendulum there.
+  SimulationParams params = NoiseFree("4");
+  params.errors.jitter_s = 5e-4;
+  const Recording rec = SimulateRecording(params, 21);
+  const std::vector<double> nominal = UniformTimes(params.duration_s, params.sample_rate_hz);
+  ASSERT_EQ(rec.t, nominal);
+  const std::vector<double> instants =
+      SampleInstants(params.duration_s, params.sample_rate_hz, params.errors, 21);
+  const PendulumTrajectory at = IntegratePendulum(params.pendulum, instants);
+  double moved = 0.0;
+  for (std::size_t i = 0; i < rec.size(); i += 97) {
+    const SensorKinematics k =
+        EvaluateSensor(params, instants[i], at.theta[i], at.theta_dot[i], at.theta_ddot[i]);
+    EXPECT_NEAR(rec.gyr[i].z(), k.rate_rad_s, 1e-12) << i;
+    moved = std::max(moved, std::abs(instants[i] - nominal[i]));
+  }
+  EXPECT_GT(moved, 1e-4);  // the instants did move (sigma 0.5 ms)
+  // Jitter beyond a tenth of the sample interval is refused.
+  params.errors.jitter_s = 2e-3;
+  EXPECT_NE(params.Validate().find("jitter_s"), std::string::npos);
+}
+
 TEST(RandomTest, NormalStreamMomentsAndSeedDerivation) {
   NormalStream s(7);
   double sum = 0.0, sum2 = 0.0;

@@ -1,0 +1,291 @@
+#include "sim/double_pendulum.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "sim/random.h"
+
+namespace jcsweep::sim {
+namespace {
+
+bool PositiveFinite(double x) { return std::isfinite(x) && x > 0.0; }
+
+Eigen::Vector2d Along(double theta) { return {std::sin(theta), -std::cos(theta)}; }
+Eigen::Vector2d Normal(double theta) { return {std::cos(theta), std::sin(theta)}; }
+
+// R(psi)^T v, with v in the plane.
+Vec3 ToSensor(double psi, const Eigen::Vector2d& v) {
+  const double c = std::cos(psi), s = std::sin(psi);
+  return {c * v.x() + s * v.y(), -s * v.x() + c * v.y(), 0.0};
+}
+
+// One IMU at l = d + s(t) from the elbow along +/-u (side = -1 for IMU 1,
+// +1 for IMU 2): (D6)-(D9) relative to the elbow, then shifted onto it.
+MountedSensorKinematics EvaluateMounted(double side, double distance,
+                                        const StaModel& sta, double t,
+                                        double theta, double theta_dot,
+                                        double theta_ddot,
+                                        const Eigen::Vector2d& elbow_position,
+                                        const Eigen::Vector2d& elbow_acceleration,
+                                        double orientation_offset) {
+  const StaSample spring = EvaluateSta(sta.spring_m, t);
+  const StaSample phi = EvaluateSta(sta.rotation_rad, t);
+  const Eigen::Vector2d u = Along(theta);
+  const Eigen::Vector2d n = Normal(theta);
+  const double l = distance + spring.value;
+
+  MountedSensorKinematics k;
+  k.position = elbow_position + side * l * u;
+  k.acceleration = elbow_acceleration +
+                   side * ((spring.accel - l * theta_dot * theta_dot) * u +
+                           (2.0 * spring.rate * theta_dot + l * theta_ddot) * n);
+  k.orientation_rad = theta + orientation_offset + phi.value;
+  k.rate_rad_s = theta_dot + phi.rate;
+  k.angular_accel_rad_s2 = theta_ddot + phi.accel;
+  k.distance_m = l;
+  k.phi_rad = phi.value;
+  return k;
+}
+
+void FillSample(const MountedSensorKinematics& k, double g, std::size_t i,
+                Recording& rec, Series3& alpha) {
+  rec.acc[i] = ToSensor(k.orientation_rad, k.acceleration + Eigen::Vector2d(0.0, g));
+  rec.gyr[i] = Vec3(0.0, 0.0, k.rate_rad_s);
+  (*rec.true_r)[i] = Vec3(k.distance_m * std::sin(k.phi_rad),
+                          k.distance_m * std::cos(k.phi_rad), 0.0);
+  alpha[i] = Vec3(0.0, 0.0, k.angular_accel_rad_s2);
+}
+
+Recording EmptyRecording(const std::vector<double>& t, double sample_rate_hz) {
+  Recording rec;
+  rec.sample_rate_hz = sample_rate_hz;
+  rec.t = t;
+  rec.acc.resize(t.size());
+  rec.gyr.resize(t.size());
+  rec.true_r.emplace(t.size());
+  return rec;
+}
+
+}  // namespace
+
+std::string DoublePendulumParams::Validate() const {
+  std::ostringstream out;
+  if (!PositiveFinite(link1_length_m)) {
+    out << "link1_length_m must be positive and finite, got " << link1_length_m << " m";
+  } else if (!PositiveFinite(link2_length_m)) {
+    out << "link2_length_m must be positive and finite, got " << link2_length_m << " m";
+  } else if (!PositiveFinite(mass1_kg)) {
+    // m1 > 0 keeps (D3)-(D4) regular; m2 > 0 keeps link 2 a dynamic body
+    // (at m2 = 0 its Lagrange equation is 0 = 0).
+    out << "mass1_kg must be positive and finite, got " << mass1_kg << " kg";
+  } else if (!PositiveFinite(mass2_kg)) {
+    out << "mass2_kg must be positive and finite, got " << mass2_kg << " kg";
+  } else if (!PositiveFinite(gravity_m_s2)) {
+    out << "gravity_m_s2 must be positive and finite, got " << gravity_m_s2 << " m/s^2";
+  } else if (!std::isfinite(initial_theta1_rad)) {
+    out << "initial_theta1_rad must be finite, got " << initial_theta1_rad;
+  } else if (!std::isfinite(initial_theta2_rad)) {
+    out << "initial_theta2_rad must be finite, got " << initial_theta2_rad;
+  } else if (!std::isfinite(initial_rate1_rad_s)) {
+    out << "initial_rate1_rad_s must be finite, got " << initial_rate1_rad_s;
+  } else if (!std::isfinite(initial_rate2_rad_s)) {
+    out << "initial_rate2_rad_s must be finite, got " << initial_rate2_rad_s;
+  }
+  return out.str();
+}
+
+std::string TwoSensorMount::Validate(const DoublePendulumParams& pendulum) const {
+  std::ostringstream out;
+  const double l1 = pendulum.link1_length_m, l2 = pendulum.link2_length_m;
+  if (!(std::isfinite(proximal_distance_m) && proximal_distance_m > 0.0 &&
+        proximal_distance_m <= l1)) {
+    out << "proximal_distance_m must lie in (0, link1_length_m = " << l1
+        << "], got " << proximal_distance_m << " m";
+  } else if (!(std::isfinite(distal_distance_m) && distal_distance_m > 0.0 &&
+               distal_distance_m <= l2)) {
+    out << "distal_distance_m must lie in (0, link2_length_m = " << l2
+        << "], got " << distal_distance_m << " m";
+  } else if (std::string e = proximal_sta.Validate(); !e.empty()) {
+    out << "proximal_sta: " << e;
+  } else if (std::string e2 = distal_sta.Validate(); !e2.empty()) {
+    out << "distal_sta: " << e2;
+  }
+  return out.str();
+}
+
+Eigen::Vector2d DoublePendulumAccelerations(const DoublePendulumParams& params,
+                                            const Eigen::Vector2d& theta,
+                                            const Eigen::Vector2d& theta_dot) {
+  const double l1 = params.link1_length_m, l2 = params.link2_length_m;
+  const double m1 = params.mass1_kg, m2 = params.mass2_kg;
+  const double g = params.gravity_m_s2;
+  const double d = theta[0] - theta[1];
+  const double c = std::cos(d), s = std::sin(d);
+  // (D3)-(D4) as M theta'' = b, solved by Cramer's rule.
+  const double m11 = (m1 + m2) * l1, m12 = m2 * l2 * c;
+  const double m21 = l1 * c, m22 = l2;
+  const double b1 = -m2 * l2 * theta_dot[1] * theta_dot[1] * s -
+                    (m1 + m2) * g * std::sin(theta[0]);
+  const double b2 = l1 * theta_dot[0] * theta_dot[0] * s - g * std::sin(theta[1]);
+  const double det = l1 * l2 * (m1 + m2 * s * s);  // = m11 m22 - m12 m21
+  return {(b1 * m22 - m12 * b2) / det, (m11 * b2 - m21 * b1) / det};
+}
+
+double DoublePendulumEnergy(const DoublePendulumParams& params,
+                            const Eigen::Vector2d& theta,
+                            const Eigen::Vector2d& theta_dot) {
+  const double l1 = params.link1_length_m, l2 = params.link2_length_m;
+  const double m1 = params.mass1_kg, m2 = params.mass2_kg;
+  const double g = params.gravity_m_s2;
+  const double w1 = theta_dot[0], w2 = theta_dot[1];
+  const double kinetic = 0.5 * (m1 + m2) * l1 * l1 * w1 * w1 +
+                         0.5 * m2 * l2 * l2 * w2 * w2 +
+                         m2 * l1 * l2 * w1 * w2 * std::cos(theta[0] - theta[1]);
+  const double potential =
+      -(m1 + m2) * g * l1 * std::cos(theta[0]) - m2 * g * l2 * std::cos(theta[1]);
+  return kinetic + potential;
+}
+
+DoublePendulumTrajectory IntegrateDoublePendulum(const DoublePendulumParams& params,
+                                                 const std::vector<double>& t,
+                                                 const IntegratorOptions& options) {
+  if (const std::string error = params.Validate(); !error.empty()) {
+    throw std::invalid_argument(error);
+  }
+  if (t.empty()) throw std::invalid_argument("IntegrateDoublePendulum: no output times");
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (!std::isfinite(t[i]) || (i > 0 && t[i] < t[i - 1])) {
+      std::ostringstream out;
+      out << "IntegrateDoublePendulum: output times must be finite and "
+          << "non-decreasing, got t[" << i << "] = " << t[i];
+      throw std::invalid_argument(out.str());
+    }
+  }
+
+  DoublePendulumTrajectory traj;
+  traj.t = t;
+  traj.theta.resize(t.size());
+  traj.theta_dot.resize(t.size());
+  traj.theta_ddot.resize(t.size());
+  auto record = [&](std::size_t i, const Eigen::Vector2d& theta,
+                    const Eigen::Vector2d& theta_dot) {
+    traj.theta[i] = theta;
+    traj.theta_dot[i] = theta_dot;
+    traj.theta_ddot[i] = DoublePendulumAccelerations(params, theta, theta_dot);
+  };
+  record(0, {params.initial_theta1_rad, params.initial_theta2_rad},
+         {params.initial_rate1_rad_s, params.initial_rate2_rad_s});
+  if (t.size() == 1) return traj;
+
+  // y = (th1, th2, th1', th2').
+  const double y0[4] = {params.initial_theta1_rad, params.initial_theta2_rad,
+                        params.initial_rate1_rad_s, params.initial_rate2_rad_s};
+  IntegrateOde(
+      "double pendulum", "IntegrateDoublePendulum", y0, t, options,
+      [&params](double, const double* y, double* ydot) {
+        const Eigen::Vector2d acc = DoublePendulumAccelerations(
+            params, Eigen::Vector2d(y[0], y[1]), Eigen::Vector2d(y[2], y[3]));
+        ydot[0] = y[2];
+        ydot[1] = y[3];
+        ydot[2] = acc[0];
+        ydot[3] = acc[1];
+      },
+      [&record](std::size_t i, const double* y) {
+        record(i, Eigen::Vector2d(y[0], y[1]), Eigen::Vector2d(y[2], y[3]));
+      });
+  return traj;
+}
+
+DoublePendulumKinematics EvaluateDoublePendulum(
+    const DoublePendulumParams& params, const TwoSensorMount& mount, double t,
+    const Eigen::Vector2d& theta, const Eigen::Vector2d& theta_dot,
+    const Eigen::Vector2d& theta_ddot) {
+  const double l1 = params.link1_length_m;
+  DoublePendulumKinematics k;
+  k.elbow_position = l1 * Along(theta[0]);
+  k.elbow_acceleration = l1 * (theta_ddot[0] * Normal(theta[0]) -
+                               theta_dot[0] * theta_dot[0] * Along(theta[0]));
+  // y_s1 = -u1 is R(th1) e_y; y_s2 = u2 is R(th2 + pi) e_y.
+  k.proximal = EvaluateMounted(-1.0, mount.proximal_distance_m, mount.proximal_sta, t,
+                               theta[0], theta_dot[0], theta_ddot[0], k.elbow_position,
+                               k.elbow_acceleration, 0.0);
+  k.distal = EvaluateMounted(+1.0, mount.distal_distance_m, mount.distal_sta, t,
+                             theta[1], theta_dot[1], theta_ddot[1], k.elbow_position,
+                             k.elbow_acceleration, std::numbers::pi);
+  return k;
+}
+
+SensorPair DoublePendulumTruth(const DoublePendulumParams& params,
+                               const TwoSensorMount& mount,
+                               const DoublePendulumTrajectory& trajectory,
+                               double sample_rate_hz) {
+  if (std::string e = params.Validate(); !e.empty()) throw std::invalid_argument(e);
+  if (std::string e = mount.Validate(params); !e.empty()) throw std::invalid_argument(e);
+  if (!PositiveFinite(sample_rate_hz)) {
+    std::ostringstream out;
+    out << "sample_rate_hz must be positive and finite, got " << sample_rate_hz << " Hz";
+    throw std::invalid_argument(out.str());
+  }
+  const std::size_t n = trajectory.t.size();
+  if (trajectory.theta.size() != n || trajectory.theta_dot.size() != n ||
+      trajectory.theta_ddot.size() != n) {
+    throw std::invalid_argument("DoublePendulumTruth: trajectory series differ in length");
+  }
+
+  SensorPair pair;
+  pair.proximal = EmptyRecording(trajectory.t, sample_rate_hz);
+  pair.distal = EmptyRecording(trajectory.t, sample_rate_hz);
+  pair.proximal_alpha.resize(n);
+  pair.distal_alpha.resize(n);
+  pair.elbow_acc.resize(n);
+  const double g = params.gravity_m_s2;
+  for (std::size_t i = 0; i < n; ++i) {
+    const DoublePendulumKinematics k =
+        EvaluateDoublePendulum(params, mount, trajectory.t[i], trajectory.theta[i],
+                               trajectory.theta_dot[i], trajectory.theta_ddot[i]);
+    FillSample(k.proximal, g, i, pair.proximal, pair.proximal_alpha);
+    FillSample(k.distal, g, i, pair.distal, pair.distal_alpha);
+    pair.elbow_acc[i] = Vec3(k.elbow_acceleration.x(), k.elbow_acceleration.y(), 0.0);
+  }
+  return pair;
+}
+
+std::string DoublePendulumSimulation::Validate() const {
+  if (std::string e = pendulum.Validate(); !e.empty()) return e;
+  if (std::string e = mount.Validate(pendulum); !e.empty()) return e;
+  SimulationParams grid;  // the sample grid, noise and errors are checked as the planar ones
+  grid.duration_s = duration_s;
+  grid.sample_rate_hz = sample_rate_hz;
+  grid.noise = noise;
+  grid.errors = errors;
+  return grid.Validate();
+}
+
+SensorPair SimulateDoublePendulum(const DoublePendulumSimulation& params, std::uint64_t seed) {
+  if (std::string e = params.Validate(); !e.empty()) throw std::invalid_argument(e);
+  const std::vector<double> nominal = UniformTimes(params.duration_s, params.sample_rate_hz);
+  const std::uint64_t seeds[2] = {DeriveSeed(seed, "proximal"), DeriveSeed(seed, "distal")};
+  auto truth_at_instants = [&](std::uint64_t sensor_seed) {
+    return DoublePendulumTruth(
+        params.pendulum, params.mount,
+        IntegrateDoublePendulum(params.pendulum,
+                                SampleInstants(params.duration_s, params.sample_rate_hz,
+                                               params.errors, sensor_seed),
+                                params.integrator),
+        params.sample_rate_hz);
+  };
+  SensorPair pair = truth_at_instants(seeds[0]);
+  if (params.errors.jitter_s != 0.0) {  // the distal sensor samples at its own instants
+    SensorPair distal = truth_at_instants(seeds[1]);
+    pair.distal = std::move(distal.distal);
+    pair.distal_alpha = std::move(distal.distal_alpha);
+  }
+  pair.proximal.t = nominal;
+  pair.distal.t = nominal;
+  MeasureTruth(params.noise, params.errors, seeds[0], &pair.proximal);
+  MeasureTruth(params.noise, params.errors, seeds[1], &pair.distal);
+  return pair;
+}
+
+}  // namespace jcsweep::sim

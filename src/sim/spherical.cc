@@ -1,0 +1,245 @@
+#include "sim/spherical.h"
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+
+namespace jcsweep::sim {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Quaterniond;
+
+const Vec3 kGravityDirection(0.0, -1.0, 0.0);
+
+Matrix3d ExpRotation(const Vec3& rotation_vector) {
+  const double angle = rotation_vector.norm();
+  if (angle == 0.0) return Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle, rotation_vector / angle).toRotationMatrix();
+}
+
+Vec3 CentreOfMass(const SphericalPendulumParams& p) {
+  return Vec3(0.0, 0.5 * p.link_length_m, 0.0);
+}
+
+// (S3) solved for w'; I is diagonal.
+Vec3 AngularAcceleration(const Vec3& inertia_diagonal, const Vec3& centre,
+                         const Vec3& gravity_world, const Matrix3d& rotation,
+                         const Vec3& w) {
+  const Vec3 torque = -w.cross(inertia_diagonal.cwiseProduct(w)) +
+                      centre.cross(rotation.transpose() * gravity_world);
+  return torque.cwiseQuotient(inertia_diagonal);
+}
+
+struct RhsData {
+  Vec3 inertia_diagonal;
+  Vec3 centre;
+  Vec3 gravity_world;
+};
+
+// y = (q_w, q_x, q_y, q_z, w_x, w_y, w_z); (S2) and (S3).
+void SphericalRhs(const RhsData& data, const double* s, double* ds) {
+  const Quaterniond q(s[0], s[1], s[2], s[3]);
+  const Vec3 w(s[4], s[5], s[6]);
+  const Vec3 qv = q.vec();
+  ds[0] = -0.5 * qv.dot(w);
+  Eigen::Map<Vec3>(ds + 1) = 0.5 * (q.w() * w + qv.cross(w));
+  Eigen::Map<Vec3>(ds + 4) =
+      AngularAcceleration(data.inertia_diagonal, data.centre,
+                          data.gravity_world, q.normalized().toRotationMatrix(), w);
+}
+
+// CVODE plumbing as in pendulum.cc (duplicated: it lives in that file's
+// anonymous namespace).
+bool IsFinite(const Vec3& v) { return v.allFinite(); }
+
+}  // namespace
+
+std::string SphericalPendulumParams::Validate() const {
+  std::ostringstream out;
+  if (!(std::isfinite(link_length_m) && link_length_m > 0.0)) {
+    out << "link length must be positive and finite, got " << link_length_m << " m";
+  } else if (!(std::isfinite(link_radius_m) && link_radius_m > 0.0)) {
+    out << "link radius must be positive and finite, got " << link_radius_m << " m";
+  } else if (!(std::isfinite(gravity_m_s2) && gravity_m_s2 > 0.0)) {
+    out << "gravity must be positive and finite, got " << gravity_m_s2 << " m/s^2";
+  } else if (!IsFinite(initial_rotation)) {
+    out << "initial rotation must be finite, got (" << initial_rotation.transpose()
+        << ") rad";
+  } else if (!IsFinite(initial_rate_rad_s)) {
+    out << "initial rate must be finite, got (" << initial_rate_rad_s.transpose()
+        << ") rad/s";
+  }
+  return out.str();
+}
+
+std::string SphericalSensorParams::Validate() const {
+  std::ostringstream out;
+  if (!IsFinite(offset_m)) {
+    out << "sensor offset must be finite, got (" << offset_m.transpose() << ") m";
+  } else if (!IsFinite(mount_rotation)) {
+    out << "mount rotation must be finite, got (" << mount_rotation.transpose() << ") rad";
+  } else if (!(IsFinite(rotation_axis) && std::abs(rotation_axis.norm() - 1.0) <= 1e-9)) {
+    out << "STA rotation axis must be a unit vector, got (" << rotation_axis.transpose()
+        << ") of norm " << rotation_axis.norm();
+  } else {
+    static const char* const kNames[3] = {"x translation STA", "y translation STA",
+                                          "z translation STA"};
+    for (int axis = 0; axis < 3; ++axis) {
+      if (std::string e = ValidateStaTerms(translation_m[axis], kNames[axis]); !e.empty()) {
+        return e;
+      }
+    }
+    return ValidateStaTerms(rotation_rad, "rotation STA");
+  }
+  return out.str();
+}
+
+Matrix3d SphericalInertia(const SphericalPendulumParams& p) {
+  const double l = p.link_length_m, a = p.link_radius_m;
+  const double perpendicular = l * l / 3.0 + a * a / 4.0;
+  return Vec3(perpendicular, a * a / 2.0, perpendicular).asDiagonal();
+}
+
+double SphericalEnergy(const SphericalPendulumParams& p, const Matrix3d& rotation,
+                       const Vec3& w) {
+  const Vec3 gravity_world = p.gravity_m_s2 * kGravityDirection;
+  return 0.5 * w.dot(SphericalInertia(p) * w) -
+         gravity_world.dot(rotation * CentreOfMass(p));
+}
+
+double SphericalVerticalMomentum(const SphericalPendulumParams& p,
+                                 const Matrix3d& rotation, const Vec3& w) {
+  return (rotation * (SphericalInertia(p) * w)).y();
+}
+
+SphericalTrajectory IntegrateSpherical(const SphericalPendulumParams& params,
+                                       const std::vector<double>& t,
+                                       const IntegratorOptions& options) {
+  if (const std::string error = params.Validate(); !error.empty()) {
+    throw std::invalid_argument(error);
+  }
+  if (t.empty()) throw std::invalid_argument("IntegrateSpherical: no output times");
+
+  RhsData rhs{SphericalInertia(params).diagonal(), CentreOfMass(params),
+                    params.gravity_m_s2 * kGravityDirection};
+  SphericalTrajectory traj;
+  traj.t = t;
+  traj.attitude.resize(t.size());
+  traj.rotation.resize(t.size());
+  traj.angular_velocity.resize(t.size());
+  traj.angular_acceleration.resize(t.size());
+  auto record = [&](std::size_t i, const Quaterniond& q, const Vec3& w) {
+    traj.attitude[i] = q;
+    traj.rotation[i] = q.normalized().toRotationMatrix();
+    traj.angular_velocity[i] = w;
+    traj.angular_acceleration[i] = AngularAcceleration(
+        rhs.inertia_diagonal, rhs.centre, rhs.gravity_world, traj.rotation[i], w);
+  };
+  // (S0), with R_hang = Rz(pi).
+  const Matrix3d hanging = Vec3(-1.0, -1.0, 1.0).asDiagonal();
+  const Quaterniond q0(Matrix3d(ExpRotation(params.initial_rotation) * hanging));
+  record(0, q0, params.initial_rate_rad_s);
+  if (t.size() == 1) return traj;
+
+  double y0[7] = {q0.w(), q0.x(), q0.y(), q0.z()};
+  Eigen::Map<Vec3>(y0 + 4) = params.initial_rate_rad_s;
+  IntegrateOde(
+      "spherical pendulum", "IntegrateSpherical", y0, t, options,
+      [&rhs](double, const double* y, double* ydot) { SphericalRhs(rhs, y, ydot); },
+      [&record](std::size_t i, const double* y) {
+        record(i, Quaterniond(y[0], y[1], y[2], y[3]), Vec3(y[4], y[5], y[6]));
+      });
+  return traj;
+}
+
+SphericalSensorState EvaluateSphericalSensor(const SphericalSensorParams& params,
+                                             double gravity_m_s2, double t,
+                                             const Matrix3d& rotation, const Vec3& w,
+                                             const Vec3& w_dot) {
+  Vec3 d, d_dot, d_ddot;
+  for (int axis = 0; axis < 3; ++axis) {
+    const StaSample s = EvaluateSta(params.translation_m[axis], t);
+    d[axis] = s.value;
+    d_dot[axis] = s.rate;
+    d_ddot[axis] = s.accel;
+  }
+  const StaSample phi = EvaluateSta(params.rotation_rad, t);
+  const Vec3& a = params.rotation_axis;
+  const Matrix3d q_mount =
+      Eigen::AngleAxisd(phi.value, a).toRotationMatrix() * ExpRotation(params.mount_rotation);
+  const Vec3 q_p = params.offset_m + d;
+
+  SphericalSensorState s;
+  s.position = rotation * q_p;                                                  // (S7)
+  s.acceleration = rotation * (w_dot.cross(q_p) + w.cross(w.cross(q_p)) +
+                               2.0 * w.cross(d_dot) + d_ddot);                  // (S8)
+  s.orientation = rotation * q_mount;                                           // (S9)
+  s.omega = q_mount.transpose() * (w + phi.rate * a);                           // (S10)
+  s.alpha = q_mount.transpose() * (w_dot + phi.accel * a - phi.rate * a.cross(w));  // (S11)
+  s.f = s.orientation.transpose() * (s.acceleration - gravity_m_s2 * kGravityDirection);  // (S12)
+  s.r = q_mount.transpose() * q_p;                                              // (S13)
+  return s;
+}
+
+Recording SphericalTruthRecording(const SphericalPendulumParams& pendulum,
+                                  const SphericalSensorParams& sensor,
+                                  const SphericalTrajectory& trajectory,
+                                  const std::vector<double>& nominal_t, double sample_rate_hz) {
+  if (std::string e = pendulum.Validate(); !e.empty()) throw std::invalid_argument(e);
+  if (std::string e = sensor.Validate(); !e.empty()) throw std::invalid_argument(e);
+  if (!(std::isfinite(sample_rate_hz) && sample_rate_hz > 0.0)) {
+    std::ostringstream out;
+    out << "sample rate must be positive and finite, got " << sample_rate_hz << " Hz";
+    throw std::invalid_argument(out.str());
+  }
+  const std::size_t n = trajectory.t.size();
+  if (nominal_t.size() != n) {
+    throw std::invalid_argument("SphericalTruthRecording: " + std::to_string(n) +
+                                " trajectory samples for " + std::to_string(nominal_t.size()) +
+                                " sample times");
+  }
+  Recording rec;
+  rec.sample_rate_hz = sample_rate_hz;
+  rec.t = nominal_t;
+  rec.acc.resize(n);
+  rec.gyr.resize(n);
+  rec.true_r.emplace(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const SphericalSensorState s = EvaluateSphericalSensor(
+        sensor, pendulum.gravity_m_s2, trajectory.t[i], trajectory.rotation[i],
+        trajectory.angular_velocity[i], trajectory.angular_acceleration[i]);
+    rec.acc[i] = s.f;
+    rec.gyr[i] = s.omega;
+    (*rec.true_r)[i] = s.r;
+  }
+  return rec;
+}
+
+std::string SphericalSimulation::Validate() const {
+  if (std::string e = pendulum.Validate(); !e.empty()) return e;
+  if (std::string e = sensor.Validate(); !e.empty()) return e;
+  SimulationParams grid;  // the sample grid, noise and errors are checked as the planar ones
+  grid.duration_s = duration_s;
+  grid.sample_rate_hz = sample_rate_hz;
+  grid.noise = noise;
+  grid.errors = errors;
+  return grid.Validate();
+}
+
+Recording SimulateSpherical(const SphericalSimulation& params, std::uint64_t seed) {
+  if (std::string e = params.Validate(); !e.empty()) throw std::invalid_argument(e);
+  const SphericalTrajectory trajectory = IntegrateSpherical(
+      params.pendulum,
+      SampleInstants(params.duration_s, params.sample_rate_hz, params.errors, seed),
+      params.integrator);
+  Recording rec =
+      SphericalTruthRecording(params.pendulum, params.sensor, trajectory,
+                              UniformTimes(params.duration_s, params.sample_rate_hz),
+                              params.sample_rate_hz);
+  MeasureTruth(params.noise, params.errors, seed, &rec);
+  return rec;
+}
+
+}  // namespace jcsweep::sim

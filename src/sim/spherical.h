@@ -1,0 +1,185 @@
+// 3-D pendulum: a uniform solid cylinder on a ball joint (3 rotational DoF)
+// about a fixed pivot, carrying an IMU with an arbitrary mount and 3-D
+// soft-tissue artifact (STA). Gives the noise-free IMU readings and the true
+// joint centre -> IMU vector r; the caller adds noise and sensor errors.
+//
+// Frames. World: X right, Y up, Z out of the plane, gravity g_w = (0, -g, 0),
+// joint at the origin (as in sim/pendulum.h). Body (link): y_b along the link
+// from the joint outward. R = R_wb maps body to world. The hanging attitude is
+// R_hang = Rz(pi) = diag(-1, -1, 1) (x_b = -X, y_b = -Y, z_b = Z), which is
+// the planar model's sensor frame at theta = 0 (sim/imu.h). The release
+// attitude is
+//
+//   R(0) = Exp([rho]_x) R_hang,   rho = initial_rotation (world frame),  (S0)
+//
+// so rho = 0 hangs and rho = (0, 0, theta) is the planar model's theta
+// (R = Rz(theta + pi), its psi).
+//
+// Dynamics. A solid cylinder of length L and radius a about one end; the mass
+// scales out (m = 1):
+//
+//   c = (0, L/2, 0),  I = diag(I_p, a^2/2, I_p),  I_p = L^2/3 + a^2/4     (S1)
+//   q' = 1/2 q (x) (0, w)                                               (S2)
+//   I w' = -w x (I w) + c x (R^T g_w)                                   (S3)
+//
+// with q the unit quaternion body -> world and w the body-frame angular
+// velocity. (S2) is integrated as it stands (7 states, CVODE Adams, no
+// renormalisation), so |q| = 1 is an invariant the tests can check; R is
+// computed from q / |q|. First integrals, per unit mass:
+//
+//   E   = 1/2 w.(I w) - g_w.(R c)                                       (S4)
+//   L_Y = Y.(R I w)       (gravity's torque (R c) x g_w is horizontal)  (S5)
+//   w_y                   (I_xx = I_zz and c x (.) has no y_b part)     (S6)
+//
+// (tests hold (S4) and (S5) to 5e-10 of g L and I_p sqrt(g / L) over 25.12 s,
+// and |q| to 1 within 3e-10).
+//
+// Planar case: rho and w(0) along Z keep w along Z, R = Rz(theta + pi), and
+// (S3) reads I_p theta'' = -g (L/2) sin theta: the planar (P1) with the
+// equivalent length l_eq = I_p / (L/2) = 2L/3 + a^2 / (2L).
+//
+// Sensor. The IMU sits at p0 in the body frame with mount orientation R_bs
+// (sensor -> body). STA translates it by d(t) (body frame, per-axis sums of
+// sinusoids, sim/sta.h) and turns it by phi(t) about a fixed unit axis a
+// (body frame) about the IMU's own origin. With Q = Rot(a, phi) R_bs the
+// sensor's orientation in the body frame and q_p = p0 + d(t):
+//
+//   x       = R q_p                                        position, world (S7)
+//   x''     = R [w' x q_p + w x (w x q_p) + 2 w x q_p' + q_p'']   world    (S8)
+//   R_ws    = R Q                                          orientation     (S9)
+//   omega_s = Q^T (w + a phi')                             gyroscope      (S10)
+//   alpha_s = Q^T (w' + a phi'' - phi' a x w)              d omega_s / dt (S11)
+//   f_s     = R_ws^T (x'' - g_w)                           accelerometer  (S12)
+//   r       = Q^T q_p                                      truth          (S13)
+//
+// (S10) follows from R_ws' = R ([w]_x + phi' [a]_x) Q since Q' = phi' [a]_x Q,
+// and (S11) from d(Q^T)/dt = -phi' Q^T [a]_x. Without STA, (S12) and (S13)
+// satisfy Eq. (2) of the paper exactly (estimate/eq2.h).
+//
+// Usage:
+//   SphericalPendulumParams pendulum;           // genuinely 3-D defaults
+//   SphericalSensorParams sensor;               // off-axis, tilted mount
+//   sensor.translation_m[0] = {{0.005, 1.3, Wave::kSin}};
+//   Recording rec = SimulateSphericalTruth(pendulum, sensor, 25.12, 100.0);
+//   // or, for jittered times:
+//   SphericalTrajectory traj = IntegrateSpherical(pendulum, times);
+//   SphericalSensorState s = EvaluateSphericalSensor(
+//       sensor, pendulum.gravity_m_s2, traj.t[i], traj.rotation[i],
+//       traj.angular_velocity[i], traj.angular_acceleration[i]);
+#ifndef JCSWEEP_SIM_SPHERICAL_H_
+#define JCSWEEP_SIM_SPHERICAL_H_
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "core/types.h"
+#include "sim/imu.h"
+#include "sim/pendulum.h"
+#include "sim/sta.h"
+
+namespace jcsweep::sim {
+
+struct SphericalPendulumParams {
+  double link_length_m = 0.4;
+  double link_radius_m = 0.04;
+  double gravity_m_s2 = 9.8065;
+  // rho of (S0): released 70 deg from hanging, tilted about X towards -Z.
+  Vec3 initial_rotation = Vec3(1.22, 0.0, 0.0);
+  // w(0), body frame: 4 rad/s about the world vertical (body (0, -1.37,
+  // -3.76)) plus 0.5 rad/s about each of x_b and the link's own axis y_b;
+  // (-0.50, 3.83, -0.48) rad/s in the world. The link sweeps a precessing,
+  // cone-like path between 29 and 70 deg of tilt, 28 turns in 25.12 s, and
+  // spins about y_b at a constant -0.87 rad/s (S6); |f| stays below 28 m/s^2.
+  Vec3 initial_rate_rad_s = Vec3(0.5, -0.87, -3.76);
+
+  // Empty when valid, else a message naming the violated constraint.
+  std::string Validate() const;
+};
+
+// The state and its derivatives at the requested times.
+struct SphericalTrajectory {
+  std::vector<double> t;
+  std::vector<Eigen::Quaterniond> attitude;  // q as integrated (S2), body -> world
+  std::vector<Eigen::Matrix3d> rotation;     // R = R(q / |q|)
+  Series3 angular_velocity;                  // w, body frame, rad/s
+  Series3 angular_acceleration;              // w' from (S3) at the state, rad/s^2
+};
+
+// Integrates (S2)-(S3) from t[0] with the release state (S0) and reports it
+// at every t[i]. t must be non-decreasing and start at the release time.
+// Throws std::invalid_argument on invalid params or times, IntegrationError
+// when CVODE fails.
+SphericalTrajectory IntegrateSpherical(const SphericalPendulumParams& params,
+                                       const std::vector<double>& t,
+                                       const IntegratorOptions& options = {});
+
+// (S1): the inertia about the pivot per unit mass, body frame, m^2.
+Eigen::Matrix3d SphericalInertia(const SphericalPendulumParams& params);
+// (S4), J/kg, and (S5), m^2/s.
+double SphericalEnergy(const SphericalPendulumParams& params,
+                       const Eigen::Matrix3d& rotation, const Vec3& w);
+double SphericalVerticalMomentum(const SphericalPendulumParams& params,
+                                 const Eigen::Matrix3d& rotation, const Vec3& w);
+
+struct SphericalSensorParams {
+  Vec3 offset_m = Vec3(0.02, 0.36, 0.03);     // p0, body frame
+  Vec3 mount_rotation = Vec3(0.3, -0.2, 0.5);  // R_bs as a rotation vector, rad
+  std::array<std::vector<StaTerm>, 3> translation_m;  // d(t) per body axis, m
+  Vec3 rotation_axis = Vec3::UnitZ();          // a, unit, body frame
+  std::vector<StaTerm> rotation_rad;           // phi(t), rad
+
+  // Empty when valid, else a message naming the violated constraint.
+  std::string Validate() const;
+};
+
+// The sensor at one instant: (S7)-(S13).
+struct SphericalSensorState {
+  Vec3 position;                // x, world, m
+  Vec3 acceleration;            // x'', world, m/s^2
+  Eigen::Matrix3d orientation;  // R_ws, sensor -> world
+  Vec3 omega;                   // gyroscope, sensor frame, rad/s
+  Vec3 alpha;                   // its derivative, sensor frame, rad/s^2
+  Vec3 f;                       // accelerometer (specific force), sensor frame
+  Vec3 r;                       // joint centre -> IMU, sensor frame, m
+};
+
+// (S7)-(S13) for a body at rotation R with body-frame w and w' at time t
+// (the STA's time). params must be valid (not checked here, per sample).
+SphericalSensorState EvaluateSphericalSensor(const SphericalSensorParams& params,
+                                             double gravity_m_s2, double t,
+                                             const Eigen::Matrix3d& rotation,
+                                             const Vec3& w, const Vec3& w_dot);
+
+// Noise-free recording (acc = f_s, gyr = omega_s, true_r = r) of a trajectory
+// integrated at the sensor's actual sampling instants, stamped with the
+// nominal times (the same number of samples).
+Recording SphericalTruthRecording(const SphericalPendulumParams& pendulum,
+                                  const SphericalSensorParams& sensor,
+                                  const SphericalTrajectory& trajectory,
+                                  const std::vector<double>& nominal_t, double sample_rate_hz);
+
+// A simulated 3-D case: the pendulum, the mounted sensor, the sample grid
+// and the sensor's noise and errors (sim/imu.h, sim/sensor_errors.h).
+struct SphericalSimulation {
+  SphericalPendulumParams pendulum;
+  SphericalSensorParams sensor;
+  double duration_s = 25.12;
+  double sample_rate_hz = 100.0;
+  NoiseParams noise;
+  SensorErrorParams errors;
+  IntegratorOptions integrator;
+
+  std::string Validate() const;
+};
+
+// Integrates at SampleInstants, records, and measures (MeasureTruth) from
+// `seed`: the 3-D counterpart of SimulateRecording.
+Recording SimulateSpherical(const SphericalSimulation& params, std::uint64_t seed);
+
+}  // namespace jcsweep::sim
+
+#endif  // JCSWEEP_SIM_SPHERICAL_H_
