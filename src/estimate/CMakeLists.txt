@@ -1,3 +1,3 @@
 jcsweep_add_library(estimate
-  SOURCES eq2.cc frame_solver.cc diagnostics.cc batch.cc sfo.cc windowed_som.cc vmm.cc som.cc post_filter.cc
+  SOURCES eq2.cc frame_solver.cc diagnostics.cc observability.cc two_sensor.cc batch.cc sfo.cc windowed_som.cc vmm.cc som.cc post_filter.cc
   DEPS jcsweep_core jcsweep_prep Ceres::ceres TBB::tbb)

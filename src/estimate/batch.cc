@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include <ceres/ceres.h>
+#include <Eigen/Eigenvalues>
 
 #include "estimate/diagnostics.h"
 #include "prep/butterworth.h"
@@ -38,9 +39,11 @@ KinematicStencil StencilOf(std::size_t k, std::size_t n, double h) {
   return s;
 }
 
-// e_k with the kinematic model on three consecutive blocks, for Ceres'
-// autodiff (the banded path differentiates by hand, DataModel below; the
-// tests check that the two reach the same solution).
+// e_k with the kinematic model on three consecutive blocks of D = 2 or 3
+// values (D = 2: r's Z held at z), for Ceres' autodiff (the banded path
+// differentiates by hand, DataModel below; the tests check that the two reach
+// the same solution).
+template <int D>
 struct KinematicEq2 {
   Vec3 f, omega;
   Eigen::Matrix3d k;
@@ -52,10 +55,10 @@ struct KinematicEq2 {
     using V3 = Eigen::Matrix<T, 3, 1>;
     const T* x[3] = {x0, x1, x2};
     const int centre = stencil.centre;
-    const V3 r(x[centre][0], x[centre][1], T(z));
+    const V3 r(x[centre][0], x[centre][1], D == 3 ? x[centre][D - 1] : T(z));
     V3 r_dot(T(0.0), T(0.0), T(0.0)), r_ddot(T(0.0), T(0.0), T(0.0));
     for (int j = 0; j < 3; ++j) {
-      for (int a = 0; a < 2; ++a) {
+      for (int a = 0; a < D; ++a) {
         r_dot[a] += stencil.d1[j] * x[j][a];
         r_ddot[a] += stencil.d2[j] * x[j][a];
       }
@@ -66,7 +69,8 @@ struct KinematicEq2 {
   }
 };
 
-// e_k with the rigid model: block x_k.
+// e_k with the rigid model: block x_k of D = 2 or 3 values.
+template <int D>
 struct RigidEq2 {
   Vec3 f;
   Eigen::Matrix3d k;
@@ -75,14 +79,14 @@ struct RigidEq2 {
   template <typename T>
   bool operator()(const T* x, T* e) const {
     using V3 = Eigen::Matrix<T, 3, 1>;
-    const V3 v = f.cast<T>() - k.cast<T>() * V3(x[0], x[1], T(z));
+    const V3 v = f.cast<T>() - k.cast<T>() * V3(x[0], x[1], D == 3 ? x[D - 1] : T(z));
     e[0] = ceres::sqrt(v.squaredNorm()) - g;
     return true;
   }
 };
 
 // The widest half-bandwidth the banded routines take (the batch problem's is
-// at most 7).
+// at most 9: kinematic, d = 3, m = 3).
 constexpr int kMaxBand = 64;
 
 // A symmetric banded matrix of order n and half-bandwidth b, lower band
@@ -132,9 +136,12 @@ bool BandLdltImpl(LowerBand& m) {
 bool BandLdlt(LowerBand& m) {
   switch (m.b()) {
     case 2: return BandLdltImpl<2>(m);
+    case 3: return BandLdltImpl<3>(m);
     case 4: return BandLdltImpl<4>(m);
     case 5: return BandLdltImpl<5>(m);
     case 6: return BandLdltImpl<6>(m);
+    case 8: return BandLdltImpl<8>(m);
+    case 9: return BandLdltImpl<9>(m);
     default:
       if (m.b() > kMaxBand) throw std::logic_error("BandLdlt: band wider than kMaxBand");
       return BandLdltImpl<0>(m);
@@ -163,9 +170,12 @@ void BandLdltSolveImpl(const LowerBand& ldlt, std::vector<double>& x) {
 void BandLdltSolve(const LowerBand& ldlt, std::vector<double>& x) {
   switch (ldlt.b()) {
     case 2: return BandLdltSolveImpl<2>(ldlt, x);
+    case 3: return BandLdltSolveImpl<3>(ldlt, x);
     case 4: return BandLdltSolveImpl<4>(ldlt, x);
     case 5: return BandLdltSolveImpl<5>(ldlt, x);
     case 6: return BandLdltSolveImpl<6>(ldlt, x);
+    case 8: return BandLdltSolveImpl<8>(ldlt, x);
+    case 9: return BandLdltSolveImpl<9>(ldlt, x);
     default: return BandLdltSolveImpl<0>(ldlt, x);
   }
 }
@@ -339,13 +349,18 @@ InfluenceTraces TracesFromFactorImpl(const LowerBand& ldlt, const DataRows& data
 InfluenceTraces TracesFromFactor(const LowerBand& ldlt, const DataRows& data,
                                  const std::vector<double>& rho) {
   const int b = ldlt.b(), s = data.stride;
-  // The kinematic model (6 values a row; b = 5 for m <= 2, 6 for m = 3) and
-  // the rigid one (2 a row; b = 2m).
+  // The kinematic model (3d values a row; b = max(3d - 1, d m): d = 2: 5
+  // for m <= 2, 6 for m = 3; d = 3: 8, 9) and the rigid one (d a row; b = d m).
   if (b == 5 && s == 6) return TracesFromFactorImpl<5, 6>(ldlt, data, rho);
   if (b == 6 && s == 6) return TracesFromFactorImpl<6, 6>(ldlt, data, rho);
   if (b == 4 && s == 2) return TracesFromFactorImpl<4, 2>(ldlt, data, rho);
   if (b == 2 && s == 2) return TracesFromFactorImpl<2, 2>(ldlt, data, rho);
   if (b == 6 && s == 2) return TracesFromFactorImpl<6, 2>(ldlt, data, rho);
+  if (b == 8 && s == 9) return TracesFromFactorImpl<8, 9>(ldlt, data, rho);
+  if (b == 9 && s == 9) return TracesFromFactorImpl<9, 9>(ldlt, data, rho);
+  if (b == 3 && s == 3) return TracesFromFactorImpl<3, 3>(ldlt, data, rho);
+  if (b == 6 && s == 3) return TracesFromFactorImpl<6, 3>(ldlt, data, rho);
+  if (b == 9 && s == 3) return TracesFromFactorImpl<9, 3>(ldlt, data, rho);
   return TracesFromFactorImpl<0, 0>(ldlt, data, rho);
 }
 
@@ -404,6 +419,54 @@ double MedianStiffness(const std::vector<Frame>& frames, const std::vector<doubl
   return *mid;
 }
 
+// How well the data fix r in every direction of the d estimated coordinates
+// (free_z: "3-D mode" in the header): the eigen-decomposition of
+//   M = sum_k w_k^2 q_k q_k^T,  q_k = K_k^T u_k,
+// u_k the unit direction of frame k's rigid Eq. (2) v = f_k - K_k r_k at the
+// start x (blocks of d values; planar: Z at z). M is the data's Gauss-Newton
+// information about a common shift of every r_k, which moves no difference
+// of r (the prior does not see it) and enters either model only through
+// K r. `ratio` is its smallest eigenvalue over its largest, `weakest` the
+// eigenvector of the smallest (Z zero when d = 2).
+struct ShiftInformation {
+  double ratio = 0.0;
+  Vec3 weakest = Vec3::Zero();
+};
+
+ShiftInformation ShiftInformationAt(const std::vector<Frame>& frames,
+                                    const std::vector<double>& weights,
+                                    const std::vector<double>& x, int d, double z) {
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    if (!(weights[k] > 0.0)) continue;
+    const double* xk = x.data() + d * k;
+    const Vec3 v = frames[k].f - frames[k].k * Vec3(xk[0], xk[1], d == 3 ? xk[d - 1] : z);
+    const double norm = v.norm();
+    if (!(norm > 0.0)) continue;
+    const Vec3 q = weights[k] * (frames[k].k.transpose() * (v / norm));
+    m += q * q.transpose();
+  }
+  const Eigen::MatrixXd block = m.topLeftCorner(d, d);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(block);
+  ShiftInformation out;
+  if (eigen.info() != Eigen::Success) return out;
+  const double largest = eigen.eigenvalues()[d - 1];
+  out.ratio = largest > 0.0 ? std::max(eigen.eigenvalues()[0], 0.0) / largest : 0.0;
+  out.weakest.head(d) = eigen.eigenvectors().col(0);
+  int largest_component = 0;
+  out.weakest.cwiseAbs().maxCoeff(&largest_component);
+  if (out.weakest[largest_component] < 0.0) out.weakest = -out.weakest;  // a sign for the message
+  return out;
+}
+
+// free_z refuses data whose shift information is weaker than this fraction
+// of its strongest along some direction. Below it the weakest direction's
+// error gain is over 100 times the strongest's: rotation about a fixed axis
+// (planar motion, in any orientation of the sensor) gives 0 on exact data
+// and ~6e-11 on the simulator's noisy planar cases; genuinely 3-D motion
+// gives ~0.1-1 (the tests' ball-joint motion: 0.7).
+constexpr double kMinShiftInformationRatio = 1e-4;
+
 // V of (B2); +inf where tr(A R) >= N.
 double Gcv(double rss, double correlated_trace, double frames) {
   const double fraction = correlated_trace / frames;
@@ -418,10 +481,14 @@ struct Solve {
   std::string termination;
 };
 
+// The values in each parameter block: r's X-Y, or all of r (free_z).
+int BlockDimension(const BatchOptions& options) { return options.free_z ? 3 : 2; }
+
 // The data model of (B1) for the banded path: each frame's e_k and its
-// (weighted, loss-corrected) Jacobian row, by hand. A frame's term is
-// w_k^2 rho(e_k^2); as in Ceres, a Huber loss (rho'' <= 0) enters the
-// Gauss-Newton model as the factor sqrt(rho'(e_k^2)) on e_k and its row.
+// (weighted, loss-corrected) Jacobian row, by hand, over blocks of d = 2 or 3
+// values (BlockDimension). A frame's term is w_k^2 rho(e_k^2); as in Ceres, a
+// Huber loss (rho'' <= 0) enters the Gauss-Newton model as the factor
+// sqrt(rho'(e_k^2)) on e_k and its row.
 class DataModel {
  public:
   DataModel(const PreparedRecording& prepared, const std::vector<Frame>& frames, double g,
@@ -431,13 +498,14 @@ class DataModel {
         weights_(weights),
         g_(g),
         z_(options.z_fixed),
+        d_(BlockDimension(options)),
         kinematic_(options.kinematic),
         huber_(options.robust_scale_m_s2 > 0.0
                    ? std::make_unique<ceres::HuberLoss>(options.robust_scale_m_s2)
                    : nullptr) {
     const std::size_t n = frames.size();
     const double h = 1.0 / prepared.sample_rate_hz;
-    rows_.stride = kinematic_ ? 6 : 2;
+    rows_.stride = kinematic_ ? 3 * d_ : d_;
     rows_.first.resize(n);
     rows_.last.resize(n);
     rows_.values.assign(n * rows_.stride, 0.0);
@@ -449,7 +517,7 @@ class DataModel {
         stencils_.push_back(StencilOf(k, n, h));
         first = stencils_.back().first;
       }
-      rows_.first[k] = static_cast<int>(2 * first);
+      rows_.first[k] = static_cast<int>(d_ * first);
       rows_.last[k] = rows_.first[k] + rows_.stride - 1;
     }
   }
@@ -461,10 +529,16 @@ class DataModel {
 
   // At x: the residuals and rows; returns sum_k w_k^2 rho(e_k^2) / 2.
   double Evaluate(const std::vector<double>& x) {
+    return d_ == 3 ? EvaluateAs<3>(x) : EvaluateAs<2>(x);
+  }
+
+ private:
+  template <int D>
+  double EvaluateAs(const std::vector<double>& x) {
     double cost = 0.0;
     for (std::size_t k = 0; k < frames_.size(); ++k) {
       double* row = rows_.row(static_cast<int>(k));
-      const double e = kinematic_ ? KinematicRow(k, x, row) : RigidRow(k, x, row);
+      const double e = kinematic_ ? KinematicRow<D>(k, x, row) : RigidRow<D>(k, x, row);
       double rho[3] = {e * e, 1.0, 0.0};
       if (huber_) huber_->Evaluate(e * e, rho);
       const double w = weights_[k];
@@ -476,58 +550,68 @@ class DataModel {
     return cost;
   }
 
- private:
   // e_k, and de_k/dx over blocks first..first+2 into row: with
   // v = f - (K r + 2 omega x r' + r''), u = v / |v|,
-  // de/dx_j = -(delta_jc K^T u + 2 d1_j (omega x e_a) . u + d2_j u_a)_a.
+  // de/dx_j = -(delta_jc K^T u + 2 d1_j (omega x e_a) . u + d2_j u_a)_a,
+  // a < D (D = 2: r's Z held at z_, so r' and r'' have none).
+  template <int D>
   double KinematicRow(std::size_t k, const std::vector<double>& x, double* row) const {
     const KinematicStencil& s = stencils_[k];
-    const double* xb = x.data() + 2 * s.first;
-    // r (its Z held), r' and r'' (no Z: the fixed Z does not move).
-    const double r[3] = {xb[2 * s.centre], xb[2 * s.centre + 1], z_};
-    double r_dot[2] = {0.0, 0.0}, r_ddot[2] = {0.0, 0.0};
+    const double* xb = x.data() + D * s.first;
+    const double* xc = xb + D * s.centre;
+    const double r[3] = {xc[0], xc[1], D == 3 ? xc[D - 1] : z_};
+    double r_dot[3] = {0.0, 0.0, 0.0}, r_ddot[3] = {0.0, 0.0, 0.0};
     for (int j = 0; j < 3; ++j) {
-      for (int a = 0; a < 2; ++a) {
-        r_dot[a] += s.d1[j] * xb[2 * j + a];
-        r_ddot[a] += s.d2[j] * xb[2 * j + a];
+      for (int a = 0; a < D; ++a) {
+        r_dot[a] += s.d1[j] * xb[D * j + a];
+        r_ddot[a] += s.d2[j] * xb[D * j + a];
       }
     }
     const Frame& frame = frames_[k];
     const double* f = frame.f.data();
     const double* kk = frame.k.data();  // column-major
     const double* w = omega_[k].data();
-    // v = f - (K r + 2 omega x r' + r''), KinematicAcceleration written out.
-    const double coriolis_v[3] = {-w[2] * r_dot[1], w[2] * r_dot[0],
-                                  w[0] * r_dot[1] - w[1] * r_dot[0]};
+    // v = f - (K r + 2 omega x r' + r''), KinematicAcceleration written out
+    // (r'_z's terms only where it can be nonzero).
+    double coriolis_v[3] = {-w[2] * r_dot[1], w[2] * r_dot[0], w[0] * r_dot[1] - w[1] * r_dot[0]};
+    if constexpr (D == 3) {
+      coriolis_v[0] += w[1] * r_dot[D - 1];
+      coriolis_v[1] -= w[0] * r_dot[D - 1];
+    }
     double v[3];
     for (int i = 0; i < 3; ++i) {
       v[i] = f[i] - (kk[i] * r[0] + kk[3 + i] * r[1] + kk[6 + i] * r[2] + 2.0 * coriolis_v[i] +
-                     (i < 2 ? r_ddot[i] : 0.0));
+                     r_ddot[i]);
     }
     const double norm = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     const double inverse = norm > 0.0 ? 1.0 / norm : 0.0;
     const double u[3] = {v[0] * inverse, v[1] * inverse, v[2] * inverse};
     // (K^T u)_a and (omega x e_a) . u.
-    const double ku[2] = {kk[0] * u[0] + kk[1] * u[1] + kk[2] * u[2],
-                          kk[3] * u[0] + kk[4] * u[1] + kk[5] * u[2]};
-    const double coriolis[2] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2]};
+    double ku[3], coriolis[3];
+    for (int a = 0; a < D; ++a) {
+      ku[a] = kk[3 * a] * u[0] + kk[3 * a + 1] * u[1] + kk[3 * a + 2] * u[2];
+    }
+    coriolis[0] = u[1] * w[2] - u[2] * w[1];
+    coriolis[1] = u[2] * w[0] - u[0] * w[2];
+    coriolis[2] = u[0] * w[1] - u[1] * w[0];
     for (int j = 0; j < 3; ++j) {
-      for (int a = 0; a < 2; ++a) {
-        row[2 * j + a] = -((j == s.centre ? ku[a] : 0.0) + 2.0 * s.d1[j] * coriolis[a] +
+      for (int a = 0; a < D; ++a) {
+        row[D * j + a] = -((j == s.centre ? ku[a] : 0.0) + 2.0 * s.d1[j] * coriolis[a] +
                            s.d2[j] * u[a]);
       }
     }
     return norm - g_;
   }
 
+  template <int D>
   double RigidRow(std::size_t k, const std::vector<double>& x, double* row) const {
     const Frame& frame = frames_[k];
-    const Vec3 v = frame.f - frame.k * Vec3(x[2 * k], x[2 * k + 1], z_);
+    const double* xk = x.data() + D * k;
+    const Vec3 v = frame.f - frame.k * Vec3(xk[0], xk[1], D == 3 ? xk[D - 1] : z_);
     const double norm = v.norm();
     const Vec3 u = norm > 0.0 ? Vec3(v / norm) : Vec3::Zero();
     const Vec3 ku = frame.k.transpose() * u;
-    row[0] = -ku.x();
-    row[1] = -ku.y();
+    for (int a = 0; a < D; ++a) row[a] = -ku[a];
     return norm - g_;
   }
 
@@ -535,6 +619,7 @@ class DataModel {
   const Series3& omega_;
   const std::vector<double>& weights_;
   double g_, z_;
+  int d_;
   bool kinematic_;
   std::unique_ptr<ceres::HuberLoss> huber_;
   std::vector<KinematicStencil> stencils_;
@@ -551,11 +636,12 @@ class BandedSolver {
                double positive_frames)
       : model_(prepared, frames, g, options, weights),
         n_(frames.size()),
-        cols_(static_cast<int>(2 * frames.size())),
+        d_(BlockDimension(options)),
+        cols_(static_cast<int>(d_ * frames.size())),
         m_(options.prior_order),
         coefficients_(DifferencePrior(options.prior_order, 1.0, 1.0 / prepared.sample_rate_hz)
                           .coefficients()),
-        b_(std::max(model_.stride() - 1, 2 * options.prior_order)),
+        b_(std::max(model_.stride() - 1, d_ * options.prior_order)),
         prior_(cols_, b_),
         h_(cols_, b_),
         candidate_(cols_),
@@ -563,10 +649,10 @@ class BandedSolver {
         positive_frames_(positive_frames) {
     // P^T P of the unit-weight prior, once: lambda^2 times it every solve.
     for (std::size_t k = 0; k + m_ < n_; ++k) {
-      for (int a = 0; a < 2; ++a) {
+      for (int a = 0; a < d_; ++a) {
         for (int i = 0; i <= m_; ++i) {
           for (int j = 0; j <= i; ++j) {
-            prior_.at(static_cast<int>(2 * (k + i)) + a, static_cast<int>(2 * (k + j)) + a) +=
+            prior_.at(static_cast<int>(d_ * (k + i)) + a, static_cast<int>(d_ * (k + j)) + a) +=
                 coefficients_[i] * coefficients_[j];
           }
         }
@@ -707,11 +793,11 @@ class BandedSolver {
     double c[4] = {0.0, 0.0, 0.0, 0.0};
     for (int j = 0; j <= m_; ++j) c[j] = coefficients_[j];
     const double* xp = x.data();
-    const int terms = static_cast<int>(2 * (n_ - m_));
+    const int terms = static_cast<int>(d_ * (n_ - m_));
     double cost = 0.0;
-    for (int t = 0; t < terms; ++t) {  // term t: block t / 2, coordinate t % 2
+    for (int t = 0; t < terms; ++t) {  // term t: block t / d, coordinate t % d
       double d = 0.0;
-      for (int j = 0; j <= m_; ++j) d += c[j] * xp[t + 2 * j];
+      for (int j = 0; j <= m_; ++j) d += c[j] * xp[t + d_ * j];
       cost += 0.5 * d * d;
     }
     return cost;
@@ -726,21 +812,21 @@ class BandedSolver {
     double c[4] = {0.0, 0.0, 0.0, 0.0};
     for (int j = 0; j <= m_; ++j) c[j] = coefficients_[j];
     const double* xp = x.data();
-    const int terms = static_cast<int>(2 * (n_ - m_));
+    const int terms = static_cast<int>(d_ * (n_ - m_));
     prior_residual_.resize(terms);
     double* d = prior_residual_.data();
     for (int t = 0; t < terms; ++t) {
       double sum = 0.0;
-      for (int j = 0; j <= m_; ++j) sum += c[j] * xp[t + 2 * j];
+      for (int j = 0; j <= m_; ++j) sum += c[j] * xp[t + d_ * j];
       d[t] = lambda_squared * sum;
     }
-    // Column i gathers -c_j d_t from the terms t = i - 2j it enters.
+    // Column i gathers -c_j d_t from the terms t = i - d j it enters.
     rhs_.resize(cols_);
     double* r = rhs_.data();
     for (int i = 0; i < cols_; ++i) {
       double sum = 0.0;
       for (int j = 0; j <= m_; ++j) {
-        const int t = i - 2 * j;
+        const int t = i - d_ * j;
         if (t >= 0 && t < terms) sum += c[j] * d[t];
       }
       r[i] = -sum;
@@ -758,6 +844,8 @@ class BandedSolver {
     switch (model_.stride()) {
       case 6: return AssembleNormalMatrixImpl<6>(lambda_squared);
       case 2: return AssembleNormalMatrixImpl<2>(lambda_squared);
+      case 9: return AssembleNormalMatrixImpl<9>(lambda_squared);
+      case 3: return AssembleNormalMatrixImpl<3>(lambda_squared);
       default: return AssembleNormalMatrixImpl<0>(lambda_squared);
     }
   }
@@ -783,7 +871,8 @@ class BandedSolver {
 
   DataModel model_;
   std::size_t n_;
-  int cols_;
+  int d_;     // values per block
+  int cols_;  // d n
   int m_;
   std::vector<double> coefficients_;
   int b_;
@@ -825,31 +914,15 @@ class BatchProblem {
         huber_(options.robust_scale_m_s2 > 0.0
                    ? std::make_unique<ceres::HuberLoss>(options.robust_scale_m_s2)
                    : nullptr),
-        prior_(options.prior_order, 1.0, 1.0 / prepared.sample_rate_hz),
+        prior_(options.prior_order, 1.0, 1.0 / prepared.sample_rate_hz, BlockDimension(options)),
         problem_(ProblemOptions()) {
-    const double h = 1.0 / prepared.sample_rate_hz;
     const int m = options.prior_order;
-    for (std::size_t k = 0; k < n_; ++k) blocks_.push_back(x.data() + 2 * k);
-    for (std::size_t k = 0; k < n_; ++k) {
-      const Frame& frame = frames[k];
-      ceres::LossFunction* loss = huber_.get();
-      if (weights[k] != 1.0) {
-        data_losses_.push_back(std::make_unique<ceres::ScaledLoss>(
-            huber_.get(), weights[k] * weights[k], ceres::DO_NOT_TAKE_OWNERSHIP));
-        loss = data_losses_.back().get();
-      }
-      if (options.kinematic) {
-        const KinematicStencil s = StencilOf(k, n_, h);
-        using KinematicCost = ceres::AutoDiffCostFunction<KinematicEq2, 1, 2, 2, 2>;
-        data_costs_.push_back(std::make_unique<KinematicCost>(
-            new KinematicEq2{frame.f, prepared.omega[k], frame.k, g, options.z_fixed, s}));
-        problem_.AddResidualBlock(data_costs_.back().get(), loss, blocks_[s.first],
-                                  blocks_[s.first + 1], blocks_[s.first + 2]);
-      } else {
-        data_costs_.push_back(std::make_unique<ceres::AutoDiffCostFunction<RigidEq2, 1, 2>>(
-            new RigidEq2{frame.f, frame.k, g, options.z_fixed}));
-        problem_.AddResidualBlock(data_costs_.back().get(), loss, blocks_[k]);
-      }
+    const int d = BlockDimension(options);
+    for (std::size_t k = 0; k < n_; ++k) blocks_.push_back(x.data() + d * k);
+    if (d == 3) {
+      AddDataBlocks<3>(prepared, frames, g, options, weights);
+    } else {
+      AddDataBlocks<2>(prepared, frames, g, options, weights);
     }
     // One prior cost for every term (the Problem does not own it).
     for (std::size_t k = 0; k + m < n_; ++k) {
@@ -908,6 +981,34 @@ class BatchProblem {
   }
 
  private:
+  // Frame k's data term on blocks of D values, in frame order.
+  template <int D>
+  void AddDataBlocks(const PreparedRecording& prepared, const std::vector<Frame>& frames,
+                     double g, const BatchOptions& options, const std::vector<double>& weights) {
+    const double h = 1.0 / prepared.sample_rate_hz;
+    for (std::size_t k = 0; k < n_; ++k) {
+      const Frame& frame = frames[k];
+      ceres::LossFunction* loss = huber_.get();
+      if (weights[k] != 1.0) {
+        data_losses_.push_back(std::make_unique<ceres::ScaledLoss>(
+            huber_.get(), weights[k] * weights[k], ceres::DO_NOT_TAKE_OWNERSHIP));
+        loss = data_losses_.back().get();
+      }
+      if (options.kinematic) {
+        const KinematicStencil s = StencilOf(k, n_, h);
+        using KinematicCost = ceres::AutoDiffCostFunction<KinematicEq2<D>, 1, D, D, D>;
+        data_costs_.push_back(std::make_unique<KinematicCost>(
+            new KinematicEq2<D>{frame.f, prepared.omega[k], frame.k, g, options.z_fixed, s}));
+        problem_.AddResidualBlock(data_costs_.back().get(), loss, blocks_[s.first],
+                                  blocks_[s.first + 1], blocks_[s.first + 2]);
+      } else {
+        data_costs_.push_back(std::make_unique<ceres::AutoDiffCostFunction<RigidEq2<D>, 1, D>>(
+            new RigidEq2<D>{frame.f, frame.k, g, options.z_fixed}));
+        problem_.AddResidualBlock(data_costs_.back().get(), loss, blocks_[k]);
+      }
+    }
+  }
+
   static ceres::Problem::Options ProblemOptions() {
     ceres::Problem::Options o;
     o.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // the losses below
@@ -987,30 +1088,32 @@ InfluenceTraces BandedInfluenceTraces(const ceres::CRSMatrix& jacobian, int data
   return TracesFromFactor(h, data, rho);
 }
 
-DifferencePrior::DifferencePrior(int order, double weight, double h) {
-  set_num_residuals(2);
+DifferencePrior::DifferencePrior(int order, double weight, double h, int dimension)
+    : dimension_(dimension) {
+  set_num_residuals(dimension);
   // Binomial coefficients with alternating signs, times weight / h^m.
   const double scale = weight / std::pow(h, order);
   double binomial = 1.0;
   for (int j = 0; j <= order; ++j) {
     coefficients_.push_back(((order - j) % 2 == 0 ? 1.0 : -1.0) * binomial * scale);
     binomial = binomial * (order - j) / (j + 1);
-    mutable_parameter_block_sizes()->push_back(2);
+    mutable_parameter_block_sizes()->push_back(dimension);
   }
 }
 
 bool DifferencePrior::Evaluate(double const* const* parameters, double* residuals,
                                double** jacobians) const {
-  residuals[0] = residuals[1] = 0.0;
+  const int d = dimension_;
+  for (int a = 0; a < d; ++a) residuals[a] = 0.0;
   for (std::size_t j = 0; j < coefficients_.size(); ++j) {
-    residuals[0] += coefficients_[j] * parameters[j][0];
-    residuals[1] += coefficients_[j] * parameters[j][1];
+    for (int a = 0; a < d; ++a) residuals[a] += coefficients_[j] * parameters[j][a];
     if (jacobians != nullptr && jacobians[j] != nullptr) {
-      // Row-major 2 x 2.
-      jacobians[j][0] = coefficients_[j];
-      jacobians[j][1] = 0.0;
-      jacobians[j][2] = 0.0;
-      jacobians[j][3] = coefficients_[j];
+      // Row-major d x d: coefficient j times the identity.
+      for (int row = 0; row < d; ++row) {
+        for (int col = 0; col < d; ++col) {
+          jacobians[j][d * row + col] = row == col ? coefficients_[j] : 0.0;
+        }
+      }
     }
   }
   return true;
@@ -1049,7 +1152,7 @@ std::string BatchOptions::Validate(double sample_rate_hz) const {
     out << "batch preparation: " << e;
   } else if (!(std::isfinite(robust_scale_m_s2) && robust_scale_m_s2 >= 0.0)) {
     out << "batch robust scale must be finite and >= 0, got " << robust_scale_m_s2;
-  } else if (!std::isfinite(z_fixed)) {
+  } else if (!free_z && !std::isfinite(z_fixed)) {
     out << "batch fixed Z must be finite, got " << z_fixed;
   } else if (grid_solver != BatchGridSolver::kBanded && grid_solver != BatchGridSolver::kCeres) {
     out << "batch grid solver must be kBanded or kCeres, got " << static_cast<int>(grid_solver);
@@ -1094,14 +1197,15 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
   const double positive_frames =
       static_cast<double>(std::count_if(w.begin(), w.end(), [](double v) { return v > 0.0; }));
 
-  // The start: as given where finite; a frame of weight 0 may have none (a
-  // gap), filled linearly from its nearest neighbours that have one.
-  std::vector<double> x(2 * n);
+  // The start: as given where finite (its first d components); a frame of
+  // weight 0 may have none (a gap), filled linearly from its nearest
+  // neighbours that have one.
+  const int d = BlockDimension(options);
+  std::vector<double> x(d * n);
   std::vector<std::size_t> known;
   for (std::size_t k = 0; k < n; ++k) {
-    if (std::isfinite(initial[k].x()) && std::isfinite(initial[k].y())) {
-      x[2 * k] = initial[k].x();
-      x[2 * k + 1] = initial[k].y();
+    if (initial[k].head(d).allFinite()) {
+      for (int a = 0; a < d; ++a) x[d * k + a] = initial[k][a];
       known.push_back(k);
     } else if (w[k] > 0.0) {
       throw std::invalid_argument("RunBatch: the start series is not finite at frame " +
@@ -1118,8 +1222,8 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
       const double t = after == before ? 0.0
                                        : static_cast<double>(k - before) /
                                              static_cast<double>(after - before);
-      for (int a = 0; a < 2; ++a) {
-        x[2 * k + a] = (1.0 - t) * x[2 * before + a] + t * x[2 * after + a];
+      for (int a = 0; a < d; ++a) {
+        x[d * k + a] = (1.0 - t) * x[d * before + a] + t * x[d * after + a];
       }
     }
   }
@@ -1130,6 +1234,18 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
     out << "RunBatch: the median data stiffness sigma(K) is " << stiffness
         << " (most frames uninformative, or non-finite data): nothing to estimate from";
     throw std::invalid_argument(out.str());
+  }
+  const ShiftInformation information = ShiftInformationAt(frames, w, x, d, options.z_fixed);
+  if (options.free_z && !(information.ratio >= kMinShiftInformationRatio)) {
+    std::ostringstream out;
+    out << "RunBatch (free_z): the data do not fix r's component along ("
+        << information.weakest.x() << ", " << information.weakest.y() << ", "
+        << information.weakest.z() << ") (sensor frame): the information about a shift of r "
+        << "there is " << information.ratio << " of the strongest direction's, below "
+        << kMinShiftInformationRatio
+        << "; rotation about a fixed axis (planar motion) leaves it unobservable: use "
+           "free_z = false";
+    throw std::runtime_error(out.str());
   }
   auto lambda_of = [&](double bandwidth_hz) {
     return stiffness / std::pow(2.0 * std::numbers::pi * bandwidth_hz, m);
@@ -1153,6 +1269,7 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
           : std::vector<double>{1.0};
 
   BatchResult result;
+  result.shift_information_ratio = information.ratio;
   const bool banded = options.grid_solver == BatchGridSolver::kBanded;
   std::unique_ptr<BandedSolver> banded_solver;
   std::unique_ptr<BatchProblem> ceres_problem;
@@ -1198,7 +1315,7 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
     // closer to the minimum than the test's tolerance), where it lowers the
     // cost; then the one Ceres solve, at the chosen lambda from there.
     std::vector<double> stepped = best_x;
-    for (std::size_t c = 0; c < 2 * n; ++c) stepped[c] += best_step[c];
+    for (std::size_t c = 0; c < d * n; ++c) stepped[c] += best_step[c];
     if (banded_solver->Cost(best.point.lambda, stepped) <=
         banded_solver->Cost(best.point.lambda, best_x)) {
       best_x.swap(stepped);
@@ -1211,7 +1328,7 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
     result.converged = best.point.converged && final_solve.point.converged;
     result.termination = final_solve.termination;
     double shift = 0.0;
-    for (std::size_t c = 0; c < 2 * n; ++c) {
+    for (std::size_t c = 0; c < d * n; ++c) {
       shift += (final_x[c] - best_x[c]) * (final_x[c] - best_x[c]);
     }
     result.ceres_shift_m = std::sqrt(shift / static_cast<double>(n));
@@ -1223,7 +1340,8 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
   }
   result.r.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
-    result.r[k] = Vec3(best_x[2 * k], best_x[2 * k + 1], options.z_fixed);
+    const double* r = best_x.data() + d * k;
+    result.r[k] = Vec3(r[0], r[1], d == 3 ? r[d - 1] : options.z_fixed);
   }
   return result;
 }

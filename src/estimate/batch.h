@@ -4,9 +4,10 @@
 //
 //   min  sum_k w_k^2 rho(e_k^2)  +  lambda^2 sum_k || D^m x_k / h^m ||^2  (B1)
 //
-// with e_k the frame's Eq. (2) residual, x_k the observable X-Y part of r_k
-// (Z is unobservable in planar motion and held at z_fixed, so the parameter
-// blocks are 2-vectors), h the sample step, D^m the m-th forward difference
+// with e_k the frame's Eq. (2) residual, x_k the estimated part of r_k, a
+// block of d values: by default its X-Y (d = 2: Z is unobservable in planar
+// motion and held at z_fixed), with free_z all of r_k (d = 3; "3-D mode"
+// below), h the sample step, D^m the m-th forward difference
 // (a discrete m-th time derivative, DifferencePrior below), rho an optional
 // Huber loss and w_k >= 0 an optional frame weight (1 unless given; "Frame
 // weights" below).
@@ -24,9 +25,11 @@
 //     ignores: millimetres at wide bandwidths).
 //
 // The smoothing weight is parametrised by a bandwidth: the prior's m-th
-// derivative penalty and a frame's data stiffness s = sigma(K)
-// (sqrt(w^4 + a^2) in planar motion) balance at the angular frequency w_c
-// where lambda w_c^m = s, so
+// derivative penalty and a frame's data stiffness s = sigma_2(K), K's second
+// singular value (sqrt(w^4 + a^2) in planar motion, where K's two nonzero
+// ones are equal; the same in 3-D mode, so that a bandwidth does not hang on
+// the weakest direction), balance at the angular frequency w_c where
+// lambda w_c^m = s, so
 //
 //   lambda = median_k w_k s_k / (2 pi bandwidth_hz)^m,
 //
@@ -102,7 +105,8 @@
 //
 // How it is solved (kBanded, the default). Each term of (B1) couples at most
 // max(m, 2) + 1 consecutive blocks, so H = J^T J is banded (half-bandwidth
-// b = max(5, 2m) in the 2n unknowns; rigid: max(1, 2m)). Each grid point is
+// b = max(3d - 1, d m) in the d n unknowns, ordered block by block: 5 or 6
+// planar, 8 or 9 in 3-D; rigid: d m). Each grid point is
 // solved by Gauss-Newton on that band: the data rows differentiated by hand,
 // H assembled and factored by a banded L D L^T (O(n b^2)), the step found by
 // substitution; the next steps reuse that factorisation while it keeps
@@ -132,6 +136,46 @@
 // Ceres solve, ~1 ms of it building the Problem; case 5hz, 11 grid points:
 // ~29 ms), ~9 ms at one stated bandwidth; VMM on one thread ~21 ms, SFO
 // ~1 ms. kCeres: ~142 ms and ~18 ms (each grid point a 15-19 ms solve).
+//
+// 3-D mode (free_z). Motion that turns the sensor about a moving axis (a ball
+// joint) makes every component of r observable, and free_z estimates all three:
+// the blocks are 3-vectors, z_fixed is ignored, and the same code (the models,
+// the prior, the weights, the gaps, the start, the banded solver and its
+// traces, the Ceres solves) runs with d = 3; with free_z false every result is
+// bit for bit what it was before d existed. Rotation about a fixed axis (planar
+// motion, with the sensor in any orientation on it) leaves r's component along
+// that axis unobservable: no frame's K sees it, so H is singular there, and on
+// noisy data that component is fixed by the noise alone (left to itself, the
+// solve puts Z metres off). Options cannot know the motion, so RunBatch checks
+// the data before solving:
+//
+//   M = sum_k w_k^2 q_k q_k^T,  q_k = K_k^T u_k,                        (B3)
+//
+// u_k the direction of frame k's rigid Eq. (2) residual f_k - K_k r_k at the
+// start, is the data's information about a common shift of every r_k (which the
+// prior does not see, and either model sees only through K r); free_z needs its
+// smallest eigenvalue to be at least 1e-4 of its largest (the weakest
+// direction's error gain at most 100 times the strongest's), and below that
+// RunBatch throws std::runtime_error naming the weakest direction. Exact planar
+// data give 0, the simulator's noisy planar cases ~6e-11, the tests' ball-joint
+// motion 0.7 (BatchResult::shift_information_ratio; in planar mode over X-Y,
+// and not checked). Even with it passed, one equation a frame fixes r(t) only
+// where the direction of q_k sweeps all of R^3 on the time scale at which r
+// changes; (B1) finds the smoothest series the data allow. The tests' exact
+// ball-joint frames (rotation at 3.4-8.2 rad/s, r varying by 4-15 mm at
+// 0.24-0.84 rad/s) give 0.02-0.04 mm at 2 Hz; with the rotation twice as slow
+// and r 2.5 times as fast, 1-5 mm at 1-16 Hz (m = 2 or 3). Two cautions more:
+// the kinematic model with m = 1 is ill-posed in 3-D (the fit nearly
+// interpolates, tr A > 0.9 N even at 0.25 Hz, and neither solver converges);
+// use m >= 2. And the record's ends, where the preparation's edge transients
+// sit, are the least determined (10 s of noisy ball-joint data, m = 3 at 1 Hz:
+// 0.3 mm in the middle, 0.1 m at the first frame); weight them down or trim
+// them. Cost: d n = 3n unknowns and a band of 8-9 (for the traces, a band of
+// H^-1 1.5 times as wide) instead of 2n and 5-6: on 2512 frames of noisy
+// ball-joint data ~50 ms with the default GCCV (8 grid points) against ~24 ms
+// for planar case 4 (9), ~15 ms against ~9 ms at one stated bandwidth; kCeres
+// ~230 ms and ~32 ms.
+//
 // Usage:
 //
 //   const PreparedRecording prepared = prep::Prepare(recording, prep_options);
@@ -144,6 +188,8 @@
 //   //   RunBatch(prepared, frames, sfo, gravity_m_s2, options, frame_weights);
 //   // batch.r: one r per frame; batch.bandwidth_hz: the bandwidth chosen;
 //   // batch.grid: V along the grid.
+//   // 3-D motion (a ball joint): options.free_z = true estimates r's Z too
+//   // (and throws std::runtime_error on planar data).
 #ifndef JCSWEEP_ESTIMATE_BATCH_H_
 #define JCSWEEP_ESTIMATE_BATCH_H_
 
@@ -192,7 +238,13 @@ struct BatchOptions {
   // resist glitches, and the tail of the record, where the preparation's
   // edge transients leave residuals of several 0.01 m/s^2.
   double robust_scale_m_s2 = 0.0;
-  double z_fixed = 0.0;             // r's unobservable Z, m
+  // false: planar; the blocks are r's X-Y (2-vectors) and its Z is held at
+  // z_fixed. true: the blocks are all of r (3-vectors), z_fixed is ignored
+  // (and not checked); only for motion that makes every component of r
+  // observable: on data that do not (planar motion), RunBatch throws
+  // std::runtime_error before solving ("3-D mode" above).
+  bool free_z = false;
+  double z_fixed = 0.0;             // r's unobservable Z in planar motion, m
   BatchGridSolver grid_solver = BatchGridSolver::kBanded;
   int max_iterations = 100;         // per solve
   // Relative cost change (kBanded: the Gauss-Newton step's predicted one);
@@ -232,17 +284,23 @@ struct BatchResult {
   // kBanded: RMS over frames of what the final Ceres solve moved the banded
   // solution, m (0 for kCeres, and where Ceres found nothing to improve).
   double ceres_shift_m = 0.0;
+  // The smallest over the largest eigenvalue of M of (B3), the data's
+  // information about a common shift of r, over the estimated coordinates
+  // (X-Y, or all three with free_z), at the start; free_z needs >= 1e-4.
+  double shift_information_ratio = 0.0;
   std::vector<BatchGridPoint> grid;  // every solve, in order (one for kFixed)
 };
 
 // frames and prepared describe the same samples; initial is the start series
 // (e.g. the post-filtered SFO), one vector per frame, finite wherever the
-// weight is positive. weights: one multiplier per frame of its residual
-// (finite, >= 0, at least m + 3 of them positive); empty: every weight 1,
-// which gives bit for bit what weights of 1 give. Throws
+// weight is positive (its X-Y; all of it with free_z). weights: one
+// multiplier per frame of its residual (finite, >= 0, at least m + 3 of them
+// positive); empty: every weight 1, which gives bit for bit what weights of 1
+// give. Throws
 // std::invalid_argument for invalid options, sizes or weights (naming the
-// frame), or a recording with no informative frames; std::runtime_error when
-// the normal matrix is not positive definite or Ceres returns no usable
+// frame), or a recording with no informative frames; std::runtime_error when,
+// with free_z, the data do not fix r in every direction ((B3) above), when
+// the normal matrix is not positive definite or when Ceres returns no usable
 // solution.
 BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>& frames,
                      const Series3& initial, double gravity_m_s2, const BatchOptions& options,
@@ -259,14 +317,15 @@ Eigen::Matrix<T, 3, 1> KinematicAcceleration(const Eigen::Matrix3d& k, const Vec
   return k.cast<T>() * r + T(2.0) * omega.cast<T>().cross(r_dot) + r_ddot;
 }
 
-// The prior term of (B1) over blocks x_k, ..., x_{k+m} (2-vectors):
+// The prior term of (B1) over blocks x_k, ..., x_{k+m} (d-vectors):
 //   weight / h^m * sum_j c_j x_{k+j},  c_j = (-1)^(m-j) binom(m, j),
 // the m-th forward difference scaled to an m-th derivative. Linear, so its
-// Jacobian with respect to block j is coefficient(j) times the 2 x 2 identity.
+// Jacobian with respect to block j is coefficient(j) times the d x d identity.
 class DifferencePrior : public ceres::CostFunction {
  public:
-  // order in [1, 3] (not checked here: RunBatch validates it), h > 0.
-  DifferencePrior(int order, double weight, double h);
+  // order in [1, 3] (not checked here: RunBatch validates it), h > 0,
+  // dimension d: 2 (planar) or 3 (free_z).
+  DifferencePrior(int order, double weight, double h, int dimension = 2);
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -275,6 +334,7 @@ class DifferencePrior : public ceres::CostFunction {
   const std::vector<double>& coefficients() const { return coefficients_; }
 
  private:
+  int dimension_;
   std::vector<double> coefficients_;
 };
 

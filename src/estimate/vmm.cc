@@ -1,5 +1,6 @@
 #include "estimate/vmm.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <vector>
@@ -11,13 +12,14 @@
 namespace jcsweep::estimate {
 namespace {
 
-constexpr int kParameters = 2;       // X and Y of the start vector
-constexpr int kCandidates = 1 + kParameters;  // trial point + perturbations
+// D: the components of the start vector optimised, X-Y (2, planar) or all
+// three (3, VmmOptions::free_z).
 
 // Solves every frame for the anchor `start` (in parallel), each iterated from
 // warm[i] when given (the solutions of a nearby anchor), and writes the
-// deviations of the X-Y solutions from their mean into out[0 .. 2N) and,
-// when solutions is non-null, the solutions themselves.
+// deviations of the solutions' first D components from their mean into
+// out[0 .. D N) and, when solutions is non-null, the solutions themselves.
+template <int D>
 void EvaluateDeviations(std::span<const Frame> frames, const Vec3& start,
                         double g, const FrameSolverOptions& options,
                         std::size_t grain, const std::vector<Vec3>* warm, double* out,
@@ -30,22 +32,18 @@ void EvaluateDeviations(std::span<const Frame> frames, const Vec3& start,
                         const FrameSolution s =
                             warm != nullptr ? solver.Solve(frames[i], start, (*warm)[i])
                                             : solver.Solve(frames[i], start);
-                        out[2 * i] = s.r.x();
-                        out[2 * i + 1] = s.r.y();
+                        for (int a = 0; a < D; ++a) out[D * i + a] = s.r[a];
                         if (solutions != nullptr) (*solutions)[i] = s.r;
                       }
                     });
   // The mean is summed in frame order so the result is thread-count free.
-  double mean_x = 0.0, mean_y = 0.0;
+  double mean[D] = {};
   for (std::size_t i = 0; i < n; ++i) {
-    mean_x += out[2 * i];
-    mean_y += out[2 * i + 1];
+    for (int a = 0; a < D; ++a) mean[a] += out[D * i + a];
   }
-  mean_x /= static_cast<double>(n);
-  mean_y /= static_cast<double>(n);
+  for (int a = 0; a < D; ++a) mean[a] /= static_cast<double>(n);
   for (std::size_t i = 0; i < n; ++i) {
-    out[2 * i] -= mean_x;
-    out[2 * i + 1] -= mean_y;
+    for (int a = 0; a < D; ++a) out[D * i + a] -= mean[a];
   }
 }
 
@@ -54,24 +52,25 @@ void EvaluateDeviations(std::span<const Frame> frames, const Vec3& start,
 // are iterated from the solutions at the last accepted point (TinySolver
 // asks for the Jacobian only at accepted points), which is deterministic and
 // saves most inner iterations: the minimisers move little between points.
+template <int D>
 class VmmObjective {
  public:
   using Scalar = double;
-  enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = kParameters };
+  enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = D };
+  static constexpr int kCandidates = 1 + D;  // trial point + perturbations
 
-  VmmObjective(std::span<const Frame> frames, double z, double g,
+  // `held`: the start vector's components from D on (Z when D = 2).
+  VmmObjective(std::span<const Frame> frames, const Vec3& held, double g,
                const VmmOptions& options)
-      : frames_(frames), z_(z), g_(g), options_(options),
-        candidates_(kCandidates, std::vector<double>(2 * frames.size())),
+      : frames_(frames), held_(held), g_(g), options_(options),
+        candidates_(kCandidates, std::vector<double>(D * frames.size())),
         base_solutions_(frames.size()), warm_(frames.size()) {}
 
-  int NumResiduals() const { return static_cast<int>(2 * frames_.size()); }
+  int NumResiduals() const { return static_cast<int>(D * frames_.size()); }
   int evaluations() const { return evaluations_; }
 
   bool operator()(const double* x, double* residuals, double* jacobian) const {
-    if (!has_cache_ || x[0] != cached_x_[0] || x[1] != cached_x_[1]) {
-      EvaluateCandidates(x);
-    }
+    if (!has_cache_ || !std::equal(x, x + D, cached_x_)) EvaluateCandidates(x);
     const std::vector<double>& base = candidates_[0];
     const std::size_t m = base.size();
     bool finite = true;
@@ -82,7 +81,7 @@ class VmmObjective {
     if (jacobian != nullptr) {
       warm_ = base_solutions_;
       has_warm_ = true;
-      for (int p = 0; p < kParameters; ++p) {
+      for (int p = 0; p < D; ++p) {
         const std::vector<double>& moved = candidates_[1 + p];
         for (std::size_t i = 0; i < m; ++i) {
           jacobian[p * m + i] = (moved[i] - base[i]) / options_.fd_step_m;
@@ -94,28 +93,28 @@ class VmmObjective {
 
  private:
   void EvaluateCandidates(const double* x) const {
-    cached_x_[0] = x[0];
-    cached_x_[1] = x[1];
+    std::copy(x, x + D, cached_x_);
     has_cache_ = true;
     evaluations_ += kCandidates;
     const std::vector<Vec3>* warm = has_warm_ && options_.warm_start ? &warm_ : nullptr;
     tbb::parallel_for(0, kCandidates, [&](int c) {
-      Vec3 start(x[0], x[1], z_);
+      Vec3 start = held_;
+      for (int a = 0; a < D; ++a) start[a] = x[a];
       if (c > 0) start[c - 1] += options_.fd_step_m;
-      EvaluateDeviations(frames_, start, g_, options_.frame, options_.frames_per_task, warm,
+      EvaluateDeviations<D>(frames_, start, g_, options_.frame, options_.frames_per_task, warm,
                          candidates_[c].data(), c == 0 ? &base_solutions_ : nullptr);
     });
   }
 
   std::span<const Frame> frames_;
-  double z_;
+  Vec3 held_;
   double g_;
   const VmmOptions& options_;
   mutable std::vector<std::vector<double>> candidates_;
   mutable std::vector<Vec3> base_solutions_;  // per-frame r at the cached point
   mutable std::vector<Vec3> warm_;            // ... at the last accepted point
   mutable bool has_warm_ = false;
-  mutable double cached_x_[2] = {0.0, 0.0};
+  mutable double cached_x_[D] = {};
   mutable bool has_cache_ = false;
   mutable int evaluations_ = 0;
 };
@@ -155,25 +154,25 @@ std::vector<double> VmmDeviations(std::span<const Frame> frames, const Vec3& x,
                                   double gravity_m_s2,
                                   const FrameSolverOptions& options) {
   std::vector<double> out(2 * frames.size());
-  EvaluateDeviations(frames, x, gravity_m_s2, options, 128, nullptr, out.data());
+  EvaluateDeviations<2>(frames, x, gravity_m_s2, options, 128, nullptr, out.data());
   return out;
 }
 
-VmmResult RunVmm(std::span<const Frame> frames, const Vec3& initial_guess,
-                 double gravity_m_s2, const VmmOptions& options) {
-  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
-  if (frames.empty()) throw std::invalid_argument("VMM needs at least one frame");
+namespace {
 
-  VmmObjective objective(frames, initial_guess.z(), gravity_m_s2, options);
-  Eigen::Vector2d x = initial_guess.head<2>();
+template <int D>
+VmmResult SolveVmm(std::span<const Frame> frames, const Vec3& initial_guess,
+                   double gravity_m_s2, const VmmOptions& options) {
+  VmmObjective<D> objective(frames, initial_guess, gravity_m_s2, options);
+  Eigen::Matrix<double, D, 1> x = initial_guess.head<D>();
 
   // The initial cost sets the absolute function tolerance TinySolver wants.
-  std::vector<double> residuals(2 * frames.size());
+  std::vector<double> residuals(D * frames.size());
   objective(x.data(), residuals.data(), nullptr);
   double initial_cost = 0.0;
   for (double v : residuals) initial_cost += 0.5 * v * v;
 
-  ceres::TinySolver<VmmObjective> solver;
+  ceres::TinySolver<VmmObjective<D>> solver;
   solver.options.max_num_iterations = options.max_iterations;
   solver.options.parameter_tolerance = options.parameter_tolerance;
   solver.options.function_tolerance =
@@ -183,7 +182,8 @@ VmmResult RunVmm(std::span<const Frame> frames, const Vec3& initial_guess,
   const auto& summary = solver.Solve(objective, &x);
 
   VmmResult result;
-  result.start = Vec3(x.x(), x.y(), initial_guess.z());
+  result.start = initial_guess;
+  result.start.head<D>() = x;
   result.iterations = summary.iterations;
   result.evaluations = objective.evaluations();
   result.initial_cost_m2 = initial_cost;
@@ -193,6 +193,16 @@ VmmResult RunVmm(std::span<const Frame> frames, const Vec3& initial_guess,
     throw std::runtime_error("VMM diverged to a non-finite start vector");
   }
   return result;
+}
+
+}  // namespace
+
+VmmResult RunVmm(std::span<const Frame> frames, const Vec3& initial_guess,
+                 double gravity_m_s2, const VmmOptions& options) {
+  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  if (frames.empty()) throw std::invalid_argument("VMM needs at least one frame");
+  return options.free_z ? SolveVmm<3>(frames, initial_guess, gravity_m_s2, options)
+                        : SolveVmm<2>(frames, initial_guess, gravity_m_s2, options);
 }
 
 }  // namespace jcsweep::estimate

@@ -7,8 +7,9 @@
 //   IC_VMM = argmin_x  sum_k || P (r_k(x) - mean_j r_j(x)) ||^2,       (V1)
 //
 // where P keeps the observable X-Y components (Z is unobservable in planar
-// motion: every r_k keeps x's Z, so Z is held at the initial guess's value).
-// Stacking the N deviations as 2N residuals (the reading notes) gives the
+// motion: every r_k keeps x's Z, so Z is held at the initial guess's value),
+// or, with free_z (general 3-D motion, estimate/observability.h), all three.
+// Stacking the N deviations as 2N (3-D: 3N) residuals (the reading notes) gives the
 // same optimum as minimising the per-axis variance, but a Jacobian that does
 // not vanish there, so LM converges in a few iterations instead of ~50.
 //
@@ -45,6 +46,9 @@ struct VmmOptions {
   // accepted point instead of from the anchor (same minimisers, fewer
   // iterations).
   bool warm_start = true;
+  // Optimise all three components of the start (3-D motion); false: X-Y,
+  // Z held at the initial guess's (planar motion).
+  bool free_z = false;
 
   std::string Validate() const;
 };

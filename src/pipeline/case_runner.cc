@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "estimate/eq2.h"
+#include "estimate/two_sensor.h"
 
 namespace jcsweep::pipeline {
 namespace {
@@ -26,11 +27,45 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_;
 };
 
+// The other side of the joint, for the two-sensor methods: the proximal
+// sensor's prepared data paired frame by frame with the distal one's.
+struct SecondSensor {
+  std::vector<estimate::SensorPairFrame> frames;  // each sensor's frames as it is viewed
+  estimate::Observability observability;          // the proximal sensor's own
+  const Eigen::Matrix3d* turn_back = nullptr;     // its rotation, when it was turned
+};
+
 // One further method on the prepared data, after the paper's methods have
-// filled `out`.
+// filled `out`; `second` is null without a second sensor.
 void RunFurtherMethod(const PreparedRecording& prepared, const std::vector<estimate::Frame>& frames,
-                      const Estimates& out, const EstimatorOptions& options, MethodEstimate& m) {
+                      const SecondSensor* second, const Estimates& out,
+                      const EstimatorOptions& options, MethodEstimate& m) {
   const double g = options.gravity_m_s2;
+  if (Info(m.method).two_sensor) {
+    if (second == nullptr) {
+      throw std::invalid_argument("needs a second IMU across the joint (mechanism double_pendulum)");
+    }
+    // Each sensor is viewed with its hinge axis (if any) as Z.
+    const bool full = out.observability.observable.full();
+    if (second->observability.observable.full() != full) {
+      throw std::invalid_argument(
+          "needs both sensors to move in 3-D, or both to turn about one axis");
+    }
+    estimate::TwoSensorSomOptions som;
+    som.fix_z = !full;
+    const estimate::TwoSensorSomResult pair =
+        estimate::RunTwoSensorSom(second->frames, som, out.frame_weights);
+    if (m.method == Method::kTwoSensorSom) {
+      m.r.assign(frames.size(), pair.distal);
+      m.r_proximal.assign(frames.size(), pair.proximal);
+      return;
+    }
+    const estimate::TwoSensorSfoResult sfo =
+        estimate::RunTwoSensorSfo(second->frames, pair.proximal, pair.distal, options.frame);
+    m.r = estimate::PostFilter(sfo.distal, prepared, options.post, out.frame_weights).r;
+    m.r_proximal = estimate::PostFilter(sfo.proximal, prepared, options.post, out.frame_weights).r;
+    return;
+  }
   switch (m.method) {
     case Method::kWindowedSom: {
       estimate::WindowedSomOptions w = options.windowed_som;
@@ -57,41 +92,83 @@ void RunFurtherMethod(const PreparedRecording& prepared, const std::vector<estim
   }
 }
 
-}  // namespace
+// One sensor as the estimators see it: prepared, its observability
+// assessed, and, for a hinge about another axis u than its z, turned into
+// the frame whose Z is u (x' = R^T x with R e_z = u), so that the planar
+// estimators apply.
+struct SensorView {
+  PreparedRecording prepared;  // turned when `turned`
+  std::vector<estimate::Frame> frames;
+  estimate::Observability observability;
+  bool turned = false;
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // R: turned frame -> sensor frame
+};
 
-std::string EstimatorOptions::Validate(double sample_rate_hz) const {
-  if (!(std::isfinite(gravity_m_s2) && gravity_m_s2 > 0.0)) {
-    return "gravity must be positive and finite, got " + std::to_string(gravity_m_s2);
+SensorView ViewSensor(const Recording& recording, const EstimatorOptions& options) {
+  SensorView view;
+  view.prepared = prep::Prepare(recording, options.prep);
+  view.frames = estimate::MakeFrames(view.prepared);
+  view.observability = estimate::ResolveObservability(options.observability, view.frames);
+  const Observable& o = view.observability.observable;
+  if (o.full() || o.about_z()) return view;
+  view.turned = true;
+  view.rotation = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), o.unobservable).toRotationMatrix();
+  const Eigen::Matrix3d rt = view.rotation.transpose();
+  for (std::size_t i = 0; i < view.prepared.size(); ++i) {
+    view.prepared.f[i] = rt * view.prepared.f[i];
+    view.prepared.omega[i] = rt * view.prepared.omega[i];
+    view.prepared.alpha[i] = rt * view.prepared.alpha[i];
   }
-  if (std::string e = prep.Validate(sample_rate_hz); !e.empty()) return e;
-  if (std::string e = frame.Validate(); !e.empty()) return e;
-  if (std::string e = vmm.Validate(); !e.empty()) return e;
-  if (std::string e = som.Validate(); !e.empty()) return e;
-  if (std::string e = viability.Validate(); !e.empty()) return e;
-  if (std::string e = windowed_som.Validate(sample_rate_hz); !e.empty()) return e;
-  if (std::string e = batch.Validate(sample_rate_hz); !e.empty()) return e;
-  for (Method m : methods) {
-    if (Info(m).paper) return "the paper's method '" + std::string(Info(m).name) +
-                              "' always runs and is not a further method";
-  }
-  return post.Validate(sample_rate_hz);
+  view.frames = estimate::MakeFrames(view.prepared);
+  return view;
 }
 
-Estimates RunEstimators(const Recording& recording, const EstimatorOptions& options,
-                        StageTimings* timings) {
-  if (std::string e = options.Validate(recording.sample_rate_hz); !e.empty()) {
-    throw std::invalid_argument(e);
+// Estimates from the turned frames back in the sensors' frames: `distal`
+// for every series, `proximal` for the two-sensor methods' other vector
+// (null: not turned).
+void TurnBack(const Eigen::Matrix3d* distal, const Eigen::Matrix3d* proximal, Estimates& out) {
+  auto turn = [](const Eigen::Matrix3d* rotation, Series3& series) {
+    if (rotation == nullptr) return;
+    for (Vec3& r : series) r = *rotation * r;
+  };
+  turn(distal, out.sfo);
+  turn(distal, out.sfo_unfiltered);
+  if (distal != nullptr) {
+    for (estimate::FrameSolution& f : out.sfo_frames.frames) f.r = *distal * f.r;
+    out.som = *distal * out.som;
+    out.som_result.r = out.som;
+    out.vmm.start = *distal * out.vmm.start;
   }
-  StageTimings local;
-  StageTimings& time = timings != nullptr ? *timings : local;
+  for (MethodEstimate& m : out.further) {
+    turn(distal, m.r);
+    turn(proximal, m.r_proximal);
+  }
+}
+
+// Sets every estimator to estimate what the data determine.
+EstimatorOptions ForObservability(EstimatorOptions options, const estimate::Observability& o) {
+  const bool full = o.observable.full();
+  options.som.fix_z = !full;
+  options.windowed_som.som.fix_z = !full;
+  options.vmm.free_z = full;
+  options.batch.free_z = full;
+  options.viability.observable_rank = full ? 3 : 2;
+  return options;
+}
+
+// The estimators on prepared data whose hinge axis (if any) is Z, options
+// set for its observability; turn_back, when given, turns the estimates into
+// the sensor frame.
+Estimates RunOnPrepared(const PreparedRecording& prepared,
+                        const std::vector<estimate::Frame>& frames, const SecondSensor* second,
+                        const estimate::Observability& observability,
+                        const Eigen::Matrix3d* turn_back, const EstimatorOptions& options,
+                        StageTimings& time) {
   const double g = options.gravity_m_s2;
   Stopwatch watch;
-
-  const PreparedRecording prepared = prep::Prepare(recording, options.prep);
-  const std::vector<estimate::Frame> frames = estimate::MakeFrames(prepared);
-  time.prepare_s = watch.Lap();
-
   Estimates out;
+  out.observability = observability;
+  if (second != nullptr) out.proximal_observability = second->observability;
   out.som_result = estimate::RunSom(frames, g, options.som);
   out.som = out.som_result.r;
   time.som_s = watch.Lap();
@@ -126,10 +203,11 @@ Estimates RunEstimators(const Recording& recording, const EstimatorOptions& opti
     MethodEstimate m;
     m.method = method;
     try {
-      RunFurtherMethod(prepared, frames, out, options, m);
+      RunFurtherMethod(prepared, frames, second, out, options, m);
     } catch (const std::exception& e) {
       m.error = e.what();
       m.r.assign(frames.size(), Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
+      if (Info(method).two_sensor) m.r_proximal = m.r;
       m.setting = std::numeric_limits<double>::quiet_NaN();
     }
     m.seconds = watch.Lap();
@@ -142,11 +220,64 @@ Estimates RunEstimators(const Recording& recording, const EstimatorOptions& opti
     for (std::size_t i = 0; i < frames.size(); ++i) {
       if (out.sfo_frames.diagnostics[i].viable) continue;
       out.sfo[i] = out.sfo_unfiltered[i] = gap;
-      for (MethodEstimate& m : out.further) m.r[i] = gap;
+      for (MethodEstimate& m : out.further) {
+        m.r[i] = gap;
+        if (!m.r_proximal.empty()) m.r_proximal[i] = gap;
+      }
     }
     out.gapped = true;
   }
+  TurnBack(turn_back, second != nullptr ? second->turn_back : nullptr, out);
   return out;
+}
+
+}  // namespace
+
+std::string EstimatorOptions::Validate(double sample_rate_hz) const {
+  if (!(std::isfinite(gravity_m_s2) && gravity_m_s2 > 0.0)) {
+    return "gravity must be positive and finite, got " + std::to_string(gravity_m_s2);
+  }
+  if (std::string e = prep.Validate(sample_rate_hz); !e.empty()) return e;
+  if (std::string e = frame.Validate(); !e.empty()) return e;
+  if (std::string e = vmm.Validate(); !e.empty()) return e;
+  if (std::string e = som.Validate(); !e.empty()) return e;
+  if (std::string e = viability.Validate(); !e.empty()) return e;
+  if (std::string e = windowed_som.Validate(sample_rate_hz); !e.empty()) return e;
+  if (std::string e = batch.Validate(sample_rate_hz); !e.empty()) return e;
+  for (Method m : methods) {
+    if (Info(m).paper) return "the paper's method '" + std::string(Info(m).name) +
+                              "' always runs and is not a further method";
+  }
+  return post.Validate(sample_rate_hz);
+}
+
+Estimates RunEstimators(const Recording& recording, const EstimatorOptions& options,
+                        StageTimings* timings, const Recording* proximal) {
+  if (std::string e = options.Validate(recording.sample_rate_hz); !e.empty()) {
+    throw std::invalid_argument(e);
+  }
+  if (proximal != nullptr && (proximal->size() != recording.size() ||
+                              proximal->sample_rate_hz != recording.sample_rate_hz)) {
+    throw std::invalid_argument("the two sensors' recordings must share one time grid");
+  }
+  StageTimings local;
+  StageTimings& time = timings != nullptr ? *timings : local;
+  Stopwatch watch;
+
+  const SensorView distal = ViewSensor(recording, options);
+  std::optional<SensorView> proximal_view;
+  std::optional<SecondSensor> second;
+  if (proximal != nullptr) {
+    proximal_view = ViewSensor(*proximal, options);
+    second.emplace();
+    second->frames = estimate::MakeSensorPairFrames(proximal_view->prepared, distal.prepared);
+    second->observability = proximal_view->observability;
+    if (proximal_view->turned) second->turn_back = &proximal_view->rotation;
+  }
+  time.prepare_s = watch.Lap();
+  return RunOnPrepared(distal.prepared, distal.frames, second ? &*second : nullptr,
+                       distal.observability, distal.turned ? &distal.rotation : nullptr,
+                       ForObservability(options, distal.observability), time);
 }
 
 const score::Score* Scores::Find(Method method) const {
@@ -162,7 +293,8 @@ const score::Score* Scores::Find(Method method) const {
   }
 }
 
-Scores ScoreEstimates(const Estimates& estimates, const Series3& truth) {
+Scores ScoreEstimates(const Estimates& estimates, const Series3& truth,
+                      const Series3* proximal_truth) {
   Scores scores;
   for (const MethodEstimate& m : estimates.further) scores.further.push_back({m.method, {}});
   // The frames scored: all of them, or those that are not gaps.
@@ -184,11 +316,20 @@ Scores ScoreEstimates(const Estimates& estimates, const Series3& truth) {
     };
   }
   const Series3 kept_truth = pick(truth);
-  scores.sfo = score::ScoreSeries(pick(estimates.sfo), kept_truth);
-  scores.sfo_unfiltered = score::ScoreSeries(pick(estimates.sfo_unfiltered), kept_truth);
-  scores.som = score::ScoreSeries(Series3(frames, estimates.som), kept_truth);
+  const Observable& observable = estimates.observability.observable;
+  scores.sfo = score::ScoreSeries(pick(estimates.sfo), kept_truth, observable);
+  scores.sfo_unfiltered = score::ScoreSeries(pick(estimates.sfo_unfiltered), kept_truth, observable);
+  scores.som = score::ScoreSeries(Series3(frames, estimates.som), kept_truth, observable);
+  const Series3 kept_proximal_truth = proximal_truth != nullptr ? pick(*proximal_truth) : Series3{};
   for (std::size_t m = 0; m < estimates.further.size(); ++m) {
-    scores.further[m].score = score::ScoreSeries(pick(estimates.further[m].r), kept_truth);
+    const MethodEstimate& e = estimates.further[m];
+    scores.further[m].score = score::ScoreSeries(pick(e.r), kept_truth, observable);
+    if (!e.r_proximal.empty() && proximal_truth != nullptr) {
+      scores.further[m].proximal = score::ScoreSeries(
+          pick(e.r_proximal), kept_proximal_truth,
+          estimates.proximal_observability ? estimates.proximal_observability->observable
+                                           : observable);
+    }
   }
   return scores;
 }
@@ -223,18 +364,30 @@ std::shared_ptr<const sim::PendulumTrajectory> TrajectoryCache::Get(
 CaseResult RunSimulatedCase(const sim::SimulationParams& simulation,
                             const EstimatorOptions& options, std::uint64_t seed,
                             TrajectoryCache* cache) {
+  return RunSimulatedCase(sim::Scenario(simulation), options, seed, cache);
+}
+
+CaseResult RunSimulatedCase(const sim::Scenario& scenario, const EstimatorOptions& options,
+                            std::uint64_t seed, TrajectoryCache* cache) {
   CaseResult result;
   Stopwatch watch;
-  if (cache != nullptr) {
-    if (std::string e = simulation.Validate(); !e.empty()) throw std::invalid_argument(e);
-    result.recording = sim::SynthesizeRecording(simulation, *cache->Get(simulation), seed);
+  // With sampling jitter the trajectory depends on the seed: not shared.
+  if (cache != nullptr && scenario.mechanism == sim::Mechanism::kPlanar &&
+      scenario.errors.jitter_s == 0.0) {
+    if (std::string e = scenario.Validate(); !e.empty()) throw std::invalid_argument(e);
+    result.recording = sim::SynthesizeRecording(scenario, *cache->Get(scenario), seed);
   } else {
-    result.recording = sim::SimulateRecording(simulation, seed);
+    sim::ScenarioRecordings recordings = sim::SimulateScenario(scenario, seed);
+    result.recording = std::move(recordings.recording);
+    result.proximal = std::move(recordings.proximal);
+    result.joint_acceleration_rms_m_s2 = recordings.joint_acceleration_rms_m_s2;
   }
   result.timings.simulate_s = watch.Lap();
-  result.estimates = RunEstimators(result.recording, options, &result.timings);
+  const Recording* proximal = result.proximal ? &*result.proximal : nullptr;
+  result.estimates = RunEstimators(result.recording, options, &result.timings, proximal);
   watch.Lap();
-  result.scores = ScoreEstimates(result.estimates, *result.recording.true_r);
+  result.scores = ScoreEstimates(result.estimates, *result.recording.true_r,
+                                 proximal != nullptr ? &*proximal->true_r : nullptr);
   result.timings.score_s = watch.Lap();
   return result;
 }

@@ -7,9 +7,17 @@
 //
 // Choices the paper leaves open, made here and named as options:
 //   - VMM's own initial guess is SOM's constant vector (data-only, cheap);
-//   - Z is held at 0: in SFO by the per-frame ridge, in SOM by a fixed
-//     manifold, in VMM by optimising X-Y only (planar motion leaves Z
-//     unobservable, and it is never scored);
+//   - what the data determine is decided from the data
+//     (estimate/observability.h), unless options.observability says:
+//       * a hinge about the sensor's Z (the paper's pendulum): Z is held at
+//         0, in SFO by the per-frame ridge, in SOM by a fixed manifold, in
+//         VMM by optimising X-Y only, in the batch methods by X-Y blocks;
+//         it is never scored;
+//       * a hinge about another axis u (a sensor mounted tilted): the same,
+//         in a frame turned so that u is its Z (Eq. (2) is rotation
+//         covariant: K' = R^T K R), and the estimates turned back, so r's
+//         component along u is 0 and only its perpendicular part is scored;
+//       * general 3-D motion: every component is estimated and scored;
 //   - g in Eq. (2) is the simulation's gravity, 9.8065 m/s^2 by default;
 //   - frame screening (estimate/diagnostics.h: FrameWeights) comes from SFO's
 //     per-frame diagnostics and applies to every method: SOM is refitted with
@@ -30,6 +38,7 @@
 
 #include "estimate/batch.h"
 #include "estimate/frame_solver.h"
+#include "estimate/observability.h"
 #include "estimate/post_filter.h"
 #include "estimate/sfo.h"
 #include "estimate/som.h"
@@ -39,6 +48,7 @@
 #include "prep/prepare.h"
 #include "score/score.h"
 #include "sim/imu.h"
+#include "sim/scenario.h"
 
 namespace jcsweep::pipeline {
 
@@ -51,6 +61,7 @@ struct EstimatorOptions {
   estimate::PostFilterOptions post;
   estimate::ViabilityOptions viability;  // which frames are viable; policy for every method
   estimate::FrameWeighting weighting = estimate::FrameWeighting::kNone;
+  estimate::ObservabilityMode observability = estimate::ObservabilityMode::kAuto;
   std::vector<Method> methods;           // further methods to run (SelectMethods)
   estimate::WindowedSomOptions windowed_som;
   // batch.preparation is replaced by `prep`, batch.kinematic by the method.
@@ -80,6 +91,8 @@ struct MethodEstimate {
   Series3 r;
   double seconds = 0.0;
   double setting = 0.0;  // what it chose from the data (MethodInfo::setting)
+  // Two-sensor methods: the proximal sensor's vector (r is the distal's).
+  Series3 r_proximal;
   // Why the method could not estimate from these data (its series is then
   // NaN, its setting NaN); empty when it ran. The paper's methods and the
   // other further methods are unaffected.
@@ -97,13 +110,17 @@ struct Estimates {
   double window_s = 0.0;  // post-filter moving-average window used
   int window_samples = 1;
   bool gapped = false;    // non-viable frames were left as gaps (NaN)
+  estimate::Observability observability;  // what the data determine: what was estimated
+  // With a second sensor: the same for it (its two-sensor vectors).
+  std::optional<estimate::Observability> proximal_observability;
   std::vector<double> frame_weights;  // FrameWeights; empty: all 1
   std::vector<MethodEstimate> further;  // the selected further methods, registry order
 };
 
 struct MethodScore {
   Method method = Method::kBatch;
-  score::Score score;
+  score::Score score;                    // of r (the distal sensor's, for two sensors)
+  std::optional<score::Score> proximal;  // two-sensor methods: of r_proximal
 };
 
 struct Scores {
@@ -117,21 +134,28 @@ struct Scores {
 };
 
 // Prepare + SOM + VMM + SFO + post-filter + the further methods on any
-// recording. Fills the corresponding fields of *timings when it is non-null.
+// recording; with `proximal`, the second IMU across the joint (same grid),
+// the two-sensor methods use both (every other method uses `recording`
+// alone). Fills the corresponding fields of *timings when it is non-null.
 // Throws std::invalid_argument for invalid options and std::runtime_error
 // when one of the paper's estimators fails; a further method that fails
 // records its error instead (MethodEstimate::error).
 Estimates RunEstimators(const Recording& recording, const EstimatorOptions& options,
-                        StageTimings* timings = nullptr);
+                        StageTimings* timings = nullptr, const Recording* proximal = nullptr);
 
-// Scores every estimate on the same frames: all of them, or, when the
+// Scores every estimate on the same frames (and the observable part of each,
+// estimates.observability): all of them, or, when the
 // estimates are gapped, the frames that are not gaps (a non-finite value
 // anywhere else still makes the score non-finite; with every frame a gap the
 // scores are NaN over 0 frames).
-Scores ScoreEstimates(const Estimates& estimates, const Series3& truth);
+// proximal_truth scores the two-sensor methods' proximal vectors.
+Scores ScoreEstimates(const Estimates& estimates, const Series3& truth,
+                      const Series3* proximal_truth = nullptr);
 
 struct CaseResult {
-  Recording recording;
+  Recording recording;                // the one-sensor methods' (the distal IMU's)
+  std::optional<Recording> proximal;  // two-sensor mechanisms: the other IMU's
+  double joint_acceleration_rms_m_s2 = 0.0;  // two-sensor mechanisms
   Estimates estimates;
   Scores scores;
   StageTimings timings;
@@ -159,6 +183,9 @@ class TrajectoryCache {
 CaseResult RunSimulatedCase(const sim::SimulationParams& simulation,
                             const EstimatorOptions& options, std::uint64_t seed,
                             TrajectoryCache* cache = nullptr);
+// Any mechanism (sim/scenario.h); the cache serves the planar one.
+CaseResult RunSimulatedCase(const sim::Scenario& scenario, const EstimatorOptions& options,
+                            std::uint64_t seed, TrajectoryCache* cache = nullptr);
 
 }  // namespace jcsweep::pipeline
 

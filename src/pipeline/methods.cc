@@ -9,7 +9,7 @@
 namespace jcsweep::pipeline {
 namespace {
 
-constexpr std::array<MethodInfo, 6> kMethods = {{
+constexpr std::array<MethodInfo, 8> kMethods = {{
     {Method::kSfo, "sfo", "SFO", true, "", "single-frame optimisation, post-filtered (the paper)"},
     {Method::kSfoUnfiltered, "sfo_unfiltered", "SFO unfiltered", true, "",
      "SFO's per-frame solutions"},
@@ -20,6 +20,10 @@ constexpr std::array<MethodInfo, 6> kMethods = {{
      "all frames jointly, kinematic STA model, smoothing by correlated GCV"},
     {Method::kBatchRigid, "batch_rigid", "batch rigid", false, "bandwidth_hz",
      "all frames jointly, rigid Eq. (1) model, smoothing by correlated GCV"},
+    {Method::kTwoSensorSom, "two_sensor_som", "two-sensor SOM", false, "",
+     "Seel's two-sensor constant pair (joint may accelerate)", true},
+    {Method::kTwoSensorSfo, "two_sensor_sfo", "two-sensor SFO", false, "",
+     "two-sensor per-frame solutions, post-filtered", true},
 }};
 
 }  // namespace
@@ -46,11 +50,14 @@ std::vector<Method> SelectMethods(const std::vector<std::string>& names) {
     throw std::invalid_argument("the method list is empty (use \"paper\" for the paper's three)");
   }
   std::vector<bool> chosen(kMethods.size(), false);
-  std::vector<std::string> known = {"all", "paper"};
+  std::vector<std::string> known = {"all", "two_sensor", "paper"};
   for (const MethodInfo& m : kMethods) known.emplace_back(m.name);
   for (const std::string& name : names) {
-    if (name == "all") {
-      for (std::size_t i = 0; i < kMethods.size(); ++i) chosen[i] = chosen[i] || !kMethods[i].paper;
+    if (name == "all" || name == "two_sensor") {
+      const bool two = name == "two_sensor";
+      for (std::size_t i = 0; i < kMethods.size(); ++i) {
+        chosen[i] = chosen[i] || (!kMethods[i].paper && kMethods[i].two_sensor == two);
+      }
       continue;
     }
     if (name == "paper") continue;

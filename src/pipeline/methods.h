@@ -9,6 +9,12 @@
 //                   correlated GCV (estimate/batch.h)
 //   batch_rigid     the same with the rigid Eq. (1) model (what the kinematic
 //                   terms buy)
+//   two_sensor_som  Seel's two-sensor constant pair (estimate/two_sensor.h)
+//   two_sensor_sfo  its SFO-style per-frame variant, post-filtered
+//
+// The two-sensor methods need a second IMU on the other side of the joint
+// (mechanism double_pendulum) and estimate both vectors; "all" selects the
+// one-sensor further methods, "two_sensor" the two-sensor ones.
 //
 // The paper's three (sfo, sfo_unfiltered, som) always run: the Table 1
 // report, the sweep statistics and the gates are built on them, and SFO's
@@ -26,7 +32,16 @@
 
 namespace jcsweep::pipeline {
 
-enum class Method { kSfo, kSfoUnfiltered, kSom, kWindowedSom, kBatch, kBatchRigid };
+enum class Method {
+  kSfo,
+  kSfoUnfiltered,
+  kSom,
+  kWindowedSom,
+  kBatch,
+  kBatchRigid,
+  kTwoSensorSom,
+  kTwoSensorSfo,
+};
 
 struct MethodInfo {
   Method method;
@@ -37,6 +52,7 @@ struct MethodInfo {
   // (batch: "bandwidth_hz", windowed SOM: "window_s"); "" for none.
   std::string_view setting;
   std::string_view description;
+  bool two_sensor = false;  // needs the second IMU; estimates both vectors
 };
 
 // In registry (column) order.
@@ -46,8 +62,8 @@ const MethodInfo& Info(Method method);
 // The further (non-paper) methods, in registry order.
 std::vector<Method> FurtherMethods();
 
-// A list of names, each a method, "all" (every further method) or "paper"
-// (none): the further methods it selects, in registry order, without
+// A list of names, each a method, "all" (every one-sensor further method),
+// "two_sensor" (every two-sensor method) or "paper" (none): the further methods it selects, in registry order, without
 // repeats. Throws std::invalid_argument naming an unknown name (with "did you
 // mean") or an empty list.
 std::vector<Method> SelectMethods(const std::vector<std::string>& names);

@@ -70,6 +70,7 @@
 #define JCSWEEP_SIM_SPHERICAL_H_
 
 #include <array>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -88,7 +89,7 @@ struct SphericalPendulumParams {
   double link_radius_m = 0.04;
   double gravity_m_s2 = 9.8065;
   // rho of (S0): released 70 deg from hanging, tilted about X towards -Z.
-  Vec3 initial_rotation = Vec3(1.22, 0.0, 0.0);
+  Vec3 initial_rotation = Vec3(70.0 * std::numbers::pi / 180.0, 0.0, 0.0);
   // w(0), body frame: 4 rad/s about the world vertical (body (0, -1.37,
   // -3.76)) plus 0.5 rad/s about each of x_b and the link's own axis y_b;
   // (-0.50, 3.83, -0.48) rad/s in the world. The link sweeps a precessing,

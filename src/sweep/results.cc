@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -14,32 +15,91 @@
 namespace jcsweep::sweep {
 namespace {
 
+// One <method>_<metric> column and how a run's outcome fills it.
 struct MetricColumn {
   std::string method;
   std::string metric;
+  std::function<std::string(const RunOutcome&)> cell;
 };
-// The paper methods' <method>_<metric> columns, in file order.
-const MetricColumn kMetrics[] = {
-    {"sfo", "rmse_mm"},           {"sfo", "r_x"},
-    {"sfo", "r_y"},               {"sfo_unfiltered", "rmse_mm"},
-    {"sfo_unfiltered", "r_x"},    {"sfo_unfiltered", "r_y"},
-    {"som", "rmse_mm"},           {"som", "r_x"},
-    {"som", "r_y"},               {"sfo", "rmse_ratio_to_som"},
-};
+
 constexpr const char* kTimings[] = {"time_simulate_s", "time_prepare_s", "time_som_s",
                                     "time_vmm_s",      "time_sfo_s",     "time_post_filter_s",
                                     "time_score_s"};
 
-// Every metric column of a spec's results: the paper methods', then each
-// further method's.
+std::string Num(double v);
+std::string ReportedR(const score::Score& s, int axis);
+// Empty where a value is not finite (a further method that could not estimate).
+std::string Finite(double v) { return std::isfinite(v) ? Num(v) : std::string(); }
+
+// What a spec's cases need beyond the paper's columns.
+struct Extras {
+  bool axes = false;   // scored_axes and the Z correlations: some case is not the paper's plane
+  bool joint = false;  // the joint centre's acceleration: some case has two sensors
+};
+
+Extras ExtrasOf(const SweepSpec& spec) {
+  Extras e;
+  for (const SweepCase& c : spec.cases) {
+    e.axes = e.axes || c.spec.simulation.mechanism != sim::Mechanism::kPlanar ||
+             c.spec.options.observability != estimate::ObservabilityMode::kAuto;
+    e.joint = e.joint || c.spec.simulation.two_sensor();
+  }
+  return e;
+}
+
+// Every metric column of a spec's results, in file order: the paper
+// methods', the SFO/SOM ratio, each further method's, then the joint's.
 std::vector<MetricColumn> MetricColumns(const SweepSpec& spec) {
-  std::vector<MetricColumn> columns(std::begin(kMetrics), std::end(kMetrics));
-  for (pipeline::Method m : spec.methods) {
-    const pipeline::MethodInfo& info = pipeline::Info(m);
-    for (const char* metric : {"rmse_mm", "r_x", "r_y"}) {
-      columns.push_back({std::string(info.name), metric});
+  const Extras extras = ExtrasOf(spec);
+  std::vector<MetricColumn> columns;
+  // rmse_mm, r_x, r_y (and r_z) of one method's score.
+  auto add_score = [&](const std::string& name, std::function<const score::Score*(const RunOutcome&)> of,
+                       bool blank_non_finite) {
+    columns.push_back({name, "rmse_mm", [of, blank_non_finite](const RunOutcome& o) {
+                         const double v = of(o)->rmse_mm;
+                         return blank_non_finite ? Finite(v) : Num(v);
+                       }});
+    for (int axis = 0; axis < (extras.axes ? 3 : 2); ++axis) {
+      columns.push_back({name, std::string("r_") + "xyz"[axis],
+                         [of, axis](const RunOutcome& o) { return ReportedR(*of(o), axis); }});
     }
-    if (!info.setting.empty()) columns.push_back({std::string(info.name), std::string(info.setting)});
+  };
+  add_score("sfo", [](const RunOutcome& o) { return &o.scores.sfo; }, false);
+  add_score("sfo_unfiltered", [](const RunOutcome& o) { return &o.scores.sfo_unfiltered; }, false);
+  add_score("som", [](const RunOutcome& o) { return &o.scores.som; }, false);
+  columns.push_back({"sfo", "rmse_ratio_to_som", [](const RunOutcome& o) {
+                       return Num(o.scores.sfo.rmse_mm / o.scores.som.rmse_mm);
+                     }});
+  for (std::size_t i = 0; i < spec.methods.size(); ++i) {
+    const pipeline::Method method = spec.methods[i];
+    const pipeline::MethodInfo& info = pipeline::Info(method);
+    auto score_of = [method](const RunOutcome& o) {
+      const score::Score* s = o.scores.Find(method);
+      if (s == nullptr) throw std::logic_error("a spec method was not run");
+      return s;
+    };
+    add_score(std::string(info.name), score_of, true);
+    if (!info.setting.empty()) {
+      columns.push_back({std::string(info.name), std::string(info.setting),
+                         [i](const RunOutcome& o) {
+                           return i < o.further_settings.size() ? Finite(o.further_settings[i])
+                                                                : std::string();
+                         }});
+    }
+    if (info.two_sensor) {
+      columns.push_back({std::string(info.name), "proximal_rmse_mm", [method](const RunOutcome& o) {
+                           for (const pipeline::MethodScore& m : o.scores.further) {
+                             if (m.method == method && m.proximal) return Finite(m.proximal->rmse_mm);
+                           }
+                           return std::string();
+                         }});
+    }
+  }
+  if (extras.joint) {
+    columns.push_back({"joint", "acc_rms_m_s2", [](const RunOutcome& o) {
+                         return o.joint_acceleration_rms_m_s2 > 0.0
+                                    ? Num(o.joint_acceleration_rms_m_s2) : std::string();
+                       }});
   }
   return columns;
 }
@@ -48,7 +108,8 @@ std::string Num(double v) { return io::FormatNumber(v, 10); }
 
 std::string ReportedR(const score::Score& s, int axis) {
   if (axis == 0) return s.ReportedX() ? Num(s.r_x->r) : "";
-  return s.ReportedY() ? Num(s.r_y->r) : "";
+  if (axis == 1) return s.ReportedY() ? Num(s.r_y->r) : "";
+  return s.ReportedZ() ? Num(s.r_z->r) : "";
 }
 
 std::size_t ColumnIndex(const std::vector<std::string>& header, std::string_view name) {
@@ -84,6 +145,7 @@ std::vector<std::string> ResultsHeader(const SweepSpec& spec) {
   for (const std::string& axis : spec.axes) header.push_back(axis);
   header.push_back("status");
   header.push_back("message");
+  if (ExtrasOf(spec).axes) header.push_back("scored_axes");
   for (const MetricColumn& m : MetricColumns(spec)) header.push_back(m.method + "_" + m.metric);
   header.push_back("vmm_iterations");
   header.push_back("vmm_evaluations");
@@ -105,31 +167,14 @@ std::string ResultRow(const SweepSpec& spec, const SweepCase& grid_point, int re
   std::replace(message.begin(), message.end(), '\r', ' ');
   cells.push_back(outcome.ok ? "ok" : "failed");
   cells.push_back(message);
-  const pipeline::Scores& s = outcome.scores;
+  if (ExtrasOf(spec).axes) cells.push_back(outcome.ok ? outcome.scored_axes : "");
+  const std::vector<MetricColumn> columns = MetricColumns(spec);
   if (outcome.ok) {
-    for (const score::Score* score : {&s.sfo, &s.sfo_unfiltered, &s.som}) {
-      cells.push_back(Num(score->rmse_mm));
-      cells.push_back(ReportedR(*score, 0));
-      cells.push_back(ReportedR(*score, 1));
-    }
-    cells.push_back(Num(s.sfo.rmse_mm / s.som.rmse_mm));
-    for (std::size_t i = 0; i < spec.methods.size(); ++i) {
-      const score::Score* score = s.Find(spec.methods[i]);
-      if (score == nullptr) throw std::logic_error("a spec method was not run");
-      // Empty where the method could not estimate (the message says why).
-      auto finite = [](double v) { return std::isfinite(v) ? Num(v) : std::string(); };
-      cells.push_back(finite(score->rmse_mm));
-      cells.push_back(ReportedR(*score, 0));
-      cells.push_back(ReportedR(*score, 1));
-      if (!pipeline::Info(spec.methods[i]).setting.empty()) {
-        cells.push_back(i < outcome.further_settings.size() ? finite(outcome.further_settings[i])
-                                                            : "");
-      }
-    }
+    for (const MetricColumn& m : columns) cells.push_back(m.cell(outcome));
     cells.push_back(std::to_string(outcome.vmm_iterations));
     cells.push_back(std::to_string(outcome.vmm_evaluations));
   } else {
-    cells.insert(cells.end(), MetricColumns(spec).size() + 2, "");
+    cells.insert(cells.end(), columns.size() + 2, "");
   }
   const pipeline::StageTimings& t = outcome.timings;
   std::vector<double> times = {t.simulate_s, t.prepare_s, t.som_s,  t.vmm_s,

@@ -10,6 +10,13 @@
 //   it chose from the data), then vmm_iterations, vmm_evaluations, and the
 //   time_*_s stage timings (one time_<method>_s per further method before
 //   time_total_s).
+//   Beyond the paper's plane (some case has a mechanism other than planar,
+//   or observability other than auto) a scored_axes column after message
+//   says which sensor axes were scored (core/observable.h), and every
+//   method has an r_z after its r_y; two-sensor methods add
+//   <method>_proximal_rmse_mm (the other sensor's vector) after their
+//   columns, and specs with two-sensor cases end the metrics with
+//   joint_acc_rms_m_s2 (the joint centre's RMS acceleration).
 //   r cells are empty where the correlation is undefined or p >= 0.05 (the
 //   paper's rule); a failed row (a paper method failed) has empty metric
 //   cells and says why; a further method that could not estimate has empty
@@ -49,6 +56,8 @@ struct RunOutcome {
   // Per further method of the spec, in its order.
   std::vector<double> further_seconds;
   std::vector<double> further_settings;
+  std::string scored_axes;                  // Score::observable's axes ("xy", "xyz", ...)
+  double joint_acceleration_rms_m_s2 = 0.0;  // two-sensor mechanisms
 };
 
 std::vector<std::string> ResultsHeader(const SweepSpec& spec);

@@ -207,6 +207,8 @@ RunOutcome RunOne(const SweepSpec& spec, const SweepCase& c, std::uint64_t seed,
             : pipeline::RunSimulatedCase(c.spec.simulation, c.spec.options, seed, cache);
     outcome.scores = result.scores;
     outcome.timings = result.timings;
+    outcome.scored_axes = result.scores.sfo.observable.AxesText();
+    outcome.joint_acceleration_rms_m_s2 = result.joint_acceleration_rms_m_s2;
     outcome.vmm_iterations = result.estimates.vmm.iterations;
     outcome.vmm_evaluations = result.estimates.vmm.evaluations;
     const pipeline::Scores& s = result.scores;

@@ -109,10 +109,40 @@ std::string CheckChoice(const Choices<E>& choices, const Value& v) {
 // and committed result valid.
 constexpr const char* kFirstLaterParameter = "integrator_max_steps";
 
+// Named body-frame directions of the ball joint's STA (y along the link).
+const Choices<Vec3>& AxisChoices() {
+  static const Choices<Vec3> choices = {{"link", Vec3::UnitY()},
+                                        {"across", Vec3::UnitX()},
+                                        {"normal", Vec3::UnitZ()},
+                                        {"oblique", Vec3::Ones().normalized()}};
+  return choices;
+}
+
+// The mechanism's default release (sim/double_pendulum.h, sim/spherical.h),
+// which the *_scale parameters multiply.
+const sim::DoublePendulumParams kDoubleDefaults;
+const sim::SphericalPendulumParams kSphericalDefaults;
+
+// A sensor-error field of one triad (sim/sensor_errors.h) as a parameter.
+template <double sim::TriadErrorParams::*kField, bool kGyro>
+Param TriadParam(const char* name, const char* unit, const char* description) {
+  return {{name, ParamType::kFloat, unit, description},
+          [](const Builder& b) {
+            const sim::SensorErrorParams& e = b.spec.simulation.errors;
+            return Value{(kGyro ? e.gyr : e.acc).*kField};
+          },
+          [](const Value& v, Builder& b) {
+            sim::SensorErrorParams& e = b.spec.simulation.errors;
+            (kGyro ? e.gyr : e.acc).*kField = D(v);
+          },
+          NonNegative};
+}
+
 // clang-format off
 const std::vector<Param>& Registry() {
   using B = Builder;
   using V = Value;
+  using T = sim::TriadErrorParams;
   static const std::vector<Param> registry = {
     {{"case", ParamType::kString, "", "paper case whose STA is used (1, 2, 3, 4, 5, 5hz)"},
      [](const B&) { return V{std::string("1")}; },
@@ -229,6 +259,72 @@ const std::vector<Param>& Registry() {
      [](const B& b) { return V{b.spec.options.windowed_som.window_s}; },
      [](const V& v, B& b) { b.spec.options.windowed_som.window_s = D(v); },
      NonNegative},
+    // Sensor errors beyond white noise (sim/sensor_errors.h), each off at 0.
+    TriadParam<&T::bias, false>("acc_bias_m_s2", "m/s^2", "accelerometer constant bias (norm; direction from the seed)"),
+    TriadParam<&T::bias, true>("gyr_bias_rad_s", "rad/s", "gyroscope constant bias (norm; direction from the seed)"),
+    TriadParam<&T::bias_instability, false>("acc_bias_instability_m_s2", "m/s^2", "accelerometer Gauss-Markov bias sigma per axis"),
+    TriadParam<&T::bias_instability, true>("gyr_bias_instability_rad_s", "rad/s", "gyroscope Gauss-Markov bias sigma per axis"),
+    {{"bias_correlation_time_s", ParamType::kFloat, "s", "correlation time of both Gauss-Markov biases"},
+     [](const B& b) { return V{b.spec.simulation.errors.acc.bias_correlation_time_s}; },
+     [](const V& v, B& b) { b.spec.simulation.errors.acc.bias_correlation_time_s = D(v);
+                            b.spec.simulation.errors.gyr.bias_correlation_time_s = D(v); },
+     Positive},
+    TriadParam<&T::bias_random_walk, false>("acc_random_walk_m_s2_sqrt_s", "m/s^2/sqrt(s)", "accelerometer bias random walk (acceleration random walk)"),
+    TriadParam<&T::bias_random_walk, true>("gyr_rate_random_walk_rad_s_sqrt_s", "rad/s/sqrt(s)", "gyroscope bias random walk (rate random walk)"),
+    TriadParam<&T::white_noise_density, false>("acc_velocity_random_walk_m_s_sqrt_s", "m/s/sqrt(s)", "accelerometer white-noise density, added to acc_noise_m_s2"),
+    TriadParam<&T::white_noise_density, true>("gyr_angle_random_walk_rad_sqrt_s", "rad/sqrt(s)", "gyroscope white-noise density, added to gyr_noise_rad_s"),
+    TriadParam<&T::scale_factor, false>("acc_scale_factor", "", "accelerometer scale-factor error per axis (signs from the seed)"),
+    TriadParam<&T::scale_factor, true>("gyr_scale_factor", "", "gyroscope scale-factor error per axis (signs from the seed)"),
+    TriadParam<&T::misalignment_rad, false>("acc_misalignment_rad", "rad", "accelerometer axis misalignment per off-diagonal (signs from the seed)"),
+    TriadParam<&T::misalignment_rad, true>("gyr_misalignment_rad", "rad", "gyroscope axis misalignment per off-diagonal (signs from the seed)"),
+    TriadParam<&T::quantum, false>("acc_quantum_m_s2", "m/s^2", "accelerometer resolution (LSB); 0 = none"),
+    TriadParam<&T::quantum, true>("gyr_quantum_rad_s", "rad/s", "gyroscope resolution (LSB); 0 = none"),
+    TriadParam<&T::range, false>("acc_range_m_s2", "m/s^2", "accelerometer full-scale range; 0 = unlimited"),
+    TriadParam<&T::range, true>("gyr_range_rad_s", "rad/s", "gyroscope full-scale range; 0 = unlimited"),
+    {{"jitter_s", ParamType::kFloat, "s", "sampling-time jitter sigma (<= 0.1 / sample rate)"},
+     [](const B& b) { return V{b.spec.simulation.errors.jitter_s}; },
+     [](const V& v, B& b) { b.spec.simulation.errors.jitter_s = D(v); },
+     NonNegative},
+    // Beyond the plane (sim/scenario.h) and how the estimators treat what
+    // the data leave undetermined (estimate/observability.h).
+    {{"mechanism", ParamType::kString, "", "planar (the paper's), spherical (ball joint, 3-D) or double_pendulum (two IMUs, accelerating joint)"},
+     [](const B&) { return V{std::string("planar")}; },
+     [](const V& v, B& b) { b.spec.simulation.mechanism = ChoiceOf(sim::MechanismChoices(), v); },
+     [](const V& v) { return CheckChoice(sim::MechanismChoices(), v); }},
+    {{"sta_translation_axis", ParamType::kString, "", "spherical: the spring STA's direction: link, across, normal or oblique"},
+     [](const B&) { return V{std::string("link")}; },
+     [](const V& v, B& b) { b.spec.simulation.sta_translation_axis = ChoiceOf(AxisChoices(), v); },
+     [](const V& v) { return CheckChoice(AxisChoices(), v); }},
+    {{"sta_rotation_axis", ParamType::kString, "", "spherical: the rotation STA's axis: link, across, normal or oblique"},
+     [](const B&) { return V{std::string("normal")}; },
+     [](const V& v, B& b) { b.spec.simulation.sta_rotation_axis = ChoiceOf(AxisChoices(), v); },
+     [](const V& v) { return CheckChoice(AxisChoices(), v); }},
+    {{"spherical_tilt_deg", ParamType::kFloat, "deg", "spherical: initial tilt from hanging, about world X"},
+     [](const B& b) { return V{b.spec.simulation.spherical.initial_rotation.x() / kDeg}; },
+     [](const V& v, B& b) { b.spec.simulation.spherical.initial_rotation = Vec3(D(v) * kDeg, 0.0, 0.0); },
+     [](const V& v) { return Below(std::abs(D(v)), 180.0, false).empty() ? std::string()
+                        : "|value| must be <= 180 (got " + Num(D(v)) + ")"; }},
+    {{"spherical_rate_scale", ParamType::kFloat, "", "spherical: multiplies the initial angular velocity"},
+     [](const B&) { return V{1.0}; },
+     [](const V& v, B& b) { b.spec.simulation.spherical.initial_rate_rad_s = D(v) * kSphericalDefaults.initial_rate_rad_s; },
+     [](const V& v) { return Both(NonNegative(v), Below(D(v), 10.0, false)); }},
+    {{"double_release_scale", ParamType::kFloat, "", "double_pendulum: multiplies both release angles (60, 100 deg)"},
+     [](const B&) { return V{1.0}; },
+     [](const V& v, B& b) { b.spec.simulation.double_pendulum.initial_theta1_rad = D(v) * kDoubleDefaults.initial_theta1_rad;
+                            b.spec.simulation.double_pendulum.initial_theta2_rad = D(v) * kDoubleDefaults.initial_theta2_rad; },
+     [](const V& v) { return Both(Positive(v), Below(D(v), 1.8, false)); }},
+    {{"proximal_distance_m", ParamType::kFloat, "m", "double_pendulum: elbow to IMU 1 along the upper link"},
+     [](const B& b) { return V{b.spec.simulation.mount.proximal_distance_m}; },
+     [](const V& v, B& b) { b.spec.simulation.mount.proximal_distance_m = D(v); },
+     Positive},
+    {{"distal_distance_m", ParamType::kFloat, "m", "double_pendulum: elbow to IMU 2 along the lower link"},
+     [](const B& b) { return V{b.spec.simulation.mount.distal_distance_m}; },
+     [](const V& v, B& b) { b.spec.simulation.mount.distal_distance_m = D(v); },
+     Positive},
+    {{"observability", ParamType::kString, "", "what the estimators estimate: auto (from the data), planar (Z held) or 3d"},
+     [](const B&) { return V{std::string("auto")}; },
+     [](const V& v, B& b) { b.spec.options.observability = ChoiceOf(estimate::ObservabilityModeChoices(), v); },
+     [](const V& v) { return CheckChoice(estimate::ObservabilityModeChoices(), v); }},
   };
   return registry;
 }
@@ -246,6 +342,19 @@ std::string BelowNyquist(const char* name, double cutoff, double rate) {
   return std::string(name) + " = " + Num(cutoff) + " Hz is at or above the Nyquist frequency " +
          Num(rate / 2.0) + " Hz of sample_rate_hz = " + Num(rate);
 }
+
+// Parameters that only one mechanism reads.
+const std::pair<const char*, const char*> kMechanismParams[] = {
+    {"link_length_m", "planar"},
+    {"release_angle_deg", "planar"},
+    {"sta_translation_axis", "spherical"},
+    {"sta_rotation_axis", "spherical"},
+    {"spherical_tilt_deg", "spherical"},
+    {"spherical_rate_scale", "spherical"},
+    {"double_release_scale", "double_pendulum"},
+    {"proximal_distance_m", "double_pendulum"},
+    {"distal_distance_m", "double_pendulum"},
+};
 
 const CrossCheck kCrossChecks[] = {
     {"cutoff_hz", "sample_rate_hz",
@@ -516,6 +625,16 @@ class Parser {
       if (it == settings.end()) it = settings.find(ib);
       if (it == settings.end()) Fail({1, 1}, x.a, problem + point);
       Fail(it->second.where, it->second.key, problem + point);
+    }
+    // A mechanism's own parameters, set for another mechanism, would be
+    // ignored: refused instead.
+    const std::string mechanism = std::get<std::string>(c.values[ParameterIndex("mechanism")]);
+    for (const auto& [param, owner] : kMechanismParams) {
+      auto it = settings.find(ParameterIndex(param));
+      if (it == settings.end() || mechanism == owner) continue;
+      Fail(it->second.where, it->second.key,
+           std::string("applies to mechanism ") + owner + " only; this case's mechanism is " +
+               mechanism + point);
     }
     // Backstop: the stages' own validation, in case it knows more than the
     // registry.

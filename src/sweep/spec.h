@@ -59,6 +59,7 @@
 
 #include "pipeline/case_runner.h"
 #include "sim/imu.h"
+#include "sim/scenario.h"
 
 namespace jcsweep::sweep {
 
@@ -89,7 +90,7 @@ std::string FormatValue(const Value& value);
 
 // What one case runs.
 struct CaseSpec {
-  sim::SimulationParams simulation;
+  sim::Scenario simulation;
   pipeline::EstimatorOptions options;
   std::string paper_case;
 };

@@ -12,10 +12,12 @@
 #include <cstring>
 #include <functional>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include <ceres/jet.h>
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
@@ -231,42 +233,91 @@ TEST(DifferencePriorTest, ApproximatesTheDerivativeAndMatchesFiniteDifferences) 
   }
 }
 
+TEST(DifferencePriorTest, On3dBlocksActsOnEachCoordinateAlike) {
+  // free_z's prior: three residuals, 3 x 3 Jacobian blocks c_j I, and each
+  // coordinate's residual is the planar prior's on that coordinate (bit for
+  // bit: the same sums in the same order).
+  const double h = 0.01;
+  for (int m = 1; m <= 3; ++m) {
+    const DifferencePrior prior3(m, 2.0, h, 3), prior2(m, 2.0, h);
+    EXPECT_EQ(prior3.num_residuals(), 3);
+    ASSERT_EQ(prior3.parameter_block_sizes().size(), static_cast<std::size_t>(m + 1));
+    for (int size : prior3.parameter_block_sizes()) EXPECT_EQ(size, 3);
+    EXPECT_EQ(prior3.coefficients(), prior2.coefficients());
+    std::vector<std::array<double, 3>> x(m + 1);
+    std::vector<std::array<double, 2>> xy(m + 1), yz(m + 1);
+    std::vector<const double*> p3(m + 1), pxy(m + 1), pyz(m + 1);
+    std::vector<std::array<double, 9>> jac(m + 1);
+    std::vector<double*> jac_ptrs(m + 1);
+    for (int j = 0; j <= m; ++j) {
+      x[j] = {std::sin(0.3 * j), 0.1 * j * j, std::exp(0.2 * j)};
+      xy[j] = {x[j][0], x[j][1]};
+      yz[j] = {x[j][1], x[j][2]};
+      p3[j] = x[j].data();
+      pxy[j] = xy[j].data();
+      pyz[j] = yz[j].data();
+      jac_ptrs[j] = jac[j].data();
+    }
+    double e3[3], exy[2], eyz[2];
+    ASSERT_TRUE(prior3.Evaluate(p3.data(), e3, jac_ptrs.data()));
+    ASSERT_TRUE(prior2.Evaluate(pxy.data(), exy, nullptr));
+    ASSERT_TRUE(prior2.Evaluate(pyz.data(), eyz, nullptr));
+    EXPECT_EQ(e3[0], exy[0]) << "order " << m;
+    EXPECT_EQ(e3[1], exy[1]) << "order " << m;
+    EXPECT_EQ(e3[2], eyz[1]) << "order " << m;
+    EXPECT_NE(e3[2], 0.0);
+    for (int j = 0; j <= m; ++j) {
+      for (int row = 0; row < 3; ++row) {
+        for (int col = 0; col < 3; ++col) {
+          EXPECT_EQ(jac[j][3 * row + col], row == col ? prior3.coefficients()[j] : 0.0)
+              << "order " << m << " block " << j << " (" << row << ", " << col << ")";
+        }
+      }
+    }
+  }
+}
+
 // --- Influence traces ---------------------------------------------------------
 
-TEST(BandedInfluenceTracesTest, MatchesDenseLinearAlgebra) {
-  // A random Jacobian with the batch problem's structure: n data rows on 2-vector
-  // blocks k-1, k, k+1, then second-difference rows. tr A and tr(A R) against
-  // dense H^-1.
-  const int n = 40, cols = 2 * n;
+// A random Jacobian with the batch problem's structure on blocks of d values:
+// n data rows on blocks k-1, k, k+1 (kinematic; rigid: block k), then the
+// rows of an m-th difference prior, one per coordinate. Its tr A and tr(A R)
+// against dense H^-1 (to 1e-9 n: round-off of a few thousand terms each
+// O(1)); returns the Jacobian.
+ceres::CRSMatrix CheckTracesAgainstDenseInverse(int d, bool kinematic, int m,
+                                                const std::vector<double>& rho) {
+  const int n = 40, cols = d * n;
   std::mt19937 gen(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   ceres::CRSMatrix j;
   j.num_cols = cols;
   j.rows.push_back(0);
-  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(n + 2 * (n - 2), cols);
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(n + d * (n - m), cols);
   int row = 0;
   auto add = [&](int col, double v) {
     j.cols.push_back(col);
     j.values.push_back(v);
     dense(row, col) = v;
   };
+  const int reach = kinematic ? 1 : 0;
   for (int k = 0; k < n; ++k, ++row) {
-    for (int b = std::max(0, k - 1); b <= std::min(n - 1, k + 1); ++b) {
-      add(2 * b, u(gen));
-      add(2 * b + 1, u(gen));
+    for (int b = std::max(0, k - reach); b <= std::min(n - 1, k + reach); ++b) {
+      for (int a = 0; a < d; ++a) add(d * b + a, u(gen));
     }
     j.rows.push_back(static_cast<int>(j.cols.size()));
   }
-  for (int k = 0; k + 2 < n; ++k) {
-    for (int a = 0; a < 2; ++a, ++row) {
-      add(2 * k + a, 0.3);
-      add(2 * (k + 1) + a, -0.6);
-      add(2 * (k + 2) + a, 0.3);
+  // 0.3 (-1)^(m - i) binom(m, i): {0.3, -0.6, 0.3} for m = 2.
+  std::vector<double> c(m + 1);
+  for (int i = 0, binomial = 1; i <= m; binomial = binomial * (m - i) / (i + 1), ++i) {
+    c[i] = ((m - i) % 2 == 0 ? 0.3 : -0.3) * binomial;
+  }
+  for (int k = 0; k + m < n; ++k) {
+    for (int a = 0; a < d; ++a, ++row) {
+      for (int i = 0; i <= m; ++i) add(d * (k + i) + a, c[i]);
       j.rows.push_back(static_cast<int>(j.cols.size()));
     }
   }
   j.num_rows = row;
-  const std::vector<double> rho = {1.0, 0.6, 0.2, -0.1, -0.05};
 
   const Eigen::MatrixXd h = dense.transpose() * dense;
   const Eigen::MatrixXd jd = dense.topRows(n);
@@ -278,15 +329,26 @@ TEST(BandedInfluenceTracesTest, MatchesDenseLinearAlgebra) {
       if (lag < static_cast<int>(rho.size())) r(k, l) = rho[lag];
     }
   }
+  const std::string what = "d = " + std::to_string(d) + (kinematic ? ", kinematic" : ", rigid") +
+                           ", m = " + std::to_string(m);
   const InfluenceTraces exact = BandedInfluenceTraces(j, n, rho);
-  EXPECT_NEAR(exact.influence, a.trace(), 1e-9 * n);
-  EXPECT_NEAR(exact.correlated, (a * r).trace(), 1e-9 * n);
+  EXPECT_NEAR(exact.influence, a.trace(), 1e-9 * n) << what;
+  EXPECT_NEAR(exact.correlated, (a * r).trace(), 1e-9 * n) << what;
   const InfluenceTraces white = BandedInfluenceTraces(j, n, {1.0});
-  EXPECT_NEAR(white.influence, a.trace(), 1e-9 * n);
-  EXPECT_NEAR(white.correlated, a.trace(), 1e-9 * n);
-  // It is a real influence: 0 < tr A < n.
-  EXPECT_GT(exact.influence, 1.0);
-  EXPECT_LT(exact.influence, n - 1.0);
+  EXPECT_NEAR(white.influence, a.trace(), 1e-9 * n) << what;
+  EXPECT_NEAR(white.correlated, a.trace(), 1e-9 * n) << what;
+  // It is a real influence: 0 < tr A < n, and R matters.
+  EXPECT_GT(exact.influence, 1.0) << what;
+  EXPECT_LT(exact.influence, n - 1.0) << what;
+  EXPECT_GT(std::abs(exact.correlated - exact.influence), 1e-3) << what;
+  return j;
+}
+
+TEST(BandedInfluenceTracesTest, MatchesDenseLinearAlgebra) {
+  // 2-vector blocks, the kinematic rows and a second-difference prior.
+  const int n = 40;
+  const std::vector<double> rho = {1.0, 0.6, 0.2, -0.1, -0.05};
+  const ceres::CRSMatrix j = CheckTracesAgainstDenseInverse(2, true, 2, rho);
 
   EXPECT_THROW(BandedInfluenceTraces(j, n, {}), std::invalid_argument);
   EXPECT_THROW(BandedInfluenceTraces(j, j.num_rows + 1, rho), std::invalid_argument);
@@ -298,6 +360,16 @@ TEST(BandedInfluenceTracesTest, MatchesDenseLinearAlgebra) {
   unordered.cols = {2, 0};
   unordered.values = {1.0, 1.0};
   EXPECT_THROW(BandedInfluenceTraces(unordered, 2, rho), std::invalid_argument);
+}
+
+TEST(BandedInfluenceTracesTest, MatchesDenseLinearAlgebraOn3dBlocks) {
+  // free_z's layouts, 3-vector blocks: the kinematic rows (9 values, b = 8
+  // for m <= 2, 9 for m = 3) and the rigid ones (3 values, b = 3m).
+  const std::vector<double> rho = {1.0, 0.6, 0.2, -0.1, -0.05};
+  for (int m = 1; m <= 3; ++m) {
+    CheckTracesAgainstDenseInverse(3, true, m, rho);
+    CheckTracesAgainstDenseInverse(3, false, m, rho);
+  }
 }
 
 // --- GCV on noisy data -------------------------------------------------------
@@ -743,6 +815,487 @@ TEST(BatchTest, SameInputGivesBitIdenticalOutput) {
   }
   EXPECT_EQ(a.bandwidth_hz, b.bandwidth_hz);
   EXPECT_EQ(a.iterations, b.iterations);
+}
+
+
+// --- (f) 3-D mode (free_z) ------------------------------------------------------
+
+// A brisk ball-joint motion, exactly. The sensor's orientation is
+// R(t) = Rz(psi) Ry(theta) Rx(phi), each angle a sum of sinusoids (rates of
+// 3.4-8.2 rad/s, so the rotation axis wanders through every direction); its
+// body rate omega = R^T R' follows from the Euler angles' rates, and
+// alpha = omega' from automatic differentiation (ceres::Jet) of that. r(t),
+// in the sensor frame, is constant or varies in every component by 4-15 mm
+// at 0.24-0.84 rad/s (the paper's STA rates are 0.25 and 0.5 rad/s). The
+// joint centre is fixed and the IMU at R r, so its specific force is exactly
+// f = K r + 2 omega x r' + r'' - R^T g_world: the kinematic model.
+struct Sinusoid {
+  double amplitude, rate_rad_s, phase_rad;
+};
+
+template <typename T>
+T SumOfSinusoids(const std::vector<Sinusoid>& terms, const T& t, int derivative) {
+  using std::cos;
+  using std::sin;
+  T sum(0.0);
+  for (const Sinusoid& s : terms) {
+    const T arg = s.rate_rad_s * t + s.phase_rad;
+    const double w = s.rate_rad_s;
+    if (derivative == 0) sum += s.amplitude * sin(arg);
+    if (derivative == 1) sum += s.amplitude * w * cos(arg);
+    if (derivative == 2) sum -= s.amplitude * w * w * sin(arg);
+  }
+  return sum;
+}
+
+const std::vector<Sinusoid>& PsiTerms() {
+  static const std::vector<Sinusoid> terms = {{0.8, 3.8, 0.0}, {0.3, 6.2, 0.4}};
+  return terms;
+}
+const std::vector<Sinusoid>& ThetaTerms() {
+  static const std::vector<Sinusoid> terms = {{0.6, 4.6, 1.0}, {0.2, 8.2, 0.0}};
+  return terms;
+}
+const std::vector<Sinusoid>& PhiTerms() {
+  static const std::vector<Sinusoid> terms = {{0.7, 3.4, 2.0}, {0.25, 7.4, 0.5}};
+  return terms;
+}
+// r's variation about kBallJointR, per component.
+const std::array<std::vector<Sinusoid>, 3>& RTerms() {
+  static const std::array<std::vector<Sinusoid>, 3> terms = {
+      std::vector<Sinusoid>{{0.010, 0.36, 0.3}},
+      std::vector<Sinusoid>{{0.015, 0.24, 0.0}, {0.005, 0.68, 0.0}},
+      std::vector<Sinusoid>{{0.012, 0.32, 1.1}, {0.004, 0.84, 0.0}}};
+  return terms;
+}
+const Vec3 kBallJointR(0.05, 0.35, 0.08);
+
+template <typename T>
+Eigen::Matrix<T, 3, 1> BallJointOmega(const T& t) {
+  using std::cos;
+  using std::sin;
+  const T psi_dot = SumOfSinusoids(PsiTerms(), t, 1);
+  const T theta = SumOfSinusoids(ThetaTerms(), t, 0);
+  const T theta_dot = SumOfSinusoids(ThetaTerms(), t, 1);
+  const T phi = SumOfSinusoids(PhiTerms(), t, 0);
+  const T phi_dot = SumOfSinusoids(PhiTerms(), t, 1);
+  return {phi_dot - psi_dot * sin(theta), theta_dot * cos(phi) + psi_dot * cos(theta) * sin(phi),
+          -theta_dot * sin(phi) + psi_dot * cos(theta) * cos(phi)};
+}
+
+Eigen::Matrix3d BallJointRotation(double t) {
+  return (Eigen::AngleAxisd(SumOfSinusoids(PsiTerms(), t, 0), Vec3::UnitZ()) *
+          Eigen::AngleAxisd(SumOfSinusoids(ThetaTerms(), t, 0), Vec3::UnitY()) *
+          Eigen::AngleAxisd(SumOfSinusoids(PhiTerms(), t, 0), Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
+struct BallJointData {
+  Recording recording;         // f and omega exact, true_r
+  PreparedRecording prepared;  // the recording as it is, alpha exact
+  std::vector<Frame> frames;   // K from the exact omega and alpha
+  Series3 truth;
+  double g = 9.8065;
+};
+
+BallJointData MakeBallJointData(bool time_varying_r, double duration_s = 20.0) {
+  BallJointData d;
+  const double fs = 100.0;
+  const int n = static_cast<int>(std::lround(duration_s * fs));
+  d.recording.sample_rate_hz = fs;
+  d.prepared.sample_rate_hz = fs;
+  const Vec3 g_world(0.0, 0.0, -d.g);
+  for (int i = 0; i < n; ++i) {
+    const double t = i / fs;
+    const Vec3 omega = BallJointOmega(t);
+    const Eigen::Matrix<ceres::Jet<double, 1>, 3, 1> omega_jet =
+        BallJointOmega(ceres::Jet<double, 1>(t, 0));
+    const Vec3 alpha(omega_jet[0].v[0], omega_jet[1].v[0], omega_jet[2].v[0]);
+    Vec3 r = kBallJointR, r_dot = Vec3::Zero(), r_ddot = Vec3::Zero();
+    for (int a = 0; a < 3 && time_varying_r; ++a) {
+      r[a] += SumOfSinusoids(RTerms()[a], t, 0);
+      r_dot[a] = SumOfSinusoids(RTerms()[a], t, 1);
+      r_ddot[a] = SumOfSinusoids(RTerms()[a], t, 2);
+    }
+    const Vec3 f = KinematicAcceleration<double>(RigidKinematicsMatrix(omega, alpha), omega, r,
+                                                 r_dot, r_ddot) -
+                   BallJointRotation(t).transpose() * g_world;
+    d.frames.emplace_back(f, omega, alpha);
+    d.truth.push_back(r);
+    d.recording.t.push_back(t);
+    d.recording.acc.push_back(f);
+    d.recording.gyr.push_back(omega);
+    d.prepared.alpha.push_back(alpha);
+  }
+  d.recording.true_r = d.truth;
+  d.prepared.t = d.recording.t;
+  d.prepared.f = d.recording.acc;
+  d.prepared.omega = d.recording.gyr;
+  return d;
+}
+
+// The exact recording with the paper's white noise (0.0076 m/s^2, 2.75e-5
+// rad/s per axis) through the default preparation, as a measured one would go.
+NoisyCase MakeNoisyBallJoint(double duration_s, std::uint64_t seed) {
+  const BallJointData exact = MakeBallJointData(true, duration_s);
+  Recording rec = exact.recording;
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> acc_noise(0.0, 0.0076), gyr_noise(0.0, 2.75e-5);
+  for (std::size_t i = 0; i < rec.size(); ++i) {
+    for (int a = 0; a < 3; ++a) rec.acc[i][a] += acc_noise(gen);
+    for (int a = 0; a < 3; ++a) rec.gyr[i][a] += gyr_noise(gen);
+  }
+  NoisyCase c;
+  c.prepared = prep::Prepare(rec, prep::PrepOptions{});
+  c.frames = MakeFrames(c.prepared);
+  c.truth = exact.truth;
+  c.start.assign(c.frames.size(), Vec3(0.03, 0.37, 0.05));
+  c.g = exact.g;
+  return c;
+}
+
+// RMS over frames of one component's error, mm.
+double ComponentRmseMm(const Series3& estimate, const Series3& truth, int component) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    sum += std::pow(estimate[i][component] - truth[i][component], 2);
+  }
+  return 1000.0 * std::sqrt(sum / static_cast<double>(truth.size()));
+}
+
+TEST(Batch3dTest, TheBallJointDataAreExact) {
+  // The test data's own physics: omega is R^T R' (against central
+  // differences of R at 1e-5 s: their O(dt^2) and round-off errors, 2e-9
+  // rad/s at most, under 1e-7), alpha is omega' (against central differences
+  // of omega, likewise), and the true r satisfies Eq. (2)'s norm condition
+  // with the kinematic model, |f - a| = g, to round-off. And the rotation is
+  // genuinely 3-D: every component of omega reaches 2 rad/s.
+  const BallJointData d = MakeBallJointData(true, 5.0);
+  const double dt = 1e-5;
+  Vec3 largest_omega = Vec3::Zero();
+  for (std::size_t i = 0; i < d.frames.size(); i += 7) {
+    const double t = d.recording.t[i];
+    const Eigen::Matrix3d rate = BallJointRotation(t).transpose() *
+                                 (BallJointRotation(t + dt) - BallJointRotation(t - dt)) /
+                                 (2.0 * dt);
+    const Vec3 omega = d.recording.gyr[i];
+    EXPECT_LT((Vec3(rate(2, 1), rate(0, 2), rate(1, 0)) - omega).norm(), 1e-7) << "t = " << t;
+    EXPECT_LT((rate + rate.transpose()).norm(), 1e-7);  // skew-symmetric
+    const Vec3 alpha = (BallJointOmega(t + dt) - BallJointOmega(t - dt)) / (2.0 * dt);
+    EXPECT_LT((alpha - d.prepared.alpha[i]).norm(), 1e-6) << "t = " << t;
+    largest_omega = largest_omega.cwiseMax(omega.cwiseAbs());
+  }
+  for (std::size_t i = 1; i + 1 < d.frames.size(); ++i) {
+    Vec3 r_dot, r_ddot;
+    for (int a = 0; a < 3; ++a) {
+      r_dot[a] = SumOfSinusoids(RTerms()[a], d.recording.t[i], 1);
+      r_ddot[a] = SumOfSinusoids(RTerms()[a], d.recording.t[i], 2);
+    }
+    const Vec3 a = KinematicAcceleration<double>(d.frames[i].k, d.recording.gyr[i], d.truth[i],
+                                                 r_dot, r_ddot);
+    ASSERT_NEAR((d.frames[i].f - a).norm(), d.g, 1e-12);
+  }
+  EXPECT_GT(largest_omega.minCoeff(), 2.0);
+}
+
+TEST(Batch3dTest, RecoversATimeVaryingVectorInEveryComponent) {
+  // Exact ball-joint frames, r varying in every component (Z by 9 mm RMS
+  // about its mean), started from a constant vector 20-30 mm off in each.
+  // With free_z the kinematic model recovers r(t) to 0.02-0.04 mm in each
+  // component at 2 Hz (what is left: the prior's bias where the direction of
+  // the data's information turns too slowly; bound 0.06 mm), and to 0.04-0.08
+  // mm at the bandwidth GCCV chooses on these noise-free data (1 Hz; bound
+  // 0.15 mm).
+  const BallJointData d = MakeBallJointData(true);
+  const std::size_t n = d.frames.size();
+  const Series3 start(n, Vec3(0.03, 0.37, 0.05));
+  for (int a = 0; a < 3; ++a) ASSERT_GT(ComponentRmseMm(start, d.truth, a), 15.0) << a;
+
+  BatchOptions free;
+  free.free_z = true;
+  free.smoothing = BatchSmoothing::kFixedBandwidth;
+  free.bandwidth_hz = 2.0;
+  const BatchResult at_2hz = RunBatch(d.prepared, d.frames, start, d.g, free);
+  EXPECT_TRUE(at_2hz.converged) << at_2hz.termination;
+  double free_xy_mm = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double rmse = ComponentRmseMm(at_2hz.r, d.truth, a);
+    EXPECT_LT(rmse, 0.06) << "component " << a;
+    if (a < 2) free_xy_mm = std::max(free_xy_mm, rmse);
+  }
+  BatchOptions gccv;
+  gccv.free_z = true;
+  const BatchResult selected = RunBatch(d.prepared, d.frames, start, d.g, gccv);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_LT(ComponentRmseMm(selected.r, d.truth, a), 0.15) << "component " << a;
+  }
+
+  // Planar mode on the same data, even with Z held at the truth's mean and
+  // the start's Z there: Z cannot follow its 9 mm variation (9.4 mm RMS
+  // error), and the X-Y it fits to make up for it are off by 2.7-2.9 mm, 70
+  // times free_z's (bounds: 8 mm, 1 mm and 30 times).
+  double z_mean = 0.0;
+  for (const Vec3& r : d.truth) z_mean += r.z() / static_cast<double>(n);
+  BatchOptions planar = free;
+  planar.free_z = false;
+  planar.z_fixed = z_mean;
+  Series3 planar_start = start;
+  for (Vec3& r : planar_start) r.z() = z_mean;
+  const BatchResult held = RunBatch(d.prepared, d.frames, planar_start, d.g, planar);
+  EXPECT_GT(ComponentRmseMm(held.r, d.truth, 2), 8.0);
+  for (int a = 0; a < 2; ++a) {
+    EXPECT_GT(ComponentRmseMm(held.r, d.truth, a), 1.0) << "component " << a;
+    EXPECT_GT(ComponentRmseMm(held.r, d.truth, a), 30.0 * free_xy_mm) << "component " << a;
+  }
+  for (const Vec3& r : held.r) ASSERT_EQ(r.z(), z_mean);
+}
+
+TEST(Batch3dTest, BandedSolveAgreesWithCeresAtTheSameLambda) {
+  // BandedSolveAgreesWithCeresAtTheSameLambda on 3-vector blocks: noisy
+  // ball-joint data through the default preparation, one stated bandwidth,
+  // tolerances of 1e-12, the banded Gauss-Newton (hand-written Jacobian,
+  // now with r's Z in r, r' and r'') then Ceres, against Ceres alone
+  // (autodiff), in every layout free_z adds: kinematic (b = 8, 9), rigid
+  // (b = 3, 6, 9), least squares and Huber (at 0.005 m/s^2, about the
+  // residuals' level, so IRLS weights many frames). The solutions agree to
+  // 1e-3 mm (seen: 3e-4 mm, rigid m = 3, at the first frame, where the
+  // preparation's edge transients leave r least determined; 3e-5 mm inside),
+  // the cost to 1e-10 (seen 1e-12), RSS and the traces to 1e-6 relative
+  // (seen 1e-7, 3e-7), and the final Ceres solve finds nothing to move.
+  // Left out: the kinematic model with m = 1, where neither solver converges
+  // in 3-D (the first-difference prior leaves r'' free and the fit nearly
+  // interpolates, tr A above 0.9 N even at 0.25 Hz).
+  const NoisyCase c = MakeNoisyBallJoint(10.0, 31);
+  struct Config {
+    bool kinematic;
+    int order;
+    double huber;
+  };
+  for (const Config& config : {Config{true, 2, 0.0}, Config{true, 3, 0.0}, Config{false, 1, 0.0},
+                               Config{false, 2, 0.0}, Config{false, 3, 0.0},
+                               Config{true, 2, 0.005}, Config{false, 2, 0.005}}) {
+    BatchOptions banded;
+    banded.free_z = true;
+    banded.kinematic = config.kinematic;
+    banded.prior_order = config.order;
+    banded.robust_scale_m_s2 = config.huber;
+    banded.smoothing = BatchSmoothing::kFixedBandwidth;
+    banded.bandwidth_hz = 1.0;
+    banded.function_tolerance = 1e-12;
+    banded.parameter_tolerance = 1e-12;
+    BatchOptions ceres = banded;
+    ceres.grid_solver = BatchGridSolver::kCeres;
+    const BatchResult a = RunBatch(c.prepared, c.frames, c.start, c.g, banded);
+    const BatchResult b = RunBatch(c.prepared, c.frames, c.start, c.g, ceres);
+    const std::string what = std::string(config.kinematic ? "kinematic" : "rigid") + ", m = " +
+                             std::to_string(config.order) +
+                             (config.huber > 0.0 ? ", Huber" : "");
+    EXPECT_LT(MaxDifferenceMm(a.r, b.r), 1e-3) << what;
+    ASSERT_EQ(a.grid.size(), 1u);
+    ASSERT_EQ(b.grid.size(), 1u);
+    EXPECT_NEAR(a.final_cost, b.final_cost, 1e-10 * b.final_cost) << what;
+    EXPECT_NEAR(a.grid[0].rss, b.grid[0].rss, 1e-6 * b.grid[0].rss) << what;
+    EXPECT_NEAR(a.influence_trace, b.influence_trace, 1e-6 * b.influence_trace) << what;
+    EXPECT_TRUE(a.grid[0].converged) << what;
+    EXPECT_TRUE(b.grid[0].converged) << what;
+    EXPECT_LT(a.ceres_shift_m, 1e-9) << what;
+    EXPECT_EQ(b.ceres_shift_m, 0.0);
+    // Z is estimated, not held: it moves from the start's 0.05 m.
+    EXPECT_GT(std::abs(a.r[c.frames.size() / 2].z() - 0.05), 0.01) << what;
+  }
+}
+
+TEST(Batch3dTest, BandedGridChoosesAsCeresDoes) {
+  // The default selection (GCCV, default tolerances) both ways in 3-D, on
+  // noisy ball-joint data: the same grid and bandwidth (0.71 Hz), V to 1e-3
+  // and tr(A R) to 1e-5 relative (seen: 1e-5, 1e-7), r to 5e-3 mm (seen:
+  // 1.5e-3 mm, at the record's ends), and r within 0.5 mm of the truth in
+  // every component (seen: 0.21-0.30 mm, no truth used).
+  const NoisyCase c = MakeNoisyBallJoint(20.0, 32);
+  BatchOptions banded;
+  banded.free_z = true;
+  BatchOptions ceres = banded;
+  ceres.grid_solver = BatchGridSolver::kCeres;
+  const BatchResult a = RunBatch(c.prepared, c.frames, c.start, c.g, banded);
+  const BatchResult b = RunBatch(c.prepared, c.frames, c.start, c.g, ceres);
+  EXPECT_EQ(a.bandwidth_hz, b.bandwidth_hz);
+  ASSERT_EQ(a.grid.size(), b.grid.size());
+  for (std::size_t i = 0; i < a.grid.size(); ++i) {
+    EXPECT_NEAR(a.grid[i].gcv, b.grid[i].gcv, 1e-3 * b.grid[i].gcv) << "grid point " << i;
+    EXPECT_NEAR(a.grid[i].correlated_trace, b.grid[i].correlated_trace,
+                1e-5 * b.grid[i].correlated_trace)
+        << "grid point " << i;
+  }
+  EXPECT_LT(MaxDifferenceMm(a.r, b.r), 5e-3);
+  for (int component = 0; component < 3; ++component) {
+    EXPECT_LT(ComponentRmseMm(a.r, c.truth, component), 0.5) << "component " << component;
+  }
+}
+
+TEST(Batch3dTest, RigidModelRecoversAConstantVectorOnRigidMotion) {
+  // Exact ball-joint frames with r constant, (0.05, 0.35, 0.08): the rigid
+  // model's Eq. (1) is then exact and free_z recovers all of r everywhere,
+  // with the default GCCV, as does the kinematic model: to round-off (seen:
+  // 6e-17 m; bound 1e-9 m).
+  const BallJointData d = MakeBallJointData(false, 8.0);
+  const Series3 start(d.frames.size(), Vec3(0.03, 0.37, 0.05));
+  for (bool kinematic : {false, true}) {
+    BatchOptions o;
+    o.free_z = true;
+    o.kinematic = kinematic;
+    const BatchResult result = RunBatch(d.prepared, d.frames, start, d.g, o);
+    double worst = 0.0;
+    for (const Vec3& r : result.r) worst = std::max(worst, (r - kBallJointR).norm());
+    EXPECT_LT(worst, 1e-9) << (kinematic ? "kinematic" : "rigid");
+  }
+}
+
+TEST(Batch3dTest, ThePriorInterpolatesFramesOfWeightZero) {
+  // ThePriorInterpolatesFramesOfWeightZero in 3-D: exact rigid ball-joint
+  // data with 1.5 s of frames given weight 0, their measurements corrupted
+  // and their start a gap (NaN in every component, Z included): the prior's
+  // straight line between equal ends is the truth, so r is recovered there as
+  // everywhere, to round-off (seen: 7e-17 m; bound 1e-9 m), with the
+  // kinematic model and the rigid one.
+  const BallJointData d = MakeBallJointData(false, 8.0);
+  const std::size_t n = d.frames.size();
+  std::vector<Frame> frames = d.frames;
+  std::vector<double> weights(n, 1.0);
+  Series3 start(n, Vec3(0.03, 0.37, 0.05));
+  for (std::size_t k = 300; k < 450; ++k) {
+    weights[k] = 0.0;
+    frames[k].f += Vec3(3.0, -2.0, 1.0);
+    start[k] = Vec3(std::nan(""), std::nan(""), std::nan(""));
+  }
+  for (bool kinematic : {true, false}) {
+    BatchOptions o;
+    o.free_z = true;
+    o.kinematic = kinematic;
+    const BatchResult result = RunBatch(d.prepared, frames, start, d.g, o, weights);
+    double worst_inside = 0.0, worst = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double error = (result.r[k] - kBallJointR).norm();
+      worst = std::max(worst, error);
+      if (weights[k] == 0.0) worst_inside = std::max(worst_inside, error);
+    }
+    EXPECT_LT(worst_inside, 1e-9) << (kinematic ? "kinematic" : "rigid");
+    EXPECT_LT(worst, 1e-9) << (kinematic ? "kinematic" : "rigid");
+  }
+}
+
+// The message RunBatch throws as std::runtime_error, or "no exception".
+std::string RuntimeError(const PreparedRecording& prepared, const std::vector<Frame>& frames,
+                         const Series3& start, double g, const BatchOptions& options) {
+  try {
+    RunBatch(prepared, frames, start, g, options);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "no exception";
+}
+
+TEST(Batch3dTest, RefusesMotionAboutAFixedAxis) {
+  // free_z on planar data: Z is unobservable (on exact data H is singular
+  // along it; on noisy data it is fixed by the noise alone, and the solve
+  // left to itself puts Z metres off). RunBatch checks the data's
+  // information about a shift of r before solving and throws, naming the
+  // direction, for kBanded and kCeres, both models; the same data in planar
+  // mode are estimated as before. The check is about the axis, not about Z:
+  // the planar data turned into a tilted sensor frame are refused along the
+  // tilted axis. The ball-joint data pass it with a ratio of 0.71 (bound 0.5).
+  const auto exact = testing::MakeExactData("4", 8.0);
+  const PreparedRecording exact_prepared = ExactPrepared(exact);
+  const NoisyCase noisy = MakeNoisyCase("4", 10.0, 33);
+  const double g = exact.params.pendulum.gravity_m_s2;
+  const Series3 exact_start(exact.frames.size(), Vec3(0.0, kL, 0.0));
+
+  // The same hinge seen by a sensor tilted by Q: f, omega and alpha (so K
+  // and r) rotate by Q, and the unobservable axis is Q Z.
+  const Eigen::Matrix3d q =
+      (Eigen::AngleAxisd(0.4, Vec3::UnitX()) * Eigen::AngleAxisd(-0.3, Vec3::UnitY()))
+          .toRotationMatrix();
+  PreparedRecording tilted = exact_prepared;
+  std::vector<Frame> tilted_frames;
+  for (std::size_t i = 0; i < exact.frames.size(); ++i) {
+    tilted.f[i] = q * tilted.f[i];
+    tilted.omega[i] = q * tilted.omega[i];
+    tilted.alpha[i] = q * tilted.alpha[i];
+    tilted_frames.emplace_back(tilted.f[i], tilted.omega[i], tilted.alpha[i]);
+  }
+  const Vec3 axis = q * Vec3::UnitZ();
+  std::ostringstream axis_text;
+  axis_text << "(" << axis.x() << ", " << axis.y() << ", " << axis.z() << ")";
+
+  for (BatchGridSolver solver : {BatchGridSolver::kBanded, BatchGridSolver::kCeres}) {
+    for (bool kinematic : {true, false}) {
+      BatchOptions o;
+      o.free_z = true;
+      o.kinematic = kinematic;
+      o.grid_solver = solver;
+      const std::string what = std::string(kinematic ? "kinematic" : "rigid") +
+                               (solver == BatchGridSolver::kCeres ? ", kCeres" : ", kBanded");
+      const std::string e_exact = RuntimeError(exact_prepared, exact.frames, exact_start, g, o);
+      EXPECT_NE(e_exact.find("RunBatch (free_z): the data do not fix r's component along "
+                             "(0, 0, 1) (sensor frame)"),
+                std::string::npos)
+          << what << ": " << e_exact;
+      EXPECT_NE(e_exact.find("there is 0 of the strongest direction's, below 0.0001"),
+                std::string::npos)
+          << e_exact;
+      EXPECT_NE(e_exact.find("use free_z = false"), std::string::npos) << e_exact;
+      // Noisy: along Z to 1e-6 (printed as 1), at 6e-11 of the strongest.
+      const std::string e_noisy = RuntimeError(noisy.prepared, noisy.frames, noisy.start, g, o);
+      EXPECT_NE(e_noisy.find("RunBatch (free_z): the data do not fix r's component along ("),
+                std::string::npos)
+          << what << ": " << e_noisy;
+      EXPECT_NE(e_noisy.find(", 1) (sensor frame)"), std::string::npos) << e_noisy;
+      const std::string e_tilted = RuntimeError(tilted, tilted_frames, exact_start, g, o);
+      EXPECT_NE(e_tilted.find("along " + axis_text.str()), std::string::npos)
+          << what << ": " << e_tilted << " (axis " << axis_text.str() << ")";
+
+      o.free_z = false;
+      const BatchResult planar = RunBatch(noisy.prepared, noisy.frames, noisy.start, g, o);
+      EXPECT_LT(RmseMm(planar.r, noisy.truth), 3.0) << what;
+      EXPECT_GT(planar.shift_information_ratio, 0.1) << what;  // X-Y: well fixed
+    }
+  }
+  const BallJointData ball = MakeBallJointData(true, 8.0);
+  BatchOptions o;
+  o.free_z = true;
+  o.smoothing = BatchSmoothing::kFixedBandwidth;
+  const Series3 ball_start(ball.frames.size(), Vec3(0.03, 0.37, 0.05));
+  const BatchResult passes = RunBatch(ball.prepared, ball.frames, ball_start, ball.g, o);
+  EXPECT_GT(passes.shift_information_ratio, 0.5);
+}
+
+TEST(Batch3dTest, OptionsAndStart) {
+  // free_z ignores z_fixed, so does not check it; it reads the start's Z,
+  // which must then be finite where the weight is positive (planar mode
+  // never reads it).
+  BatchOptions o;
+  o.free_z = true;
+  o.z_fixed = std::nan("");
+  EXPECT_EQ(o.Validate(100.0), "");
+  o.free_z = false;
+  EXPECT_NE(o.Validate(100.0).find("fixed Z must be finite"), std::string::npos);
+
+  const BallJointData d = MakeBallJointData(false, 2.0);
+  Series3 start(d.frames.size(), Vec3(0.03, 0.37, 0.05));
+  start[17].z() = std::nan("");
+  BatchOptions free;
+  free.free_z = true;
+  free.smoothing = BatchSmoothing::kFixedBandwidth;
+  std::string message = "no exception";
+  try {
+    RunBatch(d.prepared, d.frames, start, d.g, free);
+  } catch (const std::invalid_argument& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("not finite at frame 17"), std::string::npos) << message;
+  BatchOptions planar = free;
+  planar.free_z = false;
+  const BatchResult result = RunBatch(d.prepared, d.frames, start, d.g, planar);
+  for (const Vec3& r : result.r) ASSERT_EQ(r.z(), 0.0);
 }
 
 }  // namespace

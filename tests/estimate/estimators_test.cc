@@ -8,6 +8,7 @@
 #include "estimate/vmm.h"
 #include "exact_frames.h"
 #include "prep/prepare.h"
+#include "sim/spherical.h"
 
 namespace jcsweep::estimate {
 namespace {
@@ -87,6 +88,51 @@ TEST(VmmTest, ResultDoesNotDependOnTheTaskGrain) {
   const Vec3 guess(0.01, 0.38, 0.0);
   const double g = data.params.pendulum.gravity_m_s2;
   EXPECT_EQ(RunVmm(data.frames, guess, g, a).start, RunVmm(data.frames, guess, g, b).start);
+}
+
+// Exact frames of the rigid 3-D pendulum (every component observable) and
+// its true, constant r (the mount offset in the sensor frame).
+std::vector<Frame> ExactSphericalFrames(Vec3* truth) {
+  const sim::SphericalPendulumParams pendulum;
+  const sim::SphericalSensorParams sensor;
+  const sim::SphericalTrajectory traj =
+      sim::IntegrateSpherical(pendulum, sim::UniformTimes(10.0, 100.0));
+  std::vector<Frame> frames;
+  for (std::size_t i = 0; i < traj.t.size(); ++i) {
+    const sim::SphericalSensorState s = sim::EvaluateSphericalSensor(
+        sensor, pendulum.gravity_m_s2, traj.t[i], traj.rotation[i], traj.angular_velocity[i],
+        traj.angular_acceleration[i]);
+    frames.emplace_back(s.f, s.omega, s.alpha);
+    *truth = s.r;
+  }
+  return frames;
+}
+
+TEST(VmmTest, InThreeDimensionsFreeZFindsEveryComponent) {
+  // At the truth every frame's solution is the truth, so the spread
+  // vanishes; from a guess 5 mm off in z, free_z gets there (measured
+  // 1e-5 mm), while holding Z keeps the 5 mm and a spread it cannot remove.
+  Vec3 truth;
+  const std::vector<Frame> frames = ExactSphericalFrames(&truth);
+  ASSERT_GT(std::abs(truth.z()), 0.01);
+  const Vec3 guess = truth + Vec3(0.002, -0.001, 0.005);
+  VmmOptions options;
+  options.free_z = true;
+  const VmmResult free = RunVmm(frames, guess, 9.8065, options);
+  EXPECT_LT(1000.0 * (free.start - truth).norm(), 0.01) << free.start.transpose();
+  EXPECT_LT(free.final_cost_m2, 1e-6 * free.initial_cost_m2);
+  options.free_z = false;
+  const VmmResult held = RunVmm(frames, guess, 9.8065, options);
+  EXPECT_EQ(held.start.z(), guess.z());
+  EXPECT_GT(held.final_cost_m2, 1e3 * free.final_cost_m2);
+}
+
+TEST(SomTest, InThreeDimensionsWithZFreeRecoversEveryComponent) {
+  Vec3 truth;
+  const std::vector<Frame> frames = ExactSphericalFrames(&truth);
+  SomOptions options;
+  options.fix_z = false;
+  EXPECT_LT((RunSom(frames, 9.8065, options).r - truth).norm(), 1e-9);
 }
 
 TEST(SfoTest, TracksTheSpringExactlyOnNoiseFreeDataFromTheTruth) {

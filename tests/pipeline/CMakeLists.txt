@@ -1,2 +1,3 @@
 jcsweep_add_test(case_runner_test.cc DEPS jcsweep_pipeline)
 jcsweep_add_test(methods_test.cc DEPS jcsweep_pipeline)
+jcsweep_add_test(mechanisms_test.cc DEPS jcsweep_pipeline)

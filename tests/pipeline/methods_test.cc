@@ -27,9 +27,15 @@ std::string SelectionError(std::string_view text) {
 TEST(MethodsTest, SelectionIsInRegistryOrderWithoutRepeats) {
   EXPECT_EQ(SelectMethods("batch_rigid,windowed_som,batch,batch"),
             (std::vector<Method>{Method::kWindowedSom, Method::kBatch, Method::kBatchRigid}));
-  EXPECT_EQ(SelectMethods("all"), FurtherMethods());
-  EXPECT_EQ(FurtherMethods(),
+  // "all" is every one-sensor further method, "two_sensor" every two-sensor
+  // one; together they are every further method.
+  EXPECT_EQ(SelectMethods("all"),
             (std::vector<Method>{Method::kWindowedSom, Method::kBatch, Method::kBatchRigid}));
+  EXPECT_EQ(SelectMethods("two_sensor"),
+            (std::vector<Method>{Method::kTwoSensorSom, Method::kTwoSensorSfo}));
+  EXPECT_EQ(SelectMethods("two_sensor,all"), FurtherMethods());
+  for (Method m : SelectMethods("two_sensor")) EXPECT_TRUE(Info(m).two_sensor);
+  for (Method m : SelectMethods("all")) EXPECT_FALSE(Info(m).two_sensor);
   EXPECT_TRUE(SelectMethods("paper").empty());
   EXPECT_TRUE(SelectMethods("sfo, som").empty());  // the paper's always run
   EXPECT_EQ(SelectMethods(" batch , paper"), (std::vector<Method>{Method::kBatch}));
@@ -39,8 +45,9 @@ TEST(MethodsTest, SelectionIsInRegistryOrderWithoutRepeats) {
 
 TEST(MethodsTest, UnknownAndEmptyNamesAreRefusedByName) {
   EXPECT_EQ(SelectionError("bach"),
-            "unknown method 'bach'; did you mean 'batch'? (known: all, paper, sfo, "
-            "sfo_unfiltered, som, windowed_som, batch, batch_rigid)");
+            "unknown method 'bach'; did you mean 'batch'? (known: all, two_sensor, paper, sfo, "
+            "sfo_unfiltered, som, windowed_som, batch, batch_rigid, two_sensor_som, "
+            "two_sensor_sfo)");
   EXPECT_EQ(SelectionError("batch,,som"), "empty method name in 'batch,,som'");
   EXPECT_EQ(SelectionError(""), "empty method name in ''");
   EXPECT_THROW(SelectMethods(std::vector<std::string>{}), std::invalid_argument);

@@ -186,6 +186,53 @@ TEST(ScoreSeriesTest, NonFiniteFrameMakesScoreNonFinite) {
   EXPECT_FALSE(inf_score.ReportedY());
 }
 
+TEST(ScoreSeriesTest, InThreeDimensionsEveryAxisIsScored) {
+  // A constant (2, 3, 6) mm offset: |e| = 7 mm; planar scoring sees only
+  // sqrt(13) mm of it.
+  const Series3 truth = Truth(200);
+  const Series3 estimate = Offset(truth, Vec3(0.002, 0.003, 0.006));
+  const Score full = ScoreSeries(estimate, truth, Observable::Full());
+  EXPECT_NEAR(full.rmse_mm, 7.0, kExactMm);
+  EXPECT_NEAR(full.max_error_mm, 7.0, kExactMm);
+  EXPECT_NEAR(full.bias_z_mm, 6.0, kExactMm);
+  EXPECT_EQ(full.observable.AxesText(), "xyz");
+  const Score planar = ScoreSeries(estimate, truth);
+  EXPECT_NEAR(planar.rmse_mm, std::sqrt(13.0), kExactMm);
+  EXPECT_TRUE(std::isnan(planar.bias_z_mm));
+  EXPECT_FALSE(planar.r_z.has_value());
+  // Z varies in this truth only when made to: then it correlates in 3-D.
+  Series3 varying = truth;
+  for (std::size_t i = 0; i < varying.size(); ++i) varying[i].z() += 0.01 * std::sin(0.1 * i);
+  const Score z = ScoreSeries(varying, varying, Observable::Full());
+  ASSERT_TRUE(z.r_z.has_value());
+  EXPECT_NEAR(z.r_z->r, 1.0, 1e-12);
+  EXPECT_TRUE(z.ReportedZ());
+}
+
+TEST(ScoreSeriesTest, ATiltedHingeScoresTheErrorPerpendicularToItsAxis) {
+  // u = (0, 0.6, 0.8): an error along u is unobservable and scores 0; one
+  // along x, perpendicular to u, scores in full; only x is an observable
+  // axis, so only x has a bias and a correlation.
+  Observable tilted;
+  tilted.unobservable = Vec3(0.0, 0.6, 0.8);
+  const Series3 truth = Truth(200);
+  EXPECT_NEAR(ScoreSeries(Offset(truth, 0.005 * tilted.unobservable), truth, tilted).rmse_mm,
+              0.0, kExactMm);
+  const Score x = ScoreSeries(Offset(truth, Vec3(0.004, 0.0, 0.0)), truth, tilted);
+  EXPECT_NEAR(x.rmse_mm, 4.0, kExactMm);
+  EXPECT_NEAR(x.bias_x_mm, 4.0, kExactMm);
+  EXPECT_TRUE(std::isnan(x.bias_y_mm));
+  EXPECT_TRUE(x.r_x.has_value());
+  EXPECT_FALSE(x.r_y.has_value());
+  EXPECT_FALSE(x.r_z.has_value());
+  // An error along y has the part 0.8 x 0.8 of itself perpendicular to u.
+  const Score y = ScoreSeries(Offset(truth, Vec3(0.0, 0.005, 0.0)), truth, tilted);
+  EXPECT_NEAR(y.rmse_mm, 5.0 * 0.8, 1e-11);
+  const std::vector<double> norms =
+      ErrorNormMm(Offset(truth, Vec3(0.0, 0.005, 0.0)), truth, tilted);
+  EXPECT_NEAR(norms[17], 4.0, 1e-11);
+}
+
 TEST(ScoreSeriesTest, RejectsMismatchedOrEmptySeries) {
   const Series3 three = Truth(3);
   const Series3 two = Truth(2);

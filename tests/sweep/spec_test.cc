@@ -220,7 +220,7 @@ TEST(SweepSpecTest, ReplicateSeeds) {
 }
 
 TEST(SweepSpecTest, RegistryListsEveryParameter) {
-  EXPECT_EQ(Parameters().size(), 26u);
+  EXPECT_EQ(Parameters().size(), 53u);
   EXPECT_EQ(Parameters()[ParameterIndex("cutoff_hz")].unit, "Hz");
   EXPECT_EQ(ParameterIndex("nope"), -1);
   const SweepCase c = Parse("name = \"x\"\n").cases[0];
@@ -260,6 +260,68 @@ TEST(SweepSpecTest, ScreeningParametersReachEveryMethodAndKeepDefaultIdsAlone) {
   EXPECT_REJECTED("name = \"x\"\n[base]\nframe_weighting = \"informative\"\n",
                   "t.toml:3:19: key 'base.frame_weighting': unknown value 'informative'; did you "
                   "mean 'informativeness'?");
+}
+
+TEST(SweepSpecTest, SensorErrorParametersReachTheSimulationAndKeepDefaultIdsAlone) {
+  const std::string plain = Parse("name = \"x\"\n").cases[0].case_id;
+  EXPECT_EQ(Parse("name = \"x\"\n[base]\ngyr_bias_rad_s = 0.0\njitter_s = 0\n").cases[0].case_id,
+            plain);
+  const SweepSpec spec = Parse(
+      "name = \"x\"\n[base]\nacc_scale_factor = 0.01\nbias_correlation_time_s = 30\n"
+      "gyr_quantum_rad_s = 0.001\njitter_s = 1e-4\n[grid]\ngyr_bias_rad_s = [0.0, 0.02]\n");
+  ASSERT_EQ(spec.cases.size(), 2u);
+  const sim::SensorErrorParams& e = spec.cases[1].spec.simulation.errors;
+  EXPECT_EQ(e.gyr.bias, 0.02);
+  EXPECT_EQ(e.acc.scale_factor, 0.01);
+  EXPECT_EQ(e.gyr.quantum, 0.001);
+  EXPECT_EQ(e.acc.bias_correlation_time_s, 30.0);
+  EXPECT_EQ(e.gyr.bias_correlation_time_s, 30.0);
+  EXPECT_EQ(e.jitter_s, 1e-4);
+  EXPECT_EQ(spec.cases[0].spec.simulation.errors.gyr.bias, 0.0);
+  EXPECT_NE(spec.cases[0].case_id, spec.cases[1].case_id);
+  EXPECT_REJECTED("name = \"x\"\n[base]\nacc_bias_m_s2 = -1\n",
+                  "t.toml:3:17: key 'base.acc_bias_m_s2': must be >= 0 (got -1)");
+  // The simulation's own check (jitter within a tenth of the sample step)
+  // catches what the registry cannot.
+  EXPECT_REJECTED("name = \"x\"\n[base]\njitter_s = 0.01\n", "t.toml:1:1: key 'case': jitter_s");
+}
+
+TEST(SweepSpecTest, MechanismsAndTheirOwnParameters) {
+  const std::string plain = Parse("name = \"x\"\n").cases[0].case_id;
+  EXPECT_EQ(Parse("name = \"x\"\n[base]\nmechanism = \"planar\"\nobservability = \"auto\"\n")
+                .cases[0].case_id, plain);
+  const SweepSpec spec = Parse(
+      "name = \"x\"\n[base]\nmechanism = \"spherical\"\nsta_rotation_axis = \"oblique\"\n"
+      "spherical_tilt_deg = 45\n[grid]\nsta_translation_axis = [\"link\", \"across\"]\n");
+  ASSERT_EQ(spec.cases.size(), 2u);
+  const sim::Scenario& s = spec.cases[1].spec.simulation;
+  EXPECT_EQ(s.mechanism, sim::Mechanism::kSpherical);
+  EXPECT_EQ(s.sta_translation_axis, Vec3::UnitX());
+  EXPECT_NEAR(s.sta_rotation_axis.norm(), 1.0, 1e-15);
+  EXPECT_NEAR(s.spherical.initial_rotation.x(), std::numbers::pi / 4.0, 1e-15);
+  const sim::Scenario& d = Parse(
+      "name = \"x\"\n[base]\nmechanism = \"double_pendulum\"\ndistal_distance_m = 0.3\n"
+      "double_release_scale = 0.5\n").cases[0].spec.simulation;
+  EXPECT_TRUE(d.two_sensor());
+  EXPECT_EQ(d.mount.distal_distance_m, 0.3);
+  EXPECT_NEAR(d.double_pendulum.initial_theta2_rad, 50.0 * std::numbers::pi / 180.0, 1e-15);
+  // A mechanism's own parameter on another mechanism would be ignored:
+  // refused, at its key, naming both.
+  EXPECT_REJECTED("name = \"x\"\n[base]\nspherical_tilt_deg = 30\n",
+                  "t.toml:3:22: key 'base.spherical_tilt_deg': applies to mechanism spherical "
+                  "only; this case's mechanism is planar");
+  EXPECT_REJECTED("name = \"x\"\n[base]\nmechanism = \"spherical\"\n[grid]\n"
+                  "link_length_m = [0.3, 0.4]\n",
+                  "t.toml:5:18: key 'grid.link_length_m': applies to mechanism planar only; this "
+                  "case's mechanism is spherical (grid point 0, link_length_m = 0.3)");
+  EXPECT_REJECTED("name = \"x\"\n[base]\nmechanism = \"spherica\"\n",
+                  "t.toml:3:13: key 'base.mechanism': unknown value 'spherica'; did you mean "
+                  "'spherical'?");
+  EXPECT_REJECTED("name = \"x\"\n[base]\nsta_rotation_axis = \"diagonal\"\n",
+                  "t.toml:3:21: key 'base.sta_rotation_axis': unknown value 'diagonal'");
+  // The double pendulum's mount is checked against its links.
+  EXPECT_REJECTED("name = \"x\"\n[base]\nmechanism = \"double_pendulum\"\n"
+                  "distal_distance_m = 0.5\n", "t.toml:1:1: key 'case': ");
 }
 
 TEST(SweepSpecTest, MethodsReachEveryCaseWithoutChangingIds) {

@@ -1,0 +1,70 @@
+// What a simulated case simulates: the mechanism, and its parameters.
+//
+//   planar           the paper's pendulum, one IMU (sim/imu.h)
+//   spherical        a link on a ball joint, one IMU with an arbitrary mount
+//                    and 3-D STA (sim/spherical.h)
+//   double_pendulum  an accelerating joint: one IMU on each side of the
+//                    elbow of a double pendulum (sim/double_pendulum.h)
+//
+// A Scenario is the planar simulation's parameters, whose sample grid, STA,
+// noise, sensor errors and integrator every mechanism shares, plus the
+// mechanism's own. The STA (a spring term list and a rotation term list,
+// sim/sta.h) is applied to each mechanism's sensors: in the plane as the
+// paper does (sliding along the link, turning about Z); on the ball joint
+// sliding along sta_translation_axis and turning about sta_rotation_axis
+// (body-frame unit vectors); on the double pendulum to both IMUs (each
+// sliding along its link and turning about Z).
+#ifndef JCSWEEP_SIM_SCENARIO_H_
+#define JCSWEEP_SIM_SCENARIO_H_
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "core/choices.h"
+#include "sim/double_pendulum.h"
+#include "sim/imu.h"
+#include "sim/spherical.h"
+
+namespace jcsweep::sim {
+
+enum class Mechanism { kPlanar, kSpherical, kDoublePendulum };
+// Their names: planar, spherical, double_pendulum.
+const Choices<Mechanism>& MechanismChoices();
+
+struct Scenario : SimulationParams {
+  Mechanism mechanism = Mechanism::kPlanar;
+  SphericalPendulumParams spherical;
+  SphericalSensorParams spherical_sensor;  // its STA fields are set from `sta`
+  Vec3 sta_translation_axis = Vec3::UnitY();  // ball joint: along the link
+  Vec3 sta_rotation_axis = Vec3::UnitZ();
+  DoublePendulumParams double_pendulum;
+  TwoSensorMount mount;  // its STA fields are set from `sta`
+
+  Scenario() = default;
+  explicit Scenario(const SimulationParams& planar) : SimulationParams(planar) {}
+
+  bool two_sensor() const { return mechanism == Mechanism::kDoublePendulum; }
+  // Empty when valid, else a message naming the violated constraint.
+  std::string Validate() const;
+  // The ball joint's and the double pendulum's parameters with the STA
+  // applied as the file comment says.
+  SphericalSimulation SphericalCase() const;
+  DoublePendulumSimulation DoublePendulumCase() const;
+};
+
+// A scenario's recordings: the sensor every one-sensor method uses (the only
+// one, or the distal IMU beyond the joint) and, for two sensors, the other.
+struct ScenarioRecordings {
+  Recording recording;
+  std::optional<Recording> proximal;
+  // Two sensors: RMS of the joint centre's acceleration over the record, m/s^2.
+  double joint_acceleration_rms_m_s2 = 0.0;
+};
+
+// Throws std::invalid_argument for an invalid scenario.
+ScenarioRecordings SimulateScenario(const Scenario& scenario, std::uint64_t seed);
+
+}  // namespace jcsweep::sim
+
+#endif  // JCSWEEP_SIM_SCENARIO_H_

@@ -1,0 +1,127 @@
+// The whole pipeline beyond the paper's plane: every estimator on the 3-D
+// pendulum (all components observable and scored), on a hinge seen by a
+// tilted sensor (only the part perpendicular to the hinge axis is
+// determined; results match the untilted sensor's), and on the double
+// pendulum, whose accelerating elbow breaks every one-sensor method but not
+// the two-sensor ones.
+#include <cmath>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "pipeline/case_runner.h"
+#include "pipeline/table1.h"
+#include "sim/paper_cases.h"
+
+namespace jcsweep::pipeline {
+namespace {
+
+EstimatorOptions AllMethods(const sim::Scenario& scenario) {
+  EstimatorOptions options = DefaultOptionsFor(scenario);
+  options.methods = SelectMethods("all,two_sensor");
+  return options;
+}
+
+double Rmse(const Scores& s, Method m) { return s.Find(m)->rmse_mm; }
+
+TEST(MechanismsTest, EveryEstimatorRecoversTheVectorInThreeDimensionsOnRigidData) {
+  // The ball joint moves the sensor about every axis, so r is determined in
+  // full and scored on x, y and z. Rigid and noise-free, only the
+  // preparation's filtering is left: measured 0.05-0.08 mm, SFO unfiltered
+  // 0.20 mm.
+  sim::Scenario scenario(sim::PaperCase("1"));
+  scenario.mechanism = sim::Mechanism::kSpherical;
+  scenario.noise = {0.0, 0.0};
+  const CaseResult result = RunSimulatedCase(scenario, AllMethods(scenario), 1);
+  EXPECT_TRUE(result.estimates.observability.observable.full());
+  EXPECT_EQ(result.scores.sfo.observable.AxesText(), "xyz");
+  for (Method m : {Method::kSfo, Method::kSom, Method::kWindowedSom, Method::kBatch,
+                   Method::kBatchRigid}) {
+    EXPECT_LT(Rmse(result.scores, m), 0.5) << Info(m).name;
+  }
+  EXPECT_LT(Rmse(result.scores, Method::kSfoUnfiltered), 0.5);
+  // Z is estimated, not held: the SOM's z is the mount's, to 0.1 mm.
+  const Vec3 truth = result.recording.true_r->front();
+  EXPECT_GT(std::abs(truth.z()), 0.01);
+  EXPECT_NEAR(result.estimates.som.z(), truth.z(), 1e-4);  // measured 2e-5 m
+  // The two-sensor methods need a second IMU: empty, with the reason.
+  for (const MethodEstimate& e : result.estimates.further) {
+    EXPECT_EQ(Info(e.method).two_sensor, !e.error.empty()) << Info(e.method).name;
+  }
+}
+
+TEST(MechanismsTest, ATiltedSensorOnAHingeScoresAsTheAlignedOne) {
+  // The paper's case 4 seen by a sensor turned by Q: readings and truth
+  // x' = Q^T x. The hinge axis Q^T Z is found from the data, the estimators
+  // run in a frame with it as Z, and only the perpendicular part is
+  // scored. Every method's RMSE equals the aligned sensor's to within the
+  // solvers' tolerances (the turned problem is the aligned one turned about
+  // Z by a residual angle): measured <= 1e-6 mm.
+  const sim::Scenario scenario(sim::PaperCase("4"));
+  const EstimatorOptions options = AllMethods(scenario);
+  const CaseResult aligned = RunSimulatedCase(scenario, options, 3);
+  const Eigen::Matrix3d q =
+      Eigen::AngleAxisd(0.5, Vec3(0.3, -1.0, 0.8).normalized()).toRotationMatrix();
+  Recording tilted = aligned.recording;
+  for (std::size_t i = 0; i < tilted.size(); ++i) {
+    tilted.acc[i] = q.transpose() * tilted.acc[i];
+    tilted.gyr[i] = q.transpose() * tilted.gyr[i];
+    (*tilted.true_r)[i] = q.transpose() * (*tilted.true_r)[i];
+  }
+  const Estimates estimates = RunEstimators(tilted, options);
+  EXPECT_FALSE(estimates.observability.observable.about_z());
+  EXPECT_GT(std::abs(estimates.observability.observable.unobservable.dot(q.transpose().col(2))),
+            1.0 - 1e-9);
+  const Scores scores = ScoreEstimates(estimates, *tilted.true_r);
+  for (Method m : {Method::kSfo, Method::kSfoUnfiltered, Method::kSom, Method::kWindowedSom,
+                   Method::kBatch, Method::kBatchRigid}) {
+    EXPECT_NEAR(Rmse(scores, m), Rmse(aligned.scores, m), 1e-4) << Info(m).name;
+  }
+  // The estimate has no component along the hinge axis.
+  EXPECT_LT(std::abs(estimates.som.dot(estimates.observability.observable.unobservable)), 1e-12);
+}
+
+TEST(MechanismsTest, TheAcceleratingElbowBreaksOneSensorMethodsButNotTwoSensorOnes) {
+  // Rigid mounts with sensor noise, prepared at 15 Hz (the double
+  // pendulum's distal link moves faster than the paper's pendulum; see
+  // two_sensor_test). The elbow's RMS acceleration is 5.95 m/s^2: every
+  // one-sensor method, which takes the joint to be at rest, misses the
+  // distal vector by > 10 mm (measured 12-107 mm); the two-sensor SOM and
+  // SFO recover both vectors to < 0.3 mm (measured 0.04 and 0.14 mm).
+  sim::Scenario scenario(sim::PaperCase("1"));
+  scenario.mechanism = sim::Mechanism::kDoublePendulum;
+  EstimatorOptions options = AllMethods(scenario);
+  options.prep.cutoff_hz = 15.0;
+  const CaseResult result = RunSimulatedCase(scenario, options, 1);
+  ASSERT_TRUE(result.proximal.has_value());
+  EXPECT_NEAR(result.joint_acceleration_rms_m_s2, 5.95, 0.01);
+  for (Method m : {Method::kSfo, Method::kSom, Method::kWindowedSom, Method::kBatch,
+                   Method::kBatchRigid}) {
+    EXPECT_GT(Rmse(result.scores, m), 10.0) << Info(m).name;
+  }
+  for (const MethodScore& m : result.scores.further) {
+    if (!Info(m.method).two_sensor) continue;
+    EXPECT_LT(m.score.rmse_mm, 0.3) << Info(m.method).name;
+    ASSERT_TRUE(m.proximal.has_value());
+    EXPECT_LT(m.proximal->rmse_mm, 0.3) << Info(m.method).name;
+  }
+}
+
+TEST(MechanismsTest, SimulatedCasesAreReproducibleAndSeedDependent) {
+  for (sim::Mechanism mechanism : {sim::Mechanism::kSpherical, sim::Mechanism::kDoublePendulum}) {
+    sim::Scenario scenario(sim::PaperCase("4"));
+    scenario.mechanism = mechanism;
+    scenario.errors.jitter_s = 1e-4;
+    scenario.errors.gyr.bias_instability = 1e-3;
+    EstimatorOptions options = DefaultOptionsFor(scenario);
+    const CaseResult a = RunSimulatedCase(scenario, options, 5);
+    const CaseResult b = RunSimulatedCase(scenario, options, 5);
+    const CaseResult c = RunSimulatedCase(scenario, options, 6);
+    EXPECT_EQ(a.scores.sfo.rmse_mm, b.scores.sfo.rmse_mm);
+    EXPECT_EQ(a.recording.gyr, b.recording.gyr);
+    EXPECT_NE(a.recording.gyr, c.recording.gyr);
+  }
+}
+
+}  // namespace
+}  // namespace jcsweep::pipeline
