@@ -4,11 +4,14 @@
 #define JCSWEEP_CLI_COMMANDS_H_
 
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+
+#include "core/choices.h"
 
 namespace jcsweep::cli {
 
@@ -47,6 +50,19 @@ CLI::Validator NonNegativeNumber();
 CLI::Validator NumberIn(double lo, double hi, bool lo_open = false);  // [lo, hi] or (lo, hi]
 CLI::Validator Seed();  // an integer in [0, 2^64): no sign, no wrap-around
 CLI::Validator OneOf(const std::vector<std::string>& names);
+
+// An enum option's check, from its name table (core/choices.h).
+template <typename E>
+CLI::Validator OneOfChoices(const Choices<E>& choices) {
+  return OneOf(ChoiceNames(choices));
+}
+
+// The value of a name the option's check has accepted.
+template <typename E>
+E ValueOf(const Choices<E>& choices, const std::string& name) {
+  if (std::optional<E> value = ChoiceValue(choices, name)) return *value;
+  throw std::logic_error("unchecked choice '" + name + "'");
+}
 // A comma-separated list of method names (pipeline::SelectMethods).
 CLI::Validator MethodList();
 // Adds --methods to a subcommand; the help lists every method.

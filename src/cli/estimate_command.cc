@@ -1,4 +1,5 @@
-// jcsweep estimate --imu FILE.csv [--out DIR] [units, gaps, screening options]
+// jcsweep estimate --imu FILE.csv [--proximal FILE.csv] [--out DIR] [units, gaps,
+//                  screening and observability options]
 //
 // Writes, per recording segment (the whole file unless --gaps split cut it):
 //   estimate.csv     the time series (report::TimeSeriesCsv)
@@ -7,9 +8,13 @@
 //   suitability.csv  the summary (fraction informative, longest
 //                    uninformative span, verdict) and the time base read
 //   summary.csv      scores of every method, where the file has truth columns
+// With --proximal (the IMU on the other side of the joint, on the same time
+// grid) the two-sensor methods run too and estimate its vector as well.
 // into DIR, or DIR/segment_K/ when there are several segments. Everything is
 // computed before the first file is written.
+#include <cmath>
 #include <iostream>
+#include <optional>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -19,6 +24,7 @@
 
 #include "cli/commands.h"
 #include "estimate/diagnostics.h"
+#include "estimate/observability.h"
 #include "io/atomic_file.h"
 #include "io/csv.h"
 #include "io/recording_csv.h"
@@ -29,18 +35,25 @@
 namespace jcsweep::cli {
 namespace {
 
+// One row per method (and per two-sensor method's proximal vector); r_z is
+// empty where Z is unobservable, scored_axes says what was scored.
 std::string SummaryCsv(const pipeline::Scores& scores) {
-  io::CsvTable table({"method", "rmse_mm", "r_x", "r_y", "frames"});
-  auto add = [&table](std::string_view method, const score::Score& s) {
-    table.AddRow({std::string(method), io::FormatNumber(s.rmse_mm, 6),
+  io::CsvTable table({"method", "rmse_mm", "r_x", "r_y", "r_z", "scored_axes", "frames"});
+  auto add = [&table](const std::string& method, const score::Score& s) {
+    table.AddRow({method, io::FormatNumber(s.rmse_mm, 6),
                   s.ReportedX() ? io::FormatNumber(s.r_x->r, 6) : "",
                   s.ReportedY() ? io::FormatNumber(s.r_y->r, 6) : "",
+                  s.ReportedZ() ? io::FormatNumber(s.r_z->r, 6) : "", s.observable.AxesText(),
                   std::to_string(s.num_frames)});
   };
   add("sfo", scores.sfo);
   add("sfo_unfiltered", scores.sfo_unfiltered);
   add("som", scores.som);
-  for (const pipeline::MethodScore& m : scores.further) add(pipeline::Info(m.method).name, m.score);
+  for (const pipeline::MethodScore& m : scores.further) {
+    const std::string name(pipeline::Info(m.method).name);
+    add(name, m.score);
+    if (m.proximal) add(name + "_proximal", *m.proximal);
+  }
   return table.ToString();
 }
 
@@ -71,21 +84,9 @@ const Choices<io::GapPolicy> kGapPolicies = {{"reject", io::GapPolicy::kReject},
 const Choices<estimate::FrameWeighting>& kWeightings = estimate::FrameWeightingChoices();
 const Choices<estimate::NonViablePolicy>& kPolicies = estimate::NonViablePolicyChoices();
 
-template <typename E>
-CLI::Validator OneOfChoices(const Choices<E>& choices) {
-  return OneOf(ChoiceNames(choices));
-}
-
-// The value of a name the option's check has accepted.
-template <typename E>
-E ValueOf(const Choices<E>& choices, const std::string& name) {
-  if (std::optional<E> value = ChoiceValue(choices, name)) return *value;
-  throw std::logic_error("unchecked choice '" + name + "'");
-}
-
 std::string SuitabilityCsv(const estimate::Suitability& s, const estimate::ViabilityOptions& v,
                            const io::RecordingFile& file, const std::string& policy,
-                           const std::string& weighting) {
+                           const std::string& weighting, const estimate::Observability& o) {
   io::CsvTable table({"key", "value"});
   auto add = [&table](const char* key, const std::string& value) { table.AddRow({key, value}); };
   add("frames", std::to_string(s.frames));
@@ -96,6 +97,13 @@ std::string SuitabilityCsv(const estimate::Suitability& s, const estimate::Viabi
   add("non_viable_frames", std::to_string(s.non_viable));
   add("median_radius_m", io::FormatNumber(s.median_radius_m, 6));
   add("supported", s.supported ? "yes" : "no");
+  add("observable_rank", std::to_string(o.rank));
+  add("smallest_eigenvalue_ratio", io::FormatNumber(o.eigenvalue_ratios[0], 6));
+  const Vec3& u = o.observable.unobservable;
+  add("unobservable_direction", o.observable.full() ? "none"
+                                    : io::FormatNumber(u.x(), 6) + " " + io::FormatNumber(u.y(), 6) +
+                                          " " + io::FormatNumber(u.z(), 6));
+  add("observable_axes", o.observable.AxesText());
   add("reason", s.reason);
   add("max_radius_m", io::FormatNumber(v.max_radius_m, 6));
   add("max_residual_m_s2", io::FormatNumber(v.max_residual_m_s2, 6));
@@ -109,11 +117,39 @@ std::string SuitabilityCsv(const estimate::Suitability& s, const estimate::Viabi
   return table.ToString();
 }
 
+// The two IMUs' files must give the same segments on the same time grid
+// (within half a sample step): the two-sensor methods pair their frames.
+void CheckSameGrid(const io::RecordingFile& a, const io::RecordingFile& b, const std::string& a_name,
+                   const std::string& b_name) {
+  if (a.segments.size() != b.segments.size()) {
+    throw UsageError("--proximal: " + b_name + " has " + std::to_string(b.segments.size()) +
+                     " segments, " + a_name + " " + std::to_string(a.segments.size()) +
+                     "; the two IMUs must be recorded on one time grid");
+  }
+  for (std::size_t s = 0; s < a.segments.size(); ++s) {
+    const Recording& x = a.segments[s];
+    const Recording& y = b.segments[s];
+    bool same = x.size() == y.size();
+    for (std::size_t i = 0; same && i < x.size(); ++i) {
+      same = std::abs(x.t[i] - y.t[i]) <= 0.5 / x.sample_rate_hz;
+    }
+    if (!same) {
+      throw UsageError("--proximal: " + b_name + " is not on " + a_name + "'s time grid (" +
+                       std::to_string(y.size()) + " samples from t = " +
+                       (y.t.empty() ? std::string("-") : io::FormatNumber(y.t.front(), 8)) +
+                       " s against " + std::to_string(x.size()) + " from t = " +
+                       io::FormatNumber(x.t.front(), 8) +
+                       " s); resample them onto one clock first");
+    }
+  }
+}
+
 }  // namespace
 
 Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
   struct Options {
     std::string imu;
+    std::string proximal;
     std::string out = "estimate";
     double cutoff_hz = 6.0;
     double window_s = 0.0;
@@ -126,6 +162,7 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
     std::string policy = "keep";
     std::string weighting = "none";
     std::string methods = "all";
+    std::string observability = "auto";
     double som_window_s = 0.0;
     estimate::ViabilityOptions viability;
   };
@@ -138,6 +175,9 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
                   "recording CSV: t,acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z"
                   "[,true_r_x,true_r_y,true_r_z], any column order")
       ->required();
+  sub->add_option("--proximal", options->proximal,
+                  "the IMU on the other side of the joint (same columns, same time grid): the "
+                  "two-sensor methods (--methods two_sensor) then estimate both vectors");
   sub->add_option("--out", options->out, "output directory")->capture_default_str();
   sub->add_option("--time-unit", options->time_unit, "unit of the t column")
       ->check(OneOfChoices(kTimeUnits))
@@ -186,7 +226,15 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
                   "weighted by sigma(K) / median sigma(K); SFO's moving average by its square)")
       ->check(OneOfChoices(kWeightings))
       ->capture_default_str();
-  AddMethodsOption(*sub, options->methods, "further methods to run")->capture_default_str();
+  AddMethodsOption(*sub, options->methods,
+                   "further methods to run (\"all\": the one-sensor ones; with --proximal, add "
+                   "two_sensor)")
+      ->capture_default_str();
+  sub->add_option("--observability", options->observability,
+                  "what the estimators estimate: auto (decided from the data: a hinge's axis "
+                  "is held, 3-D motion estimated in full), planar (Z held, the paper's), or 3d")
+      ->check(OneOfChoices(estimate::ObservabilityModeChoices()))
+      ->capture_default_str();
   sub->add_option("--som-window-s", options->som_window_s,
                   "windowed SOM's window (0: one swing period from the gyro)")
       ->check(NonNegativeNumber())
@@ -220,6 +268,19 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
             est.weighting = ValueOf(kWeightings, options->weighting);
             est.methods = pipeline::SelectMethods(options->methods);
             est.windowed_som.window_s = options->som_window_s;
+            est.observability =
+                ValueOf(estimate::ObservabilityModeChoices(), options->observability);
+            std::optional<io::RecordingFile> proximal;
+            for (pipeline::Method m : est.methods) {
+              if (pipeline::Info(m).two_sensor && options->proximal.empty()) {
+                throw UsageError("--methods: " + std::string(pipeline::Info(m).name) +
+                                 " needs the second IMU: give --proximal FILE.csv");
+              }
+            }
+            if (!options->proximal.empty()) {
+              proximal = io::ReadRecordingCsv(options->proximal, read);
+              CheckSameGrid(file, *proximal, options->imu, options->proximal);
+            }
 
             struct Output {
               std::filesystem::path dir;
@@ -237,13 +298,22 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
               if (std::string e = est.Validate(rec.sample_rate_hz); !e.empty()) {
                 throw UsageError(where + ": " + e);
               }
-              const pipeline::Estimates estimates = pipeline::RunEstimators(rec, est);
+              const Recording* other = proximal ? &proximal->segments[s] : nullptr;
+              const pipeline::Estimates estimates =
+                  pipeline::RunEstimators(rec, est, nullptr, other);
               const estimate::Suitability suitability =
                   estimate::Summarise(estimates.sfo_frames.diagnostics, rec.t, rec.sample_rate_hz);
               if (!suitability.supported) {
-                std::cerr << "warning: " << where
-                          << ": the recording cannot support an estimate: " << suitability.reason
-                          << "\n";
+                // In 3-D a frame's solution set is a surface, not a small
+                // circle: the per-frame solutions are loose even when the
+                // methods that pool frames are not.
+                std::cerr << "warning: " << where << ": "
+                          << (estimates.observability.observable.full()
+                                  ? "the per-frame solutions (SFO) are poorly determined in this "
+                                    "3-D motion; methods that pool frames (SOM, batch) may still "
+                                    "estimate: "
+                                  : "the recording cannot support an estimate: ")
+                          << suitability.reason << "\n";
               }
               Output out;
               out.dir = split ? std::filesystem::path(options->out) /
@@ -256,14 +326,29 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
               out.files.emplace_back(
                   "suitability.csv",
                   SuitabilityCsv(suitability, est.viability, file, options->policy,
-                                 options->weighting));
+                                 options->weighting, estimates.observability));
               std::ostringstream report;
               if (split) report << "segment " << s + 1 << ": t = " << rec.t.front() << " to "
                                 << rec.t.back() << " s\n";
-              report << "IC_VMM = (" << 1000.0 * estimates.vmm.start.x() << ", "
-                     << 1000.0 * estimates.vmm.start.y() << ") mm, SOM = ("
-                     << 1000.0 * estimates.som.x() << ", " << 1000.0 * estimates.som.y()
-                     << ") mm\n";
+              const Observable& observable = estimates.observability.observable;
+              auto mm = [&observable](const Vec3& r) {
+                std::ostringstream v;
+                v << "(" << 1000.0 * r.x() << ", " << 1000.0 * r.y();
+                if (!observable.about_z()) v << ", " << 1000.0 * r.z();
+                v << ") mm";
+                return v.str();
+              };
+              report << "observable: "
+                     << (observable.full() ? std::string("every component (3-D motion)")
+                         : observable.about_z()
+                             ? std::string("x and y (a hinge about the sensor's z)")
+                             : "the plane perpendicular to the hinge axis (" +
+                                   io::FormatNumber(observable.unobservable.x(), 4) + ", " +
+                                   io::FormatNumber(observable.unobservable.y(), 4) + ", " +
+                                   io::FormatNumber(observable.unobservable.z(), 4) + ")")
+                     << "\n";
+              report << "IC_VMM = " << mm(estimates.vmm.start) << ", SOM = " << mm(estimates.som)
+                     << "\n";
               for (const pipeline::MethodEstimate& m : estimates.further) {
                 const pipeline::MethodInfo& info = pipeline::Info(m.method);
                 if (!m.error.empty()) {
@@ -271,8 +356,9 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
                             << " could not estimate (its columns are empty): " << m.error << "\n";
                   continue;
                 }
-                report << info.name << ": " << info.setting << " = " << m.setting << ", "
-                       << m.seconds << " s\n";
+                report << info.name << ": ";
+                if (!info.setting.empty()) report << info.setting << " = " << m.setting << ", ";
+                report << m.seconds << " s\n";
               }
               report
                      << io::FormatNumber(100.0 * suitability.informative_fraction, 4)
@@ -280,8 +366,10 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
                      << "uninformative span " << suitability.longest_uninformative_s << " s, "
                      << suitability.non_viable << " non-viable (" << options->policy << ")\n";
               if (rec.true_r) {
+                const Series3* other_truth =
+                    other != nullptr && other->true_r ? &*other->true_r : nullptr;
                 const std::string summary =
-                    SummaryCsv(pipeline::ScoreEstimates(estimates, *rec.true_r));
+                    SummaryCsv(pipeline::ScoreEstimates(estimates, *rec.true_r, other_truth));
                 out.files.emplace_back("summary.csv", summary);
                 report << summary;
               }

@@ -1,4 +1,5 @@
-// jcsweep simulate --case C [--seed N] --out FILE.csv
+// jcsweep simulate --case C [--mechanism M] [--seed N] --out FILE.csv
+//                  [--proximal-out FILE.csv]
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -12,6 +13,7 @@
 #include "sweep/table1_cases.h"
 #include "sim/imu.h"
 #include "sim/paper_cases.h"
+#include "sim/scenario.h"
 
 namespace jcsweep::cli {
 
@@ -27,6 +29,8 @@ Command RegisterSimulate(CLI::App& app) {
     double sample_rate_hz = defaults.sample_rate_hz;
     double gravity_m_s2 = defaults.pendulum.gravity_m_s2;
     double noise_scale = 1.0;
+    std::string mechanism = "planar";
+    std::string proximal_out;
   };
   auto options = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -38,12 +42,23 @@ Command RegisterSimulate(CLI::App& app) {
                   "root seed of the sensor noise (as for `jcsweep table1`)")
       ->check(Seed())
       ->capture_default_str();
-  sub->add_option("--out", options->out, "recording CSV to write")->required();
-  sub->add_option("--link-length-m", options->link_length_m, "link length L")
+  sub->add_option("--out", options->out,
+                  "recording CSV to write (double_pendulum: the distal IMU's)")
+      ->required();
+  sub->add_option("--mechanism", options->mechanism,
+                  "planar (the paper's pendulum), spherical (a ball joint: 3-D motion, an "
+                  "off-axis, turned mount) or double_pendulum (an accelerating elbow, one IMU "
+                  "on each side); the case's STA moves every IMU")
+      ->check(OneOfChoices(sim::MechanismChoices()))
+      ->capture_default_str();
+  sub->add_option("--proximal-out", options->proximal_out,
+                  "double_pendulum: CSV for the IMU on the other side of the elbow");
+  CLI::Option* planar_only = sub->add_option("--link-length-m", options->link_length_m,
+                                             "planar: link length L")
       ->check(NumberIn(0.0, 100.0, true))
       ->capture_default_str();
-  sub->add_option("--release-angle-deg", options->release_angle_deg,
-                  "release angle from the downward vertical")
+  CLI::Option* release = sub->add_option("--release-angle-deg", options->release_angle_deg,
+                                         "planar: release angle from the downward vertical")
       ->check(NumberIn(-180.0, 180.0))
       ->capture_default_str();
   sub->add_option("--duration-s", options->duration_s, "duration")
@@ -60,13 +75,29 @@ Command RegisterSimulate(CLI::App& app) {
       ->check(NonNegativeNumber())
       ->capture_default_str();
 
-  return {sub, [options]() {
+  return {sub, [options, planar_only, release]() {
+            const sim::Mechanism mechanism =
+                ValueOf(sim::MechanismChoices(), options->mechanism);
+            if (mechanism != sim::Mechanism::kPlanar) {
+              for (const CLI::Option* o : {planar_only, release}) {
+                if (o->count() > 0) {
+                  throw UsageError(o->get_name() + ": applies to mechanism planar only");
+                }
+              }
+            }
+            if ((mechanism == sim::Mechanism::kDoublePendulum) == options->proximal_out.empty()) {
+              throw UsageError(options->proximal_out.empty()
+                                   ? "--proximal-out: double_pendulum has two IMUs: give a file "
+                                     "for the proximal one"
+                                   : "--proximal-out: only double_pendulum has a second IMU");
+            }
             if (options->release_angle_deg == 0.0) {
               throw UsageError(
                   "--release-angle-deg: must not be 0: released at rest at the bottom, the "
                   "pendulum never moves");
             }
-            sim::SimulationParams params = sim::PaperCase(options->case_name);
+            sim::Scenario params(sim::PaperCase(options->case_name));
+            params.mechanism = mechanism;
             params.pendulum.link_length_m = options->link_length_m;
             params.pendulum.release_angle_rad = options->release_angle_deg * std::numbers::pi / 180.0;
             params.duration_s = options->duration_s;
@@ -76,15 +107,26 @@ Command RegisterSimulate(CLI::App& app) {
             params.noise.gyr_sigma_rad_s *= options->noise_scale;
             if (std::string e = params.Validate(); !e.empty()) throw UsageError(e);
             const std::uint64_t seed = sweep::PaperCaseSeed(options->seed, options->case_name);
-            const Recording rec = sim::SimulateRecording(params, seed);
-            const std::string comment =
-                "jcsweep simulate --case " + options->case_name + " --seed " +
-                std::to_string(options->seed) + "\nnoise seed " + std::to_string(seed) +
-                "; SI units: t s, acc m/s^2 (specific force, sensor frame), gyr rad/s, "
-                "true_r m (joint centre -> IMU, sensor frame)";
-            io::WriteFileAtomically(options->out, io::FormatRecordingCsv(rec, comment));
-            std::cout << "wrote " << options->out << " (" << rec.size() << " samples at "
-                      << rec.sample_rate_hz << " Hz)\n";
+            const sim::ScenarioRecordings recordings = sim::SimulateScenario(params, seed);
+            const Recording& rec = recordings.recording;
+            auto comment = [&](const char* which) {
+              return "jcsweep simulate --case " + options->case_name + " --mechanism " +
+                     options->mechanism + " --seed " + std::to_string(options->seed) +
+                     (recordings.proximal ? std::string("; the ") + which + " IMU" : "") +
+                     "\nnoise seed " + std::to_string(seed) +
+                     "; SI units: t s, acc m/s^2 (specific force, sensor frame), gyr rad/s, "
+                     "true_r m (joint centre -> IMU, sensor frame)";
+            };
+            // Both files are formatted before either is written.
+            const std::string text = io::FormatRecordingCsv(rec, comment("distal"));
+            const std::string proximal_text =
+                recordings.proximal ? io::FormatRecordingCsv(*recordings.proximal, comment("proximal"))
+                                    : std::string();
+            if (recordings.proximal) io::WriteFileAtomically(options->proximal_out, proximal_text);
+            io::WriteFileAtomically(options->out, text);
+            std::cout << "wrote " << options->out;
+            if (recordings.proximal) std::cout << " and " << options->proximal_out;
+            std::cout << " (" << rec.size() << " samples at " << rec.sample_rate_hz << " Hz)\n";
             return kExitOk;
           }};
 }

@@ -149,7 +149,10 @@ std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
   add("sfo_unfiltered");
   add("sfo");
   add("som");
-  for (const pipeline::MethodEstimate& m : estimates.further) add(std::string(pipeline::Info(m.method).name));
+  for (const pipeline::MethodEstimate& m : estimates.further) {
+    add(std::string(pipeline::Info(m.method).name));
+    if (!m.r_proximal.empty()) add(std::string(pipeline::Info(m.method).name) + "_proximal");
+  }
   header.push_back("sfo_residual_m_s2");
   header.push_back("sfo_iterations");
   io::CsvTable table(header);
@@ -162,7 +165,10 @@ std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
     put(estimates.sfo_unfiltered[i]);
     put(estimates.sfo[i]);
     put(estimates.som);
-    for (const pipeline::MethodEstimate& m : estimates.further) put(m.r[i]);
+    for (const pipeline::MethodEstimate& m : estimates.further) {
+      put(m.r[i]);
+      if (!m.r_proximal.empty()) put(m.r_proximal[i]);
+    }
     const estimate::FrameSolution& frame = estimates.sfo_frames.frames[i];
     row.push_back(Num(frame.residual_m_s2, 6));
     row.push_back(std::to_string(frame.iterations));

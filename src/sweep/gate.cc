@@ -25,7 +25,8 @@ const std::vector<std::string> kMethods = [] {
   for (const pipeline::MethodInfo& m : pipeline::AllMethods()) names.emplace_back(m.name);
   return names;
 }();
-const std::vector<std::string> kMetrics = {"rmse_mm", "r_x", "r_y", "rmse_ratio_to_som"};
+const std::vector<std::string> kMetrics = {"rmse_mm", "r_x", "r_y", "r_z", "rmse_ratio_to_som",
+                                           "proximal_rmse_mm"};
 const std::vector<std::string> kStatistics = {"mean", "max", "min"};
 const std::vector<std::string> kGateKeys = {"name",  "method", "metric", "statistic",
                                             "max",   "min",    "where",  "allow_missing"};
@@ -177,6 +178,17 @@ class Parser {
     if (gate.metric == "rmse_ratio_to_som" && gate.method != "sfo") {
       Fail(seen["metric"], dotted + ".metric",
            "rmse_ratio_to_som is defined for method 'sfo' only (got '" + gate.method + "')");
+    }
+    auto two_sensor = [](const std::string& name) {
+      for (const pipeline::MethodInfo& m : pipeline::AllMethods()) {
+        if (m.name == name) return m.two_sensor;
+      }
+      return false;
+    };
+    if (gate.metric == "proximal_rmse_mm" && !two_sensor(gate.method)) {
+      Fail(seen["metric"], dotted + ".metric",
+           "proximal_rmse_mm is defined for the two-sensor methods only (got '" + gate.method +
+               "')");
     }
     if (!gate.min && !gate.max) Fail(at, dotted, "needs a bound: max and/or min");
     if (gate.min && gate.max && *gate.min > *gate.max) {

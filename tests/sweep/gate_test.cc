@@ -128,9 +128,12 @@ TEST(GateTest, RejectsEveryMistakeWithFileLineColumnAndKey) {
        "t.toml:13:10: "},  // a duplicate key is a TOML error
       {"[[gate]]\nmethod = \"sfo\"\nmetric = \"rmse\"\nmax = 1\n",
        "t.toml:3:10: key 'gate[1].metric': unknown metric 'rmse'; expected one of rmse_mm, r_x, "
-       "r_y, rmse_ratio_to_som; did you mean 'rmse_mm'?"},
+       "r_y, r_z, rmse_ratio_to_som, proximal_rmse_mm; did you mean 'rmse_mm'?"},
       {"[[gate]]\nmethod = \"som\"\nmetric = \"rmse_ratio_to_som\"\nmax = 1\n",
        "t.toml:3:10: key 'gate[1].metric': rmse_ratio_to_som is defined for method 'sfo' only"},
+      {"[[gate]]\nmethod = \"batch\"\nmetric = \"proximal_rmse_mm\"\nmax = 1\n",
+       "t.toml:3:10: key 'gate[1].metric': proximal_rmse_mm is defined for the two-sensor methods "
+       "only (got 'batch')"},
       {ok + "statistic = \"median\"\n",
        "t.toml:5:13: key 'gate[1].statistic': unknown statistic 'median'; expected one of mean, "
        "max, min"},
