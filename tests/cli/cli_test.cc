@@ -51,6 +51,63 @@ TEST(CliTest, EstimateOnASimulatedRecordingReproducesItsTable1Row) {
   }
 }
 
+TEST(CliTest, TwoSensorsRoundTripThroughSimulateAndEstimate) {
+  // The double pendulum's two IMUs, written by simulate and read back by
+  // estimate --proximal: the two-sensor methods score both vectors (rigid
+  // mounts, 15 Hz: SOM < 0.1 mm, measured 0.04 and 0.02 mm; the per-frame
+  // SFO chain < 1 mm, measured 0.12 and 0.44 mm), while the one-sensor
+  // methods on the distal IMU alone miss by centimetres.
+  const auto dir = FreshDir("cli_two_sensor");
+  const auto distal = dir / "distal.csv";
+  const auto proximal = dir / "proximal.csv";
+  const CommandResult sim = RunJcsweep("simulate --case 1 --mechanism double_pendulum --out " +
+                                       distal.string() + " --proximal-out " + proximal.string());
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const auto out = dir / "estimate";
+  const CommandResult est =
+      RunJcsweep("estimate --imu " + distal.string() + " --proximal " + proximal.string() +
+                 " --methods all,two_sensor --cutoff-hz 15 --out " + out.string());
+  ASSERT_EQ(est.exit_code, 0) << est.output;
+  EXPECT_NE(est.output.find("observable: x and y (a hinge about the sensor's z)"),
+            std::string::npos) << est.output;
+  const auto summary = CsvByKey(ReadCsv(out / "summary.csv"));
+  for (const std::string m : {"two_sensor_som", "two_sensor_sfo", "two_sensor_som_proximal",
+                              "two_sensor_sfo_proximal"}) {
+    const double bound = m.starts_with("two_sensor_som") ? 0.1 : 1.0;
+    EXPECT_LT(std::stod(summary.at(m).at("rmse_mm")), bound) << m;
+    EXPECT_EQ(summary.at(m).at("scored_axes"), "xy") << m;
+  }
+  EXPECT_GT(std::stod(summary.at("som").at("rmse_mm")), 10.0);
+  const CsvRows series = ReadCsv(out / "estimate.csv");
+  // t, six one-sensor series, two two-sensor methods with two vectors each,
+  // residual, iterations.
+  EXPECT_EQ(series[0].size(), 1u + (6 + 4) * 3 + 2);
+  EXPECT_EQ(series[0][1 + 9 * 3], "two_sensor_sfo_proximal_x_mm");
+}
+
+TEST(CliTest, ThreeDimensionalRecordingsAreEstimatedAndScoredInFull) {
+  const auto dir = FreshDir("cli_3d");
+  const auto rec = dir / "ball.csv";
+  ASSERT_EQ(RunJcsweep("simulate --case 1 --mechanism spherical --out " + rec.string()).exit_code,
+            0);
+  const auto out = dir / "estimate";
+  const CommandResult est = RunJcsweep("estimate --imu " + rec.string() + " --out " + out.string());
+  ASSERT_EQ(est.exit_code, 0) << est.output;
+  EXPECT_NE(est.output.find("observable: every component (3-D motion)"), std::string::npos);
+  const auto summary = CsvByKey(ReadCsv(out / "summary.csv"));
+  EXPECT_EQ(summary.at("batch").at("scored_axes"), "xyz");
+  EXPECT_LT(std::stod(summary.at("batch").at("rmse_mm")), 0.5);
+  const auto suitability = CsvByKey(ReadCsv(out / "suitability.csv"));
+  EXPECT_EQ(suitability.at("observable_rank").at("value"), "3");
+  EXPECT_EQ(suitability.at("unobservable_direction").at("value"), "none");
+  // Forcing the paper's convention holds Z, and only X-Y are scored.
+  const CommandResult planar = RunJcsweep("estimate --imu " + rec.string() +
+                                          " --observability planar --out " +
+                                          (dir / "planar").string());
+  ASSERT_EQ(planar.exit_code, 0) << planar.output;
+  EXPECT_EQ(CsvByKey(ReadCsv(dir / "planar" / "summary.csv")).at("batch").at("scored_axes"), "xy");
+}
+
 // Writes `text` as a recording, runs estimate on it, and checks the exit
 // code, the message and that no output was written.
 void ExpectRejected(const std::string& name, const std::string& text, const std::string& message) {
