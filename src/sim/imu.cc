@@ -8,8 +8,8 @@
 
 namespace jcsweep::sim {
 
-std::string SimulationParams::Validate() const {
-  if (std::string e = pendulum.Validate(); !e.empty()) return e;
+std::string ValidateMeasurement(double duration_s, double sample_rate_hz, const NoiseParams& noise,
+                                const SensorErrorParams& errors) {
   std::ostringstream out;
   if (!(std::isfinite(duration_s) && duration_s > 0.0)) {
     out << "duration must be positive and finite, got " << duration_s << " s";
@@ -28,12 +28,18 @@ std::string SimulationParams::Validate() const {
   } else if (!(std::isfinite(noise.gyr_sigma_rad_s) && noise.gyr_sigma_rad_s >= 0.0)) {
     out << "gyroscope noise must be finite and non-negative, got "
         << noise.gyr_sigma_rad_s << " rad/s";
-  } else if (std::string e = sta.Validate(); !e.empty()) {
-    out << e;
   } else if (std::string e = errors.Validate(sample_rate_hz); !e.empty()) {
     out << e;
   }
   return out.str();
+}
+
+std::string SimulationParams::Validate() const {
+  if (std::string e = pendulum.Validate(); !e.empty()) return e;
+  if (std::string e = ValidateMeasurement(duration_s, sample_rate_hz, noise, errors); !e.empty()) {
+    return e;
+  }
+  return sta.Validate();
 }
 
 SensorKinematics EvaluateSensor(const SimulationParams& params, double t,

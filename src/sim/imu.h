@@ -48,6 +48,11 @@ struct SimulationParams {
   std::string Validate() const;
 };
 
+// The sample grid, noise and sensor errors every simulated sensor shares:
+// empty when valid, else a message naming the violated constraint.
+std::string ValidateMeasurement(double duration_s, double sample_rate_hz, const NoiseParams& noise,
+                                const SensorErrorParams& errors);
+
 // Planar pose of the sensor and its derivatives, world frame.
 struct SensorKinematics {
   Eigen::Vector2d position;      // p, m

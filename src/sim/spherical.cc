@@ -220,12 +220,7 @@ Recording SphericalTruthRecording(const SphericalPendulumParams& pendulum,
 std::string SphericalSimulation::Validate() const {
   if (std::string e = pendulum.Validate(); !e.empty()) return e;
   if (std::string e = sensor.Validate(); !e.empty()) return e;
-  SimulationParams grid;  // the sample grid, noise and errors are checked as the planar ones
-  grid.duration_s = duration_s;
-  grid.sample_rate_hz = sample_rate_hz;
-  grid.noise = noise;
-  grid.errors = errors;
-  return grid.Validate();
+  return ValidateMeasurement(duration_s, sample_rate_hz, noise, errors);
 }
 
 Recording SimulateSpherical(const SphericalSimulation& params, std::uint64_t seed) {

@@ -41,6 +41,8 @@
 #include "sim/imu.h"
 #include "sim/paper_cases.h"
 #include "sim/pendulum.h"
+#include "sim/scenario.h"
+#include "sim/sensor_errors.h"
 #include "sweep/table1_cases.h"
 
 namespace jcsweep {
@@ -444,6 +446,89 @@ void BM_EndToEndCase(benchmark::State& state) {
   state.counters["score_ms"] = ms(sum.score_s);
 }
 BENCHMARK(BM_EndToEndCase)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// --- Beyond the plane -----------------------------------------------------------
+
+// Case 4's STA on each mechanism (sim/scenario.h): 0 planar, 1 spherical
+// (ball joint, 3-D), 2 double pendulum (two IMUs; prepared at 15 Hz as
+// sweeps/two_sensor.toml does).
+sim::Scenario MechanismCase(std::int64_t mechanism) {
+  sim::Scenario s(sim::PaperCase("4"));
+  s.mechanism = static_cast<sim::Mechanism>(mechanism);
+  return s;
+}
+
+pipeline::EstimatorOptions MechanismOptions(const sim::Scenario& s) {
+  pipeline::EstimatorOptions o = pipeline::DefaultOptionsFor(s);
+  o.methods = pipeline::SelectMethods(s.two_sensor() ? "all,two_sensor" : "all");
+  if (s.two_sensor()) o.prep.cutoff_hz = 15.0;
+  return o;
+}
+
+void BM_SimulateScenario(benchmark::State& state) {
+  const sim::Scenario s = MechanismCase(state.range(0));
+  for (auto _ : state) {
+    sim::ScenarioRecordings r = sim::SimulateScenario(s, kRootSeed);
+    benchmark::DoNotOptimize(r.recording.acc.data());
+  }
+}
+BENCHMARK(BM_SimulateScenario)->ArgName("mechanism")->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
+// Every sensor error on at once, on case 4's recording (the cost a sweep's
+// error axes add to a case).
+void BM_SensorErrors(benchmark::State& state) {
+  const CaseData& c = Case4();
+  sim::SensorErrorParams e;
+  for (sim::TriadErrorParams* t : {&e.acc, &e.gyr}) {
+    t->bias = 0.01;
+    t->bias_instability = 0.001;
+    t->bias_random_walk = 1e-4;
+    t->white_noise_density = 1e-3;
+    t->scale_factor = 0.01;
+    t->misalignment_rad = 0.005;
+    t->quantum = 1e-3;
+    t->range = 100.0;
+  }
+  for (auto _ : state) {
+    Series3 acc = c.recording.acc, gyr = c.recording.gyr;
+    sim::ApplySensorErrors(e, c.recording.sample_rate_hz, c.seed, c.recording.acc,
+                           c.recording.gyr, &acc, &gyr);
+    benchmark::DoNotOptimize(acc.data());
+  }
+  state.SetItemsProcessed(state.iterations() * Frames(c));
+}
+BENCHMARK(BM_SensorErrors)->Unit(benchmark::kMicrosecond);
+
+// One case of each mechanism with every applicable method, on one thread,
+// split by stage (the further methods together in further_ms).
+void BM_EndToEndMechanism(benchmark::State& state) {
+  const sim::Scenario s = MechanismCase(state.range(0));
+  const pipeline::EstimatorOptions options = MechanismOptions(s);
+  tbb::task_arena arena(1);
+  pipeline::StageTimings sum;
+  arena.execute([&] {
+    for (auto _ : state) {
+      pipeline::CaseResult r = pipeline::RunSimulatedCase(s, options, kRootSeed);
+      benchmark::DoNotOptimize(r.scores);
+      sum.simulate_s += r.timings.simulate_s;
+      sum.vmm_s += r.timings.vmm_s;
+      sum.sfo_s += r.timings.sfo_s;
+      sum.further_s += r.timings.further_s;
+    }
+  });
+  const auto ms = [](double s) {
+    return benchmark::Counter(1e3 * s, benchmark::Counter::kAvgIterations);
+  };
+  state.counters["simulate_ms"] = ms(sum.simulate_s);
+  state.counters["vmm_ms"] = ms(sum.vmm_s);
+  state.counters["sfo_ms"] = ms(sum.sfo_s);
+  state.counters["further_ms"] = ms(sum.further_s);
+}
+BENCHMARK(BM_EndToEndMechanism)
+    ->ArgName("mechanism")
+    ->DenseRange(0, 2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace jcsweep
