@@ -39,15 +39,41 @@ KinematicStencil StencilOf(std::size_t k, std::size_t n, double h) {
   return s;
 }
 
-// e_k with the kinematic model on three consecutive blocks of D = 2 or 3
-// values (D = 2: r's Z held at z), for Ceres' autodiff (the banded path
-// differentiates by hand, DataModel below; the tests check that the two reach
-// the same solution).
-template <int D>
-struct KinematicEq2 {
-  Vec3 f, omega;
-  Eigen::Matrix3d k;
-  double g, z;
+// One sensor's part of the data term: its frames (f and K), its rates (the
+// kinematic model's Coriolis term) and the sign with which its || f - a ||
+// enters e_k.
+struct SensorTerm {
+  const std::vector<Frame>* frames = nullptr;
+  const Series3* omega = nullptr;
+  double sign = 1.0;
+};
+
+// The data term of (B1),
+//   e_k = sum_i sign_i || f_ik - a_ik(r_ik) || - offset,
+// over one sensor (Eq. (2): sign +1, offset g) or two ((B4): +1 for the
+// proximal, -1 for the distal, offset 0). A block x_k stacks the sensors'
+// estimated parts, sensor i's d values from i d: S d values in all, and
+// everything downstream of the rows (the prior, the band, the traces, the
+// solvers) sees only blocks of that size.
+struct DataTerm {
+  std::vector<SensorTerm> sensors;
+  double offset_m_s2 = 0.0;
+  double sample_rate_hz = 0.0;
+
+  std::size_t frames() const { return sensors.front().frames->size(); }
+  int sensor_count() const { return static_cast<int>(sensors.size()); }
+};
+
+// e_k with the kinematic model on three consecutive blocks of kS sensors' kD
+// values each (kD = 2: every r's Z held at z), for Ceres' autodiff (the
+// banded path differentiates by hand, DataModel below; the tests check that
+// the two reach the same solution).
+template <int kD, int kS>
+struct KinematicData {
+  std::array<Vec3, kS> f, omega;
+  std::array<Eigen::Matrix3d, kS> k;
+  std::array<double, kS> sign;
+  double offset, z;
   KinematicStencil stencil;
 
   template <typename T>
@@ -55,38 +81,53 @@ struct KinematicEq2 {
     using V3 = Eigen::Matrix<T, 3, 1>;
     const T* x[3] = {x0, x1, x2};
     const int centre = stencil.centre;
-    const V3 r(x[centre][0], x[centre][1], D == 3 ? x[centre][D - 1] : T(z));
-    V3 r_dot(T(0.0), T(0.0), T(0.0)), r_ddot(T(0.0), T(0.0), T(0.0));
-    for (int j = 0; j < 3; ++j) {
-      for (int a = 0; a < D; ++a) {
-        r_dot[a] += stencil.d1[j] * x[j][a];
-        r_ddot[a] += stencil.d2[j] * x[j][a];
+    T sum(0.0);
+    for (int i = 0; i < kS; ++i) {
+      const int o = kD * i;  // sensor i's values in a block
+      const V3 r(x[centre][o], x[centre][o + 1], kD == 3 ? x[centre][o + kD - 1] : T(z));
+      V3 r_dot(T(0.0), T(0.0), T(0.0)), r_ddot(T(0.0), T(0.0), T(0.0));
+      for (int j = 0; j < 3; ++j) {
+        for (int a = 0; a < kD; ++a) {
+          r_dot[a] += stencil.d1[j] * x[j][o + a];
+          r_ddot[a] += stencil.d2[j] * x[j][o + a];
+        }
       }
+      const V3 v =
+          f[i].template cast<T>() - KinematicAcceleration<T>(k[i], omega[i], r, r_dot, r_ddot);
+      const T term = sign[i] * ceres::sqrt(v.squaredNorm());
+      sum = i == 0 ? term : sum + term;  // the first as it is (no 0 + x)
     }
-    const V3 v = f.cast<T>() - KinematicAcceleration<T>(k, omega, r, r_dot, r_ddot);
-    e[0] = ceres::sqrt(v.squaredNorm()) - g;
+    e[0] = sum - offset;
     return true;
   }
 };
 
-// e_k with the rigid model: block x_k of D = 2 or 3 values.
-template <int D>
-struct RigidEq2 {
-  Vec3 f;
-  Eigen::Matrix3d k;
-  double g, z;
+// e_k with the rigid model: block x_k of kS sensors' kD values.
+template <int kD, int kS>
+struct RigidData {
+  std::array<Vec3, kS> f;
+  std::array<Eigen::Matrix3d, kS> k;
+  std::array<double, kS> sign;
+  double offset, z;
 
   template <typename T>
   bool operator()(const T* x, T* e) const {
     using V3 = Eigen::Matrix<T, 3, 1>;
-    const V3 v = f.cast<T>() - k.cast<T>() * V3(x[0], x[1], D == 3 ? x[D - 1] : T(z));
-    e[0] = ceres::sqrt(v.squaredNorm()) - g;
+    T sum(0.0);
+    for (int i = 0; i < kS; ++i) {
+      const int o = kD * i;
+      const V3 v = f[i].template cast<T>() -
+                   k[i].template cast<T>() * V3(x[o], x[o + 1], kD == 3 ? x[o + kD - 1] : T(z));
+      const T term = sign[i] * ceres::sqrt(v.squaredNorm());
+      sum = i == 0 ? term : sum + term;
+    }
+    e[0] = sum - offset;
     return true;
   }
 };
 
 // The widest half-bandwidth the banded routines take (the batch problem's is
-// at most 9: kinematic, d = 3, m = 3).
+// at most 9 for one sensor, kinematic, d = 3, m = 3; 18 for two).
 constexpr int kMaxBand = 64;
 
 // A symmetric banded matrix of order n and half-bandwidth b, lower band
@@ -142,6 +183,8 @@ bool BandLdlt(LowerBand& m) {
     case 6: return BandLdltImpl<6>(m);
     case 8: return BandLdltImpl<8>(m);
     case 9: return BandLdltImpl<9>(m);
+    case 11: return BandLdltImpl<11>(m);
+    case 12: return BandLdltImpl<12>(m);
     default:
       if (m.b() > kMaxBand) throw std::logic_error("BandLdlt: band wider than kMaxBand");
       return BandLdltImpl<0>(m);
@@ -176,6 +219,8 @@ void BandLdltSolve(const LowerBand& ldlt, std::vector<double>& x) {
     case 6: return BandLdltSolveImpl<6>(ldlt, x);
     case 8: return BandLdltSolveImpl<8>(ldlt, x);
     case 9: return BandLdltSolveImpl<9>(ldlt, x);
+    case 11: return BandLdltSolveImpl<11>(ldlt, x);
+    case 12: return BandLdltSolveImpl<12>(ldlt, x);
     default: return BandLdltSolveImpl<0>(ldlt, x);
   }
 }
@@ -349,8 +394,9 @@ InfluenceTraces TracesFromFactorImpl(const LowerBand& ldlt, const DataRows& data
 InfluenceTraces TracesFromFactor(const LowerBand& ldlt, const DataRows& data,
                                  const std::vector<double>& rho) {
   const int b = ldlt.b(), s = data.stride;
-  // The kinematic model (3d values a row; b = max(3d - 1, d m): d = 2: 5
-  // for m <= 2, 6 for m = 3; d = 3: 8, 9) and the rigid one (d a row; b = d m).
+  // One sensor: the kinematic model (3d values a row; b = max(3d - 1, d m):
+  // d = 2: 5 for m <= 2, 6 for m = 3; d = 3: 8, 9) and the rigid one (d a
+  // row; b = d m).
   if (b == 5 && s == 6) return TracesFromFactorImpl<5, 6>(ldlt, data, rho);
   if (b == 6 && s == 6) return TracesFromFactorImpl<6, 6>(ldlt, data, rho);
   if (b == 4 && s == 2) return TracesFromFactorImpl<4, 2>(ldlt, data, rho);
@@ -361,6 +407,10 @@ InfluenceTraces TracesFromFactor(const LowerBand& ldlt, const DataRows& data,
   if (b == 3 && s == 3) return TracesFromFactorImpl<3, 3>(ldlt, data, rho);
   if (b == 6 && s == 3) return TracesFromFactorImpl<6, 3>(ldlt, data, rho);
   if (b == 9 && s == 3) return TracesFromFactorImpl<9, 3>(ldlt, data, rho);
+  // Two sensors, planar, kinematic (blocks of 2d = 4: 12 values a row; b = 11
+  // for m <= 2, 12 for m = 3); their other layouts take the general code.
+  if (b == 11 && s == 12) return TracesFromFactorImpl<11, 12>(ldlt, data, rho);
+  if (b == 12 && s == 12) return TracesFromFactorImpl<12, 12>(ldlt, data, rho);
   return TracesFromFactorImpl<0, 0>(ldlt, data, rho);
 }
 
@@ -404,58 +454,81 @@ std::vector<double> NoiseCorrelation(const prep::PrepOptions& preparation, doubl
 }
 
 // Median, over the frames of positive weight, of the weighted data stiffness
-// w_k sigma(K_k) = w_k g / radius_k.
-double MedianStiffness(const std::vector<Frame>& frames, const std::vector<double>& weights,
-                       double g) {
+// w_k s_k, s_k the mean over the sensors of sigma(K_ik) = c / radius_ik
+// (radius = c / sigma for any scale c: c = g, as it has always been for one
+// sensor, or 1 for two, whose data term has no g).
+double MedianStiffness(const DataTerm& term, const std::vector<double>& weights) {
+  const double scale = term.offset_m_s2 > 0.0 ? term.offset_m_s2 : 1.0;
+  const int sensors = term.sensor_count();
   std::vector<double> stiffness;
-  stiffness.reserve(frames.size());
-  for (std::size_t k = 0; k < frames.size(); ++k) {
+  stiffness.reserve(term.frames());
+  for (std::size_t k = 0; k < term.frames(); ++k) {
     if (!(weights[k] > 0.0)) continue;
-    const double radius = Informativeness(frames[k], g, 2).radius_m;
-    stiffness.push_back(std::isfinite(radius) ? weights[k] * (g / radius) : 0.0);
+    double sum = 0.0;
+    for (const SensorTerm& sensor : term.sensors) {
+      const double radius = Informativeness((*sensor.frames)[k], scale, 2).radius_m;
+      sum += std::isfinite(radius) ? scale / radius : 0.0;
+    }
+    stiffness.push_back(weights[k] * (sum / sensors));
   }
   const auto mid = stiffness.begin() + static_cast<std::ptrdiff_t>(stiffness.size() / 2);
   std::nth_element(stiffness.begin(), mid, stiffness.end());
   return *mid;
 }
 
-// How well the data fix r in every direction of the d estimated coordinates
-// (free_z: "3-D mode" in the header): the eigen-decomposition of
-//   M = sum_k w_k^2 q_k q_k^T,  q_k = K_k^T u_k,
-// u_k the unit direction of frame k's rigid Eq. (2) v = f_k - K_k r_k at the
-// start x (blocks of d values; planar: Z at z). M is the data's Gauss-Newton
-// information about a common shift of every r_k, which moves no difference
-// of r (the prior does not see it) and enters either model only through
-// K r. `ratio` is its smallest eigenvalue over its largest, `weakest` the
-// eigenvector of the smallest (Z zero when d = 2).
+// How well the data fix x in every direction of a block's S d estimated
+// coordinates (free_z: "3-D mode" in the header): the eigen-decomposition of
+//   M = sum_k w_k^2 q_k q_k^T,  q_k = (sign_i K_ik^T u_ik)_i,
+// u_ik the unit direction of sensor i's rigid v = f_ik - K_ik r_ik at the
+// start x (blocks of S d values; planar: Z at z). M is the data's
+// Gauss-Newton information about a common shift of every x_k, which moves no
+// difference of x (the prior does not see it) and enters either model only
+// through K r. `ratio` is its smallest eigenvalue over its largest,
+// `weakest` the eigenvector of the smallest (S d values).
 struct ShiftInformation {
   double ratio = 0.0;
-  Vec3 weakest = Vec3::Zero();
+  Eigen::VectorXd weakest;
 };
 
-ShiftInformation ShiftInformationAt(const std::vector<Frame>& frames,
-                                    const std::vector<double>& weights,
+ShiftInformation ShiftInformationAt(const DataTerm& term, const std::vector<double>& weights,
                                     const std::vector<double>& x, int d, double z) {
-  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
-  for (std::size_t k = 0; k < frames.size(); ++k) {
+  const int sensors = term.sensor_count(), block = sensors * d;
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(block, block);
+  Eigen::VectorXd q_k(block);
+  for (std::size_t k = 0; k < term.frames(); ++k) {
     if (!(weights[k] > 0.0)) continue;
-    const double* xk = x.data() + d * k;
-    const Vec3 v = frames[k].f - frames[k].k * Vec3(xk[0], xk[1], d == 3 ? xk[d - 1] : z);
-    const double norm = v.norm();
-    if (!(norm > 0.0)) continue;
-    const Vec3 q = weights[k] * (frames[k].k.transpose() * (v / norm));
-    m += q * q.transpose();
+    bool any = false;
+    for (int i = 0; i < sensors; ++i) {
+      const Frame& frame = (*term.sensors[i].frames)[k];
+      const double* xk = x.data() + block * k + d * i;
+      const Vec3 v = frame.f - frame.k * Vec3(xk[0], xk[1], d == 3 ? xk[d - 1] : z);
+      const double norm = v.norm();
+      q_k.segment(d * i, d).setZero();
+      if (!(norm > 0.0)) continue;
+      const Vec3 q = weights[k] * (frame.k.transpose() * (v / norm));
+      q_k.segment(d * i, d) = term.sensors[i].sign * q.head(d);
+      any = true;
+    }
+    if (any) m += q_k * q_k.transpose();
   }
-  const Eigen::MatrixXd block = m.topLeftCorner(d, d);
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(block);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(m);
   ShiftInformation out;
+  out.weakest = Eigen::VectorXd::Zero(block);
   if (eigen.info() != Eigen::Success) return out;
-  const double largest = eigen.eigenvalues()[d - 1];
+  const double largest = eigen.eigenvalues()[block - 1];
   out.ratio = largest > 0.0 ? std::max(eigen.eigenvalues()[0], 0.0) / largest : 0.0;
-  out.weakest.head(d) = eigen.eigenvectors().col(0);
+  out.weakest = eigen.eigenvectors().col(0);
   int largest_component = 0;
   out.weakest.cwiseAbs().maxCoeff(&largest_component);
   if (out.weakest[largest_component] < 0.0) out.weakest = -out.weakest;  // a sign for the message
+  return out;
+}
+
+// Sensor i's part of a block vector (d values from d i) as a 3-vector, Z 0
+// when d = 2.
+Vec3 SensorPart(const Eigen::VectorXd& block_vector, int sensor, int d) {
+  Vec3 out = Vec3::Zero();
+  out.head(d) = block_vector.segment(d * sensor, d);
   return out;
 }
 
@@ -481,31 +554,31 @@ struct Solve {
   std::string termination;
 };
 
-// The values in each parameter block: r's X-Y, or all of r (free_z).
+// The values each sensor contributes to a block: r's X-Y, or all of r
+// (free_z); a block holds one such part per sensor.
 int BlockDimension(const BatchOptions& options) { return options.free_z ? 3 : 2; }
 
 // The data model of (B1) for the banded path: each frame's e_k and its
-// (weighted, loss-corrected) Jacobian row, by hand, over blocks of d = 2 or 3
-// values (BlockDimension). A frame's term is w_k^2 rho(e_k^2); as in Ceres, a
-// Huber loss (rho'' <= 0) enters the Gauss-Newton model as the factor
-// sqrt(rho'(e_k^2)) on e_k and its row.
+// (weighted, loss-corrected) Jacobian row, by hand, over blocks of S d
+// values (d = BlockDimension, S = 1 or 2 sensors). A frame's term is
+// w_k^2 rho(e_k^2); as in Ceres, a Huber loss (rho'' <= 0) enters the
+// Gauss-Newton model as the factor sqrt(rho'(e_k^2)) on e_k and its row.
 class DataModel {
  public:
-  DataModel(const PreparedRecording& prepared, const std::vector<Frame>& frames, double g,
-            const BatchOptions& options, const std::vector<double>& weights)
-      : frames_(frames),
-        omega_(prepared.omega),
+  DataModel(const DataTerm& term, const BatchOptions& options, const std::vector<double>& weights)
+      : term_(term),
         weights_(weights),
-        g_(g),
+        offset_(term.offset_m_s2),
         z_(options.z_fixed),
         d_(BlockDimension(options)),
+        block_(term.sensor_count() * d_),
         kinematic_(options.kinematic),
         huber_(options.robust_scale_m_s2 > 0.0
                    ? std::make_unique<ceres::HuberLoss>(options.robust_scale_m_s2)
                    : nullptr) {
-    const std::size_t n = frames.size();
-    const double h = 1.0 / prepared.sample_rate_hz;
-    rows_.stride = kinematic_ ? 3 * d_ : d_;
+    const std::size_t n = term.frames();
+    const double h = 1.0 / term.sample_rate_hz;
+    rows_.stride = kinematic_ ? 3 * block_ : block_;
     rows_.first.resize(n);
     rows_.last.resize(n);
     rows_.values.assign(n * rows_.stride, 0.0);
@@ -517,7 +590,7 @@ class DataModel {
         stencils_.push_back(StencilOf(k, n, h));
         first = stencils_.back().first;
       }
-      rows_.first[k] = static_cast<int>(d_ * first);
+      rows_.first[k] = static_cast<int>(block_ * first);
       rows_.last[k] = rows_.first[k] + rows_.stride - 1;
     }
   }
@@ -536,7 +609,7 @@ class DataModel {
   template <int D>
   double EvaluateAs(const std::vector<double>& x) {
     double cost = 0.0;
-    for (std::size_t k = 0; k < frames_.size(); ++k) {
+    for (std::size_t k = 0; k < term_.frames(); ++k) {
       double* row = rows_.row(static_cast<int>(k));
       const double e = kinematic_ ? KinematicRow<D>(k, x, row) : RigidRow<D>(k, x, row);
       double rho[3] = {e * e, 1.0, 0.0};
@@ -550,27 +623,41 @@ class DataModel {
     return cost;
   }
 
-  // e_k, and de_k/dx over blocks first..first+2 into row: with
-  // v = f - (K r + 2 omega x r' + r''), u = v / |v|,
-  // de/dx_j = -(delta_jc K^T u + 2 d1_j (omega x e_a) . u + d2_j u_a)_a,
-  // a < D (D = 2: r's Z held at z_, so r' and r'' have none).
+  // e_k = sum_i sign_i |v_i| - offset, and its row over blocks first..first+2.
   template <int D>
   double KinematicRow(std::size_t k, const std::vector<double>& x, double* row) const {
     const KinematicStencil& s = stencils_[k];
-    const double* xb = x.data() + D * s.first;
-    const double* xc = xb + D * s.centre;
+    double sum = 0.0;
+    for (int i = 0; i < term_.sensor_count(); ++i) {
+      const double* xb = x.data() + block_ * s.first + D * i;
+      const double term = term_.sensors[i].sign * KinematicNorm<D>(i, k, s, xb, row + D * i);
+      sum = i == 0 ? term : sum + term;
+    }
+    return sum - offset_;
+  }
+
+  // Sensor i's |v| and sign_i d|v|/dx over the stencil's blocks (its values
+  // in block j at xb[S d j], its row entries at row[S d j]): with
+  // v = f - (K r + 2 omega x r' + r''), u = v / |v|,
+  // d|v|/dx_j = -(delta_jc K^T u + 2 d1_j (omega x e_a) . u + d2_j u_a)_a,
+  // a < D (D = 2: r's Z held at z_, so r' and r'' have none).
+  template <int D>
+  double KinematicNorm(int sensor, std::size_t k, const KinematicStencil& s, const double* xb,
+                       double* row) const {
+    const double* xc = xb + block_ * s.centre;
     const double r[3] = {xc[0], xc[1], D == 3 ? xc[D - 1] : z_};
     double r_dot[3] = {0.0, 0.0, 0.0}, r_ddot[3] = {0.0, 0.0, 0.0};
     for (int j = 0; j < 3; ++j) {
       for (int a = 0; a < D; ++a) {
-        r_dot[a] += s.d1[j] * xb[D * j + a];
-        r_ddot[a] += s.d2[j] * xb[D * j + a];
+        r_dot[a] += s.d1[j] * xb[block_ * j + a];
+        r_ddot[a] += s.d2[j] * xb[block_ * j + a];
       }
     }
-    const Frame& frame = frames_[k];
+    const SensorTerm& term = term_.sensors[sensor];
+    const Frame& frame = (*term.frames)[k];
     const double* f = frame.f.data();
     const double* kk = frame.k.data();  // column-major
-    const double* w = omega_[k].data();
+    const double* w = (*term.omega)[k].data();
     // v = f - (K r + 2 omega x r' + r''), KinematicAcceleration written out
     // (r'_z's terms only where it can be nonzero).
     double coriolis_v[3] = {-w[2] * r_dot[1], w[2] * r_dot[0], w[0] * r_dot[1] - w[1] * r_dot[0]};
@@ -594,32 +681,39 @@ class DataModel {
     coriolis[0] = u[1] * w[2] - u[2] * w[1];
     coriolis[1] = u[2] * w[0] - u[0] * w[2];
     coriolis[2] = u[0] * w[1] - u[1] * w[0];
+    const double sign = term.sign;
     for (int j = 0; j < 3; ++j) {
       for (int a = 0; a < D; ++a) {
-        row[D * j + a] = -((j == s.centre ? ku[a] : 0.0) + 2.0 * s.d1[j] * coriolis[a] +
-                           s.d2[j] * u[a]);
+        row[block_ * j + a] =
+            sign * -((j == s.centre ? ku[a] : 0.0) + 2.0 * s.d1[j] * coriolis[a] + s.d2[j] * u[a]);
       }
     }
-    return norm - g_;
+    return norm;
   }
 
   template <int D>
   double RigidRow(std::size_t k, const std::vector<double>& x, double* row) const {
-    const Frame& frame = frames_[k];
-    const double* xk = x.data() + D * k;
-    const Vec3 v = frame.f - frame.k * Vec3(xk[0], xk[1], D == 3 ? xk[D - 1] : z_);
-    const double norm = v.norm();
-    const Vec3 u = norm > 0.0 ? Vec3(v / norm) : Vec3::Zero();
-    const Vec3 ku = frame.k.transpose() * u;
-    for (int a = 0; a < D; ++a) row[a] = -ku[a];
-    return norm - g_;
+    double sum = 0.0;
+    for (int i = 0; i < term_.sensor_count(); ++i) {
+      const SensorTerm& term = term_.sensors[i];
+      const Frame& frame = (*term.frames)[k];
+      const double* xk = x.data() + block_ * k + D * i;
+      const Vec3 v = frame.f - frame.k * Vec3(xk[0], xk[1], D == 3 ? xk[D - 1] : z_);
+      const double norm = v.norm();
+      const Vec3 u = norm > 0.0 ? Vec3(v / norm) : Vec3::Zero();
+      const Vec3 ku = frame.k.transpose() * u;
+      for (int a = 0; a < D; ++a) row[D * i + a] = term.sign * -ku[a];
+      const double signed_norm = term.sign * norm;
+      sum = i == 0 ? signed_norm : sum + signed_norm;
+    }
+    return sum - offset_;
   }
 
-  const std::vector<Frame>& frames_;
-  const Series3& omega_;
+  const DataTerm& term_;
   const std::vector<double>& weights_;
-  double g_, z_;
-  int d_;
+  double offset_, z_;
+  int d_;      // values per sensor in a block
+  int block_;  // values per block, S d
   bool kinematic_;
   std::unique_ptr<ceres::HuberLoss> huber_;
   std::vector<KinematicStencil> stencils_;
@@ -631,15 +725,14 @@ class DataModel {
 // traces of (B2) from the last factorisation.
 class BandedSolver {
  public:
-  BandedSolver(const PreparedRecording& prepared, const std::vector<Frame>& frames, double g,
-               const BatchOptions& options, const std::vector<double>& weights,
-               double positive_frames)
-      : model_(prepared, frames, g, options, weights),
-        n_(frames.size()),
-        d_(BlockDimension(options)),
-        cols_(static_cast<int>(d_ * frames.size())),
+  BandedSolver(const DataTerm& term, const BatchOptions& options,
+               const std::vector<double>& weights, double positive_frames)
+      : model_(term, options, weights),
+        n_(term.frames()),
+        d_(term.sensor_count() * BlockDimension(options)),
+        cols_(static_cast<int>(d_ * n_)),
         m_(options.prior_order),
-        coefficients_(DifferencePrior(options.prior_order, 1.0, 1.0 / prepared.sample_rate_hz)
+        coefficients_(DifferencePrior(options.prior_order, 1.0, 1.0 / term.sample_rate_hz)
                           .coefficients()),
         b_(std::max(model_.stride() - 1, d_ * options.prior_order)),
         prior_(cols_, b_),
@@ -648,6 +741,8 @@ class BandedSolver {
         options_(options),
         positive_frames_(positive_frames) {
     // P^T P of the unit-weight prior, once: lambda^2 times it every solve.
+    // It acts on each of a block's values alike (two sensors: on each
+    // vector's components, block-diagonal, with the same coefficients).
     for (std::size_t k = 0; k + m_ < n_; ++k) {
       for (int a = 0; a < d_; ++a) {
         for (int i = 0; i <= m_; ++i) {
@@ -871,8 +966,8 @@ class BandedSolver {
 
   DataModel model_;
   std::size_t n_;
-  int d_;     // values per block
-  int cols_;  // d n
+  int d_;     // values per block: S d
+  int cols_;  // S d n
   int m_;
   std::vector<double> coefficients_;
   int b_;
@@ -907,22 +1002,29 @@ class PriorWeight : public ceres::LossFunction {
 class BatchProblem {
  public:
   // single_solve: the Problem will be solved once, from a converged start.
-  BatchProblem(const PreparedRecording& prepared, const std::vector<Frame>& frames, double g,
-               const BatchOptions& options, const std::vector<double>& weights,
-               std::vector<double>& x, bool single_solve)
-      : n_(frames.size()),
+  BatchProblem(const DataTerm& term, const BatchOptions& options,
+               const std::vector<double>& weights, std::vector<double>& x, bool single_solve)
+      : n_(term.frames()),
         huber_(options.robust_scale_m_s2 > 0.0
                    ? std::make_unique<ceres::HuberLoss>(options.robust_scale_m_s2)
                    : nullptr),
-        prior_(options.prior_order, 1.0, 1.0 / prepared.sample_rate_hz, BlockDimension(options)),
+        prior_(options.prior_order, 1.0, 1.0 / term.sample_rate_hz,
+               term.sensor_count() * BlockDimension(options)),
         problem_(ProblemOptions()) {
     const int m = options.prior_order;
     const int d = BlockDimension(options);
-    for (std::size_t k = 0; k < n_; ++k) blocks_.push_back(x.data() + d * k);
-    if (d == 3) {
-      AddDataBlocks<3>(prepared, frames, g, options, weights);
+    const int block = term.sensor_count() * d;
+    for (std::size_t k = 0; k < n_; ++k) blocks_.push_back(x.data() + block * k);
+    if (term.sensor_count() == 1) {
+      if (d == 3) {
+        AddDataBlocks<3, 1>(term, options, weights);
+      } else {
+        AddDataBlocks<2, 1>(term, options, weights);
+      }
+    } else if (d == 3) {
+      AddDataBlocks<3, 2>(term, options, weights);
     } else {
-      AddDataBlocks<2>(prepared, frames, g, options, weights);
+      AddDataBlocks<2, 2>(term, options, weights);
     }
     // One prior cost for every term (the Problem does not own it).
     for (std::size_t k = 0; k + m < n_; ++k) {
@@ -981,29 +1083,41 @@ class BatchProblem {
   }
 
  private:
-  // Frame k's data term on blocks of D values, in frame order.
-  template <int D>
-  void AddDataBlocks(const PreparedRecording& prepared, const std::vector<Frame>& frames,
-                     double g, const BatchOptions& options, const std::vector<double>& weights) {
-    const double h = 1.0 / prepared.sample_rate_hz;
+  // Frame k's data term on blocks of kS sensors' kD values, in frame order.
+  template <int kD, int kS>
+  void AddDataBlocks(const DataTerm& term, const BatchOptions& options,
+                     const std::vector<double>& weights) {
+    constexpr int kBlock = kS * kD;
+    const double h = 1.0 / term.sample_rate_hz;
     for (std::size_t k = 0; k < n_; ++k) {
-      const Frame& frame = frames[k];
       ceres::LossFunction* loss = huber_.get();
       if (weights[k] != 1.0) {
         data_losses_.push_back(std::make_unique<ceres::ScaledLoss>(
             huber_.get(), weights[k] * weights[k], ceres::DO_NOT_TAKE_OWNERSHIP));
         loss = data_losses_.back().get();
       }
+      std::array<Vec3, kS> f, omega;
+      std::array<Eigen::Matrix3d, kS> kk;
+      std::array<double, kS> sign;
+      for (int i = 0; i < kS; ++i) {
+        const Frame& frame = (*term.sensors[i].frames)[k];
+        f[i] = frame.f;
+        kk[i] = frame.k;
+        omega[i] = (*term.sensors[i].omega)[k];
+        sign[i] = term.sensors[i].sign;
+      }
       if (options.kinematic) {
         const KinematicStencil s = StencilOf(k, n_, h);
-        using KinematicCost = ceres::AutoDiffCostFunction<KinematicEq2<D>, 1, D, D, D>;
+        using Functor = KinematicData<kD, kS>;
+        using KinematicCost = ceres::AutoDiffCostFunction<Functor, 1, kBlock, kBlock, kBlock>;
         data_costs_.push_back(std::make_unique<KinematicCost>(
-            new KinematicEq2<D>{frame.f, prepared.omega[k], frame.k, g, options.z_fixed, s}));
+            new Functor{f, omega, kk, sign, term.offset_m_s2, options.z_fixed, s}));
         problem_.AddResidualBlock(data_costs_.back().get(), loss, blocks_[s.first],
                                   blocks_[s.first + 1], blocks_[s.first + 2]);
       } else {
-        data_costs_.push_back(std::make_unique<ceres::AutoDiffCostFunction<RigidEq2<D>, 1, D>>(
-            new RigidEq2<D>{frame.f, frame.k, g, options.z_fixed}));
+        using Functor = RigidData<kD, kS>;
+        data_costs_.push_back(std::make_unique<ceres::AutoDiffCostFunction<Functor, 1, kBlock>>(
+            new Functor{f, kk, sign, term.offset_m_s2, options.z_fixed}));
         problem_.AddResidualBlock(data_costs_.back().get(), loss, blocks_[k]);
       }
     }
@@ -1166,53 +1280,32 @@ std::string BatchOptions::Validate(double sample_rate_hz) const {
   return out.str();
 }
 
-BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>& frames,
-                     const Series3& initial, double gravity_m_s2, const BatchOptions& options,
-                     std::span<const double> weights) {
-  if (std::string e = options.Validate(prepared.sample_rate_hz); !e.empty()) {
-    throw std::invalid_argument(e);
-  }
-  const std::size_t n = frames.size();
-  if (prepared.size() != n || prepared.omega.size() != n || initial.size() != n) {
-    std::ostringstream out;
-    out << "RunBatch: frames (" << n << "), prepared data (" << prepared.size() << " samples, "
-        << prepared.omega.size() << " rates) and start (" << initial.size()
-        << ") differ in size";
-    throw std::invalid_argument(out.str());
-  }
-  const int m = options.prior_order;
-  if (n < static_cast<std::size_t>(m) + 3) {
-    throw std::invalid_argument("RunBatch: needs at least " + std::to_string(m + 3) +
-                                " frames, got " + std::to_string(n));
-  }
-  if (!(std::isfinite(gravity_m_s2) && gravity_m_s2 > 0.0)) {
-    std::ostringstream out;
-    out << "RunBatch: gravity must be finite and > 0, got " << gravity_m_s2;
-    throw std::invalid_argument(out.str());
-  }
-  CheckFrameWeights(weights, n, static_cast<std::size_t>(m) + 3, "RunBatch");
-  const std::vector<double> w = weights.empty()
-                                    ? std::vector<double>(n, 1.0)
-                                    : std::vector<double>(weights.begin(), weights.end());
-  const double positive_frames =
-      static_cast<double>(std::count_if(w.begin(), w.end(), [](double v) { return v > 0.0; }));
+namespace {
 
-  // The start: as given where finite (its first d components); a frame of
-  // weight 0 may have none (a gap), filled linearly from its nearest
-  // neighbours that have one.
-  const int d = BlockDimension(options);
-  std::vector<double> x(d * n);
-  std::vector<std::size_t> known;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (initial[k].head(d).allFinite()) {
-      for (int a = 0; a < d; ++a) x[d * k + a] = initial[k][a];
-      known.push_back(k);
-    } else if (w[k] > 0.0) {
-      throw std::invalid_argument("RunBatch: the start series is not finite at frame " +
-                                  std::to_string(k));
+// The start x (blocks of S d values): each sensor's series as given where
+// finite (its first d components); a frame of weight 0 may have none (a
+// gap), filled linearly from that sensor's nearest frames that have one.
+// Throws, naming the frame, where a positive weight meets a non-finite start
+// (`names[i]`: how the message calls series i).
+std::vector<double> StartOf(const std::vector<const Series3*>& series,
+                            const std::vector<std::string>& names, const std::vector<double>& w,
+                            int d) {
+  const std::size_t n = w.size();
+  const int block = static_cast<int>(series.size()) * d;
+  std::vector<double> x(block * n);
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const Series3& initial = *series[i];
+    double* xi = x.data() + d * i;  // sensor i's value a of frame k at xi[block k + a]
+    std::vector<std::size_t> known;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (initial[k].head(d).allFinite()) {
+        for (int a = 0; a < d; ++a) xi[block * k + a] = initial[k][a];
+        known.push_back(k);
+      } else if (w[k] > 0.0) {
+        throw std::invalid_argument(names[i] + " is not finite at frame " + std::to_string(k));
+      }
     }
-  }
-  if (known.size() < n) {
+    if (known.size() == n) continue;
     std::size_t next = 0;  // index in known of the first known frame >= k
     for (std::size_t k = 0; k < n; ++k) {
       while (next < known.size() && known[next] < k) ++next;
@@ -1223,30 +1316,48 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
                                        : static_cast<double>(k - before) /
                                              static_cast<double>(after - before);
       for (int a = 0; a < d; ++a) {
-        x[d * k + a] = (1.0 - t) * x[d * before + a] + t * x[d * after + a];
+        xi[block * k + a] = (1.0 - t) * xi[block * before + a] + t * xi[block * after + a];
       }
     }
   }
+  return x;
+}
 
-  const double stiffness = MedianStiffness(frames, w, gravity_m_s2);
+// The median data stiffness, checked: it sets lambda.
+double CheckedMedianStiffness(const DataTerm& term, const std::vector<double>& w,
+                              const std::string& who) {
+  const double stiffness = MedianStiffness(term, w);
   if (!(stiffness > 0.0) || !std::isfinite(stiffness)) {
     std::ostringstream out;
-    out << "RunBatch: the median data stiffness sigma(K) is " << stiffness
+    out << who << ": the median data stiffness sigma(K) is " << stiffness
         << " (most frames uninformative, or non-finite data): nothing to estimate from";
     throw std::invalid_argument(out.str());
   }
-  const ShiftInformation information = ShiftInformationAt(frames, w, x, d, options.z_fixed);
-  if (options.free_z && !(information.ratio >= kMinShiftInformationRatio)) {
-    std::ostringstream out;
-    out << "RunBatch (free_z): the data do not fix r's component along ("
-        << information.weakest.x() << ", " << information.weakest.y() << ", "
-        << information.weakest.z() << ") (sensor frame): the information about a shift of r "
-        << "there is " << information.ratio << " of the strongest direction's, below "
-        << kMinShiftInformationRatio
-        << "; rotation about a fixed axis (planar motion) leaves it unobservable: use "
-           "free_z = false";
-    throw std::runtime_error(out.str());
+  return stiffness;
+}
+
+// Sensor i's series from the solution x (blocks of S d values; d = 2: Z at z).
+Series3 SeriesOf(const std::vector<double>& x, int sensor, int sensors, int d, double z) {
+  const std::size_t n = x.size() / (sensors * d);
+  Series3 out(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double* r = x.data() + sensors * d * k + d * sensor;
+    out[k] = Vec3(r[0], r[1], d == 3 ? r[d - 1] : z);
   }
+  return out;
+}
+
+// (B1) for `term` over the grid, the bandwidth chosen by (B2), then (kBanded)
+// the final Ceres solve: what RunBatch and RunTwoSensorBatch share. x, the
+// start (blocks of S d values), is left holding the solution; fills every
+// field of `result` but shift_information_ratio.
+void SolveBatch(const DataTerm& term, const BatchOptions& options, const std::vector<double>& w,
+                double stiffness, std::vector<double>& x, BatchDiagnostics& result) {
+  const int m = options.prior_order;
+  const std::size_t cols = x.size();
+  const std::size_t n = term.frames();
+  const double positive_frames =
+      static_cast<double>(std::count_if(w.begin(), w.end(), [](double v) { return v > 0.0; }));
   auto lambda_of = [&](double bandwidth_hz) {
     return stiffness / std::pow(2.0 * std::numbers::pi * bandwidth_hz, m);
   };
@@ -1265,20 +1376,16 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
   // R = I for plain GCV (and a fixed bandwidth, which reports the same V).
   const std::vector<double> rho =
       options.smoothing == BatchSmoothing::kCorrelatedGcv
-          ? NoiseCorrelation(options.preparation, prepared.sample_rate_hz)
+          ? NoiseCorrelation(options.preparation, term.sample_rate_hz)
           : std::vector<double>{1.0};
 
-  BatchResult result;
-  result.shift_information_ratio = information.ratio;
   const bool banded = options.grid_solver == BatchGridSolver::kBanded;
   std::unique_ptr<BandedSolver> banded_solver;
   std::unique_ptr<BatchProblem> ceres_problem;
   if (banded) {
-    banded_solver = std::make_unique<BandedSolver>(prepared, frames, gravity_m_s2, options, w,
-                                                   positive_frames);
+    banded_solver = std::make_unique<BandedSolver>(term, options, w, positive_frames);
   } else {
-    ceres_problem =
-        std::make_unique<BatchProblem>(prepared, frames, gravity_m_s2, options, w, x, false);
+    ceres_problem = std::make_unique<BatchProblem>(term, options, w, x, false);
   }
   std::vector<double> best_x, best_step;
   Solve best;
@@ -1315,20 +1422,20 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
     // closer to the minimum than the test's tolerance), where it lowers the
     // cost; then the one Ceres solve, at the chosen lambda from there.
     std::vector<double> stepped = best_x;
-    for (std::size_t c = 0; c < d * n; ++c) stepped[c] += best_step[c];
+    for (std::size_t c = 0; c < cols; ++c) stepped[c] += best_step[c];
     if (banded_solver->Cost(best.point.lambda, stepped) <=
         banded_solver->Cost(best.point.lambda, best_x)) {
       best_x.swap(stepped);
     }
     std::vector<double> final_x = best_x;
-    BatchProblem problem(prepared, frames, gravity_m_s2, options, w, final_x, true);
+    BatchProblem problem(term, options, w, final_x, true);
     const Solve final_solve = problem.SolveAt(best.point.lambda, false, rho, positive_frames);
     result.iterations += final_solve.point.iterations;
     result.final_cost = final_solve.final_cost;
     result.converged = best.point.converged && final_solve.point.converged;
     result.termination = final_solve.termination;
     double shift = 0.0;
-    for (std::size_t c = 0; c < d * n; ++c) {
+    for (std::size_t c = 0; c < cols; ++c) {
       shift += (final_x[c] - best_x[c]) * (final_x[c] - best_x[c]);
     }
     result.ceres_shift_m = std::sqrt(shift / static_cast<double>(n));
@@ -1338,11 +1445,140 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
     result.converged = best.point.converged;
     result.termination = best.termination;
   }
-  result.r.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const double* r = best_x.data() + d * k;
-    result.r[k] = Vec3(r[0], r[1], d == 3 ? r[d - 1] : options.z_fixed);
+  x.swap(best_x);
+}
+
+}  // namespace
+
+BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>& frames,
+                     const Series3& initial, double gravity_m_s2, const BatchOptions& options,
+                     std::span<const double> weights) {
+  if (std::string e = options.Validate(prepared.sample_rate_hz); !e.empty()) {
+    throw std::invalid_argument(e);
   }
+  const std::size_t n = frames.size();
+  if (prepared.size() != n || prepared.omega.size() != n || initial.size() != n) {
+    std::ostringstream out;
+    out << "RunBatch: frames (" << n << "), prepared data (" << prepared.size() << " samples, "
+        << prepared.omega.size() << " rates) and start (" << initial.size()
+        << ") differ in size";
+    throw std::invalid_argument(out.str());
+  }
+  const int m = options.prior_order;
+  if (n < static_cast<std::size_t>(m) + 3) {
+    throw std::invalid_argument("RunBatch: needs at least " + std::to_string(m + 3) +
+                                " frames, got " + std::to_string(n));
+  }
+  if (!(std::isfinite(gravity_m_s2) && gravity_m_s2 > 0.0)) {
+    std::ostringstream out;
+    out << "RunBatch: gravity must be finite and > 0, got " << gravity_m_s2;
+    throw std::invalid_argument(out.str());
+  }
+  CheckFrameWeights(weights, n, static_cast<std::size_t>(m) + 3, "RunBatch");
+  const std::vector<double> w = weights.empty()
+                                    ? std::vector<double>(n, 1.0)
+                                    : std::vector<double>(weights.begin(), weights.end());
+
+  // Eq. (2): e_k = |f_k - a_k| - g.
+  const DataTerm term{{SensorTerm{&frames, &prepared.omega, 1.0}}, gravity_m_s2,
+                      prepared.sample_rate_hz};
+  const int d = BlockDimension(options);
+  std::vector<double> x = StartOf({&initial}, {"RunBatch: the start series"}, w, d);
+  const double stiffness = CheckedMedianStiffness(term, w, "RunBatch");
+  const ShiftInformation information = ShiftInformationAt(term, w, x, d, options.z_fixed);
+  if (options.free_z && !(information.ratio >= kMinShiftInformationRatio)) {
+    const Vec3 weakest = SensorPart(information.weakest, 0, d);
+    std::ostringstream out;
+    out << "RunBatch (free_z): the data do not fix r's component along (" << weakest.x() << ", "
+        << weakest.y() << ", " << weakest.z()
+        << ") (sensor frame): the information about a shift of r "
+        << "there is " << information.ratio << " of the strongest direction's, below "
+        << kMinShiftInformationRatio
+        << "; rotation about a fixed axis (planar motion) leaves it unobservable: use "
+           "free_z = false";
+    throw std::runtime_error(out.str());
+  }
+
+  BatchResult result;
+  result.shift_information_ratio = information.ratio;
+  SolveBatch(term, options, w, stiffness, x, result);
+  result.r = SeriesOf(x, 0, 1, d, options.z_fixed);
+  return result;
+}
+
+TwoSensorBatchResult RunTwoSensorBatch(const PreparedRecording& proximal,
+                                       const PreparedRecording& distal,
+                                       std::span<const SensorPairFrame> frames,
+                                       const Series3& initial_proximal,
+                                       const Series3& initial_distal, const BatchOptions& options,
+                                       std::span<const double> weights) {
+  if (std::string e = options.Validate(proximal.sample_rate_hz); !e.empty()) {
+    throw std::invalid_argument(e);
+  }
+  if (distal.sample_rate_hz != proximal.sample_rate_hz) {
+    std::ostringstream out;
+    out << "RunTwoSensorBatch: the proximal sensor is sampled at " << proximal.sample_rate_hz
+        << " Hz and the distal at " << distal.sample_rate_hz << " Hz; both need one time grid";
+    throw std::invalid_argument(out.str());
+  }
+  const std::size_t n = frames.size();
+  if (proximal.size() != n || proximal.omega.size() != n || distal.size() != n ||
+      distal.omega.size() != n || initial_proximal.size() != n || initial_distal.size() != n) {
+    std::ostringstream out;
+    out << "RunTwoSensorBatch: frames (" << n << "), proximal data (" << proximal.size()
+        << " samples, " << proximal.omega.size() << " rates), distal data (" << distal.size()
+        << " samples, " << distal.omega.size() << " rates) and starts ("
+        << initial_proximal.size() << " proximal, " << initial_distal.size()
+        << " distal) differ in size";
+    throw std::invalid_argument(out.str());
+  }
+  const int m = options.prior_order;
+  if (n < static_cast<std::size_t>(m) + 3) {
+    throw std::invalid_argument("RunTwoSensorBatch: needs at least " + std::to_string(m + 3) +
+                                " frames, got " + std::to_string(n));
+  }
+  CheckFrameWeights(weights, n, static_cast<std::size_t>(m) + 3, "RunTwoSensorBatch");
+  const std::vector<double> w = weights.empty()
+                                    ? std::vector<double>(n, 1.0)
+                                    : std::vector<double>(weights.begin(), weights.end());
+
+  // (B4): e_k = |f_1k - a_1k| - |f_2k - a_2k|.
+  std::vector<Frame> proximal_frames(n), distal_frames(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    proximal_frames[k] = frames[k].proximal;
+    distal_frames[k] = frames[k].distal;
+  }
+  const DataTerm term{{SensorTerm{&proximal_frames, &proximal.omega, 1.0},
+                       SensorTerm{&distal_frames, &distal.omega, -1.0}},
+                      0.0, proximal.sample_rate_hz};
+  const int d = BlockDimension(options);
+  std::vector<double> x = StartOf({&initial_proximal, &initial_distal},
+                                  {"RunTwoSensorBatch: the proximal start series",
+                                   "RunTwoSensorBatch: the distal start series"},
+                                  w, d);
+  const double stiffness = CheckedMedianStiffness(term, w, "RunTwoSensorBatch");
+  const ShiftInformation information = ShiftInformationAt(term, w, x, d, options.z_fixed);
+  if (options.free_z && !(information.ratio >= kMinShiftInformationRatio)) {
+    const Vec3 weakest1 = SensorPart(information.weakest, 0, d);
+    const Vec3 weakest2 = SensorPart(information.weakest, 1, d);
+    std::ostringstream out;
+    out << "RunTwoSensorBatch (free_z): the data do not fix the pair's component along "
+        << "proximal (" << weakest1.x() << ", " << weakest1.y() << ", " << weakest1.z()
+        << "), distal (" << weakest2.x() << ", " << weakest2.y() << ", " << weakest2.z()
+        << ") (each in its sensor's frame): the information about a common shift of both "
+           "series there is "
+        << information.ratio << " of the strongest direction's, below "
+        << kMinShiftInformationRatio
+        << "; rotation about a fixed axis (planar motion) leaves it unobservable: use "
+           "free_z = false";
+    throw std::runtime_error(out.str());
+  }
+
+  TwoSensorBatchResult result;
+  result.shift_information_ratio = information.ratio;
+  SolveBatch(term, options, w, stiffness, x, result);
+  result.proximal = SeriesOf(x, 0, 2, d, options.z_fixed);
+  result.distal = SeriesOf(x, 1, 2, d, options.z_fixed);
   return result;
 }
 

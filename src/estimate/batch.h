@@ -4,7 +4,8 @@
 //
 //   min  sum_k w_k^2 rho(e_k^2)  +  lambda^2 sum_k || D^m x_k / h^m ||^2  (B1)
 //
-// with e_k the frame's Eq. (2) residual, x_k the estimated part of r_k, a
+// with e_k the frame's Eq. (2) residual (two sensors: (B4), "Two sensors"
+// below), x_k the estimated part of r_k, a
 // block of d values: by default its X-Y (d = 2: Z is unobservable in planar
 // motion and held at z_fixed), with free_z all of r_k (d = 3; "3-D mode"
 // below), h the sample step, D^m the m-th forward difference
@@ -106,18 +107,19 @@
 // How it is solved (kBanded, the default). Each term of (B1) couples at most
 // max(m, 2) + 1 consecutive blocks, so H = J^T J is banded (half-bandwidth
 // b = max(3d - 1, d m) in the d n unknowns, ordered block by block: 5 or 6
-// planar, 8 or 9 in 3-D; rigid: d m). Each grid point is
-// solved by Gauss-Newton on that band: the data rows differentiated by hand,
-// H assembled and factored by a banded L D L^T (O(n b^2)), the step found by
-// substitution; the next steps reuse that factorisation while it keeps
-// cutting the predicted decrease tenfold, and a point is solved once the
-// Gauss-Newton step at its x, with H factored there, would lower (B1) by at
-// most function_tolerance of its cost (or is within parameter_tolerance). A
-// step that does not lower the cost is halved. tr A and tr(A R) are exact,
-// not sampled, from that same factorisation: the Takahashi recursion gives
-// the entries of H^-1 within any band w from the factors in O(n w b), row by
-// row from the last, and each data row adds its share of the traces as soon
-// as the rows it needs are done, so only a few rows are ever kept. The
+// planar, 8 or 9 in 3-D; rigid: d m; two sensors: "Two sensors" below).
+// Each grid point is solved by Gauss-Newton on that band: the data rows
+// differentiated by hand, H assembled and factored by a banded L D L^T
+// (O(n b^2)), the step found by substitution; the next steps reuse that
+// factorisation while it keeps cutting the predicted decrease tenfold, and
+// a point is solved once the Gauss-Newton step at its x, with H factored
+// there, would lower (B1) by at most function_tolerance of its cost (or is
+// within parameter_tolerance). A step that does not lower the cost is
+// halved. tr A and tr(A R) are exact, not sampled, from that same
+// factorisation: the Takahashi recursion gives the entries of H^-1 within
+// any band w from the factors in O(n w b), row by row from the last, and
+// each data row adds its share of the traces as soon as the rows it needs
+// are done, so only a few rows are ever kept. The
 // chosen grid point is then taken one step on (the step its test found
 // negligible) and handed, as the start, to the one ceres::Problem solve of
 // (B1) at its lambda (Levenberg-Marquardt, SPARSE_NORMAL_CHOLESKY, autodiff
@@ -176,6 +178,55 @@
 // for planar case 4 (9), ~15 ms against ~9 ms at one stated bandwidth; kCeres
 // ~230 ms and ~32 ms.
 //
+// Two sensors (RunTwoSensorBatch). With one IMU on each side of the joint,
+// the joint centre need not be at rest: (B1) takes as its data term the
+// two-sensor residual of Seel et al. 2012 (estimate/two_sensor.h, (T1)) on
+// the models above,
+//
+//   e_k = || f_1k - a_1k(r_1) || - || f_2k - a_2k(r_2) ||,              (B4)
+//
+// a_ik = K_ik r_ik + 2 omega_ik x r'_ik + r''_ik (kinematic: each IMU's own
+// STA velocity and acceleration, with the same stencils and end frames as
+// one sensor) or K_ik r_ik (rigid): both terms are the joint centre's
+// specific force seen from each sensor, so (B4) holds whatever the joint's
+// acceleration (and has no g in it). Both series are unknown and solved
+// jointly: the block x_k = (x_1k, x_2k) holds 2d values (d = 2 planar, both
+// Z held at z_fixed; d = 3 with free_z), the prior is the same m-th
+// difference on each vector's components,
+//   lambda^2 sum_k ( || D^m x_1k / h^m ||^2 + || D^m x_2k / h^m ||^2 ),
+// and everything else is the one-sensor code on blocks of 2d values: the
+// weights (one per frame pair), the gaps (filled per vector), the selection
+// by (B2) over the same grid with the same R (both recordings prepared by
+// `preparation`; the difference of two independent noises of that
+// correlation has it too) and N the frames of positive weight, the banded
+// solver and its exact traces (b = max(6d - 1, 2d m): 11 or 12 planar, 17
+// or 18 in 3-D; rigid: 2d m), the Ceres solves (autodiff over the stencil's
+// blocks) and the free_z check (B3), with q_k = (K_1k^T u_1k, -K_2k^T u_2k)
+// for a common shift of both series. One sensor is the special case (one
+// vector, +|v| - g), bit for bit what it was before two existed. The data
+// stiffness behind lambda is the mean of the two sensors' s = sigma_2(K),
+//
+//   lambda = median_k w_k (s_1k + s_2k) / 2 / (2 pi bandwidth_hz)^m,
+//
+// so that one bandwidth stands for both vectors (where the sensors turn at
+// different rates, the balance lambda w^m = s_i puts the faster one's
+// vector at a somewhat wider bandwidth than the stated one, the slower
+// one's at a narrower). One equation a frame now meets 2d unknowns a frame,
+// so the fit leans harder on the prior: the kinematic model with m = 1 does
+// not converge (tr A ~ N even at 1 Hz); use m >= 2.
+//
+// On the planar double pendulum (sim/double_pendulum.h) with the paper's
+// case-4 STA on both IMUs, exact data: 0.03 mm RMS for either vector at the
+// bandwidth GCCV chooses (1 Hz), against 24 and 26 mm for the two-sensor
+// SOM's constant pair, 13 mm for the one-sensor batch on the distal IMU
+// alone (the elbow's acceleration is model error to it) and 3.2 and 1.8 mm
+// for the rigid model (2 Hz). With the default noise, prepared at 15 Hz (the
+// double pendulum needs it: two_sensor_test), GCCV chooses 0.35 Hz and
+// leaves 0.16-0.17 and 0.07-0.08 mm (seeds 1-3), the bandwidth kCeres and
+// plain GCV choose too. Cost there (2513 frames, 4n unknowns): ~52 ms with
+// the default GCCV (6 grid points), ~33 ms with plain GCV, ~19 ms at one
+// stated bandwidth; kCeres ~200 ms.
+//
 // Usage:
 //
 //   const PreparedRecording prepared = prep::Prepare(recording, prep_options);
@@ -190,6 +241,15 @@
 //   // batch.grid: V along the grid.
 //   // 3-D motion (a ball joint): options.free_z = true estimates r's Z too
 //   // (and throws std::runtime_error on planar data).
+//
+//   // Two sensors across the joint, prepared alike (e.g. 15 Hz for the
+//   // double pendulum), from the two-sensor SOM's constant pair:
+//   const std::vector<SensorPairFrame> pairs = MakeSensorPairFrames(proximal, distal);
+//   const TwoSensorSomResult som = RunTwoSensorSom(pairs, TwoSensorSomOptions{});
+//   const TwoSensorBatchResult both = RunTwoSensorBatch(
+//       proximal, distal, pairs, Series3(pairs.size(), som.proximal),
+//       Series3(pairs.size(), som.distal), options);
+//   // both.proximal, both.distal: r_1 and r_2 per frame.
 #ifndef JCSWEEP_ESTIMATE_BATCH_H_
 #define JCSWEEP_ESTIMATE_BATCH_H_
 
@@ -204,6 +264,7 @@
 
 #include "core/types.h"
 #include "estimate/eq2.h"
+#include "estimate/two_sensor.h"  // SensorPairFrame
 #include "prep/prepare.h"
 
 namespace jcsweep::estimate {
@@ -242,7 +303,8 @@ struct BatchOptions {
   // z_fixed. true: the blocks are all of r (3-vectors), z_fixed is ignored
   // (and not checked); only for motion that makes every component of r
   // observable: on data that do not (planar motion), RunBatch throws
-  // std::runtime_error before solving ("3-D mode" above).
+  // std::runtime_error before solving ("3-D mode" above). Two sensors: the
+  // same for each vector (both Z at z_fixed when planar).
   bool free_z = false;
   double z_fixed = 0.0;             // r's unobservable Z in planar motion, m
   BatchGridSolver grid_solver = BatchGridSolver::kBanded;
@@ -269,8 +331,8 @@ struct BatchGridPoint {
   bool converged = false;
 };
 
-struct BatchResult {
-  Series3 r;
+// What RunBatch and RunTwoSensorBatch report besides the estimate.
+struct BatchDiagnostics {
   double bandwidth_hz = 0.0;     // the bandwidth used (chosen or stated)
   double lambda = 0.0;           // the smoothing weight used, s^(m-2)
   double influence_trace = 0.0;  // tr A at the result
@@ -282,13 +344,19 @@ struct BatchResult {
   bool converged = false;        // the result's own solve(s) converged
   std::string termination;       // its Ceres solve's brief report
   // kBanded: RMS over frames of what the final Ceres solve moved the banded
-  // solution, m (0 for kCeres, and where Ceres found nothing to improve).
+  // solution (two sensors: the stacked pair x_k), m (0 for kCeres, and where
+  // Ceres found nothing to improve).
   double ceres_shift_m = 0.0;
   // The smallest over the largest eigenvalue of M of (B3), the data's
-  // information about a common shift of r, over the estimated coordinates
-  // (X-Y, or all three with free_z), at the start; free_z needs >= 1e-4.
+  // information about a common shift of r (two sensors: of both series), over
+  // the estimated coordinates (X-Y, or all three with free_z), at the start;
+  // free_z needs >= 1e-4.
   double shift_information_ratio = 0.0;
   std::vector<BatchGridPoint> grid;  // every solve, in order (one for kFixed)
+};
+
+struct BatchResult : BatchDiagnostics {
+  Series3 r;
 };
 
 // frames and prepared describe the same samples; initial is the start series
@@ -305,6 +373,28 @@ struct BatchResult {
 BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>& frames,
                      const Series3& initial, double gravity_m_s2, const BatchOptions& options,
                      std::span<const double> weights = {});
+
+struct TwoSensorBatchResult : BatchDiagnostics {
+  Series3 proximal;  // r_1(t): joint centre -> IMU 1, IMU 1's frame
+  Series3 distal;    // r_2(t): joint centre -> IMU 2, IMU 2's frame
+};
+
+// (B1) with the two-sensor residual (B4) ("Two sensors" above). frames (from
+// MakeSensorPairFrames), proximal and distal describe the same samples, at
+// one sample rate; initial_proximal and initial_distal are the start series
+// (e.g. the two-sensor SOM's constant pair), as for RunBatch; options as for
+// RunBatch (kinematic: the model of both sensors; free_z: the block
+// dimension; planar: both vectors' Z held at z_fixed; `preparation`: how both
+// were prepared); weights: one per frame pair, as for RunBatch. Throws as
+// RunBatch does (std::invalid_argument for invalid options, sizes, sample
+// rates, weights or start, std::runtime_error when, with free_z, the data do
+// not fix both series in every direction, or a solve fails).
+TwoSensorBatchResult RunTwoSensorBatch(const PreparedRecording& proximal,
+                                       const PreparedRecording& distal,
+                                       std::span<const SensorPairFrame> frames,
+                                       const Series3& initial_proximal,
+                                       const Series3& initial_distal, const BatchOptions& options,
+                                       std::span<const double> weights = {});
 
 // The kinematic model's sensor acceleration in the sensor frame,
 //   a = K r + 2 omega x r' + r'',

@@ -31,7 +31,14 @@
 //     chained from frame to frame, the chain started from the two-sensor
 //     SOM (SFO's VMM seeding has no two-sensor counterpart here: it would
 //     minimise the spread of 6-vectors over a 4- or 6-dimensional start).
-//   - the batch estimator (estimate/batch.h) takes (T1) as its data term.
+//   - RunTwoSensorBatch (estimate/batch.h, "Two sensors"): both vectors as
+//     time series, solved jointly with the one-sensor batch estimator's
+//     prior, bandwidth selection and banded solver, on (T1) with each
+//     sensor's kinematic model, a_i = K_i r_i + 2 omega_i x r_i' + r_i''
+//     (its (B4); or rigid, a_i = K_i r_i): it follows each IMU's STA where
+//     the constant pair cannot (double pendulum, case-4 STA on both: 0.03
+//     mm on exact data, 0.16 and 0.08 mm prepared with noise, against 24
+//     and 26 mm for the SOM).
 #ifndef JCSWEEP_ESTIMATE_TWO_SENSOR_H_
 #define JCSWEEP_ESTIMATE_TWO_SENSOR_H_
 

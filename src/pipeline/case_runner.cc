@@ -30,6 +30,7 @@ class Stopwatch {
 // The other side of the joint, for the two-sensor methods: the proximal
 // sensor's prepared data paired frame by frame with the distal one's.
 struct SecondSensor {
+  PreparedRecording prepared;                     // the proximal sensor's, as it is viewed
   std::vector<estimate::SensorPairFrame> frames;  // each sensor's frames as it is viewed
   estimate::Observability observability;          // the proximal sensor's own
   const Eigen::Matrix3d* turn_back = nullptr;     // its rotation, when it was turned
@@ -58,6 +59,18 @@ void RunFurtherMethod(const PreparedRecording& prepared, const std::vector<estim
     if (m.method == Method::kTwoSensorSom) {
       m.r.assign(frames.size(), pair.distal);
       m.r_proximal.assign(frames.size(), pair.proximal);
+      return;
+    }
+    if (m.method == Method::kTwoSensorBatch) {  // started from the two-sensor SOM
+      estimate::BatchOptions b = options.batch;
+      b.preparation = options.prep;
+      b.kinematic = true;
+      estimate::TwoSensorBatchResult result = estimate::RunTwoSensorBatch(
+          second->prepared, prepared, second->frames, Series3(frames.size(), pair.proximal),
+          Series3(frames.size(), pair.distal), b, out.frame_weights);
+      m.r = std::move(result.distal);
+      m.r_proximal = std::move(result.proximal);
+      m.setting = result.bandwidth_hz;
       return;
     }
     const estimate::TwoSensorSfoResult sfo =
@@ -270,7 +283,8 @@ Estimates RunEstimators(const Recording& recording, const EstimatorOptions& opti
   if (proximal != nullptr) {
     proximal_view = ViewSensor(*proximal, options);
     second.emplace();
-    second->frames = estimate::MakeSensorPairFrames(proximal_view->prepared, distal.prepared);
+    second->prepared = proximal_view->prepared;
+    second->frames = estimate::MakeSensorPairFrames(second->prepared, distal.prepared);
     second->observability = proximal_view->observability;
     if (proximal_view->turned) second->turn_back = &proximal_view->rotation;
   }
@@ -296,7 +310,7 @@ const score::Score* Scores::Find(Method method) const {
 Scores ScoreEstimates(const Estimates& estimates, const Series3& truth,
                       const Series3* proximal_truth) {
   Scores scores;
-  for (const MethodEstimate& m : estimates.further) scores.further.push_back({m.method, {}});
+  for (const MethodEstimate& m : estimates.further) scores.further.push_back({m.method, {}, {}});
   // The frames scored: all of them, or those that are not gaps.
   std::function<Series3(const Series3&)> pick = [](const Series3& s) { return s; };
   std::size_t frames = truth.size();

@@ -9,7 +9,7 @@
 namespace jcsweep::pipeline {
 namespace {
 
-constexpr std::array<MethodInfo, 8> kMethods = {{
+constexpr std::array<MethodInfo, 9> kMethods = {{
     {Method::kSfo, "sfo", "SFO", true, "", "single-frame optimisation, post-filtered (the paper)"},
     {Method::kSfoUnfiltered, "sfo_unfiltered", "SFO unfiltered", true, "",
      "SFO's per-frame solutions"},
@@ -24,6 +24,8 @@ constexpr std::array<MethodInfo, 8> kMethods = {{
      "Seel's two-sensor constant pair (joint may accelerate)", true},
     {Method::kTwoSensorSfo, "two_sensor_sfo", "two-sensor SFO", false, "",
      "two-sensor per-frame solutions, post-filtered", true},
+    {Method::kTwoSensorBatch, "two_sensor_batch", "two-sensor batch", false, "bandwidth_hz",
+     "both sensors' series jointly, kinematic STA model, smoothing by correlated GCV", true},
 }};
 
 }  // namespace
@@ -65,7 +67,10 @@ std::vector<Method> SelectMethods(const std::vector<std::string>& names) {
                                  [&](const MethodInfo& m) { return m.name == name; });
     if (it == kMethods.end()) {
       std::string known_text;
-      for (const std::string& k : known) known_text += (known_text.empty() ? "" : ", ") + k;
+      for (const std::string& k : known) {
+        if (!known_text.empty()) known_text += ", ";
+        known_text += k;
+      }
       throw std::invalid_argument("unknown method '" + name + "'" + DidYouMean(name, known) +
                                   " (known: " + known_text + ")");
     }
@@ -98,7 +103,10 @@ std::vector<Method> SelectMethods(std::string_view comma_separated) {
 
 std::string MethodNames(const std::vector<Method>& methods) {
   std::string out;
-  for (Method m : methods) out += (out.empty() ? "" : ",") + std::string(Info(m).name);
+  for (Method m : methods) {
+    if (!out.empty()) out += ',';
+    out += Info(m).name;
+  }
   return out;
 }
 

@@ -11,6 +11,8 @@
 //                   terms buy)
 //   two_sensor_som  Seel's two-sensor constant pair (estimate/two_sensor.h)
 //   two_sensor_sfo  its SFO-style per-frame variant, post-filtered
+//   two_sensor_batch both vectors' series jointly, kinematic STA model of
+//                   each sensor, bandwidth by correlated GCV (estimate/batch.h)
 //
 // The two-sensor methods need a second IMU on the other side of the joint
 // (mechanism double_pendulum) and estimate both vectors; "all" selects the
@@ -41,6 +43,7 @@ enum class Method {
   kBatchRigid,
   kTwoSensorSom,
   kTwoSensorSfo,
+  kTwoSensorBatch,
 };
 
 struct MethodInfo {

@@ -295,10 +295,12 @@ void ValidatePanel(const Panel& panel) {
   }
 }
 
-// Axis ranges of a panel, x in axis units, y in data units. The y range only
-// looks at points inside an explicit x range, so zooming in on x rescales y.
+// Axis ranges of a panel in axis units (log10 on a log axis). The y range
+// only looks at points inside an explicit x range, so zooming in on x
+// rescales y.
 std::pair<Range, Range> PanelRanges(const Panel& panel) {
   const bool log_x = panel.log_x;
+  const bool log_y = panel.log_y;
   Extent x_extent;
   for (const Series& series : panel.series) {
     for (std::size_t i = 0; i < series.x.size(); ++i) {
@@ -327,20 +329,20 @@ std::pair<Range, Range> PanelRanges(const Panel& panel) {
   Extent y_extent;
   for (const Series& series : panel.series) {
     for (std::size_t i = 0; i < series.x.size(); ++i) {
-      if (in_x(series.x[i])) y_extent.Add(series.y[i]);
+      if (in_x(series.x[i])) y_extent.Add(AxisValue(series.y[i], log_y));
     }
   }
   for (const Band& band : panel.bands) {
     for (std::size_t i = 0; i < band.x.size(); ++i) {
       if (in_x(band.x[i])) {
-        y_extent.Add(band.lower[i]);
-        y_extent.Add(band.upper[i]);
+        y_extent.Add(AxisValue(band.lower[i], log_y));
+        y_extent.Add(AxisValue(band.upper[i], log_y));
       }
     }
   }
   const Range y_range = panel.y_range
-                            ? ExplicitRange(*panel.y_range, false, "y")
-                            : AutoRange(y_extent, kYMargin, false);
+                            ? ExplicitRange(*panel.y_range, log_y, "y")
+                            : AutoRange(y_extent, kYMargin, log_y);
   return {x_range, y_range};
 }
 
@@ -435,12 +437,16 @@ Ticks FitCategoricalXTicks(const PanelLayout& layout,
 Ticks FitYTicks(const PanelLayout& layout, const Fonts& fonts) {
   const int text_height = MeasureText("0", fonts.tick).height;
   const double needed = text_height + 2.5 * fonts.pad;
+  // A log axis may take more ticks: over two or three decades that admits
+  // the 1, 2, 5 x 10^k ticks instead of bare decades; the spacing check
+  // below still has the last word.
+  const double per_tick = layout.log_y ? 40.0 : 55.0;
   int target = std::clamp(static_cast<int>(layout.plot_rect.height /
-                                           (55.0 * fonts.tick.scale / 0.45)),
+                                           (per_tick * fonts.tick.scale / 0.45)),
                           2, 10);
   Ticks ticks;
   for (; target >= 1; --target) {
-    ticks = MakeTicks(layout.y_min, layout.y_max, target, false);
+    ticks = MakeTicks(layout.y_min, layout.y_max, target, layout.log_y);
     bool fits = true;
     for (std::size_t i = 1; i < ticks.values.size() && fits; ++i) {
       fits = std::abs(layout.ToPixelY(ticks.values[i]) -
@@ -462,8 +468,9 @@ PanelGeometry LayoutPanel(const Panel& panel, const cv::Rect& cell,
   layout.log_x = panel.log_x;
   layout.x_min = panel.log_x ? std::pow(10.0, x_range.lo) : x_range.lo;
   layout.x_max = panel.log_x ? std::pow(10.0, x_range.hi) : x_range.hi;
-  layout.y_min = y_range.lo;
-  layout.y_max = y_range.hi;
+  layout.log_y = panel.log_y;
+  layout.y_min = panel.log_y ? std::pow(10.0, y_range.lo) : y_range.lo;
+  layout.y_max = panel.log_y ? std::pow(10.0, y_range.hi) : y_range.hi;
 
   const int pad = fonts.pad;
   const TextSize tick_text = MeasureText("0123456789", fonts.tick);
@@ -945,7 +952,10 @@ void FillBand(cv::Mat& canvas, const Band& band, const LocalMapping& map) {
   };
   for (std::size_t i = 0; i < band.x.size(); ++i) {
     const cv::Point2d hi = map(band.x[i], band.upper[i]);
-    const cv::Point2d lo = map(band.x[i], band.lower[i]);
+    cv::Point2d lo = map(band.x[i], band.lower[i]);
+    // A lower edge <= 0 is infinitely far down a log axis: the band runs
+    // to just below the axis bottom (the plot area clips the rest).
+    if (map.layout.log_y && band.lower[i] <= 0.0) lo = {hi.x, bounds.y1};
     if (std::isfinite(hi.x) && std::isfinite(hi.y) && std::isfinite(lo.y)) {
       upper.push_back(hi);
       lower.push_back(lo);
@@ -1863,6 +1873,12 @@ double PanelLayout::ToPixelX(double x) const {
 }
 
 double PanelLayout::ToPixelY(double y) const {
+  if (log_y) {
+    if (!(y > 0.0)) return kNaN;
+    const double hi = std::log10(y_max);
+    return plot_rect.y + (hi - std::log10(y)) / (hi - std::log10(y_min)) *
+                             (plot_rect.height - 1);
+  }
   return plot_rect.y + (y_max - y) / (y_max - y_min) * (plot_rect.height - 1);
 }
 

@@ -5,8 +5,9 @@
 // axis labels (the y label rotated), a title and a legend placed in the corner
 // that hides the least data. Inside, translucent bands (e.g. confidence
 // intervals) are drawn first, then line series in solid, dashed, dotted or
-// dash-dot style with optional markers. Non-finite points break lines into
-// separate pieces instead of being drawn. Text uses OpenCV's Hershey fonts,
+// dash-dot style with optional markers. Non-finite points (and, on a log
+// axis, points at or below zero) break lines into separate pieces instead of
+// being drawn. Either axis can be logarithmic. Text uses OpenCV's Hershey fonts,
 // which cover printable ASCII only.
 //
 // Heat maps (RenderHeatMaps, below) share the fonts, options and grid of
@@ -112,6 +113,12 @@ struct Panel {
   std::optional<std::pair<double, double>> x_range = {};
   std::optional<std::pair<double, double>> y_range = {};
   bool log_x = false;  // points with x <= 0 are then treated as gaps
+  // A log10 y axis, ticked by LogTicks. Series points with y <= 0 are gaps.
+  // A band's lower edge <= 0 lies infinitely far down: the band runs to the
+  // bottom of the axis there; where its upper edge is <= 0 too, nothing of
+  // it is visible and it has a gap. The automatic y range covers the
+  // positive values only, with the margin taken in log units (a factor).
+  bool log_y = false;
   // Non-empty: a categorical x axis. Category i sits at x = i and the x ticks
   // are 0 .. n-1 labelled with these names (every k-th if they would
   // overlap); the automatic x range is [-0.5, n - 0.5]. Not with log_x.
@@ -151,17 +158,19 @@ struct PanelLayout {
   cv::Rect panel_rect;  // the whole panel cell, in figure pixels
   cv::Rect plot_rect;   // the data area inside the axes box
   // Axis range in data units (also for a log axis). x_min maps to the left
-  // pixel column of plot_rect, x_max to the right one; y_max to the top row.
+  // pixel column of plot_rect, x_max to the right one; y_max to the top row,
+  // y_min to the bottom one. On a log axis equal factors are equal distances.
   double x_min = 0.0;
   double x_max = 1.0;
   double y_min = 0.0;
   double y_max = 1.0;
   bool log_x = false;
+  bool log_y = false;
   std::vector<double> x_ticks;
   std::vector<double> y_ticks;
 
   // Pixel centre coordinates in the figure image (not rounded, not clamped);
-  // NaN for x <= 0 on a log axis.
+  // NaN for x <= 0 on a log x axis and for y <= 0 on a log y axis.
   double ToPixelX(double x) const;
   double ToPixelY(double y) const;
 };

@@ -20,8 +20,19 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // A numeric axis spanning at least this factor is drawn on a log scale; so
-// are RMSE colour ranges.
+// are RMSE colour ranges and the RMSE axis of the line plots.
 constexpr double kLogSpanFactor = 20.0;
+
+// Whether [lo, hi] (the smallest and largest of some values) is positive and
+// spans at least kLogSpanFactor, so that a log scale reads better.
+bool SpansLogRange(double lo, double hi) {
+  return lo > 0.0 && hi / lo >= kLogSpanFactor;
+}
+
+// On a log RMSE axis, lower CI edges further than this factor below the
+// smallest mean (or <= 0) are cut at the axis bottom rather than stretching
+// the axis: the means are what the figure is for.
+constexpr double kLogBandFloorFactor = 2.0;
 
 // The paper's methods come first; further method f is method kPaperMethods + f.
 constexpr int kPaperMethods = 3;
@@ -167,7 +178,7 @@ bool WantsLogX(const SweepAxis& axis) {
   if (IsCategorical(axis)) return false;
   const auto [lo, hi] =
       std::minmax_element(axis.values.begin(), axis.values.end());
-  return *lo > 0.0 && *hi / *lo >= kLogSpanFactor;
+  return SpansLogRange(*lo, *hi);
 }
 
 std::string Prefix(const std::string& sweep_name) {
@@ -206,7 +217,7 @@ SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
     Marker marker;
     double band_opacity;
   };
-  constexpr std::array<Style, 7> kStyles = {{
+  constexpr std::array<Style, 8> kStyles = {{
       {kBlack, LineStyle::kSolid, Marker::kCircle, 0.14},
       {kBlue, LineStyle::kSolid, Marker::kSquare, 0.16},
       {kGrey, LineStyle::kDashed, Marker::kTriangle, 0.11},
@@ -214,10 +225,27 @@ SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
       {kVermillion, LineStyle::kDashDot, Marker::kCircle, 0.14},
       {kReddishPurple, LineStyle::kDashDot, Marker::kSquare, 0.14},
       {kOrange, LineStyle::kDashDot, Marker::kTriangle, 0.14},
+      {kSkyBlue, LineStyle::kDashDot, Marker::kTriangle, 0.16},
   }};
+  // Past the table the colours repeat, dotted and with the next style's
+  // marker, so that no two of the first 16 methods look alike.
+  const auto style_of = [&](int m) {
+    const auto k = static_cast<std::size_t>(m);
+    Style style = kStyles[k % kStyles.size()];
+    if (k >= kStyles.size()) {
+      style.line = LineStyle::kDotted;
+      style.marker = kStyles[(k + 1) % kStyles.size()].marker;
+    }
+    return style;
+  };
   double y_max = 0.0;
+  // Finite means, positive finite lower CI edges, finite upper CI edges.
+  double mean_lo = std::numeric_limits<double>::infinity();
+  double mean_hi = -mean_lo;
+  double lower_lo = mean_lo;
+  double upper_hi = -mean_lo;
   for (int m = 0; m < methods; ++m) {
-    const Style& style = kStyles[static_cast<std::size_t>(m) % kStyles.size()];
+    const Style style = style_of(m);
     Series series{.label = labels[static_cast<std::size_t>(m)],
                   .colour = style.colour,
                   .style = style.line,
@@ -250,12 +278,31 @@ SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
       for (double v : {summary.mean, summary.mean + summary.half_width}) {
         if (std::isfinite(v)) y_max = std::max(y_max, v);
       }
+      if (std::isfinite(summary.mean)) {
+        mean_lo = std::min(mean_lo, summary.mean);
+        mean_hi = std::max(mean_hi, summary.mean);
+      }
+      if (std::isfinite(lower) && lower > 0.0) lower_lo = std::min(lower_lo, lower);
+      if (std::isfinite(upper)) upper_hi = std::max(upper_hi, upper);
     }
     panel.bands.push_back(std::move(band));
     panel.series.push_back(std::move(series));
   }
-  // RMSE is non-negative: start at 0 so that heights compare honestly.
-  if (y_max > 0.0) panel.y_range = {{0.0, 1.06 * y_max}};
+  // Means spanning orders of magnitude (a good method next to a poor one)
+  // would squash the good ones onto a linear axis: log, as in the heat maps.
+  panel.log_y = SpansLogRange(mean_lo, mean_hi);
+  if (panel.log_y) {
+    panel.y_label = "RMSE (mm, log scale)";
+    // The means and CI edges, lower edges at most kLogBandFloorFactor below
+    // the smallest mean, plus 4 % of the span in log units on each side.
+    const double lo = std::max(std::min(mean_lo, lower_lo), mean_lo / kLogBandFloorFactor);
+    const double hi = std::max(mean_hi, upper_hi);
+    const double margin = std::pow(hi / lo, 0.04);
+    panel.y_range = {{lo / margin, hi * margin}};
+  } else if (y_max > 0.0) {
+    // RMSE is non-negative: start at 0 so that heights compare honestly.
+    panel.y_range = {{0.0, 1.06 * y_max}};
+  }
 
   const FigureOptions options{.panel_width = 760, .panel_height = 500};
   const std::string title =
@@ -310,7 +357,7 @@ SweepFigure HeatFigure(const std::vector<SweepAxis>& axes,
   // One colour range for the RMSE maps, so a colour means the same RMSE in
   // each; log when RMSE spans orders of magnitude.
   if (lo < hi) {
-    const bool log = lo > 0.0 && hi / lo >= kLogSpanFactor;
+    const bool log = SpansLogRange(lo, hi);
     for (int m = 0; m < methods; ++m) {
       maps[m].scale = log ? HeatScale::kLog : HeatScale::kLinear;
       maps[m].range = {{lo, hi}};

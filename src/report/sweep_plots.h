@@ -64,10 +64,17 @@ struct SweepFigure {
 // Figures, in this order:
 //  - per axis a: "rmse_vs_<a>.png", mean RMSE (mm) against a's values, one
 //    line per method (SFO black, SOM blue, SFO unfiltered grey dashed, the
-//    further methods in the colour-blind-safe palette, dash-dotted) with
-//    markers at the grid values and a shaded 95 % CI. Numeric axes whose
-//    values are all positive and span a factor >= 20 get a log x axis;
-//    categorical axes put value i at x = i, labelled.
+//    further methods in the colour-blind-safe palette, dash-dotted; from
+//    the ninth method on the colours repeat, dotted) with markers at the
+//    grid values and a shaded 95 % CI. Numeric axes whose values are all
+//    positive and span a factor >= 20 get a log x axis; categorical axes
+//    put value i at x = i, labelled. The RMSE axis is log too (labelled
+//    "RMSE (mm, log scale)") when the plotted means, of all methods at all
+//    grid values, are all positive and span a factor >= 20 (the heat maps'
+//    rule; non-finite means are left out). It then covers the means and CI
+//    edges, except lower CI edges more than a factor 2 below the smallest
+//    mean (or <= 0): those are cut at the axis bottom. Otherwise the RMSE
+//    axis is linear from 0.
 //  - per pair a < b: "heatmap_<a>_<b>.png", heat maps with a across and b
 //    up (two per row, three with further methods): mean SFO, SOM, unfiltered
 //    SFO and each further method's RMSE on one shared colour range (log if

@@ -54,8 +54,8 @@ TEST(CliTest, EstimateOnASimulatedRecordingReproducesItsTable1Row) {
 TEST(CliTest, TwoSensorsRoundTripThroughSimulateAndEstimate) {
   // The double pendulum's two IMUs, written by simulate and read back by
   // estimate --proximal: the two-sensor methods score both vectors (rigid
-  // mounts, 15 Hz: SOM < 0.1 mm, measured 0.04 and 0.02 mm; the per-frame
-  // SFO chain < 1 mm, measured 0.12 and 0.44 mm), while the one-sensor
+  // mounts, 15 Hz: SOM and batch < 0.1 mm, measured 0.02-0.04 mm; the
+  // per-frame SFO chain < 1 mm, measured 0.12 and 0.44 mm), while the one-sensor
   // methods on the distal IMU alone miss by centimetres.
   const auto dir = FreshDir("cli_two_sensor");
   const auto distal = dir / "distal.csv";
@@ -71,17 +71,18 @@ TEST(CliTest, TwoSensorsRoundTripThroughSimulateAndEstimate) {
   EXPECT_NE(est.output.find("observable: x and y (a hinge about the sensor's z)"),
             std::string::npos) << est.output;
   const auto summary = CsvByKey(ReadCsv(out / "summary.csv"));
-  for (const std::string m : {"two_sensor_som", "two_sensor_sfo", "two_sensor_som_proximal",
-                              "two_sensor_sfo_proximal"}) {
-    const double bound = m.starts_with("two_sensor_som") ? 0.1 : 1.0;
+  for (const std::string m : {"two_sensor_som", "two_sensor_sfo", "two_sensor_batch",
+                              "two_sensor_som_proximal", "two_sensor_sfo_proximal",
+                              "two_sensor_batch_proximal"}) {
+    const double bound = m.starts_with("two_sensor_sfo") ? 1.0 : 0.1;
     EXPECT_LT(std::stod(summary.at(m).at("rmse_mm")), bound) << m;
     EXPECT_EQ(summary.at(m).at("scored_axes"), "xy") << m;
   }
   EXPECT_GT(std::stod(summary.at("som").at("rmse_mm")), 10.0);
   const CsvRows series = ReadCsv(out / "estimate.csv");
-  // t, six one-sensor series, two two-sensor methods with two vectors each,
-  // residual, iterations.
-  EXPECT_EQ(series[0].size(), 1u + (6 + 4) * 3 + 2);
+  // t, six one-sensor series, three two-sensor methods with two vectors
+  // each, residual, iterations.
+  EXPECT_EQ(series[0].size(), 1u + (6 + 6) * 3 + 2);
   EXPECT_EQ(series[0][1 + 9 * 3], "two_sensor_sfo_proximal_x_mm");
 }
 

@@ -21,6 +21,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "estimate/two_sensor.h"
 #include "exact_frames.h"
 #include "prep/prepare.h"
 #include "sim/imu.h"
@@ -281,11 +282,12 @@ TEST(DifferencePriorTest, On3dBlocksActsOnEachCoordinateAlike) {
 
 // A random Jacobian with the batch problem's structure on blocks of d values:
 // n data rows on blocks k-1, k, k+1 (kinematic; rigid: block k), then the
-// rows of an m-th difference prior, one per coordinate. Its tr A and tr(A R)
-// against dense H^-1 (to 1e-9 n: round-off of a few thousand terms each
-// O(1)); returns the Jacobian.
+// rows of an m-th difference prior of weight `prior`, one per coordinate. Its
+// tr A and tr(A R) against dense H^-1 (to 1e-9 n: round-off of a few
+// thousand terms each O(1)); returns the Jacobian.
 ceres::CRSMatrix CheckTracesAgainstDenseInverse(int d, bool kinematic, int m,
-                                                const std::vector<double>& rho) {
+                                                const std::vector<double>& rho,
+                                                double prior = 0.3) {
   const int n = 40, cols = d * n;
   std::mt19937 gen(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -306,10 +308,10 @@ ceres::CRSMatrix CheckTracesAgainstDenseInverse(int d, bool kinematic, int m,
     }
     j.rows.push_back(static_cast<int>(j.cols.size()));
   }
-  // 0.3 (-1)^(m - i) binom(m, i): {0.3, -0.6, 0.3} for m = 2.
+  // prior (-1)^(m - i) binom(m, i): {0.3, -0.6, 0.3} for m = 2 by default.
   std::vector<double> c(m + 1);
   for (int i = 0, binomial = 1; i <= m; binomial = binomial * (m - i) / (i + 1), ++i) {
-    c[i] = ((m - i) % 2 == 0 ? 0.3 : -0.3) * binomial;
+    c[i] = ((m - i) % 2 == 0 ? prior : -prior) * binomial;
   }
   for (int k = 0; k + m < n; ++k) {
     for (int a = 0; a < d; ++a, ++row) {
@@ -369,6 +371,24 @@ TEST(BandedInfluenceTracesTest, MatchesDenseLinearAlgebraOn3dBlocks) {
   for (int m = 1; m <= 3; ++m) {
     CheckTracesAgainstDenseInverse(3, true, m, rho);
     CheckTracesAgainstDenseInverse(3, false, m, rho);
+  }
+}
+
+TEST(BandedInfluenceTracesTest, MatchesDenseLinearAlgebraOnTwoSensorBlocks) {
+  // RunTwoSensorBatch's layouts: a block stacks both vectors' d values (2d
+  // in all), a kinematic row spans three blocks (6d values: b = 11 for
+  // m <= 2, 12 for m = 3 planar; 17, 18 in 3-D), a rigid row one block
+  // (b = 2d m), and the prior acts on each of a block's values alike, each
+  // vector's components separately: the structure of the random rows on
+  // blocks of 2d values. The prior is stiffer than the one-sensor checks'
+  // (3 instead of 0.3): with 2d unknowns a row a weak one lets the fit
+  // interpolate (tr A > n - 1), where the traces would test little.
+  const std::vector<double> rho = {1.0, 0.6, 0.2, -0.1, -0.05};
+  for (int d : {2, 3}) {
+    for (int m = 1; m <= 3; ++m) {
+      CheckTracesAgainstDenseInverse(2 * d, true, m, rho, 3.0);
+      CheckTracesAgainstDenseInverse(2 * d, false, m, rho, 3.0);
+    }
   }
 }
 
@@ -1296,6 +1316,203 @@ TEST(Batch3dTest, OptionsAndStart) {
   planar.free_z = false;
   const BatchResult result = RunBatch(d.prepared, d.frames, start, d.g, planar);
   for (const Vec3& r : result.r) ASSERT_EQ(r.z(), 0.0);
+}
+
+// --- (g) Two sensors in 3-D (RunTwoSensorBatch with free_z) -------------------
+
+// Two IMUs across an accelerating ball joint, exactly: the joint centre
+// accelerates by p_c'' (sinusoids of 1-2 m/s^2 per axis), IMU 1 turns as the
+// ball-joint data above and IMU 2 as the same rotation run 1.3 times as fast
+// from 2 s on (R_2(t) = R(s), s = 1.3 t + 2: omega_2 = 1.3 omega(s), alpha_2 =
+// 1.69 alpha(s)). r_1(t) is the ball-joint data's r(t), r_2(t) its variation
+// about (-0.04, 0.3, 0.06) at 0.8 times the rate from 1 s on. IMU i sits at
+// p_c + R_i r_i, so f_i = K_i r_i + 2 omega_i x r_i' + r_i'' + R_i^T (p_c'' -
+// g_world): the kinematic (B4) holds exactly.
+struct TwoSensorBallJointData {
+  PreparedRecording proximal, distal;  // f and omega exact, alpha exact
+  Recording proximal_recording, distal_recording;
+  std::vector<SensorPairFrame> frames;
+  Series3 truth1, truth2;
+};
+
+const Vec3 kDistalR(-0.04, 0.3, 0.06);
+
+TwoSensorBallJointData MakeTwoSensorBallJointData(double duration_s) {
+  TwoSensorBallJointData d;
+  const double fs = 100.0, g = 9.8065;
+  const int n = static_cast<int>(std::lround(duration_s * fs));
+  const Vec3 g_world(0.0, 0.0, -g);
+  for (PreparedRecording* p : {&d.proximal, &d.distal}) p->sample_rate_hz = fs;
+  for (Recording* r : {&d.proximal_recording, &d.distal_recording}) r->sample_rate_hz = fs;
+  for (int i = 0; i < n; ++i) {
+    const double t = i / fs;
+    const Vec3 joint_acc(2.0 * std::sin(1.1 * t), 1.5 * std::cos(0.7 * t + 0.3),
+                         1.0 * std::sin(1.9 * t + 1.0));
+    Vec3 f[2], omega[2], alpha[2], r[2];
+    for (int sensor = 0; sensor < 2; ++sensor) {
+      const double scale = sensor == 0 ? 1.0 : 1.3;
+      const double s = sensor == 0 ? t : 1.3 * t + 2.0;
+      const Eigen::Matrix<ceres::Jet<double, 1>, 3, 1> omega_jet =
+          BallJointOmega(ceres::Jet<double, 1>(s, 0));
+      omega[sensor] = scale * BallJointOmega(s);
+      alpha[sensor] = scale * scale * Vec3(omega_jet[0].v[0], omega_jet[1].v[0], omega_jet[2].v[0]);
+      const double rate = sensor == 0 ? 1.0 : 0.8;
+      const double u = sensor == 0 ? t : 0.8 * t + 1.0;
+      Vec3 r_dot, r_ddot;
+      r[sensor] = sensor == 0 ? kBallJointR : kDistalR;
+      for (int a = 0; a < 3; ++a) {
+        r[sensor][a] += SumOfSinusoids(RTerms()[a], u, 0);
+        r_dot[a] = rate * SumOfSinusoids(RTerms()[a], u, 1);
+        r_ddot[a] = rate * rate * SumOfSinusoids(RTerms()[a], u, 2);
+      }
+      f[sensor] = KinematicAcceleration<double>(RigidKinematicsMatrix(omega[sensor], alpha[sensor]),
+                                                omega[sensor], r[sensor], r_dot, r_ddot) +
+                  BallJointRotation(s).transpose() * (joint_acc - g_world);
+    }
+    d.frames.push_back({Frame(f[0], omega[0], alpha[0]), Frame(f[1], omega[1], alpha[1])});
+    d.truth1.push_back(r[0]);
+    d.truth2.push_back(r[1]);
+    PreparedRecording* p[2] = {&d.proximal, &d.distal};
+    Recording* rec[2] = {&d.proximal_recording, &d.distal_recording};
+    for (int sensor = 0; sensor < 2; ++sensor) {
+      p[sensor]->t.push_back(t);
+      p[sensor]->f.push_back(f[sensor]);
+      p[sensor]->omega.push_back(omega[sensor]);
+      p[sensor]->alpha.push_back(alpha[sensor]);
+      rec[sensor]->t.push_back(t);
+      rec[sensor]->acc.push_back(f[sensor]);
+      rec[sensor]->gyr.push_back(omega[sensor]);
+    }
+  }
+  return d;
+}
+
+TEST(TwoSensorBatch3dTest, RecoversBothTimeVaryingVectorsInEveryComponent) {
+  // Exact frames, from constant vectors 20-30 mm off in each component. With
+  // free_z the kinematic two-sensor batch recovers both series in every
+  // component: 0.09-0.18 mm at 2 Hz (bound 0.3 mm; what is left is the
+  // prior's bias where the data's information turns too slowly), 0.10-0.27
+  // mm at the bandwidth GCCV chooses on these noise-free data (1 Hz; bound
+  // 0.5 mm). The data pass the shift check at 0.27. The one-sensor batch on
+  // the distal IMU alone meets the joint centre's acceleration as model
+  // error: 19-59 mm (bound 5 mm).
+  const TwoSensorBallJointData d = MakeTwoSensorBallJointData(20.0);
+  const std::size_t n = d.frames.size();
+  const Series3 start1(n, Vec3(0.03, 0.37, 0.05)), start2(n, Vec3(-0.02, 0.32, 0.03));
+  for (int a = 0; a < 3; ++a) {
+    ASSERT_GT(ComponentRmseMm(start1, d.truth1, a), 10.0) << a;
+    ASSERT_GT(ComponentRmseMm(start2, d.truth2, a), 10.0) << a;
+  }
+  BatchOptions free;
+  free.free_z = true;
+  free.smoothing = BatchSmoothing::kFixedBandwidth;
+  free.bandwidth_hz = 2.0;
+  const TwoSensorBatchResult result =
+      RunTwoSensorBatch(d.proximal, d.distal, d.frames, start1, start2, free);
+  EXPECT_TRUE(result.converged) << result.termination;
+  EXPECT_GT(result.shift_information_ratio, 0.1);
+  BatchOptions gccv;
+  gccv.free_z = true;
+  const TwoSensorBatchResult selected =
+      RunTwoSensorBatch(d.proximal, d.distal, d.frames, start1, start2, gccv);
+  std::vector<Frame> distal_frames;
+  for (const SensorPairFrame& f : d.frames) distal_frames.push_back(f.distal);
+  const BatchResult one = RunBatch(d.distal, distal_frames, start2, 9.8065, free);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_LT(ComponentRmseMm(result.proximal, d.truth1, a), 0.3) << "component " << a;
+    EXPECT_LT(ComponentRmseMm(result.distal, d.truth2, a), 0.3) << "component " << a;
+    EXPECT_LT(ComponentRmseMm(selected.proximal, d.truth1, a), 0.5) << "component " << a;
+    EXPECT_LT(ComponentRmseMm(selected.distal, d.truth2, a), 0.5) << "component " << a;
+    EXPECT_GT(ComponentRmseMm(one.r, d.truth2, a), 5.0) << "component " << a;
+  }
+}
+
+// The exact two-sensor recording with the paper's white noise on both IMUs,
+// through the default preparation, as MakeNoisyBallJoint does for one.
+struct NoisyTwoSensor {
+  PreparedRecording proximal, distal;
+  std::vector<SensorPairFrame> frames;
+  Series3 truth1, truth2, start1, start2;
+};
+
+NoisyTwoSensor MakeNoisyTwoSensorBallJoint(double duration_s, std::uint64_t seed) {
+  const TwoSensorBallJointData exact = MakeTwoSensorBallJointData(duration_s);
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> acc_noise(0.0, 0.0076), gyr_noise(0.0, 2.75e-5);
+  NoisyTwoSensor c;
+  PreparedRecording* out[2] = {&c.proximal, &c.distal};
+  const Recording* in[2] = {&exact.proximal_recording, &exact.distal_recording};
+  for (int sensor = 0; sensor < 2; ++sensor) {
+    Recording rec = *in[sensor];
+    for (std::size_t i = 0; i < rec.size(); ++i) {
+      for (int a = 0; a < 3; ++a) rec.acc[i][a] += acc_noise(gen);
+      for (int a = 0; a < 3; ++a) rec.gyr[i][a] += gyr_noise(gen);
+    }
+    *out[sensor] = prep::Prepare(rec, prep::PrepOptions{});
+  }
+  c.frames = MakeSensorPairFrames(c.proximal, c.distal);
+  c.truth1 = exact.truth1;
+  c.truth2 = exact.truth2;
+  c.start1.assign(c.frames.size(), Vec3(0.03, 0.37, 0.05));
+  c.start2.assign(c.frames.size(), Vec3(-0.02, 0.32, 0.03));
+  return c;
+}
+
+TEST(TwoSensorBatch3dTest, BandedSolveAgreesWithCeresAtTheSameLambda) {
+  // BandedSolveAgreesWithCeresAtTheSameLambda for two sensors in 3-D: noisy
+  // two-sensor ball-joint data through the default preparation, one stated
+  // bandwidth, tolerances of 1e-12, in the layouts free_z gives two sensors:
+  // kinematic (blocks of 6, b = 17, 18), rigid (b = 6, 12, 18), least
+  // squares and Huber (at 0.005 m/s^2, about the residuals' level). Both
+  // vectors agree to 2e-4 mm (seen: 5e-5 mm, kinematic m = 3), the cost to
+  // 1e-10 (seen 3e-12), RSS to 1e-6 and the traces to 1e-5 relative (seen
+  // 1.2e-7 and 3.8e-6, rigid m = 3), the final Ceres solve moves the banded
+  // solution by nanometres at most (seen 2.2e-9 m, Huber), and both Z are
+  // estimated, not held. Left out, as in one-sensor 3-D: the kinematic
+  // model with m = 1.
+  const NoisyTwoSensor c = MakeNoisyTwoSensorBallJoint(10.0, 41);
+  struct Config {
+    bool kinematic;
+    int order;
+    double huber;
+  };
+  for (const Config& config : {Config{true, 2, 0.0}, Config{true, 3, 0.0}, Config{false, 1, 0.0},
+                               Config{false, 2, 0.0}, Config{false, 3, 0.0},
+                               Config{true, 2, 0.005}}) {
+    BatchOptions banded;
+    banded.free_z = true;
+    banded.kinematic = config.kinematic;
+    banded.prior_order = config.order;
+    banded.robust_scale_m_s2 = config.huber;
+    banded.smoothing = BatchSmoothing::kFixedBandwidth;
+    banded.bandwidth_hz = 1.0;
+    banded.function_tolerance = 1e-12;
+    banded.parameter_tolerance = 1e-12;
+    BatchOptions ceres = banded;
+    ceres.grid_solver = BatchGridSolver::kCeres;
+    const TwoSensorBatchResult a =
+        RunTwoSensorBatch(c.proximal, c.distal, c.frames, c.start1, c.start2, banded);
+    const TwoSensorBatchResult b =
+        RunTwoSensorBatch(c.proximal, c.distal, c.frames, c.start1, c.start2, ceres);
+    const std::string what = std::string(config.kinematic ? "kinematic" : "rigid") + ", m = " +
+                             std::to_string(config.order) +
+                             (config.huber > 0.0 ? ", Huber" : "");
+    EXPECT_LT(MaxDifferenceMm(a.proximal, b.proximal), 2e-4) << what;
+    EXPECT_LT(MaxDifferenceMm(a.distal, b.distal), 2e-4) << what;
+    ASSERT_EQ(a.grid.size(), 1u);
+    ASSERT_EQ(b.grid.size(), 1u);
+    EXPECT_NEAR(a.final_cost, b.final_cost, 1e-10 * b.final_cost) << what;
+    EXPECT_NEAR(a.grid[0].rss, b.grid[0].rss, 1e-6 * b.grid[0].rss) << what;
+    EXPECT_NEAR(a.influence_trace, b.influence_trace, 1e-5 * b.influence_trace) << what;
+    EXPECT_TRUE(a.grid[0].converged) << what;
+    EXPECT_TRUE(b.grid[0].converged) << what;
+    EXPECT_LT(a.ceres_shift_m, 1e-8) << what;
+    EXPECT_EQ(b.ceres_shift_m, 0.0);
+    // Z moves from the starts' 0.05 and 0.03 m towards the truths' ~0.08 and ~0.06.
+    const std::size_t mid = c.frames.size() / 2;
+    EXPECT_GT(std::abs(a.proximal[mid].z() - 0.05), 0.01) << what;
+    EXPECT_GT(std::abs(a.distal[mid].z() - 0.03), 0.01) << what;
+  }
 }
 
 }  // namespace

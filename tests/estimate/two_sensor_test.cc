@@ -3,16 +3,31 @@
 // differences; on exact rigid data the true pair makes every residual
 // vanish, and the two-sensor SOM and SFO recover both vectors, where the
 // one-sensor SOM on either sensor alone cannot; through the preparation's
-// filters (at a cutoff above the motion) the recovery holds to 0.1 mm.
+// filters (at a cutoff above the motion) the recovery holds to 0.1 mm. The
+// two-sensor batch estimator (estimate/batch.h, (B4)): on exact data with
+// STA on both IMUs it recovers both time-varying vectors, where the
+// two-sensor SOM and the one-sensor batch cannot; its rigid model recovers
+// constant vectors exactly, gaps included; its banded solve agrees with
+// Ceres'; through the preparation it chooses a bandwidth and recovers both
+// vectors to a fraction of a millimetre; bad inputs are refused by name.
 #include "estimate/two_sensor.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "estimate/batch.h"
 #include "estimate/som.h"
 #include "prep/prepare.h"
 #include "sim/double_pendulum.h"
+#include "sim/paper_cases.h"
 
 namespace jcsweep::estimate {
 namespace {
@@ -122,6 +137,397 @@ TEST(TwoSensorTest, RejectsBadInputs) {
   b.t = {0.0};
   b.f = b.omega = b.alpha = Series3(1, Vec3::Zero());
   EXPECT_THROW(MakeSensorPairFrames(a, b), std::invalid_argument);
+}
+
+// --- The two-sensor batch estimator ------------------------------------------
+
+// Both IMUs with the paper's case-4 STA (spring 30 mm sin(0.25 t), rotation
+// 5 deg sin(0.5 t)): the two-sensor SOM's constant pair is 23.6 and 26.3 mm
+// RMS from r_1(t) and r_2(t).
+sim::DoublePendulumSimulation StaSimulation() {
+  sim::DoublePendulumSimulation s;
+  s.mount.proximal_sta = sim::PaperCase("4").sta;
+  s.mount.distal_sta = sim::PaperCase("4").sta;
+  return s;
+}
+
+// The prepared-recording view of exact data: f and omega as recorded, alpha
+// exact (ExactFrames' K).
+PreparedRecording ExactPrepared(const Recording& recording, const Series3& alpha) {
+  PreparedRecording p;
+  p.sample_rate_hz = recording.sample_rate_hz;
+  p.t = recording.t;
+  p.f = recording.acc;
+  p.omega = recording.gyr;
+  p.alpha = alpha;
+  return p;
+}
+
+// X-Y error over the frames, mm: RMS and worst.
+double RmseMm(const Series3& estimate, const Series3& truth) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    sum += (estimate[i] - truth[i]).head<2>().squaredNorm();
+  }
+  return 1000.0 * std::sqrt(sum / static_cast<double>(truth.size()));
+}
+double WorstMm(const Series3& estimate, const Series3& truth) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    worst = std::max(worst, (estimate[i] - truth[i]).head<2>().norm());
+  }
+  return 1000.0 * worst;
+}
+double MaxDifferenceMm(const Series3& a, const Series3& b) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a[i] - b[i]).norm());
+  return 1000.0 * worst;
+}
+
+TEST(TwoSensorBatchTest, RecoversBothTimeVaryingVectorsOnExactDataWithSta) {
+  // Exact frames (noise-free, exact alphas) with STA on both IMUs, started
+  // from the two-sensor SOM's constant pair. (B4) holds exactly whatever the
+  // elbow's acceleration, and the kinematic model takes in each IMU's own
+  // STA velocity and acceleration; what is left is the central differences'
+  // O(h^2) error in r' and r'' and the prior's bias. Measured with the
+  // default GCCV (1 Hz): 0.028 and 0.025 mm RMS (bounds 0.06 mm), 0.26 and
+  // 0.18 mm at the worst frame, at the record's ends (bound 0.5 mm).
+  sim::DoublePendulumSimulation s = StaSimulation();
+  s.noise = {0.0, 0.0};
+  const sim::SensorPair pair = sim::SimulateDoublePendulum(s, 1);
+  const std::vector<SensorPairFrame> frames = ExactFrames(pair);
+  const std::size_t n = frames.size();
+  const PreparedRecording proximal = ExactPrepared(pair.proximal, pair.proximal_alpha);
+  const PreparedRecording distal = ExactPrepared(pair.distal, pair.distal_alpha);
+  const Series3& truth1 = *pair.proximal.true_r;
+  const Series3& truth2 = *pair.distal.true_r;
+
+  // The constant pair cannot follow the STA: 23.6 and 26.3 mm.
+  const TwoSensorSomResult som = RunTwoSensorSom(frames, TwoSensorSomOptions{});
+  const Series3 start1(n, som.proximal), start2(n, som.distal);
+  EXPECT_GT(RmseMm(start1, truth1), 20.0);
+  EXPECT_GT(RmseMm(start2, truth2), 20.0);
+
+  BatchOptions options;
+  options.z_fixed = 0.02;  // any Z: planar motion cannot see it
+  const TwoSensorBatchResult batch =
+      RunTwoSensorBatch(proximal, distal, frames, start1, start2, options);
+  EXPECT_TRUE(batch.converged) << batch.termination;
+  EXPECT_LT(RmseMm(batch.proximal, truth1), 0.06) << "bandwidth " << batch.bandwidth_hz;
+  EXPECT_LT(RmseMm(batch.distal, truth2), 0.06) << "bandwidth " << batch.bandwidth_hz;
+  EXPECT_LT(WorstMm(batch.proximal, truth1), 0.5);
+  EXPECT_LT(WorstMm(batch.distal, truth2), 0.5);
+  ASSERT_EQ(batch.proximal.size(), n);
+  ASSERT_EQ(batch.distal.size(), n);
+  for (std::size_t k = 0; k < n; ++k) {  // Z held, never estimated
+    ASSERT_EQ(batch.proximal[k].z(), 0.02);
+    ASSERT_EQ(batch.distal[k].z(), 0.02);
+  }
+
+  // At one stated bandwidth (2 Hz: 0.021 and 0.019 mm) the rigid model keeps
+  // the error of ignoring the STA's own accelerations (3.2 and 1.8 mm): the
+  // kinematic terms are what removes it.
+  BatchOptions fixed;
+  fixed.smoothing = BatchSmoothing::kFixedBandwidth;
+  fixed.bandwidth_hz = 2.0;
+  const TwoSensorBatchResult kinematic =
+      RunTwoSensorBatch(proximal, distal, frames, start1, start2, fixed);
+  BatchOptions rigid = fixed;
+  rigid.kinematic = false;
+  const TwoSensorBatchResult rigid_result =
+      RunTwoSensorBatch(proximal, distal, frames, start1, start2, rigid);
+  EXPECT_GT(RmseMm(rigid_result.proximal, truth1), 1.0);
+  EXPECT_GT(RmseMm(rigid_result.distal, truth2), 1.0);
+  EXPECT_GT(RmseMm(rigid_result.proximal, truth1), 50.0 * RmseMm(kinematic.proximal, truth1));
+  EXPECT_GT(RmseMm(rigid_result.distal, truth2), 50.0 * RmseMm(kinematic.distal, truth2));
+
+  // The one-sensor batch on the distal IMU alone assumes a joint centre at
+  // rest (|f - a| = g): the elbow's acceleration is model error, and GCCV
+  // retreats to the smoothest bandwidth with 13 mm left (2 Hz: 120 mm).
+  std::vector<Frame> distal_frames;
+  for (const SensorPairFrame& f : frames) distal_frames.push_back(f.distal);
+  const BatchResult one =
+      RunBatch(distal, distal_frames, start2, s.pendulum.gravity_m_s2, BatchOptions{});
+  EXPECT_GT(RmseMm(one.r, truth2), 5.0) << "bandwidth " << one.bandwidth_hz;
+}
+
+TEST(TwoSensorBatchTest, RigidModelRecoversConstantVectorsOnExactRigidData) {
+  // Rigid mounts, exact frames: the rigid model's (B4) is then exact, and so
+  // is the kinematic one's (r' = r'' = 0), so both recover (0, d_i, 0) from a
+  // start 14 mm off, to round-off (seen: 1e-16 m; bound 1e-9 m). With 1.5 s
+  // of frames given weight 0, their measurements corrupted and their start a
+  // gap (NaN in one component of each vector), the prior's straight line
+  // between equal ends is the truth there too (seen: 1e-16 m). Weights of 1
+  // give bit for bit what no weights give.
+  const sim::SensorPair pair = RigidPair();
+  const std::vector<SensorPairFrame> frames = ExactFrames(pair);
+  const std::size_t n = frames.size();
+  const PreparedRecording proximal = ExactPrepared(pair.proximal, pair.proximal_alpha);
+  const PreparedRecording distal = ExactPrepared(pair.distal, pair.distal_alpha);
+  const Vec3 truth1 = pair.proximal.true_r->front();  // (0, 0.15, 0)
+  const Vec3 truth2 = pair.distal.true_r->front();    // (0, 0.25, 0)
+  const Series3 start1(n, Vec3(0.01, 0.14, 0.0)), start2(n, Vec3(-0.01, 0.26, 0.0));
+
+  std::vector<SensorPairFrame> corrupted = frames;
+  std::vector<double> weights(n, 1.0);
+  Series3 gap1 = start1, gap2 = start2;
+  for (std::size_t k = 300; k < 450; ++k) {
+    weights[k] = 0.0;
+    corrupted[k].proximal.f += Vec3(3.0, -2.0, 0.0);
+    corrupted[k].distal.f += Vec3(-1.0, 2.0, 0.0);
+    gap1[k].x() = std::nan("");
+    gap2[k].y() = std::nan("");
+  }
+  auto worst = [](const Series3& r, const Vec3& truth) {
+    double w = 0.0;
+    for (const Vec3& v : r) w = std::max(w, (v - truth).head<2>().norm());
+    return w;
+  };
+  for (bool kinematic : {false, true}) {
+    const std::string what = kinematic ? "kinematic" : "rigid";
+    BatchOptions options;
+    options.kinematic = kinematic;
+    const TwoSensorBatchResult result =
+        RunTwoSensorBatch(proximal, distal, frames, start1, start2, options);
+    EXPECT_LT(worst(result.proximal, truth1), 1e-9) << what;
+    EXPECT_LT(worst(result.distal, truth2), 1e-9) << what;
+
+    const TwoSensorBatchResult gapped =
+        RunTwoSensorBatch(proximal, distal, corrupted, gap1, gap2, options, weights);
+    EXPECT_LT(worst(gapped.proximal, truth1), 1e-9) << what;
+    EXPECT_LT(worst(gapped.distal, truth2), 1e-9) << what;
+
+    const std::vector<double> ones(n, 1.0);
+    options.smoothing = BatchSmoothing::kFixedBandwidth;
+    const TwoSensorBatchResult a =
+        RunTwoSensorBatch(proximal, distal, frames, start1, start2, options);
+    const TwoSensorBatchResult b =
+        RunTwoSensorBatch(proximal, distal, frames, start1, start2, options, ones);
+    EXPECT_EQ(std::memcmp(a.proximal.data(), b.proximal.data(), n * sizeof(Vec3)), 0) << what;
+    EXPECT_EQ(std::memcmp(a.distal.data(), b.distal.data(), n * sizeof(Vec3)), 0) << what;
+    EXPECT_EQ(a.final_cost, b.final_cost) << what;
+  }
+}
+
+// Noisy double-pendulum data with STA on both IMUs through the preparation at
+// 15 Hz (see ThroughThePreparation... above), and the two-sensor SOM's pair
+// as the start.
+struct NoisyPair {
+  sim::SensorPair pair;
+  prep::PrepOptions prep_options;
+  PreparedRecording proximal, distal;
+  std::vector<SensorPairFrame> frames;
+  Series3 start1, start2;
+};
+
+NoisyPair MakeNoisyPair(double duration_s, std::uint64_t seed) {
+  NoisyPair c;
+  sim::DoublePendulumSimulation s = StaSimulation();  // default noise on both sensors
+  s.duration_s = duration_s;
+  c.pair = sim::SimulateDoublePendulum(s, seed);
+  c.prep_options.cutoff_hz = 15.0;
+  c.proximal = prep::Prepare(c.pair.proximal, c.prep_options);
+  c.distal = prep::Prepare(c.pair.distal, c.prep_options);
+  c.frames = MakeSensorPairFrames(c.proximal, c.distal);
+  const TwoSensorSomResult som = RunTwoSensorSom(c.frames, TwoSensorSomOptions{});
+  c.start1.assign(c.frames.size(), som.proximal);
+  c.start2.assign(c.frames.size(), som.distal);
+  return c;
+}
+
+TEST(TwoSensorBatchTest, BandedSolveAgreesWithCeresAtTheSameLambda) {
+  // One stated bandwidth, tolerances of 1e-12, the banded Gauss-Newton
+  // (hand-written rows over blocks of both vectors) then Ceres, against Ceres
+  // alone (autodiff over the stencil's blocks), in every planar layout of
+  // two sensors: kinematic (b = 11, 12) and rigid (b = 4, 8, 12), least
+  // squares and Huber (at 0.02 m/s^2: the rigid model's residuals are about
+  // that, the kinematic one's a tenth, so IRLS weights many frames of the
+  // one and some of the other). Both vectors agree to 1e-4 mm (seen: up to
+  // 1.6e-5 mm, kinematic m = 3), the cost to 1e-10 (seen 3e-12), RSS and the
+  // traces to 1e-6 relative (seen 1.3e-7 and 3.2e-7), and the final Ceres
+  // solve moves the banded solution by nanometres at most (seen 3.5e-9 m,
+  // rigid with Huber, 74 IRLS steps; else 0). Left out: the kinematic model
+  // with m = 1, where neither solver converges (the first-difference prior
+  // leaves r'' free: tr A is 998 of 1000 frames at 1 Hz).
+  const NoisyPair c = MakeNoisyPair(10.0, 21);
+  struct Config {
+    bool kinematic;
+    int order;
+    double huber;
+  };
+  for (const Config& config : {Config{true, 2, 0.0}, Config{true, 3, 0.0}, Config{false, 1, 0.0},
+                               Config{false, 2, 0.0}, Config{false, 3, 0.0},
+                               Config{true, 2, 0.02}, Config{false, 2, 0.02}}) {
+    BatchOptions banded;
+    banded.kinematic = config.kinematic;
+    banded.prior_order = config.order;
+    banded.robust_scale_m_s2 = config.huber;
+    banded.smoothing = BatchSmoothing::kFixedBandwidth;
+    banded.bandwidth_hz = 1.0;
+    banded.function_tolerance = 1e-12;
+    banded.parameter_tolerance = 1e-12;
+    BatchOptions ceres = banded;
+    ceres.grid_solver = BatchGridSolver::kCeres;
+    const TwoSensorBatchResult a =
+        RunTwoSensorBatch(c.proximal, c.distal, c.frames, c.start1, c.start2, banded);
+    const TwoSensorBatchResult b =
+        RunTwoSensorBatch(c.proximal, c.distal, c.frames, c.start1, c.start2, ceres);
+    const std::string what = std::string(config.kinematic ? "kinematic" : "rigid") + ", m = " +
+                             std::to_string(config.order) +
+                             (config.huber > 0.0 ? ", Huber" : "");
+    EXPECT_LT(MaxDifferenceMm(a.proximal, b.proximal), 1e-4) << what;
+    EXPECT_LT(MaxDifferenceMm(a.distal, b.distal), 1e-4) << what;
+    ASSERT_EQ(a.grid.size(), 1u);
+    ASSERT_EQ(b.grid.size(), 1u);
+    EXPECT_NEAR(a.final_cost, b.final_cost, 1e-10 * b.final_cost) << what;
+    EXPECT_NEAR(a.grid[0].rss, b.grid[0].rss, 1e-6 * b.grid[0].rss) << what;
+    EXPECT_NEAR(a.influence_trace, b.influence_trace, 1e-6 * b.influence_trace) << what;
+    EXPECT_TRUE(a.grid[0].converged) << what;
+    EXPECT_TRUE(b.grid[0].converged) << what;
+    EXPECT_LT(a.ceres_shift_m, 1e-8) << what;
+    EXPECT_EQ(b.ceres_shift_m, 0.0);
+  }
+}
+
+TEST(TwoSensorBatchTest, ThroughThePreparationGccvRecoversBothVectors) {
+  // Default noise, case-4 STA on both IMUs, prepared at 15 Hz (R: that
+  // filter's noise correlation), from the two-sensor SOM's pair (23.6 and
+  // 26.3 mm off). GCCV chooses 0.35 Hz, an interior minimum, and leaves 0.16
+  // and 0.08 mm (bounds 0.3 and 0.2 mm; seeds 1-3: 0.16-0.17 and
+  // 0.07-0.08 mm). kCeres at every grid point chooses the same, with V to
+  // 1e-3 relative, and r agrees to 1e-3 mm (seen: 1.7e-4 and 4e-5 mm, at
+  // default tolerances).
+  const NoisyPair c = MakeNoisyPair(25.12, 1);
+  BatchOptions options;
+  options.preparation = c.prep_options;
+  const TwoSensorBatchResult a =
+      RunTwoSensorBatch(c.proximal, c.distal, c.frames, c.start1, c.start2, options);
+  EXPECT_FALSE(a.at_grid_edge) << a.bandwidth_hz;
+  EXPECT_TRUE(a.converged) << a.termination;
+  EXPECT_GT(a.bandwidth_hz, 0.2);
+  EXPECT_LT(a.bandwidth_hz, 0.8);
+  EXPECT_LT(RmseMm(a.proximal, *c.pair.proximal.true_r), 0.3);
+  EXPECT_LT(RmseMm(a.distal, *c.pair.distal.true_r), 0.2);
+  // R, the 15 Hz low-pass's noise correlation, counts more noise removed
+  // than R = I where the fit lies inside the noise's band.
+  EXPECT_GT(a.grid.front().correlated_trace, 2.0 * a.grid.front().influence_trace);
+
+  options.grid_solver = BatchGridSolver::kCeres;
+  const TwoSensorBatchResult b =
+      RunTwoSensorBatch(c.proximal, c.distal, c.frames, c.start1, c.start2, options);
+  EXPECT_EQ(a.bandwidth_hz, b.bandwidth_hz);
+  ASSERT_EQ(a.grid.size(), b.grid.size());
+  for (std::size_t i = 0; i < a.grid.size(); ++i) {
+    EXPECT_NEAR(a.grid[i].gcv, b.grid[i].gcv, 1e-3 * b.grid[i].gcv) << "grid point " << i;
+  }
+  EXPECT_LT(MaxDifferenceMm(a.proximal, b.proximal), 1e-3);
+  EXPECT_LT(MaxDifferenceMm(a.distal, b.distal), 1e-3);
+}
+
+// The message RunTwoSensorBatch throws as E, or "no exception".
+template <typename E>
+std::string Message(const PreparedRecording& proximal, const PreparedRecording& distal,
+                    std::span<const SensorPairFrame> frames, const Series3& start1,
+                    const Series3& start2, const BatchOptions& options,
+                    std::span<const double> weights = {}) {
+  try {
+    RunTwoSensorBatch(proximal, distal, frames, start1, start2, options, weights);
+  } catch (const E& e) {
+    return e.what();
+  }
+  return "no exception";
+}
+
+TEST(TwoSensorBatchTest, RejectsBadInputsNamingThem) {
+  sim::DoublePendulumSimulation s;
+  s.noise = {0.0, 0.0};
+  s.duration_s = 2.0;
+  const sim::SensorPair pair = sim::SimulateDoublePendulum(s, 1);
+  const std::vector<SensorPairFrame> frames = ExactFrames(pair);
+  const std::size_t n = frames.size();
+  const PreparedRecording proximal = ExactPrepared(pair.proximal, pair.proximal_alpha);
+  const PreparedRecording distal = ExactPrepared(pair.distal, pair.distal_alpha);
+  const Series3 start1(n, Vec3(0.0, 0.15, 0.0)), start2(n, Vec3(0.0, 0.25, 0.0));
+  using Invalid = std::invalid_argument;
+  const BatchOptions defaults;
+  EXPECT_EQ(Message<Invalid>(proximal, distal, frames, start1, start2, defaults), "no exception");
+
+  BatchOptions bad;
+  bad.prior_order = 5;
+  EXPECT_NE(Message<Invalid>(proximal, distal, frames, start1, start2, bad)
+                .find("prior order must be 1, 2 or 3, got 5"),
+            std::string::npos);
+  // Sizes: the frames, either recording, either start.
+  const std::string sizes = "differ in size";
+  EXPECT_NE(Message<Invalid>(proximal, distal, std::span(frames).first(n - 1), start1, start2,
+                             defaults)
+                .find(sizes),
+            std::string::npos);
+  PreparedRecording short_distal = distal;
+  short_distal.omega.pop_back();
+  EXPECT_NE(Message<Invalid>(proximal, short_distal, frames, start1, start2, defaults)
+                .find("distal data (" + std::to_string(n) + " samples, " +
+                      std::to_string(n - 1) + " rates)"),
+            std::string::npos);
+  const Series3 short_start(n - 1, Vec3(0.0, 0.25, 0.0));
+  EXPECT_NE(Message<Invalid>(proximal, distal, frames, start1, short_start, defaults)
+                .find("starts (" + std::to_string(n) + " proximal, " + std::to_string(n - 1) +
+                      " distal) differ in size"),
+            std::string::npos);
+  PreparedRecording other_rate = distal;
+  other_rate.sample_rate_hz = 50.0;
+  EXPECT_NE(Message<Invalid>(proximal, other_rate, frames, start1, start2, defaults)
+                .find("the proximal sensor is sampled at 100 Hz and the distal at 50 Hz"),
+            std::string::npos);
+  // Weights, by frame.
+  EXPECT_NE(Message<Invalid>(proximal, distal, frames, start1, start2, defaults,
+                             std::vector<double>(n - 1, 1.0))
+                .find("RunTwoSensorBatch: " + std::to_string(n - 1) + " frame weights for " +
+                      std::to_string(n) + " frames"),
+            std::string::npos);
+  std::vector<double> negative(n, 1.0);
+  negative[17] = -0.5;
+  EXPECT_NE(Message<Invalid>(proximal, distal, frames, start1, start2, defaults, negative)
+                .find("the weight of frame 17 must be finite and >= 0, got -0.5"),
+            std::string::npos);
+  // A non-finite start where the weight is positive, by vector and frame.
+  Series3 nan1 = start1, nan2 = start2;
+  nan1[17].y() = std::nan("");
+  nan2[42].x() = INFINITY;
+  EXPECT_NE(Message<Invalid>(proximal, distal, frames, nan1, start2, defaults)
+                .find("RunTwoSensorBatch: the proximal start series is not finite at frame 17"),
+            std::string::npos);
+  EXPECT_NE(Message<Invalid>(proximal, distal, frames, start1, nan2, defaults)
+                .find("RunTwoSensorBatch: the distal start series is not finite at frame 42"),
+            std::string::npos);
+  // Too few frames (m + 3 = 5 at least); at rest (K = 0 everywhere).
+  auto first4 = [](PreparedRecording p) {
+    p.t.resize(4);
+    p.f.resize(4);
+    p.omega.resize(4);
+    p.alpha.resize(4);
+    return p;
+  };
+  EXPECT_NE(Message<Invalid>(first4(proximal), first4(distal), std::span(frames).first(4),
+                             Series3(4, start1[0]), Series3(4, start2[0]), defaults)
+                .find("RunTwoSensorBatch: needs at least 5 frames, got 4"),
+            std::string::npos);
+  std::vector<SensorPairFrame> still(n);
+  for (SensorPairFrame& f : still) {
+    f.proximal = f.distal = Frame(Vec3(0.0, 9.8, 0.0), Vec3::Zero(), Vec3::Zero());
+  }
+  EXPECT_NE(Message<Invalid>(proximal, distal, still, start1, start2, defaults)
+                .find("RunTwoSensorBatch: the median data stiffness sigma(K) is 0"),
+            std::string::npos);
+  // free_z on the planar double pendulum: both vectors' Z are unobservable.
+  BatchOptions free = defaults;
+  free.free_z = true;
+  const std::string refused =
+      Message<std::runtime_error>(proximal, distal, frames, start1, start2, free);
+  EXPECT_NE(refused.find("RunTwoSensorBatch (free_z): the data do not fix the pair's component"),
+            std::string::npos)
+      << refused;
+  EXPECT_NE(refused.find("use free_z = false"), std::string::npos) << refused;
 }
 
 }  // namespace

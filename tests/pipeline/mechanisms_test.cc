@@ -86,8 +86,9 @@ TEST(MechanismsTest, TheAcceleratingElbowBreaksOneSensorMethodsButNotTwoSensorOn
   // pendulum's distal link moves faster than the paper's pendulum; see
   // two_sensor_test). The elbow's RMS acceleration is 5.95 m/s^2: every
   // one-sensor method, which takes the joint to be at rest, misses the
-  // distal vector by > 10 mm (measured 12-107 mm); the two-sensor SOM and
-  // SFO recover both vectors to < 0.3 mm (measured 0.04 and 0.14 mm).
+  // distal vector by > 10 mm (measured 12-107 mm); the two-sensor SOM, SFO
+  // and batch recover both vectors to < 0.3 mm (measured 0.04, 0.14 and
+  // 0.02 mm).
   sim::Scenario scenario(sim::PaperCase("1"));
   scenario.mechanism = sim::Mechanism::kDoublePendulum;
   EstimatorOptions options = AllMethods(scenario);
@@ -104,6 +105,36 @@ TEST(MechanismsTest, TheAcceleratingElbowBreaksOneSensorMethodsButNotTwoSensorOn
     EXPECT_LT(m.score.rmse_mm, 0.3) << Info(m.method).name;
     ASSERT_TRUE(m.proximal.has_value());
     EXPECT_LT(m.proximal->rmse_mm, 0.3) << Info(m.method).name;
+  }
+}
+
+TEST(MechanismsTest, TheTwoSensorBatchFollowsTheStaOfBothSensors) {
+  // Case 4's STA on both IMUs of the double pendulum: a constant pair cannot
+  // follow it (two-sensor SOM ~25 mm), the per-frame chain follows it only
+  // in part (two-sensor SFO 6 and 19 mm), the batch with each sensor's
+  // kinematic STA terms follows both (measured 0.08 and 0.16 mm, bandwidth
+  // 0.35 Hz chosen by GCCV).
+  sim::Scenario scenario(sim::PaperCase("4"));
+  scenario.mechanism = sim::Mechanism::kDoublePendulum;
+  EstimatorOptions options = DefaultOptionsFor(scenario);
+  options.methods = SelectMethods("two_sensor");
+  options.prep.cutoff_hz = 15.0;
+  const CaseResult result = RunSimulatedCase(scenario, options, 1);
+  const MethodScore* batch = nullptr;
+  const MethodScore* som = nullptr;
+  for (const MethodScore& m : result.scores.further) {
+    if (m.method == Method::kTwoSensorBatch) batch = &m;
+    if (m.method == Method::kTwoSensorSom) som = &m;
+  }
+  ASSERT_TRUE(batch != nullptr && som != nullptr && batch->proximal && som->proximal);
+  EXPECT_LT(batch->score.rmse_mm, 0.5);
+  EXPECT_LT(batch->proximal->rmse_mm, 0.5);
+  EXPECT_GT(som->score.rmse_mm, 10.0);
+  EXPECT_GT(som->proximal->rmse_mm, 10.0);
+  for (const MethodEstimate& e : result.estimates.further) {
+    if (e.method == Method::kTwoSensorBatch) {
+      EXPECT_GT(e.setting, 0.0);
+    }
   }
 }
 

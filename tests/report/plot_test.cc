@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace jcsweep::report {
@@ -244,6 +245,86 @@ TEST(LayoutTest, LogAxisMapsDecadesEvenly) {
             (std::vector<double>{1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0}));
 }
 
+TEST(LayoutTest, LogYAxisMapsDecadesToEqualDistances) {
+  Series series;
+  series.x = {0.0, 1.0, 2.0};
+  series.y = {1.0, 10.0, 1000.0};
+  Panel panel = LinePanel(series);
+  panel.log_y = true;
+  panel.y_range = {{1.0, 1000.0}};
+  const PanelLayout layout = LayoutFigure({panel}, 1, "").panels[0];
+  const cv::Rect& plot = layout.plot_rect;
+  EXPECT_TRUE(layout.log_y);
+  EXPECT_FALSE(layout.log_x);
+  EXPECT_DOUBLE_EQ(layout.y_min, 1.0);
+  EXPECT_DOUBLE_EQ(layout.y_max, 1000.0);
+  EXPECT_NEAR(layout.ToPixelY(1000.0), plot.y, 1e-9);
+  EXPECT_NEAR(layout.ToPixelY(1.0), plot.y + plot.height - 1, 1e-9);
+  // Three decades over height - 1 px: a third each, wherever the factor 10
+  // starts.
+  const double decade = (plot.height - 1) / 3.0;
+  EXPECT_NEAR(layout.ToPixelY(1.0) - layout.ToPixelY(10.0), decade, 1e-9);
+  EXPECT_NEAR(layout.ToPixelY(10.0) - layout.ToPixelY(100.0), decade, 1e-9);
+  EXPECT_NEAR(layout.ToPixelY(100.0) - layout.ToPixelY(1000.0), decade, 1e-9);
+  EXPECT_NEAR(layout.ToPixelY(3.0) - layout.ToPixelY(30.0), decade, 1e-9);
+  EXPECT_NEAR(layout.ToPixelY(std::sqrt(10.0)),
+              layout.ToPixelY(1.0) - decade / 2.0, 1e-9);
+  // Values past the range map past the ends, not clamped.
+  EXPECT_NEAR(layout.ToPixelY(10000.0), plot.y - decade, 1e-9);
+  // y <= 0 has no place on a log axis.
+  for (double y : {0.0, -0.0, -5.0, kNaN}) {
+    EXPECT_TRUE(std::isnan(layout.ToPixelY(y))) << y;
+  }
+  // Powers of ten over three decades.
+  EXPECT_EQ(layout.y_ticks, (std::vector<double>{1.0, 10.0, 100.0, 1000.0}));
+
+  // Two decades leave room for 1, 2, 5 x 10^k.
+  panel.y_range = {{1.0, 100.0}};
+  EXPECT_EQ(LayoutFigure({panel}, 1, "").panels[0].y_ticks,
+            (std::vector<double>{1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0}));
+}
+
+TEST(LayoutTest, LogYAutoRangeCoversThePositiveDataWithAFactorMargin) {
+  Series series;
+  series.x = {0.0, 1.0, 2.0, 3.0, 4.0};
+  series.y = {0.5, 5.0, 50.0, 0.0, -3.0};  // the last two: gaps, no range
+  Panel panel = LinePanel(series);
+  panel.log_y = true;
+  PanelLayout layout = LayoutFigure({panel}, 1, "").panels[0];
+  // Two decades of data, 5 % of that (0.1 decade) on either side.
+  EXPECT_NEAR(std::log10(layout.y_min), std::log10(0.5) - 0.1, 1e-12);
+  EXPECT_NEAR(std::log10(layout.y_max), std::log10(50.0) + 0.1, 1e-12);
+  EXPECT_GE(layout.y_ticks.size(), 3u);
+  for (double tick : layout.y_ticks) {
+    EXPECT_GE(tick, layout.y_min);
+    EXPECT_LE(tick, layout.y_max);
+  }
+
+  // Band edges count where positive; a lower edge of 0 does not pull the
+  // range towards zero.
+  panel.bands.push_back(
+      {.x = {1.0, 2.0}, .lower = {0.0, -1.0}, .upper = {500.0, kNaN}});
+  layout = LayoutFigure({panel}, 1, "").panels[0];
+  EXPECT_NEAR(std::log10(layout.y_min), std::log10(0.5) - 0.15, 1e-12);
+  EXPECT_NEAR(std::log10(layout.y_max), std::log10(500.0) + 0.15, 1e-12);
+
+  // Nothing positive: [1, 10], as on an empty log x axis.
+  Series none;
+  none.x = {0.0, 1.0};
+  none.y = {0.0, -1.0};
+  Panel empty = LinePanel(none);
+  empty.log_y = true;
+  layout = LayoutFigure({empty}, 1, "").panels[0];
+  EXPECT_DOUBLE_EQ(layout.y_min, 1.0);
+  EXPECT_DOUBLE_EQ(layout.y_max, 10.0);
+
+  // An explicit range must be positive.
+  panel.y_range = {{0.0, 10.0}};
+  EXPECT_THROW(LayoutFigure({panel}, 1, ""), std::invalid_argument);
+  panel.y_range = {{-1.0, 10.0}};
+  EXPECT_THROW(RenderFigure({panel}, 1, ""), std::invalid_argument);
+}
+
 TEST(LayoutTest, RejectsInvalidInput) {
   const Panel panel =
       LinePanel(HorizontalLine(1.0, 11, kRed, LineStyle::kSolid));
@@ -388,6 +469,131 @@ TEST(RenderTest, NonFinitePointsLeaveGaps) {
     for (double x = 1.0; x <= 3.8; x += 0.05) EXPECT_TRUE(red_at(x)) << x;
     for (double x = 6.2; x <= 9.0; x += 0.05) EXPECT_TRUE(red_at(x)) << x;
   }
+}
+
+TEST(RenderTest, LogYLeavesGapsAtNonPositivePoints) {
+  for (double hole : {0.0, -5.0}) {
+    Series series = HorizontalLine(10.0, 1001, kRed, LineStyle::kSolid);
+    for (std::size_t i = 0; i < series.x.size(); ++i) {
+      if (series.x[i] > 4.0 && series.x[i] < 6.0) series.y[i] = hole;
+    }
+    Panel panel = LinePanel(series);
+    panel.log_y = true;
+    panel.y_range = {{1.0, 100.0}};
+    const auto [image, layout] = Render(panel);
+    const double row = layout.ToPixelY(10.0);
+    // 10 sits halfway up the two decades.
+    ASSERT_NEAR(row, layout.plot_rect.y + (layout.plot_rect.height - 1) / 2.0,
+                1e-9);
+    const auto red_at = [&](double x) {
+      return ColumnHas(image, static_cast<int>(std::lround(layout.ToPixelX(x))),
+                       row, 3, IsRed);
+    };
+    for (double x = 4.3; x <= 5.7; x += 0.05) EXPECT_FALSE(red_at(x)) << x;
+    for (double x = 1.0; x <= 3.8; x += 0.05) EXPECT_TRUE(red_at(x)) << x;
+    for (double x = 6.2; x <= 9.0; x += 0.05) EXPECT_TRUE(red_at(x)) << x;
+    // Nothing red anywhere else: no line dives towards the bottom.
+    int stray = 0;
+    for (int y = 0; y < image.rows; ++y) {
+      if (std::abs(y - row) <= 3) continue;
+      for (int x = 0; x < image.cols; ++x) {
+        stray += IsRed(image.at<cv::Vec3b>(y, x));
+      }
+    }
+    EXPECT_EQ(stray, 0) << hole;
+  }
+}
+
+TEST(RenderTest, LogYGridAndLabelsSitAtTheLogTicks) {
+  Panel panel{.title = "test", .x_label = "x (s)"};  // as in the layout test
+  panel.show_legend = false;
+  panel.log_y = true;
+  panel.x_range = {{0.0, 10.0}};
+  panel.y_range = {{1.0, 1000.0}};
+  const auto [image, layout] = Render(panel);
+  const cv::Rect& plot = layout.plot_rect;
+  ASSERT_EQ(layout.y_ticks, (std::vector<double>{1.0, 10.0, 100.0, 1000.0}));
+  const cv::Vec3b white(255, 255, 255);
+  const int column = plot.x + 7;  // off the x grid lines
+  // Light grey grid lines on the decades (the end ones lie on the box);
+  // white between them, e.g. at 3 and 30.
+  for (double tick : {10.0, 100.0}) {
+    const int row = static_cast<int>(std::lround(layout.ToPixelY(tick)));
+    EXPECT_NE(image.at<cv::Vec3b>(row, column), white) << tick;
+    EXPECT_LT(image.at<cv::Vec3b>(row, column)[0], 240) << tick;
+  }
+  for (double between : {3.0, 30.0, 300.0}) {
+    const int row = static_cast<int>(std::lround(layout.ToPixelY(between)));
+    EXPECT_EQ(image.at<cv::Vec3b>(row, column), white) << between;
+  }
+  // A label left of the axis at each tick, none halfway between.
+  const auto ink_left_of_axis = [&](double y) {
+    const int centre = static_cast<int>(std::lround(layout.ToPixelY(y)));
+    int ink = 0;
+    for (int row = centre - 4; row <= centre + 4; ++row) {
+      for (int x = plot.x - 45; x < plot.x - 8; ++x) {
+        ink += image.at<cv::Vec3b>(row, x)[0] < 128;
+      }
+    }
+    return ink;
+  };
+  for (double tick : layout.y_ticks) EXPECT_GT(ink_left_of_axis(tick), 5) << tick;
+  for (double between : {3.0, 30.0, 300.0}) {
+    EXPECT_EQ(ink_left_of_axis(between), 0) << between;
+  }
+}
+
+TEST(RenderTest, LogYBandWithLowerEdgeAtOrBelowZeroRunsToTheAxisBottom) {
+  Panel panel;
+  panel.show_legend = false;
+  panel.log_y = true;
+  panel.x_range = {{0.0, 10.0}};
+  panel.y_range = {{1.0, 100.0}};
+  // Lower edge 0 (left) or -2 (middle), then 2 (right); upper edge 20.
+  const std::vector<double> x = Linspace(0.0, 10.0, 201);
+  Band band{.x = x, .colour = kDeepBlue, .opacity = 0.3};
+  for (double xi : x) {
+    band.lower.push_back(xi < 3.0 ? 0.0 : xi < 6.0 ? -2.0 : 2.0);
+    band.upper.push_back(20.0);
+  }
+  panel.bands.push_back(band);
+  const auto [image, layout] = Render(panel);
+  const cv::Rect& plot = layout.plot_rect;
+  const int bottom = plot.y + plot.height - 1;
+
+  // First and last tinted row of a column through the band (R < 215: the
+  // 30 % blend gives R ~ 178, the grid 228, the background 255).
+  const auto tinted_rows = [&](double at) {
+    const int column = static_cast<int>(std::lround(layout.ToPixelX(at)));
+    int first = -1;
+    int last = -1;
+    for (int row = plot.y; row <= bottom; ++row) {
+      if (image.at<cv::Vec3b>(row, column)[2] < 215) {
+        if (first < 0) first = row;
+        last = row;
+      }
+    }
+    return std::pair<int, int>{first, last};
+  };
+  for (double at : {1.3, 4.7}) {
+    const auto [first, last] = tinted_rows(at);
+    EXPECT_NEAR(first, layout.ToPixelY(20.0), 1.0) << at;
+    EXPECT_EQ(last, bottom) << at;
+  }
+  const auto [first, last] = tinted_rows(8.3);
+  EXPECT_NEAR(first, layout.ToPixelY(20.0), 1.0);
+  EXPECT_NEAR(last, layout.ToPixelY(2.0), 1.0);
+  ASSERT_LT(last, bottom - 20);
+
+  // A band entirely at or below zero shows nothing at all.
+  Panel hidden = panel;
+  hidden.bands.push_back({.x = x,
+                          .lower = std::vector<double>(x.size(), -1.0),
+                          .upper = std::vector<double>(x.size(), 0.0),
+                          .colour = kVermillion,
+                          .opacity = 0.5});
+  const cv::Mat with_hidden = Render(hidden).image;
+  EXPECT_EQ(cv::norm(with_hidden, image, cv::NORM_INF), 0.0);
 }
 
 TEST(RenderTest, BandFillsBetweenLowerAndUpperTranslucently) {

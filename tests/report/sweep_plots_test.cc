@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -220,6 +221,52 @@ TEST(SweepPlotsTest, FurtherMethodsGetTheirOwnLineAndHeatMap) {
   EXPECT_EQ(RenderSweepFigures({a, b}, observations, "paper")[2].heat_maps.size(), 4u);
 }
 
+TEST(SweepPlotsTest, NineMethodsLookDistinct) {
+  // SFO 10, SOM 20, unfiltered SFO 30, six further methods at 40 .. 90 mm:
+  // a 9x span, linear, each method on its own row.
+  const SweepAxis axis = NumericAxis("sample_rate_hz", {50.0, 100.0, 150.0});
+  const std::vector<std::string> further = {"f1", "f2", "f3", "f4", "f5", "f6"};
+  std::vector<SweepObservation> observations;
+  for (int i = 0; i < 3; ++i) {
+    observations.push_back({.value_index = {i},
+                            .sfo_rmse_mm = 10.0,
+                            .sfo_unfiltered_rmse_mm = 30.0,
+                            .som_rmse_mm = 20.0,
+                            .further_rmse_mm = {40, 50, 60, 70, 80, 90}});
+  }
+  const auto figures = RenderSweepFigures({axis}, observations, "nine", further);
+  const cv::Mat& image = figures.at(0).image;
+  const PanelLayout& layout = figures.at(0).panels.at(0);
+  ASSERT_FALSE(layout.log_y);
+  const int x = static_cast<int>(std::lround(layout.ToPixelX(100.0)));
+  const auto row = [&](double y) {
+    return static_cast<int>(std::lround(layout.ToPixelY(y)));
+  };
+  // The eighth method is sky blue, not a repeat of SFO.
+  EXPECT_EQ(image.at<cv::Vec3b>(row(80.0), x),
+            cv::Vec3b(kSkyBlue.b, kSkyBlue.g, kSkyBlue.r));
+  // The ninth repeats SFO's black, but dotted: between the grid values its
+  // row has light gaps where SFO's solid line has none.
+  EXPECT_TRUE(IsDark(image.at<cv::Vec3b>(row(90.0), x)));
+  const auto is_light = [](const cv::Vec3b& p) {
+    return p[0] > 180 && p[1] > 180 && p[2] > 180;
+  };
+  const int from = static_cast<int>(std::lround(layout.ToPixelX(105.0)));
+  const int to = static_cast<int>(std::lround(layout.ToPixelX(120.0)));
+  int sfo_light = 0;
+  int ninth_light = 0;
+  int ninth_dark = 0;
+  for (int column = from; column <= to; ++column) {
+    sfo_light += is_light(image.at<cv::Vec3b>(row(10.0), column));
+    ninth_light += is_light(image.at<cv::Vec3b>(row(90.0), column));
+    ninth_dark += IsDark(image.at<cv::Vec3b>(row(90.0), column));
+  }
+  ASSERT_GT(to - from, 50);
+  EXPECT_EQ(sfo_light, 0);
+  EXPECT_GT(ninth_light, 0.15 * (to - from + 1));
+  EXPECT_GT(ninth_dark, 0.15 * (to - from + 1));
+}
+
 TEST(SweepPlotsTest, WideNumericAxesAreLogAndCaseAxesCategorical) {
   const SweepAxis noise = NumericAxis("noise_scale", {0.1, 1.0, 10.0});
   const SweepAxis cases{.name = "case",
@@ -234,6 +281,162 @@ TEST(SweepPlotsTest, WideNumericAxesAreLogAndCaseAxesCategorical) {
   EXPECT_EQ(categorical.x_ticks, (std::vector<double>{0.0, 1.0, 2.0}));
   EXPECT_DOUBLE_EQ(categorical.x_min, -0.5);
   EXPECT_DOUBLE_EQ(categorical.x_max, 2.5);
+}
+
+// One observation per value of a three-value axis with these RMSEs, so the
+// plotted means are exactly them (and the CI bands absent).
+struct MethodMeans {
+  std::vector<double> sfo, som, unfiltered;
+  std::vector<double> further = {};  // one further method, if non-empty
+};
+
+SweepFigure RateLinePlot(const MethodMeans& means) {
+  const SweepAxis axis = NumericAxis("sample_rate_hz", {50.0, 100.0, 150.0});
+  std::vector<SweepObservation> observations;
+  for (int i = 0; i < 3; ++i) {
+    SweepObservation observation{.value_index = {i},
+                                 .sfo_rmse_mm = means.sfo[i],
+                                 .sfo_unfiltered_rmse_mm = means.unfiltered[i],
+                                 .som_rmse_mm = means.som[i]};
+    if (!means.further.empty()) observation.further_rmse_mm = {means.further[i]};
+    observations.push_back(observation);
+  }
+  std::vector<std::string> further;
+  if (!means.further.empty()) further = {"batch"};
+  auto figures = RenderSweepFigures({axis}, observations, "span", further);
+  EXPECT_EQ(figures.size(), 1u);
+  EXPECT_EQ(figures.at(0).panels.size(), 1u);
+  return figures.at(0);
+}
+
+TEST(SweepPlotsTest, RmseAxisIsLogExactlyWhenTheMeansSpanAFactorOf20) {
+  // Exactly 20 (SOM 20 over SFO 1): log.
+  {
+    const SweepFigure figure = RateLinePlot(
+        {.sfo = {1, 1, 1}, .som = {20, 20, 20}, .unfiltered = {5, 5, 5}});
+    const PanelLayout& layout = figure.panels[0];
+    EXPECT_TRUE(layout.log_y);
+    EXPECT_FALSE(layout.log_x);
+    // The means plus a margin of 4 % of the 1.3 decades on each side.
+    const double margin = std::pow(20.0, 0.04);
+    EXPECT_NEAR(layout.y_min, 1.0 / margin, 1e-12);
+    EXPECT_NEAR(layout.y_max, 20.0 * margin, 1e-12);
+    EXPECT_EQ(layout.y_ticks, (std::vector<double>{1.0, 2.0, 5.0, 10.0, 20.0}));
+    // The markers sit on their means, on the log mapping: SFO black at 1,
+    // unfiltered SFO grey at 5, which is 54 % of the way from 1 to 20 on a
+    // log axis (a linear one would put it at 21 %, ~100 px lower).
+    const int x = static_cast<int>(std::lround(layout.ToPixelX(100.0)));
+    const auto row = [&](double y) {
+      return static_cast<int>(std::lround(layout.ToPixelY(y)));
+    };
+    EXPECT_TRUE(IsDark(figure.image.at<cv::Vec3b>(row(1.0), x)));
+    EXPECT_EQ(figure.image.at<cv::Vec3b>(row(5.0), x),
+              cv::Vec3b(kGrey.b, kGrey.g, kGrey.r));
+    EXPECT_NEAR((row(1.0) - row(5.0)) / (layout.ToPixelY(1.0) - layout.ToPixelY(20.0)),
+                std::log10(5.0) / std::log10(20.0), 0.01);
+  }
+  // 19.9: linear from zero, as before.
+  {
+    const SweepFigure figure = RateLinePlot(
+        {.sfo = {1, 1, 1}, .som = {19.9, 19.9, 19.9}, .unfiltered = {5, 5, 5}});
+    const PanelLayout& layout = figure.panels[0];
+    EXPECT_FALSE(layout.log_y);
+    EXPECT_DOUBLE_EQ(layout.y_min, 0.0);
+    EXPECT_DOUBLE_EQ(layout.y_max, 1.06 * 19.9);
+  }
+  // The span is over all methods and grid values: SFO alone goes 2 -> 50
+  // along the axis, every method on its own grid value spans less than 20.
+  {
+    const SweepFigure figure = RateLinePlot(
+        {.sfo = {2, 10, 50}, .som = {3, 12, 40}, .unfiltered = {4, 14, 45}});
+    EXPECT_TRUE(figure.panels[0].log_y);
+  }
+  // A further method counts: SFO 40 .. unfiltered 60 with batch at 2.5 (24x).
+  {
+    const SweepFigure figure =
+        RateLinePlot({.sfo = {40, 40, 40},
+                      .som = {50, 50, 50},
+                      .unfiltered = {60, 60, 60},
+                      .further = {2.5, 2.5, 2.5}});
+    EXPECT_TRUE(figure.panels[0].log_y);
+    const std::vector<double>& ticks = figure.panels[0].y_ticks;
+    EXPECT_NE(std::find(ticks.begin(), ticks.end(), 10.0), ticks.end());
+  }
+  // A mean of 0 has no place on a log axis: linear (the heat maps' rule).
+  {
+    const SweepFigure figure = RateLinePlot(
+        {.sfo = {0, 1, 1}, .som = {30, 30, 30}, .unfiltered = {5, 5, 5}});
+    EXPECT_FALSE(figure.panels[0].log_y);
+  }
+}
+
+TEST(SweepPlotsTest, OnALogRmseAxisCiBandsReachingBelowZeroRunToTheBottom) {
+  const SweepAxis axis = NumericAxis("sample_rate_hz", {50.0, 100.0, 150.0});
+  // The same three SFO replicates at every value; SOM and unfiltered SFO
+  // constant at 100 and 200 (zero-width CIs), so the means span 100x.
+  const auto observations_with_sfo = [](const std::vector<double>& sfo) {
+    std::vector<SweepObservation> observations;
+    for (int i = 0; i < 3; ++i) {
+      for (double v : sfo) {
+        observations.push_back({.value_index = {i},
+                                .sfo_rmse_mm = v,
+                                .sfo_unfiltered_rmse_mm = 200.0,
+                                .som_rmse_mm = 100.0});
+      }
+    }
+    return observations;
+  };
+  // SFO 0.5, 1, 4.5: mean 2, its CI reaching below 0.
+  const std::vector<SweepObservation> observations =
+      observations_with_sfo({0.5, 1.0, 4.5});
+  const double mean = 2.0;
+  const double sd = std::sqrt((2.25 + 1.0 + 6.25) / 2.0);
+  const double half_width = score::ConfidenceHalfWidth95(sd, 3);
+  ASSERT_LT(mean - half_width, 0.0);
+
+  const auto figures = RenderSweepFigures({axis}, observations, "band");
+  ASSERT_EQ(figures.size(), 1u);
+  const cv::Mat& image = figures[0].image;
+  const PanelLayout& layout = figures[0].panels.at(0);
+  ASSERT_TRUE(layout.log_y);
+  const cv::Rect& plot = layout.plot_rect;
+  const int bottom = plot.y + plot.height - 1;
+  // The axis starts just below the smallest mean (4 % of the span from it
+  // in log units), not at the band's edge.
+  EXPECT_NEAR(layout.y_min, mean / std::pow(200.0 / mean, 0.04), 1e-12);
+
+  // A column between the grid values: tinted from the upper CI edge down
+  // to the bottom row of the plot.
+  const int column = static_cast<int>(std::lround(layout.ToPixelX(100.0))) + 20;
+  ASSERT_EQ(image.at<cv::Vec3b>(bottom - 3, column)[0],
+            image.at<cv::Vec3b>(bottom - 3, column)[2]);  // grey: the band
+  const int from = static_cast<int>(std::lround(layout.ToPixelY(50.0)));
+  int first = -1;
+  int last = -1;
+  for (int row = from; row <= bottom; ++row) {
+    if (IsTinted(image.at<cv::Vec3b>(row, column))) {
+      if (first < 0) first = row;
+      last = row;
+    }
+  }
+  EXPECT_NEAR(first, layout.ToPixelY(mean + half_width), 2.0);
+  EXPECT_EQ(last, bottom);
+  // All the way down, with no untinted row in between.
+  for (int row = first; row <= bottom; ++row) {
+    EXPECT_TRUE(IsTinted(image.at<cv::Vec3b>(row, column))) << row;
+  }
+
+  // A positive lower edge far below the smallest mean does not stretch the
+  // axis either: SFO 1.5, 2, 2.5 gives a lower edge of 0.76, below mean / 2.
+  const double lower = mean - score::ConfidenceHalfWidth95(0.5, 3);
+  ASSERT_GT(lower, 0.0);
+  ASSERT_LT(lower, mean / 2.0);
+  const PanelLayout floored =
+      RenderSweepFigures({axis}, observations_with_sfo({1.5, 2.0, 2.5}), "band")[0]
+          .panels.at(0);
+  ASSERT_TRUE(floored.log_y);
+  EXPECT_NEAR(floored.y_min, (mean / 2.0) / std::pow(200.0 / (mean / 2.0), 0.04),
+              1e-12);
 }
 
 // A pixel inside the cell but away from its centred value text and edges.

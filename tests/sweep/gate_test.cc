@@ -118,12 +118,13 @@ TEST(GateTest, RejectsEveryMistakeWithFileLineColumnAndKey) {
        "t.toml:5:1: key 'gate[1].alow_missing': unknown key; did you mean 'allow_missing'?"},
       {"[[gate]]\nmetric = \"rmse_mm\"\nmax = 1\n",
        "t.toml:1:1: key 'gate[1].method': is required (sfo | sfo_unfiltered | som | "
-       "windowed_som | batch | batch_rigid | two_sensor_som | two_sensor_sfo)"},
+       "windowed_som | batch | batch_rigid | two_sensor_som | two_sensor_sfo | "
+       "two_sensor_batch)"},
       {"[[gate]]\nmethod = \"som\"\nmax = 1\n", "t.toml:1:1: key 'gate[1].metric': is required"},
       {"[[gate]]\nmethod = \"sf\"\n",
        "t.toml:2:10: key 'gate[1].method': unknown method 'sf'; expected one of sfo, "
-       "sfo_unfiltered, som, windowed_som, batch, batch_rigid, two_sensor_som, two_sensor_sfo; "
-       "did you mean 'sfo'?"},
+       "sfo_unfiltered, som, windowed_som, batch, batch_rigid, two_sensor_som, two_sensor_sfo, "
+       "two_sensor_batch; did you mean 'sfo'?"},
       {ok + ok + ok + "metric = \"rmse\"\n",
        "t.toml:13:10: "},  // a duplicate key is a TOML error
       {"[[gate]]\nmethod = \"sfo\"\nmetric = \"rmse\"\nmax = 1\n",
