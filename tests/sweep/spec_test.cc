@@ -2,6 +2,8 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <filesystem>
 #include <numbers>
 #include <set>
@@ -115,6 +117,31 @@ TEST(SweepSpecTest, Table1MatchesThePaperCases) {
     ids.insert(c.case_id);
   }
   EXPECT_EQ(ids.size(), spec.cases.size());
+}
+
+TEST(SweepSpecTest, TheSweepsBeyondThePlaneMatchTheirCommittedReports) {
+  // Each committed report was made by its spec as it stands: the spec hash in
+  // the report's provenance is the spec's.
+  struct Shipped {
+    const char* spec;
+    std::size_t points;
+    sim::Mechanism mechanism;
+  };
+  for (const Shipped& s : {Shipped{"3d", 243, sim::Mechanism::kSpherical},
+                           Shipped{"two_sensor", 24, sim::Mechanism::kDoublePendulum}}) {
+    const SweepSpec spec = LoadSweepSpec(SweepsDir() / (std::string(s.spec) + ".toml"));
+    EXPECT_EQ(spec.cases.size(), s.points) << s.spec;
+    for (const SweepCase& c : spec.cases) EXPECT_EQ(c.spec.simulation.mechanism, s.mechanism);
+    std::ifstream in(std::filesystem::path(JCSWEEP_SOURCE_DIR) / "reports" / s.spec /
+                     "provenance.json");
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_NE(text.str().find("\"spec_hash\": \"" + spec.spec_hash + "\""), std::string::npos)
+        << s.spec << ": reports/" << s.spec << " was not made by this spec";
+  }
+  // The double pendulum is prepared above its motion's band.
+  EXPECT_EQ(LoadSweepSpec(SweepsDir() / "two_sensor.toml").cases[0].spec.options.prep.cutoff_hz,
+            15.0);
 }
 
 TEST(SweepSpecTest, BaseCase4IsTable1Case4) {
