@@ -28,9 +28,14 @@
 #include "sim/paper_cases.h"
 #include "sim/pendulum.h"
 #include "sim/sta.h"
+#include "solver_comparison.h"
 
 namespace jcsweep::estimate {
 namespace {
+
+using testing::ExpectSameFixedSolve;
+using testing::MaxDifferenceMm;
+using testing::SolverConfig;
 
 constexpr double kL = 0.4;
 
@@ -475,12 +480,6 @@ TEST(BatchTest, RobustLossResistsGlitches) {
 
 // --- Banded grid against Ceres --------------------------------------------------
 
-double MaxDifferenceMm(const Series3& a, const Series3& b) {
-  double worst = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a[i] - b[i]).norm());
-  return 1000.0 * worst;
-}
-
 TEST(BatchTest, BandedSolveAgreesWithCeresAtTheSameLambda) {
   // One stated bandwidth, from the rigid vector (~30 mm off), solved both
   // ways to tolerances of 1e-12: the banded Gauss-Newton (hand-written
@@ -491,39 +490,15 @@ TEST(BatchTest, BandedSolveAgreesWithCeresAtTheSameLambda) {
   // RSS to 1e-6 and the traces to 1e-7 relative (seen: 3e-7, 6e-8), and the
   // final Ceres solve finds nothing to move.
   const NoisyCase c = MakeNoisyCase("4", 10.0, 21);
-  struct Config {
-    bool kinematic;
-    int order;
-    double huber;
-  };
-  for (const Config& config : {Config{true, 2, 0.0}, Config{true, 3, 0.0}, Config{true, 1, 0.0},
-                               Config{false, 1, 0.0}, Config{false, 2, 0.0},
-                               Config{false, 3, 0.0}, Config{true, 2, 0.05}}) {
-    BatchOptions banded;
-    banded.kinematic = config.kinematic;
-    banded.prior_order = config.order;
-    banded.robust_scale_m_s2 = config.huber;
-    banded.smoothing = BatchSmoothing::kFixedBandwidth;
-    banded.bandwidth_hz = 1.0;
-    banded.function_tolerance = 1e-12;
-    banded.parameter_tolerance = 1e-12;
-    BatchOptions ceres = banded;
-    ceres.grid_solver = BatchGridSolver::kCeres;
-    const BatchResult a = RunBatch(c.prepared, c.frames, c.start, c.g, banded);
-    const BatchResult b = RunBatch(c.prepared, c.frames, c.start, c.g, ceres);
-    const std::string what = std::string(config.kinematic ? "kinematic" : "rigid") + ", m = " +
-                             std::to_string(config.order) +
-                             (config.huber > 0.0 ? ", Huber" : "");
+  for (const SolverConfig& config :
+       {SolverConfig{true, 2, 0.0}, SolverConfig{true, 3, 0.0}, SolverConfig{true, 1, 0.0},
+        SolverConfig{false, 1, 0.0}, SolverConfig{false, 2, 0.0}, SolverConfig{false, 3, 0.0},
+        SolverConfig{true, 2, 0.05}}) {
+    const std::string what = config.Name();
+    const BatchResult a = RunBatch(c.prepared, c.frames, c.start, c.g, config.Banded(false));
+    const BatchResult b = RunBatch(c.prepared, c.frames, c.start, c.g, config.Ceres(false));
     EXPECT_LT(MaxDifferenceMm(a.r, b.r), 3e-5) << what;
-    ASSERT_EQ(a.grid.size(), 1u);
-    ASSERT_EQ(b.grid.size(), 1u);
-    EXPECT_NEAR(a.final_cost, b.final_cost, 1e-10 * b.final_cost) << what;
-    EXPECT_NEAR(a.grid[0].rss, b.grid[0].rss, 1e-6 * b.grid[0].rss) << what;
-    EXPECT_NEAR(a.influence_trace, b.influence_trace, 1e-7 * b.influence_trace) << what;
-    EXPECT_TRUE(a.grid[0].converged) << what;
-    EXPECT_TRUE(b.grid[0].converged) << what;
-    EXPECT_LT(a.ceres_shift_m, 1e-9) << what;
-    EXPECT_EQ(b.ceres_shift_m, 0.0);
+    ExpectSameFixedSolve(a, b, 1e-7, 1e-9, what);
   }
 }
 
@@ -1086,40 +1061,15 @@ TEST(Batch3dTest, BandedSolveAgreesWithCeresAtTheSameLambda) {
   // in 3-D (the first-difference prior leaves r'' free and the fit nearly
   // interpolates, tr A above 0.9 N even at 0.25 Hz).
   const NoisyCase c = MakeNoisyBallJoint(10.0, 31);
-  struct Config {
-    bool kinematic;
-    int order;
-    double huber;
-  };
-  for (const Config& config : {Config{true, 2, 0.0}, Config{true, 3, 0.0}, Config{false, 1, 0.0},
-                               Config{false, 2, 0.0}, Config{false, 3, 0.0},
-                               Config{true, 2, 0.005}, Config{false, 2, 0.005}}) {
-    BatchOptions banded;
-    banded.free_z = true;
-    banded.kinematic = config.kinematic;
-    banded.prior_order = config.order;
-    banded.robust_scale_m_s2 = config.huber;
-    banded.smoothing = BatchSmoothing::kFixedBandwidth;
-    banded.bandwidth_hz = 1.0;
-    banded.function_tolerance = 1e-12;
-    banded.parameter_tolerance = 1e-12;
-    BatchOptions ceres = banded;
-    ceres.grid_solver = BatchGridSolver::kCeres;
-    const BatchResult a = RunBatch(c.prepared, c.frames, c.start, c.g, banded);
-    const BatchResult b = RunBatch(c.prepared, c.frames, c.start, c.g, ceres);
-    const std::string what = std::string(config.kinematic ? "kinematic" : "rigid") + ", m = " +
-                             std::to_string(config.order) +
-                             (config.huber > 0.0 ? ", Huber" : "");
+  for (const SolverConfig& config :
+       {SolverConfig{true, 2, 0.0}, SolverConfig{true, 3, 0.0}, SolverConfig{false, 1, 0.0},
+        SolverConfig{false, 2, 0.0}, SolverConfig{false, 3, 0.0}, SolverConfig{true, 2, 0.005},
+        SolverConfig{false, 2, 0.005}}) {
+    const std::string what = config.Name();
+    const BatchResult a = RunBatch(c.prepared, c.frames, c.start, c.g, config.Banded(true));
+    const BatchResult b = RunBatch(c.prepared, c.frames, c.start, c.g, config.Ceres(true));
     EXPECT_LT(MaxDifferenceMm(a.r, b.r), 1e-3) << what;
-    ASSERT_EQ(a.grid.size(), 1u);
-    ASSERT_EQ(b.grid.size(), 1u);
-    EXPECT_NEAR(a.final_cost, b.final_cost, 1e-10 * b.final_cost) << what;
-    EXPECT_NEAR(a.grid[0].rss, b.grid[0].rss, 1e-6 * b.grid[0].rss) << what;
-    EXPECT_NEAR(a.influence_trace, b.influence_trace, 1e-6 * b.influence_trace) << what;
-    EXPECT_TRUE(a.grid[0].converged) << what;
-    EXPECT_TRUE(b.grid[0].converged) << what;
-    EXPECT_LT(a.ceres_shift_m, 1e-9) << what;
-    EXPECT_EQ(b.ceres_shift_m, 0.0);
+    ExpectSameFixedSolve(a, b, 1e-6, 1e-9, what);
     // Z is estimated, not held: it moves from the start's 0.05 m.
     EXPECT_GT(std::abs(a.r[c.frames.size() / 2].z() - 0.05), 0.01) << what;
   }
@@ -1471,43 +1421,17 @@ TEST(TwoSensorBatch3dTest, BandedSolveAgreesWithCeresAtTheSameLambda) {
   // estimated, not held. Left out, as in one-sensor 3-D: the kinematic
   // model with m = 1.
   const NoisyTwoSensor c = MakeNoisyTwoSensorBallJoint(10.0, 41);
-  struct Config {
-    bool kinematic;
-    int order;
-    double huber;
-  };
-  for (const Config& config : {Config{true, 2, 0.0}, Config{true, 3, 0.0}, Config{false, 1, 0.0},
-                               Config{false, 2, 0.0}, Config{false, 3, 0.0},
-                               Config{true, 2, 0.005}}) {
-    BatchOptions banded;
-    banded.free_z = true;
-    banded.kinematic = config.kinematic;
-    banded.prior_order = config.order;
-    banded.robust_scale_m_s2 = config.huber;
-    banded.smoothing = BatchSmoothing::kFixedBandwidth;
-    banded.bandwidth_hz = 1.0;
-    banded.function_tolerance = 1e-12;
-    banded.parameter_tolerance = 1e-12;
-    BatchOptions ceres = banded;
-    ceres.grid_solver = BatchGridSolver::kCeres;
+  for (const SolverConfig& config :
+       {SolverConfig{true, 2, 0.0}, SolverConfig{true, 3, 0.0}, SolverConfig{false, 1, 0.0},
+        SolverConfig{false, 2, 0.0}, SolverConfig{false, 3, 0.0}, SolverConfig{true, 2, 0.005}}) {
+    const std::string what = config.Name();
     const TwoSensorBatchResult a =
-        RunTwoSensorBatch(c.proximal, c.distal, c.frames, c.start1, c.start2, banded);
+        RunTwoSensorBatch(c.proximal, c.distal, c.frames, c.start1, c.start2, config.Banded(true));
     const TwoSensorBatchResult b =
-        RunTwoSensorBatch(c.proximal, c.distal, c.frames, c.start1, c.start2, ceres);
-    const std::string what = std::string(config.kinematic ? "kinematic" : "rigid") + ", m = " +
-                             std::to_string(config.order) +
-                             (config.huber > 0.0 ? ", Huber" : "");
+        RunTwoSensorBatch(c.proximal, c.distal, c.frames, c.start1, c.start2, config.Ceres(true));
     EXPECT_LT(MaxDifferenceMm(a.proximal, b.proximal), 2e-4) << what;
     EXPECT_LT(MaxDifferenceMm(a.distal, b.distal), 2e-4) << what;
-    ASSERT_EQ(a.grid.size(), 1u);
-    ASSERT_EQ(b.grid.size(), 1u);
-    EXPECT_NEAR(a.final_cost, b.final_cost, 1e-10 * b.final_cost) << what;
-    EXPECT_NEAR(a.grid[0].rss, b.grid[0].rss, 1e-6 * b.grid[0].rss) << what;
-    EXPECT_NEAR(a.influence_trace, b.influence_trace, 1e-5 * b.influence_trace) << what;
-    EXPECT_TRUE(a.grid[0].converged) << what;
-    EXPECT_TRUE(b.grid[0].converged) << what;
-    EXPECT_LT(a.ceres_shift_m, 1e-8) << what;
-    EXPECT_EQ(b.ceres_shift_m, 0.0);
+    ExpectSameFixedSolve(a, b, 1e-5, 1e-8, what);
     // Z moves from the starts' 0.05 and 0.03 m towards the truths' ~0.08 and ~0.06.
     const std::size_t mid = c.frames.size() / 2;
     EXPECT_GT(std::abs(a.proximal[mid].z() - 0.05), 0.01) << what;

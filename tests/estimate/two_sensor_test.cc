@@ -28,9 +28,14 @@
 #include "prep/prepare.h"
 #include "sim/double_pendulum.h"
 #include "sim/paper_cases.h"
+#include "solver_comparison.h"
 
 namespace jcsweep::estimate {
 namespace {
+
+using testing::ExpectSameFixedSolve;
+using testing::MaxDifferenceMm;
+using testing::SolverConfig;
 
 sim::SensorPair RigidPair() {
   sim::DoublePendulumSimulation s;
@@ -176,11 +181,6 @@ double WorstMm(const Series3& estimate, const Series3& truth) {
   for (std::size_t i = 0; i < truth.size(); ++i) {
     worst = std::max(worst, (estimate[i] - truth[i]).head<2>().norm());
   }
-  return 1000.0 * worst;
-}
-double MaxDifferenceMm(const Series3& a, const Series3& b) {
-  double worst = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a[i] - b[i]).norm());
   return 1000.0 * worst;
 }
 
@@ -350,42 +350,18 @@ TEST(TwoSensorBatchTest, BandedSolveAgreesWithCeresAtTheSameLambda) {
   // with m = 1, where neither solver converges (the first-difference prior
   // leaves r'' free: tr A is 998 of 1000 frames at 1 Hz).
   const NoisyPair c = MakeNoisyPair(10.0, 21);
-  struct Config {
-    bool kinematic;
-    int order;
-    double huber;
-  };
-  for (const Config& config : {Config{true, 2, 0.0}, Config{true, 3, 0.0}, Config{false, 1, 0.0},
-                               Config{false, 2, 0.0}, Config{false, 3, 0.0},
-                               Config{true, 2, 0.02}, Config{false, 2, 0.02}}) {
-    BatchOptions banded;
-    banded.kinematic = config.kinematic;
-    banded.prior_order = config.order;
-    banded.robust_scale_m_s2 = config.huber;
-    banded.smoothing = BatchSmoothing::kFixedBandwidth;
-    banded.bandwidth_hz = 1.0;
-    banded.function_tolerance = 1e-12;
-    banded.parameter_tolerance = 1e-12;
-    BatchOptions ceres = banded;
-    ceres.grid_solver = BatchGridSolver::kCeres;
+  for (const SolverConfig& config :
+       {SolverConfig{true, 2, 0.0}, SolverConfig{true, 3, 0.0}, SolverConfig{false, 1, 0.0},
+        SolverConfig{false, 2, 0.0}, SolverConfig{false, 3, 0.0}, SolverConfig{true, 2, 0.02},
+        SolverConfig{false, 2, 0.02}}) {
+    const std::string what = config.Name();
     const TwoSensorBatchResult a =
-        RunTwoSensorBatch(c.proximal, c.distal, c.frames, c.start1, c.start2, banded);
+        RunTwoSensorBatch(c.proximal, c.distal, c.frames, c.start1, c.start2, config.Banded(false));
     const TwoSensorBatchResult b =
-        RunTwoSensorBatch(c.proximal, c.distal, c.frames, c.start1, c.start2, ceres);
-    const std::string what = std::string(config.kinematic ? "kinematic" : "rigid") + ", m = " +
-                             std::to_string(config.order) +
-                             (config.huber > 0.0 ? ", Huber" : "");
+        RunTwoSensorBatch(c.proximal, c.distal, c.frames, c.start1, c.start2, config.Ceres(false));
     EXPECT_LT(MaxDifferenceMm(a.proximal, b.proximal), 1e-4) << what;
     EXPECT_LT(MaxDifferenceMm(a.distal, b.distal), 1e-4) << what;
-    ASSERT_EQ(a.grid.size(), 1u);
-    ASSERT_EQ(b.grid.size(), 1u);
-    EXPECT_NEAR(a.final_cost, b.final_cost, 1e-10 * b.final_cost) << what;
-    EXPECT_NEAR(a.grid[0].rss, b.grid[0].rss, 1e-6 * b.grid[0].rss) << what;
-    EXPECT_NEAR(a.influence_trace, b.influence_trace, 1e-6 * b.influence_trace) << what;
-    EXPECT_TRUE(a.grid[0].converged) << what;
-    EXPECT_TRUE(b.grid[0].converged) << what;
-    EXPECT_LT(a.ceres_shift_m, 1e-8) << what;
-    EXPECT_EQ(b.ceres_shift_m, 0.0);
+    ExpectSameFixedSolve(a, b, 1e-6, 1e-8, what);
   }
 }
 
