@@ -540,6 +540,25 @@ Vec3 SensorPart(const Eigen::VectorXd& block_vector, int sensor, int d) {
 // gives ~0.1-1 (the tests' ball-joint motion: 0.7).
 constexpr double kMinShiftInformationRatio = 1e-4;
 
+std::string DirectionText(const Vec3& v) {
+  std::ostringstream out;
+  out << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return out.str();
+}
+
+// free_z's refusal: `who` is the estimator, `component` the direction(s) the
+// data leave free and `shift` the shift whose information is `ratio`.
+[[noreturn]] void RefuseUnfixedShift(const std::string& who, const std::string& component,
+                                     const std::string& shift, double ratio) {
+  std::ostringstream out;
+  out << who << " (free_z): the data do not fix " << component << ": the information about "
+      << shift << " there is " << ratio << " of the strongest direction's, below "
+      << kMinShiftInformationRatio
+      << "; rotation about a fixed axis (planar motion) leaves it unobservable: use "
+         "free_z = false";
+  throw std::runtime_error(out.str());
+}
+
 // V of (B2); +inf where tr(A R) >= N.
 double Gcv(double rss, double correlated_trace, double frames) {
   const double fraction = correlated_trace / frames;
@@ -1487,16 +1506,11 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
   const double stiffness = CheckedMedianStiffness(term, w, "RunBatch");
   const ShiftInformation information = ShiftInformationAt(term, w, x, d, options.z_fixed);
   if (options.free_z && !(information.ratio >= kMinShiftInformationRatio)) {
-    const Vec3 weakest = SensorPart(information.weakest, 0, d);
-    std::ostringstream out;
-    out << "RunBatch (free_z): the data do not fix r's component along (" << weakest.x() << ", "
-        << weakest.y() << ", " << weakest.z()
-        << ") (sensor frame): the information about a shift of r "
-        << "there is " << information.ratio << " of the strongest direction's, below "
-        << kMinShiftInformationRatio
-        << "; rotation about a fixed axis (planar motion) leaves it unobservable: use "
-           "free_z = false";
-    throw std::runtime_error(out.str());
+    RefuseUnfixedShift("RunBatch",
+                       "r's component along " +
+                           DirectionText(SensorPart(information.weakest, 0, d)) +
+                           " (sensor frame)",
+                       "a shift of r", information.ratio);
   }
 
   BatchResult result;
@@ -1559,19 +1573,12 @@ TwoSensorBatchResult RunTwoSensorBatch(const PreparedRecording& proximal,
   const double stiffness = CheckedMedianStiffness(term, w, "RunTwoSensorBatch");
   const ShiftInformation information = ShiftInformationAt(term, w, x, d, options.z_fixed);
   if (options.free_z && !(information.ratio >= kMinShiftInformationRatio)) {
-    const Vec3 weakest1 = SensorPart(information.weakest, 0, d);
-    const Vec3 weakest2 = SensorPart(information.weakest, 1, d);
-    std::ostringstream out;
-    out << "RunTwoSensorBatch (free_z): the data do not fix the pair's component along "
-        << "proximal (" << weakest1.x() << ", " << weakest1.y() << ", " << weakest1.z()
-        << "), distal (" << weakest2.x() << ", " << weakest2.y() << ", " << weakest2.z()
-        << ") (each in its sensor's frame): the information about a common shift of both "
-           "series there is "
-        << information.ratio << " of the strongest direction's, below "
-        << kMinShiftInformationRatio
-        << "; rotation about a fixed axis (planar motion) leaves it unobservable: use "
-           "free_z = false";
-    throw std::runtime_error(out.str());
+    RefuseUnfixedShift("RunTwoSensorBatch",
+                       "the pair's component along proximal " +
+                           DirectionText(SensorPart(information.weakest, 0, d)) + ", distal " +
+                           DirectionText(SensorPart(information.weakest, 1, d)) +
+                           " (each in its sensor's frame)",
+                       "a common shift of both series", information.ratio);
   }
 
   TwoSensorBatchResult result;

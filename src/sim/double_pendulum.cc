@@ -254,7 +254,7 @@ SensorPair DoublePendulumTruth(const DoublePendulumParams& params,
 std::string DoublePendulumSimulation::Validate() const {
   if (std::string e = pendulum.Validate(); !e.empty()) return e;
   if (std::string e = mount.Validate(pendulum); !e.empty()) return e;
-  return ValidateMeasurement(duration_s, sample_rate_hz, noise, errors);
+  return Measurement::Validate();
 }
 
 SensorPair SimulateDoublePendulum(const DoublePendulumSimulation& params, std::uint64_t seed) {

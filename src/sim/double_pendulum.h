@@ -176,14 +176,9 @@ SensorPair DoublePendulumTruth(const DoublePendulumParams& params,
 // drawn independently: sensor i measures from DeriveSeed(seed, "proximal")
 // or DeriveSeed(seed, "distal"), and samples at its own jittered instants,
 // stamped with the shared nominal grid).
-struct DoublePendulumSimulation {
+struct DoublePendulumSimulation : Measurement {
   DoublePendulumParams pendulum;
   TwoSensorMount mount;
-  double duration_s = 25.12;
-  double sample_rate_hz = 100.0;
-  NoiseParams noise;
-  SensorErrorParams errors;
-  IntegratorOptions integrator;
 
   std::string Validate() const;
 };

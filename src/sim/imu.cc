@@ -8,8 +8,7 @@
 
 namespace jcsweep::sim {
 
-std::string ValidateMeasurement(double duration_s, double sample_rate_hz, const NoiseParams& noise,
-                                const SensorErrorParams& errors) {
+std::string Measurement::Validate() const {
   std::ostringstream out;
   if (!(std::isfinite(duration_s) && duration_s > 0.0)) {
     out << "duration must be positive and finite, got " << duration_s << " s";
@@ -36,9 +35,7 @@ std::string ValidateMeasurement(double duration_s, double sample_rate_hz, const 
 
 std::string SimulationParams::Validate() const {
   if (std::string e = pendulum.Validate(); !e.empty()) return e;
-  if (std::string e = ValidateMeasurement(duration_s, sample_rate_hz, noise, errors); !e.empty()) {
-    return e;
-  }
+  if (std::string e = Measurement::Validate(); !e.empty()) return e;
   return sta.Validate();
 }
 

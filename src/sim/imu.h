@@ -35,23 +35,27 @@ struct NoiseParams {
   double gyr_sigma_rad_s = 2.75e-5;  // per axis
 };
 
-struct SimulationParams {
-  PendulumParams pendulum;
+// What every simulation shares, whatever its mechanism: the sample grid, the
+// noise and sensor errors laid on the truth, and the integrator's settings.
+struct Measurement {
   double duration_s = 25.12;
   double sample_rate_hz = 100.0;
-  StaModel sta;
   NoiseParams noise;
   SensorErrorParams errors;
   IntegratorOptions integrator;
 
-  // Empty when valid, else a message naming the violated constraint.
+  // The sample grid, noise and sensor errors: empty when valid, else a
+  // message naming the violated constraint.
   std::string Validate() const;
 };
 
-// The sample grid, noise and sensor errors every simulated sensor shares:
-// empty when valid, else a message naming the violated constraint.
-std::string ValidateMeasurement(double duration_s, double sample_rate_hz, const NoiseParams& noise,
-                                const SensorErrorParams& errors);
+struct SimulationParams : Measurement {
+  PendulumParams pendulum;
+  StaModel sta;
+
+  // Empty when valid, else a message naming the violated constraint.
+  std::string Validate() const;
+};
 
 // Planar pose of the sensor and its derivatives, world frame.
 struct SensorKinematics {

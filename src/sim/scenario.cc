@@ -41,11 +41,7 @@ SphericalSimulation Scenario::SphericalCase() const {
   s.sensor.rotation_axis = sta_rotation_axis;
   s.sensor.rotation_rad = sta.rotation_rad;
   s.pendulum.gravity_m_s2 = pendulum.gravity_m_s2;
-  s.duration_s = duration_s;
-  s.sample_rate_hz = sample_rate_hz;
-  s.noise = noise;
-  s.errors = errors;
-  s.integrator = integrator;
+  static_cast<Measurement&>(s) = *this;
   return s;
 }
 
@@ -56,11 +52,7 @@ DoublePendulumSimulation Scenario::DoublePendulumCase() const {
   s.mount = mount;
   s.mount.proximal_sta = sta;
   s.mount.distal_sta = sta;
-  s.duration_s = duration_s;
-  s.sample_rate_hz = sample_rate_hz;
-  s.noise = noise;
-  s.errors = errors;
-  s.integrator = integrator;
+  static_cast<Measurement&>(s) = *this;
   return s;
 }
 

@@ -220,7 +220,7 @@ Recording SphericalTruthRecording(const SphericalPendulumParams& pendulum,
 std::string SphericalSimulation::Validate() const {
   if (std::string e = pendulum.Validate(); !e.empty()) return e;
   if (std::string e = sensor.Validate(); !e.empty()) return e;
-  return ValidateMeasurement(duration_s, sample_rate_hz, noise, errors);
+  return Measurement::Validate();
 }
 
 Recording SimulateSpherical(const SphericalSimulation& params, std::uint64_t seed) {

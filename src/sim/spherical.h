@@ -165,14 +165,9 @@ Recording SphericalTruthRecording(const SphericalPendulumParams& pendulum,
 
 // A simulated 3-D case: the pendulum, the mounted sensor, the sample grid
 // and the sensor's noise and errors (sim/imu.h, sim/sensor_errors.h).
-struct SphericalSimulation {
+struct SphericalSimulation : Measurement {
   SphericalPendulumParams pendulum;
   SphericalSensorParams sensor;
-  double duration_s = 25.12;
-  double sample_rate_hz = 100.0;
-  NoiseParams noise;
-  SensorErrorParams errors;
-  IntegratorOptions integrator;
 
   std::string Validate() const;
 };
