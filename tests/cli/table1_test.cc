@@ -1,6 +1,9 @@
 // `jcsweep table1` with its defaults: the paper's accuracy bounds, thread
-// independence, and the committed reports/table1/ being exactly its output.
+// independence, and the committed reports/table1/ being its output.
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -9,6 +12,78 @@
 
 namespace jcsweep::testing {
 namespace {
+
+// A cell as a number, if all of it is one.
+bool ParseNumber(const std::string& cell, double* value) {
+  if (cell.empty()) return false;
+  char* end = nullptr;
+  *value = std::strtod(cell.c_str(), &end);
+  return end == cell.c_str() + cell.size();
+}
+
+// The committed CSV against the one just written: "" when they agree, else
+// the first mismatches. The same header and shape, text cells equal, numbers
+// equal to 1e-6 of their column's scale (its largest committed magnitude, at
+// least 1 in its unit). Not compared: time_* (wall clock) and *_iterations /
+// *_evaluations (solver effort).
+//
+// Why not bit for bit: the same binary takes other code paths in glibc's libm
+// on another x86-64 CPU (its FMA and AVX2 variants of sin, exp, log, ...),
+// which differ in the last bit. SFO's chained per-frame solves carry that to
+// about 1e-7 of a column, and iteration counts move. Measured: reports/table1
+// written on one machine and rewritten on another, at most 8e-8 of a column
+// (SFO, case 5hz) and one frame's iteration count; with libm's FMA and AVX2
+// variants switched off (GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA), 2e-7
+// (windowed SOM, case 2) and SOM's iterations 9 against 6 (case 5). Thread
+// independence, on one machine, is still checked bit for bit above.
+std::string CompareReportCsv(const CsvRows& committed, const CsvRows& written) {
+  if (committed.empty() || written.empty()) return "empty CSV";
+  if (committed[0] != written[0]) return "the headers differ";
+  if (committed.size() != written.size()) {
+    return "row counts differ: " + std::to_string(committed.size()) + " against " +
+           std::to_string(written.size());
+  }
+  const std::vector<std::string>& header = committed[0];
+  const auto effort = [](const std::string& name) {
+    const auto ends_with = [&](const std::string& suffix) {
+      return name.size() >= suffix.size() &&
+             name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+    };
+    return name.rfind("time_", 0) == 0 || ends_with("_iterations") || ends_with("_evaluations");
+  };
+  std::vector<double> scale(header.size(), 1.0);
+  for (std::size_t r = 1; r < committed.size(); ++r) {
+    for (std::size_t c = 0; c < committed[r].size() && c < header.size(); ++c) {
+      double v = 0.0;
+      if (ParseNumber(committed[r][c], &v)) scale[c] = std::max(scale[c], std::abs(v));
+    }
+  }
+  std::ostringstream out;
+  int mismatches = 0;
+  for (std::size_t r = 1; r < committed.size(); ++r) {
+    if (committed[r].size() != written[r].size()) {
+      out << "row " << r << " has " << committed[r].size() << " cells against "
+          << written[r].size() << "\n";
+      ++mismatches;
+      continue;
+    }
+    for (std::size_t c = 0; c < committed[r].size(); ++c) {
+      if (c < header.size() && effort(header[c])) continue;
+      const std::string& a = committed[r][c];
+      const std::string& b = written[r][c];
+      double x = 0.0, y = 0.0;
+      const bool same = ParseNumber(a, &x) && ParseNumber(b, &y)
+                            ? std::abs(x - y) <= 1e-6 * scale[c]
+                            : a == b;
+      if (!same && ++mismatches <= 5) {
+        out << "row " << r << ", " << (c < header.size() ? header[c] : "?") << ": committed "
+            << a << ", written " << b << "\n";
+      }
+    }
+  }
+  if (mismatches > 5) out << "... " << mismatches << " mismatches in all\n";
+  return out.str();
+}
 
 class Table1Test : public ::testing::Test {
  protected:
@@ -126,18 +201,45 @@ TEST_F(Table1Test, OutputDoesNotDependOnTheThreadCount) {
   EXPECT_EQ(ReadFile(*one_thread_ / "README.md"), ReadFile(*two_threads_ / "README.md"));
 }
 
-TEST_F(Table1Test, CommittedReportIsExactlyWhatTheCommandWrites) {
+TEST_F(Table1Test, CommittedReportIsWhatTheCommandWrites) {
+  // CSVs to CompareReportCsv's tolerance; the figures and README byte for
+  // byte (they carry rounded figures, which the last bits do not move).
   const auto committed = SourceDir() / "reports" / "table1";
   ASSERT_TRUE(std::filesystem::exists(committed / "table1.csv"));
-  EXPECT_EQ(WithoutTimingColumns(ReadCsv(committed / "table1.csv")),
-            WithoutTimingColumns(ReadCsv(*two_threads_ / "table1.csv")))
-      << "regenerate with: jcsweep table1";
   for (const auto& entry : std::filesystem::directory_iterator(*two_threads_)) {
     const std::string name = entry.path().filename().string();
-    if (name == "table1.csv") continue;
-    EXPECT_EQ(ReadFile(committed / name), ReadFile(entry.path()))
-        << name << " differs from the committed report; regenerate with: jcsweep table1";
+    ASSERT_TRUE(std::filesystem::exists(committed / name)) << name << " is not committed";
+    if (entry.path().extension() == ".csv") {
+      EXPECT_EQ(CompareReportCsv(ReadCsv(committed / name), ReadCsv(entry.path())), "")
+          << name << " differs from the committed report; regenerate with: jcsweep table1";
+    } else {
+      EXPECT_EQ(ReadFile(committed / name), ReadFile(entry.path()))
+          << name << " differs from the committed report; regenerate with: jcsweep table1";
+    }
   }
+}
+
+TEST(CompareReportCsvTest, ToleratesLastBitsButNotChanges) {
+  const CsvRows committed = {{"case", "rmse_mm", "som_iterations", "time_total_s"},
+                             {"4", "400.00001", "6", "0.1"},
+                             {"5", "0.5", "6", "0.1"}};
+  CsvRows written = committed;
+  EXPECT_EQ(CompareReportCsv(committed, written), "");
+  written[1][1] = "400.0003";  // 3e-4 mm: 7e-7 of the column's 400 mm
+  written[1][2] = "9";         // effort and wall clock are not compared
+  written[1][3] = "7.5";
+  EXPECT_EQ(CompareReportCsv(committed, written), "");
+  written[2][1] = "0.501";  // 1e-3 mm is 2.5e-6 of the column's scale
+  EXPECT_NE(CompareReportCsv(committed, written).find("row 2, rmse_mm"), std::string::npos);
+  written = committed;
+  written[2][0] = "5hz";
+  EXPECT_NE(CompareReportCsv(committed, written), "");
+  written = committed;
+  written.pop_back();
+  EXPECT_NE(CompareReportCsv(committed, written), "");
+  written = committed;
+  written[0][1] = "rms_mm";
+  EXPECT_NE(CompareReportCsv(committed, written), "");
 }
 
 }  // namespace
