@@ -326,7 +326,7 @@ TEST(SweepSpecTest, MechanismsAndTheirOwnParameters) {
   EXPECT_EQ(s.sta_translation_axis, Vec3::UnitX());
   EXPECT_NEAR(s.sta_rotation_axis.norm(), 1.0, 1e-15);
   EXPECT_NEAR(s.spherical.initial_rotation.x(), std::numbers::pi / 4.0, 1e-15);
-  const sim::Scenario& d = Parse(
+  const sim::Scenario d = Parse(
       "name = \"x\"\n[base]\nmechanism = \"double_pendulum\"\ndistal_distance_m = 0.3\n"
       "double_release_scale = 0.5\n").cases[0].spec.simulation;
   EXPECT_TRUE(d.two_sensor());
