@@ -6,7 +6,6 @@
 
 #include <CLI/CLI.hpp>
 #include <glog/logging.h>
-#include <opencv2/core.hpp>
 
 #include "cli/commands.h"
 #include "cli/version.h"
@@ -19,8 +18,6 @@ int main(int argc, char** argv) {
   FLAGS_logtostderr = true;
   FLAGS_minloglevel = google::GLOG_WARNING;
   google::InitGoogleLogging(argv[0]);
-  // jcsweep owns the parallelism (oneTBB); OpenCV's own pool would fight it.
-  cv::setNumThreads(1);
 
   CLI::App app{"jcsweep: joint-centre estimation from IMU data with SFO, VMM and SOM "
                "(Frick & Rahmatalla 2018), and a harness that validates estimators."};

@@ -34,6 +34,20 @@ constexpr Colour kLegendBorder{170, 170, 170};
 
 cv::Scalar ToScalar(Colour c) { return cv::Scalar(c.b, c.g, c.r); }
 
+// jcsweep owns the parallelism: figures are drawn inside oneTBB tasks, and
+// OpenCV's own parallel_for_ (cv::threshold, cv::rotate, ...) would
+// oversubscribe the cores. It would also hide synchronisation from
+// ThreadSanitizer, since OpenCV's inlined oneTBB calls live in Debian's
+// uninstrumented libopencv_core. Every public entry point into OpenCV below
+// calls this first, so the library runs OpenCV serially whoever calls it.
+void UseOpenCvSerially() {
+  static const bool serial = [] {
+    cv::setNumThreads(1);
+    return true;
+  }();
+  static_cast<void>(serial);
+}
+
 double Pow10(int k) {
   // Dividing by an exact power of ten gives the double nearest the decimal
   // value (0.1, not 0.1000000000000000055...), so ticks print cleanly.
@@ -1890,6 +1904,7 @@ FigureLayout LayoutFigure(const std::vector<Panel>& panels, int columns,
 
 cv::Mat RenderFigure(const std::vector<Panel>& panels, int columns,
                      const std::string& title, const FigureOptions& options) {
+  UseOpenCvSerially();
   const FigureGeometry geometry =
       LayoutFigureGeometry(panels, columns, title, options);
   cv::Mat image(geometry.layout.size, CV_8UC3, ToScalar(options.background));
@@ -1941,6 +1956,7 @@ HeatMapFigureLayout LayoutHeatMaps(const std::vector<HeatMap>& maps,
 
 cv::Mat RenderHeatMaps(const std::vector<HeatMap>& maps, int columns,
                        const std::string& title, const FigureOptions& options) {
+  UseOpenCvSerially();
   const HeatFigureGeometry geometry =
       LayoutHeatFigure(maps, columns, title, options);
   const ColourTable viridis = ViridisTable();
@@ -1961,6 +1977,7 @@ cv::Mat RenderHeatMaps(const std::vector<HeatMap>& maps, int columns,
 
 std::vector<unsigned char> EncodePng(const cv::Mat& image) {
   if (image.empty()) throw std::runtime_error("EncodePng: empty image");
+  UseOpenCvSerially();
   std::vector<unsigned char> png;
   try {
     if (!cv::imencode(".png", image, png) || png.empty()) {

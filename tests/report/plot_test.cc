@@ -685,6 +685,15 @@ TEST(RenderTest, ConcurrentRenderingMatchesSerial) {
   }
 }
 
+TEST(RenderTest, DrawingAFigureLeavesOpenCvSerial) {
+  // Figures are drawn inside oneTBB tasks; OpenCV must not start a pool of its
+  // own under them (plot.cc, UseOpenCvSerially). ctest runs each test in its
+  // own process, so nothing has set this before.
+  RenderFigure({LinePanel(HorizontalLine(1.0, 11, kRed, LineStyle::kSolid))}, 1,
+               "Serial");
+  EXPECT_EQ(cv::getNumThreads(), 1);
+}
+
 // --- EncodePng
 // ----------------------------------------------------------------
 
