@@ -13,8 +13,10 @@
 // Heat maps (RenderHeatMaps, below) share the fonts, options and grid of
 // panels; see the comment above HeatMap for their colour scales.
 //
-// Rendering is pure: no files, no global OpenCV state. Different figures can
-// be rendered concurrently from several threads.
+// Rendering writes no files. Different figures can be rendered concurrently
+// from several threads. The first call to RenderFigure, RenderHeatMaps or
+// EncodePng sets one piece of global state: cv::setNumThreads(1), so that
+// OpenCV never starts a pool of its own inside the caller's oneTBB tasks.
 //
 // Example: joint-centre X against time, truth red dashed, SFO black dotted.
 //   using namespace jcsweep::report;
