@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/constants.h"
 #include "cli/commands.h"
 #include "estimate/diagnostics.h"
 #include "estimate/observability.h"
@@ -153,7 +154,7 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
     std::string out = "estimate";
     double cutoff_hz = 6.0;
     double window_s = 0.0;
-    double gravity = 9.8065;
+    double gravity = kPaperGravity;
     io::RecordingReadOptions read;
     std::string time_unit = "s";
     std::string acc_unit = "m/s^2";

@@ -38,6 +38,7 @@
 
 #include <ceres/tiny_solver.h>
 
+#include "core/constants.h"
 #include "estimate/eq2.h"
 
 namespace jcsweep::estimate {
@@ -67,7 +68,7 @@ struct FrameCost {
 
   const Frame* frame = nullptr;
   Vec3 start = Vec3::Zero();
-  double g = 9.8065;
+  double g = kPaperGravity;
   double ridge = 1e-2;
 
   bool operator()(const double* r, double* residuals, double* jacobian) const;

@@ -21,6 +21,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/constants.h"
 #include "core/types.h"
 #include "prep/resample.h"
 
@@ -38,7 +39,6 @@ enum class AccUnit { kMetrePerSecond2, kStandardGravity };
 enum class GyroUnit { kRadianPerSecond, kDegreePerSecond };
 enum class GapPolicy { kReject, kSplit };
 
-inline constexpr double kStandardGravity = 9.80665;  // m/s^2 per g (CGPM 1901)
 // Beyond these no IMU measures: values outside are refused as corrupt.
 inline constexpr double kMaxSampleRateHz = 100000.0;
 inline constexpr double kMaxAbsAcc = 1e5;   // m/s^2, about 10,000 g

@@ -36,6 +36,7 @@
 #include <optional>
 #include <string>
 
+#include "core/constants.h"
 #include "estimate/batch.h"
 #include "estimate/frame_solver.h"
 #include "estimate/observability.h"
@@ -53,7 +54,7 @@
 namespace jcsweep::pipeline {
 
 struct EstimatorOptions {
-  double gravity_m_s2 = 9.8065;
+  double gravity_m_s2 = kPaperGravity;
   prep::PrepOptions prep;
   estimate::FrameSolverOptions frame;  // SFO's and VMM's per-frame solves
   estimate::VmmOptions vmm;            // vmm.frame is replaced by `frame`

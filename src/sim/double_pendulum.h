@@ -60,6 +60,7 @@
 
 #include <Eigen/Core>
 
+#include "core/constants.h"
 #include "core/types.h"
 #include "sim/imu.h"
 #include "sim/pendulum.h"
@@ -78,7 +79,7 @@ struct DoublePendulumParams {
   double link2_length_m = 0.4;
   double mass1_kg = 2.0;  // at the elbow; only m2 / m1 matters
   double mass2_kg = 1.0;  // at the tip
-  double gravity_m_s2 = 9.8065;
+  double gravity_m_s2 = kPaperGravity;
   double initial_theta1_rad = 60.0 * std::numbers::pi / 180.0;
   double initial_theta2_rad = 100.0 * std::numbers::pi / 180.0;
   double initial_rate1_rad_s = 0.0;

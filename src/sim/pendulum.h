@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "core/constants.h"
 #include "sim/ode.h"
 
 namespace jcsweep::sim {
@@ -36,7 +37,7 @@ struct PendulumParams {
   double link_length_m = 0.4;
   double release_angle_rad = std::numbers::pi / 2.0;  // 90 deg
   double release_rate_rad_s = 0.0;
-  double gravity_m_s2 = 9.8065;
+  double gravity_m_s2 = kPaperGravity;
 
   // Empty when valid, else a message naming the violated constraint.
   std::string Validate() const;

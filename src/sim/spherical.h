@@ -77,6 +77,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "core/constants.h"
 #include "core/types.h"
 #include "sim/imu.h"
 #include "sim/pendulum.h"
@@ -87,7 +88,7 @@ namespace jcsweep::sim {
 struct SphericalPendulumParams {
   double link_length_m = 0.4;
   double link_radius_m = 0.04;
-  double gravity_m_s2 = 9.8065;
+  double gravity_m_s2 = kPaperGravity;
   // rho of (S0): released 70 deg from hanging, tilted about X towards -Z.
   Vec3 initial_rotation = Vec3(70.0 * std::numbers::pi / 180.0, 0.0, 0.0);
   // w(0), body frame: 4 rad/s about the world vertical (body (0, -1.37,
