@@ -31,32 +31,11 @@
 #include "io/recording_csv.h"
 #include "pipeline/case_runner.h"
 #include "pipeline/methods.h"
+#include "report/score_columns.h"
 #include "report/table1_report.h"
 
 namespace jcsweep::cli {
 namespace {
-
-// One row per method (and per two-sensor method's proximal vector); r_z is
-// empty where Z is unobservable, scored_axes says what was scored.
-std::string SummaryCsv(const pipeline::Scores& scores) {
-  io::CsvTable table({"method", "rmse_mm", "r_x", "r_y", "r_z", "scored_axes", "frames"});
-  auto add = [&table](const std::string& method, const score::Score& s) {
-    table.AddRow({method, io::FormatNumber(s.rmse_mm, 6),
-                  s.ReportedX() ? io::FormatNumber(s.r_x->r, 6) : "",
-                  s.ReportedY() ? io::FormatNumber(s.r_y->r, 6) : "",
-                  s.ReportedZ() ? io::FormatNumber(s.r_z->r, 6) : "", s.observable.AxesText(),
-                  std::to_string(s.num_frames)});
-  };
-  add("sfo", scores.sfo);
-  add("sfo_unfiltered", scores.sfo_unfiltered);
-  add("som", scores.som);
-  for (const pipeline::MethodScore& m : scores.further) {
-    const std::string name(pipeline::Info(m.method).name);
-    add(name, m.score);
-    if (m.proximal) add(name + "_proximal", *m.proximal);
-  }
-  return table.ToString();
-}
 
 std::string DiagnosticsCsv(const Recording& rec, const estimate::SfoResult& sfo) {
   io::CsvTable table(
@@ -273,7 +252,7 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
                 ValueOf(estimate::ObservabilityModeChoices(), options->observability);
             std::optional<io::RecordingFile> proximal;
             for (pipeline::Method m : est.methods) {
-              if (pipeline::Info(m).two_sensor && options->proximal.empty()) {
+              if (pipeline::Info(m).two_sensor() && options->proximal.empty()) {
                 throw UsageError("--methods: " + std::string(pipeline::Info(m).name) +
                                  " needs the second IMU: give --proximal FILE.csv");
               }
@@ -303,7 +282,8 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
               const pipeline::Estimates estimates =
                   pipeline::RunEstimators(rec, est, nullptr, other);
               const estimate::Suitability suitability =
-                  estimate::Summarise(estimates.sfo_frames.diagnostics, rec.t, rec.sample_rate_hz);
+                  estimate::Summarise(estimates.screen.frames.diagnostics, rec.t,
+                                      rec.sample_rate_hz);
               if (!suitability.supported) {
                 // In 3-D a frame's solution set is a surface, not a small
                 // circle: the per-frame solutions are loose even when the
@@ -323,7 +303,7 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
               out.files.emplace_back("estimate.csv",
                                      report::TimeSeriesCsv(rec.t, nullptr, estimates));
               out.files.emplace_back("diagnostics.csv",
-                                     DiagnosticsCsv(rec, estimates.sfo_frames));
+                                     DiagnosticsCsv(rec, estimates.screen.frames));
               out.files.emplace_back(
                   "suitability.csv",
                   SuitabilityCsv(suitability, est.viability, file, options->policy,
@@ -348,17 +328,21 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
                                    io::FormatNumber(observable.unobservable.y(), 4) + ", " +
                                    io::FormatNumber(observable.unobservable.z(), 4) + ")")
                      << "\n";
-              report << "IC_VMM = " << mm(estimates.vmm.start) << ", SOM = " << mm(estimates.som)
-                     << "\n";
-              for (const pipeline::MethodEstimate& m : estimates.further) {
+              report << "IC_VMM = "
+                     << mm(estimates.Get(pipeline::Method::kVmm).vmm.value().start)
+                     << ", SOM = " << mm(estimates.Get(pipeline::Method::kSom).r.at(0)) << "\n";
+              for (const pipeline::MethodRun& m : estimates.runs) {
                 const pipeline::MethodInfo& info = pipeline::Info(m.method);
+                if (info.always_runs) continue;
                 if (!m.error.empty()) {
                   std::cerr << "warning: " << where << ": " << info.name
                             << " could not estimate (its columns are empty): " << m.error << "\n";
                   continue;
                 }
                 report << info.name << ": ";
-                if (!info.setting.empty()) report << info.setting << " = " << m.setting << ", ";
+                for (std::size_t k = 0; k < info.settings.size(); ++k) {
+                  report << info.settings[k] << " = " << m.settings[k] << ", ";
+                }
                 report << m.seconds << " s\n";
               }
               report
@@ -370,7 +354,8 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
                 const Series3* other_truth =
                     other != nullptr && other->true_r ? &*other->true_r : nullptr;
                 const std::string summary =
-                    SummaryCsv(pipeline::ScoreEstimates(estimates, *rec.true_r, other_truth));
+                    report::ScoreSummaryCsv(
+                        pipeline::ScoreEstimates(estimates, *rec.true_r, other_truth));
                 out.files.emplace_back("summary.csv", summary);
                 report << summary;
               }

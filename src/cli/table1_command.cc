@@ -5,10 +5,12 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "cli/commands.h"
 #include "pipeline/table1.h"
+#include "report/score_columns.h"
 #include "report/table1_report.h"
 #include "sweep/table1_cases.h"
 
@@ -49,18 +51,20 @@ Command RegisterTable1(CLI::App& app, GlobalOptions& global) {
             }
             std::printf("\n");
             for (const auto& c : cases) {
-              const auto& s = c.result.scores;
+              const pipeline::Scores& s = c.result.scores;
               auto r = [](const score::Score& sc, int axis) {
-                const bool ok = axis == 0 ? sc.ReportedX() : sc.ReportedY();
-                if (!ok) return std::string("-");
+                const std::optional<double> v = report::ReportedR(sc, axis);
+                if (!v) return std::string("-");
                 char b[32];
-                std::snprintf(b, sizeof b, "%.3f", axis == 0 ? sc.r_x->r : sc.r_y->r);
+                std::snprintf(b, sizeof b, "%.3f", *v);
                 return std::string(b);
               };
-              std::printf("%-5s %10.3f %7s %7s %10.2f", c.name.c_str(), s.sfo.rmse_mm,
-                          r(s.sfo, 0).c_str(), r(s.sfo, 1).c_str(), s.som.rmse_mm);
-              for (const pipeline::MethodScore& m : s.further) {
-                std::printf(" %14.3f", m.score.rmse_mm);
+              const score::Score& sfo = s.Get(pipeline::Method::kSfo).score;
+              std::printf("%-5s %10.3f %7s %7s %10.2f", c.name.c_str(), sfo.rmse_mm,
+                          r(sfo, 0).c_str(), r(sfo, 1).c_str(),
+                          s.Get(pipeline::Method::kSom).score.rmse_mm);
+              for (pipeline::Method m : methods) {
+                std::printf(" %14.3f", s.Get(m).score.rmse_mm);
               }
               std::printf("\n");
             }

@@ -1,5 +1,6 @@
 #include "pipeline/case_runner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -27,83 +28,7 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_;
 };
 
-// The other side of the joint, for the two-sensor methods: the proximal
-// sensor's prepared data paired frame by frame with the distal one's.
-struct SecondSensor {
-  PreparedRecording prepared;                     // the proximal sensor's, as it is viewed
-  std::vector<estimate::SensorPairFrame> frames;  // each sensor's frames as it is viewed
-  estimate::Observability observability;          // the proximal sensor's own
-  const Eigen::Matrix3d* turn_back = nullptr;     // its rotation, when it was turned
-};
-
-// One further method on the prepared data, after the paper's methods have
-// filled `out`; `second` is null without a second sensor.
-void RunFurtherMethod(const PreparedRecording& prepared, const std::vector<estimate::Frame>& frames,
-                      const SecondSensor* second, const Estimates& out,
-                      const EstimatorOptions& options, MethodEstimate& m) {
-  const double g = options.gravity_m_s2;
-  if (Info(m.method).two_sensor) {
-    if (second == nullptr) {
-      throw std::invalid_argument("needs a second IMU across the joint (mechanism double_pendulum)");
-    }
-    // Each sensor is viewed with its hinge axis (if any) as Z.
-    const bool full = out.observability.observable.full();
-    if (second->observability.observable.full() != full) {
-      throw std::invalid_argument(
-          "needs both sensors to move in 3-D, or both to turn about one axis");
-    }
-    estimate::TwoSensorSomOptions som;
-    som.fix_z = !full;
-    const estimate::TwoSensorSomResult pair =
-        estimate::RunTwoSensorSom(second->frames, som, out.frame_weights);
-    if (m.method == Method::kTwoSensorSom) {
-      m.r.assign(frames.size(), pair.distal);
-      m.r_proximal.assign(frames.size(), pair.proximal);
-      return;
-    }
-    if (m.method == Method::kTwoSensorBatch) {  // started from the two-sensor SOM
-      estimate::BatchOptions b = options.batch;
-      b.preparation = options.prep;
-      b.kinematic = true;
-      estimate::TwoSensorBatchResult result = estimate::RunTwoSensorBatch(
-          second->prepared, prepared, second->frames, Series3(frames.size(), pair.proximal),
-          Series3(frames.size(), pair.distal), b, out.frame_weights);
-      m.r = std::move(result.distal);
-      m.r_proximal = std::move(result.proximal);
-      m.setting = result.bandwidth_hz;
-      return;
-    }
-    const estimate::TwoSensorSfoResult sfo =
-        estimate::RunTwoSensorSfo(second->frames, pair.proximal, pair.distal, options.frame);
-    m.r = estimate::PostFilter(sfo.distal, prepared, options.post, out.frame_weights).r;
-    m.r_proximal = estimate::PostFilter(sfo.proximal, prepared, options.post, out.frame_weights).r;
-    return;
-  }
-  switch (m.method) {
-    case Method::kWindowedSom: {
-      estimate::WindowedSomOptions w = options.windowed_som;
-      w.som.initial = out.som;
-      estimate::WindowedSomResult result =
-          estimate::RunWindowedSom(prepared, frames, g, w, out.frame_weights);
-      m.r = std::move(result.r);
-      m.setting = result.window_s;
-      return;
-    }
-    case Method::kBatch:
-    case Method::kBatchRigid: {
-      estimate::BatchOptions b = options.batch;
-      b.preparation = options.prep;
-      b.kinematic = m.method == Method::kBatch;
-      estimate::BatchResult result =
-          estimate::RunBatch(prepared, frames, out.sfo, g, b, out.frame_weights);
-      m.r = std::move(result.r);
-      m.setting = result.bandwidth_hz;
-      return;
-    }
-    default:
-      throw std::logic_error("'" + std::string(Info(m.method).name) + "' is not a further method");
-  }
-}
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // One sensor as the estimators see it: prepared, its observability
 // assessed, and, for a hinge about another axis u than its z, turned into
@@ -144,124 +69,132 @@ void TurnBack(const Eigen::Matrix3d* distal, const Eigen::Matrix3d* proximal, Es
     if (rotation == nullptr) return;
     for (Vec3& r : series) r = *rotation * r;
   };
-  turn(distal, out.sfo);
-  turn(distal, out.sfo_unfiltered);
+  for (MethodRun& run : out.runs) {
+    turn(distal, run.r);
+    turn(proximal, run.r_proximal);
+    if (distal == nullptr) continue;
+    if (run.som) run.som->r = *distal * run.som->r;
+    if (run.vmm) run.vmm->start = *distal * run.vmm->start;
+  }
   if (distal != nullptr) {
-    for (estimate::FrameSolution& f : out.sfo_frames.frames) f.r = *distal * f.r;
-    out.som = *distal * out.som;
-    out.som_result.r = out.som;
-    out.vmm.start = *distal * out.vmm.start;
-  }
-  for (MethodEstimate& m : out.further) {
-    turn(distal, m.r);
-    turn(proximal, m.r_proximal);
+    for (estimate::FrameSolution& f : out.screen.frames.frames) f.r = *distal * f.r;
   }
 }
 
-// Sets every estimator to estimate what the data determine.
-EstimatorOptions ForObservability(EstimatorOptions options, const estimate::Observability& o) {
-  const bool full = o.observable.full();
-  options.som.fix_z = !full;
-  options.windowed_som.som.fix_z = !full;
-  options.vmm.free_z = full;
-  options.batch.free_z = full;
-  options.viability.observable_rank = full ? 3 : 2;
-  return options;
-}
-
-// The estimators on prepared data whose hinge axis (if any) is Z, options
-// set for its observability; turn_back, when given, turns the estimates into
-// the sensor frame.
-Estimates RunOnPrepared(const PreparedRecording& prepared,
-                        const std::vector<estimate::Frame>& frames, const SecondSensor* second,
-                        const estimate::Observability& observability,
-                        const Eigen::Matrix3d* turn_back, const EstimatorOptions& options,
-                        StageTimings& time) {
-  const double g = options.gravity_m_s2;
+// One entry's run, timed. A further method that cannot estimate gets NaN
+// series and settings and its error; an always-run method's failure is the
+// case's (rethrown).
+MethodRun RunEntry(const MethodEntry& entry, const MethodContext& context) {
+  const MethodInfo& info = entry.info;
   Stopwatch watch;
+  MethodRun run;
+  try {
+    if (info.two_sensor() && context.second == nullptr) {
+      throw std::invalid_argument("needs a second IMU across the joint (mechanism double_pendulum)");
+    }
+    if (!info.three_d && context.observability.observable.full()) {
+      throw std::invalid_argument("does not estimate 3-D motion");
+    }
+    run = entry.run(context);
+  } catch (const std::exception& e) {
+    if (info.always_runs) throw;
+    run = MethodRun{};
+    run.error = e.what();
+    run.r.assign(context.frames.size(), Vec3::Constant(kNaN));
+    if (info.two_sensor()) run.r_proximal = run.r;
+    run.settings.assign(info.settings.size(), kNaN);
+  }
+  if (run.settings.size() != info.settings.size()) {
+    throw std::logic_error(std::string(info.name) + "'s run reports " +
+                           std::to_string(run.settings.size()) + " settings, its entry declares " +
+                           std::to_string(info.settings.size()));
+  }
+  run.method = info.method;
+  run.seconds = watch.Lap();
+  return run;
+}
+
+// Leaves the non-viable frames of every series but the constant ones as
+// gaps (NonViablePolicy::kGap).
+void LeaveGaps(Estimates& out) {
+  const Vec3 gap = Vec3::Constant(kNaN);
+  const auto& diagnostics = out.screen.frames.diagnostics;
+  for (MethodRun& run : out.runs) {
+    if (Info(run.method).constant) continue;
+    for (std::size_t i = 0; i < diagnostics.size() && i < run.r.size(); ++i) {
+      if (diagnostics[i].viable) continue;
+      run.r[i] = gap;
+      if (i < run.r_proximal.size()) run.r_proximal[i] = gap;
+    }
+  }
+  out.screen.gapped = true;
+}
+
+std::size_t RegistryIndex(Method method) {
+  const std::vector<MethodEntry>& registry = Registry();
+  for (std::size_t i = 0; i < registry.size(); ++i) {
+    if (registry[i].info.method == method) return i;
+  }
+  throw std::logic_error("unregistered method");
+}
+
+// The entries in run order on prepared data whose hinge axis (if any) is Z.
+// After the screen's provider: the frame weights, and the reruns of the
+// entries that are rerun_when_screened (methods.h).
+Estimates RunOnPrepared(const SensorView& view, const SecondSensor* second,
+                        const EstimatorOptions& options, StageTimings& time) {
   Estimates out;
-  out.observability = observability;
+  out.observability = view.observability;
   if (second != nullptr) out.proximal_observability = second->observability;
-  out.som_result = estimate::RunSom(frames, g, options.som);
-  out.som = out.som_result.r;
-  time.som_s = watch.Lap();
-
-  estimate::VmmOptions vmm_options = options.vmm;
-  vmm_options.frame = options.frame;
-  out.vmm = estimate::RunVmm(frames, out.som, g, vmm_options);
-  time.vmm_s = watch.Lap();
-
-  out.sfo_frames = estimate::RunSfo(frames, out.vmm.start, g, options.frame, options.viability);
-  out.sfo_unfiltered = out.sfo_frames.Trajectory();
-  out.frame_weights = estimate::FrameWeights(out.sfo_frames.diagnostics, options.weighting,
-                                             options.viability.policy);
-  time.sfo_s = watch.Lap();
-
-  estimate::PostFilterResult post =
-      estimate::PostFilter(out.sfo_unfiltered, prepared, options.post, out.frame_weights);
-  out.sfo = std::move(post.r);
-  out.window_s = post.window_s;
-  out.window_samples = post.window_samples;
-  time.post_filter_s = watch.Lap();
-
-  if (!out.frame_weights.empty()) {  // screened SOM (the unweighted fit seeded VMM)
-    estimate::SomOptions som = options.som;
-    som.initial = out.som;
-    out.som_result = estimate::RunSom(frames, g, som, out.frame_weights);
-    out.som = out.som_result.r;
-    time.som_s += watch.Lap();
-  }
-
-  for (Method method : options.methods) {
-    MethodEstimate m;
-    m.method = method;
-    try {
-      RunFurtherMethod(prepared, frames, second, out, options, m);
-    } catch (const std::exception& e) {
-      m.error = e.what();
-      m.r.assign(frames.size(), Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
-      if (Info(method).two_sensor) m.r_proximal = m.r;
-      m.setting = std::numeric_limits<double>::quiet_NaN();
+  std::vector<MethodRun>& runs = out.runs;
+  auto context = [&](const MethodRun* unscreened) {
+    return MethodContext{view.prepared, view.frames, options, options.gravity_m_s2,
+                         out.observability, out.screen.weights, second, runs, unscreened};
+  };
+  for (Method method : RunOrder(options.methods)) {
+    const MethodEntry& entry = Entry(method);
+    runs.push_back(RunEntry(entry, context(nullptr)));
+    if (!entry.info.provides_screen) continue;
+    Stopwatch watch;
+    out.screen.frames = std::move(runs.back().frames.value());
+    runs.back().frames.reset();
+    out.screen.weights = estimate::FrameWeights(out.screen.frames.diagnostics, options.weighting,
+                                                options.viability.policy);
+    runs.back().seconds += watch.Lap();
+    if (out.screen.weights.empty()) continue;
+    for (MethodRun& earlier : runs) {
+      const MethodEntry& again = Entry(earlier.method);
+      if (!again.info.rerun_when_screened) continue;
+      const MethodRun unscreened = earlier;
+      earlier = RunEntry(again, context(&unscreened));
+      earlier.seconds += unscreened.seconds;
     }
-    m.seconds = watch.Lap();
-    time.further_s += m.seconds;
-    out.further.push_back(std::move(m));
   }
-
-  if (options.viability.policy == estimate::NonViablePolicy::kGap) {
-    const Vec3 gap = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
-    for (std::size_t i = 0; i < frames.size(); ++i) {
-      if (out.sfo_frames.diagnostics[i].viable) continue;
-      out.sfo[i] = out.sfo_unfiltered[i] = gap;
-      for (MethodEstimate& m : out.further) {
-        m.r[i] = gap;
-        if (!m.r_proximal.empty()) m.r_proximal[i] = gap;
-      }
-    }
-    out.gapped = true;
+  for (MethodRun& run : runs) {
+    time.methods.push_back({run.method, run.seconds});
+    if (run.window) out.window = *run.window;
+    run.window.reset();
   }
-  TurnBack(turn_back, second != nullptr ? second->turn_back : nullptr, out);
+  std::stable_sort(runs.begin(), runs.end(), [](const MethodRun& a, const MethodRun& b) {
+    return RegistryIndex(a.method) < RegistryIndex(b.method);
+  });
+  if (options.viability.policy == estimate::NonViablePolicy::kGap) LeaveGaps(out);
   return out;
 }
 
 }  // namespace
 
-std::string EstimatorOptions::Validate(double sample_rate_hz) const {
-  if (!(std::isfinite(gravity_m_s2) && gravity_m_s2 > 0.0)) {
-    return "gravity must be positive and finite, got " + std::to_string(gravity_m_s2);
+double StageTimings::Of(Method method) const {
+  for (const MethodTime& m : methods) {
+    if (m.method == method) return m.seconds;
   }
-  if (std::string e = prep.Validate(sample_rate_hz); !e.empty()) return e;
-  if (std::string e = frame.Validate(); !e.empty()) return e;
-  if (std::string e = vmm.Validate(); !e.empty()) return e;
-  if (std::string e = som.Validate(); !e.empty()) return e;
-  if (std::string e = viability.Validate(); !e.empty()) return e;
-  if (std::string e = windowed_som.Validate(sample_rate_hz); !e.empty()) return e;
-  if (std::string e = batch.Validate(sample_rate_hz); !e.empty()) return e;
-  for (Method m : methods) {
-    if (Info(m).paper) return "the paper's method '" + std::string(Info(m).name) +
-                              "' always runs and is not a further method";
-  }
-  return post.Validate(sample_rate_hz);
+  return 0.0;
+}
+
+double StageTimings::total_s() const {
+  double sum = simulate_s + prepare_s + score_s;
+  for (const MethodTime& m : methods) sum += m.seconds;
+  return sum;
 }
 
 Estimates RunEstimators(const Recording& recording, const EstimatorOptions& options,
@@ -289,39 +222,48 @@ Estimates RunEstimators(const Recording& recording, const EstimatorOptions& opti
     if (proximal_view->turned) second->turn_back = &proximal_view->rotation;
   }
   time.prepare_s = watch.Lap();
-  return RunOnPrepared(distal.prepared, distal.frames, second ? &*second : nullptr,
-                       distal.observability, distal.turned ? &distal.rotation : nullptr,
-                       ForObservability(options, distal.observability), time);
+  Estimates out = RunOnPrepared(distal, second ? &*second : nullptr, options, time);
+  TurnBack(distal.turned ? &distal.rotation : nullptr, second ? second->turn_back : nullptr, out);
+  return out;
 }
 
-const score::Score* Scores::Find(Method method) const {
-  switch (method) {
-    case Method::kSfo: return &sfo;
-    case Method::kSfoUnfiltered: return &sfo_unfiltered;
-    case Method::kSom: return &som;
-    default:
-      for (const MethodScore& m : further) {
-        if (m.method == method) return &m.score;
-      }
-      return nullptr;
+const MethodRun* Estimates::Find(Method method) const { return FindRun(runs, method); }
+
+const MethodRun& Estimates::Get(Method method) const {
+  const MethodRun* run = Find(method);
+  if (run == nullptr) throw std::logic_error(std::string(Info(method).name) + " did not run");
+  return *run;
+}
+
+const MethodScore* Scores::Find(Method method) const {
+  for (const MethodScore& m : methods) {
+    if (m.method == method) return &m;
   }
+  return nullptr;
+}
+
+const MethodScore& Scores::Get(Method method) const {
+  const MethodScore* score = Find(method);
+  if (score == nullptr) throw std::logic_error(std::string(Info(method).name) + " was not scored");
+  return *score;
 }
 
 Scores ScoreEstimates(const Estimates& estimates, const Series3& truth,
                       const Series3* proximal_truth) {
   Scores scores;
-  for (const MethodEstimate& m : estimates.further) scores.further.push_back({m.method, {}, {}});
+  for (const MethodRun& run : estimates.runs) {
+    if (!Info(run.method).scored) continue;
+    scores.methods.push_back({run.method, {}, {}, run.settings, run.error});
+  }
   // The frames scored: all of them, or those that are not gaps.
   std::function<Series3(const Series3&)> pick = [](const Series3& s) { return s; };
-  std::size_t frames = truth.size();
-  if (estimates.gapped) {
+  if (estimates.screen.gapped) {
     std::vector<std::size_t> kept;
-    const auto& diagnostics = estimates.sfo_frames.diagnostics;
+    const auto& diagnostics = estimates.screen.frames.diagnostics;
     for (std::size_t i = 0; i < truth.size() && i < diagnostics.size(); ++i) {
       if (diagnostics[i].viable) kept.push_back(i);
     }
     if (kept.empty()) return scores;  // every frame a gap: NaN scores over 0 frames
-    frames = kept.size();
     pick = [kept](const Series3& series) {
       Series3 out;
       out.reserve(kept.size());
@@ -331,16 +273,13 @@ Scores ScoreEstimates(const Estimates& estimates, const Series3& truth,
   }
   const Series3 kept_truth = pick(truth);
   const Observable& observable = estimates.observability.observable;
-  scores.sfo = score::ScoreSeries(pick(estimates.sfo), kept_truth, observable);
-  scores.sfo_unfiltered = score::ScoreSeries(pick(estimates.sfo_unfiltered), kept_truth, observable);
-  scores.som = score::ScoreSeries(Series3(frames, estimates.som), kept_truth, observable);
   const Series3 kept_proximal_truth = proximal_truth != nullptr ? pick(*proximal_truth) : Series3{};
-  for (std::size_t m = 0; m < estimates.further.size(); ++m) {
-    const MethodEstimate& e = estimates.further[m];
-    scores.further[m].score = score::ScoreSeries(pick(e.r), kept_truth, observable);
-    if (!e.r_proximal.empty() && proximal_truth != nullptr) {
-      scores.further[m].proximal = score::ScoreSeries(
-          pick(e.r_proximal), kept_proximal_truth,
+  for (MethodScore& m : scores.methods) {
+    const MethodRun& run = estimates.Get(m.method);
+    m.score = score::ScoreSeries(pick(run.r), kept_truth, observable);
+    if (!run.r_proximal.empty() && proximal_truth != nullptr) {
+      m.proximal = score::ScoreSeries(
+          pick(run.r_proximal), kept_proximal_truth,
           estimates.proximal_observability ? estimates.proximal_observability->observable
                                            : observable);
     }

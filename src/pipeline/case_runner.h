@@ -1,7 +1,6 @@
 // One case through the whole pipeline:
-//   simulate -> prepare -> SOM -> VMM (seeded by SOM) -> SFO (seeded by VMM)
-//   -> post-filter -> the further methods selected (pipeline/methods.h)
-//   -> score,
+//   simulate -> prepare -> the methods of the registry (pipeline/methods.h),
+//   in their run order -> score,
 // timing each stage. The stages know nothing of files, threads or the
 // command line; this is where they are put in order.
 //
@@ -24,8 +23,14 @@
 //     the weights (VMM stays seeded by the unweighted fit, which it needs
 //     before SFO has run), SFO's moving average is weighted, windowed SOM and
 //     the batch methods weight their residuals; under kGap every method's
-//     series has gaps at the non-viable frames;
+//     series has gaps at the non-viable frames (SOM's, one vector, none);
 //   - the batch methods start from the post-filtered SFO series.
+//
+// Example:
+//   EstimatorOptions options;                 // pipeline/methods.h
+//   options.methods = SelectMethods("batch");
+//   const CaseResult c = RunSimulatedCase(sim::PaperCase("4"), options, /*seed=*/1);
+//   std::cout << c.scores.Get(Method::kBatch).score.rmse_mm << " mm\n";
 #ifndef JCSWEEP_PIPELINE_CASE_RUNNER_H_
 #define JCSWEEP_PIPELINE_CASE_RUNNER_H_
 
@@ -35,16 +40,10 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
-#include "core/constants.h"
-#include "estimate/batch.h"
-#include "estimate/frame_solver.h"
 #include "estimate/observability.h"
-#include "estimate/post_filter.h"
 #include "estimate/sfo.h"
-#include "estimate/som.h"
-#include "estimate/vmm.h"
-#include "estimate/windowed_som.h"
 #include "pipeline/methods.h"
 #include "prep/prepare.h"
 #include "score/score.h"
@@ -53,99 +52,74 @@
 
 namespace jcsweep::pipeline {
 
-struct EstimatorOptions {
-  double gravity_m_s2 = kPaperGravity;
-  prep::PrepOptions prep;
-  estimate::FrameSolverOptions frame;  // SFO's and VMM's per-frame solves
-  estimate::VmmOptions vmm;            // vmm.frame is replaced by `frame`
-  estimate::SomOptions som;
-  estimate::PostFilterOptions post;
-  estimate::ViabilityOptions viability;  // which frames are viable; policy for every method
-  estimate::FrameWeighting weighting = estimate::FrameWeighting::kNone;
-  estimate::ObservabilityMode observability = estimate::ObservabilityMode::kAuto;
-  std::vector<Method> methods;           // further methods to run (SelectMethods)
-  estimate::WindowedSomOptions windowed_som;
-  // batch.preparation is replaced by `prep`, batch.kinematic by the method.
-  estimate::BatchOptions batch;
-
-  std::string Validate(double sample_rate_hz) const;
-};
-
+// Seconds per stage; the methods' own in `methods`, in run order.
 struct StageTimings {
+  struct MethodTime {
+    Method method;
+    double seconds;
+  };
   double simulate_s = 0.0;
   double prepare_s = 0.0;
-  double som_s = 0.0;
-  double vmm_s = 0.0;
-  double sfo_s = 0.0;
-  double post_filter_s = 0.0;
-  double further_s = 0.0;  // every further method (each one's in MethodEstimate)
   double score_s = 0.0;
+  std::vector<MethodTime> methods;
 
-  double total_s() const {
-    return simulate_s + prepare_s + som_s + vmm_s + sfo_s + post_filter_s + further_s + score_s;
-  }
+  // One method's seconds; 0 when it did not run.
+  double Of(Method method) const;
+  double total_s() const;
 };
 
-// One further method's estimate.
-struct MethodEstimate {
-  Method method = Method::kBatch;
-  Series3 r;
-  double seconds = 0.0;
-  double setting = 0.0;  // what it chose from the data (MethodInfo::setting)
-  // Two-sensor methods: the proximal sensor's vector (r is the distal's).
-  Series3 r_proximal;
-  // Why the method could not estimate from these data (its series is then
-  // NaN, its setting NaN); empty when it ran. The paper's methods and the
-  // other further methods are unaffected.
-  std::string error;
+// The frame screen: what SFO's per-frame pass (the entry that
+// provides_screen) says about every frame, for every method.
+struct FrameScreen {
+  estimate::SfoResult frames;   // per-frame solutions, residuals, iterations and diagnostics
+  std::vector<double> weights;  // estimate::FrameWeights; empty: all 1
+  bool gapped = false;          // non-viable frames were left as gaps (NaN) in every series
 };
 
+// Every method's run on one recording, and what belongs to the case.
 struct Estimates {
-  // Under NonViablePolicy::kGap non-viable frames of every series are NaN.
-  Series3 sfo;             // post-filtered SFO
-  Series3 sfo_unfiltered;  // the per-frame solutions
-  Vec3 som = Vec3::Zero();
-  estimate::SfoResult sfo_frames;  // residual and iterations per frame
-  estimate::VmmResult vmm;
-  estimate::SomResult som_result;
-  double window_s = 0.0;  // post-filter moving-average window used
-  int window_samples = 1;
-  bool gapped = false;    // non-viable frames were left as gaps (NaN)
+  std::vector<MethodRun> runs;  // every entry that ran (stages included), registry order
   estimate::Observability observability;  // what the data determine: what was estimated
   // With a second sensor: the same for it (its two-sensor vectors).
   std::optional<estimate::Observability> proximal_observability;
-  std::vector<double> frame_weights;  // FrameWeights; empty: all 1
-  std::vector<MethodEstimate> further;  // the selected further methods, registry order
+  FrameScreen screen;
+  PostFilterWindow window;  // the post-filter's moving-average window
+
+  const MethodRun* Find(Method method) const;
+  // Throws std::logic_error when `method` did not run.
+  const MethodRun& Get(Method method) const;
 };
 
 struct MethodScore {
-  Method method = Method::kBatch;
+  Method method = Method::kSfo;
   score::Score score;                    // of r (the distal sensor's, for two sensors)
   std::optional<score::Score> proximal;  // two-sensor methods: of r_proximal
+  // The run's settings and error, copied, so that a table of scores needs
+  // nothing else (report/score_columns.h).
+  std::vector<double> settings;
+  std::string error;
 };
 
 struct Scores {
-  score::Score sfo;
-  score::Score sfo_unfiltered;
-  score::Score som;
-  std::vector<MethodScore> further;  // parallel to Estimates::further
+  std::vector<MethodScore> methods;  // every scored method that ran, registry order
 
-  // Any method's score; null for a further method that was not run.
-  const score::Score* Find(Method method) const;
+  const MethodScore* Find(Method method) const;
+  // Throws std::logic_error when `method` was not scored.
+  const MethodScore& Get(Method method) const;
 };
 
-// Prepare + SOM + VMM + SFO + post-filter + the further methods on any
-// recording; with `proximal`, the second IMU across the joint (same grid),
-// the two-sensor methods use both (every other method uses `recording`
-// alone). Fills the corresponding fields of *timings when it is non-null.
-// Throws std::invalid_argument for invalid options and std::runtime_error
-// when one of the paper's estimators fails; a further method that fails
-// records its error instead (MethodEstimate::error).
+// The registry's methods on any recording (options.methods and the ones
+// that always run); with `proximal`, the second IMU across the joint (same
+// grid), the two-sensor methods use both (every other method uses
+// `recording` alone). Fills the corresponding fields of *timings when it is
+// non-null. Throws std::invalid_argument for invalid options, and whatever
+// an always-run method throws; a further method that fails records its
+// error instead (MethodRun::error) and the others stand.
 Estimates RunEstimators(const Recording& recording, const EstimatorOptions& options,
                         StageTimings* timings = nullptr, const Recording* proximal = nullptr);
 
-// Scores every estimate on the same frames (and the observable part of each,
-// estimates.observability): all of them, or, when the
+// Scores every scored method's run on the same frames (and the observable
+// part of each, estimates.observability): all of them, or, when the
 // estimates are gapped, the frames that are not gaps (a non-finite value
 // anywhere else still makes the score non-finite; with every frame a gap the
 // scores are NaN over 0 frames).

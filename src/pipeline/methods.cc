@@ -1,71 +1,115 @@
 #include "pipeline/methods.h"
 
 #include <algorithm>
-#include <array>
+#include <cmath>
 #include <stdexcept>
 
 #include "core/suggest.h"
+#include "pipeline/methods/entries.h"
 
 namespace jcsweep::pipeline {
 namespace {
 
-constexpr std::array<MethodInfo, 9> kMethods = {{
-    {Method::kSfo, "sfo", "SFO", true, "", "single-frame optimisation, post-filtered (the paper)"},
-    {Method::kSfoUnfiltered, "sfo_unfiltered", "SFO unfiltered", true, "",
-     "SFO's per-frame solutions"},
-    {Method::kSom, "som", "SOM", true, "", "Seel's constant vector over all frames"},
-    {Method::kWindowedSom, "windowed_som", "windowed SOM", false, "window_s",
-     "Seel's fit over a sliding one-swing window"},
-    {Method::kBatch, "batch", "batch", false, "bandwidth_hz",
-     "all frames jointly, kinematic STA model, smoothing by correlated GCV"},
-    {Method::kBatchRigid, "batch_rigid", "batch rigid", false, "bandwidth_hz",
-     "all frames jointly, rigid Eq. (1) model, smoothing by correlated GCV"},
-    {Method::kTwoSensorSom, "two_sensor_som", "two-sensor SOM", false, "",
-     "Seel's two-sensor constant pair (joint may accelerate)", true},
-    {Method::kTwoSensorSfo, "two_sensor_sfo", "two-sensor SFO", false, "",
-     "two-sensor per-frame solutions, post-filtered", true},
-    {Method::kTwoSensorBatch, "two_sensor_batch", "two-sensor batch", false, "bandwidth_hz",
-     "both sensors' series jointly, kinematic STA model, smoothing by correlated GCV", true},
-}};
+bool Contains(const std::vector<Method>& methods, Method method) {
+  return std::find(methods.begin(), methods.end(), method) != methods.end();
+}
 
 }  // namespace
 
-std::span<const MethodInfo> AllMethods() { return kMethods; }
+// Registry order is column order (methods.h); the stages last. A function's
+// static, so that other files' static initialisers may use the registry.
+const std::vector<MethodEntry>& Registry() {
+  static const std::vector<MethodEntry> registry = {
+      entries::Sfo(),          entries::SfoUnfiltered(), entries::Som(),
+      entries::WindowedSom(),  entries::Batch(),         entries::BatchRigid(),
+      entries::TwoSensorSom(), entries::TwoSensorSfo(),  entries::TwoSensorBatch(),
+      entries::Vmm(),
+  };
+  return registry;
+}
 
-const MethodInfo& Info(Method method) {
-  for (const MethodInfo& m : kMethods) {
-    if (m.method == method) return m;
+const MethodEntry& Entry(Method method) {
+  for (const MethodEntry& e : Registry()) {
+    if (e.info.method == method) return e;
   }
   throw std::logic_error("unregistered method");
 }
 
+const MethodInfo& Info(Method method) { return Entry(method).info; }
+
+const std::vector<MethodInfo>& AllMethods() {
+  static const std::vector<MethodInfo> scored = [] {
+    std::vector<MethodInfo> out;
+    for (const MethodEntry& e : Registry()) {
+      if (e.info.scored) out.push_back(e.info);
+    }
+    return out;
+  }();
+  return scored;
+}
+
 std::vector<Method> FurtherMethods() {
   std::vector<Method> out;
-  for (const MethodInfo& m : kMethods) {
-    if (!m.paper) out.push_back(m.method);
+  for (const MethodInfo& m : AllMethods()) {
+    if (!m.always_runs) out.push_back(m.method);
   }
   return out;
+}
+
+std::vector<Method> RunOrder(const std::vector<Method>& selected) {
+  std::vector<const MethodInfo*> pending;
+  const MethodInfo* provider = nullptr;
+  for (const MethodEntry& e : Registry()) {
+    if (!e.info.always_runs && !Contains(selected, e.info.method)) continue;
+    pending.push_back(&e.info);
+    if (e.info.provides_screen) provider = &e.info;
+  }
+  std::vector<Method> order;
+  auto ready = [&](const MethodInfo& m) {
+    for (Method need : m.needs) {
+      if (!Contains(order, need)) return false;
+    }
+    return !m.screened || provider == nullptr || m.provides_screen ||
+           Contains(order, provider->method);
+  };
+  for (const MethodInfo* m : pending) {
+    for (Method need : m->needs) {
+      if (!Info(need).always_runs && !Contains(selected, need)) {
+        throw std::logic_error(std::string(m->name) + " needs " + std::string(Info(need).name) +
+                               ", which does not run");
+      }
+    }
+  }
+  while (!pending.empty()) {
+    const auto next =
+        std::find_if(pending.begin(), pending.end(), [&](const MethodInfo* m) { return ready(*m); });
+    if (next == pending.end()) throw std::logic_error("the registry's needs form a cycle");
+    order.push_back((*next)->method);
+    pending.erase(next);
+  }
+  return order;
 }
 
 std::vector<Method> SelectMethods(const std::vector<std::string>& names) {
   if (names.empty()) {
     throw std::invalid_argument("the method list is empty (use \"paper\" for the paper's three)");
   }
-  std::vector<bool> chosen(kMethods.size(), false);
+  const std::vector<MethodInfo>& methods = AllMethods();
+  std::vector<bool> chosen(methods.size(), false);
   std::vector<std::string> known = {"all", "two_sensor", "paper"};
-  for (const MethodInfo& m : kMethods) known.emplace_back(m.name);
+  for (const MethodInfo& m : methods) known.emplace_back(m.name);
   for (const std::string& name : names) {
     if (name == "all" || name == "two_sensor") {
       const bool two = name == "two_sensor";
-      for (std::size_t i = 0; i < kMethods.size(); ++i) {
-        chosen[i] = chosen[i] || (!kMethods[i].paper && kMethods[i].two_sensor == two);
+      for (std::size_t i = 0; i < methods.size(); ++i) {
+        chosen[i] = chosen[i] || (!methods[i].always_runs && methods[i].two_sensor() == two);
       }
       continue;
     }
     if (name == "paper") continue;
-    const auto it = std::find_if(kMethods.begin(), kMethods.end(),
+    const auto it = std::find_if(methods.begin(), methods.end(),
                                  [&](const MethodInfo& m) { return m.name == name; });
-    if (it == kMethods.end()) {
+    if (it == methods.end()) {
       std::string known_text;
       for (const std::string& k : known) {
         if (!known_text.empty()) known_text += ", ";
@@ -74,11 +118,12 @@ std::vector<Method> SelectMethods(const std::vector<std::string>& names) {
       throw std::invalid_argument("unknown method '" + name + "'" + DidYouMean(name, known) +
                                   " (known: " + known_text + ")");
     }
-    chosen[static_cast<std::size_t>(it - kMethods.begin())] = !it->paper;
+    const auto i = static_cast<std::size_t>(it - methods.begin());
+    chosen[i] = chosen[i] || !it->always_runs;
   }
   std::vector<Method> out;
-  for (std::size_t i = 0; i < kMethods.size(); ++i) {
-    if (chosen[i]) out.push_back(kMethods[i].method);
+  for (std::size_t i = 0; i < methods.size(); ++i) {
+    if (chosen[i]) out.push_back(methods[i].method);
   }
   return out;
 }
@@ -101,13 +146,52 @@ std::vector<Method> SelectMethods(std::string_view comma_separated) {
   return SelectMethods(names);
 }
 
-std::string MethodNames(const std::vector<Method>& methods) {
+std::string MethodNames(const std::vector<Method>& methods, std::string_view separator,
+                        std::string_view quote) {
   std::string out;
-  for (Method m : methods) {
-    if (!out.empty()) out += ',';
-    out += Info(m).name;
+  for (std::size_t i = 0; i < methods.size(); ++i) {
+    if (i > 0) out += separator;
+    out.append(quote).append(Info(methods[i]).name).append(quote);
   }
   return out;
+}
+
+const MethodRun* FindRun(const std::vector<MethodRun>& runs, Method method) {
+  for (const MethodRun& run : runs) {
+    if (run.method == method) return &run;
+  }
+  return nullptr;
+}
+
+const MethodRun& MethodContext::Need(Method method) const {
+  const MethodRun* run = FindRun(earlier, method);
+  if (run == nullptr) {
+    throw std::logic_error("method " + std::string(Info(method).name) +
+                           " is needed but has not run (an undeclared need)");
+  }
+  return *run;
+}
+
+std::string EstimatorOptions::Validate(double sample_rate_hz) const {
+  if (!(std::isfinite(gravity_m_s2) && gravity_m_s2 > 0.0)) {
+    return "gravity must be positive and finite, got " + std::to_string(gravity_m_s2);
+  }
+  if (std::string e = prep.Validate(sample_rate_hz); !e.empty()) return e;
+  if (std::string e = frame.Validate(); !e.empty()) return e;
+  if (std::string e = vmm.Validate(); !e.empty()) return e;
+  if (std::string e = som.Validate(); !e.empty()) return e;
+  if (std::string e = viability.Validate(); !e.empty()) return e;
+  if (std::string e = windowed_som.Validate(sample_rate_hz); !e.empty()) return e;
+  if (std::string e = batch.Validate(sample_rate_hz); !e.empty()) return e;
+  for (Method m : methods) {
+    const MethodInfo& info = Info(m);
+    if (!info.scored) return "'" + std::string(info.name) + "' is a stage, not a method to select";
+    if (info.always_runs) {
+      return "the paper's method '" + std::string(info.name) +
+             "' always runs and is not a further method";
+    }
+  }
+  return post.Validate(sample_rate_hz);
 }
 
 }  // namespace jcsweep::pipeline

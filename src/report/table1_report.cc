@@ -9,6 +9,8 @@
 #include "io/csv.h"
 #include "report/paper_table1.h"
 #include "report/plot.h"
+#include "report/score_columns.h"
+#include "report/sweep_plots.h"
 #include "score/score.h"
 
 namespace jcsweep::report {
@@ -21,11 +23,6 @@ std::string Opt(const std::optional<double>& v, int digits = 6) {
   return io::FormatOptional(v, digits);
 }
 
-// r where the paper would report it (defined and p < 0.05), else empty.
-std::optional<double> ReportedR(const score::Score& s, int axis) {
-  if (axis == 0) return s.ReportedX() ? std::optional<double>(s.r_x->r) : std::nullopt;
-  return s.ReportedY() ? std::optional<double>(s.r_y->r) : std::nullopt;
-}
 std::optional<double> PValue(const std::optional<score::Correlation>& c, bool effective) {
   if (!c) return std::nullopt;
   return effective ? c->p_effective : c->p;
@@ -67,109 +64,150 @@ std::string Relative(double ours, double paper) {
   return buffer;
 }
 
+using pipeline::Method;
+using Table1Column = Column<pipeline::Table1Case>;
+
+const pipeline::Scores& ScoresOf(const pipeline::Table1Case& c) { return c.result.scores; }
+
+// Columns of the methods' scores, read from each case's.
+void AddScoreColumns(std::vector<Table1Column>& columns, const std::vector<ScoreColumn>& scores) {
+  for (const ScoreColumn& s : scores) {
+    columns.push_back({s.Name(), [cell = s.cell](const pipeline::Table1Case& c) {
+                         return cell(ScoresOf(c));
+                       }});
+  }
+}
+
+// The diagnostics of the paper's stages: SFO's p values and largest error,
+// SOM's and VMM's vectors, the solvers' iterations, the post-filter window.
+void AddDiagnosticColumns(std::vector<Table1Column>& columns) {
+  const CellFormat format{.digits = 6};
+  AddScoreColumns(columns, MetricColumns(Method::kSfoUnfiltered, {"r_x", "r_y"}, format));
+  using C = const pipeline::Table1Case&;
+  auto sfo = [](C c) -> const score::Score& { return ScoresOf(c).Get(Method::kSfo).score; };
+  auto som = [](C c) { return c.result.estimates.Get(Method::kSom).som.value(); };
+  auto vmm = [](C c) { return c.result.estimates.Get(Method::kVmm).vmm.value(); };
+  auto frames = [](C c) -> const estimate::SfoResult& { return c.result.estimates.screen.frames; };
+  std::vector<Table1Column> more = {
+      {"sfo_p_x", [sfo](C c) { return Opt(PValue(sfo(c).r_x, false), 4); }},
+      {"sfo_p_y", [sfo](C c) { return Opt(PValue(sfo(c).r_y, false), 4); }},
+      {"sfo_p_effective_x", [sfo](C c) { return Opt(PValue(sfo(c).r_x, true), 4); }},
+      {"sfo_p_effective_y", [sfo](C c) { return Opt(PValue(sfo(c).r_y, true), 4); }},
+      {"sfo_max_error_mm", [sfo](C c) { return Num(sfo(c).max_error_mm); }},
+      {"som_r_x_mm", [som](C c) { return Num(kMm * som(c).r.x()); }},
+      {"som_r_y_mm", [som](C c) { return Num(kMm * som(c).r.y()); }},
+      {"vmm_start_x_mm", [vmm](C c) { return Num(kMm * vmm(c).start.x()); }},
+      {"vmm_start_y_mm", [vmm](C c) { return Num(kMm * vmm(c).start.y()); }},
+      {"vmm_iterations", [vmm](C c) { return std::to_string(vmm(c).iterations); }},
+      {"vmm_evaluations", [vmm](C c) { return std::to_string(vmm(c).evaluations); }},
+      {"som_iterations", [som](C c) { return std::to_string(som(c).iterations); }},
+      {"sfo_mean_frame_iterations", [frames](C c) { return Num(MeanIterations(frames(c)), 4); }},
+      {"sfo_rms_frame_residual_m_s2", [frames](C c) { return Num(RmsResidual(frames(c)), 4); }},
+      {"post_filter_window_s", [](C c) { return Num(c.result.estimates.window.window_s, 6); }},
+      {"seed", [](C c) { return std::to_string(c.seed); }}};
+  columns.insert(columns.end(), more.begin(), more.end());
+}
+
+// The further methods a case ran, in registry order.
+std::vector<Method> FurtherMethodsOf(const pipeline::Table1Case& c) {
+  std::vector<Method> further;
+  for (const pipeline::MethodScore& m : ScoresOf(c).methods) {
+    if (!pipeline::Info(m.method).always_runs) further.push_back(m.method);
+  }
+  return further;
+}
+
+// table1.csv's columns, for cases that ran `further`: the required ones
+// first, then every further method's, the diagnostics and the timings.
+std::vector<Table1Column> Table1Columns(const std::vector<Method>& further) {
+  const CellFormat format{.digits = 6};
+  std::vector<Table1Column> columns = {{"case", [](const pipeline::Table1Case& c) { return c.name; }}};
+  AddScoreColumns(columns, MetricColumns(Method::kSfo, {"rmse_mm", "r_x", "r_y"}, format));
+  AddScoreColumns(columns, MetricColumns(Method::kSfoUnfiltered, {"rmse_mm"}, format));
+  AddScoreColumns(columns, MetricColumns(Method::kSom, {"rmse_mm"}, format));
+  columns.push_back({"paper_sfo_rmse_mm", [](const pipeline::Table1Case& c) {
+                       const std::optional<PaperRow> paper = PaperTable1Row(c.name);
+                       return paper ? Num(paper->sfo_rmse_mm) : "";
+                     }});
+  columns.push_back({"paper_som_rmse_mm", [](const pipeline::Table1Case& c) {
+                       const std::optional<PaperRow> paper = PaperTable1Row(c.name);
+                       return paper ? Num(paper->som_rmse_mm) : "";
+                     }});
+  for (Method m : further) {
+    AddScoreColumns(columns, MethodColumns(m, MetricSet{.proximal = false}, format));
+  }
+  AddDiagnosticColumns(columns);
+  for (const TimeColumn& t : TimeColumns(further)) {
+    columns.push_back({t.name, [seconds = t.seconds](const pipeline::Table1Case& c) {
+                         return Num(seconds(c.result.timings), 3);
+                       }});
+  }
+  return columns;
+}
+
 }  // namespace
 
 std::string Table1Csv(const std::vector<pipeline::Table1Case>& cases) {
   // The further methods, as every case ran them (the same list for all).
-  std::vector<pipeline::Method> further;
-  if (!cases.empty()) {
-    for (const pipeline::MethodEstimate& m : cases.front().result.estimates.further) {
-      further.push_back(m.method);
-    }
-  }
-  std::vector<std::string> header = {"case", "sfo_rmse_mm", "sfo_r_x", "sfo_r_y",
-                                     "sfo_unfiltered_rmse_mm", "som_rmse_mm",
-                                     "paper_sfo_rmse_mm", "paper_som_rmse_mm"};
-  for (pipeline::Method m : further) {
-    const pipeline::MethodInfo& info = pipeline::Info(m);
-    for (const char* metric : {"rmse_mm", "r_x", "r_y"}) {
-      header.push_back(std::string(info.name) + "_" + metric);
-    }
-    if (!info.setting.empty()) header.push_back(std::string(info.name) + "_" + std::string(info.setting));
-  }
-  for (const char* h : {// diagnostics
-                        "sfo_unfiltered_r_x", "sfo_unfiltered_r_y", "sfo_p_x", "sfo_p_y",
-                        "sfo_p_effective_x", "sfo_p_effective_y", "sfo_max_error_mm",
-                        "som_r_x_mm", "som_r_y_mm", "vmm_start_x_mm", "vmm_start_y_mm",
-                        "vmm_iterations", "vmm_evaluations", "som_iterations",
-                        "sfo_mean_frame_iterations", "sfo_rms_frame_residual_m_s2",
-                        "post_filter_window_s", "seed",
-                        // timings
-                        "time_simulate_s", "time_prepare_s", "time_som_s", "time_vmm_s",
-                        "time_sfo_s", "time_post_filter_s", "time_score_s"}) {
-    header.emplace_back(h);
-  }
-  for (pipeline::Method m : further) header.push_back("time_" + std::string(pipeline::Info(m).name) + "_s");
-  header.emplace_back("time_total_s");
-  io::CsvTable table(header);
+  const std::vector<Method> further =
+      cases.empty() ? std::vector<Method>{} : FurtherMethodsOf(cases.front());
+  const std::vector<Table1Column> columns = Table1Columns(further);
+  io::CsvTable table(Header(columns));
   for (const pipeline::Table1Case& c : cases) {
-    const pipeline::Scores& s = c.result.scores;
-    const pipeline::Estimates& e = c.result.estimates;
-    const pipeline::StageTimings& t = c.result.timings;
-    const std::optional<PaperRow> paper = PaperTable1Row(c.name);
-    if (e.further.size() != further.size()) {
+    if (FurtherMethodsOf(c) != further) {
       throw std::invalid_argument("Table1Csv: the cases ran different methods");
     }
-    std::vector<std::string> row = {
-        c.name, Num(s.sfo.rmse_mm), Opt(ReportedR(s.sfo, 0)), Opt(ReportedR(s.sfo, 1)),
-        Num(s.sfo_unfiltered.rmse_mm), Num(s.som.rmse_mm),
-        paper ? Num(paper->sfo_rmse_mm) : "", paper ? Num(paper->som_rmse_mm) : ""};
-    for (std::size_t i = 0; i < further.size(); ++i) {
-      const score::Score& score = s.further.at(i).score;
-      row.insert(row.end(), {Num(score.rmse_mm), Opt(ReportedR(score, 0)), Opt(ReportedR(score, 1))});
-      if (!pipeline::Info(further[i]).setting.empty()) row.push_back(Num(e.further[i].setting));
-    }
-    row.insert(row.end(),
-               {Opt(ReportedR(s.sfo_unfiltered, 0)), Opt(ReportedR(s.sfo_unfiltered, 1)),
-                Opt(PValue(s.sfo.r_x, false), 4), Opt(PValue(s.sfo.r_y, false), 4),
-                Opt(PValue(s.sfo.r_x, true), 4), Opt(PValue(s.sfo.r_y, true), 4),
-                Num(s.sfo.max_error_mm), Num(kMm * e.som.x()), Num(kMm * e.som.y()),
-                Num(kMm * e.vmm.start.x()), Num(kMm * e.vmm.start.y()),
-                std::to_string(e.vmm.iterations), std::to_string(e.vmm.evaluations),
-                std::to_string(e.som_result.iterations),
-                Num(MeanIterations(e.sfo_frames), 4), Num(RmsResidual(e.sfo_frames), 4),
-                Num(e.window_s, 6), std::to_string(c.seed),
-                Num(t.simulate_s, 3), Num(t.prepare_s, 3), Num(t.som_s, 3),
-                Num(t.vmm_s, 3), Num(t.sfo_s, 3), Num(t.post_filter_s, 3),
-                Num(t.score_s, 3)});
-    for (const pipeline::MethodEstimate& m : e.further) row.push_back(Num(m.seconds, 3));
-    row.push_back(Num(t.total_s(), 3));
-    table.AddRow(std::move(row));
+    table.AddRow(Cells(columns, c));
   }
   return table.ToString();
 }
 
+namespace {
+
+// The scored runs in the order the series files and figures show them: the
+// paper's as its figures do (unfiltered SFO, SFO, SOM), then the others in
+// registry order.
+std::vector<const pipeline::MethodRun*> SeriesRuns(const pipeline::Estimates& estimates) {
+  std::vector<const pipeline::MethodRun*> runs;
+  for (Method m : {Method::kSfoUnfiltered, Method::kSfo, Method::kSom}) {
+    runs.push_back(&estimates.Get(m));
+  }
+  for (const pipeline::MethodRun& run : estimates.runs) {
+    const pipeline::MethodInfo& info = pipeline::Info(run.method);
+    if (info.scored && !info.always_runs) runs.push_back(&run);
+  }
+  return runs;
+}
+
+}  // namespace
+
 std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
                           const pipeline::Estimates& estimates) {
-  std::vector<std::string> header = {"t"};
-  auto add = [&header](const std::string& prefix) {
-    for (const char* axis : {"x", "y", "z"}) header.push_back(prefix + "_" + axis + "_mm");
+  // Each series' three columns: its name and the vector per frame.
+  struct Series {
+    std::string name;
+    const Series3* r;
   };
-  if (truth != nullptr) add("true");
-  add("sfo_unfiltered");
-  add("sfo");
-  add("som");
-  for (const pipeline::MethodEstimate& m : estimates.further) {
-    add(std::string(pipeline::Info(m.method).name));
-    if (!m.r_proximal.empty()) add(std::string(pipeline::Info(m.method).name) + "_proximal");
+  std::vector<Series> series;
+  if (truth != nullptr) series.push_back({"true", truth});
+  for (const pipeline::MethodRun* run : SeriesRuns(estimates)) {
+    const std::string name(pipeline::Info(run->method).name);
+    series.push_back({name, &run->r});
+    if (!run->r_proximal.empty()) series.push_back({name + "_proximal", &run->r_proximal});
+  }
+  std::vector<std::string> header = {"t"};
+  for (const Series& s : series) {
+    for (const char* axis : {"x", "y", "z"}) header.push_back(s.name + "_" + axis + "_mm");
   }
   header.push_back("sfo_residual_m_s2");
   header.push_back("sfo_iterations");
   io::CsvTable table(header);
   for (std::size_t i = 0; i < t.size(); ++i) {
     std::vector<std::string> row = {Num(t[i], 10)};
-    auto put = [&row](const Vec3& v) {
-      for (int a = 0; a < 3; ++a) row.push_back(Num(kMm * v[a], 8));
-    };
-    if (truth != nullptr) put((*truth)[i]);
-    put(estimates.sfo_unfiltered[i]);
-    put(estimates.sfo[i]);
-    put(estimates.som);
-    for (const pipeline::MethodEstimate& m : estimates.further) {
-      put(m.r[i]);
-      if (!m.r_proximal.empty()) put(m.r_proximal[i]);
+    for (const Series& s : series) {
+      for (int a = 0; a < 3; ++a) row.push_back(Num(kMm * (*s.r)[i][a], 8));
     }
-    const estimate::FrameSolution& frame = estimates.sfo_frames.frames[i];
+    const estimate::FrameSolution& frame = estimates.screen.frames.frames[i];
     row.push_back(Num(frame.residual_m_s2, 6));
     row.push_back(std::to_string(frame.iterations));
     table.AddRow(std::move(row));
@@ -181,7 +219,9 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c) {
   const Recording& rec = c.result.recording;
   const pipeline::Estimates& e = c.result.estimates;
   const Series3& truth = *rec.true_r;
-  const Series3 som(truth.size(), e.som);
+  const Series3& som = e.Get(Method::kSom).r;
+  const Series3& sfo = e.Get(Method::kSfo).r;
+  const Series3& sfo_unfiltered = e.Get(Method::kSfoUnfiltered).r;
   // The further methods, after the paper's: colour-blind-safe colours.
   auto further_style = [](pipeline::Method m) {
     switch (m) {
@@ -191,9 +231,10 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c) {
     }
   };
   auto add_further = [&](Panel& p, const std::function<std::vector<double>(const Series3&)>& y) {
-    for (const pipeline::MethodEstimate& m : e.further) {
-      const auto [colour, style] = further_style(m.method);
-      p.series.push_back({std::string(pipeline::Info(m.method).label), rec.t, y(m.r), colour,
+    for (const pipeline::MethodRun* m : SeriesRuns(e)) {
+      if (pipeline::Info(m->method).always_runs) continue;
+      const auto [colour, style] = further_style(m->method);
+      p.series.push_back({std::string(pipeline::Info(m->method).label), rec.t, y(m->r), colour,
                           style, 2});
     }
   };
@@ -206,10 +247,10 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c) {
     p.y_label = name + " (mm)";
     p.x_range = x_range;
     p.series = {
-        {"SFO unfiltered", rec.t, Component(e.sfo_unfiltered, axis), Colour{190, 190, 190},
+        {"SFO unfiltered", rec.t, Component(sfo_unfiltered, axis), Colour{190, 190, 190},
          LineStyle::kSolid, 1},
         {"truth", rec.t, Component(truth, axis), kRed, LineStyle::kDashed, 2},
-        {"SFO", rec.t, Component(e.sfo, axis), kBlack, LineStyle::kDotted, 2},
+        {"SFO", rec.t, Component(sfo, axis), kBlack, LineStyle::kDotted, 2},
         {"SOM", rec.t, Component(som, axis), kBlue, LineStyle::kDashDot, 2},
     };
     add_further(p, [axis](const Series3& r) { return Component(r, axis); });
@@ -222,9 +263,9 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c) {
     p.y_label = "error (mm)";
     p.x_range = x_range;
     p.series = {
-        {"SFO unfiltered", rec.t, score::ErrorNormMm(e.sfo_unfiltered, truth),
+        {"SFO unfiltered", rec.t, score::ErrorNormMm(sfo_unfiltered, truth),
          Colour{190, 190, 190}, LineStyle::kSolid, 1},
-        {"SFO", rec.t, score::ErrorNormMm(e.sfo, truth), kBlack, LineStyle::kDotted, 2},
+        {"SFO", rec.t, score::ErrorNormMm(sfo, truth), kBlack, LineStyle::kDotted, 2},
         {"SOM", rec.t, score::ErrorNormMm(som, truth), kBlue, LineStyle::kDashDot, 2},
     };
     add_further(p, [&truth](const Series3& r) { return score::ErrorNormMm(r, truth); });
@@ -244,10 +285,12 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c) {
     for (std::size_t i = 3; i < panels.size(); ++i) panels[i].title += ", first 6.3 s";
   }
   char buffer[160];
+  const pipeline::Scores& scores = c.result.scores;
   std::snprintf(buffer, sizeof buffer, "Case %s: RMSE SFO %.3f mm, SOM %.3f mm", c.name.c_str(),
-                c.result.scores.sfo.rmse_mm, c.result.scores.som.rmse_mm);
+                scores.Get(Method::kSfo).score.rmse_mm, scores.Get(Method::kSom).score.rmse_mm);
   std::string title = buffer;
-  for (const pipeline::MethodScore& m : c.result.scores.further) {
+  for (const pipeline::MethodScore& m : scores.methods) {
+    if (pipeline::Info(m.method).always_runs) continue;
     std::snprintf(buffer, sizeof buffer, ", %s %.3f mm",
                   std::string(pipeline::Info(m.method).label).c_str(), m.score.rmse_mm);
     title += buffer;
@@ -256,6 +299,18 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c) {
 }
 
 namespace {
+
+// The paper's three scores of a case, as the README's text names them.
+struct PaperScores {
+  const score::Score& sfo;
+  const score::Score& sfo_unfiltered;
+  const score::Score& som;
+};
+PaperScores PaperScoresOf(const pipeline::Table1Case& c) {
+  const pipeline::Scores& s = ScoresOf(c);
+  return {s.Get(Method::kSfo).score, s.Get(Method::kSfoUnfiltered).score,
+          s.Get(Method::kSom).score};
+}
 
 // Issue 7's targets for the best further method, by case (RMSE, mm).
 std::optional<double> TargetRmseMm(const std::string& name) {
@@ -266,7 +321,7 @@ std::optional<double> TargetRmseMm(const std::string& name) {
 }
 
 std::string FurtherMethodsSection(const std::vector<pipeline::Table1Case>& cases) {
-  const std::vector<pipeline::MethodEstimate>& first = cases.front().result.estimates.further;
+  const std::vector<Method> first = FurtherMethodsOf(cases.front());
   std::ostringstream md;
   md << "## Beyond the paper: the further methods\n\n"
      << "The same cases and noise, estimated by the methods jcsweep adds"
@@ -276,10 +331,10 @@ std::string FurtherMethodsSection(const std::vector<pipeline::Table1Case>& cases
      << " Nothing was tuned on the truth: every setting is a default or chosen by the"
      << " method from the recording. Targets (issue 7) are for the best new method.\n\n"
      << "| case | SFO | SFO r_X / r_Y |";
-  for (const pipeline::MethodEstimate& m : first) {
-    const pipeline::MethodInfo& info = pipeline::Info(m.method);
+  for (Method m : first) {
+    const pipeline::MethodInfo& info = pipeline::Info(m);
     md << " " << info.label << " | " << info.label << " r_X / r_Y | " << info.label << " "
-       << (info.setting == "bandwidth_hz" ? "bandwidth (Hz)" : "window (s)") << " |";
+       << (info.settings.empty() ? "setting" : AxisTitle(std::string(info.settings[0]))) << " |";
   }
   md << " target |\n|---|---|---|";
   for (std::size_t i = 0; i < first.size(); ++i) md << "---|---|---|";
@@ -288,12 +343,13 @@ std::string FurtherMethodsSection(const std::vector<pipeline::Table1Case>& cases
     return FixedOpt(ReportedR(s, 0), 3) + " / " + FixedOpt(ReportedR(s, 1), 3);
   };
   for (const pipeline::Table1Case& c : cases) {
-    const pipeline::Scores& s = c.result.scores;
-    md << "| " << c.name << " | " << Fixed(s.sfo.rmse_mm, 3) << " | " << rs(s.sfo) << " |";
-    for (std::size_t i = 0; i < s.further.size(); ++i) {
-      const pipeline::MethodEstimate& e = c.result.estimates.further.at(i);
-      md << " " << Fixed(s.further[i].score.rmse_mm, 3) << " | " << rs(s.further[i].score) << " | "
-         << (e.error.empty() ? Fixed(e.setting, 3) : "failed: " + e.error) << " |";
+    const score::Score& sfo = ScoresOf(c).Get(Method::kSfo).score;
+    md << "| " << c.name << " | " << Fixed(sfo.rmse_mm, 3) << " | " << rs(sfo) << " |";
+    for (Method m : first) {
+      const pipeline::MethodScore& e = ScoresOf(c).Get(m);
+      const std::string setting = e.settings.empty() ? "-" : Fixed(e.settings[0], 3);
+      md << " " << Fixed(e.score.rmse_mm, 3) << " | " << rs(e.score) << " | "
+         << (e.error.empty() ? setting : "failed: " + e.error) << " |";
     }
     const std::optional<double> target = TargetRmseMm(c.name);
     md << " " << (target ? "<= " + Fixed(*target, 2) : std::string("-")) << " |\n";
@@ -303,10 +359,11 @@ std::string FurtherMethodsSection(const std::vector<pipeline::Table1Case>& cases
   std::vector<std::string> met, missed;
   for (const pipeline::Table1Case& c : cases) {
     const std::optional<double> target = TargetRmseMm(c.name);
-    const score::Score* batch = c.result.scores.Find(pipeline::Method::kBatch);
-    if (!target || batch == nullptr) continue;
+    const pipeline::MethodScore* found = ScoresOf(c).Find(Method::kBatch);
+    if (!target || found == nullptr) continue;
+    const score::Score* batch = &found->score;
     bool ok = batch->rmse_mm <= *target;
-    const score::Score& sfo = c.result.scores.sfo;
+    const score::Score& sfo = ScoresOf(c).Get(Method::kSfo).score;
     for (int axis = 0; axis < 2; ++axis) {
       const std::optional<double> theirs = ReportedR(sfo, axis), ours = ReportedR(*batch, axis);
       if (theirs && !(ours && *ours >= *theirs)) ok = false;
@@ -358,7 +415,7 @@ std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases,
      << " unfiltered SFO RMSE (mm) |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const pipeline::Table1Case& c : cases) {
-    const pipeline::Scores& s = c.result.scores;
+    const PaperScores s = PaperScoresOf(c);
     const std::optional<PaperRow> p = PaperTable1Row(c.name);
     auto pair = [](const std::string& ours, const std::string& paper) {
       return ours + " / " + paper;
@@ -389,7 +446,7 @@ std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases,
      << "## The cases\n\n";
 
   for (const pipeline::Table1Case& c : cases) {
-    const pipeline::Scores& s = c.result.scores;
+    const PaperScores s = PaperScoresOf(c);
     const std::optional<PaperRow> p = PaperTable1Row(c.name);
     md << "**Case " << c.name << ".** ";
     if (c.name == "1") {
@@ -419,7 +476,7 @@ std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases,
          << " L sin(5 deg) = 35 mm, and it changes the measured rate and acceleration"
          << " themselves. The per-frame solutions scatter (unfiltered RMSE "
          << Fixed(s.sfo_unfiltered.rmse_mm, 1) << " mm) and the post-filter's one-swing"
-         << " moving average (" << Fixed(c.result.estimates.window_s, 2) << " s) recovers"
+         << " moving average (" << Fixed(c.result.estimates.window.window_s, 2) << " s) recovers"
          << " the trend with r_X = " << FixedOpt(ReportedR(s.sfo, 0), 3)
          << ". That window is the main knob: averaging over exactly one swing cancels"
          << " the swing-periodic part of the scatter, and shorter or longer windows leave"
@@ -449,7 +506,7 @@ std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases,
          << " sensor noise, sets SFO's remaining error.\n\n";
     }
   }
-  if (!cases.empty() && !cases.front().result.estimates.further.empty()) {
+  if (!cases.empty() && !FurtherMethodsOf(cases.front()).empty()) {
     md << FurtherMethodsSection(cases);
   }
   md << "## How the numbers were obtained\n\n"

@@ -24,6 +24,7 @@
 #include <opencv2/core.hpp>
 
 #include "pipeline/table1.h"
+#include "report/score_columns.h"
 
 namespace jcsweep::report {
 

@@ -181,7 +181,7 @@ class Parser {
     }
     auto two_sensor = [](const std::string& name) {
       for (const pipeline::MethodInfo& m : pipeline::AllMethods()) {
-        if (m.name == name) return m.two_sensor;
+        if (m.name == name) return m.two_sensor();
       }
       return false;
     };

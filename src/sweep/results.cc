@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "io/csv.h"
+#include "report/score_columns.h"
 #include "score/stats.h"
 
 namespace jcsweep::sweep {
@@ -22,14 +23,7 @@ struct MetricColumn {
   std::function<std::string(const RunOutcome&)> cell;
 };
 
-constexpr const char* kTimings[] = {"time_simulate_s", "time_prepare_s", "time_som_s",
-                                    "time_vmm_s",      "time_sfo_s",     "time_post_filter_s",
-                                    "time_score_s"};
-
-std::string Num(double v);
-std::string ReportedR(const score::Score& s, int axis);
-// Empty where a value is not finite (a further method that could not estimate).
-std::string Finite(double v) { return std::isfinite(v) ? Num(v) : std::string(); }
+std::string Num(double v) { return io::FormatNumber(v, 10); }
 
 // What a spec's cases need beyond the paper's columns.
 struct Extras {
@@ -47,54 +41,25 @@ Extras ExtrasOf(const SweepSpec& spec) {
   return e;
 }
 
-// Every metric column of a spec's results, in file order: the paper
+// Every metric column of a spec's results, in file order: the always-run
 // methods', the SFO/SOM ratio, each further method's, then the joint's.
+// Non-finite values (a further method that could not estimate) are empty.
 std::vector<MetricColumn> MetricColumns(const SweepSpec& spec) {
   const Extras extras = ExtrasOf(spec);
+  const report::CellFormat format{.digits = 10, .blank_non_finite = true};
+  const report::MetricSet set{.r_z = extras.axes};
   std::vector<MetricColumn> columns;
-  // rmse_mm, r_x, r_y (and r_z) of one method's score.
-  auto add_score = [&](const std::string& name, std::function<const score::Score*(const RunOutcome&)> of,
-                       bool blank_non_finite) {
-    columns.push_back({name, "rmse_mm", [of, blank_non_finite](const RunOutcome& o) {
-                         const double v = of(o)->rmse_mm;
-                         return blank_non_finite ? Finite(v) : Num(v);
-                       }});
-    for (int axis = 0; axis < (extras.axes ? 3 : 2); ++axis) {
-      columns.push_back({name, std::string("r_") + "xyz"[axis],
-                         [of, axis](const RunOutcome& o) { return ReportedR(*of(o), axis); }});
+  auto add = [&columns](const std::vector<report::ScoreColumn>& scores) {
+    for (const report::ScoreColumn& c : scores) {
+      columns.push_back(
+          {c.method, c.metric, [cell = c.cell](const RunOutcome& o) { return cell(o.scores); }});
     }
   };
-  add_score("sfo", [](const RunOutcome& o) { return &o.scores.sfo; }, false);
-  add_score("sfo_unfiltered", [](const RunOutcome& o) { return &o.scores.sfo_unfiltered; }, false);
-  add_score("som", [](const RunOutcome& o) { return &o.scores.som; }, false);
-  columns.push_back({"sfo", "rmse_ratio_to_som", [](const RunOutcome& o) {
-                       return Num(o.scores.sfo.rmse_mm / o.scores.som.rmse_mm);
-                     }});
-  for (std::size_t i = 0; i < spec.methods.size(); ++i) {
-    const pipeline::Method method = spec.methods[i];
-    const pipeline::MethodInfo& info = pipeline::Info(method);
-    auto score_of = [method](const RunOutcome& o) {
-      const score::Score* s = o.scores.Find(method);
-      if (s == nullptr) throw std::logic_error("a spec method was not run");
-      return s;
-    };
-    add_score(std::string(info.name), score_of, true);
-    if (!info.setting.empty()) {
-      columns.push_back({std::string(info.name), std::string(info.setting),
-                         [i](const RunOutcome& o) {
-                           return i < o.further_settings.size() ? Finite(o.further_settings[i])
-                                                                : std::string();
-                         }});
-    }
-    if (info.two_sensor) {
-      columns.push_back({std::string(info.name), "proximal_rmse_mm", [method](const RunOutcome& o) {
-                           for (const pipeline::MethodScore& m : o.scores.further) {
-                             if (m.method == method && m.proximal) return Finite(m.proximal->rmse_mm);
-                           }
-                           return std::string();
-                         }});
-    }
+  for (const pipeline::MethodInfo& m : pipeline::AllMethods()) {
+    if (m.always_runs) add(report::MethodColumns(m.method, set, format));
   }
+  add({report::RatioColumn(pipeline::Method::kSfo, pipeline::Method::kSom, {.digits = 10})});
+  for (pipeline::Method m : spec.methods) add(report::MethodColumns(m, set, format));
   if (extras.joint) {
     columns.push_back({"joint", "acc_rms_m_s2", [](const RunOutcome& o) {
                          return o.joint_acceleration_rms_m_s2 > 0.0
@@ -104,12 +69,54 @@ std::vector<MetricColumn> MetricColumns(const SweepSpec& spec) {
   return columns;
 }
 
-std::string Num(double v) { return io::FormatNumber(v, 10); }
+// One results.csv line's inputs.
+struct ResultLine {
+  const SweepCase& point;
+  int replicate;
+  std::uint64_t seed;
+  const RunOutcome& outcome;
+};
+using ResultColumn = report::Column<ResultLine>;
 
-std::string ReportedR(const score::Score& s, int axis) {
-  if (axis == 0) return s.ReportedX() ? Num(s.r_x->r) : "";
-  if (axis == 1) return s.ReportedY() ? Num(s.r_y->r) : "";
-  return s.ReportedZ() ? Num(s.r_z->r) : "";
+// Every column of results.csv, header and cells from this one list. A
+// failed run leaves its metric cells empty.
+std::vector<ResultColumn> ResultColumns(const SweepSpec& spec) {
+  using L = const ResultLine&;
+  std::vector<ResultColumn> columns = {
+      {"case_id", [](L l) { return l.point.case_id; }},
+      {"replicate", [](L l) { return std::to_string(l.replicate); }},
+      {"seed", [](L l) { return std::to_string(l.seed); }}};
+  for (const std::string& axis : spec.axes) {
+    columns.push_back({axis, [axis](L l) { return l.point.axis_values.at(axis); }});
+  }
+  columns.push_back({"status", [](L l) { return std::string(l.outcome.ok ? "ok" : "failed"); }});
+  columns.push_back({"message", [](L l) {
+                       std::string message = l.outcome.message;
+                       std::replace(message.begin(), message.end(), '\n', ' ');
+                       std::replace(message.begin(), message.end(), '\r', ' ');
+                       return message;
+                     }});
+  auto if_ok = [](std::function<std::string(const RunOutcome&)> cell) {
+    return [cell](L l) { return l.outcome.ok ? cell(l.outcome) : std::string(); };
+  };
+  if (ExtrasOf(spec).axes) {
+    columns.push_back({"scored_axes", if_ok([](const RunOutcome& o) { return o.scored_axes; })});
+  }
+  for (const MetricColumn& m : MetricColumns(spec)) {
+    columns.push_back({m.method + "_" + m.metric, if_ok(m.cell)});
+  }
+  columns.push_back({"vmm_iterations", if_ok([](const RunOutcome& o) {
+                       return std::to_string(o.vmm_iterations);
+                     })});
+  columns.push_back({"vmm_evaluations", if_ok([](const RunOutcome& o) {
+                       return std::to_string(o.vmm_evaluations);
+                     })});
+  for (const report::TimeColumn& t : report::TimeColumns(spec.methods)) {
+    columns.push_back({t.name, [seconds = t.seconds](L l) {
+                         return io::FormatNumber(seconds(l.outcome.timings), 4);
+                       }});
+  }
+  return columns;
 }
 
 std::size_t ColumnIndex(const std::vector<std::string>& header, std::string_view name) {
@@ -141,49 +148,13 @@ std::map<std::string, std::size_t> GridKeys(const SweepSpec& spec) {
 }  // namespace
 
 std::vector<std::string> ResultsHeader(const SweepSpec& spec) {
-  std::vector<std::string> header = {"case_id", "replicate", "seed"};
-  for (const std::string& axis : spec.axes) header.push_back(axis);
-  header.push_back("status");
-  header.push_back("message");
-  if (ExtrasOf(spec).axes) header.push_back("scored_axes");
-  for (const MetricColumn& m : MetricColumns(spec)) header.push_back(m.method + "_" + m.metric);
-  header.push_back("vmm_iterations");
-  header.push_back("vmm_evaluations");
-  for (const char* t : kTimings) header.push_back(t);
-  for (pipeline::Method m : spec.methods) {
-    header.push_back("time_" + std::string(pipeline::Info(m).name) + "_s");
-  }
-  header.push_back("time_total_s");
-  return header;
+  return report::Header(ResultColumns(spec));
 }
 
 std::string ResultRow(const SweepSpec& spec, const SweepCase& grid_point, int replicate,
                       std::uint64_t seed, const RunOutcome& outcome) {
-  std::vector<std::string> cells = {grid_point.case_id, std::to_string(replicate),
-                                    std::to_string(seed)};
-  for (const std::string& axis : spec.axes) cells.push_back(grid_point.axis_values.at(axis));
-  std::string message = outcome.message;
-  std::replace(message.begin(), message.end(), '\n', ' ');
-  std::replace(message.begin(), message.end(), '\r', ' ');
-  cells.push_back(outcome.ok ? "ok" : "failed");
-  cells.push_back(message);
-  if (ExtrasOf(spec).axes) cells.push_back(outcome.ok ? outcome.scored_axes : "");
-  const std::vector<MetricColumn> columns = MetricColumns(spec);
-  if (outcome.ok) {
-    for (const MetricColumn& m : columns) cells.push_back(m.cell(outcome));
-    cells.push_back(std::to_string(outcome.vmm_iterations));
-    cells.push_back(std::to_string(outcome.vmm_evaluations));
-  } else {
-    cells.insert(cells.end(), columns.size() + 2, "");
-  }
-  const pipeline::StageTimings& t = outcome.timings;
-  std::vector<double> times = {t.simulate_s, t.prepare_s, t.som_s,  t.vmm_s,
-                               t.sfo_s,      t.post_filter_s, t.score_s};
-  for (std::size_t i = 0; i < spec.methods.size(); ++i) {
-    times.push_back(i < outcome.further_seconds.size() ? outcome.further_seconds[i] : 0.0);
-  }
-  times.push_back(t.total_s());
-  for (double v : times) cells.push_back(io::FormatNumber(v, 4));
+  const std::vector<std::string> cells =
+      report::Cells(ResultColumns(spec), ResultLine{grid_point, replicate, seed, outcome});
   std::string line;
   for (std::size_t i = 0; i < cells.size(); ++i) {
     if (i > 0) line += ',';

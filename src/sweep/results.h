@@ -3,13 +3,14 @@
 //
 // results.csv columns:
 //   case_id, replicate, seed, <each axis of the spec>, status (ok|failed),
-//   message, then <method>_<metric> for the methods sfo, sfo_unfiltered, som
-//   and the metrics rmse_mm, r_x, r_y, then sfo_rmse_ratio_to_som, then for
-//   each further method of the spec (`methods`, pipeline/methods.h)
-//   <method>_rmse_mm, <method>_r_x, <method>_r_y and <method>_<setting> (what
-//   it chose from the data), then vmm_iterations, vmm_evaluations, and the
-//   time_*_s stage timings (one time_<method>_s per further method before
-//   time_total_s).
+//   message, then <method>_<metric> for the methods that always run (sfo,
+//   sfo_unfiltered, som) and the metrics rmse_mm, r_x, r_y, then
+//   sfo_rmse_ratio_to_som, then for each further method of the spec
+//   (`methods`, pipeline/methods.h) <method>_rmse_mm, <method>_r_x,
+//   <method>_r_y and <method>_<setting> (what it chose from the data), then
+//   vmm_iterations, vmm_evaluations, and the time_*_s stage timings (one
+//   time_<method>_s per further method before time_total_s). The method
+//   columns are report/score_columns.h's.
 //   Beyond the paper's plane (some case has a mechanism other than planar,
 //   or observability other than auto) a scored_axes column after message
 //   says which sensor axes were scored (core/observable.h), and every
@@ -45,17 +46,15 @@
 
 namespace jcsweep::sweep {
 
-// What one run (grid point x replicate) produced.
+// What one run (grid point x replicate) produced: its scores (each method's
+// settings with them) and timings.
 struct RunOutcome {
   bool ok = false;
   std::string message;  // why it failed; empty when ok
   pipeline::Scores scores;
   int vmm_iterations = 0;
   int vmm_evaluations = 0;
-  pipeline::StageTimings timings;
-  // Per further method of the spec, in its order.
-  std::vector<double> further_seconds;
-  std::vector<double> further_settings;
+  pipeline::StageTimings timings;  // every method's seconds too
   std::string scored_axes;                  // Score::observable's axes ("xy", "xyz", ...)
   double joint_acceleration_rms_m_s2 = 0.0;  // two-sensor mechanisms
 };

@@ -207,32 +207,34 @@ RunOutcome RunOne(const SweepSpec& spec, const SweepCase& c, std::uint64_t seed,
             : pipeline::RunSimulatedCase(c.spec.simulation, c.spec.options, seed, cache);
     outcome.scores = result.scores;
     outcome.timings = result.timings;
-    outcome.scored_axes = result.scores.sfo.observable.AxesText();
     outcome.joint_acceleration_rms_m_s2 = result.joint_acceleration_rms_m_s2;
-    outcome.vmm_iterations = result.estimates.vmm.iterations;
-    outcome.vmm_evaluations = result.estimates.vmm.evaluations;
     const pipeline::Scores& s = result.scores;
     std::string missing;
     for (pipeline::Method m : spec.methods) {
       if (s.Find(m) == nullptr) missing = std::string(pipeline::Info(m).name);
-      for (const pipeline::MethodEstimate& e : result.estimates.further) {
-        if (e.method != m) continue;
-        outcome.further_seconds.push_back(e.seconds);
-        outcome.further_settings.push_back(e.setting);
-        // A further method that could not estimate leaves its cells empty
-        // and says why; the run and the other methods stand.
-        if (!e.error.empty()) {
-          outcome.message += (outcome.message.empty() ? "" : "; ") +
-                             std::string(pipeline::Info(m).name) + ": " + e.error;
-        }
+      // A further method that could not estimate leaves its cells empty
+      // and says why; the run and the other methods stand.
+      const pipeline::MethodRun* run = result.estimates.Find(m);
+      if (run != nullptr && !run->error.empty()) {
+        outcome.message += (outcome.message.empty() ? "" : "; ") +
+                           std::string(pipeline::Info(m).name) + ": " + run->error;
       }
+    }
+    bool finite = true;
+    for (const pipeline::MethodInfo& m : pipeline::AllMethods()) {
+      const pipeline::MethodScore* score = s.Find(m.method);
+      if (m.always_runs && score == nullptr) missing = std::string(m.name);
+      if (m.always_runs && score != nullptr) finite = finite && std::isfinite(score->score.rmse_mm);
     }
     if (!missing.empty()) {
       outcome.message = "method " + missing + " was not run";
-    } else if (!std::isfinite(s.sfo.rmse_mm) || !std::isfinite(s.sfo_unfiltered.rmse_mm) ||
-               !std::isfinite(s.som.rmse_mm)) {
+    } else if (!finite) {
       outcome.message = "non-finite score (an estimator diverged)";
     } else {
+      const estimate::VmmResult& vmm = result.estimates.Get(pipeline::Method::kVmm).vmm.value();
+      outcome.vmm_iterations = vmm.iterations;
+      outcome.vmm_evaluations = vmm.evaluations;
+      outcome.scored_axes = s.Get(pipeline::Method::kSfo).score.observable.AxesText();
       outcome.ok = true;
     }
   } catch (const std::exception& e) {
@@ -274,14 +276,19 @@ void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& di
     return static_cast<std::size_t>(
         std::find(results.header.begin(), results.header.end(), name) - results.header.begin());
   };
-  const std::size_t status = column("status"), sfo = column("sfo_rmse_mm"),
-                    unfiltered = column("sfo_unfiltered_rmse_mm"), som = column("som_rmse_mm");
-  std::vector<std::size_t> further;
+  // The plotted methods' RMSE columns: the paper's three in the figures'
+  // order (report/sweep_plots.h), then the spec's further methods.
+  std::vector<std::size_t> rmse;
+  for (pipeline::Method m : {pipeline::Method::kSfo, pipeline::Method::kSom,
+                             pipeline::Method::kSfoUnfiltered}) {
+    rmse.push_back(column(std::string(pipeline::Info(m).name) + "_rmse_mm"));
+  }
   std::vector<std::string> further_labels;
   for (pipeline::Method m : spec.methods) {
-    further.push_back(column(std::string(pipeline::Info(m).name) + "_rmse_mm"));
+    rmse.push_back(column(std::string(pipeline::Info(m).name) + "_rmse_mm"));
     further_labels.emplace_back(pipeline::Info(m).label);
   }
+  const std::size_t status = column("status");
   auto number = [](const std::string& cell) { return cell.empty() ? NAN : std::stod(cell); };
   std::vector<report::SweepObservation> observations;
   for (std::size_t r = 0; r < results.rows.size(); ++r) {
@@ -293,10 +300,10 @@ void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& di
     }
     o.ok = row[status] == "ok";
     if (o.ok) {
-      o.sfo_rmse_mm = number(row[sfo]);
-      o.sfo_unfiltered_rmse_mm = number(row[unfiltered]);
-      o.som_rmse_mm = number(row[som]);
-      for (std::size_t f : further) o.further_rmse_mm.push_back(number(row[f]));
+      o.sfo_rmse_mm = number(row[rmse[0]]);
+      o.som_rmse_mm = number(row[rmse[1]]);
+      o.sfo_unfiltered_rmse_mm = number(row[rmse[2]]);
+      for (std::size_t f = 3; f < rmse.size(); ++f) o.further_rmse_mm.push_back(number(row[rmse[f]]));
     }
     observations.push_back(std::move(o));
   }

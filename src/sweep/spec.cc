@@ -747,11 +747,8 @@ void SetMethods(SweepSpec& spec, const std::vector<pipeline::Method>& methods) {
 void AddMethodsKey(SweepSpec& spec, const std::vector<pipeline::Method>& methods,
                    const std::string& comment) {
   if (spec.methods_line > 0) throw std::logic_error("AddMethodsKey: the spec names methods already");
-  std::string list;
-  for (pipeline::Method m : methods) {
-    list += (list.empty() ? "\"" : ", \"") + std::string(pipeline::Info(m).name) + "\"";
-  }
-  spec.source_text = "methods = [" + list + "]  # " + comment + "\n" + spec.source_text;
+  spec.source_text = "methods = [" + pipeline::MethodNames(methods, ", ", "\"") + "]  # " +
+                     comment + "\n" + spec.source_text;
   spec.methods_line = 1;
   SetMethods(spec, methods);
 }

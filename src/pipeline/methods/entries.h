@@ -1,0 +1,30 @@
+// Internal to pipeline/: the registry's entries, one function per method,
+// each defined in the file of its family (methods/*.cc) and listed in
+// methods.cc's registry. See pipeline/methods.h for what an entry declares
+// and how to add one.
+#ifndef JCSWEEP_PIPELINE_METHODS_ENTRIES_H_
+#define JCSWEEP_PIPELINE_METHODS_ENTRIES_H_
+
+#include "pipeline/methods.h"
+
+namespace jcsweep::pipeline::entries {
+
+// methods/paper.cc: the paper's methods and VMM, their stage.
+MethodEntry Sfo();
+MethodEntry SfoUnfiltered();
+MethodEntry Som();
+MethodEntry Vmm();
+
+// methods/one_sensor.cc: the further one-sensor methods.
+MethodEntry WindowedSom();
+MethodEntry Batch();
+MethodEntry BatchRigid();
+
+// methods/two_sensor.cc: the methods with one IMU on each side of the joint.
+MethodEntry TwoSensorSom();
+MethodEntry TwoSensorSfo();
+MethodEntry TwoSensorBatch();
+
+}  // namespace jcsweep::pipeline::entries
+
+#endif  // JCSWEEP_PIPELINE_METHODS_ENTRIES_H_

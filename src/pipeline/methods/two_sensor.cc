@@ -1,0 +1,92 @@
+// The methods with one IMU on each side of the joint (estimate/two_sensor.h,
+// estimate/batch.h "Two sensors"): each estimates both vectors, r (the
+// distal sensor's) and r_proximal.
+#include <stdexcept>
+
+#include "pipeline/methods/entries.h"
+
+namespace jcsweep::pipeline::entries {
+namespace {
+
+// Seel's constant pair, where every two-sensor method starts. Each sensor
+// is viewed with its hinge axis (if any) as Z.
+estimate::TwoSensorSomResult ConstantPair(const MethodContext& c) {
+  const bool full = c.observability.observable.full();
+  if (c.second->observability.observable.full() != full) {
+    throw std::invalid_argument("needs both sensors to move in 3-D, or both to turn about one axis");
+  }
+  estimate::TwoSensorSomOptions options;
+  options.fix_z = !full;
+  return estimate::RunTwoSensorSom(c.second->frames, options, c.frame_weights);
+}
+
+MethodRun RunPair(const MethodContext& c) {
+  const estimate::TwoSensorSomResult pair = ConstantPair(c);
+  MethodRun run;
+  run.r.assign(c.frames.size(), pair.distal);
+  run.r_proximal.assign(c.frames.size(), pair.proximal);
+  return run;
+}
+
+// Per frame from the pair, post-filtered like SFO.
+MethodRun RunPerFrame(const MethodContext& c) {
+  const estimate::TwoSensorSomResult pair = ConstantPair(c);
+  const estimate::TwoSensorSfoResult sfo =
+      estimate::RunTwoSensorSfo(c.second->frames, pair.proximal, pair.distal, c.options.frame);
+  MethodRun run;
+  run.r = estimate::PostFilter(sfo.distal, c.prepared, c.options.post, c.frame_weights).r;
+  run.r_proximal = estimate::PostFilter(sfo.proximal, c.prepared, c.options.post, c.frame_weights).r;
+  return run;
+}
+
+// Started from the pair.
+MethodRun RunBoth(const MethodContext& c) {
+  const estimate::TwoSensorSomResult pair = ConstantPair(c);
+  estimate::BatchOptions options = c.options.batch;
+  options.preparation = c.options.prep;
+  options.kinematic = true;
+  options.free_z = c.observability.observable.full();
+  const std::size_t n = c.frames.size();
+  estimate::TwoSensorBatchResult result = estimate::RunTwoSensorBatch(
+      c.second->prepared, c.prepared, c.second->frames, Series3(n, pair.proximal),
+      Series3(n, pair.distal), options, c.frame_weights);
+  MethodRun run;
+  run.r = std::move(result.distal);
+  run.r_proximal = std::move(result.proximal);
+  run.settings = {result.bandwidth_hz};
+  return run;
+}
+
+MethodInfo TwoSensorInfo(Method method, std::string_view name, std::string_view label,
+                         std::string_view description) {
+  MethodInfo info{.method = method, .name = name, .label = label, .description = description};
+  info.sensors = Sensors::kTwo;
+  return info;
+}
+
+}  // namespace
+
+MethodEntry TwoSensorSom() {
+  MethodInfo info = TwoSensorInfo(Method::kTwoSensorSom, "two_sensor_som", "two-sensor SOM",
+                                  "Seel's two-sensor constant pair (joint may accelerate)");
+  info.options = "-";
+  return {info, RunPair};
+}
+
+MethodEntry TwoSensorSfo() {
+  MethodInfo info = TwoSensorInfo(Method::kTwoSensorSfo, "two_sensor_sfo", "two-sensor SFO",
+                                  "two-sensor per-frame solutions, post-filtered");
+  info.options = "frame, post";
+  return {info, RunPerFrame};
+}
+
+MethodEntry TwoSensorBatch() {
+  MethodInfo info = TwoSensorInfo(
+      Method::kTwoSensorBatch, "two_sensor_batch", "two-sensor batch",
+      "both sensors' series jointly, kinematic STA model, smoothing by correlated GCV");
+  info.settings = {"bandwidth_hz"};
+  info.options = "batch, prep";
+  return {info, RunBoth};
+}
+
+}  // namespace jcsweep::pipeline::entries
