@@ -37,9 +37,9 @@ const MethodEntry& Entry(Method method) {
 
 const MethodInfo& Info(Method method) { return Entry(method).info; }
 
-const std::vector<MethodInfo>& AllMethods() {
-  static const std::vector<MethodInfo> scored = [] {
-    std::vector<MethodInfo> out;
+const std::vector<std::reference_wrapper<const MethodInfo>>& AllMethods() {
+  static const std::vector<std::reference_wrapper<const MethodInfo>> scored = [] {
+    std::vector<std::reference_wrapper<const MethodInfo>> out;
     for (const MethodEntry& e : Registry()) {
       if (e.info.scored) out.push_back(e.info);
     }
@@ -94,21 +94,22 @@ std::vector<Method> SelectMethods(const std::vector<std::string>& names) {
   if (names.empty()) {
     throw std::invalid_argument("the method list is empty (use \"paper\" for the paper's three)");
   }
-  const std::vector<MethodInfo>& methods = AllMethods();
+  std::vector<const MethodInfo*> methods;
+  for (const MethodInfo& m : AllMethods()) methods.push_back(&m);
   std::vector<bool> chosen(methods.size(), false);
   std::vector<std::string> known = {"all", "two_sensor", "paper"};
-  for (const MethodInfo& m : methods) known.emplace_back(m.name);
+  for (const MethodInfo* m : methods) known.emplace_back(m->name);
   for (const std::string& name : names) {
     if (name == "all" || name == "two_sensor") {
       const bool two = name == "two_sensor";
       for (std::size_t i = 0; i < methods.size(); ++i) {
-        chosen[i] = chosen[i] || (!methods[i].always_runs && methods[i].two_sensor() == two);
+        chosen[i] = chosen[i] || (!methods[i]->always_runs && methods[i]->two_sensor() == two);
       }
       continue;
     }
     if (name == "paper") continue;
     const auto it = std::find_if(methods.begin(), methods.end(),
-                                 [&](const MethodInfo& m) { return m.name == name; });
+                                 [&](const MethodInfo* m) { return m->name == name; });
     if (it == methods.end()) {
       std::string known_text;
       for (const std::string& k : known) {
@@ -119,11 +120,11 @@ std::vector<Method> SelectMethods(const std::vector<std::string>& names) {
                                   " (known: " + known_text + ")");
     }
     const auto i = static_cast<std::size_t>(it - methods.begin());
-    chosen[i] = chosen[i] || !it->always_runs;
+    chosen[i] = chosen[i] || !(*it)->always_runs;
   }
   std::vector<Method> out;
   for (std::size_t i = 0; i < methods.size(); ++i) {
-    if (chosen[i]) out.push_back(methods[i].method);
+    if (chosen[i]) out.push_back(methods[i]->method);
   }
   return out;
 }

@@ -78,6 +78,7 @@
 #ifndef JCSWEEP_PIPELINE_METHODS_H_
 #define JCSWEEP_PIPELINE_METHODS_H_
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -228,8 +229,9 @@ const std::vector<MethodEntry>& Registry();
 const MethodEntry& Entry(Method method);
 const MethodInfo& Info(Method method);
 
-// The scored methods (no stages), in registry (column) order.
-const std::vector<MethodInfo>& AllMethods();
+// The scored methods (no stages), in registry (column) order: the
+// registry's own entries (&Info(m.method) == &m).
+const std::vector<std::reference_wrapper<const MethodInfo>>& AllMethods();
 
 // The further (not always-run) methods, in registry order.
 std::vector<Method> FurtherMethods();

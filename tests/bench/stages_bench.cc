@@ -158,6 +158,26 @@ BENCHMARK(BM_Prepare)->Unit(benchmark::kMicrosecond);
 // one run alone hides a noisy neighbour on a shared machine.
 constexpr int kFrameSolveRepetitions = 9;
 
+// Stage seconds summed over a benchmark's iterations, as its counters show
+// them: the paper's stages by name, the further methods together.
+struct StageSums {
+  double simulate_s = 0.0, prepare_s = 0.0, som_s = 0.0, vmm_s = 0.0, sfo_s = 0.0,
+         post_filter_s = 0.0, further_s = 0.0, score_s = 0.0;
+
+  void Add(const pipeline::StageTimings& t) {
+    simulate_s += t.simulate_s;
+    prepare_s += t.prepare_s;
+    score_s += t.score_s;
+    som_s += t.Of(pipeline::Method::kSom);
+    vmm_s += t.Of(pipeline::Method::kVmm);
+    sfo_s += t.Of(pipeline::Method::kSfoUnfiltered);
+    post_filter_s += t.Of(pipeline::Method::kSfo);
+    for (const pipeline::StageTimings::MethodTime& m : t.methods) {
+      if (!pipeline::Info(m.method).always_runs) further_s += m.seconds;
+    }
+  }
+};
+
 // One solve of a chained SFO pass per iteration: frame i starts from frame
 // i-1's solution, frame 0 from IC_VMM, cycling over the case's frames, so
 // the solver sees the starts (and iteration counts) SFO really gives it.
@@ -166,7 +186,7 @@ void BM_FrameSolve(benchmark::State& state) {
   estimate::FrameSolver solver(c.options.gravity_m_s2, c.options.frame);
   const std::size_t n = c.frames.size();
   std::size_t i = 0;
-  Vec3 start = c.estimates.vmm.start;
+  Vec3 start = c.estimates.Get(pipeline::Method::kVmm).vmm->start;
   std::int64_t iterations = 0;
   for (auto _ : state) {
     const estimate::FrameSolution s = solver.Solve(c.frames[i], start);
@@ -175,7 +195,7 @@ void BM_FrameSolve(benchmark::State& state) {
     start = s.r;
     if (++i == n) {
       i = 0;
-      start = c.estimates.vmm.start;
+      start = c.estimates.Get(pipeline::Method::kVmm).vmm->start;
     }
   }
   state.SetItemsProcessed(state.iterations());
@@ -221,7 +241,7 @@ void BM_SfoPass(benchmark::State& state) {
   arena.execute([&] {
     for (auto _ : state) {
       estimate::SfoResult r = estimate::RunSfo(
-          c.frames, c.estimates.vmm.start, c.options.gravity_m_s2, c.options.frame);
+          c.frames, c.estimates.Get(pipeline::Method::kVmm).vmm->start, c.options.gravity_m_s2, c.options.frame);
       benchmark::DoNotOptimize(r.frames.data());
     }
   });
@@ -243,7 +263,7 @@ void BM_Vmm(benchmark::State& state) {
   estimate::VmmResult last;
   arena.execute([&] {
     for (auto _ : state) {
-      last = estimate::RunVmm(c.frames, c.estimates.som, c.options.gravity_m_s2,
+      last = estimate::RunVmm(c.frames, c.estimates.Get(pipeline::Method::kSom).r[0], c.options.gravity_m_s2,
                               options);
       benchmark::DoNotOptimize(last.start.data());
     }
@@ -288,7 +308,7 @@ void BM_Batch(benchmark::State& state) {
   }
   estimate::BatchResult last;
   for (auto _ : state) {
-    last = estimate::RunBatch(c.prepared, c.frames, c.estimates.sfo, c.options.gravity_m_s2,
+    last = estimate::RunBatch(c.prepared, c.frames, c.estimates.Get(pipeline::Method::kSfo).r, c.options.gravity_m_s2,
                               options);
     benchmark::DoNotOptimize(last.r.data());
   }
@@ -304,7 +324,7 @@ BENCHMARK(BM_Batch)->ArgName("fixed")->Arg(0)->Arg(1)->Unit(benchmark::kMillisec
 void BM_WindowedSom(benchmark::State& state) {
   const CaseData& c = Case4();
   estimate::WindowedSomOptions options;
-  options.som.initial = c.estimates.som;
+  options.som.initial = c.estimates.Get(pipeline::Method::kSom).r[0];
   estimate::WindowedSomResult last;
   for (auto _ : state) {
     last = estimate::RunWindowedSom(c.prepared, c.frames, c.options.gravity_m_s2, options);
@@ -319,7 +339,7 @@ void BM_PostFilter(benchmark::State& state) {
   const CaseData& c = Case4();
   for (auto _ : state) {
     estimate::PostFilterResult r = estimate::PostFilter(
-        c.estimates.sfo_unfiltered, c.prepared, c.options.post);
+        c.estimates.Get(pipeline::Method::kSfoUnfiltered).r, c.prepared, c.options.post);
     benchmark::DoNotOptimize(r.r.data());
   }
   state.SetItemsProcessed(state.iterations() * Frames(c));
@@ -418,19 +438,13 @@ BENCHMARK(BM_SweepFigures)
 void BM_EndToEndCase(benchmark::State& state) {
   const CaseData& c = Case4();
   tbb::task_arena arena(1);
-  pipeline::StageTimings sum;
+  StageSums sum;
   arena.execute([&] {
     for (auto _ : state) {
       pipeline::CaseResult r =
           pipeline::RunSimulatedCase(c.simulation, c.options, c.seed);
       benchmark::DoNotOptimize(r.scores);
-      sum.simulate_s += r.timings.simulate_s;
-      sum.prepare_s += r.timings.prepare_s;
-      sum.som_s += r.timings.som_s;
-      sum.vmm_s += r.timings.vmm_s;
-      sum.sfo_s += r.timings.sfo_s;
-      sum.post_filter_s += r.timings.post_filter_s;
-      sum.score_s += r.timings.score_s;
+      sum.Add(r.timings);
     }
   });
   state.SetItemsProcessed(state.iterations());  // cases per second
@@ -505,15 +519,12 @@ void BM_EndToEndMechanism(benchmark::State& state) {
   const sim::Scenario s = MechanismCase(state.range(0));
   const pipeline::EstimatorOptions options = MechanismOptions(s);
   tbb::task_arena arena(1);
-  pipeline::StageTimings sum;
+  StageSums sum;
   arena.execute([&] {
     for (auto _ : state) {
       pipeline::CaseResult r = pipeline::RunSimulatedCase(s, options, kRootSeed);
       benchmark::DoNotOptimize(r.scores);
-      sum.simulate_s += r.timings.simulate_s;
-      sum.vmm_s += r.timings.vmm_s;
-      sum.sfo_s += r.timings.sfo_s;
-      sum.further_s += r.timings.further_s;
+      sum.Add(r.timings);
     }
   });
   const auto ms = [](double s) {

@@ -18,8 +18,8 @@ TEST_P(SampleRateTest, RigidLinkStaysBelowHalfAMillimetre) {
   sim::SimulationParams params = sim::PaperCase("1");
   params.sample_rate_hz = GetParam();
   const CaseResult result = RunSimulatedCase(params, DefaultOptionsFor(params), 11);
-  EXPECT_LT(result.scores.sfo.rmse_mm, 0.5) << GetParam() << " Hz";
-  EXPECT_LT(result.scores.som.rmse_mm, 0.5) << GetParam() << " Hz";
+  EXPECT_LT(result.scores.Get(Method::kSfo).score.rmse_mm, 0.5) << GetParam() << " Hz";
+  EXPECT_LT(result.scores.Get(Method::kSom).score.rmse_mm, 0.5) << GetParam() << " Hz";
 }
 
 INSTANTIATE_TEST_SUITE_P(Rates, SampleRateTest, ::testing::Values(50.0, 200.0, 400.0));
@@ -45,11 +45,14 @@ TEST(Table1Test, ResultsAreBitIdenticalForOneAndTwoThreads) {
   for (std::size_t i = 0; i < one.size(); ++i) {
     const Estimates& a = one[i].result.estimates;
     const Estimates& b = two[i].result.estimates;
-    EXPECT_EQ(a.vmm.start, b.vmm.start) << one[i].name;
-    EXPECT_EQ(a.som, b.som) << one[i].name;
-    ASSERT_EQ(a.sfo.size(), b.sfo.size());
-    for (std::size_t k = 0; k < a.sfo.size(); ++k) ASSERT_EQ(a.sfo[k], b.sfo[k]);
-    EXPECT_EQ(one[i].result.scores.sfo.rmse_mm, two[i].result.scores.sfo.rmse_mm);
+    EXPECT_EQ(a.Get(Method::kVmm).vmm->start, b.Get(Method::kVmm).vmm->start) << one[i].name;
+    EXPECT_EQ(a.Get(Method::kSom).r, b.Get(Method::kSom).r) << one[i].name;
+    const Series3& sfo_a = a.Get(Method::kSfo).r;
+    const Series3& sfo_b = b.Get(Method::kSfo).r;
+    ASSERT_EQ(sfo_a.size(), sfo_b.size());
+    for (std::size_t k = 0; k < sfo_a.size(); ++k) ASSERT_EQ(sfo_a[k], sfo_b[k]);
+    EXPECT_EQ(one[i].result.scores.Get(Method::kSfo).score.rmse_mm,
+              two[i].result.scores.Get(Method::kSfo).score.rmse_mm);
   }
 }
 

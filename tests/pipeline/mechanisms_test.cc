@@ -22,7 +22,7 @@ EstimatorOptions AllMethods(const sim::Scenario& scenario) {
   return options;
 }
 
-double Rmse(const Scores& s, Method m) { return s.Find(m)->rmse_mm; }
+double Rmse(const Scores& s, Method m) { return s.Get(m).score.rmse_mm; }
 
 TEST(MechanismsTest, EveryEstimatorRecoversTheVectorInThreeDimensionsOnRigidData) {
   // The ball joint moves the sensor about every axis, so r is determined in
@@ -34,7 +34,7 @@ TEST(MechanismsTest, EveryEstimatorRecoversTheVectorInThreeDimensionsOnRigidData
   scenario.noise = {0.0, 0.0};
   const CaseResult result = RunSimulatedCase(scenario, AllMethods(scenario), 1);
   EXPECT_TRUE(result.estimates.observability.observable.full());
-  EXPECT_EQ(result.scores.sfo.observable.AxesText(), "xyz");
+  EXPECT_EQ(result.scores.Get(Method::kSfo).score.observable.AxesText(), "xyz");
   for (Method m : {Method::kSfo, Method::kSom, Method::kWindowedSom, Method::kBatch,
                    Method::kBatchRigid}) {
     EXPECT_LT(Rmse(result.scores, m), 0.5) << Info(m).name;
@@ -43,10 +43,10 @@ TEST(MechanismsTest, EveryEstimatorRecoversTheVectorInThreeDimensionsOnRigidData
   // Z is estimated, not held: the SOM's z is the mount's, to 0.1 mm.
   const Vec3 truth = result.recording.true_r->front();
   EXPECT_GT(std::abs(truth.z()), 0.01);
-  EXPECT_NEAR(result.estimates.som.z(), truth.z(), 1e-4);  // measured 2e-5 m
+  EXPECT_NEAR(result.estimates.Get(Method::kSom).r[0].z(), truth.z(), 1e-4);  // measured 2e-5 m
   // The two-sensor methods need a second IMU: empty, with the reason.
-  for (const MethodEstimate& e : result.estimates.further) {
-    EXPECT_EQ(Info(e.method).two_sensor, !e.error.empty()) << Info(e.method).name;
+  for (const MethodRun& e : result.estimates.runs) {
+    EXPECT_EQ(Info(e.method).two_sensor(), !e.error.empty()) << Info(e.method).name;
   }
 }
 
@@ -78,7 +78,9 @@ TEST(MechanismsTest, ATiltedSensorOnAHingeScoresAsTheAlignedOne) {
     EXPECT_NEAR(Rmse(scores, m), Rmse(aligned.scores, m), 1e-4) << Info(m).name;
   }
   // The estimate has no component along the hinge axis.
-  EXPECT_LT(std::abs(estimates.som.dot(estimates.observability.observable.unobservable)), 1e-12);
+  EXPECT_LT(std::abs(estimates.Get(Method::kSom).r[0].dot(
+                estimates.observability.observable.unobservable)),
+            1e-12);
 }
 
 TEST(MechanismsTest, TheAcceleratingElbowBreaksOneSensorMethodsButNotTwoSensorOnes) {
@@ -100,8 +102,8 @@ TEST(MechanismsTest, TheAcceleratingElbowBreaksOneSensorMethodsButNotTwoSensorOn
                    Method::kBatchRigid}) {
     EXPECT_GT(Rmse(result.scores, m), 10.0) << Info(m).name;
   }
-  for (const MethodScore& m : result.scores.further) {
-    if (!Info(m.method).two_sensor) continue;
+  for (const MethodScore& m : result.scores.methods) {
+    if (!Info(m.method).two_sensor()) continue;
     EXPECT_LT(m.score.rmse_mm, 0.3) << Info(m.method).name;
     ASSERT_TRUE(m.proximal.has_value());
     EXPECT_LT(m.proximal->rmse_mm, 0.3) << Info(m.method).name;
@@ -122,7 +124,7 @@ TEST(MechanismsTest, TheTwoSensorBatchFollowsTheStaOfBothSensors) {
   const CaseResult result = RunSimulatedCase(scenario, options, 1);
   const MethodScore* batch = nullptr;
   const MethodScore* som = nullptr;
-  for (const MethodScore& m : result.scores.further) {
+  for (const MethodScore& m : result.scores.methods) {
     if (m.method == Method::kTwoSensorBatch) batch = &m;
     if (m.method == Method::kTwoSensorSom) som = &m;
   }
@@ -131,9 +133,9 @@ TEST(MechanismsTest, TheTwoSensorBatchFollowsTheStaOfBothSensors) {
   EXPECT_LT(batch->proximal->rmse_mm, 0.5);
   EXPECT_GT(som->score.rmse_mm, 10.0);
   EXPECT_GT(som->proximal->rmse_mm, 10.0);
-  for (const MethodEstimate& e : result.estimates.further) {
+  for (const MethodRun& e : result.estimates.runs) {
     if (e.method == Method::kTwoSensorBatch) {
-      EXPECT_GT(e.setting, 0.0);
+      EXPECT_GT(e.settings.at(0), 0.0);
     }
   }
 }
@@ -148,7 +150,7 @@ TEST(MechanismsTest, SimulatedCasesAreReproducibleAndSeedDependent) {
     const CaseResult a = RunSimulatedCase(scenario, options, 5);
     const CaseResult b = RunSimulatedCase(scenario, options, 5);
     const CaseResult c = RunSimulatedCase(scenario, options, 6);
-    EXPECT_EQ(a.scores.sfo.rmse_mm, b.scores.sfo.rmse_mm);
+    EXPECT_EQ(a.scores.Get(Method::kSfo).score.rmse_mm, b.scores.Get(Method::kSfo).score.rmse_mm);
     EXPECT_EQ(a.recording.gyr, b.recording.gyr);
     EXPECT_NE(a.recording.gyr, c.recording.gyr);
   }

@@ -35,8 +35,8 @@ TEST(MethodsTest, SelectionIsInRegistryOrderWithoutRepeats) {
             (std::vector<Method>{Method::kTwoSensorSom, Method::kTwoSensorSfo,
                                  Method::kTwoSensorBatch}));
   EXPECT_EQ(SelectMethods("two_sensor,all"), FurtherMethods());
-  for (Method m : SelectMethods("two_sensor")) EXPECT_TRUE(Info(m).two_sensor);
-  for (Method m : SelectMethods("all")) EXPECT_FALSE(Info(m).two_sensor);
+  for (Method m : SelectMethods("two_sensor")) EXPECT_TRUE(Info(m).two_sensor());
+  for (Method m : SelectMethods("all")) EXPECT_FALSE(Info(m).two_sensor());
   EXPECT_TRUE(SelectMethods("paper").empty());
   EXPECT_TRUE(SelectMethods("sfo, som").empty());  // the paper's always run
   EXPECT_EQ(SelectMethods(" batch , paper"), (std::vector<Method>{Method::kBatch}));
@@ -52,6 +52,15 @@ TEST(MethodsTest, UnknownAndEmptyNamesAreRefusedByName) {
   EXPECT_EQ(SelectionError("batch,,som"), "empty method name in 'batch,,som'");
   EXPECT_EQ(SelectionError(""), "empty method name in ''");
   EXPECT_THROW(SelectMethods(std::vector<std::string>{}), std::invalid_argument);
+}
+
+// The runs of the further methods, in registry order.
+std::vector<MethodRun> Further(const Estimates& estimates) {
+  std::vector<MethodRun> out;
+  for (const MethodRun& run : estimates.runs) {
+    if (Info(run.method).scored && !Info(run.method).always_runs) out.push_back(run);
+  }
+  return out;
 }
 
 // Case 4, shortened, with every further method.
@@ -70,25 +79,31 @@ TEST(MethodsTest, FurtherMethodsAreScoredLikeThePapersAndLeaveThemUnchanged) {
   run.options.methods = SelectMethods("all");
   const CaseResult all = RunSimulatedCase(run.simulation, run.options, 7);
   // The paper's methods do not depend on what else runs.
-  EXPECT_EQ(all.scores.sfo.rmse_mm, paper.scores.sfo.rmse_mm);
-  EXPECT_EQ(all.scores.som.rmse_mm, paper.scores.som.rmse_mm);
-  ASSERT_EQ(all.estimates.further.size(), 3u);
-  ASSERT_EQ(all.scores.further.size(), 3u);
+  EXPECT_EQ(all.scores.Get(Method::kSfo).score.rmse_mm,
+            paper.scores.Get(Method::kSfo).score.rmse_mm);
+  EXPECT_EQ(all.scores.Get(Method::kSom).score.rmse_mm,
+            paper.scores.Get(Method::kSom).score.rmse_mm);
+  const std::vector<MethodRun> further = Further(all.estimates);
+  ASSERT_EQ(further.size(), 3u);
+  ASSERT_EQ(all.scores.methods.size(), 6u);  // the paper's three first, in registry order
   const Series3& truth = *all.recording.true_r;
   for (std::size_t i = 0; i < 3; ++i) {
-    const MethodEstimate& e = all.estimates.further[i];
+    const MethodRun& e = further[i];
     EXPECT_EQ(e.method, FurtherMethods()[i]);
-    EXPECT_EQ(all.scores.further[i].method, e.method);
+    EXPECT_EQ(all.scores.methods[3 + i].method, e.method);
     ASSERT_EQ(e.r.size(), truth.size());
     const score::Score direct = score::ScoreSeries(e.r, truth);
-    EXPECT_EQ(all.scores.Find(e.method)->rmse_mm, direct.rmse_mm) << Info(e.method).name;
-    EXPECT_GT(e.setting, 0.0) << Info(e.method).name;
+    EXPECT_EQ(all.scores.Get(e.method).score.rmse_mm, direct.rmse_mm) << Info(e.method).name;
+    ASSERT_EQ(e.settings.size(), 1u);
+    EXPECT_GT(e.settings[0], 0.0) << Info(e.method).name;
+    EXPECT_EQ(all.scores.Get(e.method).settings, e.settings);
     EXPECT_GT(e.seconds, 0.0);
   }
   EXPECT_EQ(paper.scores.Find(Method::kBatch), nullptr);
-  EXPECT_EQ(paper.scores.Find(Method::kSfo), &paper.scores.sfo);
+  EXPECT_EQ(paper.scores.Find(Method::kSfo), &paper.scores.methods[0]);
   // What the further methods are for: the STA-aware batch beats SFO here.
-  EXPECT_LT(all.scores.Find(Method::kBatch)->rmse_mm, all.scores.sfo.rmse_mm);
+  EXPECT_LT(all.scores.Get(Method::kBatch).score.rmse_mm,
+            all.scores.Get(Method::kSfo).score.rmse_mm);
 }
 
 TEST(MethodsTest, ScreeningAppliesToEveryMethod) {
@@ -96,39 +111,43 @@ TEST(MethodsTest, ScreeningAppliesToEveryMethod) {
   run.options.methods = SelectMethods("all");
   run.options.viability.max_radius_m = 0.33;  // about the median radius: many non-viable frames
   const CaseResult kept = RunSimulatedCase(run.simulation, run.options, 7);
-  EXPECT_TRUE(kept.estimates.frame_weights.empty());
+  EXPECT_TRUE(kept.estimates.screen.weights.empty());
   std::size_t non_viable = 0;
-  for (const auto& d : kept.estimates.sfo_frames.diagnostics) non_viable += !d.viable;
+  for (const auto& d : kept.estimates.screen.frames.diagnostics) non_viable += !d.viable;
   ASSERT_GT(non_viable, kept.recording.size() / 10);
 
   run.options.viability.policy = estimate::NonViablePolicy::kHold;
   const CaseResult held = RunSimulatedCase(run.simulation, run.options, 7);
-  const auto& diagnostics = held.estimates.sfo_frames.diagnostics;
-  ASSERT_EQ(held.estimates.frame_weights.size(), diagnostics.size());
+  const auto& diagnostics = held.estimates.screen.frames.diagnostics;
+  ASSERT_EQ(held.estimates.screen.weights.size(), diagnostics.size());
   for (std::size_t k = 0; k < diagnostics.size(); ++k) {
-    ASSERT_EQ(held.estimates.frame_weights[k], diagnostics[k].viable ? 1.0 : 0.0) << k;
+    ASSERT_EQ(held.estimates.screen.weights[k], diagnostics[k].viable ? 1.0 : 0.0) << k;
   }
-  EXPECT_NE(held.estimates.som, kept.estimates.som);  // SOM refitted without them
+  EXPECT_NE(held.estimates.Get(Method::kSom).r, kept.estimates.Get(Method::kSom).r);  // SOM refitted without them
+  const std::vector<MethodRun> held_further = Further(held.estimates);
+  const std::vector<MethodRun> kept_further = Further(kept.estimates);
+  ASSERT_EQ(held_further.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_NE(held.estimates.further[i].r, kept.estimates.further[i].r)
-        << Info(held.estimates.further[i].method).name;
-    for (const Vec3& r : held.estimates.further[i].r) ASSERT_TRUE(r.allFinite());
+    EXPECT_NE(held_further[i].r, kept_further[i].r) << Info(held_further[i].method).name;
+    for (const Vec3& r : held_further[i].r) ASSERT_TRUE(r.allFinite());
   }
 
   run.options.viability.policy = estimate::NonViablePolicy::kGap;
   const CaseResult gapped = RunSimulatedCase(run.simulation, run.options, 7);
   const std::size_t viable = diagnostics.size() - non_viable;
-  EXPECT_EQ(gapped.scores.sfo.num_frames, viable);
-  EXPECT_EQ(gapped.scores.som.num_frames, viable);
+  EXPECT_EQ(gapped.scores.Get(Method::kSfo).score.num_frames, viable);
+  EXPECT_EQ(gapped.scores.Get(Method::kSom).score.num_frames, viable);
+  const std::vector<MethodRun> gapped_further = Further(gapped.estimates);
+  ASSERT_EQ(gapped_further.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) {
-    const MethodEstimate& e = gapped.estimates.further[i];
-    EXPECT_EQ(gapped.scores.further[i].score.num_frames, viable);
-    EXPECT_TRUE(std::isfinite(gapped.scores.further[i].score.rmse_mm));
+    const MethodRun& e = gapped_further[i];
+    EXPECT_EQ(gapped.scores.Get(e.method).score.num_frames, viable);
+    EXPECT_TRUE(std::isfinite(gapped.scores.Get(e.method).score.rmse_mm));
     for (std::size_t k = 0; k < diagnostics.size(); ++k) {
       ASSERT_EQ(std::isnan(e.r[k].x()), !diagnostics[k].viable) << k;
       // Where not a gap, the series is the held one.
       if (diagnostics[k].viable) {
-        ASSERT_EQ(e.r[k], held.estimates.further[i].r[k]) << k;
+        ASSERT_EQ(e.r[k], held_further[i].r[k]) << k;
       }
     }
   }
@@ -136,11 +155,11 @@ TEST(MethodsTest, ScreeningAppliesToEveryMethod) {
   run.options.viability = {};
   run.options.weighting = estimate::FrameWeighting::kInformativeness;
   const CaseResult weighted = RunSimulatedCase(run.simulation, run.options, 7);
-  ASSERT_EQ(weighted.estimates.frame_weights.size(), diagnostics.size());
-  EXPECT_NE(weighted.estimates.som, kept.estimates.som);
-  EXPECT_NE(weighted.estimates.sfo, kept.estimates.sfo);  // weighted moving average
-  for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_TRUE(std::isfinite(weighted.scores.further[i].score.rmse_mm));
+  ASSERT_EQ(weighted.estimates.screen.weights.size(), diagnostics.size());
+  EXPECT_NE(weighted.estimates.Get(Method::kSom).r, kept.estimates.Get(Method::kSom).r);
+  EXPECT_NE(weighted.estimates.Get(Method::kSfo).r, kept.estimates.Get(Method::kSfo).r);  // weighted moving average
+  for (const MethodRun& e : Further(weighted.estimates)) {
+    EXPECT_TRUE(std::isfinite(weighted.scores.Get(e.method).score.rmse_mm));
   }
 }
 
