@@ -90,7 +90,8 @@ MethodRun RunEntry(const MethodEntry& entry, const MethodContext& context) {
   MethodRun run;
   try {
     if (info.two_sensor() && context.second == nullptr) {
-      throw std::invalid_argument("needs a second IMU across the joint (mechanism double_pendulum)");
+      throw std::invalid_argument(
+          "needs a second IMU across the joint (mechanism double_pendulum)");
     }
     if (!info.three_d && context.observability.observable.full()) {
       throw std::invalid_argument("does not estimate 3-D motion");

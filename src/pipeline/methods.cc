@@ -81,8 +81,8 @@ std::vector<Method> RunOrder(const std::vector<Method>& selected) {
     }
   }
   while (!pending.empty()) {
-    const auto next =
-        std::find_if(pending.begin(), pending.end(), [&](const MethodInfo* m) { return ready(*m); });
+    const auto next = std::find_if(pending.begin(), pending.end(),
+                                   [&](const MethodInfo* m) { return ready(*m); });
     if (next == pending.end()) throw std::logic_error("the registry's needs form a cycle");
     order.push_back((*next)->method);
     pending.erase(next);

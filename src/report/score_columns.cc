@@ -84,7 +84,8 @@ std::vector<ScoreColumn> MethodColumns(pipeline::Method method, const MetricSet&
 }
 
 ScoreColumn RatioColumn(pipeline::Method of, pipeline::Method to, const CellFormat& format) {
-  return {std::string(pipeline::Info(of).name), "rmse_ratio_to_" + std::string(pipeline::Info(to).name),
+  return {std::string(pipeline::Info(of).name),
+          "rmse_ratio_to_" + std::string(pipeline::Info(to).name),
           [of, to, format](const pipeline::Scores& scores) {
             return FormatCell(scores.Get(of).score.rmse_mm / scores.Get(to).score.rmse_mm, format);
           }};

@@ -121,7 +121,8 @@ std::vector<Method> FurtherMethodsOf(const pipeline::Table1Case& c) {
 // first, then every further method's, the diagnostics and the timings.
 std::vector<Table1Column> Table1Columns(const std::vector<Method>& further) {
   const CellFormat format{.digits = 6};
-  std::vector<Table1Column> columns = {{"case", [](const pipeline::Table1Case& c) { return c.name; }}};
+  std::vector<Table1Column> columns = {
+      {"case", [](const pipeline::Table1Case& c) { return c.name; }}};
   AddScoreColumns(columns, MetricColumns(Method::kSfo, {"rmse_mm", "r_x", "r_y"}, format));
   AddScoreColumns(columns, MetricColumns(Method::kSfoUnfiltered, {"rmse_mm"}, format));
   AddScoreColumns(columns, MetricColumns(Method::kSom, {"rmse_mm"}, format));
@@ -215,6 +216,35 @@ std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
   return table.ToString();
 }
 
+namespace {
+
+// The further methods' lines, after the paper's: colour-blind-safe colours.
+std::pair<Colour, LineStyle> FurtherStyle(Method m) {
+  switch (m) {
+    case Method::kBatch: return {kVermillion, LineStyle::kSolid};
+    case Method::kWindowedSom: return {kBluishGreen, LineStyle::kDashed};
+    default: return {kReddishPurple, LineStyle::kDashDot};
+  }
+}
+
+// "Case 4: RMSE SFO 1.234 mm, SOM 5.678 mm" and each further method's.
+std::string FigureTitle(const pipeline::Table1Case& c) {
+  char buffer[160];
+  const pipeline::Scores& scores = c.result.scores;
+  std::snprintf(buffer, sizeof buffer, "Case %s: RMSE SFO %.3f mm, SOM %.3f mm", c.name.c_str(),
+                scores.Get(Method::kSfo).score.rmse_mm, scores.Get(Method::kSom).score.rmse_mm);
+  std::string title = buffer;
+  for (const pipeline::MethodScore& m : scores.methods) {
+    if (pipeline::Info(m.method).always_runs) continue;
+    std::snprintf(buffer, sizeof buffer, ", %s %.3f mm",
+                  std::string(pipeline::Info(m.method).label).c_str(), m.score.rmse_mm);
+    title += buffer;
+  }
+  return title;
+}
+
+}  // namespace
+
 cv::Mat CaseFigure(const pipeline::Table1Case& c) {
   const Recording& rec = c.result.recording;
   const pipeline::Estimates& e = c.result.estimates;
@@ -222,18 +252,10 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c) {
   const Series3& som = e.Get(Method::kSom).r;
   const Series3& sfo = e.Get(Method::kSfo).r;
   const Series3& sfo_unfiltered = e.Get(Method::kSfoUnfiltered).r;
-  // The further methods, after the paper's: colour-blind-safe colours.
-  auto further_style = [](pipeline::Method m) {
-    switch (m) {
-      case pipeline::Method::kBatch: return std::pair{kVermillion, LineStyle::kSolid};
-      case pipeline::Method::kWindowedSom: return std::pair{kBluishGreen, LineStyle::kDashed};
-      default: return std::pair{kReddishPurple, LineStyle::kDashDot};
-    }
-  };
   auto add_further = [&](Panel& p, const std::function<std::vector<double>(const Series3&)>& y) {
     for (const pipeline::MethodRun* m : SeriesRuns(e)) {
       if (pipeline::Info(m->method).always_runs) continue;
-      const auto [colour, style] = further_style(m->method);
+      const auto [colour, style] = FurtherStyle(m->method);
       p.series.push_back({std::string(pipeline::Info(m->method).label), rec.t, y(m->r), colour,
                           style, 2});
     }
@@ -284,18 +306,7 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c) {
     panels.push_back(error_panel(zoom));
     for (std::size_t i = 3; i < panels.size(); ++i) panels[i].title += ", first 6.3 s";
   }
-  char buffer[160];
-  const pipeline::Scores& scores = c.result.scores;
-  std::snprintf(buffer, sizeof buffer, "Case %s: RMSE SFO %.3f mm, SOM %.3f mm", c.name.c_str(),
-                scores.Get(Method::kSfo).score.rmse_mm, scores.Get(Method::kSom).score.rmse_mm);
-  std::string title = buffer;
-  for (const pipeline::MethodScore& m : scores.methods) {
-    if (pipeline::Info(m.method).always_runs) continue;
-    std::snprintf(buffer, sizeof buffer, ", %s %.3f mm",
-                  std::string(pipeline::Info(m.method).label).c_str(), m.score.rmse_mm);
-    title += buffer;
-  }
-  return RenderFigure(panels, 3, title);
+  return RenderFigure(panels, 3, FigureTitle(c));
 }
 
 namespace {

@@ -3,16 +3,25 @@
 //   table1.csv        one row per case; the required columns first (case,
 //                     sfo_rmse_mm, sfo_r_x, sfo_r_y, sfo_unfiltered_rmse_mm,
 //                     som_rmse_mm, paper_sfo_rmse_mm, paper_som_rmse_mm), then
-//                     diagnostics, then time_*_s stage timings. r cells are
-//                     empty where the correlation is undefined or p >= 0.05
-//                     (the paper's rule), paper cells where it reports none.
+//                     every further method's <method>_rmse_mm, _r_x, _r_y and
+//                     _<setting> (report/score_columns.h), then diagnostics,
+//                     then time_*_s stage timings. r cells are empty where the
+//                     correlation is undefined or p >= 0.05 (the paper's rule,
+//                     ReportedR), paper cells where it reports none. Header and
+//                     rows come from one column list.
 //   case_<C>.csv      per-frame series, mm: truth, unfiltered SFO, SFO, SOM,
-//                     the further methods, and SFO's per-frame residual and
-//                     iterations.
+//                     the further methods in registry order, and SFO's
+//                     per-frame residual and iterations.
 //   case_<C>.png      the paper's three panels (X, Y, error norm vs time).
 //   README.md         the table beside the paper's, a paragraph per case.
 // Every file is written atomically; nothing but the time_* columns depends on
 // the machine or the thread count.
+//
+// Example (what `jcsweep table1` does):
+//   std::vector<pipeline::Table1Case> cases = sweep::Table1Cases(/*root_seed=*/1);
+//   for (auto& c : cases) c.options.methods = pipeline::SelectMethods("all");
+//   pipeline::RunCases(cases);
+//   WriteTable1Report(cases, "reports/table1", 1);
 #ifndef JCSWEEP_REPORT_TABLE1_REPORT_H_
 #define JCSWEEP_REPORT_TABLE1_REPORT_H_
 

@@ -32,6 +32,12 @@
 //   points without rows (another shard's, or not run yet) are left out.
 // The summary is always computed from results.csv, so a resumed or merged
 // run summarises exactly what its results file holds.
+//
+// Example:
+//   const SweepSpec spec = LoadSweepSpec("sweeps/smoke.toml");
+//   std::string csv = Join(ResultsHeader(spec)) + "\n";  // (Join: comma-joined)
+//   csv += ResultRow(spec, spec.cases[0], /*replicate=*/0, seed, outcome);
+//   const std::string summary = SummaryCsv(spec, ReadResultsCsv(dir / "results.csv"));
 #ifndef JCSWEEP_SWEEP_RESULTS_H_
 #define JCSWEEP_SWEEP_RESULTS_H_
 

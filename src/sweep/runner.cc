@@ -303,7 +303,9 @@ void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& di
       o.sfo_rmse_mm = number(row[rmse[0]]);
       o.som_rmse_mm = number(row[rmse[1]]);
       o.sfo_unfiltered_rmse_mm = number(row[rmse[2]]);
-      for (std::size_t f = 3; f < rmse.size(); ++f) o.further_rmse_mm.push_back(number(row[rmse[f]]));
+      for (std::size_t f = 3; f < rmse.size(); ++f) {
+        o.further_rmse_mm.push_back(number(row[rmse[f]]));
+      }
     }
     observations.push_back(std::move(o));
   }

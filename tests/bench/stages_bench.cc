@@ -63,6 +63,13 @@ struct CaseData {
   std::vector<estimate::Frame> frames;
   pipeline::Estimates estimates;  // som, vmm.start and the SFO series
   Vec3 true_mean = Vec3::Zero();
+
+  Vec3 Start() const { return estimates.Get(pipeline::Method::kVmm).vmm->start; }
+  Vec3 SomVector() const { return estimates.Get(pipeline::Method::kSom).r.at(0); }
+  const Series3& Sfo() const { return estimates.Get(pipeline::Method::kSfo).r; }
+  const Series3& SfoUnfiltered() const {
+    return estimates.Get(pipeline::Method::kSfoUnfiltered).r;
+  }
 };
 
 const CaseData& Case4() {
@@ -186,7 +193,7 @@ void BM_FrameSolve(benchmark::State& state) {
   estimate::FrameSolver solver(c.options.gravity_m_s2, c.options.frame);
   const std::size_t n = c.frames.size();
   std::size_t i = 0;
-  Vec3 start = c.estimates.Get(pipeline::Method::kVmm).vmm->start;
+  Vec3 start = c.Start();
   std::int64_t iterations = 0;
   for (auto _ : state) {
     const estimate::FrameSolution s = solver.Solve(c.frames[i], start);
@@ -195,7 +202,7 @@ void BM_FrameSolve(benchmark::State& state) {
     start = s.r;
     if (++i == n) {
       i = 0;
-      start = c.estimates.Get(pipeline::Method::kVmm).vmm->start;
+      start = c.Start();
     }
   }
   state.SetItemsProcessed(state.iterations());
@@ -241,7 +248,7 @@ void BM_SfoPass(benchmark::State& state) {
   arena.execute([&] {
     for (auto _ : state) {
       estimate::SfoResult r = estimate::RunSfo(
-          c.frames, c.estimates.Get(pipeline::Method::kVmm).vmm->start, c.options.gravity_m_s2, c.options.frame);
+          c.frames, c.Start(), c.options.gravity_m_s2, c.options.frame);
       benchmark::DoNotOptimize(r.frames.data());
     }
   });
@@ -263,7 +270,7 @@ void BM_Vmm(benchmark::State& state) {
   estimate::VmmResult last;
   arena.execute([&] {
     for (auto _ : state) {
-      last = estimate::RunVmm(c.frames, c.estimates.Get(pipeline::Method::kSom).r[0], c.options.gravity_m_s2,
+      last = estimate::RunVmm(c.frames, c.SomVector(), c.options.gravity_m_s2,
                               options);
       benchmark::DoNotOptimize(last.start.data());
     }
@@ -308,7 +315,7 @@ void BM_Batch(benchmark::State& state) {
   }
   estimate::BatchResult last;
   for (auto _ : state) {
-    last = estimate::RunBatch(c.prepared, c.frames, c.estimates.Get(pipeline::Method::kSfo).r, c.options.gravity_m_s2,
+    last = estimate::RunBatch(c.prepared, c.frames, c.Sfo(), c.options.gravity_m_s2,
                               options);
     benchmark::DoNotOptimize(last.r.data());
   }
@@ -324,7 +331,7 @@ BENCHMARK(BM_Batch)->ArgName("fixed")->Arg(0)->Arg(1)->Unit(benchmark::kMillisec
 void BM_WindowedSom(benchmark::State& state) {
   const CaseData& c = Case4();
   estimate::WindowedSomOptions options;
-  options.som.initial = c.estimates.Get(pipeline::Method::kSom).r[0];
+  options.som.initial = c.SomVector();
   estimate::WindowedSomResult last;
   for (auto _ : state) {
     last = estimate::RunWindowedSom(c.prepared, c.frames, c.options.gravity_m_s2, options);
@@ -339,7 +346,7 @@ void BM_PostFilter(benchmark::State& state) {
   const CaseData& c = Case4();
   for (auto _ : state) {
     estimate::PostFilterResult r = estimate::PostFilter(
-        c.estimates.Get(pipeline::Method::kSfoUnfiltered).r, c.prepared, c.options.post);
+        c.SfoUnfiltered(), c.prepared, c.options.post);
     benchmark::DoNotOptimize(r.r.data());
   }
   state.SetItemsProcessed(state.iterations() * Frames(c));

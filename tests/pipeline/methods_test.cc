@@ -123,7 +123,8 @@ TEST(MethodsTest, ScreeningAppliesToEveryMethod) {
   for (std::size_t k = 0; k < diagnostics.size(); ++k) {
     ASSERT_EQ(held.estimates.screen.weights[k], diagnostics[k].viable ? 1.0 : 0.0) << k;
   }
-  EXPECT_NE(held.estimates.Get(Method::kSom).r, kept.estimates.Get(Method::kSom).r);  // SOM refitted without them
+  // SOM refitted without them.
+  EXPECT_NE(held.estimates.Get(Method::kSom).r, kept.estimates.Get(Method::kSom).r);
   const std::vector<MethodRun> held_further = Further(held.estimates);
   const std::vector<MethodRun> kept_further = Further(kept.estimates);
   ASSERT_EQ(held_further.size(), 3u);
@@ -157,7 +158,8 @@ TEST(MethodsTest, ScreeningAppliesToEveryMethod) {
   const CaseResult weighted = RunSimulatedCase(run.simulation, run.options, 7);
   ASSERT_EQ(weighted.estimates.screen.weights.size(), diagnostics.size());
   EXPECT_NE(weighted.estimates.Get(Method::kSom).r, kept.estimates.Get(Method::kSom).r);
-  EXPECT_NE(weighted.estimates.Get(Method::kSfo).r, kept.estimates.Get(Method::kSfo).r);  // weighted moving average
+  // A weighted moving average.
+  EXPECT_NE(weighted.estimates.Get(Method::kSfo).r, kept.estimates.Get(Method::kSfo).r);
   for (const MethodRun& e : Further(weighted.estimates)) {
     EXPECT_TRUE(std::isfinite(weighted.scores.Get(e.method).score.rmse_mm));
   }

@@ -80,8 +80,9 @@ TEST(RegistryTest, DependenciesRunBeforeDependants) {
     std::set<Method> once(order.begin(), order.end());
     EXPECT_EQ(once.size(), order.size()) << what;
     for (const MethodEntry& e : Registry()) {
-      const bool runs = e.info.always_runs ||
-                        std::find(selected.begin(), selected.end(), e.info.method) != selected.end();
+      const bool runs =
+          e.info.always_runs ||
+          std::find(selected.begin(), selected.end(), e.info.method) != selected.end();
       EXPECT_EQ(once.count(e.info.method), runs ? 1u : 0u) << what << ": " << e.info.name;
     }
     const Method provider = std::find_if(Registry().begin(), Registry().end(), [](const auto& e) {

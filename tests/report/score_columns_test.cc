@@ -65,7 +65,8 @@ TEST(ScoreColumnsTest, AMethodsMetricsFollowFromItsEntry) {
   EXPECT_EQ(MethodMetrics(Method::kWindowedSom, {.settings = false}), (V{"rmse_mm", "r_x", "r_y"}));
   EXPECT_EQ(MethodMetrics(Method::kTwoSensorBatch, {}),
             (V{"rmse_mm", "r_x", "r_y", "bandwidth_hz", "proximal_rmse_mm"}));
-  EXPECT_EQ(MethodMetrics(Method::kTwoSensorSom, {.proximal = false}), (V{"rmse_mm", "r_x", "r_y"}));
+  EXPECT_EQ(MethodMetrics(Method::kTwoSensorSom, {.proximal = false}),
+            (V{"rmse_mm", "r_x", "r_y"}));
   // Every setting of every method is one of its metrics, in entry order.
   for (const pipeline::MethodInfo& m : pipeline::AllMethods()) {
     const V metrics = MethodMetrics(m.method, {});
@@ -161,8 +162,9 @@ TEST(ScoreColumnsTest, EstimatesSummaryHasARowPerScoredVectorAndOneCellPerColumn
 }
 
 TEST(ScoreColumnsTest, HeaderAndCellsComeFromOneList) {
-  const std::vector<Column<int>> columns = {{"twice", [](int v) { return std::to_string(2 * v); }},
-                                            {"square", [](int v) { return std::to_string(v * v); }}};
+  const std::vector<Column<int>> columns = {
+      {"twice", [](int v) { return std::to_string(2 * v); }},
+      {"square", [](int v) { return std::to_string(v * v); }}};
   EXPECT_EQ(Header(columns), (std::vector<std::string>{"twice", "square"}));
   EXPECT_EQ(Cells(columns, 3), (std::vector<std::string>{"6", "9"}));
 }

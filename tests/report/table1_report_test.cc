@@ -108,7 +108,8 @@ TEST(Table1ReportTest, TheSeriesCsvHasEveryRunInMillimetres) {
   for (std::size_t i = 1; i < lines.size(); i += 97) {
     EXPECT_NEAR(std::stod(lines[i][1 + 3 * 4 + 1]), 1000.0 * batch[i - 1].y(),
                 1e-7 * std::abs(1000.0 * batch[i - 1].y()));  // 8 significant digits
-    EXPECT_NEAR(std::stod(lines[i][1 + 3 * 3]), 1000.0 * som.x(), 1e-7 * std::abs(1000.0 * som.x()));
+    EXPECT_NEAR(std::stod(lines[i][1 + 3 * 3]), 1000.0 * som.x(),
+                1e-7 * std::abs(1000.0 * som.x()));
     EXPECT_EQ(lines[i].size(), lines[0].size());
   }
   // Without truth (estimate on real data) the true columns go.

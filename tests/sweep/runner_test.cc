@@ -280,8 +280,8 @@ windowed_som_window_s = 100.0
 [grid]
 spring_amplitude_m = [0.0, 0.02]
 )";
-  const SweepSpec with = ParseSweepSpec(std::string("methods = [\"windowed_som\", \"batch\"]\n") + base,
-                                        "with.toml");
+  const SweepSpec with = ParseSweepSpec(
+      std::string("methods = [\"windowed_som\", \"batch\"]\n") + base, "with.toml");
   const SweepSpec without = ParseSweepSpec(std::string("methods = [\"batch\"]\n") + base,
                                            "without.toml");
   const auto with_dir = FreshDir("window_with"), without_dir = FreshDir("window_without");

@@ -13,7 +13,8 @@ namespace {
 estimate::TwoSensorSomResult ConstantPair(const MethodContext& c) {
   const bool full = c.observability.observable.full();
   if (c.second->observability.observable.full() != full) {
-    throw std::invalid_argument("needs both sensors to move in 3-D, or both to turn about one axis");
+    throw std::invalid_argument(
+        "needs both sensors to move in 3-D, or both to turn about one axis");
   }
   estimate::TwoSensorSomOptions options;
   options.fix_z = !full;
@@ -34,8 +35,11 @@ MethodRun RunPerFrame(const MethodContext& c) {
   const estimate::TwoSensorSfoResult sfo =
       estimate::RunTwoSensorSfo(c.second->frames, pair.proximal, pair.distal, c.options.frame);
   MethodRun run;
-  run.r = estimate::PostFilter(sfo.distal, c.prepared, c.options.post, c.frame_weights).r;
-  run.r_proximal = estimate::PostFilter(sfo.proximal, c.prepared, c.options.post, c.frame_weights).r;
+  auto filter = [&c](const Series3& r) {
+    return estimate::PostFilter(r, c.prepared, c.options.post, c.frame_weights).r;
+  };
+  run.r = filter(sfo.distal);
+  run.r_proximal = filter(sfo.proximal);
   return run;
 }
 
