@@ -317,102 +317,100 @@ void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& di
   }
 }
 
-RunReport RunSweep(const SweepSpec& spec, const RunnerOptions& options) {
-  const auto start = Clock::now();
-  const std::filesystem::path& dir = options.out_dir;
-  const std::filesystem::path results_path = dir / "results.csv";
-  const std::vector<std::string> header = ResultsHeader(spec);
-  if (options.shard_count < 1 || options.shard_index < 0 ||
-      options.shard_index >= options.shard_count) {
-    throw RunnerError("shard " + std::to_string(options.shard_index) + "/" +
-                      std::to_string(options.shard_count) + " is not of the form K/N, 0 <= K < N");
-  }
-  RunReport report;
+namespace {
 
-  // What is already there.
+// The runs already in DIR/results.csv (grid point, replicate), after
+// checking that they are this spec's and shard's and cutting off a
+// half-written last line; none when there is no results file yet.
+struct Finished {
   std::set<std::pair<std::size_t, int>> done;
   bool write_header = true;
-  if (std::filesystem::exists(results_path)) {
-    if (!options.resume) {
-      throw RunnerError(results_path.string() +
-                        " exists: use --resume to continue that sweep, or choose another --out");
-    }
-    const std::string stored_hash = StoredField(dir / "provenance.json", "spec_hash");
-    if (!stored_hash.empty() && stored_hash != spec.spec_hash) {
-      throw RunnerError(dir.string() + " holds sweep " + stored_hash + ", not this spec (" +
-                        spec.spec_hash + "): refusing to mix results");
-    }
-    const std::string shard = std::to_string(options.shard_index) + "/" +
-                              std::to_string(options.shard_count);
-    const std::string stored_shard = StoredField(dir / "provenance.json", "shard");
-    if (!stored_shard.empty() && stored_shard != shard) {
-      throw RunnerError(dir.string() + " holds shard " + stored_shard + ", not shard " + shard +
-                        ": refusing to mix results");
-    }
-    ResultsFile existing = ReadResultsCsv(results_path);
-    if (!existing.header.empty() && existing.header != header) {
-      throw RunnerError(results_path.string() +
-                        " has other columns than this spec's results: refusing to mix results");
-    }
-    if (existing.dropped_bytes > 0) {
-      // The half-written last line of a killed run.
-      std::filesystem::resize_file(results_path, existing.complete_bytes);
-      report.dropped_bytes = existing.dropped_bytes;
-    }
-    write_header = existing.header.empty();
-    const std::vector<std::size_t> indices = GridIndices(spec, existing);
-    const std::size_t replicate_column = 1;
-    for (std::size_t r = 0; r < existing.rows.size(); ++r) {
-      done.insert({indices[r], std::stoi(existing.rows[r][replicate_column])});
-    }
-  } else {
+};
+Finished ReadFinishedRuns(const SweepSpec& spec, const RunnerOptions& options,
+                          const std::vector<std::string>& header, RunReport& report) {
+  const std::filesystem::path& dir = options.out_dir;
+  const std::filesystem::path results_path = dir / "results.csv";
+  Finished finished;
+  if (!std::filesystem::exists(results_path)) {
     io::EnsureDirectory(dir);
+    return finished;
   }
+  if (!options.resume) {
+    throw RunnerError(results_path.string() +
+                      " exists: use --resume to continue that sweep, or choose another --out");
+  }
+  const std::string stored_hash = StoredField(dir / "provenance.json", "spec_hash");
+  if (!stored_hash.empty() && stored_hash != spec.spec_hash) {
+    throw RunnerError(dir.string() + " holds sweep " + stored_hash + ", not this spec (" +
+                      spec.spec_hash + "): refusing to mix results");
+  }
+  const std::string shard =
+      std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count);
+  const std::string stored_shard = StoredField(dir / "provenance.json", "shard");
+  if (!stored_shard.empty() && stored_shard != shard) {
+    throw RunnerError(dir.string() + " holds shard " + stored_shard + ", not shard " + shard +
+                      ": refusing to mix results");
+  }
+  ResultsFile existing = ReadResultsCsv(results_path);
+  if (!existing.header.empty() && existing.header != header) {
+    throw RunnerError(results_path.string() +
+                      " has other columns than this spec's results: refusing to mix results");
+  }
+  if (existing.dropped_bytes > 0) {
+    // The half-written last line of a killed run.
+    std::filesystem::resize_file(results_path, existing.complete_bytes);
+    report.dropped_bytes = existing.dropped_bytes;
+  }
+  finished.write_header = existing.header.empty();
+  const std::vector<std::size_t> indices = GridIndices(spec, existing);
+  const std::size_t replicate_column = 1;
+  for (std::size_t r = 0; r < existing.rows.size(); ++r) {
+    finished.done.insert({indices[r], std::stoi(existing.rows[r][replicate_column])});
+  }
+  return finished;
+}
 
-  // The runs still owed, each case_id x replicate once.
+// The runs this shard still owes, each case_id x replicate once; counts
+// the shard's runs in report.runs_total.
+std::vector<Run> OwedRuns(const SweepSpec& spec, const RunnerOptions& options,
+                          const std::set<std::pair<std::size_t, int>>& done, RunReport& report) {
+  std::map<std::string, std::vector<std::size_t>> points_of;
+  std::vector<std::string> order;
+  for (const SweepCase& c : spec.cases) {
+    auto [it, inserted] = points_of.try_emplace(c.case_id);
+    if (inserted) order.push_back(c.case_id);
+    it->second.push_back(c.index);
+  }
   std::vector<Run> runs;
-  {
-    std::map<std::string, std::vector<std::size_t>> points_of;
-    std::vector<std::string> order;
-    for (const SweepCase& c : spec.cases) {
-      auto [it, inserted] = points_of.try_emplace(c.case_id);
-      if (inserted) order.push_back(c.case_id);
-      it->second.push_back(c.index);
+  for (const std::string& id : order) {
+    // The shard of a run is its case's first grid position modulo N.
+    const std::size_t first = points_of[id].front();
+    if (first % static_cast<std::size_t>(options.shard_count) !=
+        static_cast<std::size_t>(options.shard_index)) {
+      continue;
     }
-    for (const std::string& id : order) {
-      // The shard of a run is its case's first grid position modulo N.
-      const std::size_t first = points_of[id].front();
-      if (first % static_cast<std::size_t>(options.shard_count) !=
-          static_cast<std::size_t>(options.shard_index)) {
-        continue;
+    report.runs_total += points_of[id].size() * static_cast<std::size_t>(spec.replicates);
+    for (int rep = 0; rep < spec.replicates; ++rep) {
+      Run run{id, rep, {}};
+      for (std::size_t point : points_of[id]) {
+        if (done.count({point, rep}) == 0) run.grid_points.push_back(point);
       }
-      report.runs_total += points_of[id].size() * static_cast<std::size_t>(spec.replicates);
-      for (int rep = 0; rep < spec.replicates; ++rep) {
-        Run run{id, rep, {}};
-        for (std::size_t point : points_of[id]) {
-          if (done.count({point, rep}) == 0) run.grid_points.push_back(point);
-        }
-        if (!run.grid_points.empty()) runs.push_back(std::move(run));
-      }
+      if (!run.grid_points.empty()) runs.push_back(std::move(run));
     }
   }
-  report.runs_skipped = done.size();
+  return runs;
+}
 
-  const std::string now = UtcNow();
-  std::string first_start = StoredField(dir / "provenance.json", "first_start_time");
-  if (first_start.empty()) first_start = now;
-  ProvenanceState provenance{first_start, now, "", report};
-  io::WriteFileAtomically(dir / "spec.toml", spec.source_text);
-  io::WriteFileAtomically(dir / "provenance.json", ProvenanceJson(spec, options, provenance));
-
-  {
-  AppendFile results(results_path);
+// Runs `runs` on the pool, appending each run's rows to results.csv in one
+// write as it finishes.
+void RunAndAppend(const SweepSpec& spec, const RunnerOptions& options, const std::vector<Run>& runs,
+                  const std::vector<std::string>& header, bool write_header, RunReport& report) {
+  AppendFile results(options.out_dir / "results.csv");
   if (write_header) {
     std::string line;
     for (std::size_t i = 0; i < header.size(); ++i) line += (i ? "," : "") + header[i];
     results.Write(line + "\n");
   }
-
   std::mutex mutex;
   std::size_t rows_owed = 0;
   for (const Run& run : runs) rows_owed += run.grid_points.size();
@@ -437,7 +435,32 @@ RunReport RunSweep(const SweepSpec& spec, const RunnerOptions& options) {
   });
   results.Sync();
   progress.Finish();
+}
+
+}  // namespace
+
+RunReport RunSweep(const SweepSpec& spec, const RunnerOptions& options) {
+  const auto start = Clock::now();
+  const std::filesystem::path& dir = options.out_dir;
+  const std::filesystem::path results_path = dir / "results.csv";
+  const std::vector<std::string> header = ResultsHeader(spec);
+  if (options.shard_count < 1 || options.shard_index < 0 ||
+      options.shard_index >= options.shard_count) {
+    throw RunnerError("shard " + std::to_string(options.shard_index) + "/" +
+                      std::to_string(options.shard_count) + " is not of the form K/N, 0 <= K < N");
   }
+  RunReport report;
+  const Finished finished = ReadFinishedRuns(spec, options, header, report);
+  const std::vector<Run> runs = OwedRuns(spec, options, finished.done, report);
+  report.runs_skipped = finished.done.size();
+
+  const std::string now = UtcNow();
+  std::string first_start = StoredField(dir / "provenance.json", "first_start_time");
+  if (first_start.empty()) first_start = now;
+  ProvenanceState provenance{first_start, now, "", report};
+  io::WriteFileAtomically(dir / "spec.toml", spec.source_text);
+  io::WriteFileAtomically(dir / "provenance.json", ProvenanceJson(spec, options, provenance));
+  RunAndAppend(spec, options, runs, header, finished.write_header, report);
 
   // Deterministic order for the final file, then what is derived from it.
   const ResultsFile all = ReadResultsCsv(results_path);
@@ -469,23 +492,24 @@ std::pair<int, int> ParseShard(const std::string& text) {
   return {k, n};
 }
 
-MergeReport MergeShards(const std::vector<std::filesystem::path>& shard_dirs,
-                        const RunnerOptions& options, bool allow_missing) {
-  if (shard_dirs.empty()) throw RunnerError("merge needs at least one shard directory");
-  auto slurp = [](const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw RunnerError(path.string() + ": missing; is this a jcsweep sweep output?");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-  };
+namespace {
 
-  // Every shard must come from the same spec and seed.
+std::string Slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw RunnerError(path.string() + ": missing; is this a jcsweep sweep output?");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The spec every shard was run from; throws RunnerError naming a shard of
+// another spec or seed.
+SweepSpec SpecOfShards(const std::vector<std::filesystem::path>& shard_dirs) {
   const std::filesystem::path first_spec = shard_dirs[0] / "spec.toml";
-  const SweepSpec spec = ParseSweepSpec(slurp(first_spec), first_spec.string());
+  const SweepSpec spec = ParseSweepSpec(Slurp(first_spec), first_spec.string());
   for (const auto& dir : shard_dirs) {
     const std::filesystem::path path = dir / "spec.toml";
-    const SweepSpec other = ParseSweepSpec(slurp(path), path.string());
+    const SweepSpec other = ParseSweepSpec(Slurp(path), path.string());
     if (other.spec_hash != spec.spec_hash) {
       throw RunnerError(other.seed != spec.seed
                             ? dir.string() + " was run with seed " + std::to_string(other.seed) +
@@ -496,12 +520,18 @@ MergeReport MergeShards(const std::vector<std::filesystem::path>& shard_dirs,
                                   "): refusing to merge");
     }
   }
+  return spec;
+}
 
+// Every shard's rows; `owner` says which shard holds each run. Throws
+// RunnerError for a run in two shards.
+using Owners = std::map<std::pair<std::size_t, int>, std::filesystem::path>;
+ResultsFile MergedRows(const SweepSpec& spec, const std::vector<std::filesystem::path>& shard_dirs,
+                       Owners& owner) {
   ResultsFile merged;
   merged.header = ResultsHeader(spec);
-  std::map<std::pair<std::size_t, int>, std::filesystem::path> owner;
   for (const auto& dir : shard_dirs) {
-    slurp(dir / "results.csv");  // a clear message when it is missing
+    Slurp(dir / "results.csv");  // a clear message when it is missing
     ResultsFile shard = ReadResultsCsv(dir / "results.csv");
     if (shard.header != merged.header) {
       throw RunnerError((dir / "results.csv").string() + " has other columns than its spec's");
@@ -518,6 +548,50 @@ MergeReport MergeShards(const std::vector<std::filesystem::path>& shard_dirs,
       merged.rows.push_back(std::move(shard.rows[r]));
     }
   }
+
+  return merged;
+}
+
+// The merged provenance.json: the spec, the merge, and each shard's own.
+std::string MergedProvenanceJson(const SweepSpec& spec, const RunnerOptions& options,
+                                 const std::vector<std::filesystem::path>& shard_dirs,
+                                 const MergeReport& report) {
+  std::ostringstream j;
+  j << "{\n"
+    << "  \"spec_name\": " << JsonString(spec.name) << ",\n"
+    << "  \"spec_hash\": " << JsonString(spec.spec_hash) << ",\n"
+    << "  \"seed\": " << spec.seed << ",\n"
+    << "  \"shard\": \"merged\",\n"
+    << "  \"jcsweep_version\": " << JsonString(options.version) << ",\n"
+    << "  \"merged_at\": " << JsonString(UtcNow()) << ",\n"
+    << "  \"merge_host\": " << JsonString(Hostname()) << ",\n"
+    << "  \"command\": " << JsonString(options.command_line) << ",\n"
+    << "  \"runs_total\": " << spec.cases.size() * spec.replicates << ",\n"
+    << "  \"runs_merged\": " << report.rows << ",\n"
+    << "  \"runs_missing\": " << report.missing << ",\n"
+    << "  \"shards\": [";
+  for (std::size_t i = 0; i < shard_dirs.size(); ++i) {
+    const std::filesystem::path p = shard_dirs[i] / "provenance.json";
+    j << (i ? "," : "") << "\n    {\"dir\": " << JsonString(shard_dirs[i].string());
+    for (const char* field : {"shard", "host", "start_time", "end_time", "threads",
+                              "jcsweep_version", "runs_done", "runs_failed"}) {
+      j << ", " << JsonString(field) << ": " << JsonString(StoredField(p, field));
+    }
+    j << "}";
+  }
+  j << "\n  ]\n}\n";
+  return j.str();
+}
+
+}  // namespace
+
+MergeReport MergeShards(const std::vector<std::filesystem::path>& shard_dirs,
+                        const RunnerOptions& options, bool allow_missing) {
+  if (shard_dirs.empty()) throw RunnerError("merge needs at least one shard directory");
+  // Every shard must come from the same spec and seed.
+  const SweepSpec spec = SpecOfShards(shard_dirs);
+  Owners owner;
+  const ResultsFile merged = MergedRows(spec, shard_dirs, owner);
 
   MergeReport report;
   report.shards = shard_dirs.size();
@@ -547,31 +621,8 @@ MergeReport MergeShards(const std::vector<std::filesystem::path>& shard_dirs,
   io::WriteFileAtomically(out / "spec.toml", spec.source_text);
   WriteSummaryAndPlots(spec, out, options.draw_plots);
 
-  std::ostringstream j;
-  j << "{\n"
-    << "  \"spec_name\": " << JsonString(spec.name) << ",\n"
-    << "  \"spec_hash\": " << JsonString(spec.spec_hash) << ",\n"
-    << "  \"seed\": " << spec.seed << ",\n"
-    << "  \"shard\": \"merged\",\n"
-    << "  \"jcsweep_version\": " << JsonString(options.version) << ",\n"
-    << "  \"merged_at\": " << JsonString(UtcNow()) << ",\n"
-    << "  \"merge_host\": " << JsonString(Hostname()) << ",\n"
-    << "  \"command\": " << JsonString(options.command_line) << ",\n"
-    << "  \"runs_total\": " << spec.cases.size() * spec.replicates << ",\n"
-    << "  \"runs_merged\": " << report.rows << ",\n"
-    << "  \"runs_missing\": " << report.missing << ",\n"
-    << "  \"shards\": [";
-  for (std::size_t i = 0; i < shard_dirs.size(); ++i) {
-    const std::filesystem::path p = shard_dirs[i] / "provenance.json";
-    j << (i ? "," : "") << "\n    {\"dir\": " << JsonString(shard_dirs[i].string());
-    for (const char* field : {"shard", "host", "start_time", "end_time", "threads",
-                              "jcsweep_version", "runs_done", "runs_failed"}) {
-      j << ", " << JsonString(field) << ": " << JsonString(StoredField(p, field));
-    }
-    j << "}";
-  }
-  j << "\n  ]\n}\n";
-  io::WriteFileAtomically(out / "provenance.json", j.str());
+  io::WriteFileAtomically(out / "provenance.json",
+                          MergedProvenanceJson(spec, options, shard_dirs, report));
   return report;
 }
 

@@ -97,7 +97,9 @@ TEST(RegistryTest, DependenciesRunBeforeDependants) {
       if (info.screened && !info.provides_screen) {
         EXPECT_LT(Position(order, provider), Position(order, m)) << what << ": " << info.name;
       }
-      if (info.rerun_when_screened) EXPECT_FALSE(info.screened) << info.name;
+      if (info.rerun_when_screened) {
+        EXPECT_FALSE(info.screened) << info.name;
+      }
     }
   }
   // The paper's chain: SOM seeds VMM, VMM seeds SFO's frames, which SFO filters.

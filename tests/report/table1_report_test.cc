@@ -78,7 +78,9 @@ TEST(Table1ReportTest, RCellsAreReportedROrEmptyAndNumbersAreTheScores) {
       EXPECT_EQ(row[at[name + "_r_x"]].empty(), !s.ReportedX()) << name;
       EXPECT_EQ(row[at[name + "_r_y"]].empty(), !s.ReportedY()) << name;
       // 6 significant digits of |r| <= 1: within half a unit of the 6th.
-      if (s.ReportedY()) EXPECT_NEAR(std::stod(row[at[name + "_r_y"]]), *ReportedR(s, 1), 5e-7);
+      if (s.ReportedY()) {
+        EXPECT_NEAR(std::stod(row[at[name + "_r_y"]]), *ReportedR(s, 1), 5e-7);
+      }
     }
   }
   // Case 2 has no rotation STA: the true X is constant, its r undefined.

@@ -98,11 +98,21 @@ TEST(ResultsTest, HeaderAndRowHaveOneCellPerColumnForEveryMethodSet) {
       ASSERT_EQ(cells.size(), header.size()) << methods;
       for (std::size_t c = 0; c < header.size(); ++c) {
         // A value (2, 3, 4, 5 mm; 0.5 setting) sits under its method's column.
-        if (header[c] == "sfo_rmse_mm" && outcome.ok) EXPECT_EQ(cells[c], "2");
-        if (header[c] == "som_rmse_mm" && outcome.ok) EXPECT_EQ(cells[c], "4");
-        if (header[c] == "batch_rmse_mm") EXPECT_EQ(cells[c], outcome.ok ? "5" : "");
-        if (header[c] == "batch_bandwidth_hz") EXPECT_EQ(cells[c], outcome.ok ? "0.5" : "");
-        if (header[c] == "sfo_rmse_ratio_to_som" && outcome.ok) EXPECT_EQ(cells[c], "0.5");
+        if (header[c] == "sfo_rmse_mm" && outcome.ok) {
+          EXPECT_EQ(cells[c], "2");
+        }
+        if (header[c] == "som_rmse_mm" && outcome.ok) {
+          EXPECT_EQ(cells[c], "4");
+        }
+        if (header[c] == "batch_rmse_mm") {
+          EXPECT_EQ(cells[c], outcome.ok ? "5" : "");
+        }
+        if (header[c] == "batch_bandwidth_hz") {
+          EXPECT_EQ(cells[c], outcome.ok ? "0.5" : "");
+        }
+        if (header[c] == "sfo_rmse_ratio_to_som" && outcome.ok) {
+          EXPECT_EQ(cells[c], "0.5");
+        }
       }
     }
   }
