@@ -165,59 +165,6 @@ std::string Table1Csv(const std::vector<pipeline::Table1Case>& cases) {
 
 namespace {
 
-// The scored runs in the order the series files and figures show them: the
-// paper's as its figures do (unfiltered SFO, SFO, SOM), then the others in
-// registry order.
-std::vector<const pipeline::MethodRun*> SeriesRuns(const pipeline::Estimates& estimates) {
-  std::vector<const pipeline::MethodRun*> runs;
-  for (Method m : {Method::kSfoUnfiltered, Method::kSfo, Method::kSom}) {
-    runs.push_back(&estimates.Get(m));
-  }
-  for (const pipeline::MethodRun& run : estimates.runs) {
-    const pipeline::MethodInfo& info = pipeline::Info(run.method);
-    if (info.scored && !info.always_runs) runs.push_back(&run);
-  }
-  return runs;
-}
-
-}  // namespace
-
-std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
-                          const pipeline::Estimates& estimates) {
-  // Each series' three columns: its name and the vector per frame.
-  struct Series {
-    std::string name;
-    const Series3* r;
-  };
-  std::vector<Series> series;
-  if (truth != nullptr) series.push_back({"true", truth});
-  for (const pipeline::MethodRun* run : SeriesRuns(estimates)) {
-    const std::string name(pipeline::Info(run->method).name);
-    series.push_back({name, &run->r});
-    if (!run->r_proximal.empty()) series.push_back({name + "_proximal", &run->r_proximal});
-  }
-  std::vector<std::string> header = {"t"};
-  for (const Series& s : series) {
-    for (const char* axis : {"x", "y", "z"}) header.push_back(s.name + "_" + axis + "_mm");
-  }
-  header.push_back("sfo_residual_m_s2");
-  header.push_back("sfo_iterations");
-  io::CsvTable table(header);
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    std::vector<std::string> row = {Num(t[i], 10)};
-    for (const Series& s : series) {
-      for (int a = 0; a < 3; ++a) row.push_back(Num(kMm * (*s.r)[i][a], 8));
-    }
-    const estimate::FrameSolution& frame = estimates.screen.frames.frames[i];
-    row.push_back(Num(frame.residual_m_s2, 6));
-    row.push_back(std::to_string(frame.iterations));
-    table.AddRow(std::move(row));
-  }
-  return table.ToString();
-}
-
-namespace {
-
 // The further methods' lines, after the paper's: colour-blind-safe colours.
 std::pair<Colour, LineStyle> FurtherStyle(Method m) {
   switch (m) {

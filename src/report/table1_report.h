@@ -33,18 +33,12 @@
 #include <opencv2/core.hpp>
 
 #include "pipeline/table1.h"
+#include "report/estimate_report.h"
 #include "report/score_columns.h"
 
 namespace jcsweep::report {
 
 std::string Table1Csv(const std::vector<pipeline::Table1Case>& cases);
-
-// Per frame: t, the r series in mm (truth, when known, then unfiltered SFO,
-// SFO, SOM and the further methods, a two-sensor method's proximal vector
-// after its own as <method>_proximal_*) and each SFO frame's final Eq. (2)
-// residual and iteration count. truth may be null (estimate on real data).
-std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
-                          const pipeline::Estimates& estimates);
 
 cv::Mat CaseFigure(const pipeline::Table1Case& c);
 

@@ -1,0 +1,61 @@
+#include "pipeline/estimate_recording.h"
+
+#include <stdexcept>
+
+namespace jcsweep::pipeline {
+namespace {
+
+std::string Where(const io::RecordingFile& file, const std::string& name, std::size_t s) {
+  if (file.segments.size() <= 1) return name;
+  return name + " (segment " + std::to_string(s + 1) + ", from line " +
+         std::to_string(file.segment_lines[s]) + ")";
+}
+
+void WarnAbout(const SegmentEstimate& e, const std::function<void(const std::string&)>& warn) {
+  if (!e.suitability.supported) {
+    // In 3-D a frame's solution set is a surface, not a small circle: the
+    // per-frame solutions are loose even when the methods that pool frames
+    // are not.
+    warn(e.where + ": " +
+         (e.estimates.observability.observable.full()
+              ? "the per-frame solutions (SFO) are poorly determined in this 3-D motion; methods "
+                "that pool frames (SOM, batch) may still estimate: "
+              : "the recording cannot support an estimate: ") +
+         e.suitability.reason);
+  }
+  for (const MethodRun& m : e.estimates.runs) {
+    if (Info(m.method).always_runs || m.error.empty()) continue;
+    warn(e.where + ": " + std::string(Info(m.method).name) +
+         " could not estimate (its columns are empty): " + m.error);
+  }
+}
+
+}  // namespace
+
+std::vector<SegmentEstimate> EstimateRecording(
+    const io::RecordingFile& file, const std::string& name, const io::RecordingFile* proximal,
+    const EstimatorOptions& options, const std::function<void(const std::string&)>& warn) {
+  std::vector<SegmentEstimate> out;
+  for (std::size_t s = 0; s < file.segments.size(); ++s) {
+    const Recording& rec = file.segments[s];
+    SegmentEstimate e;
+    e.segment = s;
+    e.where = Where(file, name, s);
+    if (std::string problem = options.Validate(rec.sample_rate_hz); !problem.empty()) {
+      throw std::invalid_argument(e.where + ": " + problem);
+    }
+    const Recording* other = proximal != nullptr ? &proximal->segments.at(s) : nullptr;
+    e.estimates = RunEstimators(rec, options, nullptr, other);
+    e.suitability =
+        estimate::Summarise(e.estimates.screen.frames.diagnostics, rec.t, rec.sample_rate_hz);
+    WarnAbout(e, warn);
+    if (rec.true_r) {
+      const Series3* other_truth = other != nullptr && other->true_r ? &*other->true_r : nullptr;
+      e.scores = ScoreEstimates(e.estimates, *rec.true_r, other_truth);
+    }
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+}  // namespace jcsweep::pipeline

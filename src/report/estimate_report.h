@@ -1,0 +1,71 @@
+// What `jcsweep estimate` writes for each segment of a recording
+// (pipeline/estimate_recording.h), into DIR or DIR/segment_K/ when the file
+// was split at gaps:
+//   estimate.csv     per frame, mm: every method's series (TimeSeriesCsv)
+//   diagnostics.csv  per frame: SFO residual, solution-set radius, condition,
+//                    informative / viable flags (estimate/diagnostics.h)
+//   suitability.csv  the summary (fraction informative, longest
+//                    uninformative span, verdict), the observability found
+//                    and the time base read
+//   summary.csv      where the file has truth: every method's scores
+//                    (report/score_columns.h: ScoreSummaryCsv)
+// and the lines it prints: what is observable, IC_VMM and SOM's vector,
+// each further method's settings and time, the suitability in one line and
+// the summary.
+//
+// Example:
+//   std::vector<EstimateOutput> outputs;
+//   for (const pipeline::SegmentEstimate& s : segments)
+//     outputs.push_back(EstimateFiles(file, s, options, names, "estimate"));
+//   WriteEstimateOutputs(outputs, std::cout);  // after everything is computed
+#ifndef JCSWEEP_REPORT_ESTIMATE_REPORT_H_
+#define JCSWEEP_REPORT_ESTIMATE_REPORT_H_
+
+#include <filesystem>
+#include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "io/recording_csv.h"
+#include "pipeline/estimate_recording.h"
+
+namespace jcsweep::report {
+
+// The scored runs in the order the series files and figures show them: the
+// paper's as its figures do (unfiltered SFO, SFO, SOM), then the others in
+// registry order.
+std::vector<const pipeline::MethodRun*> SeriesRuns(const pipeline::Estimates& estimates);
+
+// Per frame: t, the r series in mm (truth, when known, then SeriesRuns', a
+// two-sensor method's proximal vector after its own as <method>_proximal_*)
+// and each SFO frame's final Eq. (2) residual and iteration count. truth
+// may be null (estimate on real data).
+std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
+                          const pipeline::Estimates& estimates);
+
+// The option values as the user named them, for suitability.csv and the
+// printed lines.
+struct EstimateNames {
+  std::string non_viable_policy;  // "keep", "hold", "gap"
+  std::string frame_weighting;    // "none", "informativeness"
+};
+
+// One segment's files (name, text) and printed lines.
+struct EstimateOutput {
+  std::filesystem::path dir;
+  std::vector<std::pair<std::string, std::string>> files;
+  std::string report;
+};
+
+EstimateOutput EstimateFiles(const io::RecordingFile& file, const pipeline::SegmentEstimate& s,
+                             const pipeline::EstimatorOptions& options,
+                             const EstimateNames& names, const std::filesystem::path& out_dir);
+
+// Writes every output's files (atomically) and prints its lines and
+// "wrote DIR/{files}" on `out`.
+void WriteEstimateOutputs(const std::vector<EstimateOutput>& outputs, std::ostream& out);
+
+}  // namespace jcsweep::report
+
+#endif  // JCSWEEP_REPORT_ESTIMATE_REPORT_H_

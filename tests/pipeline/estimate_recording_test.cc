@@ -1,0 +1,92 @@
+// What `jcsweep estimate` computes from a read recording file
+// (pipeline/estimate_recording.h): per segment, the pipeline's estimates and
+// scores, named by where they come from; warnings as they arise; options
+// invalid at a segment's rate refused before that segment runs.
+#include "pipeline/estimate_recording.h"
+
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "pipeline/table1.h"
+#include "sim/paper_cases.h"
+
+namespace jcsweep::pipeline {
+namespace {
+
+Recording Simulated(double duration_s, double sample_rate_hz, std::uint64_t seed) {
+  sim::SimulationParams p = sim::PaperCase("4");
+  p.duration_s = duration_s;
+  p.sample_rate_hz = sample_rate_hz;
+  return RunSimulatedCase(p, DefaultOptionsFor(p), seed).recording;
+}
+
+io::RecordingFile TwoSegments(double second_rate_hz) {
+  io::RecordingFile file;
+  file.segments = {Simulated(4.0, 100.0, 1), Simulated(4.0, second_rate_hz, 2)};
+  file.segment_lines = {2, 500};
+  return file;
+}
+
+TEST(EstimateRecordingTest, EverySegmentIsThePipelinesEstimateNamedByWhereItIs) {
+  const io::RecordingFile file = TwoSegments(100.0);
+  EstimatorOptions options;
+  options.methods = {Method::kBatch};
+  std::vector<std::string> warnings;
+  const std::vector<SegmentEstimate> out = EstimateRecording(
+      file, "imu.csv", nullptr, options, [&](const std::string& w) { warnings.push_back(w); });
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].where, "imu.csv (segment 1, from line 2)");
+  EXPECT_EQ(out[1].where, "imu.csv (segment 2, from line 500)");
+  for (std::size_t s = 0; s < 2; ++s) {
+    EXPECT_EQ(out[s].segment, s);
+    const Estimates direct = RunEstimators(file.segments[s], options);
+    EXPECT_EQ(out[s].estimates.Get(Method::kBatch).r, direct.Get(Method::kBatch).r);
+    ASSERT_TRUE(out[s].scores.has_value());  // simulated: the file has truth
+    EXPECT_EQ(out[s].scores->Get(Method::kSfo).score.rmse_mm,
+              ScoreEstimates(direct, *file.segments[s].true_r).Get(Method::kSfo).score.rmse_mm);
+    EXPECT_EQ(out[s].suitability.frames, file.segments[s].size());
+  }
+  EXPECT_TRUE(warnings.empty());
+}
+
+TEST(EstimateRecordingTest, AFailedMethodIsWarnedAboutAndAFileWithoutTruthIsNotScored) {
+  io::RecordingFile file;
+  file.segments = {Simulated(4.0, 100.0, 1)};
+  file.segments[0].true_r.reset();
+  file.segment_lines = {2};
+  EstimatorOptions options;
+  options.methods = {Method::kWindowedSom};
+  options.windowed_som.window_s = 100.0;  // longer than the recording
+  std::vector<std::string> warnings;
+  const std::vector<SegmentEstimate> out = EstimateRecording(
+      file, "imu.csv", nullptr, options, [&](const std::string& w) { warnings.push_back(w); });
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].where, "imu.csv");
+  EXPECT_FALSE(out[0].scores.has_value());
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0].rfind("imu.csv: windowed_som could not estimate (its columns are empty): "
+                              "windowed SOM: the window of 100 s",
+                              0),
+            0u)
+      << warnings[0];
+}
+
+TEST(EstimateRecordingTest, OptionsInvalidAtASegmentsRateAreRefusedNamingIt) {
+  // 12 Hz is below the first segment's Nyquist frequency (50 Hz), above the
+  // second's (10 Hz).
+  const io::RecordingFile file = TwoSegments(20.0);
+  EstimatorOptions options;
+  options.prep.cutoff_hz = options.post.cutoff_hz = 12.0;
+  try {
+    EstimateRecording(file, "imu.csv", nullptr, options, [](const std::string&) {});
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("imu.csv (segment 2, from line 500): ", 0), 0u)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("Nyquist"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace jcsweep::pipeline
