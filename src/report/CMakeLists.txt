@@ -1,3 +1,3 @@
 jcsweep_add_library(report
-  SOURCES plot.cc paper_table1.cc table1_report.cc sweep_plots.cc
-  DEPS jcsweep_core jcsweep_pipeline jcsweep_io jcsweep_score ${OpenCV_LIBS})
+  SOURCES paper_table1.cc table1_report.cc sweep_plots.cc
+  DEPS jcsweep_core jcsweep_pipeline jcsweep_io jcsweep_score jcsweep_plot ${OpenCV_LIBS})

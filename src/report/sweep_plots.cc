@@ -11,10 +11,34 @@
 #include <utility>
 #include <vector>
 
-#include "report/plot.h"
+#include "plot/colour.h"
+#include "plot/figure.h"
+#include "plot/heat_map.h"
 #include "score/stats.h"
 
 namespace jcsweep::report {
+
+using plot::Band;
+using plot::Colour;
+using plot::FigureOptions;
+using plot::HeatMap;
+using plot::HeatScale;
+using plot::kBlack;
+using plot::kBlue;
+using plot::kBluishGreen;
+using plot::kGrey;
+using plot::kOrange;
+using plot::kReddishPurple;
+using plot::kSkyBlue;
+using plot::kVermillion;
+using plot::LayoutFigure;
+using plot::LayoutHeatMaps;
+using plot::LineStyle;
+using plot::Marker;
+using plot::Panel;
+using plot::RenderFigure;
+using plot::RenderHeatMaps;
+using plot::Series;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();

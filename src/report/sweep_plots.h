@@ -27,9 +27,17 @@
 #include <string>
 #include <vector>
 
-#include "report/plot.h"
+#include "plot/figure.h"
+#include "plot/heat_map.h"
+#include "plot/png.h"
 
 namespace jcsweep::report {
+
+// The plot library's names that this header and its users write unqualified
+// in report:: (the figures' layouts; report::EncodePng for their images).
+using plot::EncodePng;
+using plot::HeatMapLayout;
+using plot::PanelLayout;
 
 struct SweepAxis {
   // A parameter name carrying its unit: "spring_amplitude_m", "noise_scale",

@@ -7,11 +7,25 @@
 
 #include "io/atomic_file.h"
 #include "io/csv.h"
+#include "plot/colour.h"
+#include "plot/figure.h"
+#include "plot/png.h"
 #include "report/paper_table1.h"
-#include "report/plot.h"
 #include "score/score.h"
 
 namespace jcsweep::report {
+
+using plot::Colour;
+using plot::EncodePng;
+using plot::kBlack;
+using plot::kBlue;
+using plot::kBluishGreen;
+using plot::kRed;
+using plot::kReddishPurple;
+using plot::kVermillion;
+using plot::LineStyle;
+using plot::Panel;
+using plot::RenderFigure;
 namespace {
 
 constexpr double kMm = 1000.0;

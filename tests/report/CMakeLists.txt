@@ -1,2 +1,1 @@
-jcsweep_add_test(plot_test.cc DEPS jcsweep_report)
 jcsweep_add_test(sweep_plots_test.cc DEPS jcsweep_report)

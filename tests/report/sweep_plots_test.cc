@@ -13,10 +13,22 @@
 #include <string>
 #include <vector>
 
-#include "report/plot.h"
+#include "plot/colour.h"
+#include "plot/figure.h"
+#include "plot/heat_map.h"
+#include "plot/png.h"
 #include "score/stats.h"
 
 namespace jcsweep::report {
+
+using plot::Band;
+using plot::Colour;
+using plot::HeatMapColour;
+using plot::HeatScale;
+using plot::kBluishGreen;
+using plot::kGrey;
+using plot::kNoDataColour;
+using plot::kSkyBlue;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
