@@ -112,8 +112,10 @@ void BlendMask(cv::Mat& canvas, const cv::Mat& coverage, Colour colour, double o
 void BlendRect(cv::Mat& canvas, const cv::Rect& rect, Colour colour, double opacity);
 
 // Fills polygons (fixed-point points, see ToFixed) anti-aliased with colour
-// at opacity, blending once where they overlap or touch, so shared edges do
-// not show as darker seams.
+// at opacity, all in one coverage mask and one blend, so that edges they
+// share (a band split into runs) do not show as darker seams. cv::fillPoly
+// fills them together by the even-odd rule: where two overlap, the overlap
+// is left out, so pass polygons that only touch.
 void FillTranslucent(cv::Mat& canvas, const std::vector<std::vector<cv::Point>>& polygons,
                      Colour colour, double opacity);
 

@@ -50,9 +50,10 @@ std::string FormatShortest(double value);
 // FormatShortest of every tick.
 std::vector<std::string> FormatLogTickLabels(const std::vector<double>& ticks);
 
-// value with `digits` (>= 1) significant digits: "12.3", "0.456", "10.0"
-// for 9.996 at 3 digits; scientific for |value| >= 1e6 or < 1e-4 ("1.20e6").
-// Zero is "0", and no label is "-0...".
+// value rounded to `digits` (>= 1) significant digits: "12.3", "0.456",
+// "10.0" for 9.996 at 3 digits. Fixed notation for 1e-4 <= |value| < 1e6,
+// which keeps every digit before the point ("123456" at 3 digits);
+// scientific outside ("1.20e6"). Zero is "0", and no label is "-0...".
 std::string FormatSignificant(double value, int digits);
 
 // Tick values and their labels, index by index.

@@ -1,1 +1,6 @@
-# placeholder
+# The plot library's tests link it and GoogleTest only: their data are made
+# in the tests.
+foreach(unit colour figure figure_grid heat_map heat_map_layout legend opencv_serial
+        panel_layout png range raster text ticks)
+  jcsweep_add_test(${unit}_test.cc DEPS jcsweep_plot)
+endforeach()
