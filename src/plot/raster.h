@@ -13,7 +13,7 @@
 //   using namespace jcsweep::plot;
 //   cv::Mat image(200, 400, CV_8UC3, ToScalar(kWhite));
 //   std::vector<cv::Point2d> points;
-//   for (int x = 0; x < 400; ++x) points.push_back({x, 100 + 80 * std::sin(x / 40.0)});
+//   for (double x = 0; x < 400; ++x) points.push_back({x, 100 + 80 * std::sin(x / 40)});
 //   Stroker stroker(image, kBlue, LineStyle::kDashed, /*thickness=*/2);
 //   stroker.Stroke(Decimate(points, 1.0));
 //   DrawMarker(image, points.front(), Marker::kCircle, 7, kBlue);

@@ -112,5 +112,15 @@ TEST(ContrastingTextColourTest, PicksTheHigherContrastRatio) {
   EXPECT_EQ(ContrastingTextColour(kBlack), kWhite);
 }
 
+TEST(ColourHeaderExampleTest, RunsAsWritten) {
+  cv::Mat image(100, 100, CV_8UC3, ToScalar(kWhite));
+  cv::rectangle(image, cv::Rect(25, 25, 50, 50), ToScalar(ViridisColour(0.5)), cv::FILLED);
+  Colour second_method = PaletteColour(1);  // kOrange
+  EXPECT_EQ(second_method, kOrange);
+  const Colour middle = ViridisColour(0.5);
+  EXPECT_EQ(image.at<cv::Vec3b>(50, 50), cv::Vec3b(middle.b, middle.g, middle.r));
+  EXPECT_EQ(image.at<cv::Vec3b>(10, 10), cv::Vec3b(255, 255, 255));
+}
+
 }  // namespace
 }  // namespace jcsweep::plot

@@ -18,6 +18,7 @@
 
 #include "figure_test_util.h"
 #include "plot/colour.h"
+#include "plot/png.h"
 #include "plot/raster.h"
 
 namespace jcsweep::plot {
@@ -426,6 +427,26 @@ TEST(PlotDemo, JointCentreAgainstTimeAndSweep) {
   const cv::Mat sweep_figure =
       RenderFigure({sweep, sweep_log}, 2, "Noise sweep (synthetic data)");
   MaybeWrite(sweep_figure, "plot_demo_sweep.png");
+}
+
+TEST(FigureHeaderExampleTest, RunsAsWritten) {
+  const std::vector<double> t = Linspace(0.0, 10.0, 1001);
+  std::vector<double> x_true;
+  std::vector<double> x_sfo;
+  for (double ti : t) {
+    x_true.push_back(40.0);
+    x_sfo.push_back(40.0 + 5.0 * std::exp(-ti));
+  }
+  Panel panel{.title = "X component", .x_label = "t (s)", .y_label = "X (mm)"};
+  panel.series.push_back({.label = "truth", .x = t, .y = x_true,
+                          .colour = kRed, .style = LineStyle::kDashed});
+  panel.series.push_back({.label = "SFO", .x = t, .y = x_sfo,
+                          .colour = kBlack, .style = LineStyle::kDotted});
+  cv::Mat image = RenderFigure({panel}, /*columns=*/1, "Joint centre");
+  std::vector<unsigned char> png = EncodePng(image);  // caller writes it
+  const FigureOptions options;
+  EXPECT_EQ(image.size(), cv::Size(options.panel_width, options.panel_height + options.title_height));
+  EXPECT_GT(png.size(), 1000u);
 }
 
 }  // namespace

@@ -95,5 +95,27 @@ TEST(HeatMapLayoutTest, RejectsInvalidInput) {
   EXPECT_THROW(LayoutHeatMaps({digits}, 1, ""), std::invalid_argument);
 }
 
+TEST(ScalePositionTest, LinearOrInDecadesAndNotClamped) {
+  using internal::ScalePosition;
+  EXPECT_DOUBLE_EQ(ScalePosition(HeatScale::kLinear, 2.0, 6.0, 2.0), 0.0);
+  EXPECT_DOUBLE_EQ(ScalePosition(HeatScale::kLinear, 2.0, 6.0, 5.0), 0.75);
+  EXPECT_DOUBLE_EQ(ScalePosition(HeatScale::kLinear, 2.0, 6.0, 10.0), 2.0);
+  EXPECT_DOUBLE_EQ(ScalePosition(HeatScale::kLinear, 2.0, 6.0, -2.0), -1.0);
+  // Log and ratio scales: equal factors, equal distances.
+  for (HeatScale scale : {HeatScale::kLog, HeatScale::kRatio}) {
+    EXPECT_NEAR(ScalePosition(scale, 0.5, 2.0, 1.0), 0.5, 1e-15);
+    EXPECT_NEAR(ScalePosition(scale, 1.0, 1000.0, 10.0), 1.0 / 3.0, 1e-15);
+    EXPECT_NEAR(ScalePosition(scale, 1.0, 1000.0, 1e6), 2.0, 1e-15);
+    EXPECT_TRUE(std::isnan(ScalePosition(scale, 1.0, 10.0, 0.0)));
+    EXPECT_TRUE(std::isnan(ScalePosition(scale, 1.0, 10.0, -3.0)));
+  }
+  EXPECT_TRUE(std::isnan(ScalePosition(HeatScale::kLinear, 0.0, 1.0, kNaN)));
+  // The layout's colour bar puts a value where ScalePosition says.
+  const HeatMapLayout layout = LayoutHeatMaps({SmallMap()}, 1, "").maps[0];
+  const cv::Rect& bar = layout.colour_bar_rect;
+  EXPECT_DOUBLE_EQ(layout.ColourBarY(2.25),
+                   bar.y + (1.0 - ScalePosition(layout.scale, 1.0, 6.0, 2.25)) * (bar.height - 1));
+}
+
 }  // namespace
 }  // namespace jcsweep::plot

@@ -182,5 +182,21 @@ TEST(PlotDemo, HeatMaps) {
   MaybeWrite(image, "plot_demo_heatmaps.png");
 }
 
+TEST(HeatMapHeaderExampleTest, RunsAsWritten) {
+  const double no_data = std::nan("");
+  HeatMap map{.title = "SFO RMSE", .x_label = "spring amplitude (m)",
+              .y_label = "noise scale (x)", .value_label = "RMSE (mm)",
+              .x_labels = {"0", "0.01", "0.02"}, .y_labels = {"1", "10"},
+              .values = {1.2, 2.3, 3.1,         // row 0 (noise 1), bottom
+                         2.0, no_data, 4.4}};  // row 1 (noise 10)
+  cv::Mat image = RenderHeatMaps({map}, /*columns=*/1, "Sweep");
+  const HeatMapLayout layout = LayoutHeatMaps({map}, 1, "Sweep").maps[0];
+  EXPECT_EQ(image.size(), cv::Size(560, 420 + 44));
+  EXPECT_FALSE(layout.no_data_rect.empty());
+  const cv::Rect bottom_left = layout.CellRect(0, 0);
+  EXPECT_EQ(image.at<cv::Vec3b>(bottom_left.y + 2, bottom_left.x + 2),
+            Bgr(HeatMapColour(HeatScale::kLinear, 1.2, 4.4, 1.2)));
+}
+
 }  // namespace
 }  // namespace jcsweep::plot

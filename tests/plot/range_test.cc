@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 namespace jcsweep::plot {
 namespace {
@@ -94,6 +95,15 @@ TEST(AxisValueTest, IsTheValueOrItsLogarithm) {
   EXPECT_DOUBLE_EQ(AxisValue(std::sqrt(10.0), true), 0.5);
   EXPECT_TRUE(std::isnan(AxisValue(0.0, true)));
   EXPECT_TRUE(std::isnan(AxisValue(-1.0, true)));
+}
+
+TEST(RangeHeaderExampleTest, RunsAsWritten) {
+  const std::vector<double> values = {1.0, kNaN, 3.0, -kInf};
+  Extent extent;
+  for (double y : values) extent.Add(y);  // non-finite values are skipped
+  const Range y = AutoRange(extent, 0.05, /*log_units=*/false);
+  EXPECT_DOUBLE_EQ(y.lo, 0.9);
+  EXPECT_DOUBLE_EQ(y.hi, 3.1);
 }
 
 }  // namespace

@@ -267,5 +267,23 @@ TEST(FillTranslucentTest, SharedEdgesShowNoSeam) {
   EXPECT_EQ(canvas.at<cv::Vec3b>(5, 5), cv::Vec3b(255, 255, 255));
 }
 
+TEST(RasterHeaderExampleTest, RunsAsWritten) {
+  cv::Mat image(200, 400, CV_8UC3, ToScalar(kWhite));
+  std::vector<cv::Point2d> points;
+  for (double x = 0; x < 400; ++x) points.push_back({x, 100 + 80 * std::sin(x / 40)});
+  Stroker stroker(image, kBlue, LineStyle::kDashed, /*thickness=*/2);
+  stroker.Stroke(Decimate(points, 1.0));
+  DrawMarker(image, points.front(), Marker::kCircle, 7, kBlue);
+  DrawMarker(image, points.back(), Marker::kCircle, 7, kBlue);
+  // The circles at both ends, and the dashes between.
+  EXPECT_EQ(image.at<cv::Vec3b>(100, 1), cv::Vec3b(kBlue.b, kBlue.g, kBlue.r));
+  const cv::Point end(399, static_cast<int>(std::lround(points.back().y)));
+  EXPECT_EQ(image.at<cv::Vec3b>(end), cv::Vec3b(kBlue.b, kBlue.g, kBlue.r));
+  cv::Mat grey;
+  cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  const int ink = cv::countNonZero(grey < 200);
+  EXPECT_GT(ink, 400);
+}
+
 }  // namespace
 }  // namespace jcsweep::plot

@@ -144,5 +144,17 @@ TEST(DrawTextBelowTest, HangsHorizontalOrVerticalLabelsBelowThePoint) {
   EXPECT_NEAR(d.x + d.width / 2.0, 150.0, 4.0);
 }
 
+TEST(TextHeaderExampleTest, RunsAsWritten) {
+  cv::Mat image = White(400, 300);
+  const Fonts fonts = MakeFonts(/*font_scale=*/1.0);
+  DrawText(image, "Joint centre", {image.cols / 2.0, 8.0}, HAlign::kCenter, VAlign::kTop,
+           fonts.figure_title, kBlack);
+  DrawVerticalText(image, "X (mm)", {20.0, image.rows / 2.0}, fonts.label, kBlack);
+  const cv::Rect title = InkBox(image(cv::Rect(40, 0, 360, 60)));
+  EXPECT_NEAR(40 + title.x + title.width / 2.0, 200.0, 3.0);
+  const cv::Rect label = InkBox(image(cv::Rect(0, 60, 40, 240)));
+  EXPECT_NEAR(60 + label.y + label.height / 2.0, 150.0, 3.0);
+}
+
 }  // namespace
 }  // namespace jcsweep::plot

@@ -221,5 +221,18 @@ TEST(AxisTicksTest, PairsTicksWithTheirLabels) {
   EXPECT_TRUE(AxisTicks(0.0, kInf, 5, true).labels.empty());
 }
 
+TEST(TicksHeaderExampleTest, RunsAsWritten) {
+  std::vector<double> ticks = NiceTicks(-0.3, 0.3, 7);
+  std::vector<std::string> labels = FormatTickLabels(ticks);
+  Ticks log_axis = AxisTicks(1.0, 1000.0, 4, /*log=*/true);
+  std::string cell = FormatSignificant(12.345, 3);
+  EXPECT_EQ(ticks.front(), -0.3);
+  EXPECT_EQ(ticks.back(), 0.3);
+  EXPECT_EQ(labels.front(), "-0.3");
+  EXPECT_EQ(labels[3], "0.0");
+  EXPECT_EQ(log_axis.values, (std::vector<double>{1.0, 10.0, 100.0, 1000.0}));
+  EXPECT_EQ(cell, "12.3");
+}
+
 }  // namespace
 }  // namespace jcsweep::plot
