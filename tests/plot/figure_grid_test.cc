@@ -113,7 +113,8 @@ TEST(DrawTickTest, MarksAndLabelsSitOutsideTheAxes) {
   DrawYTick(left, 60, 150, "0.5", fonts);
   for (int x = 150 - fonts.tick_length; x <= 150; ++x) EXPECT_EQ(left.at<cv::Vec3b>(60, x), axis);
   cv::cvtColor(left, grey, cv::COLOR_BGR2GRAY);
-  const cv::Rect y_label = cv::boundingRect(grey(cv::Rect(0, 0, 150 - fonts.tick_length, 120)) < 128);
+  const cv::Rect y_label =
+      cv::boundingRect(grey(cv::Rect(0, 0, 150 - fonts.tick_length, 120)) < 128);
   EXPECT_NEAR(y_label.x + y_label.width, 150 - fonts.tick_length - fonts.pad / 2.0, 2.0);
   EXPECT_NEAR(y_label.y + y_label.height / 2.0, 60.5, 2.0);
 }

@@ -445,7 +445,8 @@ TEST(FigureHeaderExampleTest, RunsAsWritten) {
   cv::Mat image = RenderFigure({panel}, /*columns=*/1, "Joint centre");
   std::vector<unsigned char> png = EncodePng(image);  // caller writes it
   const FigureOptions options;
-  EXPECT_EQ(image.size(), cv::Size(options.panel_width, options.panel_height + options.title_height));
+  EXPECT_EQ(image.size(),
+            cv::Size(options.panel_width, options.panel_height + options.title_height));
   EXPECT_GT(png.size(), 1000u);
 }
 

@@ -37,7 +37,9 @@ cv::Rect BorderBox(const cv::Mat& plot) {
                          internal::kLegendBorder.r);
   cv::Mat mask(plot.size(), CV_8UC1, cv::Scalar(0));
   for (int y = 0; y < plot.rows; ++y) {
-    for (int x = 0; x < plot.cols; ++x) mask.at<std::uint8_t>(y, x) = plot.at<cv::Vec3b>(y, x) == border ? 255 : 0;
+    for (int x = 0; x < plot.cols; ++x) {
+      mask.at<std::uint8_t>(y, x) = plot.at<cv::Vec3b>(y, x) == border ? 255 : 0;
+    }
   }
   return cv::boundingRect(mask);
 }
@@ -65,8 +67,11 @@ TEST(LegendTest, BoxFitsItsEntriesInTheCornerAsked) {
       EXPECT_EQ(box.br(), cv::Point(400 - fonts.pad, 300 - fonts.pad));
     }
     // The band's row shows a swatch of its colour at its opacity.
-    const cv::Point swatch(box.x + fonts.pad + sample / 2,
-                           static_cast<int>(std::lround(box.y + fonts.pad / 2.0 + 2.5 * (text.height + text.baseline + fonts.pad / 2 + 2) + 1)));
+    // (Third row: its centre 2.5 rows down, below half a pad and 1 px.)
+    const int row_height = text.height + text.baseline + fonts.pad / 2 + 2;
+    const cv::Point swatch(
+        box.x + fonts.pad + sample / 2,
+        static_cast<int>(std::lround(box.y + fonts.pad / 2.0 + 2.5 * row_height + 1)));
     const cv::Vec3b p = plot.at<cv::Vec3b>(swatch);
     EXPECT_NEAR(p[2], 255 * 0.5 + kOrange.r * 0.5, 2.0);
     EXPECT_NEAR(p[0], 255 * 0.5 + kOrange.b * 0.5, 2.0);
