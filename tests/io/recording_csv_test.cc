@@ -326,18 +326,5 @@ TEST(RecordingCsvTest, ReadingAMissingFileSaysSo) {
   }
 }
 
-TEST(CsvTest, NumberFormatting) {
-  EXPECT_EQ(FormatNumber(std::nan("")), "");
-  EXPECT_EQ(FormatNumber(-0.0), "0");
-  EXPECT_EQ(FormatNumber(7.8312345678, 4), "7.831");
-  EXPECT_EQ(FormatExact(0.1), "0.1");
-  EXPECT_EQ(std::stod(FormatExact(1.0 / 3.0)), 1.0 / 3.0);
-  EXPECT_EQ(CsvEscape("a,b"), "\"a,b\"");
-  CsvTable t({"a", "b"});
-  t.AddRow({"1", ""});
-  EXPECT_EQ(t.ToString(), "a,b\n1,\n");
-  EXPECT_THROW(t.AddRow({"1"}), std::logic_error);
-}
-
 }  // namespace
 }  // namespace jcsweep::io

@@ -1,0 +1,156 @@
+// Tests sim/scenario.h: which mechanism a scenario simulates, how the shared STA reaches each
+// mechanism's sensors, and what SimulateScenario returns for one and two sensors.
+#include "sim/scenario.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sim/paper_cases.h"
+#include "sim/pendulum.h"
+
+namespace jcsweep::sim {
+namespace {
+
+Scenario ShortCase(Mechanism mechanism) {
+  Scenario scenario(PaperCase("4"));
+  scenario.mechanism = mechanism;
+  scenario.duration_s = 2.0;
+  return scenario;
+}
+
+TEST(ScenarioTest, MechanismNamesRoundTrip) {
+  EXPECT_EQ(ChoiceNames(MechanismChoices()),
+            (std::vector<std::string>{"planar", "spherical", "double_pendulum"}));
+  for (Mechanism m : {Mechanism::kPlanar, Mechanism::kSpherical, Mechanism::kDoublePendulum}) {
+    bool found = false;
+    for (const auto& [name, value] : MechanismChoices()) {
+      if (value == m) {
+        EXPECT_EQ(ChoiceValue(MechanismChoices(), name), m);
+        found = true;
+      }
+    }
+    EXPECT_TRUE(found);
+  }
+  EXPECT_FALSE(ChoiceValue(MechanismChoices(), "hinge").has_value());
+  EXPECT_TRUE(ShortCase(Mechanism::kDoublePendulum).two_sensor());
+  EXPECT_FALSE(ShortCase(Mechanism::kSpherical).two_sensor());
+}
+
+// The ball joint slides the sensor along the unit axis u: the spring term a becomes a u_k on
+// body axis k (none where u_k = 0), so the three amplitudes have the norm |a| (to 1e-15).
+TEST(ScenarioTest, TheBallJointSlidesAlongTheTranslationAxisAndTurnsAboutTheRotationAxis) {
+  Scenario scenario = ShortCase(Mechanism::kSpherical);
+  ASSERT_FALSE(scenario.sta.spring_m.empty());
+  ASSERT_FALSE(scenario.sta.rotation_rad.empty());
+  scenario.sta_translation_axis = Vec3(0.6, 0.0, 0.8);
+  scenario.sta_rotation_axis = Vec3(0.0, 1.0, 0.0);
+  scenario.pendulum.gravity_m_s2 = 9.5;
+  const SphericalSimulation s = scenario.SphericalCase();
+  EXPECT_TRUE(s.sensor.translation_m[1].empty());
+  ASSERT_EQ(s.sensor.translation_m[0].size(), scenario.sta.spring_m.size());
+  ASSERT_EQ(s.sensor.translation_m[2].size(), scenario.sta.spring_m.size());
+  for (std::size_t j = 0; j < scenario.sta.spring_m.size(); ++j) {
+    const StaTerm& term = scenario.sta.spring_m[j];
+    const double x = s.sensor.translation_m[0][j].amplitude;
+    const double z = s.sensor.translation_m[2][j].amplitude;
+    EXPECT_NEAR(std::hypot(x, z), std::abs(term.amplitude), 1e-15);
+    EXPECT_NEAR(z / x, 0.8 / 0.6, 1e-14);
+    EXPECT_EQ(s.sensor.translation_m[0][j].angular_frequency_rad_s,
+              term.angular_frequency_rad_s);
+  }
+  EXPECT_EQ(s.sensor.rotation_axis, scenario.sta_rotation_axis);
+  ASSERT_EQ(s.sensor.rotation_rad.size(), scenario.sta.rotation_rad.size());
+  EXPECT_EQ(s.sensor.rotation_rad[0].amplitude, scenario.sta.rotation_rad[0].amplitude);
+  EXPECT_EQ(s.pendulum.gravity_m_s2, 9.5);
+  EXPECT_EQ(s.duration_s, 2.0);
+  EXPECT_EQ(s.sample_rate_hz, scenario.sample_rate_hz);
+}
+
+TEST(ScenarioTest, TheDoublePendulumCarriesTheStaOnBothSensorsAndTheScenariosGravity) {
+  Scenario scenario = ShortCase(Mechanism::kDoublePendulum);
+  scenario.pendulum.gravity_m_s2 = 9.5;
+  const DoublePendulumSimulation s = scenario.DoublePendulumCase();
+  EXPECT_EQ(s.pendulum.gravity_m_s2, 9.5);
+  for (const StaModel* sta : {&s.mount.proximal_sta, &s.mount.distal_sta}) {
+    ASSERT_EQ(sta->spring_m.size(), scenario.sta.spring_m.size());
+    ASSERT_EQ(sta->rotation_rad.size(), scenario.sta.rotation_rad.size());
+    EXPECT_EQ(sta->spring_m[0].amplitude, scenario.sta.spring_m[0].amplitude);
+  }
+  EXPECT_EQ(s.duration_s, 2.0);
+}
+
+TEST(ScenarioTest, ValidateNamesTheProblemAndSimulateRefusesAnInvalidScenario) {
+  Scenario spherical = ShortCase(Mechanism::kSpherical);
+  EXPECT_EQ(spherical.Validate(), "");
+  spherical.sta_translation_axis = Vec3(1.0, 1.0, 0.0);
+  EXPECT_EQ(spherical.Validate(), "the STA axes must be unit vectors");
+  EXPECT_THROW(SimulateScenario(spherical, 1), std::invalid_argument);
+
+  Scenario planar = ShortCase(Mechanism::kPlanar);
+  planar.sample_rate_hz = -1.0;
+  EXPECT_EQ(planar.Validate(), planar.SimulationParams::Validate());
+  EXPECT_NE(planar.Validate(), "");
+  try {
+    SimulateScenario(planar, 1);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), planar.Validate());
+  }
+
+  Scenario two = ShortCase(Mechanism::kDoublePendulum);
+  EXPECT_EQ(two.Validate(), "");
+  two.mount.distal_distance_m = 2.0 * two.double_pendulum.link2_length_m;  // past the link
+  EXPECT_NE(two.Validate(), "");
+  EXPECT_EQ(two.Validate(), two.DoublePendulumCase().Validate());
+}
+
+// One sensor: the planar and spherical scenarios are exactly their mechanism's simulation.
+TEST(ScenarioTest, OneSensorScenariosAreTheirMechanismsSimulation) {
+  const Scenario planar = ShortCase(Mechanism::kPlanar);
+  const ScenarioRecordings p = SimulateScenario(planar, 7);
+  const Recording direct = SimulateRecording(planar, 7);
+  EXPECT_EQ(p.recording.t, direct.t);
+  EXPECT_EQ(p.recording.acc, direct.acc);
+  EXPECT_EQ(p.recording.gyr, direct.gyr);
+  EXPECT_FALSE(p.proximal.has_value());
+  EXPECT_EQ(p.joint_acceleration_rms_m_s2, 0.0);
+
+  const Scenario spherical = ShortCase(Mechanism::kSpherical);
+  const ScenarioRecordings s = SimulateScenario(spherical, 7);
+  EXPECT_EQ(s.recording.acc, SimulateSpherical(spherical.SphericalCase(), 7).acc);
+  EXPECT_FALSE(s.proximal.has_value());
+}
+
+// Two sensors: the distal IMU is the recording, the proximal one the second, and the joint's
+// RMS acceleration is that of the elbow p_e = L1 u1, whose acceleration is
+// L1 (th1'' n1 - th1'^2 u1), from the integrated angles (to 1e-9 relative).
+TEST(ScenarioTest, TheDoublePendulumGivesBothSensorsAndTheElbowsRmsAcceleration) {
+  Scenario scenario = ShortCase(Mechanism::kDoublePendulum);
+  scenario.noise = NoiseParams{0.0, 0.0};
+  const ScenarioRecordings out = SimulateScenario(scenario, 3);
+  ASSERT_TRUE(out.proximal.has_value());
+  const SensorPair pair = SimulateDoublePendulum(scenario.DoublePendulumCase(), 3);
+  EXPECT_EQ(out.recording.acc, pair.distal.acc);
+  EXPECT_EQ(out.proximal->acc, pair.proximal.acc);
+
+  const DoublePendulumTrajectory trajectory =
+      IntegrateDoublePendulum(scenario.double_pendulum, out.proximal->t, scenario.integrator);
+  const double l1 = scenario.double_pendulum.link1_length_m;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < trajectory.t.size(); ++i) {
+    const double rate = trajectory.theta_dot[i].x();
+    const double accel = trajectory.theta_ddot[i].x();
+    // |L1 (th'' n - th'^2 u)|^2 = L1^2 (th''^2 + th'^4), n and u orthonormal.
+    sum += l1 * l1 * (accel * accel + rate * rate * rate * rate);
+  }
+  const double rms = std::sqrt(sum / static_cast<double>(trajectory.t.size()));
+  EXPECT_GT(rms, 1.0);  // an accelerating joint, not a fixed one
+  EXPECT_NEAR(out.joint_acceleration_rms_m_s2 / rms, 1.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace jcsweep::sim
