@@ -567,9 +567,14 @@ TEST(IncludeLayering, EveryIncludeOfSrcIsAllowed) {
 // The units that have no test file yet. The coordinator empties this list as the test files
 // land; a unit that gets its test file must leave the list (the test checks both ways).
 const std::set<std::string> kUnitsStillWithoutTestFile = {
-    "estimate/sfo",        "estimate/som",         "estimate/vmm",       "pipeline/table1",
-    "prep/prepare",        "report/paper_table1",  "report/table1_report", "sim/paper_cases",
-    "sim/random",          "sim/sta",              "sweep/runner",       "sweep/table1_cases",
+    "estimate/sfo",        // tests/estimate/estimators_test.cc tests it but does not name it
+    "estimate/som",        // likewise
+    "estimate/vmm",        // likewise
+    "pipeline/table1",
+    "report/paper_table1",
+    "report/table1_report",
+    "sweep/runner",        // tests/sweep/results_test.cc runs it but does not name it
+    "sweep/table1_cases",
 };
 
 TEST(UnitTestFiles, EveryUnitOfSrcHasATestFile) {

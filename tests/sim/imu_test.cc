@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include "sim/paper_cases.h"
-#include "sim/random.h"
 
 namespace jcsweep::sim {
 namespace {
@@ -112,35 +111,6 @@ TEST(ImuTest, NoiseHasTheRequestedSpreadAndIsReproducible) {
   EXPECT_NE(noisy.acc[10], other.acc[10]);
 }
 
-TEST(ImuTest, PaperCasesHaveTheStatedStaCycles) {
-  // Cases 2-4 with the arguments in rad/s: one spring cycle and two rotation
-  // cycles over 25.12 s (0.25 * 25.12 = 6.28 = 2 pi).
-  const SimulationParams c4 = PaperCase("4");
-  ASSERT_EQ(c4.sta.spring_m.size(), 1u);
-  EXPECT_NEAR(c4.sta.spring_m[0].angular_frequency_rad_s * 25.12, 2.0 * std::numbers::pi, 1e-2);
-  EXPECT_NEAR(c4.sta.rotation_rad[0].angular_frequency_rad_s * 25.12, 4.0 * std::numbers::pi, 2e-2);
-  EXPECT_DOUBLE_EQ(c4.sta.rotation_rad[0].amplitude, 5.0 * std::numbers::pi / 180.0);
-  // 5hz is case 5 with every argument times 2 pi.
-  const SimulationParams c5 = PaperCase("5"), c5hz = PaperCase("5hz");
-  for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_DOUBLE_EQ(c5hz.sta.spring_m[i].angular_frequency_rad_s,
-                     2.0 * std::numbers::pi * c5.sta.spring_m[i].angular_frequency_rad_s);
-    EXPECT_DOUBLE_EQ(c5hz.sta.rotation_rad[i].amplitude, c5.sta.rotation_rad[i].amplitude);
-  }
-  EXPECT_THROW(PaperCase("6"), std::invalid_argument);
-}
-
-TEST(ImuTest, StaDerivativesMatchFiniteDifferences) {
-  const std::vector<StaTerm> terms = {{0.01, 3.0, Wave::kSin}, {0.002, 11.0, Wave::kCos}};
-  const double h = 1e-4;
-  for (double t : {0.0, 0.3, 1.7}) {
-    const StaSample s = EvaluateSta(terms, t);
-    const double up = EvaluateSta(terms, t + h).value, down = EvaluateSta(terms, t - h).value;
-    EXPECT_NEAR(s.rate, (up - down) / (2 * h), 1e-8);
-    EXPECT_NEAR(s.accel, (up - 2 * s.value + down) / (h * h), 1e-5);
-  }
-}
-
 TEST(ImuTest, ValidationNamesTheProblem) {
   SimulationParams p;
   p.sample_rate_hz = -100.0;
@@ -203,22 +173,6 @@ TEST(ImuTest, JitterSamplesTheTruthAtTheActualInstantsUnderNominalTimes) {
   // Jitter beyond a tenth of the sample interval is refused.
   params.errors.jitter_s = 2e-3;
   EXPECT_NE(params.Validate().find("jitter_s"), std::string::npos);
-}
-
-TEST(RandomTest, NormalStreamMomentsAndSeedDerivation) {
-  NormalStream s(7);
-  double sum = 0.0, sum2 = 0.0;
-  const int n = 200000;
-  for (int i = 0; i < n; ++i) {
-    const double x = s.Next();
-    sum += x;
-    sum2 += x * x;
-  }
-  EXPECT_NEAR(sum / n, 0.0, 0.01);  // 4.5 standard errors
-  EXPECT_NEAR(sum2 / n, 1.0, 0.015);
-  EXPECT_EQ(DeriveSeed(1, "a"), DeriveSeed(1, "a"));
-  EXPECT_NE(DeriveSeed(1, "a"), DeriveSeed(2, "a"));
-  EXPECT_NE(DeriveSeed(1, "a"), DeriveSeed(1, "b"));
 }
 
 }  // namespace
