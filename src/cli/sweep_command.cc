@@ -1,4 +1,5 @@
 // jcsweep sweep SPEC.toml [--out DIR] [--threads N] [--resume] [--methods LIST]
+// jcsweep sweep --list-parameters
 #include <unistd.h>
 
 #include <cstdlib>
@@ -76,6 +77,14 @@ Command RegisterSweep(CLI::App& app, GlobalOptions& global) {
                    "further methods, for a spec without a `methods` key (written into the "
                    "spec.toml copied next to the results)");
   AddThreadsOption(*sub, global);
+  // Runs while parsing, before SPEC's requirement is checked (as --help does).
+  sub->add_flag_callback(
+      "--list-parameters",
+      [] {
+        std::cout << sweep::FormatParameterList();
+        throw CLI::Success();
+      },
+      "print every spec parameter (type, default, allowed values, meaning) and exit");
 
   return {sub, [options, &global]() {
             sweep::SweepSpec spec;

@@ -726,6 +726,78 @@ std::string SweepCase::ValueText(std::string_view parameter) const {
   return FormatValue(values[index]);
 }
 
+namespace {
+
+// The values p's check accepts, in its own words: what it says of values beyond any range
+// ("must be > 0 (got -1e+300)" -> "> 0") or of a name no choice has ("...; valid values are a,
+// b" -> "a, b"), so the listing cannot drift from the checks.
+std::string AllowedValues(const Param& p) {
+  constexpr double kHuge = 1e300;
+  constexpr std::int64_t kMin = std::numeric_limits<std::int64_t>::min();
+  constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
+  std::vector<Value> probes;
+  switch (p.info.type) {
+    case ParamType::kBool: return "true, false";
+    case ParamType::kString: probes = {Value{std::string()}}; break;
+    case ParamType::kFloat: probes = {Value{-kHuge}, Value{kHuge}}; break;
+    case ParamType::kInt: probes = {Value{kMin}, Value{kMax}}; break;
+  }
+  std::string allowed;
+  for (const Value& probe : probes) {
+    std::string said = p.check(probe);
+    if (const auto list = said.find("; valid "); list != std::string::npos) {
+      said = said.substr(said.find(" are ", list) + 5);
+    }
+    said = said.substr(0, said.find(" (got "));
+    if (const auto must = said.find("must be "); must != std::string::npos) said.erase(must, 8);
+    if (!said.empty() && allowed.find(said) == std::string::npos) {
+      allowed += (allowed.empty() ? "" : " and ") + said;
+    }
+  }
+  return allowed.empty() ? "any" : allowed;
+}
+
+}  // namespace
+
+std::vector<ParameterListing> ListParameters() {
+  Builder b;  // as Resolve builds a case with nothing set
+  b.spec.options = pipeline::DefaultOptionsFor(b.spec.simulation);
+  std::vector<ParameterListing> out;
+  for (const Param& p : Registry()) {
+    const Value value = p.get(b);
+    p.set(value, b);
+    ParameterListing listing{p.info, FormatValue(value), AllowedValues(p), {}, ""};
+    for (const CrossCheck& x : kCrossChecks) {
+      if (p.info.name == x.a) listing.checked_with.push_back(x.b);
+      if (p.info.name == x.b) listing.checked_with.push_back(x.a);
+    }
+    for (const auto& [param, owner] : kMechanismParams) {
+      if (p.info.name == param) listing.mechanism = owner;
+    }
+    out.push_back(std::move(listing));
+  }
+  return out;
+}
+
+std::string FormatParameterList() {
+  static const char* const kTypeNames[] = {"string", "float", "int", "bool"};  // ParamType's order
+  std::ostringstream out;
+  out << "Sweep spec parameters ([base] keys and [grid] axes), in canonical order. Defaults are\n"
+         "case 1's; `case` sets the STA amplitudes' defaults. An int may be given for a float.\n\n";
+  for (const ParameterListing& p : ListParameters()) {
+    out << p.info.name << "  " << kTypeNames[static_cast<int>(p.info.type)];
+    if (!p.info.unit.empty()) out << " (" << p.info.unit << ")";
+    out << "  default " << (p.default_value.empty() ? "\"\"" : p.default_value) << "  allowed "
+        << p.allowed;
+    for (std::size_t i = 0; i < p.checked_with.size(); ++i) {
+      out << (i == 0 ? "; checked with " : ", ") << p.checked_with[i];
+    }
+    if (!p.mechanism.empty()) out << "; mechanism " << p.mechanism << " only";
+    out << "\n    " << p.info.description << "\n";
+  }
+  return out.str();
+}
+
 std::uint64_t Hash64(std::string_view text) { return sim::Mix64(sim::Fnv1a64(text)); }
 
 std::string HexId(std::uint64_t value) {

@@ -17,14 +17,8 @@
 //   spring_amplitude_m = [0.0, 0.01, 0.03]
 //   noise_scale = [0.1, 1.0, 10.0]
 //
-// Parameters (Parameters() lists them, in this, the canonical order): case,
-// spring_amplitude_m, rotation_amplitude_deg, sta_frequency_scale,
-// link_length_m, release_angle_deg, duration_s, sample_rate_hz, gravity_m_s2,
-// acc_noise_m_s2, gyr_noise_rad_s, noise_scale, cutoff_hz, filter_order,
-// window_s, post_low_pass, post_cutoff_hz, frame_ridge_s2,
-// frame_max_iterations, vmm_fd_step_m, vmm_max_iterations, som_max_iterations,
-// integrator_max_steps, non_viable (keep|hold|gap), frame_weighting
-// (none|informativeness), windowed_som_window_s.
+// Parameters: `jcsweep sweep --list-parameters` prints every one (Parameters(), in canonical
+// order) with its type, unit, default, allowed values and meaning, all read from the registry.
 // Defaults are read from sim::SimulationParams{} and
 // pipeline::EstimatorOptions{}, so `case = "4"` alone is exactly Table 1's
 // case 4. The amplitudes default to the selected case's; gravity_m_s2 sets
@@ -84,6 +78,22 @@ struct ParameterInfo {
 const std::vector<ParameterInfo>& Parameters();
 // Position of `name` in Parameters(), or -1.
 int ParameterIndex(std::string_view name);
+
+// A parameter as `jcsweep sweep --list-parameters` shows it, read from the registry: its
+// default (every other parameter at its default, so the STA amplitudes are case 1's zeros;
+// a spec's `case` sets them), the values its own check accepts, in the check's words
+// ("> 0 and <= 100000", "keep, hold, gap"), the parameters it is checked against, and the one
+// mechanism that reads it ("" for every mechanism).
+struct ParameterListing {
+  ParameterInfo info;
+  std::string default_value;  // FormatValue text
+  std::string allowed;        // "any" when the check accepts every value of the type
+  std::vector<std::string> checked_with;
+  std::string mechanism;
+};
+std::vector<ParameterListing> ListParameters();
+// ListParameters() as text for a terminal: a heading, then two lines per parameter.
+std::string FormatParameterList();
 
 // Strings as they are, numbers via io::FormatExact, bools true/false.
 std::string FormatValue(const Value& value);

@@ -370,5 +370,17 @@ TEST(CliTest, CommandLineMistakesAreReportedWithExitCode2) {
   EXPECT_EQ(RunJcsweep("--version").exit_code, 0);
 }
 
+// `sweep --list-parameters` needs no SPEC and exits 0 (its content: tests/sweep/spec_test.cc);
+// without it, SPEC is still required.
+TEST(CliTest, SweepListsItsParametersWithoutASpec) {
+  const CommandResult list = RunJcsweep("sweep --list-parameters");
+  EXPECT_EQ(list.exit_code, 0) << list.output;
+  EXPECT_TRUE(Contains(list.output, "\ncutoff_hz  float (Hz)  default 6  allowed > 0")) << list.output;
+  EXPECT_TRUE(Contains(list.output, "\nobservability  string  default auto")) << list.output;
+  const CommandResult no_spec = RunJcsweep("sweep");
+  EXPECT_EQ(no_spec.exit_code, 2);
+  EXPECT_TRUE(Contains(no_spec.output, "SPEC is required")) << no_spec.output;
+}
+
 }  // namespace
 }  // namespace jcsweep::testing
