@@ -6,6 +6,12 @@
 // planar pendulum, with the sensor's z on the joint axis, has u = Z; general
 // 3-D motion has none. estimate/observability.h decides this from the data;
 // scoring compares only the observable part of an estimate with the truth.
+//
+// Usage:
+//   Observable planar = Observable::Planar();  // u = Z
+//   planar.Part(Vec3(1, 2, 3));                // (1, 2, 0)
+//   planar.AxesText();                         // "xy"
+//   Observable::Full().AxesText();             // "xyz"
 #ifndef JCSWEEP_CORE_OBSERVABLE_H_
 #define JCSWEEP_CORE_OBSERVABLE_H_
 

@@ -1,6 +1,10 @@
 // "Did you mean ...?" for misspelt keys in user files (sweep specs,
 // threshold files): the closest known name by edit distance, or one that the
 // key is a prefix of ("cutoff" for "cutoff_hz", "rmse" for "rmse_mm").
+//
+// Usage:
+//   DidYouMean("cutof_hz", {"cutoff_hz", "window_s"});  // "; did you mean 'cutoff_hz'?"
+//   EditDistance("kitten", "sitting");                  // 3
 #ifndef JCSWEEP_CORE_SUGGEST_H_
 #define JCSWEEP_CORE_SUGGEST_H_
 

@@ -1,7 +1,16 @@
 // Value types passed between the pipeline stages
 //   simulate -> Recording -> prepare -> PreparedRecording -> estimate -> Estimate
 //   -> score.
-// Everything inside is SI: s, m, m/s^2, rad, rad/s, rad/s^2.
+// Everything inside is SI: s, m, m/s^2, rad, rad/s, rad/s^2. A Recording
+// holds the a and omega of the paper's Eq. (1), a PreparedRecording the
+// f, omega and alpha that Eq. (2) takes.
+//
+// Usage:
+//   Recording rec;
+//   rec.sample_rate_hz = 100.0;
+//   rec.t.push_back(0.0);
+//   rec.acc.push_back(Vec3(0.0, 9.8065, 0.0));  // specific force at rest, m/s^2
+//   rec.gyr.push_back(Vec3::Zero());            // rad/s
 #ifndef JCSWEEP_CORE_TYPES_H_
 #define JCSWEEP_CORE_TYPES_H_
 

@@ -1,6 +1,10 @@
 // Writing output files so that a reader never sees half of one: the content
 // goes to a temporary file in the same directory, is flushed, and is renamed
 // over the destination (rename is atomic within a file system).
+//
+// Usage:
+//   EnsureDirectory(out_dir);                                   // throws OutputError
+//   WriteFileAtomically(out_dir / "results.csv", csv_text);     // all or nothing
 #ifndef JCSWEEP_IO_ATOMIC_FILE_H_
 #define JCSWEEP_IO_ATOMIC_FILE_H_
 

@@ -1,5 +1,10 @@
 // Small CSV helpers: fixed, locale-free number formatting (so the same
 // numbers always give the same bytes) and a table builder.
+//
+// Usage:
+//   CsvTable table({"method", "rmse_mm"});
+//   table.AddRow({"sfo", FormatNumber(rmse_mm)});  // NaN -> empty cell
+//   WriteFileAtomically(dir / "summary.csv", table.ToString());  // io/atomic_file.h
 #ifndef JCSWEEP_IO_CSV_H_
 #define JCSWEEP_IO_CSV_H_
 

@@ -12,6 +12,14 @@
 // taken as they are; jittered ones are resampled onto a uniform grid at the
 // median step (cubic spline per channel, prep/resample.h), and a step longer
 // than the gap limit either splits the recording or is refused.
+//
+// Usage:
+//   RecordingReadOptions options;
+//   options.acc_unit = AccUnit::kStandardGravity;  // the file's acc is in g
+//   options.gaps = GapPolicy::kSplit;
+//   RecordingFile file = ReadRecordingCsv("imu.csv", options);  // throws InputError
+//   for (const std::string& w : file.warnings) std::cerr << "warning: " << w << "\n";
+//   for (const Recording& segment : file.segments) { /* estimate each */ }
 #ifndef JCSWEEP_IO_RECORDING_CSV_H_
 #define JCSWEEP_IO_RECORDING_CSV_H_
 

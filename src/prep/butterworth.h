@@ -27,7 +27,8 @@
 //   Series3 smooth_gyr = FiltFilt(lp, recording.gyr);      // per axis
 //
 // All frequencies are in Hz; nothing here assumes a particular unit of the
-// filtered signal.
+// filtered signal. Why the padding is long, what it cannot remove, and the
+// measurements behind both: src/prep/README.md.
 #ifndef JCSWEEP_PREP_BUTTERWORTH_H_
 #define JCSWEEP_PREP_BUTTERWORTH_H_
 
@@ -90,12 +91,9 @@ class SosFilter {
                        std::vector<SectionState>* state) const;
 
   // Filters as if the input had been initial_level forever before in[0]
-  // (0 = start from rest). In exact arithmetic this is FilterWithState() from
-  // SteadyStateState() scaled by initial_level; it is computed as
-  // initial_level + (the cascade run from rest on in - initial_level) instead,
-  // because for fc << fs the rounded coefficients give each section a DC gain
-  // of 1 only to about eps / (4 tan^2(pi fc / fs)) (2e-13 at fs / fc = 170),
-  // and this way a constant input still comes out bit-exact.
+  // (0 = start from rest): FilterWithState() from SteadyStateState() scaled by
+  // initial_level in exact arithmetic, computed so that a constant input comes
+  // out bit-exact (src/prep/README.md).
   void Filter(std::span<const double> in, std::span<double> out,
               double initial_level) const;
 
@@ -113,11 +111,9 @@ class SosFilter {
 inline constexpr double kFiltFiltPadDecay = 1e-9;
 
 // The automatic FiltFilt padding for a signal of n samples:
-//   min(n - 1, ceil(ln(kFiltFiltPadDecay) / ln(SlowestPoleRadius()))).
-// For a Butterworth low-pass with fc << fs the slowest pole has
-// r = exp(-2 pi sin(pi / (2 N)) fc / fs), so this is about
-// 20.7 / (2 pi sin(pi / (2 N))) * fs / fc samples: 8.6 fs / fc for N = 4,
-// i.e. a fixed span of time, 8.6 / fc seconds, whatever the sample rate.
+//   min(n - 1, ceil(ln(kFiltFiltPadDecay) / ln(SlowestPoleRadius()))),
+// about 8.6 fs / fc samples for N = 4: a fixed span of time, 8.6 / fc
+// seconds, whatever the sample rate.
 int DefaultPadLength(const SosFilter& filter, int n);
 
 // Zero-phase forward-backward filtering, scipy.signal.sosfiltfilt semantics
@@ -130,18 +126,10 @@ int DefaultPadLength(const SosFilter& filter, int n);
 //      of its first sample, then backward starting from the steady state of
 //      the forward output's last sample;
 //   3. the pad is cut off again.
-// Why the long pad: starting from a steady state still leaves a transient
-// wherever the signal is not constant (for a ramp of slope v it is v times the
-// filter's group delay), and it dies out only as r^k. scipy's default of
-// 3 * (2 * sections + 1) samples (15 for N = 4) shrinks in time as fs rises,
-// so the edges get worse with the sample rate; DefaultPadLength() spans a fixed
-// time instead and leaves about 1e-9 of the transient at the data.
-//
-// What no padding removes: the odd reflection flips the signal's curvature at
-// each end, so near an end the output departs from that of an endless record
-// by up to about 0.27 |x''(end)| / (2 pi fc)^2, peaking some 0.15 / fc inside
-// and down by 1e3 at 3 / fc (measured for N = 4). The end sample itself is
-// exact to ~1e-10 because |H|^2 is flat to order 2N at DC.
+// The default pad (DefaultPadLength) is longer than scipy's 3 (2 sections + 1)
+// samples and leaves about 1e-9 of the start-up transient at the data; near
+// an end the output still departs from an endless record's by up to about
+// 0.27 |x''(end)| / (2 pi fc)^2 (src/prep/README.md).
 //
 // pad_samples = -1 selects DefaultPadLength(filter, x.size()); otherwise it
 // must lie in [0, x.size() - 1]. Throws std::invalid_argument naming the value

@@ -4,6 +4,12 @@
 //   alpha = d omega / dt from a not-a-knot cubic spline through the filtered
 //           gyro, differentiated analytically at the sample times.
 // Defaults: 4th order (8th-order magnitude after forward-backward), 6 Hz.
+// The results are the f, omega and alpha of Eq. (2) (estimate/eq2.h).
+//
+// Usage:
+//   PrepOptions options;  // the paper's: order 4, 6 Hz
+//   if (std::string e = options.Validate(rec.sample_rate_hz); !e.empty()) { /* report e */ }
+//   PreparedRecording prepared = Prepare(rec, options);
 #ifndef JCSWEEP_PREP_PREPARE_H_
 #define JCSWEEP_PREP_PREPARE_H_
 

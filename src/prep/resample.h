@@ -7,6 +7,14 @@
 // interpolating every channel with the not-a-knot cubic spline of spline.h
 // (O(h^4) for smooth data, exact for cubics), and gaps too long to interpolate
 // honestly split the data or are refused, as the caller chooses.
+//
+// Usage:
+//   const TimeBase base = AnalyseTimeBase(t, TimeBaseOptions{});
+//   if (!base.gaps.empty() || base.short_step != 0) { /* split or refuse */ }
+//   if (!base.uniform) {
+//     const std::size_t n = UniformGridSize(t, base.step_s);
+//     std::vector<double> acc_x_uniform = ResampleUniform(t, acc_x, base.step_s, n);
+//   }
 #ifndef JCSWEEP_PREP_RESAMPLE_H_
 #define JCSWEEP_PREP_RESAMPLE_H_
 

@@ -16,19 +16,13 @@
 //         = 3 (dx[i] m[i-1] + dx[i-1] m[i]),
 //   first row (third derivative continuous at t[1]), d = t[2] - t[0]:
 //     dx[1] s[0] + d s[1] = ((dx[0] + 2 d) dx[1] m[0] + dx[0]^2 m[1]) / d,
-//   and the mirror image of it as the last row.
-// Gaussian elimination without pivoting (the Thomas algorithm) is stable
-// here although the first row is not diagonally dominant: once it is
-// eliminated, every later pivot exceeds its row's upper entry (|c'_i| < 1 in
-// the usual notation), which bounds the error growth, and the last pivot stays
-// positive.
+//   and the mirror image of it as the last row, solved by the Thomas
+// algorithm in O(n).
 //
 // Accuracy for smooth data on a uniform grid of spacing h: values are O(h^4)
-// everywhere. The knot slopes are O(h^4) away from the ends (the interior
-// rows are the classical 4th-order compact difference scheme) but only O(h^3)
-// at the ends, whose not-a-knot row has truncation error -h^3 y''''(t0) / 12;
-// that error shrinks by about 2 - sqrt(3) = 0.27 per knot inwards, so it
-// matters only within a few samples of t[0] and t[n-1].
+// everywhere; the knot slopes are O(h^4) too except within a few samples of
+// the ends, where they are O(h^3). Why the elimination is stable without
+// pivoting, and where the orders come from: src/prep/README.md.
 //
 // Usage:
 //

@@ -12,6 +12,18 @@
 // non-finite X or Y makes rmse_mm, max_error_mm, the biases and that axis's
 // correlation non-finite (r_x / r_y then hold NaN fields, and Reported*()
 // is false), so a diverged estimator cannot score well by omission.
+//
+// With e_k = r_est,k - r_true,k over N frames and P the projection onto the
+// observable part (P e = (e_x, e_y, 0) in the plane):
+//
+//   rmse = sqrt(1/N sum_k |P e_k|^2),   r_x = Pearson(r_est,x, r_true,x)
+//
+// (the paper's Table 1 columns: RMSE, r_X and r_Y, Sec. 3).
+//
+// Usage:
+//   Score s = ScoreSeries(r_hat, *recording.true_r);  // r_hat: a Series3, m; planar
+//   std::printf("%.2f mm", s.rmse_mm);
+//   if (s.ReportedX()) std::printf(", r_x = %.3f", s.r_x->r);
 #ifndef JCSWEEP_SCORE_SCORE_H_
 #define JCSWEEP_SCORE_SCORE_H_
 

@@ -13,6 +13,13 @@
 // Correlation: corrected two-pass sums (Chan, Golub & LeVeque 1983); t-test
 // t = r sqrt((n - 2) / (1 - r^2)) with n - 2 dof; Bartlett 1946 effective
 // sample size n_eff = n (1 - rho_x rho_y) / (1 + rho_x rho_y).
+// Accuracy measurements and the constant-series rule's reasoning:
+// src/score/README.md.
+//
+// Usage:
+//   std::optional<Correlation> c = PearsonCorrelation(estimate_x, truth_x);
+//   if (c && c->p < 0.05) { /* report c->r, as the paper does */ }
+//   double half_width = ConfidenceHalfWidth95(sd, n);  // mean +- half_width
 #ifndef JCSWEEP_SCORE_STATS_H_
 #define JCSWEEP_SCORE_STATS_H_
 
@@ -25,23 +32,18 @@ namespace jcsweep::score {
 
 // A series is numerically constant, so its correlation is undefined, when its
 // population standard deviation is <= kConstantRelativeTolerance * max_i |x_i|
-// (an all-zero series included). The rule is relative, hence unit-free like r
-// itself; 1e-12 is ~4500 ulps, far above the rounding left by the shifted
-// two-pass sums (a truly constant series gives exactly 0) and far below any
-// real variation of a joint-centre estimate.
+// (an all-zero series included): a relative, unit-free rule
+// (src/score/README.md).
 inline constexpr double kConstantRelativeTolerance = 1e-12;
 
 // Fewest samples for which a correlation p-value exists (n - 2 >= 1 dof).
 inline constexpr std::size_t kMinCorrelationSamples = 3;
 
 // I_x(a, b) = B(x; a, b) / B(a, b). Relative error ~1e-14 for a, b up to
-// ~1e3. Beyond that the Lentz recurrence loses up to ~1e-16 max(a, b) when x
-// is near the switch point (a + 1) / (a + b + 2), which is where the Student
-// t CDF sits at large dof. Measured against 40-digit mpmath: <= 2.4e-12 at
-// dof 1e5, <= 1.5e-10 at dof 1e7 (a p-value compared with 0.05 needs far
-// less). Throws std::invalid_argument unless a and b are finite and > 0 and
-// x is in [0, 1] (NaN x throws too). Throws std::runtime_error if the
-// continued fraction fails to converge (not seen for a, b up to 1e12).
+// ~1e3, ~1e-16 max(a, b) beyond (src/score/README.md). Throws
+// std::invalid_argument unless a and b are finite and > 0 and x is in [0, 1]
+// (NaN x throws too). Throws std::runtime_error if the continued fraction
+// fails to converge.
 double RegularizedIncompleteBeta(double a, double b, double x);
 
 // P(T <= t) for Student's t with dof degrees of freedom (dof need not be an

@@ -22,8 +22,8 @@
 //   L1 cos d th1'' + L2 th2'' = L1 th1'^2 sin d - g sin th2            (D4)
 //
 // whose determinant L1 L2 (m1 + m2 sin^2 d) is positive for m1 > 0. The
-// energy E = T + V (J) is conserved (tests: 1e-9 of the potential depth
-// (m1 + m2) g L1 + m2 g L2 over 25.12 s).
+// energy E = T + V (J) is conserved (its tolerance and the default
+// release's regularity: src/sim/README.md).
 //
 // IMU i rides on link i at l_i(t) = d_i + s_i(t) from the elbow, turned by
 // phi_i(t) about Z about its own origin (StaModel, sim/sta.h). Its sensor
@@ -69,11 +69,8 @@
 namespace jcsweep::sim {
 
 // Defaults: arm-like links and a release from rest at th1 = 60 deg,
-// th2 = 100 deg, which excites both normal modes strongly (RMS |p_e''|
-// 5.95 m/s^2 over 25.12 s) while the motion stays regular: neither link
-// goes over the top (|th1| <= 61 deg, |th2| <= 100 deg) and a 1e-9 rad
-// change of th2(0) grows only to 1.2e-8 rad over 25.12 s, so trajectories
-// on different (e.g. jittered) time grids describe the same motion.
+// th2 = 100 deg, which excites both normal modes strongly while the motion
+// stays regular (not chaotic: src/sim/README.md).
 struct DoublePendulumParams {
   double link1_length_m = 0.3;
   double link2_length_m = 0.4;

@@ -16,7 +16,14 @@
 // own accelerations (l'', the Coriolis term 2 l' th'), which the rigid
 // Eq. (1) of the paper ignores. Noise is added after STA, on all six axes,
 // from a seeded NormalStream drawn in the fixed order acc x,y,z, gyr x,y,z
-// per sample.
+// per sample (the paper's white noise, Sec. 2.6: 0.0076 m/s^2 and
+// 2.75e-5 rad/s), then the sensor errors of sim/sensor_errors.h.
+//
+// Usage:
+//   SimulationParams params = PaperCase("4");   // sim/paper_cases.h
+//   params.noise = {0.0, 0.0};                  // noise-free
+//   Recording rec = SimulateRecording(params, /*seed=*/1);
+//   // rec.acc[i], rec.gyr[i]: f and omega at rec.t[i]; (*rec.true_r)[i]: r
 #ifndef JCSWEEP_SIM_IMU_H_
 #define JCSWEEP_SIM_IMU_H_
 

@@ -2,6 +2,14 @@
 // integrated by the Adams method at tight tolerances and reported at given
 // times. Every simulated mechanism (planar, spherical and double pendulum)
 // supplies only its right-hand side.
+//
+// Usage (y' = -k y):
+//   std::vector<double> y(t.size());
+//   IntegrateOde("decay", "MyCaller", std::vector<double>{1.0}, t, IntegratorOptions{},
+//                [k](double, const double* s, double* rate) { rate[0] = -k * s[0]; },
+//                [&](std::size_t i, const double* s) { y[i] = s[0]; });
+//
+// Accuracy checks and why CVODE rather than the paper's ode45: src/sim/README.md.
 #ifndef JCSWEEP_SIM_ODE_H_
 #define JCSWEEP_SIM_ODE_H_
 

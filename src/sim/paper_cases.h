@@ -9,6 +9,12 @@
 //   5hz  Eqs. (3)-(4) with every argument multiplied by 2 pi, as the text's
 //        frequencies in Hz say; the reading notes show that only this reading
 //        matches the paper's case-5 row of Table 1.
+//
+// Usage:
+//   SimulationParams params = PaperCase("5hz");  // throws for an unknown name
+//   PaperSta sta = PaperCaseSta("1");            // shapes of cases 2 and 3
+//   sta.spring.amplitude = 0.01;                 // m
+//   params.sta = ToStaModel(sta);
 #ifndef JCSWEEP_SIM_PAPER_CASES_H_
 #define JCSWEEP_SIM_PAPER_CASES_H_
 

@@ -11,11 +11,8 @@
 //
 //   E = 1/2 L^2 theta'^2 - g L cos(theta),                             (P2)
 //
-// which the integration must conserve (tests hold it to 1e-8 of g L).
-//
-// The paper (Frick & Rahmatalla 2018, Sec. 2.6) used MATLAB's ode45; CVODE's
-// Adams method at tight tolerances gives the same trajectory far more
-// accurately.
+// which the integration must conserve. Integrated with CVODE (sim/ode.h);
+// how it was checked: src/sim/README.md.
 //
 // Usage:
 //   PendulumParams pendulum;                    // paper defaults

@@ -6,6 +6,11 @@
 // method) so that a seed gives the same noise everywhere. Streams are derived
 // from a root seed and labels with SplitMix64 mixing, never from execution
 // order, so results do not depend on thread count.
+//
+// Usage:
+//   NormalStream noise(DeriveSeed(root_seed, "sensor_errors/acc/white"));
+//   double w = noise.Next();        // N(0, 1)
+//   double u = noise.NextUniform();  // U[0, 1)
 #ifndef JCSWEEP_SIM_RANDOM_H_
 #define JCSWEEP_SIM_RANDOM_H_
 

@@ -14,6 +14,13 @@
 // sliding along sta_translation_axis and turning about sta_rotation_axis
 // (body-frame unit vectors); on the double pendulum to both IMUs (each
 // sliding along its link and turning about Z).
+//
+// Usage:
+//   Scenario scenario(PaperCase("4"));           // the paper's case 4 ...
+//   scenario.mechanism = Mechanism::kDoublePendulum;  // ... on an accelerating elbow
+//   if (std::string e = scenario.Validate(); !e.empty()) { /* report e */ }
+//   ScenarioRecordings out = SimulateScenario(scenario, /*seed=*/1);
+//   // out.recording: the distal IMU; *out.proximal: the other one
 #ifndef JCSWEEP_SIM_SCENARIO_H_
 #define JCSWEEP_SIM_SCENARIO_H_
 

@@ -24,19 +24,15 @@
 //
 // with q the unit quaternion body -> world and w the body-frame angular
 // velocity. (S2) is integrated as it stands (7 states, CVODE Adams, no
-// renormalisation), so |q| = 1 is an invariant the tests can check; R is
-// computed from q / |q|. First integrals, per unit mass:
+// renormalisation); R is computed from q / |q|. First integrals, per unit
+// mass:
 //
 //   E   = 1/2 w.(I w) - g_w.(R c)                                       (S4)
 //   L_Y = Y.(R I w)       (gravity's torque (R c) x g_w is horizontal)  (S5)
 //   w_y                   (I_xx = I_zz and c x (.) has no y_b part)     (S6)
 //
-// (tests hold (S4) and (S5) to 5e-10 of g L and I_p sqrt(g / L) over 25.12 s,
-// and |q| to 1 within 3e-10).
-//
-// Planar case: rho and w(0) along Z keep w along Z, R = Rz(theta + pi), and
-// (S3) reads I_p theta'' = -g (L/2) sin theta: the planar (P1) with the
-// equivalent length l_eq = I_p / (L/2) = 2L/3 + a^2 / (2L).
+// Planar case: rho and w(0) along Z give the planar (P1) with the equivalent
+// length l_eq = I_p / (L/2) = 2L/3 + a^2 / (2L).
 //
 // Sensor. The IMU sits at p0 in the body frame with mount orientation R_bs
 // (sensor -> body). STA translates it by d(t) (body frame, per-axis sums of
@@ -52,19 +48,18 @@
 //   f_s     = R_ws^T (x'' - g_w)                           accelerometer  (S12)
 //   r       = Q^T q_p                                      truth          (S13)
 //
-// (S10) follows from R_ws' = R ([w]_x + phi' [a]_x) Q since Q' = phi' [a]_x Q,
-// and (S11) from d(Q^T)/dt = -phi' Q^T [a]_x. Without STA, (S12) and (S13)
-// satisfy Eq. (2) of the paper exactly (estimate/eq2.h).
+// Without STA, (S12) and (S13) satisfy Eq. (2) of the paper exactly
+// (estimate/eq2.h). Derivations of (S10)-(S11), the planar reduction, the
+// default motion and the invariants' tolerances: src/sim/README.md.
 //
 // Usage:
-//   SphericalPendulumParams pendulum;           // genuinely 3-D defaults
-//   SphericalSensorParams sensor;               // off-axis, tilted mount
-//   sensor.translation_m[0] = {{0.005, 1.3, Wave::kSin}};
-//   Recording rec = SimulateSphericalTruth(pendulum, sensor, 25.12, 100.0);
-//   // or, for jittered times:
-//   SphericalTrajectory traj = IntegrateSpherical(pendulum, times);
+//   SphericalSimulation sim;  // 3-D motion, off-axis tilted mount, paper noise
+//   sim.sensor.translation_m[0] = {{0.005, 1.3, Wave::kSin}};  // STA along x_b
+//   Recording rec = SimulateSpherical(sim, /*seed=*/1);
+//   // or the noise-free state at the integrated times:
+//   SphericalTrajectory traj = IntegrateSpherical(sim.pendulum, UniformTimes(25.12, 100.0));
 //   SphericalSensorState s = EvaluateSphericalSensor(
-//       sensor, pendulum.gravity_m_s2, traj.t[i], traj.rotation[i],
+//       sim.sensor, sim.pendulum.gravity_m_s2, traj.t[i], traj.rotation[i],
 //       traj.angular_velocity[i], traj.angular_acceleration[i]);
 #ifndef JCSWEEP_SIM_SPHERICAL_H_
 #define JCSWEEP_SIM_SPHERICAL_H_
@@ -91,11 +86,9 @@ struct SphericalPendulumParams {
   double gravity_m_s2 = kPaperGravity;
   // rho of (S0): released 70 deg from hanging, tilted about X towards -Z.
   Vec3 initial_rotation = Vec3(70.0 * std::numbers::pi / 180.0, 0.0, 0.0);
-  // w(0), body frame: 4 rad/s about the world vertical (body (0, -1.37,
-  // -3.76)) plus 0.5 rad/s about each of x_b and the link's own axis y_b;
-  // (-0.50, 3.83, -0.48) rad/s in the world. The link sweeps a precessing,
-  // cone-like path between 29 and 70 deg of tilt, 28 turns in 25.12 s, and
-  // spins about y_b at a constant -0.87 rad/s (S6); |f| stays below 28 m/s^2.
+  // w(0), body frame: 4 rad/s about the world vertical plus 0.5 rad/s about
+  // each of x_b and y_b, a precessing cone between 29 and 70 deg of tilt
+  // (src/sim/README.md).
   Vec3 initial_rate_rad_s = Vec3(0.5, -0.87, -3.76);
 
   // Empty when valid, else a message naming the violated constraint.

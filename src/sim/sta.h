@@ -7,7 +7,15 @@
 //                   L + s(t);
 //   rotation phi(t): turning the IMU about its own origin, about Z.
 // Each signal is evaluated with its exact first and second time derivatives,
-// which the accelerometer model needs.
+// which the accelerometer model needs. The paper's cases are sums of this
+// form (sim/paper_cases.h); case 5 is Eqs. (3)-(4):
+//
+//   x_spring = 0.5 A_t sin(0.25 t) + 0.1 A_t cos(2 t) + 0.025 A_t cos(4 t)      (3)
+//   th_rel   = 0.5 A_th sin(0.125 t) + 0.25 A_th cos(0.5 t) + 0.05 A_th cos(2 t) (4)
+//
+// Usage:
+//   const std::vector<StaTerm> spring = {{0.030, 0.25, Wave::kSin}};  // case 2
+//   StaSample s = EvaluateSta(spring, t);  // s.value, s.rate, s.accel
 #ifndef JCSWEEP_SIM_STA_H_
 #define JCSWEEP_SIM_STA_H_
 

@@ -132,6 +132,8 @@ Matrix ParseMatrix(const std::string& readme, std::vector<std::string>* errors) 
 
 // The C++20 standard library's headers (including the C ones as <cname>).
 const std::set<std::string>& StandardHeaders() {
+  // A table, which clang-format would turn into one name per line.
+  // clang-format off
   static const std::set<std::string> headers = {
       "algorithm", "any", "array", "atomic", "barrier", "bit", "bitset", "cassert", "cctype",
       "cerrno", "cfenv", "cfloat", "charconv", "chrono", "cinttypes", "climits", "clocale",
@@ -146,6 +148,7 @@ const std::set<std::string>& StandardHeaders() {
       "stdexcept", "stop_token", "streambuf", "string", "string_view", "syncstream",
       "system_error", "thread", "tuple", "type_traits", "typeindex", "typeinfo",
       "unordered_map", "unordered_set", "utility", "valarray", "variant", "vector", "version"};
+  // clang-format on
   return headers;
 }
 
@@ -177,7 +180,7 @@ std::string LibraryOf(const std::string& header) {
 
 // Every outside library the vocabulary knows (what a README cell may name).
 const std::set<std::string>& KnownLibraries() {
-  static const std::set<std::string> known = {"std",   "Eigen",  "Ceres", "glog",   "SUNDIALS",
+  static const std::set<std::string> known = {"std",    "Eigen",  "Ceres", "glog",   "SUNDIALS",
                                               "OpenCV", "oneTBB", "CLI11", "toml++", "POSIX"};
   return known;
 }
@@ -239,8 +242,7 @@ std::vector<Include> ScanIncludes(const std::string& text) {
 
 // The includes of the files that the matrix does not allow, each as
 // "folder/file:line: #include X: why".
-std::vector<std::string> CheckIncludes(const std::vector<SourceFile>& files,
-                                       const Matrix& matrix) {
+std::vector<std::string> CheckIncludes(const std::vector<SourceFile>& files, const Matrix& matrix) {
   std::vector<std::string> violations;
   for (const SourceFile& file : files) {
     const std::string folder = file.path.substr(0, file.path.find('/'));
@@ -257,8 +259,7 @@ std::vector<std::string> CheckIncludes(const std::vector<SourceFile>& files,
         violations.push_back(where + "not an include of a named file");
       } else if (include.quoted) {
         const auto slash = include.path.find('/');
-        const std::string target =
-            slash == std::string::npos ? "" : include.path.substr(0, slash);
+        const std::string target = slash == std::string::npos ? "" : include.path.substr(0, slash);
         if (target.empty()) {
           violations.push_back(where + "a quoted include must be rooted at src/ (\"folder/x.h\")");
         } else if (target != folder && row->second.folders.count(target) == 0) {
@@ -443,8 +444,9 @@ TEST(IncludeLayeringChecker, ReadsTheTable) {
 
 TEST(IncludeLayeringChecker, ReportsAnUpwardIncludeWithFileAndLine) {
   const std::vector<SourceFile> files = {
-      {"sim/ode.cc", "#include \"sim/ode.h\"\n\n#include \"core/types.h\"\n"
-                     "#include \"pipeline/case_runner.h\"\n"},
+      {"sim/ode.cc",
+       "#include \"sim/ode.h\"\n\n#include \"core/types.h\"\n"
+       "#include \"pipeline/case_runner.h\"\n"},
       {"pipeline/case_runner.cc", "#include \"sim/ode.h\"\n#include <vector>\n"},
   };
   const std::vector<std::string> violations = CheckIncludes(files, SyntheticMatrix());
@@ -456,16 +458,19 @@ TEST(IncludeLayeringChecker, ReportsAnUpwardIncludeWithFileAndLine) {
 
 TEST(IncludeLayeringChecker, ReportsALibraryTheRowDoesNotAllow) {
   const std::vector<SourceFile> files = {
-      {"plot/figure.cc", "#include <opencv2/core.hpp>\n#include <Eigen/Core>\n#include <map>\n"
-                         "#include \"core/types.h\"\n#include <boost/any.hpp>\n"},
+      {"plot/figure.cc",
+       "#include <opencv2/core.hpp>\n#include <Eigen/Core>\n#include <map>\n"
+       "#include \"core/types.h\"\n#include <boost/any.hpp>\n"},
   };
   const std::vector<std::string> violations = CheckIncludes(files, SyntheticMatrix());
   ASSERT_EQ(violations.size(), 3u) << Lines(violations);
-  EXPECT_EQ(violations[0], "plot/figure.cc:2: #include <Eigen/Core>: src/plot/ may not include Eigen");
+  EXPECT_EQ(violations[0],
+            "plot/figure.cc:2: #include <Eigen/Core>: src/plot/ may not include Eigen");
   EXPECT_EQ(violations[1],
             "plot/figure.cc:4: #include \"core/types.h\": src/plot/ may not include src/core/");
-  EXPECT_EQ(violations[2], "plot/figure.cc:5: #include <boost/any.hpp>: a library the test's "
-                           "vocabulary does not know");
+  EXPECT_EQ(violations[2],
+            "plot/figure.cc:5: #include <boost/any.hpp>: a library the test's "
+            "vocabulary does not know");
 }
 
 TEST(IncludeLayeringChecker, ReportsAFolderWithoutARowAndAnUnrootedInclude) {
@@ -475,8 +480,8 @@ TEST(IncludeLayeringChecker, ReportsAFolderWithoutARowAndAnUnrootedInclude) {
   };
   const std::vector<std::string> violations = CheckIncludes(files, SyntheticMatrix());
   ASSERT_EQ(violations.size(), 3u) << Lines(violations);
-  EXPECT_EQ(violations[0], "gui/window.cc: folder src/gui/ has no row in README.md's Allowed "
-                           "includes");
+  EXPECT_EQ(violations[0],
+            "gui/window.cc: folder src/gui/ has no row in README.md's Allowed includes");
   EXPECT_NE(violations[1].find("core/types.h:1:"), std::string::npos);
   EXPECT_NE(violations[2].find("core/types.h:2: #include MACRO_HEADER: not an include"),
             std::string::npos);
@@ -515,16 +520,17 @@ TEST(IncludeLayeringChecker, ReportsAMissingTable) {
 
 TEST(UnitTestFileChecker, FindsAUnitThatNoTestFileNames) {
   const std::vector<SourceFile> sources = {
-      {"sim/ode.h", ""},      {"sim/ode.cc", ""},        {"sim/sta.cc", ""},
-      {"estimate/sfo.cc", ""}, {"estimate/vmm.cc", ""},  {"estimate/som.cc", ""},
-      {"cli/main.cc", ""},    {"core/types.h", ""},
+      {"sim/ode.h", ""},       {"sim/ode.cc", ""},      {"sim/sta.cc", ""},
+      {"estimate/sfo.cc", ""}, {"estimate/vmm.cc", ""}, {"estimate/som.cc", ""},
+      {"cli/main.cc", ""},     {"core/types.h", ""},
   };
   const std::vector<SourceFile> tests = {
       {"sim/ode_test.cc", "#include \"sim/ode.h\"\n"},
       // Names the unit, but from another folder's tests: does not count.
       {"pipeline/x_test.cc", "// Tests sim/sta.h\n"},
-      {"estimate/estimators_test.cc", "// Tests estimate/sfo.h, estimate/vmm.cc\n"
-                                      "// and estimate/som.h (second line: does not count)\n"},
+      {"estimate/estimators_test.cc",
+       "// Tests estimate/sfo.h, estimate/vmm.cc\n"
+       "// and estimate/som.h (second line: does not count)\n"},
   };
   EXPECT_EQ(UnitsWithoutTestFile(sources, tests),
             (std::vector<std::string>{"estimate/som", "sim/sta"}));
@@ -567,14 +573,14 @@ TEST(IncludeLayering, EveryIncludeOfSrcIsAllowed) {
 // The units that have no test file yet. The coordinator empties this list as the test files
 // land; a unit that gets its test file must leave the list (the test checks both ways).
 const std::set<std::string> kUnitsStillWithoutTestFile = {
-    "estimate/sfo",        // tests/estimate/estimators_test.cc tests it but does not name it
-    "estimate/som",        // likewise
-    "estimate/vmm",        // likewise
-    "pipeline/table1",
-    "report/paper_table1",
-    "report/table1_report",
-    "sweep/runner",        // tests/sweep/results_test.cc runs it but does not name it
-    "sweep/table1_cases",
+    "estimate/sfo",          // tests/estimate/estimators_test.cc tests it, does not name it
+    "estimate/som",          // likewise
+    "estimate/vmm",          // likewise
+    "pipeline/table1",       // no test
+    "report/paper_table1",   // no test
+    "report/table1_report",  // no test; tests/cli/table1_test.cc checks its output
+    "sweep/runner",          // tests/sweep/results_test.cc runs it, does not name it
+    "sweep/table1_cases",    // no test
 };
 
 TEST(UnitTestFiles, EveryUnitOfSrcHasATestFile) {

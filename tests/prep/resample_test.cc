@@ -62,8 +62,7 @@ TEST(ResampleTest, DropoutsGapsAndShortStepsAreTold) {
   std::vector<double> slow = UniformTimes(0.1, 20);
   for (std::size_t i = 10; i < slow.size(); ++i) slow[i] += 0.04;
   EXPECT_TRUE(AnalyseTimeBase(slow, TimeBaseOptions{}).gaps.empty());
-  EXPECT_THROW(AnalyseTimeBase(std::vector<double>{1.0}, TimeBaseOptions{}),
-               std::invalid_argument);
+  EXPECT_THROW(AnalyseTimeBase(std::vector<double>{1.0}, TimeBaseOptions{}), std::invalid_argument);
 }
 
 // 0.3 / 0.1 is 2.9999999999999996 in doubles: the grid still reaches t.back().

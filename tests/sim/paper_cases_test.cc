@@ -42,8 +42,8 @@ TEST(PaperCasesTest, CaseFiveIsEquationsThreeAndFourAsPrinted) {
   for (double t : {0.0, 1.3, 7.0, 25.0}) {
     const double spring = 0.5 * a_t * std::sin(0.25 * t) + 0.1 * a_t * std::cos(2.0 * t) +
                           0.025 * a_t * std::cos(4.0 * t);
-    const double rotation = 0.5 * a_th * std::sin(0.125 * t) +
-                            0.25 * a_th * std::cos(0.5 * t) + 0.05 * a_th * std::cos(2.0 * t);
+    const double rotation = 0.5 * a_th * std::sin(0.125 * t) + 0.25 * a_th * std::cos(0.5 * t) +
+                            0.05 * a_th * std::cos(2.0 * t);
     EXPECT_NEAR(EvaluateSta(c5.sta.spring_m, t).value, spring, 1e-15) << t;
     EXPECT_NEAR(EvaluateSta(c5.sta.rotation_rad, t).value, rotation, 1e-15) << t;
   }
@@ -57,12 +57,10 @@ TEST(PaperCasesTest, CasesOneToFourAndTheirShapes) {
   for (double t : {0.5, 3.0, 12.0}) {
     EXPECT_NEAR(EvaluateSta(c2.sta.spring_m, t).value, 0.030 * std::sin(0.25 * t), 1e-15);
     EXPECT_TRUE(c2.sta.rotation_rad.empty());
-    EXPECT_NEAR(EvaluateSta(c3.sta.rotation_rad, t).value, 5.0 * kDeg * std::sin(0.5 * t),
-                1e-15);
+    EXPECT_NEAR(EvaluateSta(c3.sta.rotation_rad, t).value, 5.0 * kDeg * std::sin(0.5 * t), 1e-15);
     EXPECT_TRUE(c3.sta.spring_m.empty());
     EXPECT_EQ(EvaluateSta(c4.sta.spring_m, t).value, EvaluateSta(c2.sta.spring_m, t).value);
-    EXPECT_EQ(EvaluateSta(c4.sta.rotation_rad, t).value,
-              EvaluateSta(c3.sta.rotation_rad, t).value);
+    EXPECT_EQ(EvaluateSta(c4.sta.rotation_rad, t).value, EvaluateSta(c3.sta.rotation_rad, t).value);
   }
   for (const std::string& name : PaperCaseNames()) {
     const SimulationParams p = PaperCase(name);

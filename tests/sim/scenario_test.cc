@@ -59,8 +59,7 @@ TEST(ScenarioTest, TheBallJointSlidesAlongTheTranslationAxisAndTurnsAboutTheRota
     const double z = s.sensor.translation_m[2][j].amplitude;
     EXPECT_NEAR(std::hypot(x, z), std::abs(term.amplitude), 1e-15);
     EXPECT_NEAR(z / x, 0.8 / 0.6, 1e-14);
-    EXPECT_EQ(s.sensor.translation_m[0][j].angular_frequency_rad_s,
-              term.angular_frequency_rad_s);
+    EXPECT_EQ(s.sensor.translation_m[0][j].angular_frequency_rad_s, term.angular_frequency_rad_s);
   }
   EXPECT_EQ(s.sensor.rotation_axis, scenario.sta_rotation_axis);
   ASSERT_EQ(s.sensor.rotation_rad.size(), scenario.sta.rotation_rad.size());

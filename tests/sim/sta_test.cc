@@ -30,8 +30,7 @@ TEST(StaTest, ValueIsTheSumOfItsTerms) {
   for (double t : {0.0, 1.0, 6.28, 20.0}) {
     const StaSample s = EvaluateSta(terms, t);
     EXPECT_NEAR(s.value, 0.03 * std::sin(0.25 * t) - 0.004 * std::cos(2.0 * t), 1e-16);
-    EXPECT_NEAR(s.rate, 0.03 * 0.25 * std::cos(0.25 * t) + 0.004 * 2.0 * std::sin(2.0 * t),
-                1e-16);
+    EXPECT_NEAR(s.rate, 0.03 * 0.25 * std::cos(0.25 * t) + 0.004 * 2.0 * std::sin(2.0 * t), 1e-16);
     // Each term satisfies x'' = -w^2 x.
     EXPECT_NEAR(s.accel, -0.03 * 0.0625 * std::sin(0.25 * t) + 0.004 * 4.0 * std::cos(2.0 * t),
                 1e-16);
