@@ -1,6 +1,7 @@
-// Tests the layering of src/: every #include against README.md's "Allowed includes" table, and
-// every unit of src/ against its test file. The checkers are tested on synthetic trees first,
-// to show that they fail on an upward include or a unit without a test file.
+// Tests the layering of src/: every #include and every folder's CMake links against README.md's
+// "Allowed includes" table, and every unit of src/ against its test file. The checkers are tested
+// on synthetic trees first, to show that they fail on an upward include or a unit without a test
+// file.
 //
 // The matrix is written once, in README.md, where a person reads it; this test parses that
 // table rather than keeping a copy, so the two cannot drift. What the test keeps is only the
@@ -308,6 +309,36 @@ std::vector<std::string> CheckMatrix(const Matrix& matrix,
   return problems;
 }
 
+// The jcsweep libraries a folder's CMakeLists.txt links (jcsweep_<folder> tokens) that its row
+// does not allow: the build must not give a folder what its includes may not use. Tokens that
+// name no folder of the matrix (jcsweep_toml, jcsweep_version) are not folders' libraries.
+std::vector<std::string> CheckLinks(const std::string& folder, const std::string& cmake_text,
+                                    const Matrix& matrix) {
+  std::vector<std::string> problems;
+  const auto row = matrix.rows.find(folder);
+  if (row == matrix.rows.end()) return problems;  // CheckMatrix reports a missing row
+  const std::string prefix = "jcsweep_";
+  for (auto at = cmake_text.find(prefix); at != std::string::npos;
+       at = cmake_text.find(prefix, at + 1)) {
+    if (at > 0 && (std::isalnum(static_cast<unsigned char>(cmake_text[at - 1])) ||
+                   cmake_text[at - 1] == '_')) {
+      continue;
+    }
+    std::size_t end = at + prefix.size();
+    while (end < cmake_text.size() &&
+           (std::islower(static_cast<unsigned char>(cmake_text[end])) || cmake_text[end] == '_')) {
+      ++end;
+    }
+    const std::string target = cmake_text.substr(at + prefix.size(), end - at - prefix.size());
+    if (target == folder || matrix.rows.count(target) == 0) continue;
+    if (row->second.folders.count(target) == 0) {
+      problems.push_back("src/" + folder + "/CMakeLists.txt links jcsweep_" + target +
+                         ", which README.md's Allowed includes does not give src/" + folder + "/");
+    }
+  }
+  return problems;
+}
+
 // A test file's claim to a unit: it is tests/<folder>/<name>_test.cc, or its first line is a
 // comment that names the unit's header or source as "folder/name.h" or "folder/name.cc".
 bool NamesUnit(const SourceFile& test, const std::string& unit) {
@@ -518,6 +549,18 @@ TEST(IncludeLayeringChecker, ReportsAMissingTable) {
   EXPECT_EQ(errors.size(), 1u);
 }
 
+TEST(IncludeLayeringChecker, ReportsALinkTheRowDoesNotAllow) {
+  const std::string cmake =
+      "jcsweep_add_library(sim SOURCES ode.cc DEPS jcsweep_core jcsweep_pipeline "
+      "jcsweep_toml SUNDIALS::cvode)\n";
+  const std::vector<std::string> problems = CheckLinks("sim", cmake, SyntheticMatrix());
+  ASSERT_EQ(problems.size(), 1u) << Lines(problems);
+  EXPECT_EQ(problems[0],
+            "src/sim/CMakeLists.txt links jcsweep_pipeline, which README.md's Allowed includes "
+            "does not give src/sim/");
+  EXPECT_TRUE(CheckLinks("pipeline", "DEPS jcsweep_sim jcsweep_core", SyntheticMatrix()).empty());
+}
+
 TEST(UnitTestFileChecker, FindsAUnitThatNoTestFileNames) {
   const std::vector<SourceFile> sources = {
       {"sim/ode.h", ""},       {"sim/ode.cc", ""},      {"sim/sta.cc", ""},
@@ -568,6 +611,17 @@ TEST(IncludeLayering, EveryIncludeOfSrcIsAllowed) {
       << "Includes that README.md's Allowed includes does not allow (change the include, or "
          "the table if the layering is meant to change):\n"
       << Lines(violations);
+}
+
+TEST(IncludeLayering, EveryFoldersLibraryLinksOnlyWhatItsRowAllows) {
+  const Matrix matrix = ReadmeMatrix();
+  std::vector<std::string> problems;
+  for (const std::string& folder : FoldersOf(kSourceDir / "src")) {
+    const fs::path cmake = kSourceDir / "src" / folder / "CMakeLists.txt";
+    if (!fs::exists(cmake)) continue;
+    for (const std::string& p : CheckLinks(folder, ReadFile(cmake), matrix)) problems.push_back(p);
+  }
+  EXPECT_TRUE(problems.empty()) << Lines(problems);
 }
 
 // The units that have no test file yet. The coordinator empties this list as the test files
