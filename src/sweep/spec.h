@@ -82,7 +82,7 @@ int ParameterIndex(std::string_view name);
 // A parameter as `jcsweep sweep --list-parameters` shows it, read from the registry: its
 // default (every other parameter at its default, so the STA amplitudes are case 1's zeros;
 // a spec's `case` sets them), the values its own check accepts, in the check's words
-// ("> 0 and <= 100000", "keep, hold, gap"), the parameters it is checked against, and the one
+// ("> 0 and <= 1e+05", "keep, hold, gap"), the parameters it is checked against, and the one
 // mechanism that reads it ("" for every mechanism).
 struct ParameterListing {
   ParameterInfo info;
