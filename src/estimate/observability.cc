@@ -1,5 +1,6 @@
 #include "estimate/observability.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -49,6 +50,29 @@ Observability ResolveObservability(ObservabilityMode mode, std::span<const Frame
     case ObservabilityMode::kAuto: break;
   }
   return AssessObservability(frames);
+}
+
+bool ShiftGradient(const Frame& frame, const Vec3& r, double weight, Vec3& q) {
+  const Vec3 v = frame.f - frame.k * r;
+  const double norm = v.norm();
+  if (!(norm > 0.0)) return false;
+  q = weight * (frame.k.transpose() * (v / norm));
+  return true;
+}
+
+ShiftObservability AssessShiftInformation(const Eigen::MatrixXd& information) {
+  const Eigen::Index size = information.rows();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(information);
+  ShiftObservability out;
+  out.weakest = Eigen::VectorXd::Zero(size);
+  if (eigen.info() != Eigen::Success) return out;
+  const double largest = eigen.eigenvalues()[size - 1];
+  out.ratio = largest > 0.0 ? std::max(eigen.eigenvalues()[0], 0.0) / largest : 0.0;
+  out.weakest = eigen.eigenvectors().col(0);
+  Eigen::Index largest_component = 0;
+  out.weakest.cwiseAbs().maxCoeff(&largest_component);
+  if (out.weakest[largest_component] < 0.0) out.weakest = -out.weakest;  // a sign, by convention
+  return out;
 }
 
 }  // namespace jcsweep::estimate

@@ -1,17 +1,16 @@
-// The batch time-varying estimator (estimate/batch.h): its kinematic model
-// against the simulator's own sensor acceleration, its prior, its exact
-// influence traces against dense linear algebra, noise-free recovery of a
-// time-varying r, the banded grid against Ceres at every grid point, frame
-// weights, option checks and determinism.
+// The batch time-varying estimator's entry points (estimate/batch.h):
+// noise-free recovery of a time-varying r, the robust loss, frame weights,
+// option checks, input checks and determinism; 3-D mode (free_z) on an
+// exact ball-joint motion and its refusal of planar data; two sensors in
+// 3-D. The units have their own tests: banded_ldlt_test, batch_model_test,
+// batch_gcv_test, batch_gauss_newton_test, batch_ceres_test.
 #include "estimate/batch.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdint>
 #include <cstring>
 #include <functional>
-#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -21,92 +20,30 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "batch_cases.h"
+#include "estimate/batch_model.h"  // KinematicAcceleration
 #include "estimate/two_sensor.h"
-#include "exact_frames.h"
-#include "prep/prepare.h"
-#include "sim/imu.h"
-#include "sim/paper_cases.h"
-#include "sim/pendulum.h"
-#include "sim/sta.h"
 #include "solver_comparison.h"
 
 namespace jcsweep::estimate {
 namespace {
 
-using testing::ExpectSameFixedSolve;
+using testing::BallJointData;
+using testing::BallJointOmega;
+using testing::BallJointRotation;
+using testing::ComponentRmseMm;
+using testing::ExactPrepared;
+using testing::kBallJointR;
+using testing::kL;
+using testing::MakeBallJointData;
+using testing::MakeNoisyCase;
+using testing::MakeTwoSensorBallJointData;
+using testing::NoisyCase;
 using testing::MaxDifferenceMm;
-using testing::SolverConfig;
-
-constexpr double kL = 0.4;
-
-// The prepared-recording view of exact data: f and omega as recorded
-// (noise-free), alpha exact (the frames already hold K).
-PreparedRecording ExactPrepared(const testing::ExactData& data) {
-  PreparedRecording p;
-  p.sample_rate_hz = data.recording.sample_rate_hz;
-  p.t = data.recording.t;
-  p.f = data.recording.acc;
-  p.omega = data.recording.gyr;
-  p.alpha.assign(p.t.size(), Vec3::Zero());
-  for (std::size_t i = 0; i < p.t.size(); ++i) p.alpha[i] = Vec3(0.0, 0.0, data.frames[i].k(1, 0));
-  return p;
-}
-
-double RmseMm(const Series3& estimate, const Series3& truth) {
-  double sum = 0.0;
-  for (std::size_t i = 0; i < truth.size(); ++i) {
-    sum += (estimate[i] - truth[i]).head<2>().squaredNorm();
-  }
-  return 1000.0 * std::sqrt(sum / static_cast<double>(truth.size()));
-}
-
-// --- (a) Kinematic model -----------------------------------------------------
-
-TEST(BatchKinematicsTest, AccelerationEqualsTheSimulatorsSensorAcceleration) {
-  // Independent route: the simulator's world-frame acceleration p'' of the
-  // IMU, rotated into the sensor frame, R(psi)^T p''. The model's route:
-  // K r + 2 omega x r' + r'' with r = (l sin phi, l cos phi, 0), l = L + s,
-  // and its exact time derivatives from the STA's exact s', s'', phi', phi''.
-  // Both are exact, so they agree to round-off; 1e-9 m/s^2 on accelerations
-  // of up to ~30 m/s^2.
-  const sim::SimulationParams params = sim::PaperCase("4");
-  const auto t = sim::UniformTimes(params.duration_s, params.sample_rate_hz);
-  const sim::PendulumTrajectory traj =
-      sim::IntegratePendulum(params.pendulum, t, params.integrator);
-  double largest_coriolis = 0.0, largest_r_ddot = 0.0;
-  for (std::size_t i = 0; i < traj.t.size(); i += 37) {
-    const sim::SensorKinematics k =
-        sim::EvaluateSensor(params, traj.t[i], traj.theta[i], traj.theta_dot[i],
-                            traj.theta_ddot[i]);
-    const double c = std::cos(k.orientation_rad), s = std::sin(k.orientation_rad);
-    const Vec3 expected(c * k.acceleration.x() + s * k.acceleration.y(),
-                        -s * k.acceleration.x() + c * k.acceleration.y(), 0.0);
-
-    const sim::StaSample spring = sim::EvaluateSta(params.sta.spring_m, traj.t[i]);
-    const sim::StaSample phi = sim::EvaluateSta(params.sta.rotation_rad, traj.t[i]);
-    const double l = params.pendulum.link_length_m + spring.value;
-    const double sp = std::sin(phi.value), cp = std::cos(phi.value);
-    const Vec3 r(l * sp, l * cp, 0.0);
-    const Vec3 r_dot(spring.rate * sp + l * cp * phi.rate, spring.rate * cp - l * sp * phi.rate,
-                     0.0);
-    const Vec3 r_ddot(spring.accel * sp + 2.0 * spring.rate * cp * phi.rate -
-                          l * sp * phi.rate * phi.rate + l * cp * phi.accel,
-                      spring.accel * cp - 2.0 * spring.rate * sp * phi.rate -
-                          l * cp * phi.rate * phi.rate - l * sp * phi.accel,
-                      0.0);
-    const Vec3 omega(0.0, 0.0, traj.theta_dot[i] + phi.rate);
-    const Vec3 alpha(0.0, 0.0, traj.theta_ddot[i] + phi.accel);
-    const Vec3 model =
-        KinematicAcceleration<double>(RigidKinematicsMatrix(omega, alpha), omega, r, r_dot, r_ddot);
-    EXPECT_LT((model - expected).norm(), 1e-9) << "t = " << traj.t[i];
-    largest_coriolis = std::max(largest_coriolis, (2.0 * omega.cross(r_dot)).norm());
-    largest_r_ddot = std::max(largest_r_ddot, r_ddot.norm());
-  }
-  // The test has teeth: the STA terms the rigid Eq. (1) drops are far larger
-  // than the tolerance (here ~0.05 m/s^2).
-  EXPECT_GT(largest_coriolis, 1e-2);
-  EXPECT_GT(largest_r_ddot, 1e-3);
-}
+using testing::RmseMm;
+using testing::RTerms;
+using testing::SumOfSinusoids;
+using testing::TwoSensorBallJointData;
 
 // --- (b) Noise-free recovery --------------------------------------------------
 
@@ -169,293 +106,7 @@ TEST(BatchTest, RigidModelRecoversTheLinkVectorOnExactRigidData) {
   EXPECT_LT(worst, 1e-6);
 }
 
-// --- (c) Difference prior -----------------------------------------------------
-
-TEST(DifferencePriorTest, CoefficientsAreScaledBinomialDifferences) {
-  const double h = 0.01, w = 3.0;
-  const std::vector<std::vector<double>> expected = {
-      {-1.0, 1.0}, {1.0, -2.0, 1.0}, {-1.0, 3.0, -3.0, 1.0}};
-  for (int m = 1; m <= 3; ++m) {
-    const DifferencePrior prior(m, w, h);
-    ASSERT_EQ(prior.coefficients().size(), static_cast<std::size_t>(m + 1));
-    ASSERT_EQ(prior.parameter_block_sizes().size(), static_cast<std::size_t>(m + 1));
-    EXPECT_EQ(prior.num_residuals(), 2);
-    for (int j = 0; j <= m; ++j) {
-      EXPECT_NEAR(prior.coefficients()[j], expected[m - 1][j] * w / std::pow(h, m),
-                  1e-9 * w / std::pow(h, m))
-          << "order " << m << ", j " << j;
-    }
-  }
-}
-
-TEST(DifferencePriorTest, ApproximatesTheDerivativeAndMatchesFiniteDifferences) {
-  // On x(t) = (t^3, sin t) sampled at t0 + j h, the m-th forward difference
-  // over h^m approximates the m-th derivative at t0 to O(h).
-  const double h = 1e-3, t0 = 0.7;
-  for (int m = 1; m <= 3; ++m) {
-    const DifferencePrior prior(m, 1.0, h);
-    std::vector<std::array<double, 2>> x(m + 1);
-    std::vector<const double*> params(m + 1);
-    for (int j = 0; j <= m; ++j) {
-      const double t = t0 + j * h;
-      x[j] = {t * t * t, std::sin(t)};
-      params[j] = x[j].data();
-    }
-    std::vector<std::array<double, 4>> jac(m + 1);
-    std::vector<double*> jac_ptrs(m + 1);
-    for (int j = 0; j <= m; ++j) jac_ptrs[j] = jac[j].data();
-    double e[2];
-    ASSERT_TRUE(prior.Evaluate(params.data(), e, jac_ptrs.data()));
-    const double cubic[] = {3 * t0 * t0, 6 * t0, 6.0};
-    const double sine[] = {std::cos(t0), -std::sin(t0), -std::cos(t0)};
-    EXPECT_NEAR(e[0], cubic[m - 1], 20 * h) << "order " << m;
-    EXPECT_NEAR(e[1], sine[m - 1], 20 * h) << "order " << m;
-
-    // Jacobian against central differences of the residual.
-    const double step = 1e-6;
-    for (int j = 0; j <= m; ++j) {
-      for (int a = 0; a < 2; ++a) {
-        const double saved = x[j][a];
-        double plus[2], minus[2];
-        x[j][a] = saved + step;
-        prior.Evaluate(params.data(), plus, nullptr);
-        x[j][a] = saved - step;
-        prior.Evaluate(params.data(), minus, nullptr);
-        x[j][a] = saved;
-        for (int row = 0; row < 2; ++row) {
-          const double numeric = (plus[row] - minus[row]) / (2 * step);
-          EXPECT_NEAR(jac[j][2 * row + a], numeric, 1e-6 * std::abs(prior.coefficients()[j]))
-              << "order " << m << " block " << j << " row " << row << " col " << a;
-        }
-      }
-    }
-    // Some Jacobian blocks may be requested alone.
-    std::vector<double*> some(m + 1, nullptr);
-    some[m] = jac[m].data();
-    jac[m] = {0, 0, 0, 0};
-    ASSERT_TRUE(prior.Evaluate(params.data(), e, some.data()));
-    EXPECT_EQ(jac[m][0], prior.coefficients()[m]);
-    EXPECT_EQ(jac[m][1], 0.0);
-  }
-}
-
-TEST(DifferencePriorTest, On3dBlocksActsOnEachCoordinateAlike) {
-  // free_z's prior: three residuals, 3 x 3 Jacobian blocks c_j I, and each
-  // coordinate's residual is the planar prior's on that coordinate (bit for
-  // bit: the same sums in the same order).
-  const double h = 0.01;
-  for (int m = 1; m <= 3; ++m) {
-    const DifferencePrior prior3(m, 2.0, h, 3), prior2(m, 2.0, h);
-    EXPECT_EQ(prior3.num_residuals(), 3);
-    ASSERT_EQ(prior3.parameter_block_sizes().size(), static_cast<std::size_t>(m + 1));
-    for (int size : prior3.parameter_block_sizes()) EXPECT_EQ(size, 3);
-    EXPECT_EQ(prior3.coefficients(), prior2.coefficients());
-    std::vector<std::array<double, 3>> x(m + 1);
-    std::vector<std::array<double, 2>> xy(m + 1), yz(m + 1);
-    std::vector<const double*> p3(m + 1), pxy(m + 1), pyz(m + 1);
-    std::vector<std::array<double, 9>> jac(m + 1);
-    std::vector<double*> jac_ptrs(m + 1);
-    for (int j = 0; j <= m; ++j) {
-      x[j] = {std::sin(0.3 * j), 0.1 * j * j, std::exp(0.2 * j)};
-      xy[j] = {x[j][0], x[j][1]};
-      yz[j] = {x[j][1], x[j][2]};
-      p3[j] = x[j].data();
-      pxy[j] = xy[j].data();
-      pyz[j] = yz[j].data();
-      jac_ptrs[j] = jac[j].data();
-    }
-    double e3[3], exy[2], eyz[2];
-    ASSERT_TRUE(prior3.Evaluate(p3.data(), e3, jac_ptrs.data()));
-    ASSERT_TRUE(prior2.Evaluate(pxy.data(), exy, nullptr));
-    ASSERT_TRUE(prior2.Evaluate(pyz.data(), eyz, nullptr));
-    EXPECT_EQ(e3[0], exy[0]) << "order " << m;
-    EXPECT_EQ(e3[1], exy[1]) << "order " << m;
-    EXPECT_EQ(e3[2], eyz[1]) << "order " << m;
-    EXPECT_NE(e3[2], 0.0);
-    for (int j = 0; j <= m; ++j) {
-      for (int row = 0; row < 3; ++row) {
-        for (int col = 0; col < 3; ++col) {
-          EXPECT_EQ(jac[j][3 * row + col], row == col ? prior3.coefficients()[j] : 0.0)
-              << "order " << m << " block " << j << " (" << row << ", " << col << ")";
-        }
-      }
-    }
-  }
-}
-
-// --- Influence traces ---------------------------------------------------------
-
-// A random Jacobian with the batch problem's structure on blocks of d values:
-// n data rows on blocks k-1, k, k+1 (kinematic; rigid: block k), then the
-// rows of an m-th difference prior of weight `prior`, one per coordinate. Its
-// tr A and tr(A R) against dense H^-1 (to 1e-9 n: round-off of a few
-// thousand terms each O(1)); returns the Jacobian.
-ceres::CRSMatrix CheckTracesAgainstDenseInverse(int d, bool kinematic, int m,
-                                                const std::vector<double>& rho,
-                                                double prior = 0.3) {
-  const int n = 40, cols = d * n;
-  std::mt19937 gen(7);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  ceres::CRSMatrix j;
-  j.num_cols = cols;
-  j.rows.push_back(0);
-  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(n + d * (n - m), cols);
-  int row = 0;
-  auto add = [&](int col, double v) {
-    j.cols.push_back(col);
-    j.values.push_back(v);
-    dense(row, col) = v;
-  };
-  const int reach = kinematic ? 1 : 0;
-  for (int k = 0; k < n; ++k, ++row) {
-    for (int b = std::max(0, k - reach); b <= std::min(n - 1, k + reach); ++b) {
-      for (int a = 0; a < d; ++a) add(d * b + a, u(gen));
-    }
-    j.rows.push_back(static_cast<int>(j.cols.size()));
-  }
-  // prior (-1)^(m - i) binom(m, i): {0.3, -0.6, 0.3} for m = 2 by default.
-  std::vector<double> c(m + 1);
-  for (int i = 0, binomial = 1; i <= m; binomial = binomial * (m - i) / (i + 1), ++i) {
-    c[i] = ((m - i) % 2 == 0 ? prior : -prior) * binomial;
-  }
-  for (int k = 0; k + m < n; ++k) {
-    for (int a = 0; a < d; ++a, ++row) {
-      for (int i = 0; i <= m; ++i) add(d * (k + i) + a, c[i]);
-      j.rows.push_back(static_cast<int>(j.cols.size()));
-    }
-  }
-  j.num_rows = row;
-
-  const Eigen::MatrixXd h = dense.transpose() * dense;
-  const Eigen::MatrixXd jd = dense.topRows(n);
-  const Eigen::MatrixXd a = jd * h.inverse() * jd.transpose();
-  Eigen::MatrixXd r = Eigen::MatrixXd::Zero(n, n);
-  for (int k = 0; k < n; ++k) {
-    for (int l = 0; l < n; ++l) {
-      const int lag = std::abs(k - l);
-      if (lag < static_cast<int>(rho.size())) r(k, l) = rho[lag];
-    }
-  }
-  const std::string what = "d = " + std::to_string(d) + (kinematic ? ", kinematic" : ", rigid") +
-                           ", m = " + std::to_string(m);
-  const InfluenceTraces exact = BandedInfluenceTraces(j, n, rho);
-  EXPECT_NEAR(exact.influence, a.trace(), 1e-9 * n) << what;
-  EXPECT_NEAR(exact.correlated, (a * r).trace(), 1e-9 * n) << what;
-  const InfluenceTraces white = BandedInfluenceTraces(j, n, {1.0});
-  EXPECT_NEAR(white.influence, a.trace(), 1e-9 * n) << what;
-  EXPECT_NEAR(white.correlated, a.trace(), 1e-9 * n) << what;
-  // It is a real influence: 0 < tr A < n, and R matters.
-  EXPECT_GT(exact.influence, 1.0) << what;
-  EXPECT_LT(exact.influence, n - 1.0) << what;
-  EXPECT_GT(std::abs(exact.correlated - exact.influence), 1e-3) << what;
-  return j;
-}
-
-TEST(BandedInfluenceTracesTest, MatchesDenseLinearAlgebra) {
-  // 2-vector blocks, the kinematic rows and a second-difference prior.
-  const int n = 40;
-  const std::vector<double> rho = {1.0, 0.6, 0.2, -0.1, -0.05};
-  const ceres::CRSMatrix j = CheckTracesAgainstDenseInverse(2, true, 2, rho);
-
-  EXPECT_THROW(BandedInfluenceTraces(j, n, {}), std::invalid_argument);
-  EXPECT_THROW(BandedInfluenceTraces(j, j.num_rows + 1, rho), std::invalid_argument);
-  // Data rows must come in column order (the lags count rows).
-  ceres::CRSMatrix unordered;
-  unordered.num_rows = 2;
-  unordered.num_cols = 3;
-  unordered.rows = {0, 1, 2};
-  unordered.cols = {2, 0};
-  unordered.values = {1.0, 1.0};
-  EXPECT_THROW(BandedInfluenceTraces(unordered, 2, rho), std::invalid_argument);
-}
-
-TEST(BandedInfluenceTracesTest, MatchesDenseLinearAlgebraOn3dBlocks) {
-  // free_z's layouts, 3-vector blocks: the kinematic rows (9 values, b = 8
-  // for m <= 2, 9 for m = 3) and the rigid ones (3 values, b = 3m).
-  const std::vector<double> rho = {1.0, 0.6, 0.2, -0.1, -0.05};
-  for (int m = 1; m <= 3; ++m) {
-    CheckTracesAgainstDenseInverse(3, true, m, rho);
-    CheckTracesAgainstDenseInverse(3, false, m, rho);
-  }
-}
-
-TEST(BandedInfluenceTracesTest, MatchesDenseLinearAlgebraOnTwoSensorBlocks) {
-  // RunTwoSensorBatch's layouts: a block stacks both vectors' d values (2d
-  // in all), a kinematic row spans three blocks (6d values: b = 11 for
-  // m <= 2, 12 for m = 3 planar; 17, 18 in 3-D), a rigid row one block
-  // (b = 2d m), and the prior acts on each of a block's values alike, each
-  // vector's components separately: the structure of the random rows on
-  // blocks of 2d values. The prior is stiffer than the one-sensor checks'
-  // (3 instead of 0.3): with 2d unknowns a row a weak one lets the fit
-  // interpolate (tr A > n - 1), where the traces would test little.
-  const std::vector<double> rho = {1.0, 0.6, 0.2, -0.1, -0.05};
-  for (int d : {2, 3}) {
-    for (int m = 1; m <= 3; ++m) {
-      CheckTracesAgainstDenseInverse(2 * d, true, m, rho, 3.0);
-      CheckTracesAgainstDenseInverse(2 * d, false, m, rho, 3.0);
-    }
-  }
-}
-
-// --- GCV on noisy data -------------------------------------------------------
-
-struct NoisyCase {
-  PreparedRecording prepared;
-  std::vector<Frame> frames;
-  Series3 truth;
-  Series3 start;
-  double g = 0.0;
-};
-
-// A prepared noisy recording of a paper case, started from the rigid vector
-// (the tests need no SFO: the continuation forgets the start).
-NoisyCase MakeNoisyCase(const std::string& name, double duration_s, std::uint64_t seed) {
-  NoisyCase c;
-  sim::SimulationParams params = sim::PaperCase(name);
-  params.duration_s = duration_s;
-  const Recording rec = sim::SimulateRecording(params, seed);
-  c.prepared = prep::Prepare(rec, prep::PrepOptions{});
-  c.frames = MakeFrames(c.prepared);
-  c.truth = *rec.true_r;
-  c.start.assign(c.frames.size(), Vec3(0.0, kL, 0.0));
-  c.g = params.pendulum.gravity_m_s2;
-  return c;
-}
-
-TEST(BatchTest, GcvPicksAnInteriorMinimumOnNoisyCase4) {
-  const NoisyCase c = MakeNoisyCase("4", 25.12, 11);
-  const BatchResult result = RunBatch(c.prepared, c.frames, c.start, c.g, BatchOptions{});
-  EXPECT_FALSE(result.at_grid_edge) << result.bandwidth_hz;
-  ASSERT_GE(result.grid.size(), 3u);
-  // The grid is the documented one, in order, and stops two points past the
-  // minimum.
-  const BatchOptions defaults;
-  for (std::size_t i = 0; i < result.grid.size(); ++i) {
-    EXPECT_NEAR(result.grid[i].bandwidth_hz,
-                defaults.min_bandwidth_hz * std::pow(2.0, 0.5 * static_cast<double>(i)), 1e-12);
-    EXPECT_TRUE(result.grid[i].converged) << "grid point " << i;
-    if (i > 0) {
-      EXPECT_GT(result.grid[i].influence_trace, result.grid[i - 1].influence_trace);
-    }
-  }
-  const std::size_t n = result.grid.size();
-  EXPECT_GT(result.grid[n - 1].gcv, result.gcv);
-  EXPECT_GT(result.grid[n - 2].gcv, result.gcv);
-  EXPECT_EQ(result.grid[n - 3].gcv, result.gcv);
-  EXPECT_EQ(result.grid[n - 3].bandwidth_hz, result.bandwidth_hz);
-  // R, the 6 Hz low-pass's noise correlation, has a spectrum of ~9 inside the
-  // band: at low bandwidths, where the fit lies inside it, tr(A R) ~ 9 tr A.
-  EXPECT_GT(result.grid[0].correlated_trace, 6.0 * result.grid[0].influence_trace);
-  // Far better than the 7 mm that SFO leaves on this case (no truth was used).
-  EXPECT_LT(RmseMm(result.r, c.truth), 0.5);
-
-  // Plain GCV: R = I.
-  BatchOptions plain;
-  plain.smoothing = BatchSmoothing::kGcv;
-  const BatchResult white = RunBatch(c.prepared, c.frames, c.start, c.g, plain);
-  for (const BatchGridPoint& p : white.grid) EXPECT_EQ(p.correlated_trace, p.influence_trace);
-  EXPECT_LT(RmseMm(white.r, c.truth), 0.5);
-}
+// --- Robust loss ----------------------------------------------------------------
 
 TEST(BatchTest, RobustLossResistsGlitches) {
   // Five isolated 1 m/s^2 glitches in the prepared accelerometer (about 100
@@ -476,52 +127,6 @@ TEST(BatchTest, RobustLossResistsGlitches) {
   const double huber_shift = RmseMm(run(glitched, huber), run(c.frames, huber));
   EXPECT_GT(ls_shift, 0.2);  // mm: the glitches matter
   EXPECT_LT(huber_shift, 0.3 * ls_shift);
-}
-
-// --- Banded grid against Ceres --------------------------------------------------
-
-TEST(BatchTest, BandedSolveAgreesWithCeresAtTheSameLambda) {
-  // One stated bandwidth, from the rigid vector (~30 mm off), solved both
-  // ways to tolerances of 1e-12: the banded Gauss-Newton (hand-written
-  // Jacobian) then Ceres, against Ceres alone (autodiff). Every band and row
-  // layout RunBatch specialises: the kinematic model (b = 5, 6) and the
-  // rigid one (b = 2, 4, 6), least squares and Huber (IRLS both ways). The
-  // solutions agree to 3e-5 mm (seen: up to 1e-5, m = 3), the cost to 1e-10,
-  // RSS to 1e-6 and the traces to 1e-7 relative (seen: 3e-7, 6e-8), and the
-  // final Ceres solve finds nothing to move.
-  const NoisyCase c = MakeNoisyCase("4", 10.0, 21);
-  for (const SolverConfig& config :
-       {SolverConfig{true, 2, 0.0}, SolverConfig{true, 3, 0.0}, SolverConfig{true, 1, 0.0},
-        SolverConfig{false, 1, 0.0}, SolverConfig{false, 2, 0.0}, SolverConfig{false, 3, 0.0},
-        SolverConfig{true, 2, 0.05}}) {
-    const std::string what = config.Name();
-    const BatchResult a = RunBatch(c.prepared, c.frames, c.start, c.g, config.Banded(false));
-    const BatchResult b = RunBatch(c.prepared, c.frames, c.start, c.g, config.Ceres(false));
-    EXPECT_LT(MaxDifferenceMm(a.r, b.r), 3e-5) << what;
-    ExpectSameFixedSolve(a, b, 1e-7, 1e-9, what);
-  }
-}
-
-TEST(BatchTest, BandedGridChoosesAsCeresDoes) {
-  // The default selection (GCCV over the grid, default tolerances) both
-  // ways: the same grid and bandwidth, the traces to 1e-5 and V to 1e-3
-  // relative (seen: 4e-4 at 0.18-0.25 Hz, where kCeres' solves stop furthest
-  // from the minimum), r to 1e-3 mm (seen: 1e-6).
-  const NoisyCase c = MakeNoisyCase("4", 25.12, 11);
-  BatchOptions ceres;
-  ceres.grid_solver = BatchGridSolver::kCeres;
-  const BatchResult a = RunBatch(c.prepared, c.frames, c.start, c.g, BatchOptions{});
-  const BatchResult b = RunBatch(c.prepared, c.frames, c.start, c.g, ceres);
-  EXPECT_EQ(a.bandwidth_hz, b.bandwidth_hz);
-  ASSERT_EQ(a.grid.size(), b.grid.size());
-  for (std::size_t i = 0; i < a.grid.size(); ++i) {
-    EXPECT_NEAR(a.grid[i].gcv, b.grid[i].gcv, 1e-3 * b.grid[i].gcv) << "grid point " << i;
-    EXPECT_NEAR(a.grid[i].correlated_trace, b.grid[i].correlated_trace,
-                1e-5 * b.grid[i].correlated_trace)
-        << "grid point " << i;
-  }
-  EXPECT_LT(MaxDifferenceMm(a.r, b.r), 1e-3);
-  EXPECT_NEAR(RmseMm(a.r, c.truth), RmseMm(b.r, c.truth), 1e-4);
 }
 
 // --- Frame weights --------------------------------------------------------------
@@ -812,151 +417,7 @@ TEST(BatchTest, SameInputGivesBitIdenticalOutput) {
   EXPECT_EQ(a.iterations, b.iterations);
 }
 
-
 // --- (f) 3-D mode (free_z) ------------------------------------------------------
-
-// A brisk ball-joint motion, exactly. The sensor's orientation is
-// R(t) = Rz(psi) Ry(theta) Rx(phi), each angle a sum of sinusoids (rates of
-// 3.4-8.2 rad/s, so the rotation axis wanders through every direction); its
-// body rate omega = R^T R' follows from the Euler angles' rates, and
-// alpha = omega' from automatic differentiation (ceres::Jet) of that. r(t),
-// in the sensor frame, is constant or varies in every component by 4-15 mm
-// at 0.24-0.84 rad/s (the paper's STA rates are 0.25 and 0.5 rad/s). The
-// joint centre is fixed and the IMU at R r, so its specific force is exactly
-// f = K r + 2 omega x r' + r'' - R^T g_world: the kinematic model.
-struct Sinusoid {
-  double amplitude, rate_rad_s, phase_rad;
-};
-
-template <typename T>
-T SumOfSinusoids(const std::vector<Sinusoid>& terms, const T& t, int derivative) {
-  using std::cos;
-  using std::sin;
-  T sum(0.0);
-  for (const Sinusoid& s : terms) {
-    const T arg = s.rate_rad_s * t + s.phase_rad;
-    const double w = s.rate_rad_s;
-    if (derivative == 0) sum += s.amplitude * sin(arg);
-    if (derivative == 1) sum += s.amplitude * w * cos(arg);
-    if (derivative == 2) sum -= s.amplitude * w * w * sin(arg);
-  }
-  return sum;
-}
-
-const std::vector<Sinusoid>& PsiTerms() {
-  static const std::vector<Sinusoid> terms = {{0.8, 3.8, 0.0}, {0.3, 6.2, 0.4}};
-  return terms;
-}
-const std::vector<Sinusoid>& ThetaTerms() {
-  static const std::vector<Sinusoid> terms = {{0.6, 4.6, 1.0}, {0.2, 8.2, 0.0}};
-  return terms;
-}
-const std::vector<Sinusoid>& PhiTerms() {
-  static const std::vector<Sinusoid> terms = {{0.7, 3.4, 2.0}, {0.25, 7.4, 0.5}};
-  return terms;
-}
-// r's variation about kBallJointR, per component.
-const std::array<std::vector<Sinusoid>, 3>& RTerms() {
-  static const std::array<std::vector<Sinusoid>, 3> terms = {
-      std::vector<Sinusoid>{{0.010, 0.36, 0.3}},
-      std::vector<Sinusoid>{{0.015, 0.24, 0.0}, {0.005, 0.68, 0.0}},
-      std::vector<Sinusoid>{{0.012, 0.32, 1.1}, {0.004, 0.84, 0.0}}};
-  return terms;
-}
-const Vec3 kBallJointR(0.05, 0.35, 0.08);
-
-template <typename T>
-Eigen::Matrix<T, 3, 1> BallJointOmega(const T& t) {
-  using std::cos;
-  using std::sin;
-  const T psi_dot = SumOfSinusoids(PsiTerms(), t, 1);
-  const T theta = SumOfSinusoids(ThetaTerms(), t, 0);
-  const T theta_dot = SumOfSinusoids(ThetaTerms(), t, 1);
-  const T phi = SumOfSinusoids(PhiTerms(), t, 0);
-  const T phi_dot = SumOfSinusoids(PhiTerms(), t, 1);
-  return {phi_dot - psi_dot * sin(theta), theta_dot * cos(phi) + psi_dot * cos(theta) * sin(phi),
-          -theta_dot * sin(phi) + psi_dot * cos(theta) * cos(phi)};
-}
-
-Eigen::Matrix3d BallJointRotation(double t) {
-  return (Eigen::AngleAxisd(SumOfSinusoids(PsiTerms(), t, 0), Vec3::UnitZ()) *
-          Eigen::AngleAxisd(SumOfSinusoids(ThetaTerms(), t, 0), Vec3::UnitY()) *
-          Eigen::AngleAxisd(SumOfSinusoids(PhiTerms(), t, 0), Vec3::UnitX()))
-      .toRotationMatrix();
-}
-
-struct BallJointData {
-  Recording recording;         // f and omega exact, true_r
-  PreparedRecording prepared;  // the recording as it is, alpha exact
-  std::vector<Frame> frames;   // K from the exact omega and alpha
-  Series3 truth;
-  double g = 9.8065;
-};
-
-BallJointData MakeBallJointData(bool time_varying_r, double duration_s = 20.0) {
-  BallJointData d;
-  const double fs = 100.0;
-  const int n = static_cast<int>(std::lround(duration_s * fs));
-  d.recording.sample_rate_hz = fs;
-  d.prepared.sample_rate_hz = fs;
-  const Vec3 g_world(0.0, 0.0, -d.g);
-  for (int i = 0; i < n; ++i) {
-    const double t = i / fs;
-    const Vec3 omega = BallJointOmega(t);
-    const Eigen::Matrix<ceres::Jet<double, 1>, 3, 1> omega_jet =
-        BallJointOmega(ceres::Jet<double, 1>(t, 0));
-    const Vec3 alpha(omega_jet[0].v[0], omega_jet[1].v[0], omega_jet[2].v[0]);
-    Vec3 r = kBallJointR, r_dot = Vec3::Zero(), r_ddot = Vec3::Zero();
-    for (int a = 0; a < 3 && time_varying_r; ++a) {
-      r[a] += SumOfSinusoids(RTerms()[a], t, 0);
-      r_dot[a] = SumOfSinusoids(RTerms()[a], t, 1);
-      r_ddot[a] = SumOfSinusoids(RTerms()[a], t, 2);
-    }
-    const Vec3 f = KinematicAcceleration<double>(RigidKinematicsMatrix(omega, alpha), omega, r,
-                                                 r_dot, r_ddot) -
-                   BallJointRotation(t).transpose() * g_world;
-    d.frames.emplace_back(f, omega, alpha);
-    d.truth.push_back(r);
-    d.recording.t.push_back(t);
-    d.recording.acc.push_back(f);
-    d.recording.gyr.push_back(omega);
-    d.prepared.alpha.push_back(alpha);
-  }
-  d.recording.true_r = d.truth;
-  d.prepared.t = d.recording.t;
-  d.prepared.f = d.recording.acc;
-  d.prepared.omega = d.recording.gyr;
-  return d;
-}
-
-// The exact recording with the paper's white noise (0.0076 m/s^2, 2.75e-5
-// rad/s per axis) through the default preparation, as a measured one would go.
-NoisyCase MakeNoisyBallJoint(double duration_s, std::uint64_t seed) {
-  const BallJointData exact = MakeBallJointData(true, duration_s);
-  Recording rec = exact.recording;
-  std::mt19937_64 gen(seed);
-  std::normal_distribution<double> acc_noise(0.0, 0.0076), gyr_noise(0.0, 2.75e-5);
-  for (std::size_t i = 0; i < rec.size(); ++i) {
-    for (int a = 0; a < 3; ++a) rec.acc[i][a] += acc_noise(gen);
-    for (int a = 0; a < 3; ++a) rec.gyr[i][a] += gyr_noise(gen);
-  }
-  NoisyCase c;
-  c.prepared = prep::Prepare(rec, prep::PrepOptions{});
-  c.frames = MakeFrames(c.prepared);
-  c.truth = exact.truth;
-  c.start.assign(c.frames.size(), Vec3(0.03, 0.37, 0.05));
-  c.g = exact.g;
-  return c;
-}
-
-// RMS over frames of one component's error, mm.
-double ComponentRmseMm(const Series3& estimate, const Series3& truth, int component) {
-  double sum = 0.0;
-  for (std::size_t i = 0; i < truth.size(); ++i) {
-    sum += std::pow(estimate[i][component] - truth[i][component], 2);
-  }
-  return 1000.0 * std::sqrt(sum / static_cast<double>(truth.size()));
-}
 
 TEST(Batch3dTest, TheBallJointDataAreExact) {
   // The test data's own physics: omega is R^T R' (against central
@@ -1043,63 +504,6 @@ TEST(Batch3dTest, RecoversATimeVaryingVectorInEveryComponent) {
     EXPECT_GT(ComponentRmseMm(held.r, d.truth, a), 30.0 * free_xy_mm) << "component " << a;
   }
   for (const Vec3& r : held.r) ASSERT_EQ(r.z(), z_mean);
-}
-
-TEST(Batch3dTest, BandedSolveAgreesWithCeresAtTheSameLambda) {
-  // BandedSolveAgreesWithCeresAtTheSameLambda on 3-vector blocks: noisy
-  // ball-joint data through the default preparation, one stated bandwidth,
-  // tolerances of 1e-12, the banded Gauss-Newton (hand-written Jacobian,
-  // now with r's Z in r, r' and r'') then Ceres, against Ceres alone
-  // (autodiff), in every layout free_z adds: kinematic (b = 8, 9), rigid
-  // (b = 3, 6, 9), least squares and Huber (at 0.005 m/s^2, about the
-  // residuals' level, so IRLS weights many frames). The solutions agree to
-  // 1e-3 mm (seen: 3e-4 mm, rigid m = 3, at the first frame, where the
-  // preparation's edge transients leave r least determined; 3e-5 mm inside),
-  // the cost to 1e-10 (seen 1e-12), RSS and the traces to 1e-6 relative
-  // (seen 1e-7, 3e-7), and the final Ceres solve finds nothing to move.
-  // Left out: the kinematic model with m = 1, where neither solver converges
-  // in 3-D (the first-difference prior leaves r'' free and the fit nearly
-  // interpolates, tr A above 0.9 N even at 0.25 Hz).
-  const NoisyCase c = MakeNoisyBallJoint(10.0, 31);
-  for (const SolverConfig& config :
-       {SolverConfig{true, 2, 0.0}, SolverConfig{true, 3, 0.0}, SolverConfig{false, 1, 0.0},
-        SolverConfig{false, 2, 0.0}, SolverConfig{false, 3, 0.0}, SolverConfig{true, 2, 0.005},
-        SolverConfig{false, 2, 0.005}}) {
-    const std::string what = config.Name();
-    const BatchResult a = RunBatch(c.prepared, c.frames, c.start, c.g, config.Banded(true));
-    const BatchResult b = RunBatch(c.prepared, c.frames, c.start, c.g, config.Ceres(true));
-    EXPECT_LT(MaxDifferenceMm(a.r, b.r), 1e-3) << what;
-    ExpectSameFixedSolve(a, b, 1e-6, 1e-9, what);
-    // Z is estimated, not held: it moves from the start's 0.05 m.
-    EXPECT_GT(std::abs(a.r[c.frames.size() / 2].z() - 0.05), 0.01) << what;
-  }
-}
-
-TEST(Batch3dTest, BandedGridChoosesAsCeresDoes) {
-  // The default selection (GCCV, default tolerances) both ways in 3-D, on
-  // noisy ball-joint data: the same grid and bandwidth (0.71 Hz), V to 1e-3
-  // and tr(A R) to 1e-5 relative (seen: 1e-5, 1e-7), r to 5e-3 mm (seen:
-  // 1.5e-3 mm, at the record's ends), and r within 0.5 mm of the truth in
-  // every component (seen: 0.21-0.30 mm, no truth used).
-  const NoisyCase c = MakeNoisyBallJoint(20.0, 32);
-  BatchOptions banded;
-  banded.free_z = true;
-  BatchOptions ceres = banded;
-  ceres.grid_solver = BatchGridSolver::kCeres;
-  const BatchResult a = RunBatch(c.prepared, c.frames, c.start, c.g, banded);
-  const BatchResult b = RunBatch(c.prepared, c.frames, c.start, c.g, ceres);
-  EXPECT_EQ(a.bandwidth_hz, b.bandwidth_hz);
-  ASSERT_EQ(a.grid.size(), b.grid.size());
-  for (std::size_t i = 0; i < a.grid.size(); ++i) {
-    EXPECT_NEAR(a.grid[i].gcv, b.grid[i].gcv, 1e-3 * b.grid[i].gcv) << "grid point " << i;
-    EXPECT_NEAR(a.grid[i].correlated_trace, b.grid[i].correlated_trace,
-                1e-5 * b.grid[i].correlated_trace)
-        << "grid point " << i;
-  }
-  EXPECT_LT(MaxDifferenceMm(a.r, b.r), 5e-3);
-  for (int component = 0; component < 3; ++component) {
-    EXPECT_LT(ComponentRmseMm(a.r, c.truth, component), 0.5) << "component " << component;
-  }
 }
 
 TEST(Batch3dTest, RigidModelRecoversAConstantVectorOnRigidMotion) {
@@ -1209,7 +613,7 @@ TEST(Batch3dTest, RefusesMotionAboutAFixedAxis) {
                              "(0, 0, 1) (sensor frame)"),
                 std::string::npos)
           << what << ": " << e_exact;
-      EXPECT_NE(e_exact.find("there is 0 of the strongest direction's, below 0.0001"),
+      EXPECT_NE(e_exact.find("there is 0 of the strongest direction's, below 0.001;"),
                 std::string::npos)
           << e_exact;
       EXPECT_NE(e_exact.find("use free_z = false"), std::string::npos) << e_exact;
@@ -1270,73 +674,6 @@ TEST(Batch3dTest, OptionsAndStart) {
 
 // --- (g) Two sensors in 3-D (RunTwoSensorBatch with free_z) -------------------
 
-// Two IMUs across an accelerating ball joint, exactly: the joint centre
-// accelerates by p_c'' (sinusoids of 1-2 m/s^2 per axis), IMU 1 turns as the
-// ball-joint data above and IMU 2 as the same rotation run 1.3 times as fast
-// from 2 s on (R_2(t) = R(s), s = 1.3 t + 2: omega_2 = 1.3 omega(s), alpha_2 =
-// 1.69 alpha(s)). r_1(t) is the ball-joint data's r(t), r_2(t) its variation
-// about (-0.04, 0.3, 0.06) at 0.8 times the rate from 1 s on. IMU i sits at
-// p_c + R_i r_i, so f_i = K_i r_i + 2 omega_i x r_i' + r_i'' + R_i^T (p_c'' -
-// g_world): the kinematic (B4) holds exactly.
-struct TwoSensorBallJointData {
-  PreparedRecording proximal, distal;  // f and omega exact, alpha exact
-  Recording proximal_recording, distal_recording;
-  std::vector<SensorPairFrame> frames;
-  Series3 truth1, truth2;
-};
-
-const Vec3 kDistalR(-0.04, 0.3, 0.06);
-
-TwoSensorBallJointData MakeTwoSensorBallJointData(double duration_s) {
-  TwoSensorBallJointData d;
-  const double fs = 100.0, g = 9.8065;
-  const int n = static_cast<int>(std::lround(duration_s * fs));
-  const Vec3 g_world(0.0, 0.0, -g);
-  for (PreparedRecording* p : {&d.proximal, &d.distal}) p->sample_rate_hz = fs;
-  for (Recording* r : {&d.proximal_recording, &d.distal_recording}) r->sample_rate_hz = fs;
-  for (int i = 0; i < n; ++i) {
-    const double t = i / fs;
-    const Vec3 joint_acc(2.0 * std::sin(1.1 * t), 1.5 * std::cos(0.7 * t + 0.3),
-                         1.0 * std::sin(1.9 * t + 1.0));
-    Vec3 f[2], omega[2], alpha[2], r[2];
-    for (int sensor = 0; sensor < 2; ++sensor) {
-      const double scale = sensor == 0 ? 1.0 : 1.3;
-      const double s = sensor == 0 ? t : 1.3 * t + 2.0;
-      const Eigen::Matrix<ceres::Jet<double, 1>, 3, 1> omega_jet =
-          BallJointOmega(ceres::Jet<double, 1>(s, 0));
-      omega[sensor] = scale * BallJointOmega(s);
-      alpha[sensor] = scale * scale * Vec3(omega_jet[0].v[0], omega_jet[1].v[0], omega_jet[2].v[0]);
-      const double rate = sensor == 0 ? 1.0 : 0.8;
-      const double u = sensor == 0 ? t : 0.8 * t + 1.0;
-      Vec3 r_dot, r_ddot;
-      r[sensor] = sensor == 0 ? kBallJointR : kDistalR;
-      for (int a = 0; a < 3; ++a) {
-        r[sensor][a] += SumOfSinusoids(RTerms()[a], u, 0);
-        r_dot[a] = rate * SumOfSinusoids(RTerms()[a], u, 1);
-        r_ddot[a] = rate * rate * SumOfSinusoids(RTerms()[a], u, 2);
-      }
-      f[sensor] = KinematicAcceleration<double>(RigidKinematicsMatrix(omega[sensor], alpha[sensor]),
-                                                omega[sensor], r[sensor], r_dot, r_ddot) +
-                  BallJointRotation(s).transpose() * (joint_acc - g_world);
-    }
-    d.frames.push_back({Frame(f[0], omega[0], alpha[0]), Frame(f[1], omega[1], alpha[1])});
-    d.truth1.push_back(r[0]);
-    d.truth2.push_back(r[1]);
-    PreparedRecording* p[2] = {&d.proximal, &d.distal};
-    Recording* rec[2] = {&d.proximal_recording, &d.distal_recording};
-    for (int sensor = 0; sensor < 2; ++sensor) {
-      p[sensor]->t.push_back(t);
-      p[sensor]->f.push_back(f[sensor]);
-      p[sensor]->omega.push_back(omega[sensor]);
-      p[sensor]->alpha.push_back(alpha[sensor]);
-      rec[sensor]->t.push_back(t);
-      rec[sensor]->acc.push_back(f[sensor]);
-      rec[sensor]->gyr.push_back(omega[sensor]);
-    }
-  }
-  return d;
-}
-
 TEST(TwoSensorBatch3dTest, RecoversBothTimeVaryingVectorsInEveryComponent) {
   // Exact frames, from constant vectors 20-30 mm off in each component. With
   // free_z the kinematic two-sensor batch recovers both series in every
@@ -1374,68 +711,6 @@ TEST(TwoSensorBatch3dTest, RecoversBothTimeVaryingVectorsInEveryComponent) {
     EXPECT_LT(ComponentRmseMm(selected.proximal, d.truth1, a), 0.5) << "component " << a;
     EXPECT_LT(ComponentRmseMm(selected.distal, d.truth2, a), 0.5) << "component " << a;
     EXPECT_GT(ComponentRmseMm(one.r, d.truth2, a), 5.0) << "component " << a;
-  }
-}
-
-// The exact two-sensor recording with the paper's white noise on both IMUs,
-// through the default preparation, as MakeNoisyBallJoint does for one.
-struct NoisyTwoSensor {
-  PreparedRecording proximal, distal;
-  std::vector<SensorPairFrame> frames;
-  Series3 truth1, truth2, start1, start2;
-};
-
-NoisyTwoSensor MakeNoisyTwoSensorBallJoint(double duration_s, std::uint64_t seed) {
-  const TwoSensorBallJointData exact = MakeTwoSensorBallJointData(duration_s);
-  std::mt19937_64 gen(seed);
-  std::normal_distribution<double> acc_noise(0.0, 0.0076), gyr_noise(0.0, 2.75e-5);
-  NoisyTwoSensor c;
-  PreparedRecording* out[2] = {&c.proximal, &c.distal};
-  const Recording* in[2] = {&exact.proximal_recording, &exact.distal_recording};
-  for (int sensor = 0; sensor < 2; ++sensor) {
-    Recording rec = *in[sensor];
-    for (std::size_t i = 0; i < rec.size(); ++i) {
-      for (int a = 0; a < 3; ++a) rec.acc[i][a] += acc_noise(gen);
-      for (int a = 0; a < 3; ++a) rec.gyr[i][a] += gyr_noise(gen);
-    }
-    *out[sensor] = prep::Prepare(rec, prep::PrepOptions{});
-  }
-  c.frames = MakeSensorPairFrames(c.proximal, c.distal);
-  c.truth1 = exact.truth1;
-  c.truth2 = exact.truth2;
-  c.start1.assign(c.frames.size(), Vec3(0.03, 0.37, 0.05));
-  c.start2.assign(c.frames.size(), Vec3(-0.02, 0.32, 0.03));
-  return c;
-}
-
-TEST(TwoSensorBatch3dTest, BandedSolveAgreesWithCeresAtTheSameLambda) {
-  // BandedSolveAgreesWithCeresAtTheSameLambda for two sensors in 3-D: noisy
-  // two-sensor ball-joint data through the default preparation, one stated
-  // bandwidth, tolerances of 1e-12, in the layouts free_z gives two sensors:
-  // kinematic (blocks of 6, b = 17, 18), rigid (b = 6, 12, 18), least
-  // squares and Huber (at 0.005 m/s^2, about the residuals' level). Both
-  // vectors agree to 2e-4 mm (seen: 5e-5 mm, kinematic m = 3), the cost to
-  // 1e-10 (seen 3e-12), RSS to 1e-6 and the traces to 1e-5 relative (seen
-  // 1.2e-7 and 3.8e-6, rigid m = 3), the final Ceres solve moves the banded
-  // solution by nanometres at most (seen 2.2e-9 m, Huber), and both Z are
-  // estimated, not held. Left out, as in one-sensor 3-D: the kinematic
-  // model with m = 1.
-  const NoisyTwoSensor c = MakeNoisyTwoSensorBallJoint(10.0, 41);
-  for (const SolverConfig& config :
-       {SolverConfig{true, 2, 0.0}, SolverConfig{true, 3, 0.0}, SolverConfig{false, 1, 0.0},
-        SolverConfig{false, 2, 0.0}, SolverConfig{false, 3, 0.0}, SolverConfig{true, 2, 0.005}}) {
-    const std::string what = config.Name();
-    const TwoSensorBatchResult a =
-        RunTwoSensorBatch(c.proximal, c.distal, c.frames, c.start1, c.start2, config.Banded(true));
-    const TwoSensorBatchResult b =
-        RunTwoSensorBatch(c.proximal, c.distal, c.frames, c.start1, c.start2, config.Ceres(true));
-    EXPECT_LT(MaxDifferenceMm(a.proximal, b.proximal), 2e-4) << what;
-    EXPECT_LT(MaxDifferenceMm(a.distal, b.distal), 2e-4) << what;
-    ExpectSameFixedSolve(a, b, 1e-5, 1e-8, what);
-    // Z moves from the starts' 0.05 and 0.03 m towards the truths' ~0.08 and ~0.06.
-    const std::size_t mid = c.frames.size() / 2;
-    EXPECT_GT(std::abs(a.proximal[mid].z() - 0.05), 0.01) << what;
-    EXPECT_GT(std::abs(a.distal[mid].z() - 0.03), 0.01) << what;
   }
 }
 

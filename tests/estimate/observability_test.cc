@@ -1,7 +1,9 @@
 // AssessObservability on motions whose unobservable direction is known in
 // closed form: the paper's hinge about the sensor's Z (noisy, so Z only up
 // to gyro noise), the same hinge seen by a sensor mounted tilted (u = Q^T Z
-// for the mount rotation Q), the 3-D pendulum (none), and no motion at all.
+// for the mount rotation Q), the 3-D pendulum (none), and no motion at all;
+// the shift check (O2): its gradients against finite differences, a hinge
+// and a ball joint, and a known matrix.
 #include "estimate/observability.h"
 
 #include <cmath>
@@ -95,6 +97,72 @@ TEST(ObservabilityTest, ModesOverrideTheData) {
   EXPECT_TRUE(ResolveObservability(ObservabilityMode::kAuto, spatial).observable.full());
   EXPECT_EQ(ChoiceNames(ObservabilityModeChoices()),
             (std::vector<std::string>{"auto", "planar", "3d"}));
+}
+
+// --- The shift check, (O2) ---------------------------------------------------
+
+// M_s of (O2) over frames at a constant r, unit weights.
+Eigen::MatrixXd ShiftMatrix(const std::vector<Frame>& frames, const Vec3& r) {
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(3, 3);
+  Vec3 q;
+  for (const Frame& frame : frames) {
+    if (ShiftGradient(frame, r, 1.0, q)) m += q * q.transpose();
+  }
+  return m;
+}
+
+TEST(ShiftObservabilityTest, TheGradientIsMinusTheResidualsDerivative) {
+  // q = K^T u is -d|f - K r|/dr: against central differences (step 1e-6 m)
+  // to 1e-7 of |K|; the weight scales it; a frame with v = 0 adds nothing.
+  const std::vector<Frame> frames =
+      PreparedFrames(sim::SimulateRecording(sim::PaperCase("4"), 7));
+  const Vec3 r(0.01, 0.38, 0.02);
+  for (std::size_t k = 0; k < frames.size(); k += 97) {
+    const Frame& frame = frames[k];
+    Vec3 q, q3;
+    ASSERT_TRUE(ShiftGradient(frame, r, 1.0, q));
+    ASSERT_TRUE(ShiftGradient(frame, r, 3.0, q3));
+    EXPECT_LT((q3 - 3.0 * q).norm(), 1e-12 * q.norm());
+    for (int a = 0; a < 3; ++a) {
+      Vec3 plus = r, minus = r;
+      plus[a] += 1e-6;
+      minus[a] -= 1e-6;
+      const double numeric =
+          ((frame.f - frame.k * plus).norm() - (frame.f - frame.k * minus).norm()) / 2e-6;
+      EXPECT_NEAR(q[a], -numeric, 1e-7 * (1.0 + frame.k.norm())) << "frame " << k << ", " << a;
+    }
+  }
+  const Frame at_rest(Vec3::Zero(), Vec3::Zero(), Vec3::Zero());
+  Vec3 untouched(7.0, 7.0, 7.0);
+  EXPECT_FALSE(ShiftGradient(at_rest, Vec3::Zero(), 1.0, untouched));
+  EXPECT_EQ(untouched, Vec3(7.0, 7.0, 7.0));
+}
+
+TEST(ShiftObservabilityTest, AHingeLeavesItsAxisAndABallJointNothing) {
+  // The paper's hinge: every q_k lies in X-Y, so M_s's smallest eigenvalue
+  // is ~0 (round-off and gyro noise: below 1e-8 of the largest) along Z; the
+  // spherical pendulum's q_k sweep all of R^3 (ratio above 0.01). The one
+  // threshold of (O1) decides.
+  const std::vector<Frame> planar =
+      PreparedFrames(sim::SimulateRecording(sim::PaperCase("4"), 7));
+  const ShiftObservability hinge = AssessShiftInformation(ShiftMatrix(planar, Vec3(0, 0.4, 0)));
+  EXPECT_LT(hinge.ratio, 1e-8);
+  EXPECT_FALSE(hinge.observable());
+  ASSERT_EQ(hinge.weakest.size(), 3);
+  EXPECT_GT(hinge.weakest[2], 1.0 - 1e-6);  // +Z: the sign by convention
+  sim::SphericalSimulation s;
+  const std::vector<Frame> spatial = PreparedFrames(sim::SimulateSpherical(s, 3));
+  const ShiftObservability ball = AssessShiftInformation(ShiftMatrix(spatial, Vec3(0, 0.4, 0)));
+  EXPECT_GT(ball.ratio, 1e-2);
+  EXPECT_TRUE(ball.observable());
+  // A known matrix: eigenvalues 4, 2, 1e-4 -> ratio 2.5e-5, weakest e_y.
+  Eigen::MatrixXd m = Eigen::Vector3d(4.0, 1e-4, 2.0).asDiagonal();
+  const ShiftObservability known = AssessShiftInformation(m);
+  EXPECT_NEAR(known.ratio, 2.5e-5, 1e-18);
+  EXPECT_NEAR(std::abs(known.weakest[1]), 1.0, 1e-12);
+  EXPECT_FALSE(known.observable());
+  EXPECT_TRUE(known.observable(1e-5));
+  EXPECT_EQ(AssessShiftInformation(Eigen::MatrixXd::Zero(2, 2)).ratio, 0.0);
 }
 
 }  // namespace
