@@ -119,7 +119,8 @@ TEST(BatchCeresProblemTest, SolvesB1AsTheHandDerivedModelSeesIt) {
       }
       const double lambda = batch::LambdaOf(batch::MedianStiffness(layout.term, w), 1.0, 2);
       batch::CeresProblem problem(layout.term, options, w, x, false);
-      const batch::GridSolve s = problem.SolveAt(lambda, true, {1.0}, static_cast<double>(w.size()));
+      const batch::GridSolve s =
+          problem.SolveAt(lambda, true, {1.0}, static_cast<double>(w.size()));
       const std::string what = std::to_string(layout.term.sensor_count()) + " sensor(s), " +
                                (kinematic ? "kinematic" : "rigid");
       EXPECT_TRUE(s.point.converged) << what << ": " << s.termination;
