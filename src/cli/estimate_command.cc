@@ -11,15 +11,15 @@
 // is written.
 #include <cmath>
 #include <iostream>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "core/constants.h"
 #include "cli/commands.h"
+#include "core/constants.h"
 #include "estimate/diagnostics.h"
 #include "estimate/observability.h"
 #include "io/csv.h"
@@ -47,8 +47,8 @@ const Choices<estimate::NonViablePolicy>& kPolicies = estimate::NonViablePolicyC
 
 // The two IMUs' files must give the same segments on the same time grid
 // (within half a sample step): the two-sensor methods pair their frames.
-void CheckSameGrid(const io::RecordingFile& a, const io::RecordingFile& b, const std::string& a_name,
-                   const std::string& b_name) {
+void CheckSameGrid(const io::RecordingFile& a, const io::RecordingFile& b,
+                   const std::string& a_name, const std::string& b_name) {
   if (a.segments.size() != b.segments.size()) {
     throw UsageError("--proximal: " + b_name + " has " + std::to_string(b.segments.size()) +
                      " segments, " + a_name + " " + std::to_string(a.segments.size()) +
@@ -65,8 +65,8 @@ void CheckSameGrid(const io::RecordingFile& a, const io::RecordingFile& b, const
       throw UsageError("--proximal: " + b_name + " is not on " + a_name + "'s time grid (" +
                        std::to_string(y.size()) + " samples from t = " +
                        (y.t.empty() ? std::string("-") : io::FormatNumber(y.t.front(), 8)) +
-                       " s against " + std::to_string(x.size()) + " from t = " +
-                       io::FormatNumber(x.t.front(), 8) +
+                       " s against " + std::to_string(x.size()) +
+                       " from t = " + io::FormatNumber(x.t.front(), 8) +
                        " s); resample them onto one clock first");
     }
   }
@@ -137,7 +137,7 @@ int RunEstimate(const EstimateOptions& o) {
   }
   // Options invalid at a segment's rate throw std::invalid_argument: exit 2.
   const std::vector<pipeline::SegmentEstimate> segments = pipeline::EstimateRecording(
-      file, o.imu, proximal ? &*proximal : nullptr, est,
+      {file.segments, file.segment_lines}, o.imu, proximal ? &proximal->segments : nullptr, est,
       [](const std::string& warning) { std::cerr << "warning: " << warning << "\n"; });
   std::vector<report::EstimateOutput> outputs;
   for (const pipeline::SegmentEstimate& s : segments) {
@@ -159,8 +159,8 @@ void AddReadingOptions(CLI::App& sub, EstimateOptions& o) {
       ->check(OneOfChoices(kGyroUnits))
       ->capture_default_str();
   sub.add_option("--max-gap-s", o.read.time_base.max_gap_s,
-                  "a time step longer than this (and than 1.5 median steps) is a gap; "
-                  "shorter dropouts and jitter are resampled")
+                 "a time step longer than this (and than 1.5 median steps) is a gap; "
+                 "shorter dropouts and jitter are resampled")
       ->check(PositiveNumber())
       ->capture_default_str();
   sub.add_option("--gaps", o.gaps, "what a gap does: reject the file or split it into segments")
@@ -173,9 +173,10 @@ void AddReadingOptions(CLI::App& sub, EstimateOptions& o) {
 Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
   auto options = std::make_shared<EstimateOptions>();
   CLI::App* sub = app.add_subcommand(
-      "estimate", "Estimate the joint-centre vector of a recording with SFO (seeded by VMM), "
-                  "SOM and the further methods, with per-frame suitability diagnostics; scores "
-                  "them where the file has truth columns");
+      "estimate",
+      "Estimate the joint-centre vector of a recording with SFO (seeded by VMM), "
+      "SOM and the further methods, with per-frame suitability diagnostics; scores "
+      "them where the file has truth columns");
   sub->add_option("--imu", options->imu,
                   "recording CSV: t,acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z"
                   "[,true_r_x,true_r_y,true_r_z], any column order")

@@ -23,15 +23,15 @@ Command RegisterTable1(CLI::App& app, GlobalOptions& global) {
     std::string methods = "all";
   };
   auto options = std::make_shared<Options>();
-  CLI::App* sub = app.add_subcommand(
-      "table1", "Reproduce the paper's Table 1: cases 1, 2, 3, 4, 5 and 5hz, with CSVs, "
-                "figures and a README comparing with the paper");
+  CLI::App* sub =
+      app.add_subcommand("table1",
+                         "Reproduce the paper's Table 1: cases 1, 2, 3, 4, 5 and 5hz, with CSVs, "
+                         "figures and a README comparing with the paper");
   sub->add_option("--out", options->out, "output directory")->capture_default_str();
   sub->add_option("--seed", options->seed, "root seed of the sensor noise")
       ->check(Seed())
       ->capture_default_str();
-  AddMethodsOption(*sub, options->methods,
-                   "further methods, as further columns of the report")
+  AddMethodsOption(*sub, options->methods, "further methods, as further columns of the report")
       ->capture_default_str();
   AddThreadsOption(*sub, global);
 

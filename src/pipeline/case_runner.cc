@@ -50,7 +50,8 @@ SensorView ViewSensor(const Recording& recording, const EstimatorOptions& option
   const Observable& o = view.observability.observable;
   if (o.full() || o.about_z()) return view;
   view.turned = true;
-  view.rotation = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), o.unobservable).toRotationMatrix();
+  view.rotation =
+      Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), o.unobservable).toRotationMatrix();
   const Eigen::Matrix3d rt = view.rotation.transpose();
   for (std::size_t i = 0; i < view.prepared.size(); ++i) {
     view.prepared.f[i] = rt * view.prepared.f[i];
@@ -149,8 +150,9 @@ Estimates RunOnPrepared(const SensorView& view, const SecondSensor* second,
   if (second != nullptr) out.proximal_observability = second->observability;
   std::vector<MethodRun>& runs = out.runs;
   auto context = [&](const MethodRun* unscreened) {
-    return MethodContext{view.prepared, view.frames, options, options.gravity_m_s2,
-                         out.observability, out.screen.weights, second, runs, unscreened};
+    return MethodContext{view.prepared,     view.frames,        options, options.gravity_m_s2,
+                         out.observability, out.screen.weights, second,  runs,
+                         unscreened};
   };
   for (Method method : RunOrder(options.methods)) {
     const MethodEntry& entry = Entry(method);
@@ -279,10 +281,10 @@ Scores ScoreEstimates(const Estimates& estimates, const Series3& truth,
     const MethodRun& run = estimates.Get(m.method);
     m.score = score::ScoreSeries(pick(run.r), kept_truth, observable);
     if (!run.r_proximal.empty() && proximal_truth != nullptr) {
-      m.proximal = score::ScoreSeries(
-          pick(run.r_proximal), kept_proximal_truth,
-          estimates.proximal_observability ? estimates.proximal_observability->observable
-                                           : observable);
+      m.proximal = score::ScoreSeries(pick(run.r_proximal), kept_proximal_truth,
+                                      estimates.proximal_observability
+                                          ? estimates.proximal_observability->observable
+                                          : observable);
     }
   }
   return scores;

@@ -78,7 +78,7 @@ struct FrameScreen {
 
 // Every method's run on one recording, and what belongs to the case.
 struct Estimates {
-  std::vector<MethodRun> runs;  // every entry that ran (stages included), registry order
+  std::vector<MethodRun> runs;            // every entry that ran (stages included), registry order
   estimate::Observability observability;  // what the data determine: what was estimated
   // With a second sensor: the same for it (its two-sensor vectors).
   std::optional<estimate::Observability> proximal_observability;
@@ -128,8 +128,8 @@ Scores ScoreEstimates(const Estimates& estimates, const Series3& truth,
                       const Series3* proximal_truth = nullptr);
 
 struct CaseResult {
-  Recording recording;                // the one-sensor methods' (the distal IMU's)
-  std::optional<Recording> proximal;  // two-sensor mechanisms: the other IMU's
+  Recording recording;                       // the one-sensor methods' (the distal IMU's)
+  std::optional<Recording> proximal;         // two-sensor mechanisms: the other IMU's
   double joint_acceleration_rms_m_s2 = 0.0;  // two-sensor mechanisms
   Estimates estimates;
   Scores scores;

@@ -5,10 +5,10 @@
 namespace jcsweep::pipeline {
 namespace {
 
-std::string Where(const io::RecordingFile& file, const std::string& name, std::size_t s) {
-  if (file.segments.size() <= 1) return name;
+std::string Where(const Segments& file, const std::string& name, std::size_t s) {
+  if (file.recordings.size() <= 1) return name;
   return name + " (segment " + std::to_string(s + 1) + ", from line " +
-         std::to_string(file.segment_lines[s]) + ")";
+         std::to_string(file.first_lines.at(s)) + ")";
 }
 
 void WarnAbout(const SegmentEstimate& e, const std::function<void(const std::string&)>& warn) {
@@ -33,18 +33,18 @@ void WarnAbout(const SegmentEstimate& e, const std::function<void(const std::str
 }  // namespace
 
 std::vector<SegmentEstimate> EstimateRecording(
-    const io::RecordingFile& file, const std::string& name, const io::RecordingFile* proximal,
+    const Segments& file, const std::string& name, const std::vector<Recording>* proximal,
     const EstimatorOptions& options, const std::function<void(const std::string&)>& warn) {
   std::vector<SegmentEstimate> out;
-  for (std::size_t s = 0; s < file.segments.size(); ++s) {
-    const Recording& rec = file.segments[s];
+  for (std::size_t s = 0; s < file.recordings.size(); ++s) {
+    const Recording& rec = file.recordings[s];
     SegmentEstimate e;
     e.segment = s;
     e.where = Where(file, name, s);
     if (std::string problem = options.Validate(rec.sample_rate_hz); !problem.empty()) {
       throw std::invalid_argument(e.where + ": " + problem);
     }
-    const Recording* other = proximal != nullptr ? &proximal->segments.at(s) : nullptr;
+    const Recording* other = proximal != nullptr ? &proximal->at(s) : nullptr;
     e.estimates = RunEstimators(rec, options, nullptr, other);
     e.suitability =
         estimate::Summarise(e.estimates.screen.frames.diagnostics, rec.t, rec.sample_rate_hz);

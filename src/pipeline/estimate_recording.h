@@ -1,5 +1,5 @@
 // Everything `jcsweep estimate` computes from a recording file that has been
-// read and checked (io/recording_csv.h): per segment (the whole file unless
+// read and checked (io/recording_csv.h gives its segments): per segment (the whole file unless
 // it was split at gaps), every method's estimate (RunEstimators), the
 // frames' suitability (estimate::Summarise of the frame screen) and, where
 // the file has truth, the scores (ScoreEstimates). It writes nothing; the
@@ -15,8 +15,9 @@
 //   const io::RecordingFile file = io::ReadRecordingCsv("imu.csv", read);
 //   EstimatorOptions options;
 //   options.methods = SelectMethods("all");
-//   for (const SegmentEstimate& s : EstimateRecording(file, "imu.csv", nullptr, options,
-//                                                     [](const std::string& w) { ... }))
+//   for (const SegmentEstimate& s :
+//        EstimateRecording({file.segments, file.segment_lines}, "imu.csv", nullptr, options,
+//                          [](const std::string& w) { ... }))
 //     std::cout << s.where << ": " << s.suitability.informative_fraction << "\n";
 #ifndef JCSWEEP_PIPELINE_ESTIMATE_RECORDING_H_
 #define JCSWEEP_PIPELINE_ESTIMATE_RECORDING_H_
@@ -28,10 +29,16 @@
 #include <vector>
 
 #include "estimate/diagnostics.h"
-#include "io/recording_csv.h"
 #include "pipeline/case_runner.h"
 
 namespace jcsweep::pipeline {
+
+// A recording's segments (the whole recording unless it was split at
+// gaps) and the file line where each starts.
+struct Segments {
+  const std::vector<Recording>& recordings;
+  const std::vector<std::size_t>& first_lines;
+};
 
 struct SegmentEstimate {
   std::size_t segment = 0;  // index into the file's segments
@@ -42,12 +49,13 @@ struct SegmentEstimate {
 };
 
 // Segment by segment, in order. `proximal`, when given, is the IMU across
-// the joint with the same segments on the same grid (checked by the
-// caller). Throws std::invalid_argument "WHERE: problem" for options that
-// are invalid at a segment's sample rate, before that segment runs.
-std::vector<SegmentEstimate> EstimateRecording(
-    const io::RecordingFile& file, const std::string& name, const io::RecordingFile* proximal,
-    const EstimatorOptions& options, const std::function<void(const std::string&)>& warn);
+// the joint: its segments, on the same grid (checked by the caller). Throws std::invalid_argument
+// "WHERE: problem" for options that are invalid at a segment's sample rate, before that segment
+// runs.
+std::vector<SegmentEstimate> EstimateRecording(const Segments& file, const std::string& name,
+                                               const std::vector<Recording>* proximal,
+                                               const EstimatorOptions& options,
+                                               const std::function<void(const std::string&)>& warn);
 
 }  // namespace jcsweep::pipeline
 

@@ -126,7 +126,7 @@ struct EstimatorOptions {
   estimate::ViabilityOptions viability;  // which frames are viable; policy for every method
   estimate::FrameWeighting weighting = estimate::FrameWeighting::kNone;
   estimate::ObservabilityMode observability = estimate::ObservabilityMode::kAuto;
-  std::vector<Method> methods;           // further methods to run (SelectMethods)
+  std::vector<Method> methods;  // further methods to run (SelectMethods)
   estimate::WindowedSomOptions windowed_som;
   // batch.preparation is replaced by `prep`, batch.kinematic by the method.
   estimate::BatchOptions batch;
@@ -139,18 +139,18 @@ enum class Sensors { kOne, kTwo };
 
 struct MethodInfo {
   Method method = Method::kSfo;
-  std::string_view name = {};    // in CSV columns, specs, gates and --methods
-  std::string_view label = {};   // in plots and tables
+  std::string_view name = {};         // in CSV columns, specs, gates and --methods
+  std::string_view label = {};        // in plots and tables
   std::string_view description = {};  // in --help
-  bool scored = true;        // false: a stage (vmm): no columns, not selectable by name
-  bool always_runs = false;  // the paper's three and their stage
-  Sensors sensors = Sensors::kOne;  // kTwo: needs the second IMU; estimates both vectors
-  bool three_d = true;       // estimates every component in 3-D motion (else refused there)
-  std::vector<Method> needs = {};  // whose runs its Run reads: they run first (always_runs ones)
-  bool screened = true;       // reads the frame weights: runs after the screen's provider
+  bool scored = true;                 // false: a stage (vmm): no columns, not selectable by name
+  bool always_runs = false;           // the paper's three and their stage
+  Sensors sensors = Sensors::kOne;    // kTwo: needs the second IMU; estimates both vectors
+  bool three_d = true;               // estimates every component in 3-D motion (else refused there)
+  std::vector<Method> needs = {};    // whose runs its Run reads: they run first (always_runs ones)
+  bool screened = true;              // reads the frame weights: runs after the screen's provider
   bool provides_screen = false;      // its run carries the per-frame pass (MethodRun::frames)
   bool rerun_when_screened = false;  // runs unweighted first, again once there are weights
-  bool constant = false;  // one vector for the recording: its series gets no gaps (kGap)
+  bool constant = false;             // one vector for the recording: its series gets no gaps (kGap)
   // What it chooses from the data, as column suffixes ("bandwidth_hz",
   // "window_s"): MethodRun::settings holds the values in this order.
   std::vector<std::string_view> settings = {};
@@ -178,7 +178,7 @@ struct MethodRun {
   Series3 r;
   Series3 r_proximal;  // two-sensor methods: the proximal sensor's vector (r is the distal's)
   Series3 sd;          // per-frame standard deviation of r where the method has one (none yet)
-  std::vector<double> settings;  // parallel to MethodInfo::settings; NaN when it failed
+  std::vector<double> settings;       // parallel to MethodInfo::settings; NaN when it failed
   std::vector<std::string> messages;  // what the method noted about the data (none yet)
   // Why the method could not estimate from these data; empty when it ran.
   // Only further methods fail this way: the others' failures are the case's.
@@ -186,10 +186,10 @@ struct MethodRun {
   double seconds = 0.0;
   // What the paper's stages leave beside their series, for later stages and
   // the reports; empty for the other methods.
-  std::optional<estimate::SomResult> som;      // som: its fit
-  std::optional<estimate::VmmResult> vmm;      // vmm: IC_VMM and its search
-  std::optional<estimate::SfoResult> frames;   // provides_screen: the per-frame pass
-  std::optional<PostFilterWindow> window;      // sfo: the window it used
+  std::optional<estimate::SomResult> som;     // som: its fit
+  std::optional<estimate::VmmResult> vmm;     // vmm: IC_VMM and its search
+  std::optional<estimate::SfoResult> frames;  // provides_screen: the per-frame pass
+  std::optional<PostFilterWindow> window;     // sfo: the window it used
 };
 
 // The other side of the joint, for the two-sensor methods: the proximal

@@ -16,8 +16,7 @@ constexpr double kMm = 1000.0;
 std::string Num(double v, int digits = 6) { return io::FormatNumber(v, digits); }
 
 std::string DiagnosticsCsv(const Recording& rec, const estimate::SfoResult& sfo) {
-  io::CsvTable table(
-      {"t", "sfo_residual_m_s2", "radius_m", "condition", "informative", "viable"});
+  io::CsvTable table({"t", "sfo_residual_m_s2", "radius_m", "condition", "informative", "viable"});
   for (std::size_t i = 0; i < rec.size(); ++i) {
     const estimate::FrameDiagnostic& d = sfo.diagnostics[i];
     table.AddRow({io::FormatNumber(rec.t[i], 10), io::FormatNumber(d.residual_m_s2, 6),
@@ -45,8 +44,9 @@ std::string SuitabilityCsv(const estimate::Suitability& s, const estimate::Viabi
   add("smallest_eigenvalue_ratio", io::FormatNumber(o.eigenvalue_ratios[0], 6));
   const Vec3& u = o.observable.unobservable;
   add("unobservable_direction", o.observable.full() ? "none"
-                                    : io::FormatNumber(u.x(), 6) + " " + io::FormatNumber(u.y(), 6) +
-                                          " " + io::FormatNumber(u.z(), 6));
+                                                    : io::FormatNumber(u.x(), 6) + " " +
+                                                          io::FormatNumber(u.y(), 6) + " " +
+                                                          io::FormatNumber(u.z(), 6));
   add("observable_axes", o.observable.AxesText());
   add("reason", s.reason);
   add("max_radius_m", io::FormatNumber(v.max_radius_m, 6));
@@ -63,13 +63,12 @@ std::string SuitabilityCsv(const estimate::Suitability& s, const estimate::Viabi
 
 std::string ObservableLine(const Observable& observable) {
   return "observable: " +
-         (observable.full() ? std::string("every component (3-D motion)")
-          : observable.about_z()
-              ? std::string("x and y (a hinge about the sensor's z)")
-              : "the plane perpendicular to the hinge axis (" +
-                    io::FormatNumber(observable.unobservable.x(), 4) + ", " +
-                    io::FormatNumber(observable.unobservable.y(), 4) + ", " +
-                    io::FormatNumber(observable.unobservable.z(), 4) + ")") +
+         (observable.full()      ? std::string("every component (3-D motion)")
+          : observable.about_z() ? std::string("x and y (a hinge about the sensor's z)")
+                                 : "the plane perpendicular to the hinge axis (" +
+                                       io::FormatNumber(observable.unobservable.x(), 4) + ", " +
+                                       io::FormatNumber(observable.unobservable.y(), 4) + ", " +
+                                       io::FormatNumber(observable.unobservable.z(), 4) + ")") +
          "\n";
 }
 
@@ -160,17 +159,16 @@ std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
 }
 
 EstimateOutput EstimateFiles(const io::RecordingFile& file, const pipeline::SegmentEstimate& s,
-                             const pipeline::EstimatorOptions& options,
-                             const EstimateNames& names, const std::filesystem::path& out_dir) {
+                             const pipeline::EstimatorOptions& options, const EstimateNames& names,
+                             const std::filesystem::path& out_dir) {
   const Recording& rec = file.segments.at(s.segment);
   EstimateOutput out;
-  out.dir = file.segments.size() > 1 ? out_dir / ("segment_" + std::to_string(s.segment + 1))
-                                     : out_dir;
+  out.dir =
+      file.segments.size() > 1 ? out_dir / ("segment_" + std::to_string(s.segment + 1)) : out_dir;
   out.files.emplace_back("estimate.csv", TimeSeriesCsv(rec.t, nullptr, s.estimates));
   out.files.emplace_back("diagnostics.csv", DiagnosticsCsv(rec, s.estimates.screen.frames));
-  out.files.emplace_back("suitability.csv",
-                         SuitabilityCsv(s.suitability, options.viability, file, names,
-                                        s.estimates.observability));
+  out.files.emplace_back("suitability.csv", SuitabilityCsv(s.suitability, options.viability, file,
+                                                           names, s.estimates.observability));
   out.report = ReportLines(file, s, names);
   if (s.scores) {
     const std::string summary = ScoreSummaryCsv(*s.scores);

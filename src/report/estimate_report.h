@@ -59,8 +59,8 @@ struct EstimateOutput {
 };
 
 EstimateOutput EstimateFiles(const io::RecordingFile& file, const pipeline::SegmentEstimate& s,
-                             const pipeline::EstimatorOptions& options,
-                             const EstimateNames& names, const std::filesystem::path& out_dir);
+                             const pipeline::EstimatorOptions& options, const EstimateNames& names,
+                             const std::filesystem::path& out_dir);
 
 // Writes every output's files (atomically) and prints its lines and
 // "wrote DIR/{files}" on `out`.

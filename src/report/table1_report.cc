@@ -7,13 +7,27 @@
 
 #include "io/atomic_file.h"
 #include "io/csv.h"
+#include "plot/colour.h"
+#include "plot/figure.h"
+#include "plot/png.h"
 #include "report/paper_table1.h"
-#include "report/plot.h"
 #include "report/score_columns.h"
 #include "report/sweep_plots.h"
 #include "score/score.h"
 
 namespace jcsweep::report {
+
+using plot::Colour;
+using plot::EncodePng;
+using plot::kBlack;
+using plot::kBlue;
+using plot::kBluishGreen;
+using plot::kRed;
+using plot::kReddishPurple;
+using plot::kVermillion;
+using plot::LineStyle;
+using plot::Panel;
+using plot::RenderFigure;
 namespace {
 
 constexpr double kMm = 1000.0;
@@ -72,9 +86,8 @@ const pipeline::Scores& ScoresOf(const pipeline::Table1Case& c) { return c.resul
 // Columns of the methods' scores, read from each case's.
 void AddScoreColumns(std::vector<Table1Column>& columns, const std::vector<ScoreColumn>& scores) {
   for (const ScoreColumn& s : scores) {
-    columns.push_back({s.Name(), [cell = s.cell](const pipeline::Table1Case& c) {
-                         return cell(ScoresOf(c));
-                       }});
+    columns.push_back(
+        {s.Name(), [cell = s.cell](const pipeline::Table1Case& c) { return cell(ScoresOf(c)); }});
   }
 }
 
@@ -203,8 +216,8 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c) {
     for (const pipeline::MethodRun* m : SeriesRuns(e)) {
       if (pipeline::Info(m->method).always_runs) continue;
       const auto [colour, style] = FurtherStyle(m->method);
-      p.series.push_back({std::string(pipeline::Info(m->method).label), rec.t, y(m->r), colour,
-                          style, 2});
+      p.series.push_back(
+          {std::string(pipeline::Info(m->method).label), rec.t, y(m->r), colour, style, 2});
     }
   };
 
@@ -232,8 +245,8 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c) {
     p.y_label = "error (mm)";
     p.x_range = x_range;
     p.series = {
-        {"SFO unfiltered", rec.t, score::ErrorNormMm(sfo_unfiltered, truth),
-         Colour{190, 190, 190}, LineStyle::kSolid, 1},
+        {"SFO unfiltered", rec.t, score::ErrorNormMm(sfo_unfiltered, truth), Colour{190, 190, 190},
+         LineStyle::kSolid, 1},
         {"SFO", rec.t, score::ErrorNormMm(sfo, truth), kBlack, LineStyle::kDotted, 2},
         {"SOM", rec.t, score::ErrorNormMm(som, truth), kBlue, LineStyle::kDashDot, 2},
     };
@@ -242,8 +255,7 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c) {
   };
 
   std::vector<Panel> panels = {component_panel(0, "X", std::nullopt),
-                               component_panel(1, "Y", std::nullopt),
-                               error_panel(std::nullopt)};
+                               component_panel(1, "Y", std::nullopt), error_panel(std::nullopt)};
   // The paper shows the multimodal case over its first ~6 s (Figs. 10-11).
   const bool multimodal = c.name == "5" || c.name == "5hz";
   if (multimodal) {
@@ -354,8 +366,7 @@ std::string FurtherMethodsSection(const std::vector<pipeline::Table1Case>& cases
 
 }  // namespace
 
-std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases,
-                         std::uint64_t root_seed) {
+std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases, std::uint64_t root_seed) {
   std::ostringstream md;
   md << "# Table 1 of Frick & Rahmatalla 2018, reproduced by jcsweep\n\n"
      << "Written by `jcsweep table1 --seed " << root_seed
@@ -382,8 +393,7 @@ std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases,
     // STA (case 1) both errors are noise and their ratio means nothing.
     const bool has_sta = c.name != "1";
     const double cut = has_sta ? 100.0 * (1.0 - s.sfo.rmse_mm / s.som.rmse_mm) : NAN;
-    const double paper_cut =
-        p && has_sta ? 100.0 * (1.0 - p->sfo_rmse_mm / p->som_rmse_mm) : NAN;
+    const double paper_cut = p && has_sta ? 100.0 * (1.0 - p->sfo_rmse_mm / p->som_rmse_mm) : NAN;
     auto percent = [](double v) { return std::isfinite(v) ? Fixed(v, 0) + " %" : "-"; };
     md << "| " << c.name << " | "
        << pair(Fixed(s.sfo.rmse_mm, 3), p ? Fixed(p->sfo_rmse_mm, 3) : "n/a") << " | "
@@ -412,21 +422,21 @@ std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases,
          << " paper's 0.15 mm, SOM " << Fixed(s.som.rmse_mm, 3) << " mm against 0.10 mm:"
          << " both are sub-millimetre, which is all this control case can show. What is"
          << " left is the sensor noise and the filters' edges: with zero-phase"
-         << " filtering padded by " << "an odd extension of about 8.6/f_c seconds and the"
+         << " filtering padded by "
+         << "an odd extension of about 8.6/f_c seconds and the"
          << " moving average shrinking at the ends, the error stays at a few tenths of a"
          << " millimetre at any sample rate (the test suite checks 50, 200 and 400 Hz),"
          << " and the digits below that depend on the noise draw (the seed).\n\n";
     } else if (c.name == "2") {
       md << "Spring STA, 30 mm along the link. SOM can only return the mean, so its RMSE"
-         << " is the RMS of the STA, 30/sqrt(2) = 21.21 mm; jcsweep's "
-         << Fixed(s.som.rmse_mm, 2) << " mm is " << Relative(s.som.rmse_mm, p->som_rmse_mm)
-         << " than the paper's. SFO tracks the sliding almost exactly ("
-         << Fixed(s.sfo.rmse_mm, 3) << " mm, " << Relative(s.sfo.rmse_mm, p->sfo_rmse_mm)
+         << " is the RMS of the STA, 30/sqrt(2) = 21.21 mm; jcsweep's " << Fixed(s.som.rmse_mm, 2)
+         << " mm is " << Relative(s.som.rmse_mm, p->som_rmse_mm)
+         << " than the paper's. SFO tracks the sliding almost exactly (" << Fixed(s.sfo.rmse_mm, 3)
+         << " mm, " << Relative(s.sfo.rmse_mm, p->sfo_rmse_mm)
          << " than the paper): a slow spring barely violates the rigid model, whose"
          << " only error is the STA's own acceleration, 30 mm x 0.25^2 s^-2.\n\n";
     } else if (c.name == "3" || c.name == "4") {
-      md << (c.name == "3" ? "Relative rotation, 5 deg about Z."
-                           : "Spring and rotation together.")
+      md << (c.name == "3" ? "Relative rotation, 5 deg about Z." : "Spring and rotation together.")
          << " SOM " << Fixed(s.som.rmse_mm, 2) << " mm (" << Relative(s.som.rmse_mm, p->som_rmse_mm)
          << " than the paper), SFO " << Fixed(s.sfo.rmse_mm, 2) << " mm ("
          << Relative(s.sfo.rmse_mm, p->sfo_rmse_mm) << "). Rotation is what SFO finds"
@@ -455,10 +465,10 @@ std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases,
          << " frequencies say: this is the case the paper's case-5 row belongs to. SOM "
          << Fixed(s.som.rmse_mm, 2) << " mm (" << Relative(s.som.rmse_mm, p->som_rmse_mm)
          << " than the paper), SFO " << Fixed(s.sfo.rmse_mm, 2) << " mm ("
-         << Relative(s.sfo.rmse_mm, p->sfo_rmse_mm) << "), r_X "
-         << FixedOpt(ReportedR(s.sfo, 0), 3) << " and r_Y " << FixedOpt(ReportedR(s.sfo, 1), 3)
-         << " against 0.825 and 0.90. Unfiltered, SFO scores "
-         << Fixed(s.sfo_unfiltered.rmse_mm, 2) << " mm against the paper's 14.93 mm. The 2"
+         << Relative(s.sfo.rmse_mm, p->sfo_rmse_mm) << "), r_X " << FixedOpt(ReportedR(s.sfo, 0), 3)
+         << " and r_Y " << FixedOpt(ReportedR(s.sfo, 1), 3)
+         << " against 0.825 and 0.90. Unfiltered, SFO scores " << Fixed(s.sfo_unfiltered.rmse_mm, 2)
+         << " mm against the paper's 14.93 mm. The 2"
          << " and 4 Hz terms put STA accelerations of about 0.5 m/s^2 into the"
          << " accelerometer, which the rigid Eq. (1) ignores: that model error, not the"
          << " sensor noise, sets SFO's remaining error.\n\n";

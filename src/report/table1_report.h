@@ -42,8 +42,7 @@ std::string Table1Csv(const std::vector<pipeline::Table1Case>& cases);
 
 cv::Mat CaseFigure(const pipeline::Table1Case& c);
 
-std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases,
-                         std::uint64_t root_seed);
+std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases, std::uint64_t root_seed);
 
 void WriteTable1Report(const std::vector<pipeline::Table1Case>& cases,
                        const std::filesystem::path& dir, std::uint64_t root_seed);

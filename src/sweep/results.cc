@@ -63,7 +63,8 @@ std::vector<MetricColumn> MetricColumns(const SweepSpec& spec) {
   if (extras.joint) {
     columns.push_back({"joint", "acc_rms_m_s2", [](const RunOutcome& o) {
                          return o.joint_acceleration_rms_m_s2 > 0.0
-                                    ? Num(o.joint_acceleration_rms_m_s2) : std::string();
+                                    ? Num(o.joint_acceleration_rms_m_s2)
+                                    : std::string();
                        }});
   }
   return columns;
@@ -105,12 +106,10 @@ std::vector<ResultColumn> ResultColumns(const SweepSpec& spec) {
   for (const MetricColumn& m : MetricColumns(spec)) {
     columns.push_back({m.method + "_" + m.metric, if_ok(m.cell)});
   }
-  columns.push_back({"vmm_iterations", if_ok([](const RunOutcome& o) {
-                       return std::to_string(o.vmm_iterations);
-                     })});
-  columns.push_back({"vmm_evaluations", if_ok([](const RunOutcome& o) {
-                       return std::to_string(o.vmm_evaluations);
-                     })});
+  columns.push_back({"vmm_iterations",
+                     if_ok([](const RunOutcome& o) { return std::to_string(o.vmm_iterations); })});
+  columns.push_back({"vmm_evaluations",
+                     if_ok([](const RunOutcome& o) { return std::to_string(o.vmm_evaluations); })});
   for (const report::TimeColumn& t : report::TimeColumns(spec.methods)) {
     columns.push_back({t.name, [seconds = t.seconds](L l) {
                          return io::FormatNumber(seconds(l.outcome.timings), 4);
@@ -224,7 +223,8 @@ ResultsFile ReadResultsCsv(const std::filesystem::path& path) {
 std::vector<std::size_t> GridIndices(const SweepSpec& spec, const ResultsFile& results) {
   const std::map<std::string, std::size_t> keys = GridKeys(spec);
   std::vector<std::size_t> axis_columns;
-  for (const std::string& axis : spec.axes) axis_columns.push_back(ColumnIndex(results.header, axis));
+  for (const std::string& axis : spec.axes)
+    axis_columns.push_back(ColumnIndex(results.header, axis));
   const std::size_t id_column = ColumnIndex(results.header, "case_id");
   std::vector<std::size_t> indices;
   for (const auto& row : results.rows) {
@@ -313,11 +313,10 @@ std::string SummaryCsv(const SweepSpec& spec, const ResultsFile& results) {
       std::vector<std::string> out = {c.case_id};
       for (const std::string& axis : spec.axes) out.push_back(c.axis_values.at(axis));
       const bool any = s.n > 0;
-      out.insert(out.end(),
-                 {m.method, m.metric, std::to_string(s.n), std::to_string(failed),
-                  any ? Num(s.mean) : "", any ? Num(s.std) : "", any ? Num(s.min) : "",
-                  any ? Num(s.max) : "", any ? Num(s.mean - s.ci95_half_width) : "",
-                  any ? Num(s.mean + s.ci95_half_width) : ""});
+      out.insert(out.end(), {m.method, m.metric, std::to_string(s.n), std::to_string(failed),
+                             any ? Num(s.mean) : "", any ? Num(s.std) : "", any ? Num(s.min) : "",
+                             any ? Num(s.max) : "", any ? Num(s.mean - s.ci95_half_width) : "",
+                             any ? Num(s.mean + s.ci95_half_width) : ""});
       table.AddRow(std::move(out));
     }
   }

@@ -60,8 +60,8 @@ struct RunOutcome {
   pipeline::Scores scores;
   int vmm_iterations = 0;
   int vmm_evaluations = 0;
-  pipeline::StageTimings timings;  // every method's seconds too
-  std::string scored_axes;                  // Score::observable's axes ("xy", "xyz", ...)
+  pipeline::StageTimings timings;            // every method's seconds too
+  std::string scored_axes;                   // Score::observable's axes ("xy", "xyz", ...)
   double joint_acceleration_rms_m_s2 = 0.0;  // two-sensor mechanisms
 };
 

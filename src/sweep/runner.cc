@@ -72,8 +72,9 @@ std::string ProvenanceJson(const SweepSpec& spec, const RunnerOptions& options,
     << "  \"spec_path\": " << JsonString(spec.path) << ",\n"
     << "  \"spec_hash\": " << JsonString(spec.spec_hash) << ",\n"
     << "  \"seed\": " << spec.seed << ",\n"
-    << "  \"shard\": " << JsonString(std::to_string(options.shard_index) + "/" +
-                                    std::to_string(options.shard_count)) << ",\n"
+    << "  \"shard\": "
+    << JsonString(std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count))
+    << ",\n"
     << "  \"grid_points\": " << spec.cases.size() << ",\n"
     << "  \"replicates\": " << spec.replicates << ",\n"
     << "  \"jcsweep_version\": " << JsonString(options.version) << ",\n"
@@ -88,8 +89,7 @@ std::string ProvenanceJson(const SweepSpec& spec, const RunnerOptions& options,
     << "  \"command\": " << JsonString(options.command_line) << ",\n"
     << "  \"first_start_time\": " << JsonString(state.first_start_time) << ",\n"
     << "  \"start_time\": " << JsonString(state.start_time) << ",\n"
-    << "  \"end_time\": " << (state.end_time.empty() ? "null" : JsonString(state.end_time))
-    << ",\n"
+    << "  \"end_time\": " << (state.end_time.empty() ? "null" : JsonString(state.end_time)) << ",\n"
     << "  \"runs_total\": " << state.report.runs_total << ",\n"
     << "  \"runs_skipped_on_resume\": " << state.report.runs_skipped << ",\n"
     << "  \"runs_done\": " << state.report.runs_done << ",\n"
@@ -119,8 +119,7 @@ std::string StoredField(const std::filesystem::path& path, const std::string& na
 class Progress {
  public:
   Progress(const SweepSpec& spec, const RunnerOptions& options, std::size_t to_run)
-      : name_(spec.name), options_(options), total_(to_run), start_(Clock::now()),
-        last_(start_) {}
+      : name_(spec.name), options_(options), total_(to_run), start_(Clock::now()), last_(start_) {}
 
   void RunFinished(bool failed) {
     ++done_;
@@ -273,14 +272,14 @@ void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& di
   }
   const std::vector<std::size_t> points = GridIndices(spec, results);
   const auto column = [&](std::string_view name) {
-    return static_cast<std::size_t>(
-        std::find(results.header.begin(), results.header.end(), name) - results.header.begin());
+    return static_cast<std::size_t>(std::find(results.header.begin(), results.header.end(), name) -
+                                    results.header.begin());
   };
   // The plotted methods' RMSE columns: the paper's three in the figures'
   // order (report/sweep_plots.h), then the spec's further methods.
   std::vector<std::size_t> rmse;
-  for (pipeline::Method m : {pipeline::Method::kSfo, pipeline::Method::kSom,
-                             pipeline::Method::kSfoUnfiltered}) {
+  for (pipeline::Method m :
+       {pipeline::Method::kSfo, pipeline::Method::kSom, pipeline::Method::kSfoUnfiltered}) {
     rmse.push_back(column(std::string(pipeline::Info(m).name) + "_rmse_mm"));
   }
   std::vector<std::string> further_labels;
@@ -612,7 +611,8 @@ MergeReport MergeShards(const std::vector<std::filesystem::path>& shard_dirs,
     throw RunnerError(std::to_string(missing.size()) + " of " +
                       std::to_string(spec.cases.size() * spec.replicates) +
                       " runs are in no shard (rerun those shards with --resume, or merge with "
-                      "--allow-missing):" + list);
+                      "--allow-missing):" +
+                      list);
   }
 
   const std::filesystem::path& out = options.out_dir;

@@ -34,8 +34,8 @@
 #include "estimate/windowed_som.h"
 #include "pipeline/case_runner.h"
 #include "pipeline/table1.h"
+#include "plot/png.h"
 #include "prep/prepare.h"
-#include "report/plot.h"
 #include "report/sweep_plots.h"
 #include "report/table1_report.h"
 #include "sim/imu.h"
@@ -67,9 +67,7 @@ struct CaseData {
   Vec3 Start() const { return estimates.Get(pipeline::Method::kVmm).vmm->start; }
   Vec3 SomVector() const { return estimates.Get(pipeline::Method::kSom).r.at(0); }
   const Series3& Sfo() const { return estimates.Get(pipeline::Method::kSfo).r; }
-  const Series3& SfoUnfiltered() const {
-    return estimates.Get(pipeline::Method::kSfoUnfiltered).r;
-  }
+  const Series3& SfoUnfiltered() const { return estimates.Get(pipeline::Method::kSfoUnfiltered).r; }
 };
 
 const CaseData& Case4() {
@@ -80,10 +78,8 @@ const CaseData& Case4() {
     // The seed `jcsweep table1` gives case 4, so the numbers here describe
     // the very case the Table 1 target runs.
     d->seed = sweep::PaperCaseSeed(kRootSeed, "4");
-    d->t = sim::UniformTimes(d->simulation.duration_s,
-                             d->simulation.sample_rate_hz);
-    d->trajectory = sim::IntegratePendulum(d->simulation.pendulum, d->t,
-                                           d->simulation.integrator);
+    d->t = sim::UniformTimes(d->simulation.duration_s, d->simulation.sample_rate_hz);
+    d->trajectory = sim::IntegratePendulum(d->simulation.pendulum, d->t, d->simulation.integrator);
     d->recording = sim::SynthesizeRecording(d->simulation, d->trajectory, d->seed);
     d->prepared = prep::Prepare(d->recording, d->options.prep);
     d->frames = estimate::MakeFrames(d->prepared);
@@ -102,9 +98,7 @@ estimate::VmmOptions PipelineVmmOptions(const pipeline::EstimatorOptions& o) {
   return vmm;
 }
 
-std::int64_t Frames(const CaseData& c) {
-  return static_cast<std::int64_t>(c.frames.size());
-}
+std::int64_t Frames(const CaseData& c) { return static_cast<std::int64_t>(c.frames.size()); }
 
 // Bytes of a recording's sample data: t plus six channels.
 std::int64_t RecordingBytes(const CaseData& c) {
@@ -126,8 +120,8 @@ BENCHMARK(BM_Simulate)->Unit(benchmark::kMillisecond);
 void BM_IntegratePendulum(benchmark::State& state) {
   const CaseData& c = Case4();
   for (auto _ : state) {
-    sim::PendulumTrajectory traj = sim::IntegratePendulum(
-        c.simulation.pendulum, c.t, c.simulation.integrator);
+    sim::PendulumTrajectory traj =
+        sim::IntegratePendulum(c.simulation.pendulum, c.t, c.simulation.integrator);
     benchmark::DoNotOptimize(traj.theta.data());
   }
   state.SetItemsProcessed(state.iterations() * Frames(c));
@@ -206,8 +200,8 @@ void BM_FrameSolve(benchmark::State& state) {
     }
   }
   state.SetItemsProcessed(state.iterations());
-  state.counters["lm_iterations"] = benchmark::Counter(
-      static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
+  state.counters["lm_iterations"] =
+      benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_FrameSolve)
     ->Unit(benchmark::kNanosecond)
@@ -230,8 +224,8 @@ void BM_FrameSolveFromVmmStart(benchmark::State& state) {
     if (++i == n) i = 0;
   }
   state.SetItemsProcessed(state.iterations());
-  state.counters["lm_iterations"] = benchmark::Counter(
-      static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
+  state.counters["lm_iterations"] =
+      benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_FrameSolveFromVmmStart)
     ->Unit(benchmark::kNanosecond)
@@ -247,8 +241,8 @@ void BM_SfoPass(benchmark::State& state) {
   tbb::task_arena arena(static_cast<int>(state.range(0)));
   arena.execute([&] {
     for (auto _ : state) {
-      estimate::SfoResult r = estimate::RunSfo(
-          c.frames, c.Start(), c.options.gravity_m_s2, c.options.frame);
+      estimate::SfoResult r =
+          estimate::RunSfo(c.frames, c.Start(), c.options.gravity_m_s2, c.options.frame);
       benchmark::DoNotOptimize(r.frames.data());
     }
   });
@@ -270,8 +264,7 @@ void BM_Vmm(benchmark::State& state) {
   estimate::VmmResult last;
   arena.execute([&] {
     for (auto _ : state) {
-      last = estimate::RunVmm(c.frames, c.SomVector(), c.options.gravity_m_s2,
-                              options);
+      last = estimate::RunVmm(c.frames, c.SomVector(), c.options.gravity_m_s2, options);
       benchmark::DoNotOptimize(last.start.data());
     }
   });
@@ -279,12 +272,7 @@ void BM_Vmm(benchmark::State& state) {
   state.counters["evaluations"] = last.evaluations;
   state.counters["outer_iterations"] = last.iterations;
 }
-BENCHMARK(BM_Vmm)
-    ->ArgName("threads")
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_Vmm)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Som(benchmark::State& state) {
   const CaseData& c = Case4();
@@ -315,8 +303,7 @@ void BM_Batch(benchmark::State& state) {
   }
   estimate::BatchResult last;
   for (auto _ : state) {
-    last = estimate::RunBatch(c.prepared, c.frames, c.Sfo(), c.options.gravity_m_s2,
-                              options);
+    last = estimate::RunBatch(c.prepared, c.frames, c.Sfo(), c.options.gravity_m_s2, options);
     benchmark::DoNotOptimize(last.r.data());
   }
   state.SetItemsProcessed(state.iterations() * Frames(c));
@@ -345,8 +332,8 @@ BENCHMARK(BM_WindowedSom)->Unit(benchmark::kMillisecond);
 void BM_PostFilter(benchmark::State& state) {
   const CaseData& c = Case4();
   for (auto _ : state) {
-    estimate::PostFilterResult r = estimate::PostFilter(
-        c.SfoUnfiltered(), c.prepared, c.options.post);
+    estimate::PostFilterResult r =
+        estimate::PostFilter(c.SfoUnfiltered(), c.prepared, c.options.post);
     benchmark::DoNotOptimize(r.r.data());
   }
   state.SetItemsProcessed(state.iterations() * Frames(c));
@@ -417,8 +404,7 @@ void BM_SweepFigures(benchmark::State& state) {
   std::int64_t figures = 0;
   std::int64_t png_bytes = 0;
   for (auto _ : state) {
-    std::vector<report::SweepFigure> out =
-        report::RenderSweepFigures(axes, observations, "bench");
+    std::vector<report::SweepFigure> out = report::RenderSweepFigures(axes, observations, "bench");
     figures += static_cast<std::int64_t>(out.size());
     if (encode) {
       for (const report::SweepFigure& f : out) {
@@ -432,11 +418,7 @@ void BM_SweepFigures(benchmark::State& state) {
   state.SetItemsProcessed(figures);  // figures per second
   if (encode) state.SetBytesProcessed(png_bytes);
 }
-BENCHMARK(BM_SweepFigures)
-    ->ArgName("encode")
-    ->Arg(0)
-    ->Arg(1)
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SweepFigures)->ArgName("encode")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // --- Whole case --------------------------------------------------------------
 
@@ -448,8 +430,7 @@ void BM_EndToEndCase(benchmark::State& state) {
   StageSums sum;
   arena.execute([&] {
     for (auto _ : state) {
-      pipeline::CaseResult r =
-          pipeline::RunSimulatedCase(c.simulation, c.options, c.seed);
+      pipeline::CaseResult r = pipeline::RunSimulatedCase(c.simulation, c.options, c.seed);
       benchmark::DoNotOptimize(r.scores);
       sum.Add(r.timings);
     }
@@ -493,7 +474,10 @@ void BM_SimulateScenario(benchmark::State& state) {
     benchmark::DoNotOptimize(r.recording.acc.data());
   }
 }
-BENCHMARK(BM_SimulateScenario)->ArgName("mechanism")->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimulateScenario)
+    ->ArgName("mechanism")
+    ->DenseRange(0, 2)
+    ->Unit(benchmark::kMillisecond);
 
 // Every sensor error on at once, on case 4's recording (the cost a sweep's
 // error axes add to a case).
@@ -512,8 +496,8 @@ void BM_SensorErrors(benchmark::State& state) {
   }
   for (auto _ : state) {
     Series3 acc = c.recording.acc, gyr = c.recording.gyr;
-    sim::ApplySensorErrors(e, c.recording.sample_rate_hz, c.seed, c.recording.acc,
-                           c.recording.gyr, &acc, &gyr);
+    sim::ApplySensorErrors(e, c.recording.sample_rate_hz, c.seed, c.recording.acc, c.recording.gyr,
+                           &acc, &gyr);
     benchmark::DoNotOptimize(acc.data());
   }
   state.SetItemsProcessed(state.iterations() * Frames(c));

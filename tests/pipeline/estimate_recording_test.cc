@@ -21,20 +21,27 @@ Recording Simulated(double duration_s, double sample_rate_hz, std::uint64_t seed
   return RunSimulatedCase(p, DefaultOptionsFor(p), seed).recording;
 }
 
-io::RecordingFile TwoSegments(double second_rate_hz) {
-  io::RecordingFile file;
+// A file's segments and the lines where they start.
+struct File {
+  std::vector<Recording> segments;
+  std::vector<std::size_t> segment_lines;
+};
+
+File TwoSegments(double second_rate_hz) {
+  File file;
   file.segments = {Simulated(4.0, 100.0, 1), Simulated(4.0, second_rate_hz, 2)};
   file.segment_lines = {2, 500};
   return file;
 }
 
 TEST(EstimateRecordingTest, EverySegmentIsThePipelinesEstimateNamedByWhereItIs) {
-  const io::RecordingFile file = TwoSegments(100.0);
+  const File file = TwoSegments(100.0);
   EstimatorOptions options;
   options.methods = {Method::kBatch};
   std::vector<std::string> warnings;
-  const std::vector<SegmentEstimate> out = EstimateRecording(
-      file, "imu.csv", nullptr, options, [&](const std::string& w) { warnings.push_back(w); });
+  const std::vector<SegmentEstimate> out =
+      EstimateRecording({file.segments, file.segment_lines}, "imu.csv", nullptr, options,
+                        [&](const std::string& w) { warnings.push_back(w); });
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[0].where, "imu.csv (segment 1, from line 2)");
   EXPECT_EQ(out[1].where, "imu.csv (segment 2, from line 500)");
@@ -51,7 +58,7 @@ TEST(EstimateRecordingTest, EverySegmentIsThePipelinesEstimateNamedByWhereItIs) 
 }
 
 TEST(EstimateRecordingTest, AFailedMethodIsWarnedAboutAndAFileWithoutTruthIsNotScored) {
-  io::RecordingFile file;
+  File file;
   file.segments = {Simulated(4.0, 100.0, 1)};
   file.segments[0].true_r.reset();
   file.segment_lines = {2};
@@ -59,8 +66,9 @@ TEST(EstimateRecordingTest, AFailedMethodIsWarnedAboutAndAFileWithoutTruthIsNotS
   options.methods = {Method::kWindowedSom};
   options.windowed_som.window_s = 100.0;  // longer than the recording
   std::vector<std::string> warnings;
-  const std::vector<SegmentEstimate> out = EstimateRecording(
-      file, "imu.csv", nullptr, options, [&](const std::string& w) { warnings.push_back(w); });
+  const std::vector<SegmentEstimate> out =
+      EstimateRecording({file.segments, file.segment_lines}, "imu.csv", nullptr, options,
+                        [&](const std::string& w) { warnings.push_back(w); });
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].where, "imu.csv");
   EXPECT_FALSE(out[0].scores.has_value());
@@ -75,11 +83,12 @@ TEST(EstimateRecordingTest, AFailedMethodIsWarnedAboutAndAFileWithoutTruthIsNotS
 TEST(EstimateRecordingTest, OptionsInvalidAtASegmentsRateAreRefusedNamingIt) {
   // 12 Hz is below the first segment's Nyquist frequency (50 Hz), above the
   // second's (10 Hz).
-  const io::RecordingFile file = TwoSegments(20.0);
+  const File file = TwoSegments(20.0);
   EstimatorOptions options;
   options.prep.cutoff_hz = options.post.cutoff_hz = 12.0;
   try {
-    EstimateRecording(file, "imu.csv", nullptr, options, [](const std::string&) {});
+    EstimateRecording({file.segments, file.segment_lines}, "imu.csv", nullptr, options,
+                      [](const std::string&) {});
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()).rfind("imu.csv (segment 2, from line 500): ", 0), 0u)

@@ -1,4 +1,5 @@
-// The whole pipeline beyond the paper's plane: every estimator on the 3-D
+// pipeline/methods/two_sensor.cc and the whole pipeline beyond the paper's plane (with
+// pipeline/case_runner.h): every estimator on the 3-D
 // pendulum (all components observable and scored), on a hinge seen by a
 // tilted sensor (only the part perpendicular to the hinge axis is
 // determined; results match the untilted sensor's), and on the double
@@ -6,8 +7,8 @@
 // the two-sensor ones.
 #include <cmath>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "pipeline/case_runner.h"
 #include "pipeline/table1.h"
@@ -35,8 +36,8 @@ TEST(MechanismsTest, EveryEstimatorRecoversTheVectorInThreeDimensionsOnRigidData
   const CaseResult result = RunSimulatedCase(scenario, AllMethods(scenario), 1);
   EXPECT_TRUE(result.estimates.observability.observable.full());
   EXPECT_EQ(result.scores.Get(Method::kSfo).score.observable.AxesText(), "xyz");
-  for (Method m : {Method::kSfo, Method::kSom, Method::kWindowedSom, Method::kBatch,
-                   Method::kBatchRigid}) {
+  for (Method m :
+       {Method::kSfo, Method::kSom, Method::kWindowedSom, Method::kBatch, Method::kBatchRigid}) {
     EXPECT_LT(Rmse(result.scores, m), 0.5) << Info(m).name;
   }
   EXPECT_LT(Rmse(result.scores, Method::kSfoUnfiltered), 0.5);
@@ -78,9 +79,10 @@ TEST(MechanismsTest, ATiltedSensorOnAHingeScoresAsTheAlignedOne) {
     EXPECT_NEAR(Rmse(scores, m), Rmse(aligned.scores, m), 1e-4) << Info(m).name;
   }
   // The estimate has no component along the hinge axis.
-  EXPECT_LT(std::abs(estimates.Get(Method::kSom).r[0].dot(
-                estimates.observability.observable.unobservable)),
-            1e-12);
+  EXPECT_LT(
+      std::abs(
+          estimates.Get(Method::kSom).r[0].dot(estimates.observability.observable.unobservable)),
+      1e-12);
 }
 
 TEST(MechanismsTest, TheAcceleratingElbowBreaksOneSensorMethodsButNotTwoSensorOnes) {
@@ -98,8 +100,8 @@ TEST(MechanismsTest, TheAcceleratingElbowBreaksOneSensorMethodsButNotTwoSensorOn
   const CaseResult result = RunSimulatedCase(scenario, options, 1);
   ASSERT_TRUE(result.proximal.has_value());
   EXPECT_NEAR(result.joint_acceleration_rms_m_s2, 5.95, 0.01);
-  for (Method m : {Method::kSfo, Method::kSom, Method::kWindowedSom, Method::kBatch,
-                   Method::kBatchRigid}) {
+  for (Method m :
+       {Method::kSfo, Method::kSom, Method::kWindowedSom, Method::kBatch, Method::kBatchRigid}) {
     EXPECT_GT(Rmse(result.scores, m), 10.0) << Info(m).name;
   }
   for (const MethodScore& m : result.scores.methods) {

@@ -1,5 +1,5 @@
-// The method registry, its selection by name, and the further methods run
-// and scored through the pipeline like the paper's.
+// pipeline/methods/one_sensor.cc and pipeline/methods.cc: the registry's selection by name,
+// and the further methods run and scored through the pipeline like the paper's.
 #include "pipeline/methods.h"
 
 #include <cmath>
@@ -31,9 +31,9 @@ TEST(MethodsTest, SelectionIsInRegistryOrderWithoutRepeats) {
   // one; together they are every further method.
   EXPECT_EQ(SelectMethods("all"),
             (std::vector<Method>{Method::kWindowedSom, Method::kBatch, Method::kBatchRigid}));
-  EXPECT_EQ(SelectMethods("two_sensor"),
-            (std::vector<Method>{Method::kTwoSensorSom, Method::kTwoSensorSfo,
-                                 Method::kTwoSensorBatch}));
+  EXPECT_EQ(
+      SelectMethods("two_sensor"),
+      (std::vector<Method>{Method::kTwoSensorSom, Method::kTwoSensorSfo, Method::kTwoSensorBatch}));
   EXPECT_EQ(SelectMethods("two_sensor,all"), FurtherMethods());
   for (Method m : SelectMethods("two_sensor")) EXPECT_TRUE(Info(m).two_sensor());
   for (Method m : SelectMethods("all")) EXPECT_FALSE(Info(m).two_sensor());

@@ -1,4 +1,4 @@
-// The method registry itself (pipeline/methods.h): its entries are well
+// pipeline/methods/paper.cc's entries and the registry (pipeline/methods.h): entries well
 // formed, their needs run before them, their columns reach every table, and
 // a method whose Run throws leaves NaN series, empty cells and its message
 // while the others stand.
@@ -28,8 +28,8 @@ std::size_t Position(const std::vector<Method>& order, Method m) {
 // Every selection the tests try: none, each further method alone, the named
 // groups and everything.
 std::vector<std::vector<Method>> Selections() {
-  std::vector<std::vector<Method>> out = {{}, SelectMethods("all"), SelectMethods("two_sensor"),
-                                          FurtherMethods()};
+  std::vector<std::vector<Method>> out = {
+      {}, SelectMethods("all"), SelectMethods("two_sensor"), FurtherMethods()};
   for (Method m : FurtherMethods()) out.push_back({m});
   return out;
 }
@@ -80,9 +80,8 @@ TEST(RegistryTest, DependenciesRunBeforeDependants) {
     std::set<Method> once(order.begin(), order.end());
     EXPECT_EQ(once.size(), order.size()) << what;
     for (const MethodEntry& e : Registry()) {
-      const bool runs =
-          e.info.always_runs ||
-          std::find(selected.begin(), selected.end(), e.info.method) != selected.end();
+      const bool runs = e.info.always_runs || std::find(selected.begin(), selected.end(),
+                                                        e.info.method) != selected.end();
       EXPECT_EQ(once.count(e.info.method), runs ? 1u : 0u) << what << ": " << e.info.name;
     }
     const Method provider = std::find_if(Registry().begin(), Registry().end(), [](const auto& e) {
@@ -115,7 +114,7 @@ TEST(RegistryTest, AnUndeclaredNeedIsAProgrammingError) {
   const std::vector<estimate::Frame> frames;
   const EstimatorOptions options;
   const estimate::Observability observability;
-  const MethodContext context{prepared, frames,  options, 9.8, observability,
+  const MethodContext context{prepared, frames,  options, 9.8,    observability,
                               weights,  nullptr, none,    nullptr};
   EXPECT_THROW(context.Need(Method::kSom), std::logic_error);
 }

@@ -38,8 +38,8 @@ Estimated EstimateSegments(std::size_t count, bool truth) {
     e.file.segment_lines.push_back(2 + 400 * s);
   }
   e.options.methods = {pipeline::Method::kBatch};
-  e.segments = pipeline::EstimateRecording(e.file, "imu.csv", nullptr, e.options,
-                                           [](const std::string&) {});
+  e.segments = pipeline::EstimateRecording({e.file.segments, e.file.segment_lines}, "imu.csv",
+                                           nullptr, e.options, [](const std::string&) {});
   return e;
 }
 
@@ -57,8 +57,7 @@ TEST(EstimateReportTest, ASegmentsFilesAreItsSeriesDiagnosticsSuitabilityAndScor
   EXPECT_EQ(LineCount(out.files[0].second), frames + 1);
   EXPECT_EQ(LineCount(out.files[1].second), frames + 1);
   EXPECT_NE(out.files[2].second.find("non_viable_policy,keep\n"), std::string::npos);
-  EXPECT_NE(out.files[2].second.find("frames," + std::to_string(frames) + "\n"),
-            std::string::npos);
+  EXPECT_NE(out.files[2].second.find("frames," + std::to_string(frames) + "\n"), std::string::npos);
   EXPECT_EQ(out.files[3].second, ScoreSummaryCsv(*e.segments[0].scores));
   // The printed lines: observability, seeds, the further method, the
   // suitability, then the summary.

@@ -135,8 +135,11 @@ TEST(ScoreColumnsTest, TimeColumnsAreThePaperStagesThenEachSelectedMethod) {
   t.simulate_s = 0.5;
   t.prepare_s = 0.25;
   t.score_s = 0.125;
-  t.methods = {{Method::kSom, 1.0}, {Method::kVmm, 2.0}, {Method::kSfoUnfiltered, 3.0},
-               {Method::kSfo, 4.0}, {Method::kBatch, 5.0}};
+  t.methods = {{Method::kSom, 1.0},
+               {Method::kVmm, 2.0},
+               {Method::kSfoUnfiltered, 3.0},
+               {Method::kSfo, 4.0},
+               {Method::kBatch, 5.0}};
   std::vector<double> seconds;
   for (const TimeColumn& c : with) seconds.push_back(c.seconds(t));
   // windowed SOM did not run: 0; the total is the sum of the parts.

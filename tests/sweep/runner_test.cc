@@ -108,7 +108,8 @@ case = "4"
 duration_s = 6.0
 [grid]
 spring_amplitude_m = [0.0, 0.02]
-)", "methods.toml");
+)",
+                                        "methods.toml");
   const auto dir = FreshDir("methods");
   const RunReport report = RunIn(spec, dir, false, 2);
   EXPECT_EQ(report.runs_failed, 0u);
@@ -191,7 +192,8 @@ duration_s = 3.0
 [grid]
 integrator_max_steps = [1, 100000]
 spring_amplitude_m = [0.0, 0.01, 0.02]
-)", "failures.toml");
+)",
+                                        "failures.toml");
   RunnerOptions options;
   options.out_dir = FreshDir("failures");
   options.run_case = [](const SweepCase& c, std::uint64_t seed, pipeline::TrajectoryCache* cache) {
@@ -220,7 +222,8 @@ spring_amplitude_m = [0.0, 0.01, 0.02]
       EXPECT_EQ(status, "failed");
       EXPECT_NE(message.find("pendulum integration failed: CVode returned -1: CVODE::CVode (-1): "
                              "At t = "),
-                std::string::npos) << message;
+                std::string::npos)
+          << message;
       EXPECT_NE(message.find("mxstep steps taken before reaching tout"), std::string::npos)
           << message;
     } else if (point == 3) {
@@ -232,8 +235,8 @@ spring_amplitude_m = [0.0, 0.01, 0.02]
   // The statistics hold the good runs only and count the failed ones.
   const ResultsFile summary = ReadResultsCsv(options.out_dir / "summary.csv");
   auto column = [&summary](const char* name) {
-    return static_cast<std::size_t>(
-        std::find(summary.header.begin(), summary.header.end(), name) - summary.header.begin());
+    return static_cast<std::size_t>(std::find(summary.header.begin(), summary.header.end(), name) -
+                                    summary.header.begin());
   };
   const std::size_t n = column("n");
   const std::size_t failed = column("n_failed");
@@ -280,10 +283,10 @@ windowed_som_window_s = 100.0
 [grid]
 spring_amplitude_m = [0.0, 0.02]
 )";
-  const SweepSpec with = ParseSweepSpec(
-      std::string("methods = [\"windowed_som\", \"batch\"]\n") + base, "with.toml");
-  const SweepSpec without = ParseSweepSpec(std::string("methods = [\"batch\"]\n") + base,
-                                           "without.toml");
+  const SweepSpec with =
+      ParseSweepSpec(std::string("methods = [\"windowed_som\", \"batch\"]\n") + base, "with.toml");
+  const SweepSpec without =
+      ParseSweepSpec(std::string("methods = [\"batch\"]\n") + base, "without.toml");
   const auto with_dir = FreshDir("window_with"), without_dir = FreshDir("window_without");
   EXPECT_EQ(RunIn(with, with_dir, false, 2).runs_failed, 0u);
   EXPECT_EQ(RunIn(without, without_dir, false, 2).runs_failed, 0u);

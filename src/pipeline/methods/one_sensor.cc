@@ -52,11 +52,11 @@ MethodEntry WindowedSom() {
 }
 
 MethodEntry Batch() {
-  MethodInfo info{.method = Method::kBatch,
-                  .name = "batch",
-                  .label = "batch",
-                  .description =
-                      "all frames jointly, kinematic STA model, smoothing by correlated GCV"};
+  MethodInfo info{
+      .method = Method::kBatch,
+      .name = "batch",
+      .label = "batch",
+      .description = "all frames jointly, kinematic STA model, smoothing by correlated GCV"};
   info.needs = {Method::kSfo};
   info.settings = {"bandwidth_hz"};
   info.options = "batch, prep";
@@ -64,11 +64,11 @@ MethodEntry Batch() {
 }
 
 MethodEntry BatchRigid() {
-  MethodInfo info{.method = Method::kBatchRigid,
-                  .name = "batch_rigid",
-                  .label = "batch rigid",
-                  .description =
-                      "all frames jointly, rigid Eq. (1) model, smoothing by correlated GCV"};
+  MethodInfo info{
+      .method = Method::kBatchRigid,
+      .name = "batch_rigid",
+      .label = "batch rigid",
+      .description = "all frames jointly, rigid Eq. (1) model, smoothing by correlated GCV"};
   info.needs = {Method::kSfo};
   info.settings = {"bandwidth_hz"};
   info.options = "batch, prep";
