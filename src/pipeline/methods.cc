@@ -48,6 +48,12 @@ const std::vector<std::reference_wrapper<const MethodInfo>>& AllMethods() {
   return scored;
 }
 
+std::vector<Method> ScoredMethods() {
+  std::vector<Method> out;
+  for (const MethodInfo& m : AllMethods()) out.push_back(m.method);
+  return out;
+}
+
 std::vector<Method> FurtherMethods() {
   std::vector<Method> out;
   for (const MethodInfo& m : AllMethods()) {

@@ -51,23 +51,27 @@
 // selectable by name (AllMethods lists the scored methods only).
 //
 // Adding a method (say `foo`), the whole list of places:
-//   1. methods.h: an enumerator kFoo before kVmm (the stages stay last).
-//   2. methods/<file>.cc: its Run (MethodRun FooRun(const MethodContext&)),
+//   1. methods.h: an enumerator kFoo (before kVmm: the stages stay last).
+//   2. methods/<family>.cc: its Run (MethodRun FooRun(const MethodContext&)),
 //      calling the estimator in src/estimate/, and its entry (a function
 //      returning its MethodEntry: name, label, description, needs,
-//      settings, the options it reads), declared in methods/entries.h; put
-//      it in an existing family's file or a new one (then also add the
-//      file to src/pipeline/CMakeLists.txt).
-//   3. methods.cc: its entry in kRegistry's list, where its columns should
+//      settings, the options it reads), declared in methods/entries.h. In
+//      an existing family's file, or in a new one: then add the file to
+//      src/pipeline/CMakeLists.txt and a tests/pipeline/ test file whose
+//      first line names it (tests/layering checks every unit has one).
+//   3. methods.cc: its entry in Registry()'s list, where its columns should
 //      go (registry order is column order).
 //   4. Its options, if it has any: a field of EstimatorOptions (below)
 //      checked in EstimatorOptions::Validate, and a sweep parameter in
 //      sweep/spec.cc's table if a sweep should vary it.
 // Nothing else changes: table1.csv, results.csv, summary.csv and estimate's
 // summary.csv get its <foo>_rmse_mm, _r_x, _r_y (_r_z), _<setting> and
-// time_foo_s columns (report/score_columns.h), the figures a line in its
-// label, the gates, the spec's `methods` key, --methods and its --help
-// accept its name; tests/pipeline/registry_test.cc checks the entry.
+// time_foo_s columns (report/score_columns.h), estimate.csv and case_<C>.csv
+// its series, the figures a line with its label (sweep plots: the next
+// palette colour; Table 1 figures: the default further-method style), the
+// Table 1 README's further-methods table a column group; the gates, the
+// spec's `methods` key, --methods and its --help accept its name;
+// tests/pipeline/registry_test.cc checks the entry.
 //
 // Example:
 //   EstimatorOptions options;
@@ -233,6 +237,8 @@ const MethodInfo& Info(Method method);
 // registry's own entries (&Info(m.method) == &m).
 const std::vector<std::reference_wrapper<const MethodInfo>>& AllMethods();
 
+// The scored methods' enumerators, in registry order.
+std::vector<Method> ScoredMethods();
 // The further (not always-run) methods, in registry order.
 std::vector<Method> FurtherMethods();
 

@@ -170,7 +170,8 @@ class Parser {
       }
     }
     if (gate.method.empty()) {
-      Fail(at, dotted + ".method", "is required (" + Join(kMethods, " | ") + ")");
+      Fail(at, dotted + ".method",
+           "is required (" + pipeline::MethodNames(pipeline::ScoredMethods(), " | ") + ")");
     }
     if (gate.metric.empty()) {
       Fail(at, dotted + ".metric", "is required (" + Join(kMetrics, " | ") + ")");
