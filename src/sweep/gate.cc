@@ -170,7 +170,8 @@ class Parser {
       }
     }
     if (gate.method.empty()) {
-      Fail(at, dotted + ".method", "is required (" + Join(kMethods, " | ") + ")");
+      Fail(at, dotted + ".method",
+           "is required (" + pipeline::MethodNames(pipeline::ScoredMethods(), " | ") + ")");
     }
     if (gate.metric.empty()) {
       Fail(at, dotted + ".metric", "is required (" + Join(kMetrics, " | ") + ")");
@@ -181,7 +182,7 @@ class Parser {
     }
     auto two_sensor = [](const std::string& name) {
       for (const pipeline::MethodInfo& m : pipeline::AllMethods()) {
-        if (m.name == name) return m.two_sensor;
+        if (m.name == name) return m.two_sensor();
       }
       return false;
     };

@@ -72,8 +72,9 @@ std::string ProvenanceJson(const SweepSpec& spec, const RunnerOptions& options,
     << "  \"spec_path\": " << JsonString(spec.path) << ",\n"
     << "  \"spec_hash\": " << JsonString(spec.spec_hash) << ",\n"
     << "  \"seed\": " << spec.seed << ",\n"
-    << "  \"shard\": " << JsonString(std::to_string(options.shard_index) + "/" +
-                                    std::to_string(options.shard_count)) << ",\n"
+    << "  \"shard\": "
+    << JsonString(std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count))
+    << ",\n"
     << "  \"grid_points\": " << spec.cases.size() << ",\n"
     << "  \"replicates\": " << spec.replicates << ",\n"
     << "  \"jcsweep_version\": " << JsonString(options.version) << ",\n"
@@ -88,8 +89,7 @@ std::string ProvenanceJson(const SweepSpec& spec, const RunnerOptions& options,
     << "  \"command\": " << JsonString(options.command_line) << ",\n"
     << "  \"first_start_time\": " << JsonString(state.first_start_time) << ",\n"
     << "  \"start_time\": " << JsonString(state.start_time) << ",\n"
-    << "  \"end_time\": " << (state.end_time.empty() ? "null" : JsonString(state.end_time))
-    << ",\n"
+    << "  \"end_time\": " << (state.end_time.empty() ? "null" : JsonString(state.end_time)) << ",\n"
     << "  \"runs_total\": " << state.report.runs_total << ",\n"
     << "  \"runs_skipped_on_resume\": " << state.report.runs_skipped << ",\n"
     << "  \"runs_done\": " << state.report.runs_done << ",\n"
@@ -119,8 +119,7 @@ std::string StoredField(const std::filesystem::path& path, const std::string& na
 class Progress {
  public:
   Progress(const SweepSpec& spec, const RunnerOptions& options, std::size_t to_run)
-      : name_(spec.name), options_(options), total_(to_run), start_(Clock::now()),
-        last_(start_) {}
+      : name_(spec.name), options_(options), total_(to_run), start_(Clock::now()), last_(start_) {}
 
   void RunFinished(bool failed) {
     ++done_;
@@ -207,32 +206,34 @@ RunOutcome RunOne(const SweepSpec& spec, const SweepCase& c, std::uint64_t seed,
             : pipeline::RunSimulatedCase(c.spec.simulation, c.spec.options, seed, cache);
     outcome.scores = result.scores;
     outcome.timings = result.timings;
-    outcome.scored_axes = result.scores.sfo.observable.AxesText();
     outcome.joint_acceleration_rms_m_s2 = result.joint_acceleration_rms_m_s2;
-    outcome.vmm_iterations = result.estimates.vmm.iterations;
-    outcome.vmm_evaluations = result.estimates.vmm.evaluations;
     const pipeline::Scores& s = result.scores;
     std::string missing;
     for (pipeline::Method m : spec.methods) {
       if (s.Find(m) == nullptr) missing = std::string(pipeline::Info(m).name);
-      for (const pipeline::MethodEstimate& e : result.estimates.further) {
-        if (e.method != m) continue;
-        outcome.further_seconds.push_back(e.seconds);
-        outcome.further_settings.push_back(e.setting);
-        // A further method that could not estimate leaves its cells empty
-        // and says why; the run and the other methods stand.
-        if (!e.error.empty()) {
-          outcome.message += (outcome.message.empty() ? "" : "; ") +
-                             std::string(pipeline::Info(m).name) + ": " + e.error;
-        }
+      // A further method that could not estimate leaves its cells empty
+      // and says why; the run and the other methods stand.
+      const pipeline::MethodRun* run = result.estimates.Find(m);
+      if (run != nullptr && !run->error.empty()) {
+        outcome.message += (outcome.message.empty() ? "" : "; ") +
+                           std::string(pipeline::Info(m).name) + ": " + run->error;
       }
+    }
+    bool finite = true;
+    for (const pipeline::MethodInfo& m : pipeline::AllMethods()) {
+      const pipeline::MethodScore* score = s.Find(m.method);
+      if (m.always_runs && score == nullptr) missing = std::string(m.name);
+      if (m.always_runs && score != nullptr) finite = finite && std::isfinite(score->score.rmse_mm);
     }
     if (!missing.empty()) {
       outcome.message = "method " + missing + " was not run";
-    } else if (!std::isfinite(s.sfo.rmse_mm) || !std::isfinite(s.sfo_unfiltered.rmse_mm) ||
-               !std::isfinite(s.som.rmse_mm)) {
+    } else if (!finite) {
       outcome.message = "non-finite score (an estimator diverged)";
     } else {
+      const estimate::VmmResult& vmm = result.estimates.Get(pipeline::Method::kVmm).vmm.value();
+      outcome.vmm_iterations = vmm.iterations;
+      outcome.vmm_evaluations = vmm.evaluations;
+      outcome.scored_axes = s.Get(pipeline::Method::kSfo).score.observable.AxesText();
       outcome.ok = true;
     }
   } catch (const std::exception& e) {
@@ -271,17 +272,22 @@ void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& di
   }
   const std::vector<std::size_t> points = GridIndices(spec, results);
   const auto column = [&](std::string_view name) {
-    return static_cast<std::size_t>(
-        std::find(results.header.begin(), results.header.end(), name) - results.header.begin());
+    return static_cast<std::size_t>(std::find(results.header.begin(), results.header.end(), name) -
+                                    results.header.begin());
   };
-  const std::size_t status = column("status"), sfo = column("sfo_rmse_mm"),
-                    unfiltered = column("sfo_unfiltered_rmse_mm"), som = column("som_rmse_mm");
-  std::vector<std::size_t> further;
+  // The plotted methods' RMSE columns: the paper's three in the figures'
+  // order (report/sweep_plots.h), then the spec's further methods.
+  std::vector<std::size_t> rmse;
+  for (pipeline::Method m :
+       {pipeline::Method::kSfo, pipeline::Method::kSom, pipeline::Method::kSfoUnfiltered}) {
+    rmse.push_back(column(std::string(pipeline::Info(m).name) + "_rmse_mm"));
+  }
   std::vector<std::string> further_labels;
   for (pipeline::Method m : spec.methods) {
-    further.push_back(column(std::string(pipeline::Info(m).name) + "_rmse_mm"));
+    rmse.push_back(column(std::string(pipeline::Info(m).name) + "_rmse_mm"));
     further_labels.emplace_back(pipeline::Info(m).label);
   }
+  const std::size_t status = column("status");
   auto number = [](const std::string& cell) { return cell.empty() ? NAN : std::stod(cell); };
   std::vector<report::SweepObservation> observations;
   for (std::size_t r = 0; r < results.rows.size(); ++r) {
@@ -293,10 +299,12 @@ void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& di
     }
     o.ok = row[status] == "ok";
     if (o.ok) {
-      o.sfo_rmse_mm = number(row[sfo]);
-      o.sfo_unfiltered_rmse_mm = number(row[unfiltered]);
-      o.som_rmse_mm = number(row[som]);
-      for (std::size_t f : further) o.further_rmse_mm.push_back(number(row[f]));
+      o.sfo_rmse_mm = number(row[rmse[0]]);
+      o.som_rmse_mm = number(row[rmse[1]]);
+      o.sfo_unfiltered_rmse_mm = number(row[rmse[2]]);
+      for (std::size_t f = 3; f < rmse.size(); ++f) {
+        o.further_rmse_mm.push_back(number(row[rmse[f]]));
+      }
     }
     observations.push_back(std::move(o));
   }
@@ -308,102 +316,100 @@ void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& di
   }
 }
 
-RunReport RunSweep(const SweepSpec& spec, const RunnerOptions& options) {
-  const auto start = Clock::now();
-  const std::filesystem::path& dir = options.out_dir;
-  const std::filesystem::path results_path = dir / "results.csv";
-  const std::vector<std::string> header = ResultsHeader(spec);
-  if (options.shard_count < 1 || options.shard_index < 0 ||
-      options.shard_index >= options.shard_count) {
-    throw RunnerError("shard " + std::to_string(options.shard_index) + "/" +
-                      std::to_string(options.shard_count) + " is not of the form K/N, 0 <= K < N");
-  }
-  RunReport report;
+namespace {
 
-  // What is already there.
+// The runs already in DIR/results.csv (grid point, replicate), after
+// checking that they are this spec's and shard's and cutting off a
+// half-written last line; none when there is no results file yet.
+struct Finished {
   std::set<std::pair<std::size_t, int>> done;
   bool write_header = true;
-  if (std::filesystem::exists(results_path)) {
-    if (!options.resume) {
-      throw RunnerError(results_path.string() +
-                        " exists: use --resume to continue that sweep, or choose another --out");
-    }
-    const std::string stored_hash = StoredField(dir / "provenance.json", "spec_hash");
-    if (!stored_hash.empty() && stored_hash != spec.spec_hash) {
-      throw RunnerError(dir.string() + " holds sweep " + stored_hash + ", not this spec (" +
-                        spec.spec_hash + "): refusing to mix results");
-    }
-    const std::string shard = std::to_string(options.shard_index) + "/" +
-                              std::to_string(options.shard_count);
-    const std::string stored_shard = StoredField(dir / "provenance.json", "shard");
-    if (!stored_shard.empty() && stored_shard != shard) {
-      throw RunnerError(dir.string() + " holds shard " + stored_shard + ", not shard " + shard +
-                        ": refusing to mix results");
-    }
-    ResultsFile existing = ReadResultsCsv(results_path);
-    if (!existing.header.empty() && existing.header != header) {
-      throw RunnerError(results_path.string() +
-                        " has other columns than this spec's results: refusing to mix results");
-    }
-    if (existing.dropped_bytes > 0) {
-      // The half-written last line of a killed run.
-      std::filesystem::resize_file(results_path, existing.complete_bytes);
-      report.dropped_bytes = existing.dropped_bytes;
-    }
-    write_header = existing.header.empty();
-    const std::vector<std::size_t> indices = GridIndices(spec, existing);
-    const std::size_t replicate_column = 1;
-    for (std::size_t r = 0; r < existing.rows.size(); ++r) {
-      done.insert({indices[r], std::stoi(existing.rows[r][replicate_column])});
-    }
-  } else {
+};
+Finished ReadFinishedRuns(const SweepSpec& spec, const RunnerOptions& options,
+                          const std::vector<std::string>& header, RunReport& report) {
+  const std::filesystem::path& dir = options.out_dir;
+  const std::filesystem::path results_path = dir / "results.csv";
+  Finished finished;
+  if (!std::filesystem::exists(results_path)) {
     io::EnsureDirectory(dir);
+    return finished;
   }
+  if (!options.resume) {
+    throw RunnerError(results_path.string() +
+                      " exists: use --resume to continue that sweep, or choose another --out");
+  }
+  const std::string stored_hash = StoredField(dir / "provenance.json", "spec_hash");
+  if (!stored_hash.empty() && stored_hash != spec.spec_hash) {
+    throw RunnerError(dir.string() + " holds sweep " + stored_hash + ", not this spec (" +
+                      spec.spec_hash + "): refusing to mix results");
+  }
+  const std::string shard =
+      std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count);
+  const std::string stored_shard = StoredField(dir / "provenance.json", "shard");
+  if (!stored_shard.empty() && stored_shard != shard) {
+    throw RunnerError(dir.string() + " holds shard " + stored_shard + ", not shard " + shard +
+                      ": refusing to mix results");
+  }
+  ResultsFile existing = ReadResultsCsv(results_path);
+  if (!existing.header.empty() && existing.header != header) {
+    throw RunnerError(results_path.string() +
+                      " has other columns than this spec's results: refusing to mix results");
+  }
+  if (existing.dropped_bytes > 0) {
+    // The half-written last line of a killed run.
+    std::filesystem::resize_file(results_path, existing.complete_bytes);
+    report.dropped_bytes = existing.dropped_bytes;
+  }
+  finished.write_header = existing.header.empty();
+  const std::vector<std::size_t> indices = GridIndices(spec, existing);
+  const std::size_t replicate_column = 1;
+  for (std::size_t r = 0; r < existing.rows.size(); ++r) {
+    finished.done.insert({indices[r], std::stoi(existing.rows[r][replicate_column])});
+  }
+  return finished;
+}
 
-  // The runs still owed, each case_id x replicate once.
+// The runs this shard still owes, each case_id x replicate once; counts
+// the shard's runs in report.runs_total.
+std::vector<Run> OwedRuns(const SweepSpec& spec, const RunnerOptions& options,
+                          const std::set<std::pair<std::size_t, int>>& done, RunReport& report) {
+  std::map<std::string, std::vector<std::size_t>> points_of;
+  std::vector<std::string> order;
+  for (const SweepCase& c : spec.cases) {
+    auto [it, inserted] = points_of.try_emplace(c.case_id);
+    if (inserted) order.push_back(c.case_id);
+    it->second.push_back(c.index);
+  }
   std::vector<Run> runs;
-  {
-    std::map<std::string, std::vector<std::size_t>> points_of;
-    std::vector<std::string> order;
-    for (const SweepCase& c : spec.cases) {
-      auto [it, inserted] = points_of.try_emplace(c.case_id);
-      if (inserted) order.push_back(c.case_id);
-      it->second.push_back(c.index);
+  for (const std::string& id : order) {
+    // The shard of a run is its case's first grid position modulo N.
+    const std::size_t first = points_of[id].front();
+    if (first % static_cast<std::size_t>(options.shard_count) !=
+        static_cast<std::size_t>(options.shard_index)) {
+      continue;
     }
-    for (const std::string& id : order) {
-      // The shard of a run is its case's first grid position modulo N.
-      const std::size_t first = points_of[id].front();
-      if (first % static_cast<std::size_t>(options.shard_count) !=
-          static_cast<std::size_t>(options.shard_index)) {
-        continue;
+    report.runs_total += points_of[id].size() * static_cast<std::size_t>(spec.replicates);
+    for (int rep = 0; rep < spec.replicates; ++rep) {
+      Run run{id, rep, {}};
+      for (std::size_t point : points_of[id]) {
+        if (done.count({point, rep}) == 0) run.grid_points.push_back(point);
       }
-      report.runs_total += points_of[id].size() * static_cast<std::size_t>(spec.replicates);
-      for (int rep = 0; rep < spec.replicates; ++rep) {
-        Run run{id, rep, {}};
-        for (std::size_t point : points_of[id]) {
-          if (done.count({point, rep}) == 0) run.grid_points.push_back(point);
-        }
-        if (!run.grid_points.empty()) runs.push_back(std::move(run));
-      }
+      if (!run.grid_points.empty()) runs.push_back(std::move(run));
     }
   }
-  report.runs_skipped = done.size();
+  return runs;
+}
 
-  const std::string now = UtcNow();
-  std::string first_start = StoredField(dir / "provenance.json", "first_start_time");
-  if (first_start.empty()) first_start = now;
-  ProvenanceState provenance{first_start, now, "", report};
-  io::WriteFileAtomically(dir / "spec.toml", spec.source_text);
-  io::WriteFileAtomically(dir / "provenance.json", ProvenanceJson(spec, options, provenance));
-
-  {
-  AppendFile results(results_path);
+// Runs `runs` on the pool, appending each run's rows to results.csv in one
+// write as it finishes.
+void RunAndAppend(const SweepSpec& spec, const RunnerOptions& options, const std::vector<Run>& runs,
+                  const std::vector<std::string>& header, bool write_header, RunReport& report) {
+  AppendFile results(options.out_dir / "results.csv");
   if (write_header) {
     std::string line;
     for (std::size_t i = 0; i < header.size(); ++i) line += (i ? "," : "") + header[i];
     results.Write(line + "\n");
   }
-
   std::mutex mutex;
   std::size_t rows_owed = 0;
   for (const Run& run : runs) rows_owed += run.grid_points.size();
@@ -428,7 +434,32 @@ RunReport RunSweep(const SweepSpec& spec, const RunnerOptions& options) {
   });
   results.Sync();
   progress.Finish();
+}
+
+}  // namespace
+
+RunReport RunSweep(const SweepSpec& spec, const RunnerOptions& options) {
+  const auto start = Clock::now();
+  const std::filesystem::path& dir = options.out_dir;
+  const std::filesystem::path results_path = dir / "results.csv";
+  const std::vector<std::string> header = ResultsHeader(spec);
+  if (options.shard_count < 1 || options.shard_index < 0 ||
+      options.shard_index >= options.shard_count) {
+    throw RunnerError("shard " + std::to_string(options.shard_index) + "/" +
+                      std::to_string(options.shard_count) + " is not of the form K/N, 0 <= K < N");
   }
+  RunReport report;
+  const Finished finished = ReadFinishedRuns(spec, options, header, report);
+  const std::vector<Run> runs = OwedRuns(spec, options, finished.done, report);
+  report.runs_skipped = finished.done.size();
+
+  const std::string now = UtcNow();
+  std::string first_start = StoredField(dir / "provenance.json", "first_start_time");
+  if (first_start.empty()) first_start = now;
+  ProvenanceState provenance{first_start, now, "", report};
+  io::WriteFileAtomically(dir / "spec.toml", spec.source_text);
+  io::WriteFileAtomically(dir / "provenance.json", ProvenanceJson(spec, options, provenance));
+  RunAndAppend(spec, options, runs, header, finished.write_header, report);
 
   // Deterministic order for the final file, then what is derived from it.
   const ResultsFile all = ReadResultsCsv(results_path);
@@ -460,23 +491,24 @@ std::pair<int, int> ParseShard(const std::string& text) {
   return {k, n};
 }
 
-MergeReport MergeShards(const std::vector<std::filesystem::path>& shard_dirs,
-                        const RunnerOptions& options, bool allow_missing) {
-  if (shard_dirs.empty()) throw RunnerError("merge needs at least one shard directory");
-  auto slurp = [](const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw RunnerError(path.string() + ": missing; is this a jcsweep sweep output?");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-  };
+namespace {
 
-  // Every shard must come from the same spec and seed.
+std::string Slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw RunnerError(path.string() + ": missing; is this a jcsweep sweep output?");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The spec every shard was run from; throws RunnerError naming a shard of
+// another spec or seed.
+SweepSpec SpecOfShards(const std::vector<std::filesystem::path>& shard_dirs) {
   const std::filesystem::path first_spec = shard_dirs[0] / "spec.toml";
-  const SweepSpec spec = ParseSweepSpec(slurp(first_spec), first_spec.string());
+  const SweepSpec spec = ParseSweepSpec(Slurp(first_spec), first_spec.string());
   for (const auto& dir : shard_dirs) {
     const std::filesystem::path path = dir / "spec.toml";
-    const SweepSpec other = ParseSweepSpec(slurp(path), path.string());
+    const SweepSpec other = ParseSweepSpec(Slurp(path), path.string());
     if (other.spec_hash != spec.spec_hash) {
       throw RunnerError(other.seed != spec.seed
                             ? dir.string() + " was run with seed " + std::to_string(other.seed) +
@@ -487,12 +519,18 @@ MergeReport MergeShards(const std::vector<std::filesystem::path>& shard_dirs,
                                   "): refusing to merge");
     }
   }
+  return spec;
+}
 
+// Every shard's rows; `owner` says which shard holds each run. Throws
+// RunnerError for a run in two shards.
+using Owners = std::map<std::pair<std::size_t, int>, std::filesystem::path>;
+ResultsFile MergedRows(const SweepSpec& spec, const std::vector<std::filesystem::path>& shard_dirs,
+                       Owners& owner) {
   ResultsFile merged;
   merged.header = ResultsHeader(spec);
-  std::map<std::pair<std::size_t, int>, std::filesystem::path> owner;
   for (const auto& dir : shard_dirs) {
-    slurp(dir / "results.csv");  // a clear message when it is missing
+    Slurp(dir / "results.csv");  // a clear message when it is missing
     ResultsFile shard = ReadResultsCsv(dir / "results.csv");
     if (shard.header != merged.header) {
       throw RunnerError((dir / "results.csv").string() + " has other columns than its spec's");
@@ -510,34 +548,13 @@ MergeReport MergeShards(const std::vector<std::filesystem::path>& shard_dirs,
     }
   }
 
-  MergeReport report;
-  report.shards = shard_dirs.size();
-  report.rows = merged.rows.size();
-  std::vector<std::string> missing;
-  for (const SweepCase& c : spec.cases) {
-    for (int rep = 0; rep < spec.replicates; ++rep) {
-      if (owner.count({c.index, rep}) == 0) {
-        missing.push_back("case " + c.case_id + " replicate " + std::to_string(rep));
-      }
-    }
-  }
-  report.missing = missing.size();
-  if (!missing.empty() && !allow_missing) {
-    std::string list;
-    for (std::size_t i = 0; i < missing.size() && i < 10; ++i) list += "\n  " + missing[i];
-    if (missing.size() > 10) list += "\n  ... and " + std::to_string(missing.size() - 10) + " more";
-    throw RunnerError(std::to_string(missing.size()) + " of " +
-                      std::to_string(spec.cases.size() * spec.replicates) +
-                      " runs are in no shard (rerun those shards with --resume, or merge with "
-                      "--allow-missing):" + list);
-  }
+  return merged;
+}
 
-  const std::filesystem::path& out = options.out_dir;
-  io::EnsureDirectory(out);
-  io::WriteFileAtomically(out / "results.csv", SortedResultsCsv(spec, merged));
-  io::WriteFileAtomically(out / "spec.toml", spec.source_text);
-  WriteSummaryAndPlots(spec, out, options.draw_plots);
-
+// The merged provenance.json: the spec, the merge, and each shard's own.
+std::string MergedProvenanceJson(const SweepSpec& spec, const RunnerOptions& options,
+                                 const std::vector<std::filesystem::path>& shard_dirs,
+                                 const MergeReport& report) {
   std::ostringstream j;
   j << "{\n"
     << "  \"spec_name\": " << JsonString(spec.name) << ",\n"
@@ -562,7 +579,50 @@ MergeReport MergeShards(const std::vector<std::filesystem::path>& shard_dirs,
     j << "}";
   }
   j << "\n  ]\n}\n";
-  io::WriteFileAtomically(out / "provenance.json", j.str());
+  return j.str();
+}
+
+}  // namespace
+
+MergeReport MergeShards(const std::vector<std::filesystem::path>& shard_dirs,
+                        const RunnerOptions& options, bool allow_missing) {
+  if (shard_dirs.empty()) throw RunnerError("merge needs at least one shard directory");
+  // Every shard must come from the same spec and seed.
+  const SweepSpec spec = SpecOfShards(shard_dirs);
+  Owners owner;
+  const ResultsFile merged = MergedRows(spec, shard_dirs, owner);
+
+  MergeReport report;
+  report.shards = shard_dirs.size();
+  report.rows = merged.rows.size();
+  std::vector<std::string> missing;
+  for (const SweepCase& c : spec.cases) {
+    for (int rep = 0; rep < spec.replicates; ++rep) {
+      if (owner.count({c.index, rep}) == 0) {
+        missing.push_back("case " + c.case_id + " replicate " + std::to_string(rep));
+      }
+    }
+  }
+  report.missing = missing.size();
+  if (!missing.empty() && !allow_missing) {
+    std::string list;
+    for (std::size_t i = 0; i < missing.size() && i < 10; ++i) list += "\n  " + missing[i];
+    if (missing.size() > 10) list += "\n  ... and " + std::to_string(missing.size() - 10) + " more";
+    throw RunnerError(std::to_string(missing.size()) + " of " +
+                      std::to_string(spec.cases.size() * spec.replicates) +
+                      " runs are in no shard (rerun those shards with --resume, or merge with "
+                      "--allow-missing):" +
+                      list);
+  }
+
+  const std::filesystem::path& out = options.out_dir;
+  io::EnsureDirectory(out);
+  io::WriteFileAtomically(out / "results.csv", SortedResultsCsv(spec, merged));
+  io::WriteFileAtomically(out / "spec.toml", spec.source_text);
+  WriteSummaryAndPlots(spec, out, options.draw_plots);
+
+  io::WriteFileAtomically(out / "provenance.json",
+                          MergedProvenanceJson(spec, options, shard_dirs, report));
   return report;
 }
 

@@ -63,6 +63,11 @@ struct CaseData {
   std::vector<estimate::Frame> frames;
   pipeline::Estimates estimates;  // som, vmm.start and the SFO series
   Vec3 true_mean = Vec3::Zero();
+
+  Vec3 Start() const { return estimates.Get(pipeline::Method::kVmm).vmm->start; }
+  Vec3 SomVector() const { return estimates.Get(pipeline::Method::kSom).r.at(0); }
+  const Series3& Sfo() const { return estimates.Get(pipeline::Method::kSfo).r; }
+  const Series3& SfoUnfiltered() const { return estimates.Get(pipeline::Method::kSfoUnfiltered).r; }
 };
 
 const CaseData& Case4() {
@@ -73,10 +78,8 @@ const CaseData& Case4() {
     // The seed `jcsweep table1` gives case 4, so the numbers here describe
     // the very case the Table 1 target runs.
     d->seed = sweep::PaperCaseSeed(kRootSeed, "4");
-    d->t = sim::UniformTimes(d->simulation.duration_s,
-                             d->simulation.sample_rate_hz);
-    d->trajectory = sim::IntegratePendulum(d->simulation.pendulum, d->t,
-                                           d->simulation.integrator);
+    d->t = sim::UniformTimes(d->simulation.duration_s, d->simulation.sample_rate_hz);
+    d->trajectory = sim::IntegratePendulum(d->simulation.pendulum, d->t, d->simulation.integrator);
     d->recording = sim::SynthesizeRecording(d->simulation, d->trajectory, d->seed);
     d->prepared = prep::Prepare(d->recording, d->options.prep);
     d->frames = estimate::MakeFrames(d->prepared);
@@ -95,9 +98,7 @@ estimate::VmmOptions PipelineVmmOptions(const pipeline::EstimatorOptions& o) {
   return vmm;
 }
 
-std::int64_t Frames(const CaseData& c) {
-  return static_cast<std::int64_t>(c.frames.size());
-}
+std::int64_t Frames(const CaseData& c) { return static_cast<std::int64_t>(c.frames.size()); }
 
 // Bytes of a recording's sample data: t plus six channels.
 std::int64_t RecordingBytes(const CaseData& c) {
@@ -119,8 +120,8 @@ BENCHMARK(BM_Simulate)->Unit(benchmark::kMillisecond);
 void BM_IntegratePendulum(benchmark::State& state) {
   const CaseData& c = Case4();
   for (auto _ : state) {
-    sim::PendulumTrajectory traj = sim::IntegratePendulum(
-        c.simulation.pendulum, c.t, c.simulation.integrator);
+    sim::PendulumTrajectory traj =
+        sim::IntegratePendulum(c.simulation.pendulum, c.t, c.simulation.integrator);
     benchmark::DoNotOptimize(traj.theta.data());
   }
   state.SetItemsProcessed(state.iterations() * Frames(c));
@@ -158,6 +159,26 @@ BENCHMARK(BM_Prepare)->Unit(benchmark::kMicrosecond);
 // one run alone hides a noisy neighbour on a shared machine.
 constexpr int kFrameSolveRepetitions = 9;
 
+// Stage seconds summed over a benchmark's iterations, as its counters show
+// them: the paper's stages by name, the further methods together.
+struct StageSums {
+  double simulate_s = 0.0, prepare_s = 0.0, som_s = 0.0, vmm_s = 0.0, sfo_s = 0.0,
+         post_filter_s = 0.0, further_s = 0.0, score_s = 0.0;
+
+  void Add(const pipeline::StageTimings& t) {
+    simulate_s += t.simulate_s;
+    prepare_s += t.prepare_s;
+    score_s += t.score_s;
+    som_s += t.Of(pipeline::Method::kSom);
+    vmm_s += t.Of(pipeline::Method::kVmm);
+    sfo_s += t.Of(pipeline::Method::kSfoUnfiltered);
+    post_filter_s += t.Of(pipeline::Method::kSfo);
+    for (const pipeline::StageTimings::MethodTime& m : t.methods) {
+      if (!pipeline::Info(m.method).always_runs) further_s += m.seconds;
+    }
+  }
+};
+
 // One solve of a chained SFO pass per iteration: frame i starts from frame
 // i-1's solution, frame 0 from IC_VMM, cycling over the case's frames, so
 // the solver sees the starts (and iteration counts) SFO really gives it.
@@ -166,7 +187,7 @@ void BM_FrameSolve(benchmark::State& state) {
   estimate::FrameSolver solver(c.options.gravity_m_s2, c.options.frame);
   const std::size_t n = c.frames.size();
   std::size_t i = 0;
-  Vec3 start = c.estimates.vmm.start;
+  Vec3 start = c.Start();
   std::int64_t iterations = 0;
   for (auto _ : state) {
     const estimate::FrameSolution s = solver.Solve(c.frames[i], start);
@@ -175,12 +196,12 @@ void BM_FrameSolve(benchmark::State& state) {
     start = s.r;
     if (++i == n) {
       i = 0;
-      start = c.estimates.vmm.start;
+      start = c.Start();
     }
   }
   state.SetItemsProcessed(state.iterations());
-  state.counters["lm_iterations"] = benchmark::Counter(
-      static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
+  state.counters["lm_iterations"] =
+      benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_FrameSolve)
     ->Unit(benchmark::kNanosecond)
@@ -203,8 +224,8 @@ void BM_FrameSolveFromVmmStart(benchmark::State& state) {
     if (++i == n) i = 0;
   }
   state.SetItemsProcessed(state.iterations());
-  state.counters["lm_iterations"] = benchmark::Counter(
-      static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
+  state.counters["lm_iterations"] =
+      benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_FrameSolveFromVmmStart)
     ->Unit(benchmark::kNanosecond)
@@ -220,8 +241,8 @@ void BM_SfoPass(benchmark::State& state) {
   tbb::task_arena arena(static_cast<int>(state.range(0)));
   arena.execute([&] {
     for (auto _ : state) {
-      estimate::SfoResult r = estimate::RunSfo(
-          c.frames, c.estimates.vmm.start, c.options.gravity_m_s2, c.options.frame);
+      estimate::SfoResult r =
+          estimate::RunSfo(c.frames, c.Start(), c.options.gravity_m_s2, c.options.frame);
       benchmark::DoNotOptimize(r.frames.data());
     }
   });
@@ -243,8 +264,7 @@ void BM_Vmm(benchmark::State& state) {
   estimate::VmmResult last;
   arena.execute([&] {
     for (auto _ : state) {
-      last = estimate::RunVmm(c.frames, c.estimates.som, c.options.gravity_m_s2,
-                              options);
+      last = estimate::RunVmm(c.frames, c.SomVector(), c.options.gravity_m_s2, options);
       benchmark::DoNotOptimize(last.start.data());
     }
   });
@@ -252,12 +272,7 @@ void BM_Vmm(benchmark::State& state) {
   state.counters["evaluations"] = last.evaluations;
   state.counters["outer_iterations"] = last.iterations;
 }
-BENCHMARK(BM_Vmm)
-    ->ArgName("threads")
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_Vmm)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Som(benchmark::State& state) {
   const CaseData& c = Case4();
@@ -288,8 +303,7 @@ void BM_Batch(benchmark::State& state) {
   }
   estimate::BatchResult last;
   for (auto _ : state) {
-    last = estimate::RunBatch(c.prepared, c.frames, c.estimates.sfo, c.options.gravity_m_s2,
-                              options);
+    last = estimate::RunBatch(c.prepared, c.frames, c.Sfo(), c.options.gravity_m_s2, options);
     benchmark::DoNotOptimize(last.r.data());
   }
   state.SetItemsProcessed(state.iterations() * Frames(c));
@@ -304,7 +318,7 @@ BENCHMARK(BM_Batch)->ArgName("fixed")->Arg(0)->Arg(1)->Unit(benchmark::kMillisec
 void BM_WindowedSom(benchmark::State& state) {
   const CaseData& c = Case4();
   estimate::WindowedSomOptions options;
-  options.som.initial = c.estimates.som;
+  options.som.initial = c.SomVector();
   estimate::WindowedSomResult last;
   for (auto _ : state) {
     last = estimate::RunWindowedSom(c.prepared, c.frames, c.options.gravity_m_s2, options);
@@ -318,8 +332,8 @@ BENCHMARK(BM_WindowedSom)->Unit(benchmark::kMillisecond);
 void BM_PostFilter(benchmark::State& state) {
   const CaseData& c = Case4();
   for (auto _ : state) {
-    estimate::PostFilterResult r = estimate::PostFilter(
-        c.estimates.sfo_unfiltered, c.prepared, c.options.post);
+    estimate::PostFilterResult r =
+        estimate::PostFilter(c.SfoUnfiltered(), c.prepared, c.options.post);
     benchmark::DoNotOptimize(r.r.data());
   }
   state.SetItemsProcessed(state.iterations() * Frames(c));
@@ -390,8 +404,7 @@ void BM_SweepFigures(benchmark::State& state) {
   std::int64_t figures = 0;
   std::int64_t png_bytes = 0;
   for (auto _ : state) {
-    std::vector<report::SweepFigure> out =
-        report::RenderSweepFigures(axes, observations, "bench");
+    std::vector<report::SweepFigure> out = report::RenderSweepFigures(axes, observations, "bench");
     figures += static_cast<std::int64_t>(out.size());
     if (encode) {
       for (const report::SweepFigure& f : out) {
@@ -405,11 +418,7 @@ void BM_SweepFigures(benchmark::State& state) {
   state.SetItemsProcessed(figures);  // figures per second
   if (encode) state.SetBytesProcessed(png_bytes);
 }
-BENCHMARK(BM_SweepFigures)
-    ->ArgName("encode")
-    ->Arg(0)
-    ->Arg(1)
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SweepFigures)->ArgName("encode")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // --- Whole case --------------------------------------------------------------
 
@@ -418,19 +427,12 @@ BENCHMARK(BM_SweepFigures)
 void BM_EndToEndCase(benchmark::State& state) {
   const CaseData& c = Case4();
   tbb::task_arena arena(1);
-  pipeline::StageTimings sum;
+  StageSums sum;
   arena.execute([&] {
     for (auto _ : state) {
-      pipeline::CaseResult r =
-          pipeline::RunSimulatedCase(c.simulation, c.options, c.seed);
+      pipeline::CaseResult r = pipeline::RunSimulatedCase(c.simulation, c.options, c.seed);
       benchmark::DoNotOptimize(r.scores);
-      sum.simulate_s += r.timings.simulate_s;
-      sum.prepare_s += r.timings.prepare_s;
-      sum.som_s += r.timings.som_s;
-      sum.vmm_s += r.timings.vmm_s;
-      sum.sfo_s += r.timings.sfo_s;
-      sum.post_filter_s += r.timings.post_filter_s;
-      sum.score_s += r.timings.score_s;
+      sum.Add(r.timings);
     }
   });
   state.SetItemsProcessed(state.iterations());  // cases per second
@@ -472,7 +474,10 @@ void BM_SimulateScenario(benchmark::State& state) {
     benchmark::DoNotOptimize(r.recording.acc.data());
   }
 }
-BENCHMARK(BM_SimulateScenario)->ArgName("mechanism")->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimulateScenario)
+    ->ArgName("mechanism")
+    ->DenseRange(0, 2)
+    ->Unit(benchmark::kMillisecond);
 
 // Every sensor error on at once, on case 4's recording (the cost a sweep's
 // error axes add to a case).
@@ -491,8 +496,8 @@ void BM_SensorErrors(benchmark::State& state) {
   }
   for (auto _ : state) {
     Series3 acc = c.recording.acc, gyr = c.recording.gyr;
-    sim::ApplySensorErrors(e, c.recording.sample_rate_hz, c.seed, c.recording.acc,
-                           c.recording.gyr, &acc, &gyr);
+    sim::ApplySensorErrors(e, c.recording.sample_rate_hz, c.seed, c.recording.acc, c.recording.gyr,
+                           &acc, &gyr);
     benchmark::DoNotOptimize(acc.data());
   }
   state.SetItemsProcessed(state.iterations() * Frames(c));
@@ -505,15 +510,12 @@ void BM_EndToEndMechanism(benchmark::State& state) {
   const sim::Scenario s = MechanismCase(state.range(0));
   const pipeline::EstimatorOptions options = MechanismOptions(s);
   tbb::task_arena arena(1);
-  pipeline::StageTimings sum;
+  StageSums sum;
   arena.execute([&] {
     for (auto _ : state) {
       pipeline::CaseResult r = pipeline::RunSimulatedCase(s, options, kRootSeed);
       benchmark::DoNotOptimize(r.scores);
-      sum.simulate_s += r.timings.simulate_s;
-      sum.vmm_s += r.timings.vmm_s;
-      sum.sfo_s += r.timings.sfo_s;
-      sum.further_s += r.timings.further_s;
+      sum.Add(r.timings);
     }
   });
   const auto ms = [](double s) {

@@ -627,14 +627,12 @@ TEST(IncludeLayering, EveryFoldersLibraryLinksOnlyWhatItsRowAllows) {
 // The units that have no test file yet. The coordinator empties this list as the test files
 // land; a unit that gets its test file must leave the list (the test checks both ways).
 const std::set<std::string> kUnitsStillWithoutTestFile = {
-    "estimate/sfo",          // tests/estimate/estimators_test.cc tests it, does not name it
-    "estimate/som",          // likewise
-    "estimate/vmm",          // likewise
-    "pipeline/table1",       // no test
-    "report/paper_table1",   // no test
-    "report/table1_report",  // no test; tests/cli/table1_test.cc checks its output
-    "sweep/runner",          // tests/sweep/results_test.cc runs it, does not name it
-    "sweep/table1_cases",    // no test
+    "estimate/sfo",         // tests/estimate/estimators_test.cc tests it, does not name it
+    "estimate/som",         // likewise
+    "estimate/vmm",         // likewise
+    "pipeline/table1",      // no test
+    "report/paper_table1",  // no test
+    "sweep/table1_cases",   // no test
 };
 
 TEST(UnitTestFiles, EveryUnitOfSrcHasATestFile) {
