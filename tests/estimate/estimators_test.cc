@@ -1,4 +1,5 @@
-// SFO, VMM and SOM on noise-free data with known answers.
+// Tests estimate/sfo.h, estimate/vmm.h, estimate/som.h: SFO, VMM and SOM on noise-free data
+// with known answers.
 #include <cmath>
 
 #include <gtest/gtest.h>

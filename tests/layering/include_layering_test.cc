@@ -624,12 +624,9 @@ TEST(IncludeLayering, EveryFoldersLibraryLinksOnlyWhatItsRowAllows) {
   EXPECT_TRUE(problems.empty()) << Lines(problems);
 }
 
-// The units that have no test file yet. The coordinator empties this list as the test files
-// land; a unit that gets its test file must leave the list (the test checks both ways).
+// The units that have no test file yet (issue 14 wants none); the list shrinks as test files
+// land, and a unit that gets its test file must leave it (the test checks both ways).
 const std::set<std::string> kUnitsStillWithoutTestFile = {
-    "estimate/sfo",         // tests/estimate/estimators_test.cc tests it, does not name it
-    "estimate/som",         // likewise
-    "estimate/vmm",         // likewise
     "pipeline/table1",      // no test
     "report/paper_table1",  // no test
     "sweep/table1_cases",   // no test
