@@ -624,33 +624,14 @@ TEST(IncludeLayering, EveryFoldersLibraryLinksOnlyWhatItsRowAllows) {
   EXPECT_TRUE(problems.empty()) << Lines(problems);
 }
 
-// The units that have no test file yet (issue 14 wants none); the list shrinks as test files
-// land, and a unit that gets its test file must leave it (the test checks both ways).
-const std::set<std::string> kUnitsStillWithoutTestFile = {
-    "pipeline/table1",      // no test
-    "report/paper_table1",  // no test
-    "sweep/table1_cases",   // no test
-};
-
 TEST(UnitTestFiles, EveryUnitOfSrcHasATestFile) {
   const std::vector<SourceFile> sources = ReadTree(kSourceDir / "src");
   const std::vector<SourceFile> tests = ReadTree(kSourceDir / "tests");
   const std::vector<std::string> missing = UnitsWithoutTestFile(sources, tests);
-  std::vector<std::string> unexpected;
-  for (const std::string& unit : missing) {
-    if (kUnitsStillWithoutTestFile.count(unit) == 0) unexpected.push_back(unit);
-  }
-  EXPECT_TRUE(unexpected.empty())
+  EXPECT_TRUE(missing.empty())
       << "Units of src/ that no test file names (add tests/<folder>/<unit>_test.cc, or name the "
          "unit in the first-line comment of a test file of its folder):\n"
-      << Lines(unexpected);
-  std::vector<std::string> done;
-  for (const std::string& unit : kUnitsStillWithoutTestFile) {
-    if (std::find(missing.begin(), missing.end(), unit) == missing.end()) done.push_back(unit);
-  }
-  EXPECT_TRUE(done.empty()) << "Units that have a test file now (or are gone); remove them from "
-                               "kUnitsStillWithoutTestFile:\n"
-                            << Lines(done);
+      << Lines(missing);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@ jcsweep_add_test(spec_test.cc DEPS jcsweep_sweep)
 jcsweep_add_test(results_test.cc DEPS jcsweep_sweep)
 jcsweep_add_test(runner_test.cc DEPS jcsweep_sweep)
 jcsweep_add_test(gate_test.cc DEPS jcsweep_sweep)
+jcsweep_add_test(table1_cases_test.cc DEPS jcsweep_sweep)
 
 # kill -9 at several moments, then --resume: equal to an uninterrupted run.
 add_test(NAME sweep_kill_resume
