@@ -49,18 +49,111 @@ int SlurmCpusPerTask() {
   throw UsageError("SLURM_CPUS_PER_TASK '" + cpus + "' is not a thread count");
 }
 
+struct SweepOptions {
+  std::string spec;
+  std::string out;
+  bool resume = false;
+  bool no_plots = false;
+  std::string shard;
+  std::string methods;
+};
+
+// SPEC, with --methods written into it as a `methods` key (refused if SPEC has one).
+sweep::SweepSpec LoadSpec(const SweepOptions& options) {
+  sweep::SweepSpec spec;
+  try {
+    spec = sweep::LoadSweepSpec(options.spec);
+  } catch (const sweep::SpecError& e) {
+    throw UsageError(e.what());
+  }
+  if (!options.methods.empty()) {
+    if (spec.methods_line > 0) {
+      throw UsageError("--methods: " + options.spec + ":" + std::to_string(spec.methods_line) +
+                       " sets the methods already; change them there");
+    }
+    sweep::AddMethodsKey(spec, pipeline::SelectMethods(options.methods), "from --methods");
+  }
+  return spec;
+}
+
+// Runner options with the shard of --shard, or of a Slurm job array's environment.
+sweep::RunnerOptions ShardOptions(const SweepOptions& options) {
+  sweep::RunnerOptions runner;
+  try {
+    std::string shard = options.shard;
+    if (shard.empty()) shard = SlurmArrayShard();
+    if (!shard.empty()) {
+      std::tie(runner.shard_index, runner.shard_count) = sweep::ParseShard(shard);
+    }
+  } catch (const sweep::RunnerError& e) {
+    throw UsageError(std::string("--shard: ") + e.what());
+  }
+  return runner;
+}
+
+// The rest of the runner options: output directory, flags, threads (0: TBB's default),
+// provenance and progress.
+void SetRunnerOptions(const SweepOptions& options, const sweep::SweepSpec& spec, int threads,
+                      sweep::RunnerOptions& runner) {
+  const std::string default_out =
+      "runs/" + spec.name +
+      (runner.shard_count > 1 ? "/shard-" + std::to_string(runner.shard_index) : "");
+  runner.out_dir = options.out.empty() ? default_out : options.out;
+  runner.resume = options.resume;
+  runner.draw_plots = !options.no_plots;
+  runner.threads = threads > 0 ? threads : tbb::info::default_concurrency();
+  runner.version = kVersion;
+  runner.software = DependencyVersions();
+  runner.command_line = "jcsweep sweep " + options.spec + (options.resume ? " --resume" : "") +
+                        (options.methods.empty() ? "" : " --methods " + options.methods) +
+                        " --shard " + std::to_string(runner.shard_index) + "/" +
+                        std::to_string(runner.shard_count) + " --out " +
+                        runner.out_dir.string();
+  runner.progress = &std::cerr;
+  runner.progress_is_terminal = ::isatty(STDERR_FILENO) != 0;
+}
+
+sweep::RunReport Run(const sweep::SweepSpec& spec, const sweep::RunnerOptions& runner) {
+  try {
+    return sweep::RunSweep(spec, runner);
+  } catch (const sweep::RunnerError& e) {
+    throw UsageError(e.what());
+  }
+}
+
+// The one-paragraph account of a finished sweep on stdout.
+void PrintSummary(const sweep::SweepSpec& spec, const sweep::RunnerOptions& runner,
+                  const sweep::RunReport& report) {
+  std::cout << "sweep " << spec.name;
+  if (runner.shard_count > 1) {
+    std::cout << " shard " << runner.shard_index << "/" << runner.shard_count;
+  }
+  std::cout << ": " << report.runs_total << " runs (of " << spec.cases.size() << " grid points x "
+            << spec.replicates << " replicates), " << report.runs_done << " run now, "
+            << report.runs_skipped << " kept from before, " << report.runs_failed
+            << " failed; wrote " << runner.out_dir.string() << "/\n";
+  if (report.dropped_bytes > 0) {
+    std::cout << "dropped a half-written last line (" << report.dropped_bytes
+              << " bytes) and redid that run\n";
+  }
+}
+
+// Load and check the spec, run it, report.
+int RunSweepCommand(const SweepOptions& options, GlobalOptions& global) {
+  const sweep::SweepSpec spec = LoadSpec(options);
+  sweep::RunnerOptions runner = ShardOptions(options);
+  if (global.threads == 0) global.threads = SlurmCpusPerTask();
+  ThreadLimit limit(global.threads);
+  SetRunnerOptions(options, spec, global.threads, runner);
+  const sweep::RunReport report = Run(spec, runner);
+  PrintSummary(spec, runner, report);
+  return report.runs_failed > 0 ? kExitFailure : kExitOk;
+}
+
 }  // namespace
 
 Command RegisterSweep(CLI::App& app, GlobalOptions& global) {
-  struct Options {
-    std::string spec;
-    std::string out;
-    bool resume = false;
-    bool no_plots = false;
-    std::string shard;
-    std::string methods;
-  };
-  auto options = std::make_shared<Options>();
+  auto options = std::make_shared<SweepOptions>();
   CLI::App* sub = app.add_subcommand(
       "sweep", "Run a parameter sweep from a TOML spec: results.csv (one row per grid point and "
                "replicate, streamed), summary.csv, plots and provenance.json");
@@ -86,73 +179,7 @@ Command RegisterSweep(CLI::App& app, GlobalOptions& global) {
       },
       "print every spec parameter (type, default, allowed values, meaning) and exit");
 
-  return {sub, [options, &global]() {
-            sweep::SweepSpec spec;
-            try {
-              spec = sweep::LoadSweepSpec(options->spec);
-            } catch (const sweep::SpecError& e) {
-              throw UsageError(e.what());
-            }
-            if (!options->methods.empty()) {
-              if (spec.methods_line > 0) {
-                throw UsageError("--methods: " + options->spec + ":" +
-                                 std::to_string(spec.methods_line) +
-                                 " sets the methods already; change them there");
-              }
-              sweep::AddMethodsKey(spec, pipeline::SelectMethods(options->methods),
-                                   "from --methods");
-            }
-            sweep::RunnerOptions runner;
-            try {
-              std::string shard = options->shard;
-              if (shard.empty()) shard = SlurmArrayShard();
-              if (!shard.empty()) {
-                std::tie(runner.shard_index, runner.shard_count) = sweep::ParseShard(shard);
-              }
-            } catch (const sweep::RunnerError& e) {
-              throw UsageError(std::string("--shard: ") + e.what());
-            }
-            if (global.threads == 0) global.threads = SlurmCpusPerTask();
-            ThreadLimit limit(global.threads);
-            const std::string default_out =
-                "runs/" + spec.name +
-                (runner.shard_count > 1 ? "/shard-" + std::to_string(runner.shard_index) : "");
-            runner.out_dir = options->out.empty() ? default_out : options->out;
-            runner.resume = options->resume;
-            runner.draw_plots = !options->no_plots;
-            runner.threads = global.threads > 0 ? global.threads
-                                                : tbb::info::default_concurrency();
-            runner.version = kVersion;
-            runner.software = DependencyVersions();
-            runner.command_line = "jcsweep sweep " + options->spec +
-                                  (options->resume ? " --resume" : "") +
-                                  (options->methods.empty() ? "" : " --methods " + options->methods) + " --shard " +
-                                  std::to_string(runner.shard_index) + "/" +
-                                  std::to_string(runner.shard_count) + " --out " +
-                                  runner.out_dir.string();
-            runner.progress = &std::cerr;
-            runner.progress_is_terminal = ::isatty(STDERR_FILENO) != 0;
-            sweep::RunReport report;
-            try {
-              report = sweep::RunSweep(spec, runner);
-            } catch (const sweep::RunnerError& e) {
-              throw UsageError(e.what());
-            }
-            std::cout << "sweep " << spec.name;
-            if (runner.shard_count > 1) {
-              std::cout << " shard " << runner.shard_index << "/" << runner.shard_count;
-            }
-            std::cout << ": " << report.runs_total << " runs (of " << spec.cases.size()
-                      << " grid points x " << spec.replicates << " replicates), "
-                      << report.runs_done << " run now, "
-                      << report.runs_skipped << " kept from before, " << report.runs_failed
-                      << " failed; wrote " << runner.out_dir.string() << "/\n";
-            if (report.dropped_bytes > 0) {
-              std::cout << "dropped a half-written last line (" << report.dropped_bytes
-                        << " bytes) and redid that run\n";
-            }
-            return report.runs_failed > 0 ? kExitFailure : kExitOk;
-          }};
+  return {sub, [options, &global]() { return RunSweepCommand(*options, global); }};
 }
 
 }  // namespace jcsweep::cli

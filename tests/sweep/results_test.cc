@@ -13,25 +13,15 @@
 
 #include "io/csv.h"
 #include "sweep/spec.h"
+#include "sweep_test_util.h"
 
 namespace jcsweep::sweep {
 namespace {
 
-const char* kSpec = R"(name = "unit"
-seed = 7
-replicates = 2
-[base]
-case = "4"
-duration_s = 4.0
-[grid]
-spring_amplitude_m = [0.0, 0.02]
-rotation_amplitude_deg = [0.0, 5.0, 0.0001]
-)";
+using test_util::kSpec;
 
 std::filesystem::path FreshDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("jcsweep_results_test_" + name);
-  std::filesystem::remove_all(dir);
-  return dir;
+  return test_util::FreshDir("results", name);
 }
 
 // The paper's three scores with these RMSEs (mm).

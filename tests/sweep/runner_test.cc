@@ -16,32 +16,16 @@
 #include "io/csv.h"
 #include "sweep/results.h"
 #include "sweep/spec.h"
+#include "sweep_test_util.h"
 
 namespace jcsweep::sweep {
 namespace {
 
-const char* kSpec = R"(name = "unit"
-seed = 7
-replicates = 2
-[base]
-case = "4"
-duration_s = 4.0
-[grid]
-spring_amplitude_m = [0.0, 0.02]
-rotation_amplitude_deg = [0.0, 5.0, 0.0001]
-)";
+using test_util::kSpec;
+using test_util::Slurp;
 
 std::filesystem::path FreshDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("jcsweep_runner_test_" + name);
-  std::filesystem::remove_all(dir);
-  return dir;
-}
-
-std::string Slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return test_util::FreshDir("runner", name);
 }
 
 // results.csv without its time_* columns.
