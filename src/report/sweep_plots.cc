@@ -211,37 +211,31 @@ std::string Prefix(const std::string& sweep_name) {
 
 // --- RMSE against one axis --------------------------------------------------
 
-SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
-                       const std::vector<SweepObservation>& observations,
-                       std::size_t a, const std::string& sweep_name,
-                       const std::vector<std::string>& labels) {
-  const SweepAxis& axis = axes[a];
-  const std::size_t n = axis.values.size();
-  const int methods = static_cast<int>(labels.size());
-  std::vector<std::vector<Pool>> pools(n, std::vector<Pool>(labels.size()));
+// Pools of the RMSE of each method (inner index) at each value of axis a (outer index), over the
+// successful observations.
+std::vector<std::vector<Pool>> PoolsAlongAxis(const std::vector<SweepObservation>& observations,
+                                              std::size_t a, std::size_t values, int methods) {
+  std::vector<std::vector<Pool>> pools(values,
+                                       std::vector<Pool>(static_cast<std::size_t>(methods)));
   for (const SweepObservation& observation : observations) {
     if (!observation.ok) continue;
     auto& pool = pools[static_cast<std::size_t>(observation.value_index[a])];
     for (int m = 0; m < methods; ++m) pool[m].Add(Rmse(observation, m));
   }
+  return pools;
+}
 
-  const bool categorical = IsCategorical(axis);
-  // Categorical axes: offset of method m from its category, and CI box size
-  // (the methods share 0.66 of a category's width).
-  const double dodge = 0.66 / methods;
-  const double box_half_width = 0.27 / methods;
-  Panel panel{.title = "Mean over replicates and other axes; shaded: 95% CI",
-              .x_label = AxisTitle(axis.name),
-              .y_label = "RMSE (mm)"};
-  panel.log_x = WantsLogX(axis);
-  if (categorical) panel.x_categories = axis.labels;
-  struct Style {
-    Colour colour;
-    LineStyle line;
-    Marker marker;
-    double band_opacity;
-  };
-  constexpr std::array<Style, 8> kStyles = {{
+struct CurveStyle {
+  Colour colour;
+  LineStyle line;
+  Marker marker;
+  double band_opacity;
+};
+
+// Method m's colour, line, marker and band opacity. Past the table the colours repeat, dotted
+// and with the next style's marker, so that no two of the first 16 methods look alike.
+CurveStyle CurveStyleOf(int m) {
+  constexpr std::array<CurveStyle, 8> kStyles = {{
       {kBlack, LineStyle::kSolid, Marker::kCircle, 0.14},
       {kBlue, LineStyle::kSolid, Marker::kSquare, 0.16},
       {kGrey, LineStyle::kDashed, Marker::kTriangle, 0.11},
@@ -251,82 +245,119 @@ SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
       {kOrange, LineStyle::kDashDot, Marker::kTriangle, 0.14},
       {kSkyBlue, LineStyle::kDashDot, Marker::kTriangle, 0.16},
   }};
-  // Past the table the colours repeat, dotted and with the next style's
-  // marker, so that no two of the first 16 methods look alike.
-  const auto style_of = [&](int m) {
-    const auto k = static_cast<std::size_t>(m);
-    Style style = kStyles[k % kStyles.size()];
-    if (k >= kStyles.size()) {
-      style.line = LineStyle::kDotted;
-      style.marker = kStyles[(k + 1) % kStyles.size()].marker;
-    }
-    return style;
-  };
+  const auto k = static_cast<std::size_t>(m);
+  CurveStyle style = kStyles[k % kStyles.size()];
+  if (k >= kStyles.size()) {
+    style.line = LineStyle::kDotted;
+    style.marker = kStyles[(k + 1) % kStyles.size()].marker;
+  }
+  return style;
+}
+
+// What the y axis must show of the curves: the largest finite mean or upper CI edge (y_max);
+// finite means, positive finite lower CI edges, finite upper CI edges.
+struct RmseExtent {
   double y_max = 0.0;
-  // Finite means, positive finite lower CI edges, finite upper CI edges.
   double mean_lo = std::numeric_limits<double>::infinity();
   double mean_hi = -mean_lo;
   double lower_lo = mean_lo;
   double upper_hi = -mean_lo;
-  for (int m = 0; m < methods; ++m) {
-    const Style style = style_of(m);
-    Series series{.label = labels[static_cast<std::size_t>(m)],
-                  .colour = style.colour,
-                  .style = style.line,
-                  .thickness = 2,
-                  .marker = style.marker,
-                  .marker_size = 9};
-    Band band{.colour = style.colour, .opacity = style.band_opacity};
-    for (std::size_t i = 0; i < n; ++i) {
-      const Summary summary = pools[i][m].Summarise();
-      const double lower = summary.mean - summary.half_width;
-      const double upper = summary.mean + summary.half_width;
-      if (categorical) {
-        // Categories have no order to draw lines along: a marker per
-        // category, methods side by side, each with a CI box; NaNs keep
-        // them apart.
-        const double x = static_cast<double>(i) + dodge * (m - 0.5 * (methods - 1));
-        series.x.insert(series.x.end(), {x, kNaN});
-        series.y.insert(series.y.end(), {summary.mean, kNaN});
-        band.x.insert(band.x.end(),
-                      {x - box_half_width, x + box_half_width, kNaN});
-        band.lower.insert(band.lower.end(), {lower, lower, kNaN});
-        band.upper.insert(band.upper.end(), {upper, upper, kNaN});
-      } else {
-        series.x.push_back(axis.values[i]);
-        series.y.push_back(summary.mean);
-        band.x.push_back(axis.values[i]);
-        band.lower.push_back(lower);
-        band.upper.push_back(upper);
-      }
-      for (double v : {summary.mean, summary.mean + summary.half_width}) {
-        if (std::isfinite(v)) y_max = std::max(y_max, v);
-      }
-      if (std::isfinite(summary.mean)) {
-        mean_lo = std::min(mean_lo, summary.mean);
-        mean_hi = std::max(mean_hi, summary.mean);
-      }
-      if (std::isfinite(lower) && lower > 0.0) lower_lo = std::min(lower_lo, lower);
-      if (std::isfinite(upper)) upper_hi = std::max(upper_hi, upper);
+
+  void Add(const Summary& summary, double lower, double upper) {
+    for (double v : {summary.mean, summary.mean + summary.half_width}) {
+      if (std::isfinite(v)) y_max = std::max(y_max, v);
     }
-    panel.bands.push_back(std::move(band));
-    panel.series.push_back(std::move(series));
+    if (std::isfinite(summary.mean)) {
+      mean_lo = std::min(mean_lo, summary.mean);
+      mean_hi = std::max(mean_hi, summary.mean);
+    }
+    if (std::isfinite(lower) && lower > 0.0) lower_lo = std::min(lower_lo, lower);
+    if (std::isfinite(upper)) upper_hi = std::max(upper_hi, upper);
   }
+};
+
+// Adds method m's mean curve and its 95 % CI band (of `methods`) to the panel and its values to
+// the extent.
+void AddMethodCurve(const SweepAxis& axis, const std::vector<std::vector<Pool>>& pools, int m,
+                    int methods, const std::string& label, Panel& panel, RmseExtent& extent) {
+  const bool categorical = IsCategorical(axis);
+  // Categorical axes: offset of method m from its category, and CI box size
+  // (the methods share 0.66 of a category's width).
+  const double dodge = 0.66 / methods;
+  const double box_half_width = 0.27 / methods;
+  const CurveStyle style = CurveStyleOf(m);
+  Series series{.label = label,
+                .colour = style.colour,
+                .style = style.line,
+                .thickness = 2,
+                .marker = style.marker,
+                .marker_size = 9};
+  Band band{.colour = style.colour, .opacity = style.band_opacity};
+  for (std::size_t i = 0; i < axis.values.size(); ++i) {
+    const Summary summary = pools[i][m].Summarise();
+    const double lower = summary.mean - summary.half_width;
+    const double upper = summary.mean + summary.half_width;
+    if (categorical) {
+      // Categories have no order to draw lines along: a marker per
+      // category, methods side by side, each with a CI box; NaNs keep
+      // them apart.
+      const double x = static_cast<double>(i) + dodge * (m - 0.5 * (methods - 1));
+      series.x.insert(series.x.end(), {x, kNaN});
+      series.y.insert(series.y.end(), {summary.mean, kNaN});
+      band.x.insert(band.x.end(), {x - box_half_width, x + box_half_width, kNaN});
+      band.lower.insert(band.lower.end(), {lower, lower, kNaN});
+      band.upper.insert(band.upper.end(), {upper, upper, kNaN});
+    } else {
+      series.x.push_back(axis.values[i]);
+      series.y.push_back(summary.mean);
+      band.x.push_back(axis.values[i]);
+      band.lower.push_back(lower);
+      band.upper.push_back(upper);
+    }
+    extent.Add(summary, lower, upper);
+  }
+  panel.bands.push_back(std::move(band));
+  panel.series.push_back(std::move(series));
+}
+
+// The y axis of an RMSE panel: linear from 0, or log where the means span orders of magnitude.
+void SetRmseAxis(const RmseExtent& extent, Panel& panel) {
   // Means spanning orders of magnitude (a good method next to a poor one)
   // would squash the good ones onto a linear axis: log, as in the heat maps.
-  panel.log_y = SpansLogRange(mean_lo, mean_hi);
+  panel.log_y = SpansLogRange(extent.mean_lo, extent.mean_hi);
   if (panel.log_y) {
     panel.y_label = "RMSE (mm, log scale)";
     // The means and CI edges, lower edges at most kLogBandFloorFactor below
     // the smallest mean, plus 4 % of the span in log units on each side.
-    const double lo = std::max(std::min(mean_lo, lower_lo), mean_lo / kLogBandFloorFactor);
-    const double hi = std::max(mean_hi, upper_hi);
+    const double lo = std::max(std::min(extent.mean_lo, extent.lower_lo),
+                               extent.mean_lo / kLogBandFloorFactor);
+    const double hi = std::max(extent.mean_hi, extent.upper_hi);
     const double margin = std::pow(hi / lo, 0.04);
     panel.y_range = {{lo / margin, hi * margin}};
-  } else if (y_max > 0.0) {
+  } else if (extent.y_max > 0.0) {
     // RMSE is non-negative: start at 0 so that heights compare honestly.
-    panel.y_range = {{0.0, 1.06 * y_max}};
+    panel.y_range = {{0.0, 1.06 * extent.y_max}};
   }
+}
+
+SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
+                       const std::vector<SweepObservation>& observations,
+                       std::size_t a, const std::string& sweep_name,
+                       const std::vector<std::string>& labels) {
+  const SweepAxis& axis = axes[a];
+  const int methods = static_cast<int>(labels.size());
+  const std::vector<std::vector<Pool>> pools =
+      PoolsAlongAxis(observations, a, axis.values.size(), methods);
+  Panel panel{.title = "Mean over replicates and other axes; shaded: 95% CI",
+              .x_label = AxisTitle(axis.name),
+              .y_label = "RMSE (mm)"};
+  panel.log_x = WantsLogX(axis);
+  if (IsCategorical(axis)) panel.x_categories = axis.labels;
+  RmseExtent extent;
+  for (int m = 0; m < methods; ++m) {
+    AddMethodCurve(axis, pools, m, methods, labels[static_cast<std::size_t>(m)], panel, extent);
+  }
+  SetRmseAxis(extent, panel);
 
   const FigureOptions options{.panel_width = 760, .panel_height = 500};
   const std::string title =
