@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <functional>
 #include <sstream>
+#include <stdexcept>
 
 #include "io/atomic_file.h"
 #include "io/csv.h"
@@ -11,6 +12,7 @@
 #include "plot/figure.h"
 #include "plot/png.h"
 #include "report/paper_table1.h"
+#include "report/table1_readme_md.h"
 #include "report/score_columns.h"
 #include "report/sweep_plots.h"
 #include "score/score.h"
@@ -68,16 +70,6 @@ std::string Fixed(double v, int decimals) {
 std::string FixedOpt(const std::optional<double>& v, int decimals) {
   return v ? Fixed(*v, decimals) : "-";
 }
-// "12 % lower" / "3 % higher" for a measured value against the paper's.
-std::string Relative(double ours, double paper) {
-  const double change = 100.0 * (ours - paper) / paper;
-  if (std::abs(change) < 0.05) return "within 0.1 % of";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.1f %% %s", std::abs(change),
-                change < 0 ? "lower" : "higher");
-  return buffer;
-}
-
 using pipeline::Method;
 using Table1Column = Column<pipeline::Table1Case>;
 
@@ -282,12 +274,147 @@ PaperScores PaperScoresOf(const pipeline::Table1Case& c) {
           s.Get(Method::kSom).score};
 }
 
-// Issue 7's targets for the best further method, by case (RMSE, mm).
-std::optional<double> TargetRmseMm(const std::string& name) {
-  if (name == "2") return 0.35;
-  if (name == "3" || name == "4") return 2.0;
-  if (name == "5hz") return 6.0;
-  return std::nullopt;
+// Case 3's and 4's shared account of rotation STA.
+constexpr std::string_view kRotationNote =
+    "SOM {{som_rmse_2}} mm ({{som_vs_paper}}), SFO {{sfo_rmse_2}} mm ({{sfo_change}})."
+    " Rotation is what SFO finds hard: it tilts the IMU about its own origin, so X of r swings"
+    " by about L sin(5 deg) = 35 mm, and it changes the measured rate and acceleration"
+    " themselves. The per-frame solutions scatter (unfiltered RMSE {{sfo_unfiltered_rmse_1}} mm)"
+    " and the post-filter's one-swing moving average ({{window_s_2}} s) recovers the trend with"
+    " r_X = {{sfo_r_x_3}}. That window is the main knob: averaging over exactly one swing cancels"
+    " the swing-periodic part of the scatter, and shorter or longer windows leave millimetres"
+    " more error. The noise draw moves the result by hundredths of a millimetre (try --seed), so"
+    " the gap to the paper comes from the method's unstated details: the window, the edge"
+    " handling, and the per-frame solver (the paper's fsolve against jcsweep's explicit"
+    " nearest-realisation problem).";
+
+// The per-case text, in one place: a case's note (placeholders as CaseValues fills them), whether
+// it has STA, and issue 7's RMSE target for the best further method.
+const std::vector<Table1CaseText>& CaseTexts() {
+  static const std::vector<Table1CaseText> texts = {
+      {"1", false, std::nullopt,
+       "Rigid link, noise only. SFO {{sfo_rmse_3}} mm against the paper's {{paper_sfo_rmse_2}} mm,"
+       " SOM {{som_rmse_3}} mm against {{paper_som_rmse_2}} mm: both are sub-millimetre, which is"
+       " all this control case can show. What is left is the sensor noise and the filters' edges:"
+       " with zero-phase filtering padded by an odd extension of about 8.6/f_c seconds and the"
+       " moving average shrinking at the ends, the error stays at a few tenths of a millimetre at"
+       " any sample rate (the test suite checks 50, 200 and 400 Hz), and the digits below that"
+       " depend on the noise draw (the seed)."},
+      {"2", true, 0.35,
+       "Spring STA, 30 mm along the link. SOM can only return the mean, so its RMSE is the RMS of"
+       " the STA, 30/sqrt(2) = 21.21 mm; jcsweep's {{som_rmse_2}} mm is {{som_vs_papers}}. SFO"
+       " tracks the sliding almost exactly ({{sfo_rmse_3}} mm, {{sfo_vs_paper}}): a slow spring"
+       " barely violates the rigid model, whose only error is the STA's own acceleration,"
+       " 30 mm x 0.25^2 s^-2."},
+      {"3", true, 2.0, "Relative rotation, 5 deg about Z. {{rotation_note}}"},
+      {"4", true, 2.0, "Spring and rotation together. {{rotation_note}}"},
+      {"5", true, std::nullopt,
+       "Eqs. (3)-(4) exactly as printed, arguments in rad/s: the STA is slow (the fastest term is"
+       " 4 rad/s = 0.64 Hz), so SFO follows it closely ({{sfo_rmse_2}} mm) and SOM's error is the"
+       " STA's own RMS ({{som_rmse_2}} mm). These numbers match nothing in the paper's case-5 row,"
+       " whose r and RMSE need the Hz reading below; the paper's text names its frequencies in Hz"
+       " (0.125 to 4 Hz)."},
+      {"5hz", true, 6.0,
+       "Eqs. (3)-(4) with every argument multiplied by 2 pi, as the text's Hz frequencies say:"
+       " this is the case the paper's case-5 row belongs to. SOM {{som_rmse_2}} mm"
+       " ({{som_vs_paper}}), SFO {{sfo_rmse_2}} mm ({{sfo_change}}), r_X {{sfo_r_x_3}} and r_Y"
+       " {{sfo_r_y_3}} against {{paper_sfo_r_x_3}} and {{paper_sfo_r_y_2}}. Unfiltered, SFO scores"
+       " {{sfo_unfiltered_rmse_2}} mm against the paper's {{paper_sfo_unfiltered_rmse_2}} mm. The"
+       " 2 and 4 Hz terms put STA accelerations of about 0.5 m/s^2 into the accelerometer, which"
+       " the rigid Eq. (1) ignores: that model error, not the sensor noise, sets SFO's remaining"
+       " error."},
+  };
+  return texts;
+}
+
+const Table1CaseText& CaseText(const std::string& name) {
+  for (const Table1CaseText& t : CaseTexts()) {
+    if (t.name == name) return t;
+  }
+  throw std::logic_error("Table1Readme: no text for case '" + name + "'");
+}
+
+// "12.3 % lower than the paper" (or "within 0.1 % of the paper"), and without the noun
+// "12.3 % lower" (or "within 0.1 %"): a measured value against the paper's.
+std::string Relative(double ours, double paper, const std::string& noun) {
+  const double change = 100.0 * (ours - paper) / paper;
+  if (std::abs(change) < 0.05) return noun.empty() ? "within 0.1 %" : "within 0.1 % of " + noun;
+  const std::string relative =
+      Fixed(std::abs(change), 1) + " % " + (change < 0 ? "lower" : "higher");
+  return noun.empty() ? relative : relative + " than " + noun;
+}
+
+// The values a case's note may name: its scores at 1-3 decimals, the paper's, and the changes.
+TemplateValues CaseValues(const pipeline::Table1Case& c) {
+  const PaperScores s = PaperScoresOf(c);
+  TemplateValues v;
+  for (int d = 1; d <= 3; ++d) {
+    const std::string n = "_" + std::to_string(d);
+    v["sfo_rmse" + n] = Fixed(s.sfo.rmse_mm, d);
+    v["som_rmse" + n] = Fixed(s.som.rmse_mm, d);
+    v["sfo_unfiltered_rmse" + n] = Fixed(s.sfo_unfiltered.rmse_mm, d);
+    v["sfo_r_x" + n] = FixedOpt(ReportedR(s.sfo, 0), d);
+    v["sfo_r_y" + n] = FixedOpt(ReportedR(s.sfo, 1), d);
+    v["window_s" + n] = Fixed(c.result.estimates.window.window_s, d);
+  }
+  if (const std::optional<PaperRow> p = PaperTable1Row(c.name)) {
+    for (int d = 1; d <= 3; ++d) {
+      const std::string n = "_" + std::to_string(d);
+      v["paper_sfo_rmse" + n] = Fixed(p->sfo_rmse_mm, d);
+      v["paper_som_rmse" + n] = Fixed(p->som_rmse_mm, d);
+      v["paper_sfo_unfiltered_rmse" + n] = FixedOpt(p->sfo_unfiltered_rmse_mm, d);
+      v["paper_sfo_r_x" + n] = FixedOpt(p->sfo_r_x, d);
+      v["paper_sfo_r_y" + n] = FixedOpt(p->sfo_r_y, d);
+    }
+    v["som_vs_paper"] = Relative(s.som.rmse_mm, p->som_rmse_mm, "the paper");
+    v["som_vs_papers"] = Relative(s.som.rmse_mm, p->som_rmse_mm, "the paper's");
+    v["sfo_vs_paper"] = Relative(s.sfo.rmse_mm, p->sfo_rmse_mm, "the paper");
+    v["sfo_change"] = Relative(s.sfo.rmse_mm, p->sfo_rmse_mm, "");
+  }
+  // Filled only for the notes that quote it (cases 3 and 4, which have a paper row).
+  if (CaseText(c.name).note.find("{{rotation_note}}") != std::string_view::npos) {
+    v["rotation_note"] = FillTemplate(kRotationNote, v);
+  }
+  return v;
+}
+
+// The paragraphs of "The cases": "**Case C.** " and the case's note, filled.
+std::string CaseNotes(const std::vector<pipeline::Table1Case>& cases) {
+  std::string notes;
+  for (const pipeline::Table1Case& c : cases) {
+    if (!notes.empty()) notes += "\n\n";
+    notes += "**Case " + c.name + ".** " + FillTemplate(CaseText(c.name).note, CaseValues(c));
+  }
+  return notes;
+}
+
+// The table of every case against the paper, "jcsweep / paper" in each cell.
+std::string CaseTable(const std::vector<pipeline::Table1Case>& cases) {
+  std::ostringstream md;
+  md << "| case | SFO RMSE (mm) | SFO r_X | SFO r_Y | SOM RMSE (mm) | SFO cut vs SOM |"
+     << " unfiltered SFO RMSE (mm) |\n"
+     << "|---|---|---|---|---|---|---|";
+  auto pair = [](const std::string& ours, const std::string& paper) { return ours + " / " + paper; };
+  auto percent = [](double v) { return std::isfinite(v) ? Fixed(v, 0) + " %" : "-"; };
+  for (const pipeline::Table1Case& c : cases) {
+    const PaperScores s = PaperScoresOf(c);
+    const std::optional<PaperRow> p = PaperTable1Row(c.name);
+    // The reduction is the paper's headline figure for the STA cases; with no
+    // STA (case 1) both errors are noise and their ratio means nothing.
+    const bool has_sta = CaseText(c.name).has_sta;
+    const double cut = has_sta ? 100.0 * (1.0 - s.sfo.rmse_mm / s.som.rmse_mm) : NAN;
+    const double paper_cut = p && has_sta ? 100.0 * (1.0 - p->sfo_rmse_mm / p->som_rmse_mm) : NAN;
+    md << "\n| " << c.name << " | "
+       << pair(Fixed(s.sfo.rmse_mm, 3), p ? Fixed(p->sfo_rmse_mm, 3) : "n/a") << " | "
+       << pair(FixedOpt(ReportedR(s.sfo, 0), 3), p ? FixedOpt(p->sfo_r_x, 3) : "n/a") << " | "
+       << pair(FixedOpt(ReportedR(s.sfo, 1), 3), p ? FixedOpt(p->sfo_r_y, 3) : "n/a") << " | "
+       << pair(Fixed(s.som.rmse_mm, 2), p ? Fixed(p->som_rmse_mm, 2) : "n/a") << " | "
+       << pair(percent(cut), p ? percent(paper_cut) : "n/a") << " | "
+       << pair(Fixed(s.sfo_unfiltered.rmse_mm, 2),
+               p ? FixedOpt(p->sfo_unfiltered_rmse_mm, 2) : "n/a")
+       << " |";
+  }
+  return md.str();
 }
 
 std::string FurtherMethodsSection(const std::vector<pipeline::Table1Case>& cases) {
@@ -321,14 +448,14 @@ std::string FurtherMethodsSection(const std::vector<pipeline::Table1Case>& cases
       md << " " << Fixed(e.score.rmse_mm, 3) << " | " << rs(e.score) << " | "
          << (e.error.empty() ? setting : "failed: " + e.error) << " |";
     }
-    const std::optional<double> target = TargetRmseMm(c.name);
+    const std::optional<double> target = CaseText(c.name).target_rmse_mm;
     md << " " << (target ? "<= " + Fixed(*target, 2) : std::string("-")) << " |\n";
   }
   md << "\n";
   // The verdict on the targets, for the batch estimator when it ran.
   std::vector<std::string> met, missed;
   for (const pipeline::Table1Case& c : cases) {
-    const std::optional<double> target = TargetRmseMm(c.name);
+    const std::optional<double> target = CaseText(c.name).target_rmse_mm;
     const pipeline::MethodScore* found = ScoresOf(c).Find(Method::kBatch);
     if (!target || found == nullptr) continue;
     const score::Score* batch = &found->score;
@@ -366,132 +493,40 @@ std::string FurtherMethodsSection(const std::vector<pipeline::Table1Case>& cases
 
 }  // namespace
 
-std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases, std::uint64_t root_seed) {
-  std::ostringstream md;
-  md << "# Table 1 of Frick & Rahmatalla 2018, reproduced by jcsweep\n\n"
-     << "Written by `jcsweep table1 --seed " << root_seed
-     << "`; every file in this folder is that command's output (timings aside,"
-     << " the same for any thread count). RMSE is the root mean square of the"
-     << " X-Y error norm over all 2513 frames, in mm; r is Pearson's correlation of"
-     << " SFO with the true r(t), shown only where it is defined and p < 0.05, as in"
-     << " the paper (the series are so autocorrelated that p is always tiny; table1.csv"
-     << " also gives a p corrected for lag-1 autocorrelation, sfo_p_effective_*)."
-     << " Each cell reads jcsweep / paper. The same six cases, with the same noise"
-     << " seeds, run as a sweep with `jcsweep sweep sweeps/table1.toml`, and"
-     << " `jcsweep gate sweeps/gates/table1.toml DIR` checks the accuracy bounds"
-     << " (the test suite does both).\n\n"
-     << "| case | SFO RMSE (mm) | SFO r_X | SFO r_Y | SOM RMSE (mm) | SFO cut vs SOM |"
-     << " unfiltered SFO RMSE (mm) |\n"
-     << "|---|---|---|---|---|---|---|\n";
-  for (const pipeline::Table1Case& c : cases) {
-    const PaperScores s = PaperScoresOf(c);
-    const std::optional<PaperRow> p = PaperTable1Row(c.name);
-    auto pair = [](const std::string& ours, const std::string& paper) {
-      return ours + " / " + paper;
-    };
-    // The reduction is the paper's headline figure for the STA cases; with no
-    // STA (case 1) both errors are noise and their ratio means nothing.
-    const bool has_sta = c.name != "1";
-    const double cut = has_sta ? 100.0 * (1.0 - s.sfo.rmse_mm / s.som.rmse_mm) : NAN;
-    const double paper_cut = p && has_sta ? 100.0 * (1.0 - p->sfo_rmse_mm / p->som_rmse_mm) : NAN;
-    auto percent = [](double v) { return std::isfinite(v) ? Fixed(v, 0) + " %" : "-"; };
-    md << "| " << c.name << " | "
-       << pair(Fixed(s.sfo.rmse_mm, 3), p ? Fixed(p->sfo_rmse_mm, 3) : "n/a") << " | "
-       << pair(FixedOpt(ReportedR(s.sfo, 0), 3), p ? FixedOpt(p->sfo_r_x, 3) : "n/a") << " | "
-       << pair(FixedOpt(ReportedR(s.sfo, 1), 3), p ? FixedOpt(p->sfo_r_y, 3) : "n/a") << " | "
-       << pair(Fixed(s.som.rmse_mm, 2), p ? Fixed(p->som_rmse_mm, 2) : "n/a") << " | "
-       << pair(percent(cut), p ? percent(paper_cut) : "n/a") << " | "
-       << pair(Fixed(s.sfo_unfiltered.rmse_mm, 2),
-               p ? FixedOpt(p->sfo_unfiltered_rmse_mm, 2) : "n/a")
-       << " |\n";
-  }
-  md << "\n\"-\" marks a correlation that is undefined because the true component is"
-     << " constant (X without rotation STA); the paper prints \"-\" there too, and its"
-     << " r_Y = 0.00 in case 1 is the same undefined value.\n\n"
-     << "Figures: `case_<C>.png` (X, Y and error norm against time: truth red dashed,"
-     << " SFO black dotted, SOM blue dash-dot, unfiltered SFO light grey), series in"
-     << " `case_<C>.csv`, all numbers and per-stage timings in `table1.csv`.\n\n"
-     << "## The cases\n\n";
-
-  for (const pipeline::Table1Case& c : cases) {
-    const PaperScores s = PaperScoresOf(c);
-    const std::optional<PaperRow> p = PaperTable1Row(c.name);
-    md << "**Case " << c.name << ".** ";
-    if (c.name == "1") {
-      md << "Rigid link, noise only. SFO " << Fixed(s.sfo.rmse_mm, 3) << " mm against the"
-         << " paper's 0.15 mm, SOM " << Fixed(s.som.rmse_mm, 3) << " mm against 0.10 mm:"
-         << " both are sub-millimetre, which is all this control case can show. What is"
-         << " left is the sensor noise and the filters' edges: with zero-phase"
-         << " filtering padded by "
-         << "an odd extension of about 8.6/f_c seconds and the"
-         << " moving average shrinking at the ends, the error stays at a few tenths of a"
-         << " millimetre at any sample rate (the test suite checks 50, 200 and 400 Hz),"
-         << " and the digits below that depend on the noise draw (the seed).\n\n";
-    } else if (c.name == "2") {
-      md << "Spring STA, 30 mm along the link. SOM can only return the mean, so its RMSE"
-         << " is the RMS of the STA, 30/sqrt(2) = 21.21 mm; jcsweep's " << Fixed(s.som.rmse_mm, 2)
-         << " mm is " << Relative(s.som.rmse_mm, p->som_rmse_mm)
-         << " than the paper's. SFO tracks the sliding almost exactly (" << Fixed(s.sfo.rmse_mm, 3)
-         << " mm, " << Relative(s.sfo.rmse_mm, p->sfo_rmse_mm)
-         << " than the paper): a slow spring barely violates the rigid model, whose"
-         << " only error is the STA's own acceleration, 30 mm x 0.25^2 s^-2.\n\n";
-    } else if (c.name == "3" || c.name == "4") {
-      md << (c.name == "3" ? "Relative rotation, 5 deg about Z." : "Spring and rotation together.")
-         << " SOM " << Fixed(s.som.rmse_mm, 2) << " mm (" << Relative(s.som.rmse_mm, p->som_rmse_mm)
-         << " than the paper), SFO " << Fixed(s.sfo.rmse_mm, 2) << " mm ("
-         << Relative(s.sfo.rmse_mm, p->sfo_rmse_mm) << "). Rotation is what SFO finds"
-         << " hard: it tilts the IMU about its own origin, so X of r swings by about"
-         << " L sin(5 deg) = 35 mm, and it changes the measured rate and acceleration"
-         << " themselves. The per-frame solutions scatter (unfiltered RMSE "
-         << Fixed(s.sfo_unfiltered.rmse_mm, 1) << " mm) and the post-filter's one-swing"
-         << " moving average (" << Fixed(c.result.estimates.window.window_s, 2) << " s) recovers"
-         << " the trend with r_X = " << FixedOpt(ReportedR(s.sfo, 0), 3)
-         << ". That window is the main knob: averaging over exactly one swing cancels"
-         << " the swing-periodic part of the scatter, and shorter or longer windows leave"
-         << " millimetres more error. The noise draw moves the result by hundredths of a"
-         << " millimetre (try --seed), so the gap to the paper comes from the method's"
-         << " unstated details: the window, the edge handling, and the per-frame solver"
-         << " (the paper's fsolve against jcsweep's explicit nearest-realisation"
-         << " problem).\n\n";
-    } else if (c.name == "5") {
-      md << "Eqs. (3)-(4) exactly as printed, arguments in rad/s: the STA is slow (the"
-         << " fastest term is 4 rad/s = 0.64 Hz), so SFO follows it closely ("
-         << Fixed(s.sfo.rmse_mm, 2) << " mm) and SOM's error is the STA's own RMS ("
-         << Fixed(s.som.rmse_mm, 2) << " mm). These numbers match nothing in the paper's"
-         << " case-5 row, whose r and RMSE need the Hz reading below; the paper's text"
-         << " names its frequencies in Hz (0.125 to 4 Hz).\n\n";
-    } else if (c.name == "5hz") {
-      md << "Eqs. (3)-(4) with every argument multiplied by 2 pi, as the text's Hz"
-         << " frequencies say: this is the case the paper's case-5 row belongs to. SOM "
-         << Fixed(s.som.rmse_mm, 2) << " mm (" << Relative(s.som.rmse_mm, p->som_rmse_mm)
-         << " than the paper), SFO " << Fixed(s.sfo.rmse_mm, 2) << " mm ("
-         << Relative(s.sfo.rmse_mm, p->sfo_rmse_mm) << "), r_X " << FixedOpt(ReportedR(s.sfo, 0), 3)
-         << " and r_Y " << FixedOpt(ReportedR(s.sfo, 1), 3)
-         << " against 0.825 and 0.90. Unfiltered, SFO scores " << Fixed(s.sfo_unfiltered.rmse_mm, 2)
-         << " mm against the paper's 14.93 mm. The 2"
-         << " and 4 Hz terms put STA accelerations of about 0.5 m/s^2 into the"
-         << " accelerometer, which the rigid Eq. (1) ignores: that model error, not the"
-         << " sensor noise, sets SFO's remaining error.\n\n";
+std::string FillTemplate(std::string_view text, const TemplateValues& values) {
+  std::string out;
+  std::size_t at = 0;
+  for (;;) {
+    const std::size_t open = text.find("{{", at);
+    if (open == std::string_view::npos) return out.append(text.substr(at));
+    const std::size_t close = text.find("}}", open + 2);
+    if (close == std::string_view::npos) {
+      throw std::logic_error("FillTemplate: unclosed placeholder '" +
+                             std::string(text.substr(open, 40)) + "'");
     }
+    const std::string_view name = text.substr(open + 2, close - open - 2);
+    const auto value = values.find(name);
+    if (value == values.end()) {
+      throw std::logic_error("FillTemplate: no value for placeholder {{" + std::string(name) +
+                             "}}");
+    }
+    out.append(text.substr(at, open - at)).append(value->second);
+    at = close + 2;
   }
-  if (!cases.empty() && !FurtherMethodsOf(cases.front()).empty()) {
-    md << FurtherMethodsSection(cases);
-  }
-  md << "## How the numbers were obtained\n\n"
-     << "Simulation: CVODE (Adams, rtol = atol = 1e-12), L = 0.4 m, release at 90 deg,"
-     << " 25.12 s at 100 Hz, g = 9.8065 m/s^2, white noise 0.0076 m/s^2 and 2.75e-5 rad/s"
-     << " per axis. Preparation: 4th-order Butterworth at 6 Hz run forward and backward"
-     << " (second-order sections, odd-extension padding, steady-state initial"
-     << " conditions), alpha from a not-a-knot spline through the filtered gyro. SOM:"
-     << " Ceres Levenberg-Marquardt on all frames, Z held at 0. VMM: TinySolver over the"
-     << " X-Y start vector, seeded with SOM's vector, minimising the stacked deviations"
-     << " of the per-frame solutions from their mean. SFO: each frame solved with"
-     << " TinySolver from the previous solution, as the nearest rigid realisation"
-     << " (a 1e-2 s^-2 ridge towards the start), then a 6 Hz low-pass and a centred"
-     << " moving average one swing period long (estimated from the gyro's zero"
-     << " crossings). Per-frame residuals, iterations and the stage timings are in"
-     << " table1.csv.\n";
-  return md.str();
+}
+
+const std::vector<Table1CaseText>& Table1CaseTexts() { return CaseTexts(); }
+
+std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases, std::uint64_t root_seed) {
+  const bool further = !cases.empty() && !FurtherMethodsOf(cases.front()).empty();
+  const TemplateValues values = {
+      {"seed", std::to_string(root_seed)},
+      {"frames", cases.empty() ? "0" : std::to_string(cases.front().result.recording.t.size())},
+      {"paper_case_1_sfo_r_y", FixedOpt(PaperTable1Row("1").value().sfo_r_y, 2)},
+      {"table", CaseTable(cases)},
+      {"case_notes", CaseNotes(cases)},
+      {"further_methods", further ? FurtherMethodsSection(cases) : ""}};
+  return FillTemplate(kTable1ReadmeTemplate, values);
 }
 
 void WriteTable1Report(const std::vector<pipeline::Table1Case>& cases,

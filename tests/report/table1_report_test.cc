@@ -1,8 +1,11 @@
 // The Table 1 report's tables (report/table1_report.h): table1.csv has one
 // cell per header column for every method set, its r cells follow the
-// paper's rule (ReportedR), and the per-frame series CSV carries every run.
+// paper's rule (ReportedR), the per-frame series CSV carries every run, and
+// the README's template refuses a placeholder it cannot fill and carries
+// each case's note with that case's numbers.
 #include "report/table1_report.h"
 
+#include <cstdio>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -117,6 +120,87 @@ TEST(Table1ReportTest, TheSeriesCsvHasEveryRunInMillimetres) {
   // Without truth (estimate on real data) the true columns go.
   EXPECT_EQ(Lines(TimeSeriesCsv(r.recording.t, nullptr, r.estimates))[0].size(),
             lines[0].size() - 3);
+}
+
+TEST(Table1ReportTest, FillTemplateReplacesEveryPlaceholderOnce) {
+  EXPECT_EQ(FillTemplate("SFO {{rmse}} mm, {{rmse}} again", {{"rmse", "7.31"}}),
+            "SFO 7.31 mm, 7.31 again");
+  EXPECT_EQ(FillTemplate("no placeholder", {{"unused", "x"}}), "no placeholder");
+  // A value is not a template: its braces stay as they are.
+  EXPECT_EQ(FillTemplate("{{a}}", {{"a", "{{b}}"}}), "{{b}}");
+  EXPECT_EQ(FillTemplate("", {}), "");
+}
+
+// The message of the std::logic_error that FillTemplate throws ("" if none).
+std::string RefusalOf(std::string_view text, const TemplateValues& values) {
+  try {
+    FillTemplate(text, values);
+  } catch (const std::logic_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Table1ReportTest, FillTemplateRefusesAnUnknownOrUnclosedPlaceholderByName) {
+  EXPECT_NE(RefusalOf("SFO {{sfo_rmse_4}} mm", {{"sfo_rmse_3", "7.309"}}).find("{{sfo_rmse_4}}"),
+            std::string::npos);
+  EXPECT_NE(RefusalOf("{{a}} {{b}}", {{"a", "1"}}).find("{{b}}"), std::string::npos);
+  EXPECT_NE(RefusalOf("SFO {{sfo_rmse_3 mm", {{"sfo_rmse_3", "7.309"}}).find("{{sfo_rmse_3"),
+            std::string::npos);
+  EXPECT_EQ(RefusalOf("{{a}}", {{"a", "1"}}), "");
+}
+
+TEST(Table1ReportTest, EveryPaperCaseHasOneText) {
+  const std::vector<std::string> names = {"1", "2", "3", "4", "5", "5hz"};
+  ASSERT_EQ(Table1CaseTexts().size(), names.size());
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const Table1CaseText& t = Table1CaseTexts()[i];
+    EXPECT_EQ(t.name, names[i]);
+    EXPECT_FALSE(t.note.empty()) << names[i];
+    EXPECT_EQ(t.has_sta, names[i] != "1");  // case 1 is the rigid link
+  }
+}
+
+std::string Fixed2(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.2f", v);
+  return buffer;
+}
+
+TEST(Table1ReportTest, TheReadmeCarriesEachCasesNoteWithItsNumbers) {
+  const std::vector<pipeline::Table1Case> cases = ShortCases({});
+  const std::string readme = Table1Readme(cases, 3);
+  EXPECT_EQ(readme.find("{{"), std::string::npos);
+  EXPECT_EQ(readme.find("}}"), std::string::npos);
+  EXPECT_NE(readme.find("`jcsweep table1 --seed 3`"), std::string::npos);
+  // 4 s at 100 Hz: 401 frames.
+  EXPECT_NE(readme.find("over all 401 frames"), std::string::npos);
+  for (const pipeline::Table1Case& c : cases) {
+    const Table1CaseText* text = nullptr;
+    for (const Table1CaseText& t : Table1CaseTexts()) {
+      if (t.name == c.name) text = &t;
+    }
+    ASSERT_NE(text, nullptr);
+    // The note's opening words, up to its first placeholder, follow the case's heading.
+    const std::string opening(text->note.substr(0, text->note.find("{{")));
+    EXPECT_NE(readme.find("**Case " + c.name + ".** " + opening), std::string::npos) << c.name;
+    const double som = c.result.scores.Get(Method::kSom).score.rmse_mm;
+    // Case 2's note quotes SOM's RMSE as "jcsweep's 21.22 mm", case 4's as "SOM 32.55 mm".
+    EXPECT_TRUE(readme.find("SOM " + Fixed2(som) + " mm (") != std::string::npos ||
+                readme.find("jcsweep's " + Fixed2(som) + " mm is") != std::string::npos)
+        << c.name;
+  }
+  // The relative phrase reads as a sentence whichever way it comes out.
+  EXPECT_EQ(readme.find("of than"), std::string::npos);
+  // A case without a text is refused, by name.
+  std::vector<pipeline::Table1Case> unknown = cases;
+  unknown[0].name = "7";
+  try {
+    Table1Readme(unknown, 3);
+    ADD_FAILURE() << "a case without a text was accepted";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'7'"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
