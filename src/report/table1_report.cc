@@ -12,9 +12,9 @@
 #include "plot/figure.h"
 #include "plot/png.h"
 #include "report/paper_table1.h"
-#include "report/table1_readme_md.h"
 #include "report/score_columns.h"
 #include "report/sweep_plots.h"
+#include "report/table1_readme_md.h"
 #include "score/score.h"
 
 namespace jcsweep::report {
@@ -394,7 +394,9 @@ std::string CaseTable(const std::vector<pipeline::Table1Case>& cases) {
   md << "| case | SFO RMSE (mm) | SFO r_X | SFO r_Y | SOM RMSE (mm) | SFO cut vs SOM |"
      << " unfiltered SFO RMSE (mm) |\n"
      << "|---|---|---|---|---|---|---|";
-  auto pair = [](const std::string& ours, const std::string& paper) { return ours + " / " + paper; };
+  auto pair = [](const std::string& ours, const std::string& paper) {
+    return ours + " / " + paper;
+  };
   auto percent = [](double v) { return std::isfinite(v) ? Fixed(v, 0) + " %" : "-"; };
   for (const pipeline::Table1Case& c : cases) {
     const PaperScores s = PaperScoresOf(c);

@@ -13,7 +13,8 @@
 //                     the further methods in registry order, and SFO's
 //                     per-frame residual and iterations.
 //   case_<C>.png      the paper's three panels (X, Y, error norm vs time).
-//   README.md         the table beside the paper's, a paragraph per case.
+//   README.md         the table beside the paper's, a paragraph per case: the
+//                     template src/report/table1_readme.md.in, filled (Table1Readme).
 // Every file is written atomically; nothing but the time_* columns depends on
 // the machine or the thread count.
 //
