@@ -52,57 +52,13 @@
 #include <vector>
 
 #include "pipeline/case_runner.h"
-#include "sim/imu.h"
-#include "sim/scenario.h"
+#include "sweep/parameters.h"
 
 namespace jcsweep::sweep {
 
 class SpecError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
-};
-
-enum class ParamType { kString, kFloat, kInt, kBool };
-
-// A parameter's value; the alternative matches its ParamType.
-using Value = std::variant<std::string, double, std::int64_t, bool>;
-
-struct ParameterInfo {
-  std::string name;  // carries the unit, e.g. "cutoff_hz"
-  ParamType type;
-  std::string unit;  // "" when dimensionless
-  std::string description;
-};
-
-// The registry, in canonical order.
-const std::vector<ParameterInfo>& Parameters();
-// Position of `name` in Parameters(), or -1.
-int ParameterIndex(std::string_view name);
-
-// A parameter as `jcsweep sweep --list-parameters` shows it, read from the registry: its
-// default (every other parameter at its default, so the STA amplitudes are case 1's zeros;
-// a spec's `case` sets them), the values its own check accepts, in the check's words
-// ("> 0 and <= 1e+05", "keep, hold, gap"), the parameters it is checked against, and the one
-// mechanism that reads it ("" for every mechanism).
-struct ParameterListing {
-  ParameterInfo info;
-  std::string default_value;  // FormatValue text
-  std::string allowed;        // "any" when the check accepts every value of the type
-  std::vector<std::string> checked_with;
-  std::string mechanism;
-};
-std::vector<ParameterListing> ListParameters();
-// ListParameters() as text for a terminal: a heading, then two lines per parameter.
-std::string FormatParameterList();
-
-// Strings as they are, numbers via io::FormatExact, bools true/false.
-std::string FormatValue(const Value& value);
-
-// What one case runs.
-struct CaseSpec {
-  sim::Scenario simulation;
-  pipeline::EstimatorOptions options;
-  std::string paper_case;
 };
 
 struct SweepCase {
