@@ -282,6 +282,62 @@ std::string PointText(const std::vector<std::string>& parameters, const SummaryR
   return out.empty() ? row.case_id : out;
 }
 
+// summary.csv's header: case_id, the parameter columns (returned; each non-empty and unique),
+// then kStatColumns. `fail` throws the CsvError of this line.
+template <typename Fail>
+std::vector<std::string> ReadSummaryHeader(const std::vector<std::string>& h,
+                                           std::string_view line, const Fail& fail) {
+  const std::size_t fixed = kStatColumns.size();
+  if (h.size() < fixed + 1 || h[0] != "case_id" ||
+      !std::equal(kStatColumns.begin(), kStatColumns.end(), h.end() - fixed)) {
+    fail("expected the header case_id,<parameters...>," + Join(kStatColumns, ",") + ", got '" +
+         std::string(line) + "'");
+  }
+  std::vector<std::string> parameters(h.begin() + 1, h.end() - fixed);
+  for (std::size_t i = 0; i < parameters.size(); ++i) {
+    const std::string& p = parameters[i];
+    if (p.empty() || std::count(h.begin(), h.end(), p) > 1) {
+      fail("parameter column " + std::to_string(i + 2) + " '" + p +
+           "' is empty or not unique");
+    }
+  }
+  return parameters;
+}
+
+// One data row of summary.csv with `p` parameter columns (its cell count already checked):
+// the case id, the parameter values, method and metric, the counts and the statistics.
+template <typename Fail>
+SummaryRow ReadSummaryRow(const std::vector<std::string>& c, std::size_t p, int line_number,
+                          const Fail& fail) {
+  SummaryRow row;
+  row.line = line_number;
+  row.case_id = c[0];
+  if (!IsCaseId(row.case_id)) fail("case_id '" + row.case_id + "' is not 16 hex digits");
+  row.parameters.assign(c.begin() + 1, c.begin() + 1 + p);
+  row.method = c[p + 1];
+  row.metric = c[p + 2];
+  if (row.method.empty() || row.metric.empty()) fail("empty method or metric");
+  long long* counts[] = {&row.n, &row.n_failed};
+  for (int i = 0; i < 2; ++i) {
+    const std::string& cell = c[p + 3 + i];
+    const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), *counts[i]);
+    if (cell.empty() || ec != std::errc() || ptr != cell.data() + cell.size() || *counts[i] < 0) {
+      fail("column '" + kStatColumns[2 + i] + "': '" + cell + "' is not a count");
+    }
+  }
+  std::string* stats[] = {&row.mean, &row.sd, &row.min, &row.max, &row.ci95_low, &row.ci95_high};
+  for (int i = 0; i < 6; ++i) {
+    *stats[i] = c[p + 5 + i];
+    if (stats[i]->empty()) continue;
+    const std::optional<double> value = ParseNumber(*stats[i]);
+    if (!value || !std::isfinite(*value)) {
+      fail("column '" + kStatColumns[4 + i] + "': '" + *stats[i] +
+           "' is not a finite number (an undefined statistic is an empty cell)");
+    }
+  }
+  return row;
+}
+
 }  // namespace
 
 std::string_view StatisticName(Statistic statistic) {
@@ -353,22 +409,8 @@ SummaryTable ParseSummaryCsv(std::string_view text, std::string_view name) {
     std::optional<std::vector<std::string>> cells = SplitCsvLine(line);
     if (!cells) fail("unterminated quoted cell");
     if (columns == 0) {  // the header
-      const std::vector<std::string>& h = *cells;
-      const std::size_t fixed = kStatColumns.size();
-      if (h.size() < fixed + 1 || h[0] != "case_id" ||
-          !std::equal(kStatColumns.begin(), kStatColumns.end(), h.end() - fixed)) {
-        fail("expected the header case_id,<parameters...>," + Join(kStatColumns, ",") + ", got '" +
-             std::string(line) + "'");
-      }
-      table.parameters.assign(h.begin() + 1, h.end() - fixed);
-      for (std::size_t i = 0; i < table.parameters.size(); ++i) {
-        const std::string& p = table.parameters[i];
-        if (p.empty() || std::count(h.begin(), h.end(), p) > 1) {
-          fail("parameter column " + std::to_string(i + 2) + " '" + p +
-               "' is empty or not unique");
-        }
-      }
-      columns = h.size();
+      table.parameters = ReadSummaryHeader(*cells, line, fail);
+      columns = cells->size();
       continue;
     }
     if (cells->size() != columns) {
@@ -376,32 +418,7 @@ SummaryTable ParseSummaryCsv(std::string_view text, std::string_view name) {
     }
     const std::vector<std::string>& c = *cells;
     const std::size_t p = table.parameters.size();
-    SummaryRow row;
-    row.line = line_number;
-    row.case_id = c[0];
-    if (!IsCaseId(row.case_id)) fail("case_id '" + row.case_id + "' is not 16 hex digits");
-    row.parameters.assign(c.begin() + 1, c.begin() + 1 + p);
-    row.method = c[p + 1];
-    row.metric = c[p + 2];
-    if (row.method.empty() || row.metric.empty()) fail("empty method or metric");
-    long long* counts[] = {&row.n, &row.n_failed};
-    for (int i = 0; i < 2; ++i) {
-      const std::string& cell = c[p + 3 + i];
-      const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), *counts[i]);
-      if (cell.empty() || ec != std::errc() || ptr != cell.data() + cell.size() || *counts[i] < 0) {
-        fail("column '" + kStatColumns[2 + i] + "': '" + cell + "' is not a count");
-      }
-    }
-    std::string* stats[] = {&row.mean, &row.sd, &row.min, &row.max, &row.ci95_low, &row.ci95_high};
-    for (int i = 0; i < 6; ++i) {
-      *stats[i] = c[p + 5 + i];
-      if (stats[i]->empty()) continue;
-      const std::optional<double> value = ParseNumber(*stats[i]);
-      if (!value || !std::isfinite(*value)) {
-        fail("column '" + kStatColumns[4 + i] + "': '" + *stats[i] +
-             "' is not a finite number (an undefined statistic is an empty cell)");
-      }
-    }
+    SummaryRow row = ReadSummaryRow(c, p, line_number, fail);
     const auto [it, inserted] = first_line.emplace(
         std::vector<std::string>(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(p + 3)),
         line_number);

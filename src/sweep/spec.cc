@@ -112,6 +112,27 @@ class Parser {
   }
 
   SweepSpec Parse(std::string_view text) {
+    const toml::table root = ParseToml(text);
+    SweepSpec spec;
+    spec.path = file_;
+    TopLevel top = ReadTopLevel(root, spec);
+    const std::map<int, Setting> fixed = ReadBase(top.base);
+    const std::vector<Axis> axes = ReadGrid(top.grid, fixed, spec);
+    Expand(fixed, axes, top.grid_key, spec);
+    SetMethods(spec, spec.methods);
+    return spec;
+  }
+
+ private:
+  // The tables and key the top level names besides its scalars.
+  struct TopLevel {
+    const toml::table* base = nullptr;
+    const toml::table* grid = nullptr;
+    const toml::key* grid_key = nullptr;
+  };
+
+  // The TOML document; its syntax errors re-wrapped as SpecErrors.
+  toml::table ParseToml(std::string_view text) const {
     toml::table root;
     try {
       root = toml::parse(text, file_);
@@ -120,11 +141,12 @@ class Parser {
                       std::to_string(e.source().begin.column) + ": " +
                       std::string(e.description()));
     }
-    SweepSpec spec;
-    spec.path = file_;
-    const toml::table* base = nullptr;
-    const toml::table* grid = nullptr;
-    const toml::key* grid_key = nullptr;
+    return root;
+  }
+
+  // name, seed, replicates and methods into `spec`; [base] and [grid] found.
+  TopLevel ReadTopLevel(const toml::table& root, SweepSpec& spec) const {
+    TopLevel top;
     bool has_name = false;
     for (const auto& [key, node] : OrderedEntries(root)) {
       const std::string k(key->str());
@@ -148,36 +170,49 @@ class Parser {
         }
         spec.replicates = static_cast<int>(*i);
       } else if (k == "methods") {
-        spec.methods_line = static_cast<int>(at.line);
-        const toml::array* array = node->as_array();
-        if (!array) Fail(at, k, "expected an array of method names, got " + TomlTypeName(*node));
-        std::vector<std::string> names;
-        for (const toml::node& element : *array) {
-          auto name = element.value_exact<std::string>();
-          if (!name) Fail(element.source().begin, k, "expected a method name, got " + TomlTypeName(element));
-          try {
-            pipeline::SelectMethods(std::vector<std::string>{*name});
-          } catch (const std::invalid_argument& e) {
-            Fail(element.source().begin, k, e.what());
-          }
-          names.push_back(*name);
-        }
-        try {
-          spec.methods = pipeline::SelectMethods(names);
-        } catch (const std::invalid_argument& e) {
-          Fail(at, k, e.what());
-        }
+        ReadMethods(*node, spec);
       } else if (k == "base" || k == "grid") {
         if (!node->is_table()) Fail(at, k, "expected a table, got " + TomlTypeName(*node));
-        (k == "base" ? base : grid) = node->as_table();
-        if (k == "grid") grid_key = key;
+        (k == "base" ? top.base : top.grid) = node->as_table();
+        if (k == "grid") top.grid_key = key;
       } else {
         Fail(key->source().begin, k,
              "unknown key" + DidYouMean(k, {"name", "seed", "replicates", "methods", "base", "grid"}));
       }
     }
     if (!has_name) Fail({1, 1}, "name", "is required (a non-empty string)");
+    return top;
+  }
 
+  // The `methods` key: an array of method names, each checked where it is written.
+  void ReadMethods(const toml::node& node, SweepSpec& spec) const {
+    const std::string k = "methods";
+    const toml::source_position at = node.source().begin;
+    spec.methods_line = static_cast<int>(at.line);
+    const toml::array* array = node.as_array();
+    if (!array) Fail(at, k, "expected an array of method names, got " + TomlTypeName(node));
+    std::vector<std::string> names;
+    for (const toml::node& element : *array) {
+      auto name = element.value_exact<std::string>();
+      if (!name) {
+        Fail(element.source().begin, k, "expected a method name, got " + TomlTypeName(element));
+      }
+      try {
+        pipeline::SelectMethods(std::vector<std::string>{*name});
+      } catch (const std::invalid_argument& e) {
+        Fail(element.source().begin, k, e.what());
+      }
+      names.push_back(*name);
+    }
+    try {
+      spec.methods = pipeline::SelectMethods(names);
+    } catch (const std::invalid_argument& e) {
+      Fail(at, k, e.what());
+    }
+  }
+
+  // [base]: single values, by parameter index.
+  std::map<int, Setting> ReadBase(const toml::table* base) const {
     std::map<int, Setting> fixed;
     if (base) {
       for (const auto& [key, node] : OrderedEntries(*base)) {
@@ -190,6 +225,12 @@ class Parser {
         fixed.emplace(param, ReadValue(*node, param, dotted));
       }
     }
+    return fixed;
+  }
+
+  // [grid]: the axes in file order (their names appended to spec.axes), none set in [base].
+  std::vector<Axis> ReadGrid(const toml::table* grid, const std::map<int, Setting>& fixed,
+                             SweepSpec& spec) const {
     std::vector<Axis> axes;
     if (grid) {
       for (const auto& [key, node] : OrderedEntries(*grid)) {
@@ -223,7 +264,12 @@ class Parser {
         axes.push_back(std::move(axis));
       }
     }
+    return axes;
+  }
 
+  // Every grid point (last axis fastest) resolved into spec.cases, and spec.identity_text.
+  void Expand(const std::map<int, Setting>& fixed, const std::vector<Axis>& axes,
+              const toml::key* grid_key, SweepSpec& spec) const {
     std::size_t count = 1;
     for (const Axis& axis : axes) {
       count *= axis.values.size();
@@ -247,11 +293,8 @@ class Parser {
       all += spec.cases.back().canonical + "\n";
     }
     spec.identity_text = std::move(all);
-    SetMethods(spec, spec.methods);
-    return spec;
   }
 
- private:
   SweepCase Resolve(std::size_t index, const std::map<int, Setting>& settings,
                     const std::vector<std::string>& axes) const {
     const std::vector<Param>& registry = Registry();

@@ -1,4 +1,5 @@
 jcsweep_add_test(spec_test.cc DEPS jcsweep_sweep)
+jcsweep_add_test(parameters_test.cc DEPS jcsweep_sweep)
 jcsweep_add_test(results_test.cc DEPS jcsweep_sweep)
 jcsweep_add_test(runner_test.cc DEPS jcsweep_sweep)
 jcsweep_add_test(gate_test.cc DEPS jcsweep_sweep)

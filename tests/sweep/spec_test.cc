@@ -247,15 +247,6 @@ TEST(SweepSpecTest, ReplicateSeeds) {
   EXPECT_EQ(ReplicateSeed(1, id, 1), sim::DeriveSeed(1, "case/" + id + "/replicate/1"));
 }
 
-TEST(SweepSpecTest, RegistryListsEveryParameter) {
-  EXPECT_EQ(Parameters().size(), 53u);
-  EXPECT_EQ(Parameters()[ParameterIndex("cutoff_hz")].unit, "Hz");
-  EXPECT_EQ(ParameterIndex("nope"), -1);
-  const SweepCase c = Parse("name = \"x\"\n").cases[0];
-  EXPECT_EQ(c.values.size(), Parameters().size());
-  EXPECT_THROW(c.ValueText("nope"), std::invalid_argument);
-}
-
 TEST(SweepSpecTest, ParametersAddedLaterLeaveEarlierCaseIdsAlone) {
   // integrator_max_steps came after ids were published: at its default it is
   // not part of the identity (the committed Table 1 report, seeded from case
@@ -483,68 +474,6 @@ TEST(SweepSpecTest, IntegersBeyondIntAreRejectedNotWrapped) {
 TEST(SweepSpecTest, IntegersAreAcceptedForFloats) {
   const SweepSpec s = Parse("name = \"x\"\n[base]\nsample_rate_hz = 200\n");
   EXPECT_EQ(s.cases[0].spec.simulation.sample_rate_hz, 200.0);
-}
-
-// `jcsweep sweep --list-parameters` (ListParameters): every registry parameter, in order, with
-// the default a spec resolves to and bounds the parser enforces.
-TEST(SweepSpecTest, ListParametersListsEveryRegistryParameterWithItsResolvedDefault) {
-  const std::vector<ParameterListing> listed = ListParameters();
-  ASSERT_EQ(listed.size(), Parameters().size());
-  const SweepCase defaults = Parse("name = \"x\"\n").cases[0];
-  const std::string text = FormatParameterList();
-  for (std::size_t i = 0; i < listed.size(); ++i) {
-    const ParameterListing& p = listed[i];
-    EXPECT_EQ(p.info.name, Parameters()[i].name);
-    EXPECT_FALSE(p.info.description.empty()) << p.info.name;
-    EXPECT_FALSE(p.allowed.empty()) << p.info.name;
-    EXPECT_EQ(p.default_value, defaults.ValueText(p.info.name)) << p.info.name;
-    EXPECT_NE(text.find("\n" + p.info.name + "  "), std::string::npos) << p.info.name;
-  }
-  const auto allowed = [&](const char* name) { return listed[ParameterIndex(name)].allowed; };
-  const auto joined = [](const std::vector<std::string>& names) {
-    std::string out;
-    for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
-    return out;
-  };
-  EXPECT_EQ(allowed("case"), joined(sim::PaperCaseNames()));
-  EXPECT_EQ(allowed("mechanism"), joined(ChoiceNames(sim::MechanismChoices())));
-  EXPECT_EQ(allowed("non_viable"), joined(ChoiceNames(estimate::NonViablePolicyChoices())));
-  EXPECT_EQ(allowed("post_low_pass"), "true, false");
-  EXPECT_EQ(listed[ParameterIndex("cutoff_hz")].checked_with,
-            std::vector<std::string>{"sample_rate_hz"});
-  EXPECT_EQ(listed[ParameterIndex("distal_distance_m")].mechanism, "double_pendulum");
-  EXPECT_EQ(listed[ParameterIndex("cutoff_hz")].mechanism, "");
-}
-
-// Every numeric bound the listing states ("> 0", "<= 100000", ...) is one the parser enforces:
-// a value just beyond it is refused at its key.
-TEST(SweepSpecTest, ListedBoundsAreTheBoundsTheParserEnforces) {
-  int bounds = 0;
-  for (const ParameterListing& p : ListParameters()) {
-    const bool is_int = p.info.type == ParamType::kInt;
-    if (!is_int && p.info.type != ParamType::kFloat) continue;
-    std::stringstream clauses(p.allowed);
-    std::string op, number, conjunction;
-    while (clauses >> op >> number) {
-      clauses >> conjunction;  // "and", or nothing at the end
-      if (op == "|value|") break;  // a bound on the magnitude, words follow
-      const double bound = std::stod(number);
-      const double step = is_int ? 1.0 : std::max(1.0, std::abs(bound)) * 1e-9;
-      double beyond = bound;
-      if (op == ">=") beyond = bound - step;
-      if (op == "<=") beyond = bound + step;
-      const std::string value = is_int ? std::to_string(static_cast<std::int64_t>(beyond))
-                                       : io::FormatExact(beyond);
-      const std::string mechanism =
-          p.mechanism.empty() ? "" : "mechanism = \"" + p.mechanism + "\"\n";
-      const std::string message =
-          ErrorOf("name = \"x\"\n[base]\n" + mechanism + p.info.name + " = " + value + "\n");
-      EXPECT_NE(message.find("key 'base." + p.info.name + "'"), std::string::npos)
-          << p.info.name << " = " << value << " (allowed " << p.allowed << "): " << message;
-      ++bounds;
-    }
-  }
-  EXPECT_GT(bounds, 40);
 }
 
 TEST(SweepSpecTest, MissingFileIsASpecError) {

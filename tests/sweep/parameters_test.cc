@@ -1,0 +1,157 @@
+// Tests sweep/parameters: the registry (Parameters(), Registry(), CrossChecks(),
+// MechanismOwners()) and its listing (ListParameters(), FormatParameterList()), against what the
+// spec parser (sweep/spec.h) resolves and enforces.
+#include "sweep/parameters.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/choices.h"
+#include "estimate/diagnostics.h"
+#include "io/csv.h"
+#include "pipeline/table1.h"
+#include "sim/paper_cases.h"
+#include "sweep/spec.h"
+
+namespace jcsweep::sweep {
+namespace {
+
+SweepSpec Parse(const std::string& text) { return ParseSweepSpec(text, "t.toml"); }
+
+// The SpecError message for `text`, or "" when it parses.
+std::string ErrorOf(const std::string& text) {
+  try {
+    Parse(text);
+  } catch (const SpecError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ParametersTest, RegistryListsEveryParameter) {
+  EXPECT_EQ(Parameters().size(), 53u);
+  EXPECT_EQ(Parameters()[ParameterIndex("cutoff_hz")].unit, "Hz");
+  EXPECT_EQ(ParameterIndex("nope"), -1);
+  const SweepCase c = Parse("name = \"x\"\n").cases[0];
+  EXPECT_EQ(c.values.size(), Parameters().size());
+  EXPECT_THROW(c.ValueText("nope"), std::invalid_argument);
+}
+
+// The canonical order's landmarks: `case` first (it sets the STA defaults the amplitudes
+// read), the later parameters from kFirstLaterParameter on, names unique, and Registry() and
+// Parameters() the same list.
+TEST(ParametersTest, CanonicalOrderLandmarks) {
+  const std::vector<Param>& registry = Registry();
+  ASSERT_EQ(registry.size(), Parameters().size());
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < registry.size(); ++i) {
+    EXPECT_EQ(registry[i].info.name, Parameters()[i].name);
+    EXPECT_TRUE(names.insert(registry[i].info.name).second) << registry[i].info.name;
+  }
+  EXPECT_EQ(Parameters().front().name, "case");
+  EXPECT_EQ(ParameterIndex("som_max_iterations") + 1, ParameterIndex(kFirstLaterParameter));
+  EXPECT_EQ(Parameters().back().name, "observability");
+}
+
+// Each default, read from a builder holding the defaults, passes its own check and survives
+// set-then-get unchanged (the setters write the field the getter reads).
+TEST(ParametersTest, DefaultsPassTheirChecksAndRoundTrip) {
+  Builder b;
+  b.spec.options = pipeline::DefaultOptionsFor(b.spec.simulation);
+  for (const Param& p : Registry()) {
+    const Value v = p.get(b);
+    EXPECT_EQ(p.check(v), "") << p.info.name;
+    p.set(v, b);
+    if (p.info.name == "noise_scale") continue;  // a multiplier, read as 1 whatever it scaled
+    EXPECT_EQ(FormatValue(p.get(b)), FormatValue(v)) << p.info.name;
+  }
+}
+
+// The cross checks and the mechanism owners name registry parameters (a typo would make a
+// check silently never apply), and each cross check refuses a cutoff at Nyquist.
+TEST(ParametersTest, CrossChecksAndOwnersNameRegistryParameters) {
+  for (const CrossCheck& x : CrossChecks()) {
+    EXPECT_GE(ParameterIndex(x.a), 0) << x.a;
+    EXPECT_GE(ParameterIndex(x.b), 0) << x.b;
+    EXPECT_EQ(x.check(1.0, 100.0), "") << x.a;
+    EXPECT_NE(x.check(50.0, 100.0), "") << x.a;  // 50 Hz at 100 Hz; or 50 m > half of 100 m
+  }
+  EXPECT_EQ(CrossChecks().size(), 3u);
+  const std::vector<std::string> mechanisms = ChoiceNames(sim::MechanismChoices());
+  for (const auto& [param, owner] : MechanismOwners()) {
+    EXPECT_GE(ParameterIndex(param), 0) << param;
+    EXPECT_NE(std::find(mechanisms.begin(), mechanisms.end(), owner), mechanisms.end()) << owner;
+  }
+}
+
+// `jcsweep sweep --list-parameters` (ListParameters): every registry parameter, in order, with
+// the default a spec resolves to and bounds the parser enforces.
+TEST(ParametersTest, ListParametersListsEveryRegistryParameterWithItsResolvedDefault) {
+  const std::vector<ParameterListing> listed = ListParameters();
+  ASSERT_EQ(listed.size(), Parameters().size());
+  const SweepCase defaults = Parse("name = \"x\"\n").cases[0];
+  const std::string text = FormatParameterList();
+  for (std::size_t i = 0; i < listed.size(); ++i) {
+    const ParameterListing& p = listed[i];
+    EXPECT_EQ(p.info.name, Parameters()[i].name);
+    EXPECT_FALSE(p.info.description.empty()) << p.info.name;
+    EXPECT_FALSE(p.allowed.empty()) << p.info.name;
+    EXPECT_EQ(p.default_value, defaults.ValueText(p.info.name)) << p.info.name;
+    EXPECT_NE(text.find("\n" + p.info.name + "  "), std::string::npos) << p.info.name;
+  }
+  const auto allowed = [&](const char* name) { return listed[ParameterIndex(name)].allowed; };
+  const auto joined = [](const std::vector<std::string>& names) {
+    std::string out;
+    for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+    return out;
+  };
+  EXPECT_EQ(allowed("case"), joined(sim::PaperCaseNames()));
+  EXPECT_EQ(allowed("mechanism"), joined(ChoiceNames(sim::MechanismChoices())));
+  EXPECT_EQ(allowed("non_viable"), joined(ChoiceNames(estimate::NonViablePolicyChoices())));
+  EXPECT_EQ(allowed("post_low_pass"), "true, false");
+  EXPECT_EQ(listed[ParameterIndex("cutoff_hz")].checked_with,
+            std::vector<std::string>{"sample_rate_hz"});
+  EXPECT_EQ(listed[ParameterIndex("distal_distance_m")].mechanism, "double_pendulum");
+  EXPECT_EQ(listed[ParameterIndex("cutoff_hz")].mechanism, "");
+}
+
+// Every numeric bound the listing states ("> 0", "<= 100000", ...) is one the parser enforces:
+// a value just beyond it is refused at its key.
+TEST(ParametersTest, ListedBoundsAreTheBoundsTheParserEnforces) {
+  int bounds = 0;
+  for (const ParameterListing& p : ListParameters()) {
+    const bool is_int = p.info.type == ParamType::kInt;
+    if (!is_int && p.info.type != ParamType::kFloat) continue;
+    std::stringstream clauses(p.allowed);
+    std::string op, number, conjunction;
+    while (clauses >> op >> number) {
+      clauses >> conjunction;  // "and", or nothing at the end
+      if (op == "|value|") break;  // a bound on the magnitude, words follow
+      const double bound = std::stod(number);
+      const double step = is_int ? 1.0 : std::max(1.0, std::abs(bound)) * 1e-9;
+      double beyond = bound;
+      if (op == ">=") beyond = bound - step;
+      if (op == "<=") beyond = bound + step;
+      const std::string value = is_int ? std::to_string(static_cast<std::int64_t>(beyond))
+                                       : io::FormatExact(beyond);
+      const std::string mechanism =
+          p.mechanism.empty() ? "" : "mechanism = \"" + p.mechanism + "\"\n";
+      const std::string message =
+          ErrorOf("name = \"x\"\n[base]\n" + mechanism + p.info.name + " = " + value + "\n");
+      EXPECT_NE(message.find("key 'base." + p.info.name + "'"), std::string::npos)
+          << p.info.name << " = " << value << " (allowed " << p.allowed << "): " << message;
+      ++bounds;
+    }
+  }
+  EXPECT_GT(bounds, 40);
+}
+
+}  // namespace
+}  // namespace jcsweep::sweep
