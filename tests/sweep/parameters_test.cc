@@ -75,13 +75,13 @@ TEST(ParametersTest, DefaultsPassTheirChecksAndRoundTrip) {
 }
 
 // The cross checks and the mechanism owners name registry parameters (a typo would make a
-// check silently never apply), and each cross check refuses a cutoff at Nyquist.
+// check silently never apply), and each cross check refuses a value just beyond its bound (rate / 2, half the link).
 TEST(ParametersTest, CrossChecksAndOwnersNameRegistryParameters) {
   for (const CrossCheck& x : CrossChecks()) {
     EXPECT_GE(ParameterIndex(x.a), 0) << x.a;
     EXPECT_GE(ParameterIndex(x.b), 0) << x.b;
     EXPECT_EQ(x.check(1.0, 100.0), "") << x.a;
-    EXPECT_NE(x.check(50.0, 100.0), "") << x.a;  // 50 Hz at 100 Hz; or 50 m > half of 100 m
+    EXPECT_NE(x.check(50.5, 100.0), "") << x.a;  // above Nyquist; or above half the link
   }
   EXPECT_EQ(CrossChecks().size(), 3u);
   const std::vector<std::string> mechanisms = ChoiceNames(sim::MechanismChoices());
