@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/errors.h"
 #include "estimate/batch_ceres.h"
 #include "estimate/batch_gauss_newton.h"
 #include "estimate/batch_gcv.h"
@@ -346,9 +347,7 @@ std::vector<double> EstimateSeries(const DataTerm& term, const BatchOptions& opt
 BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>& frames,
                      const Series3& initial, double gravity_m_s2, const BatchOptions& options,
                      std::span<const double> weights) {
-  if (std::string e = options.Validate(prepared.sample_rate_hz); !e.empty()) {
-    throw std::invalid_argument(e);
-  }
+  ThrowIfInvalid(options.Validate(prepared.sample_rate_hz));
   const std::size_t n = frames.size();
   if (prepared.size() != n || prepared.omega.size() != n || initial.size() != n) {
     std::ostringstream out;
@@ -381,9 +380,7 @@ TwoSensorBatchResult RunTwoSensorBatch(const PreparedRecording& proximal,
                                        const Series3& initial_proximal,
                                        const Series3& initial_distal, const BatchOptions& options,
                                        std::span<const double> weights) {
-  if (std::string e = options.Validate(proximal.sample_rate_hz); !e.empty()) {
-    throw std::invalid_argument(e);
-  }
+  ThrowIfInvalid(options.Validate(proximal.sample_rate_hz));
   if (distal.sample_rate_hz != proximal.sample_rate_hz) {
     std::ostringstream out;
     out << "RunTwoSensorBatch: the proximal sensor is sampled at " << proximal.sample_rate_hz

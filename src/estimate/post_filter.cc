@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/errors.h"
 #include "estimate/diagnostics.h"
 #include "prep/butterworth.h"
 
@@ -131,9 +132,7 @@ PostFilterResult PostFilter(const Series3& r_unfiltered,
                             const PreparedRecording& prepared,
                             const PostFilterOptions& options,
                             std::span<const double> frame_weights) {
-  if (std::string e = options.Validate(prepared.sample_rate_hz); !e.empty()) {
-    throw std::invalid_argument(e);
-  }
+  ThrowIfInvalid(options.Validate(prepared.sample_rate_hz));
   PostFilterResult result;
   result.r = r_unfiltered;
   if (options.low_pass && r_unfiltered.size() >= 2) {

@@ -6,6 +6,7 @@
 
 #include <ceres/ceres.h>
 
+#include "core/errors.h"
 #include "estimate/diagnostics.h"
 
 namespace jcsweep::estimate {
@@ -61,7 +62,7 @@ std::string SomOptions::Validate() const {
 
 SomResult RunSom(std::span<const Frame> frames, double gravity_m_s2,
                  const SomOptions& options, std::span<const double> weights) {
-  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  ThrowIfInvalid(options.Validate());
   if (frames.size() < 3) throw std::invalid_argument("SOM needs at least 3 frames");
   CheckFrameWeights(weights, frames.size(), 3, "SOM");
 

@@ -7,6 +7,7 @@
 #include <ceres/ceres.h>
 #include <ceres/tiny_solver.h>
 
+#include "core/errors.h"
 #include "estimate/diagnostics.h"
 
 namespace jcsweep::estimate {
@@ -117,7 +118,7 @@ std::string TwoSensorSomOptions::Validate() const {
 TwoSensorSomResult RunTwoSensorSom(std::span<const SensorPairFrame> frames,
                                    const TwoSensorSomOptions& options,
                                    std::span<const double> weights) {
-  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  ThrowIfInvalid(options.Validate());
   if (frames.size() < 6) throw std::invalid_argument("two-sensor SOM needs at least 6 frames");
   CheckFrameWeights(weights, frames.size(), 6, "two-sensor SOM");
 
@@ -156,7 +157,7 @@ TwoSensorSomResult RunTwoSensorSom(std::span<const SensorPairFrame> frames,
 TwoSensorSfoResult RunTwoSensorSfo(std::span<const SensorPairFrame> frames,
                                    const Vec3& start_proximal, const Vec3& start_distal,
                                    const FrameSolverOptions& options) {
-  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  ThrowIfInvalid(options.Validate());
   ceres::TinySolver<TwoSensorFrameCost> solver;
   solver.options.max_num_iterations = options.max_iterations;
   solver.options.parameter_tolerance = options.parameter_tolerance;

@@ -1,5 +1,7 @@
 #include "estimate/vmm.h"
 
+#include "core/errors.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -199,7 +201,7 @@ VmmResult SolveVmm(std::span<const Frame> frames, const Vec3& initial_guess,
 
 VmmResult RunVmm(std::span<const Frame> frames, const Vec3& initial_guess,
                  double gravity_m_s2, const VmmOptions& options) {
-  if (std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  ThrowIfInvalid(options.Validate());
   if (frames.empty()) throw std::invalid_argument("VMM needs at least one frame");
   return options.free_z ? SolveVmm<3>(frames, initial_guess, gravity_m_s2, options)
                         : SolveVmm<2>(frames, initial_guess, gravity_m_s2, options);

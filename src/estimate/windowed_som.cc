@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/errors.h"
 #include "estimate/diagnostics.h"
 #include "estimate/post_filter.h"
 
@@ -31,7 +32,7 @@ WindowedSomResult RunWindowedSom(const PreparedRecording& prepared,
                                  const WindowedSomOptions& options,
                                  std::span<const double> weights) {
   const double fs = prepared.sample_rate_hz;
-  if (std::string e = options.Validate(fs); !e.empty()) throw std::invalid_argument(e);
+  ThrowIfInvalid(options.Validate(fs));
   const std::size_t n = frames.size();
   if (prepared.size() != n) {
     throw std::invalid_argument("windowed SOM: frames and prepared data differ in size");

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/errors.h"
 #include "estimate/eq2.h"
 #include "estimate/two_sensor.h"
 
@@ -202,9 +203,7 @@ double StageTimings::total_s() const {
 
 Estimates RunEstimators(const Recording& recording, const EstimatorOptions& options,
                         StageTimings* timings, const Recording* proximal) {
-  if (std::string e = options.Validate(recording.sample_rate_hz); !e.empty()) {
-    throw std::invalid_argument(e);
-  }
+  ThrowIfInvalid(options.Validate(recording.sample_rate_hz));
   if (proximal != nullptr && (proximal->size() != recording.size() ||
                               proximal->sample_rate_hz != recording.sample_rate_hz)) {
     throw std::invalid_argument("the two sensors' recordings must share one time grid");
@@ -330,7 +329,7 @@ CaseResult RunSimulatedCase(const sim::Scenario& scenario, const EstimatorOption
   // With sampling jitter the trajectory depends on the seed: not shared.
   if (cache != nullptr && scenario.mechanism == sim::Mechanism::kPlanar &&
       scenario.errors.jitter_s == 0.0) {
-    if (std::string e = scenario.Validate(); !e.empty()) throw std::invalid_argument(e);
+    ThrowIfInvalid(scenario.Validate());
     result.recording = sim::SynthesizeRecording(scenario, *cache->Get(scenario), seed);
   } else {
     sim::ScenarioRecordings recordings = sim::SimulateScenario(scenario, seed);

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/errors.h"
 #include "prep/butterworth.h"
 #include "prep/spline.h"
 
@@ -26,9 +27,7 @@ std::string PrepOptions::Validate(double sample_rate_hz) const {
 }
 
 PreparedRecording Prepare(const Recording& recording, const PrepOptions& options) {
-  if (std::string e = options.Validate(recording.sample_rate_hz); !e.empty()) {
-    throw std::invalid_argument(e);
-  }
+  ThrowIfInvalid(options.Validate(recording.sample_rate_hz));
   if (recording.size() < 4) {
     throw std::invalid_argument("preparation needs at least 4 samples, got " +
                                 std::to_string(recording.size()));

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/errors.h"
 #include "sim/random.h"
 
 namespace jcsweep::sim {
@@ -150,9 +151,7 @@ double DoublePendulumEnergy(const DoublePendulumParams& params,
 DoublePendulumTrajectory IntegrateDoublePendulum(const DoublePendulumParams& params,
                                                  const std::vector<double>& t,
                                                  const IntegratorOptions& options) {
-  if (const std::string error = params.Validate(); !error.empty()) {
-    throw std::invalid_argument(error);
-  }
+  ThrowIfInvalid(params.Validate());
   if (t.empty()) throw std::invalid_argument("IntegrateDoublePendulum: no output times");
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (!std::isfinite(t[i]) || (i > 0 && t[i] < t[i - 1])) {
@@ -220,8 +219,8 @@ SensorPair DoublePendulumTruth(const DoublePendulumParams& params,
                                const TwoSensorMount& mount,
                                const DoublePendulumTrajectory& trajectory,
                                double sample_rate_hz) {
-  if (std::string e = params.Validate(); !e.empty()) throw std::invalid_argument(e);
-  if (std::string e = mount.Validate(params); !e.empty()) throw std::invalid_argument(e);
+  ThrowIfInvalid(params.Validate());
+  ThrowIfInvalid(mount.Validate(params));
   if (!PositiveFinite(sample_rate_hz)) {
     std::ostringstream out;
     out << "sample_rate_hz must be positive and finite, got " << sample_rate_hz << " Hz";
@@ -258,7 +257,7 @@ std::string DoublePendulumSimulation::Validate() const {
 }
 
 SensorPair SimulateDoublePendulum(const DoublePendulumSimulation& params, std::uint64_t seed) {
-  if (std::string e = params.Validate(); !e.empty()) throw std::invalid_argument(e);
+  ThrowIfInvalid(params.Validate());
   const std::vector<double> nominal = UniformTimes(params.duration_s, params.sample_rate_hz);
   const std::uint64_t seeds[2] = {DeriveSeed(seed, "proximal"), DeriveSeed(seed, "distal")};
   auto truth_at_instants = [&](std::uint64_t sensor_seed) {

@@ -4,6 +4,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/errors.h"
 #include "sim/random.h"
 
 namespace jcsweep::sim {
@@ -119,9 +120,7 @@ Recording SynthesizeRecording(const SimulationParams& params,
 }
 
 Recording SimulateRecording(const SimulationParams& params, std::uint64_t seed) {
-  if (std::string e = params.Validate(); !e.empty()) {
-    throw std::invalid_argument(e);
-  }
+  ThrowIfInvalid(params.Validate());
   const PendulumTrajectory trajectory =
       IntegratePendulum(params.pendulum,
                         SampleInstants(params.duration_s, params.sample_rate_hz, params.errors, seed),

@@ -1,5 +1,7 @@
 #include "sim/pendulum.h"
 
+#include "core/errors.h"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -51,9 +53,7 @@ std::vector<double> UniformTimes(double duration_s, double sample_rate_hz) {
 PendulumTrajectory IntegratePendulum(const PendulumParams& params,
                                      const std::vector<double>& t,
                                      const IntegratorOptions& options) {
-  if (const std::string error = params.Validate(); !error.empty()) {
-    throw std::invalid_argument(error);
-  }
+  ThrowIfInvalid(params.Validate());
   if (t.empty()) throw std::invalid_argument("IntegratePendulum: no output times");
 
   PendulumTrajectory traj;

@@ -1,5 +1,7 @@
 #include "sim/scenario.h"
 
+#include "core/errors.h"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -57,7 +59,7 @@ DoublePendulumSimulation Scenario::DoublePendulumCase() const {
 }
 
 ScenarioRecordings SimulateScenario(const Scenario& scenario, std::uint64_t seed) {
-  if (std::string e = scenario.Validate(); !e.empty()) throw std::invalid_argument(e);
+  ThrowIfInvalid(scenario.Validate());
   ScenarioRecordings out;
   switch (scenario.mechanism) {
     case Mechanism::kPlanar: out.recording = SimulateRecording(scenario, seed); break;

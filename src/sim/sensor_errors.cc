@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/errors.h"
 #include "sim/random.h"
 
 namespace jcsweep::sim {
@@ -181,9 +182,7 @@ TriadErrorDraw DrawTriadErrors(const TriadErrorParams& params, std::uint64_t see
 void ApplySensorErrors(const SensorErrorParams& params, double sample_rate_hz, std::uint64_t seed,
                        const Series3& true_acc, const Series3& true_gyr, Series3* acc,
                        Series3* gyr) {
-  if (std::string e = params.Validate(sample_rate_hz); !e.empty()) {
-    throw std::invalid_argument(e);
-  }
+  ThrowIfInvalid(params.Validate(sample_rate_hz));
   if (true_acc.size() != acc->size() || true_gyr.size() != gyr->size()) {
     std::ostringstream out;
     out << "sensor errors need truth and reading of one length, got accelerometer "
@@ -199,9 +198,7 @@ std::vector<double> JitteredTimes(const std::vector<double>& t, double jitter_s,
                                   double sample_rate_hz, std::uint64_t seed) {
   SensorErrorParams params;
   params.jitter_s = jitter_s;
-  if (std::string e = params.Validate(sample_rate_hz); !e.empty()) {
-    throw std::invalid_argument(e);
-  }
+  ThrowIfInvalid(params.Validate(sample_rate_hz));
   if (jitter_s == 0.0) return t;
   const double limit = 0.45 / sample_rate_hz;
   NormalStream stream(DeriveSeed(seed, "sensor_errors/jitter"));

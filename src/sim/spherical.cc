@@ -1,5 +1,7 @@
 #include "sim/spherical.h"
 
+#include "core/errors.h"
+
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -117,9 +119,7 @@ double SphericalVerticalMomentum(const SphericalPendulumParams& p,
 SphericalTrajectory IntegrateSpherical(const SphericalPendulumParams& params,
                                        const std::vector<double>& t,
                                        const IntegratorOptions& options) {
-  if (const std::string error = params.Validate(); !error.empty()) {
-    throw std::invalid_argument(error);
-  }
+  ThrowIfInvalid(params.Validate());
   if (t.empty()) throw std::invalid_argument("IntegrateSpherical: no output times");
 
   RhsData rhs{SphericalInertia(params).diagonal(), CentreOfMass(params),
@@ -187,8 +187,8 @@ Recording SphericalTruthRecording(const SphericalPendulumParams& pendulum,
                                   const SphericalSensorParams& sensor,
                                   const SphericalTrajectory& trajectory,
                                   const std::vector<double>& nominal_t, double sample_rate_hz) {
-  if (std::string e = pendulum.Validate(); !e.empty()) throw std::invalid_argument(e);
-  if (std::string e = sensor.Validate(); !e.empty()) throw std::invalid_argument(e);
+  ThrowIfInvalid(pendulum.Validate());
+  ThrowIfInvalid(sensor.Validate());
   if (!(std::isfinite(sample_rate_hz) && sample_rate_hz > 0.0)) {
     std::ostringstream out;
     out << "sample rate must be positive and finite, got " << sample_rate_hz << " Hz";
@@ -224,7 +224,7 @@ std::string SphericalSimulation::Validate() const {
 }
 
 Recording SimulateSpherical(const SphericalSimulation& params, std::uint64_t seed) {
-  if (std::string e = params.Validate(); !e.empty()) throw std::invalid_argument(e);
+  ThrowIfInvalid(params.Validate());
   const SphericalTrajectory trajectory = IntegrateSpherical(
       params.pendulum,
       SampleInstants(params.duration_s, params.sample_rate_hz, params.errors, seed),
