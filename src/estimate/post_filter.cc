@@ -8,6 +8,7 @@
 
 #include "core/errors.h"
 #include "estimate/diagnostics.h"
+#include "estimate/post_filter_internal.h"
 #include "prep/butterworth.h"
 
 namespace jcsweep::estimate {

@@ -1,15 +1,21 @@
 // Seel's optimisation method (SOM) as the paper uses it for comparison
-// (Sec. 2.5; Seel, Schauer & Raisch 2012): one constant r fitted to all
-// frames at once,
+// (Sec. 2.5; Seel, Schauer & Raisch 2012, reduced to one sensor): one
+// constant r fitted to all frames at once,
 //
-//   r_SOM = argmin_r  sum_k e_k(r)^2,                                   (S1)
+//   r_SOM = argmin_r  sum_k w_k^2 e_k(r)^2,                             (S1)
 //
-// with e_k the Eq. (2) residual, solved with Levenberg-Marquardt through
-// ceres::Problem (one cost function stacking the N residuals, with the
-// analytic Jacobian of Eq. (2)). Z is unobservable in planar motion, where
-// (S1) does not depend on it and an unconstrained solve lets Z wander
-// metres away; jcsweep holds Z fixed at the initial value (a Ceres
-// SubsetManifold) unless fix_z is off.
+// with e_k the Eq. (2) residual (eq2.h) and w_k optional frame weights (1 in
+// the paper), solved with Levenberg-Marquardt through ceres::Problem (one
+// cost function stacking the N residuals, with the analytic Jacobian of
+// Eq. (2)). Z is unobservable in planar motion, where (S1) does not depend on
+// it and an unconstrained solve lets Z wander metres away; jcsweep holds Z
+// fixed at the initial value (a Ceres SubsetManifold) unless fix_z is off.
+//
+// Usage:
+//
+//   SomOptions options;                       // Z held at options.initial.z()
+//   const SomResult som = RunSom(MakeFrames(prepared), kPaperGravity, options);
+//   // som.r: the constant r (m, sensor frame); Table 1's SOM column scores it
 #ifndef JCSWEEP_ESTIMATE_SOM_H_
 #define JCSWEEP_ESTIMATE_SOM_H_
 
@@ -21,28 +27,30 @@
 namespace jcsweep::estimate {
 
 struct SomOptions {
-  Vec3 initial = Vec3::Zero();
-  bool fix_z = true;
+  Vec3 initial = Vec3::Zero();  // the solve's start, m, sensor frame
+  bool fix_z = true;            // hold Z at initial.z() (planar motion)
   int max_iterations = 200;
   double function_tolerance = 1e-15;   // relative, Ceres semantics
   double gradient_tolerance = 1e-15;
   double parameter_tolerance = 1e-12;
 
+  // Empty when valid, else a message naming the violated constraint.
   std::string Validate() const;
 };
 
 struct SomResult {
-  Vec3 r = Vec3::Zero();
+  Vec3 r = Vec3::Zero();    // r_SOM of (S1), m, sensor frame
   int iterations = 0;
   double final_cost = 0.0;  // 1/2 sum e_k^2, (m/s^2)^2
-  bool converged = false;
-  std::string termination;
+  bool converged = false;   // Ceres reported CONVERGENCE
+  std::string termination;  // Ceres' termination type, as text
 };
 
-// weights: one residual multiplier per frame (estimate/diagnostics.h:
-// FrameWeights), 0 leaving the frame out; empty: all 1. Throws
-// std::invalid_argument for a wrong count, a negative or non-finite weight,
-// or fewer than 3 frames of positive weight.
+// g in m/s^2. weights: w_k of (S1), one residual multiplier per frame
+// (estimate/diagnostics.h: FrameWeights), 0 leaving the frame out; empty: all
+// 1. Throws std::invalid_argument for invalid options, fewer than 3 frames, a
+// wrong weight count, a negative or non-finite weight, or fewer than 3 frames
+// of positive weight; std::runtime_error when Ceres returns no usable solution.
 SomResult RunSom(std::span<const Frame> frames, double gravity_m_s2,
                  const SomOptions& options, std::span<const double> weights = {});
 

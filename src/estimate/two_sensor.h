@@ -36,9 +36,18 @@
 //     prior, bandwidth selection and banded solver, on (T1) with each
 //     sensor's kinematic model, a_i = K_i r_i + 2 omega_i x r_i' + r_i''
 //     (its (B4); or rigid, a_i = K_i r_i): it follows each IMU's STA where
-//     the constant pair cannot (double pendulum, case-4 STA on both: 0.03
-//     mm on exact data, 0.16 and 0.08 mm prepared with noise, against 24
-//     and 26 mm for the SOM).
+//     the constant pair cannot (figures: README.md beside this file).
+//
+// Usage:
+//
+//   // proximal, distal: the two IMUs' PreparedRecording, on one time grid
+//   const std::vector<SensorPairFrame> pairs = MakeSensorPairFrames(proximal, distal);
+//   TwoSensorSomOptions options;          // starts (m) in each sensor's frame
+//   options.initial_distal = Vec3(0.0, 0.4, 0.0);
+//   options.initial_proximal = Vec3(0.0, -0.4, 0.0);
+//   const TwoSensorSomResult som = RunTwoSensorSom(pairs, options);
+//   const TwoSensorSfoResult sfo =
+//       RunTwoSensorSfo(pairs, som.proximal, som.distal, FrameSolverOptions{});
 #ifndef JCSWEEP_ESTIMATE_TWO_SENSOR_H_
 #define JCSWEEP_ESTIMATE_TWO_SENSOR_H_
 
@@ -55,7 +64,8 @@ namespace jcsweep::estimate {
 
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 
-// One instant seen by both sensors (proximal: IMU 1, distal: IMU 2).
+// One instant seen by both sensors (proximal: IMU 1, distal: IMU 2), each in
+// its own sensor frame.
 struct SensorPairFrame {
   Frame proximal;
   Frame distal;
@@ -65,30 +75,32 @@ struct SensorPairFrame {
 std::vector<SensorPairFrame> MakeSensorPairFrames(const PreparedRecording& proximal,
                                                   const PreparedRecording& distal);
 
-// e_k of (T1); writes (de/dr_1, de/dr_2) into gradient when it is non-null
-// (a vanishing v_i contributes a zero gradient).
+// e_k of (T1) in m/s^2 (r1: proximal, r2: distal, m); writes (de/dr_1,
+// de/dr_2) (1/s^2) into gradient when it is non-null (a vanishing v_i
+// contributes a zero gradient). Does not throw.
 double TwoSensorResidual(const SensorPairFrame& frame, const Vec3& r1, const Vec3& r2,
                          Vec6* gradient = nullptr);
 
 struct TwoSensorSomOptions {
-  Vec3 initial_proximal = Vec3::Zero();
-  Vec3 initial_distal = Vec3::Zero();
+  Vec3 initial_proximal = Vec3::Zero();  // r_1's start, m, proximal sensor frame
+  Vec3 initial_distal = Vec3::Zero();    // r_2's start, m, distal sensor frame
   bool fix_z = true;  // hold both Z components (planar motion)
   int max_iterations = 200;
   double function_tolerance = 1e-15;  // relative, Ceres semantics
   double gradient_tolerance = 1e-15;
   double parameter_tolerance = 1e-12;
 
+  // Empty when valid, else a message naming the violated constraint.
   std::string Validate() const;
 };
 
 struct TwoSensorSomResult {
-  Vec3 proximal = Vec3::Zero();
-  Vec3 distal = Vec3::Zero();
+  Vec3 proximal = Vec3::Zero();  // r_1, m, proximal sensor frame
+  Vec3 distal = Vec3::Zero();    // r_2, m, distal sensor frame
   int iterations = 0;
   double final_cost = 0.0;  // 1/2 sum w_k^2 e_k^2, (m/s^2)^2
-  bool converged = false;
-  std::string termination;
+  bool converged = false;   // Ceres reported CONVERGENCE
+  std::string termination;  // Ceres' termination type, as text
 };
 
 // weights: one residual multiplier per frame (0 leaves it out), empty: all
@@ -105,6 +117,9 @@ struct TwoSensorSfoResult {
   int non_finite_frames = 0;     // solves that failed; held at the previous x
 };
 
+// The chain of (F1) on (T1) from (start_proximal, start_distal) (m), the
+// ridge and tolerances from `options`; a failed frame is held at the previous
+// x and counted. Throws std::invalid_argument for invalid options.
 TwoSensorSfoResult RunTwoSensorSfo(std::span<const SensorPairFrame> frames,
                                    const Vec3& start_proximal, const Vec3& start_distal,
                                    const FrameSolverOptions& options);

@@ -1,6 +1,7 @@
 #include "estimate/vmm.h"
 
 #include "core/errors.h"
+#include "estimate/vmm_internal.h"
 
 #include <algorithm>
 #include <cmath>

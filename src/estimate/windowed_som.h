@@ -1,18 +1,25 @@
-// Moving-window SOM (beyond the paper; its Sec. 4.2 suggests it): Seel's
-// constant-vector fit (S1) of som.h over a sliding window instead of the whole
-// recording, so a slowly varying r (soft-tissue artifact) is followed:
+// Moving-window SOM (beyond the paper, which suggests it in Sec. 4.2):
+// Seel's constant-vector fit (S1) of som.h over a sliding window instead of
+// the whole recording, so a slowly varying r (soft-tissue artifact) is
+// followed:
 //
-//   r_SOM(c) = argmin_r  sum_{k in window(c)} e_k(r)^2,
+//   r_SOM(c) = argmin_r  sum_{k in window(c)} w_k^2 e_k(r)^2,           (W1)
 //
 // for window centres c every hop_s seconds from the first frame, and the
-// last frame. Each window holds window_s of
-// frames (shifted inwards at the ends, never shrunk, so every fit sees the
-// same amount of motion), is started from the previous window's solution,
-// and the per-frame series interpolates linearly between window centres.
-// With window_s = 0 the
-// window is one swing period estimated from the gyro (post_filter.h), the
-// shortest window that covers the whole range of motion. Z is held as in
-// SOM. Cost: one small dense solve per hop (2-4 LM iterations once warm).
+// last frame. Each window holds window_s of frames (shifted inwards at the
+// ends, never shrunk, so every fit sees the same amount of motion), is
+// started from the previous window's solution, and the per-frame series
+// interpolates linearly between window centres. With window_s = 0 the window
+// is one swing period estimated from the gyro (post_filter.h:
+// EstimateSwingPeriod), the shortest window that covers the whole range of
+// motion. Z is held as in SOM.
+//
+// Usage:
+//
+//   WindowedSomOptions options;   // one swing, a fit every 0.05 s
+//   options.som.initial = som.r;  // the whole-recording SOM (som.h) starts the first window
+//   const WindowedSomResult w = RunWindowedSom(prepared, frames, kPaperGravity, options);
+//   // w.r: one r per frame (m, sensor frame); w.window_s: the window used
 #ifndef JCSWEEP_ESTIMATE_WINDOWED_SOM_H_
 #define JCSWEEP_ESTIMATE_WINDOWED_SOM_H_
 
@@ -29,6 +36,8 @@ struct WindowedSomOptions {
   double hop_s = 0.05;             // spacing of the window centres
   SomOptions som;                  // per window; som.initial starts the first
 
+  // Empty when valid for this sample rate, else a message naming the violated
+  // constraint.
   std::string Validate(double sample_rate_hz) const;
 };
 
@@ -40,12 +49,13 @@ struct WindowedSomResult {
 };
 
 // frames and prepared describe the same samples (prepared gives the time
-// base and the gyro for the swing period). weights: one residual multiplier
-// per frame, as for RunSom (empty: all 1); a window with fewer than 3 frames
-// of positive weight keeps the previous window's fit (the first such window,
-// som.initial). Throws std::invalid_argument for
-// invalid options, a window longer than the recording or fewer than 3
-// frames; std::runtime_error when a window's fit fails.
+// base and the gyro for the swing period); g in m/s^2. weights: w_k of (W1),
+// one residual multiplier per frame, as for RunSom (empty: all 1); a window
+// with fewer than 3 frames of positive weight keeps the previous window's fit
+// (the first such window, som.initial). Throws std::invalid_argument for
+// invalid options, frames and prepared of different sizes, bad weights, a
+// window longer than the recording or fewer than 3 frames;
+// std::runtime_error when a window's fit fails.
 WindowedSomResult RunWindowedSom(const PreparedRecording& prepared,
                                  std::span<const Frame> frames, double gravity_m_s2,
                                  const WindowedSomOptions& options,

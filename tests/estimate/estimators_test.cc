@@ -7,6 +7,7 @@
 #include "estimate/sfo.h"
 #include "estimate/som.h"
 #include "estimate/vmm.h"
+#include "estimate/vmm_internal.h"
 #include "exact_frames.h"
 #include "prep/prepare.h"
 #include "sim/spherical.h"

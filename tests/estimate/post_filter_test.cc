@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "estimate/post_filter_internal.h"
 #include "exact_frames.h"
 
 namespace jcsweep::estimate {

@@ -10,6 +10,7 @@
 
 #include "estimate/diagnostics.h"
 #include "estimate/post_filter.h"
+#include "estimate/post_filter_internal.h"
 #include "estimate/som.h"
 #include "estimate/windowed_som.h"
 #include "exact_frames.h"
