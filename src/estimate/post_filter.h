@@ -8,8 +8,9 @@
 // with 2h + 1 samples the window and w_j optional frame weights (1 in the
 // paper; a window whose weights are all 0 takes the plain mean). The window
 // is the main knob (reading notes): about one swing period, estimated from
-// the gyro's zero crossings, reproduces Table 1 best. Near the ends the window shrinks symmetrically, so the average stays
-// centred and no sample is extrapolated.
+// the gyro's zero crossings, reproduces Table 1 best. Near the ends the
+// window shrinks symmetrically, so the average stays centred and no sample is
+// extrapolated.
 //
 // Usage:
 //
