@@ -2,8 +2,9 @@
 // (pipeline/estimate_recording.h), into DIR or DIR/segment_K/ when the file
 // was split at gaps:
 //   estimate.csv     per frame, mm: every method's series (TimeSeriesCsv)
-//   diagnostics.csv  per frame: SFO residual, solution-set radius, condition,
-//                    informative / viable flags (estimate/diagnostics.h)
+//   diagnostics.csv  per frame: SFO's Eq. (2) residual, the solution-set
+//                    radius (D1) and condition, informative / viable flags
+//                    (estimate/diagnostics.h)
 //   suitability.csv  the summary (fraction informative, longest
 //                    uninformative span, verdict), the observability found
 //                    and the time base read
@@ -11,12 +12,16 @@
 //                    (report/score_columns.h: ScoreSummaryCsv)
 // and the lines it prints: what is observable, IC_VMM and SOM's vector,
 // each further method's settings and time, the suitability in one line and
-// the summary.
+// the summary. Formatting only: no equations of its own.
 //
-// Example:
+// Usage (what `jcsweep estimate` does):
+//
+//   const io::RecordingFile file = io::ReadRecordingCsv("imu.csv", read_options);
+//   const std::vector<pipeline::SegmentEstimate> segments = pipeline::EstimateRecording(
+//       {file.segments, file.segment_lines}, "imu.csv", nullptr, options, warn);
 //   std::vector<EstimateOutput> outputs;
 //   for (const pipeline::SegmentEstimate& s : segments)
-//     outputs.push_back(EstimateFiles(file, s, options, names, "estimate"));
+//     outputs.push_back(EstimateFiles(file, s, options, {"keep", "none"}, "estimate"));
 //   WriteEstimateOutputs(outputs, std::cout);  // after everything is computed
 #ifndef JCSWEEP_REPORT_ESTIMATE_REPORT_H_
 #define JCSWEEP_REPORT_ESTIMATE_REPORT_H_
@@ -37,10 +42,11 @@ namespace jcsweep::report {
 // registry order.
 std::vector<const pipeline::MethodRun*> SeriesRuns(const pipeline::Estimates& estimates);
 
-// Per frame: t, the r series in mm (truth, when known, then SeriesRuns', a
-// two-sensor method's proximal vector after its own as <method>_proximal_*)
-// and each SFO frame's final Eq. (2) residual and iteration count. truth
-// may be null (estimate on real data).
+// Per frame: t (s), the r series in mm, sensor frame (truth, when known,
+// then SeriesRuns', a two-sensor method's proximal vector after its own as
+// <method>_proximal_*) and each SFO frame's final Eq. (2) residual (m/s^2)
+// and iteration count, as CSV text. truth may be null (estimate on real
+// data); t, truth and the series have one entry per frame.
 std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
                           const pipeline::Estimates& estimates);
 
@@ -53,17 +59,20 @@ struct EstimateNames {
 
 // One segment's files (name, text) and printed lines.
 struct EstimateOutput {
-  std::filesystem::path dir;
-  std::vector<std::pair<std::string, std::string>> files;
-  std::string report;
+  std::filesystem::path dir;                               // out_dir or out_dir/segment_K
+  std::vector<std::pair<std::string, std::string>> files;  // file name, contents
+  std::string report;                                      // the lines to print
 };
 
+// Segment s of `file` (s.segment indexes file.segments): the files and lines
+// above, computed, nothing written. options: those the estimates ran with.
 EstimateOutput EstimateFiles(const io::RecordingFile& file, const pipeline::SegmentEstimate& s,
                              const pipeline::EstimatorOptions& options, const EstimateNames& names,
                              const std::filesystem::path& out_dir);
 
-// Writes every output's files (atomically) and prints its lines and
-// "wrote DIR/{files}" on `out`.
+// Writes every output's files (atomically, creating DIR) and prints its lines
+// and "wrote DIR/{files}" on `out`. Throws io::OutputError when a directory or
+// file cannot be written.
 void WriteEstimateOutputs(const std::vector<EstimateOutput>& outputs, std::ostream& out);
 
 }  // namespace jcsweep::report

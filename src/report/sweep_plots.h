@@ -1,23 +1,31 @@
 // Figures of a parameter sweep: RMSE against each swept parameter, and heat
-// maps of RMSE over each pair of swept parameters, for SFO, SOM and
-// unfiltered SFO.
+// maps of RMSE over each pair of swept parameters, for SFO, SOM, unfiltered
+// SFO and the further methods of the registry. Drawn with the plot library
+// (src/plot/); this unit decides what is drawn.
 //
 // Every figure pools observations: a point of "RMSE against noise scale" at
 // noise scale 3 is the mean over all ok observations with noise scale 3, i.e.
 // over replicates and over every value of the other swept parameters, and
-// its band is that mean's 95 % confidence interval
-// (score::ConfidenceHalfWidth95, Student t with n - 1 dof). The figures say
-// so in their titles. Observations that are not ok, and non-finite RMSEs,
-// are left out; a grid value or cell left with nothing is "no data".
+// its band is that mean's 95 % confidence interval,
 //
-// Example:
+//   mean +- t_{0.975, n-1} s / sqrt(n)                                  (SP1)
+//
+// (score::ConfidenceHalfWidth95, s the sample standard deviation of the n
+// pooled RMSEs). The figures say so in their titles. Observations that are
+// not ok, and non-finite RMSEs, are left out; a grid value or cell left with
+// nothing is "no data". A heat map cell is the same pooled mean; the ratio
+// map shows mean SFO / mean SOM.
+//
+// Usage:
+//
 //   std::vector<SweepAxis> axes = {
 //       {.name = "noise_scale", .labels = {"0.1", "1", "10"},
 //        .values = {0.1, 1.0, 10.0}}};
-//   std::vector<SweepObservation> observations = ...;  // one per run
-//   for (const SweepFigure& figure :
-//        RenderSweepFigures(axes, observations, "noise")) {
-//     Write(out_dir / figure.file_name, EncodePng(figure.image));
+//   std::vector<SweepObservation> observations = {
+//       {.value_index = {1}, .sfo_rmse_mm = 7.8, .sfo_unfiltered_rmse_mm = 15.0,
+//        .som_rmse_mm = 24.7}};  // one per run (sweep/runner.cc builds them)
+//   for (const SweepFigure& figure : RenderSweepFigures(axes, observations, "noise")) {
+//     io::WriteFileAtomically(out_dir / figure.file_name, EncodePng(figure.image));
 //   }
 #ifndef JCSWEEP_REPORT_SWEEP_PLOTS_H_
 #define JCSWEEP_REPORT_SWEEP_PLOTS_H_
@@ -49,6 +57,7 @@ struct SweepAxis {
   std::vector<double> values = {};
 };
 
+// One run's scores at one grid point; RMSEs in mm (score/score.h), NaN when missing.
 struct SweepObservation {
   std::vector<int> value_index = {};  // per axis: index into its values
   bool ok = true;                     // false: the run failed; left out
@@ -98,7 +107,7 @@ std::vector<SweepFigure> RenderSweepFigures(
     const std::string& sweep_name,
     const std::vector<std::string>& further_methods = {});  // their labels
 
-// Axis title with the unit taken from the name's suffix:
+// Axis title with the unit taken from the name's suffix (does not throw):
 // "spring_amplitude_m" -> "spring amplitude (m)", "noise_scale" -> "noise
 // scale (x)", "sample_rate_hz" -> "sample rate (Hz)",
 // "rotation_amplitude_deg" -> "rotation amplitude (deg)", "case" -> "case".

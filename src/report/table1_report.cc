@@ -15,6 +15,7 @@
 #include "report/score_columns.h"
 #include "report/sweep_plots.h"
 #include "report/table1_readme_md.h"
+#include "report/table1_report_internal.h"
 #include "score/score.h"
 
 namespace jcsweep::report {

@@ -18,7 +18,11 @@
 // Every file is written atomically; nothing but the time_* columns depends on
 // the machine or the thread count.
 //
-// Example (what `jcsweep table1` does):
+// The numbers are the paper's Table 1 quantities (report/paper_table1.h):
+// RMSE in mm and Pearson r per axis (score/score.h); this unit only formats
+// and lays them out.
+//
+// Usage (what `jcsweep table1` does):
 //   std::vector<pipeline::Table1Case> cases = sweep::Table1Cases(/*root_seed=*/1);
 //   for (auto& c : cases) c.options.methods = pipeline::SelectMethods("all");
 //   pipeline::RunCases(cases);
@@ -28,11 +32,7 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <functional>
-#include <map>
-#include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -43,35 +43,22 @@
 
 namespace jcsweep::report {
 
+// table1.csv's text, from cases that have run (pipeline::RunCases). Throws
+// std::invalid_argument when the cases ran different further methods.
 std::string Table1Csv(const std::vector<pipeline::Table1Case>& cases);
 
+// case_<C>.png's image (CV_8UC3 BGR): X and Y of r (mm) and the X-Y error
+// norm against time (s), truth red dashed, SOM blue dash-dotted, as the
+// paper's Figs. 6-10. Precondition: c has run on a recording with truth.
 cv::Mat CaseFigure(const pipeline::Table1Case& c);
 
-// The README's per-case text, one entry per case of sweep/table1_cases.h: its note (a template
-// for FillTemplate, naming the case's values such as {{sfo_rmse_3}}, its SFO RMSE at 3 decimals,
-// or {{som_vs_paper}}, "0.1 % lower than the paper"), whether the case has STA (the table's
-// "SFO cut vs SOM" is defined only then), and issue 7's RMSE target for the best further method.
-struct Table1CaseText {
-  std::string_view name;
-  bool has_sta;
-  std::optional<double> target_rmse_mm;
-  std::string_view note;
-};
-const std::vector<Table1CaseText>& Table1CaseTexts();
-
-// Placeholder name -> text.
-using TemplateValues = std::map<std::string, std::string, std::less<>>;
-
-// `text` with every {{name}} replaced by values[name]. Throws std::logic_error naming the
-// placeholder when it has no value or is not closed; values the text does not name are ignored.
-//   FillTemplate("SFO {{rmse}} mm", {{"rmse", "7.31"}}) == "SFO 7.31 mm"
-std::string FillTemplate(std::string_view text, const TemplateValues& values);
-
-// README.md: src/report/table1_readme.md.in (compiled in) with {{table}}, {{case_notes}} (from
-// Table1CaseTexts), {{further_methods}} and the numbers filled from the results and
-// report/paper_table1.h.
+// README.md: src/report/table1_readme.md.in (compiled in) with {{table}}, {{case_notes}} (one
+// note per case, table1_report_internal.h), {{further_methods}} and the numbers filled from the
+// results and report/paper_table1.h. Throws std::logic_error for a case without a note.
 std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases, std::uint64_t root_seed);
 
+// Writes the four kinds of file above into dir (created if missing), table1.csv last.
+// Throws io::OutputError when a file cannot be written.
 void WriteTable1Report(const std::vector<pipeline::Table1Case>& cases,
                        const std::filesystem::path& dir, std::uint64_t root_seed);
 

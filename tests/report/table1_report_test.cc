@@ -14,6 +14,7 @@
 
 #include "io/csv.h"
 #include "report/score_columns.h"
+#include "report/table1_report_internal.h"
 #include "sim/paper_cases.h"
 
 namespace jcsweep::report {
