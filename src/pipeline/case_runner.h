@@ -2,7 +2,10 @@
 //   simulate -> prepare -> the methods of the registry (pipeline/methods.h),
 //   in their run order -> score,
 // timing each stage. The stages know nothing of files, threads or the
-// command line; this is where they are put in order.
+// command line; this is where they are put in order. The equations are the
+// stages' own (Eq. (2): estimate/eq2.h; the methods' in their headers; the
+// scores: score/score.h); this unit adds only the turn of a tilted hinge
+// below, K' = R^T K R.
 //
 // Choices the paper leaves open, made here and named as options:
 //   - VMM's own initial guess is SOM's constant vector (data-only, cheap);
@@ -26,7 +29,7 @@
 //     series has gaps at the non-viable frames (SOM's, one vector, none);
 //   - the batch methods start from the post-filtered SFO series.
 //
-// Example:
+// Usage:
 //   EstimatorOptions options;                 // pipeline/methods.h
 //   options.methods = SelectMethods("batch");
 //   const CaseResult c = RunSimulatedCase(sim::PaperCase("4"), options, /*seed=*/1);
@@ -65,6 +68,7 @@ struct StageTimings {
 
   // One method's seconds; 0 when it did not run.
   double Of(Method method) const;
+  // simulate_s + prepare_s + score_s + every method's seconds.
   double total_s() const;
 };
 
@@ -85,6 +89,7 @@ struct Estimates {
   FrameScreen screen;
   PostFilterWindow window;  // the post-filter's moving-average window
 
+  // The run of `method`; null when it did not run.
   const MethodRun* Find(Method method) const;
   // Throws std::logic_error when `method` did not run.
   const MethodRun& Get(Method method) const;
@@ -103,6 +108,7 @@ struct MethodScore {
 struct Scores {
   std::vector<MethodScore> methods;  // every scored method that ran, registry order
 
+  // The score of `method`; null when it was not scored.
   const MethodScore* Find(Method method) const;
   // Throws std::logic_error when `method` was not scored.
   const MethodScore& Get(Method method) const;
@@ -112,7 +118,8 @@ struct Scores {
 // that always run); with `proximal`, the second IMU across the joint (same
 // grid), the two-sensor methods use both (every other method uses
 // `recording` alone). Fills the corresponding fields of *timings when it is
-// non-null. Throws std::invalid_argument for invalid options, and whatever
+// non-null. Throws std::invalid_argument for options invalid at the
+// recording's sample rate or a `proximal` on another time grid, and whatever
 // an always-run method throws; a further method that fails records its
 // error instead (MethodRun::error) and the others stand.
 Estimates RunEstimators(const Recording& recording, const EstimatorOptions& options,
@@ -123,6 +130,7 @@ Estimates RunEstimators(const Recording& recording, const EstimatorOptions& opti
 // estimates are gapped, the frames that are not gaps (a non-finite value
 // anywhere else still makes the score non-finite; with every frame a gap the
 // scores are NaN over 0 frames).
+// truth: r per frame (m, sensor frame), as many as the estimates' frames;
 // proximal_truth scores the two-sensor methods' proximal vectors.
 Scores ScoreEstimates(const Estimates& estimates, const Series3& truth,
                       const Series3* proximal_truth = nullptr);
@@ -144,6 +152,8 @@ class TrajectoryCache {
  public:
   explicit TrajectoryCache(std::size_t capacity = 16) : capacity_(capacity) {}
 
+  // The trajectory of `simulation`'s pendulum on its sample grid, integrated
+  // on a miss (sim::IntegratePendulum, outside the lock), and throws what it throws.
   std::shared_ptr<const sim::PendulumTrajectory> Get(const sim::SimulationParams& simulation);
 
  private:
@@ -152,9 +162,11 @@ class TrajectoryCache {
   std::list<std::pair<std::string, std::shared_ptr<const sim::PendulumTrajectory>>> entries_;
 };
 
-// The whole pipeline on a simulated recording. With a cache, the pendulum is
-// integrated once per distinct pendulum and sample grid; the result is the
-// same bit for bit.
+// The whole pipeline on a simulated recording, its noise drawn from `seed`.
+// With a cache, the pendulum is integrated once per distinct pendulum and
+// sample grid; the result is the same bit for bit. Throws
+// std::invalid_argument for invalid simulation parameters or options, and
+// what RunEstimators throws.
 CaseResult RunSimulatedCase(const sim::SimulationParams& simulation,
                             const EstimatorOptions& options, std::uint64_t seed,
                             TrajectoryCache* cache = nullptr);

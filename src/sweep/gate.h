@@ -34,9 +34,17 @@
 //   ci95_low,ci95_high
 //
 // with an empty statistic where it is undefined (n = 0). Evaluation gives a
-// line per (gate, matching row): a row whose statistic is empty fails unless
-// allow_missing, and a gate that matches no row fails ("no matching grid
-// point"): a gate that checks nothing must not pass silently.
+// line per (gate, matching row), which passes when
+//
+//   min <= s <= max                                                     (G1)
+//
+// for s the row's statistic (mean, max or min over replicates, sweep/results.h
+// (R1)) and either bound omitted where the gate gives none. A row whose
+// statistic is empty fails unless allow_missing, and a gate that matches no
+// row fails ("no matching grid point"): a gate that checks nothing must not
+// pass silently.
+//
+// Usage (what `jcsweep gate` does):
 //
 //   const auto gates = LoadGates("sweeps/gates/table1.toml");
 //   const GateReport report = EvaluateGates(gates, ReadSummaryCsv(dir / "summary.csv"));
@@ -71,6 +79,8 @@ struct WhereCondition {
   std::string key;         // dotted, "gate[2].where.case" (for messages)
   std::string location;    // "FILE:LINE:COLUMN" of the key
 
+  // kText: the cell equals text; kNumber, kRange: the cell parses as a number
+  // in [lo, hi]. Does not throw.
   bool Matches(std::string_view cell) const;
 };
 
@@ -91,9 +101,10 @@ struct Gate {
   std::string BoundText() const;
 };
 
-// Throw GateError.
+// The gates of a thresholds file, in file order. Throws GateError for a file
+// that cannot be read and for every problem described above.
 std::vector<Gate> LoadGates(const std::filesystem::path& path);
-// `name` is the file name used in messages.
+// The same from the file's text; `name` is the file name used in messages.
 std::vector<Gate> ParseGates(std::string_view text, std::string_view name);
 
 struct SummaryRow {
@@ -107,6 +118,7 @@ struct SummaryRow {
   // The statistic's cell as written; "" when undefined.
   std::string mean, sd, min, max, ci95_low, ci95_high;
 
+  // mean, max or min, as the statistic names.
   const std::string& Cell(Statistic statistic) const;
 };
 
@@ -116,8 +128,11 @@ struct SummaryTable {
   std::vector<SummaryRow> rows;         // in file order
 };
 
-// Throws GateError "PATH: cannot open the file" or "PATH:LINE: problem".
+// Throws GateError "PATH: cannot open the file" or "PATH:LINE: problem"
+// (a header or row not of the form above, a count or number that does not
+// parse).
 SummaryTable ReadSummaryCsv(const std::filesystem::path& path);
+// The same from the file's text; `name` stands for PATH in messages.
 SummaryTable ParseSummaryCsv(std::string_view text, std::string_view name);
 
 struct GateResult {
@@ -141,7 +156,8 @@ struct GateReport {
   std::string Table() const;
 };
 
-// Throws GateError when a `where` key names a column summary.csv lacks.
+// (G1) for every gate on every row it selects. Throws GateError when a `where`
+// key names a column summary.csv lacks.
 GateReport EvaluateGates(const std::vector<Gate>& gates, const SummaryTable& summary);
 
 }  // namespace jcsweep::sweep

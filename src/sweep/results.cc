@@ -12,6 +12,7 @@
 #include "io/csv.h"
 #include "report/score_columns.h"
 #include "score/stats.h"
+#include "sweep/results_internal.h"
 
 namespace jcsweep::sweep {
 namespace {

@@ -25,18 +25,24 @@
 // summary.csv columns:
 //   case_id, <each axis>, method, metric, n, n_failed, mean, std, min, max,
 //   ci95_low, ci95_high
-//   for every metric column above (the further methods' settings included).
-//   with n the replicates that have a value, n_failed the failed ones, std
-//   the sample standard deviation and the 95 % interval mean +- t s / sqrt n
-//   (empty where n < 2). Failed replicates never enter the statistics; grid
-//   points without rows (another shard's, or not run yet) are left out.
+//   for every metric column above (the further methods' settings included),
+//   with n the replicates that have a value x_i, n_failed the failed ones,
+//
+//     mean = sum x_i / n,   std = sqrt(sum (x_i - mean)^2 / (n - 1)),
+//     ci95 = mean +- t_{0.975, n-1} std / sqrt(n)                       (R1)
+//
+//   (score::ConfidenceHalfWidth95; std and ci95 empty where n < 2). Failed
+//   replicates never enter the statistics; grid points without rows
+//   (another shard's, or not run yet) are left out.
 // The summary is always computed from results.csv, so a resumed or merged
 // run summarises exactly what its results file holds.
 //
-// Example:
+// The metrics themselves (RMSE, Pearson r) are score/score.h's.
+//
+// Usage:
 //   const SweepSpec spec = LoadSweepSpec("sweeps/smoke.toml");
-//   std::string csv = Join(ResultsHeader(spec)) + "\n";  // (Join: comma-joined)
-//   csv += ResultRow(spec, spec.cases[0], /*replicate=*/0, seed, outcome);
+//   const std::vector<std::string> header = ResultsHeader(spec);  // comma-join for the file
+//   const std::string row = ResultRow(spec, spec.cases[0], /*replicate=*/0, seed, outcome);
 //   const std::string summary = SummaryCsv(spec, ReadResultsCsv(dir / "results.csv"));
 #ifndef JCSWEEP_SWEEP_RESULTS_H_
 #define JCSWEEP_SWEEP_RESULTS_H_
@@ -65,13 +71,15 @@ struct RunOutcome {
   double joint_acceleration_rms_m_s2 = 0.0;  // two-sensor mechanisms
 };
 
+// results.csv's column names for this spec, in order.
 std::vector<std::string> ResultsHeader(const SweepSpec& spec);
 
-// One results.csv line, newline included.
+// One results.csv line, newline included, for run (grid_point, replicate)
+// drawn with `seed`; its cells in ResultsHeader(spec)'s order.
 std::string ResultRow(const SweepSpec& spec, const SweepCase& grid_point, int replicate,
                       std::uint64_t seed, const RunOutcome& outcome);
 
-// Splits one CSV line (RFC 4180 quoting, no embedded newlines).
+// Splits one CSV line (RFC 4180 quoting, no embedded newlines). Does not throw.
 std::vector<std::string> SplitCsvLine(std::string_view line);
 
 // results.csv as read back. A last line without its newline (a write cut
@@ -84,26 +92,24 @@ struct ResultsFile {
   std::size_t dropped_bytes = 0;
 };
 
-// Throws std::runtime_error naming the file and line for a row whose field
-// count differs from the header's.
+// Throws std::runtime_error naming the file when it cannot be opened, and the
+// file and line for a row whose field count differs from the header's.
 ResultsFile ReadResultsCsv(const std::filesystem::path& path);
 
 // Where each row belongs in the spec: its grid point's index, from the
-// case_id and axis columns; throws std::runtime_error when the spec has no
-// such point (results of another spec).
+// case_id and axis columns; throws std::runtime_error when the header lacks
+// one of those columns or the spec has no such point (results of another
+// spec).
 std::vector<std::size_t> GridIndices(const SweepSpec& spec, const ResultsFile& results);
 
-// The rows in enumeration order (grid point, then replicate), as CSV text.
+// The rows in enumeration order (grid point, then replicate), as CSV text;
+// throws as GridIndices.
 std::string SortedResultsCsv(const SweepSpec& spec, const ResultsFile& results);
 
+// summary.csv's text: (R1) per grid point, method and metric, over the rows
+// of `results`; throws as GridIndices, and std::runtime_error when the status
+// column is missing.
 std::string SummaryCsv(const SweepSpec& spec, const ResultsFile& results);
-
-// Statistics of one metric over replicates (public for tests and plots).
-struct Stats {
-  std::size_t n = 0;
-  double mean = 0.0, std = 0.0, min = 0.0, max = 0.0, ci95_half_width = 0.0;
-};
-Stats ComputeStats(const std::vector<double>& values);
 
 }  // namespace jcsweep::sweep
 

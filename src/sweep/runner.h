@@ -1,6 +1,9 @@
-// Runs a sweep: every grid point x replicate on the oneTBB pool (VMM's own
-// parallelism nests in the same pool), streaming one results.csv row per run
-// as it finishes, then writing summary.csv, the plots and provenance.json.
+// Runs a sweep: every grid point x replicate of a spec (sweep/spec.h)
+// through the whole pipeline (pipeline::RunSimulatedCase), on the oneTBB pool
+// (VMM's own parallelism nests in the same pool), streaming one results.csv
+// row per run as it finishes, then writing summary.csv, the plots and
+// provenance.json (file formats: sweep/results.h). It adds no equations: a
+// run's numbers are the pipeline's.
 //
 // Crash safety: each row reaches the file in a single write(2) as its run
 // finishes, so after kill -9 the file holds every finished run, at worst
@@ -10,10 +13,19 @@
 // results.csv equals an uninterrupted one's, timing columns aside.
 //
 // Determinism: a run's noise comes from ReplicateSeed(spec seed, case_id,
-// replicate) only, and every stage is thread-count independent.
+// replicate) only, and every stage is thread-count independent. Grid points
+// with the same physics share a case_id: they are run once per replicate and
+// get a row each.
 //
-// Grid points with the same physics share a case_id: they are run once per
-// replicate and get a row each.
+// Usage (what `jcsweep sweep` and `jcsweep merge` do):
+//
+//   const SweepSpec spec = LoadSweepSpec("sweeps/smoke.toml");
+//   RunnerOptions options;
+//   options.out_dir = "out/shard-0";
+//   std::tie(options.shard_index, options.shard_count) = ParseShard("0/2");
+//   const RunReport report = RunSweep(spec, options);  // report.runs_failed: failed rows
+//   // with every shard done, into merged.out_dir as if unsharded:
+//   MergeShards({"out/shard-0", "out/shard-1"}, merged, /*allow_missing=*/false);
 #ifndef JCSWEEP_SWEEP_RUNNER_H_
 #define JCSWEEP_SWEEP_RUNNER_H_
 
@@ -45,7 +57,7 @@ struct RunnerOptions {
   // shard_index modulo shard_count (a grid point's replicates stay together).
   int shard_index = 0;
   int shard_count = 1;
-  bool draw_plots = true;
+  bool draw_plots = true;  // false: no PNGs (results.csv and summary.csv only)
   // For provenance.json.
   int threads = 0;
   std::string version;
@@ -74,6 +86,11 @@ struct RunReport {
   double seconds = 0.0;
 };
 
+// Runs the spec's runs of options' shard into options.out_dir (created if
+// missing). A failing run becomes a "failed" row, never an exception. Throws
+// RunnerError for a bad shard, a results.csv that exists without resume, or
+// an out_dir holding another spec's, shard's or header's results;
+// io::OutputError when a file cannot be written.
 RunReport RunSweep(const SweepSpec& spec, const RunnerOptions& options);
 
 // Parses "K/N" (0 <= K < N); throws RunnerError naming the text otherwise.
@@ -93,7 +110,9 @@ MergeReport MergeShards(const std::vector<std::filesystem::path>& shard_dirs,
                         const RunnerOptions& options, bool allow_missing);
 
 // Rewrites DIR/summary.csv and the plots from DIR/results.csv (also used
-// after a resume and by merge).
+// after a resume and by merge). Throws std::runtime_error for a missing or
+// malformed results.csv or rows of another spec (sweep/results.h), and
+// io::OutputError when a file cannot be written.
 void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& dir,
                           bool draw_plots);
 

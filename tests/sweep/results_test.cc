@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "io/csv.h"
+#include "sweep/results_internal.h"
 #include "sweep/spec.h"
 #include "sweep_test_util.h"
 
