@@ -31,18 +31,15 @@
 //     chained from frame to frame, the chain started from the two-sensor
 //     SOM (SFO's VMM seeding has no two-sensor counterpart here: it would
 //     minimise the spread of 6-vectors over a 4- or 6-dimensional start).
-//   - RunTwoSensorBatch (estimate/batch.h, "Two sensors"): both vectors as
-//     time series, solved jointly with the one-sensor batch estimator's
-//     prior, bandwidth selection and banded solver, on (T1) with each
-//     sensor's kinematic model, a_i = K_i r_i + 2 omega_i x r_i' + r_i''
-//     (its (B4); or rigid, a_i = K_i r_i): it follows each IMU's STA where
-//     the constant pair cannot (figures: README.md beside this file).
+//   - RunTwoSensorBatch (estimate/batch.h, (B4)): both vectors as time
+//     series, (T1) with each sensor's kinematic model; it follows each IMU's
+//     STA where the constant pair cannot (figures: README.md beside this file).
 //
 // Usage:
 //
 //   // proximal, distal: the two IMUs' PreparedRecording, on one time grid
 //   const std::vector<SensorPairFrame> pairs = MakeSensorPairFrames(proximal, distal);
-//   TwoSensorSomOptions options;          // starts (m) in each sensor's frame
+//   TwoSensorSomOptions options;  // a start guess (m) for each, in its sensor's frame
 //   options.initial_distal = Vec3(0.0, 0.4, 0.0);
 //   options.initial_proximal = Vec3(0.0, -0.4, 0.0);
 //   const TwoSensorSomResult som = RunTwoSensorSom(pairs, options);
