@@ -12,19 +12,15 @@
 #include <CLI/CLI.hpp>
 
 #include "core/choices.h"
+#include "core/errors.h"
 
 namespace jcsweep::cli {
 
-// Exit codes shared by every command.
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;   // a run failed
-inline constexpr int kExitBadInput = 2;  // bad command line or input file
-
-// A user error found after parsing (a bad value, an unreadable input): main
-// prints it and exits with kExitBadInput.
-class UsageError : public std::runtime_error {
+// A user error found after parsing (a bad value, an unreadable input): main prints it and exits
+// with kExitBadInput (core/errors.h has the exit codes and the rest of the hierarchy).
+class UsageError : public BadInputError {
  public:
-  using std::runtime_error::runtime_error;
+  using BadInputError::BadInputError;
 };
 
 struct GlobalOptions {

@@ -29,16 +29,10 @@ Command RegisterGate(CLI::App& app) {
   sub->add_option("DIR", options->dir, "sweep output directory holding summary.csv")->required();
 
   return {sub, [options]() {
-            sweep::GateReport report;
-            try {
-              const std::vector<sweep::Gate> gates = sweep::LoadGates(options->thresholds);
-              const sweep::SummaryTable summary =
-                  sweep::ReadSummaryCsv(std::filesystem::path(options->dir) / "summary.csv");
-              report = sweep::EvaluateGates(gates, summary);
-            } catch (const sweep::GateError& e) {
-              std::cerr << "jcsweep: error: " << e.what() << "\n";
-              return kExitBadInput;
-            }
+            const std::vector<sweep::Gate> gates = sweep::LoadGates(options->thresholds);
+            const sweep::SummaryTable summary =
+                sweep::ReadSummaryCsv(std::filesystem::path(options->dir) / "summary.csv");
+            const sweep::GateReport report = sweep::EvaluateGates(gates, summary);
             std::cout << report.Table();
             return report.failed == 0 ? kExitOk : kExitFailure;
           }};

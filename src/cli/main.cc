@@ -9,8 +9,7 @@
 
 #include "cli/commands.h"
 #include "cli/version.h"
-#include "io/atomic_file.h"
-#include "io/recording_csv.h"
+#include "core/errors.h"
 
 int main(int argc, char** argv) {
   using namespace jcsweep::cli;
@@ -34,25 +33,22 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitBadInput;
+    return code == 0 ? jcsweep::kExitOk : jcsweep::kExitBadInput;
   }
 
   try {
     for (const Command& command : commands) {
       if (command.app->parsed()) return command.run();
     }
-  } catch (const UsageError& e) {
+  } catch (const jcsweep::Error& e) {
     std::cerr << "jcsweep: error: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const jcsweep::io::InputError& e) {
-    std::cerr << "jcsweep: error: " << e.what() << "\n";
-    return kExitBadInput;
+    return e.exit_code();
   } catch (const std::invalid_argument& e) {
     std::cerr << "jcsweep: error: " << e.what() << "\n";
-    return kExitBadInput;
+    return jcsweep::kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "jcsweep: error: " << e.what() << "\n";
-    return kExitFailure;
+    return jcsweep::kExitFailure;
   }
-  return kExitFailure;
+  return jcsweep::kExitFailure;
 }

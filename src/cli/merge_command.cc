@@ -40,14 +40,8 @@ Command RegisterMerge(CLI::App& app) {
             for (const std::string& s : options->shards) runner.command_line += " " + s;
             runner.command_line += " --out " + options->out;
             std::vector<std::filesystem::path> dirs(options->shards.begin(), options->shards.end());
-            sweep::MergeReport report;
-            try {
-              report = sweep::MergeShards(dirs, runner, options->allow_missing);
-            } catch (const sweep::RunnerError& e) {
-              throw UsageError(e.what());
-            } catch (const sweep::SpecError& e) {
-              throw UsageError(e.what());
-            }
+            const sweep::MergeReport report =
+                sweep::MergeShards(dirs, runner, options->allow_missing);
             std::cout << "merged " << report.shards << " shards: " << report.rows << " rows";
             if (report.missing > 0) std::cout << ", " << report.missing << " runs missing";
             std::cout << "; wrote " << options->out << "/\n";

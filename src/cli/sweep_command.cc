@@ -60,12 +60,7 @@ struct SweepOptions {
 
 // SPEC, with --methods written into it as a `methods` key (refused if SPEC has one).
 sweep::SweepSpec LoadSpec(const SweepOptions& options) {
-  sweep::SweepSpec spec;
-  try {
-    spec = sweep::LoadSweepSpec(options.spec);
-  } catch (const sweep::SpecError& e) {
-    throw UsageError(e.what());
-  }
+  sweep::SweepSpec spec = sweep::LoadSweepSpec(options.spec);
   if (!options.methods.empty()) {
     if (spec.methods_line > 0) {
       throw UsageError("--methods: " + options.spec + ":" + std::to_string(spec.methods_line) +
@@ -114,11 +109,7 @@ void SetRunnerOptions(const SweepOptions& options, const sweep::SweepSpec& spec,
 }
 
 sweep::RunReport Run(const sweep::SweepSpec& spec, const sweep::RunnerOptions& runner) {
-  try {
-    return sweep::RunSweep(spec, runner);
-  } catch (const sweep::RunnerError& e) {
-    throw UsageError(e.what());
-  }
+  return sweep::RunSweep(spec, runner);
 }
 
 // The one-paragraph account of a finished sweep on stdout.

@@ -193,7 +193,7 @@ void CheckShiftObservable(const ShiftObservability& information, int sensors, in
       << kObservabilityThreshold
       << "; rotation about a fixed axis (planar motion) leaves it unobservable: use "
          "free_z = false";
-  throw std::runtime_error(out.str());
+  throw RunFailure(out.str());
 }
 
 // The weights as given, or every weight 1; checked (CheckFrameWeights).

@@ -3,6 +3,8 @@
 #include <array>
 #include <stdexcept>
 
+#include "core/errors.h"
+
 namespace jcsweep::estimate::batch {
 
 CeresProblem::CeresProblem(const DataTerm& term, const BatchOptions& options,
@@ -74,7 +76,7 @@ GridSolve CeresProblem::SolveAt(double lambda, bool score, const std::vector<dou
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options_, &problem_, &summary);
   if (!summary.IsSolutionUsable()) {
-    throw std::runtime_error("batch estimator failed: " + summary.message);
+    throw RunFailure("batch estimator failed: " + summary.message);
   }
   GridSolve out;
   out.point.lambda = lambda;
@@ -93,7 +95,7 @@ void CeresProblem::Score(const std::vector<double>& rho, double frames, BatchGri
   std::vector<double> residuals;
   ceres::CRSMatrix jacobian;
   if (!problem_.Evaluate(evaluate, nullptr, &residuals, nullptr, &jacobian)) {
-    throw std::runtime_error("batch estimator: evaluating the solution failed");
+    throw RunFailure("batch estimator: evaluating the solution failed");
   }
   for (std::size_t k = 0; k < n_; ++k) point.rss += residuals[k] * residuals[k];
   const InfluenceTraces traces = BandedInfluenceTraces(jacobian, static_cast<int>(n_), rho);

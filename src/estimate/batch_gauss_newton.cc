@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "core/errors.h"
+
 namespace jcsweep::estimate::batch {
 namespace {
 
@@ -181,7 +183,7 @@ void GaussNewton::AssembleAndFactor(double lambda) {
     std::ostringstream message;
     message << "batch estimator: the normal matrix at lambda " << lambda
             << " is not positive definite (too few informative frames?)";
-    throw std::runtime_error(message.str());
+    throw RunFailure(message.str());
   }
 }
 

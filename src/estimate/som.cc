@@ -95,7 +95,7 @@ SomResult RunSom(std::span<const Frame> frames, double gravity_m_s2,
   result.converged = summary.termination_type == ceres::CONVERGENCE;
   result.termination = ceres::TerminationTypeToString(summary.termination_type);
   if (!summary.IsSolutionUsable() || !result.r.allFinite()) {
-    throw std::runtime_error("SOM failed: " + summary.message);
+    throw RunFailure("SOM failed: " + summary.message);
   }
   return result;
 }

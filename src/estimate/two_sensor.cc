@@ -149,7 +149,7 @@ TwoSensorSomResult RunTwoSensorSom(std::span<const SensorPairFrame> frames,
   result.converged = summary.termination_type == ceres::CONVERGENCE;
   result.termination = ceres::TerminationTypeToString(summary.termination_type);
   if (!summary.IsSolutionUsable() || !result.proximal.allFinite() || !result.distal.allFinite()) {
-    throw std::runtime_error("two-sensor SOM failed: " + summary.message);
+    throw RunFailure("two-sensor SOM failed: " + summary.message);
   }
   return result;
 }

@@ -192,7 +192,7 @@ VmmResult SolveVmm(std::span<const Frame> frames, const Vec3& initial_guess,
   result.final_cost_m2 = summary.final_cost;
   result.termination = StatusName(summary.status);
   if (!x.allFinite()) {
-    throw std::runtime_error("VMM diverged to a non-finite start vector");
+    throw RunFailure("VMM diverged to a non-finite start vector");
   }
   return result;
 }

@@ -13,11 +13,13 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "core/errors.h"
+
 namespace jcsweep::io {
 
-class OutputError : public std::runtime_error {
+class OutputError : public RunFailure {
  public:
-  using std::runtime_error::runtime_error;
+  using RunFailure::RunFailure;
 };
 
 // Throws OutputError naming the path and the system's reason on failure, and

@@ -32,14 +32,15 @@
 #include "core/constants.h"
 #include "core/types.h"
 #include "prep/resample.h"
+#include "core/errors.h"
 
 namespace jcsweep::io {
 
 // A problem with an input file; the message reads "FILE:LINE: problem" (or
 // "FILE: problem" where no line applies).
-class InputError : public std::runtime_error {
+class InputError : public BadInputError {
  public:
-  using std::runtime_error::runtime_error;
+  using BadInputError::BadInputError;
 };
 
 enum class TimeUnit { kSecond, kMillisecond, kMicrosecond };

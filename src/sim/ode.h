@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "core/errors.h"
+
 namespace jcsweep::sim {
 
 struct IntegratorOptions {
@@ -30,9 +32,9 @@ struct IntegratorOptions {
 
 // Raised when CVODE fails; the message names the mechanism, the CVODE call,
 // its return flag and CVODE's own error text.
-class IntegrationError : public std::runtime_error {
+class IntegrationError : public RunFailure {
  public:
-  using std::runtime_error::runtime_error;
+  using RunFailure::RunFailure;
 };
 
 // ydot = f(t, y), both of the state's size.

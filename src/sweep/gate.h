@@ -51,11 +51,13 @@
 #include <string_view>
 #include <vector>
 
+#include "core/errors.h"
+
 namespace jcsweep::sweep {
 
-class GateError : public std::runtime_error {
+class GateError : public BadInputError {
  public:
-  using std::runtime_error::runtime_error;
+  using BadInputError::BadInputError;
 };
 
 enum class Statistic { kMean, kMax, kMin };

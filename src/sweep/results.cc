@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/errors.h"
 #include "io/csv.h"
 #include "report/score_columns.h"
 #include "score/stats.h"
@@ -121,7 +122,7 @@ std::vector<ResultColumn> ResultColumns(const SweepSpec& spec) {
 std::size_t ColumnIndex(const std::vector<std::string>& header, std::string_view name) {
   const auto it = std::find(header.begin(), header.end(), name);
   if (it == header.end()) {
-    throw std::runtime_error("results.csv has no column '" + std::string(name) + "'");
+    throw BadInputError("results.csv has no column '" + std::string(name) + "'");
   }
   return static_cast<std::size_t>(it - header.begin());
 }
@@ -190,7 +191,7 @@ std::vector<std::string> SplitCsvLine(std::string_view line) {
 
 ResultsFile ReadResultsCsv(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open file");
+  if (!in) throw BadInputError(path.string() + ": cannot open file");
   std::ostringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
@@ -208,7 +209,7 @@ ResultsFile ReadResultsCsv(const std::filesystem::path& path) {
     if (file.header.empty()) {
       file.header = std::move(cells);
     } else if (cells.size() != file.header.size()) {
-      throw std::runtime_error(path.string() + ":" + std::to_string(line_number) + ": " +
+      throw BadInputError(path.string() + ":" + std::to_string(line_number) + ": " +
                                std::to_string(cells.size()) + " fields, the header has " +
                                std::to_string(file.header.size()));
     } else {
@@ -232,7 +233,7 @@ std::vector<std::size_t> GridIndices(const SweepSpec& spec, const ResultsFile& r
     for (std::size_t column : axis_columns) axis_values.push_back(row.at(column));
     const auto it = keys.find(GridKey(row.at(id_column), axis_values));
     if (it == keys.end()) {
-      throw std::runtime_error("results row for case " + row.at(id_column) +
+      throw BadInputError("results row for case " + row.at(id_column) +
                                " is not a grid point of spec '" + spec.name + "'");
     }
     indices.push_back(it->second);

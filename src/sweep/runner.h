@@ -28,14 +28,15 @@
 
 #include "pipeline/case_runner.h"
 #include "sweep/spec.h"
+#include "core/errors.h"
 
 namespace jcsweep::sweep {
 
 // A problem with the output directory (results of another spec, a results
 // file that exists without --resume): the user's to fix.
-class RunnerError : public std::runtime_error {
+class RunnerError : public BadInputError {
  public:
-  using std::runtime_error::runtime_error;
+  using BadInputError::BadInputError;
 };
 
 struct RunnerOptions {

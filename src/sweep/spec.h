@@ -53,12 +53,13 @@
 
 #include "pipeline/case_runner.h"
 #include "sweep/parameters.h"
+#include "core/errors.h"
 
 namespace jcsweep::sweep {
 
-class SpecError : public std::runtime_error {
+class SpecError : public BadInputError {
  public:
-  using std::runtime_error::runtime_error;
+  using BadInputError::BadInputError;
 };
 
 struct SweepCase {

@@ -18,6 +18,7 @@ namespace jcsweep::estimate {
 namespace {
 
 using testing::ComponentRmseMm;
+using testing::ExpectSameGridSelection;
 using testing::MakeNoisyBallJoint;
 using testing::MakeNoisyCase;
 using testing::MaxDifferenceMm;
@@ -38,14 +39,7 @@ TEST(BatchTest, BandedGridChoosesAsCeresDoes) {
   ceres.grid_solver = BatchGridSolver::kCeres;
   const BatchResult a = RunBatch(c.prepared, c.frames, c.start, c.g, BatchOptions{});
   const BatchResult b = RunBatch(c.prepared, c.frames, c.start, c.g, ceres);
-  EXPECT_EQ(a.bandwidth_hz, b.bandwidth_hz);
-  ASSERT_EQ(a.grid.size(), b.grid.size());
-  for (std::size_t i = 0; i < a.grid.size(); ++i) {
-    EXPECT_NEAR(a.grid[i].gcv, b.grid[i].gcv, 1e-3 * b.grid[i].gcv) << "grid point " << i;
-    EXPECT_NEAR(a.grid[i].correlated_trace, b.grid[i].correlated_trace,
-                1e-5 * b.grid[i].correlated_trace)
-        << "grid point " << i;
-  }
+  ExpectSameGridSelection(a, b);
   EXPECT_LT(MaxDifferenceMm(a.r, b.r), 1e-3);
   EXPECT_NEAR(RmseMm(a.r, c.truth), RmseMm(b.r, c.truth), 1e-4);
 }
@@ -63,14 +57,7 @@ TEST(Batch3dTest, BandedGridChoosesAsCeresDoes) {
   ceres.grid_solver = BatchGridSolver::kCeres;
   const BatchResult a = RunBatch(c.prepared, c.frames, c.start, c.g, banded);
   const BatchResult b = RunBatch(c.prepared, c.frames, c.start, c.g, ceres);
-  EXPECT_EQ(a.bandwidth_hz, b.bandwidth_hz);
-  ASSERT_EQ(a.grid.size(), b.grid.size());
-  for (std::size_t i = 0; i < a.grid.size(); ++i) {
-    EXPECT_NEAR(a.grid[i].gcv, b.grid[i].gcv, 1e-3 * b.grid[i].gcv) << "grid point " << i;
-    EXPECT_NEAR(a.grid[i].correlated_trace, b.grid[i].correlated_trace,
-                1e-5 * b.grid[i].correlated_trace)
-        << "grid point " << i;
-  }
+  ExpectSameGridSelection(a, b);
   EXPECT_LT(MaxDifferenceMm(a.r, b.r), 5e-3);
   for (int component = 0; component < 3; ++component) {
     EXPECT_LT(ComponentRmseMm(a.r, c.truth, component), 0.5) << "component " << component;

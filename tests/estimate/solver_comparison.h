@@ -54,6 +54,21 @@ inline double MaxDifferenceMm(const Series3& a, const Series3& b) {
   return 1000.0 * worst;
 }
 
+// The default selection made both ways (banded grid solves against kCeres): the same grid and
+// bandwidth, the GCV score V to 1e-3 relative and the correlated trace tr(A R) to 1e-5
+// relative at every grid point.
+inline void ExpectSameGridSelection(const BatchResult& banded, const BatchResult& ceres) {
+  EXPECT_EQ(banded.bandwidth_hz, ceres.bandwidth_hz);
+  ASSERT_EQ(banded.grid.size(), ceres.grid.size());
+  for (std::size_t i = 0; i < banded.grid.size(); ++i) {
+    EXPECT_NEAR(banded.grid[i].gcv, ceres.grid[i].gcv, 1e-3 * ceres.grid[i].gcv)
+        << "grid point " << i;
+    EXPECT_NEAR(banded.grid[i].correlated_trace, ceres.grid[i].correlated_trace,
+                1e-5 * ceres.grid[i].correlated_trace)
+        << "grid point " << i;
+  }
+}
+
 // What every comparison checks beyond the vectors: one solve each, both
 // converged, the cost to 1e-10 and RSS to 1e-6 relative, the influence traces
 // to trace_rel, the final Ceres solve moving the banded solution by at most

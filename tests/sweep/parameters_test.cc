@@ -19,21 +19,13 @@
 #include "pipeline/table1.h"
 #include "sim/paper_cases.h"
 #include "sweep/spec.h"
+#include "sweep_test_util.h"
 
 namespace jcsweep::sweep {
 namespace {
 
-SweepSpec Parse(const std::string& text) { return ParseSweepSpec(text, "t.toml"); }
-
-// The SpecError message for `text`, or "" when it parses.
-std::string ErrorOf(const std::string& text) {
-  try {
-    Parse(text);
-  } catch (const SpecError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test_util::ErrorOf;
+using test_util::Parse;
 
 TEST(ParametersTest, RegistryListsEveryParameter) {
   EXPECT_EQ(Parameters().size(), 53u);

@@ -31,6 +31,10 @@ sed 's/^seed = .*/seed = 99/' "$spec" > "$work/other_seed.toml"
 expect_exit 2 "with seed 99" "$jcsweep" merge "$work/n3/shard-0" "$work/other" --out "$work/bad1"
 expect_exit 2 "in both" "$jcsweep" merge "$work/n3/shard-0" "$work/n3/shard-0" --out "$work/bad2"
 expect_exit 2 "runs are in no shard" "$jcsweep" merge "$work/n3/shard-0" "$work/n3/shard-1" --out "$work/bad3"
+cp -r "$work/n3/shard-0" "$work/corrupt"
+echo "0,1" >> "$work/corrupt/results.csv"
+expect_exit 2 "results.csv:$(wc -l < "$work/corrupt/results.csv"): 2 fields, the header has" \
+  "$jcsweep" merge "$work/corrupt" "$work/n3/shard-1" "$work/n3/shard-2" --out "$work/bad5"
 expect_exit 2 "expected K/N" "$jcsweep" sweep "$spec" --shard 3/3 --out "$work/bad4"
 # The shard from a Slurm array's environment (an array starting at 4).
 SLURM_ARRAY_TASK_ID=5 SLURM_ARRAY_TASK_COUNT=3 SLURM_ARRAY_TASK_MIN=4 SLURM_CPUS_PER_TASK=1 \

@@ -16,6 +16,7 @@
 #include "pipeline/table1.h"
 #include "sim/paper_cases.h"
 #include "sim/random.h"
+#include "sweep_test_util.h"
 
 namespace jcsweep::sweep {
 namespace {
@@ -24,17 +25,8 @@ std::filesystem::path SweepsDir() {
   return std::filesystem::path(JCSWEEP_SOURCE_DIR) / "sweeps";
 }
 
-SweepSpec Parse(const std::string& text) { return ParseSweepSpec(text, "t.toml"); }
-
-// The SpecError message for `text`, or "" when it parses.
-std::string ErrorOf(const std::string& text) {
-  try {
-    Parse(text);
-  } catch (const SpecError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test_util::ErrorOf;
+using test_util::Parse;
 
 #define EXPECT_REJECTED(text, prefix)                           \
   do {                                                          \

@@ -1,6 +1,6 @@
-// Test data and file helpers shared by the tests of the sweep runner and its
-// outputs (sweep/runner.h, sweep/results.h): a small two-axis spec, a fresh
-// temporary directory per test, and a whole file read as bytes.
+// Test data and helpers shared by the tests of sweep/: a small two-axis spec, a spec parsed
+// from text and the SpecError it gives, a fresh temporary directory per test, and a whole
+// file read as bytes.
 #ifndef JCSWEEP_TESTS_SWEEP_SWEEP_TEST_UTIL_H_
 #define JCSWEEP_TESTS_SWEEP_SWEEP_TEST_UTIL_H_
 
@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include "sweep/spec.h"
 
 namespace jcsweep::sweep::test_util {
 
@@ -23,6 +25,19 @@ duration_s = 4.0
 spring_amplitude_m = [0.0, 0.02]
 rotation_amplitude_deg = [0.0, 5.0, 0.0001]
 )";
+
+// The spec in `text`, parsed as the file "t.toml".
+inline SweepSpec Parse(const std::string& text) { return ParseSweepSpec(text, "t.toml"); }
+
+// The SpecError message for `text`, or "" when it parses.
+inline std::string ErrorOf(const std::string& text) {
+  try {
+    Parse(text);
+  } catch (const SpecError& e) {
+    return e.what();
+  }
+  return "";
+}
 
 // An empty path jcsweep_<test>_test_<name> in the temporary directory (removed
 // if it exists); `test` keeps the directories of two test binaries apart.
