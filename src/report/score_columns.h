@@ -88,6 +88,12 @@ std::vector<ScoreColumn> MethodColumns(pipeline::Method method, const MetricSet&
 // <of>_rmse_ratio_to_<to>: of's RMSE over to's.
 ScoreColumn RatioColumn(pipeline::Method of, pipeline::Method to, const CellFormat& format);
 
+// The ratio a sweep's results report, after the always-run methods' columns: SFO's RMSE over
+// SOM's (sfo_rmse_ratio_to_som).
+inline ScoreColumn ReportedRatioColumn(const CellFormat& format) {
+  return RatioColumn(pipeline::Method::kSfo, pipeline::Method::kSom, format);
+}
+
 // The time columns of a case that ran `selected` (further methods):
 // time_simulate_s, time_prepare_s, the always-run stages' own columns
 // (MethodInfo::time_column) in run order, time_score_s, time_<name>_s per

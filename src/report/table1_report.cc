@@ -195,6 +195,9 @@ std::string FigureTitle(const pipeline::Table1Case& c) {
   return title;
 }
 
+// The case's entry of CaseTexts (below); throws std::logic_error for a case it lacks.
+const Table1CaseText& CaseText(const std::string& name);
+
 }  // namespace
 
 cv::Mat CaseFigure(const pipeline::Table1Case& c) {
@@ -248,14 +251,14 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c) {
 
   std::vector<Panel> panels = {component_panel(0, "X", std::nullopt),
                                component_panel(1, "Y", std::nullopt), error_panel(std::nullopt)};
-  // The paper shows the multimodal case over its first ~6 s (Figs. 10-11).
-  const bool multimodal = c.name == "5" || c.name == "5hz";
-  if (multimodal) {
-    const std::pair<double, double> zoom{0.0, 6.3};
+  if (const std::optional<double> zoom_s = CaseText(c.name).zoom_s) {
+    const std::pair<double, double> zoom{0.0, *zoom_s};
     panels.push_back(component_panel(0, "X", zoom));
     panels.push_back(component_panel(1, "Y", zoom));
     panels.push_back(error_panel(zoom));
-    for (std::size_t i = 3; i < panels.size(); ++i) panels[i].title += ", first 6.3 s";
+    for (std::size_t i = 3; i < panels.size(); ++i) {
+      panels[i].title += ", first " + io::FormatNumber(*zoom_s, 2) + " s";
+    }
   }
   return RenderFigure(panels, 3, FigureTitle(c));
 }
@@ -289,7 +292,7 @@ constexpr std::string_view kRotationNote =
     " nearest-realisation problem).";
 
 // The per-case text, in one place: a case's note (placeholders as CaseValues fills them), whether
-// it has STA, and issue 7's RMSE target for the best further method.
+// it has STA, issue 7's RMSE target for the best further method, and its figure's zoom.
 const std::vector<Table1CaseText>& CaseTexts() {
   static const std::vector<Table1CaseText> texts = {
       {"1", false, std::nullopt,
@@ -313,7 +316,8 @@ const std::vector<Table1CaseText>& CaseTexts() {
        " 4 rad/s = 0.64 Hz), so SFO follows it closely ({{sfo_rmse_2}} mm) and SOM's error is the"
        " STA's own RMS ({{som_rmse_2}} mm). These numbers match nothing in the paper's case-5 row,"
        " whose r and RMSE need the Hz reading below; the paper's text names its frequencies in Hz"
-       " (0.125 to 4 Hz)."},
+       " (0.125 to 4 Hz).",
+       6.3},
       {"5hz", true, 6.0,
        "Eqs. (3)-(4) with every argument multiplied by 2 pi, as the text's Hz frequencies say:"
        " this is the case the paper's case-5 row belongs to. SOM {{som_rmse_2}} mm"
@@ -322,7 +326,8 @@ const std::vector<Table1CaseText>& CaseTexts() {
        " {{sfo_unfiltered_rmse_2}} mm against the paper's {{paper_sfo_unfiltered_rmse_2}} mm. The"
        " 2 and 4 Hz terms put STA accelerations of about 0.5 m/s^2 into the accelerometer, which"
        " the rigid Eq. (1) ignores: that model error, not the sensor noise, sets SFO's remaining"
-       " error."},
+       " error.",
+       6.3},
   };
   return texts;
 }

@@ -50,12 +50,16 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c);
 // The README's per-case text, one entry per case of sweep/table1_cases.h: its note (a template
 // for FillTemplate, naming the case's values such as {{sfo_rmse_3}}, its SFO RMSE at 3 decimals,
 // or {{som_vs_paper}}, "0.1 % lower than the paper"), whether the case has STA (the table's
-// "SFO cut vs SOM" is defined only then), and issue 7's RMSE target for the best further method.
+// "SFO cut vs SOM" is defined only then), issue 7's RMSE target for the best further method, and
+// the figure's zoom.
 struct Table1CaseText {
   std::string_view name;
   bool has_sta;
   std::optional<double> target_rmse_mm;
   std::string_view note;
+  // The figure's second row shows the first zoom_s seconds, where set (the paper shows the
+  // multimodal case over its first ~6 s, Figs. 10-11).
+  std::optional<double> zoom_s = std::nullopt;
 };
 const std::vector<Table1CaseText>& Table1CaseTexts();
 

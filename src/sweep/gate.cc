@@ -11,10 +11,10 @@
 #include <toml++/toml.h>
 
 #include "core/suggest.h"
-#include "sweep/toml_helpers.h"
-
 #include "io/csv.h"
 #include "pipeline/methods.h"
+#include "report/score_columns.h"
+#include "sweep/toml_helpers.h"
 
 namespace jcsweep::sweep {
 namespace {
@@ -25,8 +25,26 @@ const std::vector<std::string> kMethods = [] {
   for (const pipeline::MethodInfo& m : pipeline::AllMethods()) names.emplace_back(m.name);
   return names;
 }();
-const std::vector<std::string> kMetrics = {"rmse_mm", "r_x", "r_y", "r_z", "rmse_ratio_to_som",
-                                           "proximal_rmse_mm"};
+// The score metrics summary.csv can hold (settings aside), in results.csv's order: the
+// always-run methods', the reported ratio's, the further methods' (report/score_columns.h).
+const std::vector<std::string> kMetrics = [] {
+  std::vector<std::string> metrics;
+  auto add = [&metrics](const std::string& metric) {
+    if (std::find(metrics.begin(), metrics.end(), metric) == metrics.end()) {
+      metrics.push_back(metric);
+    }
+  };
+  const report::MetricSet scores{.r_z = true, .settings = false, .proximal = true};
+  for (bool always : {true, false}) {
+    for (const pipeline::MethodInfo& m : pipeline::AllMethods()) {
+      if (m.always_runs != always) continue;
+      for (const std::string& metric : report::MethodMetrics(m.method, scores)) add(metric);
+    }
+    if (always) add(report::ReportedRatioColumn({}).metric);
+  }
+  return metrics;
+}();
+const report::ScoreColumn kRatio = report::ReportedRatioColumn({});
 const std::vector<std::string> kStatistics = {"mean", "max", "min"};
 const std::vector<std::string> kGateKeys = {"name",  "method", "metric", "statistic",
                                             "max",   "min",    "where",  "allow_missing"};
@@ -176,9 +194,10 @@ class Parser {
     if (gate.metric.empty()) {
       Fail(at, dotted + ".metric", "is required (" + Join(kMetrics, " | ") + ")");
     }
-    if (gate.metric == "rmse_ratio_to_som" && gate.method != "sfo") {
+    if (gate.metric == kRatio.metric && gate.method != kRatio.method) {
       Fail(seen["metric"], dotted + ".metric",
-           "rmse_ratio_to_som is defined for method 'sfo' only (got '" + gate.method + "')");
+           kRatio.metric + " is defined for method '" + kRatio.method + "' only (got '" +
+               gate.method + "')");
     }
     auto two_sensor = [](const std::string& name) {
       for (const pipeline::MethodInfo& m : pipeline::AllMethods()) {

@@ -59,7 +59,7 @@ std::vector<MetricColumn> MetricColumns(const SweepSpec& spec) {
   for (const pipeline::MethodInfo& m : pipeline::AllMethods()) {
     if (m.always_runs) add(report::MethodColumns(m.method, set, format));
   }
-  add({report::RatioColumn(pipeline::Method::kSfo, pipeline::Method::kSom, {.digits = 10})});
+  add({report::ReportedRatioColumn({.digits = 10})});
   for (pipeline::Method m : spec.methods) add(report::MethodColumns(m, set, format));
   if (extras.joint) {
     columns.push_back({"joint", "acc_rms_m_s2", [](const RunOutcome& o) {
