@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -498,6 +499,56 @@ std::string FurtherMethodsSection(const std::vector<pipeline::Table1Case>& cases
   return md.str();
 }
 
+// A number as the README's prose writes it: %g (or, with `exponent`, always in e-notation), the
+// mantissa's trailing zeros and the exponent's padding dropped: 0.0076, 2.75e-5, 1e-2.
+std::string Prose(double v, bool exponent = false) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, exponent ? "%e" : "%g", v);
+  std::string text = buffer;
+  const std::size_t e = text.find('e');
+  if (e == std::string::npos) return text;
+  std::string mantissa = text.substr(0, e), power = text.substr(e + 1);
+  if (mantissa.find('.') != std::string::npos) {
+    mantissa.erase(mantissa.find_last_not_of('0') + 1);
+    if (mantissa.back() == '.') mantissa.pop_back();
+  }
+  const char sign = power[0];
+  power.erase(0, power.find_first_not_of("+-0", 0));
+  return mantissa + "e" + (sign == '-' ? "-" : "") + (power.empty() ? "0" : power);
+}
+
+// "1st", "2nd", "3rd", "4th", ..., "11th", "12th", "13th", "21st".
+std::string Ordinal(int n) {
+  const int tens = n % 100, units = n % 10;
+  const char* suffix = (tens >= 11 && tens <= 13) ? "th"
+                       : units == 1               ? "st"
+                       : units == 2               ? "nd"
+                       : units == 3               ? "rd"
+                                                  : "th";
+  return std::to_string(n) + suffix;
+}
+
+// The setup the "How the numbers were obtained" paragraph states, read from a case that ran it
+// (every Table 1 case shares it), so that the prose cannot drift from the code's defaults.
+TemplateValues SetupValues(const pipeline::Table1Case& c) {
+  const sim::SimulationParams& sim = c.simulation;
+  const pipeline::EstimatorOptions& o = c.options;
+  const double rtol = sim.integrator.relative_tolerance, atol = sim.integrator.absolute_tolerance;
+  return {{"tolerances", rtol == atol ? "rtol = atol = " + Prose(rtol)
+                                      : "rtol = " + Prose(rtol) + ", atol = " + Prose(atol)},
+          {"link_length_m", Prose(sim.pendulum.link_length_m)},
+          {"release_deg", Prose(sim.pendulum.release_angle_rad * 180.0 / std::numbers::pi)},
+          {"duration_s", Prose(sim.duration_s)},
+          {"sample_rate_hz", Prose(sim.sample_rate_hz)},
+          {"gravity_m_s2", Prose(sim.pendulum.gravity_m_s2)},
+          {"acc_sigma_m_s2", Prose(sim.noise.acc_sigma_m_s2)},
+          {"gyr_sigma_rad_s", Prose(sim.noise.gyr_sigma_rad_s)},
+          {"filter_order", Ordinal(o.prep.filter_order)},
+          {"cutoff_hz", Prose(o.prep.cutoff_hz)},
+          {"ridge_s2", Prose(o.frame.ridge_weight_s2, /*exponent=*/true)},
+          {"post_cutoff_hz", Prose(o.post.cutoff_hz)}};
+}
+
 }  // namespace
 
 std::string FillTemplate(std::string_view text, const TemplateValues& values) {
@@ -526,13 +577,14 @@ const std::vector<Table1CaseText>& Table1CaseTexts() { return CaseTexts(); }
 
 std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases, std::uint64_t root_seed) {
   const bool further = !cases.empty() && !FurtherMethodsOf(cases.front()).empty();
-  const TemplateValues values = {
+  TemplateValues values = {
       {"seed", std::to_string(root_seed)},
       {"frames", cases.empty() ? "0" : std::to_string(cases.front().result.recording.t.size())},
       {"paper_case_1_sfo_r_y", FixedOpt(PaperTable1Row("1").value().sfo_r_y, 2)},
       {"table", CaseTable(cases)},
       {"case_notes", CaseNotes(cases)},
       {"further_methods", further ? FurtherMethodsSection(cases) : ""}};
+  values.merge(SetupValues(cases.empty() ? pipeline::Table1Case{} : cases.front()));
   return FillTemplate(kTable1ReadmeTemplate, values);
 }
 

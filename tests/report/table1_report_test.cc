@@ -190,6 +190,11 @@ TEST(Table1ReportTest, TheReadmeCarriesEachCasesNoteWithItsNumbers) {
                 readme.find("jcsweep's " + Fixed2(som) + " mm is") != std::string::npos)
         << c.name;
   }
+  // The setup paragraph states what the cases ran: 4 s here, not the paper's 25.12 s.
+  EXPECT_NE(readme.find("L = 0.4 m, release at 90 deg, 4 s at 100 Hz, g = 9.8065 m/s^2, white "
+                        "noise 0.0076 m/s^2 and 2.75e-5 rad/s per axis"),
+            std::string::npos);
+  EXPECT_NE(readme.find("4th-order Butterworth at 6 Hz"), std::string::npos);
   // The relative phrase reads as a sentence whichever way it comes out.
   EXPECT_EQ(readme.find("of than"), std::string::npos);
   // A case without a text is refused, by name.
@@ -201,6 +206,20 @@ TEST(Table1ReportTest, TheReadmeCarriesEachCasesNoteWithItsNumbers) {
   } catch (const std::logic_error& e) {
     EXPECT_NE(std::string(e.what()).find("'7'"), std::string::npos) << e.what();
   }
+}
+
+TEST(Table1ReportTest, TheSetupParagraphFollowsTheOptionsTheCasesRan) {
+  std::vector<pipeline::Table1Case> cases = ShortCases({});
+  for (pipeline::Table1Case& c : cases) {
+    c.simulation.integrator.absolute_tolerance = 1e-10;  // not run: only the prose reads it
+    c.options.prep.filter_order = 2;
+    c.options.prep.cutoff_hz = 8.5;
+    c.options.frame.ridge_weight_s2 = 0.03;
+  }
+  const std::string readme = Table1Readme(cases, 3);
+  EXPECT_NE(readme.find("CVODE (Adams, rtol = 1e-12, atol = 1e-10)"), std::string::npos);
+  EXPECT_NE(readme.find("2nd-order Butterworth at 8.5 Hz"), std::string::npos);
+  EXPECT_NE(readme.find("(a 3e-2 s^-2 ridge towards the start)"), std::string::npos);
 }
 
 }  // namespace
