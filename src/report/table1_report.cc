@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -196,6 +197,9 @@ std::string FigureTitle(const pipeline::Table1Case& c) {
   return title;
 }
 
+// The case's entry of CaseTexts (below); throws std::logic_error for a case it lacks.
+const Table1CaseText& CaseText(const std::string& name);
+
 }  // namespace
 
 cv::Mat CaseFigure(const pipeline::Table1Case& c) {
@@ -249,14 +253,14 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c) {
 
   std::vector<Panel> panels = {component_panel(0, "X", std::nullopt),
                                component_panel(1, "Y", std::nullopt), error_panel(std::nullopt)};
-  // The paper shows the multimodal case over its first ~6 s (Figs. 10-11).
-  const bool multimodal = c.name == "5" || c.name == "5hz";
-  if (multimodal) {
-    const std::pair<double, double> zoom{0.0, 6.3};
+  if (const std::optional<double> zoom_s = CaseText(c.name).zoom_s) {
+    const std::pair<double, double> zoom{0.0, *zoom_s};
     panels.push_back(component_panel(0, "X", zoom));
     panels.push_back(component_panel(1, "Y", zoom));
     panels.push_back(error_panel(zoom));
-    for (std::size_t i = 3; i < panels.size(); ++i) panels[i].title += ", first 6.3 s";
+    for (std::size_t i = 3; i < panels.size(); ++i) {
+      panels[i].title += ", first " + io::FormatNumber(*zoom_s, 2) + " s";
+    }
   }
   return RenderFigure(panels, 3, FigureTitle(c));
 }
@@ -290,7 +294,7 @@ constexpr std::string_view kRotationNote =
     " nearest-realisation problem).";
 
 // The per-case text, in one place: a case's note (placeholders as CaseValues fills them), whether
-// it has STA, and issue 7's RMSE target for the best further method.
+// it has STA, issue 7's RMSE target for the best further method, and its figure's zoom.
 const std::vector<Table1CaseText>& CaseTexts() {
   static const std::vector<Table1CaseText> texts = {
       {"1", false, std::nullopt,
@@ -314,7 +318,8 @@ const std::vector<Table1CaseText>& CaseTexts() {
        " 4 rad/s = 0.64 Hz), so SFO follows it closely ({{sfo_rmse_2}} mm) and SOM's error is the"
        " STA's own RMS ({{som_rmse_2}} mm). These numbers match nothing in the paper's case-5 row,"
        " whose r and RMSE need the Hz reading below; the paper's text names its frequencies in Hz"
-       " (0.125 to 4 Hz)."},
+       " (0.125 to 4 Hz).",
+       6.3},
       {"5hz", true, 6.0,
        "Eqs. (3)-(4) with every argument multiplied by 2 pi, as the text's Hz frequencies say:"
        " this is the case the paper's case-5 row belongs to. SOM {{som_rmse_2}} mm"
@@ -323,7 +328,8 @@ const std::vector<Table1CaseText>& CaseTexts() {
        " {{sfo_unfiltered_rmse_2}} mm against the paper's {{paper_sfo_unfiltered_rmse_2}} mm. The"
        " 2 and 4 Hz terms put STA accelerations of about 0.5 m/s^2 into the accelerometer, which"
        " the rigid Eq. (1) ignores: that model error, not the sensor noise, sets SFO's remaining"
-       " error."},
+       " error.",
+       6.3},
   };
   return texts;
 }
@@ -494,6 +500,56 @@ std::string FurtherMethodsSection(const std::vector<pipeline::Table1Case>& cases
   return md.str();
 }
 
+// A number as the README's prose writes it: %g (or, with `exponent`, always in e-notation), the
+// mantissa's trailing zeros and the exponent's padding dropped: 0.0076, 2.75e-5, 1e-2.
+std::string Prose(double v, bool exponent = false) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, exponent ? "%e" : "%g", v);
+  std::string text = buffer;
+  const std::size_t e = text.find('e');
+  if (e == std::string::npos) return text;
+  std::string mantissa = text.substr(0, e), power = text.substr(e + 1);
+  if (mantissa.find('.') != std::string::npos) {
+    mantissa.erase(mantissa.find_last_not_of('0') + 1);
+    if (mantissa.back() == '.') mantissa.pop_back();
+  }
+  const char sign = power[0];
+  power.erase(0, power.find_first_not_of("+-0", 0));
+  return mantissa + "e" + (sign == '-' ? "-" : "") + (power.empty() ? "0" : power);
+}
+
+// "1st", "2nd", "3rd", "4th", ..., "11th", "12th", "13th", "21st".
+std::string Ordinal(int n) {
+  const int tens = n % 100, units = n % 10;
+  const char* suffix = (tens >= 11 && tens <= 13) ? "th"
+                       : units == 1               ? "st"
+                       : units == 2               ? "nd"
+                       : units == 3               ? "rd"
+                                                  : "th";
+  return std::to_string(n) + suffix;
+}
+
+// The setup the "How the numbers were obtained" paragraph states, read from a case that ran it
+// (every Table 1 case shares it), so that the prose cannot drift from the code's defaults.
+TemplateValues SetupValues(const pipeline::Table1Case& c) {
+  const sim::SimulationParams& sim = c.simulation;
+  const pipeline::EstimatorOptions& o = c.options;
+  const double rtol = sim.integrator.relative_tolerance, atol = sim.integrator.absolute_tolerance;
+  return {{"tolerances", rtol == atol ? "rtol = atol = " + Prose(rtol)
+                                      : "rtol = " + Prose(rtol) + ", atol = " + Prose(atol)},
+          {"link_length_m", Prose(sim.pendulum.link_length_m)},
+          {"release_deg", Prose(sim.pendulum.release_angle_rad * 180.0 / std::numbers::pi)},
+          {"duration_s", Prose(sim.duration_s)},
+          {"sample_rate_hz", Prose(sim.sample_rate_hz)},
+          {"gravity_m_s2", Prose(sim.pendulum.gravity_m_s2)},
+          {"acc_sigma_m_s2", Prose(sim.noise.acc_sigma_m_s2)},
+          {"gyr_sigma_rad_s", Prose(sim.noise.gyr_sigma_rad_s)},
+          {"filter_order", Ordinal(o.prep.filter_order)},
+          {"cutoff_hz", Prose(o.prep.cutoff_hz)},
+          {"ridge_s2", Prose(o.frame.ridge_weight_s2, /*exponent=*/true)},
+          {"post_cutoff_hz", Prose(o.post.cutoff_hz)}};
+}
+
 }  // namespace
 
 std::string FillTemplate(std::string_view text, const TemplateValues& values) {
@@ -522,13 +578,14 @@ const std::vector<Table1CaseText>& Table1CaseTexts() { return CaseTexts(); }
 
 std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases, std::uint64_t root_seed) {
   const bool further = !cases.empty() && !FurtherMethodsOf(cases.front()).empty();
-  const TemplateValues values = {
+  TemplateValues values = {
       {"seed", std::to_string(root_seed)},
       {"frames", cases.empty() ? "0" : std::to_string(cases.front().result.recording.t.size())},
       {"paper_case_1_sfo_r_y", FixedOpt(PaperTable1Row("1").value().sfo_r_y, 2)},
       {"table", CaseTable(cases)},
       {"case_notes", CaseNotes(cases)},
       {"further_methods", further ? FurtherMethodsSection(cases) : ""}};
+  values.merge(SetupValues(cases.empty() ? pipeline::Table1Case{} : cases.front()));
   return FillTemplate(kTable1ReadmeTemplate, values);
 }
 
