@@ -50,7 +50,8 @@ struct SomResult {
 // (estimate/diagnostics.h: FrameWeights), 0 leaving the frame out; empty: all
 // 1. Throws std::invalid_argument for invalid options, fewer than 3 frames, a
 // wrong weight count, a negative or non-finite weight, or fewer than 3 frames
-// of positive weight; std::runtime_error when Ceres returns no usable solution.
+// of positive weight; RunFailure (core/errors.h) when Ceres returns no usable
+// solution.
 SomResult RunSom(std::span<const Frame> frames, double gravity_m_s2,
                  const SomOptions& options, std::span<const double> weights = {});
 

@@ -102,7 +102,7 @@ struct TwoSensorSomResult {
 
 // weights: one residual multiplier per frame (0 leaves it out), empty: all
 // 1. Throws std::invalid_argument for invalid options, fewer than 6 frames
-// or bad weights, std::runtime_error when the solve fails.
+// or bad weights, RunFailure (core/errors.h) when the solve fails.
 TwoSensorSomResult RunTwoSensorSom(std::span<const SensorPairFrame> frames,
                                    const TwoSensorSomOptions& options,
                                    std::span<const double> weights = {});

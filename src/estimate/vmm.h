@@ -66,8 +66,8 @@ struct VmmResult {
 
 // initial_guess: the outer solve's start (m, sensor frame; jcsweep uses SOM's
 // vector), whose Z is kept unless free_z; g in m/s^2. Throws
-// std::invalid_argument for invalid options or no frames, std::runtime_error
-// when the solve diverges to a non-finite vector.
+// std::invalid_argument for invalid options or no frames, RunFailure
+// (core/errors.h) when the solve diverges to a non-finite vector.
 VmmResult RunVmm(std::span<const Frame> frames, const Vec3& initial_guess,
                  double gravity_m_s2, const VmmOptions& options);
 

@@ -55,7 +55,7 @@ struct WindowedSomResult {
 // (the first such window, som.initial). Throws std::invalid_argument for
 // invalid options, frames and prepared of different sizes, bad weights, a
 // window longer than the recording or fewer than 3 frames;
-// std::runtime_error when a window's fit fails.
+// RunFailure (core/errors.h) when a window's fit fails.
 WindowedSomResult RunWindowedSom(const PreparedRecording& prepared,
                                  std::span<const Frame> frames, double gravity_m_s2,
                                  const WindowedSomOptions& options,

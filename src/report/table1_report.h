@@ -49,12 +49,15 @@ std::string Table1Csv(const std::vector<pipeline::Table1Case>& cases);
 
 // case_<C>.png's image (CV_8UC3 BGR): X and Y of r (mm) and the X-Y error
 // norm against time (s), truth red dashed, SOM blue dash-dotted, as the
-// paper's Figs. 6-10. Precondition: c has run on a recording with truth.
+// paper's Figs. 6-10 (a second, zoomed row where the case's note sets one).
+// Precondition: c has run on a recording with truth. Throws std::logic_error
+// for a case name without a note (table1_report_internal.h).
 cv::Mat CaseFigure(const pipeline::Table1Case& c);
 
 // README.md: src/report/table1_readme.md.in (compiled in) with {{table}}, {{case_notes}} (one
 // note per case, table1_report_internal.h), {{further_methods}} and the numbers filled from the
-// results and report/paper_table1.h. Throws std::logic_error for a case without a note.
+// results, the options the cases ran (the setup paragraph) and report/paper_table1.h. Throws
+// std::logic_error for a case without a note.
 std::string Table1Readme(const std::vector<pipeline::Table1Case>& cases, std::uint64_t root_seed);
 
 // Writes the four kinds of file above into dir (created if missing), table1.csv last.

@@ -92,12 +92,13 @@ struct ResultsFile {
   std::size_t dropped_bytes = 0;
 };
 
-// Throws std::runtime_error naming the file when it cannot be opened, and the
-// file and line for a row whose field count differs from the header's.
+// Throws BadInputError (core/errors.h) naming the file when it cannot be
+// opened, and the file and line for a row whose field count differs from the
+// header's.
 ResultsFile ReadResultsCsv(const std::filesystem::path& path);
 
 // Where each row belongs in the spec: its grid point's index, from the
-// case_id and axis columns; throws std::runtime_error when the header lacks
+// case_id and axis columns; throws BadInputError when the header lacks
 // one of those columns or the spec has no such point (results of another
 // spec).
 std::vector<std::size_t> GridIndices(const SweepSpec& spec, const ResultsFile& results);
@@ -107,7 +108,7 @@ std::vector<std::size_t> GridIndices(const SweepSpec& spec, const ResultsFile& r
 std::string SortedResultsCsv(const SweepSpec& spec, const ResultsFile& results);
 
 // summary.csv's text: (R1) per grid point, method and metric, over the rows
-// of `results`; throws as GridIndices, and std::runtime_error when the status
+// of `results`; throws as GridIndices, and BadInputError when the status
 // column is missing.
 std::string SummaryCsv(const SweepSpec& spec, const ResultsFile& results);
 
