@@ -50,11 +50,12 @@ double EstimateSwingPeriod(const std::vector<double>& t, const Series3& omega);
 struct PostFilterResult {
   Series3 r;              // r_bar of (P1), m, one per frame
   double window_s = 0.0;  // the window actually used
-  int window_samples = 1;
+  int window_samples = 1;  // 2h + 1 of (P1)
 };
 
-// (P1) on r_unfiltered (one r per sample of `prepared`, which gives the sample
-// rate and the gyro for the swing period). With frame weights w_k (residual
+// The low-pass (when options.low_pass) and then (P1) on r_unfiltered (one r
+// per sample of `prepared`, which gives the sample rate and the gyro for the
+// swing period). With frame weights w_k (residual
 // multipliers, estimate/diagnostics.h: FrameWeights; empty: all 1), the
 // moving average weights frame k by w_k^2, the precision of its solution up to
 // a constant. Throws std::invalid_argument for invalid options or weights
