@@ -12,6 +12,8 @@ packages=(
   # The fuzz targets (tests/fuzz, `cmake --preset fuzz`): Clang, its libFuzzer
   # and sanitizer runtimes, and the OpenMP that SUNDIALS' CMake config asks of it.
   clang libclang-rt-14-dev libomp-14-dev
+  # The format test (tests/format/check_format.sh, against .clang-format).
+  clang-format
 )
 
 SUDO=""

@@ -1,7 +1,7 @@
 // Physical constants used across the stages, in SI units.
 //
 //   kPaperGravity     g = 9.8065 m/s^2, the gravity of the paper's simulation
-//                     (Frick & Rahmatalla 2018, Sec. 3) and jcsweep's default
+//                     (Frick & Rahmatalla 2018, Sec. 2.6) and jcsweep's default
 //                     for simulation and for g in Eq. (2);
 //   kStandardGravity  g_n = 9.80665 m/s^2 exactly (CGPM 1901), the size of one
 //                     "g" when a device reports acceleration in g.

@@ -1,4 +1,4 @@
-// Batch time-varying estimation of r (beyond the paper; its Sec. 4.2 asks
+// Batch time-varying estimation of r (beyond the paper; its Sec. 4.1 asks
 // for continuity of r and use of the residual): every frame's r solved
 // jointly,
 //

@@ -8,6 +8,7 @@
 
 #include "core/errors.h"
 #include "estimate/diagnostics.h"
+#include "estimate/som_internal.h"
 
 namespace jcsweep::estimate {
 namespace {
@@ -47,17 +48,35 @@ class StackedEq2Cost : public ceres::CostFunction {
 
 }  // namespace
 
-std::string SomOptions::Validate() const {
+std::string SolveStopping::ValidateStopping(std::string_view solver) const {
   std::ostringstream out;
-  if (!initial.allFinite()) {
-    out << "SOM initial vector must be finite";
-  } else if (max_iterations < 1 || max_iterations > 100000) {
-    out << "SOM max iterations must be in [1, 100000], got " << max_iterations;
+  if (max_iterations < 1 || max_iterations > 100000) {
+    out << solver << " max iterations must be in [1, 100000], got " << max_iterations;
   } else if (!(function_tolerance >= 0.0 && gradient_tolerance >= 0.0 &&
                parameter_tolerance >= 0.0)) {
-    out << "SOM tolerances must be non-negative";
+    out << solver << " tolerances must be non-negative";
   }
   return out.str();
+}
+
+ceres::Solver::Options SomSolverOptions(const SolveStopping& stopping) {
+  ceres::Solver::Options options;
+  options.minimizer_type = ceres::TRUST_REGION;
+  options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = stopping.max_iterations;
+  options.function_tolerance = stopping.function_tolerance;
+  options.gradient_tolerance = stopping.gradient_tolerance;
+  options.parameter_tolerance = stopping.parameter_tolerance;
+  options.num_threads = 1;  // parallelism lives in the sweep's pool
+  options.logging_type = ceres::SILENT;
+  options.minimizer_progress_to_stdout = false;
+  return options;
+}
+
+std::string SomOptions::Validate() const {
+  if (!initial.allFinite()) return "SOM initial vector must be finite";
+  return ValidateStopping("SOM");
 }
 
 SomResult RunSom(std::span<const Frame> frames, double gravity_m_s2,
@@ -73,20 +92,8 @@ SomResult RunSom(std::span<const Frame> frames, double gravity_m_s2,
     problem.SetManifold(r, new ceres::SubsetManifold(3, {2}));
   }
 
-  ceres::Solver::Options solver_options;
-  solver_options.minimizer_type = ceres::TRUST_REGION;
-  solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.function_tolerance = options.function_tolerance;
-  solver_options.gradient_tolerance = options.gradient_tolerance;
-  solver_options.parameter_tolerance = options.parameter_tolerance;
-  solver_options.num_threads = 1;  // parallelism lives in the sweep's pool
-  solver_options.logging_type = ceres::SILENT;
-  solver_options.minimizer_progress_to_stdout = false;
-
   ceres::Solver::Summary summary;
-  ceres::Solve(solver_options, &problem, &summary);
+  ceres::Solve(SomSolverOptions(options), &problem, &summary);
 
   SomResult result;
   result.r = Vec3(r[0], r[1], r[2]);

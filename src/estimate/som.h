@@ -21,18 +21,27 @@
 
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "estimate/eq2.h"
 
 namespace jcsweep::estimate {
 
-struct SomOptions {
-  Vec3 initial = Vec3::Zero();  // the solve's start, m, sensor frame
-  bool fix_z = true;            // hold Z at initial.z() (planar motion)
+// When SOM's Levenberg-Marquardt solve (Ceres) stops; shared with the two-sensor SOM
+// (estimate/two_sensor.h). The tolerances are relative, as ceres::Solver::Options has them.
+struct SolveStopping {
   int max_iterations = 200;
-  double function_tolerance = 1e-15;   // relative, Ceres semantics
+  double function_tolerance = 1e-15;
   double gradient_tolerance = 1e-15;
   double parameter_tolerance = 1e-12;
+
+  // Empty when valid, else a message naming `solver` (e.g. "SOM") and the violated constraint.
+  std::string ValidateStopping(std::string_view solver) const;
+};
+
+struct SomOptions : SolveStopping {
+  Vec3 initial = Vec3::Zero();  // the solve's start, m, sensor frame
+  bool fix_z = true;            // hold Z at initial.z() (planar motion)
 
   // Empty when valid, else a message naming the violated constraint.
   std::string Validate() const;

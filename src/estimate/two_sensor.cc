@@ -9,6 +9,7 @@
 
 #include "core/errors.h"
 #include "estimate/diagnostics.h"
+#include "estimate/som_internal.h"
 
 namespace jcsweep::estimate {
 namespace {
@@ -103,16 +104,10 @@ double TwoSensorResidual(const SensorPairFrame& frame, const Vec3& r1, const Vec
 }
 
 std::string TwoSensorSomOptions::Validate() const {
-  std::ostringstream out;
   if (!initial_proximal.allFinite() || !initial_distal.allFinite()) {
-    out << "two-sensor SOM initial vectors must be finite";
-  } else if (max_iterations < 1 || max_iterations > 100000) {
-    out << "two-sensor SOM max iterations must be in [1, 100000], got " << max_iterations;
-  } else if (!(function_tolerance >= 0.0 && gradient_tolerance >= 0.0 &&
-               parameter_tolerance >= 0.0)) {
-    out << "two-sensor SOM tolerances must be non-negative";
+    return "two-sensor SOM initial vectors must be finite";
   }
-  return out.str();
+  return ValidateStopping("two-sensor SOM");
 }
 
 TwoSensorSomResult RunTwoSensorSom(std::span<const SensorPairFrame> frames,
@@ -129,17 +124,8 @@ TwoSensorSomResult RunTwoSensorSom(std::span<const SensorPairFrame> frames,
   problem.AddResidualBlock(new StackedTwoSensorCost(frames, weights), nullptr, x);
   if (options.fix_z) problem.SetManifold(x, new ceres::SubsetManifold(6, {2, 5}));
 
-  ceres::Solver::Options solver_options;
-  solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.function_tolerance = options.function_tolerance;
-  solver_options.gradient_tolerance = options.gradient_tolerance;
-  solver_options.parameter_tolerance = options.parameter_tolerance;
-  solver_options.num_threads = 1;  // parallelism lives in the sweep's pool
-  solver_options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
-  ceres::Solve(solver_options, &problem, &summary);
+  ceres::Solve(SomSolverOptions(options), &problem, &summary);
 
   TwoSensorSomResult result;
   result.proximal = Vec3(x);

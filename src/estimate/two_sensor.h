@@ -56,6 +56,7 @@
 
 #include "estimate/eq2.h"
 #include "estimate/frame_solver.h"
+#include "estimate/som.h"
 
 namespace jcsweep::estimate {
 
@@ -78,14 +79,10 @@ std::vector<SensorPairFrame> MakeSensorPairFrames(const PreparedRecording& proxi
 double TwoSensorResidual(const SensorPairFrame& frame, const Vec3& r1, const Vec3& r2,
                          Vec6* gradient = nullptr);
 
-struct TwoSensorSomOptions {
+struct TwoSensorSomOptions : SolveStopping {  // SOM's stopping rules (estimate/som.h)
   Vec3 initial_proximal = Vec3::Zero();  // r_1's start, m, proximal sensor frame
   Vec3 initial_distal = Vec3::Zero();    // r_2's start, m, distal sensor frame
   bool fix_z = true;  // hold both Z components (planar motion)
-  int max_iterations = 200;
-  double function_tolerance = 1e-15;  // relative, Ceres semantics
-  double gradient_tolerance = 1e-15;
-  double parameter_tolerance = 1e-12;
 
   // Empty when valid, else a message naming the violated constraint.
   std::string Validate() const;

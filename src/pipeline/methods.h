@@ -11,7 +11,7 @@
 //   sfo_unfiltered    vmm              SFO's per-frame solutions of Eq. (2); its pass gives
 //                                      the frame screen (estimate/diagnostics.h)
 //   som               -                Seel's constant vector over all frames (Sec. 2.5)
-//   vmm (a stage)     som              VMM's start vector IC_VMM (Sec. 2.3), SFO's seed
+//   vmm (a stage)     som              VMM's start vector IC_VMM (Sec. 2.4), SFO's seed
 //   windowed_som      som              Seel's fit over a sliding one-swing window
 //   batch             sfo              every frame jointly, kinematic STA model,
 //                                      bandwidth by correlated GCV (estimate/batch.h)

@@ -1,4 +1,4 @@
-// The bad-input corpus (tests/bad_inputs/cases.tsv): every malformed file and
+// The jcsweep binary (src/cli/) against the bad-input corpus (tests/bad_inputs/cases.tsv): every malformed file and
 // nonsense value there must give its exit code, its message (which names the
 // file and line, or the option, and what was expected) and no output.
 #include <filesystem>

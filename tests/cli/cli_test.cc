@@ -1,4 +1,4 @@
-// The command line as a user meets it: simulate -> estimate round trip,
+// The jcsweep binary (src/cli/) as a user meets it: simulate -> estimate round trip,
 // bad inputs, and mistakes on the command line.
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-// `jcsweep table1` with its defaults: the paper's accuracy bounds, thread
+// `jcsweep table1` (src/cli/table1_command.cc) with its defaults: the paper's accuracy bounds, thread
 // independence, and the committed reports/table1/ being its output.
 #include <algorithm>
 #include <cmath>
