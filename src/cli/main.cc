@@ -4,8 +4,8 @@
 #include <iostream>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <glog/logging.h>
+#include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
 #include "cli/version.h"
@@ -18,17 +18,16 @@ int main(int argc, char** argv) {
   FLAGS_minloglevel = google::GLOG_WARNING;
   google::InitGoogleLogging(argv[0]);
 
-  CLI::App app{"jcsweep: joint-centre estimation from IMU data with SFO, VMM and SOM "
-               "(Frick & Rahmatalla 2018), and a harness that validates estimators."};
+  CLI::App app{
+      "jcsweep: joint-centre estimation from IMU data with SFO, VMM and SOM "
+      "(Frick & Rahmatalla 2018), and a harness that validates estimators."};
   app.set_version_flag("--version", std::string("jcsweep ") + kVersion);
   app.require_subcommand(1);
   GlobalOptions global;
 
-  const std::vector<Command> commands = {RegisterTable1(app, global),
-                                         RegisterSimulate(app),
-                                         RegisterEstimate(app, global),
-                                         RegisterSweep(app, global), RegisterMerge(app),
-                                         RegisterGate(app)};
+  const std::vector<Command> commands = {
+      RegisterTable1(app, global), RegisterSimulate(app), RegisterEstimate(app, global),
+      RegisterSweep(app, global),  RegisterMerge(app),    RegisterGate(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -22,8 +22,9 @@ Command RegisterMerge(CLI::App& app) {
   };
   auto options = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
-      "merge", "Combine the output directories of sweep shards (--shard K/N, e.g. a Slurm job "
-               "array) into one: results.csv, summary.csv, plots and provenance.json");
+      "merge",
+      "Combine the output directories of sweep shards (--shard K/N, e.g. a Slurm job "
+      "array) into one: results.csv, summary.csv, plots and provenance.json");
   sub->add_option("SHARD_DIR", options->shards, "shard output directories")->required();
   sub->add_option("--out", options->out, "merged output directory")->required();
   sub->add_flag("--allow-missing", options->allow_missing,

@@ -3,18 +3,18 @@
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
-#include <numbers>
 #include <iostream>
 #include <memory>
+#include <numbers>
 #include <string>
 
 #include "cli/commands.h"
 #include "io/atomic_file.h"
 #include "io/recording_csv.h"
-#include "sweep/table1_cases.h"
 #include "sim/imu.h"
 #include "sim/paper_cases.h"
 #include "sim/scenario.h"
+#include "sweep/table1_cases.h"
 
 namespace jcsweep::cli {
 
@@ -83,8 +83,8 @@ void WriteRecordings(const SimulateOptions& options, std::uint64_t seed,
   auto comment = [&](const char* which) {
     return "jcsweep simulate --case " + options.case_name + " --mechanism " + options.mechanism +
            " --seed " + std::to_string(options.seed) +
-           (recordings.proximal ? std::string("; the ") + which + " IMU" : "") +
-           "\nnoise seed " + std::to_string(seed) +
+           (recordings.proximal ? std::string("; the ") + which + " IMU" : "") + "\nnoise seed " +
+           std::to_string(seed) +
            "; SI units: t s, acc m/s^2 (specific force, sensor frame), gyr rad/s, "
            "true_r m (joint centre -> IMU, sensor frame)";
   };
@@ -134,14 +134,14 @@ Command RegisterSimulate(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--proximal-out", options->proximal_out,
                   "double_pendulum: CSV for the IMU on the other side of the elbow");
-  CLI::Option* planar_only = sub->add_option("--link-length-m", options->link_length_m,
-                                             "planar: link length L")
-      ->check(NumberIn(0.0, 100.0, true))
-      ->capture_default_str();
+  CLI::Option* planar_only =
+      sub->add_option("--link-length-m", options->link_length_m, "planar: link length L")
+          ->check(NumberIn(0.0, 100.0, true))
+          ->capture_default_str();
   CLI::Option* release = sub->add_option("--release-angle-deg", options->release_angle_deg,
                                          "planar: release angle from the downward vertical")
-      ->check(NumberIn(-180.0, 180.0))
-      ->capture_default_str();
+                             ->check(NumberIn(-180.0, 180.0))
+                             ->capture_default_str();
   sub->add_option("--duration-s", options->duration_s, "duration")
       ->check(NumberIn(2.0, 1e5))
       ->capture_default_str();

@@ -4,9 +4,9 @@
 
 #include <cstdlib>
 #include <iostream>
-#include <tuple>
 #include <memory>
 #include <string>
+#include <tuple>
 
 #include <tbb/info.h>
 
@@ -102,8 +102,7 @@ void SetRunnerOptions(const SweepOptions& options, const sweep::SweepSpec& spec,
   runner.command_line = "jcsweep sweep " + options.spec + (options.resume ? " --resume" : "") +
                         (options.methods.empty() ? "" : " --methods " + options.methods) +
                         " --shard " + std::to_string(runner.shard_index) + "/" +
-                        std::to_string(runner.shard_count) + " --out " +
-                        runner.out_dir.string();
+                        std::to_string(runner.shard_count) + " --out " + runner.out_dir.string();
   runner.progress = &std::cerr;
   runner.progress_is_terminal = ::isatty(STDERR_FILENO) != 0;
 }
@@ -146,10 +145,10 @@ int RunSweepCommand(const SweepOptions& options, GlobalOptions& global) {
 Command RegisterSweep(CLI::App& app, GlobalOptions& global) {
   auto options = std::make_shared<SweepOptions>();
   CLI::App* sub = app.add_subcommand(
-      "sweep", "Run a parameter sweep from a TOML spec: results.csv (one row per grid point and "
-               "replicate, streamed), summary.csv, plots and provenance.json");
-  sub->add_option("SPEC", options->spec, "sweep spec (TOML), e.g. sweeps/smoke.toml")
-      ->required();
+      "sweep",
+      "Run a parameter sweep from a TOML spec: results.csv (one row per grid point and "
+      "replicate, streamed), summary.csv, plots and provenance.json");
+  sub->add_option("SPEC", options->spec, "sweep spec (TOML), e.g. sweeps/smoke.toml")->required();
   sub->add_option("--out", options->out, "output directory (default runs/<spec name>)");
   sub->add_flag("--resume", options->resume,
                 "continue a sweep in --out: keep its finished runs, redo the rest");

@@ -31,8 +31,7 @@ std::string Shown(double v) {
 }  // namespace
 
 CLI::Validator NumberIn(double lo, double hi, bool lo_open) {
-  const std::string range =
-      std::string(lo_open ? "(" : "[") + Shown(lo) + ", " + Shown(hi) + "]";
+  const std::string range = std::string(lo_open ? "(" : "[") + Shown(lo) + ", " + Shown(hi) + "]";
   return CLI::Validator(
       [lo, hi, lo_open, range](std::string& text) -> std::string {
         double v = 0.0;
@@ -103,8 +102,9 @@ CLI::Validator MethodList() {
 }
 
 CLI::Option* AddMethodsOption(CLI::App& sub, std::string& methods, const std::string& what) {
-  std::string help = what + ": comma-separated names, 'all' (every further method) or 'paper' "
-                            "(sfo, sfo_unfiltered and som, which always run). Methods:";
+  std::string help = what +
+                     ": comma-separated names, 'all' (every further method) or 'paper' "
+                     "(sfo, sfo_unfiltered and som, which always run). Methods:";
   for (const pipeline::MethodInfo& m : pipeline::AllMethods()) {
     help += "\n  " + std::string(m.name) + ": " + std::string(m.description);
   }

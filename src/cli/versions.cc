@@ -1,12 +1,12 @@
 #include "cli/versions.h"
 
-#include <CLI/Version.hpp>
-#include <Eigen/Core>
 #include <ceres/version.h>
 #include <oneapi/tbb/version.h>
-#include <opencv2/core/version.hpp>
 #include <sundials/sundials_config.h>
 #include <toml++/toml.h>
+#include <CLI/Version.hpp>
+#include <Eigen/Core>
+#include <opencv2/core/version.hpp>
 
 namespace jcsweep::cli {
 

@@ -14,7 +14,7 @@
 
 namespace jcsweep {
 
-inline constexpr double kPaperGravity = 9.8065;       // m/s^2
+inline constexpr double kPaperGravity = 9.8065;      // m/s^2
 inline constexpr double kStandardGravity = 9.80665;  // m/s^2 per g
 
 }  // namespace jcsweep

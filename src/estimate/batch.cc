@@ -21,8 +21,8 @@ std::string BatchOptions::Validate(double sample_rate_hz) const {
   std::ostringstream out;
   const double nyquist = sample_rate_hz / 2.0;
   auto below_nyquist = [nyquist](double f) { return std::isfinite(f) && f > 0.0 && f < nyquist; };
-  const bool selected = smoothing == BatchSmoothing::kGcv ||
-                        smoothing == BatchSmoothing::kCorrelatedGcv;
+  const bool selected =
+      smoothing == BatchSmoothing::kGcv || smoothing == BatchSmoothing::kCorrelatedGcv;
   if (!(std::isfinite(sample_rate_hz) && sample_rate_hz > 0.0)) {
     out << "batch: sample rate must be finite and > 0, got " << sample_rate_hz;
   } else if (prior_order < 1 || prior_order > 3) {
@@ -34,8 +34,8 @@ std::string BatchOptions::Validate(double sample_rate_hz) const {
     out << "batch bandwidth must lie in (0, " << nyquist << ") Hz (below Nyquist), got "
         << bandwidth_hz;
   } else if (selected && !below_nyquist(min_bandwidth_hz)) {
-    out << "batch minimum bandwidth must lie in (0, " << nyquist
-        << ") Hz (below Nyquist), got " << min_bandwidth_hz;
+    out << "batch minimum bandwidth must lie in (0, " << nyquist << ") Hz (below Nyquist), got "
+        << min_bandwidth_hz;
   } else if (selected &&
              !(below_nyquist(max_bandwidth_hz) && max_bandwidth_hz >= min_bandwidth_hz)) {
     out << "batch maximum bandwidth must lie in [" << min_bandwidth_hz << ", " << nyquist
@@ -43,8 +43,7 @@ std::string BatchOptions::Validate(double sample_rate_hz) const {
   } else if (grid_points_per_octave < 1 || grid_points_per_octave > 16) {
     out << "batch grid points per octave must be in [1, 16], got " << grid_points_per_octave;
   } else if (stop_after_rises < 0 || stop_after_rises > 1000) {
-    out << "batch stop-after-rises must be in [0, 1000] (0: whole grid), got "
-        << stop_after_rises;
+    out << "batch stop-after-rises must be in [0, 1000] (0: whole grid), got " << stop_after_rises;
   } else if (std::string e = preparation.Validate(sample_rate_hz);
              smoothing == BatchSmoothing::kCorrelatedGcv && !e.empty()) {
     out << "batch preparation: " << e;
@@ -100,9 +99,9 @@ std::vector<double> StartOf(const std::vector<const Series3*>& series,
       if (next < known.size() && known[next] == k) continue;
       const std::size_t after = next < known.size() ? known[next] : known.back();
       const std::size_t before = next > 0 ? known[next - 1] : known.front();
-      const double t = after == before ? 0.0
-                                       : static_cast<double>(k - before) /
-                                             static_cast<double>(after - before);
+      const double t = after == before
+                           ? 0.0
+                           : static_cast<double>(k - before) / static_cast<double>(after - before);
       for (int a = 0; a < d; ++a) {
         xi[block * k + a] = (1.0 - t) * xi[block * before + a] + t * xi[block * after + a];
       }
@@ -254,8 +253,8 @@ GridChoice SearchBandwidths(const std::vector<double>& grid, const BatchOptions&
 // choice.x.
 void FinishWithCeres(const DataTerm& term, const BatchOptions& options,
                      const std::vector<double>& w, double positive_frames,
-                     const std::vector<double>& rho, batch::GaussNewton& solver,
-                     GridChoice& choice, BatchDiagnostics& result) {
+                     const std::vector<double>& rho, batch::GaussNewton& solver, GridChoice& choice,
+                     BatchDiagnostics& result) {
   const double lambda = choice.best.point.lambda;
   std::vector<double>& best_x = choice.x;
   std::vector<double> stepped = best_x;
@@ -295,9 +294,8 @@ void SolveBatch(const DataTerm& term, const BatchOptions& options, const std::ve
   if (options.grid_solver == BatchGridSolver::kBanded) {
     banded = std::make_unique<batch::GaussNewton>(term, options, w, positive_frames);
     choice = SearchBandwidths(
-        grid, options, stiffness,
-        [&](double lambda) { return banded->SolveAt(lambda, x, rho); }, x, &banded->last_step(),
-        result);
+        grid, options, stiffness, [&](double lambda) { return banded->SolveAt(lambda, x, rho); }, x,
+        &banded->last_step(), result);
   } else {
     batch::CeresProblem problem(term, options, w, x, false);
     choice = SearchBandwidths(
@@ -352,8 +350,7 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
   if (prepared.size() != n || prepared.omega.size() != n || initial.size() != n) {
     std::ostringstream out;
     out << "RunBatch: frames (" << n << "), prepared data (" << prepared.size() << " samples, "
-        << prepared.omega.size() << " rates) and start (" << initial.size()
-        << ") differ in size";
+        << prepared.omega.size() << " rates) and start (" << initial.size() << ") differ in size";
     throw std::invalid_argument(out.str());
   }
   CheckFrameCount(n, options.prior_order, "RunBatch");
@@ -365,11 +362,11 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
   const std::vector<double> w = WeightsOrOnes(weights, n, options.prior_order, "RunBatch");
 
   // Eq. (2): e_k = |f_k - a_k| - g.
-  const DataTerm term{{SensorTerm{&frames, &prepared.omega, 1.0}}, gravity_m_s2,
-                      prepared.sample_rate_hz};
+  const DataTerm term{
+      {SensorTerm{&frames, &prepared.omega, 1.0}}, gravity_m_s2, prepared.sample_rate_hz};
   BatchResult result;
-  const std::vector<double> x = EstimateSeries(
-      term, options, w, {&initial}, {"RunBatch: the start series"}, "RunBatch", result);
+  const std::vector<double> x = EstimateSeries(term, options, w, {&initial},
+                                               {"RunBatch: the start series"}, "RunBatch", result);
   result.r = SeriesOf(x, 0, 1, batch::BlockDimension(options), options.z_fixed);
   return result;
 }
@@ -393,14 +390,12 @@ TwoSensorBatchResult RunTwoSensorBatch(const PreparedRecording& proximal,
     std::ostringstream out;
     out << "RunTwoSensorBatch: frames (" << n << "), proximal data (" << proximal.size()
         << " samples, " << proximal.omega.size() << " rates), distal data (" << distal.size()
-        << " samples, " << distal.omega.size() << " rates) and starts ("
-        << initial_proximal.size() << " proximal, " << initial_distal.size()
-        << " distal) differ in size";
+        << " samples, " << distal.omega.size() << " rates) and starts (" << initial_proximal.size()
+        << " proximal, " << initial_distal.size() << " distal) differ in size";
     throw std::invalid_argument(out.str());
   }
   CheckFrameCount(n, options.prior_order, "RunTwoSensorBatch");
-  const std::vector<double> w =
-      WeightsOrOnes(weights, n, options.prior_order, "RunTwoSensorBatch");
+  const std::vector<double> w = WeightsOrOnes(weights, n, options.prior_order, "RunTwoSensorBatch");
 
   // (B4): e_k = |f_1k - a_1k| - |f_2k - a_2k|.
   std::vector<Frame> proximal_frames(n), distal_frames(n);
@@ -410,7 +405,8 @@ TwoSensorBatchResult RunTwoSensorBatch(const PreparedRecording& proximal,
   }
   const DataTerm term{{SensorTerm{&proximal_frames, &proximal.omega, 1.0},
                        SensorTerm{&distal_frames, &distal.omega, -1.0}},
-                      0.0, proximal.sample_rate_hz};
+                      0.0,
+                      proximal.sample_rate_hz};
   TwoSensorBatchResult result;
   const std::vector<double> x =
       EstimateSeries(term, options, w, {&initial_proximal, &initial_distal},

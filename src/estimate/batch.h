@@ -125,16 +125,16 @@ enum class BatchGridSolver {
 };
 
 struct BatchOptions {
-  bool kinematic = true;            // model r' and r'' (else the rigid Eq. (1))
-  int prior_order = 2;              // m: penalise the m-th time derivative of r
+  bool kinematic = true;  // model r' and r'' (else the rigid Eq. (1))
+  int prior_order = 2;    // m: penalise the m-th time derivative of r
   BatchSmoothing smoothing = BatchSmoothing::kCorrelatedGcv;
-  double bandwidth_hz = 1.0;        // kFixedBandwidth only
+  double bandwidth_hz = 1.0;  // kFixedBandwidth only
   // kGcv and kCorrelatedGcv: the grid of bandwidths.
   double min_bandwidth_hz = 0.125;
   double max_bandwidth_hz = 8.0;
   int grid_points_per_octave = 2;
-  int stop_after_rises = 2;         // 0: always evaluate the whole grid
-  prep::PrepOptions preparation;    // how the data were prepared: sets R (kCorrelatedGcv)
+  int stop_after_rises = 2;       // 0: always evaluate the whole grid
+  prep::PrepOptions preparation;  // how the data were prepared: sets R (kCorrelatedGcv)
   // Huber scale on e_k; 0: plain least squares. Off by default: a scale
   // below the residuals at the smooth end of the grid (where the STA is not
   // yet followed) downweights the frames that carry it, and the selection
@@ -149,9 +149,9 @@ struct BatchOptions {
   // std::runtime_error before solving ((B3) above). Two sensors: the
   // same for each vector (both Z at z_fixed when planar).
   bool free_z = false;
-  double z_fixed = 0.0;             // r's unobservable Z in planar motion, m
+  double z_fixed = 0.0;  // r's unobservable Z in planar motion, m
   BatchGridSolver grid_solver = BatchGridSolver::kBanded;
-  int max_iterations = 100;         // per solve
+  int max_iterations = 100;  // per solve
   // Relative cost change (kBanded: the Gauss-Newton step's predicted one);
   // each solve starts close.
   double function_tolerance = 1e-8;
@@ -166,26 +166,26 @@ struct BatchOptions {
 struct BatchGridPoint {
   double bandwidth_hz = 0.0;
   double lambda = 0.0;
-  double rss = 0.0;              // sum of the weighted (loss-corrected) e_k^2, (m/s^2)^2
-  double influence_trace = 0.0;  // tr A
+  double rss = 0.0;               // sum of the weighted (loss-corrected) e_k^2, (m/s^2)^2
+  double influence_trace = 0.0;   // tr A
   double correlated_trace = 0.0;  // tr(A R)
-  double gcv = 0.0;              // V of (B2); +inf where tr(A R) >= N
-  int iterations = 0;            // Gauss-Newton steps (kBanded) or LM iterations (kCeres)
+  double gcv = 0.0;               // V of (B2); +inf where tr(A R) >= N
+  int iterations = 0;             // Gauss-Newton steps (kBanded) or LM iterations (kCeres)
   bool converged = false;
 };
 
 // What RunBatch and RunTwoSensorBatch report besides the estimate.
 struct BatchDiagnostics {
-  double bandwidth_hz = 0.0;     // the bandwidth used (chosen or stated)
-  double lambda = 0.0;           // the smoothing weight used, s^(m-2)
-  double influence_trace = 0.0;  // tr A at the result
+  double bandwidth_hz = 0.0;      // the bandwidth used (chosen or stated)
+  double lambda = 0.0;            // the smoothing weight used, s^(m-2)
+  double influence_trace = 0.0;   // tr A at the result
   double correlated_trace = 0.0;  // tr(A R) at the result (= tr A unless kCorrelatedGcv)
-  double gcv = 0.0;              // V at the result
-  bool at_grid_edge = false;     // V least at the grid's first or last bandwidth
-  int iterations = 0;            // summed over the grid and the final Ceres solve
-  double final_cost = 0.0;       // of (B1) at the result, (m/s^2)^2
-  bool converged = false;        // the result's own solve(s) converged
-  std::string termination;       // its Ceres solve's brief report
+  double gcv = 0.0;               // V at the result
+  bool at_grid_edge = false;      // V least at the grid's first or last bandwidth
+  int iterations = 0;             // summed over the grid and the final Ceres solve
+  double final_cost = 0.0;        // of (B1) at the result, (m/s^2)^2
+  bool converged = false;         // the result's own solve(s) converged
+  std::string termination;        // its Ceres solve's brief report
   // kBanded: RMS over frames of what the final Ceres solve moved the banded
   // solution (two sensors: the stacked pair x_k), m (0 for kCeres, and where
   // Ceres found nothing to improve).

@@ -39,8 +39,7 @@ CeresProblem::CeresProblem(const DataTerm& term, const BatchOptions& options,
   }
 }
 
-ceres::Solver::Options CeresProblem::SolverOptions(const BatchOptions& options,
-                                                   bool single_solve) {
+ceres::Solver::Options CeresProblem::SolverOptions(const BatchOptions& options, bool single_solve) {
   ceres::Solver::Options o;
   o.minimizer_type = ceres::TRUST_REGION;
   o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;

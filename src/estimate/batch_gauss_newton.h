@@ -46,8 +46,8 @@ namespace jcsweep::estimate::batch {
 // weights.
 class GaussNewton {
  public:
-  GaussNewton(const DataTerm& term, const BatchOptions& options,
-              const std::vector<double>& weights, double positive_frames);
+  GaussNewton(const DataTerm& term, const BatchOptions& options, const std::vector<double>& weights,
+              double positive_frames);
 
   // Solves at lambda from the values in x (left holding the solution) and
   // scores the solution by (B2) with noise correlation rho. Throws
@@ -89,7 +89,7 @@ class GaussNewton {
   std::vector<double> rhs_, step_, candidate_, prior_residual_;
   std::vector<double> evaluated_x_;  // where model_ was last evaluated by a solve's end
   bool evaluated_ = false;
-  double data_cost_ = 0.0;           // the data part of (B1) there
+  double data_cost_ = 0.0;  // the data part of (B1) there
   const BatchOptions& options_;
   double positive_frames_;
 };

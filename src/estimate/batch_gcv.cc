@@ -179,8 +179,8 @@ constexpr int kMaxCorrelationLag = 256;
 std::vector<double> NoiseCorrelation(const prep::PrepOptions& preparation, double fs) {
   const prep::SosFilter low_pass =
       prep::SosFilter::ButterworthLowPass(preparation.filter_order, preparation.cutoff_hz, fs);
-  const int max_lag = std::min(
-      kMaxCorrelationLag, static_cast<int>(std::ceil(4.0 * fs / preparation.cutoff_hz)));
+  const int max_lag =
+      std::min(kMaxCorrelationLag, static_cast<int>(std::ceil(4.0 * fs / preparation.cutoff_hz)));
   std::vector<double> power(kFrequencies), cos1(kFrequencies), cos_prev(kFrequencies),
       cos_lag(kFrequencies, 1.0);
   double total = 0.0;
@@ -279,15 +279,14 @@ InfluenceTraces BandedInfluenceTraces(const ceres::CRSMatrix& jacobian, int data
     if (row > 0 && row < data_rows && first[row] < first[row - 1]) {
       std::ostringstream out;
       out << "BandedInfluenceTraces: the data rows must start at non-decreasing columns; row "
-          << row << " starts at " << first[row] << ", row " << row - 1 << " at "
-          << first[row - 1];
+          << row << " starts at " << first[row] << ", row " << row - 1 << " at " << first[row - 1];
       throw std::invalid_argument(out.str());
     }
   }
   if (b > kMaxBand) {
     std::ostringstream out;
-    out << "BandedInfluenceTraces: a row spans " << b + 1 << " columns, more than "
-        << kMaxBand + 1 << " (H's half-bandwidth must be at most " << kMaxBand << ")";
+    out << "BandedInfluenceTraces: a row spans " << b + 1 << " columns, more than " << kMaxBand + 1
+        << " (H's half-bandwidth must be at most " << kMaxBand << ")";
     throw std::invalid_argument(out.str());
   }
   batch::DataRows data;

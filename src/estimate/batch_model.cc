@@ -166,8 +166,8 @@ double DataModel::KinematicNorm(int sensor, std::size_t k, const KinematicStenci
   }
   double v[3];
   for (int i = 0; i < 3; ++i) {
-    v[i] = f[i] - (kk[i] * r[0] + kk[3 + i] * r[1] + kk[6 + i] * r[2] + 2.0 * coriolis_v[i] +
-                   r_ddot[i]);
+    v[i] = f[i] -
+           (kk[i] * r[0] + kk[3 + i] * r[1] + kk[6 + i] * r[2] + 2.0 * coriolis_v[i] + r_ddot[i]);
   }
   const double norm = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
   const double inverse = norm > 0.0 ? 1.0 / norm : 0.0;

@@ -101,8 +101,7 @@ void CheckFrameWeights(std::span<const double> weights, std::size_t frames,
   std::size_t positive = 0;
   for (std::size_t k = 0; k < weights.size(); ++k) {
     if (!(std::isfinite(weights[k]) && weights[k] >= 0.0)) {
-      out << who << ": the weight of frame " << k << " must be finite and >= 0, got "
-          << weights[k];
+      out << who << ": the weight of frame " << k << " must be finite and >= 0, got " << weights[k];
       throw std::invalid_argument(out.str());
     }
     positive += weights[k] > 0.0;
@@ -114,8 +113,8 @@ void CheckFrameWeights(std::span<const double> weights, std::size_t frames,
   }
 }
 
-Suitability Summarise(const std::vector<FrameDiagnostic>& diagnostics,
-                      const std::vector<double>& t, double sample_rate_hz) {
+Suitability Summarise(const std::vector<FrameDiagnostic>& diagnostics, const std::vector<double>& t,
+                      double sample_rate_hz) {
   Suitability s;
   s.frames = diagnostics.size();
   if (s.frames == 0) {
@@ -150,8 +149,8 @@ Suitability Summarise(const std::vector<FrameDiagnostic>& diagnostics,
   why.precision(3);
   if (s.informative_fraction < 0.5) {
     why << "only " << 100.0 * s.informative_fraction
-        << " % of the frames are informative (median solution-set radius "
-        << s.median_radius_m << " m): the motion is too slow or too small";
+        << " % of the frames are informative (median solution-set radius " << s.median_radius_m
+        << " m): the motion is too slow or too small";
   } else if (2 * s.non_viable > s.frames) {
     why << 100.0 * static_cast<double>(s.non_viable) / static_cast<double>(s.frames)
         << " % of the frames are non-viable (their solves end off the solution set): the "

@@ -60,7 +60,7 @@ const Choices<NonViablePolicy>& NonViablePolicyChoices();
 struct ViabilityOptions {
   double max_radius_m = 1.0;       // informative: radius of (D1) at most this
   double max_residual_m_s2 = 0.1;  // viable: also |e| of Eq. (2) at most this
-  int observable_rank = 2;  // 2: planar motion (Z unobservable); 3: general 3-D
+  int observable_rank = 2;         // 2: planar motion (Z unobservable); 3: general 3-D
   NonViablePolicy policy = NonViablePolicy::kKeep;
 
   // Empty when valid, else a message naming the violated constraint.
@@ -95,7 +95,7 @@ FrameDiagnostic DiagnoseFrame(const Frame& frame, double residual_m_s2, double g
 struct Suitability {
   std::size_t frames = 0;
   std::size_t informative = 0;
-  std::size_t non_viable = 0;       // not informative, or not on the solution set
+  std::size_t non_viable = 0;  // not informative, or not on the solution set
   double informative_fraction = 0.0;
   double longest_uninformative_s = 0.0;
   double longest_uninformative_start_s = 0.0;  // its first frame's time
@@ -131,8 +131,8 @@ void CheckFrameWeights(std::span<const double> weights, std::size_t frames,
 
 // The verdict on a recording (t in s, one per diagnostic); no frames: not
 // supported ("no frames"). Does not throw.
-Suitability Summarise(const std::vector<FrameDiagnostic>& diagnostics,
-                      const std::vector<double>& t, double sample_rate_hz);
+Suitability Summarise(const std::vector<FrameDiagnostic>& diagnostics, const std::vector<double>& t,
+                      double sample_rate_hz);
 
 }  // namespace jcsweep::estimate
 

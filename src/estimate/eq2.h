@@ -56,8 +56,7 @@ Eigen::Matrix3d RigidKinematicsMatrix(const Vec3& omega, const Vec3& alpha);
 
 // e(r) of Eq. (2) in m/s^2, r in m, g in m/s^2; writes de/dr (1/s^2) into gradient when it
 // is non-null. At v = 0 (never met in practice) the gradient is set to zero. Does not throw.
-double Eq2Residual(const Frame& frame, const Vec3& r, double g,
-                   Vec3* gradient = nullptr);
+double Eq2Residual(const Frame& frame, const Vec3& r, double g, Vec3* gradient = nullptr);
 
 // One Frame per sample of `prepared` (its f, omega and alpha), in time order.
 std::vector<Frame> MakeFrames(const PreparedRecording& prepared);

@@ -8,25 +8,20 @@ namespace jcsweep::estimate {
 std::string FrameSolverOptions::Validate() const {
   std::ostringstream out;
   if (!(std::isfinite(ridge_weight_s2) && ridge_weight_s2 > 0.0)) {
-    out << "frame ridge weight must be positive and finite, got "
-        << ridge_weight_s2;
+    out << "frame ridge weight must be positive and finite, got " << ridge_weight_s2;
   } else if (max_iterations < 1 || max_iterations > 100000) {
     out << "frame max iterations must be in [1, 100000], got " << max_iterations;
   } else if (!(parameter_tolerance > 0.0 && parameter_tolerance < 1.0)) {
-    out << "frame parameter tolerance must be in (0, 1), got "
-        << parameter_tolerance;
+    out << "frame parameter tolerance must be in (0, 1), got " << parameter_tolerance;
   } else if (!(function_tolerance >= 0.0 && std::isfinite(function_tolerance))) {
-    out << "frame function tolerance must be finite and >= 0, got "
-        << function_tolerance;
+    out << "frame function tolerance must be finite and >= 0, got " << function_tolerance;
   } else if (!(gradient_tolerance >= 0.0 && std::isfinite(gradient_tolerance))) {
-    out << "frame gradient tolerance must be finite and >= 0, got "
-        << gradient_tolerance;
+    out << "frame gradient tolerance must be finite and >= 0, got " << gradient_tolerance;
   }
   return out.str();
 }
 
-bool FrameCost::operator()(const double* r_data, double* residuals,
-                           double* jacobian) const {
+bool FrameCost::operator()(const double* r_data, double* residuals, double* jacobian) const {
   const Eigen::Map<const Vec3> r(r_data);
   Vec3 gradient;
   residuals[0] = Eq2Residual(*frame, r, g, jacobian ? &gradient : nullptr);

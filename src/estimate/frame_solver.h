@@ -42,11 +42,11 @@ namespace jcsweep::estimate {
 
 // The solver's settings; the defaults are jcsweep's (the paper's fsolve used its defaults).
 struct FrameSolverOptions {
-  double ridge_weight_s2 = 1e-2;       // lambda of (F1), 1/s^2
-  int max_iterations = 100;            // the paper's fsolve allowed 400
+  double ridge_weight_s2 = 1e-2;        // lambda of (F1), 1/s^2
+  int max_iterations = 100;             // the paper's fsolve allowed 400
   double parameter_tolerance = 2.5e-9;  // relative step, TinySolver semantics
   double function_tolerance = 1e-23;    // absolute cost change, (m/s^2)^2
-  double gradient_tolerance = 1e-30;   // max-norm of the scaled gradient
+  double gradient_tolerance = 1e-30;    // max-norm of the scaled gradient
 
   // Empty when valid, else a message naming the violated constraint.
   std::string Validate() const;

@@ -98,9 +98,7 @@ bool ShiftGradient(const Frame& frame, const Vec3& r, double weight, Vec3& q);
 struct ShiftObservability {
   double ratio = 0.0;       // smallest / largest eigenvalue (0 when M_s = 0)
   Eigen::VectorXd weakest;  // the smallest's eigenvector, its largest entry > 0
-  bool observable(double threshold = kObservabilityThreshold) const {
-    return ratio >= threshold;
-  }
+  bool observable(double threshold = kObservabilityThreshold) const { return ratio >= threshold; }
 };
 ShiftObservability AssessShiftInformation(const Eigen::MatrixXd& information);
 

@@ -16,18 +16,16 @@ namespace jcsweep::estimate {
 std::string PostFilterOptions::Validate(double sample_rate_hz) const {
   std::ostringstream out;
   if (low_pass && (filter_order < 1 || filter_order > prep::SosFilter::kMaxOrder)) {
-    out << "post-filter order must be in [1, " << prep::SosFilter::kMaxOrder
-        << "], got " << filter_order;
-  } else if (low_pass && !(std::isfinite(cutoff_hz) && cutoff_hz > 0.0 &&
-                           cutoff_hz < 0.5 * sample_rate_hz)) {
-    out << "post-filter cutoff must lie in (0, " << 0.5 * sample_rate_hz
-        << ") Hz, got " << cutoff_hz << " Hz";
+    out << "post-filter order must be in [1, " << prep::SosFilter::kMaxOrder << "], got "
+        << filter_order;
+  } else if (low_pass &&
+             !(std::isfinite(cutoff_hz) && cutoff_hz > 0.0 && cutoff_hz < 0.5 * sample_rate_hz)) {
+    out << "post-filter cutoff must lie in (0, " << 0.5 * sample_rate_hz << ") Hz, got "
+        << cutoff_hz << " Hz";
   } else if (!(std::isfinite(window_s) && window_s >= 0.0)) {
-    out << "moving-average window must be >= 0 s (0 = one swing period), got "
-        << window_s << " s";
+    out << "moving-average window must be >= 0 s (0 = one swing period), got " << window_s << " s";
   } else if (!(std::isfinite(fallback_window_s) && fallback_window_s >= 0.0)) {
-    out << "fallback moving-average window must be >= 0 s, got "
-        << fallback_window_s << " s";
+    out << "fallback moving-average window must be >= 0 s, got " << fallback_window_s << " s";
   }
   return out.str();
 }
@@ -122,15 +120,14 @@ Series3 CentredWeightedMovingAverage(const Series3& x, std::span<const double> w
     if (w > 0.0L) {
       out[i] = ((weighted[i + half + 1] - weighted[i - half]) / w).cast<double>();
     } else {
-      out[i] = ((prefix[i + half + 1] - prefix[i - half]) /
-                static_cast<long double>(2 * half + 1)).cast<double>();
+      out[i] = ((prefix[i + half + 1] - prefix[i - half]) / static_cast<long double>(2 * half + 1))
+                   .cast<double>();
     }
   }
   return out;
 }
 
-PostFilterResult PostFilter(const Series3& r_unfiltered,
-                            const PreparedRecording& prepared,
+PostFilterResult PostFilter(const Series3& r_unfiltered, const PreparedRecording& prepared,
                             const PostFilterOptions& options,
                             std::span<const double> frame_weights) {
   ThrowIfInvalid(options.Validate(prepared.sample_rate_hz));

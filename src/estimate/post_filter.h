@@ -28,8 +28,8 @@
 namespace jcsweep::estimate {
 
 struct PostFilterOptions {
-  bool low_pass = true;    // the Butterworth pass before the average
-  int filter_order = 4;    // of the design; applied forward and backward
+  bool low_pass = true;  // the Butterworth pass before the average
+  int filter_order = 4;  // of the design; applied forward and backward
   double cutoff_hz = 6.0;
   // Moving-average window in seconds; 0 means one swing period estimated from
   // the gyro (falling back to fallback_window_s when no swing is found).
@@ -48,8 +48,8 @@ struct PostFilterOptions {
 double EstimateSwingPeriod(const std::vector<double>& t, const Series3& omega);
 
 struct PostFilterResult {
-  Series3 r;              // r_bar of (P1), m, one per frame
-  double window_s = 0.0;  // the window actually used
+  Series3 r;               // r_bar of (P1), m, one per frame
+  double window_s = 0.0;   // the window actually used
   int window_samples = 1;  // 2h + 1 of (P1)
 };
 
@@ -60,8 +60,7 @@ struct PostFilterResult {
 // moving average weights frame k by w_k^2, the precision of its solution up to
 // a constant. Throws std::invalid_argument for invalid options or weights
 // (a wrong count, a negative or non-finite one).
-PostFilterResult PostFilter(const Series3& r_unfiltered,
-                            const PreparedRecording& prepared,
+PostFilterResult PostFilter(const Series3& r_unfiltered, const PreparedRecording& prepared,
                             const PostFilterOptions& options,
                             std::span<const double> frame_weights = {});
 

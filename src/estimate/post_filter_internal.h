@@ -22,8 +22,7 @@ Series3 CentredMovingAverage(const Series3& x, int window);
 // window (weights >= 0, one per sample). Where every weight in a window is 0
 // the plain mean of the window is used. Throws std::invalid_argument for a bad
 // window, a wrong weight count or a negative or non-finite weight.
-Series3 CentredWeightedMovingAverage(const Series3& x, std::span<const double> weights,
-                                     int window);
+Series3 CentredWeightedMovingAverage(const Series3& x, std::span<const double> weights, int window);
 
 }  // namespace jcsweep::estimate
 

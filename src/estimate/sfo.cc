@@ -8,9 +8,8 @@ Series3 SfoResult::Trajectory() const {
   return r;
 }
 
-SfoResult RunSfo(std::span<const Frame> frames, const Vec3& start,
-                 double gravity_m_s2, const FrameSolverOptions& options,
-                 const ViabilityOptions& viability) {
+SfoResult RunSfo(std::span<const Frame> frames, const Vec3& start, double gravity_m_s2,
+                 const FrameSolverOptions& options, const ViabilityOptions& viability) {
   SfoResult result;
   result.frames.resize(frames.size());
   result.diagnostics.resize(frames.size());

@@ -29,10 +29,10 @@
 namespace jcsweep::estimate {
 
 struct SfoResult {
-  std::vector<FrameSolution> frames;  // the unfiltered SFO series, per frame
+  std::vector<FrameSolution> frames;         // the unfiltered SFO series, per frame
   std::vector<FrameDiagnostic> diagnostics;  // per frame, of its own solve
-  int non_finite_frames = 0;          // solves that failed; held at the previous r
-  int non_viable_frames = 0;          // frames judged non-viable (diagnostics.h)
+  int non_finite_frames = 0;                 // solves that failed; held at the previous r
+  int non_viable_frames = 0;                 // frames judged non-viable (diagnostics.h)
 
   // The solutions' r, one per frame (m, sensor frame).
   Series3 Trajectory() const;
@@ -45,9 +45,8 @@ struct SfoResult {
 // frames after post-filtering. A failed solve is held at the previous r and
 // counted, not thrown. The options are not checked here (the caller validates
 // them); does not throw.
-SfoResult RunSfo(std::span<const Frame> frames, const Vec3& start,
-                 double gravity_m_s2, const FrameSolverOptions& options,
-                 const ViabilityOptions& viability = {});
+SfoResult RunSfo(std::span<const Frame> frames, const Vec3& start, double gravity_m_s2,
+                 const FrameSolverOptions& options, const ViabilityOptions& viability = {});
 
 }  // namespace jcsweep::estimate
 

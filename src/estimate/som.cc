@@ -79,8 +79,8 @@ std::string SomOptions::Validate() const {
   return ValidateStopping("SOM");
 }
 
-SomResult RunSom(std::span<const Frame> frames, double gravity_m_s2,
-                 const SomOptions& options, std::span<const double> weights) {
+SomResult RunSom(std::span<const Frame> frames, double gravity_m_s2, const SomOptions& options,
+                 std::span<const double> weights) {
   ThrowIfInvalid(options.Validate());
   if (frames.size() < 3) throw std::invalid_argument("SOM needs at least 3 frames");
   CheckFrameWeights(weights, frames.size(), 3, "SOM");

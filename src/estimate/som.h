@@ -48,7 +48,7 @@ struct SomOptions : SolveStopping {
 };
 
 struct SomResult {
-  Vec3 r = Vec3::Zero();    // r_SOM of (S1), m, sensor frame
+  Vec3 r = Vec3::Zero();  // r_SOM of (S1), m, sensor frame
   int iterations = 0;
   double final_cost = 0.0;  // 1/2 sum e_k^2, (m/s^2)^2
   bool converged = false;   // Ceres reported CONVERGENCE
@@ -61,8 +61,8 @@ struct SomResult {
 // wrong weight count, a negative or non-finite weight, or fewer than 3 frames
 // of positive weight; RunFailure (core/errors.h) when Ceres returns no usable
 // solution.
-SomResult RunSom(std::span<const Frame> frames, double gravity_m_s2,
-                 const SomOptions& options, std::span<const double> weights = {});
+SomResult RunSom(std::span<const Frame> frames, double gravity_m_s2, const SomOptions& options,
+                 std::span<const double> weights = {});
 
 }  // namespace jcsweep::estimate
 

@@ -80,9 +80,9 @@ double TwoSensorResidual(const SensorPairFrame& frame, const Vec3& r1, const Vec
                          Vec6* gradient = nullptr);
 
 struct TwoSensorSomOptions : SolveStopping {  // SOM's stopping rules (estimate/som.h)
-  Vec3 initial_proximal = Vec3::Zero();  // r_1's start, m, proximal sensor frame
-  Vec3 initial_distal = Vec3::Zero();    // r_2's start, m, distal sensor frame
-  bool fix_z = true;  // hold both Z components (planar motion)
+  Vec3 initial_proximal = Vec3::Zero();       // r_1's start, m, proximal sensor frame
+  Vec3 initial_distal = Vec3::Zero();         // r_2's start, m, distal sensor frame
+  bool fix_z = true;                          // hold both Z components (planar motion)
 
   // Empty when valid, else a message naming the violated constraint.
   std::string Validate() const;

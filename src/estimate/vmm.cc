@@ -23,18 +23,18 @@ namespace {
 // deviations of the solutions' first D components from their mean into
 // out[0 .. D N) and, when solutions is non-null, the solutions themselves.
 template <int D>
-void EvaluateDeviations(std::span<const Frame> frames, const Vec3& start,
-                        double g, const FrameSolverOptions& options,
-                        std::size_t grain, const std::vector<Vec3>* warm, double* out,
+void EvaluateDeviations(std::span<const Frame> frames, const Vec3& start, double g,
+                        const FrameSolverOptions& options, std::size_t grain,
+                        const std::vector<Vec3>* warm, double* out,
                         std::vector<Vec3>* solutions = nullptr) {
   const std::size_t n = frames.size();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       FrameSolver solver(g, options);
                       for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                        const FrameSolution s =
-                            warm != nullptr ? solver.Solve(frames[i], start, (*warm)[i])
-                                            : solver.Solve(frames[i], start);
+                        const FrameSolution s = warm != nullptr
+                                                    ? solver.Solve(frames[i], start, (*warm)[i])
+                                                    : solver.Solve(frames[i], start);
                         for (int a = 0; a < D; ++a) out[D * i + a] = s.r[a];
                         if (solutions != nullptr) (*solutions)[i] = s.r;
                       }
@@ -63,11 +63,14 @@ class VmmObjective {
   static constexpr int kCandidates = 1 + D;  // trial point + perturbations
 
   // `held`: the start vector's components from D on (Z when D = 2).
-  VmmObjective(std::span<const Frame> frames, const Vec3& held, double g,
-               const VmmOptions& options)
-      : frames_(frames), held_(held), g_(g), options_(options),
+  VmmObjective(std::span<const Frame> frames, const Vec3& held, double g, const VmmOptions& options)
+      : frames_(frames),
+        held_(held),
+        g_(g),
+        options_(options),
         candidates_(kCandidates, std::vector<double>(D * frames.size())),
-        base_solutions_(frames.size()), warm_(frames.size()) {}
+        base_solutions_(frames.size()),
+        warm_(frames.size()) {}
 
   int NumResiduals() const { return static_cast<int>(D * frames_.size()); }
   int evaluations() const { return evaluations_; }
@@ -105,7 +108,7 @@ class VmmObjective {
       for (int a = 0; a < D; ++a) start[a] = x[a];
       if (c > 0) start[c - 1] += options_.fd_step_m;
       EvaluateDeviations<D>(frames_, start, g_, options_.frame, options_.frames_per_task, warm,
-                         candidates_[c].data(), c == 0 ? &base_solutions_ : nullptr);
+                            candidates_[c].data(), c == 0 ? &base_solutions_ : nullptr);
     });
   }
 
@@ -145,16 +148,14 @@ std::string VmmOptions::Validate() const {
   } else if (!(parameter_tolerance > 0.0 && parameter_tolerance < 1.0)) {
     out << "VMM parameter tolerance must be in (0, 1), got " << parameter_tolerance;
   } else if (!(relative_function_tolerance >= 0.0 && relative_function_tolerance < 1.0)) {
-    out << "VMM relative function tolerance must be in [0, 1), got "
-        << relative_function_tolerance;
+    out << "VMM relative function tolerance must be in [0, 1), got " << relative_function_tolerance;
   } else if (frames_per_task < 1) {
     out << "VMM frames per task must be at least 1";
   }
   return out.str();
 }
 
-std::vector<double> VmmDeviations(std::span<const Frame> frames, const Vec3& x,
-                                  double gravity_m_s2,
+std::vector<double> VmmDeviations(std::span<const Frame> frames, const Vec3& x, double gravity_m_s2,
                                   const FrameSolverOptions& options) {
   std::vector<double> out(2 * frames.size());
   EvaluateDeviations<2>(frames, x, gravity_m_s2, options, 128, nullptr, out.data());
@@ -164,8 +165,8 @@ std::vector<double> VmmDeviations(std::span<const Frame> frames, const Vec3& x,
 namespace {
 
 template <int D>
-VmmResult SolveVmm(std::span<const Frame> frames, const Vec3& initial_guess,
-                   double gravity_m_s2, const VmmOptions& options) {
+VmmResult SolveVmm(std::span<const Frame> frames, const Vec3& initial_guess, double gravity_m_s2,
+                   const VmmOptions& options) {
   VmmObjective<D> objective(frames, initial_guess, gravity_m_s2, options);
   Eigen::Matrix<double, D, 1> x = initial_guess.head<D>();
 
@@ -178,8 +179,7 @@ VmmResult SolveVmm(std::span<const Frame> frames, const Vec3& initial_guess,
   ceres::TinySolver<VmmObjective<D>> solver;
   solver.options.max_num_iterations = options.max_iterations;
   solver.options.parameter_tolerance = options.parameter_tolerance;
-  solver.options.function_tolerance =
-      options.relative_function_tolerance * initial_cost;
+  solver.options.function_tolerance = options.relative_function_tolerance * initial_cost;
   solver.options.gradient_tolerance = 0.0;
   solver.options.cost_threshold = 0.0;
   const auto& summary = solver.Solve(objective, &x);
@@ -200,8 +200,8 @@ VmmResult SolveVmm(std::span<const Frame> frames, const Vec3& initial_guess,
 
 }  // namespace
 
-VmmResult RunVmm(std::span<const Frame> frames, const Vec3& initial_guess,
-                 double gravity_m_s2, const VmmOptions& options) {
+VmmResult RunVmm(std::span<const Frame> frames, const Vec3& initial_guess, double gravity_m_s2,
+                 const VmmOptions& options) {
   ThrowIfInvalid(options.Validate());
   if (frames.empty()) throw std::invalid_argument("VMM needs at least one frame");
   return options.free_z ? SolveVmm<3>(frames, initial_guess, gravity_m_s2, options)

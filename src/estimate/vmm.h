@@ -40,7 +40,7 @@ struct VmmOptions {
   FrameSolverOptions frame;  // the inner (per-frame) solves
   double fd_step_m = 1e-6;   // forward-difference step of the outer Jacobian, m
   int max_iterations = 100;
-  double parameter_tolerance = 2.5e-8;        // relative step (TinySolver): ~1e-8 m
+  double parameter_tolerance = 2.5e-8;         // relative step (TinySolver): ~1e-8 m
   double relative_function_tolerance = 1e-12;  // x the initial cost
   std::size_t frames_per_task = 128;           // parallel grain
   // Iterate each new point's per-frame solves from the solutions at the last
@@ -58,18 +58,18 @@ struct VmmOptions {
 struct VmmResult {
   Vec3 start = Vec3::Zero();  // IC_VMM
   int iterations = 0;
-  int evaluations = 0;        // candidate points evaluated (N solves each)
+  int evaluations = 0;           // candidate points evaluated (N solves each)
   double initial_cost_m2 = 0.0;  // 1/2 sum of squared deviations of (V1)
   double final_cost_m2 = 0.0;
-  std::string termination;       // TinySolver's status, as text
+  std::string termination;  // TinySolver's status, as text
 };
 
 // initial_guess: the outer solve's start (m, sensor frame; jcsweep uses SOM's
 // vector), whose Z is kept unless free_z; g in m/s^2. Throws
 // std::invalid_argument for invalid options or no frames, RunFailure
 // (core/errors.h) when the solve diverges to a non-finite vector.
-VmmResult RunVmm(std::span<const Frame> frames, const Vec3& initial_guess,
-                 double gravity_m_s2, const VmmOptions& options);
+VmmResult RunVmm(std::span<const Frame> frames, const Vec3& initial_guess, double gravity_m_s2,
+                 const VmmOptions& options);
 
 }  // namespace jcsweep::estimate
 

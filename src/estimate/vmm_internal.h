@@ -12,8 +12,7 @@ namespace jcsweep::estimate {
 
 // The stacked deviations of (V1) at x (2N values in m: X then Y per frame),
 // the inner solves started from x; runs the N solves in parallel.
-std::vector<double> VmmDeviations(std::span<const Frame> frames, const Vec3& x,
-                                  double gravity_m_s2,
+std::vector<double> VmmDeviations(std::span<const Frame> frames, const Vec3& x, double gravity_m_s2,
                                   const FrameSolverOptions& options);
 
 }  // namespace jcsweep::estimate

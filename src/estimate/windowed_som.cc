@@ -27,9 +27,8 @@ std::string WindowedSomOptions::Validate(double sample_rate_hz) const {
   return out.str();
 }
 
-WindowedSomResult RunWindowedSom(const PreparedRecording& prepared,
-                                 std::span<const Frame> frames, double gravity_m_s2,
-                                 const WindowedSomOptions& options,
+WindowedSomResult RunWindowedSom(const PreparedRecording& prepared, std::span<const Frame> frames,
+                                 double gravity_m_s2, const WindowedSomOptions& options,
                                  std::span<const double> weights) {
   const double fs = prepared.sample_rate_hz;
   ThrowIfInvalid(options.Validate(fs));
@@ -52,7 +51,8 @@ WindowedSomResult RunWindowedSom(const PreparedRecording& prepared,
         << " frames) is longer than the recording (" << n << " frames)";
     throw std::invalid_argument(out.str());
   }
-  const std::size_t hop = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(options.hop_s * fs)));
+  const std::size_t hop =
+      std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(options.hop_s * fs)));
 
   // Window centres every hop frames; each window [start, start + length).
   std::vector<std::size_t> centres;

@@ -56,9 +56,8 @@ struct WindowedSomResult {
 // invalid options, frames and prepared of different sizes, bad weights, a
 // window longer than the recording or fewer than 3 frames;
 // RunFailure (core/errors.h) when a window's fit fails.
-WindowedSomResult RunWindowedSom(const PreparedRecording& prepared,
-                                 std::span<const Frame> frames, double gravity_m_s2,
-                                 const WindowedSomOptions& options,
+WindowedSomResult RunWindowedSom(const PreparedRecording& prepared, std::span<const Frame> frames,
+                                 double gravity_m_s2, const WindowedSomOptions& options,
                                  std::span<const double> weights = {});
 
 }  // namespace jcsweep::estimate

@@ -44,8 +44,7 @@ void WriteBytes(const std::filesystem::path& path, const char* data, std::size_t
   if (std::rename(temp.c_str(), path.c_str()) != 0) {
     const std::string reason = SystemReason();
     ::unlink(temp.c_str());
-    throw OutputError("cannot move " + temp.string() + " to " + path.string() +
-                      ": " + reason);
+    throw OutputError("cannot move " + temp.string() + " to " + path.string() + ": " + reason);
   }
 }
 

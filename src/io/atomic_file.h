@@ -25,8 +25,7 @@ class OutputError : public RunFailure {
 // Throws OutputError naming the path and the system's reason on failure, and
 // leaves no temporary file behind.
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view content);
-void WriteFileAtomically(const std::filesystem::path& path,
-                         std::span<const unsigned char> content);
+void WriteFileAtomically(const std::filesystem::path& path, std::span<const unsigned char> content);
 
 // Creates the directory and its parents; throws OutputError when that fails
 // or when the path exists and is not a directory.

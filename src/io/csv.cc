@@ -43,8 +43,8 @@ CsvTable::CsvTable(std::vector<std::string> header) : header_(std::move(header))
 
 void CsvTable::AddRow(std::vector<std::string> row) {
   if (row.size() != header_.size()) {
-    throw std::logic_error("CSV row has " + std::to_string(row.size()) +
-                           " cells, header has " + std::to_string(header_.size()));
+    throw std::logic_error("CSV row has " + std::to_string(row.size()) + " cells, header has " +
+                           std::to_string(header_.size()));
   }
   for (std::size_t i = 0; i < row.size(); ++i) {
     if (i > 0) body_ += ',';

@@ -16,15 +16,22 @@
 namespace jcsweep::io {
 namespace {
 
-constexpr std::array<std::string_view, 7> kRequired = {
-    "t", "acc_x", "acc_y", "acc_z", "gyr_x", "gyr_y", "gyr_z"};
+constexpr std::array<std::string_view, 7> kRequired = {"t",     "acc_x", "acc_y", "acc_z",
+                                                       "gyr_x", "gyr_y", "gyr_z"};
 constexpr std::array<std::string_view, 3> kTruth = {"true_r_x", "true_r_y", "true_r_z"};
-constexpr std::array<std::string_view, 10> kSiUnit = {
-    "s", "m/s^2", "m/s^2", "m/s^2", "rad/s", "rad/s", "rad/s", "m", "m", "m"};
+constexpr std::array<std::string_view, 10> kSiUnit = {"s",     "m/s^2", "m/s^2", "m/s^2", "rad/s",
+                                                      "rad/s", "rad/s", "m",     "m",     "m"};
 // |value| allowed per column (t, acc, gyr, truth), in SI units.
-constexpr std::array<double, 10> kAbsLimit = {
-    std::numeric_limits<double>::infinity(), kMaxAbsAcc, kMaxAbsAcc, kMaxAbsAcc,
-    kMaxAbsGyr, kMaxAbsGyr, kMaxAbsGyr, 1e3, 1e3, 1e3};
+constexpr std::array<double, 10> kAbsLimit = {std::numeric_limits<double>::infinity(),
+                                              kMaxAbsAcc,
+                                              kMaxAbsAcc,
+                                              kMaxAbsAcc,
+                                              kMaxAbsGyr,
+                                              kMaxAbsGyr,
+                                              kMaxAbsGyr,
+                                              1e3,
+                                              1e3,
+                                              1e3};
 
 std::string_view Trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -70,7 +77,8 @@ class Reader {
                 : options.time_unit == TimeUnit::kMicrosecond ? 1e-6
                                                               : 1.0;
     const double acc = options.acc_unit == AccUnit::kStandardGravity ? kStandardGravity : 1.0;
-    const double gyr = options.gyro_unit == GyroUnit::kDegreePerSecond ? std::acos(-1.0) / 180.0 : 1.0;
+    const double gyr =
+        options.gyro_unit == GyroUnit::kDegreePerSecond ? std::acos(-1.0) / 180.0 : 1.0;
     for (int a = 0; a < 3; ++a) {
       scale_[1 + a] = acc;
       scale_[4 + a] = gyr;
@@ -123,8 +131,7 @@ class Reader {
         if (names[i] != wanted) continue;
         if (found) {
           Fail(line_number, "column '" + std::string(wanted) + "' appears twice (fields " +
-                                std::to_string(*found + 1) + " and " +
-                                std::to_string(i + 1) + ")");
+                                std::to_string(*found + 1) + " and " + std::to_string(i + 1) + ")");
         }
         found = i;
       }
@@ -166,14 +173,12 @@ class Reader {
                               "' is out of the range of a double");
       }
       Fail(line_number, "column '" + std::string(column_name) + "' (field " +
-                            std::to_string(column + 1) + "): '" + shown +
-                            "' is not a number");
+                            std::to_string(column + 1) + "): '" + shown + "' is not a number");
     }
     if (!std::isfinite(value)) {
-      Fail(line_number, "column '" + std::string(column_name) + "' (field " +
-                            std::to_string(column + 1) + "): " +
-                            (std::isnan(value) ? "NaN" : "an infinite value") +
-                            " is not allowed");
+      Fail(line_number,
+           "column '" + std::string(column_name) + "' (field " + std::to_string(column + 1) +
+               "): " + (std::isnan(value) ? "NaN" : "an infinite value") + " is not allowed");
     }
     return value;
   }
@@ -182,10 +187,10 @@ class Reader {
     const std::vector<std::string_view> fields = SplitFields(line);
     if (fields.size() != num_fields_) {
       const bool last = !ends_with_newline_ && line.data() + line.size() == text_end_;
-      Fail(line_number, "expected " + std::to_string(num_fields_) +
-                            " fields as in the header, found " + std::to_string(fields.size()) +
-                            (last ? " (the last line, without a newline: is the file truncated?)"
-                                  : ""));
+      Fail(line_number,
+           "expected " + std::to_string(num_fields_) + " fields as in the header, found " +
+               std::to_string(fields.size()) +
+               (last ? " (the last line, without a newline: is the file truncated?)" : ""));
     }
     std::array<double, 10> v{};
     const std::size_t used = has_truth_ ? 10 : 7;
@@ -195,17 +200,17 @@ class Reader {
       const double limit = kAbsLimit[c];
       if (std::abs(v[c]) > limit) {
         std::ostringstream out;
-        out << "column '" << column_name << "' (field " << columns_[c] + 1 << "): "
-            << FormatExact(v[c]) << " " << kSiUnit[c] << " is beyond what any IMU measures (|value| <= "
-            << limit << " " << kSiUnit[c] << "); a corrupt value or the wrong unit";
+        out << "column '" << column_name << "' (field " << columns_[c] + 1
+            << "): " << FormatExact(v[c]) << " " << kSiUnit[c]
+            << " is beyond what any IMU measures (|value| <= " << limit << " " << kSiUnit[c]
+            << "); a corrupt value or the wrong unit";
         Fail(line_number, out.str());
       }
     }
     if (!t_.empty() && !(v[0] > t_.back())) {
-      Fail(line_number, "time " + FormatExact(v[0]) +
-                            " s does not increase (previous sample, line " +
-                            std::to_string(lines_.back()) + ", is at " +
-                            FormatExact(t_.back()) + " s)");
+      Fail(line_number,
+           "time " + FormatExact(v[0]) + " s does not increase (previous sample, line " +
+               std::to_string(lines_.back()) + ", is at " + FormatExact(t_.back()) + " s)");
     }
     t_.push_back(v[0]);
     acc_.emplace_back(v[1], v[2], v[3]);
@@ -216,8 +221,8 @@ class Reader {
 
   std::string SpanText(std::size_t begin, std::size_t end) const {
     std::ostringstream out;
-    out << "lines " << lines_[begin] << "-" << lines_[end - 1] << ", t = " << t_[begin]
-        << " to " << t_[end - 1] << " s";
+    out << "lines " << lines_[begin] << "-" << lines_[end - 1] << ", t = " << t_[begin] << " to "
+        << t_[end - 1] << " s";
     return out.str();
   }
 
@@ -259,8 +264,8 @@ class Reader {
       for (std::size_t c = 1; c < 7; ++c) {  // acc, then gyr
         const double value = (c < 4 ? rec.acc[k] : rec.gyr[k])[(c - 1) % 3];
         if (std::abs(value) <= kAbsLimit[c]) continue;
-        const std::size_t near = static_cast<std::size_t>(
-            std::lower_bound(t_.begin(), t_.end(), rec.t[k]) - t_.begin());
+        const std::size_t near =
+            static_cast<std::size_t>(std::lower_bound(t_.begin(), t_.end(), rec.t[k]) - t_.begin());
         std::ostringstream out;
         out << "resampling the irregular time stamps onto the median step gives " << kRequired[c]
             << " = " << value << " " << kSiUnit[c] << " at t = " << rec.t[k]
@@ -283,8 +288,8 @@ class Reader {
     const prep::TimeBase& base = file.time_base;
     if (1.0 / base.step_s > kMaxSampleRateHz) {
       std::ostringstream out;
-      out << "the time stamps give a sample rate of " << 1.0 / base.step_s
-          << " Hz (median step " << base.step_s << " s), above the " << kMaxSampleRateHz
+      out << "the time stamps give a sample rate of " << 1.0 / base.step_s << " Hz (median step "
+          << base.step_s << " s), above the " << kMaxSampleRateHz
           << " Hz any IMU reaches; are the times in ms or us (--time-unit)?";
       Fail(0, out.str());
     }
@@ -292,17 +297,16 @@ class Reader {
       const std::size_t i = base.short_step;
       std::ostringstream out;
       out.precision(10);
-      out << "time step " << t_[i] - t_[i - 1] << " s (from line " << lines_[i - 1]
-          << ") is under " << options_.time_base.min_step_fraction
-          << " of the median step " << base.step_s
+      out << "time step " << t_[i] - t_[i - 1] << " s (from line " << lines_[i - 1] << ") is under "
+          << options_.time_base.min_step_fraction << " of the median step " << base.step_s
           << " s: a clock glitch, not jitter that resampling can absorb";
       Fail(lines_[i], out.str());
     }
     if (options_.gaps == GapPolicy::kReject && !base.gaps.empty()) {
       const std::size_t i = base.gaps.front();
       std::ostringstream out;
-      out << "gap of " << t_[i + 1] - t_[i] << " s after t = " << t_[i] << " s (line "
-          << lines_[i] << ") is longer than the gap limit "
+      out << "gap of " << t_[i + 1] - t_[i] << " s after t = " << t_[i] << " s (line " << lines_[i]
+          << ") is longer than the gap limit "
           << std::max(options_.time_base.max_gap_s, 1.5 * base.step_s)
           << " s; split the recording at gaps (--gaps split) or raise the limit (--max-gap-s)";
       Fail(lines_[i + 1], out.str());
@@ -339,11 +343,10 @@ class Reader {
     file.resampled = !base.uniform;
     for (std::size_t s = 0; s < file.segments.size(); ++s) {
       for (const std::string& w : PlausibilityWarnings(file.segments[s])) {
-        file.warnings.push_back(
-            file.segments.size() == 1
-                ? w
-                : "segment " + std::to_string(s + 1) + " (from line " +
-                      std::to_string(file.segment_lines[s]) + "): " + w);
+        file.warnings.push_back(file.segments.size() == 1
+                                    ? w
+                                    : "segment " + std::to_string(s + 1) + " (from line " +
+                                          std::to_string(file.segment_lines[s]) + "): " + w);
       }
     }
     return file;
@@ -381,14 +384,15 @@ RecordingFile ReadRecordingCsv(const std::filesystem::path& path,
   buffer << in.rdbuf();
   if (in.bad()) throw InputError(path.string() + ": read error");
   const std::string text = buffer.str();
-  if (text.empty()) throw InputError(path.string() + ": empty file; expected header " + ExpectedHeader());
+  if (text.empty())
+    throw InputError(path.string() + ": empty file; expected header " + ExpectedHeader());
   return ParseRecordingCsv(text, path.string(), options);
 }
 
 std::vector<std::string> PlausibilityWarnings(const Recording& recording, double gravity_m_s2) {
-  constexpr double kRestRate = 0.05;    // rad/s: below it the sensor is taken to be still
-  constexpr double kRestSpan = 0.5;     // s of stillness that count as rest
-  constexpr double kAccTolerance = 0.1;  // relative deviation from 1 g allowed at rest
+  constexpr double kRestRate = 0.05;          // rad/s: below it the sensor is taken to be still
+  constexpr double kRestSpan = 0.5;           // s of stillness that count as rest
+  constexpr double kAccTolerance = 0.1;       // relative deviation from 1 g allowed at rest
   constexpr double kMaxPlausibleRate = 50.0;  // rad/s, above the 2000 deg/s of common IMUs
   std::vector<std::string> warnings;
   const std::size_t n = recording.size();
@@ -418,7 +422,8 @@ std::vector<std::string> PlausibilityWarnings(const Recording& recording, double
   if (!rest_seen) {
     std::vector<double> norms(n);
     for (std::size_t i = 0; i < n; ++i) norms[i] = recording.acc[i].norm();
-    std::nth_element(norms.begin(), norms.begin() + static_cast<std::ptrdiff_t>(n / 2), norms.end());
+    std::nth_element(norms.begin(), norms.begin() + static_cast<std::ptrdiff_t>(n / 2),
+                     norms.end());
     const double median = norms[n / 2];
     if (median < 0.3 * gravity_m_s2 || median > 3.0 * gravity_m_s2) {
       out.str("");

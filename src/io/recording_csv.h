@@ -30,9 +30,9 @@
 #include <vector>
 
 #include "core/constants.h"
+#include "core/errors.h"
 #include "core/types.h"
 #include "prep/resample.h"
-#include "core/errors.h"
 
 namespace jcsweep::io {
 
@@ -50,8 +50,8 @@ enum class GapPolicy { kReject, kSplit };
 
 // Beyond these no IMU measures: values outside are refused as corrupt.
 inline constexpr double kMaxSampleRateHz = 100000.0;
-inline constexpr double kMaxAbsAcc = 1e5;   // m/s^2, about 10,000 g
-inline constexpr double kMaxAbsGyr = 1e4;   // rad/s
+inline constexpr double kMaxAbsAcc = 1e5;  // m/s^2, about 10,000 g
+inline constexpr double kMaxAbsGyr = 1e4;  // rad/s
 
 struct RecordingReadOptions {
   TimeUnit time_unit = TimeUnit::kSecond;

@@ -82,8 +82,8 @@ Colour ContrastingTextColour(Colour background) {
     const double v = c / 255.0;
     return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
   };
-  const double luminance = 0.2126 * linear(background.r) + 0.7152 * linear(background.g) +
-                           0.0722 * linear(background.b);
+  const double luminance =
+      0.2126 * linear(background.r) + 0.7152 * linear(background.g) + 0.0722 * linear(background.b);
   return luminance > 0.179 ? kBlack : kWhite;
 }
 

@@ -48,8 +48,7 @@ FigureGeometry LayoutFigureGeometry(const std::vector<Panel>& panels, int column
 struct LocalMapping {
   const PanelLayout& layout;
   cv::Point2d operator()(double x, double y) const {
-    return {layout.ToPixelX(x) - layout.plot_rect.x,
-            layout.ToPixelY(y) - layout.plot_rect.y};
+    return {layout.ToPixelX(x) - layout.plot_rect.x, layout.ToPixelY(y) - layout.plot_rect.y};
   }
 };
 
@@ -162,8 +161,8 @@ void DrawFrame(cv::Mat& image, const Panel& panel, const PanelGeometry& geometry
   const cv::Rect& cell = layout.panel_rect;
   const double plot_centre_x = plot_rect.x + plot_rect.width / 2.0;
   const double plot_centre_y = plot_rect.y + plot_rect.height / 2.0;
-  internal::DrawAxisLabels(image, cell, panel.x_label, plot_centre_x, panel.y_label,
-                           plot_centre_y, fonts);
+  internal::DrawAxisLabels(image, cell, panel.x_label, plot_centre_x, panel.y_label, plot_centre_y,
+                           fonts);
   if (!panel.title.empty()) {
     DrawText(image, panel.title, {plot_centre_x, cell.y + static_cast<double>(fonts.pad)},
              HAlign::kCenter, VAlign::kTop, fonts.panel_title, kBlack);
@@ -199,14 +198,13 @@ double PanelLayout::ToPixelY(double y) const {
   if (log_y) {
     if (!(y > 0.0)) return std::numeric_limits<double>::quiet_NaN();
     const double hi = std::log10(y_max);
-    return plot_rect.y + (hi - std::log10(y)) / (hi - std::log10(y_min)) *
-                             (plot_rect.height - 1);
+    return plot_rect.y + (hi - std::log10(y)) / (hi - std::log10(y_min)) * (plot_rect.height - 1);
   }
   return plot_rect.y + (y_max - y) / (y_max - y_min) * (plot_rect.height - 1);
 }
 
-FigureLayout LayoutFigure(const std::vector<Panel>& panels, int columns,
-                          const std::string& title, const FigureOptions& options) {
+FigureLayout LayoutFigure(const std::vector<Panel>& panels, int columns, const std::string& title,
+                          const FigureOptions& options) {
   return LayoutFigureGeometry(panels, columns, title, options).layout;
 }
 

@@ -143,13 +143,11 @@ struct FigureLayout {
 // title_height if title is non-empty) high. Throws std::invalid_argument for
 // no panels, columns < 1, mismatched series/band sizes, invalid explicit
 // ranges or options.
-FigureLayout LayoutFigure(const std::vector<Panel>& panels, int columns,
-                          const std::string& title,
+FigureLayout LayoutFigure(const std::vector<Panel>& panels, int columns, const std::string& title,
                           const FigureOptions& options = {});
 
 // Draws the figure laid out by LayoutFigure; returns a CV_8UC3 BGR image.
-cv::Mat RenderFigure(const std::vector<Panel>& panels, int columns,
-                     const std::string& title,
+cv::Mat RenderFigure(const std::vector<Panel>& panels, int columns, const std::string& title,
                      const FigureOptions& options = {});
 
 }  // namespace jcsweep::plot

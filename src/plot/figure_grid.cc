@@ -86,8 +86,7 @@ void DrawXTick(cv::Mat& image, int x, int bottom, const std::string& label, bool
 }
 
 void DrawYTick(cv::Mat& image, int y, int right, const std::string& label, const Fonts& fonts) {
-  cv::line(image, {right - fonts.tick_length, y}, {right, y}, ToScalar(kAxisColour), 1,
-           cv::LINE_8);
+  cv::line(image, {right - fonts.tick_length, y}, {right, y}, ToScalar(kAxisColour), 1, cv::LINE_8);
   DrawText(image, label, {right - fonts.tick_length - fonts.pad / 2.0, static_cast<double>(y)},
            HAlign::kRight, VAlign::kCenter, fonts.tick, kBlack);
 }

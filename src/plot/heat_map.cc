@@ -46,15 +46,14 @@ void FillNoData(cv::Mat& image, const cv::Rect& rect) {
   area.setTo(ToScalar(kNoDataColour));
   const int spacing = 7;
   for (int k = 0; k < area.cols + area.rows; k += spacing) {
-    cv::line(area, {k, 0}, {k - area.rows, area.rows}, ToScalar(kHatchColour),
-             1, cv::LINE_AA);
+    cv::line(area, {k, 0}, {k - area.rows, area.rows}, ToScalar(kHatchColour), 1, cv::LINE_AA);
   }
 }
 
 // The largest cell font (tick size or a little smaller) that fits every
 // value's text; nullopt if even the smallest does not.
-std::optional<Font> CellFont(const std::vector<std::string>& texts,
-                             const HeatMapLayout& layout, const Fonts& fonts) {
+std::optional<Font> CellFont(const std::vector<std::string>& texts, const HeatMapLayout& layout,
+                             const Fonts& fonts) {
   int min_width = std::numeric_limits<int>::max();
   int min_height = std::numeric_limits<int>::max();
   for (int row = 0; row < layout.rows; ++row) {
@@ -70,8 +69,7 @@ std::optional<Font> CellFont(const std::vector<std::string>& texts,
     bool fits = true;
     for (const std::string& text : texts) {
       const TextSize size = MeasureText(text, font);
-      fits = fits && size.width + 6 <= min_width &&
-             size.height + size.baseline + 4 <= min_height;
+      fits = fits && size.width + 6 <= min_width && size.height + size.baseline + 4 <= min_height;
     }
     if (fits) return font;
   }
@@ -80,8 +78,8 @@ std::optional<Font> CellFont(const std::vector<std::string>& texts,
 
 // The cells in their colours with their values, or hatched "no data", and
 // thin separators in the background colour that keep neighbours apart.
-void DrawCells(cv::Mat& image, const HeatMap& map, const HeatMapLayout& layout,
-               const Fonts& fonts, Colour background) {
+void DrawCells(cv::Mat& image, const HeatMap& map, const HeatMapLayout& layout, const Fonts& fonts,
+               Colour background) {
   std::vector<std::string> texts(map.values.size());
   std::vector<std::string> value_texts;
   for (std::size_t i = 0; i < map.values.size(); ++i) {
@@ -122,8 +120,7 @@ void DrawCells(cv::Mat& image, const HeatMap& map, const HeatMapLayout& layout,
   for (int row = 1; row < layout.rows; ++row) {
     const cv::Rect rect = layout.CellRect(0, row);
     const int y = rect.y + rect.height;
-    cv::line(image, {grid.x, y}, {grid.x + grid.width - 1, y}, ToScalar(background), 1,
-             cv::LINE_8);
+    cv::line(image, {grid.x, y}, {grid.x + grid.width - 1, y}, ToScalar(background), 1, cv::LINE_8);
   }
   internal::DrawBoxAround(image, grid);
 }
@@ -140,8 +137,8 @@ void DrawCellLabels(cv::Mat& image, const HeatMap& map, const HeatGeometry& geom
   }
   for (std::size_t row : geometry.y_shown) {
     const cv::Rect rect = layout.CellRect(0, static_cast<int>(row));
-    internal::DrawYTick(image, rect.y + rect.height / 2, layout.grid_rect.x - 1,
-                        map.y_labels[row], fonts);
+    internal::DrawYTick(image, rect.y + rect.height / 2, layout.grid_rect.x - 1, map.y_labels[row],
+                        fonts);
   }
 }
 
@@ -188,9 +185,9 @@ void DrawHeatTitle(cv::Mat& image, const HeatMap& map, const HeatMapLayout& layo
   const cv::Rect& cell = layout.panel_rect;
   const double grid_centre_x = layout.grid_rect.x + layout.grid_rect.width / 2.0;
   const double half = MeasureText(map.title, fonts.panel_title).width / 2.0;
-  const double centre = std::clamp(
-      grid_centre_x, cell.x + fonts.pad + half,
-      std::max(cell.x + fonts.pad + half, cell.x + cell.width - fonts.pad - half));
+  const double centre =
+      std::clamp(grid_centre_x, cell.x + fonts.pad + half,
+                 std::max(cell.x + fonts.pad + half, cell.x + cell.width - fonts.pad - half));
   DrawText(image, map.title, {centre, cell.y + static_cast<double>(fonts.pad)}, HAlign::kCenter,
            VAlign::kTop, fonts.panel_title, kBlack);
 }

@@ -57,7 +57,7 @@ struct HeatMap {
   std::string title = {};
   std::string x_label = {};  // with units, e.g. "noise scale (x)"
   std::string y_label = {};
-  std::string value_label = {};  // the colour bar's label, e.g. "RMSE (mm)"
+  std::string value_label = {};            // the colour bar's label, e.g. "RMSE (mm)"
   std::vector<std::string> x_labels = {};  // one per column, left to right
   std::vector<std::string> y_labels = {};  // one per row, bottom to top
   // Row-major, y_labels.size() rows of x_labels.size() columns:
@@ -106,13 +106,11 @@ inline constexpr Colour kNoDataColour{222, 222, 222};
 // panel_height cell each. Throws std::invalid_argument for no maps, columns
 // < 1, a map without columns or rows, values of the wrong size, an invalid
 // range or significant_digits, or panels too small for their labels.
-HeatMapFigureLayout LayoutHeatMaps(const std::vector<HeatMap>& maps,
-                                   int columns, const std::string& title,
-                                   const FigureOptions& options = {});
+HeatMapFigureLayout LayoutHeatMaps(const std::vector<HeatMap>& maps, int columns,
+                                   const std::string& title, const FigureOptions& options = {});
 
 // Draws the maps laid out by LayoutHeatMaps; returns a CV_8UC3 BGR image.
-cv::Mat RenderHeatMaps(const std::vector<HeatMap>& maps, int columns,
-                       const std::string& title,
+cv::Mat RenderHeatMaps(const std::vector<HeatMap>& maps, int columns, const std::string& title,
                        const FigureOptions& options = {});
 
 }  // namespace jcsweep::plot

@@ -27,8 +27,7 @@ void ValidateHeatMap(const HeatMap& map) {
                                 "' needs at least one column and one row");
   }
   if (map.values.size() != map.x_labels.size() * map.y_labels.size()) {
-    throw std::invalid_argument("plot: heat map '" + map.title +
-                                "' values are not rows x columns");
+    throw std::invalid_argument("plot: heat map '" + map.title + "' values are not rows x columns");
   }
   if (map.significant_digits < 1 || map.significant_digits > 6) {
     throw std::invalid_argument("plot: heat map significant_digits not 1..6");
@@ -39,8 +38,7 @@ void ValidateHeatMap(const HeatMap& map) {
       throw std::invalid_argument("plot: heat map range needs lo < hi");
     }
     if (map.scale != HeatScale::kLinear && !(lo > 0.0)) {
-      throw std::invalid_argument(
-          "plot: heat map range must be positive on a log or ratio scale");
+      throw std::invalid_argument("plot: heat map range must be positive on a log or ratio scale");
     }
   }
 }
@@ -69,8 +67,7 @@ Range HeatRange(const HeatMap& map) {
       constexpr double kMinFactor = 1.2;
       double decades = std::log10(kMinFactor);
       if (extent.any()) {
-        decades =
-            std::max({decades, std::abs(extent.lo()), std::abs(extent.hi())});
+        decades = std::max({decades, std::abs(extent.lo()), std::abs(extent.hi())});
       }
       return {std::pow(10.0, -decades), std::pow(10.0, decades)};
     }
@@ -123,8 +120,8 @@ HeatMargins MeasureMargins(const HeatMap& map, const Fonts& fonts) {
   margins.x_label_width = MaxTextWidth(map.x_labels, fonts.tick);
   margins.bar_width = std::max(8, static_cast<int>(std::lround(16 * fonts.tick.scale / 0.45)));
   margins.swatch_height = std::max(margins.bar_width, margins.text.tick_line + 4);
-  margins.has_no_data = std::any_of(map.values.begin(), map.values.end(),
-                                    [](double v) { return !std::isfinite(v); });
+  margins.has_no_data =
+      std::any_of(map.values.begin(), map.values.end(), [](double v) { return !std::isfinite(v); });
   return margins;
 }
 
@@ -160,8 +157,7 @@ void PlaceGridAndBar(const HeatMap& map, const cv::Rect& cell, const HeatMargins
                      (geometry.rotate_x ? margins.x_label_width : margins.text.tick_line) + pad +
                      (map.x_label.empty() ? 0 : margins.text.label_line + pad / 2);
   const int grid_height = cell.height - margins.top - bottom;
-  const int bar_height =
-      grid_height - (margins.has_no_data ? margins.swatch_height + pad : 0);
+  const int bar_height = grid_height - (margins.has_no_data ? margins.swatch_height + pad : 0);
   if (bar_height < kMinGridSize) throw std::invalid_argument("plot: heat map panel too small");
   const Ticks ticks = FitColourBarTicks(layout, bar_height, margins, fonts);
   layout.colour_bar_ticks = ticks.values;
@@ -179,12 +175,11 @@ void PlaceGridAndBar(const HeatMap& map, const cv::Rect& cell, const HeatMargins
   }
   layout.colour_bar_rect = cv::Rect(layout.grid_rect.x + layout.grid_rect.width + 2 * pad,
                                     layout.grid_rect.y, margins.bar_width, bar_height);
-  layout.no_data_rect =
-      margins.has_no_data
-          ? cv::Rect(layout.colour_bar_rect.x,
-                     layout.grid_rect.y + grid_height - margins.swatch_height,
-                     margins.bar_width, margins.swatch_height)
-          : cv::Rect();
+  layout.no_data_rect = margins.has_no_data
+                            ? cv::Rect(layout.colour_bar_rect.x,
+                                       layout.grid_rect.y + grid_height - margins.swatch_height,
+                                       margins.bar_width, margins.swatch_height)
+                            : cv::Rect();
 }
 
 HeatGeometry LayoutHeatMap(const HeatMap& map, const cv::Rect& cell, const Fonts& fonts) {
@@ -203,10 +198,9 @@ HeatGeometry LayoutHeatMap(const HeatMap& map, const cv::Rect& cell, const Fonts
   const double cell_width = static_cast<double>(layout.grid_rect.width) / layout.columns;
   const double cell_height = static_cast<double>(layout.grid_rect.height) / layout.rows;
   const double line_pitch = margins.text.tick_line + fonts.pad / 2.0;
-  geometry.x_shown =
-      geometry.rotate_x
-          ? Thinned(map.x_labels.size(), cell_width, line_pitch)
-          : Thinned(map.x_labels.size(), cell_width, margins.x_label_width + fonts.pad);
+  geometry.x_shown = geometry.rotate_x ? Thinned(map.x_labels.size(), cell_width, line_pitch)
+                                       : Thinned(map.x_labels.size(), cell_width,
+                                                 margins.x_label_width + fonts.pad);
   geometry.y_shown = Thinned(map.y_labels.size(), cell_height, line_pitch);
   return geometry;
 }
@@ -231,8 +225,7 @@ double ScalePosition(HeatScale scale, double lo, double hi, double value) {
   if (!std::isfinite(value)) return std::numeric_limits<double>::quiet_NaN();
   if (scale == HeatScale::kLinear) return (value - lo) / (hi - lo);
   if (!(value > 0.0)) return std::numeric_limits<double>::quiet_NaN();
-  return (std::log10(value) - std::log10(lo)) /
-         (std::log10(hi) - std::log10(lo));
+  return (std::log10(value) - std::log10(lo)) / (std::log10(hi) - std::log10(lo));
 }
 
 }  // namespace jcsweep::plot::internal
@@ -241,8 +234,7 @@ namespace jcsweep::plot {
 
 cv::Rect HeatMapLayout::CellRect(int column, int row) const {
   const auto edge = [](int origin, int length, int count, int i) {
-    return origin +
-           static_cast<int>(static_cast<long long>(length) * i / count);
+    return origin + static_cast<int>(static_cast<long long>(length) * i / count);
   };
   const int x0 = edge(grid_rect.x, grid_rect.width, columns, column);
   const int x1 = edge(grid_rect.x, grid_rect.width, columns, column + 1);

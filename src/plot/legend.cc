@@ -75,8 +75,8 @@ cv::Rect CornerRect(LegendPosition position, const cv::Mat& plot, const LegendSi
 }
 
 // The corner over which the data changed the fewest pixels.
-LegendPosition BestCorner(const cv::Mat& plot, const cv::Mat& before_data,
-                          const LegendSize& size, int inset) {
+LegendPosition BestCorner(const cv::Mat& plot, const cv::Mat& before_data, const LegendSize& size,
+                          int inset) {
   cv::Mat diff;
   cv::absdiff(plot, before_data, diff);
   cv::Mat changed;
@@ -119,8 +119,7 @@ void DrawSample(cv::Mat& plot, const LegendEntry& entry, double x0, double centr
 
 }  // namespace
 
-void DrawLegend(cv::Mat& plot, const cv::Mat& before_data, const Panel& panel,
-                const Fonts& fonts) {
+void DrawLegend(cv::Mat& plot, const cv::Mat& before_data, const Panel& panel, const Fonts& fonts) {
   const std::vector<LegendEntry> entries = Entries(panel);
   if (entries.empty()) return;
   const int pad = fonts.pad;

@@ -23,8 +23,7 @@ inline constexpr Colour kLegendBorder{170, 170, 170};
 // kBest corner by comparison with before_data (the same area before the
 // data were drawn). Nothing if no series or band has a label or the box
 // does not fit.
-void DrawLegend(cv::Mat& plot, const cv::Mat& before_data, const Panel& panel,
-                const Fonts& fonts);
+void DrawLegend(cv::Mat& plot, const cv::Mat& before_data, const Panel& panel, const Fonts& fonts);
 
 }  // namespace jcsweep::plot::internal
 

@@ -36,8 +36,7 @@ void ValidatePanel(const Panel& panel) {
     }
   }
   for (const Band& band : panel.bands) {
-    if (band.x.size() != band.lower.size() ||
-        band.x.size() != band.upper.size()) {
+    if (band.x.size() != band.lower.size() || band.x.size() != band.upper.size()) {
       throw std::invalid_argument("plot: band '" + band.label +
                                   "' has x, lower, upper of different sizes");
     }
@@ -53,8 +52,7 @@ std::pair<Range, Range> PanelRanges(const Panel& panel) {
   Extent x_extent;
   for (const Series& series : panel.series) {
     for (std::size_t i = 0; i < series.x.size(); ++i) {
-      if (std::isfinite(series.y[i]))
-        x_extent.Add(AxisValue(series.x[i], log_x));
+      if (std::isfinite(series.y[i])) x_extent.Add(AxisValue(series.x[i], log_x));
     }
   }
   for (const Band& band : panel.bands) {
@@ -65,10 +63,9 @@ std::pair<Range, Range> PanelRanges(const Panel& panel) {
     }
   }
   const auto categories = static_cast<double>(panel.x_categories.size());
-  const Range x_range =
-      panel.x_range      ? ExplicitRange(*panel.x_range, log_x, "x")
-      : categories > 0.0 ? Range{-0.5, categories - 0.5}
-                         : AutoRange(x_extent, kXMargin, log_x);
+  const Range x_range = panel.x_range      ? ExplicitRange(*panel.x_range, log_x, "x")
+                        : categories > 0.0 ? Range{-0.5, categories - 0.5}
+                                           : AutoRange(x_extent, kXMargin, log_x);
 
   const auto in_x = [&](double x) {
     const double v = AxisValue(x, log_x);
@@ -89,9 +86,8 @@ std::pair<Range, Range> PanelRanges(const Panel& panel) {
       }
     }
   }
-  const Range y_range = panel.y_range
-                            ? ExplicitRange(*panel.y_range, log_y, "y")
-                            : AutoRange(y_extent, kYMargin, log_y);
+  const Range y_range = panel.y_range ? ExplicitRange(*panel.y_range, log_y, "y")
+                                      : AutoRange(y_extent, kYMargin, log_y);
   return {x_range, y_range};
 }
 
@@ -112,13 +108,11 @@ bool XLabelsFit(const PanelLayout& layout, const Ticks& ticks, bool rotated, dou
                 const Fonts& fonts) {
   const TextSize line = MeasureText("Xy", fonts.tick);
   for (std::size_t i = 1; i < ticks.values.size(); ++i) {
-    const double distance =
-        layout.ToPixelX(ticks.values[i]) - layout.ToPixelX(ticks.values[i - 1]);
-    const double needed =
-        rotated ? line.height + line.baseline + fonts.pad / 2.0
-                : 0.5 * (MeasureText(ticks.labels[i], fonts.tick).width +
-                         MeasureText(ticks.labels[i - 1], fonts.tick).width) +
-                      gap;
+    const double distance = layout.ToPixelX(ticks.values[i]) - layout.ToPixelX(ticks.values[i - 1]);
+    const double needed = rotated ? line.height + line.baseline + fonts.pad / 2.0
+                                  : 0.5 * (MeasureText(ticks.labels[i], fonts.tick).width +
+                                           MeasureText(ticks.labels[i - 1], fonts.tick).width) +
+                                        gap;
     if (!(distance >= needed)) return false;
   }
   return true;
@@ -164,16 +158,15 @@ Ticks FitYTicks(const PanelLayout& layout, const Fonts& fonts) {
   // the 1, 2, 5 x 10^k ticks instead of bare decades; the spacing check
   // below still has the last word.
   const double per_tick = layout.log_y ? 40.0 : 55.0;
-  int target = std::clamp(static_cast<int>(layout.plot_rect.height /
-                                           (per_tick * fonts.tick.scale / 0.45)),
-                          2, 10);
+  int target = std::clamp(
+      static_cast<int>(layout.plot_rect.height / (per_tick * fonts.tick.scale / 0.45)), 2, 10);
   Ticks ticks;
   for (; target >= 1; --target) {
     ticks = AxisTicks(layout.y_min, layout.y_max, target, layout.log_y);
     bool fits = true;
     for (std::size_t i = 1; i < ticks.values.size() && fits; ++i) {
-      fits = std::abs(layout.ToPixelY(ticks.values[i]) -
-                      layout.ToPixelY(ticks.values[i - 1])) >= needed;
+      fits = std::abs(layout.ToPixelY(ticks.values[i]) - layout.ToPixelY(ticks.values[i - 1])) >=
+             needed;
     }
     if (fits) break;
   }
@@ -199,8 +192,8 @@ Ticks FitPlotWidth(const Panel& panel, const cv::Rect& cell, int left, int top, 
                   : FitCategoricalXTicks(layout, panel.x_categories, rotate, fonts);
     if (x_ticks.values.empty()) break;
     const double last_x = layout.ToPixelX(x_ticks.values.back());
-    const double half_label = rotate ? tick_line / 2.0
-                                     : MeasureText(x_ticks.labels.back(), fonts.tick).width / 2.0;
+    const double half_label =
+        rotate ? tick_line / 2.0 : MeasureText(x_ticks.labels.back(), fonts.tick).width / 2.0;
     const double overhang = last_x + half_label + pad / 2.0 - (cell.x + cell.width);
     if (overhang <= 0.0) break;
     right += static_cast<int>(std::ceil(overhang));

@@ -40,12 +40,10 @@ Range AutoRange(const Extent& extent, double margin, bool log_units) {
   return range;
 }
 
-Range ExplicitRange(const std::pair<double, double>& range, bool log_units,
-                    const char* axis) {
+Range ExplicitRange(const std::pair<double, double>& range, bool log_units, const char* axis) {
   const auto [lo, hi] = range;
   if (!std::isfinite(lo) || !std::isfinite(hi) || lo > hi) {
-    throw std::invalid_argument(std::string("plot: invalid ") + axis +
-                                "_range");
+    throw std::invalid_argument(std::string("plot: invalid ") + axis + "_range");
   }
   if (log_units) {
     if (lo <= 0.0) {

@@ -26,13 +26,11 @@ Bounds ExpandedBounds(const cv::Size& size, double margin) {
   return {-margin, -margin, size.width - 1 + margin, size.height - 1 + margin};
 }
 
-bool ClipSegment(cv::Point2d p0, cv::Point2d p1, const Bounds& b, double* t0,
-                 double* t1) {
+bool ClipSegment(cv::Point2d p0, cv::Point2d p1, const Bounds& b, double* t0, double* t1) {
   const double dx = p1.x - p0.x;
   const double dy = p1.y - p0.y;
   const std::array<double, 4> p = {-dx, dx, -dy, dy};
-  const std::array<double, 4> q = {p0.x - b.x0, b.x1 - p0.x, p0.y - b.y0,
-                                   b.y1 - p0.y};
+  const std::array<double, 4> q = {p0.x - b.x0, b.x1 - p0.x, p0.y - b.y0, b.y1 - p0.y};
   double lo = 0.0;
   double hi = 1.0;
   for (int i = 0; i < 4; ++i) {
@@ -53,10 +51,8 @@ bool ClipSegment(cv::Point2d p0, cv::Point2d p1, const Bounds& b, double* t0,
   return true;
 }
 
-std::vector<cv::Point2d> ClipPolygon(std::vector<cv::Point2d> polygon,
-                                     const Bounds& b) {
-  const auto clip_edge = [](const std::vector<cv::Point2d>& in, auto inside,
-                            auto intersect) {
+std::vector<cv::Point2d> ClipPolygon(std::vector<cv::Point2d> polygon, const Bounds& b) {
+  const auto clip_edge = [](const std::vector<cv::Point2d>& in, auto inside, auto intersect) {
     std::vector<cv::Point2d> out;
     if (in.empty()) return out;
     cv::Point2d prev = in.back();
@@ -93,8 +89,7 @@ std::vector<cv::Point2d> ClipPolygon(std::vector<cv::Point2d> polygon,
   return polygon;
 }
 
-std::vector<cv::Point2d> Decimate(const std::vector<cv::Point2d>& run,
-                                  double min_step) {
+std::vector<cv::Point2d> Decimate(const std::vector<cv::Point2d>& run, double min_step) {
   if (run.size() <= 2) return run;
   std::vector<cv::Point2d> kept;
   kept.reserve(run.size());
@@ -110,14 +105,10 @@ std::vector<cv::Point2d> Decimate(const std::vector<cv::Point2d>& run,
 std::vector<double> DashPattern(LineStyle style, int thickness) {
   const double t = std::max(1, thickness);
   switch (style) {
-    case LineStyle::kSolid:
-      return {};
-    case LineStyle::kDashed:
-      return {5.0 * t, 3.0 * t + t};
-    case LineStyle::kDotted:
-      return {0.5, 1.6 * t + t};
-    case LineStyle::kDashDot:
-      return {5.0 * t, 2.0 * t + t, 0.5, 2.0 * t + t};
+    case LineStyle::kSolid: return {};
+    case LineStyle::kDashed: return {5.0 * t, 3.0 * t + t};
+    case LineStyle::kDotted: return {0.5, 1.6 * t + t};
+    case LineStyle::kDashDot: return {5.0 * t, 2.0 * t + t, 0.5, 2.0 * t + t};
   }
   return {};
 }
@@ -181,8 +172,8 @@ void Stroker::SolidSegment(cv::Point2d p0, cv::Point2d d, bool visible, double t
 
 // Walks the segment piece by piece of the pattern, s the arc length along
 // it; "on" pieces are drawn where they overlap the visible part.
-void Stroker::DashedSegment(cv::Point2d p0, cv::Point2d d, double length, bool visible,
-                            double t0, double t1) {
+void Stroker::DashedSegment(cv::Point2d p0, cv::Point2d d, double length, bool visible, double t0,
+                            double t1) {
   const double visible_from = t0 * length;
   const double visible_to = t1 * length;
   double s = 0.0;
@@ -211,55 +202,45 @@ void Stroker::DashedSegment(cv::Point2d p0, cv::Point2d d, double length, bool v
   }
 }
 
-void DrawMarker(cv::Mat& canvas, cv::Point2d centre, Marker marker, int size,
-                Colour colour) {
+void DrawMarker(cv::Mat& canvas, cv::Point2d centre, Marker marker, int size, Colour colour) {
   const double r = std::max(1, size) / 2.0;
   const cv::Scalar c = ToScalar(colour);
   switch (marker) {
-    case Marker::kNone:
-      return;
+    case Marker::kNone: return;
     case Marker::kCircle:
-      cv::circle(canvas, ToFixed(centre),
-                 static_cast<int>(std::lround(r * kSubPixel)), c, cv::FILLED,
-                 cv::LINE_AA, kSubPixelShift);
+      cv::circle(canvas, ToFixed(centre), static_cast<int>(std::lround(r * kSubPixel)), c,
+                 cv::FILLED, cv::LINE_AA, kSubPixelShift);
       return;
     case Marker::kSquare: {
       const double h = r * 0.85;  // same visual weight as the circle
       const std::vector<cv::Point> square = {
-          ToFixed(centre + cv::Point2d(-h, -h)),
-          ToFixed(centre + cv::Point2d(h, -h)),
-          ToFixed(centre + cv::Point2d(h, h)),
-          ToFixed(centre + cv::Point2d(-h, h))};
+          ToFixed(centre + cv::Point2d(-h, -h)), ToFixed(centre + cv::Point2d(h, -h)),
+          ToFixed(centre + cv::Point2d(h, h)), ToFixed(centre + cv::Point2d(-h, h))};
       cv::fillConvexPoly(canvas, square, c, cv::LINE_AA, kSubPixelShift);
       return;
     }
     case Marker::kTriangle: {
-      const std::vector<cv::Point> triangle = {
-          ToFixed(centre + cv::Point2d(0.0, -1.15 * r)),
-          ToFixed(centre + cv::Point2d(1.0 * r, 0.6 * r)),
-          ToFixed(centre + cv::Point2d(-1.0 * r, 0.6 * r))};
+      const std::vector<cv::Point> triangle = {ToFixed(centre + cv::Point2d(0.0, -1.15 * r)),
+                                               ToFixed(centre + cv::Point2d(1.0 * r, 0.6 * r)),
+                                               ToFixed(centre + cv::Point2d(-1.0 * r, 0.6 * r))};
       cv::fillConvexPoly(canvas, triangle, c, cv::LINE_AA, kSubPixelShift);
       return;
     }
     case Marker::kCross: {
       const int thickness = std::max(1, static_cast<int>(std::lround(r / 2.5)));
       const double h = r * 0.8;
-      cv::line(canvas, ToFixed(centre + cv::Point2d(-h, -h)),
-               ToFixed(centre + cv::Point2d(h, h)), c, thickness, cv::LINE_AA,
-               kSubPixelShift);
-      cv::line(canvas, ToFixed(centre + cv::Point2d(-h, h)),
-               ToFixed(centre + cv::Point2d(h, -h)), c, thickness, cv::LINE_AA,
-               kSubPixelShift);
+      cv::line(canvas, ToFixed(centre + cv::Point2d(-h, -h)), ToFixed(centre + cv::Point2d(h, h)),
+               c, thickness, cv::LINE_AA, kSubPixelShift);
+      cv::line(canvas, ToFixed(centre + cv::Point2d(-h, h)), ToFixed(centre + cv::Point2d(h, -h)),
+               c, thickness, cv::LINE_AA, kSubPixelShift);
       return;
     }
   }
 }
 
-void BlendMask(cv::Mat& canvas, const cv::Mat& coverage, Colour colour,
-               double opacity) {
+void BlendMask(cv::Mat& canvas, const cv::Mat& coverage, Colour colour, double opacity) {
   const double alpha = std::clamp(opacity, 0.0, 1.0) / 255.0;
-  const std::array<double, 3> bgr = {static_cast<double>(colour.b),
-                                     static_cast<double>(colour.g),
+  const std::array<double, 3> bgr = {static_cast<double>(colour.b), static_cast<double>(colour.g),
                                      static_cast<double>(colour.r)};
   for (int row = 0; row < canvas.rows; ++row) {
     cv::Vec3b* pixels = canvas.ptr<cv::Vec3b>(row);
@@ -268,8 +249,8 @@ void BlendMask(cv::Mat& canvas, const cv::Mat& coverage, Colour colour,
       if (weights[col] == 0) continue;
       const double a = alpha * weights[col];
       for (int ch = 0; ch < 3; ++ch) {
-        pixels[col][ch] = cv::saturate_cast<std::uint8_t>(
-            pixels[col][ch] * (1.0 - a) + bgr[ch] * a);
+        pixels[col][ch] =
+            cv::saturate_cast<std::uint8_t>(pixels[col][ch] * (1.0 - a) + bgr[ch] * a);
       }
     }
   }

@@ -93,8 +93,8 @@ class Stroker {
   int thickness_;
   std::vector<double> pattern_;
   Bounds bounds_;
-  std::size_t index_ = 0;    // the pattern entry being drawn
-  double remaining_ = 0.0;   // px left of it
+  std::size_t index_ = 0;          // the pattern entry being drawn
+  double remaining_ = 0.0;         // px left of it
   std::vector<cv::Point> stroke_;  // fixed-point points of the current dash
 };
 

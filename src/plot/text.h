@@ -33,12 +33,12 @@ struct Font {
 
 // The fonts and spacings of a figure, all scaled by one factor.
 struct Fonts {
-  Font tick;          // tick labels, heat-map cell values
-  Font label;         // axis labels
-  Font legend;        // legend entries
-  Font panel_title;   // above each panel
-  Font figure_title;  // the figure's title band
-  int pad = 8;        // general text padding, px
+  Font tick;            // tick labels, heat-map cell values
+  Font label;           // axis labels
+  Font legend;          // legend entries
+  Font panel_title;     // above each panel
+  Font figure_title;    // the figure's title band
+  int pad = 8;          // general text padding, px
   int tick_length = 5;  // px
 };
 
@@ -70,14 +70,14 @@ void DrawText(cv::Mat& image, const std::string& text, cv::Point2d anchor, HAlig
 
 // Text reading bottom to top, the middle of its box (descenders included) on
 // centre. Text longer than the image is cut.
-void DrawVerticalText(cv::Mat& image, const std::string& text, cv::Point2d centre,
-                      const Font& font, Colour colour);
+void DrawVerticalText(cv::Mat& image, const std::string& text, cv::Point2d centre, const Font& font,
+                      Colour colour);
 
 // A label hanging below top_centre, horizontal (its top there) or, if
 // vertical, reading bottom to top with its end there: a tick label under an
 // axis.
-void DrawTextBelow(cv::Mat& image, const std::string& text, cv::Point2d top_centre,
-                   bool vertical, const Font& font, Colour colour);
+void DrawTextBelow(cv::Mat& image, const std::string& text, cv::Point2d top_centre, bool vertical,
+                   const Font& font, Colour colour);
 
 }  // namespace jcsweep::plot
 

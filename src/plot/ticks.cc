@@ -67,8 +67,7 @@ std::string FormatShortest(double value) {
   std::string label;
   for (int precision = fixed ? 0 : 1; precision <= 17; ++precision) {
     label = Format(fixed ? "%.*f" : "%.*g", precision, value);
-    if (std::abs(std::strtod(label.c_str(), nullptr) - value) <=
-        1e-9 * magnitude) {
+    if (std::abs(std::strtod(label.c_str(), nullptr) - value) <= 1e-9 * magnitude) {
       break;
     }
   }
@@ -89,12 +88,10 @@ std::string FormatSignificant(double value, int digits) {
   if (magnitude >= 6 || magnitude < -4) {
     return TidyExponent(Format("%.*e", digits - 1, value));
   }
-  std::string label =
-      Format("%.*f", std::max(0, digits - 1 - magnitude), value);
+  std::string label = Format("%.*f", std::max(0, digits - 1 - magnitude), value);
   // Rounding up may add a digit (9.996 -> "10.00"): one decimal fewer.
   const double rounded = std::abs(std::strtod(label.c_str(), nullptr));
-  if (rounded > 0.0 &&
-      static_cast<int>(std::floor(std::log10(rounded))) > magnitude) {
+  if (rounded > 0.0 && static_cast<int>(std::floor(std::log10(rounded))) > magnitude) {
     ++magnitude;
     label = Format("%.*f", std::max(0, digits - 1 - magnitude), value);
   }
@@ -120,8 +117,7 @@ std::vector<double> NiceTicks(double lo, double hi, int target_count) {
   for (int k = k0 - 1; k <= k0 + 1; ++k) {
     for (double mantissa : {1.0, 2.0, 5.0}) {
       const double step = Scaled(mantissa, k);
-      const double count =
-          std::floor(hi / step + kEps) - std::ceil(lo / step - kEps) + 1.0;
+      const double count = std::floor(hi / step + kEps) - std::ceil(lo / step - kEps) + 1.0;
       // Closest count by ratio wins (2 is further from 4 than 6 is); ties
       // go to the larger step (less clutter); fewer than two ticks cannot
       // show a scale.
@@ -157,9 +153,7 @@ std::vector<double> LogTicks(double lo, double hi, int target_count) {
   const double b = std::log10(hi);
   const int k_lo = static_cast<int>(std::ceil(a - kEps));
   const int k_hi = static_cast<int>(std::floor(b + kEps));
-  const auto in_range = [&](double v) {
-    return v >= lo * (1 - kEps) && v <= hi * (1 + kEps);
-  };
+  const auto in_range = [&](double v) { return v >= lo * (1 - kEps) && v <= hi * (1 + kEps); };
 
   // 1, 2, 5 x 10^k over short spans, where decades alone are too sparse.
   std::vector<double> one_two_five;
@@ -184,8 +178,7 @@ std::vector<double> LogTicks(double lo, double hi, int target_count) {
     }
     return ticks;
   }
-  if (one_two_five.size() >= 2 &&
-      static_cast<int>(one_two_five.size()) <= target + 1) {
+  if (one_two_five.size() >= 2 && static_cast<int>(one_two_five.size()) <= target + 1) {
     return one_two_five;
   }
   return NiceTicks(lo, hi, target);
@@ -214,9 +207,8 @@ std::vector<std::string> FormatTickLabels(const std::vector<double>& ticks) {
     for (std::size_t i = 0; i < ticks.size() && ok; ++i) {
       // Values within rounding of zero print as zero.
       const double value = std::abs(ticks[i]) < tolerance ? 0.0 : ticks[i];
-      std::string label = (scientific && value == 0.0)
-                              ? std::string("0")
-                              : Format(format, precision, value);
+      std::string label =
+          (scientific && value == 0.0) ? std::string("0") : Format(format, precision, value);
       ok = std::abs(std::strtod(label.c_str(), nullptr) - value) <= tolerance;
       DropNegativeZero(label);
       labels[i] = scientific ? TidyExponent(label) : label;
@@ -224,10 +216,8 @@ std::vector<std::string> FormatTickLabels(const std::vector<double>& ticks) {
     // Distinct values need distinct labels (equal values may share one).
     std::vector<std::string> unique = labels;
     std::sort(unique.begin(), unique.end());
-    const auto distinct_labels =
-        std::unique(unique.begin(), unique.end()) - unique.begin();
-    const auto distinct_values =
-        std::unique(sorted.begin(), sorted.end()) - sorted.begin();
+    const auto distinct_labels = std::unique(unique.begin(), unique.end()) - unique.begin();
+    const auto distinct_values = std::unique(sorted.begin(), sorted.end()) - sorted.begin();
     sorted.resize(distinct_values);
     if (ok && distinct_labels == distinct_values) break;
   }

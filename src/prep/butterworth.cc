@@ -17,28 +17,23 @@ namespace {
 // one root -a1 when it is first order).
 std::vector<std::complex<double>> SectionPoles(const Biquad& s) {
   if (s.a2 == 0.0) return {std::complex<double>(-s.a1, 0.0)};
-  const std::complex<double> root =
-      std::sqrt(std::complex<double>(s.a1 * s.a1 - 4.0 * s.a2, 0.0));
+  const std::complex<double> root = std::sqrt(std::complex<double>(s.a1 * s.a1 - 4.0 * s.a2, 0.0));
   return {(-s.a1 + root) / 2.0, (-s.a1 - root) / 2.0};
 }
 
 }  // namespace
 
-SosFilter SosFilter::ButterworthLowPass(int order, double cutoff_hz,
-                                        double sample_rate_hz) {
+SosFilter SosFilter::ButterworthLowPass(int order, double cutoff_hz, double sample_rate_hz) {
   if (order < 1 || order > kMaxOrder) {
-    ThrowInvalid("ButterworthLowPass: order must be in [1, ", kMaxOrder,
-                 "], got ", order);
+    ThrowInvalid("ButterworthLowPass: order must be in [1, ", kMaxOrder, "], got ", order);
   }
   if (!std::isfinite(sample_rate_hz) || sample_rate_hz <= 0.0) {
-    ThrowInvalid(
-        "ButterworthLowPass: sample rate must be finite and > 0 Hz, got ",
-        sample_rate_hz, " Hz");
+    ThrowInvalid("ButterworthLowPass: sample rate must be finite and > 0 Hz, got ", sample_rate_hz,
+                 " Hz");
   }
   if (!(cutoff_hz > 0.0 && cutoff_hz < 0.5 * sample_rate_hz)) {
-    ThrowInvalid("ButterworthLowPass: cutoff must lie strictly inside (0, ",
-                 0.5 * sample_rate_hz, ") Hz (half the sample rate ",
-                 sample_rate_hz, " Hz), got ", cutoff_hz, " Hz");
+    ThrowInvalid("ButterworthLowPass: cutoff must lie strictly inside (0, ", 0.5 * sample_rate_hz,
+                 ") Hz (half the sample rate ", sample_rate_hz, " Hz), got ", cutoff_hz, " Hz");
   }
 
   // Substituting the bilinear map s = (1/k) (1 - z^-1) / (1 + z^-1) into the
@@ -59,12 +54,10 @@ SosFilter SosFilter::ButterworthLowPass(int order, double cutoff_hz,
   // largest c (most damped) down to the smallest puts the poles closest to the
   // unit circle last, again as scipy does. Each section keeps unity DC gain.
   for (int j = order / 2 - 1; j >= 0; --j) {
-    const double c =
-        2.0 * std::sin(std::numbers::pi * (2 * j + 1) / (2.0 * order));
+    const double c = 2.0 * std::sin(std::numbers::pi * (2 * j + 1) / (2.0 * order));
     const double a0 = 1.0 + c * k + k2;
     const double b0 = k2 / a0;
-    sections.push_back(
-        {b0, 2.0 * b0, b0, 2.0 * (k2 - 1.0) / a0, (1.0 - c * k + k2) / a0});
+    sections.push_back({b0, 2.0 * b0, b0, 2.0 * (k2 - 1.0) / a0, (1.0 - c * k + k2) / a0});
   }
   return SosFilter(std::move(sections), sample_rate_hz);
 }
@@ -77,15 +70,12 @@ std::complex<double> SosFilter::Response(double f_hz) const {
       std::polar(1.0, -2.0 * std::numbers::pi * f_hz / sample_rate_hz_);
   std::complex<double> h = 1.0;
   for (const Biquad& s : sections_) {
-    h *= (s.b0 + z_inv * (s.b1 + z_inv * s.b2)) /
-         (1.0 + z_inv * (s.a1 + z_inv * s.a2));
+    h *= (s.b0 + z_inv * (s.b1 + z_inv * s.b2)) / (1.0 + z_inv * (s.a1 + z_inv * s.a2));
   }
   return h;
 }
 
-double SosFilter::Magnitude(double f_hz) const {
-  return std::abs(Response(f_hz));
-}
+double SosFilter::Magnitude(double f_hz) const { return std::abs(Response(f_hz)); }
 
 std::vector<SectionState> SosFilter::SteadyStateState() const {
   // For a constant input u the section output is y = g u with DC gain
@@ -104,16 +94,15 @@ std::vector<SectionState> SosFilter::SteadyStateState() const {
   return state;
 }
 
-void SosFilter::FilterWithState(std::span<const double> in,
-                                std::span<double> out,
+void SosFilter::FilterWithState(std::span<const double> in, std::span<double> out,
                                 std::vector<SectionState>* state) const {
   if (in.size() != out.size()) {
-    ThrowInvalid("SosFilter::Filter: input has ", in.size(),
-                 " samples but output has ", out.size());
+    ThrowInvalid("SosFilter::Filter: input has ", in.size(), " samples but output has ",
+                 out.size());
   }
   if (state->size() != sections_.size()) {
-    ThrowInvalid("SosFilter::FilterWithState: ", state->size(), " states for ",
-                 sections_.size(), " sections");
+    ThrowInvalid("SosFilter::FilterWithState: ", state->size(), " states for ", sections_.size(),
+                 " sections");
   }
   // Sample by sample through the whole cascade, so `out` may alias `in`.
   for (std::size_t i = 0; i < in.size(); ++i) {
@@ -133,8 +122,8 @@ void SosFilter::FilterWithState(std::span<const double> in,
 void SosFilter::Filter(std::span<const double> in, std::span<double> out,
                        double initial_level) const {
   if (in.size() != out.size()) {
-    ThrowInvalid("SosFilter::Filter: input has ", in.size(),
-                 " samples but output has ", out.size());
+    ThrowInvalid("SosFilter::Filter: input has ", in.size(), " samples but output has ",
+                 out.size());
   }
   for (std::size_t i = 0; i < in.size(); ++i) out[i] = in[i] - initial_level;
   std::vector<SectionState> rest(sections_.size(), SectionState{0.0, 0.0});
@@ -155,28 +144,24 @@ double SosFilter::SlowestPoleRadius() const {
 int DefaultPadLength(const SosFilter& filter, int n) {
   const double r = filter.SlowestPoleRadius();
   if (!(r < 1.0)) {
-    ThrowInvalid("DefaultPadLength: filter is not stable, slowest pole radius ",
-                 r);
+    ThrowInvalid("DefaultPadLength: filter is not stable, slowest pole radius ", r);
   }
   // r == 0 (all poles at the origin): each section forgets its input after
   // two samples.
-  const double settle =
-      r > 0.0 ? std::ceil(std::log(kFiltFiltPadDecay) / std::log(r))
-              : 2.0 * static_cast<double>(filter.sections().size());
+  const double settle = r > 0.0 ? std::ceil(std::log(kFiltFiltPadDecay) / std::log(r))
+                                : 2.0 * static_cast<double>(filter.sections().size());
   return static_cast<int>(std::min<double>(settle, std::max(n - 1, 0)));
 }
 
-std::vector<double> FiltFilt(const SosFilter& filter, std::span<const double> x,
-                             int pad_samples) {
+std::vector<double> FiltFilt(const SosFilter& filter, std::span<const double> x, int pad_samples) {
   const int n = static_cast<int>(x.size());
   if (n < kMinFiltFiltLength) {
-    ThrowInvalid("FiltFilt: need at least ", kMinFiltFiltLength,
-                 " samples, got ", n);
+    ThrowInvalid("FiltFilt: need at least ", kMinFiltFiltLength, " samples, got ", n);
   }
   if (pad_samples == -1) pad_samples = DefaultPadLength(filter, n);
   if (pad_samples < 0 || pad_samples > n - 1) {
-    ThrowInvalid("FiltFilt: pad_samples must be -1 (automatic) or in [0, ",
-                 n - 1, "] for ", n, " samples, got ", pad_samples);
+    ThrowInvalid("FiltFilt: pad_samples must be -1 (automatic) or in [0, ", n - 1, "] for ", n,
+                 " samples, got ", pad_samples);
   }
   const int pad = pad_samples;
 

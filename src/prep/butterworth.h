@@ -63,8 +63,7 @@ class SosFilter {
   // std::invalid_argument naming the offending value when the order is out of
   // range, the sample rate is not finite and positive, or the cutoff is not
   // strictly inside (0, sample_rate_hz / 2).
-  static SosFilter ButterworthLowPass(int order, double cutoff_hz,
-                                      double sample_rate_hz);
+  static SosFilter ButterworthLowPass(int order, double cutoff_hz, double sample_rate_hz);
 
   // A cascade of arbitrary sections; sample_rate_hz is only used to interpret
   // the frequency arguments of Response() and Magnitude().
@@ -94,8 +93,7 @@ class SosFilter {
   // (0 = start from rest): FilterWithState() from SteadyStateState() scaled by
   // initial_level in exact arithmetic, computed so that a constant input comes
   // out bit-exact (src/prep/README.md).
-  void Filter(std::span<const double> in, std::span<double> out,
-              double initial_level) const;
+  void Filter(std::span<const double> in, std::span<double> out, double initial_level) const;
 
   // Magnitude of the slowest-decaying pole, max |z_k| < 1 for a stable filter.
   // A transient in the filter state decays like r^k after k samples.
@@ -139,8 +137,7 @@ std::vector<double> FiltFilt(const SosFilter& filter, std::span<const double> x,
                              int pad_samples = -1);
 
 // FiltFilt on each axis of a 3-vector series independently.
-Series3 FiltFilt(const SosFilter& filter, const Series3& x,
-                 int pad_samples = -1);
+Series3 FiltFilt(const SosFilter& filter, const Series3& x, int pad_samples = -1);
 
 }  // namespace jcsweep::prep
 

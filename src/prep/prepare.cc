@@ -13,8 +13,7 @@ namespace jcsweep::prep {
 std::string PrepOptions::Validate(double sample_rate_hz) const {
   std::ostringstream out;
   if (filter_order < 1 || filter_order > SosFilter::kMaxOrder) {
-    out << "filter order must be in [1, " << SosFilter::kMaxOrder << "], got "
-        << filter_order;
+    out << "filter order must be in [1, " << SosFilter::kMaxOrder << "], got " << filter_order;
   } else if (!(std::isfinite(cutoff_hz) && cutoff_hz > 0.0)) {
     out << "cutoff must be positive and finite, got " << cutoff_hz << " Hz";
   } else if (!(cutoff_hz < 0.5 * sample_rate_hz)) {
@@ -32,8 +31,8 @@ PreparedRecording Prepare(const Recording& recording, const PrepOptions& options
     throw std::invalid_argument("preparation needs at least 4 samples, got " +
                                 std::to_string(recording.size()));
   }
-  const SosFilter low_pass = SosFilter::ButterworthLowPass(
-      options.filter_order, options.cutoff_hz, recording.sample_rate_hz);
+  const SosFilter low_pass = SosFilter::ButterworthLowPass(options.filter_order, options.cutoff_hz,
+                                                           recording.sample_rate_hz);
   PreparedRecording prepared;
   prepared.sample_rate_hz = recording.sample_rate_hz;
   prepared.t = recording.t;

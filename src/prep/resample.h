@@ -36,10 +36,10 @@ struct TimeBaseOptions {
 };
 
 struct TimeBase {
-  double step_s = 0.0;        // nominal step: the median step
-  double max_jitter_s = 0.0;  // largest |step - step_s| over steps that are not gaps
-  bool uniform = true;        // every non-gap step within uniform_tolerance
-  std::size_t dropouts = 0;   // steps over 1.5 nominal steps that are not gaps
+  double step_s = 0.0;            // nominal step: the median step
+  double max_jitter_s = 0.0;      // largest |step - step_s| over steps that are not gaps
+  bool uniform = true;            // every non-gap step within uniform_tolerance
+  std::size_t dropouts = 0;       // steps over 1.5 nominal steps that are not gaps
   std::vector<std::size_t> gaps;  // i such that t[i] -> t[i + 1] is a gap
   std::size_t short_step = 0;     // i + 1 of the first step under min_step_fraction; 0: none
 };

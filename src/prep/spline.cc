@@ -10,31 +10,26 @@
 
 namespace jcsweep::prep {
 
-NotAKnotSpline::NotAKnotSpline(std::span<const double> t,
-                               std::span<const double> y)
+NotAKnotSpline::NotAKnotSpline(std::span<const double> t, std::span<const double> y)
     : t_(t.begin(), t.end()), y_(y.begin(), y.end()) {
   if (t.size() != y.size()) {
-    ThrowInvalid("NotAKnotSpline: ", t.size(), " knots but ", y.size(),
-                 " values");
+    ThrowInvalid("NotAKnotSpline: ", t.size(), " knots but ", y.size(), " values");
   }
   const std::size_t n = t.size();
   if (n < static_cast<std::size_t>(kMinKnots)) {
-    ThrowInvalid("NotAKnotSpline: need at least ", kMinKnots, " knots, got ",
-                 n);
+    ThrowInvalid("NotAKnotSpline: need at least ", kMinKnots, " knots, got ", n);
   }
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(t[i])) {
-      ThrowInvalid("NotAKnotSpline: knot t[", i, "] = ", t[i],
-                   " is not finite");
+      ThrowInvalid("NotAKnotSpline: knot t[", i, "] = ", t[i], " is not finite");
     }
     if (!std::isfinite(y[i])) {
       // One NaN would spread through the global solve to every slope.
-      ThrowInvalid("NotAKnotSpline: value y[", i, "] = ", y[i],
-                   " is not finite");
+      ThrowInvalid("NotAKnotSpline: value y[", i, "] = ", y[i], " is not finite");
     }
     if (i > 0 && !(t[i] > t[i - 1])) {
-      ThrowInvalid("NotAKnotSpline: knots must be strictly increasing, but t[",
-                   i - 1, "] = ", t[i - 1], " and t[", i, "] = ", t[i]);
+      ThrowInvalid("NotAKnotSpline: knots must be strictly increasing, but t[", i - 1,
+                   "] = ", t[i - 1], " and t[", i, "] = ", t[i]);
     }
   }
 
@@ -60,9 +55,8 @@ NotAKnotSpline::NotAKnotSpline(std::span<const double> t,
   const double dn = t[n - 1] - t[n - 3];
   lower[n - 1] = dn;
   diag[n - 1] = dx[n - 3];
-  rhs[n - 1] = (dx[n - 2] * dx[n - 2] * m[n - 3] +
-                (2.0 * dn + dx[n - 2]) * dx[n - 3] * m[n - 2]) /
-               dn;
+  rhs[n - 1] =
+      (dx[n - 2] * dx[n - 2] * m[n - 3] + (2.0 * dn + dx[n - 2]) * dx[n - 3] * m[n - 2]) / dn;
 
   // Thomas algorithm: forward elimination, then back substitution.
   for (std::size_t i = 1; i < n; ++i) {
@@ -80,17 +74,14 @@ NotAKnotSpline::NotAKnotSpline(std::span<const double> t,
 NotAKnotSpline::Piece NotAKnotSpline::PieceAt(double t) const {
   // Index of the last knot <= t, kept within the intervals 0..n-2.
   const std::ptrdiff_t last = static_cast<std::ptrdiff_t>(t_.size()) - 2;
-  const std::ptrdiff_t found =
-      (std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1;
-  const auto i =
-      static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(found, 0, last));
+  const std::ptrdiff_t found = (std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1;
+  const auto i = static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(found, 0, last));
   // Hermite form: the cubic with the interval's end values and end slopes.
   const double h = t_[i + 1] - t_[i];
   const double m = (y_[i + 1] - y_[i]) / h;
   const double s0 = slopes_[i];
   const double s1 = slopes_[i + 1];
-  return {t - t_[i], y_[i], s0, (3.0 * m - 2.0 * s0 - s1) / h,
-          (s0 + s1 - 2.0 * m) / (h * h)};
+  return {t - t_[i], y_[i], s0, (3.0 * m - 2.0 * s0 - s1) / h, (s0 + s1 - 2.0 * m) / (h * h)};
 }
 
 double NotAKnotSpline::Value(double t) const {

@@ -49,9 +49,7 @@ constexpr double kLogSpanFactor = 20.0;
 
 // Whether [lo, hi] (the smallest and largest of some values) is positive and
 // spans at least kLogSpanFactor, so that a log scale reads better.
-bool SpansLogRange(double lo, double hi) {
-  return lo > 0.0 && hi / lo >= kLogSpanFactor;
-}
+bool SpansLogRange(double lo, double hi) { return lo > 0.0 && hi / lo >= kLogSpanFactor; }
 
 // On a log RMSE axis, lower CI edges further than this factor below the
 // smallest mean (or <= 0) are cut at the axis bottom rather than stretching
@@ -71,12 +69,9 @@ std::vector<std::string> MethodLabels(const std::vector<std::string>& further) {
 
 double Rmse(const SweepObservation& observation, int method) {
   switch (method) {
-    case kSfo:
-      return observation.sfo_rmse_mm;
-    case kSom:
-      return observation.som_rmse_mm;
-    case kSfoUnfiltered:
-      return observation.sfo_unfiltered_rmse_mm;
+    case kSfo: return observation.sfo_rmse_mm;
+    case kSom: return observation.som_rmse_mm;
+    case kSfoUnfiltered: return observation.sfo_unfiltered_rmse_mm;
     default: {
       const auto f = static_cast<std::size_t>(method - kPaperMethods);
       return f < observation.further_rmse_mm.size() ? observation.further_rmse_mm[f] : kNaN;
@@ -106,10 +101,8 @@ class Pool {
     summary.mean = sum / static_cast<double>(values_.size());
     if (values_.size() >= 2) {
       double squares = 0.0;
-      for (double v : values_)
-        squares += (v - summary.mean) * (v - summary.mean);
-      const double sd =
-          std::sqrt(squares / static_cast<double>(values_.size() - 1));
+      for (double v : values_) squares += (v - summary.mean) * (v - summary.mean);
+      const double sd = std::sqrt(squares / static_cast<double>(values_.size() - 1));
       summary.half_width = score::ConfidenceHalfWidth95(sd, values_.size());
     }
     return summary;
@@ -123,22 +116,19 @@ void Validate(const std::vector<SweepAxis>& axes,
               const std::vector<SweepObservation>& observations) {
   for (const SweepAxis& axis : axes) {
     if (axis.values.empty() || axis.labels.size() != axis.values.size()) {
-      throw std::invalid_argument(
-          "RenderSweepFigures: axis '" + axis.name +
-          "' needs as many labels as values, and at least one");
+      throw std::invalid_argument("RenderSweepFigures: axis '" + axis.name +
+                                  "' needs as many labels as values, and at least one");
     }
   }
   for (std::size_t k = 0; k < observations.size(); ++k) {
     const std::vector<int>& index = observations[k].value_index;
     bool valid = index.size() == axes.size();
     for (std::size_t a = 0; a < index.size() && valid; ++a) {
-      valid = index[a] >= 0 &&
-              static_cast<std::size_t>(index[a]) < axes[a].values.size();
+      valid = index[a] >= 0 && static_cast<std::size_t>(index[a]) < axes[a].values.size();
     }
     if (!valid) {
-      throw std::invalid_argument(
-          "RenderSweepFigures: observation " + std::to_string(k) +
-          " does not have one valid value index per axis");
+      throw std::invalid_argument("RenderSweepFigures: observation " + std::to_string(k) +
+                                  " does not have one valid value index per axis");
     }
   }
 }
@@ -186,8 +176,8 @@ std::pair<std::string, std::string> SplitUnit(const std::string& name) {
 std::string FileSafe(const std::string& name) {
   std::string safe = name;
   for (char& c : safe) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
-                    (c >= '0' && c <= '9') || c == '-' || c == '_';
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '-' || c == '_';
     if (!ok) c = '_';
   }
   return safe.empty() ? "axis" : safe;
@@ -200,8 +190,7 @@ bool IsCategorical(const SweepAxis& axis) {
 
 bool WantsLogX(const SweepAxis& axis) {
   if (IsCategorical(axis)) return false;
-  const auto [lo, hi] =
-      std::minmax_element(axis.values.begin(), axis.values.end());
+  const auto [lo, hi] = std::minmax_element(axis.values.begin(), axis.values.end());
   return SpansLogRange(*lo, *hi);
 }
 
@@ -329,8 +318,8 @@ void SetRmseAxis(const RmseExtent& extent, Panel& panel) {
     panel.y_label = "RMSE (mm, log scale)";
     // The means and CI edges, lower edges at most kLogBandFloorFactor below
     // the smallest mean, plus 4 % of the span in log units on each side.
-    const double lo = std::max(std::min(extent.mean_lo, extent.lower_lo),
-                               extent.mean_lo / kLogBandFloorFactor);
+    const double lo =
+        std::max(std::min(extent.mean_lo, extent.lower_lo), extent.mean_lo / kLogBandFloorFactor);
     const double hi = std::max(extent.mean_hi, extent.upper_hi);
     const double margin = std::pow(hi / lo, 0.04);
     panel.y_range = {{lo / margin, hi * margin}};
@@ -341,9 +330,8 @@ void SetRmseAxis(const RmseExtent& extent, Panel& panel) {
 }
 
 SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
-                       const std::vector<SweepObservation>& observations,
-                       std::size_t a, const std::string& sweep_name,
-                       const std::vector<std::string>& labels) {
+                       const std::vector<SweepObservation>& observations, std::size_t a,
+                       const std::string& sweep_name, const std::vector<std::string>& labels) {
   const SweepAxis& axis = axes[a];
   const int methods = static_cast<int>(labels.size());
   const std::vector<std::vector<Pool>> pools =
@@ -360,8 +348,7 @@ SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
   SetRmseAxis(extent, panel);
 
   const FigureOptions options{.panel_width = 760, .panel_height = 500};
-  const std::string title =
-      Prefix(sweep_name) + "RMSE against " + SplitUnit(axis.name).first;
+  const std::string title = Prefix(sweep_name) + "RMSE against " + SplitUnit(axis.name).first;
   SweepFigure figure;
   figure.file_name = "rmse_vs_" + FileSafe(axis.name) + ".png";
   figure.image = RenderFigure({panel}, 1, title, options);
@@ -372,9 +359,8 @@ SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
 // --- Heat maps over two axes ------------------------------------------------
 
 SweepFigure HeatFigure(const std::vector<SweepAxis>& axes,
-                       const std::vector<SweepObservation>& observations,
-                       std::size_t a, std::size_t b,
-                       const std::string& sweep_name,
+                       const std::vector<SweepObservation>& observations, std::size_t a,
+                       std::size_t b, const std::string& sweep_name,
                        const std::vector<std::string>& labels) {
   const SweepAxis& x_axis = axes[a];
   const SweepAxis& y_axis = axes[b];
@@ -430,11 +416,9 @@ SweepFigure HeatFigure(const std::vector<SweepAxis>& axes,
   }
 
   const FigureOptions options{.panel_width = 600, .panel_height = 460};
-  const std::string title =
-      Prefix(sweep_name) + "mean RMSE over replicates and other axes";
+  const std::string title = Prefix(sweep_name) + "mean RMSE over replicates and other axes";
   SweepFigure figure;
-  figure.file_name =
-      "heatmap_" + FileSafe(x_axis.name) + "_" + FileSafe(y_axis.name) + ".png";
+  figure.file_name = "heatmap_" + FileSafe(x_axis.name) + "_" + FileSafe(y_axis.name) + ".png";
   const int per_row = methods > kPaperMethods ? 3 : 2;
   figure.image = RenderHeatMaps(maps, per_row, title, options);
   figure.heat_maps = LayoutHeatMaps(maps, per_row, title, options).maps;
@@ -448,11 +432,10 @@ std::string AxisTitle(const std::string& parameter_name) {
   return unit.empty() ? words : words + " (" + unit + ")";
 }
 
-std::vector<SweepFigure> RenderSweepFigures(
-    const std::vector<SweepAxis>& axes,
-    const std::vector<SweepObservation>& observations,
-    const std::string& sweep_name,
-    const std::vector<std::string>& further_methods) {
+std::vector<SweepFigure> RenderSweepFigures(const std::vector<SweepAxis>& axes,
+                                            const std::vector<SweepObservation>& observations,
+                                            const std::string& sweep_name,
+                                            const std::vector<std::string>& further_methods) {
   Validate(axes, observations);
   const std::vector<std::string> labels = MethodLabels(further_methods);
   std::vector<SweepFigure> figures;

@@ -102,8 +102,7 @@ struct SweepFigure {
 // axis has no values or labels and values of different sizes, or an
 // observation's value_index does not have one valid index per axis.
 std::vector<SweepFigure> RenderSweepFigures(
-    const std::vector<SweepAxis>& axes,
-    const std::vector<SweepObservation>& observations,
+    const std::vector<SweepAxis>& axes, const std::vector<SweepObservation>& observations,
     const std::string& sweep_name,
     const std::vector<std::string>& further_methods = {});  // their labels
 

@@ -8,12 +8,10 @@
 namespace jcsweep::score {
 namespace {
 
-void CheckSizes(const char* function, const Series3& estimate,
-                const Series3& truth) {
+void CheckSizes(const char* function, const Series3& estimate, const Series3& truth) {
   if (estimate.size() != truth.size() || estimate.empty()) {
     throw std::invalid_argument(std::string(function) + ": estimate has " +
-                                std::to_string(estimate.size()) +
-                                " frames and truth has " +
+                                std::to_string(estimate.size()) + " frames and truth has " +
                                 std::to_string(truth.size()) +
                                 "; they must be the same, non-zero size");
   }

@@ -19,7 +19,6 @@ double LogGamma(double x) {
   return ::lgamma_r(x, &sign);
 }
 
-
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 // Lentz's guard against zero denominators (Numerical Recipes 3rd ed. 6.4).
@@ -42,9 +41,8 @@ std::string Describe(double a, double b, double x) {
 double StirlingCorrection(double x) {
   const double w = 1.0 / (x * x);
   // Coefficients B_{2k} / (2k (2k - 1)).
-  constexpr double kCoeffs[] = {
-      1.0 / 12.0,   -1.0 / 360.0,      1.0 / 1260.0, -1.0 / 1680.0,
-      1.0 / 1188.0, -691.0 / 360360.0, 1.0 / 156.0,  -3617.0 / 122400.0};
+  constexpr double kCoeffs[] = {1.0 / 12.0,   -1.0 / 360.0,      1.0 / 1260.0, -1.0 / 1680.0,
+                                1.0 / 1188.0, -691.0 / 360360.0, 1.0 / 156.0,  -3617.0 / 122400.0};
   double sum = 0.0;
   for (int k = static_cast<int>(std::size(kCoeffs)) - 1; k >= 0; --k) {
     sum = sum * w + kCoeffs[k];
@@ -62,9 +60,8 @@ double LogBeta(double a, double b) {
   const double large = std::max(a, b);
   const double sum = a + b;
   if (large >= kStirlingMin) {
-    const double ratio = -(large - 0.5) * std::log1p(small / large) -
-                         small * std::log(sum) + small +
-                         StirlingCorrection(large) - StirlingCorrection(sum);
+    const double ratio = -(large - 0.5) * std::log1p(small / large) - small * std::log(sum) +
+                         small + StirlingCorrection(large) - StirlingCorrection(sum);
     return LogGamma(small) + ratio;
   }
   return LogGamma(a) + LogGamma(b) - LogGamma(sum);
@@ -104,19 +101,16 @@ double Prefactor(double a, double b, double x, double y) {
   const double e_sum = x * b - y * a;  // (x - x0)(a + b), from both x and y.
   const double u = e_sum / a;
   const double w = -e_sum / b;
-  const double exponent = -(a * ZMinusLog1p(u) + b * ZMinusLog1p(w)) +
-                          StirlingCorrection(sum) - StirlingCorrection(a) -
-                          StirlingCorrection(b);
-  return std::sqrt(a / (2.0 * std::numbers::pi)) * std::sqrt(b / sum) *
-         std::exp(exponent);
+  const double exponent = -(a * ZMinusLog1p(u) + b * ZMinusLog1p(w)) + StirlingCorrection(sum) -
+                          StirlingCorrection(a) - StirlingCorrection(b);
+  return std::sqrt(a / (2.0 * std::numbers::pi)) * std::sqrt(b / sum) * std::exp(exponent);
 }
 
 // The continued fraction for B(x; a, b) / (x^a (1-x)^b / a), modified Lentz
 // (Numerical Recipes 3rd ed. betacf). Converges quickly for
 // x < (a + 1) / (a + b + 2), in O(sqrt(max(a, b))) steps.
 double BetaContinuedFraction(double a, double b, double x) {
-  const int max_iterations =
-      1000 + static_cast<int>(10.0 * std::sqrt(std::max(a, b)));
+  const int max_iterations = 1000 + static_cast<int>(10.0 * std::sqrt(std::max(a, b)));
   const double qab = a + b;
   const double qap = a + 1.0;
   const double qam = a - 1.0;
@@ -146,9 +140,8 @@ double BetaContinuedFraction(double a, double b, double x) {
     h *= del;
     if (std::fabs(del - 1.0) <= kEpsilon) return h;
   }
-  throw std::runtime_error(
-      "RegularizedIncompleteBeta: continued fraction did not converge for " +
-      Describe(a, b, x));
+  throw std::runtime_error("RegularizedIncompleteBeta: continued fraction did not converge for " +
+                           Describe(a, b, x));
 }
 
 // I_x(a, b) given both x and y = 1 - x, so callers that know 1 - x more
@@ -183,8 +176,7 @@ std::vector<double> Deviations(std::span<const double> x) {
   return dev;
 }
 
-double SumOfProducts(const std::vector<double>& u,
-                     const std::vector<double>& v) {
+double SumOfProducts(const std::vector<double>& u, const std::vector<double>& v) {
   double sum = 0.0;
   for (std::size_t i = 0; i < u.size(); ++i) sum += u[i] * v[i];
   return sum;
@@ -198,8 +190,7 @@ double LagOneSum(const std::vector<double>& dev) {
 }
 
 bool AllFinite(std::span<const double> x) {
-  return std::all_of(x.begin(), x.end(),
-                     [](double v) { return std::isfinite(v); });
+  return std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
 }
 
 // See kConstantRelativeTolerance.
@@ -291,13 +282,11 @@ std::optional<Correlation> PearsonCorrelation(std::span<const double> x,
   }
   const double sxy = SumOfProducts(dx, dy);
   // Separate square roots so sxx * syy cannot overflow or underflow.
-  const double r =
-      std::clamp(sxy / (std::sqrt(sxx) * std::sqrt(syy)), -1.0, 1.0);
+  const double r = std::clamp(sxy / (std::sqrt(sxx) * std::sqrt(syy)), -1.0, 1.0);
   const double n = static_cast<double>(x.size());
   const double rho_product = (LagOneSum(dx) / sxx) * (LagOneSum(dy) / syy);
-  const double n_effective =
-      std::clamp(n * (1.0 - rho_product) / (1.0 + rho_product),
-                 static_cast<double>(kMinCorrelationSamples), n);
+  const double n_effective = std::clamp(n * (1.0 - rho_product) / (1.0 + rho_product),
+                                        static_cast<double>(kMinCorrelationSamples), n);
   Correlation result;
   result.r = r;
   result.p = TwoSidedPValueForCorrelation(r, n);
@@ -308,12 +297,10 @@ std::optional<Correlation> PearsonCorrelation(std::span<const double> x,
 
 double StudentTQuantile(double p, double dof) {
   if (!(p > 0.0 && p < 1.0)) {
-    throw std::invalid_argument("StudentTQuantile: p must lie in (0, 1), got " +
-                                std::to_string(p));
+    throw std::invalid_argument("StudentTQuantile: p must lie in (0, 1), got " + std::to_string(p));
   }
   if (!(dof > 0.0)) {
-    throw std::invalid_argument("StudentTQuantile: dof must be > 0, got " +
-                                std::to_string(dof));
+    throw std::invalid_argument("StudentTQuantile: dof must be > 0, got " + std::to_string(dof));
   }
   if (p == 0.5) return 0.0;
   // Symmetry: solve in the upper half.

@@ -91,8 +91,7 @@ struct Correlation {
 // constant (see kConstantRelativeTolerance). If any sample is non-finite the
 // result is a Correlation whose fields are all NaN, not nullopt, so a broken
 // estimate shows up as non-finite rather than as "no correlation".
-std::optional<Correlation> PearsonCorrelation(std::span<const double> x,
-                                              std::span<const double> y);
+std::optional<Correlation> PearsonCorrelation(std::span<const double> x, std::span<const double> y);
 
 }  // namespace jcsweep::score
 

@@ -23,10 +23,8 @@ Vec3 ToSensor(double psi, const Eigen::Vector2d& v) {
 
 // One IMU at l = d + s(t) from the elbow along +/-u (side = -1 for IMU 1,
 // +1 for IMU 2): (D6)-(D9) relative to the elbow, then shifted onto it.
-MountedSensorKinematics EvaluateMounted(double side, double distance,
-                                        const StaModel& sta, double t,
-                                        double theta, double theta_dot,
-                                        double theta_ddot,
+MountedSensorKinematics EvaluateMounted(double side, double distance, const StaModel& sta, double t,
+                                        double theta, double theta_dot, double theta_ddot,
                                         const Eigen::Vector2d& elbow_position,
                                         const Eigen::Vector2d& elbow_acceleration,
                                         double orientation_offset) {
@@ -38,9 +36,9 @@ MountedSensorKinematics EvaluateMounted(double side, double distance,
 
   MountedSensorKinematics k;
   k.position = elbow_position + side * l * u;
-  k.acceleration = elbow_acceleration +
-                   side * ((spring.accel - l * theta_dot * theta_dot) * u +
-                           (2.0 * spring.rate * theta_dot + l * theta_ddot) * n);
+  k.acceleration =
+      elbow_acceleration + side * ((spring.accel - l * theta_dot * theta_dot) * u +
+                                   (2.0 * spring.rate * theta_dot + l * theta_ddot) * n);
   k.orientation_rad = theta + orientation_offset + phi.value;
   k.rate_rad_s = theta_dot + phi.rate;
   k.angular_accel_rad_s2 = theta_ddot + phi.accel;
@@ -49,12 +47,12 @@ MountedSensorKinematics EvaluateMounted(double side, double distance,
   return k;
 }
 
-void FillSample(const MountedSensorKinematics& k, double g, std::size_t i,
-                Recording& rec, Series3& alpha) {
+void FillSample(const MountedSensorKinematics& k, double g, std::size_t i, Recording& rec,
+                Series3& alpha) {
   rec.acc[i] = ToSensor(k.orientation_rad, k.acceleration + Eigen::Vector2d(0.0, g));
   rec.gyr[i] = Vec3(0.0, 0.0, k.rate_rad_s);
-  (*rec.true_r)[i] = Vec3(k.distance_m * std::sin(k.phi_rad),
-                          k.distance_m * std::cos(k.phi_rad), 0.0);
+  (*rec.true_r)[i] =
+      Vec3(k.distance_m * std::sin(k.phi_rad), k.distance_m * std::cos(k.phi_rad), 0.0);
   alpha[i] = Vec3(0.0, 0.0, k.angular_accel_rad_s2);
 }
 
@@ -101,12 +99,12 @@ std::string TwoSensorMount::Validate(const DoublePendulumParams& pendulum) const
   const double l1 = pendulum.link1_length_m, l2 = pendulum.link2_length_m;
   if (!(std::isfinite(proximal_distance_m) && proximal_distance_m > 0.0 &&
         proximal_distance_m <= l1)) {
-    out << "proximal_distance_m must lie in (0, link1_length_m = " << l1
-        << "], got " << proximal_distance_m << " m";
+    out << "proximal_distance_m must lie in (0, link1_length_m = " << l1 << "], got "
+        << proximal_distance_m << " m";
   } else if (!(std::isfinite(distal_distance_m) && distal_distance_m > 0.0 &&
                distal_distance_m <= l2)) {
-    out << "distal_distance_m must lie in (0, link2_length_m = " << l2
-        << "], got " << distal_distance_m << " m";
+    out << "distal_distance_m must lie in (0, link2_length_m = " << l2 << "], got "
+        << distal_distance_m << " m";
   } else if (std::string e = proximal_sta.Validate(); !e.empty()) {
     out << "proximal_sta: " << e;
   } else if (std::string e2 = distal_sta.Validate(); !e2.empty()) {
@@ -126,22 +124,19 @@ Eigen::Vector2d DoublePendulumAccelerations(const DoublePendulumParams& params,
   // (D3)-(D4) as M theta'' = b, solved by Cramer's rule.
   const double m11 = (m1 + m2) * l1, m12 = m2 * l2 * c;
   const double m21 = l1 * c, m22 = l2;
-  const double b1 = -m2 * l2 * theta_dot[1] * theta_dot[1] * s -
-                    (m1 + m2) * g * std::sin(theta[0]);
+  const double b1 = -m2 * l2 * theta_dot[1] * theta_dot[1] * s - (m1 + m2) * g * std::sin(theta[0]);
   const double b2 = l1 * theta_dot[0] * theta_dot[0] * s - g * std::sin(theta[1]);
   const double det = l1 * l2 * (m1 + m2 * s * s);  // = m11 m22 - m12 m21
   return {(b1 * m22 - m12 * b2) / det, (m11 * b2 - m21 * b1) / det};
 }
 
-double DoublePendulumEnergy(const DoublePendulumParams& params,
-                            const Eigen::Vector2d& theta,
+double DoublePendulumEnergy(const DoublePendulumParams& params, const Eigen::Vector2d& theta,
                             const Eigen::Vector2d& theta_dot) {
   const double l1 = params.link1_length_m, l2 = params.link2_length_m;
   const double m1 = params.mass1_kg, m2 = params.mass2_kg;
   const double g = params.gravity_m_s2;
   const double w1 = theta_dot[0], w2 = theta_dot[1];
-  const double kinetic = 0.5 * (m1 + m2) * l1 * l1 * w1 * w1 +
-                         0.5 * m2 * l2 * l2 * w2 * w2 +
+  const double kinetic = 0.5 * (m1 + m2) * l1 * l1 * w1 * w1 + 0.5 * m2 * l2 * l2 * w2 * w2 +
                          m2 * l1 * l2 * w1 * w2 * std::cos(theta[0] - theta[1]);
   const double potential =
       -(m1 + m2) * g * l1 * std::cos(theta[0]) - m2 * g * l2 * std::cos(theta[1]);
@@ -167,8 +162,7 @@ DoublePendulumTrajectory IntegrateDoublePendulum(const DoublePendulumParams& par
   traj.theta.resize(t.size());
   traj.theta_dot.resize(t.size());
   traj.theta_ddot.resize(t.size());
-  auto record = [&](std::size_t i, const Eigen::Vector2d& theta,
-                    const Eigen::Vector2d& theta_dot) {
+  auto record = [&](std::size_t i, const Eigen::Vector2d& theta, const Eigen::Vector2d& theta_dot) {
     traj.theta[i] = theta;
     traj.theta_dot[i] = theta_dot;
     traj.theta_ddot[i] = DoublePendulumAccelerations(params, theta, theta_dot);
@@ -183,8 +177,8 @@ DoublePendulumTrajectory IntegrateDoublePendulum(const DoublePendulumParams& par
   IntegrateOde(
       "double pendulum", "IntegrateDoublePendulum", y0, t, options,
       [&params](double, const double* y, double* ydot) {
-        const Eigen::Vector2d acc = DoublePendulumAccelerations(
-            params, Eigen::Vector2d(y[0], y[1]), Eigen::Vector2d(y[2], y[3]));
+        const Eigen::Vector2d acc = DoublePendulumAccelerations(params, Eigen::Vector2d(y[0], y[1]),
+                                                                Eigen::Vector2d(y[2], y[3]));
         ydot[0] = y[2];
         ydot[1] = y[3];
         ydot[2] = acc[0];
@@ -196,29 +190,28 @@ DoublePendulumTrajectory IntegrateDoublePendulum(const DoublePendulumParams& par
   return traj;
 }
 
-DoublePendulumKinematics EvaluateDoublePendulum(
-    const DoublePendulumParams& params, const TwoSensorMount& mount, double t,
-    const Eigen::Vector2d& theta, const Eigen::Vector2d& theta_dot,
-    const Eigen::Vector2d& theta_ddot) {
+DoublePendulumKinematics EvaluateDoublePendulum(const DoublePendulumParams& params,
+                                                const TwoSensorMount& mount, double t,
+                                                const Eigen::Vector2d& theta,
+                                                const Eigen::Vector2d& theta_dot,
+                                                const Eigen::Vector2d& theta_ddot) {
   const double l1 = params.link1_length_m;
   DoublePendulumKinematics k;
   k.elbow_position = l1 * Along(theta[0]);
-  k.elbow_acceleration = l1 * (theta_ddot[0] * Normal(theta[0]) -
-                               theta_dot[0] * theta_dot[0] * Along(theta[0]));
+  k.elbow_acceleration =
+      l1 * (theta_ddot[0] * Normal(theta[0]) - theta_dot[0] * theta_dot[0] * Along(theta[0]));
   // y_s1 = -u1 is R(th1) e_y; y_s2 = u2 is R(th2 + pi) e_y.
-  k.proximal = EvaluateMounted(-1.0, mount.proximal_distance_m, mount.proximal_sta, t,
-                               theta[0], theta_dot[0], theta_ddot[0], k.elbow_position,
-                               k.elbow_acceleration, 0.0);
-  k.distal = EvaluateMounted(+1.0, mount.distal_distance_m, mount.distal_sta, t,
-                             theta[1], theta_dot[1], theta_ddot[1], k.elbow_position,
-                             k.elbow_acceleration, std::numbers::pi);
+  k.proximal =
+      EvaluateMounted(-1.0, mount.proximal_distance_m, mount.proximal_sta, t, theta[0],
+                      theta_dot[0], theta_ddot[0], k.elbow_position, k.elbow_acceleration, 0.0);
+  k.distal =
+      EvaluateMounted(+1.0, mount.distal_distance_m, mount.distal_sta, t, theta[1], theta_dot[1],
+                      theta_ddot[1], k.elbow_position, k.elbow_acceleration, std::numbers::pi);
   return k;
 }
 
-SensorPair DoublePendulumTruth(const DoublePendulumParams& params,
-                               const TwoSensorMount& mount,
-                               const DoublePendulumTrajectory& trajectory,
-                               double sample_rate_hz) {
+SensorPair DoublePendulumTruth(const DoublePendulumParams& params, const TwoSensorMount& mount,
+                               const DoublePendulumTrajectory& trajectory, double sample_rate_hz) {
   ThrowIfInvalid(params.Validate());
   ThrowIfInvalid(mount.Validate(params));
   if (!PositiveFinite(sample_rate_hz)) {
@@ -263,10 +256,10 @@ SensorPair SimulateDoublePendulum(const DoublePendulumSimulation& params, std::u
   auto truth_at_instants = [&](std::uint64_t sensor_seed) {
     return DoublePendulumTruth(
         params.pendulum, params.mount,
-        IntegrateDoublePendulum(params.pendulum,
-                                SampleInstants(params.duration_s, params.sample_rate_hz,
-                                               params.errors, sensor_seed),
-                                params.integrator),
+        IntegrateDoublePendulum(
+            params.pendulum,
+            SampleInstants(params.duration_s, params.sample_rate_hz, params.errors, sensor_seed),
+            params.integrator),
         params.sample_rate_hz);
   };
   SensorPair pair = truth_at_instants(seeds[0]);

@@ -99,9 +99,9 @@ struct DoublePendulumTrajectory {
 // reports it at every t[i]; t must be non-decreasing (jitter is fine).
 // Throws std::invalid_argument on bad parameters or times, IntegrationError
 // with CVODE's message on CVODE failure.
-DoublePendulumTrajectory IntegrateDoublePendulum(
-    const DoublePendulumParams& params, const std::vector<double>& t,
-    const IntegratorOptions& options = {});
+DoublePendulumTrajectory IntegrateDoublePendulum(const DoublePendulumParams& params,
+                                                 const std::vector<double>& t,
+                                                 const IntegratorOptions& options = {});
 
 // (th1'', th2'') from (D3)-(D4).
 Eigen::Vector2d DoublePendulumAccelerations(const DoublePendulumParams& params,
@@ -109,8 +109,7 @@ Eigen::Vector2d DoublePendulumAccelerations(const DoublePendulumParams& params,
                                             const Eigen::Vector2d& theta_dot);
 
 // E = T + V of (D1)-(D2), J.
-double DoublePendulumEnergy(const DoublePendulumParams& params,
-                            const Eigen::Vector2d& theta,
+double DoublePendulumEnergy(const DoublePendulumParams& params, const Eigen::Vector2d& theta,
                             const Eigen::Vector2d& theta_dot);
 
 // Where each IMU sits and how it moves relative to its link.
@@ -128,13 +127,13 @@ struct TwoSensorMount {
 
 // One IMU's planar pose and its derivatives, world frame.
 struct MountedSensorKinematics {
-  Eigen::Vector2d position;              // p_i, m
-  Eigen::Vector2d acceleration;          // p_i'', m/s^2
-  double orientation_rad = 0.0;          // psi_i
-  double rate_rad_s = 0.0;               // psi_i' = omega_i.z
-  double angular_accel_rad_s2 = 0.0;     // psi_i'' = alpha_i.z
-  double distance_m = 0.0;               // l_i = d_i + s_i
-  double phi_rad = 0.0;                  // STA rotation
+  Eigen::Vector2d position;           // p_i, m
+  Eigen::Vector2d acceleration;       // p_i'', m/s^2
+  double orientation_rad = 0.0;       // psi_i
+  double rate_rad_s = 0.0;            // psi_i' = omega_i.z
+  double angular_accel_rad_s2 = 0.0;  // psi_i'' = alpha_i.z
+  double distance_m = 0.0;            // l_i = d_i + s_i
+  double phi_rad = 0.0;               // STA rotation
 };
 
 struct DoublePendulumKinematics {
@@ -146,10 +145,11 @@ struct DoublePendulumKinematics {
 
 // (D5)-(D9) at one instant. The positions and orientations use only t and
 // theta; the rates only add theta_dot, the accelerations theta_ddot.
-DoublePendulumKinematics EvaluateDoublePendulum(
-    const DoublePendulumParams& params, const TwoSensorMount& mount, double t,
-    const Eigen::Vector2d& theta, const Eigen::Vector2d& theta_dot,
-    const Eigen::Vector2d& theta_ddot);
+DoublePendulumKinematics EvaluateDoublePendulum(const DoublePendulumParams& params,
+                                                const TwoSensorMount& mount, double t,
+                                                const Eigen::Vector2d& theta,
+                                                const Eigen::Vector2d& theta_dot,
+                                                const Eigen::Vector2d& theta_ddot);
 
 // Noise-free readings of both IMUs on the trajectory's times (the caller
 // adds noise and sensor errors), with the truths that a recording cannot
@@ -164,10 +164,8 @@ struct SensorPair {
 
 // sample_rate_hz is stored in both recordings as their nominal rate.
 // Throws std::invalid_argument on bad parameters or mount.
-SensorPair DoublePendulumTruth(const DoublePendulumParams& params,
-                               const TwoSensorMount& mount,
-                               const DoublePendulumTrajectory& trajectory,
-                               double sample_rate_hz);
+SensorPair DoublePendulumTruth(const DoublePendulumParams& params, const TwoSensorMount& mount,
+                               const DoublePendulumTrajectory& trajectory, double sample_rate_hz);
 
 // A simulated two-sensor case: the double pendulum, the two mounts, the
 // sample grid, and each sensor's noise and errors (the same model for both,

@@ -14,8 +14,7 @@ std::string Measurement::Validate() const {
   if (!(std::isfinite(duration_s) && duration_s > 0.0)) {
     out << "duration must be positive and finite, got " << duration_s << " s";
   } else if (!(std::isfinite(sample_rate_hz) && sample_rate_hz > 0.0)) {
-    out << "sample rate must be positive and finite, got " << sample_rate_hz
-        << " Hz";
+    out << "sample rate must be positive and finite, got " << sample_rate_hz << " Hz";
   } else if (duration_s * sample_rate_hz < 3.0) {
     out << "duration " << duration_s << " s at " << sample_rate_hz
         << " Hz gives fewer than 4 samples";
@@ -23,11 +22,11 @@ std::string Measurement::Validate() const {
     out << "duration " << duration_s << " s at " << sample_rate_hz
         << " Hz gives more than 1e8 samples";
   } else if (!(std::isfinite(noise.acc_sigma_m_s2) && noise.acc_sigma_m_s2 >= 0.0)) {
-    out << "accelerometer noise must be finite and non-negative, got "
-        << noise.acc_sigma_m_s2 << " m/s^2";
+    out << "accelerometer noise must be finite and non-negative, got " << noise.acc_sigma_m_s2
+        << " m/s^2";
   } else if (!(std::isfinite(noise.gyr_sigma_rad_s) && noise.gyr_sigma_rad_s >= 0.0)) {
-    out << "gyroscope noise must be finite and non-negative, got "
-        << noise.gyr_sigma_rad_s << " rad/s";
+    out << "gyroscope noise must be finite and non-negative, got " << noise.gyr_sigma_rad_s
+        << " rad/s";
   } else if (std::string e = errors.Validate(sample_rate_hz); !e.empty()) {
     out << e;
   }
@@ -40,9 +39,8 @@ std::string SimulationParams::Validate() const {
   return sta.Validate();
 }
 
-SensorKinematics EvaluateSensor(const SimulationParams& params, double t,
-                                double theta, double theta_dot,
-                                double theta_ddot) {
+SensorKinematics EvaluateSensor(const SimulationParams& params, double t, double theta,
+                                double theta_dot, double theta_ddot) {
   const StaSample spring = EvaluateSta(params.sta.spring_m, t);
   const StaSample phi = EvaluateSta(params.sta.rotation_rad, t);
   const Eigen::Vector2d u(std::sin(theta), -std::cos(theta));
@@ -82,8 +80,7 @@ void MeasureTruth(const NoiseParams& noise, const SensorErrorParams& errors, std
   }
 }
 
-Recording SynthesizeRecording(const SimulationParams& params,
-                              const PendulumTrajectory& trajectory,
+Recording SynthesizeRecording(const SimulationParams& params, const PendulumTrajectory& trajectory,
                               std::uint64_t seed) {
   const std::size_t n = trajectory.t.size();
   Recording rec;
@@ -102,9 +99,8 @@ Recording SynthesizeRecording(const SimulationParams& params,
   const double g = params.pendulum.gravity_m_s2;
 
   for (std::size_t i = 0; i < n; ++i) {
-    const SensorKinematics k =
-        EvaluateSensor(params, trajectory.t[i], trajectory.theta[i],
-                       trajectory.theta_dot[i], trajectory.theta_ddot[i]);
+    const SensorKinematics k = EvaluateSensor(params, trajectory.t[i], trajectory.theta[i],
+                                              trajectory.theta_dot[i], trajectory.theta_ddot[i]);
     const double c = std::cos(k.orientation_rad);
     const double s = std::sin(k.orientation_rad);
     // Specific force in the world frame, then R(psi)^T.
@@ -112,8 +108,8 @@ Recording SynthesizeRecording(const SimulationParams& params,
     const double fy = k.acceleration.y() + g;
     rec.acc[i] = Vec3(c * fx + s * fy, -s * fx + c * fy, 0.0);
     rec.gyr[i] = Vec3(0.0, 0.0, k.rate_rad_s);
-    (*rec.true_r)[i] = Vec3(k.distance_m * std::sin(k.phi_rad),
-                            k.distance_m * std::cos(k.phi_rad), 0.0);
+    (*rec.true_r)[i] =
+        Vec3(k.distance_m * std::sin(k.phi_rad), k.distance_m * std::cos(k.phi_rad), 0.0);
   }
   MeasureTruth(params.noise, params.errors, seed, &rec);
   return rec;
@@ -121,10 +117,10 @@ Recording SynthesizeRecording(const SimulationParams& params,
 
 Recording SimulateRecording(const SimulationParams& params, std::uint64_t seed) {
   ThrowIfInvalid(params.Validate());
-  const PendulumTrajectory trajectory =
-      IntegratePendulum(params.pendulum,
-                        SampleInstants(params.duration_s, params.sample_rate_hz, params.errors, seed),
-                        params.integrator);
+  const PendulumTrajectory trajectory = IntegratePendulum(
+      params.pendulum,
+      SampleInstants(params.duration_s, params.sample_rate_hz, params.errors, seed),
+      params.integrator);
   return SynthesizeRecording(params, trajectory, seed);
 }
 

@@ -74,9 +74,8 @@ struct SensorKinematics {
   double phi_rad = 0.0;          // relative rotation
 };
 
-SensorKinematics EvaluateSensor(const SimulationParams& params, double t,
-                                double theta, double theta_dot,
-                                double theta_ddot);
+SensorKinematics EvaluateSensor(const SimulationParams& params, double t, double theta,
+                                double theta_dot, double theta_ddot);
 
 // The instants a sensor samples at: the nominal grid UniformTimes(duration,
 // rate), moved by errors' sampling jitter (JitteredTimes) when there is any.
@@ -93,8 +92,7 @@ void MeasureTruth(const NoiseParams& noise, const SensorErrorParams& errors, std
 // seed) (reusable across STA, noise and sensor-error settings that share the
 // pendulum and, with jitter, the seed). Noise-free when both sigmas are 0
 // and no error is on.
-Recording SynthesizeRecording(const SimulationParams& params,
-                              const PendulumTrajectory& trajectory,
+Recording SynthesizeRecording(const SimulationParams& params, const PendulumTrajectory& trajectory,
                               std::uint64_t seed);
 
 // Integrate the pendulum at the sample instants and synthesise the recording.

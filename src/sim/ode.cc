@@ -6,9 +6,9 @@
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.hpp>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sundials/sundials_context.hpp>
 
 namespace jcsweep::sim {
 namespace {
@@ -44,8 +44,8 @@ struct LinSolDeleter {
 }  // namespace
 
 void IntegrateOde(const std::string& what, const std::string& caller, std::span<const double> y0,
-                  const std::vector<double>& t, const IntegratorOptions& options,
-                  const OdeRhs& rhs, const OdeRecord& record) {
+                  const std::vector<double>& t, const IntegratorOptions& options, const OdeRhs& rhs,
+                  const OdeRecord& record) {
   const std::string failed = what + " integration failed: ";
   std::string cvode_message;
   auto check = [&](int flag, const char* call) {
@@ -78,8 +78,7 @@ void IntegrateOde(const std::string& what, const std::string& caller, std::span<
   require(solver.get(), "SUNLinSol_Dense");
   std::unique_ptr<void, CvodeMemDeleter> mem(CVodeCreate(CV_ADAMS, context));
   require(mem.get(), "CVodeCreate");
-  check(CVodeSetErrHandlerFn(mem.get(), CaptureCvodeError, &cvode_message),
-        "CVodeSetErrHandlerFn");
+  check(CVodeSetErrHandlerFn(mem.get(), CaptureCvodeError, &cvode_message), "CVodeSetErrHandlerFn");
   check(CVodeInit(mem.get(), Rhs, t[0], y.get()), "CVodeInit");
   check(CVodeSetUserData(mem.get(), const_cast<OdeRhs*>(&rhs)), "CVodeSetUserData");
   check(CVodeSStolerances(mem.get(), options.relative_tolerance, options.absolute_tolerance),

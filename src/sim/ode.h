@@ -48,8 +48,8 @@ using OdeRecord = std::function<void(std::size_t i, const double* y)>;
 // Throws std::invalid_argument, naming `caller`, for decreasing times, and
 // IntegrationError for a CVODE failure or a non-finite state.
 void IntegrateOde(const std::string& what, const std::string& caller, std::span<const double> y0,
-                  const std::vector<double>& t, const IntegratorOptions& options,
-                  const OdeRhs& rhs, const OdeRecord& record);
+                  const std::vector<double>& t, const IntegratorOptions& options, const OdeRhs& rhs,
+                  const OdeRecord& record);
 
 }  // namespace jcsweep::sim
 

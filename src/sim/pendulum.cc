@@ -11,11 +11,9 @@ namespace jcsweep::sim {
 std::string PendulumParams::Validate() const {
   std::ostringstream out;
   if (!(std::isfinite(link_length_m) && link_length_m > 0.0)) {
-    out << "link length must be positive and finite, got " << link_length_m
-        << " m";
+    out << "link length must be positive and finite, got " << link_length_m << " m";
   } else if (!(std::isfinite(gravity_m_s2) && gravity_m_s2 > 0.0)) {
-    out << "gravity must be positive and finite, got " << gravity_m_s2
-        << " m/s^2";
+    out << "gravity must be positive and finite, got " << gravity_m_s2 << " m/s^2";
   } else if (!std::isfinite(release_angle_rad)) {
     out << "release angle must be finite, got " << release_angle_rad;
   } else if (!std::isfinite(release_rate_rad_s)) {
@@ -24,25 +22,22 @@ std::string PendulumParams::Validate() const {
   return out.str();
 }
 
-double PendulumEnergy(const PendulumParams& params, double theta,
-                      double theta_dot) {
+double PendulumEnergy(const PendulumParams& params, double theta, double theta_dot) {
   const double l = params.link_length_m;
-  return 0.5 * l * l * theta_dot * theta_dot -
-         params.gravity_m_s2 * l * std::cos(theta);
+  return 0.5 * l * l * theta_dot * theta_dot - params.gravity_m_s2 * l * std::cos(theta);
 }
 
 std::vector<double> UniformTimes(double duration_s, double sample_rate_hz) {
   if (!(std::isfinite(duration_s) && duration_s > 0.0) ||
       !(std::isfinite(sample_rate_hz) && sample_rate_hz > 0.0)) {
     std::ostringstream out;
-    out << "UniformTimes needs a positive duration and sample rate, got "
-        << duration_s << " s and " << sample_rate_hz << " Hz";
+    out << "UniformTimes needs a positive duration and sample rate, got " << duration_s << " s and "
+        << sample_rate_hz << " Hz";
     throw std::invalid_argument(out.str());
   }
   // The small allowance keeps 25.12 s * 100 Hz (2512.0000000000005 or
   // 2511.9999999999995 in floating point) at 2512 intervals.
-  const auto intervals =
-      static_cast<std::size_t>(std::floor(duration_s * sample_rate_hz + 1e-6));
+  const auto intervals = static_cast<std::size_t>(std::floor(duration_s * sample_rate_hz + 1e-6));
   std::vector<double> t(intervals + 1);
   for (std::size_t i = 0; i < t.size(); ++i) {
     t[i] = static_cast<double>(i) / sample_rate_hz;
@@ -50,8 +45,7 @@ std::vector<double> UniformTimes(double duration_s, double sample_rate_hz) {
   return t;
 }
 
-PendulumTrajectory IntegratePendulum(const PendulumParams& params,
-                                     const std::vector<double>& t,
+PendulumTrajectory IntegratePendulum(const PendulumParams& params, const std::vector<double>& t,
                                      const IntegratorOptions& options) {
   ThrowIfInvalid(params.Validate());
   if (t.empty()) throw std::invalid_argument("IntegratePendulum: no output times");

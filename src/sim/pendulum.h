@@ -51,13 +51,11 @@ struct PendulumTrajectory {
 
 // Integrates (P1) from t[0] with the release state and reports it at every
 // t[i]. t must be non-decreasing and start at the release time.
-PendulumTrajectory IntegratePendulum(const PendulumParams& params,
-                                     const std::vector<double>& t,
+PendulumTrajectory IntegratePendulum(const PendulumParams& params, const std::vector<double>& t,
                                      const IntegratorOptions& options = {});
 
 // (P2), per unit mass, in J/kg.
-double PendulumEnergy(const PendulumParams& params, double theta,
-                      double theta_dot);
+double PendulumEnergy(const PendulumParams& params, double theta, double theta_dot);
 
 // t[i] = i / sample_rate_hz for i = 0 .. floor(duration * rate), both ends
 // included (25.12 s at 100 Hz gives 2513 samples).

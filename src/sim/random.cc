@@ -46,9 +46,7 @@ std::uint64_t NormalStream::NextBits() {
   return result;
 }
 
-double NormalStream::NextUniform() {
-  return static_cast<double>(NextBits() >> 11) * 0x1.0p-53;
-}
+double NormalStream::NextUniform() { return static_cast<double>(NextBits() >> 11) * 0x1.0p-53; }
 
 double NormalStream::Next() {
   if (has_spare_) {

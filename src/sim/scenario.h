@@ -42,7 +42,7 @@ const Choices<Mechanism>& MechanismChoices();
 struct Scenario : SimulationParams {
   Mechanism mechanism = Mechanism::kPlanar;
   SphericalPendulumParams spherical;
-  SphericalSensorParams spherical_sensor;  // its STA fields are set from `sta`
+  SphericalSensorParams spherical_sensor;     // its STA fields are set from `sta`
   Vec3 sta_translation_axis = Vec3::UnitY();  // ball joint: along the link
   Vec3 sta_rotation_axis = Vec3::UnitZ();
   DoublePendulumParams double_pendulum;

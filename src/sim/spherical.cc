@@ -6,7 +6,6 @@
 #include <memory>
 #include <sstream>
 
-
 namespace jcsweep::sim {
 namespace {
 
@@ -27,8 +26,7 @@ Vec3 CentreOfMass(const SphericalPendulumParams& p) {
 
 // (S3) solved for w'; I is diagonal.
 Vec3 AngularAcceleration(const Vec3& inertia_diagonal, const Vec3& centre,
-                         const Vec3& gravity_world, const Matrix3d& rotation,
-                         const Vec3& w) {
+                         const Vec3& gravity_world, const Matrix3d& rotation, const Vec3& w) {
   const Vec3 torque = -w.cross(inertia_diagonal.cwiseProduct(w)) +
                       centre.cross(rotation.transpose() * gravity_world);
   return torque.cwiseQuotient(inertia_diagonal);
@@ -47,9 +45,8 @@ void SphericalRhs(const RhsData& data, const double* s, double* ds) {
   const Vec3 qv = q.vec();
   ds[0] = -0.5 * qv.dot(w);
   Eigen::Map<Vec3>(ds + 1) = 0.5 * (q.w() * w + qv.cross(w));
-  Eigen::Map<Vec3>(ds + 4) =
-      AngularAcceleration(data.inertia_diagonal, data.centre,
-                          data.gravity_world, q.normalized().toRotationMatrix(), w);
+  Eigen::Map<Vec3>(ds + 4) = AngularAcceleration(
+      data.inertia_diagonal, data.centre, data.gravity_world, q.normalized().toRotationMatrix(), w);
 }
 
 // CVODE plumbing as in pendulum.cc (duplicated: it lives in that file's
@@ -67,11 +64,9 @@ std::string SphericalPendulumParams::Validate() const {
   } else if (!(std::isfinite(gravity_m_s2) && gravity_m_s2 > 0.0)) {
     out << "gravity must be positive and finite, got " << gravity_m_s2 << " m/s^2";
   } else if (!IsFinite(initial_rotation)) {
-    out << "initial rotation must be finite, got (" << initial_rotation.transpose()
-        << ") rad";
+    out << "initial rotation must be finite, got (" << initial_rotation.transpose() << ") rad";
   } else if (!IsFinite(initial_rate_rad_s)) {
-    out << "initial rate must be finite, got (" << initial_rate_rad_s.transpose()
-        << ") rad/s";
+    out << "initial rate must be finite, got (" << initial_rate_rad_s.transpose() << ") rad/s";
   }
   return out.str();
 }
@@ -104,15 +99,13 @@ Matrix3d SphericalInertia(const SphericalPendulumParams& p) {
   return Vec3(perpendicular, a * a / 2.0, perpendicular).asDiagonal();
 }
 
-double SphericalEnergy(const SphericalPendulumParams& p, const Matrix3d& rotation,
-                       const Vec3& w) {
+double SphericalEnergy(const SphericalPendulumParams& p, const Matrix3d& rotation, const Vec3& w) {
   const Vec3 gravity_world = p.gravity_m_s2 * kGravityDirection;
-  return 0.5 * w.dot(SphericalInertia(p) * w) -
-         gravity_world.dot(rotation * CentreOfMass(p));
+  return 0.5 * w.dot(SphericalInertia(p) * w) - gravity_world.dot(rotation * CentreOfMass(p));
 }
 
-double SphericalVerticalMomentum(const SphericalPendulumParams& p,
-                                 const Matrix3d& rotation, const Vec3& w) {
+double SphericalVerticalMomentum(const SphericalPendulumParams& p, const Matrix3d& rotation,
+                                 const Vec3& w) {
   return (rotation * (SphericalInertia(p) * w)).y();
 }
 
@@ -123,7 +116,7 @@ SphericalTrajectory IntegrateSpherical(const SphericalPendulumParams& params,
   if (t.empty()) throw std::invalid_argument("IntegrateSpherical: no output times");
 
   RhsData rhs{SphericalInertia(params).diagonal(), CentreOfMass(params),
-                    params.gravity_m_s2 * kGravityDirection};
+              params.gravity_m_s2 * kGravityDirection};
   SphericalTrajectory traj;
   traj.t = t;
   traj.attitude.resize(t.size());
@@ -134,8 +127,8 @@ SphericalTrajectory IntegrateSpherical(const SphericalPendulumParams& params,
     traj.attitude[i] = q;
     traj.rotation[i] = q.normalized().toRotationMatrix();
     traj.angular_velocity[i] = w;
-    traj.angular_acceleration[i] = AngularAcceleration(
-        rhs.inertia_diagonal, rhs.centre, rhs.gravity_world, traj.rotation[i], w);
+    traj.angular_acceleration[i] = AngularAcceleration(rhs.inertia_diagonal, rhs.centre,
+                                                       rhs.gravity_world, traj.rotation[i], w);
   };
   // (S0), with R_hang = Rz(pi).
   const Matrix3d hanging = Vec3(-1.0, -1.0, 1.0).asDiagonal();
@@ -172,14 +165,14 @@ SphericalSensorState EvaluateSphericalSensor(const SphericalSensorParams& params
   const Vec3 q_p = params.offset_m + d;
 
   SphericalSensorState s;
-  s.position = rotation * q_p;                                                  // (S7)
-  s.acceleration = rotation * (w_dot.cross(q_p) + w.cross(w.cross(q_p)) +
-                               2.0 * w.cross(d_dot) + d_ddot);                  // (S8)
-  s.orientation = rotation * q_mount;                                           // (S9)
-  s.omega = q_mount.transpose() * (w + phi.rate * a);                           // (S10)
-  s.alpha = q_mount.transpose() * (w_dot + phi.accel * a - phi.rate * a.cross(w));  // (S11)
+  s.position = rotation * q_p;  // (S7)
+  s.acceleration = rotation * (w_dot.cross(q_p) + w.cross(w.cross(q_p)) + 2.0 * w.cross(d_dot) +
+                               d_ddot);                                                   // (S8)
+  s.orientation = rotation * q_mount;                                                     // (S9)
+  s.omega = q_mount.transpose() * (w + phi.rate * a);                                     // (S10)
+  s.alpha = q_mount.transpose() * (w_dot + phi.accel * a - phi.rate * a.cross(w));        // (S11)
   s.f = s.orientation.transpose() * (s.acceleration - gravity_m_s2 * kGravityDirection);  // (S12)
-  s.r = q_mount.transpose() * q_p;                                              // (S13)
+  s.r = q_mount.transpose() * q_p;                                                        // (S13)
   return s;
 }
 
@@ -229,10 +222,9 @@ Recording SimulateSpherical(const SphericalSimulation& params, std::uint64_t see
       params.pendulum,
       SampleInstants(params.duration_s, params.sample_rate_hz, params.errors, seed),
       params.integrator);
-  Recording rec =
-      SphericalTruthRecording(params.pendulum, params.sensor, trajectory,
-                              UniformTimes(params.duration_s, params.sample_rate_hz),
-                              params.sample_rate_hz);
+  Recording rec = SphericalTruthRecording(params.pendulum, params.sensor, trajectory,
+                                          UniformTimes(params.duration_s, params.sample_rate_hz),
+                                          params.sample_rate_hz);
   MeasureTruth(params.noise, params.errors, seed, &rec);
   return rec;
 }

@@ -115,17 +115,17 @@ SphericalTrajectory IntegrateSpherical(const SphericalPendulumParams& params,
 // (S1): the inertia about the pivot per unit mass, body frame, m^2.
 Eigen::Matrix3d SphericalInertia(const SphericalPendulumParams& params);
 // (S4), J/kg, and (S5), m^2/s.
-double SphericalEnergy(const SphericalPendulumParams& params,
-                       const Eigen::Matrix3d& rotation, const Vec3& w);
+double SphericalEnergy(const SphericalPendulumParams& params, const Eigen::Matrix3d& rotation,
+                       const Vec3& w);
 double SphericalVerticalMomentum(const SphericalPendulumParams& params,
                                  const Eigen::Matrix3d& rotation, const Vec3& w);
 
 struct SphericalSensorParams {
-  Vec3 offset_m = Vec3(0.02, 0.36, 0.03);     // p0, body frame
-  Vec3 mount_rotation = Vec3(0.3, -0.2, 0.5);  // R_bs as a rotation vector, rad
+  Vec3 offset_m = Vec3(0.02, 0.36, 0.03);             // p0, body frame
+  Vec3 mount_rotation = Vec3(0.3, -0.2, 0.5);         // R_bs as a rotation vector, rad
   std::array<std::vector<StaTerm>, 3> translation_m;  // d(t) per body axis, m
-  Vec3 rotation_axis = Vec3::UnitZ();          // a, unit, body frame
-  std::vector<StaTerm> rotation_rad;           // phi(t), rad
+  Vec3 rotation_axis = Vec3::UnitZ();                 // a, unit, body frame
+  std::vector<StaTerm> rotation_rad;                  // phi(t), rad
 
   // Empty when valid, else a message naming the violated constraint.
   std::string Validate() const;
@@ -146,8 +146,8 @@ struct SphericalSensorState {
 // (the STA's time). params must be valid (not checked here, per sample).
 SphericalSensorState EvaluateSphericalSensor(const SphericalSensorParams& params,
                                              double gravity_m_s2, double t,
-                                             const Eigen::Matrix3d& rotation,
-                                             const Vec3& w, const Vec3& w_dot);
+                                             const Eigen::Matrix3d& rotation, const Vec3& w,
+                                             const Vec3& w_dot);
 
 // Noise-free recording (acc = f_s, gyr = omega_s, true_r = r) of a trajectory
 // integrated at the sensor's actual sampling instants, stamped with the

@@ -27,13 +27,12 @@ StaSample EvaluateSta(const std::vector<StaTerm>& terms, double t) {
 std::string ValidateStaTerms(const std::vector<StaTerm>& terms, const char* name) {
   for (std::size_t i = 0; i < terms.size(); ++i) {
     const StaTerm& term = terms[i];
-    if (!std::isfinite(term.amplitude) ||
-        !std::isfinite(term.angular_frequency_rad_s) ||
+    if (!std::isfinite(term.amplitude) || !std::isfinite(term.angular_frequency_rad_s) ||
         term.angular_frequency_rad_s < 0.0) {
       std::ostringstream out;
       out << name << " term " << i << " needs a finite amplitude and a finite, "
-          << "non-negative angular frequency, got amplitude " << term.amplitude
-          << " and frequency " << term.angular_frequency_rad_s << " rad/s";
+          << "non-negative angular frequency, got amplitude " << term.amplitude << " and frequency "
+          << term.angular_frequency_rad_s << " rad/s";
       return out.str();
     }
   }

@@ -46,12 +46,11 @@ const std::vector<std::string> kMetrics = [] {
 }();
 const report::ScoreColumn kRatio = report::ReportedRatioColumn({});
 const std::vector<std::string> kStatistics = {"mean", "max", "min"};
-const std::vector<std::string> kGateKeys = {"name",  "method", "metric", "statistic",
-                                            "max",   "min",    "where",  "allow_missing"};
+const std::vector<std::string> kGateKeys = {"name", "method", "metric", "statistic",
+                                            "max",  "min",    "where",  "allow_missing"};
 // summary.csv's columns after the axes.
-const std::vector<std::string> kStatColumns = {"method", "metric", "n",   "n_failed",
-                                               "mean",   "std",    "min", "max",
-                                               "ci95_low", "ci95_high"};
+const std::vector<std::string> kStatColumns = {"method", "metric", "n",   "n_failed", "mean",
+                                               "std",    "min",    "max", "ci95_low", "ci95_high"};
 
 std::string Num(double v) { return io::FormatExact(v); }
 
@@ -60,7 +59,6 @@ std::string Join(const std::vector<std::string>& items, std::string_view separat
   for (const std::string& s : items) out += (out.empty() ? "" : std::string(separator)) + s;
   return out;
 }
-
 
 // The whole text as a number, or nullopt.
 std::optional<double> ParseNumber(std::string_view text) {
@@ -71,13 +69,11 @@ std::optional<double> ParseNumber(std::string_view text) {
   return value;
 }
 
-
 std::optional<double> NumberOf(const toml::node& node) {
   if (auto d = node.value_exact<double>()) return *d;
   if (auto i = node.value_exact<std::int64_t>()) return static_cast<double>(*i);
   return std::nullopt;
 }
-
 
 class Parser {
  public:
@@ -146,7 +142,8 @@ class Parser {
     const std::optional<double> v = NumberOf(node);
     if (!v) Fail(node.source().begin, dotted, "expected a number, got " + TomlTypeName(node));
     if (!std::isfinite(*v)) {
-      Fail(node.source().begin, dotted, "must be finite (got " + std::string(std::isnan(*v) ? "nan" : "inf") + ")");
+      Fail(node.source().begin, dotted,
+           "must be finite (got " + std::string(std::isnan(*v) ? "nan" : "inf") + ")");
     }
     return *v;
   }
@@ -169,8 +166,9 @@ class Parser {
         gate.metric = Choice(*node, d, "metric", kMetrics);
       } else if (k == "statistic") {
         const std::string s = Choice(*node, d, "statistic", kStatistics);
-        gate.statistic = s == "max" ? Statistic::kMax
-                         : s == "min" ? Statistic::kMin : Statistic::kMean;
+        gate.statistic = s == "max"   ? Statistic::kMax
+                         : s == "min" ? Statistic::kMin
+                                      : Statistic::kMean;
       } else if (k == "max" || k == "min") {
         (k == "max" ? gate.max : gate.min) = Bound(*node, d);
       } else if (k == "allow_missing") {
@@ -179,7 +177,8 @@ class Parser {
         gate.allow_missing = *b;
       } else if (k == "where") {
         const toml::table* where = node->as_table();
-        if (!where) Fail(v, d, "expected a table, e.g. { case = \"1\" }, got " + TomlTypeName(*node));
+        if (!where)
+          Fail(v, d, "expected a table, e.g. { case = \"1\" }, got " + TomlTypeName(*node));
         for (const auto& [wkey, wnode] : OrderedEntries(*where)) {
           gate.where.push_back(ReadWhere(*wkey, *wnode, d + "." + std::string(wkey->str())));
         }
@@ -228,7 +227,9 @@ class Parser {
     if (auto s = node.value_exact<std::string>()) {
       w.text = *s;
     } else if (const std::optional<double> v = NumberOf(node)) {
-      if (!std::isfinite(*v)) Fail(at, dotted, "must be finite (got " + std::string(std::isnan(*v) ? "nan" : "inf") + ")");
+      if (!std::isfinite(*v))
+        Fail(at, dotted,
+             "must be finite (got " + std::string(std::isnan(*v) ? "nan" : "inf") + ")");
       w.kind = WhereCondition::Kind::kNumber;
       w.lo = w.hi = *v;
     } else if (const toml::array* range = node.as_array()) {
@@ -248,7 +249,8 @@ class Parser {
       w.lo = ends[0];
       w.hi = ends[1];
     } else {
-      Fail(at, dotted, "expected a string, a number or a [lo, hi] range, got " + TomlTypeName(node));
+      Fail(at, dotted,
+           "expected a string, a number or a [lo, hi] range, got " + TomlTypeName(node));
     }
     return w;
   }
@@ -304,8 +306,8 @@ std::string PointText(const std::vector<std::string>& parameters, const SummaryR
 // summary.csv's header: case_id, the parameter columns (returned; each non-empty and unique),
 // then kStatColumns. `fail` throws the CsvError of this line.
 template <typename Fail>
-std::vector<std::string> ReadSummaryHeader(const std::vector<std::string>& h,
-                                           std::string_view line, const Fail& fail) {
+std::vector<std::string> ReadSummaryHeader(const std::vector<std::string>& h, std::string_view line,
+                                           const Fail& fail) {
   const std::size_t fixed = kStatColumns.size();
   if (h.size() < fixed + 1 || h[0] != "case_id" ||
       !std::equal(kStatColumns.begin(), kStatColumns.end(), h.end() - fixed)) {
@@ -316,8 +318,7 @@ std::vector<std::string> ReadSummaryHeader(const std::vector<std::string>& h,
   for (std::size_t i = 0; i < parameters.size(); ++i) {
     const std::string& p = parameters[i];
     if (p.empty() || std::count(h.begin(), h.end(), p) > 1) {
-      fail("parameter column " + std::to_string(i + 2) + " '" + p +
-           "' is empty or not unique");
+      fail("parameter column " + std::to_string(i + 2) + " '" + p + "' is empty or not unique");
     }
   }
   return parameters;
@@ -464,16 +465,16 @@ GateReport EvaluateGates(const std::vector<Gate>& gates, const SummaryTable& sum
     for (const WhereCondition& w : gate.where) {
       const auto it = std::find(columns.begin(), columns.end(), w.column);
       if (it == columns.end()) {
-        throw GateError(w.location + ": key '" + w.key + "': " + summary.path +
-                        " has no column '" + w.column + "' (it has " + Join(columns, ", ") + ")" +
+        throw GateError(w.location + ": key '" + w.key + "': " + summary.path + " has no column '" +
+                        w.column + "' (it has " + Join(columns, ", ") + ")" +
                         DidYouMean(w.column, columns));
       }
       where_columns.push_back(static_cast<std::size_t>(it - columns.begin()));
     }
     GateResult base;
     base.gate = gate.Label();
-    base.statistic = std::string(StatisticName(gate.statistic)) + " " + gate.method + " " +
-                     gate.metric;
+    base.statistic =
+        std::string(StatisticName(gate.statistic)) + " " + gate.method + " " + gate.metric;
     base.bound = gate.BoundText();
     bool matched = false;
     for (const SummaryRow& row : summary.rows) {
@@ -493,8 +494,8 @@ GateReport EvaluateGates(const std::vector<Gate>& gates, const SummaryTable& sum
       if (r.value.empty()) {
         r.value = "missing";
         r.passed = gate.allow_missing;
-        r.note = gate.allow_missing ? "no value, allowed" : "no value (n = " +
-                                                                std::to_string(row.n) + ")";
+        r.note = gate.allow_missing ? "no value, allowed"
+                                    : "no value (n = " + std::to_string(row.n) + ")";
       } else {
         const double v = *ParseNumber(r.value);
         r.passed = (!gate.max || v <= *gate.max) && (!gate.min || v >= *gate.min);
@@ -516,9 +517,9 @@ std::string GateReport::Table() const {
   std::vector<std::vector<std::string>> lines = {
       {"gate", "grid point", "statistic", "value", "bound", "n", "result"}};
   for (const GateResult& r : rows) {
-    lines.push_back({r.gate, r.point, r.statistic, r.value, r.bound, r.replicates,
-                     std::string(r.passed ? "PASS" : "FAIL") +
-                         (r.note.empty() ? "" : ": " + r.note)});
+    lines.push_back(
+        {r.gate, r.point, r.statistic, r.value, r.bound, r.replicates,
+         std::string(r.passed ? "PASS" : "FAIL") + (r.note.empty() ? "" : ": " + r.note)});
   }
   std::vector<std::size_t> width(lines[0].size(), 0);
   for (const auto& line : lines) {

@@ -76,10 +76,10 @@ struct WhereCondition {
   enum class Kind { kText, kNumber, kRange };
   std::string column;
   Kind kind = Kind::kText;
-  std::string text;        // kText
-  double lo = 0, hi = 0;   // kNumber: lo == hi
-  std::string key;         // dotted, "gate[2].where.case" (for messages)
-  std::string location;    // "FILE:LINE:COLUMN" of the key
+  std::string text;       // kText
+  double lo = 0, hi = 0;  // kNumber: lo == hi
+  std::string key;        // dotted, "gate[2].where.case" (for messages)
+  std::string location;   // "FILE:LINE:COLUMN" of the key
 
   // kText: the cell equals text; kNumber, kRange: the cell parses as a number
   // in [lo, hi]. Does not throw.
@@ -87,8 +87,8 @@ struct WhereCondition {
 };
 
 struct Gate {
-  int index = 0;      // 1-based position in the file
-  std::string name;   // "" when not given
+  int index = 0;     // 1-based position in the file
+  std::string name;  // "" when not given
   std::string method;
   std::string metric;
   Statistic statistic = Statistic::kMean;
@@ -138,15 +138,15 @@ SummaryTable ReadSummaryCsv(const std::filesystem::path& path);
 SummaryTable ParseSummaryCsv(std::string_view text, std::string_view name);
 
 struct GateResult {
-  std::string gate;       // Gate::Label()
-  std::string point;      // "case=1 noise_scale=0.1", the case_id without
-                          // axes, "-" when nothing matched
-  std::string statistic;  // "max sfo rmse_mm"
-  std::string value;      // the cell as written, "missing" or "-"
-  std::string bound;      // Gate::BoundText()
-  std::string replicates; // "3" or "3 (2 failed)", "-" when nothing matched
+  std::string gate;        // Gate::Label()
+  std::string point;       // "case=1 noise_scale=0.1", the case_id without
+                           // axes, "-" when nothing matched
+  std::string statistic;   // "max sfo rmse_mm"
+  std::string value;       // the cell as written, "missing" or "-"
+  std::string bound;       // Gate::BoundText()
+  std::string replicates;  // "3" or "3 (2 failed)", "-" when nothing matched
   bool passed = false;
-  std::string note;       // why, when it is not a plain comparison
+  std::string note;  // why, when it is not a plain comparison
 };
 
 struct GateReport {

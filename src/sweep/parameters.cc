@@ -36,9 +36,7 @@ std::string Below(double v, double hi, bool open) {
 }
 std::string Positive(const Value& v) { return Above(D(v), 0.0, true); }
 std::string NonNegative(const Value& v) { return Above(D(v), 0.0, false); }
-std::string AtLeastOne(const Value& v) {
-  return Above(static_cast<double>(I64(v)), 1.0, false);
-}
+std::string AtLeastOne(const Value& v) { return Above(static_cast<double>(I64(v)), 1.0, false); }
 // An iteration count in [1, limit], the range the stage itself accepts (so a
 // mistake is reported at its key, not by the stage's backstop check).
 std::string CountAtMost(const Value& v, std::int64_t limit) {
@@ -103,55 +101,67 @@ Param TriadParam(const char* name, const char* unit, const char* description) {
           NonNegative};
 }
 
-// clang-format off
 // The STA case and the planar pendulum: what Table 1 varies.
 std::vector<Param> CaseAndPendulumParams() {
   using B = Builder;
   using V = Value;
   return {
-    {{"case", ParamType::kString, "", "paper case whose STA is used (1, 2, 3, 4, 5, 5hz)"},
-     [](const B&) { return V{std::string("1")}; },
-     [](const V& v, B& b) { b.spec.paper_case = std::get<std::string>(v);
-                            b.sta = sim::PaperCaseSta(b.spec.paper_case); },
-     [](const V& v) { return sim::IsPaperCase(std::get<std::string>(v)) ? std::string()
-                        : "unknown paper case '" + std::get<std::string>(v) +
-                          "'; valid cases are " + JoinCaseNames(); }},
-    {{"spring_amplitude_m", ParamType::kFloat, "m", "spring STA amplitude (the case's shape)"},
-     [](const B& b) { return V{b.sta.spring.amplitude}; },
-     [](const V& v, B& b) { b.sta.spring.amplitude = D(v); },
-     NonNegative},
-    {{"rotation_amplitude_deg", ParamType::kFloat, "deg", "rotation STA amplitude (the case's shape)"},
-     [](const B& b) { return V{b.sta.rotation.amplitude / kDeg}; },
-     [](const V& v, B& b) { b.sta.rotation.amplitude = D(v) * kDeg; },
-     [](const V& v) { return Below(std::abs(D(v)), 90.0, false).empty() ? std::string()
-                        : "|value| must be <= 90 (got " + Num(D(v)) + ")"; }},
-    {{"sta_frequency_scale", ParamType::kFloat, "", "multiplies every STA frequency"},
-     [](const B& b) { return V{b.frequency_scale}; },
-     [](const V& v, B& b) { b.frequency_scale = D(v); },
-     Positive},
-    {{"link_length_m", ParamType::kFloat, "m", "joint to IMU distance without STA"},
-     [](const B& b) { return V{b.spec.simulation.pendulum.link_length_m}; },
-     [](const V& v, B& b) { b.spec.simulation.pendulum.link_length_m = D(v); },
-     Positive},
-    {{"release_angle_deg", ParamType::kFloat, "deg", "pendulum release angle (at rest)"},
-     [](const B& b) { return V{b.spec.simulation.pendulum.release_angle_rad / kDeg}; },
-     [](const V& v, B& b) { b.spec.simulation.pendulum.release_angle_rad = D(v) * kDeg; },
-     [](const V& v) { const double a = std::abs(D(v));
-                      return a > 0.0 && a <= 180.0 ? std::string()
-                        : "|value| must be in (0, 180] (got " + Num(D(v)) + ")"; }},
-    {{"duration_s", ParamType::kFloat, "s", "simulated duration"},
-     [](const B& b) { return V{b.spec.simulation.duration_s}; },
-     [](const V& v, B& b) { b.spec.simulation.duration_s = D(v); },
-     [](const V& v) { return Above(D(v), 2.0, false); }},
-    {{"sample_rate_hz", ParamType::kFloat, "Hz", "IMU sample rate"},
-     [](const B& b) { return V{b.spec.simulation.sample_rate_hz}; },
-     [](const V& v, B& b) { b.spec.simulation.sample_rate_hz = D(v); },
-     [](const V& v) { return Both(Positive(v), Below(D(v), 100000.0, false)); }},
-    {{"gravity_m_s2", ParamType::kFloat, "m/s^2", "gravity, in the simulation and in Eq. (2)"},
-     [](const B& b) { return V{b.spec.simulation.pendulum.gravity_m_s2}; },
-     [](const V& v, B& b) { b.spec.simulation.pendulum.gravity_m_s2 = D(v);
-                            b.spec.options.gravity_m_s2 = D(v); },
-     Positive},
+      {{"case", ParamType::kString, "", "paper case whose STA is used (1, 2, 3, 4, 5, 5hz)"},
+       [](const B&) { return V{std::string("1")}; },
+       [](const V& v, B& b) {
+         b.spec.paper_case = std::get<std::string>(v);
+         b.sta = sim::PaperCaseSta(b.spec.paper_case);
+       },
+       [](const V& v) {
+         return sim::IsPaperCase(std::get<std::string>(v))
+                    ? std::string()
+                    : "unknown paper case '" + std::get<std::string>(v) + "'; valid cases are " +
+                          JoinCaseNames();
+       }},
+      {{"spring_amplitude_m", ParamType::kFloat, "m", "spring STA amplitude (the case's shape)"},
+       [](const B& b) { return V{b.sta.spring.amplitude}; },
+       [](const V& v, B& b) { b.sta.spring.amplitude = D(v); },
+       NonNegative},
+      {{"rotation_amplitude_deg", ParamType::kFloat, "deg",
+        "rotation STA amplitude (the case's shape)"},
+       [](const B& b) { return V{b.sta.rotation.amplitude / kDeg}; },
+       [](const V& v, B& b) { b.sta.rotation.amplitude = D(v) * kDeg; },
+       [](const V& v) {
+         return Below(std::abs(D(v)), 90.0, false).empty()
+                    ? std::string()
+                    : "|value| must be <= 90 (got " + Num(D(v)) + ")";
+       }},
+      {{"sta_frequency_scale", ParamType::kFloat, "", "multiplies every STA frequency"},
+       [](const B& b) { return V{b.frequency_scale}; },
+       [](const V& v, B& b) { b.frequency_scale = D(v); },
+       Positive},
+      {{"link_length_m", ParamType::kFloat, "m", "joint to IMU distance without STA"},
+       [](const B& b) { return V{b.spec.simulation.pendulum.link_length_m}; },
+       [](const V& v, B& b) { b.spec.simulation.pendulum.link_length_m = D(v); },
+       Positive},
+      {{"release_angle_deg", ParamType::kFloat, "deg", "pendulum release angle (at rest)"},
+       [](const B& b) { return V{b.spec.simulation.pendulum.release_angle_rad / kDeg}; },
+       [](const V& v, B& b) { b.spec.simulation.pendulum.release_angle_rad = D(v) * kDeg; },
+       [](const V& v) {
+         const double a = std::abs(D(v));
+         return a > 0.0 && a <= 180.0 ? std::string()
+                                      : "|value| must be in (0, 180] (got " + Num(D(v)) + ")";
+       }},
+      {{"duration_s", ParamType::kFloat, "s", "simulated duration"},
+       [](const B& b) { return V{b.spec.simulation.duration_s}; },
+       [](const V& v, B& b) { b.spec.simulation.duration_s = D(v); },
+       [](const V& v) { return Above(D(v), 2.0, false); }},
+      {{"sample_rate_hz", ParamType::kFloat, "Hz", "IMU sample rate"},
+       [](const B& b) { return V{b.spec.simulation.sample_rate_hz}; },
+       [](const V& v, B& b) { b.spec.simulation.sample_rate_hz = D(v); },
+       [](const V& v) { return Both(Positive(v), Below(D(v), 100000.0, false)); }},
+      {{"gravity_m_s2", ParamType::kFloat, "m/s^2", "gravity, in the simulation and in Eq. (2)"},
+       [](const B& b) { return V{b.spec.simulation.pendulum.gravity_m_s2}; },
+       [](const V& v, B& b) {
+         b.spec.simulation.pendulum.gravity_m_s2 = D(v);
+         b.spec.options.gravity_m_s2 = D(v);
+       },
+       Positive},
   };
 }
 
@@ -160,60 +170,66 @@ std::vector<Param> MeasurementAndEstimatorParams() {
   using B = Builder;
   using V = Value;
   return {
-    {{"acc_noise_m_s2", ParamType::kFloat, "m/s^2", "accelerometer noise sigma per axis"},
-     [](const B& b) { return V{b.spec.simulation.noise.acc_sigma_m_s2}; },
-     [](const V& v, B& b) { b.spec.simulation.noise.acc_sigma_m_s2 = D(v); },
-     NonNegative},
-    {{"gyr_noise_rad_s", ParamType::kFloat, "rad/s", "gyroscope noise sigma per axis"},
-     [](const B& b) { return V{b.spec.simulation.noise.gyr_sigma_rad_s}; },
-     [](const V& v, B& b) { b.spec.simulation.noise.gyr_sigma_rad_s = D(v); },
-     NonNegative},
-    {{"noise_scale", ParamType::kFloat, "", "multiplies both noise sigmas"},
-     [](const B&) { return V{1.0}; },
-     [](const V& v, B& b) { b.spec.simulation.noise.acc_sigma_m_s2 *= D(v);
-                            b.spec.simulation.noise.gyr_sigma_rad_s *= D(v); },
-     NonNegative},
-    {{"cutoff_hz", ParamType::kFloat, "Hz", "preparation low-pass cutoff"},
-     [](const B& b) { return V{b.spec.options.prep.cutoff_hz}; },
-     [](const V& v, B& b) { b.spec.options.prep.cutoff_hz = D(v); },
-     Positive},
-    {{"filter_order", ParamType::kInt, "", "Butterworth order (preparation and post-filter)"},
-     [](const B& b) { return Int(b.spec.options.prep.filter_order); },
-     [](const V& v, B& b) { b.spec.options.prep.filter_order = I(v);
-                            b.spec.options.post.filter_order = I(v); },
-     [](const V& v) { return Both(AtLeastOne(v), Below(static_cast<double>(I64(v)), 20, false)); }},
-    {{"window_s", ParamType::kFloat, "s", "post-filter moving average; 0 = one swing period"},
-     [](const B& b) { return V{b.spec.options.post.window_s}; },
-     [](const V& v, B& b) { b.spec.options.post.window_s = D(v); },
-     NonNegative},
-    {{"post_low_pass", ParamType::kBool, "", "low-pass the SFO series before averaging"},
-     [](const B& b) { return V{b.spec.options.post.low_pass}; },
-     [](const V& v, B& b) { b.spec.options.post.low_pass = std::get<bool>(v); },
-     AnyValue},
-    {{"post_cutoff_hz", ParamType::kFloat, "Hz", "post-filter low-pass cutoff"},
-     [](const B& b) { return V{b.spec.options.post.cutoff_hz}; },
-     [](const V& v, B& b) { b.spec.options.post.cutoff_hz = D(v); },
-     Positive},
-    {{"frame_ridge_s2", ParamType::kFloat, "1/s^2", "per-frame ridge weight lambda"},
-     [](const B& b) { return V{b.spec.options.frame.ridge_weight_s2}; },
-     [](const V& v, B& b) { b.spec.options.frame.ridge_weight_s2 = D(v); },
-     Positive},
-    {{"frame_max_iterations", ParamType::kInt, "", "per-frame solver iterations"},
-     [](const B& b) { return Int(b.spec.options.frame.max_iterations); },
-     [](const V& v, B& b) { b.spec.options.frame.max_iterations = I(v); },
-     [](const V& v) { return CountAtMost(v, 100000); }},
-    {{"vmm_fd_step_m", ParamType::kFloat, "m", "VMM finite-difference step"},
-     [](const B& b) { return V{b.spec.options.vmm.fd_step_m}; },
-     [](const V& v, B& b) { b.spec.options.vmm.fd_step_m = D(v); },
-     [](const V& v) { return Both(Positive(v), Below(D(v), 0.1, true)); }},
-    {{"vmm_max_iterations", ParamType::kInt, "", "VMM outer iterations"},
-     [](const B& b) { return Int(b.spec.options.vmm.max_iterations); },
-     [](const V& v, B& b) { b.spec.options.vmm.max_iterations = I(v); },
-     [](const V& v) { return CountAtMost(v, 10000); }},
-    {{"som_max_iterations", ParamType::kInt, "", "SOM iterations"},
-     [](const B& b) { return Int(b.spec.options.som.max_iterations); },
-     [](const V& v, B& b) { b.spec.options.som.max_iterations = I(v); },
-     [](const V& v) { return CountAtMost(v, 100000); }},
+      {{"acc_noise_m_s2", ParamType::kFloat, "m/s^2", "accelerometer noise sigma per axis"},
+       [](const B& b) { return V{b.spec.simulation.noise.acc_sigma_m_s2}; },
+       [](const V& v, B& b) { b.spec.simulation.noise.acc_sigma_m_s2 = D(v); },
+       NonNegative},
+      {{"gyr_noise_rad_s", ParamType::kFloat, "rad/s", "gyroscope noise sigma per axis"},
+       [](const B& b) { return V{b.spec.simulation.noise.gyr_sigma_rad_s}; },
+       [](const V& v, B& b) { b.spec.simulation.noise.gyr_sigma_rad_s = D(v); },
+       NonNegative},
+      {{"noise_scale", ParamType::kFloat, "", "multiplies both noise sigmas"},
+       [](const B&) { return V{1.0}; },
+       [](const V& v, B& b) {
+         b.spec.simulation.noise.acc_sigma_m_s2 *= D(v);
+         b.spec.simulation.noise.gyr_sigma_rad_s *= D(v);
+       },
+       NonNegative},
+      {{"cutoff_hz", ParamType::kFloat, "Hz", "preparation low-pass cutoff"},
+       [](const B& b) { return V{b.spec.options.prep.cutoff_hz}; },
+       [](const V& v, B& b) { b.spec.options.prep.cutoff_hz = D(v); },
+       Positive},
+      {{"filter_order", ParamType::kInt, "", "Butterworth order (preparation and post-filter)"},
+       [](const B& b) { return Int(b.spec.options.prep.filter_order); },
+       [](const V& v, B& b) {
+         b.spec.options.prep.filter_order = I(v);
+         b.spec.options.post.filter_order = I(v);
+       },
+       [](const V& v) {
+         return Both(AtLeastOne(v), Below(static_cast<double>(I64(v)), 20, false));
+       }},
+      {{"window_s", ParamType::kFloat, "s", "post-filter moving average; 0 = one swing period"},
+       [](const B& b) { return V{b.spec.options.post.window_s}; },
+       [](const V& v, B& b) { b.spec.options.post.window_s = D(v); },
+       NonNegative},
+      {{"post_low_pass", ParamType::kBool, "", "low-pass the SFO series before averaging"},
+       [](const B& b) { return V{b.spec.options.post.low_pass}; },
+       [](const V& v, B& b) { b.spec.options.post.low_pass = std::get<bool>(v); },
+       AnyValue},
+      {{"post_cutoff_hz", ParamType::kFloat, "Hz", "post-filter low-pass cutoff"},
+       [](const B& b) { return V{b.spec.options.post.cutoff_hz}; },
+       [](const V& v, B& b) { b.spec.options.post.cutoff_hz = D(v); },
+       Positive},
+      {{"frame_ridge_s2", ParamType::kFloat, "1/s^2", "per-frame ridge weight lambda"},
+       [](const B& b) { return V{b.spec.options.frame.ridge_weight_s2}; },
+       [](const V& v, B& b) { b.spec.options.frame.ridge_weight_s2 = D(v); },
+       Positive},
+      {{"frame_max_iterations", ParamType::kInt, "", "per-frame solver iterations"},
+       [](const B& b) { return Int(b.spec.options.frame.max_iterations); },
+       [](const V& v, B& b) { b.spec.options.frame.max_iterations = I(v); },
+       [](const V& v) { return CountAtMost(v, 100000); }},
+      {{"vmm_fd_step_m", ParamType::kFloat, "m", "VMM finite-difference step"},
+       [](const B& b) { return V{b.spec.options.vmm.fd_step_m}; },
+       [](const V& v, B& b) { b.spec.options.vmm.fd_step_m = D(v); },
+       [](const V& v) { return Both(Positive(v), Below(D(v), 0.1, true)); }},
+      {{"vmm_max_iterations", ParamType::kInt, "", "VMM outer iterations"},
+       [](const B& b) { return Int(b.spec.options.vmm.max_iterations); },
+       [](const V& v, B& b) { b.spec.options.vmm.max_iterations = I(v); },
+       [](const V& v) { return CountAtMost(v, 10000); }},
+      {{"som_max_iterations", ParamType::kInt, "", "SOM iterations"},
+       [](const B& b) { return Int(b.spec.options.som.max_iterations); },
+       [](const V& v, B& b) { b.spec.options.som.max_iterations = I(v); },
+       [](const V& v) { return CountAtMost(v, 100000); }},
   };
 }
 
@@ -223,22 +239,34 @@ std::vector<Param> LaterScreeningParams() {
   using B = Builder;
   using V = Value;
   return {
-    {{"integrator_max_steps", ParamType::kInt, "", "CVODE steps allowed between two samples"},
-     [](const B& b) { return V{std::int64_t{b.spec.simulation.integrator.max_steps_per_output}}; },
-     [](const V& v, B& b) { b.spec.simulation.integrator.max_steps_per_output = std::get<std::int64_t>(v); },
-     AtLeastOne},
-    {{"non_viable", ParamType::kString, "", "non-viable frames, for every method: keep, hold (left out of every fit) or gap (also not scored)"},
-     [](const B&) { return V{std::string("keep")}; },
-     [](const V& v, B& b) { b.spec.options.viability.policy = ChoiceOf(estimate::NonViablePolicyChoices(), v); },
-     [](const V& v) { return CheckChoice(estimate::NonViablePolicyChoices(), v); }},
-    {{"frame_weighting", ParamType::kString, "", "frame weights of every method: none or informativeness"},
-     [](const B&) { return V{std::string("none")}; },
-     [](const V& v, B& b) { b.spec.options.weighting = ChoiceOf(estimate::FrameWeightingChoices(), v); },
-     [](const V& v) { return CheckChoice(estimate::FrameWeightingChoices(), v); }},
-    {{"windowed_som_window_s", ParamType::kFloat, "s", "windowed SOM's window; 0 = one swing period"},
-     [](const B& b) { return V{b.spec.options.windowed_som.window_s}; },
-     [](const V& v, B& b) { b.spec.options.windowed_som.window_s = D(v); },
-     NonNegative},
+      {{"integrator_max_steps", ParamType::kInt, "", "CVODE steps allowed between two samples"},
+       [](const B& b) {
+         return V{std::int64_t{b.spec.simulation.integrator.max_steps_per_output}};
+       },
+       [](const V& v, B& b) {
+         b.spec.simulation.integrator.max_steps_per_output = std::get<std::int64_t>(v);
+       },
+       AtLeastOne},
+      {{"non_viable", ParamType::kString, "",
+        "non-viable frames, for every method: keep, hold (left out of every fit) or gap (also not "
+        "scored)"},
+       [](const B&) { return V{std::string("keep")}; },
+       [](const V& v, B& b) {
+         b.spec.options.viability.policy = ChoiceOf(estimate::NonViablePolicyChoices(), v);
+       },
+       [](const V& v) { return CheckChoice(estimate::NonViablePolicyChoices(), v); }},
+      {{"frame_weighting", ParamType::kString, "",
+        "frame weights of every method: none or informativeness"},
+       [](const B&) { return V{std::string("none")}; },
+       [](const V& v, B& b) {
+         b.spec.options.weighting = ChoiceOf(estimate::FrameWeightingChoices(), v);
+       },
+       [](const V& v) { return CheckChoice(estimate::FrameWeightingChoices(), v); }},
+      {{"windowed_som_window_s", ParamType::kFloat, "s",
+        "windowed SOM's window; 0 = one swing period"},
+       [](const B& b) { return V{b.spec.options.windowed_som.window_s}; },
+       [](const V& v, B& b) { b.spec.options.windowed_som.window_s = D(v); },
+       NonNegative},
   };
 }
 
@@ -248,31 +276,56 @@ std::vector<Param> SensorErrorParams() {
   using V = Value;
   using T = sim::TriadErrorParams;
   return {
-    TriadParam<&T::bias, false>("acc_bias_m_s2", "m/s^2", "accelerometer constant bias (norm; direction from the seed)"),
-    TriadParam<&T::bias, true>("gyr_bias_rad_s", "rad/s", "gyroscope constant bias (norm; direction from the seed)"),
-    TriadParam<&T::bias_instability, false>("acc_bias_instability_m_s2", "m/s^2", "accelerometer Gauss-Markov bias sigma per axis"),
-    TriadParam<&T::bias_instability, true>("gyr_bias_instability_rad_s", "rad/s", "gyroscope Gauss-Markov bias sigma per axis"),
-    {{"bias_correlation_time_s", ParamType::kFloat, "s", "correlation time of both Gauss-Markov biases"},
-     [](const B& b) { return V{b.spec.simulation.errors.acc.bias_correlation_time_s}; },
-     [](const V& v, B& b) { b.spec.simulation.errors.acc.bias_correlation_time_s = D(v);
-                            b.spec.simulation.errors.gyr.bias_correlation_time_s = D(v); },
-     Positive},
-    TriadParam<&T::bias_random_walk, false>("acc_random_walk_m_s2_sqrt_s", "m/s^2/sqrt(s)", "accelerometer bias random walk (acceleration random walk)"),
-    TriadParam<&T::bias_random_walk, true>("gyr_rate_random_walk_rad_s_sqrt_s", "rad/s/sqrt(s)", "gyroscope bias random walk (rate random walk)"),
-    TriadParam<&T::white_noise_density, false>("acc_velocity_random_walk_m_s_sqrt_s", "m/s/sqrt(s)", "accelerometer white-noise density, added to acc_noise_m_s2"),
-    TriadParam<&T::white_noise_density, true>("gyr_angle_random_walk_rad_sqrt_s", "rad/sqrt(s)", "gyroscope white-noise density, added to gyr_noise_rad_s"),
-    TriadParam<&T::scale_factor, false>("acc_scale_factor", "", "accelerometer scale-factor error per axis (signs from the seed)"),
-    TriadParam<&T::scale_factor, true>("gyr_scale_factor", "", "gyroscope scale-factor error per axis (signs from the seed)"),
-    TriadParam<&T::misalignment_rad, false>("acc_misalignment_rad", "rad", "accelerometer axis misalignment per off-diagonal (signs from the seed)"),
-    TriadParam<&T::misalignment_rad, true>("gyr_misalignment_rad", "rad", "gyroscope axis misalignment per off-diagonal (signs from the seed)"),
-    TriadParam<&T::quantum, false>("acc_quantum_m_s2", "m/s^2", "accelerometer resolution (LSB); 0 = none"),
-    TriadParam<&T::quantum, true>("gyr_quantum_rad_s", "rad/s", "gyroscope resolution (LSB); 0 = none"),
-    TriadParam<&T::range, false>("acc_range_m_s2", "m/s^2", "accelerometer full-scale range; 0 = unlimited"),
-    TriadParam<&T::range, true>("gyr_range_rad_s", "rad/s", "gyroscope full-scale range; 0 = unlimited"),
-    {{"jitter_s", ParamType::kFloat, "s", "sampling-time jitter sigma (<= 0.1 / sample rate)"},
-     [](const B& b) { return V{b.spec.simulation.errors.jitter_s}; },
-     [](const V& v, B& b) { b.spec.simulation.errors.jitter_s = D(v); },
-     NonNegative},
+      TriadParam<&T::bias, false>("acc_bias_m_s2", "m/s^2",
+                                  "accelerometer constant bias (norm; direction from the seed)"),
+      TriadParam<&T::bias, true>("gyr_bias_rad_s", "rad/s",
+                                 "gyroscope constant bias (norm; direction from the seed)"),
+      TriadParam<&T::bias_instability, false>("acc_bias_instability_m_s2", "m/s^2",
+                                              "accelerometer Gauss-Markov bias sigma per axis"),
+      TriadParam<&T::bias_instability, true>("gyr_bias_instability_rad_s", "rad/s",
+                                             "gyroscope Gauss-Markov bias sigma per axis"),
+      {{"bias_correlation_time_s", ParamType::kFloat, "s",
+        "correlation time of both Gauss-Markov biases"},
+       [](const B& b) { return V{b.spec.simulation.errors.acc.bias_correlation_time_s}; },
+       [](const V& v, B& b) {
+         b.spec.simulation.errors.acc.bias_correlation_time_s = D(v);
+         b.spec.simulation.errors.gyr.bias_correlation_time_s = D(v);
+       },
+       Positive},
+      TriadParam<&T::bias_random_walk, false>(
+          "acc_random_walk_m_s2_sqrt_s", "m/s^2/sqrt(s)",
+          "accelerometer bias random walk (acceleration random walk)"),
+      TriadParam<&T::bias_random_walk, true>("gyr_rate_random_walk_rad_s_sqrt_s", "rad/s/sqrt(s)",
+                                             "gyroscope bias random walk (rate random walk)"),
+      TriadParam<&T::white_noise_density, false>(
+          "acc_velocity_random_walk_m_s_sqrt_s", "m/s/sqrt(s)",
+          "accelerometer white-noise density, added to acc_noise_m_s2"),
+      TriadParam<&T::white_noise_density, true>(
+          "gyr_angle_random_walk_rad_sqrt_s", "rad/sqrt(s)",
+          "gyroscope white-noise density, added to gyr_noise_rad_s"),
+      TriadParam<&T::scale_factor, false>(
+          "acc_scale_factor", "",
+          "accelerometer scale-factor error per axis (signs from the seed)"),
+      TriadParam<&T::scale_factor, true>(
+          "gyr_scale_factor", "", "gyroscope scale-factor error per axis (signs from the seed)"),
+      TriadParam<&T::misalignment_rad, false>(
+          "acc_misalignment_rad", "rad",
+          "accelerometer axis misalignment per off-diagonal (signs from the seed)"),
+      TriadParam<&T::misalignment_rad, true>(
+          "gyr_misalignment_rad", "rad",
+          "gyroscope axis misalignment per off-diagonal (signs from the seed)"),
+      TriadParam<&T::quantum, false>("acc_quantum_m_s2", "m/s^2",
+                                     "accelerometer resolution (LSB); 0 = none"),
+      TriadParam<&T::quantum, true>("gyr_quantum_rad_s", "rad/s",
+                                    "gyroscope resolution (LSB); 0 = none"),
+      TriadParam<&T::range, false>("acc_range_m_s2", "m/s^2",
+                                   "accelerometer full-scale range; 0 = unlimited"),
+      TriadParam<&T::range, true>("gyr_range_rad_s", "rad/s",
+                                  "gyroscope full-scale range; 0 = unlimited"),
+      {{"jitter_s", ParamType::kFloat, "s", "sampling-time jitter sigma (<= 0.1 / sample rate)"},
+       [](const B& b) { return V{b.spec.simulation.errors.jitter_s}; },
+       [](const V& v, B& b) { b.spec.simulation.errors.jitter_s = D(v); },
+       NonNegative},
   };
 }
 
@@ -282,47 +335,72 @@ std::vector<Param> MechanismAndObservabilityParams() {
   using B = Builder;
   using V = Value;
   return {
-    {{"mechanism", ParamType::kString, "", "planar (the paper's), spherical (ball joint, 3-D) or double_pendulum (two IMUs, accelerating joint)"},
-     [](const B&) { return V{std::string("planar")}; },
-     [](const V& v, B& b) { b.spec.simulation.mechanism = ChoiceOf(sim::MechanismChoices(), v); },
-     [](const V& v) { return CheckChoice(sim::MechanismChoices(), v); }},
-    {{"sta_translation_axis", ParamType::kString, "", "spherical: the spring STA's direction: link, across, normal or oblique"},
-     [](const B&) { return V{std::string("link")}; },
-     [](const V& v, B& b) { b.spec.simulation.sta_translation_axis = ChoiceOf(AxisChoices(), v); },
-     [](const V& v) { return CheckChoice(AxisChoices(), v); }},
-    {{"sta_rotation_axis", ParamType::kString, "", "spherical: the rotation STA's axis: link, across, normal or oblique"},
-     [](const B&) { return V{std::string("normal")}; },
-     [](const V& v, B& b) { b.spec.simulation.sta_rotation_axis = ChoiceOf(AxisChoices(), v); },
-     [](const V& v) { return CheckChoice(AxisChoices(), v); }},
-    {{"spherical_tilt_deg", ParamType::kFloat, "deg", "spherical: initial tilt from hanging, about world X"},
-     [](const B& b) { return V{b.spec.simulation.spherical.initial_rotation.x() / kDeg}; },
-     [](const V& v, B& b) { b.spec.simulation.spherical.initial_rotation = Vec3(D(v) * kDeg, 0.0, 0.0); },
-     [](const V& v) { return Below(std::abs(D(v)), 180.0, false).empty() ? std::string()
-                        : "|value| must be <= 180 (got " + Num(D(v)) + ")"; }},
-    {{"spherical_rate_scale", ParamType::kFloat, "", "spherical: multiplies the initial angular velocity"},
-     [](const B&) { return V{1.0}; },
-     [](const V& v, B& b) { b.spec.simulation.spherical.initial_rate_rad_s = D(v) * kSphericalDefaults.initial_rate_rad_s; },
-     [](const V& v) { return Both(NonNegative(v), Below(D(v), 10.0, false)); }},
-    {{"double_release_scale", ParamType::kFloat, "", "double_pendulum: multiplies both release angles (60, 100 deg)"},
-     [](const B&) { return V{1.0}; },
-     [](const V& v, B& b) { b.spec.simulation.double_pendulum.initial_theta1_rad = D(v) * kDoubleDefaults.initial_theta1_rad;
-                            b.spec.simulation.double_pendulum.initial_theta2_rad = D(v) * kDoubleDefaults.initial_theta2_rad; },
-     [](const V& v) { return Both(Positive(v), Below(D(v), 1.8, false)); }},
-    {{"proximal_distance_m", ParamType::kFloat, "m", "double_pendulum: elbow to IMU 1 along the upper link"},
-     [](const B& b) { return V{b.spec.simulation.mount.proximal_distance_m}; },
-     [](const V& v, B& b) { b.spec.simulation.mount.proximal_distance_m = D(v); },
-     Positive},
-    {{"distal_distance_m", ParamType::kFloat, "m", "double_pendulum: elbow to IMU 2 along the lower link"},
-     [](const B& b) { return V{b.spec.simulation.mount.distal_distance_m}; },
-     [](const V& v, B& b) { b.spec.simulation.mount.distal_distance_m = D(v); },
-     Positive},
-    {{"observability", ParamType::kString, "", "what the estimators estimate: auto (from the data), planar (Z held) or 3d"},
-     [](const B&) { return V{std::string("auto")}; },
-     [](const V& v, B& b) { b.spec.options.observability = ChoiceOf(estimate::ObservabilityModeChoices(), v); },
-     [](const V& v) { return CheckChoice(estimate::ObservabilityModeChoices(), v); }},
+      {{"mechanism", ParamType::kString, "",
+        "planar (the paper's), spherical (ball joint, 3-D) or double_pendulum (two IMUs, "
+        "accelerating joint)"},
+       [](const B&) { return V{std::string("planar")}; },
+       [](const V& v, B& b) { b.spec.simulation.mechanism = ChoiceOf(sim::MechanismChoices(), v); },
+       [](const V& v) { return CheckChoice(sim::MechanismChoices(), v); }},
+      {{"sta_translation_axis", ParamType::kString, "",
+        "spherical: the spring STA's direction: link, across, normal or oblique"},
+       [](const B&) { return V{std::string("link")}; },
+       [](const V& v, B& b) {
+         b.spec.simulation.sta_translation_axis = ChoiceOf(AxisChoices(), v);
+       },
+       [](const V& v) { return CheckChoice(AxisChoices(), v); }},
+      {{"sta_rotation_axis", ParamType::kString, "",
+        "spherical: the rotation STA's axis: link, across, normal or oblique"},
+       [](const B&) { return V{std::string("normal")}; },
+       [](const V& v, B& b) { b.spec.simulation.sta_rotation_axis = ChoiceOf(AxisChoices(), v); },
+       [](const V& v) { return CheckChoice(AxisChoices(), v); }},
+      {{"spherical_tilt_deg", ParamType::kFloat, "deg",
+        "spherical: initial tilt from hanging, about world X"},
+       [](const B& b) { return V{b.spec.simulation.spherical.initial_rotation.x() / kDeg}; },
+       [](const V& v, B& b) {
+         b.spec.simulation.spherical.initial_rotation = Vec3(D(v) * kDeg, 0.0, 0.0);
+       },
+       [](const V& v) {
+         return Below(std::abs(D(v)), 180.0, false).empty()
+                    ? std::string()
+                    : "|value| must be <= 180 (got " + Num(D(v)) + ")";
+       }},
+      {{"spherical_rate_scale", ParamType::kFloat, "",
+        "spherical: multiplies the initial angular velocity"},
+       [](const B&) { return V{1.0}; },
+       [](const V& v, B& b) {
+         b.spec.simulation.spherical.initial_rate_rad_s =
+             D(v) * kSphericalDefaults.initial_rate_rad_s;
+       },
+       [](const V& v) { return Both(NonNegative(v), Below(D(v), 10.0, false)); }},
+      {{"double_release_scale", ParamType::kFloat, "",
+        "double_pendulum: multiplies both release angles (60, 100 deg)"},
+       [](const B&) { return V{1.0}; },
+       [](const V& v, B& b) {
+         b.spec.simulation.double_pendulum.initial_theta1_rad =
+             D(v) * kDoubleDefaults.initial_theta1_rad;
+         b.spec.simulation.double_pendulum.initial_theta2_rad =
+             D(v) * kDoubleDefaults.initial_theta2_rad;
+       },
+       [](const V& v) { return Both(Positive(v), Below(D(v), 1.8, false)); }},
+      {{"proximal_distance_m", ParamType::kFloat, "m",
+        "double_pendulum: elbow to IMU 1 along the upper link"},
+       [](const B& b) { return V{b.spec.simulation.mount.proximal_distance_m}; },
+       [](const V& v, B& b) { b.spec.simulation.mount.proximal_distance_m = D(v); },
+       Positive},
+      {{"distal_distance_m", ParamType::kFloat, "m",
+        "double_pendulum: elbow to IMU 2 along the lower link"},
+       [](const B& b) { return V{b.spec.simulation.mount.distal_distance_m}; },
+       [](const V& v, B& b) { b.spec.simulation.mount.distal_distance_m = D(v); },
+       Positive},
+      {{"observability", ParamType::kString, "",
+        "what the estimators estimate: auto (from the data), planar (Z held) or 3d"},
+       [](const B&) { return V{std::string("auto")}; },
+       [](const V& v, B& b) {
+         b.spec.options.observability = ChoiceOf(estimate::ObservabilityModeChoices(), v);
+       },
+       [](const V& v) { return CheckChoice(estimate::ObservabilityModeChoices(), v); }},
   };
 }
-// clang-format on
 
 std::string BelowNyquist(const char* name, double cutoff, double rate) {
   if (cutoff < rate / 2.0) return "";
@@ -350,9 +428,10 @@ const CrossCheck kCrossChecks[] = {
      [](double c, double r) { return BelowNyquist("post_cutoff_hz", c, r); }},
     {"spring_amplitude_m", "link_length_m",
      [](double s, double l) {
-       return s <= 0.5 * l ? std::string()
-                           : "spring_amplitude_m = " + Num(s) + " m exceeds half the link length (" +
-                                 Num(0.5 * l) + " m) of link_length_m = " + Num(l);
+       return s <= 0.5 * l
+                  ? std::string()
+                  : "spring_amplitude_m = " + Num(s) + " m exceeds half the link length (" +
+                        Num(0.5 * l) + " m) of link_length_m = " + Num(l);
      }},
 };
 

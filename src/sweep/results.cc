@@ -211,8 +211,8 @@ ResultsFile ReadResultsCsv(const std::filesystem::path& path) {
       file.header = std::move(cells);
     } else if (cells.size() != file.header.size()) {
       throw BadInputError(path.string() + ":" + std::to_string(line_number) + ": " +
-                               std::to_string(cells.size()) + " fields, the header has " +
-                               std::to_string(file.header.size()));
+                          std::to_string(cells.size()) + " fields, the header has " +
+                          std::to_string(file.header.size()));
     } else {
       file.rows.push_back(std::move(cells));
     }
@@ -235,7 +235,7 @@ std::vector<std::size_t> GridIndices(const SweepSpec& spec, const ResultsFile& r
     const auto it = keys.find(GridKey(row.at(id_column), axis_values));
     if (it == keys.end()) {
       throw BadInputError("results row for case " + row.at(id_column) +
-                               " is not a grid point of spec '" + spec.name + "'");
+                          " is not a grid point of spec '" + spec.name + "'");
     }
     indices.push_back(it->second);
   }

@@ -38,9 +38,9 @@
 #include <utility>
 #include <vector>
 
+#include "core/errors.h"
 #include "pipeline/case_runner.h"
 #include "sweep/spec.h"
-#include "core/errors.h"
 
 namespace jcsweep::sweep {
 
@@ -79,11 +79,11 @@ struct RunnerOptions {
 };
 
 struct RunReport {
-  std::size_t runs_total = 0;    // grid points x replicates
-  std::size_t runs_skipped = 0;  // already in results.csv (resume)
-  std::size_t runs_done = 0;     // run now
-  std::size_t runs_failed = 0;   // of those run now
-  std::size_t dropped_bytes = 0; // half-written line cut off on resume
+  std::size_t runs_total = 0;     // grid points x replicates
+  std::size_t runs_skipped = 0;   // already in results.csv (resume)
+  std::size_t runs_done = 0;      // run now
+  std::size_t runs_failed = 0;    // of those run now
+  std::size_t dropped_bytes = 0;  // half-written line cut off on resume
   double seconds = 0.0;
 };
 
@@ -114,8 +114,7 @@ MergeReport MergeShards(const std::vector<std::filesystem::path>& shard_dirs,
 // after a resume and by merge). Throws BadInputError (core/errors.h) for a
 // missing or malformed results.csv or rows of another spec (sweep/results.h),
 // and io::OutputError when a file cannot be written.
-void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& dir,
-                          bool draw_plots);
+void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& dir, bool draw_plots);
 
 }  // namespace jcsweep::sweep
 

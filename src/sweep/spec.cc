@@ -80,9 +80,8 @@ class Parser {
 
   [[noreturn]] void Fail(const toml::source_position& where, std::string_view key,
                          std::string_view problem) const {
-    throw SpecError(file_ + ":" + std::to_string(where.line) + ":" +
-                    std::to_string(where.column) + ": key '" + std::string(key) + "': " +
-                    std::string(problem));
+    throw SpecError(file_ + ":" + std::to_string(where.line) + ":" + std::to_string(where.column) +
+                    ": key '" + std::string(key) + "': " + std::string(problem));
   }
 
   // A table's entries in file order (toml::table iterates sorted by key).
@@ -153,7 +152,8 @@ class Parser {
       const toml::source_position at = node->source().begin;
       if (k == "name") {
         auto s = node->value_exact<std::string>();
-        if (!s || s->empty()) Fail(at, k, "expected a non-empty string, got " + TomlTypeName(*node));
+        if (!s || s->empty())
+          Fail(at, k, "expected a non-empty string, got " + TomlTypeName(*node));
         spec.name = *s;
         has_name = true;
       } else if (k == "seed") {
@@ -165,8 +165,9 @@ class Parser {
         auto i = node->value_exact<std::int64_t>();
         if (!i) Fail(at, k, "expected an integer, got " + TomlTypeName(*node));
         if (*i < 1 || *i > kMaxReplicates) {
-          Fail(at, k, "must be in [1, " + std::to_string(kMaxReplicates) + "] (got " +
-                          std::to_string(*i) + ")");
+          Fail(at, k,
+               "must be in [1, " + std::to_string(kMaxReplicates) + "] (got " + std::to_string(*i) +
+                   ")");
         }
         spec.replicates = static_cast<int>(*i);
       } else if (k == "methods") {
@@ -177,7 +178,8 @@ class Parser {
         if (k == "grid") top.grid_key = key;
       } else {
         Fail(key->source().begin, k,
-             "unknown key" + DidYouMean(k, {"name", "seed", "replicates", "methods", "base", "grid"}));
+             "unknown key" +
+                 DidYouMean(k, {"name", "seed", "replicates", "methods", "base", "grid"}));
       }
     }
     if (!has_name) Fail({1, 1}, "name", "is required (a non-empty string)");
@@ -405,7 +407,6 @@ std::string SweepCase::ValueText(std::string_view parameter) const {
   return FormatValue(values[index]);
 }
 
-
 std::uint64_t Hash64(std::string_view text) { return sim::Mix64(sim::Fnv1a64(text)); }
 
 std::string HexId(std::uint64_t value) {
@@ -426,15 +427,15 @@ void SetMethods(SweepSpec& spec, const std::vector<pipeline::Method>& methods) {
 
 void AddMethodsKey(SweepSpec& spec, const std::vector<pipeline::Method>& methods,
                    const std::string& comment) {
-  if (spec.methods_line > 0) throw std::logic_error("AddMethodsKey: the spec names methods already");
+  if (spec.methods_line > 0)
+    throw std::logic_error("AddMethodsKey: the spec names methods already");
   spec.source_text = "methods = [" + pipeline::MethodNames(methods, ", ", "\"") + "]  # " +
                      comment + "\n" + spec.source_text;
   spec.methods_line = 1;
   SetMethods(spec, methods);
 }
 
-std::uint64_t ReplicateSeed(std::uint64_t root_seed, const std::string& case_id,
-                            int replicate) {
+std::uint64_t ReplicateSeed(std::uint64_t root_seed, const std::string& case_id, int replicate) {
   return sim::DeriveSeed(root_seed, "case/" + case_id + "/replicate/" + std::to_string(replicate));
 }
 

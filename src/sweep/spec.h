@@ -51,9 +51,9 @@
 #include <variant>
 #include <vector>
 
+#include "core/errors.h"
 #include "pipeline/case_runner.h"
 #include "sweep/parameters.h"
-#include "core/errors.h"
 
 namespace jcsweep::sweep {
 
@@ -63,9 +63,9 @@ class SpecError : public BadInputError {
 };
 
 struct SweepCase {
-  std::size_t index = 0;                          // enumeration position
+  std::size_t index = 0;                           // enumeration position
   std::map<std::string, std::string> axis_values;  // axis -> FormatValue text
-  std::vector<Value> values;  // every resolved parameter, registry order
+  std::vector<Value> values;                       // every resolved parameter, registry order
   CaseSpec spec;
   std::string canonical;
   std::string case_id;
@@ -80,15 +80,15 @@ struct SweepSpec {
   std::string path;  // as given to the loader (used in messages)
   std::uint64_t seed = 1;
   int replicates = 1;
-  std::vector<std::string> axes;  // in file order
-  std::vector<SweepCase> cases;   // last axis varies fastest
+  std::vector<std::string> axes;          // in file order
+  std::vector<SweepCase> cases;           // last axis varies fastest
   std::vector<pipeline::Method> methods;  // further methods, every case
   int methods_line = 0;                   // of the `methods` key; 0: not in the file
-  std::string spec_hash;          // Hash64 of name, seed, replicates, axes,
-                                  // every case's canonical string and the
-                                  // methods (when there are any)
-  std::string identity_text;      // what spec_hash hashes, methods aside
-  std::string source_text;        // the TOML as parsed (copied next to results)
+  std::string spec_hash;                  // Hash64 of name, seed, replicates, axes,
+                                          // every case's canonical string and the
+                                          // methods (when there are any)
+  std::string identity_text;              // what spec_hash hashes, methods aside
+  std::string source_text;                // the TOML as parsed (copied next to results)
 };
 
 // FNV-1a 64 of the bytes, then sim::Mix64.
@@ -97,8 +97,7 @@ std::uint64_t Hash64(std::string_view text);
 std::string HexId(std::uint64_t value);
 
 // sim::DeriveSeed(root_seed, "case/" + case_id + "/replicate/" + replicate).
-std::uint64_t ReplicateSeed(std::uint64_t root_seed, const std::string& case_id,
-                            int replicate);
+std::uint64_t ReplicateSeed(std::uint64_t root_seed, const std::string& case_id, int replicate);
 
 // Sets the further methods of the spec and of every case, and the spec hash
 // (`jcsweep sweep --methods` overrides the spec's list this way). Case ids

@@ -1,5 +1,5 @@
-// The jcsweep binary (src/cli/) against the bad-input corpus (tests/bad_inputs/cases.tsv): every malformed file and
-// nonsense value there must give its exit code, its message (which names the
+// The jcsweep binary (src/cli/) against the bad-input corpus (tests/bad_inputs/cases.tsv): every
+// malformed file and nonsense value there must give its exit code, its message (which names the
 // file and line, or the option, and what was expected) and no output.
 #include <filesystem>
 #include <fstream>
@@ -41,8 +41,8 @@ std::vector<BadInput> LoadCorpus() {
       ADD_FAILURE() << "cases.tsv:" << number << ": expected 3 tab-separated fields";
       continue;
     }
-    cases.push_back({number, line.substr(0, a), std::stoi(line.substr(a + 1, b - a - 1)),
-                     line.substr(b + 1)});
+    cases.push_back(
+        {number, line.substr(0, a), std::stoi(line.substr(a + 1, b - a - 1)), line.substr(b + 1)});
   }
   return cases;
 }
@@ -58,7 +58,8 @@ TEST(BadInputsTest, EveryCaseGivesItsExitCodeMessageAndNoOutput) {
     const std::string args = Replace(Replace(c.args, "{dir}", dir), "{out}", out);
     const std::string message = Replace(c.message, "{dir}", dir);
     const CommandResult r = RunJcsweep(args);
-    EXPECT_EQ(r.exit_code, c.exit_code) << "cases.tsv:" << c.line << ": " << args << "\n" << r.output;
+    EXPECT_EQ(r.exit_code, c.exit_code) << "cases.tsv:" << c.line << ": " << args << "\n"
+                                        << r.output;
     EXPECT_NE(r.output.find(message), std::string::npos)
         << "cases.tsv:" << c.line << ": " << args << "\nexpected: " << message
         << "\ngot: " << r.output;

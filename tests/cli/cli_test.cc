@@ -24,10 +24,12 @@ TEST(CliTest, EstimateOnASimulatedRecordingReproducesItsTable1Row) {
   const auto rows = CsvByKey(ReadCsv(table / "table1.csv"));
   for (const std::string c : {"4", "5hz"}) {
     const auto rec = dir / ("case" + c + ".csv");
-    const CommandResult sim = RunJcsweep("simulate --case " + c + " --seed 3 --out " + rec.string());
+    const CommandResult sim =
+        RunJcsweep("simulate --case " + c + " --seed 3 --out " + rec.string());
     ASSERT_EQ(sim.exit_code, 0) << sim.output;
     const auto out = dir / ("estimate" + c);
-    const CommandResult est = RunJcsweep("estimate --imu " + rec.string() + " --out " + out.string());
+    const CommandResult est =
+        RunJcsweep("estimate --imu " + rec.string() + " --out " + out.string());
     ASSERT_EQ(est.exit_code, 0) << est.output;
     const auto summary = CsvByKey(ReadCsv(out / "summary.csv"));
     // The sample rate is recovered from the time column (1/dt differs from
@@ -37,16 +39,18 @@ TEST(CliTest, EstimateOnASimulatedRecordingReproducesItsTable1Row) {
     };
     EXPECT_TRUE(near(summary.at("sfo").at("rmse_mm"), rows.at(c).at("sfo_rmse_mm"))) << c;
     EXPECT_TRUE(near(summary.at("som").at("rmse_mm"), rows.at(c).at("som_rmse_mm"))) << c;
-    EXPECT_TRUE(near(summary.at("sfo_unfiltered").at("rmse_mm"),
-                     rows.at(c).at("sfo_unfiltered_rmse_mm"))) << c;
+    EXPECT_TRUE(
+        near(summary.at("sfo_unfiltered").at("rmse_mm"), rows.at(c).at("sfo_unfiltered_rmse_mm")))
+        << c;
     EXPECT_TRUE(near(summary.at("sfo").at("r_x"), rows.at(c).at("sfo_r_x"))) << c;
     EXPECT_TRUE(near(summary.at("sfo").at("r_y"), rows.at(c).at("sfo_r_y"))) << c;
     // The further methods, by default all of them in both commands.
     for (const std::string m : {"windowed_som", "batch", "batch_rigid"}) {
-      EXPECT_TRUE(near(summary.at(m).at("rmse_mm"), rows.at(c).at(m + "_rmse_mm"))) << c << " " << m;
+      EXPECT_TRUE(near(summary.at(m).at("rmse_mm"), rows.at(c).at(m + "_rmse_mm")))
+          << c << " " << m;
     }
     const CsvRows series = ReadCsv(out / "estimate.csv");
-    EXPECT_EQ(series.size(), 2514u);  // header + 2513 frames
+    EXPECT_EQ(series.size(), 2514u);              // header + 2513 frames
     EXPECT_EQ(series[0].size(), 1u + 6 * 3 + 2);  // t, six series, residual, iterations
   }
 }
@@ -69,11 +73,12 @@ TEST(CliTest, TwoSensorsRoundTripThroughSimulateAndEstimate) {
                  " --methods all,two_sensor --cutoff-hz 15 --out " + out.string());
   ASSERT_EQ(est.exit_code, 0) << est.output;
   EXPECT_NE(est.output.find("observable: x and y (a hinge about the sensor's z)"),
-            std::string::npos) << est.output;
+            std::string::npos)
+      << est.output;
   const auto summary = CsvByKey(ReadCsv(out / "summary.csv"));
-  for (const std::string m : {"two_sensor_som", "two_sensor_sfo", "two_sensor_batch",
-                              "two_sensor_som_proximal", "two_sensor_sfo_proximal",
-                              "two_sensor_batch_proximal"}) {
+  for (const std::string m :
+       {"two_sensor_som", "two_sensor_sfo", "two_sensor_batch", "two_sensor_som_proximal",
+        "two_sensor_sfo_proximal", "two_sensor_batch_proximal"}) {
     const double bound = m.starts_with("two_sensor_sfo") ? 1.0 : 0.1;
     EXPECT_LT(std::stod(summary.at(m).at("rmse_mm")), bound) << m;
     EXPECT_EQ(summary.at(m).at("scored_axes"), "xy") << m;
@@ -102,9 +107,9 @@ TEST(CliTest, ThreeDimensionalRecordingsAreEstimatedAndScoredInFull) {
   EXPECT_EQ(suitability.at("observable_rank").at("value"), "3");
   EXPECT_EQ(suitability.at("unobservable_direction").at("value"), "none");
   // Forcing the paper's convention holds Z, and only X-Y are scored.
-  const CommandResult planar = RunJcsweep("estimate --imu " + rec.string() +
-                                          " --observability planar --out " +
-                                          (dir / "planar").string());
+  const CommandResult planar =
+      RunJcsweep("estimate --imu " + rec.string() + " --observability planar --out " +
+                 (dir / "planar").string());
   ASSERT_EQ(planar.exit_code, 0) << planar.output;
   EXPECT_EQ(CsvByKey(ReadCsv(dir / "planar" / "summary.csv")).at("batch").at("scored_axes"), "xy");
 }
@@ -174,8 +179,8 @@ TEST(CliTest, EstimateReadsOtherUnitsJitterAndGaps) {
   const auto dir = FreshDir("cli_units");
   const auto si = dir / "si.csv";
   ASSERT_EQ(RunJcsweep("simulate --case 4 --out " + si.string()).exit_code, 0);
-  const CommandResult base = RunJcsweep("estimate --imu " + si.string() + " --out " +
-                                        (dir / "si").string());
+  const CommandResult base =
+      RunJcsweep("estimate --imu " + si.string() + " --out " + (dir / "si").string());
   ASSERT_EQ(base.exit_code, 0) << base.output;
   EXPECT_FALSE(Contains(base.output, "warning")) << base.output;
   const auto expected = CsvByKey(ReadCsv(dir / "si" / "summary.csv"));
@@ -192,9 +197,9 @@ TEST(CliTest, EstimateReadsOtherUnitsJitterAndGaps) {
     for (int a = 4; a <= 6; ++a) v[a] *= deg;
     return true;
   });
-  const CommandResult units = RunJcsweep(
-      "estimate --imu " + (dir / "units.csv").string() +
-      " --time-unit ms --acc-unit g --gyr-unit deg/s --out " + (dir / "units").string());
+  const CommandResult units =
+      RunJcsweep("estimate --imu " + (dir / "units.csv").string() +
+                 " --time-unit ms --acc-unit g --gyr-unit deg/s --out " + (dir / "units").string());
   ASSERT_EQ(units.exit_code, 0) << units.output;
   const auto got = CsvByKey(ReadCsv(dir / "units" / "summary.csv"));
   for (const char* m : {"sfo", "som"}) {
@@ -212,7 +217,8 @@ TEST(CliTest, EstimateReadsOtherUnitsJitterAndGaps) {
   std::uint64_t state = 7;
   std::ofstream(dir / "jitter.csv") << EditRecording(si, [&state](std::vector<double>& v) {
     state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-    if (v[0] > 0.0 && v[0] < 25.1) v[0] += 0.001 * (static_cast<double>(state >> 11) / 0x1p53 - 0.5);
+    if (v[0] > 0.0 && v[0] < 25.1)
+      v[0] += 0.001 * (static_cast<double>(state >> 11) / 0x1p53 - 0.5);
     return true;
   });
   const CommandResult jitter = RunJcsweep("estimate --imu " + (dir / "jitter.csv").string() +
@@ -226,21 +232,22 @@ TEST(CliTest, EstimateReadsOtherUnitsJitterAndGaps) {
             "yes");
 
   // A 1 s gap from t = 12 s: refused by default, split on request.
-  std::ofstream(dir / "gap.csv") << EditRecording(si, [](std::vector<double>& v) {
-    return !(v[0] > 12.0 && v[0] < 13.0);
-  });
+  std::ofstream(dir / "gap.csv") << EditRecording(
+      si, [](std::vector<double>& v) { return !(v[0] > 12.0 && v[0] < 13.0); });
   const CommandResult refused = RunJcsweep("estimate --imu " + (dir / "gap.csv").string() +
                                            " --out " + (dir / "refused").string());
   EXPECT_EQ(refused.exit_code, 2);
-  EXPECT_TRUE(Contains(refused.output, (dir / "gap.csv").string() +
-                                           ":1203: gap of 1 s after t = 12 s (line 1202)"))
+  EXPECT_TRUE(Contains(refused.output,
+                       (dir / "gap.csv").string() + ":1203: gap of 1 s after t = 12 s (line 1202)"))
       << refused.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "refused"));
   const CommandResult split = RunJcsweep("estimate --imu " + (dir / "gap.csv").string() +
                                          " --gaps split --out " + (dir / "split").string());
   ASSERT_EQ(split.exit_code, 0) << split.output;
-  EXPECT_EQ(ReadCsv(dir / "split" / "segment_1" / "estimate.csv").size(), 1202u);  // header + t = 0 to 12 s
-  EXPECT_EQ(ReadCsv(dir / "split" / "segment_2" / "estimate.csv").size(), 1214u);  // header + t = 13 to 25.12 s
+  EXPECT_EQ(ReadCsv(dir / "split" / "segment_1" / "estimate.csv").size(),
+            1202u);  // header + t = 0 to 12 s
+  EXPECT_EQ(ReadCsv(dir / "split" / "segment_2" / "estimate.csv").size(),
+            1214u);  // header + t = 13 to 25.12 s
   EXPECT_TRUE(std::filesystem::exists(dir / "split" / "segment_2" / "summary.csv"));
 }
 
@@ -249,8 +256,8 @@ TEST(CliTest, EstimateReportsSuitabilityAndScreensNonViableFrames) {
   const auto rec = dir / "case3.csv";
   ASSERT_EQ(RunJcsweep("simulate --case 3 --out " + rec.string()).exit_code, 0);
   // The paper's 90 deg swing: every frame informative (radius 0.2-0.4 m).
-  const CommandResult fine = RunJcsweep("estimate --imu " + rec.string() + " --out " +
-                                        (dir / "keep").string());
+  const CommandResult fine =
+      RunJcsweep("estimate --imu " + rec.string() + " --out " + (dir / "keep").string());
   ASSERT_EQ(fine.exit_code, 0) << fine.output;
   const auto suitability = CsvByKey(ReadCsv(dir / "keep" / "suitability.csv"));
   EXPECT_EQ(suitability.at("informative_fraction").at("value"), "1");
@@ -261,9 +268,9 @@ TEST(CliTest, EstimateReportsSuitabilityAndScreensNonViableFrames) {
 
   // A stricter radius screens out the slow frames near the turning points;
   // as gaps they are empty cells, and the scores cover the other frames.
-  const CommandResult gap = RunJcsweep("estimate --imu " + rec.string() +
-                                       " --max-radius-m 0.3 --non-viable gap --out " +
-                                       (dir / "gap").string());
+  const CommandResult gap =
+      RunJcsweep("estimate --imu " + rec.string() + " --max-radius-m 0.3 --non-viable gap --out " +
+                 (dir / "gap").string());
   ASSERT_EQ(gap.exit_code, 0) << gap.output;
   const CsvRows gap_diagnostics = ReadCsv(dir / "gap" / "diagnostics.csv");
   const CsvRows series = ReadCsv(dir / "gap" / "estimate.csv");
@@ -283,9 +290,10 @@ TEST(CliTest, EstimateReportsSuitabilityAndScreensNonViableFrames) {
   // An 8 deg swing: no frame is informative; the estimate is written, with a
   // warning that the recording cannot support it.
   const auto small = dir / "small.csv";
-  ASSERT_EQ(RunJcsweep("simulate --case 3 --release-angle-deg 8 --out " + small.string()).exit_code, 0);
-  const CommandResult poor = RunJcsweep("estimate --imu " + small.string() + " --out " +
-                                        (dir / "small").string());
+  ASSERT_EQ(RunJcsweep("simulate --case 3 --release-angle-deg 8 --out " + small.string()).exit_code,
+            0);
+  const CommandResult poor =
+      RunJcsweep("estimate --imu " + small.string() + " --out " + (dir / "small").string());
   ASSERT_EQ(poor.exit_code, 0) << poor.output;
   EXPECT_TRUE(Contains(poor.output, "warning: " + small.string() +
                                         ": the recording cannot support an estimate: only 0 % "
@@ -310,18 +318,19 @@ TEST(CliTest, MethodsAreSelectedByNameInEveryCommand) {
   EXPECT_EQ(ReadCsv(dir / "paper" / "estimate.csv")[0].size(), 1u + 3 * 3 + 2);
   // Screening options reach every method: the suitability file records them.
   const CommandResult weighted = RunJcsweep(
-      "estimate --imu " + rec.string() + " --frame-weighting informativeness --methods batch --out " +
-      (dir / "weighted").string());
+      "estimate --imu " + rec.string() +
+      " --frame-weighting informativeness --methods batch --out " + (dir / "weighted").string());
   ASSERT_EQ(weighted.exit_code, 0) << weighted.output;
-  EXPECT_EQ(CsvByKey(ReadCsv(dir / "weighted" / "suitability.csv")).at("frame_weighting").at("value"),
-            "informativeness");
+  EXPECT_EQ(
+      CsvByKey(ReadCsv(dir / "weighted" / "suitability.csv")).at("frame_weighting").at("value"),
+      "informativeness");
   EXPECT_TRUE(CsvByKey(ReadCsv(dir / "weighted" / "summary.csv")).count("batch"));
 
   // sweep --methods writes the methods into the copied spec, so the copy
   // reproduces the run (and resume and merge see the same spec).
   const std::string smoke = (SourceDir() / "sweeps" / "smoke.toml").string();
-  const CommandResult swept = RunJcsweep("sweep " + smoke + " --no-plots --methods windowed_som --out " +
-                                         (dir / "sweep").string());
+  const CommandResult swept = RunJcsweep(
+      "sweep " + smoke + " --no-plots --methods windowed_som --out " + (dir / "sweep").string());
   ASSERT_EQ(swept.exit_code, 0) << swept.output;
   const CsvRows results = ReadCsv(dir / "sweep" / "results.csv");
   EXPECT_NE(std::find(results[0].begin(), results[0].end(), "windowed_som_rmse_mm"),
@@ -347,7 +356,8 @@ TEST(CliTest, CommandLineMistakesAreReportedWithExitCode2) {
   const CommandResult bad_case = RunJcsweep("simulate --case 7 --out " + never + ".csv");
   EXPECT_EQ(bad_case.exit_code, 2);
   EXPECT_TRUE(Contains(bad_case.output, "--case")) << bad_case.output;
-  const CommandResult bad_rate = RunJcsweep("simulate --case 2 --sample-rate-hz -5 --out " + never + ".csv");
+  const CommandResult bad_rate =
+      RunJcsweep("simulate --case 2 --sample-rate-hz -5 --out " + never + ".csv");
   EXPECT_EQ(bad_rate.exit_code, 2);
   EXPECT_TRUE(Contains(bad_rate.output, "--sample-rate-hz: must be in (0, 100000], got -5"))
       << bad_rate.output;
@@ -375,7 +385,8 @@ TEST(CliTest, CommandLineMistakesAreReportedWithExitCode2) {
 TEST(CliTest, SweepListsItsParametersWithoutASpec) {
   const CommandResult list = RunJcsweep("sweep --list-parameters");
   EXPECT_EQ(list.exit_code, 0) << list.output;
-  EXPECT_TRUE(Contains(list.output, "\ncutoff_hz  float (Hz)  default 6  allowed > 0")) << list.output;
+  EXPECT_TRUE(Contains(list.output, "\ncutoff_hz  float (Hz)  default 6  allowed > 0"))
+      << list.output;
   EXPECT_TRUE(Contains(list.output, "\nobservability  string  default auto")) << list.output;
   const CommandResult no_spec = RunJcsweep("sweep");
   EXPECT_EQ(no_spec.exit_code, 2);

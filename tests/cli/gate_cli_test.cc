@@ -102,11 +102,11 @@ TEST(GateCliTest, AFailedBoundGivesExit1) {
 }
 
 TEST(GateCliTest, MissingValuesFailUnlessAllowed) {
-  const auto dir = SweepDir(
-      "gate_missing",
-      "case_id,noise_scale,method,metric,n,n_failed,mean,std,min,max,ci95_low,ci95_high\n"
-      "00000000000000aa,1,sfo,rmse_mm,2,0,7.3,0.1,7.2,7.4,6.4,8.2\n"
-      "00000000000000bb,100,sfo,rmse_mm,0,2,,,,,,\n");
+  const auto dir =
+      SweepDir("gate_missing",
+               "case_id,noise_scale,method,metric,n,n_failed,mean,std,min,max,ci95_low,ci95_high\n"
+               "00000000000000aa,1,sfo,rmse_mm,2,0,7.3,0.1,7.2,7.4,6.4,8.2\n"
+               "00000000000000bb,100,sfo,rmse_mm,0,2,,,,,,\n");
   const auto gates = dir / "gates.toml";
   const std::string gate =
       "[[gate]]\nmethod = \"sfo\"\nmetric = \"rmse_mm\"\nmax = 8\n"
@@ -156,8 +156,8 @@ TEST(GateCliTest, BadInputsGiveExit2WithFileLineAndColumn) {
   EXPECT_TRUE(Contains(missing.output, (empty / "summary.csv").string() + ": cannot open the file"))
       << missing.output;
 
-  const auto broken = SweepDir("gate_broken_summary",
-                               std::string(kTable1Summary) + "0000000000000007,5hz,sfo\n");
+  const auto broken =
+      SweepDir("gate_broken_summary", std::string(kTable1Summary) + "0000000000000007,5hz,sfo\n");
   const CommandResult malformed = RunJcsweep("gate " + gates.string() + " " + broken.string());
   EXPECT_EQ(malformed.exit_code, 2) << malformed.output;
   EXPECT_TRUE(Contains(malformed.output,

@@ -1,5 +1,5 @@
-// `jcsweep table1` (src/cli/table1_command.cc) with its defaults: the paper's accuracy bounds, thread
-// independence, and the committed reports/table1/ being its output.
+// `jcsweep table1` (src/cli/table1_command.cc) with its defaults: the paper's accuracy bounds,
+// thread independence, and the committed reports/table1/ being its output.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -62,8 +62,8 @@ std::string CompareReportCsv(const CsvRows& committed, const CsvRows& written) {
   int mismatches = 0;
   for (std::size_t r = 1; r < committed.size(); ++r) {
     if (committed[r].size() != written[r].size()) {
-      out << "row " << r << " has " << committed[r].size() << " cells against "
-          << written[r].size() << "\n";
+      out << "row " << r << " has " << committed[r].size() << " cells against " << written[r].size()
+          << "\n";
       ++mismatches;
       continue;
     }
@@ -72,12 +72,11 @@ std::string CompareReportCsv(const CsvRows& committed, const CsvRows& written) {
       const std::string& a = committed[r][c];
       const std::string& b = written[r][c];
       double x = 0.0, y = 0.0;
-      const bool same = ParseNumber(a, &x) && ParseNumber(b, &y)
-                            ? std::abs(x - y) <= 1e-6 * scale[c]
-                            : a == b;
+      const bool same =
+          ParseNumber(a, &x) && ParseNumber(b, &y) ? std::abs(x - y) <= 1e-6 * scale[c] : a == b;
       if (!same && ++mismatches <= 5) {
-        out << "row " << r << ", " << (c < header.size() ? header[c] : "?") << ": committed "
-            << a << ", written " << b << "\n";
+        out << "row " << r << ", " << (c < header.size() ? header[c] : "?") << ": committed " << a
+            << ", written " << b << "\n";
       }
     }
   }
@@ -91,7 +90,8 @@ class Table1Test : public ::testing::Test {
     one_thread_ = new std::filesystem::path(FreshDir("table1_threads1"));
     two_threads_ = new std::filesystem::path(FreshDir("table1_threads2"));
     run1_ = new CommandResult(RunJcsweep("table1 --out " + one_thread_->string() + " --threads 1"));
-    run2_ = new CommandResult(RunJcsweep("table1 --out " + two_threads_->string() + " --threads 2"));
+    run2_ =
+        new CommandResult(RunJcsweep("table1 --out " + two_threads_->string() + " --threads 2"));
   }
   static void TearDownTestSuite() {
     delete one_thread_;
@@ -127,7 +127,7 @@ CommandResult* Table1Test::run2_ = nullptr;
 TEST_F(Table1Test, RequiredColumnsComeFirstInOrder) {
   const CsvRows rows = ReadCsv(*two_threads_ / "table1.csv");
   const std::vector<std::string> required = {
-      "case", "sfo_rmse_mm", "sfo_r_x", "sfo_r_y", "sfo_unfiltered_rmse_mm",
+      "case",        "sfo_rmse_mm",       "sfo_r_x",          "sfo_r_y", "sfo_unfiltered_rmse_mm",
       "som_rmse_mm", "paper_sfo_rmse_mm", "paper_som_rmse_mm"};
   ASSERT_GE(rows[0].size(), required.size());
   for (std::size_t i = 0; i < required.size(); ++i) EXPECT_EQ(rows[0][i], required[i]);
@@ -183,7 +183,8 @@ TEST_F(Table1Test, TheBatchEstimatorMeetsTheTargets) {
     for (const char* axis : {"r_x", "r_y"}) {
       const std::string sfo = rows_.at(c).at(std::string("sfo_") + axis);
       if (sfo.empty()) continue;  // undefined (constant true X): nothing to beat
-      EXPECT_GE(Value(c, std::string("batch_") + axis), std::stod(sfo)) << "case " << c << " " << axis;
+      EXPECT_GE(Value(c, std::string("batch_") + axis), std::stod(sfo))
+          << "case " << c << " " << axis;
     }
   }
 }

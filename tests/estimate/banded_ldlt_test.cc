@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 namespace jcsweep::estimate {
 namespace {

@@ -19,15 +19,15 @@ namespace {
 
 using testing::ComponentRmseMm;
 using testing::ExpectSameGridSelection;
+using testing::kL;
 using testing::MakeNoisyBallJoint;
 using testing::MakeNoisyCase;
+using testing::MakeTwoSensorBallJointData;
 using testing::MaxDifferenceMm;
 using testing::NoisyCase;
-using testing::kL;
-using testing::MakeTwoSensorBallJointData;
 using testing::RelativeGradient;
-using testing::TwoSensorBallJointData;
 using testing::RmseMm;
+using testing::TwoSensorBallJointData;
 
 TEST(BatchTest, BandedGridChoosesAsCeresDoes) {
   // The default selection (GCCV over the grid, default tolerances) both
@@ -64,7 +64,6 @@ TEST(Batch3dTest, BandedGridChoosesAsCeresDoes) {
   }
 }
 
-
 TEST(BatchCeresProblemTest, SolvesB1AsTheHandDerivedModelSeesIt) {
   // CeresProblem alone (autodiff Jacobians) at one lambda, one sensor and
   // two, both models: at its solution the gradient of (B1) summed from the
@@ -85,10 +84,16 @@ TEST(BatchCeresProblemTest, SolvesB1AsTheHandDerivedModelSeesIt) {
   };
   const std::vector<Layout> layouts = {
       {{{batch::SensorTerm{&c.frames, &c.prepared.omega, 1.0}}, c.g, 100.0},
-       false, Vec3(0.0, kL, 0.0), Vec3::Zero()},
+       false,
+       Vec3(0.0, kL, 0.0),
+       Vec3::Zero()},
       {{{batch::SensorTerm{&proximal, &two.proximal.omega, 1.0},
-         batch::SensorTerm{&distal, &two.distal.omega, -1.0}}, 0.0, 100.0},
-       true, Vec3(0.03, 0.37, 0.05), Vec3(-0.02, 0.32, 0.03)}};
+         batch::SensorTerm{&distal, &two.distal.omega, -1.0}},
+        0.0,
+        100.0},
+       true,
+       Vec3(0.03, 0.37, 0.05),
+       Vec3(-0.02, 0.32, 0.03)}};
   for (const Layout& layout : layouts) {
     for (bool kinematic : {true, false}) {
       BatchOptions options;

@@ -24,8 +24,8 @@ using testing::MakeNoisyCase;
 using testing::MakeNoisyTwoSensorBallJoint;
 using testing::MaxDifferenceMm;
 using testing::NoisyCase;
-using testing::RelativeGradient;
 using testing::NoisyTwoSensor;
+using testing::RelativeGradient;
 using testing::SolverConfig;
 
 TEST(BatchTest, BandedSolveAgreesWithCeresAtTheSameLambda) {
@@ -111,7 +111,6 @@ TEST(TwoSensorBatch3dTest, BandedSolveAgreesWithCeresAtTheSameLambda) {
   }
 }
 
-
 TEST(BatchGaussNewtonTest, SolvesB1AndScoresItFromItsOwnFactorisation) {
   // GaussNewton alone at one lambda (the 1 Hz of case 4's median stiffness)
   // from the rigid vector: it converges, the gradient of (B1) at its
@@ -123,8 +122,8 @@ TEST(BatchGaussNewtonTest, SolvesB1AndScoresItFromItsOwnFactorisation) {
   const NoisyCase c = MakeNoisyCase("4", 10.0, 21);
   BatchOptions options;
   options.function_tolerance = 1e-12;
-  const batch::DataTerm term{{batch::SensorTerm{&c.frames, &c.prepared.omega, 1.0}}, c.g,
-                             c.prepared.sample_rate_hz};
+  const batch::DataTerm term{
+      {batch::SensorTerm{&c.frames, &c.prepared.omega, 1.0}}, c.g, c.prepared.sample_rate_hz};
   const std::vector<double> w(c.frames.size(), 1.0);
   const double lambda = batch::LambdaOf(batch::MedianStiffness(term, w), 1.0, 2);
   std::vector<double> x;

@@ -7,13 +7,13 @@
 #include <cmath>
 #include <numbers>
 #include <random>
-#include <utility>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "batch_cases.h"
 #include "estimate/batch.h"
@@ -177,7 +177,6 @@ TEST(BatchTest, GcvPicksAnInteriorMinimumOnNoisyCase4) {
   EXPECT_LT(RmseMm(white.r, c.truth), 0.5);
 }
 
-
 // --- Noise correlation, (B2), grid and search ----------------------------------
 
 TEST(BatchNoiseCorrelationTest, MatchesTheAutocorrelationOfFilteredWhiteNoise) {
@@ -201,8 +200,8 @@ TEST(BatchNoiseCorrelationTest, MatchesTheAutocorrelationOfFilteredWhiteNoise) {
   std::normal_distribution<double> normal(0.0, 1.0);
   std::vector<double> white(n);
   for (double& v : white) v = normal(gen);
-  const prep::SosFilter low_pass = prep::SosFilter::ButterworthLowPass(
-      preparation.filter_order, preparation.cutoff_hz, fs);
+  const prep::SosFilter low_pass =
+      prep::SosFilter::ButterworthLowPass(preparation.filter_order, preparation.cutoff_hz, fs);
   const std::vector<double> noise = prep::FiltFilt(low_pass, white);
   double c0 = 0.0;
   for (double v : noise) c0 += v * v;

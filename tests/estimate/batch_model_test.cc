@@ -45,9 +45,8 @@ TEST(BatchKinematicsTest, AccelerationEqualsTheSimulatorsSensorAcceleration) {
       sim::IntegratePendulum(params.pendulum, t, params.integrator);
   double largest_coriolis = 0.0, largest_r_ddot = 0.0;
   for (std::size_t i = 0; i < traj.t.size(); i += 37) {
-    const sim::SensorKinematics k =
-        sim::EvaluateSensor(params, traj.t[i], traj.theta[i], traj.theta_dot[i],
-                            traj.theta_ddot[i]);
+    const sim::SensorKinematics k = sim::EvaluateSensor(params, traj.t[i], traj.theta[i],
+                                                        traj.theta_dot[i], traj.theta_ddot[i]);
     const double c = std::cos(k.orientation_rad), s = std::sin(k.orientation_rad);
     const Vec3 expected(c * k.acceleration.x() + s * k.acceleration.y(),
                         -s * k.acceleration.x() + c * k.acceleration.y(), 0.0);
@@ -191,7 +190,6 @@ TEST(DifferencePriorTest, On3dBlocksActsOnEachCoordinateAlike) {
     }
   }
 }
-
 
 // --- (d) Hand-derived Jacobian rows (DataModel) ---------------------------------
 

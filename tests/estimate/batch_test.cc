@@ -17,8 +17,8 @@
 #include <vector>
 
 #include <ceres/jet.h>
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "batch_cases.h"
 #include "estimate/batch_model.h"  // KinematicAcceleration
@@ -38,8 +38,8 @@ using testing::kL;
 using testing::MakeBallJointData;
 using testing::MakeNoisyCase;
 using testing::MakeTwoSensorBallJointData;
-using testing::NoisyCase;
 using testing::MaxDifferenceMm;
+using testing::NoisyCase;
 using testing::RmseMm;
 using testing::RTerms;
 using testing::SumOfSinusoids;
@@ -96,8 +96,8 @@ TEST(BatchTest, RigidModelRecoversTheLinkVectorOnExactRigidData) {
   options.kinematic = false;
   options.z_fixed = 0.25;  // any fixed Z: planar motion cannot see it
   const Series3 start(data.frames.size(), Vec3(0.01, 0.39, 0.0));
-  const BatchResult result = RunBatch(ExactPrepared(data), data.frames, start,
-                                      data.params.pendulum.gravity_m_s2, options);
+  const BatchResult result =
+      RunBatch(ExactPrepared(data), data.frames, start, data.params.pendulum.gravity_m_s2, options);
   double worst = 0.0;
   for (const Vec3& r : result.r) {
     worst = std::max(worst, (r.head<2>() - Eigen::Vector2d(0.0, kL)).norm());
@@ -192,8 +192,7 @@ TEST(BatchWeightsTest, ThePriorInterpolatesFramesOfWeightZero) {
       const double frames = static_cast<double>(n - 150);
       const double fraction = p.correlated_trace / frames;
       if (fraction < 1.0) {
-        EXPECT_NEAR(p.gcv, (p.rss / frames) / ((1.0 - fraction) * (1.0 - fraction)),
-                    1e-12 * p.gcv);
+        EXPECT_NEAR(p.gcv, (p.rss / frames) / ((1.0 - fraction) * (1.0 - fraction)), 1e-12 * p.gcv);
       }
     }
   }
@@ -220,8 +219,7 @@ TEST(BatchWeightsTest, WeightZeroOnGlitchedFramesRemovesThem) {
   const Series3 weighted = RunBatch(c.prepared, glitched, c.start, c.g, ls, weights).r;
   const Series3 clean_weighted = RunBatch(c.prepared, c.frames, c.start, c.g, ls, weights).r;
   EXPECT_GT(RmseMm(unweighted, clean), 0.2);
-  EXPECT_EQ(std::memcmp(weighted.data(), clean_weighted.data(), weighted.size() * sizeof(Vec3)),
-            0);
+  EXPECT_EQ(std::memcmp(weighted.data(), clean_weighted.data(), weighted.size() * sizeof(Vec3)), 0);
   EXPECT_LT(RmseMm(weighted, clean), 0.05);
 }
 
@@ -295,9 +293,7 @@ TEST(BatchWeightsTest, RejectsBadWeightsNamingTheFrame) {
 
 // --- (d) Option validation ----------------------------------------------------
 
-TEST(BatchOptionsTest, DefaultsAreValid) {
-  EXPECT_EQ(BatchOptions{}.Validate(100.0), "");
-}
+TEST(BatchOptionsTest, DefaultsAreValid) { EXPECT_EQ(BatchOptions{}.Validate(100.0), ""); }
 
 TEST(BatchOptionsTest, NamesTheViolatedConstraint) {
   struct Case {
@@ -447,8 +443,8 @@ TEST(Batch3dTest, TheBallJointDataAreExact) {
       r_dot[a] = SumOfSinusoids(RTerms()[a], d.recording.t[i], 1);
       r_ddot[a] = SumOfSinusoids(RTerms()[a], d.recording.t[i], 2);
     }
-    const Vec3 a = KinematicAcceleration<double>(d.frames[i].k, d.recording.gyr[i], d.truth[i],
-                                                 r_dot, r_ddot);
+    const Vec3 a =
+        KinematicAcceleration<double>(d.frames[i].k, d.recording.gyr[i], d.truth[i], r_dot, r_ddot);
     ASSERT_NEAR((d.frames[i].f - a).norm(), d.g, 1e-12);
   }
   EXPECT_GT(largest_omega.minCoeff(), 2.0);

@@ -8,8 +8,8 @@
 #include <limits>
 #include <vector>
 
-#include <Eigen/SVD>
 #include <gtest/gtest.h>
+#include <Eigen/SVD>
 
 #include "estimate/sfo.h"
 #include "exact_frames.h"

@@ -35,7 +35,8 @@ TEST(SomTest, RecoversTheLinkVectorAfterPreparation) {
   const Recording rec = sim::SimulateRecording(params, 0);
   prep::PrepOptions wide;
   wide.cutoff_hz = 20.0;
-  for (const auto& [options, bound_mm] : {std::pair{prep::PrepOptions{}, 0.1}, std::pair{wide, 0.01}}) {
+  for (const auto& [options, bound_mm] :
+       {std::pair{prep::PrepOptions{}, 0.1}, std::pair{wide, 0.01}}) {
     const auto frames = MakeFrames(prep::Prepare(rec, options));
     const SomResult som = RunSom(frames, params.pendulum.gravity_m_s2, SomOptions{});
     EXPECT_LT(1000.0 * (som.r - Vec3(0.0, kL, 0.0)).head<2>().norm(), bound_mm)
@@ -62,8 +63,8 @@ TEST(SomTest, SpringCaseGivesTheMeanLength) {
 
 TEST(VmmTest, DeviationsVanishAtTheTruthOnRigidData) {
   const auto data = testing::MakeExactData("1");
-  const auto dev = VmmDeviations(data.frames, Vec3(0.0, kL, 0.0),
-                                 data.params.pendulum.gravity_m_s2, FrameSolverOptions{});
+  const auto dev = VmmDeviations(data.frames, Vec3(0.0, kL, 0.0), data.params.pendulum.gravity_m_s2,
+                                 FrameSolverOptions{});
   double worst = 0.0;
   for (double d : dev) worst = std::max(worst, std::abs(d));
   EXPECT_LT(worst, 1e-10);
@@ -72,8 +73,8 @@ TEST(VmmTest, DeviationsVanishAtTheTruthOnRigidData) {
 TEST(VmmTest, FindsTheLinkVectorFromAnOffsetGuess) {
   const auto data = testing::MakeExactData("1");
   VmmOptions options;
-  const VmmResult vmm = RunVmm(data.frames, Vec3(0.02, 0.37, 0.0),
-                               data.params.pendulum.gravity_m_s2, options);
+  const VmmResult vmm =
+      RunVmm(data.frames, Vec3(0.02, 0.37, 0.0), data.params.pendulum.gravity_m_s2, options);
   EXPECT_LT(1000.0 * (vmm.start - Vec3(0.0, kL, 0.0)).norm(), 0.01)
       << vmm.start.transpose() << " after " << vmm.iterations << " iterations";
   EXPECT_LT(vmm.final_cost_m2, 1e-3 * vmm.initial_cost_m2);
@@ -101,9 +102,9 @@ std::vector<Frame> ExactSphericalFrames(Vec3* truth) {
       sim::IntegrateSpherical(pendulum, sim::UniformTimes(10.0, 100.0));
   std::vector<Frame> frames;
   for (std::size_t i = 0; i < traj.t.size(); ++i) {
-    const sim::SphericalSensorState s = sim::EvaluateSphericalSensor(
-        sensor, pendulum.gravity_m_s2, traj.t[i], traj.rotation[i], traj.angular_velocity[i],
-        traj.angular_acceleration[i]);
+    const sim::SphericalSensorState s =
+        sim::EvaluateSphericalSensor(sensor, pendulum.gravity_m_s2, traj.t[i], traj.rotation[i],
+                                     traj.angular_velocity[i], traj.angular_acceleration[i]);
     frames.emplace_back(s.f, s.omega, s.alpha);
     *truth = s.r;
   }
@@ -142,8 +143,8 @@ TEST(SfoTest, TracksTheSpringExactlyOnNoiseFreeDataFromTheTruth) {
   // r(t), whose only violation of Eq. (1) is the STA's own acceleration.
   const auto data = testing::MakeExactData("2");
   const auto& truth = *data.recording.true_r;
-  const SfoResult sfo = RunSfo(data.frames, truth[0], data.params.pendulum.gravity_m_s2,
-                               FrameSolverOptions{});
+  const SfoResult sfo =
+      RunSfo(data.frames, truth[0], data.params.pendulum.gravity_m_s2, FrameSolverOptions{});
   double sum = 0.0;
   for (std::size_t i = 0; i < truth.size(); ++i) {
     sum += (sfo.frames[i].r - truth[i]).head<2>().squaredNorm();

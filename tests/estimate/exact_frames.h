@@ -42,7 +42,8 @@ inline ExactData MakeExactData(const std::string& case_name, double duration_s =
       d.params.pendulum, sim::UniformTimes(duration_s, sample_rate_hz), d.params.integrator);
   d.recording = sim::SynthesizeRecording(d.params, traj, 0);
   for (std::size_t i = 0; i < traj.t.size(); ++i) {
-    const double alpha = traj.theta_ddot[i] + sim::EvaluateSta(d.params.sta.rotation_rad, traj.t[i]).accel;
+    const double alpha =
+        traj.theta_ddot[i] + sim::EvaluateSta(d.params.sta.rotation_rad, traj.t[i]).accel;
     d.frames.emplace_back(d.recording.acc[i], d.recording.gyr[i], Vec3(0.0, 0.0, alpha));
   }
   return d;

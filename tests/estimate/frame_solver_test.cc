@@ -2,9 +2,9 @@
 
 #include <cmath>
 
+#include <gtest/gtest.h>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
-#include <gtest/gtest.h>
 
 #include "exact_frames.h"
 
@@ -30,7 +30,8 @@ TEST(FrameSolverTest, LandsOnTheNearestPointOfTheSolutionCircle) {
   FrameSolver solver(g, FrameSolverOptions{});
   int max_iterations = 0;
   for (std::size_t i = 0; i < data.frames.size(); i += 7) {
-    for (const Vec3& start : {Vec3(0.0, 0.4, 0.0), Vec3(0.02, 0.35, 0.5), Vec3(-0.05, 0.45, -1.0)}) {
+    for (const Vec3& start :
+         {Vec3(0.0, 0.4, 0.0), Vec3(0.02, 0.35, 0.5), Vec3(-0.05, 0.45, -1.0)}) {
       const FrameSolution s = solver.Solve(data.frames[i], start);
       ASSERT_TRUE(s.finite);
       // (F1)'s ridge pulls the minimiser towards the start: at the optimum
@@ -39,8 +40,10 @@ TEST(FrameSolverTest, LandsOnTheNearestPointOfTheSolutionCircle) {
       const Vec3 nearest = NearestOnCircle(data.frames[i], start, g);
       const double d = (nearest - start).norm();
       const double s2 = std::abs(data.frames[i].k.topLeftCorner<2, 2>().determinant());
-      const double lambda2 = FrameSolverOptions{}.ridge_weight_s2 * FrameSolverOptions{}.ridge_weight_s2;
-      EXPECT_LT(std::abs(s.residual_m_s2), 2.0 * lambda2 * d / std::sqrt(s2) + 2e-7) << "frame " << i;
+      const double lambda2 =
+          FrameSolverOptions{}.ridge_weight_s2 * FrameSolverOptions{}.ridge_weight_s2;
+      EXPECT_LT(std::abs(s.residual_m_s2), 2.0 * lambda2 * d / std::sqrt(s2) + 2e-7)
+          << "frame " << i;
       EXPECT_LT((s.r - nearest).norm(), 2.0 * lambda2 * d / s2 + 5e-9) << "frame " << i;
       EXPECT_EQ(s.r.z(), start.z());  // unobservable Z stays where it started
       max_iterations = std::max(max_iterations, s.iterations);

@@ -8,8 +8,8 @@
 
 #include <cmath>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "prep/prepare.h"
 #include "sim/paper_cases.h"
@@ -42,8 +42,8 @@ TEST(ObservabilityTest, ThePapersHingeLeavesExactlyZUnobservable) {
   // inside the 1 mrad that counts as Z, so u is Z exactly and the paper's
   // convention (and its results) are kept bit for bit.
   for (const char* name : {"1", "4", "5hz"}) {
-    const Observability o = AssessObservability(PreparedFrames(sim::SimulateRecording(
-        sim::PaperCase(name), 7)));
+    const Observability o =
+        AssessObservability(PreparedFrames(sim::SimulateRecording(sim::PaperCase(name), 7)));
     EXPECT_EQ(o.rank, 2) << name;
     EXPECT_TRUE(o.observable.about_z()) << name;
     EXPECT_LT(o.eigenvalue_ratios[0], 1e-8) << name;
@@ -114,8 +114,7 @@ Eigen::MatrixXd ShiftMatrix(const std::vector<Frame>& frames, const Vec3& r) {
 TEST(ShiftObservabilityTest, TheGradientIsMinusTheResidualsDerivative) {
   // q = K^T u is -d|f - K r|/dr: against central differences (step 1e-6 m)
   // to 1e-7 of |K|; the weight scales it; a frame with v = 0 adds nothing.
-  const std::vector<Frame> frames =
-      PreparedFrames(sim::SimulateRecording(sim::PaperCase("4"), 7));
+  const std::vector<Frame> frames = PreparedFrames(sim::SimulateRecording(sim::PaperCase("4"), 7));
   const Vec3 r(0.01, 0.38, 0.02);
   for (std::size_t k = 0; k < frames.size(); k += 97) {
     const Frame& frame = frames[k];
@@ -143,8 +142,7 @@ TEST(ShiftObservabilityTest, AHingeLeavesItsAxisAndABallJointNothing) {
   // is ~0 (round-off and gyro noise: below 1e-8 of the largest) along Z; the
   // spherical pendulum's q_k sweep all of R^3 (ratio above 0.01). The one
   // threshold of (O1) decides.
-  const std::vector<Frame> planar =
-      PreparedFrames(sim::SimulateRecording(sim::PaperCase("4"), 7));
+  const std::vector<Frame> planar = PreparedFrames(sim::SimulateRecording(sim::PaperCase("4"), 7));
   const ShiftObservability hinge = AssessShiftInformation(ShiftMatrix(planar, Vec3(0, 0.4, 0)));
   EXPECT_LT(hinge.ratio, 1e-8);
   EXPECT_FALSE(hinge.observable());

@@ -21,9 +21,9 @@ TEST(PostFilterTest, MovingAverageKeepsLinesAndShrinksSymmetrically) {
   Series3 step(11, Vec3::Zero());
   step[1] = Vec3(11.0, 0, 0);
   const Series3 s = CentredMovingAverage(step, 5);
-  EXPECT_DOUBLE_EQ(s[0].x(), 0.0);        // half-width 0 at the end
-  EXPECT_DOUBLE_EQ(s[1].x(), 11.0 / 3);   // half-width 1
-  EXPECT_DOUBLE_EQ(s[2].x(), 11.0 / 5);   // full window
+  EXPECT_DOUBLE_EQ(s[0].x(), 0.0);       // half-width 0 at the end
+  EXPECT_DOUBLE_EQ(s[1].x(), 11.0 / 3);  // half-width 1
+  EXPECT_DOUBLE_EQ(s[2].x(), 11.0 / 5);  // full window
   EXPECT_DOUBLE_EQ(s[4].x(), 0.0);
   EXPECT_THROW(CentredMovingAverage(step, 4), std::invalid_argument);
 }

@@ -34,8 +34,8 @@ TEST(FrameWeightsTest, InformativenessIsTheMedianRadiusOverTheFramesRadius) {
                                           Diagnostic(0.8, false), Diagnostic(inf, false),
                                           Diagnostic(0.3, true)};
   // Finite radii 0.2, 0.3, 0.4, 0.8: the median element is 0.4 (upper median).
-  const std::vector<double> w = FrameWeights(d, FrameWeighting::kInformativeness,
-                                             NonViablePolicy::kKeep);
+  const std::vector<double> w =
+      FrameWeights(d, FrameWeighting::kInformativeness, NonViablePolicy::kKeep);
   ASSERT_EQ(w.size(), 5u);
   EXPECT_DOUBLE_EQ(w[0], 2.0);
   EXPECT_DOUBLE_EQ(w[1], 1.0);
@@ -43,8 +43,8 @@ TEST(FrameWeightsTest, InformativenessIsTheMedianRadiusOverTheFramesRadius) {
   EXPECT_EQ(w[3], 0.0);  // K vanishes: no information
   EXPECT_DOUBLE_EQ(w[4], 0.4 / 0.3);
   // Rejection zeroes the non-viable frames on top of the weighting.
-  const std::vector<double> r = FrameWeights(d, FrameWeighting::kInformativeness,
-                                             NonViablePolicy::kHold);
+  const std::vector<double> r =
+      FrameWeights(d, FrameWeighting::kInformativeness, NonViablePolicy::kHold);
   EXPECT_EQ(r[2], 0.0);
   EXPECT_DOUBLE_EQ(r[0], 2.0);
   const std::vector<double> only_rejection =
@@ -69,8 +69,10 @@ TEST(FrameWeightsTest, ChecksNameTheProblem) {
     return std::string("no error");
   };
   EXPECT_EQ(message(ok, 5, 3), "SOM: 4 frame weights for 5 frames");
-  EXPECT_EQ(message({1.0, -1.0, 1.0}, 3, 1), "SOM: the weight of frame 1 must be finite and >= 0, got -1");
-  EXPECT_EQ(message({1.0, NAN, 1.0}, 3, 1), "SOM: the weight of frame 1 must be finite and >= 0, got nan");
+  EXPECT_EQ(message({1.0, -1.0, 1.0}, 3, 1),
+            "SOM: the weight of frame 1 must be finite and >= 0, got -1");
+  EXPECT_EQ(message({1.0, NAN, 1.0}, 3, 1),
+            "SOM: the weight of frame 1 must be finite and >= 0, got nan");
   EXPECT_EQ(message(ok, 4, 4),
             "SOM: needs at least 4 frames of positive weight, got 3 (are most frames non-viable?)");
 }

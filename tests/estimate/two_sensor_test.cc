@@ -435,15 +435,15 @@ TEST(TwoSensorBatchTest, RejectsBadInputsNamingThem) {
             std::string::npos);
   // Sizes: the frames, either recording, either start.
   const std::string sizes = "differ in size";
-  EXPECT_NE(Message<Invalid>(proximal, distal, std::span(frames).first(n - 1), start1, start2,
-                             defaults)
-                .find(sizes),
-            std::string::npos);
+  EXPECT_NE(
+      Message<Invalid>(proximal, distal, std::span(frames).first(n - 1), start1, start2, defaults)
+          .find(sizes),
+      std::string::npos);
   PreparedRecording short_distal = distal;
   short_distal.omega.pop_back();
   EXPECT_NE(Message<Invalid>(proximal, short_distal, frames, start1, start2, defaults)
-                .find("distal data (" + std::to_string(n) + " samples, " +
-                      std::to_string(n - 1) + " rates)"),
+                .find("distal data (" + std::to_string(n) + " samples, " + std::to_string(n - 1) +
+                      " rates)"),
             std::string::npos);
   const Series3 short_start(n - 1, Vec3(0.0, 0.25, 0.0));
   EXPECT_NE(Message<Invalid>(proximal, distal, frames, start1, short_start, defaults)

@@ -19,7 +19,8 @@ TEST(WindowedSomTest, IsExactOnARigidLink) {
   const testing::ExactData d = testing::MakeExactData("1", 8.0);
   WindowedSomOptions options;
   options.som.initial = Vec3(0.05, 0.3, 0.0);
-  const WindowedSomResult w = RunWindowedSom(testing::AsPrepared(d.recording), d.frames, kG, options);
+  const WindowedSomResult w =
+      RunWindowedSom(testing::AsPrepared(d.recording), d.frames, kG, options);
   EXPECT_NEAR(w.window_s, 1.498, 0.01);  // one swing period of the paper's pendulum
   for (std::size_t k = 0; k < w.r.size(); ++k) {
     ASSERT_NEAR((w.r[k] - (*d.recording.true_r)[k]).head<2>().norm(), 0.0, 1e-7) << k;
@@ -34,7 +35,8 @@ TEST(WindowedSomTest, FollowsASlowArtifactTheGlobalFitAveragesAway) {
   const SomResult global = RunSom(d.frames, kG, som);
   WindowedSomOptions options;
   options.som = som;
-  const WindowedSomResult w = RunWindowedSom(testing::AsPrepared(d.recording), d.frames, kG, options);
+  const WindowedSomResult w =
+      RunWindowedSom(testing::AsPrepared(d.recording), d.frames, kG, options);
   const double global_mm =
       score::ScoreSeries(Series3(d.frames.size(), global.r), *d.recording.true_r).rmse_mm;
   const double windowed_mm = score::ScoreSeries(w.r, *d.recording.true_r).rmse_mm;
@@ -52,7 +54,8 @@ TEST(WindowedSomTest, InterpolatesLinearlyBetweenWindowCentres) {
   WindowedSomOptions options;
   options.som.initial = Vec3(0.0, 0.4, 0.0);
   options.hop_s = 0.5;  // centres 50 frames apart at 100 Hz
-  const WindowedSomResult w = RunWindowedSom(testing::AsPrepared(d.recording), d.frames, kG, options);
+  const WindowedSomResult w =
+      RunWindowedSom(testing::AsPrepared(d.recording), d.frames, kG, options);
   EXPECT_EQ(w.windows, 17);  // frames 0, 50, ..., 800
   for (int k : {10, 75, 333}) {
     const int a = k / 50 * 50, b = a + 50;
@@ -75,7 +78,8 @@ TEST(WindowedSomTest, RefusesBadOptions) {
     RunWindowedSom(p, d.frames, kG, options);
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("longer than the recording"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("longer than the recording"), std::string::npos)
+        << e.what();
   }
 }
 

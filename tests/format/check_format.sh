@@ -22,16 +22,14 @@ if [[ ! -f .clang-format ]]; then
 fi
 
 mapfile -d '' files < <(find src tests -type f \( -name '*.h' -o -name '*.cc' \) -print0 | sort -z)
-unformatted=0
-for file in "${files[@]}"; do
-  if ! report=$("$clang_format" --style=file --dry-run -Werror "$file" 2>&1); then
-    # The first place that differs, in clang-format's words (file:line:column, the line).
-    printf '%s\n' "$report" | sed -n '1,3p' >&2
-    unformatted=$((unformatted + 1))
-  fi
-done
-if ((unformatted > 0)); then
-  echo "check_format.sh: $unformatted of ${#files[@]} files are not formatted as .clang-format says" >&2
-  exit 1
+# One clang-format run over every file (a process per file took 20 s); it reports each place
+# that differs as "FILE:LINE:COL: error: code should be clang-formatted".
+if report=$("$clang_format" --style=file --dry-run -Werror "${files[@]}" 2>&1); then
+  echo "check_format.sh: all ${#files[@]} files formatted"
+  exit 0
 fi
-echo "check_format.sh: all ${#files[@]} files formatted"
+# The first place that differs in each file, in clang-format's words (file:line:column, the line).
+printf '%s\n' "$report" | awk -F: '/: error: / && !seen[$1]++ {print; getline; print}' >&2
+unformatted=$(printf '%s\n' "$report" | awk -F: '/: error: / {print $1}' | sort -u | wc -l)
+echo "check_format.sh: $unformatted of ${#files[@]} files are not formatted as .clang-format says" >&2
+exit 1

@@ -7,17 +7,16 @@
 #include <cstdio>
 #include <cstdlib>
 
-#define FUZZ_CHECK(condition)                                                    \
-  do {                                                                           \
-    if (!(condition)) {                                                          \
-      std::fprintf(stderr, "%s:%d: FUZZ_CHECK failed: %s\n", __FILE__, __LINE__, \
-                   #condition);                                                  \
-      std::abort();                                                              \
-    }                                                                            \
+#define FUZZ_CHECK(condition)                                                                 \
+  do {                                                                                        \
+    if (!(condition)) {                                                                       \
+      std::fprintf(stderr, "%s:%d: FUZZ_CHECK failed: %s\n", __FILE__, __LINE__, #condition); \
+      std::abort();                                                                           \
+    }                                                                                         \
   } while (0)
 
 // Unconditional failure with a message.
-#define FUZZ_FAIL(message)                                                        \
+#define FUZZ_FAIL(message)                                                       \
   do {                                                                           \
     std::fprintf(stderr, "%s:%d: FUZZ_FAIL: %s\n", __FILE__, __LINE__, message); \
     std::abort();                                                                \

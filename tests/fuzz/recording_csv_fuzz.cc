@@ -113,8 +113,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     CheckSegment(file.segments[s], options);
     FUZZ_CHECK(s == 0 || file.segment_lines[s] > file.segment_lines[s - 1]);
     FUZZ_CHECK(s == 0 || file.segments[s].t.front() > file.segments[s - 1].t.back());
-    CheckRoundTrip(file.segments[s], file.segments.size() == 1 &&
-                                         file.time_base.gaps.empty() && !file.resampled);
+    CheckRoundTrip(file.segments[s],
+                   file.segments.size() == 1 && file.time_base.gaps.empty() && !file.resampled);
   }
   return 0;
 }

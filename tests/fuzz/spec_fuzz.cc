@@ -112,8 +112,7 @@ void CheckCase(const SweepCase& c, std::size_t index, const std::set<std::string
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  if (const double points = GridPoints(text);
-      points > kMaxFuzzedCases && points <= kMaxSpecCases) {
+  if (const double points = GridPoints(text); points > kMaxFuzzedCases && points <= kMaxSpecCases) {
     return 0;
   }
   jcsweep::sweep::SweepSpec spec;

@@ -54,9 +54,9 @@ std::string Write(const SummaryTable& table) {
   for (const SummaryRow& r : table.rows) {
     std::vector<std::string> cells = {r.case_id};
     cells.insert(cells.end(), r.parameters.begin(), r.parameters.end());
-    for (const std::string& c : {r.method, r.metric, std::to_string(r.n),
-                                 std::to_string(r.n_failed), r.mean, r.sd, r.min, r.max,
-                                 r.ci95_low, r.ci95_high}) {
+    for (const std::string& c :
+         {r.method, r.metric, std::to_string(r.n), std::to_string(r.n_failed), r.mean, r.sd, r.min,
+          r.max, r.ci95_low, r.ci95_high}) {
       cells.push_back(c);
     }
     out += Row(cells);

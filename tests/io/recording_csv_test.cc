@@ -1,7 +1,7 @@
 #include "io/recording_csv.h"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -61,7 +61,8 @@ TEST(RecordingCsvTest, RoundTripsBitForBit) {
 TEST(RecordingCsvTest, ColumnsInAnyOrderAndExtrasIgnored) {
   const std::string text =
       "gyr_z,extra,t,acc_x,acc_y,acc_z,gyr_x,gyr_y\n"
-      "1,x,0,2,3,4,5,6\n1,y,0.5,2,3,4,5,6\n1,z,1.0,2,3,4,5,6\n1,w,1.5,2,3,4,5,6\n1,v,2.0,2,3,4,5,6\n";
+      "1,x,0,2,3,4,5,6\n1,y,0.5,2,3,4,5,6\n1,z,1.0,2,3,4,5,6\n1,w,1.5,2,3,4,5,6\n1,v,2.0,2,3,4,5,"
+      "6\n";
   const Recording rec = ParseRecordingCsv(text, "x").segments.at(0);
   ASSERT_EQ(rec.size(), 5u);
   EXPECT_EQ(rec.acc[0], Vec3(2, 3, 4));
@@ -75,35 +76,41 @@ TEST(RecordingCsvTest, BadInputsNameTheFileLineAndProblem) {
   // Missing column.
   std::string text = good;
   text.replace(text.find(",gyr_z"), 6, "");
-  EXPECT_NE(ErrorOf(text).find("rec.csv:2: missing column 'gyr_z'"), std::string::npos) << ErrorOf(text);
+  EXPECT_NE(ErrorOf(text).find("rec.csv:2: missing column 'gyr_z'"), std::string::npos)
+      << ErrorOf(text);
   // Non-numeric cell on data line 10 (file line 12: comment + header first).
   text = MakeCsv(300, 100.0);
   std::size_t line = 0, pos = 0;
   while (line < 11) pos = text.find('\n', pos) + 1, ++line;
   text.replace(text.find("0.1", pos), 3, "abc");
   EXPECT_NE(ErrorOf(text).find("rec.csv:12: column 'acc_x' (field 2): 'abc' is not a number"),
-            std::string::npos) << ErrorOf(text);
+            std::string::npos)
+      << ErrorOf(text);
   // NaN.
   text = good;
   text.replace(text.find("9.8", pos), 3, "nan");
   EXPECT_NE(ErrorOf(text).find(":12: column 'acc_y' (field 3): NaN is not allowed"),
-            std::string::npos) << ErrorOf(text);
+            std::string::npos)
+      << ErrorOf(text);
   text = good;
   text.replace(text.find("9.8", pos), 3, "-inf");
   EXPECT_NE(ErrorOf(text).find("an infinite value is not allowed"), std::string::npos);
   // Under 2 s of data.
-  EXPECT_NE(ErrorOf(MakeCsv(150, 100.0)).find("rec.csv: recording spans 1.49 s"),
-            std::string::npos) << ErrorOf(MakeCsv(150, 100.0));
+  EXPECT_NE(ErrorOf(MakeCsv(150, 100.0)).find("rec.csv: recording spans 1.49 s"), std::string::npos)
+      << ErrorOf(MakeCsv(150, 100.0));
   // Time that does not increase.
   text = good;
   const std::size_t t_pos = pos;  // start of file line 12, whose t is 0.09
   text.replace(t_pos, text.find(',', t_pos) - t_pos, "0.05");
-  EXPECT_NE(ErrorOf(text).find("rec.csv:12: time 0.05 s does not increase (previous sample, line 11"),
-            std::string::npos) << ErrorOf(text);
+  EXPECT_NE(
+      ErrorOf(text).find("rec.csv:12: time 0.05 s does not increase (previous sample, line 11"),
+      std::string::npos)
+      << ErrorOf(text);
   // Wrong field count.
   text = good;
   text.insert(text.find('\n', pos), ",7");
-  EXPECT_NE(ErrorOf(text).find("rec.csv:12: expected 7 fields"), std::string::npos) << ErrorOf(text);
+  EXPECT_NE(ErrorOf(text).find("rec.csv:12: expected 7 fields"), std::string::npos)
+      << ErrorOf(text);
   // Duplicated column, header only, nothing at all, binary garbage.
   EXPECT_NE(ErrorOf("t,t,acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z\n").find("column 't' appears twice"),
             std::string::npos);
@@ -121,18 +128,21 @@ TEST(RecordingCsvTest, RefusesClockGlitchesAndAbsurdValues) {
   text.replace(pos, text.find(',', pos) - pos, "0.0955");
   EXPECT_NE(ErrorOf(text).find("rec.csv:13: time step 0.0045 s (from line 12) is under 0.5 of the "
                                "median step 0.01 s: a clock glitch"),
-            std::string::npos) << ErrorOf(text);
+            std::string::npos)
+      << ErrorOf(text);
   // A sample rate of 1e9 Hz, an accelerometer at 1e7 m/s^2.
   std::string fast = "t,acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z\n";
   for (int i = 0; i < 10; ++i) fast += FormatExact(i * 1e-9) + ",0,9.8,0,0,0,1\n";
   EXPECT_NE(ErrorOf(fast).find("rec.csv: the time stamps give a sample rate of 1e+09 Hz (median "
                                "step 1e-09 s), above the 100000 Hz any IMU reaches"),
-            std::string::npos) << ErrorOf(fast);
+            std::string::npos)
+      << ErrorOf(fast);
   text = good;
   text.replace(text.find("9.8", pos), 3, "1e7");
   EXPECT_NE(ErrorOf(text).find("rec.csv:12: column 'acc_y' (field 3): 1e+07 m/s^2 is beyond "
                                "what any IMU measures"),
-            std::string::npos) << ErrorOf(text);
+            std::string::npos)
+      << ErrorOf(text);
 }
 
 double Signal(double t) { return std::sin(2.0 * std::acos(-1.0) * t) + 0.3 * std::cos(5.0 * t); }
@@ -158,8 +168,8 @@ TEST(RecordingCsvTest, UnitsAreConvertedToSi) {
   // The same samples written in ms, g and deg/s.
   std::string text = "t,acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z\n";
   for (std::size_t i = 0; i < t.size(); ++i) {
-    text += FormatExact(1000.0 * t[i]) + "," + FormatExact(si.acc[i].x() / kStandardGravity) +
-            "," + FormatExact(si.acc[i].y() / kStandardGravity) + ",0," +
+    text += FormatExact(1000.0 * t[i]) + "," + FormatExact(si.acc[i].x() / kStandardGravity) + "," +
+            FormatExact(si.acc[i].y() / kStandardGravity) + ",0," +
             FormatExact(si.gyr[i].x() * 180.0 / std::acos(-1.0)) + ",0,0\n";
   }
   const Recording other = ParseRecordingCsv(text, "units", options).segments.at(0);
@@ -218,7 +228,8 @@ TEST(RecordingCsvTest, GapsAreRejectedOrSplitAsChosen) {
   EXPECT_NE(ErrorOf(text).find("rec.csv:303: gap of 0.5 s after t = 3 s (line 302) is longer "
                                "than the gap limit 0.05 s; split the recording at gaps "
                                "(--gaps split) or raise the limit (--max-gap-s)"),
-            std::string::npos) << ErrorOf(text);
+            std::string::npos)
+      << ErrorOf(text);
   RecordingReadOptions options;
   options.gaps = GapPolicy::kSplit;
   const RecordingFile file = ParseRecordingCsv(text, "rec.csv", options);
@@ -230,7 +241,8 @@ TEST(RecordingCsvTest, GapsAreRejectedOrSplitAsChosen) {
   ASSERT_EQ(file.warnings.size(), 1u);
   EXPECT_NE(file.warnings[0].find("segment (lines 604-704, t = 6.7 to 7.7 s) spans 1 s (101 "
                                   "samples); at least 2 s of data are needed; dropped"),
-            std::string::npos) << file.warnings[0];
+            std::string::npos)
+      << file.warnings[0];
   // A larger limit takes the 0.2 s gap as a dropout and interpolates it.
   options.time_base.max_gap_s = 0.3;
   const RecordingFile wide = ParseRecordingCsv(text, "rec.csv", options);
@@ -244,7 +256,8 @@ TEST(RecordingCsvTest, GapsAreRejectedOrSplitAsChosen) {
   }
   options.time_base.max_gap_s = 0.05;
   EXPECT_NE(ErrorOf(CsvAt(bits), options).find("rec.csv: no segment between gaps spans 2 s"),
-            std::string::npos) << ErrorOf(CsvAt(bits), options);
+            std::string::npos)
+      << ErrorOf(CsvAt(bits), options);
 }
 
 // One second at rest, then a swing about Z; acc and gyr scaled by the
@@ -270,7 +283,8 @@ TEST(RecordingCsvTest, WarnsAboutAccelerometersThatDoNotRead1gAtRest) {
   EXPECT_NE(in_g[0].find("at rest (|gyr| < 0.05 rad/s) from t = 0 to 1 s the accelerometer "
                          "reads 1 m/s^2, not about 1 g = 9.807 m/s^2; check the accelerometer "
                          "unit (--acc-unit)"),
-            std::string::npos) << in_g[0];
+            std::string::npos)
+      << in_g[0];
   const std::vector<std::string> in_deg = PlausibilityWarnings(RestThenSwing(1.0, kDegPerRad));
   ASSERT_EQ(in_deg.size(), 1u);
   EXPECT_NE(in_deg[0].find("are its values in deg/s (--gyr-unit deg/s)?"), std::string::npos)
@@ -287,7 +301,6 @@ TEST(RecordingCsvTest, WarnsAboutAccelerometersThatDoNotRead1gAtRest) {
   EXPECT_EQ(file.warnings, in_g);
 }
 
-
 // Fuzzing findings (tests/fuzz/corpus/recording_csv/finding_*): the checks
 // apply to the segment as returned, on the resampled grid.
 TEST(RecordingCsvTest, ResampledSegmentsMeetTheSamePromises) {
@@ -296,7 +309,8 @@ TEST(RecordingCsvTest, ResampledSegmentsMeetTheSamePromises) {
   RecordingReadOptions options;
   options.min_duration_s = 1.0;
   EXPECT_NE(ErrorOf(header + "0.5,0,9.8,0,0,0,0\n1.5,0,9.8,0,0,0,0\n2.5,0,9.8,0,0,0,0\n"
-                             "3.4,0,9.8,0,0,0,0\n", options)
+                             "3.4,0,9.8,0,0,0,0\n",
+                    options)
                 .find("rec.csv: recording spans 2 s (3 samples on the resampled grid); at "
                       "least 1 s of data are needed"),
             std::string::npos);
@@ -312,7 +326,8 @@ TEST(RecordingCsvTest, ResampledSegmentsMeetTheSamePromises) {
                                 "3,-100000,9.8,0,0,0,0\n4,0,9.8,0,0,0,0\n";
   EXPECT_NE(ErrorOf(overshoot).find("resampling the irregular time stamps onto the median step "
                                     "gives acc_x = "),
-            std::string::npos) << ErrorOf(overshoot);
+            std::string::npos)
+      << ErrorOf(overshoot);
   EXPECT_NE(ErrorOf(overshoot).find("the time stamps are too irregular to interpolate"),
             std::string::npos);
 }

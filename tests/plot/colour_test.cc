@@ -77,8 +77,7 @@ TEST(DivergingColourTest, BlueThroughWhiteToRedSymmetrically) {
   for (int k = 0; k < 12; ++k) {
     const double t = 0.02 + 0.04 * k;  // up to 0.46
     EXPECT_LT(Lightness(DivergingColour(t - 0.02)), Lightness(DivergingColour(t))) << t;
-    EXPECT_LT(Lightness(DivergingColour(1.0 - t + 0.02)), Lightness(DivergingColour(1.0 - t)))
-        << t;
+    EXPECT_LT(Lightness(DivergingColour(1.0 - t + 0.02)), Lightness(DivergingColour(1.0 - t))) << t;
     EXPECT_GT(DivergingColour(t).b, DivergingColour(t).r) << t;
     EXPECT_GT(DivergingColour(1.0 - t).r, DivergingColour(1.0 - t).b) << t;
   }
@@ -98,9 +97,9 @@ double RelativeLuminance(Colour c) {
 }
 
 TEST(ContrastingTextColourTest, PicksTheHigherContrastRatio) {
-  for (Colour background : {kWhite, kBlack, kRed, kBlue, kYellow, kGrey, kDeepBlue, kOrange,
-                            ViridisColour(0.0), ViridisColour(0.5), ViridisColour(1.0),
-                            Colour{118, 118, 118}, Colour{119, 119, 119}}) {
+  for (Colour background :
+       {kWhite, kBlack, kRed, kBlue, kYellow, kGrey, kDeepBlue, kOrange, ViridisColour(0.0),
+        ViridisColour(0.5), ViridisColour(1.0), Colour{118, 118, 118}, Colour{119, 119, 119}}) {
     const double l = RelativeLuminance(background);
     const Colour text = ContrastingTextColour(background);
     ASSERT_TRUE(text == kBlack || text == kWhite);

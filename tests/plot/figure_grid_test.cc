@@ -58,9 +58,9 @@ TEST(LayoutGridTest, RejectsNoCellsAndBadOptions) {
         FigureOptions{.font_scale = 10.5}, FigureOptions{.font_scale = std::nan("")}}) {
     EXPECT_THROW(LayoutGrid(1, 1, "", bad, "panels"), std::invalid_argument);
   }
-  EXPECT_NO_THROW(LayoutGrid(1, 1, "", FigureOptions{.panel_width = 120, .panel_height = 100,
-                                                     .font_scale = 10.0},
-                             "panels"));
+  EXPECT_NO_THROW(LayoutGrid(
+      1, 1, "", FigureOptions{.panel_width = 120, .panel_height = 100, .font_scale = 10.0},
+      "panels"));
 }
 
 TEST(MeasurePanelTextTest, LinesAreTheFontsHeightsPlusDescenders) {

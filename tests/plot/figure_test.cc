@@ -53,17 +53,14 @@ TEST(RenderTest, HorizontalRedLineLandsOnItsRow) {
   int stray = 0;
   for (int y = 0; y < image.rows; ++y) {
     if (std::abs(y - row) <= 3) continue;
-    for (int x = 0; x < image.cols; ++x)
-      stray += IsRed(image.at<cv::Vec3b>(y, x));
+    for (int x = 0; x < image.cols; ++x) stray += IsRed(image.at<cv::Vec3b>(y, x));
   }
   EXPECT_EQ(stray, 0);
 }
 
 // Columns along a horizontal line at row where no ink is near the line.
-int GapColumns(const Rendered& rendered, double x_from, double x_to,
-               double row) {
-  const int x0 =
-      static_cast<int>(std::lround(rendered.layout.ToPixelX(x_from)));
+int GapColumns(const Rendered& rendered, double x_from, double x_to, double row) {
+  const int x0 = static_cast<int>(std::lround(rendered.layout.ToPixelX(x_from)));
   const int x1 = static_cast<int>(std::lround(rendered.layout.ToPixelX(x_to)));
   int gaps = 0;
   for (int x = x0; x <= x1; ++x) {
@@ -74,8 +71,7 @@ int GapColumns(const Rendered& rendered, double x_from, double x_to,
 
 // Number of separate ink runs along the line.
 int InkRuns(const Rendered& rendered, double x_from, double x_to, double row) {
-  const int x0 =
-      static_cast<int>(std::lround(rendered.layout.ToPixelX(x_from)));
+  const int x0 = static_cast<int>(std::lround(rendered.layout.ToPixelX(x_from)));
   const int x1 = static_cast<int>(std::lround(rendered.layout.ToPixelX(x_to)));
   int runs = 0;
   bool previous = false;
@@ -88,8 +84,8 @@ int InkRuns(const Rendered& rendered, double x_from, double x_to, double row) {
 }
 
 TEST(RenderTest, SolidLineHasNoGapsButPatternedLinesDo) {
-  for (LineStyle style : {LineStyle::kSolid, LineStyle::kDashed,
-                          LineStyle::kDotted, LineStyle::kDashDot}) {
+  for (LineStyle style :
+       {LineStyle::kSolid, LineStyle::kDashed, LineStyle::kDotted, LineStyle::kDashDot}) {
     SCOPED_TRACE(static_cast<int>(style));
     // 2,500 points: many per pixel, so the pattern must run across vertices.
     Panel panel = LinePanel(HorizontalLine(1.0, 2500, kBlack, style));
@@ -97,8 +93,8 @@ TEST(RenderTest, SolidLineHasNoGapsButPatternedLinesDo) {
     const Rendered rendered = Render(panel);
     const double row = rendered.layout.ToPixelY(1.0);
     const int gaps = GapColumns(rendered, 0.5, 9.5, row);
-    const int columns = static_cast<int>(rendered.layout.ToPixelX(9.5) -
-                                         rendered.layout.ToPixelX(0.5));
+    const int columns =
+        static_cast<int>(rendered.layout.ToPixelX(9.5) - rendered.layout.ToPixelX(0.5));
     if (style == LineStyle::kSolid) {
       EXPECT_EQ(gaps, 0);
       EXPECT_EQ(InkRuns(rendered, 0.5, 9.5, row), 1);
@@ -121,8 +117,7 @@ TEST(RenderTest, NonFinitePointsLeaveGaps) {
     const auto [image, layout] = Render(panel);
     const double row = layout.ToPixelY(1.0);
     const auto red_at = [&](double x) {
-      return ColumnHas(image, static_cast<int>(std::lround(layout.ToPixelX(x))),
-                       row, 3, IsRed);
+      return ColumnHas(image, static_cast<int>(std::lround(layout.ToPixelX(x))), row, 3, IsRed);
     };
     for (double x = 4.3; x <= 5.7; x += 0.05) EXPECT_FALSE(red_at(x)) << x;
     for (double x = 1.0; x <= 3.8; x += 0.05) EXPECT_TRUE(red_at(x)) << x;
@@ -142,11 +137,9 @@ TEST(RenderTest, LogYLeavesGapsAtNonPositivePoints) {
     const auto [image, layout] = Render(panel);
     const double row = layout.ToPixelY(10.0);
     // 10 sits halfway up the two decades.
-    ASSERT_NEAR(row, layout.plot_rect.y + (layout.plot_rect.height - 1) / 2.0,
-                1e-9);
+    ASSERT_NEAR(row, layout.plot_rect.y + (layout.plot_rect.height - 1) / 2.0, 1e-9);
     const auto red_at = [&](double x) {
-      return ColumnHas(image, static_cast<int>(std::lround(layout.ToPixelX(x))),
-                       row, 3, IsRed);
+      return ColumnHas(image, static_cast<int>(std::lround(layout.ToPixelX(x))), row, 3, IsRed);
     };
     for (double x = 4.3; x <= 5.7; x += 0.05) EXPECT_FALSE(red_at(x)) << x;
     for (double x = 1.0; x <= 3.8; x += 0.05) EXPECT_TRUE(red_at(x)) << x;
@@ -268,9 +261,8 @@ TEST(RenderTest, BandFillsBetweenLowerAndUpperTranslucently) {
                          .opacity = 0.3});
   const auto [image, layout] = Render(panel);
   const auto pixel = [&](double x, double y) {
-    return image.at<cv::Vec3b>(
-        static_cast<int>(std::lround(layout.ToPixelY(y))),
-        static_cast<int>(std::lround(layout.ToPixelX(x))));
+    return image.at<cv::Vec3b>(static_cast<int>(std::lround(layout.ToPixelY(y))),
+                               static_cast<int>(std::lround(layout.ToPixelX(x))));
   };
   // Sample off the grid lines (ticks at integers and halves).
   const std::array<int, 3> band_bgr = {colour.b, colour.g, colour.r};
@@ -311,8 +303,7 @@ TEST(RenderTest, ConcurrentRenderingMatchesSerial) {
   std::vector<cv::Mat> results(6);
   std::vector<std::thread> threads;
   for (cv::Mat& result : results) {
-    threads.emplace_back(
-        [&panels, &result] { result = RenderFigure(panels, 3, "Concurrent"); });
+    threads.emplace_back([&panels, &result] { result = RenderFigure(panels, 3, "Concurrent"); });
   }
   for (std::thread& thread : threads) thread.join();
   for (const cv::Mat& result : results) {
@@ -325,8 +316,7 @@ TEST(RenderTest, DrawingAFigureLeavesOpenCvSerial) {
   // Figures are drawn inside oneTBB tasks; OpenCV must not start a pool of its
   // own under them (plot.cc, UseOpenCvSerially). ctest runs each test in its
   // own process, so nothing has set this before.
-  RenderFigure({LinePanel(HorizontalLine(1.0, 11, kRed, LineStyle::kSolid))}, 1,
-               "Serial");
+  RenderFigure({LinePanel(HorizontalLine(1.0, 11, kRed, LineStyle::kSolid))}, 1, "Serial");
   EXPECT_EQ(cv::getNumThreads(), 1);
 }
 
@@ -355,9 +345,8 @@ TEST(PlotDemo, JointCentreAgainstTimeAndSweep) {
     for (int c = 0; c < 2; ++c) {
       truth[c][i] = centre[c];
       sfo[c][i] = centre[c] + (c == 0 ? 25.0 : -15.0) * decay + 0.4 * noise(c);
-      som[c][i] = centre[c] +
-                  (c == 0 ? -12.0 : 20.0) * decay * std::cos(0.8 * t[i]) +
-                  1.0 * noise(2 + c);
+      som[c][i] =
+          centre[c] + (c == 0 ? -12.0 : 20.0) * decay * std::cos(0.8 * t[i]) + 1.0 * noise(2 + c);
       sfo_sq += std::pow(sfo[c][i] - truth[c][i], 2);
       som_sq += std::pow(som[c][i] - truth[c][i], 2);
     }
@@ -368,35 +357,23 @@ TEST(PlotDemo, JointCentreAgainstTimeAndSweep) {
   const std::array<std::string, 3> names = {"X", "Y", "error norm"};
   std::vector<Panel> panels;
   for (int c = 0; c < 3; ++c) {
-    Panel panel{.title = names[c] + " component",
-                .x_label = "t (s)",
-                .y_label = names[c] + " (mm)"};
+    Panel panel{
+        .title = names[c] + " component", .x_label = "t (s)", .y_label = names[c] + " (mm)"};
     if (c == 2) panel.title = "Error norm";
-    panel.series.push_back({.label = "truth",
-                            .x = t,
-                            .y = truth[c],
-                            .colour = kRed,
-                            .style = LineStyle::kDashed});
-    panel.series.push_back({.label = "SFO",
-                            .x = t,
-                            .y = sfo[c],
-                            .colour = kBlack,
-                            .style = LineStyle::kDotted});
-    panel.series.push_back({.label = "SOM",
-                            .x = t,
-                            .y = som[c],
-                            .colour = kBlue,
-                            .style = LineStyle::kDashDot});
+    panel.series.push_back(
+        {.label = "truth", .x = t, .y = truth[c], .colour = kRed, .style = LineStyle::kDashed});
+    panel.series.push_back(
+        {.label = "SFO", .x = t, .y = sfo[c], .colour = kBlack, .style = LineStyle::kDotted});
+    panel.series.push_back(
+        {.label = "SOM", .x = t, .y = som[c], .colour = kBlue, .style = LineStyle::kDashDot});
     panels.push_back(std::move(panel));
   }
-  const cv::Mat time_figure =
-      RenderFigure(panels, 3, "Joint-centre estimates against time");
+  const cv::Mat time_figure = RenderFigure(panels, 3, "Joint-centre estimates against time");
   EXPECT_EQ(time_figure.size(), cv::Size(3 * 560, 420 + 44));
   MaybeWrite(time_figure, "plot_demo_time.png");
 
   // RMSE against noise level, one line per method with a 95 % band.
-  const std::vector<double> sigma = {0.001, 0.002, 0.005, 0.01,
-                                     0.02,  0.05,  0.1};
+  const std::vector<double> sigma = {0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1};
   Panel sweep{.title = "RMSE against gyroscope noise",
               .x_label = "noise sigma (rad/s)",
               .y_label = "RMSE (mm)"};
@@ -410,8 +387,7 @@ TEST(PlotDemo, JointCentreAgainstTimeAndSweep) {
               .colour = method == 0 ? kGrey : kBlue,
               .opacity = 0.2};
     for (double s : sigma) {
-      const double rmse =
-          (method == 0 ? 2.0 : 3.5) + (method == 0 ? 150 : 90) * s;
+      const double rmse = (method == 0 ? 2.0 : 3.5) + (method == 0 ? 150 : 90) * s;
       series.x.push_back(s);
       series.y.push_back(rmse);
       band.x.push_back(s);
@@ -424,8 +400,7 @@ TEST(PlotDemo, JointCentreAgainstTimeAndSweep) {
   sweep_log = sweep;
   sweep_log.log_x = true;
   sweep_log.title = "Same, log noise axis";
-  const cv::Mat sweep_figure =
-      RenderFigure({sweep, sweep_log}, 2, "Noise sweep (synthetic data)");
+  const cv::Mat sweep_figure = RenderFigure({sweep, sweep_log}, 2, "Noise sweep (synthetic data)");
   MaybeWrite(sweep_figure, "plot_demo_sweep.png");
 }
 
@@ -438,10 +413,10 @@ TEST(FigureHeaderExampleTest, RunsAsWritten) {
     x_sfo.push_back(40.0 + 5.0 * std::exp(-ti));
   }
   Panel panel{.title = "X component", .x_label = "t (s)", .y_label = "X (mm)"};
-  panel.series.push_back({.label = "truth", .x = t, .y = x_true,
-                          .colour = kRed, .style = LineStyle::kDashed});
-  panel.series.push_back({.label = "SFO", .x = t, .y = x_sfo,
-                          .colour = kBlack, .style = LineStyle::kDotted});
+  panel.series.push_back(
+      {.label = "truth", .x = t, .y = x_true, .colour = kRed, .style = LineStyle::kDashed});
+  panel.series.push_back(
+      {.label = "SFO", .x = t, .y = x_sfo, .colour = kBlack, .style = LineStyle::kDotted});
   cv::Mat image = RenderFigure({panel}, /*columns=*/1, "Joint centre");
   std::vector<unsigned char> png = EncodePng(image);  // caller writes it
   const FigureOptions options;

@@ -62,8 +62,7 @@ TEST(HeatMapLayoutTest, RatioRangeIsSymmetricAroundOne) {
   const HeatMapLayout layout = LayoutHeatMaps({map}, 1, "").maps[0];
   EXPECT_NEAR(layout.lo, 0.5, 1e-12);
   EXPECT_NEAR(layout.hi, 2.0, 1e-12);
-  EXPECT_NE(std::find(layout.colour_bar_ticks.begin(),
-                      layout.colour_bar_ticks.end(), 1.0),
+  EXPECT_NE(std::find(layout.colour_bar_ticks.begin(), layout.colour_bar_ticks.end(), 1.0),
             layout.colour_bar_ticks.end());
   EXPECT_FALSE(layout.no_data_rect.empty());
   // Near 1 only: at least a factor 1.2 either way, not a saturated map.

@@ -60,10 +60,8 @@ TEST(HeatMapColourTest, ViridisAndDivergingEnds) {
   };
   EXPECT_NEAR(distance_from_white(half), distance_from_white(twice), 60);
 
-  EXPECT_THROW(HeatMapColour(HeatScale::kLog, 0.0, 1.0, 0.5),
-               std::invalid_argument);
-  EXPECT_THROW(HeatMapColour(HeatScale::kLinear, 1.0, 1.0, 0.5),
-               std::invalid_argument);
+  EXPECT_THROW(HeatMapColour(HeatScale::kLog, 0.0, 1.0, 0.5), std::invalid_argument);
+  EXPECT_THROW(HeatMapColour(HeatScale::kLinear, 1.0, 1.0, 0.5), std::invalid_argument);
 }
 
 TEST(HeatMapRenderTest, CellsMatchTheColourBarAndTextContrasts) {
@@ -78,9 +76,8 @@ TEST(HeatMapRenderTest, CellsMatchTheColourBarAndTextContrasts) {
   };
   const auto bar = [&](double value) {
     const cv::Rect& rect = layout.colour_bar_rect;
-    return image.at<cv::Vec3b>(
-        static_cast<int>(std::lround(layout.ColourBarY(value))),
-        rect.x + rect.width / 2);
+    return image.at<cv::Vec3b>(static_cast<int>(std::lround(layout.ColourBarY(value))),
+                               rect.x + rect.width / 2);
   };
   for (int column = 0; column < 3; ++column) {
     for (int row = 0; row < 2; ++row) {
@@ -125,10 +122,8 @@ TEST(HeatMapRenderTest, CellsMatchTheColourBarAndTextContrasts) {
   ASSERT_FALSE(layout.no_data_rect.empty());
   const cv::Rect& swatch = layout.no_data_rect;
   EXPECT_GT(swatch.y, layout.colour_bar_rect.br().y);
-  const cv::Vec3b swatch_pixel =
-      image.at<cv::Vec3b>(swatch.y + swatch.height / 2, swatch.x + 1);
-  EXPECT_TRUE(swatch_pixel[0] == swatch_pixel[1] &&
-              swatch_pixel[1] == swatch_pixel[2]);
+  const cv::Vec3b swatch_pixel = image.at<cv::Vec3b>(swatch.y + swatch.height / 2, swatch.x + 1);
+  EXPECT_TRUE(swatch_pixel[0] == swatch_pixel[1] && swatch_pixel[1] == swatch_pixel[2]);
 }
 
 TEST(HeatMapRenderTest, ConcurrentRenderingMatchesSerial) {
@@ -150,8 +145,7 @@ TEST(HeatMapRenderTest, ConcurrentRenderingMatchesSerial) {
 
 TEST(PlotDemo, HeatMaps) {
   // RMSE over amplitude x noise with one failed cell, and the SFO / SOM ratio.
-  const std::vector<std::string> amplitudes = {"0",    "0.01", "0.02",
-                                               "0.03", "0.04", "0.05"};
+  const std::vector<std::string> amplitudes = {"0", "0.01", "0.02", "0.03", "0.04", "0.05"};
   const std::vector<std::string> noises = {"0.1", "0.3", "1", "3", "10"};
   const std::vector<double> noise_values = {0.1, 0.3, 1.0, 3.0, 10.0};
   HeatMap som{.title = "SOM RMSE",
@@ -176,18 +170,20 @@ TEST(PlotDemo, HeatMaps) {
       ratio.values.push_back(failed ? kNaN : f / s);
     }
   }
-  const cv::Mat image =
-      RenderHeatMaps({sfo, som, ratio}, 3, "Heat maps (synthetic data)");
+  const cv::Mat image = RenderHeatMaps({sfo, som, ratio}, 3, "Heat maps (synthetic data)");
   EXPECT_EQ(image.cols, 3 * 560);
   MaybeWrite(image, "plot_demo_heatmaps.png");
 }
 
 TEST(HeatMapHeaderExampleTest, RunsAsWritten) {
   const double no_data = std::nan("");
-  HeatMap map{.title = "SFO RMSE", .x_label = "spring amplitude (m)",
-              .y_label = "noise scale (x)", .value_label = "RMSE (mm)",
-              .x_labels = {"0", "0.01", "0.02"}, .y_labels = {"1", "10"},
-              .values = {1.2, 2.3, 3.1,         // row 0 (noise 1), bottom
+  HeatMap map{.title = "SFO RMSE",
+              .x_label = "spring amplitude (m)",
+              .y_label = "noise scale (x)",
+              .value_label = "RMSE (mm)",
+              .x_labels = {"0", "0.01", "0.02"},
+              .y_labels = {"1", "10"},
+              .values = {1.2, 2.3, 3.1,        // row 0 (noise 1), bottom
                          2.0, no_data, 4.4}};  // row 1 (noise 10)
   cv::Mat image = RenderHeatMaps({map}, /*columns=*/1, "Sweep");
   const HeatMapLayout layout = LayoutHeatMaps({map}, 1, "Sweep").maps[0];

@@ -31,8 +31,7 @@ using test_util::kNaN;
 using test_util::LinePanel;
 
 TEST(LayoutTest, ImageSizeIsPanelGridPlusTitleBand) {
-  const Panel panel =
-      LinePanel(HorizontalLine(1.0, 11, kRed, LineStyle::kSolid));
+  const Panel panel = LinePanel(HorizontalLine(1.0, 11, kRed, LineStyle::kSolid));
   const FigureOptions options;
   const std::vector<Panel> four(4, panel);
 
@@ -42,8 +41,7 @@ TEST(LayoutTest, ImageSizeIsPanelGridPlusTitleBand) {
   EXPECT_EQ(with_title.type(), CV_8UC3);
 
   const cv::Mat no_title = RenderFigure({panel}, 1, "");
-  EXPECT_EQ(no_title.size(),
-            cv::Size(options.panel_width, options.panel_height));
+  EXPECT_EQ(no_title.size(), cv::Size(options.panel_width, options.panel_height));
 
   // More columns than panels: no empty cells.
   FigureOptions small;
@@ -55,9 +53,8 @@ TEST(LayoutTest, ImageSizeIsPanelGridPlusTitleBand) {
   const FigureLayout layout = LayoutFigure(four, 3, "Title");
   EXPECT_EQ(layout.size, with_title.size());
   ASSERT_EQ(layout.panels.size(), 4u);
-  EXPECT_EQ(layout.panels[3].panel_rect,
-            cv::Rect(0, options.title_height + options.panel_height,
-                     options.panel_width, options.panel_height));
+  EXPECT_EQ(layout.panels[3].panel_rect, cv::Rect(0, options.title_height + options.panel_height,
+                                                  options.panel_width, options.panel_height));
 }
 
 TEST(LayoutTest, MappingSpansThePlotRectangle) {
@@ -85,8 +82,7 @@ TEST(LayoutTest, MappingSpansThePlotRectangle) {
 }
 
 TEST(LayoutTest, AutoRangeAddsMarginAndWidensConstants) {
-  const Panel panel =
-      LinePanel(HorizontalLine(1.0, 11, kRed, LineStyle::kSolid));
+  const Panel panel = LinePanel(HorizontalLine(1.0, 11, kRed, LineStyle::kSolid));
   const PanelLayout layout = LayoutFigure({panel}, 1, "").panels[0];
   EXPECT_LT(layout.x_min, 0.0);
   EXPECT_GT(layout.x_max, 10.0);
@@ -105,11 +101,9 @@ TEST(LayoutTest, LogAxisMapsDecadesEvenly) {
   panel.log_x = true;
   panel.x_range = {{1.0, 100.0}};
   const PanelLayout layout = LayoutFigure({panel}, 1, "").panels[0];
-  EXPECT_NEAR(layout.ToPixelX(10.0),
-              0.5 * (layout.ToPixelX(1.0) + layout.ToPixelX(100.0)), 1e-9);
+  EXPECT_NEAR(layout.ToPixelX(10.0), 0.5 * (layout.ToPixelX(1.0) + layout.ToPixelX(100.0)), 1e-9);
   EXPECT_TRUE(std::isnan(layout.ToPixelX(0.0)));
-  EXPECT_EQ(layout.x_ticks,
-            (std::vector<double>{1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0}));
+  EXPECT_EQ(layout.x_ticks, (std::vector<double>{1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0}));
 }
 
 TEST(LayoutTest, LogYAxisMapsDecadesToEqualDistances) {
@@ -134,8 +128,7 @@ TEST(LayoutTest, LogYAxisMapsDecadesToEqualDistances) {
   EXPECT_NEAR(layout.ToPixelY(10.0) - layout.ToPixelY(100.0), decade, 1e-9);
   EXPECT_NEAR(layout.ToPixelY(100.0) - layout.ToPixelY(1000.0), decade, 1e-9);
   EXPECT_NEAR(layout.ToPixelY(3.0) - layout.ToPixelY(30.0), decade, 1e-9);
-  EXPECT_NEAR(layout.ToPixelY(std::sqrt(10.0)),
-              layout.ToPixelY(1.0) - decade / 2.0, 1e-9);
+  EXPECT_NEAR(layout.ToPixelY(std::sqrt(10.0)), layout.ToPixelY(1.0) - decade / 2.0, 1e-9);
   // Values past the range map past the ends, not clamped.
   EXPECT_NEAR(layout.ToPixelY(10000.0), plot.y - decade, 1e-9);
   // y <= 0 has no place on a log axis.
@@ -169,8 +162,7 @@ TEST(LayoutTest, LogYAutoRangeCoversThePositiveDataWithAFactorMargin) {
 
   // Band edges count where positive; a lower edge of 0 does not pull the
   // range towards zero.
-  panel.bands.push_back(
-      {.x = {1.0, 2.0}, .lower = {0.0, -1.0}, .upper = {500.0, kNaN}});
+  panel.bands.push_back({.x = {1.0, 2.0}, .lower = {0.0, -1.0}, .upper = {500.0, kNaN}});
   layout = LayoutFigure({panel}, 1, "").panels[0];
   EXPECT_NEAR(std::log10(layout.y_min), std::log10(0.5) - 0.15, 1e-12);
   EXPECT_NEAR(std::log10(layout.y_max), std::log10(500.0) + 0.15, 1e-12);
@@ -193,16 +185,14 @@ TEST(LayoutTest, LogYAutoRangeCoversThePositiveDataWithAFactorMargin) {
 }
 
 TEST(LayoutTest, RejectsInvalidInput) {
-  const Panel panel =
-      LinePanel(HorizontalLine(1.0, 11, kRed, LineStyle::kSolid));
+  const Panel panel = LinePanel(HorizontalLine(1.0, 11, kRed, LineStyle::kSolid));
   EXPECT_THROW(RenderFigure({}, 1, ""), std::invalid_argument);
   EXPECT_THROW(RenderFigure({panel}, 0, ""), std::invalid_argument);
   Panel mismatched = panel;
   mismatched.series[0].y.pop_back();
   EXPECT_THROW(RenderFigure({mismatched}, 1, ""), std::invalid_argument);
   Panel bad_band = panel;
-  bad_band.bands.push_back(
-      {.x = {0.0, 1.0}, .lower = {0.0}, .upper = {1.0, 2.0}});
+  bad_band.bands.push_back({.x = {0.0, 1.0}, .lower = {0.0}, .upper = {1.0, 2.0}});
   EXPECT_THROW(RenderFigure({bad_band}, 1, ""), std::invalid_argument);
   Panel bad_range = panel;
   bad_range.y_range = {{1.0, kNaN}};
@@ -230,8 +220,7 @@ TEST(CategoricalTest, CategoriesSitAtIntegersAndAreAllLabelled) {
   EXPECT_EQ(crowded_layout.x_ticks.size(), 14u);
   const cv::Mat image = RenderFigure({crowded}, 1, "");
   // Vertical labels reach far below the usual one text line.
-  const int below =
-      crowded_layout.plot_rect.y + crowded_layout.plot_rect.height;
+  const int below = crowded_layout.plot_rect.y + crowded_layout.plot_rect.height;
   int ink_rows = 0;
   for (int y = below + 25; y < image.rows; ++y) {
     for (int x = 0; x < image.cols; ++x) {

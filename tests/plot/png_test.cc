@@ -31,16 +31,13 @@ TEST(EncodePngTest, RoundTripsExactly) {
   ASSERT_EQ(decoded.type(), colour.type());
   EXPECT_EQ(cv::norm(decoded, colour, cv::NORM_INF), 0.0);
 
-  const cv::Mat figure = RenderFigure(
-      {LinePanel(HorizontalLine(1.0, 11, kRed, LineStyle::kDashed))}, 1, "PNG");
-  const cv::Mat figure_back =
-      cv::imdecode(EncodePng(figure), cv::IMREAD_UNCHANGED);
+  const cv::Mat figure =
+      RenderFigure({LinePanel(HorizontalLine(1.0, 11, kRed, LineStyle::kDashed))}, 1, "PNG");
+  const cv::Mat figure_back = cv::imdecode(EncodePng(figure), cv::IMREAD_UNCHANGED);
   EXPECT_EQ(cv::norm(figure_back, figure, cv::NORM_INF), 0.0);
 }
 
-TEST(EncodePngTest, ThrowsOnEmptyImage) {
-  EXPECT_THROW(EncodePng(cv::Mat()), std::runtime_error);
-}
+TEST(EncodePngTest, ThrowsOnEmptyImage) { EXPECT_THROW(EncodePng(cv::Mat()), std::runtime_error); }
 
 TEST(EncodePngTest, IsDeterministicAndRoundTripsOtherImageTypes) {
   cv::Mat grey(17, 23, CV_16UC1);

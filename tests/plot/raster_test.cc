@@ -48,7 +48,7 @@ TEST(ClipSegmentTest, KeepsExactlyThePartInsideTheBox) {
   EXPECT_EQ(t0, 0.0);
   EXPECT_EQ(t1, 1.0);
   EXPECT_FALSE(ClipSegment({-5.0, -5.0}, {-1.0, 20.0}, box, &t0, &t1));
-  EXPECT_FALSE(ClipSegment({0.0, 11.0}, {20.0, 11.0}, box, &t0, &t1));  // parallel, outside
+  EXPECT_FALSE(ClipSegment({0.0, 11.0}, {20.0, 11.0}, box, &t0, &t1));   // parallel, outside
   EXPECT_FALSE(ClipSegment({15.0, -10.0}, {30.0, 5.0}, box, &t0, &t1));  // misses the corner
 
   // Random segments: the points at t in [t0, t1] are inside, those outside
@@ -93,7 +93,7 @@ TEST(ClipPolygonTest, AreaIsTheIntersections) {
   // A concave U, as a band with a dip makes: two 2 x 12 arms on a 10 x 2 base,
   // from x = -1 to 9 and y = 0 to 14; inside the box: arms 2 x 8 and
   // 1 x 8 (the left one cut at x = 0), base 9 x 2.
-  const std::vector<cv::Point2d> u = {{-1.0, 14.0}, {-1.0, 0.0}, {9.0, 0.0},  {9.0, 14.0},
+  const std::vector<cv::Point2d> u = {{-1.0, 14.0}, {-1.0, 0.0}, {9.0, 0.0}, {9.0, 14.0},
                                       {7.0, 14.0},  {7.0, 2.0},  {1.0, 2.0}, {1.0, 14.0}};
   EXPECT_NEAR(Area(ClipPolygon(u, box)), 2.0 * 8.0 + 1.0 * 8.0 + 9.0 * 2.0, 1e-9);
   // Huge coordinates come back inside the box.

@@ -20,8 +20,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Checks everything NiceTicks promises for one range.
 void ExpectNiceTicks(double lo, double hi, int target) {
-  SCOPED_TRACE("range [" + std::to_string(lo) + ", " + std::to_string(hi) +
-               "], target " + std::to_string(target));
+  SCOPED_TRACE("range [" + std::to_string(lo) + ", " + std::to_string(hi) + "], target " +
+               std::to_string(target));
   const std::vector<double> ticks = NiceTicks(lo, hi, target);
   ASSERT_GE(ticks.size(), 2u);
   const double step = ticks[1] - ticks[0];
@@ -29,9 +29,8 @@ void ExpectNiceTicks(double lo, double hi, int target) {
 
   // Spacing is 1, 2 or 5 x 10^k.
   const double mantissa = step / std::pow(10.0, std::floor(std::log10(step)));
-  const bool nice =
-      std::abs(mantissa - 1.0) < 1e-6 || std::abs(mantissa - 2.0) < 1e-6 ||
-      std::abs(mantissa - 5.0) < 1e-6 || std::abs(mantissa - 10.0) < 1e-6;
+  const bool nice = std::abs(mantissa - 1.0) < 1e-6 || std::abs(mantissa - 2.0) < 1e-6 ||
+                    std::abs(mantissa - 5.0) < 1e-6 || std::abs(mantissa - 10.0) < 1e-6;
   EXPECT_TRUE(nice) << "step " << step;
 
   // Evenly spaced, inside the range, and no end further than a step away.
@@ -80,8 +79,7 @@ TEST(NiceTicksTest, HandlesDegenerateAndReversedInput) {
 }
 
 TEST(LogTicksTest, PowersOfTenAndOneTwoFive) {
-  EXPECT_EQ(LogTicks(1.0, 1000.0, 4),
-            (std::vector<double>{1.0, 10.0, 100.0, 1000.0}));
+  EXPECT_EQ(LogTicks(1.0, 1000.0, 4), (std::vector<double>{1.0, 10.0, 100.0, 1000.0}));
   EXPECT_EQ(LogTicks(1.0, 10.0, 5), (std::vector<double>{1.0, 2.0, 5.0, 10.0}));
   const std::vector<double> wide = LogTicks(1e-3, 1e6, 5);
   ASSERT_GE(wide.size(), 2u);
@@ -99,21 +97,16 @@ TEST(FormatTickLabelsTest, FewestDigitsThatDistinguish) {
             (std::vector<std::string>{"0.1", "0.2", "0.3"}));
   EXPECT_EQ(FormatTickLabels({0.1, 0.2, 0.1 + 0.2}),
             (std::vector<std::string>{"0.1", "0.2", "0.3"}));
-  EXPECT_EQ(FormatTickLabels({0.0, 0.25, 0.5}),
-            (std::vector<std::string>{"0.00", "0.25", "0.50"}));
-  EXPECT_EQ(FormatTickLabels({0.0, 5.0, 10.0}),
-            (std::vector<std::string>{"0", "5", "10"}));
+  EXPECT_EQ(FormatTickLabels({0.0, 0.25, 0.5}), (std::vector<std::string>{"0.00", "0.25", "0.50"}));
+  EXPECT_EQ(FormatTickLabels({0.0, 5.0, 10.0}), (std::vector<std::string>{"0", "5", "10"}));
   EXPECT_EQ(FormatTickLabels({0.0, 5000.0, 10000.0}),
             (std::vector<std::string>{"0", "5000", "10000"}));
-  EXPECT_EQ(FormatTickLabels({-20.0, -10.0, 0.0}),
-            (std::vector<std::string>{"-20", "-10", "0"}));
+  EXPECT_EQ(FormatTickLabels({-20.0, -10.0, 0.0}), (std::vector<std::string>{"-20", "-10", "0"}));
 }
 
 TEST(FormatTickLabelsTest, NeverNegativeZero) {
-  EXPECT_EQ(FormatTickLabels({-0.0, 1.0}),
-            (std::vector<std::string>{"0", "1"}));
-  EXPECT_EQ(FormatTickLabels({-1e-17, 0.1, 0.2}),
-            (std::vector<std::string>{"0.0", "0.1", "0.2"}));
+  EXPECT_EQ(FormatTickLabels({-0.0, 1.0}), (std::vector<std::string>{"0", "1"}));
+  EXPECT_EQ(FormatTickLabels({-1e-17, 0.1, 0.2}), (std::vector<std::string>{"0.0", "0.1", "0.2"}));
   for (const std::string& label : FormatTickLabels(NiceTicks(-0.3, 0.3, 7))) {
     if (label[0] == '-') {
       EXPECT_NE(label.find_first_of("123456789"), std::string::npos) << label;
@@ -122,13 +115,10 @@ TEST(FormatTickLabelsTest, NeverNegativeZero) {
 }
 
 TEST(FormatTickLabelsTest, ScientificForTinyAndHugeMagnitudes) {
-  EXPECT_EQ(FormatTickLabels({0.0, 2e-7, 4e-7}),
-            (std::vector<std::string>{"0", "2e-7", "4e-7"}));
+  EXPECT_EQ(FormatTickLabels({0.0, 2e-7, 4e-7}), (std::vector<std::string>{"0", "2e-7", "4e-7"}));
   EXPECT_EQ(FormatTickLabels(NiceTicks(3.2e-6, 4.2e-6, 4)),
-            (std::vector<std::string>{"3.2e-6", "3.4e-6", "3.6e-6", "3.8e-6",
-                                      "4.0e-6", "4.2e-6"}));
-  EXPECT_EQ(FormatTickLabels({1e6, 2e6, 3e6}),
-            (std::vector<std::string>{"1e6", "2e6", "3e6"}));
+            (std::vector<std::string>{"3.2e-6", "3.4e-6", "3.6e-6", "3.8e-6", "4.0e-6", "4.2e-6"}));
+  EXPECT_EQ(FormatTickLabels({1e6, 2e6, 3e6}), (std::vector<std::string>{"1e6", "2e6", "3e6"}));
 }
 
 TEST(FormatShortestTest, ReadsBackAsTheValueWithNoDigitToSpare) {
@@ -183,8 +173,8 @@ int SignificantDigits(const std::string& label) {
 
 TEST(FormatSignificantTest, HasTheRequestedDigitsAndRoundsToNearest) {
   for (int digits = 1; digits <= 6; ++digits) {
-    for (double value : {12.345, 0.45678, 9.996, 123456.0, 3.5e-5, 7.25e8, -0.0123, 99999.9,
-                         1.0, 0.001}) {
+    for (double value :
+         {12.345, 0.45678, 9.996, 123456.0, 3.5e-5, 7.25e8, -0.0123, 99999.9, 1.0, 0.001}) {
       SCOPED_TRACE(std::to_string(value) + " at " + std::to_string(digits));
       const std::string label = FormatSignificant(value, digits);
       const double back = std::strtod(label.c_str(), nullptr);

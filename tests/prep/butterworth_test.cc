@@ -84,10 +84,10 @@ TEST(ButterworthTest, MagnitudeMatchesBilinearClosedForm) {
       const double tol = std::max(1e-14, 1e-15 * std::pow(r.fs / r.fc, 2));
       for (int k = 0; k < 400; ++k) {
         const double freq = 0.5 * r.fs * k / 400.0;
-        const double err = std::abs(
-            f.Magnitude(freq) - ClosedFormMagnitude(order, freq, r.fc, r.fs));
-        EXPECT_LT(err, tol) << "order " << order << " fs " << r.fs << " fc "
-                            << r.fc << " f " << freq;
+        const double err =
+            std::abs(f.Magnitude(freq) - ClosedFormMagnitude(order, freq, r.fc, r.fs));
+        EXPECT_LT(err, tol) << "order " << order << " fs " << r.fs << " fc " << r.fc << " f "
+                            << freq;
         worst = std::max(worst, err / tol);
       }
     }
@@ -120,8 +120,7 @@ TEST(ButterworthTest, SectionsAreBilinearImagesOfTheAnalogPrototype) {
       const double k = std::tan(kPi * r.fc / r.fs);
       std::vector<std::complex<double>> expected;
       for (int j = 0; j < order; ++j) {
-        const std::complex<double> p =
-            std::polar(1.0, kPi * (2 * j + order + 1) / (2.0 * order));
+        const std::complex<double> p = std::polar(1.0, kPi * (2 * j + order + 1) / (2.0 * order));
         expected.push_back((1.0 + k * p) / (1.0 - k * p));
       }
       std::vector<std::complex<double>> poles;
@@ -187,8 +186,7 @@ TEST(ButterworthTest, SteadyStateStateStartsAConstantWithoutTransient) {
   for (int order : {1, 2, 3, 4, 7}) {
     for (const Rates& r : {Rates{50, 6}, Rates{100, 6}, Rates{1000, 6}}) {
       const SosFilter f = SosFilter::ButterworthLowPass(order, r.fc, r.fs);
-      const double tol =
-          std::abs(v) * std::max(1e-14, 1e-15 * std::pow(r.fs / r.fc, 2));
+      const double tol = std::abs(v) * std::max(1e-14, 1e-15 * std::pow(r.fs / r.fc, 2));
       std::vector<SectionState> state = f.SteadyStateState();
       ASSERT_EQ(state.size(), f.sections().size());
       for (SectionState& s : state) {
@@ -221,15 +219,12 @@ TEST(ButterworthTest, FilterFromRestMatchesResponse) {
     f.Filter(Sine(freq, 0.0, fs, n), y, 0.0);
     const std::complex<double> h = f.Response(freq);
     for (int i = 2000; i < n; ++i) {
-      ASSERT_NEAR(y[i],
-                  std::abs(h) * std::sin(2 * kPi * freq * i / fs + std::arg(h)),
-                  1e-12)
+      ASSERT_NEAR(y[i], std::abs(h) * std::sin(2 * kPi * freq * i / fs + std::arg(h)), 1e-12)
           << "f " << freq << " i " << i;
     }
   }
   std::vector<double> out(3);
-  EXPECT_THROW(f.Filter(std::vector<double>(4, 0.0), out, 0.0),
-               std::invalid_argument);
+  EXPECT_THROW(f.Filter(std::vector<double>(4, 0.0), out, 0.0), std::invalid_argument);
 }
 
 TEST(FiltFiltTest, ConstantPassesUnchangedEverywhere) {
@@ -353,8 +348,7 @@ TEST(FiltFiltTest, DefaultPadSpansAFixedTime) {
   // Closed form for fc << fs: ln(1e9) / (2 pi sin(pi / 8)) fs / fc samples.
   for (double fs : {300.0, 1000.0, 4000.0}) {
     const SosFilter f = SosFilter::ButterworthLowPass(4, 6.0, fs);
-    const double expected =
-        std::log(1e9) / (2 * kPi * std::sin(kPi / 8)) * fs / 6.0;
+    const double expected = std::log(1e9) / (2 * kPi * std::sin(kPi / 8)) * fs / 6.0;
     EXPECT_NEAR(DefaultPadLength(f, 1000000), expected, 0.02 * expected);
     EXPECT_EQ(DefaultPadLength(f, 100), 99);  // capped at n - 1
   }

@@ -53,13 +53,11 @@ double CubicError(const std::vector<double>& t) {
   const NotAKnotSpline spline(t, y);
   double worst = 0.0;
   for (std::size_t i = 0; i < t.size(); ++i) {
-    worst =
-        std::max(worst, RelErr(spline.KnotDerivatives()[i], CubicSlope(t[i])));
+    worst = std::max(worst, RelErr(spline.KnotDerivatives()[i], CubicSlope(t[i])));
   }
   std::vector<double> probes;
   for (std::size_t i = 0; i + 1 < t.size(); ++i) {
-    for (double w : {0.13, 0.5, 0.91})
-      probes.push_back(t[i] + w * (t[i + 1] - t[i]));
+    for (double w : {0.13, 0.5, 0.91}) probes.push_back(t[i] + w * (t[i + 1] - t[i]));
   }
   probes.push_back(t.front() - 0.3 * (t[1] - t[0]));  // extrapolation
   probes.push_back(t.back() + 0.3 * (t[1] - t[0]));
@@ -72,8 +70,7 @@ double CubicError(const std::vector<double>& t) {
 
 TEST(NotAKnotSplineTest, ReproducesCubicsOnUniformGrids) {
   double worst = 0.0;
-  for (int n : {4, 5, 12, 200})
-    worst = std::max(worst, CubicError(Uniform(n, -1.0, 3.0 / n)));
+  for (int n : {4, 5, 12, 200}) worst = std::max(worst, CubicError(Uniform(n, -1.0, 3.0 / n)));
   EXPECT_LT(worst, 1e-10);
   Report("cubic, uniform grids, max relative error", worst);
 }
@@ -81,10 +78,8 @@ TEST(NotAKnotSplineTest, ReproducesCubicsOnUniformGrids) {
 TEST(NotAKnotSplineTest, ReproducesCubicsOnNonUniformGrids) {
   // Jittered (spacing 0.32..1.68) and geometric (ratio 1.3) grids.
   std::vector<double> jittered(30), geometric(15);
-  for (int i = 0; i < 30; ++i)
-    jittered[i] = 0.1 * (i + 0.45 * std::sin(1.7 * i));
-  for (int i = 0; i < 15; ++i)
-    geometric[i] = 0.05 * (std::pow(1.3, i) - 1.0) - 1.0;
+  for (int i = 0; i < 30; ++i) jittered[i] = 0.1 * (i + 0.45 * std::sin(1.7 * i));
+  for (int i = 0; i < 15; ++i) geometric[i] = 0.05 * (std::pow(1.3, i) - 1.0) - 1.0;
   const double worst = std::max(CubicError(jittered), CubicError(geometric));
   EXPECT_LT(worst, 1e-10);
   Report("cubic, non-uniform grids, max relative error", worst);
@@ -102,8 +97,8 @@ TEST(NotAKnotSplineTest, IsC2WithNotAKnotEnds) {
   auto third = [&](std::size_t i) {
     const double h = (t[i + 1] - t[i]) / 5.0;
     const double a = t[i] + h;
-    return (spline.Value(a + 3 * h) - 3 * spline.Value(a + 2 * h) +
-            3 * spline.Value(a + h) - spline.Value(a)) /
+    return (spline.Value(a + 3 * h) - 3 * spline.Value(a + 2 * h) + 3 * spline.Value(a + h) -
+            spline.Value(a)) /
            (h * h * h);
   };
   // Second derivative at knot i of the piece on its left (side = -1) or
@@ -112,8 +107,8 @@ TEST(NotAKnotSplineTest, IsC2WithNotAKnotEnds) {
   auto second = [&](std::size_t i, double side) {
     const double h = side * 0.1 * std::min(t[i] - t[i - 1], t[i + 1] - t[i]);
     const double a = t[i];
-    return (2 * spline.Value(a) - 5 * spline.Value(a + h) +
-            4 * spline.Value(a + 2 * h) - spline.Value(a + 3 * h)) /
+    return (2 * spline.Value(a) - 5 * spline.Value(a + h) + 4 * spline.Value(a + 2 * h) -
+            spline.Value(a + 3 * h)) /
            (h * h);
   };
   EXPECT_NEAR(third(0), third(1), 1e-8 * std::abs(third(0)));
@@ -136,8 +131,7 @@ double SineSlopeError(int intervals, bool middle) {
   const NotAKnotSpline spline(t, y);
   double worst = 0.0;
   for (int i = middle ? n / 4 : 0; i < (middle ? 3 * n / 4 : n); ++i) {
-    worst =
-        std::max(worst, std::abs(spline.KnotDerivatives()[i] - std::cos(t[i])));
+    worst = std::max(worst, std::abs(spline.KnotDerivatives()[i] - std::cos(t[i])));
   }
   return worst;
 }
@@ -200,8 +194,7 @@ TEST(NotAKnotSplineTest, Series3HelperMatchesPerAxisSplines) {
   ASSERT_EQ(dy.size(), y.size());
   for (int d = 0; d < 3; ++d) {
     const NotAKnotSpline spline(t, axes[d]);
-    for (int i = 0; i < n; ++i)
-      EXPECT_EQ(dy[i][d], spline.KnotDerivatives()[i]);
+    for (int i = 0; i < n; ++i) EXPECT_EQ(dy[i][d], spline.KnotDerivatives()[i]);
   }
 }
 

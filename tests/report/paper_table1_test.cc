@@ -13,8 +13,8 @@
 namespace jcsweep::report {
 namespace {
 
-const std::filesystem::path kPaper = std::filesystem::path(JCSWEEP_SOURCE_DIR) / ".." /
-                                     "shared" / "paper" / "frick-rahmatalla-2018-sfo-part1.md";
+const std::filesystem::path kPaper = std::filesystem::path(JCSWEEP_SOURCE_DIR) / ".." / "shared" /
+                                     "paper" / "frick-rahmatalla-2018-sfo-part1.md";
 
 // The tab-separated cells of the paper's Table 1 row "Case N".
 std::vector<std::string> PaperCells(const std::string& text, int case_number) {

@@ -73,52 +73,42 @@ std::vector<std::string> Names(const std::vector<SweepFigure>& figures) {
 }
 
 TEST(SweepPlotsTest, OneLinePlotPerAxisAndOneHeatMapFigurePerPair) {
-  const SweepAxis amplitude =
-      NumericAxis("spring_amplitude_m", {0.0, 0.01, 0.02});
+  const SweepAxis amplitude = NumericAxis("spring_amplitude_m", {0.0, 0.01, 0.02});
   const SweepAxis noise = NumericAxis("noise_scale", {0.1, 1.0, 10.0});
   const SweepAxis rate = NumericAxis("sample_rate_hz", {50.0, 100.0});
 
   EXPECT_TRUE(RenderSweepFigures({}, {}, "empty").empty());
 
-  const auto one =
-      RenderSweepFigures({amplitude}, FullGrid({amplitude}), "one");
-  EXPECT_EQ(Names(one),
-            (std::vector<std::string>{"rmse_vs_spring_amplitude_m.png"}));
+  const auto one = RenderSweepFigures({amplitude}, FullGrid({amplitude}), "one");
+  EXPECT_EQ(Names(one), (std::vector<std::string>{"rmse_vs_spring_amplitude_m.png"}));
   EXPECT_EQ(one[0].panels.size(), 1u);
   EXPECT_TRUE(one[0].heat_maps.empty());
 
-  const auto two = RenderSweepFigures({amplitude, noise},
-                                      FullGrid({amplitude, noise}), "two");
+  const auto two = RenderSweepFigures({amplitude, noise}, FullGrid({amplitude, noise}), "two");
   EXPECT_EQ(Names(two),
-            (std::vector<std::string>{
-                "rmse_vs_spring_amplitude_m.png", "rmse_vs_noise_scale.png",
-                "heatmap_spring_amplitude_m_noise_scale.png"}));
+            (std::vector<std::string>{"rmse_vs_spring_amplitude_m.png", "rmse_vs_noise_scale.png",
+                                      "heatmap_spring_amplitude_m_noise_scale.png"}));
   EXPECT_EQ(two[2].heat_maps.size(), 4u);
   EXPECT_TRUE(two[2].panels.empty());
 
   const std::vector<SweepAxis> axes = {amplitude, noise, rate};
   const auto three = RenderSweepFigures(axes, FullGrid(axes), "three");
   EXPECT_EQ(Names(three),
-            (std::vector<std::string>{
-                "rmse_vs_spring_amplitude_m.png", "rmse_vs_noise_scale.png",
-                "rmse_vs_sample_rate_hz.png",
-                "heatmap_spring_amplitude_m_noise_scale.png",
-                "heatmap_spring_amplitude_m_sample_rate_hz.png",
-                "heatmap_noise_scale_sample_rate_hz.png"}));
+            (std::vector<std::string>{"rmse_vs_spring_amplitude_m.png", "rmse_vs_noise_scale.png",
+                                      "rmse_vs_sample_rate_hz.png",
+                                      "heatmap_spring_amplitude_m_noise_scale.png",
+                                      "heatmap_spring_amplitude_m_sample_rate_hz.png",
+                                      "heatmap_noise_scale_sample_rate_hz.png"}));
 }
 
 TEST(SweepPlotsTest, RejectsMalformedInput) {
   const SweepAxis axis = NumericAxis("noise_scale", {0.1, 1.0});
   SweepAxis mismatched = axis;
   mismatched.labels.pop_back();
-  EXPECT_THROW(RenderSweepFigures({mismatched}, {}, "x"),
-               std::invalid_argument);
-  EXPECT_THROW(RenderSweepFigures({axis}, {{.value_index = {2}}}, "x"),
-               std::invalid_argument);
-  EXPECT_THROW(RenderSweepFigures({axis}, {{.value_index = {0, 0}}}, "x"),
-               std::invalid_argument);
-  EXPECT_THROW(RenderSweepFigures({axis}, {{.value_index = {-1}}}, "x"),
-               std::invalid_argument);
+  EXPECT_THROW(RenderSweepFigures({mismatched}, {}, "x"), std::invalid_argument);
+  EXPECT_THROW(RenderSweepFigures({axis}, {{.value_index = {2}}}, "x"), std::invalid_argument);
+  EXPECT_THROW(RenderSweepFigures({axis}, {{.value_index = {0, 0}}}, "x"), std::invalid_argument);
+  EXPECT_THROW(RenderSweepFigures({axis}, {{.value_index = {-1}}}, "x"), std::invalid_argument);
 }
 
 TEST(SweepPlotsTest, AxisTitleSpellsOutTheUnit) {
@@ -136,9 +126,7 @@ TEST(SweepPlotsTest, AxisTitleSpellsOutTheUnit) {
 bool IsDark(const cv::Vec3b& p) { return p[0] < 70 && p[1] < 70 && p[2] < 70; }
 
 // Band tint (or line) over the white / light-grid background.
-bool IsTinted(const cv::Vec3b& p) {
-  return p[0] < 225 || p[1] < 225 || p[2] < 225;
-}
+bool IsTinted(const cv::Vec3b& p) { return p[0] < 225 || p[1] < 225 || p[2] < 225; }
 
 TEST(SweepPlotsTest, LinePlotMarksTheMeanAndShadesItsConfidenceInterval) {
   const SweepAxis axis = NumericAxis("sample_rate_hz", {50.0, 100.0, 150.0});
@@ -221,9 +209,9 @@ TEST(SweepPlotsTest, FurtherMethodsGetTheirOwnLineAndHeatMap) {
   // The further method's marker (a bluish-green cross, the first further
   // style) at 5 mm, where no paper method is drawn.
   const PanelLayout& layout = figures[0].panels[0];
-  const cv::Vec3b p = figures[0].image.at<cv::Vec3b>(
-      static_cast<int>(std::lround(layout.ToPixelY(5.0))),
-      static_cast<int>(std::lround(layout.ToPixelX(100.0))));
+  const cv::Vec3b p =
+      figures[0].image.at<cv::Vec3b>(static_cast<int>(std::lround(layout.ToPixelY(5.0))),
+                                     static_cast<int>(std::lround(layout.ToPixelX(100.0))));
   EXPECT_EQ(p, cv::Vec3b(kBluishGreen.b, kBluishGreen.g, kBluishGreen.r));
   // Heat maps: SFO, SOM, SFO unfiltered, batch and the ratio.
   ASSERT_EQ(figures[2].heat_maps.size(), 5u);
@@ -251,18 +239,13 @@ TEST(SweepPlotsTest, NineMethodsLookDistinct) {
   const PanelLayout& layout = figures.at(0).panels.at(0);
   ASSERT_FALSE(layout.log_y);
   const int x = static_cast<int>(std::lround(layout.ToPixelX(100.0)));
-  const auto row = [&](double y) {
-    return static_cast<int>(std::lround(layout.ToPixelY(y)));
-  };
+  const auto row = [&](double y) { return static_cast<int>(std::lround(layout.ToPixelY(y))); };
   // The eighth method is sky blue, not a repeat of SFO.
-  EXPECT_EQ(image.at<cv::Vec3b>(row(80.0), x),
-            cv::Vec3b(kSkyBlue.b, kSkyBlue.g, kSkyBlue.r));
+  EXPECT_EQ(image.at<cv::Vec3b>(row(80.0), x), cv::Vec3b(kSkyBlue.b, kSkyBlue.g, kSkyBlue.r));
   // The ninth repeats SFO's black, but dotted: between the grid values its
   // row has light gaps where SFO's solid line has none.
   EXPECT_TRUE(IsDark(image.at<cv::Vec3b>(row(90.0), x)));
-  const auto is_light = [](const cv::Vec3b& p) {
-    return p[0] > 180 && p[1] > 180 && p[2] > 180;
-  };
+  const auto is_light = [](const cv::Vec3b& p) { return p[0] > 180 && p[1] > 180 && p[2] > 180; };
   const int from = static_cast<int>(std::lround(layout.ToPixelX(105.0)));
   const int to = static_cast<int>(std::lround(layout.ToPixelX(120.0)));
   int sfo_light = 0;
@@ -281,9 +264,8 @@ TEST(SweepPlotsTest, NineMethodsLookDistinct) {
 
 TEST(SweepPlotsTest, WideNumericAxesAreLogAndCaseAxesCategorical) {
   const SweepAxis noise = NumericAxis("noise_scale", {0.1, 1.0, 10.0});
-  const SweepAxis cases{.name = "case",
-                        .labels = {"slow", "medium", "fast"},
-                        .values = std::vector<double>(3, kNaN)};
+  const SweepAxis cases{
+      .name = "case", .labels = {"slow", "medium", "fast"}, .values = std::vector<double>(3, kNaN)};
   const std::vector<SweepAxis> axes = {noise, cases};
   const auto figures = RenderSweepFigures(axes, FullGrid(axes), "mixed");
   ASSERT_EQ(figures.size(), 3u);
@@ -324,8 +306,8 @@ SweepFigure RateLinePlot(const MethodMeans& means) {
 TEST(SweepPlotsTest, RmseAxisIsLogExactlyWhenTheMeansSpanAFactorOf20) {
   // Exactly 20 (SOM 20 over SFO 1): log.
   {
-    const SweepFigure figure = RateLinePlot(
-        {.sfo = {1, 1, 1}, .som = {20, 20, 20}, .unfiltered = {5, 5, 5}});
+    const SweepFigure figure =
+        RateLinePlot({.sfo = {1, 1, 1}, .som = {20, 20, 20}, .unfiltered = {5, 5, 5}});
     const PanelLayout& layout = figure.panels[0];
     EXPECT_TRUE(layout.log_y);
     EXPECT_FALSE(layout.log_x);
@@ -338,19 +320,16 @@ TEST(SweepPlotsTest, RmseAxisIsLogExactlyWhenTheMeansSpanAFactorOf20) {
     // unfiltered SFO grey at 5, which is 54 % of the way from 1 to 20 on a
     // log axis (a linear one would put it at 21 %, ~100 px lower).
     const int x = static_cast<int>(std::lround(layout.ToPixelX(100.0)));
-    const auto row = [&](double y) {
-      return static_cast<int>(std::lround(layout.ToPixelY(y)));
-    };
+    const auto row = [&](double y) { return static_cast<int>(std::lround(layout.ToPixelY(y))); };
     EXPECT_TRUE(IsDark(figure.image.at<cv::Vec3b>(row(1.0), x)));
-    EXPECT_EQ(figure.image.at<cv::Vec3b>(row(5.0), x),
-              cv::Vec3b(kGrey.b, kGrey.g, kGrey.r));
+    EXPECT_EQ(figure.image.at<cv::Vec3b>(row(5.0), x), cv::Vec3b(kGrey.b, kGrey.g, kGrey.r));
     EXPECT_NEAR((row(1.0) - row(5.0)) / (layout.ToPixelY(1.0) - layout.ToPixelY(20.0)),
                 std::log10(5.0) / std::log10(20.0), 0.01);
   }
   // 19.9: linear from zero, as before.
   {
-    const SweepFigure figure = RateLinePlot(
-        {.sfo = {1, 1, 1}, .som = {19.9, 19.9, 19.9}, .unfiltered = {5, 5, 5}});
+    const SweepFigure figure =
+        RateLinePlot({.sfo = {1, 1, 1}, .som = {19.9, 19.9, 19.9}, .unfiltered = {5, 5, 5}});
     const PanelLayout& layout = figure.panels[0];
     EXPECT_FALSE(layout.log_y);
     EXPECT_DOUBLE_EQ(layout.y_min, 0.0);
@@ -359,25 +338,24 @@ TEST(SweepPlotsTest, RmseAxisIsLogExactlyWhenTheMeansSpanAFactorOf20) {
   // The span is over all methods and grid values: SFO alone goes 2 -> 50
   // along the axis, every method on its own grid value spans less than 20.
   {
-    const SweepFigure figure = RateLinePlot(
-        {.sfo = {2, 10, 50}, .som = {3, 12, 40}, .unfiltered = {4, 14, 45}});
+    const SweepFigure figure =
+        RateLinePlot({.sfo = {2, 10, 50}, .som = {3, 12, 40}, .unfiltered = {4, 14, 45}});
     EXPECT_TRUE(figure.panels[0].log_y);
   }
   // A further method counts: SFO 40 .. unfiltered 60 with batch at 2.5 (24x).
   {
-    const SweepFigure figure =
-        RateLinePlot({.sfo = {40, 40, 40},
-                      .som = {50, 50, 50},
-                      .unfiltered = {60, 60, 60},
-                      .further = {2.5, 2.5, 2.5}});
+    const SweepFigure figure = RateLinePlot({.sfo = {40, 40, 40},
+                                             .som = {50, 50, 50},
+                                             .unfiltered = {60, 60, 60},
+                                             .further = {2.5, 2.5, 2.5}});
     EXPECT_TRUE(figure.panels[0].log_y);
     const std::vector<double>& ticks = figure.panels[0].y_ticks;
     EXPECT_NE(std::find(ticks.begin(), ticks.end(), 10.0), ticks.end());
   }
   // A mean of 0 has no place on a log axis: linear (the heat maps' rule).
   {
-    const SweepFigure figure = RateLinePlot(
-        {.sfo = {0, 1, 1}, .som = {30, 30, 30}, .unfiltered = {5, 5, 5}});
+    const SweepFigure figure =
+        RateLinePlot({.sfo = {0, 1, 1}, .som = {30, 30, 30}, .unfiltered = {5, 5, 5}});
     EXPECT_FALSE(figure.panels[0].log_y);
   }
 }
@@ -399,8 +377,7 @@ TEST(SweepPlotsTest, OnALogRmseAxisCiBandsReachingBelowZeroRunToTheBottom) {
     return observations;
   };
   // SFO 0.5, 1, 4.5: mean 2, its CI reaching below 0.
-  const std::vector<SweepObservation> observations =
-      observations_with_sfo({0.5, 1.0, 4.5});
+  const std::vector<SweepObservation> observations = observations_with_sfo({0.5, 1.0, 4.5});
   const double mean = 2.0;
   const double sd = std::sqrt((2.25 + 1.0 + 6.25) / 2.0);
   const double half_width = score::ConfidenceHalfWidth95(sd, 3);
@@ -444,22 +421,18 @@ TEST(SweepPlotsTest, OnALogRmseAxisCiBandsReachingBelowZeroRunToTheBottom) {
   ASSERT_GT(lower, 0.0);
   ASSERT_LT(lower, mean / 2.0);
   const PanelLayout floored =
-      RenderSweepFigures({axis}, observations_with_sfo({1.5, 2.0, 2.5}), "band")[0]
-          .panels.at(0);
+      RenderSweepFigures({axis}, observations_with_sfo({1.5, 2.0, 2.5}), "band")[0].panels.at(0);
   ASSERT_TRUE(floored.log_y);
-  EXPECT_NEAR(floored.y_min, (mean / 2.0) / std::pow(200.0 / (mean / 2.0), 0.04),
-              1e-12);
+  EXPECT_NEAR(floored.y_min, (mean / 2.0) / std::pow(200.0 / (mean / 2.0), 0.04), 1e-12);
 }
 
 // A pixel inside the cell but away from its centred value text and edges.
-cv::Vec3b CellPixel(const cv::Mat& image, const HeatMapLayout& layout,
-                    int column, int row) {
+cv::Vec3b CellPixel(const cv::Mat& image, const HeatMapLayout& layout, int column, int row) {
   const cv::Rect cell = layout.CellRect(column, row);
   return image.at<cv::Vec3b>(cell.y + 3, cell.x + 4);
 }
 
-cv::Vec3b BarPixel(const cv::Mat& image, const HeatMapLayout& layout,
-                   double value) {
+cv::Vec3b BarPixel(const cv::Mat& image, const HeatMapLayout& layout, double value) {
   const cv::Rect& bar = layout.colour_bar_rect;
   const int y = static_cast<int>(std::lround(layout.ColourBarY(value)));
   return image.at<cv::Vec3b>(y, bar.x + bar.width / 2);
@@ -472,8 +445,7 @@ int MaxChannelDifference(const cv::Vec3b& a, const cv::Vec3b& b) {
 }
 
 TEST(SweepPlotsTest, HeatMapCellsTakeTheColourBarColourOfTheirMean) {
-  const SweepAxis amplitude =
-      NumericAxis("spring_amplitude_m", {0.0, 0.01, 0.02, 0.03});
+  const SweepAxis amplitude = NumericAxis("spring_amplitude_m", {0.0, 0.01, 0.02, 0.03});
   const SweepAxis noise = NumericAxis("noise_scale", {0.5, 1.0, 2.0});
   const std::vector<SweepAxis> axes = {amplitude, noise};
   std::vector<SweepObservation> observations;
@@ -503,12 +475,9 @@ TEST(SweepPlotsTest, HeatMapCellsTakeTheColourBarColourOfTheirMean) {
   const cv::Vec3b high_pixel = CellPixel(heat.image, sfo, 3, 2);
   EXPECT_GT(MaxChannelDifference(low_pixel, high_pixel), 80);
   EXPECT_LE(MaxChannelDifference(low_pixel, BarPixel(heat.image, sfo, low)), 6);
-  EXPECT_LE(MaxChannelDifference(high_pixel, BarPixel(heat.image, sfo, high)),
-            6);
+  EXPECT_LE(MaxChannelDifference(high_pixel, BarPixel(heat.image, sfo, high)), 6);
   const Colour expected = HeatMapColour(sfo.scale, sfo.lo, sfo.hi, high);
-  EXPECT_LE(MaxChannelDifference(high_pixel,
-                                 cv::Vec3b(expected.b, expected.g, expected.r)),
-            1);
+  EXPECT_LE(MaxChannelDifference(high_pixel, cv::Vec3b(expected.b, expected.g, expected.r)), 1);
 
   // The ratio map: SFO / SOM = 0.5 everywhere -> one colour, below 1 (blue).
   const HeatMapLayout& ratio = heat.heat_maps[3];
@@ -536,16 +505,14 @@ TEST(SweepPlotsTest, CellsWithoutOkObservationsAreDrawnAsNoData) {
                               .som_rmse_mm = 3.0 + i + j});
     }
   }
-  const auto figures =
-      RenderSweepFigures({amplitude, noise}, observations, "gaps");
+  const auto figures = RenderSweepFigures({amplitude, noise}, observations, "gaps");
   ASSERT_EQ(figures.size(), 3u);
   const SweepFigure& heat = figures[2];
   for (const HeatMapLayout& map : heat.heat_maps) {
     EXPECT_FALSE(map.no_data_rect.empty());
     const cv::Rect cell = map.CellRect(1, 1);
     // Grey throughout: mostly kNoDataColour, with darker hatching.
-    const cv::Vec3b background(kNoDataColour.b, kNoDataColour.g,
-                               kNoDataColour.r);
+    const cv::Vec3b background(kNoDataColour.b, kNoDataColour.g, kNoDataColour.r);
     int grey = 0;
     int plain = 0;
     int hatch = 0;
@@ -575,8 +542,7 @@ TEST(SweepPlotsDemo, ThreeAxisSweep) {
       NumericAxis("spring_amplitude_m", {0.0, 0.01, 0.02, 0.03, 0.04, 0.05}),
       NumericAxis("noise_scale", {0.1, 0.3, 1.0, 3.0, 10.0}),
       NumericAxis("sample_rate_hz", {50.0, 100.0, 200.0, 400.0})};
-  ASSERT_EQ(axes[1].labels,
-            (std::vector<std::string>{"0.1", "0.3", "1", "3", "10"}));
+  ASSERT_EQ(axes[1].labels, (std::vector<std::string>{"0.1", "0.3", "1", "3", "10"}));
   std::mt19937 rng(11);
   std::lognormal_distribution<double> scatter(0.0, 0.12);
   std::vector<SweepObservation> observations;
@@ -587,18 +553,17 @@ TEST(SweepPlotsDemo, ThreeAxisSweep) {
           const double amplitude = axes[0].values[a];
           const double noise = axes[1].values[n];
           const double rate = axes[2].values[r];
-          const double som = (amplitude / std::sqrt(2.0) * 1000.0 + 0.1) *
-                             (1.0 + 0.04 * noise) * (1.0 + 10.0 / rate);
+          const double som = (amplitude / std::sqrt(2.0) * 1000.0 + 0.1) * (1.0 + 0.04 * noise) *
+                             (1.0 + 10.0 / rate);
           const double sfo = 0.2 + 0.25 * som * std::sqrt(noise);
           const double unfiltered = sfo * (1.6 + 0.25 * noise);
           // One cell failed entirely, to show "no data".
           const bool ok = !(a == 5 && n == 4 && r == 0);
-          observations.push_back(
-              {.value_index = {a, n, r},
-               .ok = ok,
-               .sfo_rmse_mm = sfo * scatter(rng),
-               .sfo_unfiltered_rmse_mm = unfiltered * scatter(rng),
-               .som_rmse_mm = som * scatter(rng)});
+          observations.push_back({.value_index = {a, n, r},
+                                  .ok = ok,
+                                  .sfo_rmse_mm = sfo * scatter(rng),
+                                  .sfo_unfiltered_rmse_mm = unfiltered * scatter(rng),
+                                  .som_rmse_mm = som * scatter(rng)});
         }
       }
     }
@@ -609,10 +574,8 @@ TEST(SweepPlotsDemo, ThreeAxisSweep) {
   if (dir == nullptr) return;
   for (const SweepFigure& figure : figures) {
     const std::vector<unsigned char> png = EncodePng(figure.image);
-    std::ofstream out(std::string(dir) + "/sweep_demo_" + figure.file_name,
-                      std::ios::binary);
-    out.write(reinterpret_cast<const char*>(png.data()),
-              static_cast<std::streamsize>(png.size()));
+    std::ofstream out(std::string(dir) + "/sweep_demo_" + figure.file_name, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
     ASSERT_TRUE(out.good()) << figure.file_name;
   }
 }
@@ -620,13 +583,11 @@ TEST(SweepPlotsDemo, ThreeAxisSweep) {
 // Cases by name against noise, one case failing at high noise: a categorical
 // x axis, long labels and "no data" cells.
 TEST(SweepPlotsDemo, CasesAgainstNoise) {
-  const std::vector<std::string> names = {
-      "slow_pendulum", "fast_pendulum", "spring_light", "spring_heavy",
-      "table1_case_5", "table1_case_6", "table1_case_7"};
+  const std::vector<std::string> names = {"slow_pendulum", "fast_pendulum", "spring_light",
+                                          "spring_heavy",  "table1_case_5", "table1_case_6",
+                                          "table1_case_7"};
   const std::vector<SweepAxis> axes = {
-      {.name = "case",
-       .labels = names,
-       .values = std::vector<double>(names.size(), kNaN)},
+      {.name = "case", .labels = names, .values = std::vector<double>(names.size(), kNaN)},
       NumericAxis("noise_scale", {0.1, 1.0, 10.0})};
   std::mt19937 rng(5);
   std::lognormal_distribution<double> scatter(0.0, 0.15);
@@ -651,11 +612,8 @@ TEST(SweepPlotsDemo, CasesAgainstNoise) {
   if (dir == nullptr) return;
   for (const SweepFigure& figure : figures) {
     const std::vector<unsigned char> png = EncodePng(figure.image);
-    std::ofstream out(
-        std::string(dir) + "/sweep_demo_cases_" + figure.file_name,
-        std::ios::binary);
-    out.write(reinterpret_cast<const char*>(png.data()),
-              static_cast<std::streamsize>(png.size()));
+    std::ofstream out(std::string(dir) + "/sweep_demo_cases_" + figure.file_name, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
     ASSERT_TRUE(out.good()) << figure.file_name;
   }
 }

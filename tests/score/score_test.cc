@@ -26,8 +26,7 @@ Series3 Truth(std::size_t n) {
   Series3 truth(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double phase = 2.0 * std::numbers::pi * i / 97.0;
-    truth[i] = Vec3(0.12 + 0.03 * std::sin(phase),
-                    -0.25 + 0.02 * std::cos(phase), 0.05);
+    truth[i] = Vec3(0.12 + 0.03 * std::sin(phase), -0.25 + 0.02 * std::cos(phase), 0.05);
   }
   return truth;
 }
@@ -63,11 +62,9 @@ TEST(ScoreSeriesTest, ZErrorsDoNotCount) {
   // X and Y are copied unchanged, so the differences are exactly zero.
   EXPECT_EQ(z_only.rmse_mm, 0.0);
   EXPECT_EQ(z_only.max_error_mm, 0.0);
-  const Score with_z =
-      ScoreSeries(Offset(truth, Vec3(0.003, 0.004, -2.0)), truth);
+  const Score with_z = ScoreSeries(Offset(truth, Vec3(0.003, 0.004, -2.0)), truth);
   EXPECT_NEAR(with_z.rmse_mm, 5.0, kExactMm);
-  for (const double e :
-       ErrorNormMm(Offset(truth, Vec3(0.0, 0.0, 0.5)), truth)) {
+  for (const double e : ErrorNormMm(Offset(truth, Vec3(0.0, 0.0, 0.5)), truth)) {
     EXPECT_EQ(e, 0.0);
   }
 }
@@ -82,8 +79,7 @@ TEST(ScoreSeriesTest, RampOfErrorsHasClosedFormRmse) {
     estimate[i] += Vec3(0.6e-3 * i, 0.8e-3 * i, 0.0);
   }
   const Score score = ScoreSeries(estimate, truth);
-  EXPECT_NEAR(score.rmse_mm, std::sqrt((kN - 1.0) * (2.0 * kN - 1.0) / 6.0),
-              1e-10);
+  EXPECT_NEAR(score.rmse_mm, std::sqrt((kN - 1.0) * (2.0 * kN - 1.0) / 6.0), 1e-10);
   EXPECT_NEAR(score.max_error_mm, kN - 1.0, 1e-10);
   EXPECT_NEAR(score.bias_x_mm, 0.6 * (kN - 1.0) / 2.0, 1e-10);
   const std::vector<double> norms = ErrorNormMm(estimate, truth);
@@ -120,8 +116,7 @@ FourFrames PrescribedX(double rho) {
   const double s = std::sqrt(1.0 - rho * rho);
   FourFrames f;
   for (int i = 0; i < 4; ++i) {
-    f.truth.emplace_back(0.1 + 0.01 * u[i], -0.2 + 0.01 * v[i] + 0.003 * i,
-                         0.0);
+    f.truth.emplace_back(0.1 + 0.01 * u[i], -0.2 + 0.01 * v[i] + 0.003 * i, 0.0);
     f.estimate.emplace_back(0.1 + 0.01 * (rho * u[i] + s * v[i]), -0.2, 0.0);
   }
   return f;
@@ -134,8 +129,7 @@ TEST(ScoreSeriesTest, ReportedOnlyWherePBelowFivePercent) {
     double rho;
     bool reported;
   };
-  for (const Case& c : {Case{0.96, true}, Case{0.94, false}, Case{-0.96, true},
-                        Case{0.0, false}}) {
+  for (const Case& c : {Case{0.96, true}, Case{0.94, false}, Case{-0.96, true}, Case{0.0, false}}) {
     const FourFrames f = PrescribedX(c.rho);
     const Score score = ScoreSeries(f.estimate, f.truth);
     ASSERT_TRUE(score.r_x.has_value()) << "rho=" << c.rho;
@@ -150,8 +144,7 @@ TEST(ScoreSeriesTest, ReportedOnlyWherePBelowFivePercent) {
 
 TEST(ScoreSeriesTest, TooFewFramesHaveNoCorrelation) {
   const Series3 truth = Truth(2);
-  const Score score =
-      ScoreSeries(Offset(truth, Vec3(0.003, 0.004, 0.0)), truth);
+  const Score score = ScoreSeries(Offset(truth, Vec3(0.003, 0.004, 0.0)), truth);
   EXPECT_NEAR(score.rmse_mm, 5.0, kExactMm);
   EXPECT_FALSE(score.r_x.has_value());
   EXPECT_FALSE(score.ReportedX());
@@ -216,8 +209,8 @@ TEST(ScoreSeriesTest, ATiltedHingeScoresTheErrorPerpendicularToItsAxis) {
   Observable tilted;
   tilted.unobservable = Vec3(0.0, 0.6, 0.8);
   const Series3 truth = Truth(200);
-  EXPECT_NEAR(ScoreSeries(Offset(truth, 0.005 * tilted.unobservable), truth, tilted).rmse_mm,
-              0.0, kExactMm);
+  EXPECT_NEAR(ScoreSeries(Offset(truth, 0.005 * tilted.unobservable), truth, tilted).rmse_mm, 0.0,
+              kExactMm);
   const Score x = ScoreSeries(Offset(truth, Vec3(0.004, 0.0, 0.0)), truth, tilted);
   EXPECT_NEAR(x.rmse_mm, 4.0, kExactMm);
   EXPECT_NEAR(x.bias_x_mm, 4.0, kExactMm);

@@ -22,19 +22,16 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = std::numbers::pi;
 
 // Probabilities at which I_x(a, b) is probed; each x and 1 - x is exact.
-const std::vector<double> kXs = {
-    0.0,   1.0 / 1024, 1.0 / 64, 0.125,     0.25,          0.375, 0.5,
-    0.625, 0.75,       0.875,    63.0 / 64, 1023.0 / 1024, 1.0};
+const std::vector<double> kXs = {0.0,   1.0 / 1024, 1.0 / 64, 0.125,     0.25,          0.375, 0.5,
+                                 0.625, 0.75,       0.875,    63.0 / 64, 1023.0 / 1024, 1.0};
 
 double NormalCdf(double t) { return 0.5 * std::erfc(-t / std::numbers::sqrt2); }
 
 // |got - want| <= rel * |want| + abs.
-::testing::AssertionResult Near(double got, double want, double rel,
-                                double abs) {
+::testing::AssertionResult Near(double got, double want, double rel, double abs) {
   const double err = std::fabs(got - want);
   if (err <= rel * std::fabs(want) + abs) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure()
-         << "got " << got << ", want " << want << ", error " << err;
+  return ::testing::AssertionFailure() << "got " << got << ", want " << want << ", error " << err;
 }
 
 // Uniform in [-1, 1) from the (standard-specified) mt19937_64 bit stream, so
@@ -42,9 +39,7 @@ double NormalCdf(double t) { return 0.5 * std::erfc(-t / std::numbers::sqrt2); }
 class Uniform {
  public:
   explicit Uniform(std::uint64_t seed) : engine_(seed) {}
-  double operator()() {
-    return 2.0 * static_cast<double>(engine_() >> 11) * 0x1.0p-53 - 1.0;
-  }
+  double operator()() { return 2.0 * static_cast<double>(engine_() >> 11) * 0x1.0p-53 - 1.0; }
 
  private:
   std::mt19937_64 engine_;
@@ -70,8 +65,7 @@ TEST(RegularizedIncompleteBetaTest, AEqualsOneIsOneMinusPowerOfComplement) {
   for (const double b : {0.25, 0.5, 1.0, 2.5, 7.0, 30.0, 1e3, 1e6}) {
     for (const double x : kXs) {
       const double want = x == 1.0 ? 1.0 : -std::expm1(b * std::log1p(-x));
-      EXPECT_TRUE(
-          Near(RegularizedIncompleteBeta(1.0, b, x), want, 1e-12, 1e-300))
+      EXPECT_TRUE(Near(RegularizedIncompleteBeta(1.0, b, x), want, 1e-12, 1e-300))
           << "b=" << b << " x=" << x;
     }
   }
@@ -81,8 +75,7 @@ TEST(RegularizedIncompleteBetaTest, BEqualsOneIsPower) {
   // I_x(a, 1) = x^a.
   for (const double a : {0.25, 0.5, 1.0, 2.5, 7.0, 30.0, 1e3, 1e6}) {
     for (const double x : kXs) {
-      EXPECT_TRUE(Near(RegularizedIncompleteBeta(a, 1.0, x), std::pow(x, a),
-                       1e-12, 1e-300))
+      EXPECT_TRUE(Near(RegularizedIncompleteBeta(a, 1.0, x), std::pow(x, a), 1e-12, 1e-300))
           << "a=" << a << " x=" << x;
     }
   }
@@ -93,8 +86,8 @@ TEST(RegularizedIncompleteBetaTest, ReflectionSumsToOne) {
   for (const double a : {0.1, 0.5, 1.7, 4.0, 25.0, 400.0}) {
     for (const double b : {0.3, 1.0, 3.5, 12.0, 150.0}) {
       for (const double x : kXs) {
-        const double sum = RegularizedIncompleteBeta(a, b, x) +
-                           RegularizedIncompleteBeta(b, a, 1.0 - x);
+        const double sum =
+            RegularizedIncompleteBeta(a, b, x) + RegularizedIncompleteBeta(b, a, 1.0 - x);
         EXPECT_NEAR(sum, 1.0, 1e-13) << "a=" << a << " b=" << b << " x=" << x;
       }
     }
@@ -111,8 +104,7 @@ TEST(RegularizedIncompleteBetaTest, SymmetricParametersGiveHalfAtHalf) {
 TEST(RegularizedIncompleteBetaTest, TwoTwoIsCubic) {
   // I_x(2, 2) = 3x^2 - 2x^3.
   for (const double x : kXs) {
-    EXPECT_NEAR(RegularizedIncompleteBeta(2.0, 2.0, x),
-                3.0 * x * x - 2.0 * x * x * x, 1e-14)
+    EXPECT_NEAR(RegularizedIncompleteBeta(2.0, 2.0, x), 3.0 * x * x - 2.0 * x * x * x, 1e-14)
         << "x=" << x;
   }
 }
@@ -120,8 +112,7 @@ TEST(RegularizedIncompleteBetaTest, TwoTwoIsCubic) {
 TEST(RegularizedIncompleteBetaTest, HalfHalfIsArcsine) {
   // I_x(1/2, 1/2) = (2 / pi) asin(sqrt(x)).
   for (const double x : kXs) {
-    EXPECT_NEAR(RegularizedIncompleteBeta(0.5, 0.5, x),
-                2.0 / kPi * std::asin(std::sqrt(x)), 1e-14)
+    EXPECT_NEAR(RegularizedIncompleteBeta(0.5, 0.5, x), 2.0 / kPi * std::asin(std::sqrt(x)), 1e-14)
         << "x=" << x;
   }
 }
@@ -141,8 +132,7 @@ TEST(RegularizedIncompleteBetaTest, IntegerParametersMatchBinomialTail) {
           if (j >= a) tail += term;
           term *= static_cast<double>(n - j) / (j + 1) * x / (1.0 - x);
         }
-        EXPECT_TRUE(
-            Near(RegularizedIncompleteBeta(a, b, x), tail, 1e-12, 1e-15))
+        EXPECT_TRUE(Near(RegularizedIncompleteBeta(a, b, x), tail, 1e-12, 1e-15))
             << "a=" << a << " b=" << b << " x=" << x;
       }
     }
@@ -156,51 +146,39 @@ TEST(RegularizedIncompleteBetaTest, EndpointsAreExact) {
 
 TEST(RegularizedIncompleteBetaTest, RejectsInvalidArguments) {
   EXPECT_THROW(RegularizedIncompleteBeta(0.0, 1.0, 0.5), std::invalid_argument);
-  EXPECT_THROW(RegularizedIncompleteBeta(-1.0, 1.0, 0.5),
-               std::invalid_argument);
+  EXPECT_THROW(RegularizedIncompleteBeta(-1.0, 1.0, 0.5), std::invalid_argument);
   EXPECT_THROW(RegularizedIncompleteBeta(1.0, 0.0, 0.5), std::invalid_argument);
-  EXPECT_THROW(RegularizedIncompleteBeta(1.0, -2.0, 0.5),
-               std::invalid_argument);
-  EXPECT_THROW(RegularizedIncompleteBeta(1.0, 1.0, -1e-300),
-               std::invalid_argument);
-  EXPECT_THROW(RegularizedIncompleteBeta(1.0, 1.0, 1.0 + 1e-15),
-               std::invalid_argument);
-  EXPECT_THROW(RegularizedIncompleteBeta(1.0, 1.0, kNaN),
-               std::invalid_argument);
-  EXPECT_THROW(RegularizedIncompleteBeta(kNaN, 1.0, 0.5),
-               std::invalid_argument);
-  EXPECT_THROW(RegularizedIncompleteBeta(kInf, 1.0, 0.5),
-               std::invalid_argument);
+  EXPECT_THROW(RegularizedIncompleteBeta(1.0, -2.0, 0.5), std::invalid_argument);
+  EXPECT_THROW(RegularizedIncompleteBeta(1.0, 1.0, -1e-300), std::invalid_argument);
+  EXPECT_THROW(RegularizedIncompleteBeta(1.0, 1.0, 1.0 + 1e-15), std::invalid_argument);
+  EXPECT_THROW(RegularizedIncompleteBeta(1.0, 1.0, kNaN), std::invalid_argument);
+  EXPECT_THROW(RegularizedIncompleteBeta(kNaN, 1.0, 0.5), std::invalid_argument);
+  EXPECT_THROW(RegularizedIncompleteBeta(kInf, 1.0, 0.5), std::invalid_argument);
 }
 
 // ---------------------------------------------------------------------------
 // StudentTCdf
 
-const std::vector<double> kTs = {-1e6, -300.0, -40.0, -7.5,  -2.0, -1.0,
-                                 -0.3, -1e-9,  0.0,   1e-9,  0.3,  1.0,
-                                 2.0,  7.5,    40.0,  300.0, 1e6};
+const std::vector<double> kTs = {-1e6, -300.0, -40.0, -7.5, -2.0, -1.0, -0.3,  -1e-9, 0.0,
+                                 1e-9, 0.3,    1.0,   2.0,  7.5,  40.0, 300.0, 1e6};
 
 TEST(StudentTCdfTest, OneDofIsCauchy) {
   for (const double t : kTs) {
-    EXPECT_NEAR(StudentTCdf(t, 1.0), 0.5 + std::atan(t) / kPi, 1e-14)
-        << "t=" << t;
+    EXPECT_NEAR(StudentTCdf(t, 1.0), 0.5 + std::atan(t) / kPi, 1e-14) << "t=" << t;
   }
 }
 
 TEST(StudentTCdfTest, TwoDofClosedForm) {
   for (const double t : kTs) {
-    EXPECT_NEAR(StudentTCdf(t, 2.0), 0.5 + t / (2.0 * std::sqrt(2.0 + t * t)),
-                1e-14)
-        << "t=" << t;
+    EXPECT_NEAR(StudentTCdf(t, 2.0), 0.5 + t / (2.0 * std::sqrt(2.0 + t * t)), 1e-14) << "t=" << t;
   }
 }
 
 TEST(StudentTCdfTest, ThreeDofClosedForm) {
   // 1/2 + (atan(t / sqrt 3) + sqrt(3) t / (3 + t^2)) / pi.
   for (const double t : kTs) {
-    const double want = 0.5 + (std::atan(t / std::sqrt(3.0)) +
-                               std::sqrt(3.0) * t / (3.0 + t * t)) /
-                                  kPi;
+    const double want =
+        0.5 + (std::atan(t / std::sqrt(3.0)) + std::sqrt(3.0) * t / (3.0 + t * t)) / kPi;
     EXPECT_NEAR(StudentTCdf(t, 3.0), want, 1e-14) << "t=" << t;
   }
 }
@@ -223,16 +201,15 @@ TEST(StudentTCdfTest, EvenDofMatchesFiniteSum) {
       double sum = 0.0;
       double compensation = 0.0;
       for (std::int64_t j = 0; j < m; ++j) {
-        const double term =
-            coeff * std::exp(static_cast<double>(j) * log_q) - compensation;
+        const double term = coeff * std::exp(static_cast<double>(j) * log_q) - compensation;
         const double next = sum + term;
         compensation = (next - sum) - term;
         sum = next;
         coeff *= (2.0 * j + 1.0) / (2.0 * j + 2.0);
       }
       const double want = 0.5 + t / (2.0 * std::sqrt(dof + t * t)) * sum;
-      EXPECT_TRUE(Near(StudentTCdf(t, dof), want, 1e-16 * dof + 1e-13,
-                       1e-15 + 1e-16 * std::sqrt(dof)))
+      EXPECT_TRUE(
+          Near(StudentTCdf(t, dof), want, 1e-16 * dof + 1e-13, 1e-15 + 1e-16 * std::sqrt(dof)))
           << "dof=" << dof << " t=" << t;
     }
   }
@@ -287,8 +264,8 @@ TEST(CorrelationPValueTest, ThreeSamplesIsCauchyTail) {
   // dof 1: t = r / sqrt(1 - r^2), p = 2 (1 - F_1(|t|)) = 1 - 2 atan|t| / pi.
   for (const double r : kRs) {
     const double t = r / std::sqrt(1.0 - r * r);
-    EXPECT_NEAR(TwoSidedPValueForCorrelation(r, 3.0),
-                1.0 - 2.0 * std::atan(std::fabs(t)) / kPi, 1e-12)
+    EXPECT_NEAR(TwoSidedPValueForCorrelation(r, 3.0), 1.0 - 2.0 * std::atan(std::fabs(t)) / kPi,
+                1e-12)
         << "r=" << r;
   }
 }
@@ -309,8 +286,7 @@ TEST(CorrelationPValueTest, AgreesWithTCdfForLargerSamples) {
     for (const double r : {-0.6, -0.2, 0.01, 0.15, 0.4}) {
       const double t = r * std::sqrt((n - 2.0) / (1.0 - r * r));
       const double want = 2.0 * (1.0 - StudentTCdf(std::fabs(t), n - 2.0));
-      EXPECT_NEAR(TwoSidedPValueForCorrelation(r, n), want, 1e-13)
-          << "n=" << n << " r=" << r;
+      EXPECT_NEAR(TwoSidedPValueForCorrelation(r, n), want, 1e-13) << "n=" << n << " r=" << r;
     }
   }
 }
@@ -328,8 +304,7 @@ TEST(CorrelationPValueTest, SpecialInputs) {
   EXPECT_THROW(TwoSidedPValueForCorrelation(1.1, 10.0), std::invalid_argument);
   // Small p keeps its relative accuracy (no 1 - F cancellation): n = 4 gives
   // p = 1 - |r| exactly in closed form.
-  EXPECT_TRUE(
-      Near(TwoSidedPValueForCorrelation(1.0 - 1e-10, 4.0), 1e-10, 1e-5, 0.0));
+  EXPECT_TRUE(Near(TwoSidedPValueForCorrelation(1.0 - 1e-10, 4.0), 1e-10, 1e-5, 0.0));
 }
 
 // ---------------------------------------------------------------------------
@@ -357,10 +332,8 @@ TEST(LagOneAutocorrelationTest, LinearRamp) {
 TEST(LagOneAutocorrelationTest, UndefinedCases) {
   EXPECT_TRUE(std::isnan(LagOneAutocorrelation(std::vector<double>{})));
   EXPECT_TRUE(std::isnan(LagOneAutocorrelation(std::vector<double>{1.0})));
-  EXPECT_TRUE(std::isnan(
-      LagOneAutocorrelation(std::vector<double>(100, 0.1))));  // Constant.
-  EXPECT_TRUE(
-      std::isnan(LagOneAutocorrelation(std::vector<double>{1.0, kNaN, 2.0})));
+  EXPECT_TRUE(std::isnan(LagOneAutocorrelation(std::vector<double>(100, 0.1))));  // Constant.
+  EXPECT_TRUE(std::isnan(LagOneAutocorrelation(std::vector<double>{1.0, kNaN, 2.0})));
 }
 
 // ---------------------------------------------------------------------------
@@ -399,10 +372,9 @@ TEST(PearsonCorrelationTest, InvariantUnderAffineTransforms) {
   };
   // |shift / scale| <= 1e3, so storing the moved values costs at most ~3 of
   // the 16 digits; r must then agree to 1e-12.
-  for (const Transform& tr :
-       {Transform{2.0, 1.0, 1.0, 0.0}, Transform{1e-6, 3e-6, 1e6, -5e6},
-        Transform{1e-20, 0.0, 1e20, 1e20}, Transform{1.0, 1e3, 1.0, -1e3},
-        Transform{-1.0, 0.0, 1.0, 0.0}, Transform{-7.0, 0.25, -0.01, 42.0}}) {
+  for (const Transform& tr : {Transform{2.0, 1.0, 1.0, 0.0}, Transform{1e-6, 3e-6, 1e6, -5e6},
+                              Transform{1e-20, 0.0, 1e20, 1e20}, Transform{1.0, 1e3, 1.0, -1e3},
+                              Transform{-1.0, 0.0, 1.0, 0.0}, Transform{-7.0, 0.25, -0.01, 42.0}}) {
     std::vector<double> tx(x.size()), ty(y.size());
     for (std::size_t i = 0; i < x.size(); ++i) {
       tx[i] = tr.scale_x * x[i] + tr.shift_x;
@@ -463,8 +435,7 @@ TEST(PearsonCorrelationTest, ConstantSeriesGiveNullopt) {
   EXPECT_FALSE(PearsonCorrelation(long_ramp, long_constant).has_value());
   // The rule is relative (sd <= 1e-12 max|x|): a relative variation of 1e-9
   // counts, at any scale, so r survives rescaling to tiny units.
-  const std::vector<double> tiny_variation = {1.0, 1.0 + 1e-9, 1.0, 1.0 - 1e-9,
-                                              1.0};
+  const std::vector<double> tiny_variation = {1.0, 1.0 + 1e-9, 1.0, 1.0 - 1e-9, 1.0};
   EXPECT_TRUE(PearsonCorrelation(ramp, tiny_variation).has_value());
   std::vector<double> tiny_ramp(ramp.size());
   for (std::size_t i = 0; i < ramp.size(); ++i) tiny_ramp[i] = 1e-20 * ramp[i];
@@ -479,8 +450,7 @@ TEST(PearsonCorrelationTest, BadShapesGiveNullopt) {
   const std::vector<double> two = {1.0, 2.0};
   EXPECT_FALSE(PearsonCorrelation(three, four).has_value());
   EXPECT_FALSE(PearsonCorrelation(two, two).has_value());
-  EXPECT_FALSE(PearsonCorrelation(std::vector<double>{}, std::vector<double>{})
-                   .has_value());
+  EXPECT_FALSE(PearsonCorrelation(std::vector<double>{}, std::vector<double>{}).has_value());
   EXPECT_TRUE(PearsonCorrelation(three, three).has_value());
 }
 

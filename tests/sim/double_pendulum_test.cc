@@ -112,8 +112,7 @@ TEST(DoublePendulumTest, TrajectorySatisfiesEulerLagrangeByFiniteDifferences) {
     Vector2d plus = traj.theta_dot[i], minus = traj.theta_dot[i];
     plus[j] += dw;
     minus[j] -= dw;
-    return (Lagrangian(p, traj.theta[i], plus) - Lagrangian(p, traj.theta[i], minus)) /
-           (2.0 * dw);
+    return (Lagrangian(p, traj.theta[i], plus) - Lagrangian(p, traj.theta[i], minus)) / (2.0 * dw);
   };
   auto force = [&](std::size_t i, int j) {
     Vector2d plus = traj.theta[i], minus = traj.theta[i];
@@ -160,7 +159,8 @@ TEST(DoublePendulumTest, RigidMountsSitOnTheirLinksWithTheDocumentedFrames) {
     auto y_axis = [](double psi) { return Vector2d(-std::sin(psi), std::cos(psi)); };
     EXPECT_LT((y_axis(k.proximal.orientation_rad) + U(th1)).norm(), 1e-15);
     EXPECT_LT((y_axis(k.distal.orientation_rad) - U(th2)).norm(), 1e-15);
-    EXPECT_LT(((*pair.proximal.true_r)[i] - Vec3(0.0, mount.proximal_distance_m, 0.0)).norm(), 1e-15);
+    EXPECT_LT(((*pair.proximal.true_r)[i] - Vec3(0.0, mount.proximal_distance_m, 0.0)).norm(),
+              1e-15);
     EXPECT_LT(((*pair.distal.true_r)[i] - Vec3(0.0, mount.distal_distance_m, 0.0)).norm(), 1e-15);
     EXPECT_EQ(pair.proximal.gyr[i], Vec3(0.0, 0.0, traj.theta_dot[i][0]));
     EXPECT_EQ(pair.distal.gyr[i], Vec3(0.0, 0.0, traj.theta_dot[i][1]));
@@ -233,9 +233,8 @@ TEST(DoublePendulumTest, ReadingsEqualFiniteDifferencesOfThePoseWithSta) {
     auto first = [&](auto get) {
       return (get(0) - 8.0 * get(1) + 8.0 * get(3) - get(4)) / (12.0 * h);
     };
-    const Vector2d elbow_fd = second([&](int k) {
-      return Vector2d(p.link1_length_m * U(traj.theta[mid - 2 + k][0]));
-    });
+    const Vector2d elbow_fd =
+        second([&](int k) { return Vector2d(p.link1_length_m * U(traj.theta[mid - 2 + k][0])); });
     worst_acc = std::max(worst_acc, (full[2].elbow_acceleration - elbow_fd).norm());
     for (int side = 0; side < 2; ++side) {
       auto sensor = [&](DoublePendulumKinematics* ks, int k) -> const MountedSensorKinematics& {
@@ -251,8 +250,8 @@ TEST(DoublePendulumTest, ReadingsEqualFiniteDifferencesOfThePoseWithSta) {
       const double psi = sensor(pose, 2).orientation_rad;
       const double cs = std::cos(psi), sn = std::sin(psi);
       const Vector2d specific(acc_fd.x(), acc_fd.y() + g);
-      const Vec3 f_fd(cs * specific.x() + sn * specific.y(),
-                      -sn * specific.x() + cs * specific.y(), 0.0);
+      const Vec3 f_fd(cs * specific.x() + sn * specific.y(), -sn * specific.x() + cs * specific.y(),
+                      0.0);
       worst_f = std::max(worst_f, (rec.acc[mid] - f_fd).norm());
       worst_rate = std::max(worst_rate, std::abs(rec.gyr[mid].z() - rate_fd));
       worst_alpha = std::max(worst_alpha, std::abs(alpha[mid].z() - alpha_fd));
@@ -286,12 +285,14 @@ TEST(DoublePendulumTest, SeelConstraintHoldsAndSingleSensorEq2DoesNot) {
   for (std::size_t i = 0; i < traj.t.size(); ++i) {
     const Vec3& r1 = (*pair.proximal.true_r)[i];
     const Vec3& r2 = (*pair.distal.true_r)[i];
-    const double n1 = (pair.proximal.acc[i] - estimate::RigidKinematicsMatrix(
-                                                  pair.proximal.gyr[i], pair.proximal_alpha[i]) *
-                                                  r1).norm();
-    const double n2 = (pair.distal.acc[i] - estimate::RigidKinematicsMatrix(
-                                                pair.distal.gyr[i], pair.distal_alpha[i]) *
-                                                r2).norm();
+    const double n1 =
+        (pair.proximal.acc[i] -
+         estimate::RigidKinematicsMatrix(pair.proximal.gyr[i], pair.proximal_alpha[i]) * r1)
+            .norm();
+    const double n2 =
+        (pair.distal.acc[i] -
+         estimate::RigidKinematicsMatrix(pair.distal.gyr[i], pair.distal_alpha[i]) * r2)
+            .norm();
     const double elbow = (pair.elbow_acc[i] - Vec3(0.0, -g, 0.0)).norm();
     worst_pair = std::max(worst_pair, std::abs(n1 - n2));
     worst_elbow = std::max(worst_elbow, std::abs(n2 - elbow));

@@ -54,7 +54,8 @@ TEST_P(SensorFiniteDifferenceTest, ReadingsEqualDerivativesOfThePose) {
     const double g = params.pendulum.gravity_m_s2;
     const double cs = std::cos(psi[2]), sn = std::sin(psi[2]);
     const Eigen::Vector2d specific(accel.x(), accel.y() + g);
-    const Vec3 f_fd(cs * specific.x() + sn * specific.y(), -sn * specific.x() + cs * specific.y(), 0.0);
+    const Vec3 f_fd(cs * specific.x() + sn * specific.y(), -sn * specific.x() + cs * specific.y(),
+                    0.0);
 
     // Tolerance: the stencil's truncation (~1e-5 m/s^2 here) plus the
     // integrator's error amplified by 1/h^2.

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <numbers>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include "estimate/eq2.h"
 #include "sim/imu.h"
@@ -52,9 +52,7 @@ double EquivalentLength(const SphericalPendulumParams& p) {
 }
 
 // theta of the planar model from R = Rz(theta + pi).
-double PlanarAngle(const Matrix3d& r) {
-  return std::atan2(-r(1, 0), -r(0, 0));
-}
+double PlanarAngle(const Matrix3d& r) { return std::atan2(-r(1, 0), -r(0, 0)); }
 
 double WrapAngle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
@@ -113,11 +111,11 @@ TEST(SphericalTest, PlanarCaseIsTheCompoundPendulum) {
   const PendulumTrajectory ref = IntegratePendulum(planar, t);
   double worst_angle = 0.0, worst_rate = 0.0, worst_accel = 0.0;
   for (std::size_t i = 0; i < t.size(); ++i) {
-    worst_angle = std::max(
-        worst_angle, std::abs(WrapAngle(PlanarAngle(traj.rotation[i]) - ref.theta[i])));
+    worst_angle =
+        std::max(worst_angle, std::abs(WrapAngle(PlanarAngle(traj.rotation[i]) - ref.theta[i])));
     worst_rate = std::max(worst_rate, std::abs(traj.angular_velocity[i].z() - ref.theta_dot[i]));
-    worst_accel = std::max(worst_accel,
-                           std::abs(traj.angular_acceleration[i].z() - ref.theta_ddot[i]));
+    worst_accel =
+        std::max(worst_accel, std::abs(traj.angular_acceleration[i].z() - ref.theta_ddot[i]));
     // Out-of-plane components of (S3) vanish identically.
     ASSERT_EQ(traj.angular_velocity[i].x(), 0.0);
     ASSERT_EQ(traj.angular_velocity[i].y(), 0.0);
@@ -132,9 +130,9 @@ TEST(SphericalTest, PlanarCaseIsTheCompoundPendulum) {
   // theta(T0/4) = theta0 (pi/2) theta0^2 / 16 + O(theta0^5) (~1e-10 here).
   // A relative error e in the period would add theta0 (pi/2) e.
   const double theta0 = 1e-3;
-  const double period = 2.0 * std::numbers::pi *
-                        std::sqrt(SphericalInertia(p)(0, 0) /
-                                  (p.gravity_m_s2 * 0.5 * p.link_length_m));
+  const double period =
+      2.0 * std::numbers::pi *
+      std::sqrt(SphericalInertia(p)(0, 0) / (p.gravity_m_s2 * 0.5 * p.link_length_m));
   const SphericalTrajectory small = IntegrateSpherical(Planar(theta0, 0.0), {0.0, period / 4.0});
   const double expected = theta0 * (std::numbers::pi / 2.0) * theta0 * theta0 / 16.0;
   // Tolerance: the integrator's absolute error (measured 8e-13), i.e. a
@@ -230,8 +228,9 @@ TEST(SphericalTest, SensorReadingsEqualDerivativesOfThePose) {
     worst_omega = std::max(worst_omega, (FirstDerivative(log_rel, h) - s[2].omega).norm());
     worst_alpha = std::max(worst_alpha, (FirstDerivative(omega, h) - s[2].alpha).norm());
     // f is (S12) of that acceleration, r is (S13).
-    EXPECT_LT((s[2].orientation * s[2].f - s[2].acceleration +
-               Vec3(0.0, -p.gravity_m_s2, 0.0)).norm(), 1e-12);
+    EXPECT_LT(
+        (s[2].orientation * s[2].f - s[2].acceleration + Vec3(0.0, -p.gravity_m_s2, 0.0)).norm(),
+        1e-12);
     EXPECT_LT((s[2].orientation * s[2].r - s[2].position).norm(), 1e-15);
   }
   // Truncation h^4 |d^6 x| / 90 ~ 2e-8 m/s^2 (|d^6 x| ~ 0.4 * 9^6), plus the
@@ -358,10 +357,10 @@ TEST(SphericalTest, ReportsBadTimesAndCvodeFailures) {
   const SphericalTrajectory traj = IntegrateSpherical(p, {0.0, 0.5, 0.5});
   EXPECT_EQ(traj.angular_velocity[1], traj.angular_velocity[2]);
   // One nominal time per trajectory sample.
-  EXPECT_THROW(SphericalTruthRecording(p, SphericalSensorParams{},
-                                       IntegrateSpherical(p, {0.0, 0.01, 0.0201}), {0.0, 0.01},
-                                       100.0),
-               std::invalid_argument);
+  EXPECT_THROW(
+      SphericalTruthRecording(p, SphericalSensorParams{},
+                              IntegrateSpherical(p, {0.0, 0.01, 0.0201}), {0.0, 0.01}, 100.0),
+      std::invalid_argument);
   IntegratorOptions starved;
   starved.max_steps_per_output = 2;
   try {

@@ -37,7 +37,8 @@ constexpr const char* kHeader =
 
 // Two cases x two noise scales, 3 replicates; case 4 at noise 10 lost every
 // r_y replicate.
-const std::string kSummary = std::string(kHeader) +
+const std::string kSummary =
+    std::string(kHeader) +
     "00000000000000a1,2,1,sfo,rmse_mm,3,0,0.36,0.01,0.35,0.37,0.34,0.38\n"
     "00000000000000a1,2,1,som,rmse_mm,3,0,21.22,0.02,21.2,21.25,21.17,21.27\n"
     "00000000000000a2,2,10,sfo,rmse_mm,3,0,0.9,0.1,0.8,1.2,0.65,1.15\n"
@@ -125,8 +126,7 @@ TEST(GateTest, RejectsEveryMistakeWithFileLineColumnAndKey) {
        "t.toml:2:10: key 'gate[1].method': unknown method 'sf'; expected one of sfo, "
        "sfo_unfiltered, som, windowed_som, batch, batch_rigid, two_sensor_som, two_sensor_sfo, "
        "two_sensor_batch; did you mean 'sfo'?"},
-      {ok + ok + ok + "metric = \"rmse\"\n",
-       "t.toml:13:10: "},  // a duplicate key is a TOML error
+      {ok + ok + ok + "metric = \"rmse\"\n", "t.toml:13:10: "},  // a duplicate key is a TOML error
       {"[[gate]]\nmethod = \"sfo\"\nmetric = \"rmse\"\nmax = 1\n",
        "t.toml:3:10: key 'gate[1].metric': unknown metric 'rmse'; expected one of rmse_mm, r_x, "
        "r_y, r_z, rmse_ratio_to_som, proximal_rmse_mm; did you mean 'rmse_mm'?"},
@@ -265,7 +265,7 @@ TEST(GateTest, WhereSelectsByTextNumberAndRange) {
       {"where = { noise_scale = 10.0 }\n",
        V{"case=2 noise_scale=10 0.9 PASS", "case=4 noise_scale=10 8.5 FAIL"}},
       {"where = { noise_scale = \"10.0\" }\n", V{"- - FAIL"}},  // text is compared as written
-      {"where = { noise_scale = [0.5, 1] }\n",  // inclusive
+      {"where = { noise_scale = [0.5, 1] }\n",                  // inclusive
        V{"case=2 noise_scale=1 0.36 PASS", "case=4 noise_scale=1 7.31 FAIL"}},
       {"where = { case = \"2\", noise_scale = [1, 100] }\n",
        V{"case=2 noise_scale=1 0.36 PASS", "case=2 noise_scale=10 0.9 PASS"}},
@@ -290,12 +290,10 @@ TEST(GateTest, StatisticSelectsMeanMaxOrMin) {
 }
 
 TEST(GateTest, MissingValueFailsUnlessAllowed) {
-  const std::string gate =
-      "[[gate]]\nmethod = \"sfo\"\nmetric = \"r_y\"\nmin = 0.99\n";
+  const std::string gate = "[[gate]]\nmethod = \"sfo\"\nmetric = \"r_y\"\nmin = 0.99\n";
   const GateReport report = Evaluate(gate);
-  EXPECT_EQ(Lines(report),
-            (std::vector<std::string>{"case=4 noise_scale=1 0.992 PASS",
-                                      "case=4 noise_scale=10 missing FAIL"}));
+  EXPECT_EQ(Lines(report), (std::vector<std::string>{"case=4 noise_scale=1 0.992 PASS",
+                                                     "case=4 noise_scale=10 missing FAIL"}));
   EXPECT_EQ(report.rows[1].note, "no value (n = 0)");
   EXPECT_EQ(report.rows[1].replicates, "0 (3 failed)");
   EXPECT_EQ(report.passed, 1);

@@ -67,7 +67,8 @@ TEST(ParametersTest, DefaultsPassTheirChecksAndRoundTrip) {
 }
 
 // The cross checks and the mechanism owners name registry parameters (a typo would make a
-// check silently never apply), and each cross check refuses a value just beyond its bound (rate / 2, half the link).
+// check silently never apply), and each cross check refuses a value just beyond its bound (rate /
+// 2, half the link).
 TEST(ParametersTest, CrossChecksAndOwnersNameRegistryParameters) {
   for (const CrossCheck& x : CrossChecks()) {
     EXPECT_GE(ParameterIndex(x.a), 0) << x.a;
@@ -124,15 +125,15 @@ TEST(ParametersTest, ListedBoundsAreTheBoundsTheParserEnforces) {
     std::stringstream clauses(p.allowed);
     std::string op, number, conjunction;
     while (clauses >> op >> number) {
-      clauses >> conjunction;  // "and", or nothing at the end
+      clauses >> conjunction;      // "and", or nothing at the end
       if (op == "|value|") break;  // a bound on the magnitude, words follow
       const double bound = std::stod(number);
       const double step = is_int ? 1.0 : std::max(1.0, std::abs(bound)) * 1e-9;
       double beyond = bound;
       if (op == ">=") beyond = bound - step;
       if (op == "<=") beyond = bound + step;
-      const std::string value = is_int ? std::to_string(static_cast<std::int64_t>(beyond))
-                                       : io::FormatExact(beyond);
+      const std::string value =
+          is_int ? std::to_string(static_cast<std::int64_t>(beyond)) : io::FormatExact(beyond);
       const std::string mechanism =
           p.mechanism.empty() ? "" : "mechanism = \"" + p.mechanism + "\"\n";
       const std::string message =

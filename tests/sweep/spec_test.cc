@@ -2,11 +2,11 @@
 
 #include <cstdint>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -21,16 +21,14 @@
 namespace jcsweep::sweep {
 namespace {
 
-std::filesystem::path SweepsDir() {
-  return std::filesystem::path(JCSWEEP_SOURCE_DIR) / "sweeps";
-}
+std::filesystem::path SweepsDir() { return std::filesystem::path(JCSWEEP_SOURCE_DIR) / "sweeps"; }
 
 using test_util::ErrorOf;
 using test_util::Parse;
 
-#define EXPECT_REJECTED(text, prefix)                           \
-  do {                                                          \
-    const std::string message = ErrorOf(text);                  \
+#define EXPECT_REJECTED(text, prefix)                                            \
+  do {                                                                           \
+    const std::string message = ErrorOf(text);                                   \
     EXPECT_EQ(message.substr(0, std::string(prefix).size()), prefix) << message; \
   } while (0)
 
@@ -156,11 +154,11 @@ TEST(SweepSpecTest, CanonicalTextAndId) {
   const std::string expected =
       "sta_shape=spring(),rotation();spring_amplitude_m=0;rotation_amplitude_deg=0;"
       "sta_frequency_scale=1;link_length_m=0.4;release_angle_deg=90;duration_s=25.12;"
-      "sample_rate_hz=100;gravity_m_s2=9.8065;acc_noise_m_s2=" + io::FormatExact(0.0076) +
-      ";gyr_noise_rad_s=" + io::FormatExact(2.75e-5) +
+      "sample_rate_hz=100;gravity_m_s2=9.8065;acc_noise_m_s2=" +
+      io::FormatExact(0.0076) + ";gyr_noise_rad_s=" + io::FormatExact(2.75e-5) +
       ";noise_scale=1;cutoff_hz=6;filter_order=4;window_s=0;post_low_pass=true;"
-      "post_cutoff_hz=6;frame_ridge_s2=" + io::FormatExact(1e-2) +
-      ";frame_max_iterations=100;vmm_fd_step_m=" + io::FormatExact(1e-6) +
+      "post_cutoff_hz=6;frame_ridge_s2=" +
+      io::FormatExact(1e-2) + ";frame_max_iterations=100;vmm_fd_step_m=" + io::FormatExact(1e-6) +
       ";vmm_max_iterations=100;som_max_iterations=200;";
   EXPECT_EQ(c.canonical, expected);
   std::uint64_t h = 14695981039346656037ULL;  // FNV-1a 64, independently
@@ -170,24 +168,24 @@ TEST(SweepSpecTest, CanonicalTextAndId) {
   EXPECT_EQ(c.case_id, hex);
 
   const SweepSpec four = Parse("name = \"x\"\n[base]\ncase = \"4\"\n");
-  EXPECT_NE(four.cases[0].canonical.find(
-                "sta_shape=spring(1*sin(0.25*t)),rotation(1*sin(0.5*t));"
-                "spring_amplitude_m=0.03;rotation_amplitude_deg=5;"),
+  EXPECT_NE(four.cases[0].canonical.find("sta_shape=spring(1*sin(0.25*t)),rotation(1*sin(0.5*t));"
+                                         "spring_amplitude_m=0.03;rotation_amplitude_deg=5;"),
             std::string::npos)
       << four.cases[0].canonical;
 }
 
 TEST(SweepSpecTest, EqualPhysicsGivesEqualIds) {
   const SweepSpec a = Parse("name = \"a\"\n[base]\ncase = \"2\"\n");
-  const SweepSpec b = Parse("name = \"b\"\nseed = 7\n[base]\ncase = \"1\"\nspring_amplitude_m = 0.03\n");
+  const SweepSpec b =
+      Parse("name = \"b\"\nseed = 7\n[base]\ncase = \"1\"\nspring_amplitude_m = 0.03\n");
   EXPECT_EQ(a.cases[0].canonical, b.cases[0].canonical);
   EXPECT_EQ(a.cases[0].case_id, b.cases[0].case_id);
   ExpectSameSimulation(a.cases[0].spec.simulation, b.cases[0].spec.simulation);
   EXPECT_NE(a.spec_hash, b.spec_hash);
 
   // The same case inside a grid with other axes, integer spelling included.
-  const SweepSpec g = Parse(
-      "name = \"g\"\n[grid]\nnoise_scale = [0.5, 1]\ncase = [\"3\", \"2\"]\n");
+  const SweepSpec g =
+      Parse("name = \"g\"\n[grid]\nnoise_scale = [0.5, 1]\ncase = [\"3\", \"2\"]\n");
   ASSERT_EQ(g.cases.size(), 4u);
   EXPECT_EQ(g.cases[3].axis_values.at("case"), "2");
   EXPECT_EQ(g.cases[3].axis_values.at("noise_scale"), "1");
@@ -202,9 +200,9 @@ TEST(SweepSpecTest, EqualPhysicsGivesEqualIds) {
 
 TEST(SweepSpecTest, ChangedParameterChangesId) {
   const std::string base_id = Parse("name = \"x\"\n[base]\ncase = \"4\"\n").cases[0].case_id;
-  for (const char* extra : {"cutoff_hz = 5.0", "noise_scale = 2", "post_low_pass = false",
-                            "filter_order = 2", "sta_frequency_scale = 2.0",
-                            "sample_rate_hz = 200", "release_angle_deg = -90"}) {
+  for (const char* extra :
+       {"cutoff_hz = 5.0", "noise_scale = 2", "post_low_pass = false", "filter_order = 2",
+        "sta_frequency_scale = 2.0", "sample_rate_hz = 200", "release_angle_deg = -90"}) {
     const SweepSpec s = Parse(std::string("name = \"x\"\n[base]\ncase = \"4\"\n") + extra + "\n");
     EXPECT_NE(s.cases[0].case_id, base_id) << extra;
   }
@@ -253,7 +251,9 @@ TEST(SweepSpecTest, ParametersAddedLaterLeaveEarlierCaseIdsAlone) {
 TEST(SweepSpecTest, ScreeningParametersReachEveryMethodAndKeepDefaultIdsAlone) {
   const std::string plain = Parse("name = \"x\"\n").cases[0].case_id;
   EXPECT_EQ(Parse("name = \"x\"\n[base]\nnon_viable = \"keep\"\nframe_weighting = \"none\"\n")
-                .cases[0].case_id, plain);
+                .cases[0]
+                .case_id,
+            plain);
   const SweepSpec screened = Parse(
       "name = \"x\"\n[base]\nframe_weighting = \"informativeness\"\n[grid]\n"
       "non_viable = [\"keep\", \"hold\", \"gap\"]\n");
@@ -264,7 +264,9 @@ TEST(SweepSpecTest, ScreeningParametersReachEveryMethodAndKeepDefaultIdsAlone) {
   EXPECT_NE(screened.cases[0].case_id, plain);
   EXPECT_EQ(Parse("name = \"x\"\n[base]\nwindowed_som_window_s = 0.0\n").cases[0].case_id, plain);
   EXPECT_EQ(Parse("name = \"x\"\n[base]\nwindowed_som_window_s = 2.5\n")
-                .cases[0].spec.options.windowed_som.window_s, 2.5);
+                .cases[0]
+                .spec.options.windowed_som.window_s,
+            2.5);
   EXPECT_REJECTED("name = \"x\"\n[base]\nnon_viable = \"drop\"\n",
                   "t.toml:3:14: key 'base.non_viable': unknown value 'drop'; valid values are "
                   "keep, hold, gap");
@@ -300,7 +302,9 @@ TEST(SweepSpecTest, SensorErrorParametersReachTheSimulationAndKeepDefaultIdsAlon
 TEST(SweepSpecTest, MechanismsAndTheirOwnParameters) {
   const std::string plain = Parse("name = \"x\"\n").cases[0].case_id;
   EXPECT_EQ(Parse("name = \"x\"\n[base]\nmechanism = \"planar\"\nobservability = \"auto\"\n")
-                .cases[0].case_id, plain);
+                .cases[0]
+                .case_id,
+            plain);
   const SweepSpec spec = Parse(
       "name = \"x\"\n[base]\nmechanism = \"spherical\"\nsta_rotation_axis = \"oblique\"\n"
       "spherical_tilt_deg = 45\n[grid]\nsta_translation_axis = [\"link\", \"across\"]\n");
@@ -310,9 +314,12 @@ TEST(SweepSpecTest, MechanismsAndTheirOwnParameters) {
   EXPECT_EQ(s.sta_translation_axis, Vec3::UnitX());
   EXPECT_NEAR(s.sta_rotation_axis.norm(), 1.0, 1e-15);
   EXPECT_NEAR(s.spherical.initial_rotation.x(), std::numbers::pi / 4.0, 1e-15);
-  const sim::Scenario d = Parse(
-      "name = \"x\"\n[base]\nmechanism = \"double_pendulum\"\ndistal_distance_m = 0.3\n"
-      "double_release_scale = 0.5\n").cases[0].spec.simulation;
+  const sim::Scenario d =
+      Parse(
+          "name = \"x\"\n[base]\nmechanism = \"double_pendulum\"\ndistal_distance_m = 0.3\n"
+          "double_release_scale = 0.5\n")
+          .cases[0]
+          .spec.simulation;
   EXPECT_TRUE(d.two_sensor());
   EXPECT_EQ(d.mount.distal_distance_m, 0.3);
   EXPECT_NEAR(d.double_pendulum.initial_theta2_rad, 50.0 * std::numbers::pi / 180.0, 1e-15);
@@ -321,18 +328,21 @@ TEST(SweepSpecTest, MechanismsAndTheirOwnParameters) {
   EXPECT_REJECTED("name = \"x\"\n[base]\nspherical_tilt_deg = 30\n",
                   "t.toml:3:22: key 'base.spherical_tilt_deg': applies to mechanism spherical "
                   "only; this case's mechanism is planar");
-  EXPECT_REJECTED("name = \"x\"\n[base]\nmechanism = \"spherical\"\n[grid]\n"
-                  "link_length_m = [0.3, 0.4]\n",
-                  "t.toml:5:18: key 'grid.link_length_m': applies to mechanism planar only; this "
-                  "case's mechanism is spherical (grid point 0, link_length_m = 0.3)");
+  EXPECT_REJECTED(
+      "name = \"x\"\n[base]\nmechanism = \"spherical\"\n[grid]\n"
+      "link_length_m = [0.3, 0.4]\n",
+      "t.toml:5:18: key 'grid.link_length_m': applies to mechanism planar only; this "
+      "case's mechanism is spherical (grid point 0, link_length_m = 0.3)");
   EXPECT_REJECTED("name = \"x\"\n[base]\nmechanism = \"spherica\"\n",
                   "t.toml:3:13: key 'base.mechanism': unknown value 'spherica'; did you mean "
                   "'spherical'?");
   EXPECT_REJECTED("name = \"x\"\n[base]\nsta_rotation_axis = \"diagonal\"\n",
                   "t.toml:3:21: key 'base.sta_rotation_axis': unknown value 'diagonal'");
   // The double pendulum's mount is checked against its links.
-  EXPECT_REJECTED("name = \"x\"\n[base]\nmechanism = \"double_pendulum\"\n"
-                  "distal_distance_m = 0.5\n", "t.toml:1:1: key 'case': ");
+  EXPECT_REJECTED(
+      "name = \"x\"\n[base]\nmechanism = \"double_pendulum\"\n"
+      "distal_distance_m = 0.5\n",
+      "t.toml:1:1: key 'case': ");
 }
 
 TEST(SweepSpecTest, MethodsReachEveryCaseWithoutChangingIds) {
@@ -340,8 +350,8 @@ TEST(SweepSpecTest, MethodsReachEveryCaseWithoutChangingIds) {
   const SweepSpec paper =
       Parse("name = \"x\"\nmethods = [\"paper\"]\n[grid]\ncase = [\"1\", \"4\"]\n");
   EXPECT_EQ(paper.spec_hash, plain.spec_hash);  // no further methods: the hash of old
-  const SweepSpec with =
-      Parse("name = \"x\"\nmethods = [\"batch\", \"windowed_som\"]\n[grid]\ncase = [\"1\", \"4\"]\n");
+  const SweepSpec with = Parse(
+      "name = \"x\"\nmethods = [\"batch\", \"windowed_som\"]\n[grid]\ncase = [\"1\", \"4\"]\n");
   EXPECT_EQ(with.methods, (std::vector<pipeline::Method>{pipeline::Method::kWindowedSom,
                                                          pipeline::Method::kBatch}));
   EXPECT_EQ(with.methods_line, 2);
@@ -361,7 +371,8 @@ TEST(SweepSpecTest, MethodsReachEveryCaseWithoutChangingIds) {
                   "t.toml:2:12: key 'methods': expected a method name, got an integer");
   EXPECT_REJECTED("name = \"x\"\nmethods = \"batch\"\n",
                   "t.toml:2:11: key 'methods': expected an array of method names, got a string");
-  EXPECT_REJECTED("name = \"x\"\nmethods = []\n", "t.toml:2:11: key 'methods': the method list is empty");
+  EXPECT_REJECTED("name = \"x\"\nmethods = []\n",
+                  "t.toml:2:11: key 'methods': the method list is empty");
 }
 
 // toml++ 3.3.0 as Debian ships it reaches __builtin_unreachable on a
@@ -371,8 +382,8 @@ TEST(SweepSpecTest, MethodsReachEveryCaseWithoutChangingIds) {
 // UBSan, which instruments the header-only parser, is what would catch the
 // unreachable being reached.)
 TEST(SweepSpecTest, NonAsciiWhereWhitespaceBelongsIsAParseError) {
-  for (const char* text : {"name = \"x\"\xC2\xA7\n", "name = \"x\"\n\xE2\x82\xAC = 1\n",
-                           "name\xC2\xA0= \"x\"\n"}) {
+  for (const char* text :
+       {"name = \"x\"\xC2\xA7\n", "name = \"x\"\n\xE2\x82\xAC = 1\n", "name\xC2\xA0= \"x\"\n"}) {
     const std::string message = ErrorOf(text);
     EXPECT_EQ(message.rfind("t.toml:", 0), 0u) << message;
   }
@@ -388,7 +399,8 @@ TEST(SweepSpecTest, RejectsWithPositions) {
                   "'sample_rate_hz'?");
   EXPECT_REJECTED("name = \"x\"\n[grid]\ncutoff = [1]\n",
                   "t.toml:3:1: key 'grid.cutoff': unknown parameter; did you mean 'cutoff_hz'?");
-  EXPECT_REJECTED("name = \"x\"\n[base]\nzzz = 1\n", "t.toml:3:1: key 'base.zzz': unknown parameter");
+  EXPECT_REJECTED("name = \"x\"\n[base]\nzzz = 1\n",
+                  "t.toml:3:1: key 'base.zzz': unknown parameter");
   EXPECT_EQ(ErrorOf("name = \"x\"\n[base]\nzzz = 1\n").find("did you mean"), std::string::npos);
   EXPECT_REJECTED("name = \"x\"\n[base]\nsample_rate_hz = \"100\"\n",
                   "t.toml:3:18: key 'base.sample_rate_hz': expected a number, got a string");
@@ -402,8 +414,9 @@ TEST(SweepSpecTest, RejectsWithPositions) {
                   "t.toml:3:13: key 'grid.cutoff_hz': a grid axis must be an array");
   EXPECT_REJECTED("name = \"x\"\n[grid]\ncutoff_hz = []\n",
                   "t.toml:3:13: key 'grid.cutoff_hz': axis is empty");
-  EXPECT_REJECTED("name = \"x\"\n[grid]\ncutoff_hz = [4.0, 5.0, 4]\n",
-                  "t.toml:3:24: key 'grid.cutoff_hz': duplicate value 4 (first at line 3, column 14)");
+  EXPECT_REJECTED(
+      "name = \"x\"\n[grid]\ncutoff_hz = [4.0, 5.0, 4]\n",
+      "t.toml:3:24: key 'grid.cutoff_hz': duplicate value 4 (first at line 3, column 14)");
   EXPECT_REJECTED("name = \"x\"\n[grid]\nnoise_scale = [1.0,\n  -2.0]\n",
                   "t.toml:4:3: key 'grid.noise_scale': must be >= 0 (got -2)");
   EXPECT_REJECTED("name = \"x\"\n[base]\nsample_rate_hz = -100.0\n",

@@ -42,8 +42,7 @@ inline std::string ErrorOf(const std::string& text) {
 // An empty path jcsweep_<test>_test_<name> in the temporary directory (removed
 // if it exists); `test` keeps the directories of two test binaries apart.
 inline std::filesystem::path FreshDir(const std::string& test, const std::string& name) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("jcsweep_" + test + "_test_" + name);
+  const auto dir = std::filesystem::temp_directory_path() / ("jcsweep_" + test + "_test_" + name);
   std::filesystem::remove_all(dir);
   return dir;
 }

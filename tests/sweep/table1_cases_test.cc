@@ -44,9 +44,7 @@ TEST(Table1CasesTest, SeedsFollowTheRootSeed) {
   EXPECT_NE(PaperCaseSeed(3, "4"), PaperCaseSeed(3, "5hz"));
 }
 
-TEST(Table1CasesTest, AnUnknownCaseIsRefused) {
-  EXPECT_THROW(PaperSweepCase("6"), SpecError);
-}
+TEST(Table1CasesTest, AnUnknownCaseIsRefused) { EXPECT_THROW(PaperSweepCase("6"), SpecError); }
 
 }  // namespace
 }  // namespace jcsweep::sweep
