@@ -2,6 +2,15 @@
 // the calling oneTBB arena. Which cases, with which seeds, is decided by the
 // sweep layer (sweep/table1_cases.h), so that `jcsweep table1` and the sweep
 // sweeps/table1.toml run exactly the same cases; here they are only run.
+//
+// Usage (one case by hand; sweep::Table1Cases builds all six):
+//   Table1Case c;
+//   c.name = "4";
+//   c.seed = 7;
+//   c.simulation = sim::PaperCase("4");                 // sim/paper_cases.h
+//   c.options = DefaultOptionsFor(c.simulation);
+//   std::vector<Table1Case> cases = {c};
+//   RunCases(cases);  // cases[0].result.scores.Get(Method::kSfo).score.rmse_mm
 #ifndef JCSWEEP_PIPELINE_TABLE1_H_
 #define JCSWEEP_PIPELINE_TABLE1_H_
 

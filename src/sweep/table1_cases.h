@@ -3,6 +3,11 @@
 // (sweeps/table1.toml) build each case through the same parameter registry
 // and draw its noise from the same seed, ReplicateSeed(root, case_id, 0), so
 // their results are identical.
+//
+// Usage (what `jcsweep table1 --seed 1` does, report/table1_report.h writing the files):
+//   std::vector<pipeline::Table1Case> cases = Table1Cases(/*root_seed=*/1);
+//   pipeline::RunCases(cases);  // in parallel, on the calling oneTBB arena
+//   report::WriteTable1Report(cases, "reports/table1", 1);
 #ifndef JCSWEEP_SWEEP_TABLE1_CASES_H_
 #define JCSWEEP_SWEEP_TABLE1_CASES_H_
 
