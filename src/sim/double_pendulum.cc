@@ -5,12 +5,20 @@
 #include <stdexcept>
 
 #include "core/errors.h"
+#include "sim/planar_mount.h"
 #include "sim/random.h"
 
 namespace jcsweep::sim {
 namespace {
 
 bool PositiveFinite(double x) { return std::isfinite(x) && x > 0.0; }
+
+// The elbow angle beta = th2 - th1 and its rate and acceleration.
+struct ElbowAngle {
+  double value = 0.0;
+  double rate = 0.0;
+  double accel = 0.0;
+};
 
 Eigen::Vector2d Along(double theta) { return {std::sin(theta), -std::cos(theta)}; }
 Eigen::Vector2d Normal(double theta) { return {std::cos(theta), std::sin(theta)}; }
@@ -21,29 +29,25 @@ Vec3 ToSensor(double psi, const Eigen::Vector2d& v) {
   return {c * v.x() + s * v.y(), -s * v.x() + c * v.y(), 0.0};
 }
 
-// One IMU at l = d + s(t) from the elbow along +/-u (side = -1 for IMU 1,
-// +1 for IMU 2): (D6)-(D9) relative to the elbow, then shifted onto it.
+// One IMU at l = d + s from the elbow along +/-u (side = -1 for IMU 1, +1 for IMU 2):
+// (D6)-(D9) relative to the elbow (sim/planar_mount.h), then shifted onto it. Angle-driven STA
+// follows the elbow angle beta = th2 - th1.
 MountedSensorKinematics EvaluateMounted(double side, double distance, const StaModel& sta, double t,
                                         double theta, double theta_dot, double theta_ddot,
+                                        const ElbowAngle& beta,
                                         const Eigen::Vector2d& elbow_position,
                                         const Eigen::Vector2d& elbow_acceleration,
                                         double orientation_offset) {
-  const StaSample spring = EvaluateSta(sta.spring_m, t);
-  const StaSample phi = EvaluateSta(sta.rotation_rad, t);
-  const Eigen::Vector2d u = Along(theta);
-  const Eigen::Vector2d n = Normal(theta);
-  const double l = distance + spring.value;
-
+  const StaState state = EvaluateStaModel(sta, t, beta.value, beta.rate, beta.accel);
+  const PlanarMount m =
+      MountOnLink(side, distance, state, theta, theta_dot, theta_ddot, orientation_offset);
   MountedSensorKinematics k;
-  k.position = elbow_position + side * l * u;
-  k.acceleration =
-      elbow_acceleration + side * ((spring.accel - l * theta_dot * theta_dot) * u +
-                                   (2.0 * spring.rate * theta_dot + l * theta_ddot) * n);
-  k.orientation_rad = theta + orientation_offset + phi.value;
-  k.rate_rad_s = theta_dot + phi.rate;
-  k.angular_accel_rad_s2 = theta_ddot + phi.accel;
-  k.distance_m = l;
-  k.phi_rad = phi.value;
+  k.position = elbow_position + m.offset;
+  k.acceleration = elbow_acceleration + m.acceleration;
+  k.orientation_rad = m.orientation_rad;
+  k.rate_rad_s = m.rate_rad_s;
+  k.angular_accel_rad_s2 = m.angular_accel_rad_s2;
+  k.r = m.r;
   return k;
 }
 
@@ -51,8 +55,7 @@ void FillSample(const MountedSensorKinematics& k, double g, std::size_t i, Recor
                 Series3& alpha) {
   rec.acc[i] = ToSensor(k.orientation_rad, k.acceleration + Eigen::Vector2d(0.0, g));
   rec.gyr[i] = Vec3(0.0, 0.0, k.rate_rad_s);
-  (*rec.true_r)[i] =
-      Vec3(k.distance_m * std::sin(k.phi_rad), k.distance_m * std::cos(k.phi_rad), 0.0);
+  (*rec.true_r)[i] = k.r;
   alpha[i] = Vec3(0.0, 0.0, k.angular_accel_rad_s2);
 }
 
@@ -105,9 +108,9 @@ std::string TwoSensorMount::Validate(const DoublePendulumParams& pendulum) const
                distal_distance_m <= l2)) {
     out << "distal_distance_m must lie in (0, link2_length_m = " << l2 << "], got "
         << distal_distance_m << " m";
-  } else if (std::string e = proximal_sta.Validate(); !e.empty()) {
+  } else if (std::string e = proximal_sta.ValidateMount(proximal_distance_m); !e.empty()) {
     out << "proximal_sta: " << e;
-  } else if (std::string e2 = distal_sta.Validate(); !e2.empty()) {
+  } else if (std::string e2 = distal_sta.ValidateMount(distal_distance_m); !e2.empty()) {
     out << "distal_sta: " << e2;
   }
   return out.str();
@@ -200,13 +203,15 @@ DoublePendulumKinematics EvaluateDoublePendulum(const DoublePendulumParams& para
   k.elbow_position = l1 * Along(theta[0]);
   k.elbow_acceleration =
       l1 * (theta_ddot[0] * Normal(theta[0]) - theta_dot[0] * theta_dot[0] * Along(theta[0]));
+  const ElbowAngle beta{theta[1] - theta[0], theta_dot[1] - theta_dot[0],
+                        theta_ddot[1] - theta_ddot[0]};
   // y_s1 = -u1 is R(th1) e_y; y_s2 = u2 is R(th2 + pi) e_y.
-  k.proximal =
-      EvaluateMounted(-1.0, mount.proximal_distance_m, mount.proximal_sta, t, theta[0],
-                      theta_dot[0], theta_ddot[0], k.elbow_position, k.elbow_acceleration, 0.0);
-  k.distal =
-      EvaluateMounted(+1.0, mount.distal_distance_m, mount.distal_sta, t, theta[1], theta_dot[1],
-                      theta_ddot[1], k.elbow_position, k.elbow_acceleration, std::numbers::pi);
+  k.proximal = EvaluateMounted(-1.0, mount.proximal_distance_m, mount.proximal_sta, t, theta[0],
+                               theta_dot[0], theta_ddot[0], beta, k.elbow_position,
+                               k.elbow_acceleration, 0.0);
+  k.distal = EvaluateMounted(+1.0, mount.distal_distance_m, mount.distal_sta, t, theta[1],
+                             theta_dot[1], theta_ddot[1], beta, k.elbow_position,
+                             k.elbow_acceleration, std::numbers::pi);
   return k;
 }
 

@@ -25,8 +25,10 @@
 // energy E = T + V (J) is conserved (its tolerance and the default
 // release's regularity: src/sim/README.md).
 //
-// IMU i rides on link i at l_i(t) = d_i + s_i(t) from the elbow, turned by
-// phi_i(t) about Z about its own origin (StaModel, sim/sta.h). Its sensor
+// IMU i rides on link i at l_i = d_i + s_i from the elbow, turned by phi_i about Z about
+// its own origin (StaModel, sim/sta.h; the angle-driven parts follow the elbow angle
+// beta = th2 - th1, and their slide across the link adds the c terms of sim/planar_mount.h,
+// zero below). Its sensor
 // frame has y_s from the elbow outward along its link (IMU 1 towards the
 // shoulder, so y_s1 = -u1; IMU 2 towards the tip, y_s2 = u2) turned by phi_i,
 // z_s = Z, x_s = y_s x z_s; R(psi) = [cos -sin; sin cos] maps it to world:
@@ -132,8 +134,7 @@ struct MountedSensorKinematics {
   double orientation_rad = 0.0;       // psi_i
   double rate_rad_s = 0.0;            // psi_i' = omega_i.z
   double angular_accel_rad_s2 = 0.0;  // psi_i'' = alpha_i.z
-  double distance_m = 0.0;            // l_i = d_i + s_i
-  double phi_rad = 0.0;               // STA rotation
+  Vec3 r = Vec3::Zero();              // the truth r_i, sensor frame, m
 };
 
 struct DoublePendulumKinematics {

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "sim/planar_mount.h"
 #include "sim/random.h"
 
 namespace jcsweep::sim {
@@ -36,26 +37,16 @@ std::string Measurement::Validate() const {
 std::string SimulationParams::Validate() const {
   if (std::string e = pendulum.Validate(); !e.empty()) return e;
   if (std::string e = Measurement::Validate(); !e.empty()) return e;
-  return sta.Validate();
+  return sta.ValidateMount(pendulum.link_length_m);
 }
 
 SensorKinematics EvaluateSensor(const SimulationParams& params, double t, double theta,
                                 double theta_dot, double theta_ddot) {
-  const StaSample spring = EvaluateSta(params.sta.spring_m, t);
-  const StaSample phi = EvaluateSta(params.sta.rotation_rad, t);
-  const Eigen::Vector2d u(std::sin(theta), -std::cos(theta));
-  const Eigen::Vector2d n(std::cos(theta), std::sin(theta));
-  const double l = params.pendulum.link_length_m + spring.value;
-
-  SensorKinematics k;
-  k.position = l * u;
-  k.acceleration = (spring.accel - l * theta_dot * theta_dot) * u +
-                   (2.0 * spring.rate * theta_dot + l * theta_ddot) * n;
-  k.orientation_rad = theta + std::numbers::pi + phi.value;
-  k.rate_rad_s = theta_dot + phi.rate;
-  k.distance_m = l;
-  k.phi_rad = phi.value;
-  return k;
+  // The joint angle that drives angle-driven STA is the pendulum's theta.
+  const StaState sta = EvaluateStaModel(params.sta, t, theta, theta_dot, theta_ddot);
+  const PlanarMount m = MountOnLink(+1.0, params.pendulum.link_length_m, sta, theta, theta_dot,
+                                    theta_ddot, std::numbers::pi);
+  return {m.offset, m.acceleration, m.orientation_rad, m.rate_rad_s, m.r};
 }
 
 std::vector<double> SampleInstants(double duration_s, double sample_rate_hz,
@@ -108,8 +99,7 @@ Recording SynthesizeRecording(const SimulationParams& params, const PendulumTraj
     const double fy = k.acceleration.y() + g;
     rec.acc[i] = Vec3(c * fx + s * fy, -s * fx + c * fy, 0.0);
     rec.gyr[i] = Vec3(0.0, 0.0, k.rate_rad_s);
-    (*rec.true_r)[i] =
-        Vec3(k.distance_m * std::sin(k.phi_rad), k.distance_m * std::cos(k.phi_rad), 0.0);
+    (*rec.true_r)[i] = k.r;
   }
   MeasureTruth(params.noise, params.errors, seed, &rec);
   return rec;

@@ -3,7 +3,8 @@
 // Sensor frame (paper Fig. 4 and reading notes): y_s from the joint outward
 // along the link, z_s = Z, x_s = y_s x z_s; STA turns it by phi about Z about
 // the IMU's own origin. With u = (sin th, -cos th), n = du/dth = (cos th,
-// sin th) and l = L + s(t) the joint -> IMU distance:
+// sin th) and l = L + s the joint -> IMU distance (the paper's STA; sim/planar_mount.h adds
+// the slide c across the link, angle-driven STA, whose joint angle here is th):
 //
 //   p   = l u                                                  position
 //   p'' = (l'' - l th'^2) u + (2 l' th' + l th'') n            acceleration
@@ -70,8 +71,7 @@ struct SensorKinematics {
   Eigen::Vector2d acceleration;  // p'', m/s^2
   double orientation_rad = 0.0;  // psi
   double rate_rad_s = 0.0;       // psi'
-  double distance_m = 0.0;       // l = L + s
-  double phi_rad = 0.0;          // relative rotation
+  Vec3 r = Vec3::Zero();         // the truth, R(psi)^T p, m
 };
 
 SensorKinematics EvaluateSensor(const SimulationParams& params, double t, double theta,

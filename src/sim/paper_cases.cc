@@ -48,7 +48,10 @@ StaModel ToStaModel(const PaperSta& sta, double frequency_scale) {
     }
     return terms;
   };
-  return {expand(sta.spring), expand(sta.rotation)};
+  StaModel model;  // the paper's STA is in time only
+  model.spring_m = expand(sta.spring);
+  model.rotation_rad = expand(sta.rotation);
+  return model;
 }
 
 const std::vector<std::string>& PaperCaseNames() {

@@ -18,6 +18,10 @@ std::string Scenario::Validate() const {
   switch (mechanism) {
     case Mechanism::kPlanar: return SimulationParams::Validate();
     case Mechanism::kSpherical:
+      if (sta.angle_driven()) {
+        return "angle-driven STA is modelled for the planar mechanisms only (planar, "
+               "double_pendulum), not for the spherical pendulum";
+      }
       if (std::abs(sta_translation_axis.norm() - 1.0) > 1e-9 ||
           std::abs(sta_rotation_axis.norm() - 1.0) > 1e-9) {
         return "the STA axes must be unit vectors";

@@ -13,7 +13,9 @@
 // paper does (sliding along the link, turning about Z); on the ball joint
 // sliding along sta_translation_axis and turning about sta_rotation_axis
 // (body-frame unit vectors); on the double pendulum to both IMUs (each
-// sliding along its link and turning about Z).
+// sliding along its link and turning about Z). Angle-driven STA (StaModel's *_by_angle series)
+// follows the pendulum's angle in the plane and the elbow angle on the double pendulum; the
+// spherical pendulum refuses it (Validate), as it has no model of it yet.
 //
 // Usage:
 //   Scenario scenario(PaperCase("4"));           // the paper's case 4 ...

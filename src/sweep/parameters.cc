@@ -402,6 +402,71 @@ std::vector<Param> MechanismAndObservabilityParams() {
   };
 }
 
+// The angle-driven STA's series (sim/sta.h (A1)): which signal a parameter sets.
+enum class AngleSignal { kSpring, kAcross, kRotation };
+
+sim::AngleSeries& SeriesOf(AngleSignal signal, sim::StaModel& sta) {
+  switch (signal) {
+    case AngleSignal::kSpring: return sta.spring_by_angle_m;
+    case AngleSignal::kAcross: return sta.across_by_angle_m;
+    case AngleSignal::kRotation: break;
+  }
+  return sta.rotation_by_angle_rad;
+}
+
+// One coefficient of (A1), a_k (kCos) or b_k, K = 1..3: angle_sta_<signal>_<cos|sin><K>_<unit>,
+// m for the slides and deg for the rotation (at most 90 deg, as rotation_amplitude_deg).
+template <AngleSignal kSignal, bool kCos, int K>
+Param AngleStaParam() {
+  static_assert(K >= 1 && K <= sim::kAngleSeriesOrder);
+  constexpr bool kRotation = kSignal == AngleSignal::kRotation;
+  constexpr const char* kSignalName = kSignal == AngleSignal::kSpring   ? "spring"
+                                      : kSignal == AngleSignal::kAcross ? "across"
+                                                                        : "rotation";
+  constexpr const char* kWhat = kSignal == AngleSignal::kSpring   ? "slide along the link"
+                                : kSignal == AngleSignal::kAcross ? "slide across the link"
+                                                                  : "rotation about the mount";
+  const std::string wave = std::string(kCos ? "cos" : "sin") + std::to_string(K);
+  const char* unit = kRotation ? "deg" : "m";
+  return {
+      {std::string("angle_sta_") + kSignalName + "_" + wave + "_" + unit, ParamType::kFloat, unit,
+       std::string("angle-driven STA: ") + kWhat + ", coefficient of " + wave.substr(0, 3) + "(" +
+           std::to_string(K) + " joint angle)"},
+      [](const Builder& b) {
+        sim::StaModel sta = b.spec.simulation.sta;
+        const sim::AngleSeries& f = SeriesOf(kSignal, sta);
+        const double c = kCos ? f.cos[K - 1] : f.sin[K - 1];
+        return Value{kRotation ? c / kDeg : c};
+      },
+      [](const Value& v, Builder& b) {
+        sim::AngleSeries& f = SeriesOf(kSignal, b.spec.simulation.sta);
+        (kCos ? f.cos[K - 1] : f.sin[K - 1]) = kRotation ? D(v) * kDeg : D(v);
+      },
+      [](const Value& v) {
+        if (!kRotation || std::abs(D(v)) <= 90.0) return std::string();
+        return "|value| must be <= 90 (got " + Num(D(v)) + ")";
+      }};
+}
+
+template <AngleSignal kSignal>
+void AddAngleStaParams(std::vector<Param>& out) {
+  out.push_back(AngleStaParam<kSignal, true, 1>());
+  out.push_back(AngleStaParam<kSignal, true, 2>());
+  out.push_back(AngleStaParam<kSignal, true, 3>());
+  out.push_back(AngleStaParam<kSignal, false, 1>());
+  out.push_back(AngleStaParam<kSignal, false, 2>());
+  out.push_back(AngleStaParam<kSignal, false, 3>());
+}
+
+// STA that moves with the limb (issue 15): the angle-driven series, every one 0 by default.
+std::vector<Param> MovingStaParams() {
+  std::vector<Param> out;
+  AddAngleStaParams<AngleSignal::kSpring>(out);
+  AddAngleStaParams<AngleSignal::kAcross>(out);
+  AddAngleStaParams<AngleSignal::kRotation>(out);
+  return out;
+}
+
 std::string BelowNyquist(const char* name, double cutoff, double rate) {
   if (cutoff < rate / 2.0) return "";
   return std::string(name) + " = " + Num(cutoff) + " Hz is at or above the Nyquist frequency " +
@@ -442,7 +507,7 @@ const std::vector<Param>& Registry() {
     std::vector<Param> out;
     for (std::vector<Param> (*group)() :
          {CaseAndPendulumParams, MeasurementAndEstimatorParams, LaterScreeningParams,
-          SensorErrorParams, MechanismAndObservabilityParams}) {
+          SensorErrorParams, MechanismAndObservabilityParams, MovingStaParams}) {
       for (Param& p : group()) out.push_back(std::move(p));
     }
     return out;

@@ -313,7 +313,11 @@ class Parser {
         c.axis_values[registry[i].info.name] = FormatValue(c.values.back());
       }
     }
-    b.spec.simulation.sta = sim::ToStaModel(b.sta, b.frequency_scale);
+    // The STA in time from the case's shapes; the angle-driven series are set by their own
+    // parameters.
+    const sim::StaModel in_time = sim::ToStaModel(b.sta, b.frequency_scale);
+    b.spec.simulation.sta.spring_m = in_time.spring_m;
+    b.spec.simulation.sta.rotation_rad = in_time.rotation_rad;
     c.spec = std::move(b.spec);
 
     std::string point;
@@ -347,12 +351,13 @@ class Parser {
     if (problem.empty()) problem = c.spec.options.Validate(c.spec.simulation.sample_rate_hz);
     if (!problem.empty()) Fail({1, 1}, "case", problem + point);
 
-    c.canonical = Canonical(c.values, c.spec.simulation.sta.empty());
+    const sim::StaModel& sta = c.spec.simulation.sta;
+    c.canonical = Canonical(c.values, sta.spring_m.empty() && sta.rotation_rad.empty());
     c.case_id = HexId(Hash64(c.canonical));
     return c;
   }
 
-  static std::string Canonical(const std::vector<Value>& values, bool no_sta) {
+  static std::string Canonical(const std::vector<Value>& values, bool no_sta_in_time) {
     const std::vector<Param>& registry = Registry();
     const sim::PaperSta sta =
         sim::PaperCaseSta(std::get<std::string>(values[ParameterIndex("case")]));
@@ -387,7 +392,7 @@ class Parser {
       if (name == "case") {
         out += "sta_shape=" + shape("spring", sta.spring, spring) + "," +
                shape("rotation", sta.rotation, rotation) + ";";
-      } else if (name == "sta_frequency_scale" && no_sta) {
+      } else if (name == "sta_frequency_scale" && no_sta_in_time) {
         out += name + "=1;";
       } else {
         out += name + "=" + FormatValue(values[i]) + ";";

@@ -28,6 +28,20 @@ TwoSensorMount StaMount() {
   return mount;
 }
 
+// StaMount's STA in time plus STA in the elbow angle on both IMUs: slides along and across the
+// link and a rotation, in the first and third harmonics.
+TwoSensorMount AngleStaMount() {
+  TwoSensorMount mount = StaMount();
+  for (StaModel* sta : {&mount.proximal_sta, &mount.distal_sta}) {
+    sta->spring_by_angle_m.cos = {0.012, 0.0, -0.002};
+    sta->across_by_angle_m.sin = {0.006, 0.0, 0.001};
+    sta->rotation_by_angle_rad.cos[0] = 0.04;
+    sta->rotation_by_angle_rad.sin[2] = -0.01;
+  }
+  mount.distal_sta.spring_by_angle_m.sin[1] = 0.005;
+  return mount;
+}
+
 // Depth of the potential well, (m1 + m2) g L1 + m2 g L2: the energy scale.
 double EnergyScale(const DoublePendulumParams& p) {
   return p.gravity_m_s2 *
@@ -174,25 +188,26 @@ TEST(DoublePendulumTest, EachImuPoseAndTruthReconstructTheElbowWithSta) {
   // with STA sliding and turning each IMU. Rounding only (measured 3e-16 m):
   // 1e-12 m.
   const DoublePendulumParams p;
-  const TwoSensorMount mount = StaMount();
   const DoublePendulumTrajectory traj = IntegrateDoublePendulum(p, UniformTimes(25.12, 100.0));
-  const SensorPair pair = DoublePendulumTruth(p, mount, traj, 100.0);
-  double worst = 0.0, r_range = 0.0;
-  for (std::size_t i = 0; i < traj.t.size(); ++i) {
-    const DoublePendulumKinematics k = EvaluateDoublePendulum(
-        p, mount, traj.t[i], traj.theta[i], traj.theta_dot[i], traj.theta_ddot[i]);
-    const Vector2d elbow = p.link1_length_m * U(traj.theta[i][0]);
-    auto reconstruct = [](const MountedSensorKinematics& s, const Vec3& r) {
-      const double c = std::cos(s.orientation_rad), sn = std::sin(s.orientation_rad);
-      return Vector2d(s.position.x() - (c * r.x() - sn * r.y()),
-                      s.position.y() - (sn * r.x() + c * r.y()));
-    };
-    worst = std::max(worst, (reconstruct(k.proximal, (*pair.proximal.true_r)[i]) - elbow).norm());
-    worst = std::max(worst, (reconstruct(k.distal, (*pair.distal.true_r)[i]) - elbow).norm());
-    r_range = std::max(r_range, ((*pair.distal.true_r)[i] - Vec3(0.0, 0.25, 0.0)).norm());
+  for (const TwoSensorMount& mount : {StaMount(), AngleStaMount()}) {
+    const SensorPair pair = DoublePendulumTruth(p, mount, traj, 100.0);
+    double worst = 0.0, r_range = 0.0;
+    for (std::size_t i = 0; i < traj.t.size(); ++i) {
+      const DoublePendulumKinematics k = EvaluateDoublePendulum(
+          p, mount, traj.t[i], traj.theta[i], traj.theta_dot[i], traj.theta_ddot[i]);
+      const Vector2d elbow = p.link1_length_m * U(traj.theta[i][0]);
+      auto reconstruct = [](const MountedSensorKinematics& s, const Vec3& r) {
+        const double c = std::cos(s.orientation_rad), sn = std::sin(s.orientation_rad);
+        return Vector2d(s.position.x() - (c * r.x() - sn * r.y()),
+                        s.position.y() - (sn * r.x() + c * r.y()));
+      };
+      worst = std::max(worst, (reconstruct(k.proximal, (*pair.proximal.true_r)[i]) - elbow).norm());
+      worst = std::max(worst, (reconstruct(k.distal, (*pair.distal.true_r)[i]) - elbow).norm());
+      r_range = std::max(r_range, ((*pair.distal.true_r)[i] - Vec3(0.0, 0.25, 0.0)).norm());
+    }
+    EXPECT_LT(worst, 1e-12);
+    EXPECT_GT(r_range, 0.02);  // STA really moves the IMU
   }
-  EXPECT_LT(worst, 1e-12);
-  EXPECT_GT(r_range, 0.02);  // STA really moves the IMU
 }
 
 TEST(DoublePendulumTest, ReadingsEqualFiniteDifferencesOfThePoseWithSta) {
@@ -203,65 +218,66 @@ TEST(DoublePendulumTest, ReadingsEqualFiniteDifferencesOfThePoseWithSta) {
   // the errors grew 16-fold per doubling of h in a check at 1e-3, 2e-3 and
   // 4e-3; the integrator's error over h^2 (~1e-12 / 1e-6) stays below.
   const DoublePendulumParams p;
-  const TwoSensorMount mount = StaMount();
-  const double h = 1e-3;
-  const double g = p.gravity_m_s2;
-  const std::vector<double> centres = {0.37, 2.1, 5.55, 9.03, 13.4, 19.99, 24.6};
-  std::vector<double> t = {0.0};
-  for (double c : centres) {
-    for (int k = -2; k <= 2; ++k) t.push_back(c + k * h);
-  }
-  const DoublePendulumTrajectory traj = IntegrateDoublePendulum(p, t);
-  const SensorPair pair = DoublePendulumTruth(p, mount, traj, 1.0 / h);
+  for (const TwoSensorMount& mount : {StaMount(), AngleStaMount()}) {
+    const double h = 1e-3;
+    const double g = p.gravity_m_s2;
+    const std::vector<double> centres = {0.37, 2.1, 5.55, 9.03, 13.4, 19.99, 24.6};
+    std::vector<double> t = {0.0};
+    for (double c : centres) {
+      for (int k = -2; k <= 2; ++k) t.push_back(c + k * h);
+    }
+    const DoublePendulumTrajectory traj = IntegrateDoublePendulum(p, t);
+    const SensorPair pair = DoublePendulumTruth(p, mount, traj, 1.0 / h);
 
-  double worst_acc = 0.0, worst_f = 0.0, worst_rate = 0.0, worst_alpha = 0.0;
-  for (std::size_t c = 0; c < centres.size(); ++c) {
-    const std::size_t mid = 1 + 5 * c + 2;
-    DoublePendulumKinematics pose[5], full[5];
-    for (int k = 0; k < 5; ++k) {
-      const std::size_t i = mid - 2 + k;
-      // Pose only: theta from the integrator, rates and accelerations zero.
-      pose[k] = EvaluateDoublePendulum(p, mount, traj.t[i], traj.theta[i], Vector2d::Zero(),
-                                       Vector2d::Zero());
-      full[k] = EvaluateDoublePendulum(p, mount, traj.t[i], traj.theta[i], traj.theta_dot[i],
-                                       traj.theta_ddot[i]);
-    }
-    auto second = [&](auto get) {
-      return Vector2d((-get(0) + 16.0 * get(1) - 30.0 * get(2) + 16.0 * get(3) - get(4)) /
-                      (12.0 * h * h));
-    };
-    auto first = [&](auto get) {
-      return (get(0) - 8.0 * get(1) + 8.0 * get(3) - get(4)) / (12.0 * h);
-    };
-    const Vector2d elbow_fd =
-        second([&](int k) { return Vector2d(p.link1_length_m * U(traj.theta[mid - 2 + k][0])); });
-    worst_acc = std::max(worst_acc, (full[2].elbow_acceleration - elbow_fd).norm());
-    for (int side = 0; side < 2; ++side) {
-      auto sensor = [&](DoublePendulumKinematics* ks, int k) -> const MountedSensorKinematics& {
-        return side == 0 ? ks[k].proximal : ks[k].distal;
+    double worst_acc = 0.0, worst_f = 0.0, worst_rate = 0.0, worst_alpha = 0.0;
+    for (std::size_t c = 0; c < centres.size(); ++c) {
+      const std::size_t mid = 1 + 5 * c + 2;
+      DoublePendulumKinematics pose[5], full[5];
+      for (int k = 0; k < 5; ++k) {
+        const std::size_t i = mid - 2 + k;
+        // Pose only: theta from the integrator, rates and accelerations zero.
+        pose[k] = EvaluateDoublePendulum(p, mount, traj.t[i], traj.theta[i], Vector2d::Zero(),
+                                         Vector2d::Zero());
+        full[k] = EvaluateDoublePendulum(p, mount, traj.t[i], traj.theta[i], traj.theta_dot[i],
+                                         traj.theta_ddot[i]);
+      }
+      auto second = [&](auto get) {
+        return Vector2d((-get(0) + 16.0 * get(1) - 30.0 * get(2) + 16.0 * get(3) - get(4)) /
+                        (12.0 * h * h));
       };
-      const Recording& rec = side == 0 ? pair.proximal : pair.distal;
-      const Series3& alpha = side == 0 ? pair.proximal_alpha : pair.distal_alpha;
-      const Vector2d acc_fd = second([&](int k) { return Vector2d(sensor(pose, k).position); });
-      const double rate_fd = first([&](int k) { return sensor(pose, k).orientation_rad; });
-      const double alpha_fd = first([&](int k) { return sensor(full, k).rate_rad_s; });
-      worst_acc = std::max(worst_acc, (sensor(full, 2).acceleration - acc_fd).norm());
-      // The accelerometer: R(psi)^T (p'' - g_w) from the differenced pose.
-      const double psi = sensor(pose, 2).orientation_rad;
-      const double cs = std::cos(psi), sn = std::sin(psi);
-      const Vector2d specific(acc_fd.x(), acc_fd.y() + g);
-      const Vec3 f_fd(cs * specific.x() + sn * specific.y(), -sn * specific.x() + cs * specific.y(),
-                      0.0);
-      worst_f = std::max(worst_f, (rec.acc[mid] - f_fd).norm());
-      worst_rate = std::max(worst_rate, std::abs(rec.gyr[mid].z() - rate_fd));
-      worst_alpha = std::max(worst_alpha, std::abs(alpha[mid].z() - alpha_fd));
+      auto first = [&](auto get) {
+        return (get(0) - 8.0 * get(1) + 8.0 * get(3) - get(4)) / (12.0 * h);
+      };
+      const Vector2d elbow_fd =
+          second([&](int k) { return Vector2d(p.link1_length_m * U(traj.theta[mid - 2 + k][0])); });
+      worst_acc = std::max(worst_acc, (full[2].elbow_acceleration - elbow_fd).norm());
+      for (int side = 0; side < 2; ++side) {
+        auto sensor = [&](DoublePendulumKinematics* ks, int k) -> const MountedSensorKinematics& {
+          return side == 0 ? ks[k].proximal : ks[k].distal;
+        };
+        const Recording& rec = side == 0 ? pair.proximal : pair.distal;
+        const Series3& alpha = side == 0 ? pair.proximal_alpha : pair.distal_alpha;
+        const Vector2d acc_fd = second([&](int k) { return Vector2d(sensor(pose, k).position); });
+        const double rate_fd = first([&](int k) { return sensor(pose, k).orientation_rad; });
+        const double alpha_fd = first([&](int k) { return sensor(full, k).rate_rad_s; });
+        worst_acc = std::max(worst_acc, (sensor(full, 2).acceleration - acc_fd).norm());
+        // The accelerometer: R(psi)^T (p'' - g_w) from the differenced pose.
+        const double psi = sensor(pose, 2).orientation_rad;
+        const double cs = std::cos(psi), sn = std::sin(psi);
+        const Vector2d specific(acc_fd.x(), acc_fd.y() + g);
+        const Vec3 f_fd(cs * specific.x() + sn * specific.y(),
+                        -sn * specific.x() + cs * specific.y(), 0.0);
+        worst_f = std::max(worst_f, (rec.acc[mid] - f_fd).norm());
+        worst_rate = std::max(worst_rate, std::abs(rec.gyr[mid].z() - rate_fd));
+        worst_alpha = std::max(worst_alpha, std::abs(alpha[mid].z() - alpha_fd));
+      }
     }
+    // Measured (time STA): 5.3e-8 m/s^2, 5.1e-8 m/s^2, 3.1e-9 rad/s, 5.2e-7 rad/s^2.
+    EXPECT_LT(worst_acc, 1e-6);
+    EXPECT_LT(worst_f, 1e-6);
+    EXPECT_LT(worst_rate, 1e-7);
+    EXPECT_LT(worst_alpha, 5e-6);
   }
-  // Measured: 5.3e-8 m/s^2, 5.1e-8 m/s^2, 3.1e-9 rad/s, 5.2e-7 rad/s^2.
-  EXPECT_LT(worst_acc, 1e-6);
-  EXPECT_LT(worst_f, 1e-6);
-  EXPECT_LT(worst_rate, 1e-7);
-  EXPECT_LT(worst_alpha, 5e-6);
 }
 
 double Rms(const std::vector<double>& x) {

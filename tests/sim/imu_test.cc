@@ -1,5 +1,6 @@
 #include "sim/imu.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -19,13 +20,9 @@ SimulationParams NoiseFree(const std::string& name) {
 // The accelerometer and gyro must equal finite differences of the sensor's
 // own position and orientation: an independent check of the p'' formula,
 // including the STA's spring acceleration and Coriolis terms.
-class SensorFiniteDifferenceTest : public ::testing::TestWithParam<std::string> {};
-
-TEST_P(SensorFiniteDifferenceTest, ReadingsEqualDerivativesOfThePose) {
-  const SimulationParams params = NoiseFree(GetParam());
+void ExpectReadingsAreDerivativesOfThePose(const SimulationParams& params, double h = 5e-3) {
   // 4th-order stencils: truncation ~h^4 |p^(6)| / 90 for the acceleration
   // and h^4 |psi^(5)| / 30 (about 4e-7 rad/s) for the rate.
-  const double h = 5e-3;
   std::vector<double> t;
   const std::vector<double> centres = {0.37, 2.1, 5.55, 9.03, 13.4, 19.99, 24.6};
   for (double c : centres) {
@@ -68,8 +65,49 @@ TEST_P(SensorFiniteDifferenceTest, ReadingsEqualDerivativesOfThePose) {
   }
 }
 
+class SensorFiniteDifferenceTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SensorFiniteDifferenceTest, ReadingsEqualDerivativesOfThePose) {
+  ExpectReadingsAreDerivativesOfThePose(NoiseFree(GetParam()));
+}
+
 INSTANTIATE_TEST_SUITE_P(PaperCases, SensorFiniteDifferenceTest,
                          ::testing::Values("1", "2", "3", "4", "5hz"));
+
+TEST(ImuTest, AngleDrivenStaReadingsEqualDerivativesOfThePose) {
+  // Case 4's STA in time plus STA in the pendulum's angle: 15 mm along, 8 mm across and 3 deg
+  // of rotation in the first harmonics, a little in the third; the chain-rule terms (M2) and
+  // the slide across enter the readings, and the same stencils and tolerances hold.
+  SimulationParams params = NoiseFree("4");
+  params.sta.spring_by_angle_m.cos = {0.015, 0.0, 0.002};
+  params.sta.across_by_angle_m.sin = {0.008, -0.003, 0.0};
+  params.sta.rotation_by_angle_rad.cos[0] = 3.0 * std::numbers::pi / 180.0;
+  params.sta.rotation_by_angle_rad.sin[2] = 0.01;
+  // The third harmonic turns at 3 th' (up to 21 rad/s): |psi^(5)| ~ 0.01 x 21^5 = 4e4, whose
+  // truncation at h = 5e-3 would be 8e-7 rad/s (1.6e-6 seen); h = 2.5e-3 cuts it 16-fold.
+  ExpectReadingsAreDerivativesOfThePose(params, 2.5e-3);
+}
+
+TEST(ImuTest, AngleDrivenStaFollowsThePendulumsAngle) {
+  // Only STA in the angle: the truth is (c(th), L + s(th), 0) at the integrated th, however the
+  // time goes (so the same angle gives the same r on the way down and back up).
+  SimulationParams params = NoiseFree("1");
+  params.sta.spring_by_angle_m.cos = {0.01, 0.0, 0.0};
+  params.sta.spring_by_angle_m.sin = {0.0, 0.004, 0.0};
+  params.sta.across_by_angle_m.cos = {0.0, 0.0, -0.002};
+  const Recording rec = SimulateRecording(params, 0);
+  const PendulumTrajectory traj = IntegratePendulum(params.pendulum, rec.t, params.integrator);
+  double largest = 0.0;
+  for (std::size_t i = 0; i < rec.t.size(); ++i) {
+    const double th = traj.theta[i];
+    const double s = 0.01 * std::cos(th) + 0.004 * std::sin(2.0 * th);
+    const double c = -0.002 * std::cos(3.0 * th);
+    EXPECT_NEAR((*rec.true_r)[i].y(), params.pendulum.link_length_m + s, 1e-15);
+    EXPECT_NEAR((*rec.true_r)[i].x(), c, 1e-15);
+    largest = std::max(largest, std::abs(s));
+  }
+  EXPECT_GT(largest, 0.009);  // the swing (90 deg either side) does move the sensor
+}
 
 TEST(ImuTest, RigidTruthIsTheLinkVector) {
   const Recording rec = SimulateRecording(NoiseFree("1"), 0);

@@ -208,6 +208,46 @@ TEST(SweepSpecTest, ChangedParameterChangesId) {
   }
 }
 
+TEST(SweepSpecTest, AngleDrivenStaReachesTheCaseAndKeepsDefaultIdsAlone) {
+  const std::string plain = Parse("name = \"x\"\n[base]\ncase = \"4\"\n").cases[0].case_id;
+  // At their default (0) the angle-driven coefficients are not part of the identity.
+  EXPECT_EQ(
+      Parse("name = \"x\"\n[base]\ncase = \"4\"\nangle_sta_spring_cos1_m = 0.0\n").cases[0].case_id,
+      plain);
+  const SweepSpec s = Parse(
+      "name = \"x\"\n[base]\ncase = \"4\"\nangle_sta_across_sin2_m = 0.004\n"
+      "angle_sta_rotation_cos1_deg = 3\n[grid]\nangle_sta_spring_cos1_m = [0.005, 0.01]\n");
+  ASSERT_EQ(s.cases.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const sim::StaModel& sta = s.cases[i].spec.simulation.sta;
+    EXPECT_EQ(sta.spring_by_angle_m.cos[0], i == 0 ? 0.005 : 0.01);
+    EXPECT_EQ(sta.across_by_angle_m.sin[1], 0.004);
+    EXPECT_DOUBLE_EQ(sta.rotation_by_angle_rad.cos[0], 3.0 * std::numbers::pi / 180.0);
+    // Case 4's STA in time stands beside it.
+    ExpectSameSimulation(s.cases[i].spec.simulation, sim::PaperCase("4"));
+    EXPECT_NE(s.cases[i].case_id, plain);
+  }
+  EXPECT_NE(s.cases[0].case_id, s.cases[1].case_id);
+  EXPECT_REJECTED("name = \"x\"\n[base]\nangle_sta_rotation_sin3_deg = 91\n",
+                  "t.toml:3:31: key 'base.angle_sta_rotation_sin3_deg': |value| must be <= 90");
+  // Half the link: 0.15 + 0.06 m over 0.2 m.
+  EXPECT_NE(ErrorOf("name = \"x\"\n[base]\nangle_sta_spring_cos1_m = 0.15\n"
+                    "angle_sta_spring_sin3_m = -0.06\n")
+                .find("angle-driven spring STA reaches 0.21 m"),
+            std::string::npos);
+  // The spherical pendulum has no model of it, and says so.
+  EXPECT_NE(ErrorOf("name = \"x\"\n[base]\nmechanism = \"spherical\"\n"
+                    "angle_sta_spring_cos1_m = 0.01\n")
+                .find("angle-driven STA is modelled for the planar mechanisms only"),
+            std::string::npos);
+  // The double pendulum follows its elbow angle.
+  const SweepSpec two = Parse(
+      "name = \"x\"\n[base]\nmechanism = \"double_pendulum\"\nangle_sta_spring_cos1_m = 0.01\n");
+  EXPECT_EQ(
+      two.cases[0].spec.simulation.DoublePendulumCase().mount.distal_sta.spring_by_angle_m.cos[0],
+      0.01);
+}
+
 TEST(SweepSpecTest, OverridesReachTheCase) {
   const SweepSpec s = Parse(
       "name = \"x\"\n[base]\ncase = \"5hz\"\nrotation_amplitude_deg = 4\n"
