@@ -430,8 +430,8 @@ Param AngleStaParam() {
   const char* unit = kRotation ? "deg" : "m";
   return {
       {std::string("angle_sta_") + kSignalName + "_" + wave + "_" + unit, ParamType::kFloat, unit,
-       std::string("angle-driven STA: ") + kWhat + ", coefficient of " + wave.substr(0, 3) + "(" +
-           std::to_string(K) + " joint angle)"},
+       std::string("angle-driven STA: ") + kWhat + ", its " + wave.substr(0, 3) + "(" +
+           std::to_string(K) + " beta) coefficient (beta: the joint angle)"},
       [](const Builder& b) {
         sim::StaModel sta = b.spec.simulation.sta;
         const sim::AngleSeries& f = SeriesOf(kSignal, sta);
@@ -519,6 +519,13 @@ std::span<const CrossCheck> CrossChecks() { return kCrossChecks; }
 
 std::span<const std::pair<const char*, const char*>> MechanismOwners() { return kMechanismParams; }
 
+std::span<const MechanismRefusal> MechanismRefusals() {
+  static constexpr MechanismRefusal kRefusals[] = {
+      {"angle_sta_", "spherical",
+       "angle-driven STA is modelled for the planar mechanisms only (planar, double_pendulum)"}};
+  return kRefusals;
+}
+
 const std::vector<ParameterInfo>& Parameters() {
   static const std::vector<ParameterInfo> infos = [] {
     std::vector<ParameterInfo> out;
@@ -583,13 +590,16 @@ std::vector<ParameterListing> ListParameters() {
   for (const Param& p : Registry()) {
     const Value value = p.get(b);
     p.set(value, b);
-    ParameterListing listing{p.info, FormatValue(value), AllowedValues(p), {}, ""};
+    ParameterListing listing{p.info, FormatValue(value), AllowedValues(p), {}, "", ""};
     for (const CrossCheck& x : CrossChecks()) {
       if (p.info.name == x.a) listing.checked_with.push_back(x.b);
       if (p.info.name == x.b) listing.checked_with.push_back(x.a);
     }
     for (const auto& [param, owner] : MechanismOwners()) {
       if (p.info.name == param) listing.mechanism = owner;
+    }
+    for (const MechanismRefusal& r : MechanismRefusals()) {
+      if (p.info.name.starts_with(r.prefix)) listing.not_mechanism = r.mechanism;
     }
     out.push_back(std::move(listing));
   }
@@ -610,6 +620,7 @@ std::string FormatParameterList() {
       out << (i == 0 ? "; checked with " : ", ") << p.checked_with[i];
     }
     if (!p.mechanism.empty()) out << "; mechanism " << p.mechanism << " only";
+    if (!p.not_mechanism.empty()) out << "; not for mechanism " << p.not_mechanism;
     out << "\n    " << p.info.description << "\n";
   }
   return out.str();

@@ -236,10 +236,11 @@ TEST(SweepSpecTest, AngleDrivenStaReachesTheCaseAndKeepsDefaultIdsAlone) {
                 .find("angle-driven spring STA reaches 0.21 m"),
             std::string::npos);
   // The spherical pendulum has no model of it, and says so.
-  EXPECT_NE(ErrorOf("name = \"x\"\n[base]\nmechanism = \"spherical\"\n"
-                    "angle_sta_spring_cos1_m = 0.01\n")
-                .find("angle-driven STA is modelled for the planar mechanisms only"),
-            std::string::npos);
+  EXPECT_REJECTED(
+      "name = \"x\"\n[base]\nmechanism = \"spherical\"\nangle_sta_spring_cos1_m = 0.01\n",
+      "t.toml:4:27: key 'base.angle_sta_spring_cos1_m': angle-driven STA is modelled "
+      "for the planar mechanisms only (planar, double_pendulum); this case's mechanism "
+      "is spherical");
   // The double pendulum follows its elbow angle.
   const SweepSpec two = Parse(
       "name = \"x\"\n[base]\nmechanism = \"double_pendulum\"\nangle_sta_spring_cos1_m = 0.01\n");
