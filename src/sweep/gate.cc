@@ -17,6 +17,27 @@
 #include "sweep/toml_helpers.h"
 
 namespace jcsweep::sweep {
+
+const std::vector<std::string>& GateMetrics() {
+  // The always-run methods' metrics, the reported ratio's, the further methods'.
+  static const std::vector<std::string> metrics = [] {
+    std::vector<std::string> out;
+    auto add = [&out](const std::string& metric) {
+      if (std::find(out.begin(), out.end(), metric) == out.end()) out.push_back(metric);
+    };
+    const report::MetricSet scores{.r_z = true, .settings = false, .proximal = true};
+    for (bool always : {true, false}) {
+      for (const pipeline::MethodInfo& m : pipeline::AllMethods()) {
+        if (m.always_runs != always) continue;
+        for (const std::string& metric : report::MethodMetrics(m.method, scores)) add(metric);
+      }
+      if (always) add(report::ReportedRatioColumn({}).metric);
+    }
+    return out;
+  }();
+  return metrics;
+}
+
 namespace {
 
 // Every registered method (pipeline/methods.h).
@@ -24,25 +45,6 @@ const std::vector<std::string> kMethods = [] {
   std::vector<std::string> names;
   for (const pipeline::MethodInfo& m : pipeline::AllMethods()) names.emplace_back(m.name);
   return names;
-}();
-// The score metrics summary.csv can hold (settings aside), in results.csv's order: the
-// always-run methods', the reported ratio's, the further methods' (report/score_columns.h).
-const std::vector<std::string> kMetrics = [] {
-  std::vector<std::string> metrics;
-  auto add = [&metrics](const std::string& metric) {
-    if (std::find(metrics.begin(), metrics.end(), metric) == metrics.end()) {
-      metrics.push_back(metric);
-    }
-  };
-  const report::MetricSet scores{.r_z = true, .settings = false, .proximal = true};
-  for (bool always : {true, false}) {
-    for (const pipeline::MethodInfo& m : pipeline::AllMethods()) {
-      if (m.always_runs != always) continue;
-      for (const std::string& metric : report::MethodMetrics(m.method, scores)) add(metric);
-    }
-    if (always) add(report::ReportedRatioColumn({}).metric);
-  }
-  return metrics;
 }();
 const report::ScoreColumn kRatio = report::ReportedRatioColumn({});
 const std::vector<std::string> kStatistics = {"mean", "max", "min"};
@@ -163,7 +165,7 @@ class Parser {
       } else if (k == "method") {
         gate.method = Choice(*node, d, "method", kMethods);
       } else if (k == "metric") {
-        gate.metric = Choice(*node, d, "metric", kMetrics);
+        gate.metric = Choice(*node, d, "metric", GateMetrics());
       } else if (k == "statistic") {
         const std::string s = Choice(*node, d, "statistic", kStatistics);
         gate.statistic = s == "max"   ? Statistic::kMax
@@ -191,7 +193,7 @@ class Parser {
            "is required (" + pipeline::MethodNames(pipeline::ScoredMethods(), " | ") + ")");
     }
     if (gate.metric.empty()) {
-      Fail(at, dotted + ".metric", "is required (" + Join(kMetrics, " | ") + ")");
+      Fail(at, dotted + ".metric", "is required (" + Join(GateMetrics(), " | ") + ")");
     }
     if (gate.metric == kRatio.metric && gate.method != kRatio.method) {
       Fail(seen["metric"], dotted + ".metric",

@@ -103,6 +103,10 @@ struct Gate {
   std::string BoundText() const;
 };
 
+// The metrics a gate may name: summary.csv's score metrics (settings aside), from the column
+// table of report/score_columns.h, in results.csv's order.
+const std::vector<std::string>& GateMetrics();
+
 // The gates of a thresholds file, in file order. Throws GateError for a file
 // that cannot be read and for every problem described above.
 std::vector<Gate> LoadGates(const std::filesystem::path& path);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "fuzz_check.h"
+#include "pipeline/methods.h"
 #include "sweep/gate.h"
 
 namespace {
@@ -39,11 +40,21 @@ bool Known(const std::string& s, const std::vector<std::string>& valid) {
   return false;
 }
 
+// A scored method's entry by name (pipeline/methods.h), or nullptr.
+const jcsweep::pipeline::MethodInfo* MethodNamed(const std::string& name) {
+  for (const jcsweep::pipeline::MethodInfo& m : jcsweep::pipeline::AllMethods()) {
+    if (m.name == name) return &m;
+  }
+  return nullptr;
+}
+
 void CheckGate(const Gate& g, int index) {
   FUZZ_CHECK(g.index == index);
-  FUZZ_CHECK(Known(g.method, {"sfo", "sfo_unfiltered", "som"}));
-  FUZZ_CHECK(Known(g.metric, {"rmse_mm", "r_x", "r_y", "rmse_ratio_to_som"}));
+  const jcsweep::pipeline::MethodInfo* method = MethodNamed(g.method);
+  FUZZ_CHECK(method != nullptr);  // a scored method: the stage vmm has no columns
+  FUZZ_CHECK(Known(g.metric, jcsweep::sweep::GateMetrics()));
   FUZZ_CHECK(g.metric != "rmse_ratio_to_som" || g.method == "sfo");
+  FUZZ_CHECK(g.metric != "proximal_rmse_mm" || method->two_sensor());
   FUZZ_CHECK(g.min || g.max);
   FUZZ_CHECK(!g.min || std::isfinite(*g.min));
   FUZZ_CHECK(!g.max || std::isfinite(*g.max));

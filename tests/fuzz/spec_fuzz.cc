@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <numbers>
 #include <set>
 #include <string>
 #include <string_view>
@@ -98,11 +99,17 @@ void CheckCase(const SweepCase& c, std::size_t index, const std::set<std::string
   FUZZ_CHECK(Int(c, "vmm_max_iterations") == o.vmm.max_iterations);
   FUZZ_CHECK(Int(c, "som_max_iterations") == o.som.max_iterations);
   FUZZ_CHECK(Int(c, "integrator_max_steps") == s.integrator.max_steps_per_output);
+  FUZZ_CHECK(Float(c, "angle_sta_spring_cos1_m") == s.sta.spring_by_angle_m.cos[0]);
+  FUZZ_CHECK(Float(c, "angle_sta_across_sin3_m") == s.sta.across_by_angle_m.sin[2]);
+  FUZZ_CHECK(std::abs(Float(c, "angle_sta_rotation_cos2_deg") * std::numbers::pi / 180.0 -
+                      s.sta.rotation_by_angle_rad.cos[1]) <=
+             1e-15 * std::abs(s.sta.rotation_by_angle_rad.cos[1]));
 
   // Constraints between parameters, on every grid point.
   FUZZ_CHECK(o.prep.cutoff_hz < s.sample_rate_hz / 2.0);
   FUZZ_CHECK(o.post.cutoff_hz < s.sample_rate_hz / 2.0);
   FUZZ_CHECK(Float(c, "spring_amplitude_m") <= 0.5 * s.pendulum.link_length_m);
+  FUZZ_CHECK(s.sta.spring_by_angle_m.Reach() <= 0.5 * s.pendulum.link_length_m);
   for (const Value& v : c.values) {
     if (const double* d = std::get_if<double>(&v)) FUZZ_CHECK(std::isfinite(*d));
   }
