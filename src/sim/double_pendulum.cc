@@ -13,13 +13,6 @@ namespace {
 
 bool PositiveFinite(double x) { return std::isfinite(x) && x > 0.0; }
 
-// The elbow angle beta = th2 - th1 and its rate and acceleration.
-struct ElbowAngle {
-  double value = 0.0;
-  double rate = 0.0;
-  double accel = 0.0;
-};
-
 Eigen::Vector2d Along(double theta) { return {std::sin(theta), -std::cos(theta)}; }
 Eigen::Vector2d Normal(double theta) { return {std::cos(theta), std::sin(theta)}; }
 
@@ -34,7 +27,7 @@ Vec3 ToSensor(double psi, const Eigen::Vector2d& v) {
 // follows the elbow angle beta = th2 - th1.
 MountedSensorKinematics EvaluateMounted(double side, double distance, const StaModel& sta, double t,
                                         double theta, double theta_dot, double theta_ddot,
-                                        const ElbowAngle& beta,
+                                        const StaSample& beta,  // elbow angle th2 - th1
                                         const Eigen::Vector2d& elbow_position,
                                         const Eigen::Vector2d& elbow_acceleration,
                                         double orientation_offset) {
@@ -203,8 +196,9 @@ DoublePendulumKinematics EvaluateDoublePendulum(const DoublePendulumParams& para
   k.elbow_position = l1 * Along(theta[0]);
   k.elbow_acceleration =
       l1 * (theta_ddot[0] * Normal(theta[0]) - theta_dot[0] * theta_dot[0] * Along(theta[0]));
-  const ElbowAngle beta{theta[1] - theta[0], theta_dot[1] - theta_dot[0],
-                        theta_ddot[1] - theta_ddot[0]};
+  // The elbow angle beta = th2 - th1, with its rate and acceleration.
+  const StaSample beta{theta[1] - theta[0], theta_dot[1] - theta_dot[0],
+                       theta_ddot[1] - theta_ddot[0]};
   // y_s1 = -u1 is R(th1) e_y; y_s2 = u2 is R(th2 + pi) e_y.
   k.proximal = EvaluateMounted(-1.0, mount.proximal_distance_m, mount.proximal_sta, t, theta[0],
                                theta_dot[0], theta_ddot[0], beta, k.elbow_position,

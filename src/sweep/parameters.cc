@@ -405,7 +405,9 @@ std::vector<Param> MechanismAndObservabilityParams() {
 // The angle-driven STA's series (sim/sta.h (A1)): which signal a parameter sets.
 enum class AngleSignal { kSpring, kAcross, kRotation };
 
-sim::AngleSeries& SeriesOf(AngleSignal signal, sim::StaModel& sta) {
+// The series of `signal` in `sta` (const or not).
+template <typename Sta>
+auto& SeriesOf(AngleSignal signal, Sta& sta) {
   switch (signal) {
     case AngleSignal::kSpring: return sta.spring_by_angle_m;
     case AngleSignal::kAcross: return sta.across_by_angle_m;
@@ -433,8 +435,7 @@ Param AngleStaParam() {
        std::string("angle-driven STA: ") + kWhat + ", its " + wave.substr(0, 3) + "(" +
            std::to_string(K) + " beta) coefficient (beta: the joint angle)"},
       [](const Builder& b) {
-        sim::StaModel sta = b.spec.simulation.sta;
-        const sim::AngleSeries& f = SeriesOf(kSignal, sta);
+        const sim::AngleSeries& f = SeriesOf(kSignal, b.spec.simulation.sta);
         const double c = kCos ? f.cos[K - 1] : f.sin[K - 1];
         return Value{kRotation ? c / kDeg : c};
       },
