@@ -29,24 +29,10 @@ GaussNewton::GaussNewton(const DataTerm& term, const BatchOptions& options,
       coefficients_(
           DifferencePrior(options.prior_order, 1.0, 1.0 / term.sample_rate_hz).coefficients()),
       b_(std::max(model_.stride() - 1, d_ * options.prior_order)),
-      prior_(cols_, b_),
+      prior_(PriorNormalBand(m_, 1.0 / term.sample_rate_hz, d_, n_, b_)),
       candidate_(cols_),
       options_(options),
-      positive_frames_(positive_frames) {
-  // P^T P of the unit-weight prior, once: lambda^2 times it every solve. It
-  // acts on each of a block's values alike (two sensors: on each vector's
-  // components, block-diagonal, with the same coefficients).
-  for (std::size_t k = 0; k + m_ < n_; ++k) {
-    for (int a = 0; a < d_; ++a) {
-      for (int i = 0; i <= m_; ++i) {
-        for (int j = 0; j <= i; ++j) {
-          prior_.at(static_cast<int>(d_ * (k + i)) + a, static_cast<int>(d_ * (k + j)) + a) +=
-              coefficients_[i] * coefficients_[j];
-        }
-      }
-    }
-  }
-}
+      positive_frames_(positive_frames) {}
 
 GridSolve GaussNewton::SolveAt(double lambda, std::vector<double>& x,
                                const std::vector<double>& rho) {

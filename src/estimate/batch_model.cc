@@ -40,6 +40,22 @@ bool DifferencePrior::Evaluate(double const* const* parameters, double* residual
 
 namespace batch {
 
+SymmetricBand PriorNormalBand(int order, double h, int d, std::size_t n, int b) {
+  const std::vector<double> c = DifferencePrior(order, 1.0, h).coefficients();
+  SymmetricBand band(static_cast<int>(d * n), b);
+  for (std::size_t k = 0; k + order < n; ++k) {
+    for (int a = 0; a < d; ++a) {
+      for (int i = 0; i <= order; ++i) {
+        for (int j = 0; j <= i; ++j) {
+          band.at(static_cast<int>(d * (k + i)) + a, static_cast<int>(d * (k + j)) + a) +=
+              c[i] * c[j];
+        }
+      }
+    }
+  }
+  return band;
+}
+
 KinematicStencil StencilOf(std::size_t k, std::size_t n, double h) {
   KinematicStencil s;
   s.first = std::clamp<std::size_t>(k, 1, n - 2) - 1;

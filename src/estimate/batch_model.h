@@ -56,6 +56,7 @@
 #include <Eigen/Geometry>  // cross()
 
 #include "core/types.h"
+#include "estimate/banded_ldlt.h"
 #include "estimate/batch.h"
 #include "estimate/eq2.h"
 
@@ -90,6 +91,11 @@ class DifferencePrior : public ceres::CostFunction {
 };
 
 namespace batch {
+
+// P^T P of (M4) at unit weight over n blocks of d values (acting on each of a block's values
+// alike), as a band of half-bandwidth b >= d m: the prior's part of the normal matrix,
+// lambda^2 times it.
+SymmetricBand PriorNormalBand(int order, double h, int d, std::size_t n, int b);
 
 // The values each sensor contributes to a block: r's X-Y, or all of r
 // (free_z).

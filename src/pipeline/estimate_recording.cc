@@ -24,6 +24,9 @@ void WarnAbout(const SegmentEstimate& e, const std::function<void(const std::str
          e.suitability.reason);
   }
   for (const MethodRun& m : e.estimates.runs) {
+    for (const std::string& note : m.messages) {
+      warn(e.where + ": " + std::string(Info(m.method).name) + ": " + note);
+    }
     if (Info(m.method).always_runs || m.error.empty()) continue;
     warn(e.where + ": " + std::string(Info(m.method).name) +
          " could not estimate (its columns are empty): " + m.error);

@@ -20,9 +20,11 @@ bool Contains(const std::vector<Method>& methods, Method method) {
 // static, so that other files' static initialisers may use the registry.
 const std::vector<MethodEntry>& Registry() {
   static const std::vector<MethodEntry> registry = {
-      entries::Sfo(),          entries::SfoUnfiltered(), entries::Som(),
-      entries::WindowedSom(),  entries::Batch(),         entries::BatchRigid(),
-      entries::TwoSensorSom(), entries::TwoSensorSfo(),  entries::TwoSensorBatch(),
+      entries::Sfo(),          entries::SfoUnfiltered(),
+      entries::Som(),          entries::WindowedSom(),
+      entries::Batch(),        entries::BatchRigid(),
+      entries::GravityBatch(), entries::TwoSensorSom(),
+      entries::TwoSensorSfo(), entries::TwoSensorBatch(),
       entries::Vmm(),
   };
   return registry;
@@ -190,6 +192,10 @@ std::string EstimatorOptions::Validate(double sample_rate_hz) const {
   if (std::string e = viability.Validate(); !e.empty()) return e;
   if (std::string e = windowed_som.Validate(sample_rate_hz); !e.empty()) return e;
   if (std::string e = batch.Validate(sample_rate_hz); !e.empty()) return e;
+  if (!(std::isfinite(gravity_batch.tilt_sd_limit_rad) && gravity_batch.tilt_sd_limit_rad > 0.0)) {
+    return "gravity_batch tilt standard-deviation limit must be finite and > 0 rad, got " +
+           std::to_string(gravity_batch.tilt_sd_limit_rad);
+  }
   for (Method m : methods) {
     const MethodInfo& info = Info(m);
     if (!info.scored) return "'" + std::string(info.name) + "' is a stage, not a method to select";

@@ -16,6 +16,9 @@
 //   batch             sfo              every frame jointly, kinematic STA model,
 //                                      bandwidth by correlated GCV (estimate/batch.h)
 //   batch_rigid       sfo              the same with the rigid Eq. (1) model
+//   gravity_batch     sfo              every frame jointly with gravity's direction from the
+//                                      integrated gyro: initial tilt and gyro bias
+//                                      estimated too (estimate/gravity_batch.h); planar only
 //   two_sensor_som    (second IMU)     Seel's two-sensor constant pair
 //                                      (estimate/two_sensor.h)
 //   two_sensor_sfo    (second IMU)     its SFO-style per-frame variant, post-filtered
@@ -93,6 +96,7 @@
 #include "estimate/batch.h"
 #include "estimate/diagnostics.h"
 #include "estimate/frame_solver.h"
+#include "estimate/gravity_batch.h"
 #include "estimate/observability.h"
 #include "estimate/post_filter.h"
 #include "estimate/sfo.h"
@@ -112,6 +116,7 @@ enum class Method {
   kWindowedSom,
   kBatch,
   kBatchRigid,
+  kGravityBatch,
   kTwoSensorSom,
   kTwoSensorSfo,
   kTwoSensorBatch,
@@ -134,6 +139,8 @@ struct EstimatorOptions {
   estimate::WindowedSomOptions windowed_som;
   // batch.preparation is replaced by `prep`, batch.kinematic by the method.
   estimate::BatchOptions batch;
+  // gravity_batch.batch is replaced by `batch` (its preparation by `prep`).
+  estimate::GravityBatchOptions gravity_batch;
 
   // "" when valid, else what is wrong.
   std::string Validate(double sample_rate_hz) const;
@@ -182,8 +189,10 @@ struct MethodRun {
   Series3 r;
   Series3 r_proximal;  // two-sensor methods: the proximal sensor's vector (r is the distal's)
   Series3 sd;          // per-frame standard deviation of r where the method has one (none yet)
-  std::vector<double> settings;       // parallel to MethodInfo::settings; NaN when it failed
-  std::vector<std::string> messages;  // what the method noted about the data (none yet)
+  std::vector<double> settings;  // parallel to MethodInfo::settings; NaN when it failed
+  // What the method noted about the data (gravity_batch: a poorly determined tilt); estimate
+  // prints each as a warning.
+  std::vector<std::string> messages;
   // Why the method could not estimate from these data; empty when it ran.
   // Only further methods fail this way: the others' failures are the case's.
   std::string error;

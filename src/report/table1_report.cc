@@ -496,7 +496,12 @@ std::string FurtherMethodsSection(const std::vector<pipeline::Table1Case>& cases
      << " estimator puts those terms in the model and solves every frame at once with a"
      << " smoothness prior, so its remaining error is the noise the smoothing lets"
      << " through. The moving-window SOM follows slow STA without any model of it but"
-     << " averages over a whole swing, so fast STA (case 5hz) escapes it.\n\n";
+     << " averages over a whole swing, so fast STA (case 5hz) escapes it. The gravity"
+     << " batch adds what Eq. (2) throws away, the direction of gravity in the sensor"
+     << " frame, tracked by the integrated gyro from an initial tilt and a gyro bias that it"
+     << " estimates too: two equations a frame instead of one, so where the STA is fast"
+     << " (case 5hz) the prior can follow it more closely; its prior order (1 or 2) is"
+     << " chosen with the bandwidth.\n\n";
   return md.str();
 }
 

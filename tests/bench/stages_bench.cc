@@ -14,6 +14,8 @@
 // Run: jcsweep_bench [--benchmark_filter=REGEX] [--benchmark_repetitions=N]
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -27,6 +29,7 @@
 #include "estimate/batch.h"
 #include "estimate/eq2.h"
 #include "estimate/frame_solver.h"
+#include "estimate/gravity_batch.h"
 #include "estimate/post_filter.h"
 #include "estimate/sfo.h"
 #include "estimate/som.h"
@@ -312,6 +315,45 @@ void BM_Batch(benchmark::State& state) {
   state.counters["bandwidth_hz"] = last.bandwidth_hz;
 }
 BENCHMARK(BM_Batch)->ArgName("fixed")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The batch estimator with the gravity direction (estimate/gravity_batch.h), as BM_Batch:
+// from the post-filtered SFO series, arg 0 the bandwidth by correlated GCV, arg 1 a stated
+// 1 Hz. Its target is at most twice batch's time per case: ratio_to_batch is its mean time
+// over that of RunBatch in the same configuration, timed here on the same thread after the
+// loop (as many calls as the loop made, at least 5).
+void BM_GravityBatch(benchmark::State& state) {
+  const CaseData& c = Case4();
+  estimate::GravityBatchOptions options;
+  options.batch.preparation = c.options.prep;
+  if (state.range(0) == 1) {
+    options.batch.smoothing = estimate::BatchSmoothing::kFixedBandwidth;
+    options.batch.bandwidth_hz = 1.0;
+  }
+  estimate::GravityBatchResult last;
+  const auto start = std::chrono::steady_clock::now();
+  for (auto _ : state) {
+    last =
+        estimate::RunGravityBatch(c.prepared, c.frames, c.Sfo(), c.options.gravity_m_s2, options);
+    benchmark::DoNotOptimize(last.r.data());
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::int64_t calls = std::max<std::int64_t>(state.iterations(), 5);
+  const auto batch_start = std::chrono::steady_clock::now();
+  for (std::int64_t i = 0; i < calls; ++i) {
+    benchmark::DoNotOptimize(
+        estimate::RunBatch(c.prepared, c.frames, c.Sfo(), c.options.gravity_m_s2, options.batch)
+            .r.data());
+  }
+  const double batch_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - batch_start).count();
+  state.SetItemsProcessed(state.iterations() * Frames(c));
+  state.counters["grid_points"] = static_cast<double>(last.grid.size());
+  state.counters["bandwidth_hz"] = last.bandwidth_hz;
+  state.counters["ratio_to_batch"] = (seconds / static_cast<double>(state.iterations())) /
+                                     (batch_seconds / static_cast<double>(calls));
+}
+BENCHMARK(BM_GravityBatch)->ArgName("fixed")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The moving-window SOM (estimate/windowed_som.h) with its defaults: a
 // one-swing window every 50 ms, warm-started from SOM's vector.

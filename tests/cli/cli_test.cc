@@ -45,13 +45,13 @@ TEST(CliTest, EstimateOnASimulatedRecordingReproducesItsTable1Row) {
     EXPECT_TRUE(near(summary.at("sfo").at("r_x"), rows.at(c).at("sfo_r_x"))) << c;
     EXPECT_TRUE(near(summary.at("sfo").at("r_y"), rows.at(c).at("sfo_r_y"))) << c;
     // The further methods, by default all of them in both commands.
-    for (const std::string m : {"windowed_som", "batch", "batch_rigid"}) {
+    for (const std::string m : {"windowed_som", "batch", "batch_rigid", "gravity_batch"}) {
       EXPECT_TRUE(near(summary.at(m).at("rmse_mm"), rows.at(c).at(m + "_rmse_mm")))
           << c << " " << m;
     }
     const CsvRows series = ReadCsv(out / "estimate.csv");
     EXPECT_EQ(series.size(), 2514u);              // header + 2513 frames
-    EXPECT_EQ(series[0].size(), 1u + 6 * 3 + 2);  // t, six series, residual, iterations
+    EXPECT_EQ(series[0].size(), 1u + 7 * 3 + 2);  // t, seven series, residual, iterations
   }
 }
 
@@ -85,10 +85,10 @@ TEST(CliTest, TwoSensorsRoundTripThroughSimulateAndEstimate) {
   }
   EXPECT_GT(std::stod(summary.at("som").at("rmse_mm")), 10.0);
   const CsvRows series = ReadCsv(out / "estimate.csv");
-  // t, six one-sensor series, three two-sensor methods with two vectors
+  // t, seven one-sensor series, three two-sensor methods with two vectors
   // each, residual, iterations.
-  EXPECT_EQ(series[0].size(), 1u + (6 + 6) * 3 + 2);
-  EXPECT_EQ(series[0][1 + 9 * 3], "two_sensor_sfo_proximal_x_mm");
+  EXPECT_EQ(series[0].size(), 1u + (7 + 6) * 3 + 2);
+  EXPECT_EQ(series[0][1 + 10 * 3], "two_sensor_sfo_proximal_x_mm");
 }
 
 TEST(CliTest, ThreeDimensionalRecordingsAreEstimatedAndScoredInFull) {

@@ -44,6 +44,12 @@ constexpr const char* kTable1Summary =
     "0000000000000004,4,batch,r_x,1,0,1.000,,1.000,1.000,,\n"
     "0000000000000004,4,batch,r_y,1,0,1.000,,1.000,1.000,,\n"
     "0000000000000005,5,sfo,rmse_mm,1,0,1.31,,1.31,1.31,,\n"
+    "0000000000000001,1,gravity_batch,rmse_mm,1,0,0.041,,0.041,0.041,,\n"
+    "0000000000000002,2,gravity_batch,rmse_mm,1,0,0.101,,0.101,0.101,,\n"
+    "0000000000000003,3,gravity_batch,rmse_mm,1,0,0.106,,0.106,0.106,,\n"
+    "0000000000000004,4,gravity_batch,rmse_mm,1,0,0.099,,0.099,0.099,,\n"
+    "0000000000000005,5,gravity_batch,rmse_mm,1,0,0.267,,0.267,0.267,,\n"
+    "0000000000000006,5hz,gravity_batch,rmse_mm,1,0,1.778,,1.778,1.778,,\n"
     "0000000000000006,5hz,batch,rmse_mm,1,0,3.740,,3.740,3.740,,\n"
     "0000000000000006,5hz,batch,r_x,1,0,0.971,,0.971,0.971,,\n"
     "0000000000000006,5hz,batch,r_y,1,0,0.966,,0.966,0.966,,\n"
@@ -80,7 +86,7 @@ TEST(GateCliTest, ShippedTable1GatesPassWithExit0AndPrintTheTable) {
       << r.output;
   EXPECT_TRUE(Contains(r.output, "SFO r_x >= 0.78")) << r.output;
   EXPECT_FALSE(Contains(r.output, "FAIL")) << r.output;
-  EXPECT_TRUE(r.output.ends_with("\n30 passed, 0 failed\n")) << r.output;
+  EXPECT_TRUE(r.output.ends_with("\n36 passed, 0 failed\n")) << r.output;
 }
 
 TEST(GateCliTest, AFailedBoundGivesExit1) {
@@ -98,7 +104,7 @@ TEST(GateCliTest, AFailedBoundGivesExit1) {
   EXPECT_TRUE(LineOf(r.output, "SOM RMSE within 5 % of 13.85 mm ")
                   .ends_with(" FAIL: no matching grid point"))
       << r.output;
-  EXPECT_TRUE(r.output.ends_with("\n28 passed, 2 failed\n")) << r.output;
+  EXPECT_TRUE(r.output.ends_with("\n34 passed, 2 failed\n")) << r.output;
 }
 
 TEST(GateCliTest, MissingValuesFailUnlessAllowed) {
@@ -161,7 +167,7 @@ TEST(GateCliTest, BadInputsGiveExit2WithFileLineAndColumn) {
   const CommandResult malformed = RunJcsweep("gate " + gates.string() + " " + broken.string());
   EXPECT_EQ(malformed.exit_code, 2) << malformed.output;
   EXPECT_TRUE(Contains(malformed.output,
-                       (broken / "summary.csv").string() + ":34: expected 12 cells, got 3"))
+                       (broken / "summary.csv").string() + ":40: expected 12 cells, got 3"))
       << malformed.output;
 
   const CommandResult no_dir = RunJcsweep("gate " + gates.string());

@@ -189,6 +189,15 @@ TEST_F(Table1Test, TheBatchEstimatorMeetsTheTargets) {
   }
 }
 
+// Issue 15's target for gravity_batch: no worse than batch + 0.2 mm in every case (it has
+// strictly more equations), in the same run. Measured (root seed 1): 0.041 / 0.101 / 0.106 /
+// 0.099 / 0.267 / 1.778 mm against batch's 0.121 / 0.100 / 0.099 / 0.106 / 0.210 / 3.740.
+TEST_F(Table1Test, TheGravityBatchIsNoWorseThanTheBatch) {
+  for (const char* c : {"1", "2", "3", "4", "5", "5hz"}) {
+    EXPECT_LE(Value(c, "gravity_batch_rmse_mm"), Value(c, "batch_rmse_mm") + 0.2) << "case " << c;
+  }
+}
+
 TEST_F(Table1Test, OutputDoesNotDependOnTheThreadCount) {
   EXPECT_EQ(WithoutTimingColumns(ReadCsv(*one_thread_ / "table1.csv")),
             WithoutTimingColumns(ReadCsv(*two_threads_ / "table1.csv")));

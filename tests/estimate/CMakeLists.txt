@@ -13,3 +13,4 @@ jcsweep_add_test(windowed_som_test.cc DEPS jcsweep_estimate jcsweep_sim jcsweep_
 jcsweep_add_test(screening_test.cc DEPS jcsweep_estimate jcsweep_sim)
 jcsweep_add_test(observability_test.cc DEPS jcsweep_estimate jcsweep_sim jcsweep_prep)
 jcsweep_add_test(two_sensor_test.cc DEPS jcsweep_estimate jcsweep_sim jcsweep_prep)
+jcsweep_add_test(gravity_batch_test.cc DEPS jcsweep_estimate jcsweep_sim jcsweep_prep)

@@ -45,9 +45,11 @@ TEST(MechanismsTest, EveryEstimatorRecoversTheVectorInThreeDimensionsOnRigidData
   const Vec3 truth = result.recording.true_r->front();
   EXPECT_GT(std::abs(truth.z()), 0.01);
   EXPECT_NEAR(result.estimates.Get(Method::kSom).r[0].z(), truth.z(), 1e-4);  // measured 2e-5 m
-  // The two-sensor methods need a second IMU: empty, with the reason.
+  // The two-sensor methods need a second IMU, and the planar-only ones (gravity_batch) refuse
+  // 3-D motion: empty, with the reason.
   for (const MethodRun& e : result.estimates.runs) {
-    EXPECT_EQ(Info(e.method).two_sensor(), !e.error.empty()) << Info(e.method).name;
+    EXPECT_EQ(Info(e.method).two_sensor() || !Info(e.method).three_d, !e.error.empty())
+        << Info(e.method).name;
   }
 }
 

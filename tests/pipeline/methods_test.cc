@@ -30,7 +30,8 @@ TEST(MethodsTest, SelectionIsInRegistryOrderWithoutRepeats) {
   // "all" is every one-sensor further method, "two_sensor" every two-sensor
   // one; together they are every further method.
   EXPECT_EQ(SelectMethods("all"),
-            (std::vector<Method>{Method::kWindowedSom, Method::kBatch, Method::kBatchRigid}));
+            (std::vector<Method>{Method::kWindowedSom, Method::kBatch, Method::kBatchRigid,
+                                 Method::kGravityBatch}));
   EXPECT_EQ(
       SelectMethods("two_sensor"),
       (std::vector<Method>{Method::kTwoSensorSom, Method::kTwoSensorSfo, Method::kTwoSensorBatch}));
@@ -40,14 +41,14 @@ TEST(MethodsTest, SelectionIsInRegistryOrderWithoutRepeats) {
   EXPECT_TRUE(SelectMethods("paper").empty());
   EXPECT_TRUE(SelectMethods("sfo, som").empty());  // the paper's always run
   EXPECT_EQ(SelectMethods(" batch , paper"), (std::vector<Method>{Method::kBatch}));
-  EXPECT_EQ(MethodNames(SelectMethods("all")), "windowed_som,batch,batch_rigid");
+  EXPECT_EQ(MethodNames(SelectMethods("all")), "windowed_som,batch,batch_rigid,gravity_batch");
   for (const MethodInfo& m : AllMethods()) EXPECT_EQ(&Info(m.method), &m);
 }
 
 TEST(MethodsTest, UnknownAndEmptyNamesAreRefusedByName) {
   EXPECT_EQ(SelectionError("bach"),
             "unknown method 'bach'; did you mean 'batch'? (known: all, two_sensor, paper, sfo, "
-            "sfo_unfiltered, som, windowed_som, batch, batch_rigid, two_sensor_som, "
+            "sfo_unfiltered, som, windowed_som, batch, batch_rigid, gravity_batch, two_sensor_som, "
             "two_sensor_sfo, two_sensor_batch)");
   EXPECT_EQ(SelectionError("batch,,som"), "empty method name in 'batch,,som'");
   EXPECT_EQ(SelectionError(""), "empty method name in ''");
@@ -84,18 +85,19 @@ TEST(MethodsTest, FurtherMethodsAreScoredLikeThePapersAndLeaveThemUnchanged) {
   EXPECT_EQ(all.scores.Get(Method::kSom).score.rmse_mm,
             paper.scores.Get(Method::kSom).score.rmse_mm);
   const std::vector<MethodRun> further = Further(all.estimates);
-  ASSERT_EQ(further.size(), 3u);
-  ASSERT_EQ(all.scores.methods.size(), 6u);  // the paper's three first, in registry order
+  const std::size_t count = SelectMethods("all").size();
+  ASSERT_EQ(further.size(), count);
+  ASSERT_EQ(all.scores.methods.size(), 3u + count);  // the paper's three first, in registry order
   const Series3& truth = *all.recording.true_r;
-  for (std::size_t i = 0; i < 3; ++i) {
+  for (std::size_t i = 0; i < count; ++i) {
     const MethodRun& e = further[i];
     EXPECT_EQ(e.method, FurtherMethods()[i]);
     EXPECT_EQ(all.scores.methods[3 + i].method, e.method);
     ASSERT_EQ(e.r.size(), truth.size());
     const score::Score direct = score::ScoreSeries(e.r, truth);
     EXPECT_EQ(all.scores.Get(e.method).score.rmse_mm, direct.rmse_mm) << Info(e.method).name;
-    ASSERT_EQ(e.settings.size(), 1u);
-    EXPECT_GT(e.settings[0], 0.0) << Info(e.method).name;
+    ASSERT_EQ(e.settings.size(), Info(e.method).settings.size());
+    EXPECT_GT(e.settings[0], 0.0) << Info(e.method).name;  // the bandwidth or the window
     EXPECT_EQ(all.scores.Get(e.method).settings, e.settings);
     EXPECT_GT(e.seconds, 0.0);
   }
@@ -127,8 +129,8 @@ TEST(MethodsTest, ScreeningAppliesToEveryMethod) {
   EXPECT_NE(held.estimates.Get(Method::kSom).r, kept.estimates.Get(Method::kSom).r);
   const std::vector<MethodRun> held_further = Further(held.estimates);
   const std::vector<MethodRun> kept_further = Further(kept.estimates);
-  ASSERT_EQ(held_further.size(), 3u);
-  for (std::size_t i = 0; i < 3; ++i) {
+  ASSERT_EQ(held_further.size(), SelectMethods("all").size());
+  for (std::size_t i = 0; i < held_further.size(); ++i) {
     EXPECT_NE(held_further[i].r, kept_further[i].r) << Info(held_further[i].method).name;
     for (const Vec3& r : held_further[i].r) ASSERT_TRUE(r.allFinite());
   }
@@ -139,8 +141,8 @@ TEST(MethodsTest, ScreeningAppliesToEveryMethod) {
   EXPECT_EQ(gapped.scores.Get(Method::kSfo).score.num_frames, viable);
   EXPECT_EQ(gapped.scores.Get(Method::kSom).score.num_frames, viable);
   const std::vector<MethodRun> gapped_further = Further(gapped.estimates);
-  ASSERT_EQ(gapped_further.size(), 3u);
-  for (std::size_t i = 0; i < 3; ++i) {
+  ASSERT_EQ(gapped_further.size(), SelectMethods("all").size());
+  for (std::size_t i = 0; i < gapped_further.size(); ++i) {
     const MethodRun& e = gapped_further[i];
     EXPECT_EQ(gapped.scores.Get(e.method).score.num_frames, viable);
     EXPECT_TRUE(std::isfinite(gapped.scores.Get(e.method).score.rmse_mm));

@@ -119,13 +119,13 @@ TEST(GateTest, RejectsEveryMistakeWithFileLineColumnAndKey) {
        "t.toml:5:1: key 'gate[1].alow_missing': unknown key; did you mean 'allow_missing'?"},
       {"[[gate]]\nmetric = \"rmse_mm\"\nmax = 1\n",
        "t.toml:1:1: key 'gate[1].method': is required (sfo | sfo_unfiltered | som | "
-       "windowed_som | batch | batch_rigid | two_sensor_som | two_sensor_sfo | "
+       "windowed_som | batch | batch_rigid | gravity_batch | two_sensor_som | two_sensor_sfo | "
        "two_sensor_batch)"},
       {"[[gate]]\nmethod = \"som\"\nmax = 1\n", "t.toml:1:1: key 'gate[1].metric': is required"},
       {"[[gate]]\nmethod = \"sf\"\n",
        "t.toml:2:10: key 'gate[1].method': unknown method 'sf'; expected one of sfo, "
-       "sfo_unfiltered, som, windowed_som, batch, batch_rigid, two_sensor_som, two_sensor_sfo, "
-       "two_sensor_batch; did you mean 'sfo'?"},
+       "sfo_unfiltered, som, windowed_som, batch, batch_rigid, gravity_batch, two_sensor_som, "
+       "two_sensor_sfo, two_sensor_batch; did you mean 'sfo'?"},
       {ok + ok + ok + "metric = \"rmse\"\n", "t.toml:13:10: "},  // a duplicate key is a TOML error
       {"[[gate]]\nmethod = \"sfo\"\nmetric = \"rmse\"\nmax = 1\n",
        "t.toml:3:10: key 'gate[1].metric': unknown metric 'rmse'; expected one of rmse_mm, r_x, "
@@ -381,14 +381,15 @@ TEST(GateTest, ShippedTable1GatesPassOnTheCommittedTable1) {
     add("batch", "rmse_mm", row["batch_rmse_mm"]);
     add("batch", "r_x", row["batch_r_x"]);
     add("batch", "r_y", row["batch_r_y"]);
+    add("gravity_batch", "rmse_mm", row["gravity_batch_rmse_mm"]);
   }
   ASSERT_EQ(id, 6) << "cases 1, 2, 3, 4, 5, 5hz";
   const std::vector<Gate> gates = LoadGates(SourceDir() / "sweeps/gates/table1.toml");
-  ASSERT_EQ(gates.size(), 30u);
+  ASSERT_EQ(gates.size(), 36u);
   const GateReport report = EvaluateGates(gates, Summary(summary));
   EXPECT_EQ(report.failed, 0) << report.Table();
-  EXPECT_EQ(report.passed, 30) << report.Table();
-  EXPECT_NE(report.Table().find("\n30 passed, 0 failed\n"), std::string::npos);
+  EXPECT_EQ(report.passed, 36) << report.Table();
+  EXPECT_NE(report.Table().find("\n36 passed, 0 failed\n"), std::string::npos);
   for (const Gate& g : gates) {
     // One grid point each, named by case; SOM's bounds bracket the paper.
     ASSERT_EQ(g.where.size(), 1u);

@@ -19,6 +19,7 @@ MethodEntry Vmm();
 MethodEntry WindowedSom();
 MethodEntry Batch();
 MethodEntry BatchRigid();
+MethodEntry GravityBatch();
 
 // methods/two_sensor.cc: the methods with one IMU on each side of the joint.
 MethodEntry TwoSensorSom();

@@ -1,7 +1,11 @@
 // The further one-sensor methods: Seel's fit over a sliding window
-// (estimate/windowed_som.h) and the batch estimator with the kinematic or
-// the rigid data model (estimate/batch.h).
+// (estimate/windowed_som.h), the batch estimator with the kinematic or
+// the rigid data model (estimate/batch.h), and with the gravity direction
+// (estimate/gravity_batch.h).
 #include "pipeline/methods/entries.h"
+
+#include <numbers>
+#include <sstream>
 
 namespace jcsweep::pipeline::entries {
 namespace {
@@ -38,6 +42,29 @@ MethodRun RunBatchModel(const MethodContext& c, bool kinematic) {
 MethodRun RunKinematicBatch(const MethodContext& c) { return RunBatchModel(c, true); }
 MethodRun RunRigidBatch(const MethodContext& c) { return RunBatchModel(c, false); }
 
+// Started from the post-filtered SFO series, as batch is; planar (its entry is not three_d).
+MethodRun RunGravityBatchEntry(const MethodContext& c) {
+  estimate::GravityBatchOptions options = c.options.gravity_batch;
+  options.batch = c.options.batch;
+  options.batch.preparation = c.options.prep;
+  estimate::GravityBatchResult result = estimate::RunGravityBatch(
+      c.prepared, c.frames, c.Need(Method::kSfo).r, c.gravity_m_s2, options, c.frame_weights);
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  MethodRun run;
+  run.r = std::move(result.r);
+  run.settings = {result.bandwidth_hz, static_cast<double>(result.prior_order),
+                  kDeg * result.tilt_sd_rad, kDeg * result.gyro_bias_rad_s};
+  if (result.tilt_poorly_determined) {
+    std::ostringstream out;
+    out << "the initial tilt is poorly determined: its standard deviation is "
+        << kDeg * result.tilt_sd_rad << " deg, above the limit of "
+        << kDeg * options.tilt_sd_limit_rad
+        << " deg (too short a record, too little turning, or too wide a bandwidth)";
+    run.messages.push_back(out.str());
+  }
+  return run;
+}
+
 }  // namespace
 
 MethodEntry WindowedSom() {
@@ -73,6 +100,20 @@ MethodEntry BatchRigid() {
   info.settings = {"bandwidth_hz"};
   info.options = "batch, prep";
   return {info, RunRigidBatch};
+}
+
+MethodEntry GravityBatch() {
+  MethodInfo info{.method = Method::kGravityBatch,
+                  .name = "gravity_batch",
+                  .label = "gravity batch",
+                  .description =
+                      "all frames jointly, gravity's direction from the integrated gyro (tilt and "
+                      "gyro bias estimated), smoothing by correlated GCV; planar motion"};
+  info.three_d = false;
+  info.needs = {Method::kSfo};
+  info.settings = {"bandwidth_hz", "prior_order", "tilt_sd_deg", "gyro_bias_deg_s"};
+  info.options = "batch, gravity_batch, prep";
+  return {info, RunGravityBatchEntry};
 }
 
 }  // namespace jcsweep::pipeline::entries

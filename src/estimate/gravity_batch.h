@@ -1,0 +1,130 @@
+// The batch estimator with the direction of gravity tracked by the gyroscope (beyond the
+// paper; issue 15): Eq. (2) keeps only the length of f - a, one equation a frame, which in
+// the plane leaves a circle of solutions per frame that only the prior ties together. The
+// gyroscope also tells which way gravity points in the sensor frame, up to the sensor's
+// initial tilt and the gyro's bias, and with it each frame gives a vector equation (two in
+// the plane):
+//
+//   e_k = f_k + g_k(gamma, b) - (K_k r_k + 2 omega~_k x r'_k + r''_k),        (GB1)
+//
+// f the specific force, K = [alpha]x + [omega~]x^2, omega~ = omega - b z the rate less the
+// bias, r' and r'' the batch estimator's finite differences of the unknown series
+// (batch_model.h, (M2)), and g_k gravity in the sensor frame at frame k. Planar motion
+// (rotation about the sensor's Z, which the pipeline turns any hinge's axis onto):
+//
+//   psi_k = gamma + Phi_k - b (t_k - t_0),   g_k = -g_p (sin psi_k, cos psi_k, 0),  (GB2)
+//
+// psi the sensor's angle about Z from the world (0 when its Y points up), gamma = psi_0 the
+// initial tilt, Phi_k the integrated gyro (trapezoid rule with its Euler-Maclaurin end
+// correction from alpha, fourth order in h), and g_p = sqrt(g^2 - mean(f_z)^2) the part of
+// gravity in the plane of motion (g for a vertical plane; a tilted hinge leaves the rest on
+// f_z, which no r changes). The estimate minimises
+//
+//   sum_k w_k^2 |e_k|^2 + lambda^2 sum_k || D^m x_k / h^m ||^2                (GB3)
+//
+// over the series x_k (r's X-Y, Z held at z_fixed), gamma and b, with batch.h's prior,
+// smoothing weight of a bandwidth and its choice by correlated GCV, (B2) over the 2 N
+// residual components (R the prepared noise's correlation on each component, none between
+// them). The prior's order m is chosen from the data too: each of prior_orders (1 and 2 by
+// default) gets its grid search, and the least V wins. Why: with two equations a frame for
+// two unknowns, the data fit any series; only the prior separates STA from noise, and which
+// order does it best depends on the STA. Measured (root seed 1, RMSE in mm, m = 1 / 2 / 3 at
+// each order's chosen bandwidth): Table 1 case 4 0.90 / 0.10 / 0.12, case 5hz 1.78 / 4.67 /
+// 8.49; case 1 for 12 s with 20 mm cos(theta) along the link 7.9 / 19.5 / 18.4, with 3 deg
+// sin(theta) rotation 12.4 / 32.4 / 30.3; V picked the best of the three in each but the
+// last, where it picked m = 1 (12.4 against 30.3; m = 3 never won, so it is not tried).
+//
+// How it is solved. For fixed (gamma, b) (GB1) is linear in x, and its normal matrix
+//
+//   H = J^T W^2 J + lambda^2 P^T P                                            (GB4)
+//
+// is banded (half-bandwidth max(5, 2 m)) and independent of gamma: per grid point H is
+// factored once (banded L D L^T), and (gamma, b) found by variable projection, x(theta) =
+// H^-1 J^T W^2 y(theta), y_k = f_k + g_k - K_k[:, Z] z_fixed, the profile cost minimised by
+// ceres::TinySolver with its exact Jacobian (one back-substitution per parameter). The bias
+// enters K and the Coriolis term as well: those are rebuilt from the chosen grid point's b
+// and the point solved again until b settles (at most kBiasRefreshes times). tr A and
+// tr(A R) come from the factorisation (batch_gcv.h, (G2)); the p = 1 or 2 global unknowns
+// are left out of them (they add at most p to tr(A R), against 2 N of thousands).
+//
+// What the data say about the tilt. Linearised at the solution, with Y = dy/dtheta,
+// Z = W (Y - J H^-1 J^T W^2 Y) and S = (W Y)^T Z,
+//
+//   Cov(theta) = sigma^2 S^-1 (Z^T R Z) S^-1,   sigma^2 = RSS / (2 N - tr(A R)),  (GB5)
+//
+// a sandwich that keeps the residuals' correlation. tilt_sd_rad is gamma's standard
+// deviation; tilt_poorly_determined when it exceeds tilt_sd_limit_rad (1 deg by default:
+// gravity misdirected by 1 deg errs by g sin 1 deg = 0.17 m/s^2, twenty times the
+// accelerometer noise of the paper's sensor, which the series would then have to absorb).
+// A record that hardly turns, or too short for the integrated gyro to tell gamma from a
+// slow drift of r, gets it.
+//
+// What no method can do: a fixed world point seen from the sensor satisfies (GB1) as the
+// joint centre does, so r(t) + R_s(t)^T (d + v t) fits the data exactly as r(t) does
+// (README.md, "What one IMU can determine"); the prior picks among them.
+//
+// Only planar motion for now (free_z must be false; the registry entry refuses 3-D data).
+//
+// Usage:
+//   const std::vector<Frame> frames = MakeFrames(prepared);
+//   GravityBatchOptions options;           // batch's defaults, the bias estimated
+//   options.batch.preparation = prep_options;
+//   const GravityBatchResult result =
+//       RunGravityBatch(prepared, frames, sfo_post_filtered, gravity_m_s2, options);
+//   // result.r: one r per frame; result.initial_tilt_rad, result.tilt_sd_rad,
+//   // result.tilt_poorly_determined; result.gyro_bias_rad_s; result.grid: V per bandwidth.
+#ifndef JCSWEEP_ESTIMATE_GRAVITY_BATCH_H_
+#define JCSWEEP_ESTIMATE_GRAVITY_BATCH_H_
+
+#include <numbers>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/types.h"
+#include "estimate/batch.h"
+#include "estimate/eq2.h"
+
+namespace jcsweep::estimate {
+
+struct GravityBatchOptions {
+  // The prior, the grid and its selection, the preparation (R), z_fixed and the tolerances,
+  // as for RunBatch; kinematic is ignored (the model is (GB1)), free_z must be false, and
+  // robust_scale_m_s2 must be 0 and grid_solver kBanded (neither is built for (GB1)).
+  BatchOptions batch;
+  // The prior orders m to try: each gets its grid search, and the one whose chosen point has
+  // the least V wins (a tie keeps the earlier); empty: batch.prior_order alone.
+  std::vector<int> prior_orders = {1, 2};
+  bool estimate_gyro_bias = true;  // false: b = 0
+  double tilt_sd_limit_rad = std::numbers::pi / 180.0;
+
+  // Empty when valid for this sample rate, else a message naming the violated constraint.
+  std::string Validate(double sample_rate_hz) const;
+};
+
+struct GravityBatchResult : BatchDiagnostics {
+  Series3 r;
+  int prior_order = 0;            // m of the solution (grid: every order's points, in order)
+  double initial_tilt_rad = 0.0;  // gamma of (GB2), in (-pi, pi]
+  double tilt_sd_rad = 0.0;       // its standard deviation, (GB5)
+  bool tilt_poorly_determined = false;
+  double gyro_bias_rad_s = 0.0;  // b of (GB2), about Z
+  double gyro_bias_sd_rad_s = 0.0;
+  double gravity_in_plane_m_s2 = 0.0;  // g_p
+  int bias_refreshes = 0;              // times K was rebuilt from a new b
+};
+
+// frames, prepared and initial (the start series: e.g. the post-filtered SFO) describe the
+// same samples; weights as for RunBatch. The start sets the first tilt and bias (from the
+// gravity the start series implies at each frame) and nothing else: the series itself
+// solves a linear problem. Throws std::invalid_argument for invalid options, sizes, weights
+// or gravity, or data with no informative frames or no gravity in the plane of motion;
+// RunFailure when a normal matrix is not positive definite or the solution is not finite.
+GravityBatchResult RunGravityBatch(const PreparedRecording& prepared,
+                                   const std::vector<Frame>& frames, const Series3& initial,
+                                   double gravity_m_s2, const GravityBatchOptions& options,
+                                   std::span<const double> weights = {});
+
+}  // namespace jcsweep::estimate
+
+#endif  // JCSWEEP_ESTIMATE_GRAVITY_BATCH_H_
