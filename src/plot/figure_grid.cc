@@ -52,9 +52,14 @@ FigureGrid LayoutGrid(std::size_t count, int columns, const std::string& title,
 void DrawFigureTitle(cv::Mat& image, const cv::Rect& title_rect, const std::string& title,
                      const Fonts& fonts) {
   if (title.empty()) return;
+  // A title wider than its band (less a pad each side) is drawn smaller, to fit.
+  Font font = fonts.figure_title;
+  const double room = title_rect.width - 2.0 * fonts.pad;
+  const double width = MeasureText(title, font).width;
+  if (width > room && room > 0.0) font.scale *= room / width;
   DrawText(image, title,
            {title_rect.x + title_rect.width / 2.0, title_rect.y + title_rect.height / 2.0 + 2.0},
-           HAlign::kCenter, VAlign::kCenter, fonts.figure_title, kBlack);
+           HAlign::kCenter, VAlign::kCenter, font, kBlack);
 }
 
 PanelText MeasurePanelText(const std::string& panel_title, const Fonts& fonts) {

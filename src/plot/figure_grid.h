@@ -35,7 +35,8 @@ struct FigureGrid {
 FigureGrid LayoutGrid(std::size_t count, int columns, const std::string& title,
                       const FigureOptions& options, const char* what);
 
-// The figure's title centred in title_rect; nothing for an empty title.
+// The figure's title centred in title_rect, its font scaled down where it would not fit the
+// width; nothing for an empty title.
 void DrawFigureTitle(cv::Mat& image, const cv::Rect& title_rect, const std::string& title,
                      const Fonts& fonts);
 

@@ -28,6 +28,7 @@ using plot::kBlue;
 using plot::kBluishGreen;
 using plot::kRed;
 using plot::kReddishPurple;
+using plot::kSkyBlue;
 using plot::kVermillion;
 using plot::LineStyle;
 using plot::Panel;
@@ -177,6 +178,7 @@ std::pair<Colour, LineStyle> FurtherStyle(Method m) {
   switch (m) {
     case Method::kBatch: return {kVermillion, LineStyle::kSolid};
     case Method::kWindowedSom: return {kBluishGreen, LineStyle::kDashed};
+    case Method::kGravityBatch: return {kSkyBlue, LineStyle::kSolid};
     default: return {kReddishPurple, LineStyle::kDashDot};
   }
 }

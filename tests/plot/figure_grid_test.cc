@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "plot/colour.h"
 #include "plot/figure.h"
@@ -61,6 +62,40 @@ TEST(LayoutGridTest, RejectsNoCellsAndBadOptions) {
   EXPECT_NO_THROW(LayoutGrid(
       1, 1, "", FigureOptions{.panel_width = 120, .panel_height = 100, .font_scale = 10.0},
       "panels"));
+}
+
+// The columns of `image` in which any pixel is not white, as [first, last]; {-1, -1} if none.
+std::pair<int, int> InkedColumns(const cv::Mat& image) {
+  std::pair<int, int> out{-1, -1};
+  for (int x = 0; x < image.cols; ++x) {
+    for (int y = 0; y < image.rows; ++y) {
+      if (image.at<cv::Vec3b>(y, x) != cv::Vec3b(255, 255, 255)) {
+        if (out.first < 0) out.first = x;
+        out.second = x;
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+TEST(DrawFigureTitleTest, ATitleTooWideForItsBandIsDrawnSmallerToFit) {
+  const Fonts fonts = MakeFonts(1.0);
+  const std::string title(60, 'W');
+  const int natural = MeasureText(title, fonts.figure_title).width;
+  // A band half the title's width: the title stays inside it, pad to pad, centred.
+  const int width = natural / 2;
+  cv::Mat image = White(width, 40);
+  DrawFigureTitle(image, cv::Rect(0, 0, width, 40), title, fonts);
+  const auto [first, last] = InkedColumns(image);
+  EXPECT_GE(first, fonts.pad - 2);
+  EXPECT_LE(last, width - fonts.pad + 2);
+  EXPECT_GT(last - first, width / 2);  // shrunk to fit, not to nothing
+  // One that fits keeps its size: as wide as measured.
+  cv::Mat wide = White(2 * natural, 40);
+  DrawFigureTitle(wide, cv::Rect(0, 0, 2 * natural, 40), title, fonts);
+  const auto [a, b] = InkedColumns(wide);
+  EXPECT_NEAR(b - a + 1, natural, 4);
 }
 
 TEST(MeasurePanelTextTest, LinesAreTheFontsHeightsPlusDescenders) {
