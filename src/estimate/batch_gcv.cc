@@ -40,10 +40,17 @@ TraceReach ReachOf(const DataRows& data, int b, int n, int max_lag) {
   TraceReach out;
   out.reach.resize(rows);
   out.w = b;
+  // The rows' last columns, as the estimators lay them out, never decrease: the farthest
+  // column within the lags is then the last row's.
+  const bool ordered = std::is_sorted(data.last.begin(), data.last.end());
   for (int k = 0; k < rows; ++k) {
     int far_column = data.last[k];
-    for (int l = k + 1; l <= std::min(k + max_lag, rows - 1); ++l) {
-      far_column = std::max(far_column, data.last[l]);
+    if (ordered) {
+      far_column = data.last[std::min(k + max_lag, rows - 1)];
+    } else {
+      for (int l = k + 1; l <= std::min(k + max_lag, rows - 1); ++l) {
+        far_column = std::max(far_column, data.last[l]);
+      }
     }
     out.reach[k] = far_column - data.first[k];
     out.w = std::max(out.w, out.reach[k]);
@@ -86,9 +93,10 @@ void RowTimesZ(const double* jk, int c, int width, int stride, int reach_k, ZRin
 }
 
 // Data row k's share of (G2), once Z's rows first[k] .. are done: A_kk =
-// sum_p j_k[p] y_p and A_kl = sum_q j_l[q] y_{first[l] - c + q}.
+// sum_p j_k[p] y_p and A_kl = sum_q j_l[q] y_{first[l] - c + q}, over the lags that are
+// multiples of lag_step (rho is 0 at the others: LagStep).
 template <int kS>
-void AddRowTraces(const DataRows& data, int k, int reach_k, int max_lag,
+void AddRowTraces(const DataRows& data, int k, int reach_k, int max_lag, int lag_step,
                   const std::vector<double>& rho, ZRing& z, std::vector<double>& y,
                   InfluenceTraces& traces) {
   const int stride = kS > 0 ? kS : data.stride;
@@ -102,7 +110,8 @@ void AddRowTraces(const DataRows& data, int k, int reach_k, int max_lag,
   // sum_{l > k} rho_{l-k} A_kl in two interleaved partial sums (the lags are
   // independent; one running sum would chain their additions).
   double off_diagonal[2] = {0.0, 0.0};
-  for (int l_row = k + 1; l_row <= far; ++l_row) {
+  int parity = 0;
+  for (int l_row = k + lag_step; l_row <= far; l_row += lag_step, parity ^= 1) {
     const double* jl = data.row(l_row);
     const double* yl = y.data() + (data.first[l_row] - c);
     double a_kl = 0.0;
@@ -111,11 +120,23 @@ void AddRowTraces(const DataRows& data, int k, int reach_k, int max_lag,
     } else {
       for (int q = 0; q <= data.last[l_row] - data.first[l_row]; ++q) a_kl += jl[q] * yl[q];
     }
-    off_diagonal[(l_row - k) & 1] += rho[l_row - k] * a_kl;
+    off_diagonal[parity] += rho[l_row - k] * a_kl;
   }
   traces.influence += a_kk;
   // A and R symmetric: each l > k stands for l < k too.
   traces.correlated += rho[0] * a_kk + 2.0 * (off_diagonal[0] + off_diagonal[1]);
+}
+
+// The largest step s in {1, 2, 3} such that rho is 0 at every lag that is not a multiple of
+// s: 2 for residuals interleaved by component (gravity_batch's two a frame), else 1.
+int LagStep(const std::vector<double>& rho) {
+  for (int s : {3, 2}) {
+    if (static_cast<int>(rho.size()) <= s) continue;
+    bool zero = true;
+    for (std::size_t l = 1; l < rho.size() && zero; ++l) zero = l % s == 0 || rho[l] == 0.0;
+    if (zero) return s;
+  }
+  return 1;
 }
 
 // (G2). kB and kS, when > 0, are b and data.stride known at compile time
@@ -128,6 +149,7 @@ InfluenceTraces TracesImpl(const BandedLdlt& ldlt, const DataRows& data,
   const int b = kB > 0 ? kB : ldlt.b();
   const int max_lag = std::min(static_cast<int>(rho.size()) - 1, data.size() - 1);
   const TraceReach reach = ReachOf(data, b, n, max_lag);
+  const int lag_step = LagStep(rho);
   // At least max(b, span) + 1 rows, a power of two.
   int ring_rows = 1;
   while (ring_rows < std::max(b, reach.span) + 1) ring_rows *= 2;
@@ -139,7 +161,7 @@ InfluenceTraces TracesImpl(const BandedLdlt& ldlt, const DataRows& data,
   for (int i = n - 1; i >= 0; --i) {
     ldlt.SelectedInverseRow<kB>(i, reach.w, row);
     for (; next >= 0 && data.first[next] == i; --next) {
-      AddRowTraces<kS>(data, next, reach.reach[next], max_lag, rho, z, y, traces);
+      AddRowTraces<kS>(data, next, reach.reach[next], max_lag, lag_step, rho, z, y, traces);
     }
   }
   return traces;

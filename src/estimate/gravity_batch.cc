@@ -248,19 +248,13 @@ ProfileSolve Solve(const GravityModel& model, const BandedLdlt& ldlt, double lam
   using Solver = ceres::TinySolver<Profile<P>>;
   out.converged = summary.status != Solver::HIT_MAX_ITERATIONS && theta.allFinite();
   out.termination = StatusName<Solver>(summary.status);
-  Eigen::VectorXd wy, d_gamma, d_bias;
-  model.Targets(out.gamma, out.bias, wy, &d_gamma, P == 2 ? &d_bias : nullptr);
+  out.estimate_bias = P == 2;
+  Eigen::VectorXd wy;
+  model.Targets(out.gamma, out.bias, wy, nullptr, nullptr);
   out.x = profile.Solution(wy);
   const Eigen::VectorXd e = wy - model.Apply(out.x);
   out.rss = e.squaredNorm();
   out.cost = 0.5 * (out.rss + model.PriorResiduals(lambda, out.x).squaredNorm());
-  out.wy_theta.resize(model.columns(), P);
-  out.wy_theta.col(0) = d_gamma;
-  if constexpr (P == 2) out.wy_theta.col(P - 1) = d_bias;
-  out.z = out.wy_theta;
-  for (int p = 0; p < P; ++p) {
-    out.z.col(p) -= model.Apply(profile.Solution(out.wy_theta.col(p)));
-  }
   if (!(std::isfinite(out.cost) && out.x.allFinite())) {
     throw RunFailure("gravity_batch: the solution at lambda " + std::to_string(lambda) +
                      " is not finite");
@@ -275,6 +269,19 @@ ProfileSolve SolveProfile(const GravityModel& model, const BandedLdlt& ldlt, dou
                           const BatchOptions& options) {
   return estimate_bias ? Solve<2>(model, ldlt, lambda, gamma, bias, options)
                        : Solve<1>(model, ldlt, lambda, gamma, bias, options);
+}
+
+void ProfileJacobian(const GravityModel& model, const BandedLdlt& ldlt, ProfileSolve& solve) {
+  const int p = solve.estimate_bias ? 2 : 1;
+  Eigen::VectorXd wy, d_gamma, d_bias;
+  model.Targets(solve.gamma, solve.bias, wy, &d_gamma, p == 2 ? &d_bias : nullptr);
+  solve.wy_theta.resize(model.columns(), p);
+  solve.wy_theta.col(0) = d_gamma;
+  if (p == 2) solve.wy_theta.col(1) = d_bias;
+  solve.z = solve.wy_theta;
+  for (int i = 0; i < p; ++i) {
+    solve.z.col(i) -= model.Apply(ldlt.Solve(model.ApplyTranspose(solve.wy_theta.col(i))));
+  }
 }
 
 Eigen::MatrixXd ThetaCovariance(const ProfileSolve& solve, const std::vector<double>& rho,
@@ -513,9 +520,17 @@ void CheckInputs(const PreparedRecording& prepared, const std::vector<Frame>& fr
 }
 
 // The result's fields from the chosen point: the series, (B2)'s figures, theta and (GB5).
-void FillResult(const OrderChoice& choice, const std::vector<double>& rho, double components,
+void FillResult(OrderChoice& choice, const std::vector<double>& rho, double components,
                 const GravityBatchOptions& options, GravityBatchResult& result) {
-  const GravityPoint& best = choice.best;
+  GravityPoint& best = choice.best;
+  // (GB5) needs Z at the chosen point: H factored there again (the grid moved on).
+  BandedLdlt ldlt(choice.model->NormalMatrix(best.point.lambda));
+  if (ldlt.info() != Eigen::Success) {
+    throw RunFailure(
+        "gravity_batch: the normal matrix at the chosen lambda is not positive "
+        "definite");
+  }
+  gravity::ProfileJacobian(*choice.model, ldlt, best.solve);
   const BatchGridPoint& p = best.point;
   result.prior_order = choice.model->prior_order();
   result.bandwidth_hz = p.bandwidth_hz;

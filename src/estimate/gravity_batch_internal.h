@@ -86,12 +86,16 @@ struct ProfileSolve {
   int iterations = 0;
   bool converged = false;
   std::string termination;
-  // d(W e)/dtheta at the solution (Z of (GB5)) and W Y, 2 n x p.
+  bool estimate_bias = true;  // theta = (gamma, b), else gamma alone
+  // d(W e)/dtheta at the solution (Z of (GB5)) and W Y, 2 n x p: ProfileJacobian's.
   Eigen::MatrixXd z, wy_theta;
 };
 ProfileSolve SolveProfile(const GravityModel& model, const BandedLdlt& ldlt, double lambda,
                           double gamma, double bias, bool estimate_bias,
                           const BatchOptions& options);
+
+// Fills solve.z and solve.wy_theta, with H at the solve's lambda factored in ldlt.
+void ProfileJacobian(const GravityModel& model, const BandedLdlt& ldlt, ProfileSolve& solve);
 
 // (GB5): theta's covariance from a solve, its noise correlation rho (per component, by frame
 // lag) and tr(A R); 2 N the positive-weight residual components.

@@ -156,8 +156,8 @@ TEST(GravityBatchTest, ProfileJacobianMatchesFiniteDifferences) {
   ASSERT_EQ(ldlt.info(), Eigen::Success);
   BatchOptions options;
   options.max_iterations = 1;  // where it stops does not matter: Z is evaluated there
-  const gravity::ProfileSolve s =
-      gravity::SolveProfile(model, ldlt, lambda, 0.3, 0.01, true, options);
+  gravity::ProfileSolve s = gravity::SolveProfile(model, ldlt, lambda, 0.3, 0.01, true, options);
+  gravity::ProfileJacobian(model, ldlt, s);
   auto residual = [&](double gamma, double bias) {
     Eigen::VectorXd wy;
     model.Targets(gamma, bias, wy, nullptr, nullptr);
