@@ -37,16 +37,67 @@ std::string Measurement::Validate() const {
 std::string SimulationParams::Validate() const {
   if (std::string e = pendulum.Validate(); !e.empty()) return e;
   if (std::string e = Measurement::Validate(); !e.empty()) return e;
+  if (std::string e = wobble.Validate(); !e.empty()) return e;
   return sta.ValidateMount(pendulum.link_length_m);
 }
 
 SensorKinematics EvaluateSensor(const SimulationParams& params, double t, double theta,
-                                double theta_dot, double theta_ddot) {
+                                double theta_dot, double theta_ddot, const WobbleState& wobble) {
   // The joint angle that drives angle-driven STA is the pendulum's theta.
-  const StaState sta = EvaluateStaModel(params.sta, t, theta, theta_dot, theta_ddot);
+  const StaState sta = AddWobble(EvaluateStaModel(params.sta, t, theta, theta_dot, theta_ddot),
+                                 wobble, params.wobble);
   const PlanarMount m = MountOnLink(+1.0, params.pendulum.link_length_m, sta, theta, theta_dot,
                                     theta_ddot, std::numbers::pi);
   return {m.offset, m.acceleration, m.orientation_rad, m.rate_rad_s, m.r};
+}
+
+namespace {
+
+// (W2) at the pendulum's IMU: its nominal mount at the link's end, (M2) with no STA.
+WobbleDrive PendulumDrive(double link_length_m, double th, double th_dot, double th_ddot) {
+  const PlanarMount m =
+      MountOnLink(+1.0, link_length_m, StaState{}, th, th_dot, th_ddot, std::numbers::pi);
+  return PlanarWobbleDrive(+1.0, th, m.acceleration);
+}
+
+}  // namespace
+
+MountedPendulum IntegrateMountedPendulum(const SimulationParams& params,
+                                         const std::vector<double>& t) {
+  ThrowIfInvalid(params.Validate());
+  const WobbleModel& wobble = params.wobble;
+  if (!wobble.active()) return {IntegratePendulum(params.pendulum, t, params.integrator), {}};
+  if (t.empty()) throw std::invalid_argument("IntegrateMountedPendulum: no output times");
+
+  MountedPendulum out;
+  PendulumTrajectory& traj = out.pendulum;
+  traj.t = t;
+  traj.theta.resize(t.size());
+  traj.theta_dot.resize(t.size());
+  traj.theta_ddot.resize(t.size());
+  out.wobble.resize(t.size());
+  const double length = params.pendulum.link_length_m;
+  const double g_over_l = params.pendulum.gravity_m_s2 / length;
+  auto record = [&](std::size_t i, const double* y) {
+    const double th_ddot = -g_over_l * std::sin(y[0]);  // (P1)
+    traj.theta[i] = y[0];
+    traj.theta_dot[i] = y[1];
+    traj.theta_ddot[i] = th_ddot;
+    out.wobble[i] = WobbleAt(wobble, y + 2, PendulumDrive(length, y[0], y[1], th_ddot));
+  };
+  // Released with the IMU at rest on its nominal mount: x = x' = 0.
+  const double y0[2 + kWobbleStates] = {params.pendulum.release_angle_rad,
+                                        params.pendulum.release_rate_rad_s};
+  record(0, y0);
+  IntegrateOde(
+      "pendulum", "IntegrateMountedPendulum", y0, t, params.integrator,
+      [&wobble, g_over_l, length](double, const double* y, double* ydot) {
+        ydot[0] = y[1];
+        ydot[1] = -g_over_l * std::sin(y[0]);  // (P1)
+        WobbleRates(wobble, y + 2, PendulumDrive(length, y[0], y[1], ydot[1]), ydot + 2);
+      },
+      record);
+  return out;
 }
 
 std::vector<double> SampleInstants(double duration_s, double sample_rate_hz,
@@ -73,7 +124,23 @@ void MeasureTruth(const NoiseParams& noise, const SensorErrorParams& errors, std
 
 Recording SynthesizeRecording(const SimulationParams& params, const PendulumTrajectory& trajectory,
                               std::uint64_t seed) {
+  if (params.wobble.active()) {
+    return SynthesizeRecording(params, IntegrateMountedPendulum(params, trajectory.t), seed);
+  }
+  return SynthesizeRecording(params, MountedPendulum{trajectory, {}}, seed);
+}
+
+Recording SynthesizeRecording(const SimulationParams& params, const MountedPendulum& mounted,
+                              std::uint64_t seed) {
+  const PendulumTrajectory& trajectory = mounted.pendulum;
   const std::size_t n = trajectory.t.size();
+  if (params.wobble.active() && mounted.wobble.size() != n) {
+    throw std::invalid_argument("SynthesizeRecording: the wobble is on but the trajectory has " +
+                                std::to_string(mounted.wobble.size()) + " of its " +
+                                std::to_string(n) + " states");
+  }
+  ThrowIfInvalid(
+      CheckWobbleReach(params.wobble, mounted.wobble, trajectory.t, params.pendulum.link_length_m));
   Recording rec;
   rec.sample_rate_hz = params.sample_rate_hz;
   // With jitter the trajectory is at the actual instants; the recording
@@ -90,8 +157,9 @@ Recording SynthesizeRecording(const SimulationParams& params, const PendulumTraj
   const double g = params.pendulum.gravity_m_s2;
 
   for (std::size_t i = 0; i < n; ++i) {
-    const SensorKinematics k = EvaluateSensor(params, trajectory.t[i], trajectory.theta[i],
-                                              trajectory.theta_dot[i], trajectory.theta_ddot[i]);
+    const SensorKinematics k = EvaluateSensor(
+        params, trajectory.t[i], trajectory.theta[i], trajectory.theta_dot[i],
+        trajectory.theta_ddot[i], mounted.wobble.empty() ? WobbleState{} : mounted.wobble[i]);
     const double c = std::cos(k.orientation_rad);
     const double s = std::sin(k.orientation_rad);
     // Specific force in the world frame, then R(psi)^T.
@@ -107,11 +175,11 @@ Recording SynthesizeRecording(const SimulationParams& params, const PendulumTraj
 
 Recording SimulateRecording(const SimulationParams& params, std::uint64_t seed) {
   ThrowIfInvalid(params.Validate());
-  const PendulumTrajectory trajectory = IntegratePendulum(
-      params.pendulum,
-      SampleInstants(params.duration_s, params.sample_rate_hz, params.errors, seed),
-      params.integrator);
-  return SynthesizeRecording(params, trajectory, seed);
+  return SynthesizeRecording(
+      params,
+      IntegrateMountedPendulum(
+          params, SampleInstants(params.duration_s, params.sample_rate_hz, params.errors, seed)),
+      seed);
 }
 
 }  // namespace jcsweep::sim

@@ -20,11 +20,17 @@
 // per sample (the paper's white noise, Sec. 2.6: 0.0076 m/s^2 and
 // 2.75e-5 rad/s), then the sensor errors of sim/sensor_errors.h.
 //
+// A wobbling mass (sim/wobble.h, SimulationParams::wobble) adds its displacements to s (radial)
+// and c (tangential); its oscillators are integrated with the pendulum
+// (IntegrateMountedPendulum), driven by the link's acceleration at the IMU's nominal mount.
+//
 // Usage:
 //   SimulationParams params = PaperCase("4");   // sim/paper_cases.h
 //   params.noise = {0.0, 0.0};                  // noise-free
 //   Recording rec = SimulateRecording(params, /*seed=*/1);
 //   // rec.acc[i], rec.gyr[i]: f and omega at rec.t[i]; (*rec.true_r)[i]: r
+//   params.wobble.radial = {3.0, 0.2, 1.0};     // 3 Hz, damping 0.2, gain 1
+//   Recording wobbling = SimulateRecording(params, /*seed=*/1);
 #ifndef JCSWEEP_SIM_IMU_H_
 #define JCSWEEP_SIM_IMU_H_
 
@@ -35,6 +41,7 @@
 #include "sim/pendulum.h"
 #include "sim/sensor_errors.h"
 #include "sim/sta.h"
+#include "sim/wobble.h"
 
 namespace jcsweep::sim {
 
@@ -60,6 +67,7 @@ struct Measurement {
 struct SimulationParams : Measurement {
   PendulumParams pendulum;
   StaModel sta;
+  WobbleModel wobble;  // sim/wobble.h, adds to sta; off by default
 
   // Empty when valid, else a message naming the violated constraint.
   std::string Validate() const;
@@ -74,8 +82,23 @@ struct SensorKinematics {
   Vec3 r = Vec3::Zero();         // the truth, R(psi)^T p, m
 };
 
+// The STA at t and theta plus the IMU's wobble (sim/wobble.h (W3); `wobble` its state, ignored
+// for an inactive direction of params.wobble).
 SensorKinematics EvaluateSensor(const SimulationParams& params, double t, double theta,
-                                double theta_dot, double theta_ddot);
+                                double theta_dot, double theta_ddot,
+                                const WobbleState& wobble = {});
+
+// The pendulum and its IMU's wobble, integrated together in one CVODE system: y = (theta,
+// theta', x_radial, x_radial', x_tangential, x_tangential'), (P1) and (W1) driven by (W2) at the
+// IMU's nominal mount at the link's end, a_m = L (theta'' n - theta'^2 u), so a_radial =
+// -L theta'^2 and a_tangential = -L theta''. Without a wobble, `wobble` is empty and `pendulum`
+// is IntegratePendulum's.
+struct MountedPendulum {
+  PendulumTrajectory pendulum;
+  std::vector<WobbleState> wobble;  // x, x', x'' per direction at pendulum.t[i]
+};
+MountedPendulum IntegrateMountedPendulum(const SimulationParams& params,
+                                         const std::vector<double>& t);
 
 // The instants a sensor samples at: the nominal grid UniformTimes(duration,
 // rate), moved by errors' sampling jitter (JitteredTimes) when there is any.
@@ -91,8 +114,14 @@ void MeasureTruth(const NoiseParams& noise, const SensorErrorParams& errors, std
 // Sensor readings from a trajectory integrated at SampleInstants(...,
 // seed) (reusable across STA, noise and sensor-error settings that share the
 // pendulum and, with jitter, the seed). Noise-free when both sigmas are 0
-// and no error is on.
+// and no error is on. With a wobble (params.wobble), whose states a PendulumTrajectory does not
+// carry, the pendulum is integrated anew with it at trajectory.t (IntegrateMountedPendulum).
+// Throws std::invalid_argument when the radial wobble carries the IMU over half the link
+// (CheckWobbleReach).
 Recording SynthesizeRecording(const SimulationParams& params, const PendulumTrajectory& trajectory,
+                              std::uint64_t seed);
+// The same from the pendulum and its wobble, integrated with params.wobble.
+Recording SynthesizeRecording(const SimulationParams& params, const MountedPendulum& trajectory,
                               std::uint64_t seed);
 
 // Integrate the pendulum at the sample instants and synthesise the recording.

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace jcsweep::sim {
 
@@ -15,6 +16,10 @@ const Choices<Mechanism>& MechanismChoices() {
 }
 
 std::string Scenario::Validate() const {
+  if (mechanism != Mechanism::kPlanar && wobble.active()) {
+    return "the wobbling mass is modelled for the planar pendulum only so far, not for the " +
+           std::string(mechanism == Mechanism::kSpherical ? "spherical" : "double") + " pendulum";
+  }
   switch (mechanism) {
     case Mechanism::kPlanar: return SimulationParams::Validate();
     case Mechanism::kSpherical:

@@ -459,13 +459,54 @@ void AddAngleStaParams(std::vector<Param>& out) {
   out.push_back(AngleStaParam<kSignal, false, 3>());
 }
 
-// STA that moves with the limb (issue 15): the angle-driven series, every one 0 by default.
+// One field of a direction's wobbling mass (sim/wobble.h (W1)):
+// wobble_<radial|tangential>_<field>, each >= 0.
+template <bool kRadial, double sim::WobbleAxis::*kField>
+Param WobbleParam(const char* field, const char* unit, const char* what) {
+  const char* direction = kRadial ? "radial" : "tangential";
+  return {{std::string("wobble_") + direction + "_" + field, ParamType::kFloat, unit,
+           std::string("wobbling mass, ") + direction +
+               (kRadial ? " (along the link): " : " (across the link): ") + what},
+          [](const Builder& b) {
+            const sim::WobbleModel& w = b.spec.simulation.wobble;
+            return Value{(kRadial ? w.radial : w.tangential).*kField};
+          },
+          [](const Value& v, Builder& b) {
+            sim::WobbleModel& w = b.spec.simulation.wobble;
+            (kRadial ? w.radial : w.tangential).*kField = D(v);
+          },
+          NonNegative};
+}
+
+template <bool kRadial>
+void AddWobbleParams(std::vector<Param>& out) {
+  out.push_back(WobbleParam<kRadial, &sim::WobbleAxis::frequency_hz>(
+      "frequency_hz", "Hz", "natural frequency f (> 0 when the gain is not 0)"));
+  out.push_back(WobbleParam<kRadial, &sim::WobbleAxis::damping_ratio>("damping_ratio", "",
+                                                                      "damping ratio zeta"));
+  out.push_back(WobbleParam<kRadial, &sim::WobbleAxis::gain>(
+      "gain", "", "gain G on the link's acceleration at the mount (0: off; 1: a free mass)"));
+}
+
+// STA that moves with the limb (issue 15): the angle-driven series, every one 0 by default, then
+// the wobbling mass, off (gain 0) by default.
 std::vector<Param> MovingStaParams() {
   std::vector<Param> out;
   AddAngleStaParams<AngleSignal::kSpring>(out);
   AddAngleStaParams<AngleSignal::kAcross>(out);
   AddAngleStaParams<AngleSignal::kRotation>(out);
+  AddWobbleParams<true>(out);
+  AddWobbleParams<false>(out);
   return out;
+}
+
+// A wobble's gain needs its frequency: (W1) with w = 0 and G != 0 has no rest state.
+template <bool kRadial>
+std::string WobbleNeedsFrequency(double gain, double frequency_hz) {
+  if (gain == 0.0 || frequency_hz > 0.0) return "";
+  const std::string d = kRadial ? "radial" : "tangential";
+  return "wobble_" + d + "_gain = " + Num(gain) + " needs wobble_" + d + "_frequency_hz > 0 (got " +
+         Num(frequency_hz) + ")";
 }
 
 std::string BelowNyquist(const char* name, double cutoff, double rate) {
@@ -499,6 +540,8 @@ const CrossCheck kCrossChecks[] = {
                   : "spring_amplitude_m = " + Num(s) + " m exceeds half the link length (" +
                         Num(0.5 * l) + " m) of link_length_m = " + Num(l);
      }},
+    {"wobble_radial_gain", "wobble_radial_frequency_hz", WobbleNeedsFrequency<true>},
+    {"wobble_tangential_gain", "wobble_tangential_frequency_hz", WobbleNeedsFrequency<false>},
 };
 
 }  // namespace
@@ -523,7 +566,10 @@ std::span<const std::pair<const char*, const char*>> MechanismOwners() { return 
 std::span<const MechanismRefusal> MechanismRefusals() {
   static constexpr MechanismRefusal kRefusals[] = {
       {"angle_sta_", "spherical",
-       "angle-driven STA is modelled for the planar mechanisms only (planar, double_pendulum)"}};
+       "angle-driven STA is modelled for the planar mechanisms only (planar, double_pendulum)"},
+      {"wobble_", "spherical", "the wobbling mass is modelled for the planar pendulum only so far"},
+      {"wobble_", "double_pendulum",
+       "the wobbling mass is modelled for the planar pendulum only so far"}};
   return kRefusals;
 }
 
@@ -600,7 +646,9 @@ std::vector<ParameterListing> ListParameters() {
       if (p.info.name == param) listing.mechanism = owner;
     }
     for (const MechanismRefusal& r : MechanismRefusals()) {
-      if (p.info.name.starts_with(r.prefix)) listing.not_mechanism = r.mechanism;
+      if (!p.info.name.starts_with(r.prefix)) continue;
+      if (!listing.not_mechanism.empty()) listing.not_mechanism += ", ";
+      listing.not_mechanism += r.mechanism;
     }
     out.push_back(std::move(listing));
   }

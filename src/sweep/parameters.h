@@ -61,7 +61,7 @@ struct ParameterListing {
   std::string allowed;        // "any" when the check accepts every value of the type
   std::vector<std::string> checked_with;
   std::string mechanism;      // the one mechanism that reads it, "" for several
-  std::string not_mechanism;  // the mechanism that refuses it (MechanismRefusals), or ""
+  std::string not_mechanism;  // the mechanisms that refuse it (MechanismRefusals), or ""
 };
 std::vector<ParameterListing> ListParameters();
 // ListParameters() as text for a terminal: a heading, then two lines per parameter.

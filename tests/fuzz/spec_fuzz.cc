@@ -104,12 +104,16 @@ void CheckCase(const SweepCase& c, std::size_t index, const std::set<std::string
   FUZZ_CHECK(std::abs(Float(c, "angle_sta_rotation_cos2_deg") * std::numbers::pi / 180.0 -
                       s.sta.rotation_by_angle_rad.cos[1]) <=
              1e-15 * std::abs(s.sta.rotation_by_angle_rad.cos[1]));
+  FUZZ_CHECK(Float(c, "wobble_radial_frequency_hz") == s.wobble.radial.frequency_hz);
+  FUZZ_CHECK(Float(c, "wobble_radial_damping_ratio") == s.wobble.radial.damping_ratio);
+  FUZZ_CHECK(Float(c, "wobble_tangential_gain") == s.wobble.tangential.gain);
 
   // Constraints between parameters, on every grid point.
   FUZZ_CHECK(o.prep.cutoff_hz < s.sample_rate_hz / 2.0);
   FUZZ_CHECK(o.post.cutoff_hz < s.sample_rate_hz / 2.0);
   FUZZ_CHECK(Float(c, "spring_amplitude_m") <= 0.5 * s.pendulum.link_length_m);
   FUZZ_CHECK(s.sta.spring_by_angle_m.Reach() <= 0.5 * s.pendulum.link_length_m);
+  FUZZ_CHECK(s.wobble.Validate().empty());  // finite, >= 0, a frequency wherever a gain is
   for (const Value& v : c.values) {
     if (const double* d = std::get_if<double>(&v)) FUZZ_CHECK(std::isfinite(*d));
   }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -29,10 +31,11 @@ void ExpectReadingsAreDerivativesOfThePose(const SimulationParams& params, doubl
     for (int k = -2; k <= 2; ++k) t.push_back(c + k * h);
   }
   // Integrate on the stencil grid; IntegratePendulum wants non-decreasing
-  // times that start at release.
+  // times that start at release. With a wobble, its states come with the pendulum's.
   t.insert(t.begin(), 0.0);
-  const PendulumTrajectory traj = IntegratePendulum(params.pendulum, t, params.integrator);
-  const Recording rec = SynthesizeRecording(params, traj, 0);
+  const MountedPendulum mounted = IntegrateMountedPendulum(params, t);
+  const PendulumTrajectory& traj = mounted.pendulum;
+  const Recording rec = SynthesizeRecording(params, mounted, 0);
 
   for (std::size_t c = 0; c < centres.size(); ++c) {
     const std::size_t mid = 1 + 5 * c + 2;
@@ -40,8 +43,10 @@ void ExpectReadingsAreDerivativesOfThePose(const SimulationParams& params, doubl
     double psi[5];
     for (int k = 0; k < 5; ++k) {
       const std::size_t i = mid - 2 + k;
-      // Only the pose is used: theta from the integrator, STA by value.
-      const SensorKinematics kin = EvaluateSensor(params, traj.t[i], traj.theta[i], 0.0, 0.0);
+      // Only the pose is used: theta and the wobble's x from the integrator, STA by value.
+      const SensorKinematics kin =
+          EvaluateSensor(params, traj.t[i], traj.theta[i], 0.0, 0.0,
+                         mounted.wobble.empty() ? WobbleState{} : mounted.wobble[i]);
       pos[k] = kin.position;
       psi[k] = kin.orientation_rad;
     }
@@ -107,6 +112,103 @@ TEST(ImuTest, AngleDrivenStaFollowsThePendulumsAngle) {
     largest = std::max(largest, std::abs(s));
   }
   EXPECT_GT(largest, 0.009);  // the swing (90 deg either side) does move the sensor
+}
+
+TEST(ImuTest, WobbleReadingsEqualDerivativesOfThePose) {
+  // Case 4's STA in time, a little in the angle, and a wobble in both directions (up to about
+  // 50 mm along and 25 mm across the link): (W1)'s x'' enters (M2) with the Coriolis terms, and
+  // the same stencils hold. The 5 Hz wobble's |p^(6)| ~ 0.02 x 31^6 = 2e7 m/s^6 would truncate
+  // to 1.4e-4 at h = 5e-3; h = 2.5e-3 cuts it 16-fold.
+  SimulationParams params = NoiseFree("4");
+  params.sta.spring_by_angle_m.cos[0] = 0.01;
+  params.wobble.radial = {3.0, 0.2, 1.0};
+  params.wobble.tangential = {5.0, 0.1, 0.6};
+  ExpectReadingsAreDerivativesOfThePose(params, 2.5e-3);
+}
+
+// Only a wobble: the truth is (x_tangential, L + x_radial, 0) at the integrated states, x' and
+// x'' are the derivatives of the integrated x and x' (finite differences), and x scales with the
+// gain, since (W1) is linear and its drive does not depend on the wobble.
+TEST(ImuTest, TruthFollowsTheWobble) {
+  SimulationParams params = NoiseFree("1");
+  params.duration_s = 12.0;
+  params.sample_rate_hz = 1000.0;
+  params.wobble.radial = {3.0, 0.2, 1.0};
+  params.wobble.tangential = {4.0, 0.3, 0.5};
+  const std::vector<double> t = UniformTimes(params.duration_s, params.sample_rate_hz);
+  const MountedPendulum mounted = IntegrateMountedPendulum(params, t);
+  const Recording rec = SimulateRecording(params, 0);
+  ASSERT_EQ(rec.size(), t.size());
+  double sum_radial = 0.0, sum_tangential = 0.0;
+  const double h = t[1] - t[0];
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const WobbleState& x = mounted.wobble[i];
+    EXPECT_NEAR((*rec.true_r)[i].y(), params.pendulum.link_length_m + x.radial.value, 1e-15);
+    EXPECT_NEAR((*rec.true_r)[i].x(), x.tangential.value, 1e-15);
+    sum_radial += x.radial.value * x.radial.value;
+    sum_tangential += x.tangential.value * x.tangential.value;
+    if (i < 2 || i + 2 >= t.size()) continue;
+    // Fourth-order central differences: truncation h^4 |x^(5)| / 30, |x^(5)| ~ w^3 |x''| at
+    // most 2e4 x 5 m/s^2 here (w = 25 rad/s): 3e-9.
+    auto d = [&](auto sample) {
+      return (sample(mounted.wobble[i - 2]) - 8.0 * sample(mounted.wobble[i - 1]) +
+              8.0 * sample(mounted.wobble[i + 1]) - sample(mounted.wobble[i + 2])) /
+             (12.0 * h);
+    };
+    EXPECT_NEAR(d([](const WobbleState& w) { return w.radial.value; }), x.radial.rate, 1e-7);
+    EXPECT_NEAR(d([](const WobbleState& w) { return w.radial.rate; }), x.radial.accel, 1e-6);
+    EXPECT_NEAR(d([](const WobbleState& w) { return w.tangential.value; }), x.tangential.rate,
+                1e-7);
+    EXPECT_NEAR(d([](const WobbleState& w) { return w.tangential.rate; }), x.tangential.accel,
+                1e-6);
+  }
+  const double n = static_cast<double>(t.size());
+  EXPECT_GT(std::sqrt(sum_radial / n), 5e-3);  // millimetres: a wobble that shows
+  EXPECT_GT(std::sqrt(sum_tangential / n), 2e-3);
+  // Twice the gain, twice the displacement.
+  SimulationParams twice = params;
+  twice.wobble.radial.gain *= 2.0;
+  twice.wobble.tangential.gain *= 2.0;
+  const MountedPendulum doubled = IntegrateMountedPendulum(twice, t);
+  for (std::size_t i = 0; i < t.size(); i += 97) {
+    EXPECT_NEAR(doubled.wobble[i].radial.value, 2.0 * mounted.wobble[i].radial.value, 1e-10);
+    EXPECT_NEAR(doubled.wobble[i].tangential.value, 2.0 * mounted.wobble[i].tangential.value,
+                1e-10);
+  }
+  // Released at rest.
+  EXPECT_EQ(mounted.wobble[0].radial.value, 0.0);
+  EXPECT_EQ(mounted.wobble[0].tangential.rate, 0.0);
+}
+
+TEST(ImuTest, ZeroGainWobbleChangesNothing) {
+  SimulationParams params = PaperCase("4");
+  const Recording plain = SimulateRecording(params, 7);
+  params.wobble.radial = {3.0, 0.2, 0.0};
+  params.wobble.tangential = {5.0, 0.0, 0.0};
+  const Recording off = SimulateRecording(params, 7);
+  for (std::size_t i = 0; i < plain.size(); ++i) {
+    ASSERT_EQ(plain.acc[i], off.acc[i]) << i;
+    ASSERT_EQ(plain.gyr[i], off.gyr[i]) << i;
+    ASSERT_EQ((*plain.true_r)[i], (*off.true_r)[i]) << i;
+  }
+}
+
+TEST(ImuTest, WobbleBeyondHalfTheLinkIsRefusedNamingItsParameters) {
+  // A soft 0.5 Hz mount under the swing's centripetal acceleration (up to 2 g): metres.
+  SimulationParams params = NoiseFree("1");
+  params.wobble.radial = {0.5, 0.3, 1.0};
+  try {
+    SimulateRecording(params, 0);
+    FAIL() << "not refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("the radial wobble (wobble_radial_frequency_hz = 0.5, "
+                                         "wobble_radial_damping_ratio = 0.3, wobble_radial_gain "
+                                         "= 1) carries the IMU"),
+              std::string::npos)
+        << e.what();
+  }
+  params.wobble.radial = {0.0, 0.3, 1.0};
+  EXPECT_THROW(SimulateRecording(params, 0), std::invalid_argument);  // Validate
 }
 
 TEST(ImuTest, RigidTruthIsTheLinkVector) {

@@ -28,7 +28,7 @@ using test_util::ErrorOf;
 using test_util::Parse;
 
 TEST(ParametersTest, RegistryListsEveryParameter) {
-  EXPECT_EQ(Parameters().size(), 71u);
+  EXPECT_EQ(Parameters().size(), 77u);
   EXPECT_EQ(Parameters()[ParameterIndex("cutoff_hz")].unit, "Hz");
   EXPECT_EQ(ParameterIndex("nope"), -1);
   const SweepCase c = Parse("name = \"x\"\n").cases[0];
@@ -49,7 +49,7 @@ TEST(ParametersTest, CanonicalOrderLandmarks) {
   }
   EXPECT_EQ(Parameters().front().name, "case");
   EXPECT_EQ(ParameterIndex("som_max_iterations") + 1, ParameterIndex(kFirstLaterParameter));
-  EXPECT_EQ(Parameters().back().name, "angle_sta_rotation_sin3_deg");
+  EXPECT_EQ(Parameters().back().name, "wobble_tangential_gain");
 }
 
 // Each default, read from a builder holding the defaults, passes its own check and survives
@@ -68,15 +68,20 @@ TEST(ParametersTest, DefaultsPassTheirChecksAndRoundTrip) {
 
 // The cross checks and the mechanism owners name registry parameters (a typo would make a
 // check silently never apply), and each cross check refuses a value just beyond its bound (rate /
-// 2, half the link).
+// 2, half the link; a wobble's gain without its frequency).
 TEST(ParametersTest, CrossChecksAndOwnersNameRegistryParameters) {
   for (const CrossCheck& x : CrossChecks()) {
     EXPECT_GE(ParameterIndex(x.a), 0) << x.a;
     EXPECT_GE(ParameterIndex(x.b), 0) << x.b;
     EXPECT_EQ(x.check(1.0, 100.0), "") << x.a;
+    if (std::string(x.a).starts_with("wobble_")) {  // (gain, frequency)
+      EXPECT_EQ(x.check(0.0, 0.0), "") << x.a;      // off
+      EXPECT_NE(x.check(0.5, 0.0), "") << x.a;
+      continue;
+    }
     EXPECT_NE(x.check(50.5, 100.0), "") << x.a;  // above Nyquist; or above half the link
   }
-  EXPECT_EQ(CrossChecks().size(), 3u);
+  EXPECT_EQ(CrossChecks().size(), 5u);
   const std::vector<std::string> mechanisms = ChoiceNames(sim::MechanismChoices());
   for (const auto& [param, owner] : MechanismOwners()) {
     EXPECT_GE(ParameterIndex(param), 0) << param;
@@ -86,7 +91,8 @@ TEST(ParametersTest, CrossChecksAndOwnersNameRegistryParameters) {
     const auto refused =
         std::count_if(Parameters().begin(), Parameters().end(),
                       [&](const ParameterInfo& p) { return p.name.starts_with(r.prefix); });
-    EXPECT_EQ(refused, 18) << r.prefix;  // the angle-driven STA's 3 signals x 2 waves x 3
+    // The angle-driven STA's 3 signals x 2 waves x 3; the wobble's 2 directions x 3 fields.
+    EXPECT_EQ(refused, std::string(r.prefix) == "angle_sta_" ? 18 : 6) << r.prefix;
     EXPECT_NE(std::find(mechanisms.begin(), mechanisms.end(), r.mechanism), mechanisms.end());
   }
 }

@@ -249,6 +249,52 @@ TEST(SweepSpecTest, AngleDrivenStaReachesTheCaseAndKeepsDefaultIdsAlone) {
       0.01);
 }
 
+TEST(SweepSpecTest, WobbleReachesTheCaseAndKeepsDefaultIdsAlone) {
+  const std::string plain = Parse("name = \"x\"\n[base]\ncase = \"4\"\n").cases[0].case_id;
+  // Off by default (gain 0), and at its defaults not part of the identity.
+  EXPECT_EQ(
+      Parse("name = \"x\"\n[base]\ncase = \"4\"\nwobble_radial_gain = 0.0\n").cases[0].case_id,
+      plain);
+  EXPECT_FALSE(Parse("name = \"x\"\n").cases[0].spec.simulation.wobble.active());
+  const SweepSpec s = Parse(
+      "name = \"x\"\n[base]\ncase = \"4\"\nwobble_radial_frequency_hz = 3\n"
+      "wobble_radial_damping_ratio = 0.2\nwobble_tangential_frequency_hz = 5\n"
+      "wobble_tangential_damping_ratio = 0.1\nwobble_tangential_gain = 0.5\n"
+      "[grid]\nwobble_radial_gain = [1.0, 2.0]\n");
+  ASSERT_EQ(s.cases.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const sim::WobbleModel& w = s.cases[i].spec.simulation.wobble;
+    EXPECT_EQ(w.radial, (sim::WobbleAxis{3.0, 0.2, i == 0 ? 1.0 : 2.0}));
+    EXPECT_EQ(w.tangential, (sim::WobbleAxis{5.0, 0.1, 0.5}));
+    ExpectSameSimulation(s.cases[i].spec.simulation, sim::PaperCase("4"));  // STA in time kept
+    EXPECT_NE(s.cases[i].case_id, plain);
+  }
+  EXPECT_NE(s.cases[0].case_id, s.cases[1].case_id);
+  EXPECT_REJECTED("name = \"x\"\n[base]\nwobble_radial_damping_ratio = -0.1\n",
+                  "t.toml:3:31: key 'base.wobble_radial_damping_ratio': must be >= 0 (got -0.1)");
+  EXPECT_REJECTED("name = \"x\"\n[base]\nwobble_tangential_gain = -1\n",
+                  "t.toml:3:26: key 'base.wobble_tangential_gain': must be >= 0 (got -1)");
+  // A gain without its frequency, refused at the gain's key.
+  EXPECT_REJECTED("name = \"x\"\n[base]\nwobble_radial_gain = 1\n",
+                  "t.toml:3:22: key 'base.wobble_radial_gain': wobble_radial_gain = 1 needs "
+                  "wobble_radial_frequency_hz > 0 (got 0)");
+  EXPECT_REJECTED(
+      "name = \"x\"\n[base]\nwobble_tangential_gain = 1\n[grid]\n"
+      "wobble_tangential_frequency_hz = [2.0, 0.0]\n",
+      "t.toml:3:26: key 'base.wobble_tangential_gain': wobble_tangential_gain = 1 needs "
+      "wobble_tangential_frequency_hz > 0 (got 0) (grid point 1, wobble_tangential_frequency_hz "
+      "= 0)");
+  // The other mechanisms have no model of it yet, and say so.
+  for (const char* mechanism : {"spherical", "double_pendulum"}) {
+    EXPECT_REJECTED(std::string("name = \"x\"\n[base]\nmechanism = \"") + mechanism +
+                        "\"\nwobble_radial_frequency_hz = 3\n",
+                    std::string("t.toml:4:30: key 'base.wobble_radial_frequency_hz': the wobbling "
+                                "mass is modelled for the planar pendulum only so far; this "
+                                "case's mechanism is ") +
+                        mechanism);
+  }
+}
+
 TEST(SweepSpecTest, OverridesReachTheCase) {
   const SweepSpec s = Parse(
       "name = \"x\"\n[base]\ncase = \"5hz\"\nrotation_amplitude_deg = 4\n"
