@@ -3,6 +3,9 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <tuple>
+#include <utility>
 
 #include "core/errors.h"
 #include "sim/planar_mount.h"
@@ -25,13 +28,15 @@ Vec3 ToSensor(double psi, const Eigen::Vector2d& v) {
 // One IMU at l = d + s from the elbow along +/-u (side = -1 for IMU 1, +1 for IMU 2):
 // (D6)-(D9) relative to the elbow (sim/planar_mount.h), then shifted onto it. Angle-driven STA
 // follows the elbow angle beta = th2 - th1.
-MountedSensorKinematics EvaluateMounted(double side, double distance, const StaModel& sta, double t,
-                                        double theta, double theta_dot, double theta_ddot,
+MountedSensorKinematics EvaluateMounted(double side, double distance, const StaModel& sta,
+                                        const WobbleModel& wobble_model, const WobbleState& wobble,
+                                        double t, double theta, double theta_dot, double theta_ddot,
                                         const StaSample& beta,  // elbow angle th2 - th1
                                         const Eigen::Vector2d& elbow_position,
                                         const Eigen::Vector2d& elbow_acceleration,
                                         double orientation_offset) {
-  const StaState state = EvaluateStaModel(sta, t, beta.value, beta.rate, beta.accel);
+  const StaState state =
+      AddWobble(EvaluateStaModel(sta, t, beta.value, beta.rate, beta.accel), wobble, wobble_model);
   const PlanarMount m =
       MountOnLink(side, distance, state, theta, theta_dot, theta_ddot, orientation_offset);
   MountedSensorKinematics k;
@@ -50,6 +55,45 @@ void FillSample(const MountedSensorKinematics& k, double g, std::size_t i, Recor
   rec.gyr[i] = Vec3(0.0, 0.0, k.rate_rad_s);
   (*rec.true_r)[i] = k.r;
   alpha[i] = Vec3(0.0, 0.0, k.angular_accel_rad_s2);
+}
+
+// (W2) for IMU i: the rigid link's acceleration at its nominal mount, (D8)-(D9) without STA.
+WobbleDrive MountDrive(double side, double distance, double theta, double theta_dot,
+                       double theta_ddot, const Eigen::Vector2d& elbow_acceleration) {
+  const PlanarMount m = MountOnLink(side, distance, StaState{}, theta, theta_dot, theta_ddot, 0.0);
+  return PlanarWobbleDrive(side, theta, elbow_acceleration + m.acceleration);
+}
+
+// The elbow's acceleration (D5).
+Eigen::Vector2d ElbowAcceleration(double l1, double th1, double th1_dot, double th1_ddot) {
+  return l1 * (th1_ddot * Normal(th1) - th1_dot * th1_dot * Along(th1));
+}
+
+// Throws std::invalid_argument, naming `caller`, for invalid parameters or times; else a
+// trajectory sized for t.
+DoublePendulumTrajectory CheckedTrajectory(const DoublePendulumParams& params,
+                                           const std::vector<double>& t, const char* caller) {
+  ThrowIfInvalid(params.Validate());
+  if (t.empty()) throw std::invalid_argument(std::string(caller) + ": no output times");
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (!std::isfinite(t[i]) || (i > 0 && t[i] < t[i - 1])) {
+      std::ostringstream out;
+      out << caller << ": output times must be finite and "
+          << "non-decreasing, got t[" << i << "] = " << t[i];
+      throw std::invalid_argument(out.str());
+    }
+  }
+  DoublePendulumTrajectory traj;
+  traj.t = t;
+  traj.theta.resize(t.size());
+  traj.theta_dot.resize(t.size());
+  traj.theta_ddot.resize(t.size());
+  return traj;
+}
+
+// The i-th wobble state, or rest for an IMU without a wobble.
+WobbleState WobbleSampleAt(const std::vector<WobbleState>& states, std::size_t i) {
+  return states.empty() ? WobbleState{} : states[i];
 }
 
 Recording EmptyRecording(const std::vector<double>& t, double sample_rate_hz) {
@@ -105,6 +149,10 @@ std::string TwoSensorMount::Validate(const DoublePendulumParams& pendulum) const
     out << "proximal_sta: " << e;
   } else if (std::string e2 = distal_sta.ValidateMount(distal_distance_m); !e2.empty()) {
     out << "distal_sta: " << e2;
+  } else if (std::string e3 = proximal_wobble.Validate(); !e3.empty()) {
+    out << "proximal_wobble: " << e3;
+  } else if (std::string e4 = distal_wobble.Validate(); !e4.empty()) {
+    out << "distal_wobble: " << e4;
   }
   return out.str();
 }
@@ -142,22 +190,7 @@ double DoublePendulumEnergy(const DoublePendulumParams& params, const Eigen::Vec
 DoublePendulumTrajectory IntegrateDoublePendulum(const DoublePendulumParams& params,
                                                  const std::vector<double>& t,
                                                  const IntegratorOptions& options) {
-  ThrowIfInvalid(params.Validate());
-  if (t.empty()) throw std::invalid_argument("IntegrateDoublePendulum: no output times");
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    if (!std::isfinite(t[i]) || (i > 0 && t[i] < t[i - 1])) {
-      std::ostringstream out;
-      out << "IntegrateDoublePendulum: output times must be finite and "
-          << "non-decreasing, got t[" << i << "] = " << t[i];
-      throw std::invalid_argument(out.str());
-    }
-  }
-
-  DoublePendulumTrajectory traj;
-  traj.t = t;
-  traj.theta.resize(t.size());
-  traj.theta_dot.resize(t.size());
-  traj.theta_ddot.resize(t.size());
+  DoublePendulumTrajectory traj = CheckedTrajectory(params, t, "IntegrateDoublePendulum");
   auto record = [&](std::size_t i, const Eigen::Vector2d& theta, const Eigen::Vector2d& theta_dot) {
     traj.theta[i] = theta;
     traj.theta_dot[i] = theta_dot;
@@ -190,23 +223,71 @@ DoublePendulumKinematics EvaluateDoublePendulum(const DoublePendulumParams& para
                                                 const TwoSensorMount& mount, double t,
                                                 const Eigen::Vector2d& theta,
                                                 const Eigen::Vector2d& theta_dot,
-                                                const Eigen::Vector2d& theta_ddot) {
+                                                const Eigen::Vector2d& theta_ddot,
+                                                const WobbleState& proximal_wobble,
+                                                const WobbleState& distal_wobble) {
   const double l1 = params.link1_length_m;
   DoublePendulumKinematics k;
   k.elbow_position = l1 * Along(theta[0]);
-  k.elbow_acceleration =
-      l1 * (theta_ddot[0] * Normal(theta[0]) - theta_dot[0] * theta_dot[0] * Along(theta[0]));
+  k.elbow_acceleration = ElbowAcceleration(l1, theta[0], theta_dot[0], theta_ddot[0]);
   // The elbow angle beta = th2 - th1, with its rate and acceleration.
   const StaSample beta{theta[1] - theta[0], theta_dot[1] - theta_dot[0],
                        theta_ddot[1] - theta_ddot[0]};
   // y_s1 = -u1 is R(th1) e_y; y_s2 = u2 is R(th2 + pi) e_y.
-  k.proximal = EvaluateMounted(-1.0, mount.proximal_distance_m, mount.proximal_sta, t, theta[0],
-                               theta_dot[0], theta_ddot[0], beta, k.elbow_position,
-                               k.elbow_acceleration, 0.0);
-  k.distal = EvaluateMounted(+1.0, mount.distal_distance_m, mount.distal_sta, t, theta[1],
-                             theta_dot[1], theta_ddot[1], beta, k.elbow_position,
-                             k.elbow_acceleration, std::numbers::pi);
+  k.proximal = EvaluateMounted(-1.0, mount.proximal_distance_m, mount.proximal_sta,
+                               mount.proximal_wobble, proximal_wobble, t, theta[0], theta_dot[0],
+                               theta_ddot[0], beta, k.elbow_position, k.elbow_acceleration, 0.0);
+  k.distal = EvaluateMounted(+1.0, mount.distal_distance_m, mount.distal_sta, mount.distal_wobble,
+                             distal_wobble, t, theta[1], theta_dot[1], theta_ddot[1], beta,
+                             k.elbow_position, k.elbow_acceleration, std::numbers::pi);
   return k;
+}
+
+DoublePendulumTrajectory IntegrateMountedDoublePendulum(const DoublePendulumParams& params,
+                                                        const TwoSensorMount& mount,
+                                                        const std::vector<double>& t,
+                                                        const IntegratorOptions& options) {
+  ThrowIfInvalid(mount.Validate(params));
+  const bool proximal = mount.proximal_wobble.active(), distal = mount.distal_wobble.active();
+  if (!proximal && !distal) return IntegrateDoublePendulum(params, t, options);
+  DoublePendulumTrajectory traj = CheckedTrajectory(params, t, "IntegrateMountedDoublePendulum");
+  if (proximal) traj.proximal_wobble.resize(t.size());
+  if (distal) traj.distal_wobble.resize(t.size());
+  const double l1 = params.link1_length_m;
+  // Both IMUs' drives (W2) and wobble states at state y (th1, th2, th1', th2', 8 wobble states).
+  auto drives = [&](const double* y, const Eigen::Vector2d& acc) {
+    const Eigen::Vector2d elbow = ElbowAcceleration(l1, y[0], y[2], acc[0]);
+    return std::pair{MountDrive(-1.0, mount.proximal_distance_m, y[0], y[2], acc[0], elbow),
+                     MountDrive(+1.0, mount.distal_distance_m, y[1], y[3], acc[1], elbow)};
+  };
+  auto record = [&](std::size_t i, const double* y) {
+    const Eigen::Vector2d acc = DoublePendulumAccelerations(params, Eigen::Vector2d(y[0], y[1]),
+                                                            Eigen::Vector2d(y[2], y[3]));
+    traj.theta[i] = Eigen::Vector2d(y[0], y[1]);
+    traj.theta_dot[i] = Eigen::Vector2d(y[2], y[3]);
+    traj.theta_ddot[i] = acc;
+    const auto [a1, a2] = drives(y, acc);
+    if (proximal) traj.proximal_wobble[i] = WobbleAt(mount.proximal_wobble, y + 4, a1);
+    if (distal) traj.distal_wobble[i] = WobbleAt(mount.distal_wobble, y + 4 + kWobbleStates, a2);
+  };
+  const double y0[4 + 2 * kWobbleStates] = {params.initial_theta1_rad, params.initial_theta2_rad,
+                                            params.initial_rate1_rad_s, params.initial_rate2_rad_s};
+  record(0, y0);
+  IntegrateOde(
+      "double pendulum", "IntegrateMountedDoublePendulum", y0, t, options,
+      [&](double, const double* y, double* ydot) {
+        const Eigen::Vector2d acc = DoublePendulumAccelerations(params, Eigen::Vector2d(y[0], y[1]),
+                                                                Eigen::Vector2d(y[2], y[3]));
+        ydot[0] = y[2];
+        ydot[1] = y[3];
+        ydot[2] = acc[0];
+        ydot[3] = acc[1];
+        const auto [a1, a2] = drives(y, acc);
+        WobbleRates(mount.proximal_wobble, y + 4, a1, ydot + 4);
+        WobbleRates(mount.distal_wobble, y + 4 + kWobbleStates, a2, ydot + 4 + kWobbleStates);
+      },
+      record);
+  return traj;
 }
 
 SensorPair DoublePendulumTruth(const DoublePendulumParams& params, const TwoSensorMount& mount,
@@ -223,6 +304,21 @@ SensorPair DoublePendulumTruth(const DoublePendulumParams& params, const TwoSens
       trajectory.theta_ddot.size() != n) {
     throw std::invalid_argument("DoublePendulumTruth: trajectory series differ in length");
   }
+  for (const auto& [wobble, states, distance, name] :
+       {std::tuple{&mount.proximal_wobble, &trajectory.proximal_wobble, mount.proximal_distance_m,
+                   "proximal"},
+        std::tuple{&mount.distal_wobble, &trajectory.distal_wobble, mount.distal_distance_m,
+                   "distal"}}) {
+    if (wobble->active() && states->size() != n) {
+      throw std::invalid_argument(std::string("DoublePendulumTruth: the ") + name +
+                                  " wobble is on but the trajectory has " +
+                                  std::to_string(states->size()) + " of its " + std::to_string(n) +
+                                  " states");
+    }
+    if (std::string e = CheckWobbleReach(*wobble, *states, trajectory.t, distance); !e.empty()) {
+      throw std::invalid_argument(std::string(name) + " IMU: " + e);
+    }
+  }
 
   SensorPair pair;
   pair.proximal = EmptyRecording(trajectory.t, sample_rate_hz);
@@ -232,9 +328,10 @@ SensorPair DoublePendulumTruth(const DoublePendulumParams& params, const TwoSens
   pair.elbow_acc.resize(n);
   const double g = params.gravity_m_s2;
   for (std::size_t i = 0; i < n; ++i) {
-    const DoublePendulumKinematics k =
-        EvaluateDoublePendulum(params, mount, trajectory.t[i], trajectory.theta[i],
-                               trajectory.theta_dot[i], trajectory.theta_ddot[i]);
+    const DoublePendulumKinematics k = EvaluateDoublePendulum(
+        params, mount, trajectory.t[i], trajectory.theta[i], trajectory.theta_dot[i],
+        trajectory.theta_ddot[i], WobbleSampleAt(trajectory.proximal_wobble, i),
+        WobbleSampleAt(trajectory.distal_wobble, i));
     FillSample(k.proximal, g, i, pair.proximal, pair.proximal_alpha);
     FillSample(k.distal, g, i, pair.distal, pair.distal_alpha);
     pair.elbow_acc[i] = Vec3(k.elbow_acceleration.x(), k.elbow_acceleration.y(), 0.0);
@@ -255,8 +352,8 @@ SensorPair SimulateDoublePendulum(const DoublePendulumSimulation& params, std::u
   auto truth_at_instants = [&](std::uint64_t sensor_seed) {
     return DoublePendulumTruth(
         params.pendulum, params.mount,
-        IntegrateDoublePendulum(
-            params.pendulum,
+        IntegrateMountedDoublePendulum(
+            params.pendulum, params.mount,
             SampleInstants(params.duration_s, params.sample_rate_hz, params.errors, sensor_seed),
             params.integrator),
         params.sample_rate_hz);

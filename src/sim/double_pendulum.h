@@ -42,7 +42,11 @@
 //   omega_i = (0, 0, th_i' + phi_i'),  alpha_i = (0, 0, th_i'' + phi_i'')
 //   r_i = R(psi_i)^T (p_i - p_e) = (l_i sin phi_i, l_i cos phi_i, 0)  truth
 //
-// so a rigid mount gives r_i = (0, d_i, 0). With rigid mounts
+// so a rigid mount gives r_i = (0, d_i, 0). A wobbling mass on IMU i (sim/wobble.h) adds its
+// displacements to s_i and c_i (W3), driven (W2) by its link's rigid acceleration at the nominal
+// mount: a_m1 = p_e'' - d1 (th1'' n1 - th1'^2 u1), a_m2 = p_e'' + d2 (th2'' n2 - th2'^2 u2)
+// ((D8)-(D9) without STA), projected on its e = -u1 or u2 and its x_s; its states are integrated
+// with (D3)-(D4) (IntegrateMountedDoublePendulum). With rigid mounts
 // f_i - K_i r_i = R_i^T (p_e'' - g_w) for both IMUs (K of estimate/eq2.h):
 // the two norms agree (Seel's constraint), but differ from g, which is what
 // breaks the single-sensor Eq. (2).
@@ -53,6 +57,9 @@
 //   DoublePendulumTrajectory traj =
 //       IntegrateDoublePendulum(pendulum, UniformTimes(25.12, 100.0));
 //   SensorPair pair = DoublePendulumTruth(pendulum, mount, traj, 100.0);
+//   mount.distal_wobble.radial = {3.0, 0.2, 1.0};  // a wobbling forearm IMU
+//   SensorPair wobbling = DoublePendulumTruth(
+//       pendulum, mount, IntegrateMountedDoublePendulum(pendulum, mount, traj.t), 100.0);
 #ifndef JCSWEEP_SIM_DOUBLE_PENDULUM_H_
 #define JCSWEEP_SIM_DOUBLE_PENDULUM_H_
 
@@ -67,6 +74,7 @@
 #include "sim/imu.h"
 #include "sim/pendulum.h"
 #include "sim/sta.h"
+#include "sim/wobble.h"
 
 namespace jcsweep::sim {
 
@@ -95,6 +103,9 @@ struct DoublePendulumTrajectory {
   std::vector<Eigen::Vector2d> theta;
   std::vector<Eigen::Vector2d> theta_dot;
   std::vector<Eigen::Vector2d> theta_ddot;
+  // Each IMU's wobble, x, x', x'' per direction at t[i]; empty when that IMU has none.
+  std::vector<WobbleState> proximal_wobble;
+  std::vector<WobbleState> distal_wobble;
 };
 
 // Integrates (D3)-(D4) (CVODE, Adams) from t[0] with the initial state and
@@ -120,6 +131,8 @@ struct TwoSensorMount {
   double distal_distance_m = 0.25;    // d2: elbow -> IMU 2, along link 2
   StaModel proximal_sta;
   StaModel distal_sta;
+  WobbleModel proximal_wobble;  // sim/wobble.h; off by default
+  WobbleModel distal_wobble;
 
   // Empty when valid, else a message naming the field and its value; d_i
   // must lie in (0, L_i]. (STA may carry an IMU past its link's end: the
@@ -145,12 +158,24 @@ struct DoublePendulumKinematics {
 };
 
 // (D5)-(D9) at one instant. The positions and orientations use only t and
-// theta; the rates only add theta_dot, the accelerations theta_ddot.
+// theta (and the wobbles' values); the rates only add theta_dot, the accelerations theta_ddot.
+// Each wobble state is ignored for an inactive direction of its IMU's WobbleModel.
 DoublePendulumKinematics EvaluateDoublePendulum(const DoublePendulumParams& params,
                                                 const TwoSensorMount& mount, double t,
                                                 const Eigen::Vector2d& theta,
                                                 const Eigen::Vector2d& theta_dot,
-                                                const Eigen::Vector2d& theta_ddot);
+                                                const Eigen::Vector2d& theta_ddot,
+                                                const WobbleState& proximal_wobble = {},
+                                                const WobbleState& distal_wobble = {});
+
+// (D3)-(D4) and both IMUs' wobbles (W1) as one CVODE system, y = (th1, th2, th1', th2', the
+// proximal wobble's 4 states, the distal's 4), from rest (x = x' = 0) at release; without a
+// wobble, IntegrateDoublePendulum. Throws as IntegrateDoublePendulum, and std::invalid_argument
+// for an invalid mount.
+DoublePendulumTrajectory IntegrateMountedDoublePendulum(const DoublePendulumParams& params,
+                                                        const TwoSensorMount& mount,
+                                                        const std::vector<double>& t,
+                                                        const IntegratorOptions& options = {});
 
 // Noise-free readings of both IMUs on the trajectory's times (the caller
 // adds noise and sensor errors), with the truths that a recording cannot
@@ -163,8 +188,10 @@ struct SensorPair {
   Series3 elbow_acc;       // p_e'', world frame (z = 0), m/s^2
 };
 
-// sample_rate_hz is stored in both recordings as their nominal rate.
-// Throws std::invalid_argument on bad parameters or mount.
+// sample_rate_hz is stored in both recordings as their nominal rate. With a wobble the
+// trajectory must carry its states (IntegrateMountedDoublePendulum). Throws
+// std::invalid_argument on bad parameters or mount, missing wobble states, or a radial wobble
+// that carries an IMU over half its mount's distance from the elbow (CheckWobbleReach).
 SensorPair DoublePendulumTruth(const DoublePendulumParams& params, const TwoSensorMount& mount,
                                const DoublePendulumTrajectory& trajectory, double sample_rate_hz);
 

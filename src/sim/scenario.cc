@@ -16,9 +16,9 @@ const Choices<Mechanism>& MechanismChoices() {
 }
 
 std::string Scenario::Validate() const {
-  if (mechanism != Mechanism::kPlanar && wobble.active()) {
-    return "the wobbling mass is modelled for the planar pendulum only so far, not for the " +
-           std::string(mechanism == Mechanism::kSpherical ? "spherical" : "double") + " pendulum";
+  if (mechanism == Mechanism::kSpherical && wobble.active()) {
+    return "the wobbling mass is modelled for the planar mechanisms only (planar, "
+           "double_pendulum), not for the spherical pendulum";
   }
   switch (mechanism) {
     case Mechanism::kPlanar: return SimulationParams::Validate();
@@ -63,6 +63,8 @@ DoublePendulumSimulation Scenario::DoublePendulumCase() const {
   s.mount = mount;
   s.mount.proximal_sta = sta;
   s.mount.distal_sta = sta;
+  s.mount.proximal_wobble = wobble;
+  s.mount.distal_wobble = wobble;
   static_cast<Measurement&>(s) = *this;
   return s;
 }

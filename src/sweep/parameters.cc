@@ -567,9 +567,8 @@ std::span<const MechanismRefusal> MechanismRefusals() {
   static constexpr MechanismRefusal kRefusals[] = {
       {"angle_sta_", "spherical",
        "angle-driven STA is modelled for the planar mechanisms only (planar, double_pendulum)"},
-      {"wobble_", "spherical", "the wobbling mass is modelled for the planar pendulum only so far"},
-      {"wobble_", "double_pendulum",
-       "the wobbling mass is modelled for the planar pendulum only so far"}};
+      {"wobble_", "spherical",
+       "the wobbling mass is modelled for the planar mechanisms only (planar, double_pendulum)"}};
   return kRefusals;
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -40,6 +42,22 @@ TwoSensorMount AngleStaMount() {
   }
   mount.distal_sta.spring_by_angle_m.sin[1] = 0.005;
   return mount;
+}
+
+// AngleStaMount's STA plus a wobbling mass on each IMU, in both directions, at frequencies near
+// the modes' harmonics.
+TwoSensorMount WobbleMount() {
+  TwoSensorMount mount = AngleStaMount();
+  mount.proximal_wobble.radial = {4.0, 0.2, 1.0};
+  mount.proximal_wobble.tangential = {3.0, 0.3, 0.5};
+  mount.distal_wobble.radial = {3.0, 0.2, 1.0};
+  mount.distal_wobble.tangential = {5.0, 0.1, 0.6};
+  return mount;
+}
+
+// The i-th state, or rest for an IMU without a wobble.
+WobbleState At(const std::vector<WobbleState>& states, std::size_t i) {
+  return states.empty() ? WobbleState{} : states[i];
 }
 
 // Depth of the potential well, (m1 + m2) g L1 + m2 g L2: the energy scale.
@@ -188,13 +206,15 @@ TEST(DoublePendulumTest, EachImuPoseAndTruthReconstructTheElbowWithSta) {
   // with STA sliding and turning each IMU. Rounding only (measured 3e-16 m):
   // 1e-12 m.
   const DoublePendulumParams p;
-  const DoublePendulumTrajectory traj = IntegrateDoublePendulum(p, UniformTimes(25.12, 100.0));
-  for (const TwoSensorMount& mount : {StaMount(), AngleStaMount()}) {
+  for (const TwoSensorMount& mount : {StaMount(), AngleStaMount(), WobbleMount()}) {
+    const DoublePendulumTrajectory traj =
+        IntegrateMountedDoublePendulum(p, mount, UniformTimes(25.12, 100.0));
     const SensorPair pair = DoublePendulumTruth(p, mount, traj, 100.0);
     double worst = 0.0, r_range = 0.0;
     for (std::size_t i = 0; i < traj.t.size(); ++i) {
       const DoublePendulumKinematics k = EvaluateDoublePendulum(
-          p, mount, traj.t[i], traj.theta[i], traj.theta_dot[i], traj.theta_ddot[i]);
+          p, mount, traj.t[i], traj.theta[i], traj.theta_dot[i], traj.theta_ddot[i],
+          At(traj.proximal_wobble, i), At(traj.distal_wobble, i));
       const Vector2d elbow = p.link1_length_m * U(traj.theta[i][0]);
       auto reconstruct = [](const MountedSensorKinematics& s, const Vec3& r) {
         const double c = std::cos(s.orientation_rad), sn = std::sin(s.orientation_rad);
@@ -218,7 +238,7 @@ TEST(DoublePendulumTest, ReadingsEqualFiniteDifferencesOfThePoseWithSta) {
   // the errors grew 16-fold per doubling of h in a check at 1e-3, 2e-3 and
   // 4e-3; the integrator's error over h^2 (~1e-12 / 1e-6) stays below.
   const DoublePendulumParams p;
-  for (const TwoSensorMount& mount : {StaMount(), AngleStaMount()}) {
+  for (const TwoSensorMount& mount : {StaMount(), AngleStaMount(), WobbleMount()}) {
     const double h = 1e-3;
     const double g = p.gravity_m_s2;
     const std::vector<double> centres = {0.37, 2.1, 5.55, 9.03, 13.4, 19.99, 24.6};
@@ -226,7 +246,7 @@ TEST(DoublePendulumTest, ReadingsEqualFiniteDifferencesOfThePoseWithSta) {
     for (double c : centres) {
       for (int k = -2; k <= 2; ++k) t.push_back(c + k * h);
     }
-    const DoublePendulumTrajectory traj = IntegrateDoublePendulum(p, t);
+    const DoublePendulumTrajectory traj = IntegrateMountedDoublePendulum(p, mount, t);
     const SensorPair pair = DoublePendulumTruth(p, mount, traj, 1.0 / h);
 
     double worst_acc = 0.0, worst_f = 0.0, worst_rate = 0.0, worst_alpha = 0.0;
@@ -235,11 +255,12 @@ TEST(DoublePendulumTest, ReadingsEqualFiniteDifferencesOfThePoseWithSta) {
       DoublePendulumKinematics pose[5], full[5];
       for (int k = 0; k < 5; ++k) {
         const std::size_t i = mid - 2 + k;
-        // Pose only: theta from the integrator, rates and accelerations zero.
+        // Pose only: theta and the wobbles' x from the integrator, rates and accelerations zero.
+        const WobbleState w1 = At(traj.proximal_wobble, i), w2 = At(traj.distal_wobble, i);
         pose[k] = EvaluateDoublePendulum(p, mount, traj.t[i], traj.theta[i], Vector2d::Zero(),
-                                         Vector2d::Zero());
+                                         Vector2d::Zero(), w1, w2);
         full[k] = EvaluateDoublePendulum(p, mount, traj.t[i], traj.theta[i], traj.theta_dot[i],
-                                         traj.theta_ddot[i]);
+                                         traj.theta_ddot[i], w1, w2);
       }
       auto second = [&](auto get) {
         return Vector2d((-get(0) + 16.0 * get(1) - 30.0 * get(2) + 16.0 * get(3) - get(4)) /
@@ -278,6 +299,76 @@ TEST(DoublePendulumTest, ReadingsEqualFiniteDifferencesOfThePoseWithSta) {
     EXPECT_LT(worst_rate, 1e-7);
     EXPECT_LT(worst_alpha, 5e-6);
   }
+}
+
+// Only wobbles: each truth is (x_tangential, d_i + x_radial, 0) at the integrated states, and the
+// drive each IMU's (W1) implies, a = -(x'' + 2 zeta w x' + w^2 x) / G, is its nominal mount
+// point's acceleration (elbow + d_i along its link, differenced four times a sample apart at
+// 1 kHz) projected on e_i and x_s_i: (W2) including the elbow's own acceleration.
+TEST(DoublePendulumTest, TruthFollowsEachWobbleAndItsDriveIsTheMountsAcceleration) {
+  const DoublePendulumParams p;
+  TwoSensorMount mount;
+  mount.proximal_wobble = WobbleMount().proximal_wobble;
+  mount.distal_wobble = WobbleMount().distal_wobble;
+  const double h = 1e-3;
+  const DoublePendulumTrajectory traj =
+      IntegrateMountedDoublePendulum(p, mount, UniformTimes(6.0, 1.0 / h));
+  const SensorPair pair = DoublePendulumTruth(p, mount, traj, 1.0 / h);
+  auto implied = [](const WobbleAxis& axis, const StaSample& x) {
+    const double w = 2.0 * std::numbers::pi * axis.frequency_hz;
+    return -(x.accel + 2.0 * axis.damping_ratio * w * x.rate + w * w * x.value) / axis.gain;
+  };
+  double worst_drive = 0.0, largest = 0.0;
+  for (std::size_t i = 2; i + 2 < traj.t.size(); ++i) {
+    for (int side = 0; side < 2; ++side) {
+      const double sign = side == 0 ? -1.0 : 1.0;
+      const double d = side == 0 ? mount.proximal_distance_m : mount.distal_distance_m;
+      const WobbleModel& model = side == 0 ? mount.proximal_wobble : mount.distal_wobble;
+      const WobbleState& x = (side == 0 ? traj.proximal_wobble : traj.distal_wobble)[i];
+      const Vec3& r = (*(side == 0 ? pair.proximal : pair.distal).true_r)[i];
+      EXPECT_NEAR(r.x(), x.tangential.value, 1e-15);
+      EXPECT_NEAR(r.y(), d + x.radial.value, 1e-15);
+      largest = std::max(largest, std::abs(x.radial.value));
+      auto point = [&](std::size_t j) {
+        return Vector2d(p.link1_length_m * U(traj.theta[j][0]) + sign * d * U(traj.theta[j][side]));
+      };
+      const Vector2d a = (-point(i - 2) + 16.0 * point(i - 1) - 30.0 * point(i) +
+                          16.0 * point(i + 1) - point(i + 2)) /
+                         (12.0 * h * h);
+      const double th = traj.theta[i][side];
+      const Vector2d e = sign * U(th), x_s = -sign * Vector2d(std::cos(th), std::sin(th));
+      worst_drive = std::max(worst_drive, std::abs(implied(model.radial, x.radial) - a.dot(e)));
+      worst_drive =
+          std::max(worst_drive, std::abs(implied(model.tangential, x.tangential) - a.dot(x_s)));
+    }
+  }
+  // The stencil's truncation h^4 |p^(6)| / 90 and the integrator's error over h^2: 1e-5.
+  EXPECT_LT(worst_drive, 1e-5);
+  EXPECT_GT(largest, 0.005);                           // the wobble shows
+  EXPECT_EQ(traj.distal_wobble[0].radial.value, 0.0);  // from rest
+}
+
+TEST(DoublePendulumTest, WobbleStatesAreRequiredAndItsReachIsChecked) {
+  const DoublePendulumParams p;
+  TwoSensorMount mount;
+  mount.distal_wobble.radial = {3.0, 0.2, 1.0};
+  const std::vector<double> t = UniformTimes(2.0, 100.0);
+  EXPECT_THROW(DoublePendulumTruth(p, mount, IntegrateDoublePendulum(p, t), 100.0),
+               std::invalid_argument);
+  mount.distal_wobble.radial = {0.3, 0.2, 1.0};  // a soft mount: carried off the link
+  try {
+    DoublePendulumTruth(p, mount, IntegrateMountedDoublePendulum(p, mount, t), 100.0);
+    FAIL() << "not refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("distal IMU: the radial wobble (wobble_radial_frequency_hz "
+                                   "= 0.3"),
+        std::string::npos)
+        << e.what();
+  }
+  mount.proximal_wobble.tangential = {0.0, 0.2, 1.0};
+  EXPECT_NE(mount.Validate(p).find("proximal_wobble: tangential wobble frequency must be > 0"),
+            std::string::npos);
 }
 
 double Rms(const std::vector<double>& x) {

@@ -284,15 +284,18 @@ TEST(SweepSpecTest, WobbleReachesTheCaseAndKeepsDefaultIdsAlone) {
       "t.toml:3:26: key 'base.wobble_tangential_gain': wobble_tangential_gain = 1 needs "
       "wobble_tangential_frequency_hz > 0 (got 0) (grid point 1, wobble_tangential_frequency_hz "
       "= 0)");
-  // The other mechanisms have no model of it yet, and say so.
-  for (const char* mechanism : {"spherical", "double_pendulum"}) {
-    EXPECT_REJECTED(std::string("name = \"x\"\n[base]\nmechanism = \"") + mechanism +
-                        "\"\nwobble_radial_frequency_hz = 3\n",
-                    std::string("t.toml:4:30: key 'base.wobble_radial_frequency_hz': the wobbling "
-                                "mass is modelled for the planar pendulum only so far; this "
-                                "case's mechanism is ") +
-                        mechanism);
-  }
+  // The spherical pendulum has no model of it yet, and says so.
+  EXPECT_REJECTED(
+      "name = \"x\"\n[base]\nmechanism = \"spherical\"\nwobble_radial_frequency_hz = 3\n",
+      "t.toml:4:30: key 'base.wobble_radial_frequency_hz': the wobbling mass is modelled for the "
+      "planar mechanisms only (planar, double_pendulum); this case's mechanism is spherical");
+  // The double pendulum gives it to both IMUs.
+  const SweepSpec two = Parse(
+      "name = \"x\"\n[base]\nmechanism = \"double_pendulum\"\nwobble_radial_frequency_hz = 3\n"
+      "wobble_radial_gain = 0.5\n");
+  const sim::TwoSensorMount mount = two.cases[0].spec.simulation.DoublePendulumCase().mount;
+  EXPECT_EQ(mount.proximal_wobble.radial, (sim::WobbleAxis{3.0, 0.0, 0.5}));
+  EXPECT_EQ(mount.distal_wobble.radial, (sim::WobbleAxis{3.0, 0.0, 0.5}));
 }
 
 TEST(SweepSpecTest, OverridesReachTheCase) {
