@@ -16,10 +16,6 @@ const Choices<Mechanism>& MechanismChoices() {
 }
 
 std::string Scenario::Validate() const {
-  if (mechanism == Mechanism::kSpherical && wobble.active()) {
-    return "the wobbling mass is modelled for the planar mechanisms only (planar, "
-           "double_pendulum), not for the spherical pendulum";
-  }
   switch (mechanism) {
     case Mechanism::kPlanar: return SimulationParams::Validate();
     case Mechanism::kSpherical:
@@ -51,6 +47,7 @@ SphericalSimulation Scenario::SphericalCase() const {
   }
   s.sensor.rotation_axis = sta_rotation_axis;
   s.sensor.rotation_rad = sta.rotation_rad;
+  s.sensor.wobble = wobble;
   s.pendulum.gravity_m_s2 = pendulum.gravity_m_s2;
   static_cast<Measurement&>(s) = *this;
   return s;

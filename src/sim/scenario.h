@@ -16,8 +16,9 @@
 // sliding along its link and turning about Z). Angle-driven STA (StaModel's *_by_angle series)
 // follows the pendulum's angle in the plane and the elbow angle on the double pendulum; the
 // spherical pendulum refuses it (Validate), as it has no model of it yet. The wobbling mass
-// (SimulationParams::wobble, sim/wobble.h) moves the pendulum's IMU and, on the double pendulum,
-// both IMUs, each driven by its own link; the spherical pendulum refuses it (Validate).
+// (SimulationParams::wobble, sim/wobble.h) moves the pendulum's IMU, both IMUs of the double
+// pendulum (each driven by its own link) and the ball joint's IMU (radially along its link,
+// tangentially along the link frame's two other axes, sim/spherical.h (S14)).
 //
 // Usage:
 //   Scenario scenario(PaperCase("4"));           // the paper's case 4 ...

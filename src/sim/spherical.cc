@@ -2,9 +2,12 @@
 
 #include "core/errors.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace jcsweep::sim {
 namespace {
@@ -49,6 +52,29 @@ void SphericalRhs(const RhsData& data, const double* s, double* ds) {
       data.inertia_diagonal, data.centre, data.gravity_world, q.normalized().toRotationMatrix(), w);
 }
 
+// (S0), with R_hang = Rz(pi).
+Quaterniond ReleaseAttitude(const SphericalPendulumParams& params) {
+  const Matrix3d hanging = Vec3(-1.0, -1.0, 1.0).asDiagonal();
+  return Quaterniond(Matrix3d(ExpRotation(params.initial_rotation) * hanging));
+}
+
+// One wobble direction's (x, x') rates (W1), at rest when the axis is off.
+void AxisRates(const WobbleAxis& axis, const double* y, double drive, double* rate) {
+  rate[0] = axis.active() ? y[1] : 0.0;
+  rate[1] = axis.active() ? axis.Acceleration(y[0], y[1], drive) : 0.0;
+}
+
+// The wobble's 6 states (x_t1, x_t1', x_r, x_r', x_t2, x_t2'), one pair per body axis x, y, z,
+// and the axis each body direction follows.
+const WobbleAxis& AxisOf(const WobbleModel& wobble, int body_axis) {
+  return body_axis == 1 ? wobble.radial : wobble.tangential;
+}
+
+// (S14)'s drive: the rigid link's body-frame acceleration at p0.
+Vec3 MountDrive(const Vec3& p0, const Vec3& w, const Vec3& w_dot) {
+  return w_dot.cross(p0) + w.cross(w.cross(p0));
+}
+
 // CVODE plumbing as in pendulum.cc (duplicated: it lives in that file's
 // anonymous namespace).
 bool IsFinite(const Vec3& v) { return v.allFinite(); }
@@ -88,7 +114,8 @@ std::string SphericalSensorParams::Validate() const {
         return e;
       }
     }
-    return ValidateStaTerms(rotation_rad, "rotation STA");
+    if (std::string e = ValidateStaTerms(rotation_rad, "rotation STA"); !e.empty()) return e;
+    return wobble.Validate();
   }
   return out.str();
 }
@@ -130,9 +157,7 @@ SphericalTrajectory IntegrateSpherical(const SphericalPendulumParams& params,
     traj.angular_acceleration[i] = AngularAcceleration(rhs.inertia_diagonal, rhs.centre,
                                                        rhs.gravity_world, traj.rotation[i], w);
   };
-  // (S0), with R_hang = Rz(pi).
-  const Matrix3d hanging = Vec3(-1.0, -1.0, 1.0).asDiagonal();
-  const Quaterniond q0(Matrix3d(ExpRotation(params.initial_rotation) * hanging));
+  const Quaterniond q0 = ReleaseAttitude(params);
   record(0, q0, params.initial_rate_rad_s);
   if (t.size() == 1) return traj;
 
@@ -147,16 +172,82 @@ SphericalTrajectory IntegrateSpherical(const SphericalPendulumParams& params,
   return traj;
 }
 
+SphericalTrajectory IntegrateMountedSpherical(const SphericalPendulumParams& params,
+                                              const SphericalSensorParams& sensor,
+                                              const std::vector<double>& t,
+                                              const IntegratorOptions& options) {
+  ThrowIfInvalid(sensor.Validate());
+  if (!sensor.wobble.active()) return IntegrateSpherical(params, t, options);
+  ThrowIfInvalid(params.Validate());
+  if (t.empty()) throw std::invalid_argument("IntegrateMountedSpherical: no output times");
+  const RhsData rhs{SphericalInertia(params).diagonal(), CentreOfMass(params),
+                    params.gravity_m_s2 * kGravityDirection};
+  // y = (q, w, x_t1, x_t1', x_r, x_r', x_t2, x_t2'): (S2)-(S3), then (W1) per body axis under
+  // the drive (S14) at the state.
+  auto rates = [&](const double* y, double* ydot) {
+    SphericalRhs(rhs, y, ydot);
+    const Vec3 drive =
+        MountDrive(sensor.offset_m, Vec3(y[4], y[5], y[6]), Vec3(ydot[4], ydot[5], ydot[6]));
+    for (int axis = 0; axis < 3; ++axis) {
+      AxisRates(AxisOf(sensor.wobble, axis), y + 7 + 2 * axis, drive[axis], ydot + 7 + 2 * axis);
+    }
+  };
+  SphericalTrajectory traj;
+  traj.t = t;
+  traj.attitude.resize(t.size());
+  traj.rotation.resize(t.size());
+  for (Series3* v : {&traj.angular_velocity, &traj.angular_acceleration, &traj.wobble_m,
+                     &traj.wobble_rate_m_s, &traj.wobble_accel_m_s2}) {
+    v->resize(t.size());
+  }
+  auto record = [&](std::size_t i, const double* y) {
+    double ydot[13];
+    rates(y, ydot);
+    const Quaterniond q(y[0], y[1], y[2], y[3]);
+    traj.attitude[i] = q;
+    traj.rotation[i] = q.normalized().toRotationMatrix();
+    traj.angular_velocity[i] = Vec3(y[4], y[5], y[6]);
+    traj.angular_acceleration[i] = Vec3(ydot[4], ydot[5], ydot[6]);
+    for (int axis = 0; axis < 3; ++axis) {
+      traj.wobble_m[i][axis] = y[7 + 2 * axis];
+      traj.wobble_rate_m_s[i][axis] = ydot[7 + 2 * axis];
+      traj.wobble_accel_m_s2[i][axis] = ydot[8 + 2 * axis];
+    }
+  };
+  // Released as IntegrateSpherical releases it, with the IMU at rest on its mount.
+  const Quaterniond q0 = ReleaseAttitude(params);
+  double y0[13] = {q0.w(), q0.x(), q0.y(), q0.z()};
+  Eigen::Map<Vec3>(y0 + 4) = params.initial_rate_rad_s;
+  record(0, y0);
+  IntegrateOde(
+      "spherical pendulum", "IntegrateMountedSpherical", y0, t, options,
+      [&rates](double, const double* y, double* ydot) { rates(y, ydot); }, record);
+  return traj;
+}
+
 SphericalSensorState EvaluateSphericalSensor(const SphericalSensorParams& params,
                                              double gravity_m_s2, double t,
                                              const Matrix3d& rotation, const Vec3& w,
-                                             const Vec3& w_dot) {
+                                             const Vec3& w_dot, const Vec3& wobble,
+                                             const Vec3& wobble_rate, const Vec3& wobble_accel) {
   Vec3 d, d_dot, d_ddot;
   for (int axis = 0; axis < 3; ++axis) {
     const StaSample s = EvaluateSta(params.translation_m[axis], t);
     d[axis] = s.value;
     d_dot[axis] = s.rate;
     d_ddot[axis] = s.accel;
+  }
+  if (params.wobble.radial.active()) {
+    d.y() += wobble.y();
+    d_dot.y() += wobble_rate.y();
+    d_ddot.y() += wobble_accel.y();
+  }
+  if (params.wobble.tangential.active()) {
+    for (int axis : {0, 2}) {
+      d[axis] += wobble[axis];
+      d_dot[axis] += wobble_rate[axis];
+      d_ddot[axis] += wobble_accel[axis];
+    }
   }
   const StaSample phi = EvaluateSta(params.rotation_rad, t);
   const Vec3& a = params.rotation_axis;
@@ -188,6 +279,18 @@ Recording SphericalTruthRecording(const SphericalPendulumParams& pendulum,
     throw std::invalid_argument(out.str());
   }
   const std::size_t n = trajectory.t.size();
+  const bool wobbling = sensor.wobble.active();
+  if (wobbling) {
+    if (trajectory.wobble_m.size() != n) {
+      throw std::invalid_argument(
+          "SphericalTruthRecording: the wobble is on but the trajectory "
+          "has " +
+          std::to_string(trajectory.wobble_m.size()) + " of its " + std::to_string(n) + " states");
+    }
+    std::vector<WobbleState> radial(n);
+    for (std::size_t i = 0; i < n; ++i) radial[i].radial.value = trajectory.wobble_m[i].y();
+    ThrowIfInvalid(CheckWobbleReach(sensor.wobble, radial, trajectory.t, sensor.offset_m.norm()));
+  }
   if (nominal_t.size() != n) {
     throw std::invalid_argument("SphericalTruthRecording: " + std::to_string(n) +
                                 " trajectory samples for " + std::to_string(nominal_t.size()) +
@@ -202,7 +305,10 @@ Recording SphericalTruthRecording(const SphericalPendulumParams& pendulum,
   for (std::size_t i = 0; i < n; ++i) {
     const SphericalSensorState s = EvaluateSphericalSensor(
         sensor, pendulum.gravity_m_s2, trajectory.t[i], trajectory.rotation[i],
-        trajectory.angular_velocity[i], trajectory.angular_acceleration[i]);
+        trajectory.angular_velocity[i], trajectory.angular_acceleration[i],
+        wobbling ? trajectory.wobble_m[i] : Vec3::Zero(),
+        wobbling ? trajectory.wobble_rate_m_s[i] : Vec3::Zero(),
+        wobbling ? trajectory.wobble_accel_m_s2[i] : Vec3::Zero());
     rec.acc[i] = s.f;
     rec.gyr[i] = s.omega;
     (*rec.true_r)[i] = s.r;
@@ -218,8 +324,8 @@ std::string SphericalSimulation::Validate() const {
 
 Recording SimulateSpherical(const SphericalSimulation& params, std::uint64_t seed) {
   ThrowIfInvalid(params.Validate());
-  const SphericalTrajectory trajectory = IntegrateSpherical(
-      params.pendulum,
+  const SphericalTrajectory trajectory = IntegrateMountedSpherical(
+      params.pendulum, params.sensor,
       SampleInstants(params.duration_s, params.sample_rate_hz, params.errors, seed),
       params.integrator);
   Recording rec = SphericalTruthRecording(params.pendulum, params.sensor, trajectory,

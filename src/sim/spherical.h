@@ -48,6 +48,15 @@
 //   f_s     = R_ws^T (x'' - g_w)                           accelerometer  (S12)
 //   r       = Q^T q_p                                      truth          (S13)
 //
+// A wobbling mass (sim/wobble.h, SphericalSensorParams::wobble) adds to d its displacement
+// d_w = (x_t1, x_r, x_t2) in the body frame, with its rates and accelerations: radially along
+// y_b with the radial parameters, across along x_b and z_b, each with the tangential ones, each
+// driven (W2) by the rigid link's body-frame acceleration at the nominal mount p0,
+//
+//   a_m = w' x p0 + w x (w x p0),   drives (a_m.y, a_m.x, a_m.z)                 (S14)
+//
+// and integrated with (S2)-(S3) (IntegrateMountedSpherical), from rest at release.
+//
 // Without STA, (S12) and (S13) satisfy Eq. (2) of the paper exactly
 // (estimate/eq2.h). Derivations of (S10)-(S11), the planar reduction, the
 // default motion and the invariants' tolerances: src/sim/README.md.
@@ -77,6 +86,7 @@
 #include "sim/imu.h"
 #include "sim/pendulum.h"
 #include "sim/sta.h"
+#include "sim/wobble.h"
 
 namespace jcsweep::sim {
 
@@ -102,6 +112,11 @@ struct SphericalTrajectory {
   std::vector<Eigen::Matrix3d> rotation;     // R = R(q / |q|)
   Series3 angular_velocity;                  // w, body frame, rad/s
   Series3 angular_acceleration;              // w' from (S3) at the state, rad/s^2
+  // The sensor's wobble d_w (S14), body frame, (x_t1, x_r, x_t2) and its first and second
+  // derivatives; empty without a wobble.
+  Series3 wobble_m;
+  Series3 wobble_rate_m_s;
+  Series3 wobble_accel_m_s2;
 };
 
 // Integrates (S2)-(S3) from t[0] with the release state (S0) and reports it
@@ -126,6 +141,7 @@ struct SphericalSensorParams {
   std::array<std::vector<StaTerm>, 3> translation_m;  // d(t) per body axis, m
   Vec3 rotation_axis = Vec3::UnitZ();                 // a, unit, body frame
   std::vector<StaTerm> rotation_rad;                  // phi(t), rad
+  WobbleModel wobble;  // (S14): radial along y_b, tangential along x_b and z_b; off by default
 
   // Empty when valid, else a message naming the violated constraint.
   std::string Validate() const;
@@ -143,15 +159,28 @@ struct SphericalSensorState {
 };
 
 // (S7)-(S13) for a body at rotation R with body-frame w and w' at time t
-// (the STA's time). params must be valid (not checked here, per sample).
+// (the STA's time), the wobble's d_w, d_w', d_w'' (S14) added to d (zero without a wobble).
+// params must be valid (not checked here, per sample).
 SphericalSensorState EvaluateSphericalSensor(const SphericalSensorParams& params,
                                              double gravity_m_s2, double t,
                                              const Eigen::Matrix3d& rotation, const Vec3& w,
-                                             const Vec3& w_dot);
+                                             const Vec3& w_dot, const Vec3& wobble = Vec3::Zero(),
+                                             const Vec3& wobble_rate = Vec3::Zero(),
+                                             const Vec3& wobble_accel = Vec3::Zero());
+
+// (S2)-(S3) and the sensor's wobble (S14) as one CVODE system (7 + 6 states); without a
+// wobble, IntegrateSpherical. Throws as IntegrateSpherical, and std::invalid_argument for an
+// invalid sensor.
+SphericalTrajectory IntegrateMountedSpherical(const SphericalPendulumParams& params,
+                                              const SphericalSensorParams& sensor,
+                                              const std::vector<double>& t,
+                                              const IntegratorOptions& options = {});
 
 // Noise-free recording (acc = f_s, gyr = omega_s, true_r = r) of a trajectory
 // integrated at the sensor's actual sampling instants, stamped with the
-// nominal times (the same number of samples).
+// nominal times (the same number of samples). With a wobble the trajectory must carry its
+// states (IntegrateMountedSpherical); a radial wobble over half the mount's distance from the
+// joint, |p0| / 2, is refused (std::invalid_argument, CheckWobbleReach).
 Recording SphericalTruthRecording(const SphericalPendulumParams& pendulum,
                                   const SphericalSensorParams& sensor,
                                   const SphericalTrajectory& trajectory,

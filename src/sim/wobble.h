@@ -30,10 +30,11 @@
 //   s <- s + x_radial,   c <- c + x_tangential                                  (W3)
 //
 // (values, rates and accelerations alike), and sim/planar_mount.h (M1)-(M4) turns them into the
-// pose. The mechanisms integrate it: the pendulum (sim/imu.h, IntegrateMountedPendulum) and
-// both IMUs of the double pendulum (sim/double_pendulum.h, IntegrateMountedDoublePendulum). The
-// closed forms the tests hold (W1) to, for 0 <= zeta < 1 and no drive: the damped
-// period and the logarithmic decrement between successive maxima,
+// pose. The mechanisms integrate it: the pendulum (sim/imu.h, IntegrateMountedPendulum), both
+// IMUs of the double pendulum (sim/double_pendulum.h, IntegrateMountedDoublePendulum) and, in 3-D,
+// the ball joint's IMU (sim/spherical.h (S14): radial along the link, the tangential parameters
+// on the link frame's two other axes). The closed forms the tests hold (W1) to, for 0 <= zeta < 1
+// and no drive: the damped period and the logarithmic decrement between successive maxima,
 //
 //   T_d = 2 pi / (w sqrt(1 - zeta^2)),   ln(x_k / x_(k+1)) = 2 pi zeta / sqrt(1 - zeta^2)  (W4)
 //

@@ -566,9 +566,7 @@ std::span<const std::pair<const char*, const char*>> MechanismOwners() { return 
 std::span<const MechanismRefusal> MechanismRefusals() {
   static constexpr MechanismRefusal kRefusals[] = {
       {"angle_sta_", "spherical",
-       "angle-driven STA is modelled for the planar mechanisms only (planar, double_pendulum)"},
-      {"wobble_", "spherical",
-       "the wobbling mass is modelled for the planar mechanisms only (planar, double_pendulum)"}};
+       "angle-driven STA is modelled for the planar mechanisms only (planar, double_pendulum)"}};
   return kRefusals;
 }
 

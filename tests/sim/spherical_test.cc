@@ -1,7 +1,10 @@
 #include "sim/spherical.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
@@ -187,13 +190,18 @@ T SecondDerivative(const T (&f)[5], double h) {
   return (-f[0] + 16.0 * f[1] - 30.0 * f[2] + 16.0 * f[3] - f[4]) / (12.0 * h * h);
 }
 
-TEST(SphericalTest, SensorReadingsEqualDerivativesOfThePose) {
-  // With STA translation on all axes and rotation about an oblique axis,
-  // x'', omega_s and alpha_s must be the derivatives of x = R q_p, R_ws and
-  // omega_s. Only the pose (R from the integrator, STA by value) enters the
-  // differences, so they check (S8), (S10), (S11) and the integrator's w, w'.
+// With STA translation on all axes and rotation about an oblique axis (and, with `wobble`, a
+// wobbling mass in all three directions), x'', omega_s and alpha_s must be the derivatives of
+// x = R q_p, R_ws and omega_s. Only the pose (R and the wobble's d_w from the integrator, STA by
+// value) enters the differences, so they check (S8), (S10), (S11), (S14) and the integrator's
+// w, w'.
+void ExpectSensorReadingsAreDerivativesOfThePose(bool wobble) {
   const SphericalPendulumParams p;
   SphericalSensorParams sensor;
+  if (wobble) {
+    sensor.wobble.radial = {3.0, 0.2, 1.0};
+    sensor.wobble.tangential = {2.5, 0.3, 0.8};
+  }
   sensor.translation_m = {std::vector<StaTerm>{{0.004, 2.3, Wave::kSin}},
                           std::vector<StaTerm>{{0.006, 1.1, Wave::kCos}, {0.002, 7.0, Wave::kSin}},
                           std::vector<StaTerm>{{0.003, 4.0, Wave::kSin}}};
@@ -207,14 +215,18 @@ TEST(SphericalTest, SensorReadingsEqualDerivativesOfThePose) {
   for (double c : centres) {
     for (int k = -2; k <= 2; ++k) t.push_back(c + k * h);
   }
-  const SphericalTrajectory traj = IntegrateSpherical(p, t);
+  const SphericalTrajectory traj = IntegrateMountedSpherical(p, sensor, t);
+  ASSERT_EQ(traj.wobble_m.size(), wobble ? t.size() : 0u);
   double worst_acc = 0.0, worst_omega = 0.0, worst_alpha = 0.0;
   for (std::size_t c = 0; c < centres.size(); ++c) {
     SphericalSensorState s[5];
     for (int k = 0; k < 5; ++k) {
       const std::size_t i = 1 + 5 * c + k;
-      s[k] = EvaluateSphericalSensor(sensor, p.gravity_m_s2, traj.t[i], traj.rotation[i],
-                                     traj.angular_velocity[i], traj.angular_acceleration[i]);
+      const Vec3 zero = Vec3::Zero();
+      s[k] = EvaluateSphericalSensor(
+          sensor, p.gravity_m_s2, traj.t[i], traj.rotation[i], traj.angular_velocity[i],
+          traj.angular_acceleration[i], wobble ? traj.wobble_m[i] : zero,
+          wobble ? traj.wobble_rate_m_s[i] : zero, wobble ? traj.wobble_accel_m_s2[i] : zero);
     }
     Vec3 x[5], log_rel[5], omega[5];
     for (int k = 0; k < 5; ++k) {
@@ -236,10 +248,61 @@ TEST(SphericalTest, SensorReadingsEqualDerivativesOfThePose) {
   // Truncation h^4 |d^6 x| / 90 ~ 2e-8 m/s^2 (|d^6 x| ~ 0.4 * 9^6), plus the
   // integrator's ~1e-12 error amplified by 64 / (12 h^2) ~ 1e6: ~1e-6 m/s^2
   // against readings of ~30 m/s^2. Measured 1.8e-7 m/s^2, 9.7e-9 rad/s and
-  // 9.6e-8 rad/s^2.
+  // 9.6e-8 rad/s^2. The 3 Hz wobble adds h^4 (19^6 x 0.03) / 90, about 3e-7 m/s^2.
   EXPECT_LT(worst_acc, 2e-6);
   EXPECT_LT(worst_omega, 1e-7);
   EXPECT_LT(worst_alpha, 1e-6);
+}
+
+TEST(SphericalTest, SensorReadingsEqualDerivativesOfThePose) {
+  ExpectSensorReadingsAreDerivativesOfThePose(false);
+}
+
+TEST(SphericalTest, WobbleReadingsEqualDerivativesOfThePose) {
+  ExpectSensorReadingsAreDerivativesOfThePose(true);
+}
+
+// Only a wobble: the truth is R_bs^T (p0 + d_w), and the drive each direction's (W1) implies,
+// a = -(x'' + 2 zeta w x' + w^2 x) / G, is the body-frame acceleration of the nominal mount,
+// R^T (R p0)'' by five-point differences at 1 kHz: (S14) on all three body axes.
+TEST(SphericalTest, TruthFollowsTheWobbleAndItsDriveIsTheMountsAcceleration) {
+  const SphericalPendulumParams p;
+  SphericalSensorParams sensor;
+  sensor.wobble.radial = {3.0, 0.2, 1.0};
+  sensor.wobble.tangential = {4.0, 0.1, 0.7};
+  const double h = 1e-3;
+  const std::vector<double> t = UniformTimes(5.0, 1.0 / h);
+  const SphericalTrajectory traj = IntegrateMountedSpherical(p, sensor, t);
+  const Recording rec = SphericalTruthRecording(p, sensor, traj, t, 1.0 / h);
+  const Matrix3d mount = Exp(sensor.mount_rotation);
+  double worst_drive = 0.0, largest = 0.0;
+  for (std::size_t i = 2; i + 2 < t.size(); ++i) {
+    EXPECT_LT((mount * (*rec.true_r)[i] - sensor.offset_m - traj.wobble_m[i]).norm(), 1e-15);
+    largest = std::max(largest, traj.wobble_m[i].norm());
+    Vec3 x[5];
+    for (int k = 0; k < 5; ++k) x[k] = traj.rotation[i - 2 + k] * sensor.offset_m;
+    const Vec3 a_body = traj.rotation[i].transpose() * SecondDerivative(x, h);
+    for (int axis = 0; axis < 3; ++axis) {
+      const WobbleAxis& w_axis = axis == 1 ? sensor.wobble.radial : sensor.wobble.tangential;
+      const double w = 2.0 * std::numbers::pi * w_axis.frequency_hz;
+      const double implied = -(traj.wobble_accel_m_s2[i][axis] +
+                               2.0 * w_axis.damping_ratio * w * traj.wobble_rate_m_s[i][axis] +
+                               w * w * traj.wobble_m[i][axis]) /
+                             w_axis.gain;
+      worst_drive = std::max(worst_drive, std::abs(implied - a_body[axis]));
+    }
+  }
+  // Truncation h^4 |x^(6)| / 90 plus the integrator's error over h^2: 1e-5 m/s^2.
+  EXPECT_LT(worst_drive, 1e-5);
+  EXPECT_GT(largest, 0.005);                // the wobble shows
+  EXPECT_EQ(traj.wobble_m[0].norm(), 0.0);  // from rest
+  // Without the states, or carried over half the mount's distance, it is refused.
+  EXPECT_THROW(SphericalTruthRecording(p, sensor, IntegrateSpherical(p, t), t, 1.0 / h),
+               std::invalid_argument);
+  sensor.wobble.radial = {0.3, 0.2, 1.0};
+  EXPECT_THROW(
+      SphericalTruthRecording(p, sensor, IntegrateMountedSpherical(p, sensor, t), t, 1.0 / h),
+      std::invalid_argument);
 }
 
 TEST(SphericalTest, RigidNoiseFreeDataSatisfyEq2) {

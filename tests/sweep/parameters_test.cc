@@ -91,8 +91,7 @@ TEST(ParametersTest, CrossChecksAndOwnersNameRegistryParameters) {
     const auto refused =
         std::count_if(Parameters().begin(), Parameters().end(),
                       [&](const ParameterInfo& p) { return p.name.starts_with(r.prefix); });
-    // The angle-driven STA's 3 signals x 2 waves x 3; the wobble's 2 directions x 3 fields.
-    EXPECT_EQ(refused, std::string(r.prefix) == "angle_sta_" ? 18 : 6) << r.prefix;
+    EXPECT_EQ(refused, 18) << r.prefix;  // the angle-driven STA's 3 signals x 2 waves x 3
     EXPECT_NE(std::find(mechanisms.begin(), mechanisms.end(), r.mechanism), mechanisms.end());
   }
 }

@@ -284,11 +284,12 @@ TEST(SweepSpecTest, WobbleReachesTheCaseAndKeepsDefaultIdsAlone) {
       "t.toml:3:26: key 'base.wobble_tangential_gain': wobble_tangential_gain = 1 needs "
       "wobble_tangential_frequency_hz > 0 (got 0) (grid point 1, wobble_tangential_frequency_hz "
       "= 0)");
-  // The spherical pendulum has no model of it yet, and says so.
-  EXPECT_REJECTED(
-      "name = \"x\"\n[base]\nmechanism = \"spherical\"\nwobble_radial_frequency_hz = 3\n",
-      "t.toml:4:30: key 'base.wobble_radial_frequency_hz': the wobbling mass is modelled for the "
-      "planar mechanisms only (planar, double_pendulum); this case's mechanism is spherical");
+  // The spherical pendulum's sensor gets it too.
+  const SweepSpec ball = Parse(
+      "name = \"x\"\n[base]\nmechanism = \"spherical\"\nwobble_tangential_frequency_hz = 4\n"
+      "wobble_tangential_gain = 0.3\n");
+  EXPECT_EQ(ball.cases[0].spec.simulation.SphericalCase().sensor.wobble.tangential,
+            (sim::WobbleAxis{4.0, 0.0, 0.3}));
   // The double pendulum gives it to both IMUs.
   const SweepSpec two = Parse(
       "name = \"x\"\n[base]\nmechanism = \"double_pendulum\"\nwobble_radial_frequency_hz = 3\n"
