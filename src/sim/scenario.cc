@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace jcsweep::sim {
 
@@ -46,6 +47,7 @@ SphericalSimulation Scenario::SphericalCase() const {
   }
   s.sensor.rotation_axis = sta_rotation_axis;
   s.sensor.rotation_rad = sta.rotation_rad;
+  s.sensor.wobble = wobble;
   s.pendulum.gravity_m_s2 = pendulum.gravity_m_s2;
   static_cast<Measurement&>(s) = *this;
   return s;
@@ -58,6 +60,8 @@ DoublePendulumSimulation Scenario::DoublePendulumCase() const {
   s.mount = mount;
   s.mount.proximal_sta = sta;
   s.mount.distal_sta = sta;
+  s.mount.proximal_wobble = wobble;
+  s.mount.distal_wobble = wobble;
   static_cast<Measurement&>(s) = *this;
   return s;
 }
