@@ -179,7 +179,8 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
       "them where the file has truth columns");
   sub->add_option("--imu", options->imu,
                   "recording CSV: t,acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z"
-                  "[,true_r_x,true_r_y,true_r_z], any column order")
+                  "[,true_r_x,true_r_y,true_r_z][,true_q_w,true_q_x,true_q_y,true_q_z], any "
+                  "column order")
       ->required();
   sub->add_option("--proximal", options->proximal,
                   "the IMU on the other side of the joint (same columns, same time grid): the "

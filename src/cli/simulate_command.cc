@@ -86,7 +86,8 @@ void WriteRecordings(const SimulateOptions& options, std::uint64_t seed,
            (recordings.proximal ? std::string("; the ") + which + " IMU" : "") + "\nnoise seed " +
            std::to_string(seed) +
            "; SI units: t s, acc m/s^2 (specific force, sensor frame), gyr rad/s, "
-           "true_r m (joint centre -> IMU, sensor frame)";
+           "true_r m (joint centre -> IMU, sensor frame), "
+           "true_q the sensor's orientation (sensor -> world, world y up, gravity -y)";
   };
   // Both files are formatted before either is written.
   const std::string text = io::FormatRecordingCsv(rec, comment("distal"));

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace jcsweep {
 
@@ -28,12 +29,22 @@ using Series3 = std::vector<Vec3>;
 // acc is the accelerometer's specific force (acceleration minus gravity) and
 // gyr the angular rate, both in the sensor frame. true_r, where known
 // (simulation), is the joint centre -> IMU vector r in the sensor frame.
+// true_orientation, where known (simulation), is the sensor's orientation
+// R_s(t) as a unit quaternion rotating sensor-frame vectors into the world
+// frame (v_world = R_s v_sensor). Every mechanism's world frame has x
+// horizontal, y up and z out of the plane of planar motion, with gravity
+// g_world = (0, -g, 0): the planar pendulum's R_s is psi = th + pi + phi about
+// Z (sim/imu.h), the double pendulum's each IMU's psi about Z
+// (sim/double_pendulum.h), the spherical pendulum's R q_mount
+// (sim/spherical.h (S9)). So that, with p the IMU's world position,
+//   f = R_s^T (p'' - g_world),  omega = vee(R_s^T R_s').
 struct Recording {
   double sample_rate_hz = 0.0;
   std::vector<double> t;
   Series3 acc;
   Series3 gyr;
   std::optional<Series3> true_r;
+  std::optional<std::vector<Eigen::Quaterniond>> true_orientation;
 
   std::size_t size() const { return t.size(); }
 };

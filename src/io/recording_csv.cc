@@ -19,19 +19,26 @@ namespace {
 constexpr std::array<std::string_view, 7> kRequired = {"t",     "acc_x", "acc_y", "acc_z",
                                                        "gyr_x", "gyr_y", "gyr_z"};
 constexpr std::array<std::string_view, 3> kTruth = {"true_r_x", "true_r_y", "true_r_z"};
-constexpr std::array<std::string_view, 10> kSiUnit = {"s",     "m/s^2", "m/s^2", "m/s^2", "rad/s",
-                                                      "rad/s", "rad/s", "m",     "m",     "m"};
-// |value| allowed per column (t, acc, gyr, truth), in SI units.
-constexpr std::array<double, 10> kAbsLimit = {std::numeric_limits<double>::infinity(),
-                                              kMaxAbsAcc,
-                                              kMaxAbsAcc,
-                                              kMaxAbsAcc,
-                                              kMaxAbsGyr,
-                                              kMaxAbsGyr,
-                                              kMaxAbsGyr,
-                                              1e3,
-                                              1e3,
-                                              1e3};
+constexpr std::array<std::string_view, 4> kOrientation = {"true_q_w", "true_q_x", "true_q_y",
+                                                          "true_q_z"};
+constexpr std::size_t kColumns = 14;  // required, truth, orientation
+constexpr std::size_t kFirstTruth = 7, kFirstOrientation = 10;
+constexpr std::array<std::string_view, kColumns> kSiUnit = {
+    "s", "m/s^2", "m/s^2", "m/s^2", "rad/s", "rad/s", "rad/s", "m", "m", "m", "", "", "", ""};
+// |value| allowed per column (t, acc, gyr, truth), in SI units; the orientation's is checked
+// as a whole (kUnitTolerance).
+constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+constexpr std::array<double, kColumns> kAbsLimit = {
+    kNoLimit, kMaxAbsAcc, kMaxAbsAcc, kMaxAbsAcc, kMaxAbsGyr, kMaxAbsGyr, kMaxAbsGyr,
+    1e3,      1e3,        1e3,        kNoLimit,   kNoLimit,   kNoLimit,   kNoLimit};
+// How far from 1 the norm of a true orientation may be (a file written with 17 digits holds
+// unit quaternions to ~1e-16; hand-written ones with 7 digits to ~1e-7).
+constexpr double kUnitTolerance = 1e-6;
+
+std::string_view ColumnName(std::size_t c) {
+  if (c < kFirstTruth) return kRequired[c];
+  return c < kFirstOrientation ? kTruth[c - kFirstTruth] : kOrientation[c - kFirstOrientation];
+}
 
 std::string_view Trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -64,7 +71,7 @@ std::string ExpectedHeader() {
     if (!out.empty()) out += ',';
     out += c;
   }
-  out += "[,true_r_x,true_r_y,true_r_z]";
+  out += "[,true_r_x,true_r_y,true_r_z][,true_q_w,true_q_x,true_q_y,true_q_z]";
   return out;
 }
 
@@ -148,7 +155,7 @@ class Reader {
     int truth_found = 0;
     for (std::size_t c = 0; c < kTruth.size(); ++c) {
       if (const auto index = find(kTruth[c])) {
-        columns_[kRequired.size() + c] = *index;
+        columns_[kFirstTruth + c] = *index;
         ++truth_found;
       }
     }
@@ -156,6 +163,18 @@ class Reader {
       Fail(line_number, "truth columns must be all of true_r_x,true_r_y,true_r_z or none");
     }
     has_truth_ = truth_found == 3;
+    int orientation_found = 0;
+    for (std::size_t c = 0; c < kOrientation.size(); ++c) {
+      if (const auto index = find(kOrientation[c])) {
+        columns_[kFirstOrientation + c] = *index;
+        ++orientation_found;
+      }
+    }
+    if (orientation_found != 0 && orientation_found != 4) {
+      Fail(line_number,
+           "orientation columns must be all of true_q_w,true_q_x,true_q_y,true_q_z or none");
+    }
+    has_orientation_ = orientation_found == 4;
   }
 
   double ParseCell(std::string_view cell, std::size_t column, std::size_t line_number,
@@ -192,10 +211,13 @@ class Reader {
                std::to_string(fields.size()) +
                (last ? " (the last line, without a newline: is the file truncated?)" : ""));
     }
-    std::array<double, 10> v{};
-    const std::size_t used = has_truth_ ? 10 : 7;
-    for (std::size_t c = 0; c < used; ++c) {
-      const std::string_view column_name = c < 7 ? kRequired[c] : kTruth[c - 7];
+    std::array<double, kColumns> v{};
+    for (std::size_t c = 0; c < kColumns; ++c) {
+      if ((c >= kFirstTruth && c < kFirstOrientation && !has_truth_) ||
+          (c >= kFirstOrientation && !has_orientation_)) {
+        continue;
+      }
+      const std::string_view column_name = ColumnName(c);
       v[c] = ParseCell(fields[columns_[c]], columns_[c], line_number, column_name) * scale_[c];
       const double limit = kAbsLimit[c];
       if (std::abs(v[c]) > limit) {
@@ -211,6 +233,19 @@ class Reader {
       Fail(line_number,
            "time " + FormatExact(v[0]) + " s does not increase (previous sample, line " +
                std::to_string(lines_.back()) + ", is at " + FormatExact(t_.back()) + " s)");
+    }
+    if (has_orientation_) {
+      const Eigen::Quaterniond q(v[10], v[11], v[12], v[13]);
+      if (!(std::abs(q.norm() - 1.0) <= kUnitTolerance)) {
+        Fail(line_number, "columns true_q_w,true_q_x,true_q_y,true_q_z: (" + FormatExact(v[10]) +
+                              ", " + FormatExact(v[11]) + ", " + FormatExact(v[12]) + ", " +
+                              FormatExact(v[13]) + ") has norm " + FormatNumber(q.norm(), 6) +
+                              ", not a unit quaternion (|norm - 1| <= 1e-06)");
+      }
+      // q and -q are one orientation: keep the series continuous for resampling.
+      orientation_.push_back(!orientation_.empty() && orientation_.back().dot(q) < 0.0
+                                 ? Eigen::Quaterniond(-q.coeffs())
+                                 : q);
     }
     t_.push_back(v[0]);
     acc_.emplace_back(v[1], v[2], v[3]);
@@ -235,6 +270,9 @@ class Reader {
       rec.acc.assign(acc_.begin() + begin, acc_.begin() + end);
       rec.gyr.assign(gyr_.begin() + begin, gyr_.begin() + end);
       if (has_truth_) rec.true_r.emplace(truth_.begin() + begin, truth_.begin() + end);
+      if (has_orientation_) {
+        rec.true_orientation.emplace(orientation_.begin() + begin, orientation_.begin() + end);
+      }
       rec.sample_rate_hz = static_cast<double>(t.size() - 1) / (t.back() - t.front());
       return rec;
     }
@@ -254,6 +292,30 @@ class Reader {
     resample(acc_, rec.acc);
     resample(gyr_, rec.gyr);
     if (has_truth_) resample(truth_, rec.true_r.emplace());
+    if (has_orientation_) {  // per component (w and the vector part), then normalised
+      Series3 vector_part(orientation_.size()), scalar_part(orientation_.size(), Vec3::Zero());
+      for (std::size_t i = 0; i < orientation_.size(); ++i) {
+        vector_part[i] = orientation_[i].vec();
+        scalar_part[i].x() = orientation_[i].w();
+      }
+      Series3 vec, w;
+      resample(vector_part, vec);
+      resample(scalar_part, w);
+      auto& q = rec.true_orientation.emplace(n);
+      for (std::size_t k = 0; k < n; ++k) {
+        const Eigen::Quaterniond raw(w[k].x(), vec[k].x(), vec[k].y(), vec[k].z());
+        if (!(raw.norm() >= 0.5)) {  // the spline swung through q ~ 0: no orientation there
+          const auto near = static_cast<std::size_t>(
+              std::lower_bound(t_.begin(), t_.end(), rec.t[k]) - t_.begin());
+          Fail(lines_[std::min(near, lines_.size() - 1)],
+               "resampling the irregular time stamps onto the median step gives a true "
+               "orientation of norm " +
+                   FormatNumber(raw.norm(), 6) + " at t = " + FormatNumber(rec.t[k], 10) +
+                   " s: the time stamps are too irregular to interpolate");
+        }
+        q[k] = raw.normalized();
+      }
+    }
     return rec;
   }
 
@@ -355,11 +417,13 @@ class Reader {
   std::string name_;
   RecordingReadOptions options_;
   std::size_t num_fields_ = 0;
-  std::array<std::size_t, 10> columns_{};
+  std::array<std::size_t, kColumns> columns_{};
   bool has_truth_ = false;
-  std::array<double, 10> scale_{};  // file unit -> SI, per used column
+  bool has_orientation_ = false;
+  std::array<double, kColumns> scale_{};  // file unit -> SI, per used column
   std::vector<double> t_;
   Series3 acc_, gyr_, truth_;
+  std::vector<Eigen::Quaterniond> orientation_;
   std::vector<std::size_t> lines_;  // file line of each sample
   bool ends_with_newline_ = true;
   const char* text_end_ = nullptr;  // end of the text without trailing blanks
@@ -455,7 +519,9 @@ std::string FormatRecordingCsv(const Recording& recording, std::string_view comm
   }
   out += "t,acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z";
   const bool truth = recording.true_r.has_value();
+  const bool orientation = recording.true_orientation.has_value();
   if (truth) out += ",true_r_x,true_r_y,true_r_z";
+  if (orientation) out += ",true_q_w,true_q_x,true_q_y,true_q_z";
   out += '\n';
   auto append = [&out](const Vec3& v) {
     for (int a = 0; a < 3; ++a) {
@@ -468,6 +534,13 @@ std::string FormatRecordingCsv(const Recording& recording, std::string_view comm
     append(recording.acc[i]);
     append(recording.gyr[i]);
     if (truth) append((*recording.true_r)[i]);
+    if (orientation) {
+      const Eigen::Quaterniond& q = (*recording.true_orientation)[i];
+      for (double c : {q.w(), q.x(), q.y(), q.z()}) {
+        out += ',';
+        out += FormatExact(c);
+      }
+    }
     out += '\n';
   }
   return out;

@@ -2,16 +2,21 @@
 //
 //   # comment lines start with '#', anywhere
 //   t,acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z[,true_r_x,true_r_y,true_r_z]
+//     [,true_q_w,true_q_x,true_q_y,true_q_z]
 //   0,0.0123,...
 //
 // Columns are found by name (any order); other columns are ignored. Units are
 // SI unless the options say otherwise: t in s (or ms, us), acc (specific
 // force, sensor frame) in m/s^2 (or g = 9.80665 m/s^2), gyr in rad/s (or
-// deg/s), true_r (joint centre -> IMU, sensor frame; simulations only) in m.
+// deg/s), true_r (joint centre -> IMU, sensor frame; simulations only) in m,
+// true_q (the sensor's orientation, sensor -> world, a unit quaternion, |q| within 1e-6 of 1;
+// simulations only; core/types.h true_orientation) all four or none.
 // Time must increase. Time stamps within a millionth of the median step are
 // taken as they are; jittered ones are resampled onto a uniform grid at the
 // median step (cubic spline per channel, prep/resample.h), and a step longer
-// than the gap limit either splits the recording or is refused.
+// than the gap limit either splits the recording or is refused. Resampling takes the
+// orientation's components (signs made continuous, q ~ -q) through the same spline and
+// normalises them.
 //
 // Usage:
 //   RecordingReadOptions options;
@@ -91,7 +96,7 @@ std::vector<std::string> PlausibilityWarnings(const Recording& recording,
                                               double gravity_m_s2 = kStandardGravity);
 
 // Text with full round-trip precision; true_r columns when the recording has
-// truth. `comment` lines (without '#') go first.
+// truth, true_q columns when it has the true orientation. `comment` lines (without '#') go first.
 std::string FormatRecordingCsv(const Recording& recording, std::string_view comment = {});
 
 }  // namespace jcsweep::io

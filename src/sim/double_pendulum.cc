@@ -49,6 +49,8 @@ void FillSample(const MountedSensorKinematics& k, double g, std::size_t i, Recor
   rec.acc[i] = ToSensor(k.orientation_rad, k.acceleration + Eigen::Vector2d(0.0, g));
   rec.gyr[i] = Vec3(0.0, 0.0, k.rate_rad_s);
   (*rec.true_r)[i] = k.r;
+  (*rec.true_orientation)[i] =
+      Eigen::Quaterniond(Eigen::AngleAxisd(k.orientation_rad, Eigen::Vector3d::UnitZ()));
   alpha[i] = Vec3(0.0, 0.0, k.angular_accel_rad_s2);
 }
 
@@ -59,6 +61,7 @@ Recording EmptyRecording(const std::vector<double>& t, double sample_rate_hz) {
   rec.acc.resize(t.size());
   rec.gyr.resize(t.size());
   rec.true_r.emplace(t.size());
+  rec.true_orientation.emplace(t.size());
   return rec;
 }
 

@@ -87,6 +87,7 @@ Recording SynthesizeRecording(const SimulationParams& params, const PendulumTraj
   rec.acc.resize(n);
   rec.gyr.resize(n);
   rec.true_r.emplace(n);
+  rec.true_orientation.emplace(n);
   const double g = params.pendulum.gravity_m_s2;
 
   for (std::size_t i = 0; i < n; ++i) {
@@ -100,6 +101,8 @@ Recording SynthesizeRecording(const SimulationParams& params, const PendulumTraj
     rec.acc[i] = Vec3(c * fx + s * fy, -s * fx + c * fy, 0.0);
     rec.gyr[i] = Vec3(0.0, 0.0, k.rate_rad_s);
     (*rec.true_r)[i] = k.r;
+    (*rec.true_orientation)[i] =
+        Eigen::Quaterniond(Eigen::AngleAxisd(k.orientation_rad, Eigen::Vector3d::UnitZ()));
   }
   MeasureTruth(params.noise, params.errors, seed, &rec);
   return rec;

@@ -199,6 +199,7 @@ Recording SphericalTruthRecording(const SphericalPendulumParams& pendulum,
   rec.acc.resize(n);
   rec.gyr.resize(n);
   rec.true_r.emplace(n);
+  rec.true_orientation.emplace(n);
   for (std::size_t i = 0; i < n; ++i) {
     const SphericalSensorState s = EvaluateSphericalSensor(
         sensor, pendulum.gravity_m_s2, trajectory.t[i], trajectory.rotation[i],
@@ -206,6 +207,10 @@ Recording SphericalTruthRecording(const SphericalPendulumParams& pendulum,
     rec.acc[i] = s.f;
     rec.gyr[i] = s.omega;
     (*rec.true_r)[i] = s.r;
+    // q and -q are one orientation: the sign that keeps the series continuous.
+    const Quaterniond q = Quaterniond(s.orientation).normalized();
+    (*rec.true_orientation)[i] =
+        i > 0 && (*rec.true_orientation)[i - 1].dot(q) < 0.0 ? Quaterniond(-q.coeffs()) : q;
   }
   return rec;
 }

@@ -53,6 +53,7 @@ void CheckSegment(const Recording& r, const RecordingReadOptions& options) {
   FUZZ_CHECK(r.t.back() - r.t.front() >= options.min_duration_s);
   FUZZ_CHECK(r.acc.size() == n && r.gyr.size() == n);
   FUZZ_CHECK(!r.true_r || r.true_r->size() == n);
+  FUZZ_CHECK(!r.true_orientation || r.true_orientation->size() == n);
   FUZZ_CHECK(std::isfinite(r.sample_rate_hz) && r.sample_rate_hz > 0.0);
   // The rate comes from the median step, the limit applies to it; a segment's
   // own rate may differ from it by the uniformity tolerance.
@@ -64,6 +65,8 @@ void CheckSegment(const Recording& r, const RecordingReadOptions& options) {
     FUZZ_CHECK(r.acc[i].cwiseAbs().maxCoeff() <= kMaxAbsAcc);
     FUZZ_CHECK(r.gyr[i].cwiseAbs().maxCoeff() <= kMaxAbsGyr);
     FUZZ_CHECK(!r.true_r || (*r.true_r)[i].allFinite());
+    FUZZ_CHECK(!r.true_orientation ||
+               std::abs((*r.true_orientation)[i].norm() - 1.0) <= 1e-6);  // a unit quaternion
     if (i == 0) continue;
     FUZZ_CHECK(r.t[i] > r.t[i - 1]);
     FUZZ_CHECK(std::abs((r.t[i] - r.t[i - 1]) - step) <= 0.01 * step);  // uniform grid
@@ -88,10 +91,13 @@ void CheckRoundTrip(const Recording& segment, bool exact) {
   FUZZ_CHECK(again.t == segment.t);
   FUZZ_CHECK(again.sample_rate_hz == segment.sample_rate_hz);
   FUZZ_CHECK(again.true_r.has_value() == segment.true_r.has_value());
+  FUZZ_CHECK(again.true_orientation.has_value() == segment.true_orientation.has_value());
   for (std::size_t i = 0; i < segment.t.size(); ++i) {
     FUZZ_CHECK(SameBits(again.acc[i], segment.acc[i]));
     FUZZ_CHECK(SameBits(again.gyr[i], segment.gyr[i]));
     FUZZ_CHECK(!segment.true_r || SameBits((*again.true_r)[i], (*segment.true_r)[i]));
+    FUZZ_CHECK(!segment.true_orientation ||
+               (*again.true_orientation)[i].coeffs() == (*segment.true_orientation)[i].coeffs());
   }
 }
 

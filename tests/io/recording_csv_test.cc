@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "io/csv.h"
 
@@ -56,6 +57,89 @@ TEST(RecordingCsvTest, RoundTripsBitForBit) {
     ASSERT_EQ((*back.true_r)[i], (*rec.true_r)[i]);
   }
   EXPECT_NEAR(back.sample_rate_hz, 100.0, 1e-9);
+}
+
+// The orientation of a swinging sensor: psi = pi + 0.6 sin(4 t) about Z, then a tilt of
+// 0.2 sin(3 t) about x (a smooth rotation, unit quaternions).
+Eigen::Quaterniond Swinging(double t) {
+  return Eigen::Quaterniond(
+      Eigen::AngleAxisd(std::acos(-1.0) + 0.6 * std::sin(4.0 * t), Vec3::UnitZ()) *
+      Eigen::AngleAxisd(0.2 * std::sin(3.0 * t), Vec3::UnitX()));
+}
+
+TEST(RecordingCsvTest, TrueOrientationRoundTripsBitForBit) {
+  Recording rec;
+  rec.sample_rate_hz = 100.0;
+  rec.true_r.emplace();
+  rec.true_orientation.emplace();
+  for (int i = 0; i < 300; ++i) {
+    rec.t.push_back(i / 100.0);
+    rec.acc.emplace_back(0.1, 9.8, 0.0);
+    rec.gyr.emplace_back(0.0, 0.0, std::sin(0.1 * i));
+    rec.true_r->emplace_back(0.01, 0.4, 0.0);
+    rec.true_orientation->push_back(Swinging(rec.t.back()));
+  }
+  const std::string text = FormatRecordingCsv(rec);
+  EXPECT_NE(text.find(",true_r_x,true_r_y,true_r_z,true_q_w,true_q_x,true_q_y,true_q_z\n"),
+            std::string::npos);
+  const Recording back = ParseRecordingCsv(text, "x").segments.at(0);
+  ASSERT_TRUE(back.true_orientation.has_value());
+  ASSERT_EQ(back.true_orientation->size(), rec.size());
+  for (std::size_t i = 0; i < rec.size(); ++i) {
+    ASSERT_EQ((*back.true_orientation)[i].coeffs(), (*rec.true_orientation)[i].coeffs());
+  }
+  // Without the orientation, no columns and none read back.
+  rec.true_orientation.reset();
+  EXPECT_EQ(FormatRecordingCsv(rec).find("true_q"), std::string::npos);
+  EXPECT_FALSE(ParseRecordingCsv(FormatRecordingCsv(rec), "x").segments[0].true_orientation);
+}
+
+TEST(RecordingCsvTest, OrientationColumnsAreAllOrNoneAndUnitQuaternions) {
+  std::string partial = "t,acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z,true_q_w,true_q_x,true_q_y\n";
+  for (int i = 0; i < 300; ++i) partial += FormatExact(i / 100.0) + ",0.1,9.8,0,0,0,0.5,1,0,0\n";
+  EXPECT_EQ(ErrorOf(partial),
+            "rec.csv:1: orientation columns must be all of true_q_w,true_q_x,true_q_y,true_q_z "
+            "or none");
+  std::string scaled =
+      "t,acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z,true_q_x,true_q_y,true_q_z,true_q_w\n";
+  for (int i = 0; i < 300; ++i) {
+    scaled += FormatExact(i / 100.0) + ",0.1,9.8,0,0,0,0.5,0,0," + (i == 7 ? "2" : "1") + ",0\n";
+  }
+  EXPECT_EQ(ErrorOf(scaled),
+            "rec.csv:9: columns true_q_w,true_q_x,true_q_y,true_q_z: (0, 0, 0, 2) has norm 2, not "
+            "a unit quaternion (|norm - 1| <= 1e-06)");
+}
+
+TEST(RecordingCsvTest, OrientationSignsAreMadeContinuousAndResampledToUnitQuaternions) {
+  // The file alternates q and -q (one orientation each) on jittered time stamps: the reader
+  // keeps the series continuous, and the resampled orientation is a unit quaternion within
+  // the spline's error of the true one (h^4 |q^(4)| / 384 ~ 1e-8 for a rotation at < 5 rad/s;
+  // 1e-6 allows the few steps near the ends).
+  std::string text = "t,acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z,true_q_w,true_q_x,true_q_y,true_q_z\n";
+  std::uint64_t state = 99;
+  for (int i = 0; i < 400; ++i) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    const double u = static_cast<double>(state >> 11) / 9007199254740992.0;
+    const double t = i / 100.0 + (i == 0 || i == 399 ? 0.0 : 0.002 * (2.0 * u - 1.0));
+    const Eigen::Quaterniond q = Swinging(t);
+    const double sign = i % 2 == 0 ? 1.0 : -1.0;
+    text += FormatExact(t) + ",0.1,9.8,0,0,0,0.5," + FormatExact(sign * q.w()) + "," +
+            FormatExact(sign * q.x()) + "," + FormatExact(sign * q.y()) + "," +
+            FormatExact(sign * q.z()) + "\n";
+  }
+  const RecordingFile file = ParseRecordingCsv(text, "jitter");
+  ASSERT_TRUE(file.resampled);
+  const Recording& rec = file.segments.at(0);
+  ASSERT_TRUE(rec.true_orientation.has_value());
+  double worst_unit = 0.0, worst_angle = 0.0;
+  for (std::size_t k = 0; k < rec.size(); ++k) {
+    const Eigen::Quaterniond& q = (*rec.true_orientation)[k];
+    worst_unit = std::max(worst_unit, std::abs(q.norm() - 1.0));
+    worst_angle = std::max(worst_angle, q.angularDistance(Swinging(rec.t[k])));
+    if (k > 0) EXPECT_GT(q.dot((*rec.true_orientation)[k - 1]), 0.0) << k;
+  }
+  EXPECT_LT(worst_unit, 1e-12);
+  EXPECT_LT(worst_angle, 1e-6);
 }
 
 TEST(RecordingCsvTest, ColumnsInAnyOrderAndExtrasIgnored) {
