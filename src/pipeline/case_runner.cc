@@ -289,6 +289,17 @@ Scores ScoreEstimates(const Estimates& estimates, const Series3& truth,
   return scores;
 }
 
+std::optional<score::StaSplit> SplitSta(const Recording& recording, const Recording* proximal,
+                                        bool planar) {
+  if (!score::HasConfoundTruth(recording)) return std::nullopt;
+  std::vector<const Recording*> sensors = {&recording};
+  if (proximal != nullptr) {
+    if (!score::HasConfoundTruth(*proximal)) return std::nullopt;
+    sensors.push_back(proximal);
+  }
+  return score::FitConfound(sensors, planar).sta;
+}
+
 std::shared_ptr<const sim::PendulumTrajectory> TrajectoryCache::Get(
     const sim::SimulationParams& simulation) {
   const sim::PendulumParams& p = simulation.pendulum;
@@ -343,6 +354,8 @@ CaseResult RunSimulatedCase(const sim::Scenario& scenario, const EstimatorOption
   watch.Lap();
   result.scores = ScoreEstimates(result.estimates, *result.recording.true_r,
                                  proximal != nullptr ? &*proximal->true_r : nullptr);
+  result.scores.sta =
+      SplitSta(result.recording, proximal, scenario.mechanism != sim::Mechanism::kSpherical);
   result.timings.score_s = watch.Lap();
   return result;
 }

@@ -49,6 +49,7 @@
 #include "estimate/sfo.h"
 #include "pipeline/methods.h"
 #include "prep/prepare.h"
+#include "score/confound.h"
 #include "score/score.h"
 #include "sim/imu.h"
 #include "sim/scenario.h"
@@ -107,6 +108,9 @@ struct MethodScore {
 
 struct Scores {
   std::vector<MethodScore> methods;  // every scored method that ran, registry order
+  // What the data determine of the true r (score/confound.h (C3)), where the truth holds the
+  // sensors' orientations (simulations: RunSimulatedCase); nullopt where it is unknown.
+  std::optional<score::StaSplit> sta;
 
   // The score of `method`; null when it was not scored.
   const MethodScore* Find(Method method) const;
@@ -162,7 +166,15 @@ class TrajectoryCache {
   std::list<std::pair<std::string, std::shared_ptr<const sim::PendulumTrajectory>>> entries_;
 };
 
-// The whole pipeline on a simulated recording, its noise drawn from `seed`.
+// The split of the true r into what one IMU (or the pair) cannot tell from a shifted joint
+// centre and the rest (score::FitConfound over the recording and, with two sensors, the
+// proximal one, planar unless the mechanism is spherical); nullopt when a recording lacks
+// true_r or true_orientation.
+std::optional<score::StaSplit> SplitSta(const Recording& recording, const Recording* proximal,
+                                        bool planar);
+
+// The whole pipeline on a simulated recording, its noise drawn from `seed`, and
+// scores.sta (SplitSta) from its truth.
 // With a cache, the pendulum is integrated once per distinct pendulum and
 // sample grid; the result is the same bit for bit. Throws
 // std::invalid_argument for invalid simulation parameters or options, and

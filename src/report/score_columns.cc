@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "io/csv.h"
 
@@ -89,6 +90,22 @@ ScoreColumn RatioColumn(pipeline::Method of, pipeline::Method to, const CellForm
           [of, to, format](const pipeline::Scores& scores) {
             return FormatCell(scores.Get(of).score.rmse_mm / scores.Get(to).score.rmse_mm, format);
           }};
+}
+
+std::vector<ScoreColumn> StaColumns(const CellFormat& format) {
+  using Field = double score::StaSplit::*;
+  const std::pair<const char*, Field> fields[] = {
+      {"rms_mm", &score::StaSplit::rms_mm},
+      {"confounded_mm", &score::StaSplit::confounded_mm},
+      {"identifiable_rms_mm", &score::StaSplit::identifiable_rms_mm}};
+  std::vector<ScoreColumn> columns;
+  for (const auto& [metric, field] : fields) {
+    columns.push_back({"sta", metric, [field, format](const pipeline::Scores& scores) {
+                         return scores.sta ? FormatCell((*scores.sta).*field, format)
+                                           : std::string();
+                       }});
+  }
+  return columns;
 }
 
 std::vector<TimeColumn> TimeColumns(const std::vector<pipeline::Method>& selected) {

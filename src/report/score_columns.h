@@ -12,6 +12,9 @@
 //                              (MethodInfo::settings: bandwidth_hz, window_s)
 //   <method>_proximal_rmse_mm  two-sensor methods: the proximal vector's RMSE
 //   sfo_rmse_ratio_to_som      RatioColumn: SFO's RMSE over SOM's
+//   sta_rms_mm, sta_confounded_mm, sta_identifiable_rms_mm
+//                              StaColumns: what the data determine of the true r
+//                              (score/confound.h), empty where the truth is unknown
 //   time_*_s                   TimeColumns: the stages' and methods' seconds
 //
 // A table is a list of Column<Row>: its header and each row are made from
@@ -93,6 +96,11 @@ ScoreColumn RatioColumn(pipeline::Method of, pipeline::Method to, const CellForm
 inline ScoreColumn ReportedRatioColumn(const CellFormat& format) {
   return RatioColumn(pipeline::Method::kSfo, pipeline::Method::kSom, format);
 }
+
+// The case's three columns of what the data determine (Scores::sta, score/confound.h):
+// sta_rms_mm, sta_confounded_mm, sta_identifiable_rms_mm (method "sta"), empty cells where
+// the truth is unknown.
+std::vector<ScoreColumn> StaColumns(const CellFormat& format);
 
 // The time columns of a case that ran `selected` (further methods):
 // time_simulate_s, time_prepare_s, the always-run stages' own columns

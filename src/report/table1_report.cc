@@ -125,7 +125,8 @@ std::vector<Method> FurtherMethodsOf(const pipeline::Table1Case& c) {
 }
 
 // table1.csv's columns, for cases that ran `further`: the required ones
-// first, then every further method's, the diagnostics and the timings.
+// first, then every further method's, what the data determine (StaColumns), the
+// diagnostics and the timings.
 std::vector<Table1Column> Table1Columns(const std::vector<Method>& further) {
   const CellFormat format{.digits = 6};
   std::vector<Table1Column> columns = {
@@ -144,6 +145,7 @@ std::vector<Table1Column> Table1Columns(const std::vector<Method>& further) {
   for (Method m : further) {
     AddScoreColumns(columns, MethodColumns(m, MetricSet{.proximal = false}, format));
   }
+  AddScoreColumns(columns, StaColumns(format));
   AddDiagnosticColumns(columns);
   for (const TimeColumn& t : TimeColumns(further)) {
     columns.push_back({t.name, [seconds = t.seconds](const pipeline::Table1Case& c) {

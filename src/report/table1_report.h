@@ -4,8 +4,10 @@
 //                     sfo_rmse_mm, sfo_r_x, sfo_r_y, sfo_unfiltered_rmse_mm,
 //                     som_rmse_mm, paper_sfo_rmse_mm, paper_som_rmse_mm), then
 //                     every further method's <method>_rmse_mm, _r_x, _r_y and
-//                     _<setting> (report/score_columns.h), then diagnostics,
-//                     then time_*_s stage timings. r cells are empty where the
+//                     _<setting> (report/score_columns.h), then sta_rms_mm,
+//                     sta_confounded_mm and sta_identifiable_rms_mm (what one IMU
+//                     can determine of the true r, score/confound.h), then
+//                     diagnostics, then time_*_s stage timings. r cells are empty where the
 //                     correlation is undefined or p >= 0.05 (the paper's rule,
 //                     ReportedR), paper cells where it reports none. Header and
 //                     rows come from one column list.

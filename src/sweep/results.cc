@@ -44,7 +44,8 @@ Extras ExtrasOf(const SweepSpec& spec) {
 }
 
 // Every metric column of a spec's results, in file order: the always-run
-// methods', the SFO/SOM ratio, each further method's, then the joint's.
+// methods', the SFO/SOM ratio, each further method's, the joint's, then what the data
+// determine (report::StaColumns).
 // Non-finite values (a further method that could not estimate) are empty.
 std::vector<MetricColumn> MetricColumns(const SweepSpec& spec) {
   const Extras extras = ExtrasOf(spec);
@@ -69,6 +70,7 @@ std::vector<MetricColumn> MetricColumns(const SweepSpec& spec) {
                                     : std::string();
                        }});
   }
+  add(report::StaColumns(format));
   return columns;
 }
 

@@ -16,8 +16,11 @@
 //   says which sensor axes were scored (core/observable.h), and every
 //   method has an r_z after its r_y; two-sensor methods add
 //   <method>_proximal_rmse_mm (the other sensor's vector) after their
-//   columns, and specs with two-sensor cases end the metrics with
-//   joint_acc_rms_m_s2 (the joint centre's RMS acceleration).
+//   columns, and specs with two-sensor cases add joint_acc_rms_m_s2 (the
+//   joint centre's RMS acceleration). The metrics end with sta_rms_mm,
+//   sta_confounded_mm and sta_identifiable_rms_mm: what the data determine of
+//   the true r (score/confound.h; both sensors jointly with two), summarised
+//   like the methods' metrics (method "sta" in summary.csv).
 //   r cells are empty where the correlation is undefined or p >= 0.05 (the
 //   paper's rule); a failed row (a paper method failed) has empty metric
 //   cells and says why; a further method that could not estimate has empty

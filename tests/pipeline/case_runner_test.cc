@@ -56,6 +56,36 @@ TEST(Table1Test, ResultsAreBitIdenticalForOneAndTwoThreads) {
   }
 }
 
+TEST(CaseRunnerTest, SimulatedCasesSplitTheirStaIntoConfoundedAndIdentifiable) {
+  // Scores::sta is score::FitConfound of the case's own truth (both sensors with two), and
+  // obeys Pythagoras: the family holds r's mean, so what it leaves is at most the STA's RMS.
+  // The rigid link (case 1) has no STA: all three are 0 to rounding (1e-9 mm).
+  const CaseResult rigid =
+      RunSimulatedCase(sim::PaperCase("1"), DefaultOptionsFor(sim::PaperCase("1")), 3);
+  ASSERT_TRUE(rigid.scores.sta.has_value());
+  EXPECT_LT(rigid.scores.sta->rms_mm, 1e-9);
+  EXPECT_LT(rigid.scores.sta->confounded_mm, 1e-9);
+  EXPECT_LT(rigid.scores.sta->identifiable_rms_mm, 1e-9);
+  for (sim::Mechanism mechanism :
+       {sim::Mechanism::kPlanar, sim::Mechanism::kSpherical, sim::Mechanism::kDoublePendulum}) {
+    sim::Scenario scenario(sim::PaperCase("4"));
+    scenario.mechanism = mechanism;
+    scenario.duration_s = 10.0;
+    const CaseResult c = RunSimulatedCase(scenario, DefaultOptionsFor(scenario), 3);
+    ASSERT_TRUE(c.scores.sta.has_value());
+    std::vector<const Recording*> sensors = {&c.recording};
+    if (c.proximal) sensors.push_back(&*c.proximal);
+    const score::StaSplit direct =
+        score::FitConfound(sensors, mechanism != sim::Mechanism::kSpherical).sta;
+    EXPECT_EQ(c.scores.sta->rms_mm, direct.rms_mm);
+    EXPECT_EQ(c.scores.sta->confounded_mm, direct.confounded_mm);
+    EXPECT_EQ(c.scores.sta->identifiable_rms_mm, direct.identifiable_rms_mm);
+    EXPECT_GT(c.scores.sta->rms_mm, 1.0);  // case 4's STA is millimetres
+    EXPECT_LE(c.scores.sta->identifiable_rms_mm, c.scores.sta->rms_mm + 1e-9);
+    EXPECT_GE(c.scores.sta->confounded_mm, 0.0);
+  }
+}
+
 TEST(CaseRunnerTest, InvalidOptionsAreRejectedBeforeAnythingRuns) {
   const sim::SimulationParams params = sim::PaperCase("1");
   EstimatorOptions options = DefaultOptionsFor(params);

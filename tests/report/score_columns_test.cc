@@ -117,6 +117,20 @@ TEST(ScoreColumnsTest, ColumnsAreNamedMethodUnderscoreMetricAndReadTheirMethod) 
                std::logic_error);
 }
 
+TEST(ScoreColumnsTest, StaColumnsReadTheCasesSplitAndAreEmptyWithoutTruth) {
+  pipeline::Scores scores;
+  const std::vector<ScoreColumn> columns = StaColumns({});
+  ASSERT_EQ(columns.size(), 3u);
+  EXPECT_EQ(columns[0].Name(), "sta_rms_mm");
+  EXPECT_EQ(columns[1].Name(), "sta_confounded_mm");
+  EXPECT_EQ(columns[2].Name(), "sta_identifiable_rms_mm");
+  for (const ScoreColumn& c : columns) EXPECT_EQ(c.cell(scores), "");  // truth unknown
+  scores.sta = score::StaSplit{12.5, 3.25, 0.5};
+  EXPECT_EQ(columns[0].cell(scores), "12.5");
+  EXPECT_EQ(columns[1].cell(scores), "3.25");
+  EXPECT_EQ(columns[2].cell(scores), "0.5");
+}
+
 TEST(ScoreColumnsTest, TimeColumnsAreThePaperStagesThenEachSelectedMethod) {
   const std::vector<std::string> paper = {"time_simulate_s", "time_prepare_s", "time_som_s",
                                           "time_vmm_s",      "time_sfo_s",     "time_post_filter_s",

@@ -58,9 +58,9 @@ TEST(Table1ReportTest, HeaderAndRowsHaveOneCellPerColumnForEveryMethodSet) {
         pipeline::SelectMethods("all")}) {
     const auto lines = Lines(Table1Csv(ShortCases(further)));
     ASSERT_EQ(lines.size(), 3u);
-    // 8 required, per further method 3 + its settings, 18 diagnostics, 7
-    // stage timings, one per further method, and the total.
-    std::size_t expected = 8 + 18 + 7 + 1;
+    // 8 required, per further method 3 + its settings, the 3 sta_* columns, 18
+    // diagnostics, 7 stage timings, one per further method, and the total.
+    std::size_t expected = 8 + 3 + 18 + 7 + 1;
     for (Method m : further) expected += 3 + pipeline::Info(m).settings.size() + 1;
     EXPECT_EQ(lines[0].size(), expected) << pipeline::MethodNames(further);
     for (const auto& row : lines) EXPECT_EQ(row.size(), lines[0].size());

@@ -75,6 +75,7 @@ TEST(ResultsTest, HeaderAndRowHaveOneCellPerColumnForEveryMethodSet) {
     RunOutcome ok;
     ok.ok = true;
     ok.scores = PaperScores(2.0, 3.0, 4.0);
+    ok.scores.sta = score::StaSplit{7.0, 1.5, 0.25};
     for (pipeline::Method m : spec.methods) {
       pipeline::MethodScore further;
       further.method = m;
@@ -104,7 +105,12 @@ TEST(ResultsTest, HeaderAndRowHaveOneCellPerColumnForEveryMethodSet) {
         if (header[c] == "sfo_rmse_ratio_to_som" && outcome.ok) {
           EXPECT_EQ(cells[c], "0.5");
         }
+        if (header[c] == "sta_confounded_mm") EXPECT_EQ(cells[c], outcome.ok ? "1.5" : "");
+        if (header[c] == "sta_identifiable_rms_mm") {
+          EXPECT_EQ(cells[c], outcome.ok ? "0.25" : "");
+        }
       }
+      EXPECT_EQ(std::count(header.begin(), header.end(), "sta_rms_mm"), 1);
     }
   }
 }

@@ -75,9 +75,9 @@ TEST(RunnerTest, WritesOrderedResultsSummaryAndProvenance) {
   }
   // The seed column is the replicate seed of the case id.
   EXPECT_EQ(results.rows[3][2], std::to_string(ReplicateSeed(7, results.rows[3][0], 1)));
-  // summary: 6 grid points x 10 method/metric rows.
+  // summary: 6 grid points x (10 method/metric rows + the 3 sta_* rows).
   const ResultsFile summary = ReadResultsCsv(dir / "summary.csv");
-  EXPECT_EQ(summary.rows.size(), 60u);
+  EXPECT_EQ(summary.rows.size(), 78u);
   const std::string provenance = Slurp(dir / "provenance.json");
   EXPECT_NE(provenance.find("\"spec_hash\": \"" + spec.spec_hash + "\""), std::string::npos);
   EXPECT_NE(provenance.find("\"end_time\": \"20"), std::string::npos);
@@ -107,7 +107,9 @@ spring_amplitude_m = [0.0, 0.02]
   EXPECT_EQ(at("windowed_som_window_s"), at("windowed_som_rmse_mm") + 3);
   EXPECT_EQ(at("batch_rmse_mm"), at("windowed_som_window_s") + 1);
   EXPECT_EQ(at("batch_bandwidth_hz"), at("batch_rmse_mm") + 3);
-  EXPECT_EQ(at("vmm_iterations"), at("batch_bandwidth_hz") + 1);
+  EXPECT_EQ(at("sta_rms_mm"), at("batch_bandwidth_hz") + 1);
+  EXPECT_EQ(at("sta_identifiable_rms_mm"), at("sta_rms_mm") + 2);
+  EXPECT_EQ(at("vmm_iterations"), at("sta_identifiable_rms_mm") + 1);
   EXPECT_EQ(at("time_total_s"), h.size() - 1);
   EXPECT_EQ(at("time_batch_s"), h.size() - 2);
   ASSERT_LT(at("time_windowed_som_s"), h.size());
@@ -119,9 +121,11 @@ spring_amplitude_m = [0.0, 0.02]
             io::FormatNumber(direct.scores.Get(pipeline::Method::kBatch).score.rmse_mm, 10));
   EXPECT_EQ(results.rows[1][at("batch_bandwidth_hz")],
             io::FormatNumber(direct.estimates.Get(pipeline::Method::kBatch).settings.at(0), 10));
-  // summary: 2 grid points x (10 paper rows + 4 per further method).
+  EXPECT_EQ(results.rows[1][at("sta_confounded_mm")],
+            io::FormatNumber(direct.scores.sta->confounded_mm, 10));
+  // summary: 2 grid points x (10 paper rows + 4 per further method + 3 sta_* rows).
   const ResultsFile summary = ReadResultsCsv(dir / "summary.csv");
-  EXPECT_EQ(summary.rows.size(), 2u * (10 + 4 + 4));
+  EXPECT_EQ(summary.rows.size(), 2u * (10 + 4 + 4 + 3));
   // The plots are drawn (tests/report/sweep_plots_test.cc checks their lines).
   EXPECT_TRUE(std::filesystem::exists(dir / "plots" / "rmse_vs_spring_amplitude_m.png"));
 }
