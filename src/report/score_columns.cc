@@ -99,8 +99,9 @@ std::vector<ScoreColumn> StaColumns(const CellFormat& format) {
       {"confounded_mm", &score::StaSplit::confounded_mm},
       {"identifiable_rms_mm", &score::StaSplit::identifiable_rms_mm}};
   std::vector<ScoreColumn> columns;
-  for (const auto& [metric, field] : fields) {
-    columns.push_back({"sta", metric, [field, format](const pipeline::Scores& scores) {
+  for (const auto& entry : fields) {
+    const Field field = entry.second;  // a copy: C++20 lambdas cannot capture a binding
+    columns.push_back({"sta", entry.first, [field, format](const pipeline::Scores& scores) {
                          return scores.sta ? FormatCell((*scores.sta).*field, format)
                                            : std::string();
                        }});

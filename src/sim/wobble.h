@@ -51,7 +51,7 @@
 //   const WobbleDrive drive = PlanarWobbleDrive(+1.0, 0.3, Eigen::Vector2d(0.0, 2.0));
 //   WobbleRates(wobble, y, drive, rate);                     // (W1), for CVODE
 //   const WobbleState x = WobbleAt(wobble, y, drive);        // x, x', x'' per direction
-//   const StaState moved = AddWobble(StaState{}, x);         // (W3)
+//   const StaState moved = AddWobble(StaState{}, x, wobble); // (W3)
 #ifndef JCSWEEP_SIM_WOBBLE_H_
 #define JCSWEEP_SIM_WOBBLE_H_
 
