@@ -12,7 +12,6 @@
 #include "estimate/batch_gauss_newton.h"
 #include "estimate/batch_gcv.h"
 #include "estimate/batch_model.h"
-#include "estimate/diagnostics.h"
 #include "estimate/observability.h"
 
 namespace jcsweep::estimate {
@@ -110,19 +109,6 @@ std::vector<double> StartOf(const std::vector<const Series3*>& series,
   return x;
 }
 
-// The median data stiffness, checked: it sets lambda.
-double CheckedMedianStiffness(const DataTerm& term, const std::vector<double>& w,
-                              const std::string& who) {
-  const double stiffness = MedianStiffness(term, w);
-  if (!(stiffness > 0.0) || !std::isfinite(stiffness)) {
-    std::ostringstream out;
-    out << who << ": the median data stiffness sigma(K) is " << stiffness
-        << " (most frames uninformative, or non-finite data): nothing to estimate from";
-    throw std::invalid_argument(out.str());
-  }
-  return stiffness;
-}
-
 // Sensor i's series from the solution x (blocks of S d values; d = 2: Z at z).
 Series3 SeriesOf(const std::vector<double>& x, int sensor, int sensors, int d, double z) {
   const std::size_t n = x.size() / (sensors * d);
@@ -193,22 +179,6 @@ void CheckShiftObservable(const ShiftObservability& information, int sensors, in
       << "; rotation about a fixed axis (planar motion) leaves it unobservable: use "
          "free_z = false";
   throw RunFailure(out.str());
-}
-
-// The weights as given, or every weight 1; checked (CheckFrameWeights).
-std::vector<double> WeightsOrOnes(std::span<const double> weights, std::size_t n, int m,
-                                  const char* who) {
-  CheckFrameWeights(weights, n, static_cast<std::size_t>(m) + 3, who);
-  return weights.empty() ? std::vector<double>(n, 1.0)
-                         : std::vector<double>(weights.begin(), weights.end());
-}
-
-// Throws unless there are m + 3 frames at least.
-void CheckFrameCount(std::size_t n, int m, const std::string& who) {
-  if (n < static_cast<std::size_t>(m) + 3) {
-    throw std::invalid_argument(who + ": needs at least " + std::to_string(m + 3) +
-                                " frames, got " + std::to_string(n));
-  }
 }
 
 // The grid point chosen by the search, its solution and (banded) the step
@@ -332,7 +302,7 @@ std::vector<double> EstimateSeries(const DataTerm& term, const BatchOptions& opt
                                    BatchDiagnostics& result) {
   const int d = batch::BlockDimension(options);
   std::vector<double> x = StartOf(starts, names, w, d);
-  const double stiffness = CheckedMedianStiffness(term, w, who);
+  const double stiffness = batch::CheckedMedianStiffness(term, w, who);
   const ShiftObservability information = ShiftInformationAt(term, w, x, d, options.z_fixed);
   if (options.free_z) CheckShiftObservable(information, term.sensor_count(), d, who);
   result.shift_information_ratio = information.ratio;
@@ -353,13 +323,13 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
         << prepared.omega.size() << " rates) and start (" << initial.size() << ") differ in size";
     throw std::invalid_argument(out.str());
   }
-  CheckFrameCount(n, options.prior_order, "RunBatch");
+  batch::CheckFrameCount(n, options.prior_order, "RunBatch");
   if (!(std::isfinite(gravity_m_s2) && gravity_m_s2 > 0.0)) {
     std::ostringstream out;
     out << "RunBatch: gravity must be finite and > 0, got " << gravity_m_s2;
     throw std::invalid_argument(out.str());
   }
-  const std::vector<double> w = WeightsOrOnes(weights, n, options.prior_order, "RunBatch");
+  const std::vector<double> w = batch::WeightsOrOnes(weights, n, options.prior_order, "RunBatch");
 
   // Eq. (2): e_k = |f_k - a_k| - g.
   const DataTerm term{
@@ -394,8 +364,9 @@ TwoSensorBatchResult RunTwoSensorBatch(const PreparedRecording& proximal,
         << " proximal, " << initial_distal.size() << " distal) differ in size";
     throw std::invalid_argument(out.str());
   }
-  CheckFrameCount(n, options.prior_order, "RunTwoSensorBatch");
-  const std::vector<double> w = WeightsOrOnes(weights, n, options.prior_order, "RunTwoSensorBatch");
+  batch::CheckFrameCount(n, options.prior_order, "RunTwoSensorBatch");
+  const std::vector<double> w =
+      batch::WeightsOrOnes(weights, n, options.prior_order, "RunTwoSensorBatch");
 
   // (B4): e_k = |f_1k - a_1k| - |f_2k - a_2k|.
   std::vector<Frame> proximal_frames(n), distal_frames(n);

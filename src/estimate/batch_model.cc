@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "estimate/diagnostics.h"
 
@@ -222,6 +225,32 @@ double DataModel::RigidRow(std::size_t k, const std::vector<double>& x, double* 
     sum = i == 0 ? signed_norm : sum + signed_norm;
   }
   return sum - offset_;
+}
+
+double CheckedMedianStiffness(const DataTerm& term, const std::vector<double>& w,
+                              const std::string& who) {
+  const double stiffness = MedianStiffness(term, w);
+  if (!(stiffness > 0.0) || !std::isfinite(stiffness)) {
+    std::ostringstream out;
+    out << who << ": the median data stiffness sigma(K) is " << stiffness
+        << " (most frames uninformative, or non-finite data): nothing to estimate from";
+    throw std::invalid_argument(out.str());
+  }
+  return stiffness;
+}
+
+std::vector<double> WeightsOrOnes(std::span<const double> weights, std::size_t n, int m,
+                                  const char* who) {
+  CheckFrameWeights(weights, n, static_cast<std::size_t>(m) + 3, who);
+  return weights.empty() ? std::vector<double>(n, 1.0)
+                         : std::vector<double>(weights.begin(), weights.end());
+}
+
+void CheckFrameCount(std::size_t n, int m, const std::string& who) {
+  if (n < static_cast<std::size_t>(m) + 3) {
+    throw std::invalid_argument(who + ": needs at least " + std::to_string(m + 3) +
+                                " frames, got " + std::to_string(n));
+  }
 }
 
 }  // namespace batch

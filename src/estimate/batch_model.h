@@ -49,6 +49,8 @@
 #include <array>
 #include <cstddef>
 #include <memory>
+#include <span>
+#include <string>
 #include <vector>
 
 #include <ceres/ceres.h>
@@ -136,6 +138,19 @@ struct DataTerm {
 // w_k s_k, s_k the mean over the sensors of sigma_2(K_ik) (batch.h: it sets
 // lambda).
 double MedianStiffness(const DataTerm& term, const std::vector<double>& weights);
+
+// MedianStiffness, checked: throws std::invalid_argument, naming `who`, unless it is finite
+// and > 0 (it sets lambda).
+double CheckedMedianStiffness(const DataTerm& term, const std::vector<double>& weights,
+                              const std::string& who);
+
+// The weights as given, or every weight 1 when empty; checked (diagnostics.h
+// CheckFrameWeights: at least m + 3 positive).
+std::vector<double> WeightsOrOnes(std::span<const double> weights, std::size_t n, int m,
+                                  const char* who);
+
+// Throws std::invalid_argument, naming `who`, unless there are at least m + 3 frames.
+void CheckFrameCount(std::size_t n, int m, const std::string& who);
 
 // e_k of (M1) with the kinematic model on three consecutive blocks of kS
 // sensors' kD values each (kD = 2: every r's Z held at z), for Ceres'

@@ -12,7 +12,6 @@
 
 #include "core/errors.h"
 #include "estimate/batch_gcv.h"
-#include "estimate/diagnostics.h"
 #include "estimate/gravity_batch_internal.h"
 
 namespace jcsweep::estimate {
@@ -490,10 +489,10 @@ void RefreshBias(const GravityBatchOptions& options, const std::vector<double>& 
   }
 }
 
-// Throws std::invalid_argument for inputs RunGravityBatch cannot take.
+// Throws std::invalid_argument for sizes, a frame count or a gravity RunGravityBatch cannot
+// take.
 void CheckInputs(const PreparedRecording& prepared, const std::vector<Frame>& frames,
-                 const Series3& initial, double gravity_m_s2, int m,
-                 std::span<const double> weights) {
+                 const Series3& initial, double gravity_m_s2, int m) {
   const std::size_t n = frames.size();
   if (prepared.size() != n || prepared.omega.size() != n || prepared.alpha.size() != n ||
       initial.size() != n) {
@@ -502,20 +501,10 @@ void CheckInputs(const PreparedRecording& prepared, const std::vector<Frame>& fr
         << " samples) and start (" << initial.size() << ") differ in size";
     throw std::invalid_argument(out.str());
   }
-  if (n < static_cast<std::size_t>(m) + 3) {
-    throw std::invalid_argument("RunGravityBatch: needs at least " + std::to_string(m + 3) +
-                                " frames, got " + std::to_string(n));
-  }
+  batch::CheckFrameCount(n, m, "RunGravityBatch");
   if (!(std::isfinite(gravity_m_s2) && gravity_m_s2 > 0.0)) {
     throw std::invalid_argument("RunGravityBatch: gravity must be finite and > 0, got " +
                                 std::to_string(gravity_m_s2));
-  }
-  CheckFrameWeights(weights, n, static_cast<std::size_t>(m) + 3, "RunGravityBatch");
-  for (std::size_t k = 0; k < n; ++k) {
-    if ((weights.empty() || weights[k] > 0.0) && !initial[k].head<2>().allFinite()) {
-      throw std::invalid_argument("RunGravityBatch: the start series is not finite at frame " +
-                                  std::to_string(k));
-    }
   }
 }
 
@@ -569,11 +558,15 @@ GravityBatchResult RunGravityBatch(const PreparedRecording& prepared,
                                       ? std::vector<int>{options.batch.prior_order}
                                       : options.prior_orders;
   const int highest = *std::max_element(orders.begin(), orders.end());
-  CheckInputs(prepared, frames, initial, gravity_m_s2, highest, weights);
+  CheckInputs(prepared, frames, initial, gravity_m_s2, highest);
   const std::size_t n = frames.size();
-  const std::vector<double> w = weights.empty()
-                                    ? std::vector<double>(n, 1.0)
-                                    : std::vector<double>(weights.begin(), weights.end());
+  const std::vector<double> w = batch::WeightsOrOnes(weights, n, highest, "RunGravityBatch");
+  for (std::size_t k = 0; k < n; ++k) {
+    if (w[k] > 0.0 && !initial[k].head<2>().allFinite()) {
+      throw std::invalid_argument("RunGravityBatch: the start series is not finite at frame " +
+                                  std::to_string(k));
+    }
+  }
   const double components =
       2.0 * static_cast<double>(std::count_if(w.begin(), w.end(), [](double v) { return v > 0; }));
 
@@ -582,13 +575,7 @@ GravityBatchResult RunGravityBatch(const PreparedRecording& prepared,
   const auto [gamma, bias] = StartingTilt(prepared, frames, initial, w, options.estimate_gyro_bias);
   const batch::DataTerm term{
       {batch::SensorTerm{&frames, &prepared.omega, 1.0}}, gravity_m_s2, prepared.sample_rate_hz};
-  const double stiffness = batch::MedianStiffness(term, w);
-  if (!(stiffness > 0.0) || !std::isfinite(stiffness)) {
-    std::ostringstream out;
-    out << "RunGravityBatch: the median data stiffness sigma(K) is " << stiffness
-        << " (most frames uninformative, or non-finite data): nothing to estimate from";
-    throw std::invalid_argument(out.str());
-  }
+  const double stiffness = batch::CheckedMedianStiffness(term, w, "RunGravityBatch");
   const std::vector<double> rho =
       options.batch.smoothing == BatchSmoothing::kCorrelatedGcv
           ? batch::NoiseCorrelation(options.batch.preparation, prepared.sample_rate_hz)

@@ -44,7 +44,6 @@ class GravityModel {
 
   std::size_t frames() const { return n_; }
   int columns() const { return static_cast<int>(2 * n_); }
-  int half_bandwidth() const { return b_; }
   int prior_order() const { return m_; }
   double bias() const { return bias_; }
   const batch::DataRows& rows() const { return rows_; }

@@ -152,29 +152,24 @@ class Reader {
       }
       columns_[c] = *index;
     }
-    int truth_found = 0;
-    for (std::size_t c = 0; c < kTruth.size(); ++c) {
-      if (const auto index = find(kTruth[c])) {
-        columns_[kFirstTruth + c] = *index;
-        ++truth_found;
+    // An optional group of columns, all or none: true when all are there.
+    auto optional_group = [&](const auto& group, std::size_t first, const char* what) {
+      std::size_t found = 0;
+      for (std::size_t c = 0; c < group.size(); ++c) {
+        if (const auto index = find(group[c])) {
+          columns_[first + c] = *index;
+          ++found;
+        }
       }
-    }
-    if (truth_found != 0 && truth_found != 3) {
-      Fail(line_number, "truth columns must be all of true_r_x,true_r_y,true_r_z or none");
-    }
-    has_truth_ = truth_found == 3;
-    int orientation_found = 0;
-    for (std::size_t c = 0; c < kOrientation.size(); ++c) {
-      if (const auto index = find(kOrientation[c])) {
-        columns_[kFirstOrientation + c] = *index;
-        ++orientation_found;
+      if (found != 0 && found != group.size()) {
+        std::string names;
+        for (std::string_view name : group) names += (names.empty() ? "" : ",") + std::string(name);
+        Fail(line_number, std::string(what) + " columns must be all of " + names + " or none");
       }
-    }
-    if (orientation_found != 0 && orientation_found != 4) {
-      Fail(line_number,
-           "orientation columns must be all of true_q_w,true_q_x,true_q_y,true_q_z or none");
-    }
-    has_orientation_ = orientation_found == 4;
+      return found == group.size();
+    };
+    has_truth_ = optional_group(kTruth, kFirstTruth, "truth");
+    has_orientation_ = optional_group(kOrientation, kFirstOrientation, "orientation");
   }
 
   double ParseCell(std::string_view cell, std::size_t column, std::size_t line_number,

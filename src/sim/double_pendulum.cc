@@ -190,6 +190,23 @@ double DoublePendulumEnergy(const DoublePendulumParams& params, const Eigen::Vec
   return kinetic + potential;
 }
 
+namespace {
+
+// (D3)-(D4) as a first-order system on y = (th1, th2, th1', th2'): writes ydot's four rates and
+// returns the angular accelerations.
+Eigen::Vector2d DoublePendulumRates(const DoublePendulumParams& params, const double* y,
+                                    double* ydot) {
+  const Eigen::Vector2d acc =
+      DoublePendulumAccelerations(params, Eigen::Vector2d(y[0], y[1]), Eigen::Vector2d(y[2], y[3]));
+  ydot[0] = y[2];
+  ydot[1] = y[3];
+  ydot[2] = acc[0];
+  ydot[3] = acc[1];
+  return acc;
+}
+
+}  // namespace
+
 DoublePendulumTrajectory IntegrateDoublePendulum(const DoublePendulumParams& params,
                                                  const std::vector<double>& t,
                                                  const IntegratorOptions& options) {
@@ -208,14 +225,7 @@ DoublePendulumTrajectory IntegrateDoublePendulum(const DoublePendulumParams& par
                         params.initial_rate1_rad_s, params.initial_rate2_rad_s};
   IntegrateOde(
       "double pendulum", "IntegrateDoublePendulum", y0, t, options,
-      [&params](double, const double* y, double* ydot) {
-        const Eigen::Vector2d acc = DoublePendulumAccelerations(params, Eigen::Vector2d(y[0], y[1]),
-                                                                Eigen::Vector2d(y[2], y[3]));
-        ydot[0] = y[2];
-        ydot[1] = y[3];
-        ydot[2] = acc[0];
-        ydot[3] = acc[1];
-      },
+      [&params](double, const double* y, double* ydot) { DoublePendulumRates(params, y, ydot); },
       [&record](std::size_t i, const double* y) {
         record(i, Eigen::Vector2d(y[0], y[1]), Eigen::Vector2d(y[2], y[3]));
       });
@@ -279,12 +289,7 @@ DoublePendulumTrajectory IntegrateMountedDoublePendulum(const DoublePendulumPara
   IntegrateOde(
       "double pendulum", "IntegrateMountedDoublePendulum", y0, t, options,
       [&](double, const double* y, double* ydot) {
-        const Eigen::Vector2d acc = DoublePendulumAccelerations(params, Eigen::Vector2d(y[0], y[1]),
-                                                                Eigen::Vector2d(y[2], y[3]));
-        ydot[0] = y[2];
-        ydot[1] = y[3];
-        ydot[2] = acc[0];
-        ydot[3] = acc[1];
+        const Eigen::Vector2d acc = DoublePendulumRates(params, y, ydot);
         const auto [a1, a2] = drives(y, acc);
         WobbleRates(mount.proximal_wobble, y + 4, a1, ydot + 4);
         WobbleRates(mount.distal_wobble, y + 4 + kWobbleStates, a2, ydot + 4 + kWobbleStates);
