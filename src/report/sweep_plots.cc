@@ -28,6 +28,7 @@ using plot::kBlue;
 using plot::kBluishGreen;
 using plot::kGrey;
 using plot::kOrange;
+using plot::kRed;
 using plot::kReddishPurple;
 using plot::kSkyBlue;
 using plot::kVermillion;
@@ -309,6 +310,36 @@ void AddMethodCurve(const SweepAxis& axis, const std::vector<std::vector<Pool>>&
   panel.series.push_back(std::move(series));
 }
 
+// The mean of sta_confounded_mm at each value of axis a, when any run has it: the floor that
+// the methods' curves are read against (no band: it is the same for every method).
+void AddConfoundedCurve(const SweepAxis& axis, const std::vector<SweepObservation>& observations,
+                        std::size_t a, Panel& panel, RmseExtent& extent) {
+  std::vector<Pool> pools(axis.values.size());
+  bool any = false;
+  for (const SweepObservation& o : observations) {
+    if (!o.ok || !std::isfinite(o.sta_confounded_mm)) continue;
+    pools[static_cast<std::size_t>(o.value_index[a])].Add(o.sta_confounded_mm);
+    any = true;
+  }
+  if (!any) return;
+  Series series{
+      .label = "confounded STA", .colour = kRed, .style = LineStyle::kDashed, .thickness = 3};
+  for (std::size_t i = 0; i < axis.values.size(); ++i) {
+    const Summary summary = pools[i].Summarise();
+    const double x = IsCategorical(axis) ? static_cast<double>(i) : axis.values[i];
+    // Categories: a short level per category, NaN-separated.
+    if (IsCategorical(axis)) {
+      series.x.insert(series.x.end(), {x - 0.4, x + 0.4, kNaN});
+      series.y.insert(series.y.end(), {summary.mean, summary.mean, kNaN});
+    } else {
+      series.x.push_back(x);
+      series.y.push_back(summary.mean);
+    }
+    extent.Add({.mean = summary.mean, .half_width = 0.0}, summary.mean, summary.mean);
+  }
+  panel.series.push_back(std::move(series));
+}
+
 // The y axis of an RMSE panel: linear from 0, or log where the means span orders of magnitude.
 void SetRmseAxis(const RmseExtent& extent, Panel& panel) {
   // Means spanning orders of magnitude (a good method next to a poor one)
@@ -345,6 +376,7 @@ SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
   for (int m = 0; m < methods; ++m) {
     AddMethodCurve(axis, pools, m, methods, labels[static_cast<std::size_t>(m)], panel, extent);
   }
+  AddConfoundedCurve(axis, observations, a, panel, extent);
   SetRmseAxis(extent, panel);
 
   const FigureOptions options{.panel_width = 760, .panel_height = 500};

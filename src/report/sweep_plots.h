@@ -67,6 +67,8 @@ struct SweepObservation {
   // One per further method passed to RenderSweepFigures, in its order
   // (missing entries count as NaN).
   std::vector<double> further_rmse_mm = {};
+  // What no method can tell from a shifted joint centre (score/confound.h), NaN when not known.
+  double sta_confounded_mm = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct SweepFigure {
@@ -91,7 +93,9 @@ struct SweepFigure {
 //    rule; non-finite means are left out). It then covers the means and CI
 //    edges, except lower CI edges more than a factor 2 below the smallest
 //    mean (or <= 0): those are cut at the axis bottom. Otherwise the RMSE
-//    axis is linear from 0.
+//    axis is linear from 0. When observations carry sta_confounded_mm, its
+//    mean is drawn too (red, dashed, no markers, "confounded STA"): the part
+//    of the error that no method can remove.
 //  - per pair a < b: "heatmap_<a>_<b>.png", heat maps with a across and b
 //    up (two per row, three with further methods): mean SFO, SOM, unfiltered
 //    SFO and each further method's RMSE on one shared colour range (log if

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -33,6 +34,7 @@ const std::vector<std::string>& GateMetrics() {
       }
       if (always) add(report::ReportedRatioColumn({}).metric);
     }
+    for (const report::ScoreColumn& c : report::StaColumns({})) add(c.metric);
     return out;
   }();
   return metrics;
@@ -40,16 +42,29 @@ const std::vector<std::string>& GateMetrics() {
 
 namespace {
 
-// Every registered method (pipeline/methods.h).
+// summary.csv's rows of what the data determine (report::StaColumns): method "sta".
+const std::string kStaMethod = "sta";
+bool IsStaMetric(const std::string& metric) {
+  for (const report::ScoreColumn& c : report::StaColumns({})) {
+    if (c.metric == metric) return true;
+  }
+  return false;
+}
+
+// Every registered method (pipeline/methods.h), then "sta".
 const std::vector<std::string> kMethods = [] {
   std::vector<std::string> names;
   for (const pipeline::MethodInfo& m : pipeline::AllMethods()) names.emplace_back(m.name);
+  names.push_back(kStaMethod);
   return names;
 }();
 const report::ScoreColumn kRatio = report::ReportedRatioColumn({});
 const std::vector<std::string> kStatistics = {"mean", "max", "min"};
-const std::vector<std::string> kGateKeys = {"name", "method", "metric", "statistic",
-                                            "max",  "min",    "where",  "allow_missing"};
+const std::vector<std::string> kOverGrid = {"each", "mean", "median"};
+const std::vector<std::string> kGateKeys = {"name",      "method",    "metric",   "statistic",
+                                            "max",       "min",       "where",    "allow_missing",
+                                            "reference", "over_grid", "where_any"};
+const std::vector<std::string> kReferenceKeys = {"method", "metric", "offset"};
 // summary.csv's columns after the axes.
 const std::vector<std::string> kStatColumns = {"method", "metric", "n",   "n_failed", "mean",
                                                "std",    "min",    "max", "ci95_low", "ci95_high"};
@@ -177,12 +192,20 @@ class Parser {
         auto b = node->value_exact<bool>();
         if (!b) Fail(v, d, "expected a boolean, got " + TomlTypeName(*node));
         gate.allow_missing = *b;
-      } else if (k == "where") {
+      } else if (k == "over_grid") {
+        gate.over_grid = static_cast<OverGrid>(std::find(kOverGrid.begin(), kOverGrid.end(),
+                                                         Choice(*node, d, "over_grid", kOverGrid)) -
+                                               kOverGrid.begin());
+      } else if (k == "reference") {
+        gate.reference = ReadReference(*node, d);
+      } else if (k == "where" || k == "where_any") {
         const toml::table* where = node->as_table();
         if (!where)
           Fail(v, d, "expected a table, e.g. { case = \"1\" }, got " + TomlTypeName(*node));
+        if (k == "where_any" && where->empty()) Fail(v, d, "needs at least one key");
         for (const auto& [wkey, wnode] : OrderedEntries(*where)) {
-          gate.where.push_back(ReadWhere(*wkey, *wnode, d + "." + std::string(wkey->str())));
+          (k == "where" ? gate.where : gate.where_any)
+              .push_back(ReadWhere(*wkey, *wnode, d + "." + std::string(wkey->str())));
         }
       } else {
         Fail(key->source().begin, d, "unknown key" + DidYouMean(k, kGateKeys));
@@ -195,10 +218,29 @@ class Parser {
     if (gate.metric.empty()) {
       Fail(at, dotted + ".metric", "is required (" + Join(GateMetrics(), " | ") + ")");
     }
-    if (gate.metric == kRatio.metric && gate.method != kRatio.method) {
-      Fail(seen["metric"], dotted + ".metric",
-           kRatio.metric + " is defined for method '" + kRatio.method + "' only (got '" +
-               gate.method + "')");
+    CheckMetricOfMethod(gate.method, gate.metric, seen["metric"], dotted + ".metric");
+    if (!gate.min && !gate.max) Fail(at, dotted, "needs a bound: max and/or min");
+    if (gate.min && gate.max && *gate.min > *gate.max) {
+      Fail(seen["min"], dotted + ".min",
+           "min = " + Num(*gate.min) + " is greater than max = " + Num(*gate.max));
+    }
+    return gate;
+  }
+
+  // A metric that `method` has no row of in summary.csv, reported at `at`.
+  void CheckMetricOfMethod(const std::string& method, const std::string& metric,
+                           const toml::source_position& at, const std::string& dotted) const {
+    if (metric == kRatio.metric && method != kRatio.method) {
+      Fail(at, dotted,
+           kRatio.metric + " is defined for method '" + kRatio.method + "' only (got '" + method +
+               "')");
+    }
+    if (IsStaMetric(metric) != (method == kStaMethod)) {
+      Fail(at, dotted,
+           IsStaMetric(metric) ? metric + " is defined for method 'sta' only (got '" + method + "')"
+                               : "method 'sta' has the metrics rms_mm, confounded_mm and "
+                                 "identifiable_rms_mm only (got '" +
+                                     metric + "')");
     }
     auto two_sensor = [](const std::string& name) {
       for (const pipeline::MethodInfo& m : pipeline::AllMethods()) {
@@ -206,17 +248,40 @@ class Parser {
       }
       return false;
     };
-    if (gate.metric == "proximal_rmse_mm" && !two_sensor(gate.method)) {
-      Fail(seen["metric"], dotted + ".metric",
-           "proximal_rmse_mm is defined for the two-sensor methods only (got '" + gate.method +
-               "')");
+    if (metric == "proximal_rmse_mm" && !two_sensor(method)) {
+      Fail(at, dotted,
+           "proximal_rmse_mm is defined for the two-sensor methods only (got '" + method + "')");
     }
-    if (!gate.min && !gate.max) Fail(at, dotted, "needs a bound: max and/or min");
-    if (gate.min && gate.max && *gate.min > *gate.max) {
-      Fail(seen["min"], dotted + ".min",
-           "min = " + Num(*gate.min) + " is greater than max = " + Num(*gate.max));
+  }
+
+  GateReference ReadReference(const toml::node& node, const std::string& dotted) const {
+    const toml::table* table = node.as_table();
+    if (!table) {
+      Fail(node.source().begin, dotted,
+           "expected a table, e.g. { method = \"batch\", metric = \"rmse_mm\" }, got " +
+               TomlTypeName(node));
     }
-    return gate;
+    GateReference ref;
+    toml::source_position metric_at = node.source().begin;
+    for (const auto& [key, value] : OrderedEntries(*table)) {
+      const std::string k(key->str());
+      const std::string d = dotted + "." + k;
+      if (k == "method") {
+        ref.method = Choice(*value, d, "method", kMethods);
+      } else if (k == "metric") {
+        ref.metric = Choice(*value, d, "metric", GateMetrics());
+        metric_at = value->source().begin;
+      } else if (k == "offset") {
+        ref.offset = Bound(*value, d);
+      } else {
+        Fail(key->source().begin, d, "unknown key" + DidYouMean(k, kReferenceKeys));
+      }
+    }
+    if (ref.method.empty() || ref.metric.empty()) {
+      Fail(node.source().begin, dotted, "needs both method and metric");
+    }
+    CheckMetricOfMethod(ref.method, ref.metric, metric_at, dotted + ".metric");
+    return ref;
   }
 
   WhereCondition ReadWhere(const toml::key& key, const toml::node& node,
@@ -457,57 +522,192 @@ SummaryTable ParseSummaryCsv(std::string_view text, std::string_view name) {
   return table;
 }
 
+namespace {
+
+// The reference's rows by grid point (case_id and axis values), for (G2) and the per-point ratio.
+using PointKey = std::vector<std::string>;
+PointKey KeyOf(const SummaryRow& row) {
+  PointKey key = row.parameters;
+  key.push_back(row.case_id);
+  return key;
+}
+
+std::string Short(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", v);
+  return buffer;
+}
+
+// Column index of each condition: 0 is case_id, i + 1 parameter i.
+std::vector<std::size_t> ColumnsOf(const std::vector<WhereCondition>& conditions,
+                                   const std::vector<std::string>& columns,
+                                   const std::string& path) {
+  std::vector<std::size_t> out;
+  for (const WhereCondition& w : conditions) {
+    const auto it = std::find(columns.begin(), columns.end(), w.column);
+    if (it == columns.end()) {
+      throw GateError(w.location + ": key '" + w.key + "': " + path + " has no column '" +
+                      w.column + "' (it has " + Join(columns, ", ") + ")" +
+                      DidYouMean(w.column, columns));
+    }
+    out.push_back(static_cast<std::size_t>(it - columns.begin()));
+  }
+  return out;
+}
+
+// Whether the row meets every condition (all) or, of a non-empty list, at least one (!all).
+bool Selects(const std::vector<WhereCondition>& conditions, const std::vector<std::size_t>& columns,
+             const SummaryRow& row, bool all) {
+  if (conditions.empty()) return true;
+  for (std::size_t i = 0; i < conditions.size(); ++i) {
+    const std::size_t c = columns[i];
+    if (conditions[i].Matches(c == 0 ? row.case_id : row.parameters[c - 1]) != all) return !all;
+  }
+  return all;
+}
+
+// One selected grid point's gated number: the statistic, or its ratio to the reference's.
+struct PointValue {
+  std::optional<double> value;  // nullopt: missing, `why` says so
+  double numerator = 0, denominator = 1;
+  std::string why;
+};
+
+PointValue ValueAt(const Gate& gate, const SummaryRow& row,
+                   const std::map<PointKey, const SummaryRow*>& references) {
+  PointValue p;
+  const std::string& cell = row.Cell(gate.statistic);
+  if (cell.empty()) {
+    p.why = "no value (n = " + std::to_string(row.n) + ")";
+    return p;
+  }
+  p.numerator = *ParseNumber(cell);
+  if (!gate.reference) {
+    p.value = p.numerator;
+    return p;
+  }
+  const auto it = references.find(KeyOf(row));
+  const std::string* ref = it == references.end() ? nullptr : &it->second->Cell(gate.statistic);
+  if (!ref || ref->empty()) {
+    p.why = "no reference value";
+    return p;
+  }
+  p.denominator = *ParseNumber(*ref) + gate.reference->offset;
+  if (!(p.denominator > 0)) {
+    p.why = "reference + offset = " + Short(p.denominator) + " is not positive";
+    return p;
+  }
+  p.value = p.numerator / p.denominator;
+  return p;
+}
+
+// (G2) over the points' values; missing ones already left out (allow_missing) or failing.
+double OverGridValue(OverGrid over, bool ratio, const std::vector<PointValue>& points) {
+  std::vector<double> values;
+  double top = 0, bottom = 0;
+  for (const PointValue& p : points) {
+    values.push_back(*p.value);
+    top += p.numerator;
+    bottom += p.denominator;
+  }
+  if (over == OverGrid::kMean) {
+    return ratio ? top / bottom : top / static_cast<double>(values.size());
+  }
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+}  // namespace
+
 GateReport EvaluateGates(const std::vector<Gate>& gates, const SummaryTable& summary) {
   std::vector<std::string> columns = {"case_id"};
   columns.insert(columns.end(), summary.parameters.begin(), summary.parameters.end());
   GateReport report;
   for (const Gate& gate : gates) {
-    // Column index of each condition: 0 is case_id, i + 1 parameter i.
-    std::vector<std::size_t> where_columns;
-    for (const WhereCondition& w : gate.where) {
-      const auto it = std::find(columns.begin(), columns.end(), w.column);
-      if (it == columns.end()) {
-        throw GateError(w.location + ": key '" + w.key + "': " + summary.path + " has no column '" +
-                        w.column + "' (it has " + Join(columns, ", ") + ")" +
-                        DidYouMean(w.column, columns));
+    const std::vector<std::size_t> where_columns = ColumnsOf(gate.where, columns, summary.path);
+    const std::vector<std::size_t> any_columns = ColumnsOf(gate.where_any, columns, summary.path);
+    std::map<PointKey, const SummaryRow*> references;
+    if (gate.reference) {
+      for (const SummaryRow& row : summary.rows) {
+        if (row.method == gate.reference->method && row.metric == gate.reference->metric) {
+          references[KeyOf(row)] = &row;
+        }
       }
-      where_columns.push_back(static_cast<std::size_t>(it - columns.begin()));
     }
     GateResult base;
     base.gate = gate.Label();
     base.statistic =
         std::string(StatisticName(gate.statistic)) + " " + gate.method + " " + gate.metric;
+    if (gate.reference) {
+      const GateReference& ref = *gate.reference;
+      base.statistic += " / (" + ref.method + " " + ref.metric +
+                        (ref.offset != 0 ? " + " + Num(ref.offset) : "") + ")";
+    }
+    if (gate.over_grid != OverGrid::kEach) {
+      base.statistic =
+          kOverGrid[static_cast<int>(gate.over_grid)] + " over grid of " + base.statistic;
+    }
     base.bound = gate.BoundText();
-    bool matched = false;
+    std::vector<PointValue> together;  // over_grid != each: the points' values
+    long long runs = 0, failed_runs = 0;
+    int missing = 0, selected = 0;
+    std::string first_missing;
     for (const SummaryRow& row : summary.rows) {
       if (row.method != gate.method || row.metric != gate.metric) continue;
-      bool match = true;
-      for (std::size_t i = 0; i < gate.where.size() && match; ++i) {
-        const std::size_t c = where_columns[i];
-        match = gate.where[i].Matches(c == 0 ? row.case_id : row.parameters[c - 1]);
+      if (!Selects(gate.where, where_columns, row, true) ||
+          !Selects(gate.where_any, any_columns, row, false)) {
+        continue;
       }
-      if (!match) continue;
-      matched = true;
+      ++selected;
+      const PointValue p = ValueAt(gate, row, references);
+      if (gate.over_grid != OverGrid::kEach) {
+        runs += row.n;
+        failed_runs += row.n_failed;
+        if (p.value) {
+          together.push_back(p);
+        } else if (missing++ == 0) {
+          first_missing = PointText(summary.parameters, row) + ": " + p.why;
+        }
+        continue;
+      }
       GateResult r = base;
       r.point = PointText(summary.parameters, row);
       r.replicates = std::to_string(row.n) +
                      (row.n_failed ? " (" + std::to_string(row.n_failed) + " failed)" : "");
-      r.value = row.Cell(gate.statistic);
-      if (r.value.empty()) {
+      if (!p.value) {
         r.value = "missing";
         r.passed = gate.allow_missing;
-        r.note = gate.allow_missing ? "no value, allowed"
-                                    : "no value (n = " + std::to_string(row.n) + ")";
+        r.note = gate.allow_missing ? p.why + ", allowed" : p.why;
       } else {
-        const double v = *ParseNumber(r.value);
-        r.passed = (!gate.max || v <= *gate.max) && (!gate.min || v >= *gate.min);
+        r.value = gate.reference ? Short(*p.value) : row.Cell(gate.statistic);
+        r.passed = (!gate.max || *p.value <= *gate.max) && (!gate.min || *p.value >= *gate.min);
       }
       report.rows.push_back(std::move(r));
     }
-    if (!matched) {
+    if (selected == 0) {
       GateResult r = base;
       r.point = r.value = r.replicates = "-";
       r.note = "no matching grid point";
+      report.rows.push_back(std::move(r));
+    } else if (gate.over_grid != OverGrid::kEach) {
+      GateResult r = base;
+      r.point = std::to_string(together.size()) + " grid points";
+      r.replicates = std::to_string(runs) +
+                     (failed_runs ? " (" + std::to_string(failed_runs) + " failed)" : "");
+      if (missing) {
+        r.note = std::to_string(missing) + " of " + std::to_string(selected) +
+                 " grid points without a value (first: " + first_missing + ")" +
+                 (gate.allow_missing ? ", left out" : "");
+      }
+      if (together.empty() || (missing && !gate.allow_missing)) {
+        r.value = "missing";
+        if (together.empty() && r.note.empty()) r.note = "no value";
+      } else {
+        const double v = OverGridValue(gate.over_grid, gate.reference.has_value(), together);
+        r.value = Short(v);
+        r.passed = (!gate.max || v <= *gate.max) && (!gate.min || v >= *gate.min);
+      }
       report.rows.push_back(std::move(r));
     }
   }

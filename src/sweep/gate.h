@@ -6,9 +6,11 @@
 //
 //   [[gate]]
 //   name = "SFO RMSE, case 1"   # optional label for the table
-//   method = "sfo"              # required: sfo | sfo_unfiltered | som
+//   method = "sfo"              # required: a registered method, or "sta"
+//                               #   (what the data determine: rms_mm,
+//                               #   confounded_mm, identifiable_rms_mm)
 //   metric = "rmse_mm"          # required: rmse_mm | r_x | r_y |
-//                               #   rmse_ratio_to_som (sfo only)
+//                               #   rmse_ratio_to_som (sfo only) | ...
 //   statistic = "max"           # mean (default) | max | min, over replicates
 //   max = 0.30                  # upper bound and/or
 //   min = 0.0                   # lower bound (at least one; min <= max)
@@ -17,8 +19,18 @@
 //                               #   "text"    the cell, exactly as written
 //                               #   0.03, 1   the cell read as a number, ==
 //                               #   [lo, hi]  the cell as a number, inclusive
+//   where_any = { a = [0.01, 1], b = 3 }
+//                               # optional; at least one key must match (as
+//                               #   in where), besides every key of where
+//   reference = { method = "batch", metric = "rmse_mm", offset = 0.0 }
+//                               # optional: bound s / (s_ref + offset) instead
+//                               #   of s, s_ref the same statistic of the
+//                               #   reference row at the same grid point
+//   over_grid = "each"          # each (default): every selected grid point is
+//                               #   checked; mean | median: one check of all
+//                               #   of them together, (G2)
 //
-// A `where` key names a column of summary.csv: a grid parameter (an axis of
+// A `where` or `where_any` key names a column of summary.csv: a grid parameter (an axis of
 // the sweep) or case_id. Bounds are inclusive; integers may stand for floats.
 //
 // Every problem in the thresholds file is a GateError
@@ -43,6 +55,20 @@
 // statistic is empty fails unless allow_missing, and a gate that matches no
 // row fails ("no matching grid point"): a gate that checks nothing must not
 // pass silently.
+//
+// Over the grid. With over_grid = "mean" or "median" the n selected grid
+// points give one line, whose value is
+//
+//   mean:    sum_i s_i / sum_i (s_ref,i + offset)    (with a reference)
+//            (1/n) sum_i s_i                         (without)          (G2)
+//   median:  the median over i of s_i / (s_ref,i + offset), or of s_i
+//
+// so "mean RMSE at most half of batch's" is over_grid = "mean", reference
+// batch, max = 0.5, and "at most 1.5 x (sta_confounded_mm + 0.5) at the
+// median grid point" is over_grid = "median", reference sta
+// confounded_mm with offset = 0.5, max = 1.5. A point without a value or
+// without its reference fails the line unless allow_missing, which leaves it
+// out (all left out: no value, a failure).
 //
 // Usage (what `jcsweep gate` does):
 //
@@ -71,6 +97,16 @@ class GateError : public BadInputError {
 enum class Statistic { kMean, kMax, kMin };
 std::string_view StatisticName(Statistic statistic);
 
+// How a gate treats its selected grid points: each alone, or together (G2).
+enum class OverGrid { kEach, kMean, kMedian };
+
+// The row whose statistic divides the gate's: the same grid point, another method or metric.
+struct GateReference {
+  std::string method;
+  std::string metric;
+  double offset = 0.0;
+};
+
 // One `where` condition on a summary.csv column.
 struct WhereCondition {
   enum class Kind { kText, kNumber, kRange };
@@ -96,6 +132,9 @@ struct Gate {
   std::optional<double> max;
   bool allow_missing = false;
   std::vector<WhereCondition> where;
+  std::vector<WhereCondition> where_any;  // empty: no such condition
+  std::optional<GateReference> reference;
+  OverGrid over_grid = OverGrid::kEach;
 
   // name, or e.g. "gate[3]: sfo rmse_mm".
   std::string Label() const;
@@ -104,7 +143,7 @@ struct Gate {
 };
 
 // The metrics a gate may name: summary.csv's score metrics (settings aside), from the column
-// table of report/score_columns.h, in results.csv's order.
+// table of report/score_columns.h, in results.csv's order, then method "sta"'s.
 const std::vector<std::string>& GateMetrics();
 
 // The gates of a thresholds file, in file order. Throws GateError for a file

@@ -247,14 +247,18 @@ RunOutcome RunOne(const SweepSpec& spec, const SweepCase& c, std::uint64_t seed,
 
 }  // namespace
 
-void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& dir,
-                          bool draw_plots) {
-  const ResultsFile results = ReadResultsCsv(dir / "results.csv");
-  io::WriteFileAtomically(dir / "summary.csv", SummaryCsv(spec, results));
-  if (!draw_plots || spec.axes.empty()) return;
+namespace {
 
-  // Each axis's values in grid order (first appearance in the enumeration).
+// What the sweep figures are drawn from: the axes, one observation per run, the further methods.
+struct PlotInputs {
   std::vector<report::SweepAxis> axes;
+  std::vector<report::SweepObservation> observations;
+  std::vector<std::string> further_labels;
+};
+
+PlotInputs ReadPlotInputs(const SweepSpec& spec, const ResultsFile& results) {
+  PlotInputs in;
+  // Each axis's values in grid order (first appearance in the enumeration).
   std::vector<std::map<std::string, int>> position(spec.axes.size());
   for (std::size_t a = 0; a < spec.axes.size(); ++a) {
     report::SweepAxis axis;
@@ -268,7 +272,7 @@ void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& di
         axis.values.push_back(end != text.c_str() && *end == '\0' ? v : NAN);
       }
     }
-    axes.push_back(std::move(axis));
+    in.axes.push_back(std::move(axis));
   }
   const std::vector<std::size_t> points = GridIndices(spec, results);
   const auto column = [&](std::string_view name) {
@@ -282,14 +286,13 @@ void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& di
        {pipeline::Method::kSfo, pipeline::Method::kSom, pipeline::Method::kSfoUnfiltered}) {
     rmse.push_back(column(std::string(pipeline::Info(m).name) + "_rmse_mm"));
   }
-  std::vector<std::string> further_labels;
   for (pipeline::Method m : spec.methods) {
     rmse.push_back(column(std::string(pipeline::Info(m).name) + "_rmse_mm"));
-    further_labels.emplace_back(pipeline::Info(m).label);
+    in.further_labels.emplace_back(pipeline::Info(m).label);
   }
   const std::size_t status = column("status");
+  const std::size_t confounded = column("sta_confounded_mm");
   auto number = [](const std::string& cell) { return cell.empty() ? NAN : std::stod(cell); };
-  std::vector<report::SweepObservation> observations;
   for (std::size_t r = 0; r < results.rows.size(); ++r) {
     const auto& row = results.rows[r];
     report::SweepObservation o;
@@ -305,14 +308,70 @@ void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& di
       for (std::size_t f = 3; f < rmse.size(); ++f) {
         o.further_rmse_mm.push_back(number(row[rmse[f]]));
       }
+      if (confounded < row.size()) o.sta_confounded_mm = number(row[confounded]);
     }
-    observations.push_back(std::move(o));
+    in.observations.push_back(std::move(o));
   }
-  const std::filesystem::path plots = dir / "plots";
-  io::EnsureDirectory(plots);
+  return in;
+}
+
+// The runs of mechanism value `value` of axis `a`, without that axis, and without the further
+// methods none of those runs has an RMSE for (the two-sensor ones on a one-sensor mechanism).
+PlotInputs OneValueOf(const PlotInputs& in, std::size_t a, int value) {
+  std::vector<bool> keep(in.further_labels.size(), false);
+  PlotInputs out;
+  out.axes = in.axes;
+  out.axes.erase(out.axes.begin() + static_cast<std::ptrdiff_t>(a));
+  for (const report::SweepObservation& o : in.observations) {
+    if (o.value_index[a] != value) continue;
+    for (std::size_t f = 0; f < o.further_rmse_mm.size(); ++f) {
+      keep[f] = keep[f] || std::isfinite(o.further_rmse_mm[f]);
+    }
+    out.observations.push_back(o);
+    out.observations.back().value_index.erase(out.observations.back().value_index.begin() +
+                                              static_cast<std::ptrdiff_t>(a));
+  }
+  for (std::size_t f = 0; f < keep.size(); ++f) {
+    if (keep[f]) out.further_labels.push_back(in.further_labels[f]);
+  }
+  for (report::SweepObservation& o : out.observations) {
+    std::vector<double> kept;
+    for (std::size_t f = 0; f < keep.size() && f < o.further_rmse_mm.size(); ++f) {
+      if (keep[f]) kept.push_back(o.further_rmse_mm[f]);
+    }
+    o.further_rmse_mm = std::move(kept);
+  }
+  return out;
+}
+
+void DrawPlots(const PlotInputs& in, const std::string& title, const std::filesystem::path& dir) {
+  io::EnsureDirectory(dir);
   for (const report::SweepFigure& figure :
-       report::RenderSweepFigures(axes, observations, spec.name, further_labels)) {
-    io::WriteFileAtomically(plots / figure.file_name, report::EncodePng(figure.image));
+       report::RenderSweepFigures(in.axes, in.observations, title, in.further_labels)) {
+    io::WriteFileAtomically(dir / figure.file_name, report::EncodePng(figure.image));
+  }
+}
+
+}  // namespace
+
+void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& dir,
+                          bool draw_plots) {
+  const ResultsFile results = ReadResultsCsv(dir / "results.csv");
+  io::WriteFileAtomically(dir / "summary.csv", SummaryCsv(spec, results));
+  if (!draw_plots || spec.axes.empty()) return;
+  const PlotInputs in = ReadPlotInputs(spec, results);
+  const std::filesystem::path plots = dir / "plots";
+  // Mechanisms are not pooled: their methods and errors differ in kind (runner.h).
+  const auto mechanism = std::find(spec.axes.begin(), spec.axes.end(), "mechanism");
+  if (mechanism == spec.axes.end() || spec.axes.size() == 1) {
+    DrawPlots(in, spec.name, plots);
+    return;
+  }
+  const auto a = static_cast<std::size_t>(mechanism - spec.axes.begin());
+  io::EnsureDirectory(plots);
+  for (std::size_t v = 0; v < in.axes[a].labels.size(); ++v) {
+    const std::string& name = in.axes[a].labels[v];
+    DrawPlots(OneValueOf(in, a, static_cast<int>(v)), spec.name + ", " + name, plots / name);
   }
 }
 

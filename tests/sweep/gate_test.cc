@@ -125,11 +125,12 @@ TEST(GateTest, RejectsEveryMistakeWithFileLineColumnAndKey) {
       {"[[gate]]\nmethod = \"sf\"\n",
        "t.toml:2:10: key 'gate[1].method': unknown method 'sf'; expected one of sfo, "
        "sfo_unfiltered, som, windowed_som, batch, batch_rigid, gravity_batch, two_sensor_som, "
-       "two_sensor_sfo, two_sensor_batch; did you mean 'sfo'?"},
+       "two_sensor_sfo, two_sensor_batch, sta; did you mean 'sfo'?"},
       {ok + ok + ok + "metric = \"rmse\"\n", "t.toml:13:10: "},  // a duplicate key is a TOML error
       {"[[gate]]\nmethod = \"sfo\"\nmetric = \"rmse\"\nmax = 1\n",
        "t.toml:3:10: key 'gate[1].metric': unknown metric 'rmse'; expected one of rmse_mm, r_x, "
-       "r_y, r_z, rmse_ratio_to_som, proximal_rmse_mm; did you mean 'rmse_mm'?"},
+       "r_y, r_z, rmse_ratio_to_som, proximal_rmse_mm, rms_mm, confounded_mm, "
+       "identifiable_rms_mm; did you mean 'rmse_mm'?"},
       {"[[gate]]\nmethod = \"som\"\nmetric = \"rmse_ratio_to_som\"\nmax = 1\n",
        "t.toml:3:10: key 'gate[1].metric': rmse_ratio_to_som is defined for method 'sfo' only"},
       {"[[gate]]\nmethod = \"batch\"\nmetric = \"proximal_rmse_mm\"\nmax = 1\n",
@@ -165,6 +166,30 @@ TEST(GateTest, RejectsEveryMistakeWithFileLineColumnAndKey) {
        "t.toml:5:25: key 'gate[1].where.noise_scale': a range must be [lo, hi]"},
       {Gate1("max = 1\nwhere = { noise_scale = -inf }\n"),
        "t.toml:5:25: key 'gate[1].where.noise_scale': must be finite"},
+      {"[[gate]]\nmethod = \"sfo\"\nmetric = \"rms_mm\"\nmax = 1\n",
+       "t.toml:3:10: key 'gate[1].metric': rms_mm is defined for method 'sta' only (got "
+       "'sfo')"},
+      {"[[gate]]\nmethod = \"sta\"\nmetric = \"rmse_mm\"\nmax = 1\n",
+       "t.toml:3:10: key 'gate[1].metric': method 'sta' has the metrics rms_mm, confounded_mm "
+       "and identifiable_rms_mm only (got 'rmse_mm')"},
+      {ok + "where_any = {}\n", "t.toml:5:13: key 'gate[1].where_any': needs at least one key"},
+      {ok + "over_grid = \"all\"\n",
+       "t.toml:5:13: key 'gate[1].over_grid': unknown over_grid 'all'; expected one of each, "
+       "mean, median"},
+      {ok + "reference = \"som\"\n",
+       "t.toml:5:13: key 'gate[1].reference': expected a table, e.g. { method = \"batch\", "
+       "metric = \"rmse_mm\" }, got a string"},
+      {ok + "reference = { method = \"som\" }\n",
+       "t.toml:5:13: key 'gate[1].reference': needs both method and metric"},
+      {ok + "reference = { method = \"som\", metric = \"rmse_mm\", ofset = 1 }\n",
+       "t.toml:5:51: key 'gate[1].reference.ofset': unknown key; did you mean 'offset'?"},
+      {ok + "reference = { method = \"som\", metric = \"rmse_mm\", offset = \"1\" }\n",
+       "t.toml:5:60: key 'gate[1].reference.offset': expected a number, got a string"},
+      {ok + "reference = { method = \"sfo\", metric = \"confounded_mm\" }\n",
+       "t.toml:5:40: key 'gate[1].reference.metric': confounded_mm is defined for method "
+       "'sta' only (got 'sfo')"},
+      {ok + "reference = { method = \"batc\", metric = \"rmse_mm\" }\n",
+       "t.toml:5:24: key 'gate[1].reference.method': unknown method 'batc'"},
   };
   for (const Case& c : cases) {
     const std::string message = ParseError(c.text);
@@ -300,7 +325,7 @@ TEST(GateTest, MissingValueFailsUnlessAllowed) {
   EXPECT_EQ(report.failed, 1);
   const GateReport allowed = Evaluate(gate + "allow_missing = true\n");
   EXPECT_EQ(allowed.failed, 0);
-  EXPECT_EQ(allowed.rows[1].note, "no value, allowed");
+  EXPECT_EQ(allowed.rows[1].note, "no value (n = 0), allowed");
 }
 
 TEST(GateTest, AGateMatchingNothingFails) {
@@ -315,6 +340,100 @@ TEST(GateTest, AGateMatchingNothingFails) {
   }
   // An empty summary matches nothing either.
   EXPECT_EQ(Evaluate(Gate1("max = 1\n"), kHeader).failed, 1);
+}
+
+// Three grid points of a sweep with a gravity batch, a batch and what the data determine; the
+// third point lost its batch value.
+const std::string kRatioSummary =
+    "case_id,angle_sta_m,method,metric,n,n_failed,mean,std,min,max,ci95_low,ci95_high\n"
+    "00000000000000c1,0.01,gravity_batch,rmse_mm,5,0,1,0,1,1,1,1\n"
+    "00000000000000c1,0.01,batch,rmse_mm,5,0,2,0,2,2,2,2\n"
+    "00000000000000c1,0.01,sta,confounded_mm,5,0,0.5,0,0.5,0.5,0.5,0.5\n"
+    "00000000000000c2,0.02,gravity_batch,rmse_mm,5,0,2,0,2,2,2,2\n"
+    "00000000000000c2,0.02,batch,rmse_mm,5,0,4,0,4,4,4,4\n"
+    "00000000000000c2,0.02,sta,confounded_mm,5,0,3.5,0,3.5,3.5,3.5,3.5\n"
+    "00000000000000c3,0.03,gravity_batch,rmse_mm,5,0,9,0,9,9,9,9\n"
+    "00000000000000c3,0.03,batch,rmse_mm,5,5,,,,,,\n"
+    "00000000000000c3,0.03,sta,confounded_mm,5,0,2.5,0,2.5,2.5,2.5,2.5\n";
+
+std::string GravityGate(const std::string& body) {
+  return "[[gate]]\nmethod = \"gravity_batch\"\nmetric = \"rmse_mm\"\n" + body;
+}
+
+TEST(GateTest, AReferenceBoundsTheRatioAtEachGridPoint) {
+  const std::string batch = "reference = { method = \"batch\", metric = \"rmse_mm\" }\n";
+  const GateReport report = Evaluate(GravityGate("max = 0.5\n" + batch), kRatioSummary);
+  EXPECT_EQ(Lines(report),
+            (std::vector<std::string>{"angle_sta_m=0.01 0.5 PASS", "angle_sta_m=0.02 0.5 PASS",
+                                      "angle_sta_m=0.03 missing FAIL"}));
+  EXPECT_EQ(report.rows[2].note, "no reference value");
+  EXPECT_EQ(report.rows[0].statistic, "mean gravity_batch rmse_mm / (batch rmse_mm)");
+  // 1 / (0.5 + 0.5), 2 / (3.5 + 0.5), 9 / (2.5 + 0.5).
+  const std::string sta =
+      "reference = { method = \"sta\", metric = \"confounded_mm\", offset = 0.5 }\n";
+  EXPECT_EQ(Lines(Evaluate(GravityGate("max = 1\n" + sta), kRatioSummary)),
+            (std::vector<std::string>{"angle_sta_m=0.01 1 PASS", "angle_sta_m=0.02 0.5 PASS",
+                                      "angle_sta_m=0.03 3 FAIL"}));
+  // An offset that leaves nothing to divide by is a missing value, not a division by zero.
+  const GateReport zero =
+      Evaluate(GravityGate("max = 1\nreference = { method = \"sta\", metric = \"confounded_mm\", "
+                           "offset = -0.5 }\nwhere = { angle_sta_m = 0.01 }\n"),
+               kRatioSummary);
+  EXPECT_EQ(Lines(zero), std::vector<std::string>{"angle_sta_m=0.01 missing FAIL"});
+  EXPECT_EQ(zero.rows[0].note, "reference + offset = 0 is not positive");
+}
+
+TEST(GateTest, OverGridChecksTheSelectedPointsTogether) {
+  const std::string batch = "reference = { method = \"batch\", metric = \"rmse_mm\" }\n";
+  // Mean with a reference: the ratio of the means, (1 + 2) / (2 + 4), not the mean ratio; the
+  // point without a batch value fails the line unless allowed, which leaves it out.
+  const GateReport strict =
+      Evaluate(GravityGate("max = 0.5\nover_grid = \"mean\"\n" + batch), kRatioSummary);
+  EXPECT_EQ(Lines(strict), std::vector<std::string>{"2 grid points missing FAIL"});
+  EXPECT_EQ(strict.rows[0].note,
+            "1 of 3 grid points without a value (first: angle_sta_m=0.03: no reference value)");
+  const GateReport allowed =
+      Evaluate(GravityGate("max = 0.5\nover_grid = \"mean\"\nallow_missing = true\n" + batch),
+               kRatioSummary);
+  EXPECT_EQ(Lines(allowed), std::vector<std::string>{"2 grid points 0.5 PASS"});
+  EXPECT_EQ(allowed.rows[0].replicates, "15");  // gravity_batch's runs, all ok
+  EXPECT_EQ(allowed.rows[0].statistic,
+            "mean over grid of mean gravity_batch rmse_mm / (batch rmse_mm)");
+  // Mean without a reference: (1 + 2 + 9) / 3. Median of the ratios 1, 0.5 and 3 (offset 0.5).
+  EXPECT_EQ(Lines(Evaluate(GravityGate("max = 4\nover_grid = \"mean\"\n"), kRatioSummary)),
+            std::vector<std::string>{"3 grid points 4 PASS"});
+  const std::string sta =
+      "reference = { method = \"sta\", metric = \"confounded_mm\", offset = 0.5 }\n";
+  EXPECT_EQ(
+      Lines(Evaluate(GravityGate("max = 0.99\nover_grid = \"median\"\n" + sta), kRatioSummary)),
+      std::vector<std::string>{"3 grid points 1 FAIL"});
+  // An even count takes the middle two's mean: ratios 1 and 0.5.
+  EXPECT_EQ(Lines(Evaluate(GravityGate("max = 1\nover_grid = \"median\"\n" + sta +
+                                       "where = { angle_sta_m = [0, 0.02] }\n"),
+                           kRatioSummary)),
+            std::vector<std::string>{"2 grid points 0.75 PASS"});
+  // where_any: a point meeting either condition (and every where key).
+  const std::string any = "where_any = { angle_sta_m = 0.01, case_id = \"00000000000000c3\" }\n";
+  EXPECT_EQ(Lines(Evaluate(GravityGate("max = 9\n" + any), kRatioSummary)),
+            (std::vector<std::string>{"angle_sta_m=0.01 1 PASS", "angle_sta_m=0.03 9 PASS"}));
+  EXPECT_EQ(Lines(Evaluate(GravityGate("max = 9\nwhere = { angle_sta_m = [0.02, 1] }\n" + any),
+                           kRatioSummary)),
+            std::vector<std::string>{"angle_sta_m=0.03 9 PASS"});
+  EXPECT_EQ(ErrorOf([&] {
+              Evaluate(GravityGate("max = 1\nwhere_any = { angle = 1 }\n"), kRatioSummary);
+            }),
+            "t.toml:5:15: key 'gate[1].where_any.angle': out/summary.csv has no column 'angle' (it "
+            "has case_id, angle_sta_m); did you mean 'angle_sta_m'?");
+  // Method "sta" may be gated itself, and a selection of nothing still fails.
+  EXPECT_EQ(Lines(Evaluate("[[gate]]\nmethod = \"sta\"\nmetric = \"confounded_mm\"\n"
+                           "max = 3\nover_grid = \"median\"\n",
+                           kRatioSummary)),
+            std::vector<std::string>{"3 grid points 2.5 PASS"});
+  EXPECT_EQ(Evaluate(GravityGate("max = 1\nover_grid = \"mean\"\nwhere = { angle_sta_m = 1 }\n"),
+                     kRatioSummary)
+                .rows[0]
+                .note,
+            "no matching grid point");
 }
 
 TEST(GateTest, WhereOnAColumnTheSummaryLacksIsAnInputError) {
