@@ -19,10 +19,6 @@ std::string Scenario::Validate() const {
   switch (mechanism) {
     case Mechanism::kPlanar: return SimulationParams::Validate();
     case Mechanism::kSpherical:
-      if (sta.angle_driven()) {
-        return "angle-driven STA is modelled for the planar mechanisms only (planar, "
-               "double_pendulum), not for the spherical pendulum";
-      }
       if (std::abs(sta_translation_axis.norm() - 1.0) > 1e-9 ||
           std::abs(sta_rotation_axis.norm() - 1.0) > 1e-9) {
         return "the STA axes must be unit vectors";
@@ -48,6 +44,9 @@ SphericalSimulation Scenario::SphericalCase() const {
   s.sensor.rotation_axis = sta_rotation_axis;
   s.sensor.rotation_rad = sta.rotation_rad;
   s.sensor.wobble = wobble;
+  s.sensor.spring_by_angle_m = sta.spring_by_angle_m;
+  s.sensor.across_by_angle_m = sta.across_by_angle_m;
+  s.sensor.rotation_by_angle_rad = sta.rotation_by_angle_rad;
   s.pendulum.gravity_m_s2 = pendulum.gravity_m_s2;
   static_cast<Measurement&>(s) = *this;
   return s;

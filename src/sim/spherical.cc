@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -79,6 +80,46 @@ Vec3 MountDrive(const Vec3& p0, const Vec3& w, const Vec3& w_dot) {
 // anonymous namespace).
 bool IsFinite(const Vec3& v) { return v.allFinite(); }
 
+// The sensor's angle-driven series as sim/sta.h's model, for its checks.
+StaModel AngleModel(const SphericalSensorParams& sensor) {
+  StaModel model;
+  model.spring_by_angle_m = sensor.spring_by_angle_m;
+  model.across_by_angle_m = sensor.across_by_angle_m;
+  model.rotation_by_angle_rad = sensor.rotation_by_angle_rad;
+  return model;
+}
+
+// *sample plus the series at beta; an empty series adds nothing (not even zeros), so that a
+// recording without angle-driven STA keeps its exact values.
+void AddSeries(const AngleSeries& series, const StaSample& beta, StaSample* sample) {
+  if (series.empty()) return;
+  const StaSample f = EvaluateAngleSeries(series, beta.value, beta.rate, beta.accel);
+  sample->value += f.value;
+  sample->rate += f.rate;
+  sample->accel += f.accel;
+}
+
+// Empty when the swing angle (S15) is defined at every sample (or no series needs it), else a
+// message naming the parameters, the first sample that fails and the limit.
+std::string CheckSwingAngleDefined(const SphericalSensorParams& sensor,
+                                   const SphericalTrajectory& trajectory) {
+  if (!sensor.angle_driven()) return {};
+  for (std::size_t i = 0; i < trajectory.t.size(); ++i) {
+    const Vec3 u = trajectory.rotation[i].col(1);
+    const double rho = std::hypot(u.x(), u.y());
+    if (rho >= kMinSwingPlaneNorm) continue;
+    std::ostringstream out;
+    out << "angle-driven STA (the angle_sta_* parameters) follows the swing angle beta = "
+           "atan2(u_x, -u_y) of the link direction u, undefined where the link points along "
+           "world Z: at t = "
+        << trajectory.t[i] << " s the link is "
+        << std::asin(std::min(rho, 1.0)) * 180.0 / std::numbers::pi
+        << " deg from Z (the limit is 5 deg)";
+    return out.str();
+  }
+  return {};
+}
+
 }  // namespace
 
 std::string SphericalPendulumParams::Validate() const {
@@ -115,9 +156,30 @@ std::string SphericalSensorParams::Validate() const {
       }
     }
     if (std::string e = ValidateStaTerms(rotation_rad, "rotation STA"); !e.empty()) return e;
+    if (std::string e = AngleModel(*this).ValidateMount(offset_m.norm()); !e.empty()) return e;
     return wobble.Validate();
   }
   return out.str();
+}
+
+bool SphericalSensorParams::angle_driven() const {
+  return !spring_by_angle_m.empty() || !across_by_angle_m.empty() || !rotation_by_angle_rad.empty();
+}
+
+StaSample SphericalSwingAngle(const Matrix3d& rotation, const Vec3& w, const Vec3& w_dot) {
+  const Vec3 e_y = Vec3::UnitY();
+  const Vec3 u = rotation * e_y;  // (S15)
+  const Vec3 u_dot = rotation * w.cross(e_y);
+  const Vec3 u_ddot = rotation * (w_dot.cross(e_y) + w.cross(w.cross(e_y)));
+  const double y = u.x(), x = -u.y();
+  const double y1 = u_dot.x(), x1 = -u_dot.y();
+  const double y2 = u_ddot.x(), x2 = -u_ddot.y();
+  const double rho2 = x * x + y * y;
+  StaSample beta;  // (S16)
+  beta.value = std::atan2(y, x);
+  beta.rate = (x * y1 - y * x1) / rho2;
+  beta.accel = (x * y2 - y * x2) / rho2 - 2.0 * beta.rate * (x * x1 + y * y1) / rho2;
+  return beta;
 }
 
 Matrix3d SphericalInertia(const SphericalPendulumParams& p) {
@@ -249,7 +311,17 @@ SphericalSensorState EvaluateSphericalSensor(const SphericalSensorParams& params
       d_ddot[axis] += wobble_accel[axis];
     }
   }
-  const StaSample phi = EvaluateSta(params.rotation_rad, t);
+  StaSample phi = EvaluateSta(params.rotation_rad, t);
+  if (params.angle_driven()) {  // (S17)
+    const StaSample beta = SphericalSwingAngle(rotation, w, w_dot);
+    StaSample along{d.y(), d_dot.y(), d_ddot.y()}, across{d.x(), d_dot.x(), d_ddot.x()};
+    AddSeries(params.spring_by_angle_m, beta, &along);
+    AddSeries(params.across_by_angle_m, beta, &across);
+    AddSeries(params.rotation_by_angle_rad, beta, &phi);
+    d.head<2>() << across.value, along.value;
+    d_dot.head<2>() << across.rate, along.rate;
+    d_ddot.head<2>() << across.accel, along.accel;
+  }
   const Vec3& a = params.rotation_axis;
   const Matrix3d q_mount =
       Eigen::AngleAxisd(phi.value, a).toRotationMatrix() * ExpRotation(params.mount_rotation);
@@ -291,6 +363,7 @@ Recording SphericalTruthRecording(const SphericalPendulumParams& pendulum,
     for (std::size_t i = 0; i < n; ++i) radial[i].radial.value = trajectory.wobble_m[i].y();
     ThrowIfInvalid(CheckWobbleReach(sensor.wobble, radial, trajectory.t, sensor.offset_m.norm()));
   }
+  ThrowIfInvalid(CheckSwingAngleDefined(sensor, trajectory));
   if (nominal_t.size() != n) {
     throw std::invalid_argument("SphericalTruthRecording: " + std::to_string(n) +
                                 " trajectory samples for " + std::to_string(nominal_t.size()) +

@@ -57,6 +57,32 @@
 //
 // and integrated with (S2)-(S3) (IntegrateMountedSpherical), from rest at release.
 //
+// Angle-driven STA (sim/sta.h (A1)-(A2), the *_by_angle series) follows the link's swing angle in
+// the world XY plane. With u = R e_y the link's direction in the world, y = u_x, x = -u_y and
+// rho^2 = x^2 + y^2,
+//
+//   beta = atan2(u_x, -u_y),  u' = R (w x e_y),  u'' = R (w' x e_y + w x (w x e_y))      (S15)
+//   beta' = (x y' - y x') / rho^2,
+//   beta'' = (x y'' - y x'') / rho^2 - 2 beta' (x x' + y y') / rho^2                      (S16)
+//
+// and the three series add, with their rates and accelerations (A2), to the STA in time and the
+// wobble:
+//
+//   d_y += s(beta) along y_b,  d_x += c(beta) along x_b,  phi += f(beta) about a            (S17)
+//
+// Why this angle: it is a function of the rotation alone (of u = R e_y), with exact derivatives
+// from the state (R, w, w') by (S15)-(S16), and in the planar case (R = Rz(theta + pi), w along
+// Z) u = (sin theta, -cos theta, 0), so beta = theta, x_b = -n and y_b = u of sim/planar_mount.h:
+// q_p = (c, L + s, 0) is (M1) and r of (S13) is (M4), so the spherical model is the planar one
+// with its angle-driven STA. The slide across acts along x_b (the link frame's axis, not the
+// mounted sensor's x_s), as the wobble's tangential part does, so that it stays across the link
+// whatever the mount. beta ignores the twist about the link and the swing out of the XY plane;
+// it wraps at +-pi (link pointing up), where (A1), 2 pi periodic, stays continuous. It is
+// undefined when the link points along world Z (rho = 0), where beta' and beta'' grow as
+// 1 / rho: a motion that brings rho below sin 5 deg (the link within 5 deg of Z) while any series
+// is on is refused (SphericalTruthRecording). As on the planar mechanisms, the slide along the
+// link must stay within half of the mount's distance |p0| (StaModel::ValidateMount).
+//
 // Without STA, (S12) and (S13) satisfy Eq. (2) of the paper exactly
 // (estimate/eq2.h). Derivations of (S10)-(S11), the planar reduction, the
 // default motion and the invariants' tolerances: src/sim/README.md.
@@ -64,6 +90,7 @@
 // Usage:
 //   SphericalSimulation sim;  // 3-D motion, off-axis tilted mount, paper noise
 //   sim.sensor.translation_m[0] = {{0.005, 1.3, Wave::kSin}};  // STA along x_b
+//   sim.sensor.spring_by_angle_m.cos[0] = 0.01;  // and 10 mm cos(beta) along y_b (S17)
 //   Recording rec = SimulateSpherical(sim, /*seed=*/1);
 //   // or the noise-free state at the integrated times:
 //   SphericalTrajectory traj = IntegrateSpherical(sim.pendulum, UniformTimes(25.12, 100.0));
@@ -142,12 +169,24 @@ struct SphericalSensorParams {
   Vec3 rotation_axis = Vec3::UnitZ();                 // a, unit, body frame
   std::vector<StaTerm> rotation_rad;                  // phi(t), rad
   WobbleModel wobble;  // (S14): radial along y_b, tangential along x_b and z_b; off by default
+  // (S17), in the swing angle beta (S15); empty by default.
+  AngleSeries spring_by_angle_m;      // sliding along the link, y_b, m
+  AngleSeries across_by_angle_m;      // sliding across it, x_b, m
+  AngleSeries rotation_by_angle_rad;  // turning about rotation_axis, rad
+
+  bool angle_driven() const;
 
   // Empty when valid, else a message naming the violated constraint.
   std::string Validate() const;
 };
 
-// The sensor at one instant: (S7)-(S13).
+// (S15)-(S16): the swing angle beta and its exact rate and acceleration, for a body at rotation R
+// with body-frame w and w'. Not finite where the link points along world Z.
+StaSample SphericalSwingAngle(const Eigen::Matrix3d& rotation, const Vec3& w, const Vec3& w_dot);
+// rho of (S15), the norm of the link direction's XY part; beta is refused below this.
+inline constexpr double kMinSwingPlaneNorm = 0.087155742747658166;  // sin(5 deg)
+
+// The sensor at one instant: (S7)-(S13), (S17).
 struct SphericalSensorState {
   Vec3 position;                // x, world, m
   Vec3 acceleration;            // x'', world, m/s^2
@@ -159,7 +198,8 @@ struct SphericalSensorState {
 };
 
 // (S7)-(S13) for a body at rotation R with body-frame w and w' at time t
-// (the STA's time), the wobble's d_w, d_w', d_w'' (S14) added to d (zero without a wobble).
+// (the STA's time), the wobble's d_w, d_w', d_w'' (S14) added to d (zero without a wobble), and
+// the angle-driven STA (S17) at the swing angle (S15) of (R, w, w').
 // params must be valid (not checked here, per sample).
 SphericalSensorState EvaluateSphericalSensor(const SphericalSensorParams& params,
                                              double gravity_m_s2, double t,
@@ -180,7 +220,9 @@ SphericalTrajectory IntegrateMountedSpherical(const SphericalPendulumParams& par
 // integrated at the sensor's actual sampling instants, stamped with the
 // nominal times (the same number of samples). With a wobble the trajectory must carry its
 // states (IntegrateMountedSpherical); a radial wobble over half the mount's distance from the
-// joint, |p0| / 2, is refused (std::invalid_argument, CheckWobbleReach).
+// joint, |p0| / 2, is refused (std::invalid_argument, CheckWobbleReach), and so is, with
+// angle-driven STA on, a sample where the swing angle (S15) is undefined (rho below
+// kMinSwingPlaneNorm).
 Recording SphericalTruthRecording(const SphericalPendulumParams& pendulum,
                                   const SphericalSensorParams& sensor,
                                   const SphericalTrajectory& trajectory,

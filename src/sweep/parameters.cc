@@ -563,13 +563,6 @@ std::span<const CrossCheck> CrossChecks() { return kCrossChecks; }
 
 std::span<const std::pair<const char*, const char*>> MechanismOwners() { return kMechanismParams; }
 
-std::span<const MechanismRefusal> MechanismRefusals() {
-  static constexpr MechanismRefusal kRefusals[] = {
-      {"angle_sta_", "spherical",
-       "angle-driven STA is modelled for the planar mechanisms only (planar, double_pendulum)"}};
-  return kRefusals;
-}
-
 const std::vector<ParameterInfo>& Parameters() {
   static const std::vector<ParameterInfo> infos = [] {
     std::vector<ParameterInfo> out;
@@ -634,18 +627,13 @@ std::vector<ParameterListing> ListParameters() {
   for (const Param& p : Registry()) {
     const Value value = p.get(b);
     p.set(value, b);
-    ParameterListing listing{p.info, FormatValue(value), AllowedValues(p), {}, "", ""};
+    ParameterListing listing{p.info, FormatValue(value), AllowedValues(p), {}, ""};
     for (const CrossCheck& x : CrossChecks()) {
       if (p.info.name == x.a) listing.checked_with.push_back(x.b);
       if (p.info.name == x.b) listing.checked_with.push_back(x.a);
     }
     for (const auto& [param, owner] : MechanismOwners()) {
       if (p.info.name == param) listing.mechanism = owner;
-    }
-    for (const MechanismRefusal& r : MechanismRefusals()) {
-      if (!p.info.name.starts_with(r.prefix)) continue;
-      if (!listing.not_mechanism.empty()) listing.not_mechanism += ", ";
-      listing.not_mechanism += r.mechanism;
     }
     out.push_back(std::move(listing));
   }
@@ -666,7 +654,6 @@ std::string FormatParameterList() {
       out << (i == 0 ? "; checked with " : ", ") << p.checked_with[i];
     }
     if (!p.mechanism.empty()) out << "; mechanism " << p.mechanism << " only";
-    if (!p.not_mechanism.empty()) out << "; not for mechanism " << p.not_mechanism;
     out << "\n    " << p.info.description << "\n";
   }
   return out.str();

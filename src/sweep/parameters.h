@@ -60,8 +60,7 @@ struct ParameterListing {
   std::string default_value;  // FormatValue text
   std::string allowed;        // "any" when the check accepts every value of the type
   std::vector<std::string> checked_with;
-  std::string mechanism;      // the one mechanism that reads it, "" for several
-  std::string not_mechanism;  // the mechanisms that refuse it (MechanismRefusals), or ""
+  std::string mechanism;  // the one mechanism that reads it, "" for several
 };
 std::vector<ParameterListing> ListParameters();
 // ListParameters() as text for a terminal: a heading, then two lines per parameter.
@@ -113,15 +112,6 @@ std::span<const CrossCheck> CrossChecks();
 
 // Parameters that only one mechanism reads: {parameter, mechanism}.
 std::span<const std::pair<const char*, const char*>> MechanismOwners();
-
-// Parameters a mechanism has no model of, by name prefix: set for that mechanism, the spec
-// parser refuses them at their key, with `why`.
-struct MechanismRefusal {
-  const char* prefix;
-  const char* mechanism;
-  const char* why;
-};
-std::span<const MechanismRefusal> MechanismRefusals();
 
 }  // namespace jcsweep::sweep
 

@@ -345,14 +345,6 @@ class Parser {
            std::string("applies to mechanism ") + owner + " only; this case's mechanism is " +
                mechanism + point);
     }
-    for (const MechanismRefusal& r : MechanismRefusals()) {
-      if (mechanism != r.mechanism) continue;
-      for (const auto& [index, setting] : settings) {
-        if (!registry[index].info.name.starts_with(r.prefix)) continue;
-        Fail(setting.where, setting.key,
-             std::string(r.why) + "; this case's mechanism is " + mechanism + point);
-      }
-    }
     // Backstop: the stages' own validation, in case it knows more than the
     // registry.
     std::string problem = c.spec.simulation.Validate();

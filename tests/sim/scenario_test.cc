@@ -3,6 +3,7 @@
 #include "sim/scenario.h"
 
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -67,6 +68,51 @@ TEST(ScenarioTest, TheBallJointSlidesAlongTheTranslationAxisAndTurnsAboutTheRota
   EXPECT_EQ(s.pendulum.gravity_m_s2, 9.5);
   EXPECT_EQ(s.duration_s, 2.0);
   EXPECT_EQ(s.sample_rate_hz, scenario.sample_rate_hz);
+}
+
+// The angle-driven series reach the ball joint's sensor as they are (sim/spherical.h (S17)); at
+// zero (0 or -0) they change no bit of the recording, even in a motion through the swing angle's
+// singularity (the link along world Z at release), where (S16) would divide by rho^2 ~ 0.
+TEST(ScenarioTest, TheBallJointFollowsTheAngleSeriesAndZeroCoefficientsChangeNoBit) {
+  Scenario scenario = ShortCase(Mechanism::kSpherical);
+  scenario.wobble.radial = {3.0, 0.2, 1.0};
+  scenario.sta.spring_by_angle_m.cos[0] = 0.01;
+  scenario.sta.across_by_angle_m.sin[1] = 0.004;
+  scenario.sta.rotation_by_angle_rad.cos[2] = 0.03;
+  const SphericalSensorParams sensor = scenario.SphericalCase().sensor;
+  EXPECT_EQ(sensor.spring_by_angle_m.cos, scenario.sta.spring_by_angle_m.cos);
+  EXPECT_EQ(sensor.across_by_angle_m.sin, scenario.sta.across_by_angle_m.sin);
+  EXPECT_EQ(sensor.rotation_by_angle_rad.cos, scenario.sta.rotation_by_angle_rad.cos);
+  EXPECT_EQ(scenario.Validate(), "");
+  const Recording moving = SimulateScenario(scenario, 3).recording;
+
+  for (bool through_singularity : {false, true}) {
+    Scenario plain = ShortCase(Mechanism::kSpherical);
+    plain.wobble = scenario.wobble;
+    if (through_singularity) {
+      plain.spherical.initial_rotation = Vec3(std::numbers::pi / 2.0, 0.0, 0.0);
+      plain.spherical.initial_rate_rad_s = Vec3::Zero();
+    }
+    Scenario zeros = plain;
+    zeros.sta.spring_by_angle_m.cos = {0.0, -0.0, 0.0};
+    zeros.sta.across_by_angle_m.sin = {-0.0, 0.0, 0.0};
+    zeros.sta.rotation_by_angle_rad.cos = {0.0, 0.0, -0.0};
+    const Recording a = SimulateScenario(plain, 3).recording;
+    const Recording b = SimulateScenario(zeros, 3).recording;
+    EXPECT_EQ(a.t, b.t);
+    EXPECT_EQ(a.acc, b.acc);
+    EXPECT_EQ(a.gyr, b.gyr);
+    EXPECT_EQ(*a.true_r, *b.true_r);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a.true_orientation->at(i).coeffs(), b.true_orientation->at(i).coeffs());
+    }
+    if (!through_singularity) {
+      EXPECT_NE(a.acc, moving.acc);  // the series do move the sensor
+    } else {                         // and refuse that motion once on
+      zeros.sta.spring_by_angle_m.cos[0] = 0.01;
+      EXPECT_THROW(SimulateScenario(zeros, 3), std::invalid_argument);
+    }
+  }
 }
 
 TEST(ScenarioTest, TheDoublePendulumCarriesTheStaOnBothSensorsAndTheScenariosGravity) {

@@ -179,6 +179,51 @@ TEST(SphericalTest, PlanarCaseMatchesThePlanarImuModel) {
   EXPECT_LT(worst_r, 1e-12);
 }
 
+TEST(SphericalTest, PlanarCaseWithAngleStaMatchesThePlanarImuModel) {
+  // (S15)-(S17) in the plane: beta = theta, the slide along y_b = u, across along x_b = -n and the
+  // rotation about Z are sim/planar_mount.h's (M1)-(M4), on top of STA in time.
+  const SphericalPendulumParams p = Planar(1.3, 0.7);
+  SimulationParams planar;
+  planar.pendulum.link_length_m = EquivalentLength(p);
+  planar.pendulum.release_angle_rad = 1.3;
+  planar.pendulum.release_rate_rad_s = 0.7;
+  planar.sta.spring_m = {{0.01, 0.5, Wave::kSin}};
+  planar.sta.rotation_rad = {{0.05, 1.0, Wave::kSin}};
+  planar.sta.spring_by_angle_m = {{0.01, 0.0, -0.002}, {0.0, 0.003, 0.0}};
+  planar.sta.across_by_angle_m = {{0.0, 0.004, 0.0}, {0.008, 0.0, 0.001}};
+  planar.sta.rotation_by_angle_rad = {{0.03, 0.0, 0.0}, {-0.02, 0.0, 0.01}};
+  planar.noise = {0.0, 0.0};
+  const Recording ref = SimulateRecording(planar, 0);
+
+  SphericalSensorParams sensor;
+  sensor.offset_m = Vec3(0.0, EquivalentLength(p), 0.0);
+  sensor.mount_rotation = Vec3::Zero();
+  sensor.translation_m[1] = planar.sta.spring_m;
+  sensor.rotation_axis = Vec3::UnitZ();
+  sensor.rotation_rad = planar.sta.rotation_rad;
+  sensor.spring_by_angle_m = planar.sta.spring_by_angle_m;
+  sensor.across_by_angle_m = planar.sta.across_by_angle_m;
+  sensor.rotation_by_angle_rad = planar.sta.rotation_by_angle_rad;
+  const Recording rec = SimulateSpherical(NoiseFree(p, sensor), 0);
+
+  ASSERT_EQ(rec.size(), ref.size());
+  double worst_f = 0.0, worst_w = 0.0, worst_r = 0.0, across = 0.0;
+  for (std::size_t i = 0; i < rec.size(); ++i) {
+    worst_f = std::max(worst_f, (rec.acc[i] - ref.acc[i]).norm());
+    worst_w = std::max(worst_w, (rec.gyr[i] - ref.gyr[i]).norm());
+    worst_r = std::max(worst_r, ((*rec.true_r)[i] - (*ref.true_r)[i]).norm());
+    across = std::max(across, std::abs((*rec.true_r)[i].x()));
+  }
+  // theta agrees to ~1e-9 rad, its rate to ~2e-9 rad/s and its acceleration to ~1.5e-8 rad/s^2
+  // (PlanarCaseIsTheCompoundPendulum); the series turn that into ~1e-10 m of r and, through
+  // f_bb beta'^2 + f_b beta'' (A2), into ~1e-8 m/s^2 of f. Measured 7.6e-9 m/s^2, 1.9e-9 rad/s
+  // and 7.3e-12 m.
+  EXPECT_LT(worst_f, 1e-7);
+  EXPECT_LT(worst_w, 2e-8);
+  EXPECT_LT(worst_r, 1e-9);
+  EXPECT_GT(across, 0.005);  // the slide across shows in r_x
+}
+
 // Five-point stencils: f'(0) ~ (f-2 - 8 f-1 + 8 f1 - f2) / 12h and
 // f''(0) ~ (-f-2 + 16 f-1 - 30 f0 + 16 f1 - f2) / 12h^2.
 template <typename T>
@@ -195,12 +240,22 @@ T SecondDerivative(const T (&f)[5], double h) {
 // x = R q_p, R_ws and omega_s. Only the pose (R and the wobble's d_w from the integrator, STA by
 // value) enters the differences, so they check (S8), (S10), (S11), (S14) and the integrator's
 // w, w'.
-void ExpectSensorReadingsAreDerivativesOfThePose(bool wobble) {
+// With `angle`, the angle-driven STA (S17) of every signal and order on top: the differences
+// then check (S15)-(S16) through the readings as well.
+void ExpectSensorReadingsAreDerivativesOfThePose(bool wobble, bool angle = false) {
+  // The swing angle's derivatives are large where the link passes nearest to world Z (|beta''|
+  // up to 129 rad/s^2 in the default motion), so the angle-driven case uses half the step.
+  const double h = angle ? 1e-3 : 2e-3;
   const SphericalPendulumParams p;
   SphericalSensorParams sensor;
   if (wobble) {
     sensor.wobble.radial = {3.0, 0.2, 1.0};
     sensor.wobble.tangential = {2.5, 0.3, 0.8};
+  }
+  if (angle) {
+    sensor.spring_by_angle_m = {{0.01, -0.004, 0.002}, {0.003, 0.002, -0.001}};
+    sensor.across_by_angle_m = {{-0.005, 0.003, 0.001}, {0.008, -0.002, 0.0015}};
+    sensor.rotation_by_angle_rad = {{0.05, 0.02, -0.01}, {-0.04, 0.015, 0.01}};
   }
   sensor.translation_m = {std::vector<StaTerm>{{0.004, 2.3, Wave::kSin}},
                           std::vector<StaTerm>{{0.006, 1.1, Wave::kCos}, {0.002, 7.0, Wave::kSin}},
@@ -209,7 +264,6 @@ void ExpectSensorReadingsAreDerivativesOfThePose(bool wobble) {
   sensor.rotation_rad = {{0.08, 3.1, Wave::kSin}, {0.03, 9.0, Wave::kCos}};
   ASSERT_EQ(sensor.Validate(), "");
 
-  const double h = 2e-3;
   const std::vector<double> centres = {0.37, 2.1, 5.55, 9.03, 13.4, 19.99, 24.6};
   std::vector<double> t = {0.0};
   for (double c : centres) {
@@ -249,9 +303,11 @@ void ExpectSensorReadingsAreDerivativesOfThePose(bool wobble) {
   // integrator's ~1e-12 error amplified by 64 / (12 h^2) ~ 1e6: ~1e-6 m/s^2
   // against readings of ~30 m/s^2. Measured 1.8e-7 m/s^2, 9.7e-9 rad/s and
   // 9.6e-8 rad/s^2. The 3 Hz wobble adds h^4 (19^6 x 0.03) / 90, about 3e-7 m/s^2.
+  // With angle-driven STA at h = 1e-3 (measured 3.8e-7 m/s^2, 7.2e-8 rad/s, 1.9e-6 rad/s^2, 11 to
+  // 16 times below h = 2e-3's: the fourth-order truncation, not a wrong term, at ~1e-7 relative).
   EXPECT_LT(worst_acc, 2e-6);
-  EXPECT_LT(worst_omega, 1e-7);
-  EXPECT_LT(worst_alpha, 1e-6);
+  EXPECT_LT(worst_omega, angle ? 2e-7 : 1e-7);
+  EXPECT_LT(worst_alpha, angle ? 5e-6 : 1e-6);
 }
 
 TEST(SphericalTest, SensorReadingsEqualDerivativesOfThePose) {
@@ -260,6 +316,114 @@ TEST(SphericalTest, SensorReadingsEqualDerivativesOfThePose) {
 
 TEST(SphericalTest, WobbleReadingsEqualDerivativesOfThePose) {
   ExpectSensorReadingsAreDerivativesOfThePose(true);
+}
+
+TEST(SphericalTest, AngleStaReadingsEqualDerivativesOfThePose) {
+  ExpectSensorReadingsAreDerivativesOfThePose(false, true);
+  ExpectSensorReadingsAreDerivativesOfThePose(true, true);
+}
+
+// (S15)-(S16) against the integrated trajectory: beta from R alone, its rate and acceleration by
+// five-point differences of it, in the default 3-D motion (where the link stays 29-70 deg from
+// hanging, so beta stays in (-pi/2, pi/2) and needs no unwrapping).
+TEST(SphericalTest, SwingAngleDerivativesMatchFiniteDifferencesOfTheTrajectory) {
+  const SphericalPendulumParams p;
+  const std::vector<double> centres = {0.37, 2.1, 5.55, 9.03, 13.4, 19.99, 24.6};
+  // The worst difference at step h: (rate, acceleration), and the largest |beta'|, |beta''|.
+  auto worst_at = [&](double h, double* largest_rate, double* largest_accel) {
+    std::vector<double> t = {0.0};
+    for (double c : centres) {
+      for (int k = -2; k <= 2; ++k) t.push_back(c + k * h);
+    }
+    const SphericalTrajectory traj = IntegrateSpherical(p, t);
+    std::pair<double, double> worst{0.0, 0.0};
+    for (std::size_t c = 0; c < centres.size(); ++c) {
+      double beta[5], rate[5];
+      StaSample mid;
+      for (int k = 0; k < 5; ++k) {
+        const std::size_t i = 1 + 5 * c + k;
+        const StaSample b = SphericalSwingAngle(traj.rotation[i], traj.angular_velocity[i],
+                                                traj.angular_acceleration[i]);
+        const Vec3 u = traj.rotation[i].col(1);
+        EXPECT_EQ(b.value, std::atan2(u.x(), -u.y()));
+        beta[k] = b.value;
+        rate[k] = b.rate;
+        if (k == 2) mid = b;
+      }
+      worst.first = std::max(worst.first, std::abs(FirstDerivative(beta, h) - mid.rate));
+      worst.second = std::max({worst.second, std::abs(SecondDerivative(beta, h) - mid.accel),
+                               std::abs(FirstDerivative(rate, h) - mid.accel)});
+      *largest_rate = std::max(*largest_rate, std::abs(mid.rate));
+      *largest_accel = std::max(*largest_accel, std::abs(mid.accel));
+    }
+    return worst;
+  };
+  double largest_rate = 0.0, largest_accel = 0.0;
+  const auto coarse = worst_at(2e-3, &largest_rate, &largest_accel);
+  const auto fine = worst_at(1e-3, &largest_rate, &largest_accel);
+  // The swing angle moves fast where the link passes nearest to world Z (|beta'| up to 8.4 rad/s,
+  // |beta''| up to 129 rad/s^2), so the stencils' truncation h^4 |beta^(5)| / 30 and
+  // h^4 |beta^(6)| / 90 dominates: measured 2.8e-6 rad/s and 1.2e-4 rad/s^2 at h = 2e-3,
+  // 1.8e-7 and 7.4e-6 at h = 1e-3. The integrator's ~1e-12 rad over h^2 (~1e-6) is below both.
+  // An exact (S16) makes the error fall as h^4: halving h divides it by 16 (at least 8 asked).
+  EXPECT_LT(coarse.first, 1e-5);
+  EXPECT_LT(coarse.second, 5e-4);
+  EXPECT_LT(fine.first, coarse.first / 8.0);
+  EXPECT_LT(fine.second, coarse.second / 8.0);
+  // Not vanishing: the swing angle moves.
+  EXPECT_GT(largest_rate, 1.0);
+  EXPECT_GT(largest_accel, 10.0);
+}
+
+// The truth of (S13) with angle-driven STA alone: R_bs r - p0 = (c(beta), s(beta), 0), the series
+// evaluated here from their definition (A1) at beta = atan2(u_x, -u_y), and the refusal of a
+// motion through the swing angle's singularity.
+TEST(SphericalTest, AngleStaMovesTheTruthAlongTheLinkAndAcrossItAndRefusesTheSingularity) {
+  const SphericalPendulumParams p;
+  SphericalSensorParams sensor;
+  sensor.spring_by_angle_m.cos[0] = 0.01;
+  sensor.spring_by_angle_m.sin[2] = -0.004;
+  sensor.across_by_angle_m.sin[0] = 0.006;
+  sensor.across_by_angle_m.cos[1] = 0.002;
+  const std::vector<double> t = UniformTimes(kDuration, kRate);
+  const SphericalTrajectory traj = IntegrateSpherical(p, t);
+  const Recording rec = SphericalTruthRecording(p, sensor, traj, t, kRate);
+  const Matrix3d mount = Exp(sensor.mount_rotation);
+  double worst = 0.0, largest = 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const Vec3 u = traj.rotation[i].col(1);
+    const double b = std::atan2(u.x(), -u.y());
+    const Vec3 expected(0.006 * std::sin(b) + 0.002 * std::cos(2.0 * b),
+                        0.01 * std::cos(b) - 0.004 * std::sin(3.0 * b), 0.0);
+    const Vec3 d = mount * (*rec.true_r)[i] - sensor.offset_m;
+    worst = std::max(worst, (d - expected).norm());
+    largest = std::max(largest, d.norm());
+  }
+  EXPECT_LT(worst, 1e-15);  // rounding of R_bs R_bs^T
+  EXPECT_GT(largest, 0.008);
+
+  // Released with the link along world Z (rho = 0), at rest: refused at t = 0 when angle-driven,
+  // recorded as usual without the series.
+  SphericalPendulumParams along_z;
+  along_z.initial_rotation = Vec3(std::numbers::pi / 2.0, 0.0, 0.0);
+  along_z.initial_rate_rad_s = Vec3::Zero();
+  const std::vector<double> t_short = UniformTimes(1.0, kRate);
+  const SphericalTrajectory fall = IntegrateSpherical(along_z, t_short);
+  EXPECT_NO_THROW(SphericalTruthRecording(along_z, SphericalSensorParams{}, fall, t_short, kRate));
+  try {
+    SphericalTruthRecording(along_z, sensor, fall, t_short, kRate);
+    FAIL() << "expected the singular swing angle to be refused";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("angle_sta_* parameters"), std::string::npos) << what;
+    EXPECT_NE(what.find("at t = 0 s the link is "), std::string::npos) << what;
+    EXPECT_NE(what.find(" deg from Z (the limit is 5 deg)"), std::string::npos) << what;
+  }
+  // The slide along the link within half of |p0|: 0.19 m over 0.5 |(0.02, 0.36, 0.03)| = 0.181 m.
+  sensor.spring_by_angle_m.cos[0] = 0.186;
+  EXPECT_NE(sensor.Validate().find("angle-driven spring STA reaches 0.19 m"), std::string::npos)
+      << sensor.Validate();
+  EXPECT_THROW(SimulateSpherical(NoiseFree(p, sensor), 0), std::invalid_argument);
 }
 
 // Only a wobble: the truth is R_bs^T (p0 + d_w), and the drive each direction's (W1) implies,

@@ -87,13 +87,6 @@ TEST(ParametersTest, CrossChecksAndOwnersNameRegistryParameters) {
     EXPECT_GE(ParameterIndex(param), 0) << param;
     EXPECT_NE(std::find(mechanisms.begin(), mechanisms.end(), owner), mechanisms.end()) << owner;
   }
-  for (const MechanismRefusal& r : MechanismRefusals()) {
-    const auto refused =
-        std::count_if(Parameters().begin(), Parameters().end(),
-                      [&](const ParameterInfo& p) { return p.name.starts_with(r.prefix); });
-    EXPECT_EQ(refused, 18) << r.prefix;  // the angle-driven STA's 3 signals x 2 waves x 3
-    EXPECT_NE(std::find(mechanisms.begin(), mechanisms.end(), r.mechanism), mechanisms.end());
-  }
 }
 
 // `jcsweep sweep --list-parameters` (ListParameters): every registry parameter, in order, with

@@ -235,12 +235,25 @@ TEST(SweepSpecTest, AngleDrivenStaReachesTheCaseAndKeepsDefaultIdsAlone) {
                     "angle_sta_spring_sin3_m = -0.06\n")
                 .find("angle-driven spring STA reaches 0.21 m"),
             std::string::npos);
-  // The spherical pendulum has no model of it, and says so.
-  EXPECT_REJECTED(
-      "name = \"x\"\n[base]\nmechanism = \"spherical\"\nangle_sta_spring_cos1_m = 0.01\n",
-      "t.toml:4:27: key 'base.angle_sta_spring_cos1_m': angle-driven STA is modelled "
-      "for the planar mechanisms only (planar, double_pendulum); this case's mechanism "
-      "is spherical");
+  // The spherical pendulum follows its link's swing angle (sim/spherical.h (S15)-(S17)): every
+  // series reaches its sensor, the slide across as its own series.
+  const sim::SphericalSensorParams ball =
+      Parse(
+          "name = \"x\"\n[base]\nmechanism = \"spherical\"\nangle_sta_spring_cos1_m = 0.01\n"
+          "angle_sta_across_sin2_m = 0.004\nangle_sta_rotation_cos3_deg = 2\n")
+          .cases[0]
+          .spec.simulation.SphericalCase()
+          .sensor;
+  EXPECT_EQ(ball.spring_by_angle_m.cos[0], 0.01);
+  EXPECT_EQ(ball.across_by_angle_m.sin[1], 0.004);
+  EXPECT_DOUBLE_EQ(ball.rotation_by_angle_rad.cos[2], 2.0 * std::numbers::pi / 180.0);
+  EXPECT_EQ(ball.translation_m[1].size(), 0u);  // case 1: no STA in time
+  // Its slide along the link is held to half the mount's distance |p0| (0.181 m), not the link's.
+  EXPECT_NE(ErrorOf("name = \"x\"\n[base]\nmechanism = \"spherical\"\n"
+                    "angle_sta_spring_cos1_m = 0.15\nangle_sta_spring_sin3_m = -0.04\n")
+                .find("angle-driven spring STA reaches 0.19 m (the sum of its coefficients' "
+                      "magnitudes), over half the mount's distance from the joint (0.180901 m)"),
+            std::string::npos);
   // The double pendulum follows its elbow angle.
   const SweepSpec two = Parse(
       "name = \"x\"\n[base]\nmechanism = \"double_pendulum\"\nangle_sta_spring_cos1_m = 0.01\n");
