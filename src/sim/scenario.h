@@ -15,8 +15,9 @@
 // (body-frame unit vectors); on the double pendulum to both IMUs (each
 // sliding along its link and turning about Z). Angle-driven STA (StaModel's *_by_angle series)
 // follows the pendulum's angle in the plane, the elbow angle on the double pendulum and the
-// link's swing angle in the XY plane on the ball joint (sliding along the link and across it
-// along x_b, turning about sta_rotation_axis; sim/spherical.h (S15)-(S17)). The wobbling mass
+// link's swing angle about world Z (or about X, spherical_sensor.swing_angle) on the ball joint
+// (sliding along the link and across it along x_b, turning about sta_rotation_axis;
+// sim/spherical.h (S15)-(S17)). The wobbling mass
 // (SimulationParams::wobble, sim/wobble.h) moves the pendulum's IMU, both IMUs of the double
 // pendulum (each driven by its own link) and the ball joint's IMU (radially along its link,
 // tangentially along the link frame's two other axes, sim/spherical.h (S14)).

@@ -99,22 +99,29 @@ void AddSeries(const AngleSeries& series, const StaSample& beta, StaSample* samp
   sample->accel += f.accel;
 }
 
+// e.v for e of (S15): v_x for swing_z, -v_z for swing_x (a component, not a dot product, so
+// that swing_z's beta is atan2(u_x, -u_y) bit for bit).
+double SwingComponent(SwingAngle angle, const Vec3& v) {
+  return angle == SwingAngle::kZ ? v.x() : -v.z();
+}
+
 // Empty when the swing angle (S15) is defined at every sample (or no series needs it), else a
 // message naming the parameters, the first sample that fails and the limit.
 std::string CheckSwingAngleDefined(const SphericalSensorParams& sensor,
                                    const SphericalTrajectory& trajectory) {
   if (!sensor.angle_driven()) return {};
+  const bool about_z = sensor.swing_angle == SwingAngle::kZ;
   for (std::size_t i = 0; i < trajectory.t.size(); ++i) {
     const Vec3 u = trajectory.rotation[i].col(1);
-    const double rho = std::hypot(u.x(), u.y());
+    const double rho = std::hypot(SwingComponent(sensor.swing_angle, u), u.y());
     if (rho >= kMinSwingPlaneNorm) continue;
     std::ostringstream out;
-    out << "angle-driven STA (the angle_sta_* parameters) follows the swing angle beta = "
-           "atan2(u_x, -u_y) of the link direction u, undefined where the link points along "
-           "world Z: at t = "
-        << trajectory.t[i] << " s the link is "
-        << std::asin(std::min(rho, 1.0)) * 180.0 / std::numbers::pi
-        << " deg from Z (the limit is 5 deg)";
+    out << "angle-driven STA (the angle_sta_* parameters) follows the swing angle "
+        << (about_z ? "swing_z = atan2(u_x, -u_y)" : "swing_x = atan2(-u_z, -u_y)")
+        << " of the link direction u, undefined where the link points along world "
+        << (about_z ? "Z" : "X") << ": at t = " << trajectory.t[i] << " s the link is "
+        << std::asin(std::min(rho, 1.0)) * 180.0 / std::numbers::pi << " deg from "
+        << (about_z ? "Z" : "X") << " (the limit is 5 deg)";
     return out.str();
   }
   return {};
@@ -166,14 +173,21 @@ bool SphericalSensorParams::angle_driven() const {
   return !spring_by_angle_m.empty() || !across_by_angle_m.empty() || !rotation_by_angle_rad.empty();
 }
 
-StaSample SphericalSwingAngle(const Matrix3d& rotation, const Vec3& w, const Vec3& w_dot) {
+const Choices<SwingAngle>& SwingAngleChoices() {
+  static const Choices<SwingAngle> choices = {{"swing_z", SwingAngle::kZ},
+                                              {"swing_x", SwingAngle::kX}};
+  return choices;
+}
+
+StaSample SphericalSwingAngle(const Matrix3d& rotation, const Vec3& w, const Vec3& w_dot,
+                              SwingAngle angle) {
   const Vec3 e_y = Vec3::UnitY();
   const Vec3 u = rotation * e_y;  // (S15)
   const Vec3 u_dot = rotation * w.cross(e_y);
   const Vec3 u_ddot = rotation * (w_dot.cross(e_y) + w.cross(w.cross(e_y)));
-  const double y = u.x(), x = -u.y();
-  const double y1 = u_dot.x(), x1 = -u_dot.y();
-  const double y2 = u_ddot.x(), x2 = -u_ddot.y();
+  const double y = SwingComponent(angle, u), x = -u.y();
+  const double y1 = SwingComponent(angle, u_dot), x1 = -u_dot.y();
+  const double y2 = SwingComponent(angle, u_ddot), x2 = -u_ddot.y();
   const double rho2 = x * x + y * y;
   StaSample beta;  // (S16)
   beta.value = std::atan2(y, x);
@@ -313,7 +327,7 @@ SphericalSensorState EvaluateSphericalSensor(const SphericalSensorParams& params
   }
   StaSample phi = EvaluateSta(params.rotation_rad, t);
   if (params.angle_driven()) {  // (S17)
-    const StaSample beta = SphericalSwingAngle(rotation, w, w_dot);
+    const StaSample beta = SphericalSwingAngle(rotation, w, w_dot, params.swing_angle);
     StaSample along{d.y(), d_dot.y(), d_ddot.y()}, across{d.x(), d_dot.x(), d_ddot.x()};
     AddSeries(params.spring_by_angle_m, beta, &along);
     AddSeries(params.across_by_angle_m, beta, &across);

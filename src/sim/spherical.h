@@ -57,31 +57,35 @@
 //
 // and integrated with (S2)-(S3) (IntegrateMountedSpherical), from rest at release.
 //
-// Angle-driven STA (sim/sta.h (A1)-(A2), the *_by_angle series) follows the link's swing angle in
-// the world XY plane. With u = R e_y the link's direction in the world, y = u_x, x = -u_y and
-// rho^2 = x^2 + y^2,
+// Angle-driven STA (sim/sta.h (A1)-(A2), the *_by_angle series) follows a swing angle of the
+// link, by default (SwingAngle::kZ, "swing_z") the swing in the world XY plane, about Z; or
+// (kX, "swing_x") the swing in the YZ plane, about X, the one out of the planar model's plane.
+// With u = R e_y the link's direction in the world, e = X (swing_z) or e = -Z (swing_x),
+// y = e.u, x = -u_y and rho^2 = x^2 + y^2,
 //
-//   beta = atan2(u_x, -u_y),  u' = R (w x e_y),  u'' = R (w' x e_y + w x (w x e_y))      (S15)
+//   beta = atan2(e.u, -u_y),  u' = R (w x e_y),  u'' = R (w' x e_y + w x (w x e_y))      (S15)
 //   beta' = (x y' - y x') / rho^2,
 //   beta'' = (x y'' - y x'') / rho^2 - 2 beta' (x x' + y y') / rho^2                      (S16)
 //
-// and the three series add, with their rates and accelerations (A2), to the STA in time and the
-// wobble:
+// (e = -Z makes swing_x the right-handed angle about +X, as swing_z is about +Z: Rx(a) hangs the
+// link at u = (0, -cos a, -sin a), beta = a.) The three series add, with their rates and
+// accelerations (A2), to the STA in time and the wobble:
 //
 //   d_y += s(beta) along y_b,  d_x += c(beta) along x_b,  phi += f(beta) about a            (S17)
 //
 // Why this angle: it is a function of the rotation alone (of u = R e_y), with exact derivatives
 // from the state (R, w, w') by (S15)-(S16), and in the planar case (R = Rz(theta + pi), w along
-// Z) u = (sin theta, -cos theta, 0), so beta = theta, x_b = -n and y_b = u of sim/planar_mount.h:
-// q_p = (c, L + s, 0) is (M1) and r of (S13) is (M4), so the spherical model is the planar one
-// with its angle-driven STA. The slide across acts along x_b (the link frame's axis, not the
-// mounted sensor's x_s), as the wobble's tangential part does, so that it stays across the link
-// whatever the mount. beta ignores the twist about the link and the swing out of the XY plane;
-// it wraps at +-pi (link pointing up), where (A1), 2 pi periodic, stays continuous. It is
-// undefined when the link points along world Z (rho = 0), where beta' and beta'' grow as
-// 1 / rho: a motion that brings rho below sin 5 deg (the link within 5 deg of Z) while any series
-// is on is refused (SphericalTruthRecording). As on the planar mechanisms, the slide along the
-// link must stay within half of the mount's distance |p0| (StaModel::ValidateMount).
+// Z) u = (sin theta, -cos theta, 0), so swing_z's beta = theta, x_b = -n and y_b = u of
+// sim/planar_mount.h: q_p = (c, L + s, 0) is (M1) and r of (S13) is (M4), so the spherical model
+// is the planar one with its angle-driven STA. The slide across acts along x_b (the link frame's
+// axis, not the mounted sensor's x_s), as the wobble's tangential part does, so that it stays
+// across the link whatever the mount. One angle ignores the twist about the link and the other
+// swing; it wraps at +-pi (link pointing up), where (A1), 2 pi periodic, stays continuous. It is
+// undefined when the link points along the axis it swings about (world Z for swing_z, X for
+// swing_x: rho = 0), where beta' and beta'' grow as 1 / rho: a motion that brings rho below
+// sin 5 deg (the link within 5 deg of that axis) while any series is on is refused
+// (SphericalTruthRecording). As on the planar mechanisms, the slide along the link must stay
+// within half of the mount's distance |p0| (StaModel::ValidateMount).
 //
 // Without STA, (S12) and (S13) satisfy Eq. (2) of the paper exactly
 // (estimate/eq2.h). Derivations of (S10)-(S11), the planar reduction, the
@@ -108,6 +112,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "core/choices.h"
 #include "core/constants.h"
 #include "core/types.h"
 #include "sim/imu.h"
@@ -162,6 +167,12 @@ double SphericalEnergy(const SphericalPendulumParams& params, const Eigen::Matri
 double SphericalVerticalMomentum(const SphericalPendulumParams& params,
                                  const Eigen::Matrix3d& rotation, const Vec3& w);
 
+// The swing angle (S15) the angle-driven STA follows: about world Z (reduces to the planar
+// theta) or about world X (out of that plane).
+enum class SwingAngle { kZ, kX };
+// Their names: swing_z, swing_x.
+const Choices<SwingAngle>& SwingAngleChoices();
+
 struct SphericalSensorParams {
   Vec3 offset_m = Vec3(0.02, 0.36, 0.03);             // p0, body frame
   Vec3 mount_rotation = Vec3(0.3, -0.2, 0.5);         // R_bs as a rotation vector, rad
@@ -170,6 +181,7 @@ struct SphericalSensorParams {
   std::vector<StaTerm> rotation_rad;                  // phi(t), rad
   WobbleModel wobble;  // (S14): radial along y_b, tangential along x_b and z_b; off by default
   // (S17), in the swing angle beta (S15); empty by default.
+  SwingAngle swing_angle = SwingAngle::kZ;
   AngleSeries spring_by_angle_m;      // sliding along the link, y_b, m
   AngleSeries across_by_angle_m;      // sliding across it, x_b, m
   AngleSeries rotation_by_angle_rad;  // turning about rotation_axis, rad
@@ -181,9 +193,10 @@ struct SphericalSensorParams {
 };
 
 // (S15)-(S16): the swing angle beta and its exact rate and acceleration, for a body at rotation R
-// with body-frame w and w'. Not finite where the link points along world Z.
-StaSample SphericalSwingAngle(const Eigen::Matrix3d& rotation, const Vec3& w, const Vec3& w_dot);
-// rho of (S15), the norm of the link direction's XY part; beta is refused below this.
+// with body-frame w and w'. Not finite where the link points along the angle's axis.
+StaSample SphericalSwingAngle(const Eigen::Matrix3d& rotation, const Vec3& w, const Vec3& w_dot,
+                              SwingAngle angle = SwingAngle::kZ);
+// rho of (S15), the norm of the link direction's part in the swing plane; refused below this.
 inline constexpr double kMinSwingPlaneNorm = 0.087155742747658166;  // sin(5 deg)
 
 // The sensor at one instant: (S7)-(S13), (S17).

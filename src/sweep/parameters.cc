@@ -497,6 +497,15 @@ std::vector<Param> MovingStaParams() {
   AddAngleStaParams<AngleSignal::kRotation>(out);
   AddWobbleParams<true>(out);
   AddWobbleParams<false>(out);
+  out.push_back(
+      {{"angle_sta_angle", ParamType::kString, "",
+        "spherical: the joint angle beta the angle-driven STA follows: swing_z (the link's swing "
+        "about world Z, the planar angle) or swing_x (about world X, out of that plane)"},
+       [](const Builder&) { return Value{std::string("swing_z")}; },
+       [](const Value& v, Builder& b) {
+         b.spec.simulation.spherical_sensor.swing_angle = ChoiceOf(sim::SwingAngleChoices(), v);
+       },
+       [](const Value& v) { return CheckChoice(sim::SwingAngleChoices(), v); }});
   return out;
 }
 
@@ -523,6 +532,7 @@ constexpr std::pair<const char*, const char*> kMechanismParams[] = {
     {"sta_rotation_axis", "spherical"},
     {"spherical_tilt_deg", "spherical"},
     {"spherical_rate_scale", "spherical"},
+    {"angle_sta_angle", "spherical"},
     {"double_release_scale", "double_pendulum"},
     {"proximal_distance_m", "double_pendulum"},
     {"distal_distance_m", "double_pendulum"},

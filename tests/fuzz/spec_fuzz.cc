@@ -107,6 +107,10 @@ void CheckCase(const SweepCase& c, std::size_t index, const std::set<std::string
   FUZZ_CHECK(Float(c, "wobble_radial_frequency_hz") == s.wobble.radial.frequency_hz);
   FUZZ_CHECK(Float(c, "wobble_radial_damping_ratio") == s.wobble.radial.damping_ratio);
   FUZZ_CHECK(Float(c, "wobble_tangential_gain") == s.wobble.tangential.gain);
+  FUZZ_CHECK(
+      jcsweep::ChoiceValue(jcsweep::sim::SwingAngleChoices(),
+                           std::get<std::string>(c.values.at(ParameterIndex("angle_sta_angle")))) ==
+      c.spec.simulation.spherical_sensor.swing_angle);
 
   // Constraints between parameters, on every grid point.
   FUZZ_CHECK(o.prep.cutoff_hz < s.sample_rate_hz / 2.0);

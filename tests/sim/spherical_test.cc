@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 #include <vector>
@@ -242,7 +243,8 @@ T SecondDerivative(const T (&f)[5], double h) {
 // w, w'.
 // With `angle`, the angle-driven STA (S17) of every signal and order on top: the differences
 // then check (S15)-(S16) through the readings as well.
-void ExpectSensorReadingsAreDerivativesOfThePose(bool wobble, bool angle = false) {
+void ExpectSensorReadingsAreDerivativesOfThePose(bool wobble, bool angle = false,
+                                                 SwingAngle swing = SwingAngle::kZ) {
   // The swing angle's derivatives are large where the link passes nearest to world Z (|beta''|
   // up to 129 rad/s^2 in the default motion), so the angle-driven case uses half the step.
   const double h = angle ? 1e-3 : 2e-3;
@@ -256,6 +258,7 @@ void ExpectSensorReadingsAreDerivativesOfThePose(bool wobble, bool angle = false
     sensor.spring_by_angle_m = {{0.01, -0.004, 0.002}, {0.003, 0.002, -0.001}};
     sensor.across_by_angle_m = {{-0.005, 0.003, 0.001}, {0.008, -0.002, 0.0015}};
     sensor.rotation_by_angle_rad = {{0.05, 0.02, -0.01}, {-0.04, 0.015, 0.01}};
+    sensor.swing_angle = swing;
   }
   sensor.translation_m = {std::vector<StaTerm>{{0.004, 2.3, Wave::kSin}},
                           std::vector<StaTerm>{{0.006, 1.1, Wave::kCos}, {0.002, 7.0, Wave::kSin}},
@@ -304,7 +307,8 @@ void ExpectSensorReadingsAreDerivativesOfThePose(bool wobble, bool angle = false
   // against readings of ~30 m/s^2. Measured 1.8e-7 m/s^2, 9.7e-9 rad/s and
   // 9.6e-8 rad/s^2. The 3 Hz wobble adds h^4 (19^6 x 0.03) / 90, about 3e-7 m/s^2.
   // With angle-driven STA at h = 1e-3 (measured 3.8e-7 m/s^2, 7.2e-8 rad/s, 1.9e-6 rad/s^2, 11 to
-  // 16 times below h = 2e-3's: the fourth-order truncation, not a wrong term, at ~1e-7 relative).
+  // 16 times below h = 2e-3's: the fourth-order truncation, not a wrong term, at ~1e-7 relative;
+  // swing_x 1.6e-7 m/s^2, 2.5e-8 rad/s, 1.6e-6 rad/s^2).
   EXPECT_LT(worst_acc, 2e-6);
   EXPECT_LT(worst_omega, angle ? 2e-7 : 1e-7);
   EXPECT_LT(worst_alpha, angle ? 5e-6 : 1e-6);
@@ -321,58 +325,75 @@ TEST(SphericalTest, WobbleReadingsEqualDerivativesOfThePose) {
 TEST(SphericalTest, AngleStaReadingsEqualDerivativesOfThePose) {
   ExpectSensorReadingsAreDerivativesOfThePose(false, true);
   ExpectSensorReadingsAreDerivativesOfThePose(true, true);
+  ExpectSensorReadingsAreDerivativesOfThePose(true, true, SwingAngle::kX);
 }
 
 // (S15)-(S16) against the integrated trajectory: beta from R alone, its rate and acceleration by
 // five-point differences of it, in the default 3-D motion (where the link stays 29-70 deg from
 // hanging, so beta stays in (-pi/2, pi/2) and needs no unwrapping).
-TEST(SphericalTest, SwingAngleDerivativesMatchFiniteDifferencesOfTheTrajectory) {
+// Measures, for one swing angle, the worst five-point difference at steps 2e-3 and 1e-3 s and
+// the largest |beta'|, |beta''|; beta must be its atan2 of u bit for bit.
+struct SwingAngleErrors {
+  double rate[2] = {0.0, 0.0};   // at h = 2e-3, 1e-3
+  double accel[2] = {0.0, 0.0};  // (both stencils for beta'')
+  double largest_rate = 0.0;
+  double largest_accel = 0.0;
+};
+SwingAngleErrors SwingAngleAgainstDifferences(SwingAngle angle) {
   const SphericalPendulumParams p;
   const std::vector<double> centres = {0.37, 2.1, 5.55, 9.03, 13.4, 19.99, 24.6};
-  // The worst difference at step h: (rate, acceleration), and the largest |beta'|, |beta''|.
-  auto worst_at = [&](double h, double* largest_rate, double* largest_accel) {
+  SwingAngleErrors out;
+  for (int step = 0; step < 2; ++step) {
+    const double h = step == 0 ? 2e-3 : 1e-3;
     std::vector<double> t = {0.0};
     for (double c : centres) {
       for (int k = -2; k <= 2; ++k) t.push_back(c + k * h);
     }
     const SphericalTrajectory traj = IntegrateSpherical(p, t);
-    std::pair<double, double> worst{0.0, 0.0};
     for (std::size_t c = 0; c < centres.size(); ++c) {
       double beta[5], rate[5];
       StaSample mid;
       for (int k = 0; k < 5; ++k) {
         const std::size_t i = 1 + 5 * c + k;
         const StaSample b = SphericalSwingAngle(traj.rotation[i], traj.angular_velocity[i],
-                                                traj.angular_acceleration[i]);
+                                                traj.angular_acceleration[i], angle);
         const Vec3 u = traj.rotation[i].col(1);
-        EXPECT_EQ(b.value, std::atan2(u.x(), -u.y()));
+        EXPECT_EQ(b.value,
+                  angle == SwingAngle::kZ ? std::atan2(u.x(), -u.y()) : std::atan2(-u.z(), -u.y()));
         beta[k] = b.value;
         rate[k] = b.rate;
         if (k == 2) mid = b;
       }
-      worst.first = std::max(worst.first, std::abs(FirstDerivative(beta, h) - mid.rate));
-      worst.second = std::max({worst.second, std::abs(SecondDerivative(beta, h) - mid.accel),
-                               std::abs(FirstDerivative(rate, h) - mid.accel)});
-      *largest_rate = std::max(*largest_rate, std::abs(mid.rate));
-      *largest_accel = std::max(*largest_accel, std::abs(mid.accel));
+      out.rate[step] = std::max(out.rate[step], std::abs(FirstDerivative(beta, h) - mid.rate));
+      out.accel[step] = std::max({out.accel[step], std::abs(SecondDerivative(beta, h) - mid.accel),
+                                  std::abs(FirstDerivative(rate, h) - mid.accel)});
+      out.largest_rate = std::max(out.largest_rate, std::abs(mid.rate));
+      out.largest_accel = std::max(out.largest_accel, std::abs(mid.accel));
     }
-    return worst;
-  };
-  double largest_rate = 0.0, largest_accel = 0.0;
-  const auto coarse = worst_at(2e-3, &largest_rate, &largest_accel);
-  const auto fine = worst_at(1e-3, &largest_rate, &largest_accel);
-  // The swing angle moves fast where the link passes nearest to world Z (|beta'| up to 8.4 rad/s,
-  // |beta''| up to 129 rad/s^2), so the stencils' truncation h^4 |beta^(5)| / 30 and
-  // h^4 |beta^(6)| / 90 dominates: measured 2.8e-6 rad/s and 1.2e-4 rad/s^2 at h = 2e-3,
-  // 1.8e-7 and 7.4e-6 at h = 1e-3. The integrator's ~1e-12 rad over h^2 (~1e-6) is below both.
-  // An exact (S16) makes the error fall as h^4: halving h divides it by 16 (at least 8 asked).
-  EXPECT_LT(coarse.first, 1e-5);
-  EXPECT_LT(coarse.second, 5e-4);
-  EXPECT_LT(fine.first, coarse.first / 8.0);
-  EXPECT_LT(fine.second, coarse.second / 8.0);
-  // Not vanishing: the swing angle moves.
-  EXPECT_GT(largest_rate, 1.0);
-  EXPECT_GT(largest_accel, 10.0);
+  }
+  return out;
+}
+
+// (S15)-(S16) against the integrated trajectory: beta from R alone, its rate and acceleration by
+// five-point differences of it, in the default 3-D motion (where the link stays 29-70 deg from
+// hanging, so -u_y > 0.34, both angles stay in (-pi/2, pi/2) and need no unwrapping).
+TEST(SphericalTest, SwingAngleDerivativesMatchFiniteDifferencesOfTheTrajectory) {
+  for (SwingAngle angle : {SwingAngle::kZ, SwingAngle::kX}) {
+    const SwingAngleErrors e = SwingAngleAgainstDifferences(angle);
+    // The swing angles move fast where the link passes nearest to the angle's axis (swing_z:
+    // |beta'| up to 8.4 rad/s, |beta''| up to 129 rad/s^2), so the stencils' truncation
+    // h^4 |beta^(5)| / 30 and h^4 |beta^(6)| / 90 dominates: measured for swing_z 2.8e-6 rad/s
+    // and 1.2e-4 rad/s^2 at h = 2e-3, 1.8e-7 and 7.4e-6 at h = 1e-3 (swing_x: 2.2e-6 and 1.1e-4,
+    // then 1.4e-7 and 7.1e-6). The integrator's ~1e-12 rad over h^2 (~1e-6) is below both. An exact
+    // (S16) makes the error fall as h^4: halving h divides it by 16 (at least 8 asked).
+    EXPECT_LT(e.rate[0], 1e-5);
+    EXPECT_LT(e.accel[0], 5e-4);
+    EXPECT_LT(e.rate[1], e.rate[0] / 8.0);
+    EXPECT_LT(e.accel[1], e.accel[0] / 8.0);
+    // Not vanishing: the swing angle moves.
+    EXPECT_GT(e.largest_rate, 1.0);
+    EXPECT_GT(e.largest_accel, 10.0);
+  }
 }
 
 // The truth of (S13) with angle-driven STA alone: R_bs r - p0 = (c(beta), s(beta), 0), the series
@@ -419,6 +440,23 @@ TEST(SphericalTest, AngleStaMovesTheTruthAlongTheLinkAndAcrossItAndRefusesTheSin
     EXPECT_NE(what.find("at t = 0 s the link is "), std::string::npos) << what;
     EXPECT_NE(what.find(" deg from Z (the limit is 5 deg)"), std::string::npos) << what;
   }
+  // swing_x is undefined with the link along world X, and swing_z is not.
+  SphericalPendulumParams along_x;
+  along_x.initial_rotation = Vec3(0.0, 0.0, std::numbers::pi / 2.0);
+  along_x.initial_rate_rad_s = Vec3::Zero();
+  const SphericalTrajectory swing = IntegrateSpherical(along_x, t_short);
+  EXPECT_NO_THROW(SphericalTruthRecording(along_x, sensor, swing, t_short, kRate));
+  sensor.swing_angle = SwingAngle::kX;
+  try {
+    SphericalTruthRecording(along_x, sensor, swing, t_short, kRate);
+    FAIL() << "expected the singular swing_x to be refused";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("swing_x = atan2(-u_z, -u_y)"), std::string::npos) << what;
+    EXPECT_NE(what.find(" deg from X (the limit is 5 deg)"), std::string::npos) << what;
+  }
+  EXPECT_NO_THROW(SphericalTruthRecording(along_z, sensor, fall, t_short, kRate));
+  sensor.swing_angle = SwingAngle::kZ;
   // The slide along the link within half of |p0|: 0.19 m over 0.5 |(0.02, 0.36, 0.03)| = 0.181 m.
   sensor.spring_by_angle_m.cos[0] = 0.186;
   EXPECT_NE(sensor.Validate().find("angle-driven spring STA reaches 0.19 m"), std::string::npos)

@@ -247,7 +247,24 @@ TEST(SweepSpecTest, AngleDrivenStaReachesTheCaseAndKeepsDefaultIdsAlone) {
   EXPECT_EQ(ball.spring_by_angle_m.cos[0], 0.01);
   EXPECT_EQ(ball.across_by_angle_m.sin[1], 0.004);
   EXPECT_DOUBLE_EQ(ball.rotation_by_angle_rad.cos[2], 2.0 * std::numbers::pi / 180.0);
-  EXPECT_EQ(ball.translation_m[1].size(), 0u);  // case 1: no STA in time
+  EXPECT_EQ(ball.translation_m[1].size(), 0u);       // case 1: no STA in time
+  EXPECT_EQ(ball.swing_angle, sim::SwingAngle::kZ);  // the default, the planar angle
+  const std::string base_id =
+      Parse("name = \"x\"\n[base]\nmechanism = \"spherical\"\n").cases[0].case_id;
+  const SweepSpec swing = Parse(
+      "name = \"x\"\n[base]\nmechanism = \"spherical\"\n[grid]\n"
+      "angle_sta_angle = [\"swing_z\", \"swing_x\"]\n");
+  EXPECT_EQ(swing.cases[0].spec.simulation.SphericalCase().sensor.swing_angle, sim::SwingAngle::kZ);
+  EXPECT_EQ(swing.cases[1].spec.simulation.SphericalCase().sensor.swing_angle, sim::SwingAngle::kX);
+  EXPECT_EQ(swing.cases[0].case_id, base_id);  // at its default, not part of the identity
+  EXPECT_NE(swing.cases[1].case_id, base_id);
+  EXPECT_REJECTED(
+      "name = \"x\"\n[base]\nmechanism = \"spherical\"\nangle_sta_angle = \"swing_y\"\n",
+      "t.toml:4:19: key 'base.angle_sta_angle': unknown value 'swing_y'; did you mean "
+      "'swing_z'?; valid values are swing_z, swing_x");
+  EXPECT_REJECTED("name = \"x\"\n[base]\nangle_sta_angle = \"swing_x\"\n",
+                  "t.toml:3:19: key 'base.angle_sta_angle': applies to mechanism spherical only; "
+                  "this case's mechanism is planar");
   // Its slide along the link is held to half the mount's distance |p0| (0.181 m), not the link's.
   EXPECT_NE(ErrorOf("name = \"x\"\n[base]\nmechanism = \"spherical\"\n"
                     "angle_sta_spring_cos1_m = 0.15\nangle_sta_spring_sin3_m = -0.04\n")
