@@ -342,14 +342,16 @@ std::vector<Param> MechanismAndObservabilityParams() {
        [](const V& v, B& b) { b.spec.simulation.mechanism = ChoiceOf(sim::MechanismChoices(), v); },
        [](const V& v) { return CheckChoice(sim::MechanismChoices(), v); }},
       {{"sta_translation_axis", ParamType::kString, "",
-        "spherical: the spring STA's direction: link, across, normal or oblique"},
+        "spherical: the spring STA's direction: link, across, normal or oblique (in time; the "
+        "angle-driven slides act along the link and across it, along x_b)"},
        [](const B&) { return V{std::string("link")}; },
        [](const V& v, B& b) {
          b.spec.simulation.sta_translation_axis = ChoiceOf(AxisChoices(), v);
        },
        [](const V& v) { return CheckChoice(AxisChoices(), v); }},
       {{"sta_rotation_axis", ParamType::kString, "",
-        "spherical: the rotation STA's axis: link, across, normal or oblique"},
+        "spherical: the rotation STA's axis, in time and angle-driven: link, across, normal or "
+        "oblique"},
        [](const B&) { return V{std::string("normal")}; },
        [](const V& v, B& b) { b.spec.simulation.sta_rotation_axis = ChoiceOf(AxisChoices(), v); },
        [](const V& v) { return CheckChoice(AxisChoices(), v); }},
