@@ -342,14 +342,16 @@ std::vector<Param> MechanismAndObservabilityParams() {
        [](const V& v, B& b) { b.spec.simulation.mechanism = ChoiceOf(sim::MechanismChoices(), v); },
        [](const V& v) { return CheckChoice(sim::MechanismChoices(), v); }},
       {{"sta_translation_axis", ParamType::kString, "",
-        "spherical: the spring STA's direction: link, across, normal or oblique"},
+        "spherical: the spring STA's direction: link, across, normal or oblique (in time; the "
+        "angle-driven slides act along the link and across it, along x_b)"},
        [](const B&) { return V{std::string("link")}; },
        [](const V& v, B& b) {
          b.spec.simulation.sta_translation_axis = ChoiceOf(AxisChoices(), v);
        },
        [](const V& v) { return CheckChoice(AxisChoices(), v); }},
       {{"sta_rotation_axis", ParamType::kString, "",
-        "spherical: the rotation STA's axis: link, across, normal or oblique"},
+        "spherical: the rotation STA's axis, in time and angle-driven: link, across, normal or "
+        "oblique"},
        [](const B&) { return V{std::string("normal")}; },
        [](const V& v, B& b) { b.spec.simulation.sta_rotation_axis = ChoiceOf(AxisChoices(), v); },
        [](const V& v) { return CheckChoice(AxisChoices(), v); }},
@@ -497,6 +499,15 @@ std::vector<Param> MovingStaParams() {
   AddAngleStaParams<AngleSignal::kRotation>(out);
   AddWobbleParams<true>(out);
   AddWobbleParams<false>(out);
+  out.push_back(
+      {{"angle_sta_angle", ParamType::kString, "",
+        "spherical: the joint angle beta the angle-driven STA follows: swing_z (the link's swing "
+        "about world Z, the planar angle) or swing_x (about world X, out of that plane)"},
+       [](const Builder&) { return Value{std::string("swing_z")}; },
+       [](const Value& v, Builder& b) {
+         b.spec.simulation.spherical_sensor.swing_angle = ChoiceOf(sim::SwingAngleChoices(), v);
+       },
+       [](const Value& v) { return CheckChoice(sim::SwingAngleChoices(), v); }});
   return out;
 }
 
@@ -523,6 +534,7 @@ constexpr std::pair<const char*, const char*> kMechanismParams[] = {
     {"sta_rotation_axis", "spherical"},
     {"spherical_tilt_deg", "spherical"},
     {"spherical_rate_scale", "spherical"},
+    {"angle_sta_angle", "spherical"},
     {"double_release_scale", "double_pendulum"},
     {"proximal_distance_m", "double_pendulum"},
     {"distal_distance_m", "double_pendulum"},
@@ -562,13 +574,6 @@ const std::vector<Param>& Registry() {
 std::span<const CrossCheck> CrossChecks() { return kCrossChecks; }
 
 std::span<const std::pair<const char*, const char*>> MechanismOwners() { return kMechanismParams; }
-
-std::span<const MechanismRefusal> MechanismRefusals() {
-  static constexpr MechanismRefusal kRefusals[] = {
-      {"angle_sta_", "spherical",
-       "angle-driven STA is modelled for the planar mechanisms only (planar, double_pendulum)"}};
-  return kRefusals;
-}
 
 const std::vector<ParameterInfo>& Parameters() {
   static const std::vector<ParameterInfo> infos = [] {
@@ -634,18 +639,13 @@ std::vector<ParameterListing> ListParameters() {
   for (const Param& p : Registry()) {
     const Value value = p.get(b);
     p.set(value, b);
-    ParameterListing listing{p.info, FormatValue(value), AllowedValues(p), {}, "", ""};
+    ParameterListing listing{p.info, FormatValue(value), AllowedValues(p), {}, ""};
     for (const CrossCheck& x : CrossChecks()) {
       if (p.info.name == x.a) listing.checked_with.push_back(x.b);
       if (p.info.name == x.b) listing.checked_with.push_back(x.a);
     }
     for (const auto& [param, owner] : MechanismOwners()) {
       if (p.info.name == param) listing.mechanism = owner;
-    }
-    for (const MechanismRefusal& r : MechanismRefusals()) {
-      if (!p.info.name.starts_with(r.prefix)) continue;
-      if (!listing.not_mechanism.empty()) listing.not_mechanism += ", ";
-      listing.not_mechanism += r.mechanism;
     }
     out.push_back(std::move(listing));
   }
@@ -666,7 +666,6 @@ std::string FormatParameterList() {
       out << (i == 0 ? "; checked with " : ", ") << p.checked_with[i];
     }
     if (!p.mechanism.empty()) out << "; mechanism " << p.mechanism << " only";
-    if (!p.not_mechanism.empty()) out << "; not for mechanism " << p.not_mechanism;
     out << "\n    " << p.info.description << "\n";
   }
   return out.str();
