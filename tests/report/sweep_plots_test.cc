@@ -221,6 +221,57 @@ TEST(SweepPlotsTest, FurtherMethodsGetTheirOwnLineAndHeatMap) {
   EXPECT_EQ(RenderSweepFigures({a, b}, observations, "paper")[2].heat_maps.size(), 4u);
 }
 
+// Whether a pixel of the figure's red lies within `reach` px across of (x, y).
+bool RedNear(const cv::Mat& image, double x, double y, int reach) {
+  const cv::Vec3b red(plot::kRed.b, plot::kRed.g, plot::kRed.r);
+  const int cx = static_cast<int>(std::lround(x));
+  const int cy = static_cast<int>(std::lround(y));
+  for (int dx = -reach; dx <= reach; ++dx) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      if (image.at<cv::Vec3b>(cy + dy, cx + dx) == red) return true;
+    }
+  }
+  return false;
+}
+
+TEST(SweepPlotsTest, TheConfoundedStaIsDrawnAtItsMeanWhenKnown) {
+  const SweepAxis axis = NumericAxis("wobble_radial_gain", {0.0, 0.1, 0.2});
+  // At value i the confounded STA is 2 + 4i and 6 + 4i mm (mean 4 + 4i), under every method.
+  std::vector<SweepObservation> observations;
+  for (int i = 0; i < 3; ++i) {
+    for (double c : {2.0, 6.0}) {
+      observations.push_back({.value_index = {i},
+                              .sfo_rmse_mm = 40.0,
+                              .sfo_unfiltered_rmse_mm = 60.0,
+                              .som_rmse_mm = 50.0,
+                              .sta_confounded_mm = c + 4.0 * i});
+    }
+  }
+  // A failed run's value does not count.
+  observations.push_back({.value_index = {0}, .ok = false, .sta_confounded_mm = 30.0});
+  const auto figures = RenderSweepFigures({axis}, observations, "confounded");
+  if (const char* dir = std::getenv("JCSWEEP_PLOT_DEMO_DIR")) {
+    const std::vector<unsigned char> png = EncodePng(figures[0].image);
+    std::ofstream(std::string(dir) + "/confounded.png", std::ios::binary)
+        .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  }
+  const PanelLayout& layout = figures[0].panels[0];
+  const cv::Mat& image = figures[0].image;
+  // The dashed line passes the grid values at their means (a dash within 8 px), not 2.5 mm
+  // higher; at 0.2 the legend (lower right, over the least data) covers it.
+  for (int i = 0; i < 2; ++i) {
+    const double x = layout.ToPixelX(0.1 * i);
+    EXPECT_TRUE(RedNear(image, x + 8, layout.ToPixelY(4.0 + 4.0 * i), 8)) << i;
+    EXPECT_FALSE(RedNear(image, x, layout.ToPixelY(4.0 + 4.0 * i + 2.5), 2)) << i;
+  }
+  // Without the values, no such line.
+  for (SweepObservation& o : observations) o.sta_confounded_mm = kNaN;
+  const auto plain = RenderSweepFigures({axis}, observations, "plain");
+  const cv::Mat plot = plain[0].image(plain[0].panels[0].plot_rect);
+  const cv::Vec3b red(plot::kRed.b, plot::kRed.g, plot::kRed.r);
+  EXPECT_EQ(std::count(plot.begin<cv::Vec3b>(), plot.end<cv::Vec3b>(), red), 0);
+}
+
 TEST(SweepPlotsTest, NineMethodsLookDistinct) {
   // SFO 10, SOM 20, unfiltered SFO 30, six further methods at 40 .. 90 mm:
   // a 9x span, linear, each method on its own row.

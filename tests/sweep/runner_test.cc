@@ -130,6 +130,32 @@ spring_amplitude_m = [0.0, 0.02]
   EXPECT_TRUE(std::filesystem::exists(dir / "plots" / "rmse_vs_spring_amplitude_m.png"));
 }
 
+TEST(RunnerTest, ASweepAcrossMechanismsIsPlottedPerMechanism) {
+  const SweepSpec spec = ParseSweepSpec(R"(name = "mechanisms"
+methods = ["two_sensor_som"]
+[base]
+duration_s = 4.0
+cutoff_hz = 15.0
+[grid]
+mechanism = ["planar", "double_pendulum"]
+noise_scale = [0.5, 1.0]
+)",
+                                        "mechanisms.toml");
+  const auto dir = FreshDir("mechanisms");
+  EXPECT_EQ(RunIn(spec, dir, false, 2).runs_failed, 0u);
+  // One directory per mechanism, each with the other axis's line plot and no heat map (one axis
+  // is left); nothing pooled over the mechanisms.
+  for (const char* mechanism : {"planar", "double_pendulum"}) {
+    std::vector<std::string> files;
+    for (const auto& e : std::filesystem::directory_iterator(dir / "plots" / mechanism)) {
+      files.push_back(e.path().filename().string());
+    }
+    EXPECT_EQ(files, std::vector<std::string>{"rmse_vs_noise_scale.png"}) << mechanism;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "plots" / "rmse_vs_mechanism.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "plots" / "rmse_vs_noise_scale.png"));
+}
+
 TEST(RunnerTest, ResultsDoNotDependOnTheThreadCount) {
   const SweepSpec spec = ParseSweepSpec(kSpec, "unit.toml");
   const auto one = FreshDir("threads1"), two = FreshDir("threads2");

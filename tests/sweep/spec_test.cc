@@ -116,13 +116,18 @@ TEST(SweepSpecTest, TheSweepsBeyondThePlaneMatchTheirCommittedReports) {
   struct Shipped {
     const char* spec;
     std::size_t points;
-    sim::Mechanism mechanism;
+    std::vector<sim::Mechanism> mechanisms;  // the grid points', each used
   };
-  for (const Shipped& s : {Shipped{"3d", 243, sim::Mechanism::kSpherical},
-                           Shipped{"two_sensor", 24, sim::Mechanism::kDoublePendulum}}) {
+  using sim::Mechanism;
+  for (const Shipped& s :
+       {Shipped{"3d", 243, {Mechanism::kSpherical}},
+        Shipped{"two_sensor", 24, {Mechanism::kDoublePendulum}},
+        Shipped{"moving_sta", 768, {Mechanism::kPlanar, Mechanism::kDoublePendulum}}}) {
     const SweepSpec spec = LoadSweepSpec(SweepsDir() / (std::string(s.spec) + ".toml"));
     EXPECT_EQ(spec.cases.size(), s.points) << s.spec;
-    for (const SweepCase& c : spec.cases) EXPECT_EQ(c.spec.simulation.mechanism, s.mechanism);
+    std::set<Mechanism> used;
+    for (const SweepCase& c : spec.cases) used.insert(c.spec.simulation.mechanism);
+    EXPECT_EQ(used, std::set<Mechanism>(s.mechanisms.begin(), s.mechanisms.end())) << s.spec;
     std::ifstream in(std::filesystem::path(JCSWEEP_SOURCE_DIR) / "reports" / s.spec /
                      "provenance.json");
     std::stringstream text;
@@ -130,9 +135,10 @@ TEST(SweepSpecTest, TheSweepsBeyondThePlaneMatchTheirCommittedReports) {
     EXPECT_NE(text.str().find("\"spec_hash\": \"" + spec.spec_hash + "\""), std::string::npos)
         << s.spec << ": reports/" << s.spec << " was not made by this spec";
   }
-  // The double pendulum is prepared above its motion's band.
-  EXPECT_EQ(LoadSweepSpec(SweepsDir() / "two_sensor.toml").cases[0].spec.options.prep.cutoff_hz,
-            15.0);
+  // The double pendulum is prepared above its motion's band, in both sweeps that have it.
+  for (const char* name : {"two_sensor.toml", "moving_sta.toml"}) {
+    EXPECT_EQ(LoadSweepSpec(SweepsDir() / name).cases[0].spec.options.prep.cutoff_hz, 15.0);
+  }
 }
 
 TEST(SweepSpecTest, BaseCase4IsTable1Case4) {
