@@ -620,97 +620,125 @@ double OverGridValue(OverGrid over, bool ratio, const std::vector<PointValue>& p
 
 }  // namespace
 
+namespace {
+
+bool InBounds(const Gate& gate, double v) {
+  return (!gate.max || v <= *gate.max) && (!gate.min || v >= *gate.min);
+}
+
+std::string Replicates(long long n, long long failed) {
+  return std::to_string(n) + (failed ? " (" + std::to_string(failed) + " failed)" : "");
+}
+
+// What every line of the gate shows: its label, what is bounded, the bound.
+GateResult BaseResult(const Gate& gate) {
+  GateResult base;
+  base.gate = gate.Label();
+  base.statistic =
+      std::string(StatisticName(gate.statistic)) + " " + gate.method + " " + gate.metric;
+  if (gate.reference) {
+    const GateReference& ref = *gate.reference;
+    base.statistic += " / (" + ref.method + " " + ref.metric +
+                      (ref.offset != 0 ? " + " + Num(ref.offset) : "") + ")";
+  }
+  if (gate.over_grid != OverGrid::kEach) {
+    base.statistic =
+        kOverGrid[static_cast<int>(gate.over_grid)] + " over grid of " + base.statistic;
+  }
+  base.bound = gate.BoundText();
+  return base;
+}
+
+// The selected points of an over_grid gate, gathered for its one line.
+struct Together {
+  std::vector<PointValue> values;  // the points with a value
+  long long runs = 0, failed_runs = 0;
+  int selected = 0, missing = 0;
+  std::string first_missing;  // "point: why"
+};
+
+GateResult OverGridLine(const Gate& gate, GateResult r, const Together& t) {
+  r.point = std::to_string(t.values.size()) + " grid points";
+  r.replicates = Replicates(t.runs, t.failed_runs);
+  if (t.missing) {
+    r.note = std::to_string(t.missing) + " of " + std::to_string(t.selected) +
+             " grid points without a value (first: " + t.first_missing + ")" +
+             (gate.allow_missing ? ", left out" : "");
+  }
+  if (t.values.empty() || (t.missing && !gate.allow_missing)) {
+    r.value = "missing";
+    if (t.values.empty() && r.note.empty()) r.note = "no value";
+    return r;
+  }
+  const double v = OverGridValue(gate.over_grid, gate.reference.has_value(), t.values);
+  r.value = Short(v);
+  r.passed = InBounds(gate, v);
+  return r;
+}
+
+// (G1), or (G2) with over_grid, for one gate: its lines, appended to `out`.
+void EvaluateGate(const Gate& gate, const SummaryTable& summary,
+                  const std::vector<std::string>& columns, std::vector<GateResult>& out) {
+  const std::vector<std::size_t> where_columns = ColumnsOf(gate.where, columns, summary.path);
+  const std::vector<std::size_t> any_columns = ColumnsOf(gate.where_any, columns, summary.path);
+  std::map<PointKey, const SummaryRow*> references;
+  if (gate.reference) {
+    for (const SummaryRow& row : summary.rows) {
+      if (row.method == gate.reference->method && row.metric == gate.reference->metric) {
+        references[KeyOf(row)] = &row;
+      }
+    }
+  }
+  const GateResult base = BaseResult(gate);
+  Together together;
+  for (const SummaryRow& row : summary.rows) {
+    if (row.method != gate.method || row.metric != gate.metric ||
+        !Selects(gate.where, where_columns, row, true) ||
+        !Selects(gate.where_any, any_columns, row, false)) {
+      continue;
+    }
+    ++together.selected;
+    const PointValue p = ValueAt(gate, row, references);
+    if (gate.over_grid != OverGrid::kEach) {
+      together.runs += row.n;
+      together.failed_runs += row.n_failed;
+      if (p.value) {
+        together.values.push_back(p);
+      } else if (together.missing++ == 0) {
+        together.first_missing = PointText(summary.parameters, row) + ": " + p.why;
+      }
+      continue;
+    }
+    GateResult r = base;
+    r.point = PointText(summary.parameters, row);
+    r.replicates = Replicates(row.n, row.n_failed);
+    if (!p.value) {
+      r.value = "missing";
+      r.passed = gate.allow_missing;
+      r.note = gate.allow_missing ? p.why + ", allowed" : p.why;
+    } else {
+      r.value = gate.reference ? Short(*p.value) : row.Cell(gate.statistic);
+      r.passed = InBounds(gate, *p.value);
+    }
+    out.push_back(std::move(r));
+  }
+  if (together.selected == 0) {
+    GateResult r = base;
+    r.point = r.value = r.replicates = "-";
+    r.note = "no matching grid point";
+    out.push_back(std::move(r));
+  } else if (gate.over_grid != OverGrid::kEach) {
+    out.push_back(OverGridLine(gate, base, together));
+  }
+}
+
+}  // namespace
+
 GateReport EvaluateGates(const std::vector<Gate>& gates, const SummaryTable& summary) {
   std::vector<std::string> columns = {"case_id"};
   columns.insert(columns.end(), summary.parameters.begin(), summary.parameters.end());
   GateReport report;
-  for (const Gate& gate : gates) {
-    const std::vector<std::size_t> where_columns = ColumnsOf(gate.where, columns, summary.path);
-    const std::vector<std::size_t> any_columns = ColumnsOf(gate.where_any, columns, summary.path);
-    std::map<PointKey, const SummaryRow*> references;
-    if (gate.reference) {
-      for (const SummaryRow& row : summary.rows) {
-        if (row.method == gate.reference->method && row.metric == gate.reference->metric) {
-          references[KeyOf(row)] = &row;
-        }
-      }
-    }
-    GateResult base;
-    base.gate = gate.Label();
-    base.statistic =
-        std::string(StatisticName(gate.statistic)) + " " + gate.method + " " + gate.metric;
-    if (gate.reference) {
-      const GateReference& ref = *gate.reference;
-      base.statistic += " / (" + ref.method + " " + ref.metric +
-                        (ref.offset != 0 ? " + " + Num(ref.offset) : "") + ")";
-    }
-    if (gate.over_grid != OverGrid::kEach) {
-      base.statistic =
-          kOverGrid[static_cast<int>(gate.over_grid)] + " over grid of " + base.statistic;
-    }
-    base.bound = gate.BoundText();
-    std::vector<PointValue> together;  // over_grid != each: the points' values
-    long long runs = 0, failed_runs = 0;
-    int missing = 0, selected = 0;
-    std::string first_missing;
-    for (const SummaryRow& row : summary.rows) {
-      if (row.method != gate.method || row.metric != gate.metric) continue;
-      if (!Selects(gate.where, where_columns, row, true) ||
-          !Selects(gate.where_any, any_columns, row, false)) {
-        continue;
-      }
-      ++selected;
-      const PointValue p = ValueAt(gate, row, references);
-      if (gate.over_grid != OverGrid::kEach) {
-        runs += row.n;
-        failed_runs += row.n_failed;
-        if (p.value) {
-          together.push_back(p);
-        } else if (missing++ == 0) {
-          first_missing = PointText(summary.parameters, row) + ": " + p.why;
-        }
-        continue;
-      }
-      GateResult r = base;
-      r.point = PointText(summary.parameters, row);
-      r.replicates = std::to_string(row.n) +
-                     (row.n_failed ? " (" + std::to_string(row.n_failed) + " failed)" : "");
-      if (!p.value) {
-        r.value = "missing";
-        r.passed = gate.allow_missing;
-        r.note = gate.allow_missing ? p.why + ", allowed" : p.why;
-      } else {
-        r.value = gate.reference ? Short(*p.value) : row.Cell(gate.statistic);
-        r.passed = (!gate.max || *p.value <= *gate.max) && (!gate.min || *p.value >= *gate.min);
-      }
-      report.rows.push_back(std::move(r));
-    }
-    if (selected == 0) {
-      GateResult r = base;
-      r.point = r.value = r.replicates = "-";
-      r.note = "no matching grid point";
-      report.rows.push_back(std::move(r));
-    } else if (gate.over_grid != OverGrid::kEach) {
-      GateResult r = base;
-      r.point = std::to_string(together.size()) + " grid points";
-      r.replicates = std::to_string(runs) +
-                     (failed_runs ? " (" + std::to_string(failed_runs) + " failed)" : "");
-      if (missing) {
-        r.note = std::to_string(missing) + " of " + std::to_string(selected) +
-                 " grid points without a value (first: " + first_missing + ")" +
-                 (gate.allow_missing ? ", left out" : "");
-      }
-      if (together.empty() || (missing && !gate.allow_missing)) {
-        r.value = "missing";
-        if (together.empty() && r.note.empty()) r.note = "no value";
-      } else {
-        const double v = OverGridValue(gate.over_grid, gate.reference.has_value(), together);
-        r.value = Short(v);
-        r.passed = (!gate.max || v <= *gate.max) && (!gate.min || v >= *gate.min);
-      }
-      report.rows.push_back(std::move(r));
-    }
-  }
+  for (const Gate& gate : gates) EvaluateGate(gate, summary, columns, report.rows);
   for (const GateResult& r : report.rows) (r.passed ? report.passed : report.failed) += 1;
   return report;
 }

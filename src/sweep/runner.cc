@@ -315,36 +315,47 @@ PlotInputs ReadPlotInputs(const SweepSpec& spec, const ResultsFile& results) {
   return in;
 }
 
-// The runs of mechanism value `value` of axis `a`, without that axis, and without the further
-// methods none of those runs has an RMSE for (the two-sensor ones on a one-sensor mechanism).
+// The runs of mechanism value `value` of axis `a`, without that axis.
 PlotInputs OneValueOf(const PlotInputs& in, std::size_t a, int value) {
-  std::vector<bool> keep(in.further_labels.size(), false);
   PlotInputs out;
   out.axes = in.axes;
   out.axes.erase(out.axes.begin() + static_cast<std::ptrdiff_t>(a));
+  out.further_labels = in.further_labels;
   for (const report::SweepObservation& o : in.observations) {
     if (o.value_index[a] != value) continue;
-    for (std::size_t f = 0; f < o.further_rmse_mm.size(); ++f) {
-      keep[f] = keep[f] || std::isfinite(o.further_rmse_mm[f]);
-    }
     out.observations.push_back(o);
     out.observations.back().value_index.erase(out.observations.back().value_index.begin() +
                                               static_cast<std::ptrdiff_t>(a));
   }
-  for (std::size_t f = 0; f < keep.size(); ++f) {
-    if (keep[f]) out.further_labels.push_back(in.further_labels[f]);
+  return out;
+}
+
+// Without the further methods that none of the runs has an RMSE for (a method that refuses the
+// mechanism, the two-sensor ones on one IMU): a legend entry without a line says nothing.
+PlotInputs WithoutEmptyMethods(PlotInputs in) {
+  std::vector<bool> keep(in.further_labels.size(), false);
+  for (const report::SweepObservation& o : in.observations) {
+    for (std::size_t f = 0; f < o.further_rmse_mm.size() && f < keep.size(); ++f) {
+      keep[f] = keep[f] || (o.ok && std::isfinite(o.further_rmse_mm[f]));
+    }
   }
-  for (report::SweepObservation& o : out.observations) {
+  std::vector<std::string> labels;
+  for (std::size_t f = 0; f < keep.size(); ++f) {
+    if (keep[f]) labels.push_back(in.further_labels[f]);
+  }
+  in.further_labels = std::move(labels);
+  for (report::SweepObservation& o : in.observations) {
     std::vector<double> kept;
     for (std::size_t f = 0; f < keep.size() && f < o.further_rmse_mm.size(); ++f) {
       if (keep[f]) kept.push_back(o.further_rmse_mm[f]);
     }
     o.further_rmse_mm = std::move(kept);
   }
-  return out;
+  return in;
 }
 
-void DrawPlots(const PlotInputs& in, const std::string& title, const std::filesystem::path& dir) {
+void DrawPlots(const PlotInputs& all, const std::string& title, const std::filesystem::path& dir) {
+  const PlotInputs in = WithoutEmptyMethods(all);
   io::EnsureDirectory(dir);
   for (const report::SweepFigure& figure :
        report::RenderSweepFigures(in.axes, in.observations, title, in.further_labels)) {

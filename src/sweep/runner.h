@@ -114,7 +114,8 @@ MergeReport MergeShards(const std::vector<std::filesystem::path>& shard_dirs,
 // after a resume and by merge). A sweep with a `mechanism` axis gets its figures per mechanism,
 // in plots/<mechanism>/ over the other axes, with the methods that have results there: the
 // mechanisms' methods and errors differ in kind (one-sensor methods on the double pendulum
-// take its moving elbow to be at rest), so a mean over mechanisms would mean nothing. Throws
+// take its moving elbow to be at rest), so a mean over mechanisms would mean nothing. A
+// further method without any RMSE in a figure's runs is left out of it. Throws
 // BadInputError (core/errors.h) for a missing or malformed results.csv or rows of another spec
 // (sweep/results.h), and io::OutputError when a file cannot be written.
 void WriteSummaryAndPlots(const SweepSpec& spec, const std::filesystem::path& dir, bool draw_plots);

@@ -144,85 +144,77 @@ TEST(SphericalTest, PlanarCaseIsTheCompoundPendulum) {
   EXPECT_NEAR(PlanarAngle(small.rotation[1]), expected, 1.5e-11);
 }
 
-TEST(SphericalTest, PlanarCaseMatchesThePlanarImuModel) {
-  // An IMU on the link axis at l_eq, mount aligned, STA sliding along y_b and
-  // turning about Z is exactly sim/imu.h's model on the pendulum of length
-  // l_eq: a check of the frame conventions (R_hang, sensor axes, signs).
+// The largest differences between sim/imu.h's planar model, on the pendulum of length l_eq
+// released as Planar(1.3, 0.7) with `sta`, and the spherical model with the same STA: an IMU on
+// the link axis at l_eq, mount aligned, rotating about Z. across: the largest |r_x| (the slide
+// across shows there).
+struct PlanarDifference {
+  double f = 0, w = 0, r = 0, across = 0;
+};
+PlanarDifference CompareWithThePlanarModel(const StaModel& sta) {
   const SphericalPendulumParams p = Planar(1.3, 0.7);
   SimulationParams planar;
   planar.pendulum.link_length_m = EquivalentLength(p);
   planar.pendulum.release_angle_rad = 1.3;
   planar.pendulum.release_rate_rad_s = 0.7;
-  planar.sta.spring_m = {{0.01, 0.5, Wave::kSin}, {0.003, 4.0, Wave::kCos}};
-  planar.sta.rotation_rad = {{0.09, 1.0, Wave::kSin}};
+  planar.sta = sta;
   planar.noise = {0.0, 0.0};
   const Recording ref = SimulateRecording(planar, 0);
 
   SphericalSensorParams sensor;
   sensor.offset_m = Vec3(0.0, EquivalentLength(p), 0.0);
   sensor.mount_rotation = Vec3::Zero();
-  sensor.translation_m[1] = planar.sta.spring_m;
+  sensor.translation_m[1] = sta.spring_m;
   sensor.rotation_axis = Vec3::UnitZ();
-  sensor.rotation_rad = planar.sta.rotation_rad;
+  sensor.rotation_rad = sta.rotation_rad;
+  sensor.spring_by_angle_m = sta.spring_by_angle_m;
+  sensor.across_by_angle_m = sta.across_by_angle_m;
+  sensor.rotation_by_angle_rad = sta.rotation_by_angle_rad;
   const Recording rec = SimulateSpherical(NoiseFree(p, sensor), 0);
 
-  ASSERT_EQ(rec.size(), ref.size());
-  double worst_f = 0.0, worst_w = 0.0, worst_r = 0.0;
-  for (std::size_t i = 0; i < rec.size(); ++i) {
-    worst_f = std::max(worst_f, (rec.acc[i] - ref.acc[i]).norm());
-    worst_w = std::max(worst_w, (rec.gyr[i] - ref.gyr[i]).norm());
-    worst_r = std::max(worst_r, ((*rec.true_r)[i] - (*ref.true_r)[i]).norm());
+  EXPECT_EQ(rec.size(), ref.size());
+  PlanarDifference worst;
+  for (std::size_t i = 0; i < std::min(rec.size(), ref.size()); ++i) {
+    worst.f = std::max(worst.f, (rec.acc[i] - ref.acc[i]).norm());
+    worst.w = std::max(worst.w, (rec.gyr[i] - ref.gyr[i]).norm());
+    worst.r = std::max(worst.r, ((*rec.true_r)[i] - (*ref.true_r)[i]).norm());
+    worst.across = std::max(worst.across, std::abs((*rec.true_r)[i].x()));
   }
+  return worst;
+}
+
+TEST(SphericalTest, PlanarCaseMatchesThePlanarImuModel) {
+  // STA sliding along y_b and turning about Z is exactly sim/imu.h's model on the pendulum of
+  // length l_eq: a check of the frame conventions (R_hang, sensor axes, signs).
+  StaModel sta;
+  sta.spring_m = {{0.01, 0.5, Wave::kSin}, {0.003, 4.0, Wave::kCos}};
+  sta.rotation_rad = {{0.09, 1.0, Wave::kSin}};
+  const PlanarDifference worst = CompareWithThePlanarModel(sta);
   // theta agrees to ~1e-9 rad (previous test); |f| ~ 30 m/s^2 and
   // w ~ 7 rad/s turn that into ~1e-8. Measured 7.1e-9, 2.0e-9 and 0.
-  EXPECT_LT(worst_f, 1e-7);
-  EXPECT_LT(worst_w, 2e-8);
-  EXPECT_LT(worst_r, 1e-12);
+  EXPECT_LT(worst.f, 1e-7);
+  EXPECT_LT(worst.w, 2e-8);
+  EXPECT_LT(worst.r, 1e-12);
 }
 
 TEST(SphericalTest, PlanarCaseWithAngleStaMatchesThePlanarImuModel) {
   // (S15)-(S17) in the plane: beta = theta, the slide along y_b = u, across along x_b = -n and the
   // rotation about Z are sim/planar_mount.h's (M1)-(M4), on top of STA in time.
-  const SphericalPendulumParams p = Planar(1.3, 0.7);
-  SimulationParams planar;
-  planar.pendulum.link_length_m = EquivalentLength(p);
-  planar.pendulum.release_angle_rad = 1.3;
-  planar.pendulum.release_rate_rad_s = 0.7;
-  planar.sta.spring_m = {{0.01, 0.5, Wave::kSin}};
-  planar.sta.rotation_rad = {{0.05, 1.0, Wave::kSin}};
-  planar.sta.spring_by_angle_m = {{0.01, 0.0, -0.002}, {0.0, 0.003, 0.0}};
-  planar.sta.across_by_angle_m = {{0.0, 0.004, 0.0}, {0.008, 0.0, 0.001}};
-  planar.sta.rotation_by_angle_rad = {{0.03, 0.0, 0.0}, {-0.02, 0.0, 0.01}};
-  planar.noise = {0.0, 0.0};
-  const Recording ref = SimulateRecording(planar, 0);
-
-  SphericalSensorParams sensor;
-  sensor.offset_m = Vec3(0.0, EquivalentLength(p), 0.0);
-  sensor.mount_rotation = Vec3::Zero();
-  sensor.translation_m[1] = planar.sta.spring_m;
-  sensor.rotation_axis = Vec3::UnitZ();
-  sensor.rotation_rad = planar.sta.rotation_rad;
-  sensor.spring_by_angle_m = planar.sta.spring_by_angle_m;
-  sensor.across_by_angle_m = planar.sta.across_by_angle_m;
-  sensor.rotation_by_angle_rad = planar.sta.rotation_by_angle_rad;
-  const Recording rec = SimulateSpherical(NoiseFree(p, sensor), 0);
-
-  ASSERT_EQ(rec.size(), ref.size());
-  double worst_f = 0.0, worst_w = 0.0, worst_r = 0.0, across = 0.0;
-  for (std::size_t i = 0; i < rec.size(); ++i) {
-    worst_f = std::max(worst_f, (rec.acc[i] - ref.acc[i]).norm());
-    worst_w = std::max(worst_w, (rec.gyr[i] - ref.gyr[i]).norm());
-    worst_r = std::max(worst_r, ((*rec.true_r)[i] - (*ref.true_r)[i]).norm());
-    across = std::max(across, std::abs((*rec.true_r)[i].x()));
-  }
+  StaModel sta;
+  sta.spring_m = {{0.01, 0.5, Wave::kSin}};
+  sta.rotation_rad = {{0.05, 1.0, Wave::kSin}};
+  sta.spring_by_angle_m = {{0.01, 0.0, -0.002}, {0.0, 0.003, 0.0}};
+  sta.across_by_angle_m = {{0.0, 0.004, 0.0}, {0.008, 0.0, 0.001}};
+  sta.rotation_by_angle_rad = {{0.03, 0.0, 0.0}, {-0.02, 0.0, 0.01}};
+  const PlanarDifference worst = CompareWithThePlanarModel(sta);
   // theta agrees to ~1e-9 rad, its rate to ~2e-9 rad/s and its acceleration to ~1.5e-8 rad/s^2
   // (PlanarCaseIsTheCompoundPendulum); the series turn that into ~1e-10 m of r and, through
   // f_bb beta'^2 + f_b beta'' (A2), into ~1e-8 m/s^2 of f. Measured 7.6e-9 m/s^2, 1.9e-9 rad/s
   // and 7.3e-12 m.
-  EXPECT_LT(worst_f, 1e-7);
-  EXPECT_LT(worst_w, 2e-8);
-  EXPECT_LT(worst_r, 1e-9);
-  EXPECT_GT(across, 0.005);  // the slide across shows in r_x
+  EXPECT_LT(worst.f, 1e-7);
+  EXPECT_LT(worst.w, 2e-8);
+  EXPECT_LT(worst.r, 1e-9);
+  EXPECT_GT(worst.across, 0.005);  // the slide across shows in r_x
 }
 
 // Five-point stencils: f'(0) ~ (f-2 - 8 f-1 + 8 f1 - f2) / 12h and
