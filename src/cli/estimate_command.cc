@@ -21,6 +21,7 @@
 #include "cli/commands.h"
 #include "core/constants.h"
 #include "estimate/diagnostics.h"
+#include "estimate/gravity_batch.h"
 #include "estimate/observability.h"
 #include "io/csv.h"
 #include "io/recording_csv.h"
@@ -89,6 +90,7 @@ struct EstimateOptions {
   std::string weighting = "none";
   std::string methods = "all";
   std::string observability = "auto";
+  std::string gravity_batch_family = "prior";
   double som_window_s = 0.0;
   estimate::ViabilityOptions viability;
 };
@@ -106,6 +108,7 @@ pipeline::EstimatorOptions EstimatorOptionsOf(const EstimateOptions& o) {
   est.methods = pipeline::SelectMethods(o.methods);
   est.windowed_som.window_s = o.som_window_s;
   est.observability = ValueOf(estimate::ObservabilityModeChoices(), o.observability);
+  est.gravity_batch.family = ValueOf(estimate::GravityFamilyChoices(), o.gravity_batch_family);
   for (pipeline::Method m : est.methods) {
     if (pipeline::Info(m).two_sensor() && o.proximal.empty()) {
       throw UsageError("--methods: " + std::string(pipeline::Info(m).name) +
@@ -225,6 +228,12 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
                   "what the estimators estimate: auto (decided from the data: a hinge's axis "
                   "is held, 3-D motion estimated in full), planar (Z held, the paper's), or 3d")
       ->check(OneOfChoices(estimate::ObservabilityModeChoices()))
+      ->capture_default_str();
+  sub->add_option("--gravity-batch-family", options->gravity_batch_family,
+                  "which of the joint centres the data cannot tell apart gravity_batch reports: "
+                  "prior (its smoothing prior's choice) or least_moving (the one that moves "
+                  "least on the link; estimate/gravity_batch.h (GB6))")
+      ->check(OneOfChoices(estimate::GravityFamilyChoices()))
       ->capture_default_str();
   sub->add_option("--som-window-s", options->som_window_s,
                   "windowed SOM's window (0: one swing period from the gyro)")

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include <ceres/tiny_solver.h>
+#include <Eigen/QR>
 
 #include "core/errors.h"
 #include "estimate/batch_gcv.h"
@@ -16,6 +17,27 @@
 
 namespace jcsweep::estimate {
 namespace gravity {
+
+Vec3 RemoveFamily(const PreparedRecording& prepared, std::span<const double> w, double gamma,
+                  double b, Series3& r) {
+  const std::size_t n = r.size();
+  const std::vector<double> turn = IntegratedTurn(prepared);
+  std::vector<Eigen::Matrix2d> rt(n);  // R_k^T, world -> sensor
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2 * static_cast<Eigen::Index>(n), 4);  // c, d
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(a.rows());
+  for (std::size_t k = 0; k < n; ++k) {
+    const double psi = gamma + turn[k] - b * (prepared.t[k] - prepared.t[0]);
+    rt[k] << std::cos(psi), std::sin(psi), -std::sin(psi), std::cos(psi);
+    if (!(w[k] > 0.0)) continue;
+    const auto i = 2 * static_cast<Eigen::Index>(k);
+    a.block<2, 2>(i, 0).setIdentity();
+    a.block<2, 2>(i, 2) = rt[k];
+    y.segment<2>(i) = r[k].head<2>();
+  }
+  const Eigen::Vector2d d = a.completeOrthogonalDecomposition().solve(y).segment<2>(2);
+  for (std::size_t k = 0; k < n; ++k) r[k].head<2>() -= rt[k] * d;
+  return Vec3(d.x(), d.y(), 0.0);
+}
 
 std::vector<double> IntegratedTurn(const PreparedRecording& prepared) {
   const std::size_t n = prepared.size();
@@ -311,6 +333,12 @@ std::vector<double> InterleavedCorrelation(const std::vector<double>& rho, int c
 
 }  // namespace gravity
 
+const Choices<GravityFamily>& GravityFamilyChoices() {
+  static const Choices<GravityFamily> choices = {{"prior", GravityFamily::kPrior},
+                                                 {"least_moving", GravityFamily::kLeastMoving}};
+  return choices;
+}
+
 std::string GravityBatchOptions::Validate(double sample_rate_hz) const {
   if (std::string e = batch.Validate(sample_rate_hz); !e.empty()) return "gravity_batch: " + e;
   std::ostringstream out;
@@ -591,6 +619,11 @@ GravityBatchResult RunGravityBatch(const PreparedRecording& prepared,
   }
   RefreshBias(options, row_rho, components, choice, result);
   FillResult(choice, rho, components, options, result);
+  if (options.family == GravityFamily::kLeastMoving) {
+    result.family_shift_m = gravity::RemoveFamily(prepared, w, result.initial_tilt_rad,
+                                                  result.gyro_bias_rad_s, result.r)
+                                .norm();
+  }
   return result;
 }
 

@@ -63,6 +63,29 @@
 // joint centre does, so r(t) + R_s(t)^T (d + v t) fits the data exactly as r(t) does
 // (README.md, "What one IMU can determine"); the prior picks among them.
 //
+// Which member of the family it reports (GravityBatchOptions::family). By default (kPrior) the
+// prior (GB3) picks it: the series whose m-th derivative is smallest. That is right for STA
+// slower than the motion (Table 1's) and can be badly wrong for STA that moves with the limb,
+// whose shape the family's members share. kLeastMoving reports instead, of the members whose
+// joint centre is shifted by a constant (v = 0: a fixed joint does not drift), the one that
+// moves least in the sensor frame: with R_k^T the estimated rotation world -> sensor at frame k
+// (psi_k of (GB2) at the estimated gamma and b),
+//
+//   min over c, d of sum_k [w_k > 0] || r_k - c - R_k^T d ||^2,   r_k <- r_k - R_k^T d,  (GB6)
+//
+// score/confound.h's (C3) without its drift. Every member fits (GB1) as well as any other (to
+// the finite differences' order), so (GB6) changes no residual, only which joint centre is
+// reported; its error is then about the true STA's confounded part (sta_confounded_mm).
+// Measured (case 1, 25.12 s, 15 Hz, root seed 1, 2 replicates, mean RMSE in mm, prior / least
+// moving / sta_confounded_mm): 10 mm cos(theta) along the link and 10 mm sin(2 theta) across
+// it 18.24 / 6.19 / 6.19; 20 mm cos(theta) along it 11.44 / 3.12 / 3.16; a 3 deg sin(theta)
+// rotation 8.83 / 17.34 / 17.28 (the prior's luck there is given up). Over 22 angle-driven
+// points (11 shapes, each with and without a 2.5 Hz wobbling mass) 0.93 / 0.66 x batch's mean
+// RMSE, the confounded part alone 0.65 x. Table 1 (root seed 1): cases 1-5, 5hz 0.032, 0.104,
+// 0.842, 0.849, 0.314, 1.084 mm against the prior's 0.041, 0.101, 0.106, 0.099, 0.267, 1.778.
+// With the drift v in (GB6) as well, Table 1's slow STA lost 3.8-8.7 mm in cases 2-5: its
+// family part is mostly drift, which sta_confounded_mm (|d|) does not count.
+//
 // Only planar motion for now (free_z must be false; the registry entry refuses 3-D data).
 //
 // Usage:
@@ -73,6 +96,7 @@
 //       RunGravityBatch(prepared, frames, sfo_post_filtered, gravity_m_s2, options);
 //   // result.r: one r per frame; result.initial_tilt_rad, result.tilt_sd_rad,
 //   // result.tilt_poorly_determined; result.gyro_bias_rad_s; result.grid: V per bandwidth.
+//   options.family = GravityFamily::kLeastMoving;  // the member of (C2) that moves least
 #ifndef JCSWEEP_ESTIMATE_GRAVITY_BATCH_H_
 #define JCSWEEP_ESTIMATE_GRAVITY_BATCH_H_
 
@@ -81,11 +105,17 @@
 #include <string>
 #include <vector>
 
+#include "core/choices.h"
 #include "core/types.h"
 #include "estimate/batch.h"
 #include "estimate/eq2.h"
 
 namespace jcsweep::estimate {
+
+// Which member of the family r + R_s^T (d + v t) is reported: (GB3)'s or the least moving (GB6).
+enum class GravityFamily { kPrior, kLeastMoving };
+// Their names: prior, least_moving.
+const Choices<GravityFamily>& GravityFamilyChoices();
 
 struct GravityBatchOptions {
   // The prior, the grid and its selection, the preparation (R), z_fixed and the tolerances,
@@ -97,6 +127,7 @@ struct GravityBatchOptions {
   std::vector<int> prior_orders = {1, 2};
   bool estimate_gyro_bias = true;  // false: b = 0
   double tilt_sd_limit_rad = std::numbers::pi / 180.0;
+  GravityFamily family = GravityFamily::kPrior;
 
   // Empty when valid for this sample rate, else a message naming the violated constraint.
   std::string Validate(double sample_rate_hz) const;
@@ -112,6 +143,7 @@ struct GravityBatchResult : BatchDiagnostics {
   double gyro_bias_sd_rad_s = 0.0;
   double gravity_in_plane_m_s2 = 0.0;  // g_p
   int bias_refreshes = 0;              // times K was rebuilt from a new b
+  double family_shift_m = 0.0;         // kLeastMoving: |d| of (GB6), what was taken out (m); else 0
 };
 
 // frames, prepared and initial (the start series: e.g. the post-filtered SFO) describe the

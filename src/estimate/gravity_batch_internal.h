@@ -15,7 +15,9 @@
 #define JCSWEEP_ESTIMATE_GRAVITY_BATCH_INTERNAL_H_
 
 #include <array>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -104,6 +106,11 @@ Eigen::MatrixXd ThetaCovariance(const ProfileSolve& solve, const std::vector<dou
 // R per residual row for rows interleaved by component (row 2 k + a): rho at even lags, 0 at
 // odd ones (different components of any frames are uncorrelated).
 std::vector<double> InterleavedCorrelation(const std::vector<double>& rho, int components);
+
+// (GB6) on r in place, over the frames with w_k > 0, with psi_k = gamma + Phi_k - b (t_k - t_0);
+// returns d of the fit, world frame (x, y; z = 0).
+Vec3 RemoveFamily(const PreparedRecording& prepared, std::span<const double> w, double gamma,
+                  double b, Series3& r);
 
 }  // namespace jcsweep::estimate::gravity
 

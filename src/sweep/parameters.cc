@@ -508,6 +508,15 @@ std::vector<Param> MovingStaParams() {
          b.spec.simulation.spherical_sensor.swing_angle = ChoiceOf(sim::SwingAngleChoices(), v);
        },
        [](const Value& v) { return CheckChoice(sim::SwingAngleChoices(), v); }});
+  out.push_back(
+      {{"gravity_batch_family", ParamType::kString, "",
+        "gravity_batch: which of the solutions the data cannot tell apart it reports: prior "
+        "(the smoothing prior's) or least_moving (the one that moves least on the link)"},
+       [](const Builder&) { return Value{std::string("prior")}; },
+       [](const Value& v, Builder& b) {
+         b.spec.options.gravity_batch.family = ChoiceOf(estimate::GravityFamilyChoices(), v);
+       },
+       [](const Value& v) { return CheckChoice(estimate::GravityFamilyChoices(), v); }});
   return out;
 }
 

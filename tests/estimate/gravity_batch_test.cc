@@ -247,6 +247,41 @@ TEST(GravityBatchTest, FlagsATiltTheDataDoNotDetermine) {
   EXPECT_TRUE(bad.tilt_poorly_determined) << bad.tilt_sd_rad;
 }
 
+TEST(GravityBatchTest, RemovingTheFamilyGivesOneAnswerForEveryShiftedMember) {
+  // (GB6): r and r + R_k^T d give the same series, to rounding, and the removed shifts differ
+  // by exactly d; a constant plus a shift leaves the constant. R_k^T = Rot(-psi_k), psi_k =
+  // gamma + Phi_k - b (t_k - t_0), the sensor turning as Turning's gyro says. Frames with
+  // weight 0 are moved but not fitted.
+  const PreparedRecording p = Turning(100.0, 8.0);
+  const std::size_t n = p.size();
+  const double gamma = 0.4, b = 0.003;
+  const std::vector<double> turn = gravity::IntegratedTurn(p);
+  const Eigen::Vector2d d(0.012, -0.007);
+  Series3 r(n), member(n), constant(n, Vec3(0.01, kL, 0.0));
+  std::vector<double> w(n, 1.0);
+  for (std::size_t k = 0; k < n; k += 7) w[k] = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double psi = gamma + turn[k] - b * p.t[k];
+    Eigen::Matrix2d rt;
+    rt << std::cos(psi), std::sin(psi), -std::sin(psi), std::cos(psi);
+    r[k] = Vec3(0.005 * std::sin(2.0 * p.t[k]), kL + 0.01 * std::cos(p.t[k]), 0.0);
+    member[k] = r[k];
+    member[k].head<2>() += rt * d;
+    constant[k].head<2>() += rt * d;
+  }
+  const Vec3 d0 = gravity::RemoveFamily(p, w, gamma, b, r);
+  const Vec3 d1 = gravity::RemoveFamily(p, w, gamma, b, member);
+  gravity::RemoveFamily(p, w, gamma, b, constant);
+  double worst = 0.0, worst_constant = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    worst = std::max(worst, (member[k] - r[k]).norm());
+    worst_constant = std::max(worst_constant, (constant[k] - Vec3(0.01, kL, 0.0)).norm());
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_LT(worst_constant, 1e-12);
+  EXPECT_LT(((d1 - d0).head<2>() - d).norm(), 1e-12);
+}
+
 TEST(GravityBatchTest, RefusesWhatItDoesNotBuild) {
   GravityBatchOptions options;
   EXPECT_EQ(options.Validate(100.0), "");

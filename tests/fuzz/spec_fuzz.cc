@@ -111,6 +111,10 @@ void CheckCase(const SweepCase& c, std::size_t index, const std::set<std::string
       jcsweep::ChoiceValue(jcsweep::sim::SwingAngleChoices(),
                            std::get<std::string>(c.values.at(ParameterIndex("angle_sta_angle")))) ==
       c.spec.simulation.spherical_sensor.swing_angle);
+  FUZZ_CHECK(jcsweep::ChoiceValue(
+                 jcsweep::estimate::GravityFamilyChoices(),
+                 std::get<std::string>(c.values.at(ParameterIndex("gravity_batch_family")))) ==
+             o.gravity_batch.family);
 
   // Constraints between parameters, on every grid point.
   FUZZ_CHECK(o.prep.cutoff_hz < s.sample_rate_hz / 2.0);

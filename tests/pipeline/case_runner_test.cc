@@ -86,6 +86,30 @@ TEST(CaseRunnerTest, SimulatedCasesSplitTheirStaIntoConfoundedAndIdentifiable) {
   }
 }
 
+TEST(CaseRunnerTest, TheLeastMovingGravityBatchMissesByTheConfoundedPartAlone) {
+  // STA that moves with the limb (10 mm cos(theta) along the link, 10 mm sin(2 theta) across
+  // it), no noise: every member of the family (score/confound.h (C2)) fits the data, and the
+  // smoothing prior picks one far from the truth, which is why gravity_batch misses it by more
+  // than the whole STA. The least moving member (estimate/gravity_batch.h (GB6)) misses by the
+  // STA's confounded part, which no method can see, and nothing else: within 0.5 mm of it
+  // (measured 6.18 mm against 6.19, the prior's 18.24).
+  sim::SimulationParams params = sim::PaperCase("1");
+  params.sta.spring_by_angle_m.cos[0] = 0.01;
+  params.sta.across_by_angle_m.sin[1] = 0.01;
+  params.noise = {0.0, 0.0};
+  EstimatorOptions options = DefaultOptionsFor(params);
+  options.methods = {Method::kGravityBatch};
+  options.prep.cutoff_hz = options.post.cutoff_hz = 15.0;
+  const CaseResult prior = RunSimulatedCase(params, options, 1);
+  options.gravity_batch.family = estimate::GravityFamily::kLeastMoving;
+  const CaseResult least = RunSimulatedCase(params, options, 1);
+  ASSERT_TRUE(least.scores.sta.has_value());
+  const double confounded = least.scores.sta->confounded_mm;
+  EXPECT_GT(confounded, 3.0);  // the case is one where it matters
+  EXPECT_NEAR(least.scores.Get(Method::kGravityBatch).score.rmse_mm, confounded, 0.5);
+  EXPECT_GT(prior.scores.Get(Method::kGravityBatch).score.rmse_mm, confounded + 5.0);
+}
+
 TEST(CaseRunnerTest, InvalidOptionsAreRejectedBeforeAnythingRuns) {
   const sim::SimulationParams params = sim::PaperCase("1");
   EstimatorOptions options = DefaultOptionsFor(params);

@@ -28,7 +28,7 @@ using test_util::ErrorOf;
 using test_util::Parse;
 
 TEST(ParametersTest, RegistryListsEveryParameter) {
-  EXPECT_EQ(Parameters().size(), 78u);
+  EXPECT_EQ(Parameters().size(), 79u);
   EXPECT_EQ(Parameters()[ParameterIndex("cutoff_hz")].unit, "Hz");
   EXPECT_EQ(ParameterIndex("nope"), -1);
   const SweepCase c = Parse("name = \"x\"\n").cases[0];
@@ -49,7 +49,7 @@ TEST(ParametersTest, CanonicalOrderLandmarks) {
   }
   EXPECT_EQ(Parameters().front().name, "case");
   EXPECT_EQ(ParameterIndex("som_max_iterations") + 1, ParameterIndex(kFirstLaterParameter));
-  EXPECT_EQ(Parameters().back().name, "angle_sta_angle");
+  EXPECT_EQ(Parameters().back().name, "gravity_batch_family");
 }
 
 // Each default, read from a builder holding the defaults, passes its own check and survives

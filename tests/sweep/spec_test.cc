@@ -141,6 +141,19 @@ TEST(SweepSpecTest, TheSweepsBeyondThePlaneMatchTheirCommittedReports) {
   }
 }
 
+TEST(SweepSpecTest, GravityBatchFamilyReachesTheOptionsAndKeepsDefaultIds) {
+  const std::string base_id = Parse("name = \"x\"\n").cases[0].case_id;
+  const SweepSpec spec =
+      Parse("name = \"x\"\n[grid]\ngravity_batch_family = [\"prior\", \"least_moving\"]\n");
+  ASSERT_EQ(spec.cases.size(), 2u);
+  EXPECT_EQ(spec.cases[0].spec.options.gravity_batch.family, estimate::GravityFamily::kPrior);
+  EXPECT_EQ(spec.cases[1].spec.options.gravity_batch.family, estimate::GravityFamily::kLeastMoving);
+  EXPECT_EQ(spec.cases[0].case_id, base_id);  // the default is not part of the identity
+  EXPECT_NE(spec.cases[1].case_id, base_id);
+  EXPECT_REJECTED("name = \"x\"\n[base]\ngravity_batch_family = \"least\"\n",
+                  "t.toml:3:24: key 'base.gravity_batch_family': unknown value 'least'");
+}
+
 TEST(SweepSpecTest, BaseCase4IsTable1Case4) {
   const SweepSpec spec = Parse("name = \"x\"\n[base]\ncase = \"4\"\n");
   ASSERT_EQ(spec.cases.size(), 1u);
