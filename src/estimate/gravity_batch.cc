@@ -22,19 +22,21 @@ Vec3 RemoveFamily(const PreparedRecording& prepared, std::span<const double> w, 
                   double b, Series3& r) {
   const std::size_t n = r.size();
   const std::vector<double> turn = IntegratedTurn(prepared);
+  // The normal equations of (GB6) in (c, d), accumulated frame by frame: 4 x 4, whatever N.
   std::vector<Eigen::Matrix2d> rt(n);  // R_k^T, world -> sensor
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2 * static_cast<Eigen::Index>(n), 4);  // c, d
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(a.rows());
+  Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
   for (std::size_t k = 0; k < n; ++k) {
     const double psi = gamma + turn[k] - b * (prepared.t[k] - prepared.t[0]);
     rt[k] << std::cos(psi), std::sin(psi), -std::sin(psi), std::cos(psi);
     if (!(w[k] > 0.0)) continue;
-    const auto i = 2 * static_cast<Eigen::Index>(k);
-    a.block<2, 2>(i, 0).setIdentity();
-    a.block<2, 2>(i, 2) = rt[k];
-    y.segment<2>(i) = r[k].head<2>();
+    Eigen::Matrix<double, 2, 4> row;
+    row << Eigen::Matrix2d::Identity(), rt[k];
+    normal += row.transpose() * row;
+    rhs += row.transpose() * r[k].head<2>();
   }
-  const Eigen::Vector2d d = a.completeOrthogonalDecomposition().solve(y).segment<2>(2);
+  // Rank revealing: a record that does not turn leaves c and d one direction (minimum norm).
+  const Eigen::Vector2d d = normal.completeOrthogonalDecomposition().solve(rhs).segment<2>(2);
   for (std::size_t k = 0; k < n; ++k) r[k].head<2>() -= rt[k] * d;
   return Vec3(d.x(), d.y(), 0.0);
 }
