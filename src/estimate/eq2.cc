@@ -3,13 +3,11 @@
 #include <Eigen/Geometry>
 
 namespace jcsweep::estimate {
-namespace {
 Eigen::Matrix3d Skew(const Vec3& a) {
   Eigen::Matrix3d m;
   m << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
   return m;
 }
-}  // namespace
 
 Eigen::Matrix3d RigidKinematicsMatrix(const Vec3& omega, const Vec3& alpha) {
   const Eigen::Matrix3d w = Skew(omega);

@@ -53,6 +53,8 @@ struct Frame {
 // K = [alpha]_x + [omega]_x [omega]_x (1/s^2): K r is the acceleration of a point r fixed in
 // a frame turning at omega, alpha about a resting origin (Eq. (1) without a_JC).
 Eigen::Matrix3d RigidKinematicsMatrix(const Vec3& omega, const Vec3& alpha);
+// [a]x, the cross-product matrix: Skew(a) v = a x v.
+Eigen::Matrix3d Skew(const Vec3& a);
 
 // e(r) of Eq. (2) in m/s^2, r in m, g in m/s^2; writes de/dr (1/s^2) into gradient when it
 // is non-null. At v = 0 (never met in practice) the gradient is set to zero. Does not throw.

@@ -5,10 +5,14 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <optional>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 
 #include <ceres/tiny_solver.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <Eigen/QR>
 
 #include "core/errors.h"
@@ -18,27 +22,26 @@
 namespace jcsweep::estimate {
 namespace gravity {
 
-Vec3 RemoveFamily(const PreparedRecording& prepared, std::span<const double> w, double gamma,
-                  double b, Series3& r) {
-  const std::size_t n = r.size();
-  const std::vector<double> turn = IntegratedTurn(prepared);
-  // The normal equations of (GB6) in (c, d), accumulated frame by frame: 4 x 4, whatever N.
-  std::vector<Eigen::Matrix2d> rt(n);  // R_k^T, world -> sensor
-  Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();
-  Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
-  for (std::size_t k = 0; k < n; ++k) {
-    const double psi = gamma + turn[k] - b * (prepared.t[k] - prepared.t[0]);
-    rt[k] << std::cos(psi), std::sin(psi), -std::sin(psi), std::cos(psi);
+Vec3 RemoveFamily(const GravityTrack& track, const Eigen::VectorXd& theta,
+                  std::span<const double> w, Series3& r) {
+  const int c = track.dimensions();
+  const std::vector<Eigen::Matrix3d> rt = track.Rotations(theta);  // R_k^T, reference -> sensor
+  // The normal equations of (GB6) in (c, d), accumulated frame by frame: 2c x 2c, whatever N.
+  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(2 * c, 2 * c);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * c);
+  Eigen::MatrixXd row(c, 2 * c);
+  for (std::size_t k = 0; k < r.size(); ++k) {
     if (!(w[k] > 0.0)) continue;
-    Eigen::Matrix<double, 2, 4> row;
-    row << Eigen::Matrix2d::Identity(), rt[k];
+    row << Eigen::MatrixXd::Identity(c, c), rt[k].topLeftCorner(c, c);
     normal += row.transpose() * row;
-    rhs += row.transpose() * r[k].head<2>();
+    rhs += row.transpose() * r[k].head(c);
   }
   // Rank revealing: a record that does not turn leaves c and d one direction (minimum norm).
-  const Eigen::Vector2d d = normal.completeOrthogonalDecomposition().solve(rhs).segment<2>(2);
-  for (std::size_t k = 0; k < n; ++k) r[k].head<2>() -= rt[k] * d;
-  return Vec3(d.x(), d.y(), 0.0);
+  const Eigen::VectorXd d = normal.completeOrthogonalDecomposition().solve(rhs).tail(c);
+  for (std::size_t k = 0; k < r.size(); ++k) r[k].head(c) -= rt[k].topLeftCorner(c, c) * d;
+  Vec3 out = Vec3::Zero();
+  out.head(c) = d;
+  return out;
 }
 
 std::vector<double> IntegratedTurn(const PreparedRecording& prepared) {
@@ -61,62 +64,222 @@ Vec3 GravityInSensorDerivative(double psi, double g_p) {
   return Vec3(-g_p * std::cos(psi), g_p * std::sin(psi), 0.0);
 }
 
-GravityModel::GravityModel(const PreparedRecording& prepared, const std::vector<double>& weights,
-                           const BatchOptions& options, double g_p)
-    : prepared_(prepared),
-      weights_(weights),
-      n_(prepared.size()),
-      m_(options.prior_order),
-      b_(std::max(5, 2 * options.prior_order)),
-      z_(options.z_fixed),
-      g_p_(g_p),
-      turn_(IntegratedTurn(prepared)),
-      tau_(n_),
-      prior_normal_(
-          batch::PriorNormalBand(m_, 1.0 / prepared.sample_rate_hz, 2, prepared.size(), b_)) {
-  const double h = 1.0 / prepared.sample_rate_hz;
-  coefficients_ = DifferencePrior(m_, 1.0, h).coefficients();
-  rows_.stride = 6;
-  rows_.first.resize(2 * n_);
-  rows_.last.resize(2 * n_);
-  rows_.values.assign(2 * n_ * 6, 0.0);
-  z_target_.assign(2 * n_, 0.0);
-  for (std::size_t k = 0; k < n_; ++k) {
-    tau_[k] = prepared.t[k] - prepared.t[0];
-    stencils_.push_back(batch::StencilOf(k, n_, h));
-    for (int a = 0; a < 2; ++a) {
-      rows_.first[2 * k + a] = static_cast<int>(2 * stencils_[k].first);
-      rows_.last[2 * k + a] = rows_.first[2 * k + a] + 5;
-    }
-  }
-  SetBias(0.0);
+Vec3 StepRotation(const Vec3& omega0, const Vec3& omega1, const Vec3& alpha0, const Vec3& alpha1,
+                  double h) {
+  const Vec3 omega_m = 0.5 * (omega0 + omega1), alpha_m = 0.5 * (alpha0 + alpha1);
+  return 0.5 * h * (omega0 + omega1) + h * h / 12.0 * (alpha0 - alpha1) +
+         h * h * h / 12.0 * omega_m.cross(alpha_m);
 }
 
-void GravityModel::SetBias(double bias) {
+Eigen::Matrix3d StepRotationBiasDerivative(const Vec3& alpha0, const Vec3& alpha1, double h) {
+  return -h * Eigen::Matrix3d::Identity() + h * h * h / 12.0 * Skew(0.5 * (alpha0 + alpha1));
+}
+
+Eigen::Matrix3d RightJacobian(const Vec3& phi) {
+  const double t = phi.norm(), t2 = t * t;
+  // (1 - cos t) / t^2 and (t - sin t) / t^3, by their series where they cancel.
+  const double a = t < 1e-3 ? 0.5 - t2 / 24.0 : (1.0 - std::cos(t)) / t2;
+  const double b = t < 1e-3 ? 1.0 / 6.0 - t2 / 120.0 : (t - std::sin(t)) / (t2 * t);
+  const Eigen::Matrix3d s = Skew(phi);
+  return Eigen::Matrix3d::Identity() - a * s + b * s * s;
+}
+
+GravityTrack::GravityTrack(const PreparedRecording& prepared, int c, double g, bool estimate_bias)
+    : prepared_(&prepared), c_(c), g_(g), estimate_bias_(estimate_bias) {}
+
+GravityTrack GravityTrack::Planar(const PreparedRecording& prepared, double g_p,
+                                  bool estimate_bias) {
+  GravityTrack track(prepared, 2, g_p, estimate_bias);
+  track.turn_ = IntegratedTurn(prepared);
+  track.tau_.resize(prepared.size());
+  for (std::size_t k = 0; k < prepared.size(); ++k) track.tau_[k] = prepared.t[k] - prepared.t[0];
+  return track;
+}
+
+GravityTrack GravityTrack::Spatial(const PreparedRecording& prepared, double g, const Vec3& u_start,
+                                   bool estimate_bias) {
+  GravityTrack track(prepared, 3, g, estimate_bias);
+  track.u_start_ = u_start.normalized();
+  // e_1: the unit axis least aligned with u_start, made perpendicular to it.
+  Eigen::Index axis = 0;
+  track.u_start_.cwiseAbs().minCoeff(&axis);
+  const Vec3 unit = Vec3::Unit(axis);
+  track.e1_ = (unit - unit.dot(track.u_start_) * track.u_start_).normalized();
+  track.e2_ = track.u_start_.cross(track.e1_);
+  return track;
+}
+
+Vec3 GravityTrack::Bias(const Eigen::VectorXd& theta) const {
+  if (!estimate_bias_) return Vec3::Zero();
+  return c_ == 2 ? Vec3(0.0, 0.0, theta[1]) : Vec3(theta.segment<3>(2));
+}
+
+Vec3 GravityTrack::Direction(const Eigen::VectorXd& theta,
+                             Eigen::Matrix<double, 3, 2>* derivative) const {
+  const Vec3 v = u_start_ + theta[0] * e1_ + theta[1] * e2_;
+  const double norm = v.norm();
+  const Vec3 u = v / norm;
+  if (derivative != nullptr) {
+    Eigen::Matrix<double, 3, 2> e;
+    e << e1_, e2_;
+    *derivative = (Eigen::Matrix3d::Identity() - u * u.transpose()) / norm * e;
+  }
+  return u;
+}
+
+void GravityTrack::Propagate(const Vec3& b, const Vec3& u, std::vector<Eigen::Matrix3d>& qt,
+                             std::vector<Eigen::Matrix3d>* sensitivity) const {
+  const PreparedRecording& p = *prepared_;
+  const std::size_t n = p.size();
+  const double h = 1.0 / p.sample_rate_hz;
+  qt.assign(n, Eigen::Matrix3d::Identity());
+  if (sensitivity != nullptr) sensitivity->assign(n, Eigen::Matrix3d::Zero());
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    const Vec3 phi =
+        StepRotation(p.omega[k] - b, p.omega[k + 1] - b, p.alpha[k], p.alpha[k + 1], h);
+    const double angle = phi.norm();
+    const Eigen::Matrix3d e = angle > 0.0 ? Eigen::Matrix3d(Eigen::AngleAxisd(-angle, phi / angle))
+                                          : Eigen::Matrix3d::Identity();  // Exp(-phi)
+    if (sensitivity != nullptr) {
+      // d/d phi [Exp(-phi) v] = Exp(-phi) [v]x J_r(-phi), v = Q_k^T u.
+      (*sensitivity)[k + 1] =
+          e * ((*sensitivity)[k] + Skew(qt[k] * u) * RightJacobian(-phi) *
+                                       StepRotationBiasDerivative(p.alpha[k], p.alpha[k + 1], h));
+    }
+    qt[k + 1] = e * qt[k];
+  }
+}
+
+void GravityTrack::Gravity(const Eigen::VectorXd& theta, std::vector<Vec3>& g,
+                           Eigen::MatrixXd* jacobian) const {
+  const std::size_t n = prepared_->size();
+  const int p = parameters();
+  g.resize(n);
+  if (jacobian != nullptr) jacobian->resize(3 * n, p);
+  if (c_ == 2) {
+    const double b = estimate_bias_ ? theta[1] : 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double psi = theta[0] + turn_[k] - b * tau_[k];
+      g[k] = GravityInSensor(psi, g_);
+      if (jacobian == nullptr) continue;
+      const Vec3 dg = GravityInSensorDerivative(psi, g_);
+      jacobian->block<3, 1>(3 * k, 0) = dg;
+      if (p == 2) jacobian->block<3, 1>(3 * k, 1) = -tau_[k] * dg;
+    }
+    return;
+  }
+  Eigen::Matrix<double, 3, 2> du;
+  const Vec3 u = Direction(theta, &du);
+  std::vector<Eigen::Matrix3d> qt, sensitivity;
+  Propagate(Bias(theta), u, qt, jacobian != nullptr && estimate_bias_ ? &sensitivity : nullptr);
+  for (std::size_t k = 0; k < n; ++k) {
+    g[k] = g_ * (qt[k] * u);
+    if (jacobian == nullptr) continue;
+    jacobian->block<3, 2>(3 * k, 0) = g_ * qt[k] * du;
+    if (estimate_bias_) jacobian->block<3, 3>(3 * k, 2) = g_ * sensitivity[k];
+  }
+}
+
+std::vector<Eigen::Matrix3d> GravityTrack::Rotations(const Eigen::VectorXd& theta) const {
+  const std::size_t n = prepared_->size();
+  std::vector<Eigen::Matrix3d> rt(n, Eigen::Matrix3d::Identity());
+  if (c_ == 2) {
+    const double b = estimate_bias_ ? theta[1] : 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double psi = theta[0] + turn_[k] - b * tau_[k];
+      rt[k].topLeftCorner<2, 2>() << std::cos(psi), std::sin(psi), -std::sin(psi), std::cos(psi);
+    }
+    return rt;
+  }
+  Propagate(Bias(theta), u_start_, rt, nullptr);
+  return rt;
+}
+
+Vec3 GravityTrack::InitialDirection(const Eigen::VectorXd& theta) const {
+  return c_ == 2 ? GravityInSensor(theta[0], 1.0) : Direction(theta, nullptr);
+}
+
+namespace {
+// The largest eigenvalue's square root (0 for a negative one from rounding).
+double LargestSd(const Eigen::Matrix3d& covariance) {
+  return std::sqrt(
+      std::max(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance).eigenvalues()[2], 0.0));
+}
+}  // namespace
+
+double GravityTrack::TiltSd(const Eigen::VectorXd& theta, const Eigen::MatrixXd& covariance) const {
+  if (c_ == 2) return std::sqrt(std::max(covariance(0, 0), 0.0));
+  // u's covariance du/d delta Cov(delta) du/d delta^T: rad^2 on the tangent plane (u is unit).
+  Eigen::Matrix<double, 3, 2> du;
+  Direction(theta, &du);
+  return LargestSd(du * covariance.topLeftCorner<2, 2>() * du.transpose());
+}
+
+double GravityTrack::BiasSd(const Eigen::MatrixXd& covariance) const {
+  if (!estimate_bias_) return 0.0;
+  if (c_ == 2) return std::sqrt(std::max(covariance(1, 1), 0.0));
+  return LargestSd(covariance.bottomRightCorner<3, 3>());
+}
+
+GravityModel::GravityModel(const PreparedRecording& prepared, const std::vector<double>& weights,
+                           const BatchOptions& options, const GravityTrack& track)
+    : prepared_(prepared),
+      weights_(weights),
+      track_(track),
+      n_(prepared.size()),
+      c_(track.dimensions()),
+      m_(options.prior_order),
+      b_(std::max(3 * c_ - 1, c_ * options.prior_order)),
+      z_(options.z_fixed),
+      prior_normal_(
+          batch::PriorNormalBand(m_, 1.0 / prepared.sample_rate_hz, c_, prepared.size(), b_)) {
+  if (options.free_z != (c_ == 3)) {
+    throw std::invalid_argument("GravityModel: free_z and the track's dimensions differ");
+  }
+  const double h = 1.0 / prepared.sample_rate_hz;
+  coefficients_ = DifferencePrior(m_, 1.0, h).coefficients();
+  const std::size_t rows = c_ * n_;
+  rows_.stride = 3 * c_;
+  rows_.first.resize(rows);
+  rows_.last.resize(rows);
+  rows_.values.assign(rows * rows_.stride, 0.0);
+  z_target_.assign(rows, 0.0);
+  for (std::size_t k = 0; k < n_; ++k) {
+    stencils_.push_back(batch::StencilOf(k, n_, h));
+    for (int a = 0; a < c_; ++a) {
+      rows_.first[c_ * k + a] = static_cast<int>(c_ * stencils_[k].first);
+      rows_.last[c_ * k + a] = rows_.first[c_ * k + a] + rows_.stride - 1;
+    }
+  }
+  SetBias(Vec3::Zero());
+}
+
+void GravityModel::SetBias(const Vec3& bias) {
   bias_ = bias;
   data_normal_ = SymmetricBand(columns(), b_);
+  const int stride = rows_.stride;
   for (std::size_t k = 0; k < n_; ++k) {
-    const Vec3 omega = prepared_.omega[k] - Vec3(0.0, 0.0, bias);
+    const Vec3 omega = prepared_.omega[k] - bias;
     const Eigen::Matrix3d kk = RigidKinematicsMatrix(omega, prepared_.alpha[k]);
     const batch::KinematicStencil& s = stencils_[k];
     const double w = weights_[k];
-    for (int a = 0; a < 2; ++a) {
-      double* row = rows_.row(static_cast<int>(2 * k + a));
-      // d a_a / d x_{first+j, c}: K's entry at the centre, 2 [omega]x's, and r'''s identity.
+    for (int a = 0; a < c_; ++a) {
+      double* row = rows_.row(static_cast<int>(c_ * k + a));
+      // d a_a / d x_{first+j, col}: K's entry at the centre, 2 [omega]x's, and r'''s identity.
       for (int j = 0; j < 3; ++j) {
-        for (int c = 0; c < 2; ++c) {
-          const double cross = Vec3(omega.cross(Vec3::Unit(c)))[a];
-          row[2 * j + c] = w * ((j == s.centre ? kk(a, c) : 0.0) + 2.0 * s.d1[j] * cross +
-                                (a == c ? s.d2[j] : 0.0));
+        for (int col = 0; col < c_; ++col) {
+          const double cross = Vec3(omega.cross(Vec3::Unit(col)))[a];
+          row[c_ * j + col] = w * ((j == s.centre ? kk(a, col) : 0.0) + 2.0 * s.d1[j] * cross +
+                                   (a == col ? s.d2[j] : 0.0));
         }
       }
-      z_target_[2 * k + a] = w * kk(a, 2) * z_;
+      if (c_ == 2) z_target_[c_ * k + a] = w * kk(a, 2) * z_;
     }
-    // J^T J: the frame's two rows over its six columns.
-    const int first = rows_.first[2 * k];
-    for (int a = 0; a < 2; ++a) {
-      const double* row = rows_.row(static_cast<int>(2 * k + a));
-      for (int p = 0; p < 6; ++p) {
+    // J^T J: the frame's c rows over its 3 c columns.
+    const int first = rows_.first[c_ * k];
+    for (int a = 0; a < c_; ++a) {
+      const double* row = rows_.row(static_cast<int>(c_ * k + a));
+      for (int p = 0; p < stride; ++p) {
         for (int q = 0; q <= p; ++q) data_normal_.at(first + p, first + q) += row[p] * row[q];
       }
     }
@@ -132,32 +295,31 @@ SymmetricBand GravityModel::NormalMatrix(double lambda) const {
   return h;
 }
 
-void GravityModel::Targets(double gamma, double b, Eigen::VectorXd& wy, Eigen::VectorXd* d_gamma,
-                           Eigen::VectorXd* d_bias) const {
+void GravityModel::Targets(const Eigen::VectorXd& theta, Eigen::VectorXd& wy,
+                           Eigen::MatrixXd* d_theta) const {
+  std::vector<Vec3> g;
+  Eigen::MatrixXd dg;
+  track_.Gravity(theta, g, d_theta != nullptr ? &dg : nullptr);
   wy.resize(columns());
-  if (d_gamma != nullptr) d_gamma->resize(columns());
-  if (d_bias != nullptr) d_bias->resize(columns());
+  if (d_theta != nullptr) d_theta->resize(columns(), dg.cols());
   for (std::size_t k = 0; k < n_; ++k) {
-    const double psi = gamma + turn_[k] - b * tau_[k];
     const double w = weights_[k];
-    const Vec3 g = GravityInSensor(psi, g_p_);
-    const Vec3 dg = GravityInSensorDerivative(psi, g_p_);
-    for (int a = 0; a < 2; ++a) {
-      const std::size_t i = 2 * k + a;
-      wy[i] = w * (prepared_.f[k][a] + g[a]) - z_target_[i];
-      if (d_gamma != nullptr) (*d_gamma)[i] = w * dg[a];
-      if (d_bias != nullptr) (*d_bias)[i] = -tau_[k] * w * dg[a];
+    for (int a = 0; a < c_; ++a) {
+      const std::size_t i = c_ * k + a;
+      wy[i] = w * (prepared_.f[k][a] + g[k][a]) - z_target_[i];
+      if (d_theta != nullptr) d_theta->row(i) = w * dg.row(3 * k + a);
     }
   }
 }
 
 Eigen::VectorXd GravityModel::Apply(const Eigen::VectorXd& x) const {
   Eigen::VectorXd out(columns());
+  const int stride = rows_.stride;
   for (int i = 0; i < rows_.size(); ++i) {
     const double* row = rows_.row(i);
     const double* xi = x.data() + rows_.first[i];
     double s = 0.0;
-    for (int p = 0; p < 6; ++p) s += row[p] * xi[p];
+    for (int p = 0; p < stride; ++p) s += row[p] * xi[p];
     out[i] = s;
   }
   return out;
@@ -165,10 +327,11 @@ Eigen::VectorXd GravityModel::Apply(const Eigen::VectorXd& x) const {
 
 Eigen::VectorXd GravityModel::ApplyTranspose(const Eigen::VectorXd& v) const {
   Eigen::VectorXd out = Eigen::VectorXd::Zero(columns());
+  const int stride = rows_.stride;
   for (int i = 0; i < rows_.size(); ++i) {
     const double* row = rows_.row(i);
     double* oi = out.data() + rows_.first[i];
-    for (int p = 0; p < 6; ++p) oi[p] += row[p] * v[i];
+    for (int p = 0; p < stride; ++p) oi[p] += row[p] * v[i];
   }
   return out;
 }
@@ -176,10 +339,10 @@ Eigen::VectorXd GravityModel::ApplyTranspose(const Eigen::VectorXd& v) const {
 Eigen::VectorXd GravityModel::PriorResiduals(double lambda, const Eigen::VectorXd& x) const {
   Eigen::VectorXd out(prior_rows());
   for (std::size_t k = 0; k + m_ < n_; ++k) {
-    for (int a = 0; a < 2; ++a) {
+    for (int a = 0; a < c_; ++a) {
       double s = 0.0;
-      for (int j = 0; j <= m_; ++j) s += coefficients_[j] * x[2 * (k + j) + a];
-      out[2 * k + a] = lambda * s;
+      for (int j = 0; j <= m_; ++j) s += coefficients_[j] * x[c_ * (k + j) + a];
+      out[c_ * k + a] = lambda * s;
     }
   }
   return out;
@@ -188,29 +351,28 @@ Eigen::VectorXd GravityModel::PriorResiduals(double lambda, const Eigen::VectorX
 namespace {
 
 // (GB3)'s residuals as a function of theta (variable projection), for TinySolver: the data
-// part W y - J x(theta), then the prior's lambda P x(theta); P = 2: (gamma, b), P = 1:
-// gamma with b fixed.
-template <int P>
+// part W y - J x(theta), then the prior's lambda P x(theta).
 class Profile {
  public:
   using Scalar = double;
-  enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = P };
+  enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = Eigen::Dynamic };
 
-  Profile(const GravityModel& model, const BandedLdlt& ldlt, double lambda, double fixed_bias)
-      : model_(model), ldlt_(ldlt), lambda_(lambda), fixed_bias_(fixed_bias) {}
+  Profile(const GravityModel& model, const BandedLdlt& ldlt, double lambda)
+      : model_(model), ldlt_(ldlt), lambda_(lambda) {}
 
   int NumResiduals() const { return model_.columns() + model_.prior_rows(); }
+  int NumParameters() const { return model_.track().parameters(); }
 
   bool operator()(const double* theta, double* residuals, double* jacobian) const {
-    const double b = P == 2 ? theta[P - 1] : fixed_bias_;
-    Eigen::VectorXd wy, d_gamma, d_bias;
-    model_.Targets(theta[0], b, wy, jacobian != nullptr ? &d_gamma : nullptr,
-                   jacobian != nullptr && P == 2 ? &d_bias : nullptr);
+    const int p = NumParameters();
+    Eigen::VectorXd wy;
+    Eigen::MatrixXd d_theta;
+    model_.Targets(Eigen::Map<const Eigen::VectorXd>(theta, p), wy,
+                   jacobian != nullptr ? &d_theta : nullptr);
     const int rows = NumResiduals(), data = model_.columns();
     Fill(wy, residuals, data);
     if (jacobian != nullptr) {
-      Fill(d_gamma, jacobian, data);
-      if constexpr (P == 2) Fill(d_bias, jacobian + rows, data);
+      for (int j = 0; j < p; ++j) Fill(d_theta.col(j), jacobian + j * rows, data);
     }
     return std::isfinite(Eigen::Map<const Eigen::VectorXd>(residuals, rows).squaredNorm());
   }
@@ -231,11 +393,11 @@ class Profile {
 
   const GravityModel& model_;
   const BandedLdlt& ldlt_;
-  double lambda_, fixed_bias_;
+  double lambda_;
 };
 
-template <typename Solver>
-const char* StatusName(typename Solver::Status status) {
+const char* StatusName(ceres::TinySolver<Profile>::Status status) {
+  using Solver = ceres::TinySolver<Profile>;
   switch (status) {
     case Solver::GRADIENT_TOO_SMALL: return "gradient below tolerance";
     case Solver::RELATIVE_STEP_SIZE_TOO_SMALL: return "relative step below tolerance";
@@ -246,16 +408,16 @@ const char* StatusName(typename Solver::Status status) {
   return "unknown status";
 }
 
-template <int P>
-ProfileSolve Solve(const GravityModel& model, const BandedLdlt& ldlt, double lambda, double gamma,
-                   double bias, const BatchOptions& options) {
-  Profile<P> profile(model, ldlt, lambda, bias);
-  Eigen::Matrix<double, P, 1> theta;
-  theta[0] = gamma;
-  if constexpr (P == 2) theta[P - 1] = bias;
+}  // namespace
+
+ProfileSolve SolveProfile(const GravityModel& model, const BandedLdlt& ldlt, double lambda,
+                          const Eigen::VectorXd& theta_start, const BatchOptions& options) {
+  Profile profile(model, ldlt, lambda);
+  Eigen::VectorXd theta = theta_start;
   Eigen::VectorXd start(profile.NumResiduals());
   profile(theta.data(), start.data(), nullptr);
-  ceres::TinySolver<Profile<P>> solver;
+  using Solver = ceres::TinySolver<Profile>;
+  Solver solver;
   solver.options.max_num_iterations = options.max_iterations;
   solver.options.parameter_tolerance = options.parameter_tolerance;
   // TinySolver's function tolerance is absolute: relative to the start's cost.
@@ -265,15 +427,12 @@ ProfileSolve Solve(const GravityModel& model, const BandedLdlt& ldlt, double lam
   const auto& summary = solver.Solve(profile, &theta);
 
   ProfileSolve out;
-  out.gamma = theta[0];
-  out.bias = P == 2 ? theta[P - 1] : bias;
+  out.theta = theta;
   out.iterations = summary.iterations;
-  using Solver = ceres::TinySolver<Profile<P>>;
   out.converged = summary.status != Solver::HIT_MAX_ITERATIONS && theta.allFinite();
-  out.termination = StatusName<Solver>(summary.status);
-  out.estimate_bias = P == 2;
+  out.termination = StatusName(summary.status);
   Eigen::VectorXd wy;
-  model.Targets(out.gamma, out.bias, wy, nullptr, nullptr);
+  model.Targets(out.theta, wy, nullptr);
   out.x = profile.Solution(wy);
   const Eigen::VectorXd e = wy - model.Apply(out.x);
   out.rss = e.squaredNorm();
@@ -285,46 +444,56 @@ ProfileSolve Solve(const GravityModel& model, const BandedLdlt& ldlt, double lam
   return out;
 }
 
-}  // namespace
-
-ProfileSolve SolveProfile(const GravityModel& model, const BandedLdlt& ldlt, double lambda,
-                          double gamma, double bias, bool estimate_bias,
-                          const BatchOptions& options) {
-  return estimate_bias ? Solve<2>(model, ldlt, lambda, gamma, bias, options)
-                       : Solve<1>(model, ldlt, lambda, gamma, bias, options);
-}
-
 void ProfileJacobian(const GravityModel& model, const BandedLdlt& ldlt, ProfileSolve& solve) {
-  const int p = solve.estimate_bias ? 2 : 1;
-  Eigen::VectorXd wy, d_gamma, d_bias;
-  model.Targets(solve.gamma, solve.bias, wy, &d_gamma, p == 2 ? &d_bias : nullptr);
-  solve.wy_theta.resize(model.columns(), p);
-  solve.wy_theta.col(0) = d_gamma;
-  if (p == 2) solve.wy_theta.col(1) = d_bias;
+  Eigen::VectorXd wy;
+  model.Targets(solve.theta, wy, &solve.wy_theta);
   solve.z = solve.wy_theta;
-  for (int i = 0; i < p; ++i) {
+  for (int i = 0; i < solve.z.cols(); ++i) {
     solve.z.col(i) -= model.Apply(ldlt.Solve(model.ApplyTranspose(solve.wy_theta.col(i))));
   }
 }
 
-Eigen::MatrixXd ThetaCovariance(const ProfileSolve& solve, const std::vector<double>& rho,
-                                double correlated_trace, double components) {
-  const Eigen::MatrixXd& z = solve.z;
-  const int rows = static_cast<int>(z.rows());
-  const std::vector<double> row_rho = InterleavedCorrelation(rho, 2);
-  const int lags = static_cast<int>(row_rho.size());
-  Eigen::MatrixXd zrz = z.transpose() * z;  // lag 0
-  for (int lag = 1; lag < lags; ++lag) {
+Eigen::VectorXd ApplyCorrelation(const std::vector<double>& row_rho, const Eigen::VectorXd& v) {
+  const Eigen::Index rows = v.size();
+  Eigen::VectorXd out = row_rho[0] * v;
+  for (Eigen::Index lag = 1; lag < static_cast<Eigen::Index>(row_rho.size()) && lag < rows; ++lag) {
     if (row_rho[lag] == 0.0) continue;
-    const Eigen::MatrixXd c =
-        z.topRows(rows - lag).transpose() * z.bottomRows(rows - lag) * row_rho[lag];
-    zrz += c + c.transpose();
+    out.head(rows - lag) += row_rho[lag] * v.tail(rows - lag);
+    out.tail(rows - lag) += row_rho[lag] * v.head(rows - lag);
   }
+  return out;
+}
+
+double ResidualDegrees(const GravityModel& model, const BandedLdlt& ldlt,
+                       const std::vector<double>& row_rho, double components,
+                       double correlated_trace) {
+  const int c = model.dimensions();
+  const std::vector<double>& w = model.weights();
+  std::mt19937_64 rng(20261224);
+  std::bernoulli_distribution coin(0.5);
+  double sum = 0.0;
+  for (int probe = 0; probe < kResidualProbes; ++probe) {
+    Eigen::VectorXd z = Eigen::VectorXd::Zero(model.columns());
+    for (Eigen::Index i = 0; i < z.size(); ++i) {
+      const bool heads = coin(rng);  // drawn for every row: the sequence does not depend on w
+      if (w[i / c] > 0.0) z[i] = heads ? 1.0 : -1.0;
+    }
+    const Eigen::VectorXd a = model.Apply(ldlt.Solve(model.ApplyTranspose(z)));  // A z
+    sum += a.dot(ApplyCorrelation(row_rho, a));
+  }
+  return components - 2.0 * correlated_trace + sum / kResidualProbes;
+}
+
+Eigen::MatrixXd ThetaCovariance(const ProfileSolve& solve, const std::vector<double>& row_rho,
+                                double degrees) {
+  const Eigen::MatrixXd& z = solve.z;
+  Eigen::MatrixXd rz(z.rows(), z.cols());
+  for (Eigen::Index j = 0; j < z.cols(); ++j) rz.col(j) = ApplyCorrelation(row_rho, z.col(j));
   const Eigen::MatrixXd s = solve.wy_theta.transpose() * z;
   const Eigen::MatrixXd s_inverse = s.inverse();
-  const double dof = components - correlated_trace;
-  const double sigma2 = dof > 0.0 ? solve.rss / dof : std::numeric_limits<double>::infinity();
-  return sigma2 * s_inverse * zrz * s_inverse.transpose();
+  const double sigma2 =
+      degrees > 0.0 ? solve.rss / degrees : std::numeric_limits<double>::infinity();
+  return sigma2 * s_inverse * (z.transpose() * rz) * s_inverse.transpose();
 }
 
 std::vector<double> InterleavedCorrelation(const std::vector<double>& rho, int components) {
@@ -344,9 +513,7 @@ const Choices<GravityFamily>& GravityFamilyChoices() {
 std::string GravityBatchOptions::Validate(double sample_rate_hz) const {
   if (std::string e = batch.Validate(sample_rate_hz); !e.empty()) return "gravity_batch: " + e;
   std::ostringstream out;
-  if (batch.free_z) {
-    out << "gravity_batch: 3-D motion (free_z) is not built yet; planar motion only";
-  } else if (batch.robust_scale_m_s2 != 0.0) {
+  if (batch.robust_scale_m_s2 != 0.0) {
     out << "gravity_batch: no robust loss (robust scale must be 0), got "
         << batch.robust_scale_m_s2;
   } else if (batch.grid_solver != BatchGridSolver::kBanded) {
@@ -364,6 +531,7 @@ std::string GravityBatchOptions::Validate(double sample_rate_hz) const {
 namespace {
 
 using gravity::GravityModel;
+using gravity::GravityTrack;
 using gravity::ProfileSolve;
 
 // g_p of (GB2): g less the mean f_z over the frames of positive weight.
@@ -386,30 +554,41 @@ double GravityInPlane(const PreparedRecording& prepared, const std::vector<doubl
   return std::sqrt(g_p2);
 }
 
-// The first (gamma, b): psi_k from the gravity the start series implies at each frame,
-// a_k - f_k with a_k of (M2) on the start (bias 0); gamma and b from a weighted straight line
-// through the unwrapped psi_k - Phi_k (b = 0 and gamma their circular mean without the bias).
-std::pair<double, double> StartingTilt(const PreparedRecording& prepared,
-                                       const std::vector<Frame>& frames, const Series3& initial,
-                                       const std::vector<double>& w, bool estimate_bias) {
+// The gravity the start series implies at each frame, a_k - f_k with a_k of (M2) on the
+// start's c components (bias 0); frames of weight 0 get none (NaN).
+std::vector<Vec3> ImpliedGravity(const PreparedRecording& prepared,
+                                 const std::vector<Frame>& frames, const Series3& initial,
+                                 const std::vector<double>& w, int c) {
   const std::size_t n = frames.size();
   const double h = 1.0 / prepared.sample_rate_hz;
-  const std::vector<double> turn = gravity::IntegratedTurn(prepared);
-  std::vector<double> t, delta, weight;
-  double previous = 0.0, sin_sum = 0.0, cos_sum = 0.0;
+  std::vector<Vec3> g(n, Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
   for (std::size_t k = 0; k < n; ++k) {
     if (!(w[k] > 0.0)) continue;
     const batch::KinematicStencil s = batch::StencilOf(k, n, h);
     Vec3 r_dot = Vec3::Zero(), r_ddot = Vec3::Zero();
     for (int j = 0; j < 3; ++j) {
       const Vec3& r = initial[s.first + j];
-      r_dot.head<2>() += s.d1[j] * r.head<2>();
-      r_ddot.head<2>() += s.d2[j] * r.head<2>();
+      r_dot.head(c) += s.d1[j] * r.head(c);
+      r_ddot.head(c) += s.d2[j] * r.head(c);
     }
-    const Vec3 g =
+    g[k] =
         KinematicAcceleration<double>(frames[k].k, prepared.omega[k], initial[k], r_dot, r_ddot) -
         frames[k].f;
-    double d = std::atan2(-g.x(), -g.y()) - turn[k];
+  }
+  return g;
+}
+
+// The planar start theta = (gamma[, b]): psi_k of the implied gravity, and gamma and b from a
+// weighted straight line through the unwrapped psi_k - Phi_k (b = 0 and gamma their circular
+// mean without the bias).
+Eigen::VectorXd PlanarStart(const PreparedRecording& prepared, const std::vector<Vec3>& implied,
+                            const std::vector<double>& w, bool estimate_bias) {
+  const std::vector<double> turn = gravity::IntegratedTurn(prepared);
+  std::vector<double> t, delta, weight;
+  double previous = 0.0, sin_sum = 0.0, cos_sum = 0.0;
+  for (std::size_t k = 0; k < implied.size(); ++k) {
+    if (!(w[k] > 0.0)) continue;
+    double d = std::atan2(-implied[k].x(), -implied[k].y()) - turn[k];
     if (!delta.empty()) d = previous + std::remainder(d - previous, 2.0 * std::numbers::pi);
     previous = d;
     t.push_back(prepared.t[k] - prepared.t[0]);
@@ -418,7 +597,11 @@ std::pair<double, double> StartingTilt(const PreparedRecording& prepared,
     sin_sum += weight.back() * std::sin(d);
     cos_sum += weight.back() * std::cos(d);
   }
-  if (!estimate_bias || delta.size() < 2) return {std::atan2(sin_sum, cos_sum), 0.0};
+  Eigen::VectorXd theta = Eigen::VectorXd::Zero(estimate_bias ? 2 : 1);
+  if (!estimate_bias || delta.size() < 2) {
+    theta[0] = std::atan2(sin_sum, cos_sum);
+    return theta;
+  }
   // delta = gamma - b t by weighted least squares.
   Eigen::Matrix2d a = Eigen::Matrix2d::Zero();
   Eigen::Vector2d y = Eigen::Vector2d::Zero();
@@ -427,27 +610,38 @@ std::pair<double, double> StartingTilt(const PreparedRecording& prepared,
     a += weight[i] * row * row.transpose();
     y += weight[i] * row * delta[i];
   }
-  const Eigen::Vector2d theta = a.ldlt().solve(y);
-  return {theta[0], theta[1]};
+  return a.ldlt().solve(y);
 }
 
-// One grid point: H at lambda factored, theta by variable projection from (gamma, b), (B2)
-// over the 2 N components.
+// The 3-D start direction u: the implied gravity turned back to the sensor at t_0 by the
+// integrated gyro (bias 0), Q_k g_k, its weighted mean normalised (-Y when it vanishes).
+Vec3 SpatialStart(const PreparedRecording& prepared, const std::vector<Vec3>& implied,
+                  const std::vector<double>& w) {
+  const GravityTrack unbiased = GravityTrack::Spatial(prepared, 1.0, -Vec3::UnitY(), false);
+  const std::vector<Eigen::Matrix3d> qt = unbiased.Rotations(Eigen::VectorXd::Zero(2));
+  Vec3 sum = Vec3::Zero();
+  for (std::size_t k = 0; k < implied.size(); ++k) {
+    if (w[k] > 0.0) sum += w[k] * w[k] * (qt[k].transpose() * implied[k]);
+  }
+  return sum.norm() > 0.0 ? Vec3(sum.normalized()) : Vec3(-Vec3::UnitY());
+}
+
+// One grid point: H at lambda factored, theta by variable projection, (B2) over the c N
+// components.
 struct GravityPoint {
   BatchGridPoint point;
   ProfileSolve solve;
 };
 
-GravityPoint SolvePoint(const GravityModel& model, BandedLdlt& ldlt, double lambda, double gamma,
-                        double bias, const GravityBatchOptions& options,
+GravityPoint SolvePoint(const GravityModel& model, BandedLdlt& ldlt, double lambda,
+                        const Eigen::VectorXd& theta, const GravityBatchOptions& options,
                         const std::vector<double>& row_rho, double components) {
   if (ldlt.Factor(model.NormalMatrix(lambda)) != Eigen::Success) {
     throw RunFailure("gravity_batch: the normal matrix at lambda " + std::to_string(lambda) +
                      " is not positive definite");
   }
   GravityPoint out;
-  out.solve = gravity::SolveProfile(model, ldlt, lambda, gamma, bias, options.estimate_gyro_bias,
-                                    options.batch);
+  out.solve = gravity::SolveProfile(model, ldlt, lambda, theta, options.batch);
   const InfluenceTraces traces = batch::TracesFromFactor(ldlt, model.rows(), row_rho);
   BatchGridPoint& p = out.point;
   p.lambda = lambda;
@@ -467,18 +661,17 @@ struct OrderChoice {
   std::size_t index = 0, grid_size = 0;
 };
 
-// The grid search of (B2) at prior order m, from the start (gamma, b); every point goes to
+// The grid search of (B2) at prior order m, from the start theta; every point goes to
 // result.grid and its iterations to result.iterations.
 OrderChoice SearchOrder(const PreparedRecording& prepared, const std::vector<double>& w,
-                        const GravityBatchOptions& options, int m, double stiffness, double gamma,
-                        double bias, const std::vector<double>& row_rho, double components,
-                        GravityBatchResult& result) {
+                        const GravityTrack& track, const GravityBatchOptions& options, int m,
+                        double stiffness, Eigen::VectorXd theta, const std::vector<double>& row_rho,
+                        double components, GravityBatchResult& result) {
   BatchOptions order_options = options.batch;
   order_options.prior_order = m;
   OrderChoice out;
-  out.model =
-      std::make_unique<GravityModel>(prepared, w, order_options, result.gravity_in_plane_m_s2);
-  out.model->SetBias(bias);
+  out.model = std::make_unique<GravityModel>(prepared, w, order_options, track);
+  out.model->SetBias(track.Bias(theta));
   const std::vector<double> grid = batch::BandwidthGrid(options.batch);
   out.grid_size = grid.size();
   BandedLdlt ldlt;
@@ -487,10 +680,9 @@ OrderChoice SearchOrder(const PreparedRecording& prepared, const std::vector<dou
       grid.size(), options.batch.stop_after_rises,
       [&](std::size_t i) {
         const double lambda = batch::LambdaOf(stiffness, grid[i], m);
-        current = SolvePoint(*out.model, ldlt, lambda, gamma, bias, options, row_rho, components);
+        current = SolvePoint(*out.model, ldlt, lambda, theta, options, row_rho, components);
         current.point.bandwidth_hz = grid[i];
-        gamma = current.solve.gamma;  // continuation
-        bias = current.solve.bias;
+        theta = current.solve.theta;  // continuation
         result.iterations += current.point.iterations;
         result.grid.push_back(current.point);
         return current.point.gcv;
@@ -505,14 +697,15 @@ void RefreshBias(const GravityBatchOptions& options, const std::vector<double>& 
                  double components, OrderChoice& choice, GravityBatchResult& result) {
   constexpr int kBiasRefreshes = 3;
   GravityPoint& best = choice.best;
+  const GravityTrack& track = choice.model->track();
   BandedLdlt ldlt;
   for (int i = 0; i < kBiasRefreshes && options.estimate_gyro_bias &&
-                  std::abs(best.solve.bias - choice.model->bias()) > 1e-9;
+                  (track.Bias(best.solve.theta) - choice.model->bias()).norm() > 1e-9;
        ++i) {
-    choice.model->SetBias(best.solve.bias);
+    choice.model->SetBias(track.Bias(best.solve.theta));
     const double bandwidth = best.point.bandwidth_hz;
-    best = SolvePoint(*choice.model, ldlt, best.point.lambda, best.solve.gamma, best.solve.bias,
-                      options, row_rho, components);
+    best = SolvePoint(*choice.model, ldlt, best.point.lambda, best.solve.theta, options, row_rho,
+                      components);
     best.point.bandwidth_hz = bandwidth;
     result.iterations += best.point.iterations;
     ++result.bias_refreshes;
@@ -542,16 +735,18 @@ void CheckInputs(const PreparedRecording& prepared, const std::vector<Frame>& fr
 void FillResult(OrderChoice& choice, const std::vector<double>& rho, double components,
                 const GravityBatchOptions& options, GravityBatchResult& result) {
   GravityPoint& best = choice.best;
+  const GravityModel& model = *choice.model;
+  const GravityTrack& track = model.track();
   // (GB5) needs Z at the chosen point: H factored there again (the grid moved on).
-  BandedLdlt ldlt(choice.model->NormalMatrix(best.point.lambda));
+  BandedLdlt ldlt(model.NormalMatrix(best.point.lambda));
   if (ldlt.info() != Eigen::Success) {
     throw RunFailure(
         "gravity_batch: the normal matrix at the chosen lambda is not positive "
         "definite");
   }
-  gravity::ProfileJacobian(*choice.model, ldlt, best.solve);
+  gravity::ProfileJacobian(model, ldlt, best.solve);
   const BatchGridPoint& p = best.point;
-  result.prior_order = choice.model->prior_order();
+  result.prior_order = model.prior_order();
   result.bandwidth_hz = p.bandwidth_hz;
   result.lambda = p.lambda;
   result.influence_trace = p.influence_trace;
@@ -562,19 +757,25 @@ void FillResult(OrderChoice& choice, const std::vector<double>& rho, double comp
   result.final_cost = best.solve.cost;
   result.converged = p.converged;
   result.termination = best.solve.termination;
-  result.initial_tilt_rad = std::remainder(best.solve.gamma, 2.0 * std::numbers::pi);
-  result.gyro_bias_rad_s = best.solve.bias;
-  const Eigen::MatrixXd cov =
-      gravity::ThetaCovariance(best.solve, rho, p.correlated_trace, components);
-  result.tilt_sd_rad = std::sqrt(std::max(cov(0, 0), 0.0));
-  if (options.estimate_gyro_bias) result.gyro_bias_sd_rad_s = std::sqrt(std::max(cov(1, 1), 0.0));
+  const Eigen::VectorXd& theta = best.solve.theta;
+  result.initial_gravity_direction = track.InitialDirection(theta);
+  result.initial_tilt_rad =
+      track.dimensions() == 2
+          ? std::remainder(theta[0], 2.0 * std::numbers::pi)
+          : std::acos(std::clamp(-result.initial_gravity_direction.y(), -1.0, 1.0));
+  result.gyro_bias_rad_s = track.Bias(theta);
+  const std::vector<double> row_rho = gravity::InterleavedCorrelation(rho, model.dimensions());
+  const Eigen::MatrixXd cov = gravity::ThetaCovariance(
+      best.solve, row_rho,
+      gravity::ResidualDegrees(model, ldlt, row_rho, components, p.correlated_trace));
+  result.tilt_sd_rad = track.TiltSd(theta, cov);
+  result.gyro_bias_sd_rad_s = track.BiasSd(cov);
   result.tilt_poorly_determined =
       !(result.tilt_sd_rad <= options.tilt_sd_limit_rad);  // NaN: poorly determined too
-  const std::size_t n = choice.model->frames();
-  result.r.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    result.r[k] = Vec3(best.solve.x[2 * k], best.solve.x[2 * k + 1], options.batch.z_fixed);
-  }
+  const std::size_t n = model.frames();
+  const int c = model.dimensions();
+  result.r.assign(n, Vec3(0.0, 0.0, options.batch.z_fixed));
+  for (std::size_t k = 0; k < n; ++k) result.r[k].head(c) = best.solve.x.segment(c * k, c);
 }
 
 }  // namespace
@@ -590,19 +791,31 @@ GravityBatchResult RunGravityBatch(const PreparedRecording& prepared,
   const int highest = *std::max_element(orders.begin(), orders.end());
   CheckInputs(prepared, frames, initial, gravity_m_s2, highest);
   const std::size_t n = frames.size();
+  const int c = options.batch.free_z ? 3 : 2;
   const std::vector<double> w = batch::WeightsOrOnes(weights, n, highest, "RunGravityBatch");
   for (std::size_t k = 0; k < n; ++k) {
-    if (w[k] > 0.0 && !initial[k].head<2>().allFinite()) {
+    if (w[k] > 0.0 && !initial[k].head(c).allFinite()) {
       throw std::invalid_argument("RunGravityBatch: the start series is not finite at frame " +
                                   std::to_string(k));
     }
   }
   const double components =
-      2.0 * static_cast<double>(std::count_if(w.begin(), w.end(), [](double v) { return v > 0; }));
+      c * static_cast<double>(std::count_if(w.begin(), w.end(), [](double v) { return v > 0; }));
 
   GravityBatchResult result;
-  result.gravity_in_plane_m_s2 = GravityInPlane(prepared, w, gravity_m_s2);
-  const auto [gamma, bias] = StartingTilt(prepared, frames, initial, w, options.estimate_gyro_bias);
+  const std::vector<Vec3> implied = ImpliedGravity(prepared, frames, initial, w, c);
+  const bool bias = options.estimate_gyro_bias;
+  Eigen::VectorXd theta;
+  std::optional<GravityTrack> track;
+  if (c == 2) {
+    result.gravity_in_plane_m_s2 = GravityInPlane(prepared, w, gravity_m_s2);
+    track = GravityTrack::Planar(prepared, result.gravity_in_plane_m_s2, bias);
+    theta = PlanarStart(prepared, implied, w, bias);
+  } else {
+    result.gravity_in_plane_m_s2 = gravity_m_s2;
+    track = GravityTrack::Spatial(prepared, gravity_m_s2, SpatialStart(prepared, implied, w), bias);
+    theta = Eigen::VectorXd::Zero(track->parameters());
+  }
   const batch::DataTerm term{
       {batch::SensorTerm{&frames, &prepared.omega, 1.0}}, gravity_m_s2, prepared.sample_rate_hz};
   const double stiffness = batch::CheckedMedianStiffness(term, w, "RunGravityBatch");
@@ -610,21 +823,20 @@ GravityBatchResult RunGravityBatch(const PreparedRecording& prepared,
       options.batch.smoothing == BatchSmoothing::kCorrelatedGcv
           ? batch::NoiseCorrelation(options.batch.preparation, prepared.sample_rate_hz)
           : std::vector<double>{1.0};
-  const std::vector<double> row_rho = gravity::InterleavedCorrelation(rho, 2);
+  const std::vector<double> row_rho = gravity::InterleavedCorrelation(rho, c);
 
   // Each order's grid from the same start; the least V wins (a tie keeps the earlier order).
   OrderChoice choice;
   for (int m : orders) {
-    OrderChoice c =
-        SearchOrder(prepared, w, options, m, stiffness, gamma, bias, row_rho, components, result);
-    if (!choice.model || c.best.point.gcv < choice.best.point.gcv) choice = std::move(c);
+    OrderChoice o =
+        SearchOrder(prepared, w, *track, options, m, stiffness, theta, row_rho, components, result);
+    if (!choice.model || o.best.point.gcv < choice.best.point.gcv) choice = std::move(o);
   }
   RefreshBias(options, row_rho, components, choice, result);
   FillResult(choice, rho, components, options, result);
   if (options.family == GravityFamily::kLeastMoving) {
-    result.family_shift_m = gravity::RemoveFamily(prepared, w, result.initial_tilt_rad,
-                                                  result.gyro_bias_rad_s, result.r)
-                                .norm();
+    result.family_shift_m =
+        gravity::RemoveFamily(*track, choice.best.solve.theta, w, result.r).norm();
   }
   return result;
 }

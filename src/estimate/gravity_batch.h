@@ -38,9 +38,9 @@
 //
 //   H = J^T W^2 J + lambda^2 P^T P                                            (GB4)
 //
-// is banded (half-bandwidth max(5, 2 m)) and independent of gamma: per grid point H is
-// factored once (banded L D L^T), and (gamma, b) found by variable projection, x(theta) =
-// H^-1 J^T W^2 y(theta), y_k = f_k + g_k - K_k[:, Z] z_fixed, the profile cost minimised by
+// is banded (half-bandwidth max(5, 2 m); in 3-D max(8, 3 m)) and independent of gamma: per grid
+// point H is factored once (banded L D L^T), and (gamma, b) found by variable projection, x(theta)
+// = H^-1 J^T W^2 y(theta), y_k = f_k + g_k - K_k[:, Z] z_fixed, the profile cost minimised by
 // ceres::TinySolver with its exact Jacobian (one back-substitution per parameter). The bias
 // enters K and the Coriolis term as well: those are rebuilt from the chosen grid point's b
 // and the point solved again until b settles (at most kBiasRefreshes times). tr A and
@@ -50,14 +50,20 @@
 // What the data say about the tilt. Linearised at the solution, with Y = dy/dtheta,
 // Z = W (Y - J H^-1 J^T W^2 Y) and S = (W Y)^T Z,
 //
-//   Cov(theta) = sigma^2 S^-1 (Z^T R Z) S^-1,   sigma^2 = RSS / (2 N - tr(A R)),  (GB5)
+//   Cov(theta) = sigma^2 S^-1 (Z^T R Z) S^-1,   sigma^2 = RSS / tr((I - A) R (I - A)),  (GB5)
 //
-// a sandwich that keeps the residuals' correlation. tilt_sd_rad is gamma's standard
-// deviation; tilt_poorly_determined when it exceeds tilt_sd_limit_rad (1 deg by default:
-// gravity misdirected by 1 deg errs by g sin 1 deg = 0.17 m/s^2, twenty times the
-// accelerometer noise of the paper's sensor, which the series would then have to absorb).
-// A record that hardly turns, or too short for the integrated gyro to tell gamma from a
-// slow drift of r, gets it.
+// a sandwich that keeps the residuals' correlation; the denominator, E[RSS] / sigma^2 at the
+// truth, is c N - 2 tr(A R) + tr(A R A), the last by Hutchinson's estimator (32 Rademacher
+// probes of a fixed seed, about 1 % on tr(A R A)). The smoothing-spline habit RSS / (c N -
+// tr(A R)) assumes tr(A R A) = tr(A R), far off when tr A is most of c N (0.6-0.7 x at the
+// bandwidths chosen here): it made the tilt's sd 1.56 x too small against the spread over
+// noise seeds in 3-D. On prepared recordings RSS also holds the preparation's misfit (case 1,
+// 6 s, 1 Hz: 90 % of it without any noise), so tilt_sd_rad is then larger than the spread.
+// tilt_sd_rad is gamma's standard deviation; tilt_poorly_determined when it exceeds
+// tilt_sd_limit_rad (1 deg by default: gravity misdirected by 1 deg errs by g sin 1 deg = 0.17
+// m/s^2, twenty times the accelerometer noise of the paper's sensor, which the series would then
+// have to absorb). A record that hardly turns, or too short for the integrated gyro to tell gamma
+// from a slow drift of r, gets it.
 //
 // What no method can do: a fixed world point seen from the sensor satisfies (GB1) as the
 // joint centre does, so r(t) + R_s(t)^T (d + v t) fits the data exactly as r(t) does
@@ -86,7 +92,25 @@
 // With the drift v in (GB6) as well, Table 1's slow STA lost 3.8-8.7 mm in cases 2-5: its
 // family part is mostly drift, which sta_confounded_mm (|d|) does not count.
 //
-// Only planar motion for now (free_z must be false; the registry entry refuses 3-D data).
+// In 3-D (batch.free_z: the ball joint) the series is r's three components, each frame gives
+// three equations, and gravity is tracked on SO(3):
+//
+//   g_k = g Q_k(b)^T u,   Q_{k+1}^T = Exp(-phi_k) Q_k^T,   Q_0 = I,
+//   phi_k = h/2 (w~_k + w~_{k+1}) + h^2/12 (alpha_k - alpha_{k+1}) + h^3/12 w~_m x alpha_m,  (GB7)
+//
+// Q_k the sensor's turn from t_0 to t_k, w~ = omega - b, w~_m and alpha_m the step's mean rate
+// and acceleration: the fourth-order Magnus step of v' = -w~ x v with the rate's Hermite
+// interpolant (its first term integrates the cubic exactly; the commutator term is exact to
+// h^5 per step). The unknowns are u, gravity's direction in the sensor frame at t_0 (two
+// angles: the heading about the vertical does not enter), and b's three components. u is
+// u(delta) = normalise(u_s + delta_1 e_1 + delta_2 e_2) about the start's direction u_s; the
+// bias's derivative comes from the step's sensitivity, exactly. tilt_sd_rad and
+// gyro_bias_sd_rad_s are then the standard deviations along the worst-determined direction
+// (the largest eigenvalue of u's tangent-plane covariance and of b's). initial_tilt_rad is
+// the angle between u and the sensor's -Y (in the plane, the signed gamma); (GB6) fits d in
+// the frame of the sensor at t_0, R_k^T = Q_k^T (any fixed frame does: d is free). Two
+// sensors are not built (with them, gravity is not needed to tie the frames together, and the
+// joint's own acceleration enters; the registry's gravity_batch uses the distal IMU alone).
 //
 // Usage:
 //   const std::vector<Frame> frames = MakeFrames(prepared);
@@ -96,6 +120,7 @@
 //       RunGravityBatch(prepared, frames, sfo_post_filtered, gravity_m_s2, options);
 //   // result.r: one r per frame; result.initial_tilt_rad, result.tilt_sd_rad,
 //   // result.tilt_poorly_determined; result.gyro_bias_rad_s; result.grid: V per bandwidth.
+//   options.batch.free_z = true;            // 3-D motion: (GB7)
 //   options.family = GravityFamily::kLeastMoving;  // the member of (C2) that moves least
 #ifndef JCSWEEP_ESTIMATE_GRAVITY_BATCH_H_
 #define JCSWEEP_ESTIMATE_GRAVITY_BATCH_H_
@@ -119,8 +144,9 @@ const Choices<GravityFamily>& GravityFamilyChoices();
 
 struct GravityBatchOptions {
   // The prior, the grid and its selection, the preparation (R), z_fixed and the tolerances,
-  // as for RunBatch; kinematic is ignored (the model is (GB1)), free_z must be false, and
-  // robust_scale_m_s2 must be 0 and grid_solver kBanded (neither is built for (GB1)).
+  // as for RunBatch; kinematic is ignored (the model is (GB1)), free_z chooses 3-D motion
+  // ((GB7)) or planar, and robust_scale_m_s2 must be 0 and grid_solver kBanded (neither is
+  // built for (GB1)).
   BatchOptions batch;
   // The prior orders m to try: each gets its grid search, and the one whose chosen point has
   // the least V wins (a tie keeps the earlier); empty: batch.prior_order alone.
@@ -136,12 +162,13 @@ struct GravityBatchOptions {
 struct GravityBatchResult : BatchDiagnostics {
   Series3 r;
   int prior_order = 0;            // m of the solution (grid: every order's points, in order)
-  double initial_tilt_rad = 0.0;  // gamma of (GB2), in (-pi, pi]
+  double initial_tilt_rad = 0.0;  // gamma of (GB2), in (-pi, pi]; 3-D: angle of u from -Y
   double tilt_sd_rad = 0.0;       // its standard deviation, (GB5)
   bool tilt_poorly_determined = false;
-  double gyro_bias_rad_s = 0.0;  // b of (GB2), about Z
+  Vec3 initial_gravity_direction = Vec3::Zero();  // u: unit, the sensor frame at t_0
+  Vec3 gyro_bias_rad_s = Vec3::Zero();            // b of (GB2) (about Z) or (GB7)
   double gyro_bias_sd_rad_s = 0.0;
-  double gravity_in_plane_m_s2 = 0.0;  // g_p
+  double gravity_in_plane_m_s2 = 0.0;  // g_p (3-D: g)
   int bias_refreshes = 0;              // times K was rebuilt from a new b
   double family_shift_m = 0.0;         // kLeastMoving: |d| of (GB6), what was taken out (m); else 0
 };
@@ -150,7 +177,7 @@ struct GravityBatchResult : BatchDiagnostics {
 // same samples; weights as for RunBatch. The start sets the first tilt and bias (from the
 // gravity the start series implies at each frame) and nothing else: the series itself
 // solves a linear problem. Throws std::invalid_argument for invalid options, sizes, weights
-// or gravity, or data with no informative frames or no gravity in the plane of motion;
+// or gravity, or data with no informative frames or (planar) no gravity in the plane of motion;
 // RunFailure when a normal matrix is not positive definite or the solution is not finite.
 GravityBatchResult RunGravityBatch(const PreparedRecording& prepared,
                                    const std::vector<Frame>& frames, const Series3& initial,

@@ -1,23 +1,22 @@
-// Internal to estimate/gravity_batch.cc and its tests: the pieces of (GB1)-(GB5) of
+// Internal to estimate/gravity_batch.cc and its tests: the pieces of (GB1)-(GB7) of
 // gravity_batch.h.
 //
-// Unknowns: x, n blocks of 2 values (r's X-Y per frame); theta = (gamma, b), or gamma alone
-// when the bias is not estimated. Rows: frame k gives two, its X and Y components of (GB1),
-// weighted, as dense runs over its kinematic stencil's three blocks (batch::DataRows, stride
-// 6; row 2 k + a for component a): W e = W y(theta) - J x.
+// Unknowns: x, n blocks of c values (r per frame: X-Y in the plane, c = 2; X-Y-Z in 3-D,
+// c = 3); theta, the p global unknowns of GravityTrack. Rows: frame k gives c, the components
+// of (GB1), weighted, as dense runs over its kinematic stencil's three blocks
+// (batch::DataRows, stride 3 c; row c k + a for component a): W e = W y(theta) - J x.
 //
 // Usage:
-//   GravityModel model(prepared, weights, options.batch, g_p);
-//   model.SetBias(b);                           // K and Coriolis from omega - b z
+//   const GravityTrack track = GravityTrack::Planar(prepared, g_p, true);  // or Spatial
+//   GravityModel model(prepared, weights, options.batch, track);
+//   model.SetBias(track.Bias(theta));           // K and Coriolis from omega - b
 //   BandedLdlt ldlt(model.NormalMatrix(lambda));
-//   ProfileSolve s = SolveProfile(model, ldlt, lambda, theta, estimate_bias, options.batch);
+//   ProfileSolve s = SolveProfile(model, ldlt, lambda, theta, options.batch);
 #ifndef JCSWEEP_ESTIMATE_GRAVITY_BATCH_INTERNAL_H_
 #define JCSWEEP_ESTIMATE_GRAVITY_BATCH_INTERNAL_H_
 
-#include <array>
 #include <span>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -37,80 +36,149 @@ std::vector<double> IntegratedTurn(const PreparedRecording& prepared);
 Vec3 GravityInSensor(double psi, double g_p);
 Vec3 GravityInSensorDerivative(double psi, double g_p);
 
+// One step of (GB7): the rotation vector phi_k of the step from frame k to k + 1 (h apart),
+// with the rates omega less the bias and alpha at both ends, and d phi_k / d b.
+Vec3 StepRotation(const Vec3& omega0, const Vec3& omega1, const Vec3& alpha0, const Vec3& alpha1,
+                  double h);
+Eigen::Matrix3d StepRotationBiasDerivative(const Vec3& alpha0, const Vec3& alpha1, double h);
+// The right Jacobian of SO(3)'s exponential at phi: Exp(phi + d) = Exp(phi) Exp(J_r d) + O(d^2).
+Eigen::Matrix3d RightJacobian(const Vec3& phi);
+
+// Gravity in the sensor frame at every frame as a function of the global unknowns theta.
+//   Planar (c = 2), (GB2): theta = (gamma[, b_z]).
+//   3-D (c = 3), (GB7): theta = (delta_1, delta_2[, b_x, b_y, b_z]), the initial direction
+//   u(delta) = normalise(u_start + delta_1 e_1 + delta_2 e_2), e_1, e_2 perpendicular to
+//   u_start, and g_k = g Q_k(b)^T u(delta), Q_k the turn of the sensor from t_0 to t_k.
+// Keeps a reference to prepared.
+class GravityTrack {
+ public:
+  static GravityTrack Planar(const PreparedRecording& prepared, double g_p, bool estimate_bias);
+  static GravityTrack Spatial(const PreparedRecording& prepared, double g, const Vec3& u_start,
+                              bool estimate_bias);
+
+  int dimensions() const { return c_; }
+  int parameters() const { return c_ == 2 ? (estimate_bias_ ? 2 : 1) : (estimate_bias_ ? 5 : 2); }
+  bool estimate_bias() const { return estimate_bias_; }
+  double magnitude() const { return g_; }  // g_p in the plane, g in 3-D
+
+  // g_k for every frame; when jacobian is non-null, its 3 n x p derivative (row 3 k + a).
+  void Gravity(const Eigen::VectorXd& theta, std::vector<Vec3>& g, Eigen::MatrixXd* jacobian) const;
+  // b of theta (0 when not estimated; planar: about Z).
+  Vec3 Bias(const Eigen::VectorXd& theta) const;
+  // R_k^T, the turn from the reference frame to the sensor at frame k, c x c (in the top-left
+  // of the 3 x 3): planar Rot(-psi_k), with the world as reference; 3-D Q_k^T, with the sensor
+  // at t_0 as reference.
+  std::vector<Eigen::Matrix3d> Rotations(const Eigen::VectorXd& theta) const;
+  // Gravity's direction in the sensor frame at t_0 (unit).
+  Vec3 InitialDirection(const Eigen::VectorXd& theta) const;
+  // From theta's covariance: the tilt's standard deviation (rad; 3-D: along the worst direction
+  // on the tangent plane of u) and the bias's (rad/s; 3-D: along its worst direction).
+  double TiltSd(const Eigen::VectorXd& theta, const Eigen::MatrixXd& covariance) const;
+  double BiasSd(const Eigen::MatrixXd& covariance) const;
+
+ private:
+  GravityTrack(const PreparedRecording& prepared, int c, double g, bool estimate_bias);
+  // u(delta) and du/d delta (3 x 2).
+  Vec3 Direction(const Eigen::VectorXd& theta, Eigen::Matrix<double, 3, 2>* derivative) const;
+  // 3-D: Q_k^T for every frame at bias b; when sensitivity is non-null, d(Q_k^T u)/db too.
+  void Propagate(const Vec3& b, const Vec3& u, std::vector<Eigen::Matrix3d>& qt,
+                 std::vector<Eigen::Matrix3d>* sensitivity) const;
+
+  const PreparedRecording* prepared_;
+  int c_;
+  double g_;
+  bool estimate_bias_;
+  std::vector<double> turn_, tau_;  // planar: Phi_k, t_k - t_0
+  Vec3 u_start_ = Vec3::Zero(), e1_ = Vec3::Zero(), e2_ = Vec3::Zero();
+};
+
 // (GB1)'s rows and targets.
 class GravityModel {
  public:
-  // Keeps references to prepared and weights.
+  // Keeps references to prepared, weights and track; options.free_z must match the track.
   GravityModel(const PreparedRecording& prepared, const std::vector<double>& weights,
-               const BatchOptions& options, double g_p);
+               const BatchOptions& options, const GravityTrack& track);
 
   std::size_t frames() const { return n_; }
-  int columns() const { return static_cast<int>(2 * n_); }
+  int dimensions() const { return c_; }
+  int columns() const { return static_cast<int>(c_ * n_); }
   int prior_order() const { return m_; }
-  double bias() const { return bias_; }
+  const Vec3& bias() const { return bias_; }
+  const GravityTrack& track() const { return track_; }
+  const std::vector<double>& weights() const { return weights_; }
   const batch::DataRows& rows() const { return rows_; }
 
-  // Rebuilds the rows (K and the Coriolis term) from omega - bias z.
-  void SetBias(double bias);
+  // Rebuilds the rows (K and the Coriolis term) from omega - bias.
+  void SetBias(const Vec3& bias);
   // (GB4) at lambda: the data part (kept from SetBias) plus lambda^2 P^T P.
   SymmetricBand NormalMatrix(double lambda) const;
-  // W y(theta) (2 n values), and, when non-null, its derivatives in gamma and b.
-  void Targets(double gamma, double b, Eigen::VectorXd& wy, Eigen::VectorXd* d_gamma,
-               Eigen::VectorXd* d_bias) const;
-  // J x (2 n values) and J^T v (2 n values).
+  // W y(theta) (c n values), and, when non-null, its c n x p derivative.
+  void Targets(const Eigen::VectorXd& theta, Eigen::VectorXd& wy, Eigen::MatrixXd* d_theta) const;
+  // J x (c n values) and J^T v (c n values).
   Eigen::VectorXd Apply(const Eigen::VectorXd& x) const;
   Eigen::VectorXd ApplyTranspose(const Eigen::VectorXd& v) const;
   // lambda P x, the prior's residuals ((M4) of batch_model.h on each component).
   Eigen::VectorXd PriorResiduals(double lambda, const Eigen::VectorXd& x) const;
-  int prior_rows() const { return static_cast<int>(2 * (n_ - m_)); }
+  int prior_rows() const { return static_cast<int>(c_ * (n_ - m_)); }
 
  private:
   const PreparedRecording& prepared_;
   const std::vector<double>& weights_;
+  const GravityTrack& track_;
   std::size_t n_;
-  int m_, b_;
-  double z_, g_p_, bias_ = 0.0;
+  int c_, m_, b_;
+  double z_;
+  Vec3 bias_ = Vec3::Zero();
   std::vector<double> coefficients_;  // the prior's, with 1/h^m
-  std::vector<double> turn_, tau_;    // Phi_k, t_k - t_0
   std::vector<batch::KinematicStencil> stencils_;
   batch::DataRows rows_;
-  std::vector<double> z_target_;  // K_k[:, Z] z_fixed's X-Y, weighted: part of W y
+  std::vector<double> z_target_;  // planar: K_k[:, Z] z_fixed's X-Y, weighted: part of W y
   SymmetricBand data_normal_, prior_normal_;
 };
 
 // One solve of (GB3) at one lambda with H factored: theta by variable projection.
 struct ProfileSolve {
-  double gamma = 0.0, bias = 0.0;
+  Eigen::VectorXd theta;
   Eigen::VectorXd x;
   double rss = 0.0;   // |W e|^2 at the solution
   double cost = 0.0;  // (GB3) / 2
   int iterations = 0;
   bool converged = false;
   std::string termination;
-  bool estimate_bias = true;  // theta = (gamma, b), else gamma alone
-  // d(W e)/dtheta at the solution (Z of (GB5)) and W Y, 2 n x p: ProfileJacobian's.
+  // d(W e)/dtheta at the solution (Z of (GB5)) and W Y, c n x p: ProfileJacobian's.
   Eigen::MatrixXd z, wy_theta;
 };
 ProfileSolve SolveProfile(const GravityModel& model, const BandedLdlt& ldlt, double lambda,
-                          double gamma, double bias, bool estimate_bias,
-                          const BatchOptions& options);
+                          const Eigen::VectorXd& theta, const BatchOptions& options);
 
 // Fills solve.z and solve.wy_theta, with H at the solve's lambda factored in ldlt.
 void ProfileJacobian(const GravityModel& model, const BandedLdlt& ldlt, ProfileSolve& solve);
 
-// (GB5): theta's covariance from a solve, its noise correlation rho (per component, by frame
-// lag) and tr(A R); 2 N the positive-weight residual components.
-Eigen::MatrixXd ThetaCovariance(const ProfileSolve& solve, const std::vector<double>& rho,
-                                double correlated_trace, double components);
+// (GB5)'s residual degrees of freedom, E[RSS] / sigma^2 for noise of correlation R on the
+// rows of positive weight: tr((I - A) R (I - A)) = c N - 2 tr(A R) + tr(A R A), the last by
+// Hutchinson's estimator (kResidualProbes Rademacher vectors of a fixed seed: reproducible).
+// row_rho as InterleavedCorrelation's; H at the point's lambda factored in ldlt.
+inline constexpr int kResidualProbes = 32;
+double ResidualDegrees(const GravityModel& model, const BandedLdlt& ldlt,
+                       const std::vector<double>& row_rho, double components,
+                       double correlated_trace);
 
-// R per residual row for rows interleaved by component (row 2 k + a): rho at even lags, 0 at
-// odd ones (different components of any frames are uncorrelated).
+// (GB5): theta's covariance from a solve (ProfileJacobian's z and wy_theta filled), the rows'
+// correlation row_rho and the residual degrees of freedom.
+Eigen::MatrixXd ThetaCovariance(const ProfileSolve& solve, const std::vector<double>& row_rho,
+                                double degrees);
+
+// R v for rows correlated by row lag as row_rho says.
+Eigen::VectorXd ApplyCorrelation(const std::vector<double>& row_rho, const Eigen::VectorXd& v);
+
+// R per residual row for rows interleaved by component (row c k + a): rho at lags that are
+// multiples of c, 0 at the others (different components of any frames are uncorrelated).
 std::vector<double> InterleavedCorrelation(const std::vector<double>& rho, int components);
 
-// (GB6) on r in place, over the frames with w_k > 0, with psi_k = gamma + Phi_k - b (t_k - t_0);
-// returns d of the fit, world frame (x, y; z = 0).
-Vec3 RemoveFamily(const PreparedRecording& prepared, std::span<const double> w, double gamma,
-                  double b, Series3& r);
+// (GB6) on r in place, over the frames with w_k > 0, with R_k^T of track.Rotations(theta);
+// returns d of the fit, in the track's reference frame.
+Vec3 RemoveFamily(const GravityTrack& track, const Eigen::VectorXd& theta,
+                  std::span<const double> w, Series3& r);
 
 }  // namespace jcsweep::estimate::gravity
 

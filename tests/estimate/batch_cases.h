@@ -151,9 +151,9 @@ struct BallJointData {
   double g = 9.8065;
 };
 
-inline BallJointData MakeBallJointData(bool time_varying_r, double duration_s = 20.0) {
+inline BallJointData MakeBallJointData(bool time_varying_r, double duration_s = 20.0,
+                                       double fs = 100.0) {
   BallJointData d;
-  const double fs = 100.0;
   const int n = static_cast<int>(std::lround(duration_s * fs));
   d.recording.sample_rate_hz = fs;
   d.prepared.sample_rate_hz = fs;
@@ -189,7 +189,8 @@ inline BallJointData MakeBallJointData(bool time_varying_r, double duration_s = 
 
 // The exact recording with the paper's white noise (0.0076 m/s^2, 2.75e-5
 // rad/s per axis) through the default preparation, as a measured one would go.
-inline NoisyCase MakeNoisyBallJoint(double duration_s, std::uint64_t seed) {
+inline NoisyCase MakeNoisyBallJoint(double duration_s, std::uint64_t seed,
+                                    double cutoff_hz = prep::PrepOptions{}.cutoff_hz) {
   const BallJointData exact = MakeBallJointData(true, duration_s);
   Recording rec = exact.recording;
   std::mt19937_64 gen(seed);
@@ -199,7 +200,9 @@ inline NoisyCase MakeNoisyBallJoint(double duration_s, std::uint64_t seed) {
     for (int a = 0; a < 3; ++a) rec.gyr[i][a] += gyr_noise(gen);
   }
   NoisyCase c;
-  c.prepared = prep::Prepare(rec, prep::PrepOptions{});
+  prep::PrepOptions prep_options;
+  prep_options.cutoff_hz = cutoff_hz;
+  c.prepared = prep::Prepare(rec, prep_options);
   c.frames = MakeFrames(c.prepared);
   c.truth = exact.truth;
   c.start.assign(c.frames.size(), Vec3(0.03, 0.37, 0.05));

@@ -6,6 +6,8 @@
 #include "estimate/gravity_batch.h"
 
 #include <cmath>
+#include <cstdint>
+#include <initializer_list>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -13,8 +15,11 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 
 #include "batch_cases.h"
+#include "estimate/batch_gcv.h"
 #include "estimate/batch_model.h"
 #include "estimate/gravity_batch_internal.h"
 #include "sim/sta.h"
@@ -23,6 +28,7 @@ namespace jcsweep::estimate {
 namespace {
 
 using gravity::GravityModel;
+using gravity::GravityTrack;
 using testing::ExactPrepared;
 using testing::kL;
 using testing::RmseMm;
@@ -74,15 +80,33 @@ TEST(GravityBatchTest, GravityDerivativeMatchesFiniteDifferences) {
   EXPECT_NEAR(gravity::GravityInSensor(0.0, 9.8).y(), -9.8, 1e-12);
 }
 
-// A model on Turning data with weights varying by frame, the bias and z_fixed non-zero.
+Eigen::VectorXd Theta(std::initializer_list<double> values) {
+  Eigen::VectorXd theta(values.size());
+  int i = 0;
+  for (double v : values) theta[i++] = v;
+  return theta;
+}
+
+// A model with weights varying by frame and a non-zero bias: planar on Turning data with
+// z_fixed non-zero (theta = (gamma, b_z)), or 3-D on 2 s of the ball joint (theta = (delta,
+// b), about a start direction 0.3 rad from -Y).
 struct ModelCase {
-  PreparedRecording prepared = Turning(50.0, 2.0);
+  explicit ModelCase(bool spatial)
+      : prepared(spatial ? testing::MakeBallJointData(true, 2.0, 50.0).prepared
+                         : Turning(50.0, 2.0)),
+        track(spatial ? GravityTrack::Spatial(prepared, 9.7,
+                                              Vec3(std::sin(0.3), -std::cos(0.3), 0.0), true)
+                      : GravityTrack::Planar(prepared, 9.7, true)),
+        theta(spatial ? Theta({0.02, -0.03, 0.01, -0.02, 0.015}) : Theta({0.4, 0.05})) {
+    for (std::size_t k = 0; k < prepared.size(); ++k) w.push_back(0.5 + 0.01 * (k % 7));
+    options.free_z = spatial;
+    options.z_fixed = spatial ? 0.0 : 0.02;
+  }
+  PreparedRecording prepared;
+  GravityTrack track;
+  Eigen::VectorXd theta;
   std::vector<double> w;
   BatchOptions options;
-  ModelCase() {
-    for (std::size_t k = 0; k < prepared.size(); ++k) w.push_back(0.5 + 0.01 * (k % 7));
-    options.z_fixed = 0.02;
-  }
 };
 
 Eigen::VectorXd RandomVector(int n, unsigned seed) {
@@ -95,82 +119,187 @@ Eigen::VectorXd RandomVector(int n, unsigned seed) {
 
 TEST(GravityBatchTest, ResidualIsGravityPlusForceLessTheKinematicAcceleration) {
   // W y - J x against (GB1) computed independently: batch_model.h's KinematicAcceleration
-  // with K and the Coriolis term from omega - b z, r' and r'' from the stencils.
-  ModelCase c;
-  GravityModel model(c.prepared, c.w, c.options, 9.7);
-  const double bias = 0.05, gamma = 0.4;
-  model.SetBias(bias);
-  const Eigen::VectorXd x = RandomVector(model.columns(), 1);
-  Eigen::VectorXd wy;
-  model.Targets(gamma, bias, wy, nullptr, nullptr);
-  const Eigen::VectorXd e = wy - model.Apply(x);
-  const std::vector<double> turn = gravity::IntegratedTurn(c.prepared);
-  const std::size_t n = model.frames();
-  double worst = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const batch::KinematicStencil s = batch::StencilOf(k, n, 1.0 / c.prepared.sample_rate_hz);
-    Vec3 r_dot = Vec3::Zero(), r_ddot = Vec3::Zero();
-    for (int j = 0; j < 3; ++j) {
-      r_dot.head<2>() += s.d1[j] * x.segment<2>(2 * (s.first + j));
-      r_ddot.head<2>() += s.d2[j] * x.segment<2>(2 * (s.first + j));
+  // with K and the Coriolis term from omega - b, r' and r'' from the stencils; in the plane
+  // g_k from psi_k = gamma + Phi_k - b t_k, in 3-D from the track (tested below against the
+  // true rotation).
+  for (bool spatial : {false, true}) {
+    SCOPED_TRACE(spatial ? "3-D" : "planar");
+    ModelCase c(spatial);
+    GravityModel model(c.prepared, c.w, c.options, c.track);
+    const int d = model.dimensions();
+    const Vec3 bias = c.track.Bias(c.theta);
+    model.SetBias(bias);
+    const Eigen::VectorXd x = RandomVector(model.columns(), 1);
+    Eigen::VectorXd wy;
+    model.Targets(c.theta, wy, nullptr);
+    const Eigen::VectorXd e = wy - model.Apply(x);
+    const std::vector<double> turn = gravity::IntegratedTurn(c.prepared);
+    std::vector<Vec3> track_g;
+    c.track.Gravity(c.theta, track_g, nullptr);
+    const std::size_t n = model.frames();
+    double worst = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const batch::KinematicStencil s = batch::StencilOf(k, n, 1.0 / c.prepared.sample_rate_hz);
+      Vec3 r_dot = Vec3::Zero(), r_ddot = Vec3::Zero();
+      for (int j = 0; j < 3; ++j) {
+        r_dot.head(d) += s.d1[j] * x.segment(d * (s.first + j), d);
+        r_ddot.head(d) += s.d2[j] * x.segment(d * (s.first + j), d);
+      }
+      const Vec3 omega = c.prepared.omega[k] - bias;
+      Vec3 r(0.0, 0.0, c.options.z_fixed);
+      r.head(d) = x.segment(d * k, d);
+      const Vec3 a = KinematicAcceleration<double>(
+          RigidKinematicsMatrix(omega, c.prepared.alpha[k]), omega, r, r_dot, r_ddot);
+      const Vec3 g = spatial ? track_g[k]
+                             : gravity::GravityInSensor(
+                                   c.theta[0] + turn[k] - c.theta[1] * c.prepared.t[k], 9.7);
+      const Vec3 expected = c.w[k] * (c.prepared.f[k] + g - a);
+      worst = std::max(worst, (e.segment(d * k, d) - expected.head(d)).cwiseAbs().maxCoeff());
     }
-    const Vec3 omega = c.prepared.omega[k] - Vec3(0, 0, bias);
-    const Vec3 r(x[2 * k], x[2 * k + 1], c.options.z_fixed);
-    const Vec3 a = KinematicAcceleration<double>(RigidKinematicsMatrix(omega, c.prepared.alpha[k]),
-                                                 omega, r, r_dot, r_ddot);
-    const double psi = gamma + turn[k] - bias * c.prepared.t[k];
-    const Vec3 expected = c.w[k] * (c.prepared.f[k] + gravity::GravityInSensor(psi, 9.7) - a);
-    worst = std::max(worst, (e.segment<2>(2 * k) - expected.head<2>()).cwiseAbs().maxCoeff());
+    EXPECT_LT(worst, 1e-12);
   }
-  EXPECT_LT(worst, 1e-12);
 }
 
 TEST(GravityBatchTest, NormalMatrixIsTheQuadraticFormOfTheResiduals) {
   // v^T H v = |J v|^2 + |lambda P v|^2 for any v, H read back from its lower band.
-  ModelCase c;
-  GravityModel model(c.prepared, c.w, c.options, 9.7);
-  model.SetBias(0.02);
-  const double lambda = 0.3;
-  const SymmetricBand h = model.NormalMatrix(lambda);
-  for (unsigned seed : {2u, 3u, 4u}) {
-    const Eigen::VectorXd v = RandomVector(model.columns(), seed);
-    double quadratic = 0.0;
-    for (int i = 0; i < h.n(); ++i) {
-      for (int j = std::max(0, i - h.b()); j <= i; ++j) {
-        quadratic += (i == j ? 1.0 : 2.0) * v[i] * h.at(i, j) * v[j];
+  for (bool spatial : {false, true}) {
+    SCOPED_TRACE(spatial ? "3-D" : "planar");
+    ModelCase c(spatial);
+    GravityModel model(c.prepared, c.w, c.options, c.track);
+    model.SetBias(Vec3(0.01, -0.02, 0.02));
+    const double lambda = 0.3;
+    const SymmetricBand h = model.NormalMatrix(lambda);
+    for (unsigned seed : {2u, 3u, 4u}) {
+      const Eigen::VectorXd v = RandomVector(model.columns(), seed);
+      double quadratic = 0.0;
+      for (int i = 0; i < h.n(); ++i) {
+        for (int j = std::max(0, i - h.b()); j <= i; ++j) {
+          quadratic += (i == j ? 1.0 : 2.0) * v[i] * h.at(i, j) * v[j];
+        }
       }
+      const double expected =
+          model.Apply(v).squaredNorm() + model.PriorResiduals(lambda, v).squaredNorm();
+      EXPECT_NEAR(quadratic, expected, 1e-10 * expected);
     }
-    const double expected =
-        model.Apply(v).squaredNorm() + model.PriorResiduals(lambda, v).squaredNorm();
-    EXPECT_NEAR(quadratic, expected, 1e-10 * expected);
+  }
+}
+
+TEST(GravityBatchTest, GravityJacobianMatchesFiniteDifferences) {
+  // The track's d g_k / d theta (3-D: the bias's through the Magnus steps' sensitivity)
+  // against central differences, step 1e-6, at every frame.
+  for (bool spatial : {false, true}) {
+    SCOPED_TRACE(spatial ? "3-D" : "planar");
+    const ModelCase c(spatial);
+    std::vector<Vec3> g;
+    Eigen::MatrixXd jacobian;
+    c.track.Gravity(c.theta, g, &jacobian);
+    const double h = 1e-6;
+    for (int j = 0; j < c.track.parameters(); ++j) {
+      Eigen::VectorXd plus = c.theta, minus = c.theta;
+      plus[j] += h;
+      minus[j] -= h;
+      std::vector<Vec3> gp, gm;
+      c.track.Gravity(plus, gp, nullptr);
+      c.track.Gravity(minus, gm, nullptr);
+      double worst = 0.0, scale = 0.0;
+      for (std::size_t k = 0; k < g.size(); ++k) {
+        const Vec3 fd = (gp[k] - gm[k]) / (2 * h);
+        worst = std::max(worst, (fd - jacobian.block<3, 1>(3 * k, j)).norm());
+        scale = std::max(scale, fd.norm());
+      }
+      EXPECT_LT(worst, 1e-6 * scale) << "parameter " << j;
+    }
   }
 }
 
 TEST(GravityBatchTest, ProfileJacobianMatchesFiniteDifferences) {
   // Z of (GB5), d(W e)/dtheta with x = x(theta) re-solved, against central differences.
-  ModelCase c;
-  GravityModel model(c.prepared, c.w, c.options, 9.7);
-  model.SetBias(0.01);
-  const double lambda = 0.5;
-  BandedLdlt ldlt(model.NormalMatrix(lambda));
-  ASSERT_EQ(ldlt.info(), Eigen::Success);
-  BatchOptions options;
-  options.max_iterations = 1;  // where it stops does not matter: Z is evaluated there
-  gravity::ProfileSolve s = gravity::SolveProfile(model, ldlt, lambda, 0.3, 0.01, true, options);
-  gravity::ProfileJacobian(model, ldlt, s);
-  auto residual = [&](double gamma, double bias) {
-    Eigen::VectorXd wy;
-    model.Targets(gamma, bias, wy, nullptr, nullptr);
-    const Eigen::VectorXd x = ldlt.Solve(model.ApplyTranspose(wy));
-    return Eigen::VectorXd(wy - model.Apply(x));
-  };
-  const double h = 1e-6;
-  const Eigen::VectorXd fd_gamma =
-      (residual(s.gamma + h, s.bias) - residual(s.gamma - h, s.bias)) / (2 * h);
-  const Eigen::VectorXd fd_bias =
-      (residual(s.gamma, s.bias + h) - residual(s.gamma, s.bias - h)) / (2 * h);
-  EXPECT_LT((fd_gamma - s.z.col(0)).cwiseAbs().maxCoeff(), 1e-6 * s.z.col(0).cwiseAbs().maxCoeff());
-  EXPECT_LT((fd_bias - s.z.col(1)).cwiseAbs().maxCoeff(), 1e-6 * s.z.col(1).cwiseAbs().maxCoeff());
+  for (bool spatial : {false, true}) {
+    SCOPED_TRACE(spatial ? "3-D" : "planar");
+    ModelCase c(spatial);
+    GravityModel model(c.prepared, c.w, c.options, c.track);
+    model.SetBias(c.track.Bias(c.theta));
+    const double lambda = 0.5;
+    BandedLdlt ldlt(model.NormalMatrix(lambda));
+    ASSERT_EQ(ldlt.info(), Eigen::Success);
+    BatchOptions options;
+    options.max_iterations = 1;  // where it stops does not matter: Z is evaluated there
+    gravity::ProfileSolve s = gravity::SolveProfile(model, ldlt, lambda, c.theta, options);
+    gravity::ProfileJacobian(model, ldlt, s);
+    auto residual = [&](const Eigen::VectorXd& theta) {
+      Eigen::VectorXd wy;
+      model.Targets(theta, wy, nullptr);
+      const Eigen::VectorXd x = ldlt.Solve(model.ApplyTranspose(wy));
+      return Eigen::VectorXd(wy - model.Apply(x));
+    };
+    const double h = 1e-6;
+    for (int j = 0; j < c.track.parameters(); ++j) {
+      Eigen::VectorXd plus = s.theta, minus = s.theta;
+      plus[j] += h;
+      minus[j] -= h;
+      const Eigen::VectorXd fd = (residual(plus) - residual(minus)) / (2 * h);
+      EXPECT_LT((fd - s.z.col(j)).cwiseAbs().maxCoeff(), 1e-6 * s.z.col(j).cwiseAbs().maxCoeff())
+          << "parameter " << j;
+    }
+  }
+}
+
+TEST(GravityBatchTest, RightJacobianMatchesFiniteDifferences) {
+  // Exp(phi + d) = Exp(phi) Exp(J_r d): Log(Exp(phi)^T Exp(phi + h e_j)) / h against J_r's
+  // column j, across the series branch (|phi| < 1e-3) and the closed form.
+  for (const Vec3& phi : {Vec3(2e-4, -1e-4, 3e-4), Vec3(0.3, -0.2, 0.5), Vec3(1.0, 2.0, -0.5)}) {
+    const Eigen::Matrix3d jr = gravity::RightJacobian(phi);
+    const double h = 1e-7;
+    for (int j = 0; j < 3; ++j) {
+      const Eigen::Matrix3d a(Eigen::AngleAxisd(phi.norm(), phi.normalized()));
+      const Vec3 moved = phi + h * Vec3::Unit(j);
+      const Eigen::Matrix3d b(Eigen::AngleAxisd(moved.norm(), moved.normalized()));
+      const Eigen::AngleAxisd delta(a.transpose() * b);
+      const Vec3 fd = delta.angle() * delta.axis() / h;
+      EXPECT_LT((fd - jr.col(j)).norm(), 1e-6) << phi.transpose() << ", column " << j;
+    }
+  }
+}
+
+double MaxSpatialGravityError(double fs) {
+  // g Q_k^T u against R(t_k)^T g_world on the exact ball joint (rates 3.4-8.2 rad/s).
+  const testing::BallJointData d = testing::MakeBallJointData(false, 10.0, fs);
+  const Vec3 g_world(0.0, 0.0, -d.g);
+  const Vec3 u = testing::BallJointRotation(0.0).transpose() * g_world / d.g;
+  const GravityTrack track = GravityTrack::Spatial(d.prepared, d.g, u, false);
+  std::vector<Vec3> g;
+  track.Gravity(Eigen::VectorXd::Zero(2), g, nullptr);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    const Vec3 exact = testing::BallJointRotation(d.prepared.t[k]).transpose() * g_world;
+    worst = std::max(worst, (g[k] - exact).norm());
+  }
+  return worst;
+}
+
+TEST(GravityBatchTest, SpatialGravityIsFourthOrder) {
+  // (GB7) over 10 s of a brisk 3-D rotation: halving h divides the error by ~16 (a
+  // second-order step, the trapezoid rule on the rotation vector, would give 4).
+  const double e100 = MaxSpatialGravityError(100.0), e200 = MaxSpatialGravityError(200.0);
+  EXPECT_LT(e100, 1e-3) << e100;
+  EXPECT_GT(e100 / e200, 12.0) << e100 << " " << e200;
+  EXPECT_LT(e100 / e200, 20.0) << e100 << " " << e200;
+}
+
+TEST(GravityBatchTest, SpatialTrackReducesToThePlanarOne) {
+  // Rotation about Z alone: the 3-D track started at the planar direction u(gamma) gives the
+  // planar g_k, psi_k = gamma + Phi_k - b t_k, to rounding; with g_p = g, f_z plays no part.
+  const PreparedRecording p = Turning(100.0, 8.0);
+  const double gamma = 0.4, b = 0.003;
+  const GravityTrack planar = GravityTrack::Planar(p, 9.8, true);
+  const GravityTrack spatial =
+      GravityTrack::Spatial(p, 9.8, gravity::GravityInSensor(gamma, 1.0), true);
+  std::vector<Vec3> gp, gs;
+  planar.Gravity(Theta({gamma, b}), gp, nullptr);
+  spatial.Gravity(Theta({0.0, 0.0, 0.0, 0.0, b}), gs, nullptr);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < gp.size(); ++k) worst = std::max(worst, (gp[k] - gs[k]).norm());
+  EXPECT_LT(worst, 1e-10);
 }
 
 // The sensor's initial angle about Z in the planar simulation: psi = theta + pi + phi.
@@ -197,16 +326,33 @@ TEST(GravityBatchTest, RecoversTiltBiasAndSeriesOnExactCase4) {
   const GravityBatchResult result = RunGravityBatch(prepared, MakeFrames(prepared), start,
                                                     data.params.pendulum.gravity_m_s2, options);
   EXPECT_NEAR(result.initial_tilt_rad, TrueInitialTilt(data.params), 1e-5);
-  EXPECT_NEAR(result.gyro_bias_rad_s, bias, 1e-6);
+  EXPECT_NEAR(result.gyro_bias_rad_s.z(), bias, 1e-6);
   EXPECT_LT(RmseMm(result.r, *data.recording.true_r), 0.05);
   EXPECT_FALSE(result.tilt_poorly_determined);
   EXPECT_NEAR(result.gravity_in_plane_m_s2, data.params.pendulum.gravity_m_s2, 1e-9);
 }
 
+// The exact recording with white noise of sigma per axis on f and on omega laid on it
+// directly, without the preparation: (GB5)'s assumptions hold exactly (no misfit).
+PreparedRecording WithWhiteNoise(PreparedRecording p, double acc_sigma, double gyr_sigma,
+                                 int components, std::uint64_t seed) {
+  std::mt19937_64 gen(seed);
+  std::normal_distribution<double> acc(0.0, acc_sigma), gyr(0.0, gyr_sigma);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (int a = 0; a < components; ++a) p.f[i][a] += acc(gen);
+    for (int a = 0; a < 3; ++a) p.omega[i][a] += gyr(gen);
+  }
+  return p;
+}
+
 TEST(GravityBatchTest, TiltStandardDeviationMatchesTheSpreadOverSeeds) {
-  // (GB5) against the spread of the estimated tilt over 40 noise seeds, 6 s of case 1 at a
-  // fixed bandwidth (so that only the noise varies): their ratio within [0.7, 1.4] (1.02
-  // measured; the spread's own sampling error over 40 seeds is about 11%).
+  // (GB5) against the spread of the estimated tilt over 40 noise seeds, 6 s of case 1 exactly
+  // with the paper's noise (0.0076 m/s^2, 2.75e-5 rad/s per axis) at a fixed bandwidth (so that
+  // only the noise varies): their ratio within [0.7, 1.4] (1.18 measured: the gyro's noise,
+  // integrated into g_k, is not in (GB5); the spread's own sampling error over 40 seeds is
+  // about 11%). tr A is 0.63 x 2 N here: the old sigma^2 = RSS / (2 N - tr(A R)), which assumes
+  // tr(A R A) = tr(A R), gave 1.56 in 3-D (below).
+  const auto data = testing::MakeExactData("1", 6.0);
   std::vector<double> tilts;
   double predicted = 0.0;
   GravityBatchOptions options;
@@ -214,9 +360,11 @@ TEST(GravityBatchTest, TiltStandardDeviationMatchesTheSpreadOverSeeds) {
   options.batch.bandwidth_hz = 1.0;
   options.prior_orders = {};  // batch.prior_order, 2, alone
   constexpr int kSeeds = 40;
+  const Series3 start(data.frames.size(), Vec3(0.0, kL, 0.0));
   for (int seed = 1; seed <= kSeeds; ++seed) {
-    const testing::NoisyCase c = testing::MakeNoisyCase("1", 6.0, seed);
-    const GravityBatchResult r = RunGravityBatch(c.prepared, c.frames, c.start, c.g, options);
+    const PreparedRecording p = WithWhiteNoise(ExactPrepared(data), 0.0076, 2.75e-5, 2, seed);
+    const GravityBatchResult r =
+        RunGravityBatch(p, MakeFrames(p), start, data.params.pendulum.gravity_m_s2, options);
     tilts.push_back(r.initial_tilt_rad);
     predicted += r.tilt_sd_rad / kSeeds;
   }
@@ -255,6 +403,8 @@ TEST(GravityBatchTest, RemovingTheFamilyGivesOneAnswerForEveryShiftedMember) {
   const PreparedRecording p = Turning(100.0, 8.0);
   const std::size_t n = p.size();
   const double gamma = 0.4, b = 0.003;
+  const GravityTrack track = GravityTrack::Planar(p, 9.8, true);
+  const Eigen::VectorXd theta = Theta({gamma, b});
   const std::vector<double> turn = gravity::IntegratedTurn(p);
   const Eigen::Vector2d d(0.012, -0.007);
   Series3 r(n), member(n), constant(n, Vec3(0.01, kL, 0.0));
@@ -269,9 +419,9 @@ TEST(GravityBatchTest, RemovingTheFamilyGivesOneAnswerForEveryShiftedMember) {
     member[k].head<2>() += rt * d;
     constant[k].head<2>() += rt * d;
   }
-  const Vec3 d0 = gravity::RemoveFamily(p, w, gamma, b, r);
-  const Vec3 d1 = gravity::RemoveFamily(p, w, gamma, b, member);
-  gravity::RemoveFamily(p, w, gamma, b, constant);
+  const Vec3 d0 = gravity::RemoveFamily(track, theta, w, r);
+  const Vec3 d1 = gravity::RemoveFamily(track, theta, w, member);
+  gravity::RemoveFamily(track, theta, w, constant);
   double worst = 0.0, worst_constant = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     worst = std::max(worst, (member[k] - r[k]).norm());
@@ -282,11 +432,88 @@ TEST(GravityBatchTest, RemovingTheFamilyGivesOneAnswerForEveryShiftedMember) {
   EXPECT_LT(((d1 - d0).head<2>() - d).norm(), 1e-12);
 }
 
+TEST(GravityBatchTest, RemovingTheFamilyIn3DGivesOneAnswerForEveryShiftedMember) {
+  // (GB6) in 3-D: r and r + Q_k^T d (d in the frame of the sensor at t_0, Q_k the ball
+  // joint's turn by its gyro and bias) give the same series, and the shifts differ by d.
+  const testing::BallJointData data = testing::MakeBallJointData(true, 8.0);
+  const PreparedRecording& p = data.prepared;
+  const GravityTrack track = GravityTrack::Spatial(p, data.g, -Vec3::UnitY(), true);
+  const Eigen::VectorXd theta = Theta({0.1, -0.2, 0.002, -0.001, 0.003});
+  const std::vector<Eigen::Matrix3d> rt = track.Rotations(theta);
+  const Vec3 d(0.012, -0.007, 0.02);
+  Series3 r = data.truth, member = data.truth;
+  std::vector<double> w(p.size(), 1.0);
+  for (std::size_t k = 0; k < p.size(); k += 7) w[k] = 0.0;
+  for (std::size_t k = 0; k < p.size(); ++k) member[k] += rt[k] * d;
+  const Vec3 d0 = gravity::RemoveFamily(track, theta, w, r);
+  const Vec3 d1 = gravity::RemoveFamily(track, theta, w, member);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < p.size(); ++k) worst = std::max(worst, (member[k] - r[k]).norm());
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_LT((d1 - d0 - d).norm(), 1e-12);
+}
+
+TEST(GravityBatchTest, RecoversGravityBiasAndSeriesOnTheExactBallJoint) {
+  // The exact ball joint (20 s, r varying by 4-15 mm in every component), the gyro given a
+  // bias of (0.01, -0.005, 0.008) rad/s that the data carry in omega only, started from a
+  // constant vector 36 mm off. Measured: u within 2.3e-6 rad, b within 5.4e-7 rad/s, r 0.008 mm.
+  const testing::BallJointData data = testing::MakeBallJointData(true);
+  PreparedRecording prepared = data.prepared;
+  const Vec3 bias(0.01, -0.005, 0.008);
+  for (Vec3& w : prepared.omega) w += bias;
+  const Series3 start(data.truth.size(), Vec3(0.03, 0.37, 0.05));
+  GravityBatchOptions options;
+  options.batch.free_z = true;
+  options.batch.smoothing = BatchSmoothing::kFixedBandwidth;
+  options.batch.bandwidth_hz = 2.0;
+  const GravityBatchResult result =
+      RunGravityBatch(prepared, MakeFrames(prepared), start, data.g, options);
+  const Vec3 u = testing::BallJointRotation(0.0).transpose() * -Vec3::UnitZ();
+  EXPECT_LT(std::acos(std::min(1.0, result.initial_gravity_direction.dot(u))), 1e-5);
+  EXPECT_NEAR(result.initial_tilt_rad, std::acos(-u.y()), 1e-5);
+  EXPECT_LT((result.gyro_bias_rad_s - bias).norm(), 1e-6);
+  EXPECT_LT(RmseMm(result.r, data.truth), 0.05);
+  EXPECT_FALSE(result.tilt_poorly_determined) << result.tilt_sd_rad;
+  EXPECT_EQ(result.gravity_in_plane_m_s2, data.g);
+}
+
+TEST(GravityBatchTest, SpatialTiltStandardDeviationMatchesTheSpreadOverSeeds) {
+  // (GB5) in 3-D against the spread of u over 30 seeds of 8 s of the exact ball joint with the
+  // paper's noise laid on directly, at a fixed bandwidth: the worst direction's sd against the
+  // largest principal sd of the directions' spread, ratio within [0.6, 1.5] (0.90 measured;
+  // 1.56 with the old sigma^2, which assumed tr(A R A) = tr(A R): tr A is 0.71 x 3 N here).
+  GravityBatchOptions options;
+  options.batch.free_z = true;
+  options.batch.smoothing = BatchSmoothing::kFixedBandwidth;
+  options.batch.bandwidth_hz = 1.0;
+  options.prior_orders = {};
+  constexpr int kSeeds = 30;
+  const testing::BallJointData data = testing::MakeBallJointData(true, 8.0);
+  const Series3 start(data.truth.size(), Vec3(0.03, 0.37, 0.05));
+  std::vector<Vec3> directions;
+  double predicted = 0.0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const PreparedRecording p = WithWhiteNoise(data.prepared, 0.0076, 2.75e-5, 3, seed);
+    const GravityBatchResult r = RunGravityBatch(p, MakeFrames(p), start, data.g, options);
+    directions.push_back(r.initial_gravity_direction);
+    predicted += r.tilt_sd_rad / kSeeds;
+  }
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& u : directions) mean += u / kSeeds;
+  Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
+  for (const Vec3& u : directions) spread += (u - mean) * (u - mean).transpose() / (kSeeds - 1);
+  const double largest =
+      std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(spread).eigenvalues()[2]);
+  const double ratio = largest / predicted;
+  EXPECT_GT(ratio, 0.6) << "spread " << largest << " rad, predicted " << predicted;
+  EXPECT_LT(ratio, 1.5) << "spread " << largest << " rad, predicted " << predicted;
+}
+
 TEST(GravityBatchTest, RefusesWhatItDoesNotBuild) {
   GravityBatchOptions options;
   EXPECT_EQ(options.Validate(100.0), "");
   options.batch.free_z = true;
-  EXPECT_NE(options.Validate(100.0).find("3-D"), std::string::npos);
+  EXPECT_EQ(options.Validate(100.0), "");
   options = {};
   options.batch.robust_scale_m_s2 = 0.1;
   EXPECT_NE(options.Validate(100.0).find("robust"), std::string::npos);

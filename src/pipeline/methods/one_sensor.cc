@@ -42,18 +42,22 @@ MethodRun RunBatchModel(const MethodContext& c, bool kinematic) {
 MethodRun RunKinematicBatch(const MethodContext& c) { return RunBatchModel(c, true); }
 MethodRun RunRigidBatch(const MethodContext& c) { return RunBatchModel(c, false); }
 
-// Started from the post-filtered SFO series, as batch is; planar (its entry is not three_d).
+// Started from the post-filtered SFO series, as batch is; 3-D (GB7) when every component is
+// observable. gyro_bias_deg_s: the bias about the hinge's axis in the plane (signed), its
+// magnitude in 3-D.
 MethodRun RunGravityBatchEntry(const MethodContext& c) {
   estimate::GravityBatchOptions options = c.options.gravity_batch;
   options.batch = c.options.batch;
   options.batch.preparation = c.options.prep;
+  options.batch.free_z = Full(c);
   estimate::GravityBatchResult result = estimate::RunGravityBatch(
       c.prepared, c.frames, c.Need(Method::kSfo).r, c.gravity_m_s2, options, c.frame_weights);
   constexpr double kDeg = 180.0 / std::numbers::pi;
   MethodRun run;
   run.r = std::move(result.r);
   run.settings = {result.bandwidth_hz, static_cast<double>(result.prior_order),
-                  kDeg * result.tilt_sd_rad, kDeg * result.gyro_bias_rad_s};
+                  kDeg * result.tilt_sd_rad,
+                  kDeg * (Full(c) ? result.gyro_bias_rad_s.norm() : result.gyro_bias_rad_s.z())};
   if (result.tilt_poorly_determined) {
     std::ostringstream out;
     out << "the initial tilt is poorly determined: its standard deviation is "
@@ -108,8 +112,7 @@ MethodEntry GravityBatch() {
                   .label = "gravity batch",
                   .description =
                       "all frames jointly, gravity's direction from the integrated gyro (tilt and "
-                      "gyro bias estimated), smoothing by correlated GCV; planar motion"};
-  info.three_d = false;
+                      "gyro bias estimated), smoothing by correlated GCV"};
   info.needs = {Method::kSfo};
   info.settings = {"bandwidth_hz", "prior_order", "tilt_sd_deg", "gyro_bias_deg_s"};
   info.options = "batch, gravity_batch, prep";
