@@ -336,6 +336,17 @@ Eigen::VectorXd GravityModel::ApplyTranspose(const Eigen::VectorXd& v) const {
   return out;
 }
 
+Eigen::VectorXd GravityModel::PriorTranspose(double lambda, const Eigen::VectorXd& v) const {
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(columns());
+  for (std::size_t k = 0; k + m_ < n_; ++k) {
+    for (int a = 0; a < c_; ++a) {
+      for (int j = 0; j <= m_; ++j)
+        out[c_ * (k + j) + a] += lambda * coefficients_[j] * v[c_ * k + a];
+    }
+  }
+  return out;
+}
+
 Eigen::VectorXd GravityModel::PriorResiduals(double lambda, const Eigen::VectorXd& x) const {
   Eigen::VectorXd out(prior_rows());
   for (std::size_t k = 0; k + m_ < n_; ++k) {
@@ -357,32 +368,67 @@ class Profile {
   using Scalar = double;
   enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = Eigen::Dynamic };
 
-  Profile(const GravityModel& model, const BandedLdlt& ldlt, double lambda)
+  Profile(GravityModel& model, BandedLdlt& ldlt, double lambda)
       : model_(model), ldlt_(ldlt), lambda_(lambda) {}
 
   int NumResiduals() const { return model_.columns() + model_.prior_rows(); }
   int NumParameters() const { return model_.track().parameters(); }
 
-  bool operator()(const double* theta, double* residuals, double* jacobian) const {
-    const int p = NumParameters();
+  bool operator()(const double* theta_data, double* residuals, double* jacobian) const {
+    const int p = NumParameters(), rows = NumResiduals(), data = model_.columns();
+    const Eigen::VectorXd theta = Eigen::Map<const Eigen::VectorXd>(theta_data, p);
     Eigen::VectorXd wy;
     Eigen::MatrixXd d_theta;
-    model_.Targets(Eigen::Map<const Eigen::VectorXd>(theta, p), wy,
-                   jacobian != nullptr ? &d_theta : nullptr);
-    const int rows = NumResiduals(), data = model_.columns();
+    Prepare(theta);
+    model_.Targets(theta, wy, jacobian != nullptr ? &d_theta : nullptr);
     Fill(wy, residuals, data);
     if (jacobian != nullptr) {
-      for (int j = 0; j < p; ++j) Fill(d_theta.col(j), jacobian + j * rows, data);
+      const int first_bias =
+          model_.track().estimate_bias() ? (model_.dimensions() == 2 ? 1 : 2) : p;
+      for (int j = 0; j < first_bias; ++j) Fill(d_theta.col(j), jacobian + j * rows, data);
+      // The bias moves K and the Coriolis term too, so H: its columns by central differences,
+      // of a step where the solves' rounding (dominant below 1e-6 rad/s) and the truncation
+      // (h^2 (b's effect over the record)^2) are both below 1e-5 of the column.
+      const double h = 1e-5;
+      Eigen::VectorXd plus(rows), minus(rows);
+      for (int j = first_bias; j < p; ++j) {
+        Eigen::VectorXd t = theta;
+        t[j] = theta[j] + h;
+        Residuals(t, plus.data());
+        t[j] = theta[j] - h;
+        Residuals(t, minus.data());
+        Eigen::Map<Eigen::VectorXd>(jacobian + j * rows, rows) = (plus - minus) / (2 * h);
+      }
+      Prepare(theta);
     }
     return std::isfinite(Eigen::Map<const Eigen::VectorXd>(residuals, rows).squaredNorm());
   }
 
-  // x(theta) for the targets W y.
+  // K, the Coriolis term and H at theta's bias (rebuilt and factored when it moved).
+  void Prepare(const Eigen::VectorXd& theta) const {
+    const Vec3 b = model_.track().Bias(theta);
+    if (b == model_.bias() && factored_) return;
+    model_.SetBias(b);
+    if (ldlt_.Factor(model_.NormalMatrix(lambda_)) != Eigen::Success) {
+      throw RunFailure("gravity_batch: the normal matrix at lambda " + std::to_string(lambda_) +
+                       " is not positive definite");
+    }
+    factored_ = true;
+  }
+
+  // x(theta) for the targets W y (H prepared).
   Eigen::VectorXd Solution(const Eigen::VectorXd& wy) const {
     return ldlt_.Solve(model_.ApplyTranspose(wy));
   }
 
  private:
+  void Residuals(const Eigen::VectorXd& theta, double* out) const {
+    Prepare(theta);
+    Eigen::VectorXd wy;
+    model_.Targets(theta, wy, nullptr);
+    Fill(wy, out, model_.columns());
+  }
+
   // out[0, data) = v - J x, out[data, ...) = lambda P x, x = H^-1 J^T v.
   void Fill(const Eigen::VectorXd& v, double* out, int data) const {
     const Eigen::VectorXd x = Solution(v);
@@ -391,9 +437,10 @@ class Profile {
         model_.PriorResiduals(lambda_, x);
   }
 
-  const GravityModel& model_;
-  const BandedLdlt& ldlt_;
+  GravityModel& model_;
+  BandedLdlt& ldlt_;
   double lambda_;
+  mutable bool factored_ = false;
 };
 
 const char* StatusName(ceres::TinySolver<Profile>::Status status) {
@@ -410,7 +457,7 @@ const char* StatusName(ceres::TinySolver<Profile>::Status status) {
 
 }  // namespace
 
-ProfileSolve SolveProfile(const GravityModel& model, const BandedLdlt& ldlt, double lambda,
+ProfileSolve SolveProfile(GravityModel& model, BandedLdlt& ldlt, double lambda,
                           const Eigen::VectorXd& theta_start, const BatchOptions& options) {
   Profile profile(model, ldlt, lambda);
   Eigen::VectorXd theta = theta_start;
@@ -427,10 +474,12 @@ ProfileSolve SolveProfile(const GravityModel& model, const BandedLdlt& ldlt, dou
   const auto& summary = solver.Solve(profile, &theta);
 
   ProfileSolve out;
+  out.lambda = lambda;
   out.theta = theta;
   out.iterations = summary.iterations;
   out.converged = summary.status != Solver::HIT_MAX_ITERATIONS && theta.allFinite();
   out.termination = StatusName(summary.status);
+  profile.Prepare(out.theta);
   Eigen::VectorXd wy;
   model.Targets(out.theta, wy, nullptr);
   out.x = profile.Solution(wy);
@@ -444,12 +493,19 @@ ProfileSolve SolveProfile(const GravityModel& model, const BandedLdlt& ldlt, dou
   return out;
 }
 
-void ProfileJacobian(const GravityModel& model, const BandedLdlt& ldlt, ProfileSolve& solve) {
-  Eigen::VectorXd wy;
-  model.Targets(solve.theta, wy, &solve.wy_theta);
-  solve.z = solve.wy_theta;
-  for (int i = 0; i < solve.z.cols(); ++i) {
-    solve.z.col(i) -= model.Apply(ldlt.Solve(model.ApplyTranspose(solve.wy_theta.col(i))));
+void ProfileJacobian(GravityModel& model, BandedLdlt& ldlt, ProfileSolve& solve) {
+  const Profile profile(model, ldlt, solve.lambda);
+  const int p = profile.NumParameters(), rows = profile.NumResiduals(), data = model.columns();
+  Eigen::VectorXd residuals(rows);
+  solve.g.resize(rows, p);
+  profile(solve.theta.data(), residuals.data(), solve.g.data());
+  // M_j = G_d,j - J H^-1 (J^T G_d,j - (lambda P)^T G_p,j): the noise's effect on G^T r.
+  solve.m.resize(data, p);
+  for (int j = 0; j < p; ++j) {
+    const Eigen::VectorXd gd = solve.g.col(j).head(data), gp = solve.g.col(j).tail(rows - data);
+    solve.m.col(j) =
+        gd -
+        model.Apply(ldlt.Solve(model.ApplyTranspose(gd) - model.PriorTranspose(solve.lambda, gp)));
   }
 }
 
@@ -486,14 +542,13 @@ double ResidualDegrees(const GravityModel& model, const BandedLdlt& ldlt,
 
 Eigen::MatrixXd ThetaCovariance(const ProfileSolve& solve, const std::vector<double>& row_rho,
                                 double degrees) {
-  const Eigen::MatrixXd& z = solve.z;
-  Eigen::MatrixXd rz(z.rows(), z.cols());
-  for (Eigen::Index j = 0; j < z.cols(); ++j) rz.col(j) = ApplyCorrelation(row_rho, z.col(j));
-  const Eigen::MatrixXd s = solve.wy_theta.transpose() * z;
-  const Eigen::MatrixXd s_inverse = s.inverse();
+  const Eigen::MatrixXd& m = solve.m;
+  Eigen::MatrixXd rm(m.rows(), m.cols());
+  for (Eigen::Index j = 0; j < m.cols(); ++j) rm.col(j) = ApplyCorrelation(row_rho, m.col(j));
+  const Eigen::MatrixXd s_inverse = (solve.g.transpose() * solve.g).inverse();
   const double sigma2 =
       degrees > 0.0 ? solve.rss / degrees : std::numeric_limits<double>::infinity();
-  return sigma2 * s_inverse * (z.transpose() * rz) * s_inverse.transpose();
+  return sigma2 * s_inverse * (m.transpose() * rm) * s_inverse.transpose();
 }
 
 std::vector<double> InterleavedCorrelation(const std::vector<double>& rho, int components) {
@@ -633,13 +688,9 @@ struct GravityPoint {
   ProfileSolve solve;
 };
 
-GravityPoint SolvePoint(const GravityModel& model, BandedLdlt& ldlt, double lambda,
+GravityPoint SolvePoint(GravityModel& model, BandedLdlt& ldlt, double lambda,
                         const Eigen::VectorXd& theta, const GravityBatchOptions& options,
                         const std::vector<double>& row_rho, double components) {
-  if (ldlt.Factor(model.NormalMatrix(lambda)) != Eigen::Success) {
-    throw RunFailure("gravity_batch: the normal matrix at lambda " + std::to_string(lambda) +
-                     " is not positive definite");
-  }
   GravityPoint out;
   out.solve = gravity::SolveProfile(model, ldlt, lambda, theta, options.batch);
   const InfluenceTraces traces = batch::TracesFromFactor(ldlt, model.rows(), row_rho);
@@ -654,7 +705,7 @@ GravityPoint SolvePoint(const GravityModel& model, BandedLdlt& ldlt, double lamb
   return out;
 }
 
-// Every order's search, and the winner's model (for the bias refresh and (GB5)).
+// Every order's search, and the winner's model (for (GB5)).
 struct OrderChoice {
   std::unique_ptr<GravityModel> model;
   GravityPoint best;
@@ -691,27 +742,6 @@ OrderChoice SearchOrder(const PreparedRecording& prepared, const std::vector<dou
   return out;
 }
 
-// The bias in K and the Coriolis term: rebuilt from the chosen point's b, and the point
-// solved again, until b settles.
-void RefreshBias(const GravityBatchOptions& options, const std::vector<double>& row_rho,
-                 double components, OrderChoice& choice, GravityBatchResult& result) {
-  constexpr int kBiasRefreshes = 3;
-  GravityPoint& best = choice.best;
-  const GravityTrack& track = choice.model->track();
-  BandedLdlt ldlt;
-  for (int i = 0; i < kBiasRefreshes && options.estimate_gyro_bias &&
-                  (track.Bias(best.solve.theta) - choice.model->bias()).norm() > 1e-9;
-       ++i) {
-    choice.model->SetBias(track.Bias(best.solve.theta));
-    const double bandwidth = best.point.bandwidth_hz;
-    best = SolvePoint(*choice.model, ldlt, best.point.lambda, best.solve.theta, options, row_rho,
-                      components);
-    best.point.bandwidth_hz = bandwidth;
-    result.iterations += best.point.iterations;
-    ++result.bias_refreshes;
-  }
-}
-
 // Throws std::invalid_argument for sizes, a frame count or a gravity RunGravityBatch cannot
 // take.
 void CheckInputs(const PreparedRecording& prepared, const std::vector<Frame>& frames,
@@ -735,9 +765,10 @@ void CheckInputs(const PreparedRecording& prepared, const std::vector<Frame>& fr
 void FillResult(OrderChoice& choice, const std::vector<double>& rho, double components,
                 const GravityBatchOptions& options, GravityBatchResult& result) {
   GravityPoint& best = choice.best;
-  const GravityModel& model = *choice.model;
+  GravityModel& model = *choice.model;
   const GravityTrack& track = model.track();
-  // (GB5) needs Z at the chosen point: H factored there again (the grid moved on).
+  // (GB5) needs Z at the chosen point: K and H there again (the grid moved on).
+  model.SetBias(track.Bias(best.solve.theta));
   BandedLdlt ldlt(model.NormalMatrix(best.point.lambda));
   if (ldlt.info() != Eigen::Success) {
     throw RunFailure(
@@ -832,7 +863,6 @@ GravityBatchResult RunGravityBatch(const PreparedRecording& prepared,
         SearchOrder(prepared, w, *track, options, m, stiffness, theta, row_rho, components, result);
     if (!choice.model || o.best.point.gcv < choice.best.point.gcv) choice = std::move(o);
   }
-  RefreshBias(options, row_rho, components, choice, result);
   FillResult(choice, rho, components, options, result);
   if (options.family == GravityFamily::kLeastMoving) {
     result.family_shift_m =

@@ -34,25 +34,31 @@
 // sin(theta) rotation 12.4 / 32.4 / 30.3; V picked the best of the three in each but the
 // last, where it picked m = 1 (12.4 against 30.3; m = 3 never won, so it is not tried).
 //
-// How it is solved. For fixed (gamma, b) (GB1) is linear in x, and its normal matrix
+// How it is solved. For fixed theta (GB1) is linear in x, and its normal matrix
 //
-//   H = J^T W^2 J + lambda^2 P^T P                                            (GB4)
+//   H(b) = J(b)^T W^2 J(b) + lambda^2 P^T P                                   (GB4)
 //
-// is banded (half-bandwidth max(5, 2 m); in 3-D max(8, 3 m)) and independent of gamma: per grid
-// point H is factored once (banded L D L^T), and (gamma, b) found by variable projection, x(theta)
-// = H^-1 J^T W^2 y(theta), y_k = f_k + g_k - K_k[:, Z] z_fixed, the profile cost minimised by
-// ceres::TinySolver with its exact Jacobian (one back-substitution per parameter). The bias
-// enters K and the Coriolis term as well: those are rebuilt from the chosen grid point's b
-// and the point solved again until b settles (at most kBiasRefreshes times). tr A and
-// tr(A R) come from the factorisation (batch_gcv.h, (G2)); the p = 1 or 2 global unknowns
-// are left out of them (they add at most p to tr(A R), against 2 N of thousands).
+// is banded (half-bandwidth max(5, 2 m); in 3-D max(8, 3 m)); it depends on the bias b (K and
+// the Coriolis term use omega - b) and not on the tilt. theta is found by variable projection,
+// x(theta) = H(b)^-1 J(b)^T W^2 y(theta), y_k = f_k + g_k - K_k[:, Z] z_fixed, the profile cost
+// minimised by ceres::TinySolver: H is rebuilt and factored (banded L D L^T) whenever b moves,
+// the tilt's Jacobian columns are exact (one back-substitution each), the bias's central
+// differences of the whole profile (step 1e-5 rad/s), since b moves H as well. (Holding K at a
+// previous b and re-solving until b settles is not the same problem and does not converge in
+// 3-D: on the ball joint with a 0.02 rad/s bias it ran away to 1.5 rad/s in 30 rounds; with the
+// consistent profile the bias's magnitude comes out within 0.3 % on four seeds.) tr A and
+// tr(A R) come from the factorisation (batch_gcv.h, (G2)); the p <= 5 global unknowns are left
+// out of them (they add at most p to tr(A R), against c N of thousands).
 //
-// What the data say about the tilt. Linearised at the solution, with Y = dy/dtheta,
-// Z = W (Y - J H^-1 J^T W^2 Y) and S = (W Y)^T Z,
+// What the data say about the tilt. Linearised at the solution, with G the derivative of the
+// stacked residuals (data rows G_d, prior rows G_p) in theta and M = G_d - J H^-1 (J^T G_d -
+// (lambda P)^T G_p) the noise's way into G^T r,
 //
-//   Cov(theta) = sigma^2 S^-1 (Z^T R Z) S^-1,   sigma^2 = RSS / tr((I - A) R (I - A)),  (GB5)
+//   Cov(theta) = sigma^2 (G^T G)^-1 (M^T R M) (G^T G)^-1,
+//   sigma^2 = RSS / tr((I - A) R (I - A)),                                     (GB5)
 //
-// a sandwich that keeps the residuals' correlation; the denominator, E[RSS] / sigma^2 at the
+// (M = (I - A) W dy/dtheta and G^T G = (W dy/dtheta)^T M for the tilt, H not moving with it);
+// a sandwich that keeps the residuals' correlation. sigma^2's denominator, E[RSS] / sigma^2 at the
 // truth, is c N - 2 tr(A R) + tr(A R A), the last by Hutchinson's estimator (32 Rademacher
 // probes of a fixed seed, about 1 % on tr(A R A)). The smoothing-spline habit RSS / (c N -
 // tr(A R)) assumes tr(A R A) = tr(A R), far off when tr A is most of c N (0.6-0.7 x at the
@@ -169,7 +175,6 @@ struct GravityBatchResult : BatchDiagnostics {
   Vec3 gyro_bias_rad_s = Vec3::Zero();            // b of (GB2) (about Z) or (GB7)
   double gyro_bias_sd_rad_s = 0.0;
   double gravity_in_plane_m_s2 = 0.0;  // g_p (3-D: g)
-  int bias_refreshes = 0;              // times K was rebuilt from a new b
   double family_shift_m = 0.0;         // kLeastMoving: |d| of (GB6), what was taken out (m); else 0
 };
 

@@ -119,6 +119,8 @@ class GravityModel {
   Eigen::VectorXd ApplyTranspose(const Eigen::VectorXd& v) const;
   // lambda P x, the prior's residuals ((M4) of batch_model.h on each component).
   Eigen::VectorXd PriorResiduals(double lambda, const Eigen::VectorXd& x) const;
+  // (lambda P)^T v for v of prior_rows() values.
+  Eigen::VectorXd PriorTranspose(double lambda, const Eigen::VectorXd& v) const;
   int prior_rows() const { return static_cast<int>(c_ * (n_ - m_)); }
 
  private:
@@ -145,14 +147,16 @@ struct ProfileSolve {
   int iterations = 0;
   bool converged = false;
   std::string termination;
-  // d(W e)/dtheta at the solution (Z of (GB5)) and W Y, c n x p: ProfileJacobian's.
-  Eigen::MatrixXd z, wy_theta;
+  double lambda = 0.0;
+  // ProfileJacobian's: G, the derivative of (GB3)'s stacked residuals (data, then prior) in
+  // theta at the solution, and M of (GB5), c n x p.
+  Eigen::MatrixXd g, m;
 };
-ProfileSolve SolveProfile(const GravityModel& model, const BandedLdlt& ldlt, double lambda,
+ProfileSolve SolveProfile(GravityModel& model, BandedLdlt& ldlt, double lambda,
                           const Eigen::VectorXd& theta, const BatchOptions& options);
 
-// Fills solve.z and solve.wy_theta, with H at the solve's lambda factored in ldlt.
-void ProfileJacobian(const GravityModel& model, const BandedLdlt& ldlt, ProfileSolve& solve);
+// Fills solve.g and solve.m at solve.theta (the model's bias and ldlt are left there).
+void ProfileJacobian(GravityModel& model, BandedLdlt& ldlt, ProfileSolve& solve);
 
 // (GB5)'s residual degrees of freedom, E[RSS] / sigma^2 for noise of correlation R on the
 // rows of positive weight: tr((I - A) R (I - A)) = c N - 2 tr(A R) + tr(A R A), the last by
@@ -163,7 +167,7 @@ double ResidualDegrees(const GravityModel& model, const BandedLdlt& ldlt,
                        const std::vector<double>& row_rho, double components,
                        double correlated_trace);
 
-// (GB5): theta's covariance from a solve (ProfileJacobian's z and wy_theta filled), the rows'
+// (GB5): theta's covariance from a solve (ProfileJacobian's g and m filled), the rows'
 // correlation row_rho and the residual degrees of freedom.
 Eigen::MatrixXd ThetaCovariance(const ProfileSolve& solve, const std::vector<double>& row_rho,
                                 double degrees);

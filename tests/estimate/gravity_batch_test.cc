@@ -213,32 +213,51 @@ TEST(GravityBatchTest, GravityJacobianMatchesFiniteDifferences) {
 }
 
 TEST(GravityBatchTest, ProfileJacobianMatchesFiniteDifferences) {
-  // Z of (GB5), d(W e)/dtheta with x = x(theta) re-solved, against central differences.
+  // G of (GB5), the stacked residuals' derivative in theta with x = x(theta) re-solved and, for
+  // the bias, K, the Coriolis term and H rebuilt, against central differences of step 1e-4 (the
+  // bias's columns are themselves differences, of step 1e-5: a step of 1e-6 there misses by
+  // 3e-5 of the column, from the solves' rounding). And M at a bias-free theta, where
+  // H does not move: M = (I - A) W Y, the fixed-H form.
   for (bool spatial : {false, true}) {
     SCOPED_TRACE(spatial ? "3-D" : "planar");
     ModelCase c(spatial);
     GravityModel model(c.prepared, c.w, c.options, c.track);
-    model.SetBias(c.track.Bias(c.theta));
     const double lambda = 0.5;
-    BandedLdlt ldlt(model.NormalMatrix(lambda));
-    ASSERT_EQ(ldlt.info(), Eigen::Success);
+    BandedLdlt ldlt;
     BatchOptions options;
-    options.max_iterations = 1;  // where it stops does not matter: Z is evaluated there
+    options.max_iterations = 1;  // where it stops does not matter: G is evaluated there
     gravity::ProfileSolve s = gravity::SolveProfile(model, ldlt, lambda, c.theta, options);
     gravity::ProfileJacobian(model, ldlt, s);
     auto residual = [&](const Eigen::VectorXd& theta) {
+      model.SetBias(c.track.Bias(theta));
+      const BandedLdlt h(model.NormalMatrix(lambda));
       Eigen::VectorXd wy;
       model.Targets(theta, wy, nullptr);
-      const Eigen::VectorXd x = ldlt.Solve(model.ApplyTranspose(wy));
-      return Eigen::VectorXd(wy - model.Apply(x));
+      const Eigen::VectorXd x = h.Solve(model.ApplyTranspose(wy));
+      Eigen::VectorXd out(model.columns() + model.prior_rows());
+      out << wy - model.Apply(x), model.PriorResiduals(lambda, x);
+      return out;
     };
-    const double h = 1e-6;
+    const double h = 1e-4;
     for (int j = 0; j < c.track.parameters(); ++j) {
       Eigen::VectorXd plus = s.theta, minus = s.theta;
       plus[j] += h;
       minus[j] -= h;
       const Eigen::VectorXd fd = (residual(plus) - residual(minus)) / (2 * h);
-      EXPECT_LT((fd - s.z.col(j)).cwiseAbs().maxCoeff(), 1e-6 * s.z.col(j).cwiseAbs().maxCoeff())
+      EXPECT_LT((fd - s.g.col(j)).cwiseAbs().maxCoeff(), 1e-5 * s.g.col(j).cwiseAbs().maxCoeff())
+          << "parameter " << j;
+    }
+    const int tilt = spatial ? 2 : 1;
+    gravity::ProfileSolve unbiased = s;
+    unbiased.theta.tail(c.track.parameters() - tilt).setZero();
+    gravity::ProfileJacobian(model, ldlt, unbiased);  // leaves K and H at b = 0
+    Eigen::VectorXd wy;
+    Eigen::MatrixXd wy_theta;
+    model.Targets(unbiased.theta, wy, &wy_theta);
+    for (int j = 0; j < tilt; ++j) {
+      const Eigen::VectorXd z =
+          wy_theta.col(j) - model.Apply(ldlt.Solve(model.ApplyTranspose(wy_theta.col(j))));
+      EXPECT_LT((unbiased.m.col(j) - z).cwiseAbs().maxCoeff(), 1e-9 * z.cwiseAbs().maxCoeff())
           << "parameter " << j;
     }
   }
@@ -348,7 +367,7 @@ PreparedRecording WithWhiteNoise(PreparedRecording p, double acc_sigma, double g
 TEST(GravityBatchTest, TiltStandardDeviationMatchesTheSpreadOverSeeds) {
   // (GB5) against the spread of the estimated tilt over 40 noise seeds, 6 s of case 1 exactly
   // with the paper's noise (0.0076 m/s^2, 2.75e-5 rad/s per axis) at a fixed bandwidth (so that
-  // only the noise varies): their ratio within [0.7, 1.4] (1.18 measured: the gyro's noise,
+  // only the noise varies): their ratio within [0.7, 1.4] (1.16 measured: the gyro's noise,
   // integrated into g_k, is not in (GB5); the spread's own sampling error over 40 seeds is
   // about 11%). tr A is 0.63 x 2 N here: the old sigma^2 = RSS / (2 N - tr(A R)), which assumes
   // tr(A R A) = tr(A R), gave 1.56 in 3-D (below).
@@ -480,7 +499,7 @@ TEST(GravityBatchTest, RecoversGravityBiasAndSeriesOnTheExactBallJoint) {
 TEST(GravityBatchTest, SpatialTiltStandardDeviationMatchesTheSpreadOverSeeds) {
   // (GB5) in 3-D against the spread of u over 30 seeds of 8 s of the exact ball joint with the
   // paper's noise laid on directly, at a fixed bandwidth: the worst direction's sd against the
-  // largest principal sd of the directions' spread, ratio within [0.6, 1.5] (0.90 measured;
+  // largest principal sd of the directions' spread, ratio within [0.6, 1.5] (0.89 measured;
   // 1.56 with the old sigma^2, which assumed tr(A R A) = tr(A R): tr A is 0.71 x 3 N here).
   GravityBatchOptions options;
   options.batch.free_z = true;
