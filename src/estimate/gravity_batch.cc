@@ -310,6 +310,66 @@ void GravityModel::Targets(const Eigen::VectorXd& theta, Eigen::VectorXd& wy,
       if (d_theta != nullptr) d_theta->row(i) = w * dg.row(3 * k + a);
     }
   }
+  if (d_theta == nullptr || c_ == 3 || !track_.estimate_bias()) return;
+  // Planar: K[:, Z] z_fixed moves with b_z too.
+  std::vector<double> rows(c_ * rows_.stride);
+  double dz[3];
+  for (std::size_t k = 0; k < n_; ++k) {
+    BiasRows(k, 2, rows.data(), dz);
+    for (int a = 0; a < c_; ++a) (*d_theta)(c_ * k + a, 1) -= dz[a];
+  }
+}
+
+void GravityModel::BiasRows(std::size_t k, int i, double* rows, double* z_target) const {
+  const Vec3 omega = prepared_.omega[k] - bias_;
+  const Vec3 e = Vec3::Unit(i);
+  // d/db_i of K = [alpha]x + [omega - b]x^2 and of 2 (omega - b) x r'.
+  const Eigen::Matrix3d dk = -(Skew(e) * Skew(omega) + Skew(omega) * Skew(e));
+  const batch::KinematicStencil& s = stencils_[k];
+  const double w = weights_[k];
+  const int stride = rows_.stride;
+  for (int a = 0; a < c_; ++a) {
+    double* row = rows + a * stride;
+    for (int j = 0; j < 3; ++j) {
+      for (int col = 0; col < c_; ++col) {
+        const double cross = -Vec3(e.cross(Vec3::Unit(col)))[a];
+        row[c_ * j + col] = w * ((j == s.centre ? dk(a, col) : 0.0) + 2.0 * s.d1[j] * cross);
+      }
+    }
+    z_target[a] = c_ == 2 ? w * dk(a, 2) * z_ : 0.0;
+  }
+}
+
+Eigen::VectorXd GravityModel::ApplyBiasDerivative(int i, const Eigen::VectorXd& x) const {
+  Eigen::VectorXd out(columns());
+  const int stride = rows_.stride;
+  std::vector<double> rows(c_ * stride);
+  double dz[3];
+  for (std::size_t k = 0; k < n_; ++k) {
+    BiasRows(k, i, rows.data(), dz);
+    const double* xk = x.data() + rows_.first[c_ * k];
+    for (int a = 0; a < c_; ++a) {
+      double sum = 0.0;
+      for (int p = 0; p < stride; ++p) sum += rows[a * stride + p] * xk[p];
+      out[c_ * k + a] = sum;
+    }
+  }
+  return out;
+}
+
+Eigen::VectorXd GravityModel::ApplyBiasDerivativeTranspose(int i, const Eigen::VectorXd& v) const {
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(columns());
+  const int stride = rows_.stride;
+  std::vector<double> rows(c_ * stride);
+  double dz[3];
+  for (std::size_t k = 0; k < n_; ++k) {
+    BiasRows(k, i, rows.data(), dz);
+    double* ok = out.data() + rows_.first[c_ * k];
+    for (int a = 0; a < c_; ++a) {
+      for (int p = 0; p < stride; ++p) ok[p] += rows[a * stride + p] * v[c_ * k + a];
+    }
+  }
+  return out;
 }
 
 Eigen::VectorXd GravityModel::Apply(const Eigen::VectorXd& x) const {
@@ -381,25 +441,23 @@ class Profile {
     Eigen::MatrixXd d_theta;
     Prepare(theta);
     model_.Targets(theta, wy, jacobian != nullptr ? &d_theta : nullptr);
-    Fill(wy, residuals, data);
+    const Eigen::VectorXd x = Fill(wy, residuals, data);
     if (jacobian != nullptr) {
       const int first_bias =
-          model_.track().estimate_bias() ? (model_.dimensions() == 2 ? 1 : 2) : p;
+          model_.track().estimate_bias() ? p - (model_.dimensions() == 2 ? 1 : 3) : p;
       for (int j = 0; j < first_bias; ++j) Fill(d_theta.col(j), jacobian + j * rows, data);
-      // The bias moves K and the Coriolis term too, so H: its columns by central differences,
-      // of a step where the solves' rounding (dominant below 1e-6 rad/s) and the truncation
-      // (h^2 (b's effect over the record)^2) are both below 1e-5 of the column.
-      const double h = 1e-5;
-      Eigen::VectorXd plus(rows), minus(rows);
+      // The bias moves J (K and the Coriolis term) as well: with u = d(W y) - dJ x and
+      // e = W y - J x, dx = H^-1 (J^T u + dJ^T e), d(W e) = u - J dx, d(lambda P x) = lambda P dx.
+      const Eigen::VectorXd e = Eigen::Map<const Eigen::VectorXd>(residuals, data);
       for (int j = first_bias; j < p; ++j) {
-        Eigen::VectorXd t = theta;
-        t[j] = theta[j] + h;
-        Residuals(t, plus.data());
-        t[j] = theta[j] - h;
-        Residuals(t, minus.data());
-        Eigen::Map<Eigen::VectorXd>(jacobian + j * rows, rows) = (plus - minus) / (2 * h);
+        const int axis = model_.dimensions() == 2 ? 2 : j - first_bias;
+        const Eigen::VectorXd u = d_theta.col(j) - model_.ApplyBiasDerivative(axis, x);
+        const Eigen::VectorXd dx =
+            ldlt_.Solve(model_.ApplyTranspose(u) + model_.ApplyBiasDerivativeTranspose(axis, e));
+        Eigen::Map<Eigen::VectorXd>(jacobian + j * rows, data) = u - model_.Apply(dx);
+        Eigen::Map<Eigen::VectorXd>(jacobian + j * rows + data, model_.prior_rows()) =
+            model_.PriorResiduals(lambda_, dx);
       }
-      Prepare(theta);
     }
     return std::isfinite(Eigen::Map<const Eigen::VectorXd>(residuals, rows).squaredNorm());
   }
@@ -422,19 +480,13 @@ class Profile {
   }
 
  private:
-  void Residuals(const Eigen::VectorXd& theta, double* out) const {
-    Prepare(theta);
-    Eigen::VectorXd wy;
-    model_.Targets(theta, wy, nullptr);
-    Fill(wy, out, model_.columns());
-  }
-
-  // out[0, data) = v - J x, out[data, ...) = lambda P x, x = H^-1 J^T v.
-  void Fill(const Eigen::VectorXd& v, double* out, int data) const {
-    const Eigen::VectorXd x = Solution(v);
+  // out[0, data) = v - J x, out[data, ...) = lambda P x, x = H^-1 J^T v; returns x.
+  Eigen::VectorXd Fill(const Eigen::VectorXd& v, double* out, int data) const {
+    Eigen::VectorXd x = Solution(v);
     Eigen::Map<Eigen::VectorXd>(out, data) = v - model_.Apply(x);
     Eigen::Map<Eigen::VectorXd>(out + data, model_.prior_rows()) =
         model_.PriorResiduals(lambda_, x);
+    return x;
   }
 
   GravityModel& model_;

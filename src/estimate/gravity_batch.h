@@ -42,8 +42,8 @@
 // the Coriolis term use omega - b) and not on the tilt. theta is found by variable projection,
 // x(theta) = H(b)^-1 J(b)^T W^2 y(theta), y_k = f_k + g_k - K_k[:, Z] z_fixed, the profile cost
 // minimised by ceres::TinySolver: H is rebuilt and factored (banded L D L^T) whenever b moves,
-// the tilt's Jacobian columns are exact (one back-substitution each), the bias's central
-// differences of the whole profile (step 1e-5 rad/s), since b moves H as well. (Holding K at a
+// and the Jacobian is exact, one back-substitution a column (the bias's through J as well:
+// dx = H^-1 (J^T u + dJ^T e), u = d(W y) - dJ x, e the residuals). (Holding K at a
 // previous b and re-solving until b settles is not the same problem and does not converge in
 // 3-D: on the ball joint with a 0.02 rad/s bias it ran away to 1.5 rad/s in 30 rounds; with the
 // consistent profile the bias's magnitude comes out within 0.3 % on four seeds.) tr A and

@@ -114,6 +114,11 @@ class GravityModel {
   SymmetricBand NormalMatrix(double lambda) const;
   // W y(theta) (c n values), and, when non-null, its c n x p derivative.
   void Targets(const Eigen::VectorXd& theta, Eigen::VectorXd& wy, Eigen::MatrixXd* d_theta) const;
+  // The rows' derivative in the bias's component i (0-2; planar: 2, about Z alone), at the
+  // current bias: dJ/db_i x and (dJ/db_i)^T v (c n values each). Targets' bias columns hold
+  // d(W y)/db_i whole: through g_k and through K[:, Z] z_fixed.
+  Eigen::VectorXd ApplyBiasDerivative(int i, const Eigen::VectorXd& x) const;
+  Eigen::VectorXd ApplyBiasDerivativeTranspose(int i, const Eigen::VectorXd& v) const;
   // J x (c n values) and J^T v (c n values).
   Eigen::VectorXd Apply(const Eigen::VectorXd& x) const;
   Eigen::VectorXd ApplyTranspose(const Eigen::VectorXd& v) const;
@@ -136,6 +141,9 @@ class GravityModel {
   batch::DataRows rows_;
   std::vector<double> z_target_;  // planar: K_k[:, Z] z_fixed's X-Y, weighted: part of W y
   SymmetricBand data_normal_, prior_normal_;
+
+  // dJ/db_i's rows of frame k (c rows of stride 3 c, row-major) and d(z_target)/db_i's c values.
+  void BiasRows(std::size_t k, int i, double* rows, double* z_target) const;
 };
 
 // One solve of (GB3) at one lambda with H factored: theta by variable projection.

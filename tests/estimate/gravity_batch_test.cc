@@ -214,10 +214,8 @@ TEST(GravityBatchTest, GravityJacobianMatchesFiniteDifferences) {
 
 TEST(GravityBatchTest, ProfileJacobianMatchesFiniteDifferences) {
   // G of (GB5), the stacked residuals' derivative in theta with x = x(theta) re-solved and, for
-  // the bias, K, the Coriolis term and H rebuilt, against central differences of step 1e-4 (the
-  // bias's columns are themselves differences, of step 1e-5: a step of 1e-6 there misses by
-  // 3e-5 of the column, from the solves' rounding). And M at a bias-free theta, where
-  // H does not move: M = (I - A) W Y, the fixed-H form.
+  // the bias, K, the Coriolis term and H rebuilt, against central differences of step 1e-4. And M
+  // at a bias-free theta, where H does not move: M = (I - A) W Y, the fixed-H form.
   for (bool spatial : {false, true}) {
     SCOPED_TRACE(spatial ? "3-D" : "planar");
     ModelCase c(spatial);
