@@ -284,6 +284,7 @@ void GravityModel::SetBias(const Vec3& bias) {
       }
     }
   }
+  bias_rows_current_ = false;
 }
 
 SymmetricBand GravityModel::NormalMatrix(double lambda) const {
@@ -312,62 +313,62 @@ void GravityModel::Targets(const Eigen::VectorXd& theta, Eigen::VectorXd& wy,
   }
   if (d_theta == nullptr || c_ == 3 || !track_.estimate_bias()) return;
   // Planar: K[:, Z] z_fixed moves with b_z too.
-  std::vector<double> rows(c_ * rows_.stride);
-  double dz[3];
-  for (std::size_t k = 0; k < n_; ++k) {
-    BiasRows(k, 2, rows.data(), dz);
-    for (int a = 0; a < c_; ++a) (*d_theta)(c_ * k + a, 1) -= dz[a];
-  }
+  UpdateBiasRows();
+  for (int i = 0; i < columns(); ++i) (*d_theta)(i, 1) -= bias_z_target_[2][i];
 }
 
-void GravityModel::BiasRows(std::size_t k, int i, double* rows, double* z_target) const {
-  const Vec3 omega = prepared_.omega[k] - bias_;
+void GravityModel::UpdateBiasRows() const {
+  if (bias_rows_current_) return;
+  bias_rows_current_ = true;
+  for (int i = c_ == 2 ? 2 : 0; i < 3; ++i) FillBiasRows(i);
+}
+
+void GravityModel::FillBiasRows(int i) const {
   const Vec3 e = Vec3::Unit(i);
-  // d/db_i of K = [alpha]x + [omega - b]x^2 and of 2 (omega - b) x r'.
-  const Eigen::Matrix3d dk = -(Skew(e) * Skew(omega) + Skew(omega) * Skew(e));
-  const batch::KinematicStencil& s = stencils_[k];
-  const double w = weights_[k];
   const int stride = rows_.stride;
-  for (int a = 0; a < c_; ++a) {
-    double* row = rows + a * stride;
-    for (int j = 0; j < 3; ++j) {
-      for (int col = 0; col < c_; ++col) {
-        const double cross = -Vec3(e.cross(Vec3::Unit(col)))[a];
-        row[c_ * j + col] = w * ((j == s.centre ? dk(a, col) : 0.0) + 2.0 * s.d1[j] * cross);
+  bias_rows_[i].assign(rows_.values.size(), 0.0);
+  bias_z_target_[i].assign(columns(), 0.0);
+  for (std::size_t k = 0; k < n_; ++k) {
+    const Vec3 omega = prepared_.omega[k] - bias_;
+    // d/db_i of K = [alpha]x + [omega - b]x^2 and of 2 (omega - b) x r'.
+    const Eigen::Matrix3d dk = -(Skew(e) * Skew(omega) + Skew(omega) * Skew(e));
+    const batch::KinematicStencil& s = stencils_[k];
+    const double w = weights_[k];
+    for (int a = 0; a < c_; ++a) {
+      double* row = bias_rows_[i].data() + (c_ * k + a) * stride;
+      for (int j = 0; j < 3; ++j) {
+        for (int col = 0; col < c_; ++col) {
+          const double cross = -Vec3(e.cross(Vec3::Unit(col)))[a];
+          row[c_ * j + col] = w * ((j == s.centre ? dk(a, col) : 0.0) + 2.0 * s.d1[j] * cross);
+        }
       }
+      if (c_ == 2) bias_z_target_[i][c_ * k + a] = w * dk(a, 2) * z_;
     }
-    z_target[a] = c_ == 2 ? w * dk(a, 2) * z_ : 0.0;
   }
 }
 
 Eigen::VectorXd GravityModel::ApplyBiasDerivative(int i, const Eigen::VectorXd& x) const {
+  UpdateBiasRows();
   Eigen::VectorXd out(columns());
   const int stride = rows_.stride;
-  std::vector<double> rows(c_ * stride);
-  double dz[3];
-  for (std::size_t k = 0; k < n_; ++k) {
-    BiasRows(k, i, rows.data(), dz);
-    const double* xk = x.data() + rows_.first[c_ * k];
-    for (int a = 0; a < c_; ++a) {
-      double sum = 0.0;
-      for (int p = 0; p < stride; ++p) sum += rows[a * stride + p] * xk[p];
-      out[c_ * k + a] = sum;
-    }
+  for (int r = 0; r < rows_.size(); ++r) {
+    const double* row = bias_rows_[i].data() + static_cast<std::size_t>(r) * stride;
+    const double* xr = x.data() + rows_.first[r];
+    double sum = 0.0;
+    for (int p = 0; p < stride; ++p) sum += row[p] * xr[p];
+    out[r] = sum;
   }
   return out;
 }
 
 Eigen::VectorXd GravityModel::ApplyBiasDerivativeTranspose(int i, const Eigen::VectorXd& v) const {
+  UpdateBiasRows();
   Eigen::VectorXd out = Eigen::VectorXd::Zero(columns());
   const int stride = rows_.stride;
-  std::vector<double> rows(c_ * stride);
-  double dz[3];
-  for (std::size_t k = 0; k < n_; ++k) {
-    BiasRows(k, i, rows.data(), dz);
-    double* ok = out.data() + rows_.first[c_ * k];
-    for (int a = 0; a < c_; ++a) {
-      for (int p = 0; p < stride; ++p) ok[p] += rows[a * stride + p] * v[c_ * k + a];
-    }
+  for (int r = 0; r < rows_.size(); ++r) {
+    const double* row = bias_rows_[i].data() + static_cast<std::size_t>(r) * stride;
+    double* outr = out.data() + rows_.first[r];
+    for (int p = 0; p < stride; ++p) outr[p] += row[p] * v[r];
   }
   return out;
 }

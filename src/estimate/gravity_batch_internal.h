@@ -15,6 +15,7 @@
 #ifndef JCSWEEP_ESTIMATE_GRAVITY_BATCH_INTERNAL_H_
 #define JCSWEEP_ESTIMATE_GRAVITY_BATCH_INTERNAL_H_
 
+#include <array>
 #include <span>
 #include <string>
 #include <vector>
@@ -142,8 +143,12 @@ class GravityModel {
   std::vector<double> z_target_;  // planar: K_k[:, Z] z_fixed's X-Y, weighted: part of W y
   SymmetricBand data_normal_, prior_normal_;
 
-  // dJ/db_i's rows of frame k (c rows of stride 3 c, row-major) and d(z_target)/db_i's c values.
-  void BiasRows(std::size_t k, int i, double* rows, double* z_target) const;
+  // dJ/db_i's rows (as rows_'s values) and d(z_target)/db_i, per bias axis i the track
+  // estimates: computed at the first use after SetBias.
+  mutable std::array<std::vector<double>, 3> bias_rows_, bias_z_target_;
+  mutable bool bias_rows_current_ = false;
+  void UpdateBiasRows() const;
+  void FillBiasRows(int i) const;
 };
 
 // One solve of (GB3) at one lambda with H factored: theta by variable projection.
