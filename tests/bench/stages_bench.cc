@@ -316,44 +316,73 @@ void BM_Batch(benchmark::State& state) {
 }
 BENCHMARK(BM_Batch)->ArgName("fixed")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// Case 4's shapes on the ball joint (sim/scenario.h's spherical mechanism), prepared and
+// estimated once as the pipeline does, for BM_GravityBatch's 3-D argument.
+struct BallJointCase {
+  PreparedRecording prepared;
+  std::vector<estimate::Frame> frames;
+  Series3 sfo;
+  double gravity_m_s2 = 0.0;
+  prep::PrepOptions prep;
+};
+
+sim::Scenario MechanismCase(std::int64_t mechanism);  // below, with the mechanism benchmarks
+
 // The batch estimator with the gravity direction (estimate/gravity_batch.h), as BM_Batch:
 // from the post-filtered SFO series, arg 0 the bandwidth by correlated GCV, arg 1 a stated
-// 1 Hz. Its target is at most twice batch's time per case: ratio_to_batch is its mean time
-// over that of RunBatch in the same configuration, timed here on the same thread after the
-// loop (as many calls as the loop made, at least 5).
+// 1 Hz, arg 2 the ball joint in 3-D (correlated GCV, batch in 3-D beside it). Its target is at
+// most twice batch's time per case: ratio_to_batch is its mean time over that of RunBatch in
+// the same configuration, timed here on the same thread after the loop (as many calls as the
+// loop made, at least 5).
 void BM_GravityBatch(benchmark::State& state) {
+  static const BallJointCase* const ball = [] {
+    auto* b = new BallJointCase;
+    const sim::Scenario s(MechanismCase(1));
+    const pipeline::EstimatorOptions o = pipeline::DefaultOptionsFor(s);
+    const Recording rec = sim::SimulateScenario(s, kRootSeed).recording;
+    b->prepared = prep::Prepare(rec, o.prep);
+    b->frames = estimate::MakeFrames(b->prepared);
+    b->sfo = pipeline::RunEstimators(rec, o).Get(pipeline::Method::kSfo).r;
+    b->gravity_m_s2 = o.gravity_m_s2;
+    b->prep = o.prep;
+    return b;
+  }();
   const CaseData& c = Case4();
+  const bool spatial = state.range(0) == 2;
+  const PreparedRecording& prepared = spatial ? ball->prepared : c.prepared;
+  const std::vector<estimate::Frame>& frames = spatial ? ball->frames : c.frames;
+  const Series3& start = spatial ? ball->sfo : c.Sfo();
+  const double g = spatial ? ball->gravity_m_s2 : c.options.gravity_m_s2;
   estimate::GravityBatchOptions options;
-  options.batch.preparation = c.options.prep;
+  options.batch.preparation = spatial ? ball->prep : c.options.prep;
+  options.batch.free_z = spatial;
   if (state.range(0) == 1) {
     options.batch.smoothing = estimate::BatchSmoothing::kFixedBandwidth;
     options.batch.bandwidth_hz = 1.0;
   }
   estimate::GravityBatchResult last;
-  const auto start = std::chrono::steady_clock::now();
+  const auto start_time = std::chrono::steady_clock::now();
   for (auto _ : state) {
-    last =
-        estimate::RunGravityBatch(c.prepared, c.frames, c.Sfo(), c.options.gravity_m_s2, options);
+    last = estimate::RunGravityBatch(prepared, frames, start, g, options);
     benchmark::DoNotOptimize(last.r.data());
   }
   const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   const std::int64_t calls = std::max<std::int64_t>(state.iterations(), 5);
   const auto batch_start = std::chrono::steady_clock::now();
   for (std::int64_t i = 0; i < calls; ++i) {
     benchmark::DoNotOptimize(
-        estimate::RunBatch(c.prepared, c.frames, c.Sfo(), c.options.gravity_m_s2, options.batch)
-            .r.data());
+        estimate::RunBatch(prepared, frames, start, g, options.batch).r.data());
   }
   const double batch_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - batch_start).count();
-  state.SetItemsProcessed(state.iterations() * Frames(c));
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(frames.size()));
   state.counters["grid_points"] = static_cast<double>(last.grid.size());
   state.counters["bandwidth_hz"] = last.bandwidth_hz;
   state.counters["ratio_to_batch"] = (seconds / static_cast<double>(state.iterations())) /
                                      (batch_seconds / static_cast<double>(calls));
 }
-BENCHMARK(BM_GravityBatch)->ArgName("fixed")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GravityBatch)->ArgName("case")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // The moving-window SOM (estimate/windowed_som.h) with its defaults: a
 // one-swing window every 50 ms, warm-started from SOM's vector.
