@@ -349,35 +349,20 @@ void GravityModel::FillBiasRows(int i) const {
 
 Eigen::VectorXd GravityModel::ApplyBiasDerivative(int i, const Eigen::VectorXd& x) const {
   UpdateBiasRows();
-  Eigen::VectorXd out(columns());
-  const int stride = rows_.stride;
-  for (int r = 0; r < rows_.size(); ++r) {
-    const double* row = bias_rows_[i].data() + static_cast<std::size_t>(r) * stride;
-    const double* xr = x.data() + rows_.first[r];
-    double sum = 0.0;
-    for (int p = 0; p < stride; ++p) sum += row[p] * xr[p];
-    out[r] = sum;
-  }
-  return out;
+  return Multiply(bias_rows_[i], x);
 }
 
 Eigen::VectorXd GravityModel::ApplyBiasDerivativeTranspose(int i, const Eigen::VectorXd& v) const {
   UpdateBiasRows();
-  Eigen::VectorXd out = Eigen::VectorXd::Zero(columns());
-  const int stride = rows_.stride;
-  for (int r = 0; r < rows_.size(); ++r) {
-    const double* row = bias_rows_[i].data() + static_cast<std::size_t>(r) * stride;
-    double* outr = out.data() + rows_.first[r];
-    for (int p = 0; p < stride; ++p) outr[p] += row[p] * v[r];
-  }
-  return out;
+  return MultiplyTranspose(bias_rows_[i], v);
 }
 
-Eigen::VectorXd GravityModel::Apply(const Eigen::VectorXd& x) const {
+Eigen::VectorXd GravityModel::Multiply(const std::vector<double>& values,
+                                       const Eigen::VectorXd& x) const {
   Eigen::VectorXd out(columns());
   const int stride = rows_.stride;
   for (int i = 0; i < rows_.size(); ++i) {
-    const double* row = rows_.row(i);
+    const double* row = values.data() + static_cast<std::size_t>(i) * stride;
     const double* xi = x.data() + rows_.first[i];
     double s = 0.0;
     for (int p = 0; p < stride; ++p) s += row[p] * xi[p];
@@ -386,15 +371,24 @@ Eigen::VectorXd GravityModel::Apply(const Eigen::VectorXd& x) const {
   return out;
 }
 
-Eigen::VectorXd GravityModel::ApplyTranspose(const Eigen::VectorXd& v) const {
+Eigen::VectorXd GravityModel::MultiplyTranspose(const std::vector<double>& values,
+                                                const Eigen::VectorXd& v) const {
   Eigen::VectorXd out = Eigen::VectorXd::Zero(columns());
   const int stride = rows_.stride;
   for (int i = 0; i < rows_.size(); ++i) {
-    const double* row = rows_.row(i);
+    const double* row = values.data() + static_cast<std::size_t>(i) * stride;
     double* oi = out.data() + rows_.first[i];
     for (int p = 0; p < stride; ++p) oi[p] += row[p] * v[i];
   }
   return out;
+}
+
+Eigen::VectorXd GravityModel::Apply(const Eigen::VectorXd& x) const {
+  return Multiply(rows_.values, x);
+}
+
+Eigen::VectorXd GravityModel::ApplyTranspose(const Eigen::VectorXd& v) const {
+  return MultiplyTranspose(rows_.values, v);
 }
 
 Eigen::VectorXd GravityModel::PriorTranspose(double lambda, const Eigen::VectorXd& v) const {
@@ -820,14 +814,8 @@ void FillResult(OrderChoice& choice, const std::vector<double>& rho, double comp
   GravityPoint& best = choice.best;
   GravityModel& model = *choice.model;
   const GravityTrack& track = model.track();
-  // (GB5) needs Z at the chosen point: K and H there again (the grid moved on).
-  model.SetBias(track.Bias(best.solve.theta));
-  BandedLdlt ldlt(model.NormalMatrix(best.point.lambda));
-  if (ldlt.info() != Eigen::Success) {
-    throw RunFailure(
-        "gravity_batch: the normal matrix at the chosen lambda is not positive "
-        "definite");
-  }
+  // (GB5) needs G and M at the chosen point: K and H there again (the grid moved on).
+  BandedLdlt ldlt;
   gravity::ProfileJacobian(model, ldlt, best.solve);
   const BatchGridPoint& p = best.point;
   result.prior_order = model.prior_order();

@@ -148,6 +148,10 @@ class GravityModel {
   mutable std::array<std::vector<double>, 3> bias_rows_, bias_z_target_;
   mutable bool bias_rows_current_ = false;
   void UpdateBiasRows() const;
+  // The rows' product with x and transposed product with v, for values laid out as rows_'s.
+  Eigen::VectorXd Multiply(const std::vector<double>& values, const Eigen::VectorXd& x) const;
+  Eigen::VectorXd MultiplyTranspose(const std::vector<double>& values,
+                                    const Eigen::VectorXd& v) const;
   void FillBiasRows(int i) const;
 };
 
@@ -168,7 +172,8 @@ struct ProfileSolve {
 ProfileSolve SolveProfile(GravityModel& model, BandedLdlt& ldlt, double lambda,
                           const Eigen::VectorXd& theta, const BatchOptions& options);
 
-// Fills solve.g and solve.m at solve.theta (the model's bias and ldlt are left there).
+// Fills solve.g and solve.m at solve.theta: sets the model's bias and factors H at solve.lambda
+// in ldlt (left there).
 void ProfileJacobian(GravityModel& model, BandedLdlt& ldlt, ProfileSolve& solve);
 
 // (GB5)'s residual degrees of freedom, E[RSS] / sigma^2 for noise of correlation R on the
