@@ -109,9 +109,19 @@ GravityTrack GravityTrack::Spatial(const PreparedRecording& prepared, double g, 
   return track;
 }
 
-Vec3 GravityTrack::Bias(const Eigen::VectorXd& theta) const {
+GravityTrack GravityTrack::Relative(const PreparedRecording& sensor0,
+                                    const PreparedRecording& sensor1, bool estimate_bias) {
+  GravityTrack track = Planar(sensor0, 0.0, estimate_bias);
+  track.second_ = &sensor1;
+  const std::vector<double> turn1 = IntegratedTurn(sensor1);
+  for (std::size_t k = 0; k < track.turn_.size(); ++k) track.turn_[k] = turn1[k] - track.turn_[k];
+  return track;
+}
+
+Vec3 GravityTrack::Bias(const Eigen::VectorXd& theta, int sensor) const {
   if (!estimate_bias_) return Vec3::Zero();
-  return c_ == 2 ? Vec3(0.0, 0.0, theta[1]) : Vec3(theta.segment<3>(2));
+  if (c_ == 3) return theta.segment<3>(2);
+  return Vec3(0.0, 0.0, theta[1 + (sensors() == 2 ? sensor : 0)]);
 }
 
 Vec3 GravityTrack::Direction(const Eigen::VectorXd& theta,
@@ -156,6 +166,23 @@ void GravityTrack::Gravity(const Eigen::VectorXd& theta, std::vector<Vec3>& g,
   const int p = parameters();
   g.resize(n);
   if (jacobian != nullptr) jacobian->resize(3 * n, p);
+  if (sensors() == 2) {
+    // -Rot(phi_k) f_1k and its derivatives: d phi_k / d(phi_0, b_0z, b_1z) = (1, t_k, -t_k).
+    const double b0 = Bias(theta, 0).z(), b1 = Bias(theta, 1).z();
+    for (std::size_t k = 0; k < n; ++k) {
+      const double phi = theta[0] + RelativeTurn(k, b0, b1), c = std::cos(phi), s = std::sin(phi);
+      const Vec3& f = second_->f[k];
+      g[k] = Vec3(-(c * f.x() - s * f.y()), -(s * f.x() + c * f.y()), 0.0);
+      if (jacobian == nullptr) continue;
+      const Vec3 dg(s * f.x() + c * f.y(), -(c * f.x() - s * f.y()), 0.0);
+      jacobian->block<3, 1>(3 * k, 0) = dg;
+      if (p == 3) {
+        jacobian->block<3, 1>(3 * k, 1) = tau_[k] * dg;
+        jacobian->block<3, 1>(3 * k, 2) = -tau_[k] * dg;
+      }
+    }
+    return;
+  }
   if (c_ == 2) {
     const double b = estimate_bias_ ? theta[1] : 0.0;
     for (std::size_t k = 0; k < n; ++k) {
@@ -181,6 +208,9 @@ void GravityTrack::Gravity(const Eigen::VectorXd& theta, std::vector<Vec3>& g,
 }
 
 std::vector<Eigen::Matrix3d> GravityTrack::Rotations(const Eigen::VectorXd& theta) const {
+  if (sensors() == 2) {
+    throw std::logic_error("GravityTrack::Rotations: not defined for two sensors");
+  }
   const std::size_t n = prepared_->size();
   std::vector<Eigen::Matrix3d> rt(n, Eigen::Matrix3d::Identity());
   if (c_ == 2) {
@@ -196,14 +226,16 @@ std::vector<Eigen::Matrix3d> GravityTrack::Rotations(const Eigen::VectorXd& thet
 }
 
 Vec3 GravityTrack::InitialDirection(const Eigen::VectorXd& theta) const {
+  if (sensors() == 2) return Vec3::Zero();
   return c_ == 2 ? GravityInSensor(theta[0], 1.0) : Direction(theta, nullptr);
 }
 
 namespace {
 // The largest eigenvalue's square root (0 for a negative one from rounding).
-double LargestSd(const Eigen::Matrix3d& covariance) {
-  return std::sqrt(
-      std::max(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance).eigenvalues()[2], 0.0));
+double LargestSd(const Eigen::MatrixXd& covariance) {
+  const Eigen::VectorXd values =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(covariance).eigenvalues();
+  return std::sqrt(std::max(values[values.size() - 1], 0.0));
 }
 }  // namespace
 
@@ -217,29 +249,29 @@ double GravityTrack::TiltSd(const Eigen::VectorXd& theta, const Eigen::MatrixXd&
 
 double GravityTrack::BiasSd(const Eigen::MatrixXd& covariance) const {
   if (!estimate_bias_) return 0.0;
-  if (c_ == 2) return std::sqrt(std::max(covariance(1, 1), 0.0));
-  return LargestSd(covariance.bottomRightCorner<3, 3>());
+  const int nb = bias_parameters();
+  return LargestSd(covariance.bottomRightCorner(nb, nb));
 }
 
-GravityModel::GravityModel(const PreparedRecording& prepared, const std::vector<double>& weights,
-                           const BatchOptions& options, const GravityTrack& track)
-    : prepared_(prepared),
-      weights_(weights),
+GravityModel::GravityModel(const std::vector<double>& weights, const BatchOptions& options,
+                           const GravityTrack& track)
+    : weights_(weights),
       track_(track),
-      n_(prepared.size()),
+      n_(track.prepared(0).size()),
       c_(track.dimensions()),
+      s_(track.sensors()),
       m_(options.prior_order),
-      b_(std::max(3 * c_ - 1, c_ * options.prior_order)),
+      b_(std::max(3 * s_ * c_ - 1, s_ * c_ * options.prior_order)),
       z_(options.z_fixed),
       prior_normal_(
-          batch::PriorNormalBand(m_, 1.0 / prepared.sample_rate_hz, c_, prepared.size(), b_)) {
+          batch::PriorNormalBand(m_, 1.0 / track.prepared(0).sample_rate_hz, s_ * c_, n_, b_)) {
   if (options.free_z != (c_ == 3)) {
     throw std::invalid_argument("GravityModel: free_z and the track's dimensions differ");
   }
-  const double h = 1.0 / prepared.sample_rate_hz;
+  const double h = 1.0 / track.prepared(0).sample_rate_hz;
   coefficients_ = DifferencePrior(m_, 1.0, h).coefficients();
   const std::size_t rows = c_ * n_;
-  rows_.stride = 3 * c_;
+  rows_.stride = 3 * block();
   rows_.first.resize(rows);
   rows_.last.resize(rows);
   rows_.values.assign(rows * rows_.stride, 0.0);
@@ -247,35 +279,94 @@ GravityModel::GravityModel(const PreparedRecording& prepared, const std::vector<
   for (std::size_t k = 0; k < n_; ++k) {
     stencils_.push_back(batch::StencilOf(k, n_, h));
     for (int a = 0; a < c_; ++a) {
-      rows_.first[c_ * k + a] = static_cast<int>(c_ * stencils_[k].first);
+      rows_.first[c_ * k + a] = static_cast<int>(block() * stencils_[k].first);
       rows_.last[c_ * k + a] = rows_.first[c_ * k + a] + rows_.stride - 1;
     }
   }
-  SetBias(Vec3::Zero());
+  SetBias(Eigen::VectorXd::Zero(track.parameters()));
 }
 
-void GravityModel::SetBias(const Vec3& bias) {
-  bias_ = bias;
-  data_normal_ = SymmetricBand(columns(), b_);
-  const int stride = rows_.stride;
-  for (std::size_t k = 0; k < n_; ++k) {
-    const Vec3 omega = prepared_.omega[k] - bias;
-    const Eigen::Matrix3d kk = RigidKinematicsMatrix(omega, prepared_.alpha[k]);
-    const batch::KinematicStencil& s = stencils_[k];
-    const double w = weights_[k];
+Vec3 GravityModel::Rate(int i, std::size_t k) const {
+  const Vec3 omega = track_.prepared(i).omega[k] - bias_[i];
+  return s_ == 2 ? Vec3(0.0, 0.0, omega.z()) : omega;
+}
+
+Vec3 GravityModel::Acceleration(int i, std::size_t k) const {
+  const Vec3& alpha = track_.prepared(i).alpha[k];
+  return s_ == 2 ? Vec3(0.0, 0.0, alpha.z()) : alpha;
+}
+
+GravityModel::Part GravityModel::KinematicPart(int i, std::size_t k, int derivative_axis) const {
+  const Vec3 omega = Rate(i, k);
+  const batch::KinematicStencil& s = stencils_[k];
+  const double w = weights_[k];
+  Part part(c_, 3 * c_);
+  if (derivative_axis < 0) {
+    const Eigen::Matrix3d kk = RigidKinematicsMatrix(omega, Acceleration(i, k));
+    // d a_a / d x_{first+j, col}: K's entry at the centre, 2 [omega]x's, and r'''s identity.
     for (int a = 0; a < c_; ++a) {
-      double* row = rows_.row(static_cast<int>(c_ * k + a));
-      // d a_a / d x_{first+j, col}: K's entry at the centre, 2 [omega]x's, and r'''s identity.
       for (int j = 0; j < 3; ++j) {
         for (int col = 0; col < c_; ++col) {
           const double cross = Vec3(omega.cross(Vec3::Unit(col)))[a];
-          row[c_ * j + col] = w * ((j == s.centre ? kk(a, col) : 0.0) + 2.0 * s.d1[j] * cross +
-                                   (a == col ? s.d2[j] : 0.0));
+          part(a, c_ * j + col) = w * ((j == s.centre ? kk(a, col) : 0.0) + 2.0 * s.d1[j] * cross +
+                                       (a == col ? s.d2[j] : 0.0));
         }
       }
-      if (c_ == 2) z_target_[c_ * k + a] = w * kk(a, 2) * z_;
     }
-    // J^T J: the frame's c rows over its 3 c columns.
+    return part;
+  }
+  // d/db_axis of K = [alpha]x + [omega - b]x^2 and of 2 (omega - b) x r'.
+  const Vec3 e = Vec3::Unit(derivative_axis);
+  const Eigen::Matrix3d dk = -(Skew(e) * Skew(omega) + Skew(omega) * Skew(e));
+  for (int a = 0; a < c_; ++a) {
+    for (int j = 0; j < 3; ++j) {
+      for (int col = 0; col < c_; ++col) {
+        const double cross = -Vec3(e.cross(Vec3::Unit(col)))[a];
+        part(a, c_ * j + col) = w * ((j == s.centre ? dk(a, col) : 0.0) + 2.0 * s.d1[j] * cross);
+      }
+    }
+  }
+  return part;
+}
+
+void GravityModel::Scatter(int i, std::size_t k, const Part& part,
+                           std::vector<double>& values) const {
+  for (int a = 0; a < c_; ++a) {
+    double* row = values.data() + (c_ * k + a) * rows_.stride;
+    for (int j = 0; j < 3; ++j) {
+      for (int col = 0; col < c_; ++col) row[block() * j + c_ * i + col] = part(a, c_ * j + col);
+    }
+  }
+}
+
+namespace {
+// Rot(phi), the plane's rotation by phi, and its derivative in phi.
+Eigen::Matrix2d Rot(double phi) { return Eigen::Rotation2Dd(phi).toRotationMatrix(); }
+Eigen::Matrix2d RotDerivative(double phi) {
+  Eigen::Matrix2d d;
+  d << -std::sin(phi), -std::cos(phi), std::cos(phi), -std::sin(phi);
+  return d;
+}
+}  // namespace
+
+bool GravityModel::SetBias(const Eigen::VectorXd& theta) {
+  const std::array<Vec3, 2> bias = {track_.Bias(theta, 0), track_.Bias(theta, 1)};
+  if (built_ && bias == bias_) return false;
+  built_ = true;
+  bias_ = bias;
+  data_normal_ = SymmetricBand(unknowns(), b_);
+  const int stride = rows_.stride;
+  for (std::size_t k = 0; k < n_; ++k) {
+    Scatter(0, k, KinematicPart(0, k), rows_.values);
+    if (s_ == 2) {
+      // (GB8)'s second sensor: -Rot(Delta_k) times its (M2).
+      const Eigen::Matrix2d turn = -Rot(track_.RelativeTurn(k, bias_[0].z(), bias_[1].z()));
+      Scatter(1, k, Part(turn * KinematicPart(1, k)), rows_.values);
+    } else if (c_ == 2) {
+      const Eigen::Matrix3d kk = RigidKinematicsMatrix(Rate(0, k), Acceleration(0, k));
+      for (int a = 0; a < c_; ++a) z_target_[c_ * k + a] = weights_[k] * kk(a, 2) * z_;
+    }
+    // J^T J: the frame's c rows over its 3 S c columns.
     const int first = rows_.first[c_ * k];
     for (int a = 0; a < c_; ++a) {
       const double* row = rows_.row(static_cast<int>(c_ * k + a));
@@ -285,6 +376,7 @@ void GravityModel::SetBias(const Vec3& bias) {
     }
   }
   bias_rows_current_ = false;
+  return true;
 }
 
 SymmetricBand GravityModel::NormalMatrix(double lambda) const {
@@ -301,49 +393,54 @@ void GravityModel::Targets(const Eigen::VectorXd& theta, Eigen::VectorXd& wy,
   std::vector<Vec3> g;
   Eigen::MatrixXd dg;
   track_.Gravity(theta, g, d_theta != nullptr ? &dg : nullptr);
-  wy.resize(columns());
-  if (d_theta != nullptr) d_theta->resize(columns(), dg.cols());
+  const PreparedRecording& prepared = track_.prepared(0);
+  wy.resize(data_rows());
+  if (d_theta != nullptr) d_theta->resize(data_rows(), dg.cols());
   for (std::size_t k = 0; k < n_; ++k) {
     const double w = weights_[k];
     for (int a = 0; a < c_; ++a) {
       const std::size_t i = c_ * k + a;
-      wy[i] = w * (prepared_.f[k][a] + g[k][a]) - z_target_[i];
+      wy[i] = w * (prepared.f[k][a] + g[k][a]) - z_target_[i];
       if (d_theta != nullptr) d_theta->row(i) = w * dg.row(3 * k + a);
     }
   }
-  if (d_theta == nullptr || c_ == 3 || !track_.estimate_bias()) return;
-  // Planar: K[:, Z] z_fixed moves with b_z too.
+  if (d_theta == nullptr || c_ == 3 || s_ == 2 || !track_.estimate_bias()) return;
+  // One planar sensor: K[:, Z] z_fixed moves with b_z too.
   UpdateBiasRows();
-  for (int i = 0; i < columns(); ++i) (*d_theta)(i, 1) -= bias_z_target_[2][i];
+  for (int i = 0; i < data_rows(); ++i) (*d_theta)(i, 1) -= bias_z_target_[0][i];
 }
 
 void GravityModel::UpdateBiasRows() const {
   if (bias_rows_current_) return;
   bias_rows_current_ = true;
-  for (int i = c_ == 2 ? 2 : 0; i < 3; ++i) FillBiasRows(i);
+  for (int j = 0; j < track_.bias_parameters(); ++j) FillBiasRows(j);
 }
 
-void GravityModel::FillBiasRows(int i) const {
-  const Vec3 e = Vec3::Unit(i);
-  const int stride = rows_.stride;
-  bias_rows_[i].assign(rows_.values.size(), 0.0);
-  bias_z_target_[i].assign(columns(), 0.0);
+void GravityModel::FillBiasRows(int j) const {
+  const int sensor = track_.BiasSensor(j), axis = track_.BiasAxis(j);
+  bias_rows_[j].assign(rows_.values.size(), 0.0);
+  bias_z_target_[j].assign(data_rows(), 0.0);
   for (std::size_t k = 0; k < n_; ++k) {
-    const Vec3 omega = prepared_.omega[k] - bias_;
-    // d/db_i of K = [alpha]x + [omega - b]x^2 and of 2 (omega - b) x r'.
-    const Eigen::Matrix3d dk = -(Skew(e) * Skew(omega) + Skew(omega) * Skew(e));
-    const batch::KinematicStencil& s = stencils_[k];
-    const double w = weights_[k];
-    for (int a = 0; a < c_; ++a) {
-      double* row = bias_rows_[i].data() + (c_ * k + a) * stride;
-      for (int j = 0; j < 3; ++j) {
-        for (int col = 0; col < c_; ++col) {
-          const double cross = -Vec3(e.cross(Vec3::Unit(col)))[a];
-          row[c_ * j + col] = w * ((j == s.centre ? dk(a, col) : 0.0) + 2.0 * s.d1[j] * cross);
-        }
+    if (s_ == 1) {
+      Scatter(0, k, KinematicPart(0, k, axis), bias_rows_[j]);
+      if (c_ == 2) {
+        const Vec3 e = Vec3::Unit(axis), omega = Rate(0, k);
+        const Eigen::Matrix3d dk = -(Skew(e) * Skew(omega) + Skew(omega) * Skew(e));
+        for (int a = 0; a < c_; ++a) bias_z_target_[j][c_ * k + a] = weights_[k] * dk(a, 2) * z_;
       }
-      if (c_ == 2) bias_z_target_[i][c_ * k + a] = w * dk(a, 2) * z_;
+      continue;
     }
+    // (GB8): sensor 0's rows move with b_0z; sensor 1's, -Rot(Delta_k) M_1k, with both
+    // through Delta_k (d Delta_k / d(b_0z, b_1z) = (t_k, -t_k)) and with b_1z through M_1k.
+    const double delta = track_.RelativeTurn(k, bias_[0].z(), bias_[1].z());
+    const double d_delta = (sensor == 0 ? 1.0 : -1.0) * track_.Elapsed(k);
+    Part second = Eigen::Matrix2d(-d_delta * RotDerivative(delta)) * KinematicPart(1, k);
+    if (sensor == 0) {
+      Scatter(0, k, KinematicPart(0, k, axis), bias_rows_[j]);
+    } else {
+      second += Eigen::Matrix2d(-Rot(delta)) * KinematicPart(1, k, axis);
+    }
+    Scatter(1, k, second, bias_rows_[j]);
   }
 }
 
@@ -359,7 +456,7 @@ Eigen::VectorXd GravityModel::ApplyBiasDerivativeTranspose(int i, const Eigen::V
 
 Eigen::VectorXd GravityModel::Multiply(const std::vector<double>& values,
                                        const Eigen::VectorXd& x) const {
-  Eigen::VectorXd out(columns());
+  Eigen::VectorXd out(data_rows());
   const int stride = rows_.stride;
   for (int i = 0; i < rows_.size(); ++i) {
     const double* row = values.data() + static_cast<std::size_t>(i) * stride;
@@ -373,7 +470,7 @@ Eigen::VectorXd GravityModel::Multiply(const std::vector<double>& values,
 
 Eigen::VectorXd GravityModel::MultiplyTranspose(const std::vector<double>& values,
                                                 const Eigen::VectorXd& v) const {
-  Eigen::VectorXd out = Eigen::VectorXd::Zero(columns());
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(unknowns());
   const int stride = rows_.stride;
   for (int i = 0; i < rows_.size(); ++i) {
     const double* row = values.data() + static_cast<std::size_t>(i) * stride;
@@ -392,23 +489,25 @@ Eigen::VectorXd GravityModel::ApplyTranspose(const Eigen::VectorXd& v) const {
 }
 
 Eigen::VectorXd GravityModel::PriorTranspose(double lambda, const Eigen::VectorXd& v) const {
-  Eigen::VectorXd out = Eigen::VectorXd::Zero(columns());
+  const int d = block();
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(unknowns());
   for (std::size_t k = 0; k + m_ < n_; ++k) {
-    for (int a = 0; a < c_; ++a) {
+    for (int a = 0; a < d; ++a) {
       for (int j = 0; j <= m_; ++j)
-        out[c_ * (k + j) + a] += lambda * coefficients_[j] * v[c_ * k + a];
+        out[d * (k + j) + a] += lambda * coefficients_[j] * v[d * k + a];
     }
   }
   return out;
 }
 
 Eigen::VectorXd GravityModel::PriorResiduals(double lambda, const Eigen::VectorXd& x) const {
+  const int d = block();
   Eigen::VectorXd out(prior_rows());
   for (std::size_t k = 0; k + m_ < n_; ++k) {
-    for (int a = 0; a < c_; ++a) {
+    for (int a = 0; a < d; ++a) {
       double s = 0.0;
-      for (int j = 0; j <= m_; ++j) s += coefficients_[j] * x[c_ * (k + j) + a];
-      out[c_ * k + a] = lambda * s;
+      for (int j = 0; j <= m_; ++j) s += coefficients_[j] * x[d * (k + j) + a];
+      out[d * k + a] = lambda * s;
     }
   }
   return out;
@@ -426,11 +525,11 @@ class Profile {
   Profile(GravityModel& model, BandedLdlt& ldlt, double lambda)
       : model_(model), ldlt_(ldlt), lambda_(lambda) {}
 
-  int NumResiduals() const { return model_.columns() + model_.prior_rows(); }
+  int NumResiduals() const { return model_.data_rows() + model_.prior_rows(); }
   int NumParameters() const { return model_.track().parameters(); }
 
   bool operator()(const double* theta_data, double* residuals, double* jacobian) const {
-    const int p = NumParameters(), rows = NumResiduals(), data = model_.columns();
+    const int p = NumParameters(), rows = NumResiduals(), data = model_.data_rows();
     const Eigen::VectorXd theta = Eigen::Map<const Eigen::VectorXd>(theta_data, p);
     Eigen::VectorXd wy;
     Eigen::MatrixXd d_theta;
@@ -438,17 +537,15 @@ class Profile {
     model_.Targets(theta, wy, jacobian != nullptr ? &d_theta : nullptr);
     const Eigen::VectorXd x = Fill(wy, residuals, data);
     if (jacobian != nullptr) {
-      const int first_bias =
-          model_.track().estimate_bias() ? p - (model_.dimensions() == 2 ? 1 : 3) : p;
+      const int first_bias = p - model_.track().bias_parameters();
       for (int j = 0; j < first_bias; ++j) Fill(d_theta.col(j), jacobian + j * rows, data);
       // The bias moves J (K and the Coriolis term) as well: with u = d(W y) - dJ x and
       // e = W y - J x, dx = H^-1 (J^T u + dJ^T e), d(W e) = u - J dx, d(lambda P x) = lambda P dx.
       const Eigen::VectorXd e = Eigen::Map<const Eigen::VectorXd>(residuals, data);
       for (int j = first_bias; j < p; ++j) {
-        const int axis = model_.dimensions() == 2 ? 2 : j - first_bias;
-        const Eigen::VectorXd u = d_theta.col(j) - model_.ApplyBiasDerivative(axis, x);
-        const Eigen::VectorXd dx =
-            ldlt_.Solve(model_.ApplyTranspose(u) + model_.ApplyBiasDerivativeTranspose(axis, e));
+        const Eigen::VectorXd u = d_theta.col(j) - model_.ApplyBiasDerivative(j - first_bias, x);
+        const Eigen::VectorXd dx = ldlt_.Solve(
+            model_.ApplyTranspose(u) + model_.ApplyBiasDerivativeTranspose(j - first_bias, e));
         Eigen::Map<Eigen::VectorXd>(jacobian + j * rows, data) = u - model_.Apply(dx);
         Eigen::Map<Eigen::VectorXd>(jacobian + j * rows + data, model_.prior_rows()) =
             model_.PriorResiduals(lambda_, dx);
@@ -459,9 +556,7 @@ class Profile {
 
   // K, the Coriolis term and H at theta's bias (rebuilt and factored when it moved).
   void Prepare(const Eigen::VectorXd& theta) const {
-    const Vec3 b = model_.track().Bias(theta);
-    if (b == model_.bias() && factored_) return;
-    model_.SetBias(b);
+    if (!model_.SetBias(theta) && factored_) return;
     if (ldlt_.Factor(model_.NormalMatrix(lambda_)) != Eigen::Success) {
       throw RunFailure("gravity_batch: the normal matrix at lambda " + std::to_string(lambda_) +
                        " is not positive definite");
@@ -542,7 +637,7 @@ ProfileSolve SolveProfile(GravityModel& model, BandedLdlt& ldlt, double lambda,
 
 void ProfileJacobian(GravityModel& model, BandedLdlt& ldlt, ProfileSolve& solve) {
   const Profile profile(model, ldlt, solve.lambda);
-  const int p = profile.NumParameters(), rows = profile.NumResiduals(), data = model.columns();
+  const int p = profile.NumParameters(), rows = profile.NumResiduals(), data = model.data_rows();
   Eigen::VectorXd residuals(rows);
   solve.g.resize(rows, p);
   profile(solve.theta.data(), residuals.data(), solve.g.data());
@@ -576,7 +671,7 @@ double ResidualDegrees(const GravityModel& model, const BandedLdlt& ldlt,
   std::bernoulli_distribution coin(0.5);
   double sum = 0.0;
   for (int probe = 0; probe < kResidualProbes; ++probe) {
-    Eigen::VectorXd z = Eigen::VectorXd::Zero(model.columns());
+    Eigen::VectorXd z = Eigen::VectorXd::Zero(model.data_rows());
     for (Eigen::Index i = 0; i < z.size(); ++i) {
       const bool heads = coin(rng);  // drawn for every row: the sequence does not depend on w
       if (w[i / c] > 0.0) z[i] = heads ? 1.0 : -1.0;
@@ -680,17 +775,17 @@ std::vector<Vec3> ImpliedGravity(const PreparedRecording& prepared,
   return g;
 }
 
-// The planar start theta = (gamma[, b]): psi_k of the implied gravity, and gamma and b from a
-// weighted straight line through the unwrapped psi_k - Phi_k (b = 0 and gamma their circular
-// mean without the bias).
-Eigen::VectorXd PlanarStart(const PreparedRecording& prepared, const std::vector<Vec3>& implied,
-                            const std::vector<double>& w, bool estimate_bias) {
-  const std::vector<double> turn = gravity::IntegratedTurn(prepared);
+// A planar start (gamma, b) from angles a_k = gamma + Phi_k - b t_k seen at the frames of positive
+// weight (turn: Phi_k): gamma and b from a weighted straight line through the unwrapped
+// a_k - Phi_k (b = 0 and gamma their circular mean without the bias).
+Eigen::Vector2d LineStart(const PreparedRecording& prepared, const std::vector<double>& angle,
+                          const std::vector<double>& turn, const std::vector<double>& w,
+                          bool estimate_bias) {
   std::vector<double> t, delta, weight;
   double previous = 0.0, sin_sum = 0.0, cos_sum = 0.0;
-  for (std::size_t k = 0; k < implied.size(); ++k) {
+  for (std::size_t k = 0; k < angle.size(); ++k) {
     if (!(w[k] > 0.0)) continue;
-    double d = std::atan2(-implied[k].x(), -implied[k].y()) - turn[k];
+    double d = angle[k] - turn[k];
     if (!delta.empty()) d = previous + std::remainder(d - previous, 2.0 * std::numbers::pi);
     previous = d;
     t.push_back(prepared.t[k] - prepared.t[0]);
@@ -699,11 +794,7 @@ Eigen::VectorXd PlanarStart(const PreparedRecording& prepared, const std::vector
     sin_sum += weight.back() * std::sin(d);
     cos_sum += weight.back() * std::cos(d);
   }
-  Eigen::VectorXd theta = Eigen::VectorXd::Zero(estimate_bias ? 2 : 1);
-  if (!estimate_bias || delta.size() < 2) {
-    theta[0] = std::atan2(sin_sum, cos_sum);
-    return theta;
-  }
+  if (!estimate_bias || delta.size() < 2) return {std::atan2(sin_sum, cos_sum), 0.0};
   // delta = gamma - b t by weighted least squares.
   Eigen::Matrix2d a = Eigen::Matrix2d::Zero();
   Eigen::Vector2d y = Eigen::Vector2d::Zero();
@@ -713,6 +804,18 @@ Eigen::VectorXd PlanarStart(const PreparedRecording& prepared, const std::vector
     y += weight[i] * row * delta[i];
   }
   return a.ldlt().solve(y);
+}
+
+// The planar start theta = (gamma[, b]) from psi_k of the implied gravity.
+Eigen::VectorXd PlanarStart(const PreparedRecording& prepared, const std::vector<Vec3>& implied,
+                            const std::vector<double>& w, bool estimate_bias) {
+  std::vector<double> psi(implied.size(), 0.0);
+  for (std::size_t k = 0; k < implied.size(); ++k) {
+    if (w[k] > 0.0) psi[k] = std::atan2(-implied[k].x(), -implied[k].y());
+  }
+  const Eigen::Vector2d start =
+      LineStart(prepared, psi, gravity::IntegratedTurn(prepared), w, estimate_bias);
+  return estimate_bias ? Eigen::VectorXd(start) : Eigen::VectorXd::Constant(1, start[0]);
 }
 
 // The 3-D start direction u: the implied gravity turned back to the sensor at t_0 by the
@@ -761,15 +864,15 @@ struct OrderChoice {
 
 // The grid search of (B2) at prior order m, from the start theta; every point goes to
 // result.grid and its iterations to result.iterations.
-OrderChoice SearchOrder(const PreparedRecording& prepared, const std::vector<double>& w,
-                        const GravityTrack& track, const GravityBatchOptions& options, int m,
-                        double stiffness, Eigen::VectorXd theta, const std::vector<double>& row_rho,
+OrderChoice SearchOrder(const std::vector<double>& w, const GravityTrack& track,
+                        const GravityBatchOptions& options, int m, double stiffness,
+                        Eigen::VectorXd theta, const std::vector<double>& row_rho,
                         double components, GravityBatchResult& result) {
   BatchOptions order_options = options.batch;
   order_options.prior_order = m;
   OrderChoice out;
-  out.model = std::make_unique<GravityModel>(prepared, w, order_options, track);
-  out.model->SetBias(track.Bias(theta));
+  out.model = std::make_unique<GravityModel>(w, order_options, track);
+  out.model->SetBias(theta);
   const std::vector<double> grid = batch::BandwidthGrid(options.batch);
   out.grid_size = grid.size();
   BandedLdlt ldlt;
@@ -830,12 +933,14 @@ void FillResult(OrderChoice& choice, const std::vector<double>& rho, double comp
   result.converged = p.converged;
   result.termination = best.solve.termination;
   const Eigen::VectorXd& theta = best.solve.theta;
+  const int last = track.sensors() - 1;  // the (distal) sensor r is of
   result.initial_gravity_direction = track.InitialDirection(theta);
   result.initial_tilt_rad =
       track.dimensions() == 2
           ? std::remainder(theta[0], 2.0 * std::numbers::pi)
           : std::acos(std::clamp(-result.initial_gravity_direction.y(), -1.0, 1.0));
-  result.gyro_bias_rad_s = track.Bias(theta);
+  result.gyro_bias_rad_s = track.Bias(theta, last);
+  if (last == 1) result.proximal_gyro_bias_rad_s = track.Bias(theta, 0);
   const std::vector<double> row_rho = gravity::InterleavedCorrelation(rho, model.dimensions());
   const Eigen::MatrixXd cov = gravity::ThetaCovariance(
       best.solve, row_rho,
@@ -845,9 +950,67 @@ void FillResult(OrderChoice& choice, const std::vector<double>& rho, double comp
   result.tilt_poorly_determined =
       !(result.tilt_sd_rad <= options.tilt_sd_limit_rad);  // NaN: poorly determined too
   const std::size_t n = model.frames();
-  const int c = model.dimensions();
+  const int c = model.dimensions(), d = model.block();
+  const Eigen::VectorXd& x = best.solve.x;
   result.r.assign(n, Vec3(0.0, 0.0, options.batch.z_fixed));
-  for (std::size_t k = 0; k < n; ++k) result.r[k].head(c) = best.solve.x.segment(c * k, c);
+  if (last == 0) {
+    for (std::size_t k = 0; k < n; ++k) result.r[k].head(c) = x.segment(d * k, c);
+    return;
+  }
+  // (GB8)'s unknowns: r_0 and Rot(phi_0) r_1.
+  result.r_proximal = result.r;
+  const Eigen::Matrix2d back = Eigen::Rotation2Dd(-theta[0]).toRotationMatrix();
+  for (std::size_t k = 0; k < n; ++k) {
+    result.r_proximal[k].head<2>() = x.segment<2>(d * k);
+    result.r[k].head<2>() = back * x.segment<2>(d * k + 2);
+  }
+}
+
+// What RunGravityBatch and RunTwoSensorGravityBatch share once the track and the start are
+// set: each order's grid from the start (the least V wins; a tie keeps the earlier order) and
+// the result from the winner.
+void SolveOrders(const GravityTrack& track, const Eigen::VectorXd& theta,
+                 const std::vector<double>& w, double stiffness, const GravityBatchOptions& options,
+                 GravityBatchResult& result) {
+  const std::vector<int> orders = options.prior_orders.empty()
+                                      ? std::vector<int>{options.batch.prior_order}
+                                      : options.prior_orders;
+  const int c = track.dimensions();
+  const double components =
+      c * static_cast<double>(std::count_if(w.begin(), w.end(), [](double v) { return v > 0; }));
+  const std::vector<double> rho =
+      options.batch.smoothing == BatchSmoothing::kCorrelatedGcv
+          ? batch::NoiseCorrelation(options.batch.preparation, track.prepared(0).sample_rate_hz)
+          : std::vector<double>{1.0};
+  const std::vector<double> row_rho = gravity::InterleavedCorrelation(rho, c);
+  OrderChoice choice;
+  for (int m : orders) {
+    OrderChoice o =
+        SearchOrder(w, track, options, m, stiffness, theta, row_rho, components, result);
+    if (!choice.model || o.best.point.gcv < choice.best.point.gcv) choice = std::move(o);
+  }
+  FillResult(choice, rho, components, options, result);
+  if (options.family == GravityFamily::kLeastMoving) {
+    result.family_shift_m =
+        gravity::RemoveFamily(track, choice.best.solve.theta, w, result.r).norm();
+  }
+}
+
+// The highest prior order options try.
+int HighestOrder(const GravityBatchOptions& options) {
+  return options.prior_orders.empty()
+             ? options.batch.prior_order
+             : *std::max_element(options.prior_orders.begin(), options.prior_orders.end());
+}
+
+// Throws std::invalid_argument, naming `who`, unless the start is finite at every frame of
+// positive weight (its first c components).
+void CheckStart(const Series3& start, const std::vector<double>& w, int c, const std::string& who) {
+  for (std::size_t k = 0; k < start.size(); ++k) {
+    if (w[k] > 0.0 && !start[k].head(c).allFinite()) {
+      throw std::invalid_argument(who + " is not finite at frame " + std::to_string(k));
+    }
+  }
 }
 
 }  // namespace
@@ -857,22 +1020,12 @@ GravityBatchResult RunGravityBatch(const PreparedRecording& prepared,
                                    double gravity_m_s2, const GravityBatchOptions& options,
                                    std::span<const double> weights) {
   ThrowIfInvalid(options.Validate(prepared.sample_rate_hz));
-  const std::vector<int> orders = options.prior_orders.empty()
-                                      ? std::vector<int>{options.batch.prior_order}
-                                      : options.prior_orders;
-  const int highest = *std::max_element(orders.begin(), orders.end());
+  const int highest = HighestOrder(options);
   CheckInputs(prepared, frames, initial, gravity_m_s2, highest);
   const std::size_t n = frames.size();
   const int c = options.batch.free_z ? 3 : 2;
   const std::vector<double> w = batch::WeightsOrOnes(weights, n, highest, "RunGravityBatch");
-  for (std::size_t k = 0; k < n; ++k) {
-    if (w[k] > 0.0 && !initial[k].head(c).allFinite()) {
-      throw std::invalid_argument("RunGravityBatch: the start series is not finite at frame " +
-                                  std::to_string(k));
-    }
-  }
-  const double components =
-      c * static_cast<double>(std::count_if(w.begin(), w.end(), [](double v) { return v > 0; }));
+  CheckStart(initial, w, c, "RunGravityBatch: the start series");
 
   GravityBatchResult result;
   const std::vector<Vec3> implied = ImpliedGravity(prepared, frames, initial, w, c);
@@ -891,24 +1044,77 @@ GravityBatchResult RunGravityBatch(const PreparedRecording& prepared,
   const batch::DataTerm term{
       {batch::SensorTerm{&frames, &prepared.omega, 1.0}}, gravity_m_s2, prepared.sample_rate_hz};
   const double stiffness = batch::CheckedMedianStiffness(term, w, "RunGravityBatch");
-  const std::vector<double> rho =
-      options.batch.smoothing == BatchSmoothing::kCorrelatedGcv
-          ? batch::NoiseCorrelation(options.batch.preparation, prepared.sample_rate_hz)
-          : std::vector<double>{1.0};
-  const std::vector<double> row_rho = gravity::InterleavedCorrelation(rho, c);
+  SolveOrders(*track, theta, w, stiffness, options, result);
+  return result;
+}
 
-  // Each order's grid from the same start; the least V wins (a tie keeps the earlier order).
-  OrderChoice choice;
-  for (int m : orders) {
-    OrderChoice o =
-        SearchOrder(prepared, w, *track, options, m, stiffness, theta, row_rho, components, result);
-    if (!choice.model || o.best.point.gcv < choice.best.point.gcv) choice = std::move(o);
+GravityBatchResult RunTwoSensorGravityBatch(const PreparedRecording& proximal,
+                                            const PreparedRecording& distal,
+                                            std::span<const SensorPairFrame> frames,
+                                            const Series3& initial_proximal,
+                                            const Series3& initial_distal,
+                                            const GravityBatchOptions& options,
+                                            std::span<const double> weights) {
+  const std::string who = "RunTwoSensorGravityBatch";
+  ThrowIfInvalid(options.Validate(proximal.sample_rate_hz));
+  if (options.batch.free_z) {
+    throw std::invalid_argument(who + ": built for planar motion only (free_z must be false)");
   }
-  FillResult(choice, rho, components, options, result);
-  if (options.family == GravityFamily::kLeastMoving) {
-    result.family_shift_m =
-        gravity::RemoveFamily(*track, choice.best.solve.theta, w, result.r).norm();
+  if (options.family != GravityFamily::kPrior) {
+    throw std::invalid_argument(who +
+                                ": only the prior's member of the family (family = prior); "
+                                "with two sensors the family has no least-moving member");
   }
+  if (distal.sample_rate_hz != proximal.sample_rate_hz) {
+    std::ostringstream out;
+    out << who << ": the proximal sensor is sampled at " << proximal.sample_rate_hz
+        << " Hz and the distal at " << distal.sample_rate_hz << " Hz; both need one time grid";
+    throw std::invalid_argument(out.str());
+  }
+  const std::size_t n = frames.size();
+  if (proximal.size() != n || proximal.omega.size() != n || proximal.alpha.size() != n ||
+      distal.size() != n || distal.omega.size() != n || distal.alpha.size() != n ||
+      initial_proximal.size() != n || initial_distal.size() != n) {
+    std::ostringstream out;
+    out << who << ": frames (" << n << "), proximal data (" << proximal.size()
+        << " samples), distal data (" << distal.size() << " samples) and starts ("
+        << initial_proximal.size() << " proximal, " << initial_distal.size()
+        << " distal) differ in size";
+    throw std::invalid_argument(out.str());
+  }
+  const int highest = HighestOrder(options);
+  batch::CheckFrameCount(n, highest, who);
+  const std::vector<double> w = batch::WeightsOrOnes(weights, n, highest, who.c_str());
+  CheckStart(initial_proximal, w, 2, who + ": the proximal start series");
+  CheckStart(initial_distal, w, 2, who + ": the distal start series");
+
+  std::vector<Frame> proximal_frames(n), distal_frames(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    proximal_frames[k] = frames[k].proximal;
+    distal_frames[k] = frames[k].distal;
+  }
+  const GravityTrack track = GravityTrack::Relative(proximal, distal, options.estimate_gyro_bias);
+  // The start: phi_k, the angle from the distal sensor's f - a to the proximal's on the start
+  // series, through a line as in the plane with one sensor (its slope b_1z - b_0z).
+  const std::vector<Vec3> v0 = ImpliedGravity(proximal, proximal_frames, initial_proximal, w, 2);
+  const std::vector<Vec3> v1 = ImpliedGravity(distal, distal_frames, initial_distal, w, 2);
+  std::vector<double> phi(n, 0.0), turn(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    turn[k] = track.RelativeTurn(k, 0.0, 0.0);
+    if (w[k] > 0.0) phi[k] = std::atan2(v0[k].y(), v0[k].x()) - std::atan2(v1[k].y(), v1[k].x());
+  }
+  const Eigen::Vector2d line = LineStart(proximal, phi, turn, w, options.estimate_gyro_bias);
+  Eigen::VectorXd theta = Eigen::VectorXd::Zero(track.parameters());
+  theta[0] = line[0];
+  if (options.estimate_gyro_bias) theta[2] = line[1];
+
+  const batch::DataTerm term{{batch::SensorTerm{&proximal_frames, &proximal.omega, 1.0},
+                              batch::SensorTerm{&distal_frames, &distal.omega, -1.0}},
+                             0.0,
+                             proximal.sample_rate_hz};
+  const double stiffness = batch::CheckedMedianStiffness(term, w, who);
+  GravityBatchResult result;
+  SolveOrders(track, theta, w, stiffness, options, result);
   return result;
 }
 

@@ -114,9 +114,27 @@
 // gyro_bias_sd_rad_s are then the standard deviations along the worst-determined direction
 // (the largest eigenvalue of u's tangent-plane covariance and of b's). initial_tilt_rad is
 // the angle between u and the sensor's -Y (in the plane, the signed gamma); (GB6) fits d in
-// the frame of the sensor at t_0, R_k^T = Q_k^T (any fixed frame does: d is free). Two
-// sensors are not built (with them, gravity is not needed to tie the frames together, and the
-// joint's own acceleration enters; the registry's gravity_batch uses the distal IMU alone).
+// the frame of the sensor at t_0, R_k^T = Q_k^T (any fixed frame does: d is free).
+//
+// Two sensors across a joint (planar; RunTwoSensorGravityBatch). The joint centre accelerates,
+// so (GB1) does not hold for either sensor alone; but both see its specific force, each in its
+// own frame (f_i - a_i(r_i) = R_i^T (a_J - g)), so with R_01 = R_0^T R_1 the turn from sensor
+// 1's frame to sensor 0's (sensor 0 the proximal),
+//
+//   e_k = f_0k - a_0k(r_0) - Rot(phi_k) (f_1k - a_1k(r_1)),
+//   phi_k = phi_0 + Phi_1k - Phi_0k - (b_1z - b_0z) (t_k - t_0),                 (GB8)
+//
+// a_i of (M2) with omega_i - b_i, two equations a frame where (B4), the norms' difference,
+// gives one; gravity cancels, and the gyros track the sensors' relative angle instead, known
+// up to phi_0 and the biases. The kinematics are the plane's (omega and alpha along Z: K's X-Y
+// block is then alpha J - omega^2 I, which commutes with rotations of the plane, as does the
+// Coriolis term 2 omega J r'), so with the unknowns r_0 and s = Rot(phi_0) r_1 the rows depend
+// on the biases alone, and phi_0 enters only through the target -Rot(phi_k) f_1k, as gamma does
+// in the plane; the prior on s is the prior on r_1. theta = (phi_0, b_0z, b_1z), the rest as
+// above; tilt_sd_rad is phi_0's standard deviation. What the pair leaves free: any world path
+// p(t), r_i + R_i^T p(t) on both (both sides of (GB8) change by p''), so the prior picks the
+// member (family kLeastMoving is not offered). 3-D is not built (no 3-D two-sensor mechanism is
+// simulated; R_01's three angles would enter the rows).
 //
 // Usage:
 //   const std::vector<Frame> frames = MakeFrames(prepared);
@@ -166,16 +184,19 @@ struct GravityBatchOptions {
 };
 
 struct GravityBatchResult : BatchDiagnostics {
-  Series3 r;
-  int prior_order = 0;            // m of the solution (grid: every order's points, in order)
-  double initial_tilt_rad = 0.0;  // gamma of (GB2), in (-pi, pi]; 3-D: angle of u from -Y
-  double tilt_sd_rad = 0.0;       // its standard deviation, (GB5)
+  Series3 r;            // two sensors: the distal sensor's r_1
+  Series3 r_proximal;   // two sensors: the proximal sensor's r_0; one: empty
+  int prior_order = 0;  // m of the solution (grid: every order's points, in order)
+  // gamma of (GB2), in (-pi, pi]; 3-D: angle of u from -Y; two sensors: phi_0 of (GB8).
+  double initial_tilt_rad = 0.0;
+  double tilt_sd_rad = 0.0;  // its standard deviation, (GB5)
   bool tilt_poorly_determined = false;
-  Vec3 initial_gravity_direction = Vec3::Zero();  // u: unit, the sensor frame at t_0
-  Vec3 gyro_bias_rad_s = Vec3::Zero();            // b of (GB2) (about Z) or (GB7)
-  double gyro_bias_sd_rad_s = 0.0;
-  double gravity_in_plane_m_s2 = 0.0;  // g_p (3-D: g)
-  double family_shift_m = 0.0;         // kLeastMoving: |d| of (GB6), what was taken out (m); else 0
+  Vec3 initial_gravity_direction = Vec3::Zero();  // u: unit, the sensor frame at t_0 (two: 0)
+  Vec3 gyro_bias_rad_s = Vec3::Zero();            // b of (GB2) (about Z) or (GB7); two sensors: b_1
+  Vec3 proximal_gyro_bias_rad_s = Vec3::Zero();   // two sensors: b_0
+  double gyro_bias_sd_rad_s = 0.0;                // along the worst direction of the biases
+  double gravity_in_plane_m_s2 = 0.0;             // g_p (3-D: g; two sensors: 0, not used)
+  double family_shift_m = 0.0;  // kLeastMoving: |d| of (GB6), what was taken out (m); else 0
 };
 
 // frames, prepared and initial (the start series: e.g. the post-filtered SFO) describe the
@@ -188,6 +209,19 @@ GravityBatchResult RunGravityBatch(const PreparedRecording& prepared,
                                    const std::vector<Frame>& frames, const Series3& initial,
                                    double gravity_m_s2, const GravityBatchOptions& options,
                                    std::span<const double> weights = {});
+
+// (GB8) with two sensors across a joint, planar: frames from MakeSensorPairFrames(proximal,
+// distal); the starts (e.g. the two-sensor SOM's constant pair) set phi_0's and the biases'
+// start. The result's r is the distal sensor's, r_proximal the proximal's. Throws as
+// RunGravityBatch does, and std::invalid_argument for 3-D (free_z), family kLeastMoving, or
+// sensors of different sample rates or sizes.
+GravityBatchResult RunTwoSensorGravityBatch(const PreparedRecording& proximal,
+                                            const PreparedRecording& distal,
+                                            std::span<const SensorPairFrame> frames,
+                                            const Series3& initial_proximal,
+                                            const Series3& initial_distal,
+                                            const GravityBatchOptions& options,
+                                            std::span<const double> weights = {});
 
 }  // namespace jcsweep::estimate
 

@@ -1,15 +1,16 @@
 // Internal to estimate/gravity_batch.cc and its tests: the pieces of (GB1)-(GB7) of
 // gravity_batch.h.
 //
-// Unknowns: x, n blocks of c values (r per frame: X-Y in the plane, c = 2; X-Y-Z in 3-D,
-// c = 3); theta, the p global unknowns of GravityTrack. Rows: frame k gives c, the components
-// of (GB1), weighted, as dense runs over its kinematic stencil's three blocks
-// (batch::DataRows, stride 3 c; row c k + a for component a): W e = W y(theta) - J x.
+// Unknowns: x, n blocks of S c values (per frame, each sensor's r: X-Y in the plane, c = 2;
+// X-Y-Z in 3-D, c = 3; S = 1 sensor, or 2 with (GB8), where sensor 1's part is its r turned by
+// Rot(phi_0)); theta, the p global unknowns of GravityTrack. Rows: frame k gives c, the
+// components of (GB1) or (GB8), weighted, as dense runs over its kinematic stencil's three
+// blocks (batch::DataRows, stride 3 S c; row c k + a for component a): W e = W y(theta) - J x.
 //
 // Usage:
-//   const GravityTrack track = GravityTrack::Planar(prepared, g_p, true);  // or Spatial
-//   GravityModel model(prepared, weights, options.batch, track);
-//   model.SetBias(track.Bias(theta));           // K and Coriolis from omega - b
+//   const GravityTrack track = GravityTrack::Planar(prepared, g_p, true);  // Spatial, Relative
+//   GravityModel model(weights, options.batch, track);
+//   model.SetBias(theta);                       // K and Coriolis from omega - b
 //   BandedLdlt ldlt(model.NormalMatrix(lambda));
 //   ProfileSolve s = SolveProfile(model, ldlt, lambda, theta, options.batch);
 #ifndef JCSWEEP_ESTIMATE_GRAVITY_BATCH_INTERNAL_H_
@@ -50,22 +51,41 @@ Eigen::Matrix3d RightJacobian(const Vec3& phi);
 //   3-D (c = 3), (GB7): theta = (delta_1, delta_2[, b_x, b_y, b_z]), the initial direction
 //   u(delta) = normalise(u_start + delta_1 e_1 + delta_2 e_2), e_1, e_2 perpendicular to
 //   u_start, and g_k = g Q_k(b)^T u(delta), Q_k the turn of the sensor from t_0 to t_k.
-// Keeps a reference to prepared.
+//   Two sensors (c = 2, planar), (GB8): theta = (phi_0[, b_0z, b_1z]), sensor 1's angle from
+//   sensor 0's at t_0 and both gyros' biases; in place of g_k the known term of (GB8),
+//   -Rot(phi_k) f_1k, phi_k = phi_0 + Delta_k(b), Delta_k = Phi_1k - Phi_0k - (b_1z - b_0z) t_k.
+// Keeps references to the recordings.
 class GravityTrack {
  public:
   static GravityTrack Planar(const PreparedRecording& prepared, double g_p, bool estimate_bias);
   static GravityTrack Spatial(const PreparedRecording& prepared, double g, const Vec3& u_start,
                               bool estimate_bias);
+  static GravityTrack Relative(const PreparedRecording& sensor0, const PreparedRecording& sensor1,
+                               bool estimate_bias);
 
   int dimensions() const { return c_; }
-  int parameters() const { return c_ == 2 ? (estimate_bias_ ? 2 : 1) : (estimate_bias_ ? 5 : 2); }
+  int sensors() const { return second_ != nullptr ? 2 : 1; }
+  // The bias's unknowns, theta's last ones: b_z (planar), b (3-D), b_0z and b_1z (two sensors).
+  int bias_parameters() const { return estimate_bias_ ? (c_ == 3 ? 3 : sensors()) : 0; }
+  int parameters() const { return (c_ == 3 ? 2 : 1) + bias_parameters(); }
   bool estimate_bias() const { return estimate_bias_; }
-  double magnitude() const { return g_; }  // g_p in the plane, g in 3-D
+  double magnitude() const { return g_; }  // g_p in the plane, g in 3-D, 0 with two sensors
+  // The bias unknown j's (0 <= j < bias_parameters()) sensor and axis.
+  int BiasSensor(int j) const { return sensors() == 2 ? j : 0; }
+  int BiasAxis(int j) const { return c_ == 3 ? j : 2; }
+  const PreparedRecording& prepared(int sensor) const {
+    return sensor == 0 ? *prepared_ : *second_;
+  }
 
   // g_k for every frame; when jacobian is non-null, its 3 n x p derivative (row 3 k + a).
   void Gravity(const Eigen::VectorXd& theta, std::vector<Vec3>& g, Eigen::MatrixXd* jacobian) const;
-  // b of theta (0 when not estimated; planar: about Z).
-  Vec3 Bias(const Eigen::VectorXd& theta) const;
+  // A sensor's b of theta (0 when not estimated; planar: about Z).
+  Vec3 Bias(const Eigen::VectorXd& theta, int sensor = 0) const;
+  // Two sensors: Delta_k of (GB8) at the biases' Z components, and t_k - t_0.
+  double RelativeTurn(std::size_t k, double b0z, double b1z) const {
+    return turn_[k] - (b1z - b0z) * tau_[k];
+  }
+  double Elapsed(std::size_t k) const { return tau_[k]; }
   // R_k^T, the turn from the reference frame to the sensor at frame k, c x c (in the top-left
   // of the 3 x 3): planar Rot(-psi_k), with the world as reference; 3-D Q_k^T, with the sensor
   // at t_0 as reference.
@@ -73,7 +93,8 @@ class GravityTrack {
   // Gravity's direction in the sensor frame at t_0 (unit).
   Vec3 InitialDirection(const Eigen::VectorXd& theta) const;
   // From theta's covariance: the tilt's standard deviation (rad; 3-D: along the worst direction
-  // on the tangent plane of u) and the bias's (rad/s; 3-D: along its worst direction).
+  // on the tangent plane of u; two sensors: phi_0's) and the bias's (rad/s; along its worst
+  // direction).
   double TiltSd(const Eigen::VectorXd& theta, const Eigen::MatrixXd& covariance) const;
   double BiasSd(const Eigen::MatrixXd& covariance) const;
 
@@ -86,65 +107,83 @@ class GravityTrack {
                  std::vector<Eigen::Matrix3d>* sensitivity) const;
 
   const PreparedRecording* prepared_;
+  const PreparedRecording* second_ = nullptr;  // two sensors: sensor 1
   int c_;
   double g_;
   bool estimate_bias_;
-  std::vector<double> turn_, tau_;  // planar: Phi_k, t_k - t_0
+  std::vector<double> turn_, tau_;  // planar: Phi_k (two sensors: Phi_1k - Phi_0k), t_k - t_0
   Vec3 u_start_ = Vec3::Zero(), e1_ = Vec3::Zero(), e2_ = Vec3::Zero();
 };
 
-// (GB1)'s rows and targets.
+// (GB1)'s or (GB8)'s rows and targets.
 class GravityModel {
  public:
-  // Keeps references to prepared, weights and track; options.free_z must match the track.
-  GravityModel(const PreparedRecording& prepared, const std::vector<double>& weights,
-               const BatchOptions& options, const GravityTrack& track);
+  // Keeps references to weights and track (and so to its recordings); options.free_z must match
+  // the track.
+  GravityModel(const std::vector<double>& weights, const BatchOptions& options,
+               const GravityTrack& track);
 
   std::size_t frames() const { return n_; }
   int dimensions() const { return c_; }
-  int columns() const { return static_cast<int>(c_ * n_); }
+  int sensors() const { return s_; }
+  int block() const { return s_ * c_; }  // unknowns a frame
+  int data_rows() const { return static_cast<int>(c_ * n_); }
+  int unknowns() const { return static_cast<int>(block() * n_); }
   int prior_order() const { return m_; }
-  const Vec3& bias() const { return bias_; }
   const GravityTrack& track() const { return track_; }
   const std::vector<double>& weights() const { return weights_; }
   const batch::DataRows& rows() const { return rows_; }
 
-  // Rebuilds the rows (K and the Coriolis term) from omega - bias.
-  void SetBias(const Vec3& bias);
+  // Rebuilds the rows (K, the Coriolis term and, with two sensors, Rot(Delta_k)) from theta's
+  // biases; true when they moved (or were never built).
+  bool SetBias(const Eigen::VectorXd& theta);
   // (GB4) at lambda: the data part (kept from SetBias) plus lambda^2 P^T P.
   SymmetricBand NormalMatrix(double lambda) const;
   // W y(theta) (c n values), and, when non-null, its c n x p derivative.
   void Targets(const Eigen::VectorXd& theta, Eigen::VectorXd& wy, Eigen::MatrixXd* d_theta) const;
-  // The rows' derivative in the bias's component i (0-2; planar: 2, about Z alone), at the
-  // current bias: dJ/db_i x and (dJ/db_i)^T v (c n values each). Targets' bias columns hold
-  // d(W y)/db_i whole: through g_k and through K[:, Z] z_fixed.
-  Eigen::VectorXd ApplyBiasDerivative(int i, const Eigen::VectorXd& x) const;
-  Eigen::VectorXd ApplyBiasDerivativeTranspose(int i, const Eigen::VectorXd& v) const;
-  // J x (c n values) and J^T v (c n values).
+  // The rows' derivative in the bias unknown j (0 <= j < track().bias_parameters()), at the
+  // current biases: dJ/db_j x (c n values) and (dJ/db_j)^T v (S c n values). Targets' bias
+  // columns hold d(W y)/db_j whole: through g_k (or Rot(phi_k)) and through K[:, Z] z_fixed.
+  Eigen::VectorXd ApplyBiasDerivative(int j, const Eigen::VectorXd& x) const;
+  Eigen::VectorXd ApplyBiasDerivativeTranspose(int j, const Eigen::VectorXd& v) const;
+  // J x (c n values) and J^T v (S c n values).
   Eigen::VectorXd Apply(const Eigen::VectorXd& x) const;
   Eigen::VectorXd ApplyTranspose(const Eigen::VectorXd& v) const;
-  // lambda P x, the prior's residuals ((M4) of batch_model.h on each component).
+  // lambda P x, the prior's residuals ((M4) of batch_model.h on each value of a block).
   Eigen::VectorXd PriorResiduals(double lambda, const Eigen::VectorXd& x) const;
   // (lambda P)^T v for v of prior_rows() values.
   Eigen::VectorXd PriorTranspose(double lambda, const Eigen::VectorXd& v) const;
-  int prior_rows() const { return static_cast<int>(c_ * (n_ - m_)); }
+  int prior_rows() const { return static_cast<int>(block() * (n_ - m_)); }
 
  private:
-  const PreparedRecording& prepared_;
+  // Sensor i's (M2) at frame k, weighted: d a_a / d x_{first+j, col} in (a, c j + col), at its
+  // current bias; with derivative_axis >= 0, the derivative of that in the bias's component.
+  using Part = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 9>;
+  Part KinematicPart(int i, std::size_t k, int derivative_axis = -1) const;
+  // Sensor i's rate and angular acceleration at frame k less its bias (two sensors: their Z
+  // components alone, the plane's kinematics, which commute with Rot(phi_0)).
+  Vec3 Rate(int i, std::size_t k) const;
+  Vec3 Acceleration(int i, std::size_t k) const;
+  // Writes a part, turned by rot (c x c; two sensors' sensor 1), into rows laid out as rows_'s.
+  void Scatter(int i, std::size_t k, const Part& part, std::vector<double>& values) const;
+  void Scatter(int i, std::size_t k, const Eigen::Matrix2d& rot, const Part& part,
+               std::vector<double>& values) const;
+
   const std::vector<double>& weights_;
   const GravityTrack& track_;
   std::size_t n_;
-  int c_, m_, b_;
+  int c_, s_, m_, b_;
   double z_;
-  Vec3 bias_ = Vec3::Zero();
+  std::array<Vec3, 2> bias_;
+  bool built_ = false;
   std::vector<double> coefficients_;  // the prior's, with 1/h^m
   std::vector<batch::KinematicStencil> stencils_;
   batch::DataRows rows_;
-  std::vector<double> z_target_;  // planar: K_k[:, Z] z_fixed's X-Y, weighted: part of W y
+  std::vector<double> z_target_;  // one planar sensor: K_k[:, Z] z_fixed's X-Y, weighted
   SymmetricBand data_normal_, prior_normal_;
 
-  // dJ/db_i's rows (as rows_'s values) and d(z_target)/db_i, per bias axis i the track
-  // estimates: computed at the first use after SetBias.
+  // dJ/db_j's rows (as rows_'s values) and d(z_target)/db_j, per bias unknown j: computed at
+  // the first use after SetBias.
   mutable std::array<std::vector<double>, 3> bias_rows_, bias_z_target_;
   mutable bool bias_rows_current_ = false;
   void UpdateBiasRows() const;
@@ -152,7 +191,7 @@ class GravityModel {
   Eigen::VectorXd Multiply(const std::vector<double>& values, const Eigen::VectorXd& x) const;
   Eigen::VectorXd MultiplyTranspose(const std::vector<double>& values,
                                     const Eigen::VectorXd& v) const;
-  void FillBiasRows(int i) const;
+  void FillBiasRows(int j) const;
 };
 
 // One solve of (GB3) at one lambda with H factored: theta by variable projection.

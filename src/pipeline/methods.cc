@@ -20,11 +20,17 @@ bool Contains(const std::vector<Method>& methods, Method method) {
 // static, so that other files' static initialisers may use the registry.
 const std::vector<MethodEntry>& Registry() {
   static const std::vector<MethodEntry> registry = {
-      entries::Sfo(),          entries::SfoUnfiltered(),
-      entries::Som(),          entries::WindowedSom(),
-      entries::Batch(),        entries::BatchRigid(),
-      entries::GravityBatch(), entries::TwoSensorSom(),
-      entries::TwoSensorSfo(), entries::TwoSensorBatch(),
+      entries::Sfo(),
+      entries::SfoUnfiltered(),
+      entries::Som(),
+      entries::WindowedSom(),
+      entries::Batch(),
+      entries::BatchRigid(),
+      entries::GravityBatch(),
+      entries::TwoSensorSom(),
+      entries::TwoSensorSfo(),
+      entries::TwoSensorBatch(),
+      entries::TwoSensorGravityBatch(),
       entries::Vmm(),
   };
   return registry;

@@ -24,6 +24,9 @@
 //   two_sensor_sfo    (second IMU)     its SFO-style per-frame variant, post-filtered
 //   two_sensor_batch  (second IMU)     both vectors' series jointly, each sensor's
 //                                      kinematic STA model (estimate/batch.h)
+//   two_sensor_gravity_batch           both series jointly on the vector equation,
+//                     (second IMU)     the sensors' relative angle from both gyros
+//                                      (estimate/gravity_batch.h, (GB8)); planar only
 //
 // The paper's three (sfo, sfo_unfiltered, som) and their stage (vmm) always
 // run: the Table 1 report, the sweep statistics and the gates are built on
@@ -120,6 +123,7 @@ enum class Method {
   kTwoSensorSom,
   kTwoSensorSfo,
   kTwoSensorBatch,
+  kTwoSensorGravityBatch,
   kVmm,  // a stage: SFO's seed, not scored
 };
 

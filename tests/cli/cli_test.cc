@@ -77,17 +77,18 @@ TEST(CliTest, TwoSensorsRoundTripThroughSimulateAndEstimate) {
       << est.output;
   const auto summary = CsvByKey(ReadCsv(out / "summary.csv"));
   for (const std::string m :
-       {"two_sensor_som", "two_sensor_sfo", "two_sensor_batch", "two_sensor_som_proximal",
-        "two_sensor_sfo_proximal", "two_sensor_batch_proximal"}) {
+       {"two_sensor_som", "two_sensor_sfo", "two_sensor_batch", "two_sensor_gravity_batch",
+        "two_sensor_som_proximal", "two_sensor_sfo_proximal", "two_sensor_batch_proximal",
+        "two_sensor_gravity_batch_proximal"}) {
     const double bound = m.starts_with("two_sensor_sfo") ? 1.0 : 0.1;
     EXPECT_LT(std::stod(summary.at(m).at("rmse_mm")), bound) << m;
     EXPECT_EQ(summary.at(m).at("scored_axes"), "xy") << m;
   }
   EXPECT_GT(std::stod(summary.at("som").at("rmse_mm")), 10.0);
   const CsvRows series = ReadCsv(out / "estimate.csv");
-  // t, seven one-sensor series, three two-sensor methods with two vectors
+  // t, seven one-sensor series, four two-sensor methods with two vectors
   // each, residual, iterations.
-  EXPECT_EQ(series[0].size(), 1u + (7 + 6) * 3 + 2);
+  EXPECT_EQ(series[0].size(), 1u + (7 + 8) * 3 + 2);
   EXPECT_EQ(series[0][1 + 10 * 3], "two_sensor_sfo_proximal_x_mm");
 }
 

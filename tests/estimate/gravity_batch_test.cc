@@ -33,11 +33,10 @@ using testing::ExactPrepared;
 using testing::kL;
 using testing::RmseMm;
 
-// A planar recording whose omega_z is A sin(w t), alpha exact.
-PreparedRecording Turning(double fs, double duration_s) {
+// A planar recording whose omega_z is A sin(w t), alpha exact (A = 2, w = 3 by default).
+PreparedRecording Turning(double fs, double duration_s, double a = 2.0, double w = 3.0) {
   PreparedRecording p;
   p.sample_rate_hz = fs;
-  const double a = 2.0, w = 3.0;
   for (int i = 0; i <= static_cast<int>(duration_s * fs); ++i) {
     const double t = i / fs;
     p.t.push_back(t);
@@ -88,21 +87,43 @@ Eigen::VectorXd Theta(std::initializer_list<double> values) {
 }
 
 // A model with weights varying by frame and a non-zero bias: planar on Turning data with
-// z_fixed non-zero (theta = (gamma, b_z)), or 3-D on 2 s of the ball joint (theta = (delta,
-// b), about a start direction 0.3 rad from -Y).
-struct ModelCase {
-  explicit ModelCase(bool spatial)
-      : prepared(spatial ? testing::MakeBallJointData(true, 2.0, 50.0).prepared
-                         : Turning(50.0, 2.0)),
-        track(spatial ? GravityTrack::Spatial(prepared, 9.7,
-                                              Vec3(std::sin(0.3), -std::cos(0.3), 0.0), true)
-                      : GravityTrack::Planar(prepared, 9.7, true)),
-        theta(spatial ? Theta({0.02, -0.03, 0.01, -0.02, 0.015}) : Theta({0.4, 0.05})) {
-    for (std::size_t k = 0; k < prepared.size(); ++k) w.push_back(0.5 + 0.01 * (k % 7));
-    options.free_z = spatial;
-    options.z_fixed = spatial ? 0.0 : 0.02;
+// z_fixed non-zero (theta = (gamma, b_z)); 3-D on 2 s of the ball joint (theta = (delta, b),
+// about a start direction 0.3 rad from -Y); or two sensors (GB8) on two Turning recordings of
+// different rates, the second with a small out-of-plane rate the plane's kinematics drop
+// (theta = (phi_0, b_0z, b_1z)).
+enum class Kind { kPlanar, kSpatial, kPair };
+const char* Name(Kind kind) {
+  return kind == Kind::kPlanar ? "planar" : kind == Kind::kSpatial ? "3-D" : "two sensors";
+}
+constexpr Kind kKinds[] = {Kind::kPlanar, Kind::kSpatial, Kind::kPair};
+
+PreparedRecording SecondSensor() {
+  PreparedRecording p = Turning(50.0, 2.0, 1.3, 2.1);
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    p.omega[k].x() = 0.02 * std::cos(p.t[k]);
+    p.f[k] = Vec3(-3.0 * std::cos(1.5 * p.t[k]), 8.0 + std::sin(p.t[k]), 0.02);
   }
-  PreparedRecording prepared;
+  return p;
+}
+
+struct ModelCase {
+  explicit ModelCase(Kind kind)
+      : prepared(kind == Kind::kSpatial ? testing::MakeBallJointData(true, 2.0, 50.0).prepared
+                                        : Turning(50.0, 2.0)),
+        second(SecondSensor()),
+        track(kind == Kind::kSpatial
+                  ? GravityTrack::Spatial(prepared, 9.7, Vec3(std::sin(0.3), -std::cos(0.3), 0.0),
+                                          true)
+              : kind == Kind::kPair ? GravityTrack::Relative(prepared, second, true)
+                                    : GravityTrack::Planar(prepared, 9.7, true)),
+        theta(kind == Kind::kSpatial ? Theta({0.02, -0.03, 0.01, -0.02, 0.015})
+              : kind == Kind::kPair  ? Theta({0.7, 0.03, -0.04})
+                                     : Theta({0.4, 0.05})) {
+    for (std::size_t k = 0; k < prepared.size(); ++k) w.push_back(0.5 + 0.01 * (k % 7));
+    options.free_z = kind == Kind::kSpatial;
+    options.z_fixed = kind == Kind::kSpatial ? 0.0 : 0.02;
+  }
+  PreparedRecording prepared, second;
   GravityTrack track;
   Eigen::VectorXd theta;
   std::vector<double> w;
@@ -121,40 +142,65 @@ TEST(GravityBatchTest, ResidualIsGravityPlusForceLessTheKinematicAcceleration) {
   // W y - J x against (GB1) computed independently: batch_model.h's KinematicAcceleration
   // with K and the Coriolis term from omega - b, r' and r'' from the stencils; in the plane
   // g_k from psi_k = gamma + Phi_k - b t_k, in 3-D from the track (tested below against the
-  // true rotation).
-  for (bool spatial : {false, true}) {
-    SCOPED_TRACE(spatial ? "3-D" : "planar");
-    ModelCase c(spatial);
-    GravityModel model(c.prepared, c.w, c.options, c.track);
-    const int d = model.dimensions();
-    const Vec3 bias = c.track.Bias(c.theta);
-    model.SetBias(bias);
-    const Eigen::VectorXd x = RandomVector(model.columns(), 1);
+  // true rotation). Two sensors: (GB8), f_0 - a_0(r_0) - Rot(phi_k) (f_1 - a_1(r_1)) with the
+  // plane's kinematics (omega and alpha's Z alone), phi_k = phi_0 + Phi_1k - Phi_0k -
+  // (b_1z - b_0z) t_k, and r_1 = Rot(-phi_0) s from the unknowns.
+  for (Kind kind : kKinds) {
+    SCOPED_TRACE(Name(kind));
+    ModelCase c(kind);
+    GravityModel model(c.w, c.options, c.track);
+    const int d = model.dimensions(), block = model.block();
+    model.SetBias(c.theta);
+    const Eigen::VectorXd x = RandomVector(model.unknowns(), 1);
     Eigen::VectorXd wy;
     model.Targets(c.theta, wy, nullptr);
     const Eigen::VectorXd e = wy - model.Apply(x);
     const std::vector<double> turn = gravity::IntegratedTurn(c.prepared);
+    const std::vector<double> turn1 = gravity::IntegratedTurn(c.second);
     std::vector<Vec3> track_g;
     c.track.Gravity(c.theta, track_g, nullptr);
     const std::size_t n = model.frames();
-    double worst = 0.0;
-    for (std::size_t k = 0; k < n; ++k) {
-      const batch::KinematicStencil s = batch::StencilOf(k, n, 1.0 / c.prepared.sample_rate_hz);
+    // Sensor i's (M2) at frame k on its part of the unknowns (two sensors: r_1 = turn_back s).
+    auto acceleration = [&](const PreparedRecording& p, int i, std::size_t k,
+                            const Eigen::Matrix2d& turn_back, bool plane) {
+      const batch::KinematicStencil s = batch::StencilOf(k, n, 1.0 / p.sample_rate_hz);
+      auto r_at = [&](std::size_t frame) {
+        Vec3 r(0.0, 0.0, c.options.z_fixed);
+        r.head(d) = x.segment(block * frame + d * i, d);
+        if (kind == Kind::kPair && i == 1) r.head<2>() = turn_back * r.head<2>();
+        return r;
+      };
       Vec3 r_dot = Vec3::Zero(), r_ddot = Vec3::Zero();
       for (int j = 0; j < 3; ++j) {
-        r_dot.head(d) += s.d1[j] * x.segment(d * (s.first + j), d);
-        r_ddot.head(d) += s.d2[j] * x.segment(d * (s.first + j), d);
+        const Vec3 r = r_at(s.first + j);
+        r_dot += s.d1[j] * r;
+        r_ddot += s.d2[j] * r;
       }
-      const Vec3 omega = c.prepared.omega[k] - bias;
-      Vec3 r(0.0, 0.0, c.options.z_fixed);
-      r.head(d) = x.segment(d * k, d);
-      const Vec3 a = KinematicAcceleration<double>(
-          RigidKinematicsMatrix(omega, c.prepared.alpha[k]), omega, r, r_dot, r_ddot);
-      const Vec3 g = spatial ? track_g[k]
-                             : gravity::GravityInSensor(
-                                   c.theta[0] + turn[k] - c.theta[1] * c.prepared.t[k], 9.7);
-      const Vec3 expected = c.w[k] * (c.prepared.f[k] + g - a);
-      worst = std::max(worst, (e.segment(d * k, d) - expected.head(d)).cwiseAbs().maxCoeff());
+      if (d == 2) r_dot.z() = r_ddot.z() = 0.0;  // Z held
+      Vec3 omega = p.omega[k] - c.track.Bias(c.theta, i), alpha = p.alpha[k];
+      if (plane) omega = Vec3(0.0, 0.0, omega.z()), alpha = Vec3(0.0, 0.0, alpha.z());
+      return KinematicAcceleration<double>(RigidKinematicsMatrix(omega, alpha), omega, r_at(k),
+                                           r_dot, r_ddot);
+    };
+    double worst = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      Vec3 expected = Vec3::Zero();
+      if (kind == Kind::kPair) {
+        const double phi =
+            c.theta[0] + turn1[k] - turn[k] - (c.theta[2] - c.theta[1]) * c.prepared.t[k];
+        const Eigen::Matrix2d back = Eigen::Rotation2Dd(-c.theta[0]).toRotationMatrix();
+        const Vec3 v0 = c.prepared.f[k] - acceleration(c.prepared, 0, k, back, true);
+        const Vec3 v1 = c.second.f[k] - acceleration(c.second, 1, k, back, true);
+        expected.head<2>() = c.w[k] * (v0.head<2>() - Eigen::Rotation2Dd(phi) * v1.head<2>());
+      } else {
+        const Vec3 g = kind == Kind::kSpatial
+                           ? track_g[k]
+                           : gravity::GravityInSensor(
+                                 c.theta[0] + turn[k] - c.theta[1] * c.prepared.t[k], 9.7);
+        expected = c.w[k] * (c.prepared.f[k] + g -
+                             acceleration(c.prepared, 0, k, Eigen::Matrix2d::Identity(), false));
+      }
+      for (int a = 0; a < d; ++a) worst = std::max(worst, std::abs(e[d * k + a] - expected[a]));
     }
     EXPECT_LT(worst, 1e-12);
   }
@@ -162,15 +208,15 @@ TEST(GravityBatchTest, ResidualIsGravityPlusForceLessTheKinematicAcceleration) {
 
 TEST(GravityBatchTest, NormalMatrixIsTheQuadraticFormOfTheResiduals) {
   // v^T H v = |J v|^2 + |lambda P v|^2 for any v, H read back from its lower band.
-  for (bool spatial : {false, true}) {
-    SCOPED_TRACE(spatial ? "3-D" : "planar");
-    ModelCase c(spatial);
-    GravityModel model(c.prepared, c.w, c.options, c.track);
-    model.SetBias(Vec3(0.01, -0.02, 0.02));
+  for (Kind kind : kKinds) {
+    SCOPED_TRACE(Name(kind));
+    ModelCase c(kind);
+    GravityModel model(c.w, c.options, c.track);
+    model.SetBias(c.theta);
     const double lambda = 0.3;
     const SymmetricBand h = model.NormalMatrix(lambda);
     for (unsigned seed : {2u, 3u, 4u}) {
-      const Eigen::VectorXd v = RandomVector(model.columns(), seed);
+      const Eigen::VectorXd v = RandomVector(model.unknowns(), seed);
       double quadratic = 0.0;
       for (int i = 0; i < h.n(); ++i) {
         for (int j = std::max(0, i - h.b()); j <= i; ++j) {
@@ -185,11 +231,11 @@ TEST(GravityBatchTest, NormalMatrixIsTheQuadraticFormOfTheResiduals) {
 }
 
 TEST(GravityBatchTest, GravityJacobianMatchesFiniteDifferences) {
-  // The track's d g_k / d theta (3-D: the bias's through the Magnus steps' sensitivity)
-  // against central differences, step 1e-6, at every frame.
-  for (bool spatial : {false, true}) {
-    SCOPED_TRACE(spatial ? "3-D" : "planar");
-    const ModelCase c(spatial);
+  // The track's d g_k / d theta (3-D: the bias's through the Magnus steps' sensitivity; two
+  // sensors: (GB8)'s -Rot(phi_k) f_1k) against central differences, step 1e-6, at every frame.
+  for (Kind kind : kKinds) {
+    SCOPED_TRACE(Name(kind));
+    const ModelCase c(kind);
     std::vector<Vec3> g;
     Eigen::MatrixXd jacobian;
     c.track.Gravity(c.theta, g, &jacobian);
@@ -214,12 +260,13 @@ TEST(GravityBatchTest, GravityJacobianMatchesFiniteDifferences) {
 
 TEST(GravityBatchTest, ProfileJacobianMatchesFiniteDifferences) {
   // G of (GB5), the stacked residuals' derivative in theta with x = x(theta) re-solved and, for
-  // the bias, K, the Coriolis term and H rebuilt, against central differences of step 1e-4. And M
-  // at a bias-free theta, where H does not move: M = (I - A) W Y, the fixed-H form.
-  for (bool spatial : {false, true}) {
-    SCOPED_TRACE(spatial ? "3-D" : "planar");
-    ModelCase c(spatial);
-    GravityModel model(c.prepared, c.w, c.options, c.track);
+  // the bias, K, the Coriolis term (two sensors: and Rot(Delta_k)) and H rebuilt, against
+  // central differences of step 1e-4. And M at a bias-free theta, where H does not move:
+  // M = (I - A) W Y, the fixed-H form.
+  for (Kind kind : kKinds) {
+    SCOPED_TRACE(Name(kind));
+    ModelCase c(kind);
+    GravityModel model(c.w, c.options, c.track);
     const double lambda = 0.5;
     BandedLdlt ldlt;
     BatchOptions options;
@@ -227,16 +274,21 @@ TEST(GravityBatchTest, ProfileJacobianMatchesFiniteDifferences) {
     gravity::ProfileSolve s = gravity::SolveProfile(model, ldlt, lambda, c.theta, options);
     gravity::ProfileJacobian(model, ldlt, s);
     auto residual = [&](const Eigen::VectorXd& theta) {
-      model.SetBias(c.track.Bias(theta));
+      model.SetBias(theta);
       const BandedLdlt h(model.NormalMatrix(lambda));
       Eigen::VectorXd wy;
       model.Targets(theta, wy, nullptr);
       const Eigen::VectorXd x = h.Solve(model.ApplyTranspose(wy));
-      Eigen::VectorXd out(model.columns() + model.prior_rows());
+      Eigen::VectorXd out(model.data_rows() + model.prior_rows());
       out << wy - model.Apply(x), model.PriorResiduals(lambda, x);
       return out;
     };
-    const double h = 1e-4;
+    // Two sensors give two equations a frame for four unknowns, the rest held by the prior: H is
+    // worse conditioned, and the differences' rounding (~ 1/h) passes the bound below 1e-4 (3.2e-4
+    // of the column at h = 1e-5, 4.6e-5 at 1e-4, within 1e-5 at 1e-3, shrinking with h: rounding,
+    // not a missing term); so h = 1e-3 there, and M's bound 1e-8.
+    const bool pair = kind == Kind::kPair;
+    const double h = pair ? 1e-3 : 1e-4;
     for (int j = 0; j < c.track.parameters(); ++j) {
       Eigen::VectorXd plus = s.theta, minus = s.theta;
       plus[j] += h;
@@ -245,7 +297,7 @@ TEST(GravityBatchTest, ProfileJacobianMatchesFiniteDifferences) {
       EXPECT_LT((fd - s.g.col(j)).cwiseAbs().maxCoeff(), 1e-5 * s.g.col(j).cwiseAbs().maxCoeff())
           << "parameter " << j;
     }
-    const int tilt = spatial ? 2 : 1;
+    const int tilt = c.track.parameters() - c.track.bias_parameters();
     gravity::ProfileSolve unbiased = s;
     unbiased.theta.tail(c.track.parameters() - tilt).setZero();
     gravity::ProfileJacobian(model, ldlt, unbiased);  // leaves K and H at b = 0
@@ -255,7 +307,8 @@ TEST(GravityBatchTest, ProfileJacobianMatchesFiniteDifferences) {
     for (int j = 0; j < tilt; ++j) {
       const Eigen::VectorXd z =
           wy_theta.col(j) - model.Apply(ldlt.Solve(model.ApplyTranspose(wy_theta.col(j))));
-      EXPECT_LT((unbiased.m.col(j) - z).cwiseAbs().maxCoeff(), 1e-9 * z.cwiseAbs().maxCoeff())
+      EXPECT_LT((unbiased.m.col(j) - z).cwiseAbs().maxCoeff(),
+                (pair ? 1e-8 : 1e-9) * z.cwiseAbs().maxCoeff())
           << "parameter " << j;
     }
   }

@@ -16,6 +16,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
+#include <numbers>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -24,6 +26,7 @@
 #include <gtest/gtest.h>
 
 #include "estimate/batch.h"
+#include "estimate/gravity_batch.h"
 #include "estimate/som.h"
 #include "prep/prepare.h"
 #include "sim/double_pendulum.h"
@@ -504,6 +507,132 @@ TEST(TwoSensorBatchTest, RejectsBadInputsNamingThem) {
             std::string::npos)
       << refused;
   EXPECT_NE(refused.find("use free_z = false"), std::string::npos) << refused;
+}
+
+// The angle about Z of sensor 1's frame in sensor 0's at the first sample, from the truth.
+double TrueRelativeAngle(const Recording& sensor0, const Recording& sensor1) {
+  const Eigen::Matrix3d r =
+      ((*sensor0.true_orientation)[0].conjugate() * (*sensor1.true_orientation)[0])
+          .toRotationMatrix();
+  return std::atan2(r(1, 0), r(0, 0));
+}
+
+// Both sensors' rates moved by a constant gyro bias about Z (rad/s), frames and all.
+void AddGyroBias(double b0, double b1, PreparedRecording& proximal, PreparedRecording& distal,
+                 std::vector<SensorPairFrame>& frames) {
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    proximal.omega[k].z() += b0;
+    distal.omega[k].z() += b1;
+    frames[k] = {Frame(proximal.f[k], proximal.omega[k], proximal.alpha[k]),
+                 Frame(distal.f[k], distal.omega[k], distal.alpha[k])};
+  }
+}
+
+TEST(TwoSensorGravityBatchTest, RecoversBothSeriesTheAngleAndTheBiasesOnExactData) {
+  // Exact frames with case-4 STA on both IMUs and gyro biases of 0.01 and -0.008 rad/s about Z,
+  // from the two-sensor SOM's pair (over 20 mm off): (GB8) holds to the differences' order
+  // whatever the elbow does. Measured: 0.0031 and 0.0034 mm RMS (0.019 and 0.022 mm at the
+  // worst frame), phi_0 within 5e-8 rad, both biases within 1e-7 rad/s; the two-sensor batch,
+  // which has no bias, 0.28 and 0.21 mm on the same frames.
+  sim::DoublePendulumSimulation s = StaSimulation();
+  s.noise = {0.0, 0.0};
+  const sim::SensorPair pair = sim::SimulateDoublePendulum(s, 1);
+  std::vector<SensorPairFrame> frames = ExactFrames(pair);
+  const std::size_t n = frames.size();
+  PreparedRecording proximal = ExactPrepared(pair.proximal, pair.proximal_alpha);
+  PreparedRecording distal = ExactPrepared(pair.distal, pair.distal_alpha);
+  AddGyroBias(0.01, -0.008, proximal, distal, frames);
+  const TwoSensorSomResult som = RunTwoSensorSom(frames, TwoSensorSomOptions{});
+  const Series3 start1(n, som.proximal), start2(n, som.distal);
+  const Series3 &truth1 = *pair.proximal.true_r, &truth2 = *pair.distal.true_r;
+  GravityBatchOptions options;
+  options.batch.z_fixed = 0.02;  // any Z: planar motion cannot see it
+  const GravityBatchResult r =
+      RunTwoSensorGravityBatch(proximal, distal, frames, start1, start2, options);
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_LT(RmseMm(r.r_proximal, truth1), 0.01);
+  EXPECT_LT(RmseMm(r.r, truth2), 0.01);
+  EXPECT_LT(WorstMm(r.r_proximal, truth1), 0.05);
+  EXPECT_LT(WorstMm(r.r, truth2), 0.05);
+  EXPECT_NEAR(std::remainder(r.initial_tilt_rad - TrueRelativeAngle(pair.proximal, pair.distal),
+                             2.0 * std::numbers::pi),
+              0.0, 1e-6);
+  EXPECT_FALSE(r.tilt_poorly_determined);
+  EXPECT_NEAR(r.proximal_gyro_bias_rad_s.z(), 0.01, 1e-6);
+  EXPECT_NEAR(r.gyro_bias_rad_s.z(), -0.008, 1e-6);
+  ASSERT_EQ(r.r_proximal.size(), n);
+  ASSERT_EQ(r.r.size(), n);
+  for (std::size_t k = 0; k < n; ++k) {  // Z held, never estimated
+    ASSERT_EQ(r.r_proximal[k].z(), 0.02);
+    ASSERT_EQ(r.r[k].z(), 0.02);
+  }
+  BatchOptions norms;
+  norms.z_fixed = 0.02;
+  const TwoSensorBatchResult b = RunTwoSensorBatch(proximal, distal, frames, start1, start2, norms);
+  EXPECT_GT(RmseMm(b.proximal, truth1), 10.0 * RmseMm(r.r_proximal, truth1));
+  EXPECT_GT(RmseMm(b.distal, truth2), 10.0 * RmseMm(r.r, truth2));
+}
+
+TEST(TwoSensorGravityBatchTest, ThroughThePreparationItBeatsTheNormsOfTheTwoSensorBatch) {
+  // Default noise, case-4 STA on both IMUs, prepared at 15 Hz, from the two-sensor SOM's pair.
+  // Measured over seeds 1-8: 0.098-0.126 and 0.042-0.053 mm, against the two-sensor batch's
+  // 0.127-0.169 and 0.066-0.081 mm (every seed below it on both sensors); phi_0's error has an
+  // RMS of 5.1e-5 rad over the seeds, its (GB5) standard deviation 6.7-7.2e-5 rad. Seed 1:
+  // 0.126 and 0.053 mm (bounds 0.2 and 0.1 mm), batch 0.157 and 0.081 mm.
+  const NoisyPair c = MakeNoisyPair(25.12, 1);
+  GravityBatchOptions options;
+  options.batch.preparation = c.prep_options;
+  const GravityBatchResult r =
+      RunTwoSensorGravityBatch(c.proximal, c.distal, c.frames, c.start1, c.start2, options);
+  const Series3 &truth1 = *c.pair.proximal.true_r, &truth2 = *c.pair.distal.true_r;
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_FALSE(r.at_grid_edge) << r.bandwidth_hz;
+  EXPECT_LT(RmseMm(r.r_proximal, truth1), 0.2);
+  EXPECT_LT(RmseMm(r.r, truth2), 0.1);
+  EXPECT_GT(r.tilt_sd_rad, 1e-5);
+  EXPECT_LT(r.tilt_sd_rad, 1e-3);
+  BatchOptions norms;
+  norms.preparation = c.prep_options;
+  const TwoSensorBatchResult b =
+      RunTwoSensorBatch(c.proximal, c.distal, c.frames, c.start1, c.start2, norms);
+  EXPECT_LT(RmseMm(r.r_proximal, truth1), RmseMm(b.proximal, truth1));
+  EXPECT_LT(RmseMm(r.r, truth2), RmseMm(b.distal, truth2));
+}
+
+// The message RunTwoSensorGravityBatch throws as std::invalid_argument, or "no exception".
+std::string GravityMessage(const NoisyPair& c, const GravityBatchOptions& options,
+                           const PreparedRecording* distal = nullptr,
+                           const Series3* start2 = nullptr) {
+  try {
+    RunTwoSensorGravityBatch(c.proximal, distal ? *distal : c.distal, c.frames, c.start1,
+                             start2 ? *start2 : c.start2, options);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "no exception";
+}
+
+TEST(TwoSensorGravityBatchTest, RefusesWhatItDoesNotBuildAndBadInputs) {
+  const NoisyPair c = MakeNoisyPair(3.0, 2);
+  GravityBatchOptions spatial;
+  spatial.batch.free_z = true;
+  EXPECT_NE(GravityMessage(c, spatial).find("planar motion only"), std::string::npos);
+  GravityBatchOptions least;
+  least.family = GravityFamily::kLeastMoving;
+  EXPECT_NE(GravityMessage(c, least).find("family = prior"), std::string::npos);
+  PreparedRecording other_rate = c.distal;
+  other_rate.sample_rate_hz = 50.0;
+  EXPECT_NE(GravityMessage(c, {}, &other_rate).find("one time grid"), std::string::npos);
+  PreparedRecording shorter = c.distal;
+  shorter.f.pop_back();
+  shorter.t.pop_back();
+  EXPECT_NE(GravityMessage(c, {}, &shorter).find("differ in size"), std::string::npos);
+  Series3 bad = c.start2;
+  bad[5].x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(
+      GravityMessage(c, {}, nullptr, &bad).find("distal start series is not finite at frame 5"),
+      std::string::npos);
+  EXPECT_EQ(GravityMessage(c, {}), "no exception");
 }
 
 }  // namespace

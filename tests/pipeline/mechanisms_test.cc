@@ -119,7 +119,9 @@ TEST(MechanismsTest, TheTwoSensorBatchFollowsTheStaOfBothSensors) {
   // follow it (two-sensor SOM ~25 mm), the per-frame chain follows it only
   // in part (two-sensor SFO 6 and 19 mm), the batch with each sensor's
   // kinematic STA terms follows both (measured 0.08 and 0.16 mm, bandwidth
-  // 0.35 Hz chosen by GCCV).
+  // 0.35 Hz chosen by GCCV), and so does the vector form with the sensors'
+  // relative angle (two_sensor_gravity_batch), closer on both (0.053 and
+  // 0.126 mm against the batch's 0.081 and 0.157 mm, distal and proximal).
   sim::Scenario scenario(sim::PaperCase("4"));
   scenario.mechanism = sim::Mechanism::kDoublePendulum;
   EstimatorOptions options = DefaultOptionsFor(scenario);
@@ -142,6 +144,10 @@ TEST(MechanismsTest, TheTwoSensorBatchFollowsTheStaOfBothSensors) {
       EXPECT_GT(e.settings.at(0), 0.0);
     }
   }
+  const MethodScore& vector_form = result.scores.Get(Method::kTwoSensorGravityBatch);
+  ASSERT_TRUE(vector_form.proximal);
+  EXPECT_LT(vector_form.score.rmse_mm, batch->score.rmse_mm);
+  EXPECT_LT(vector_form.proximal->rmse_mm, batch->proximal->rmse_mm);
 }
 
 TEST(MechanismsTest, SimulatedCasesAreReproducibleAndSeedDependent) {

@@ -32,9 +32,9 @@ TEST(MethodsTest, SelectionIsInRegistryOrderWithoutRepeats) {
   EXPECT_EQ(SelectMethods("all"),
             (std::vector<Method>{Method::kWindowedSom, Method::kBatch, Method::kBatchRigid,
                                  Method::kGravityBatch}));
-  EXPECT_EQ(
-      SelectMethods("two_sensor"),
-      (std::vector<Method>{Method::kTwoSensorSom, Method::kTwoSensorSfo, Method::kTwoSensorBatch}));
+  EXPECT_EQ(SelectMethods("two_sensor"),
+            (std::vector<Method>{Method::kTwoSensorSom, Method::kTwoSensorSfo,
+                                 Method::kTwoSensorBatch, Method::kTwoSensorGravityBatch}));
   EXPECT_EQ(SelectMethods("two_sensor,all"), FurtherMethods());
   for (Method m : SelectMethods("two_sensor")) EXPECT_TRUE(Info(m).two_sensor());
   for (Method m : SelectMethods("all")) EXPECT_FALSE(Info(m).two_sensor());
@@ -49,7 +49,7 @@ TEST(MethodsTest, UnknownAndEmptyNamesAreRefusedByName) {
   EXPECT_EQ(SelectionError("bach"),
             "unknown method 'bach'; did you mean 'batch'? (known: all, two_sensor, paper, sfo, "
             "sfo_unfiltered, som, windowed_som, batch, batch_rigid, gravity_batch, two_sensor_som, "
-            "two_sensor_sfo, two_sensor_batch)");
+            "two_sensor_sfo, two_sensor_batch, two_sensor_gravity_batch)");
   EXPECT_EQ(SelectionError("batch,,som"), "empty method name in 'batch,,som'");
   EXPECT_EQ(SelectionError(""), "empty method name in ''");
   EXPECT_THROW(SelectMethods(std::vector<std::string>{}), std::invalid_argument);

@@ -121,12 +121,12 @@ TEST(GateTest, RejectsEveryMistakeWithFileLineColumnAndKey) {
       {"[[gate]]\nmetric = \"rmse_mm\"\nmax = 1\n",
        "t.toml:1:1: key 'gate[1].method': is required (sfo | sfo_unfiltered | som | "
        "windowed_som | batch | batch_rigid | gravity_batch | two_sensor_som | two_sensor_sfo | "
-       "two_sensor_batch)"},
+       "two_sensor_batch | two_sensor_gravity_batch)"},
       {"[[gate]]\nmethod = \"som\"\nmax = 1\n", "t.toml:1:1: key 'gate[1].metric': is required"},
       {"[[gate]]\nmethod = \"sf\"\n",
        "t.toml:2:10: key 'gate[1].method': unknown method 'sf'; expected one of sfo, "
        "sfo_unfiltered, som, windowed_som, batch, batch_rigid, gravity_batch, two_sensor_som, "
-       "two_sensor_sfo, two_sensor_batch, sta; did you mean 'sfo'?"},
+       "two_sensor_sfo, two_sensor_batch, two_sensor_gravity_batch, sta; did you mean 'sfo'?"},
       {ok + ok + ok + "metric = \"rmse\"\n", "t.toml:13:10: "},  // a duplicate key is a TOML error
       {"[[gate]]\nmethod = \"sfo\"\nmetric = \"rmse\"\nmax = 1\n",
        "t.toml:3:10: key 'gate[1].metric': unknown metric 'rmse'; expected one of rmse_mm, r_x, "

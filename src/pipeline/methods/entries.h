@@ -25,6 +25,7 @@ MethodEntry GravityBatch();
 MethodEntry TwoSensorSom();
 MethodEntry TwoSensorSfo();
 MethodEntry TwoSensorBatch();
+MethodEntry TwoSensorGravityBatch();
 
 }  // namespace jcsweep::pipeline::entries
 

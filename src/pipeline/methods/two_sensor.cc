@@ -1,6 +1,8 @@
 // The methods with one IMU on each side of the joint (estimate/two_sensor.h,
 // estimate/batch.h "Two sensors"): each estimates both vectors, r (the
 // distal sensor's) and r_proximal.
+#include <numbers>
+#include <sstream>
 #include <stdexcept>
 
 #include "pipeline/methods/entries.h"
@@ -61,6 +63,37 @@ MethodRun RunBoth(const MethodContext& c) {
   return run;
 }
 
+// (GB8) started from the pair: the sensors' relative angle from both gyros. Planar only
+// (three_d false: the runner refuses it in 3-D); the family option is the one-sensor
+// gravity_batch's (with two sensors the prior picks the member).
+MethodRun RunVectorForm(const MethodContext& c) {
+  const estimate::TwoSensorSomResult pair = ConstantPair(c);
+  estimate::GravityBatchOptions options = c.options.gravity_batch;
+  options.batch = c.options.batch;
+  options.batch.preparation = c.options.prep;
+  options.batch.free_z = false;
+  options.family = estimate::GravityFamily::kPrior;
+  const std::size_t n = c.frames.size();
+  estimate::GravityBatchResult result = estimate::RunTwoSensorGravityBatch(
+      c.second->prepared, c.prepared, c.second->frames, Series3(n, pair.proximal),
+      Series3(n, pair.distal), options, c.frame_weights);
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  MethodRun run;
+  run.r = std::move(result.r);
+  run.r_proximal = std::move(result.r_proximal);
+  run.settings = {result.bandwidth_hz, static_cast<double>(result.prior_order),
+                  kDeg * result.tilt_sd_rad, kDeg * result.gyro_bias_rad_s.z(),
+                  kDeg * result.proximal_gyro_bias_rad_s.z()};
+  if (result.tilt_poorly_determined) {
+    std::ostringstream out;
+    out << "the sensors' initial relative angle is poorly determined: its standard deviation is "
+        << kDeg * result.tilt_sd_rad << " deg, above the limit of "
+        << kDeg * options.tilt_sd_limit_rad << " deg";
+    run.messages.push_back(out.str());
+  }
+  return run;
+}
+
 MethodInfo TwoSensorInfo(Method method, std::string_view name, std::string_view label,
                          std::string_view description) {
   MethodInfo info{.method = method, .name = name, .label = label, .description = description};
@@ -91,6 +124,19 @@ MethodEntry TwoSensorBatch() {
   info.settings = {"bandwidth_hz"};
   info.options = "batch, prep";
   return {info, RunBoth};
+}
+
+MethodEntry TwoSensorGravityBatch() {
+  MethodInfo info = TwoSensorInfo(Method::kTwoSensorGravityBatch, "two_sensor_gravity_batch",
+                                  "two-sensor gravity batch",
+                                  "both series jointly on the vector equation, the sensors' "
+                                  "relative angle from both gyros (initial angle and gyro biases "
+                                  "estimated), smoothing by correlated GCV");
+  info.settings = {"bandwidth_hz", "prior_order", "angle_sd_deg", "gyro_bias_deg_s",
+                   "proximal_gyro_bias_deg_s"};
+  info.options = "batch, gravity_batch (but family), prep";
+  info.three_d = false;
+  return {info, RunVectorForm};
 }
 
 }  // namespace jcsweep::pipeline::entries
