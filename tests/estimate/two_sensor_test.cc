@@ -24,8 +24,10 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "estimate/batch.h"
+#include "estimate/batch_model.h"
 #include "estimate/gravity_batch.h"
 #include "estimate/som.h"
 #include "prep/prepare.h"
@@ -633,6 +635,58 @@ TEST(TwoSensorGravityBatchTest, RefusesWhatItDoesNotBuildAndBadInputs) {
       GravityMessage(c, {}, nullptr, &bad).find("distal start series is not finite at frame 5"),
       std::string::npos);
   EXPECT_EQ(GravityMessage(c, {}), "no exception");
+}
+
+TEST(TwoSensorFamilyTest, AnyCommonWorldPathFitsBothSensorsExactly) {
+  // What the pair leaves free (estimate/gravity_batch.h, "Two sensors"): for any world path
+  // p(t), here one that neither stands still nor moves uniformly, u_i = R_i^T p seen from each
+  // sensor has the kinematic acceleration (M2) K_i u_i + 2 omega_i x u_i' + u_i'' = R_i^T p'',
+  // so r_i + u_i changes both sides of (GB8) by the same p'' (the joint's path moves by -p):
+  // the vector residual and the norms' difference (B4) are unchanged. Exact derivatives of u_i
+  // (from psi_i, its rate and acceleration), rigid exact data.
+  const sim::SensorPair pair = RigidPair();
+  const std::vector<SensorPairFrame> frames = ExactFrames(pair);
+  const Recording* sensor[2] = {&pair.proximal, &pair.distal};
+  const Series3* alpha[2] = {&pair.proximal_alpha, &pair.distal_alpha};
+  Eigen::Matrix2d j;
+  j << 0.0, -1.0, 1.0, 0.0;  // d Rot(psi) / d psi = J Rot(psi)
+  double worst_identity = 0.0, worst_vector = 0.0, worst_norms = 0.0;
+  for (std::size_t k = 0; k < frames.size(); k += 7) {
+    const double t = pair.proximal.t[k];
+    const Eigen::Vector2d p(0.02 * std::sin(1.3 * t), 0.015 * std::cos(0.7 * t) + 0.01 * t * t);
+    const Eigen::Vector2d p1(0.026 * std::cos(1.3 * t), -0.0105 * std::sin(0.7 * t) + 0.02 * t);
+    const Eigen::Vector2d p2(-0.0338 * std::sin(1.3 * t), -0.00735 * std::cos(0.7 * t) + 0.02);
+    Vec3 v[2], moved[2], rt_p2[2];
+    double psi[2];
+    for (int i = 0; i < 2; ++i) {
+      const Eigen::Quaterniond& q = (*sensor[i]->true_orientation)[k];
+      psi[i] = 2.0 * std::atan2(q.z(), q.w());
+      const double w = sensor[i]->gyr[k].z(), a = (*alpha[i])[k].z();
+      const Eigen::Matrix2d rt = Eigen::Rotation2Dd(-psi[i]).toRotationMatrix();  // R_i^T
+      // u = R^T p, u' = R^T p' - w J u, u'' = R^T p'' - 2 w J R^T p' - a J u + w^2 J^2 u.
+      const Eigen::Vector2d u = rt * p;
+      const Eigen::Vector2d u1 = rt * p1 - w * j * u;
+      const Eigen::Vector2d u2 = rt * p2 - 2.0 * w * j * rt * p1 - a * j * u + w * w * j * j * u;
+      const Vec3 acc = KinematicAcceleration<double>(
+          RigidKinematicsMatrix(sensor[i]->gyr[k], (*alpha[i])[k]), sensor[i]->gyr[k],
+          Vec3(u.x(), u.y(), 0.0), Vec3(u1.x(), u1.y(), 0.0), Vec3(u2.x(), u2.y(), 0.0));
+      rt_p2[i] << rt * p2, 0.0;
+      worst_identity = std::max(worst_identity, (acc - rt_p2[i]).norm());
+      const Frame& f = i == 0 ? frames[k].proximal : frames[k].distal;
+      const Vec3 r = (*sensor[i]->true_r)[k];
+      v[i] = f.f - f.k * r;  // rigid mounts: a_i = K_i r_i
+      moved[i] = v[i] - acc;
+    }
+    const Eigen::Matrix2d r01 = Eigen::Rotation2Dd(psi[1] - psi[0]).toRotationMatrix();
+    const Eigen::Vector2d before = v[0].head<2>() - r01 * v[1].head<2>();
+    const Eigen::Vector2d after = moved[0].head<2>() - r01 * moved[1].head<2>();
+    worst_vector = std::max(worst_vector, (after - before).norm());
+    worst_norms = std::max(
+        worst_norms, std::abs((moved[0].norm() - moved[1].norm()) - (v[0].norm() - v[1].norm())));
+  }
+  EXPECT_LT(worst_identity, 1e-12);
+  EXPECT_LT(worst_vector, 1e-12);
+  EXPECT_LT(worst_norms, 1e-12);
 }
 
 }  // namespace
