@@ -164,10 +164,8 @@ class GravityModel {
   // components alone, the plane's kinematics, which commute with Rot(phi_0)).
   Vec3 Rate(int i, std::size_t k) const;
   Vec3 Acceleration(int i, std::size_t k) const;
-  // Writes a part, turned by rot (c x c; two sensors' sensor 1), into rows laid out as rows_'s.
+  // Writes sensor i's part at frame k into rows laid out as rows_'s.
   void Scatter(int i, std::size_t k, const Part& part, std::vector<double>& values) const;
-  void Scatter(int i, std::size_t k, const Eigen::Matrix2d& rot, const Part& part,
-               std::vector<double>& values) const;
 
   const std::vector<double>& weights_;
   const GravityTrack& track_;
