@@ -296,6 +296,13 @@ Vec3 GravityModel::Acceleration(int i, std::size_t k) const {
   return s_ == 2 ? Vec3(0.0, 0.0, alpha.z()) : alpha;
 }
 
+namespace {
+// d/db of K = [alpha]x + [omega - b]x^2 along the unit axis e, at omega (less the bias).
+Eigen::Matrix3d KinematicsBiasDerivative(const Vec3& e, const Vec3& omega) {
+  return -(Skew(e) * Skew(omega) + Skew(omega) * Skew(e));
+}
+}  // namespace
+
 GravityModel::Part GravityModel::KinematicPart(int i, std::size_t k, int derivative_axis) const {
   const Vec3 omega = Rate(i, k);
   const batch::KinematicStencil& s = stencils_[k];
@@ -317,7 +324,7 @@ GravityModel::Part GravityModel::KinematicPart(int i, std::size_t k, int derivat
   }
   // d/db_axis of K = [alpha]x + [omega - b]x^2 and of 2 (omega - b) x r'.
   const Vec3 e = Vec3::Unit(derivative_axis);
-  const Eigen::Matrix3d dk = -(Skew(e) * Skew(omega) + Skew(omega) * Skew(e));
+  const Eigen::Matrix3d dk = KinematicsBiasDerivative(e, omega);
   for (int a = 0; a < c_; ++a) {
     for (int j = 0; j < 3; ++j) {
       for (int col = 0; col < c_; ++col) {
@@ -424,8 +431,7 @@ void GravityModel::FillBiasRows(int j) const {
     if (s_ == 1) {
       Scatter(0, k, KinematicPart(0, k, axis), bias_rows_[j]);
       if (c_ == 2) {
-        const Vec3 e = Vec3::Unit(axis), omega = Rate(0, k);
-        const Eigen::Matrix3d dk = -(Skew(e) * Skew(omega) + Skew(omega) * Skew(e));
+        const Eigen::Matrix3d dk = KinematicsBiasDerivative(Vec3::Unit(axis), Rate(0, k));
         for (int a = 0; a < c_; ++a) bias_z_target_[j][c_ * k + a] = weights_[k] * dk(a, 2) * z_;
       }
       continue;
@@ -966,15 +972,22 @@ void FillResult(OrderChoice& choice, const std::vector<double>& rho, double comp
   }
 }
 
+// The prior orders options try, and the highest of them.
+std::vector<int> Orders(const GravityBatchOptions& options) {
+  return options.prior_orders.empty() ? std::vector<int>{options.batch.prior_order}
+                                      : options.prior_orders;
+}
+int HighestOrder(const GravityBatchOptions& options) {
+  const std::vector<int> orders = Orders(options);
+  return *std::max_element(orders.begin(), orders.end());
+}
+
 // What RunGravityBatch and RunTwoSensorGravityBatch share once the track and the start are
 // set: each order's grid from the start (the least V wins; a tie keeps the earlier order) and
 // the result from the winner.
 void SolveOrders(const GravityTrack& track, const Eigen::VectorXd& theta,
                  const std::vector<double>& w, double stiffness, const GravityBatchOptions& options,
                  GravityBatchResult& result) {
-  const std::vector<int> orders = options.prior_orders.empty()
-                                      ? std::vector<int>{options.batch.prior_order}
-                                      : options.prior_orders;
   const int c = track.dimensions();
   const double components =
       c * static_cast<double>(std::count_if(w.begin(), w.end(), [](double v) { return v > 0; }));
@@ -984,7 +997,7 @@ void SolveOrders(const GravityTrack& track, const Eigen::VectorXd& theta,
           : std::vector<double>{1.0};
   const std::vector<double> row_rho = gravity::InterleavedCorrelation(rho, c);
   OrderChoice choice;
-  for (int m : orders) {
+  for (int m : Orders(options)) {
     OrderChoice o =
         SearchOrder(w, track, options, m, stiffness, theta, row_rho, components, result);
     if (!choice.model || o.best.point.gcv < choice.best.point.gcv) choice = std::move(o);
@@ -994,13 +1007,6 @@ void SolveOrders(const GravityTrack& track, const Eigen::VectorXd& theta,
     result.family_shift_m =
         gravity::RemoveFamily(track, choice.best.solve.theta, w, result.r).norm();
   }
-}
-
-// The highest prior order options try.
-int HighestOrder(const GravityBatchOptions& options) {
-  return options.prior_orders.empty()
-             ? options.batch.prior_order
-             : *std::max_element(options.prior_orders.begin(), options.prior_orders.end());
 }
 
 // Throws std::invalid_argument, naming `who`, unless the start is finite at every frame of
