@@ -186,10 +186,11 @@ void GravityTrack::Gravity(const Eigen::VectorXd& theta, std::vector<Vec3>& g,
   if (c_ == 2) {
     const double b = estimate_bias_ ? theta[1] : 0.0;
     for (std::size_t k = 0; k < n; ++k) {
-      const double psi = theta[0] + turn_[k] - b * tau_[k];
-      g[k] = GravityInSensor(psi, g_);
+      const double psi = theta[0] + turn_[k] - b * tau_[k], sin = std::sin(psi),
+                   cos = std::cos(psi);
+      g[k] = Vec3(-g_ * sin, -g_ * cos, 0.0);  // GravityInSensor
       if (jacobian == nullptr) continue;
-      const Vec3 dg = GravityInSensorDerivative(psi, g_);
+      const Vec3 dg(-g_ * cos, g_ * sin, 0.0);  // GravityInSensorDerivative
       jacobian->block<3, 1>(3 * k, 0) = dg;
       if (p == 2) jacobian->block<3, 1>(3 * k, 1) = -tau_[k] * dg;
     }
@@ -283,6 +284,16 @@ GravityModel::GravityModel(const std::vector<double>& weights, const BatchOption
       rows_.last[c_ * k + a] = rows_.first[c_ * k + a] + rows_.stride - 1;
     }
   }
+  if (s_ == 1) {
+    // (GB9)'s base and slopes, at b = 0.
+    bias_ = {Vec3::Zero(), Vec3::Zero()};
+    BuildRows();
+    base_rows_ = rows_.values;
+    base_z_target_ = z_target_;
+    for (int j = 0; j < track_.bias_parameters(); ++j) {
+      BiasRowsAt(j, slope_rows_[j], slope_z_target_[j]);
+    }
+  }
   SetBias(Eigen::VectorXd::Zero(track.parameters()));
 }
 
@@ -361,8 +372,39 @@ bool GravityModel::SetBias(const Eigen::VectorXd& theta) {
   if (built_ && bias == bias_) return false;
   built_ = true;
   bias_ = bias;
+  if (s_ == 1) {
+    // (GB9): the base, its slopes and [b]x^2 at the centre.
+    rows_.values = base_rows_;
+    z_target_ = base_z_target_;
+    for (int j = 0; j < track_.bias_parameters(); ++j) {
+      const double b = bias_[0][track_.BiasAxis(j)];
+      for (std::size_t i = 0; i < rows_.values.size(); ++i)
+        rows_.values[i] += b * slope_rows_[j][i];
+      for (std::size_t i = 0; i < z_target_.size(); ++i) z_target_[i] += b * slope_z_target_[j][i];
+    }
+    AddAtCentre(Skew(bias_[0]) * Skew(bias_[0]), rows_.values, z_target_);
+  } else {
+    BuildRows();
+  }
+  // J^T J: each frame's c rows over its 3 S c columns; entry (i, j) at i (b + 1) + i - j.
   data_normal_ = SymmetricBand(unknowns(), b_);
-  const int stride = rows_.stride;
+  const int stride = rows_.stride, width = b_ + 1;
+  double* normal = data_normal_.values().data();
+  for (std::size_t k = 0; k < n_; ++k) {
+    const std::size_t first = static_cast<std::size_t>(rows_.first[c_ * k]);
+    for (int a = 0; a < c_; ++a) {
+      const double* row = rows_.row(static_cast<int>(c_ * k + a));
+      for (int p = 0; p < stride; ++p) {
+        double* column = normal + (first + p) * width + p;  // entry (first + p, first + q) at -q
+        for (int q = 0; q <= p; ++q) column[-q] += row[p] * row[q];
+      }
+    }
+  }
+  bias_rows_current_ = false;
+  return true;
+}
+
+void GravityModel::BuildRows() {
   for (std::size_t k = 0; k < n_; ++k) {
     Scatter(0, k, KinematicPart(0, k), rows_.values);
     if (s_ == 2) {
@@ -373,17 +415,19 @@ bool GravityModel::SetBias(const Eigen::VectorXd& theta) {
       const Eigen::Matrix3d kk = RigidKinematicsMatrix(Rate(0, k), Acceleration(0, k));
       for (int a = 0; a < c_; ++a) z_target_[c_ * k + a] = weights_[k] * kk(a, 2) * z_;
     }
-    // J^T J: the frame's c rows over its 3 S c columns.
-    const int first = rows_.first[c_ * k];
+  }
+}
+
+void GravityModel::AddAtCentre(const Eigen::Matrix3d& m, std::vector<double>& values,
+                               std::vector<double>& z_target) const {
+  for (std::size_t k = 0; k < n_; ++k) {
+    const double w = weights_[k];
     for (int a = 0; a < c_; ++a) {
-      const double* row = rows_.row(static_cast<int>(c_ * k + a));
-      for (int p = 0; p < stride; ++p) {
-        for (int q = 0; q <= p; ++q) data_normal_.at(first + p, first + q) += row[p] * row[q];
-      }
+      double* centre = values.data() + (c_ * k + a) * rows_.stride + block() * stencils_[k].centre;
+      for (int col = 0; col < c_; ++col) centre[col] += w * m(a, col);
+      if (c_ == 2) z_target[c_ * k + a] += w * m(a, 2) * z_;
     }
   }
-  bias_rows_current_ = false;
-  return true;
 }
 
 SymmetricBand GravityModel::NormalMatrix(double lambda) const {
@@ -424,15 +468,28 @@ void GravityModel::UpdateBiasRows() const {
 }
 
 void GravityModel::FillBiasRows(int j) const {
+  if (s_ == 2) {
+    BiasRowsAt(j, bias_rows_[j], bias_z_target_[j]);
+    return;
+  }
+  // (GB9)'s derivative: the slope and d[b]x^2/db_j = [e]x [b]x + [b]x [e]x at the centre.
+  bias_rows_[j] = slope_rows_[j];
+  bias_z_target_[j] = slope_z_target_[j];
+  const Eigen::Matrix3d e = Skew(Vec3::Unit(track_.BiasAxis(j))), b = Skew(bias_[0]);
+  AddAtCentre(e * b + b * e, bias_rows_[j], bias_z_target_[j]);
+}
+
+void GravityModel::BiasRowsAt(int j, std::vector<double>& rows,
+                              std::vector<double>& z_target) const {
   const int sensor = track_.BiasSensor(j), axis = track_.BiasAxis(j);
-  bias_rows_[j].assign(rows_.values.size(), 0.0);
-  bias_z_target_[j].assign(data_rows(), 0.0);
+  rows.assign(rows_.values.size(), 0.0);
+  z_target.assign(data_rows(), 0.0);
   for (std::size_t k = 0; k < n_; ++k) {
     if (s_ == 1) {
-      Scatter(0, k, KinematicPart(0, k, axis), bias_rows_[j]);
+      Scatter(0, k, KinematicPart(0, k, axis), rows);
       if (c_ == 2) {
         const Eigen::Matrix3d dk = KinematicsBiasDerivative(Vec3::Unit(axis), Rate(0, k));
-        for (int a = 0; a < c_; ++a) bias_z_target_[j][c_ * k + a] = weights_[k] * dk(a, 2) * z_;
+        for (int a = 0; a < c_; ++a) z_target[c_ * k + a] = weights_[k] * dk(a, 2) * z_;
       }
       continue;
     }
@@ -442,11 +499,11 @@ void GravityModel::FillBiasRows(int j) const {
     const double d_delta = (sensor == 0 ? 1.0 : -1.0) * track_.Elapsed(k);
     Part second = Eigen::Matrix2d(-d_delta * RotDerivative(delta)) * KinematicPart(1, k);
     if (sensor == 0) {
-      Scatter(0, k, KinematicPart(0, k, axis), bias_rows_[j]);
+      Scatter(0, k, KinematicPart(0, k, axis), rows);
     } else {
       second += Eigen::Matrix2d(-Rot(delta)) * KinematicPart(1, k, axis);
     }
-    Scatter(1, k, second, bias_rows_[j]);
+    Scatter(1, k, second, rows);
   }
 }
 
@@ -541,7 +598,14 @@ class Profile {
     Eigen::MatrixXd d_theta;
     Prepare(theta);
     model_.Targets(theta, wy, jacobian != nullptr ? &d_theta : nullptr);
-    const Eigen::VectorXd x = Fill(wy, residuals, data);
+    // TinySolver evaluates the start twice (the caller's cost, then with the Jacobian) and
+    // stops on a point it evaluated without one: the last x and residuals are kept.
+    if (last_theta_.size() != p || last_theta_ != theta) {
+      last_theta_ = theta;
+      last_x_ = Fill(wy, last_residuals_, data);
+    }
+    Eigen::Map<Eigen::VectorXd>(residuals, rows) = last_residuals_;
+    const Eigen::VectorXd& x = last_x_;
     if (jacobian != nullptr) {
       const int first_bias = p - model_.track().bias_parameters();
       for (int j = 0; j < first_bias; ++j) Fill(d_theta.col(j), jacobian + j * rows, data);
@@ -570,12 +634,17 @@ class Profile {
     factored_ = true;
   }
 
+  // The last evaluation's theta, x(theta) and residuals.
+  const Eigen::VectorXd& last_theta() const { return last_theta_; }
+  const Eigen::VectorXd& last_x() const { return last_x_; }
+  const Eigen::VectorXd& last_residuals() const { return last_residuals_; }
+
+ private:
   // x(theta) for the targets W y (H prepared).
   Eigen::VectorXd Solution(const Eigen::VectorXd& wy) const {
     return ldlt_.Solve(model_.ApplyTranspose(wy));
   }
 
- private:
   // out[0, data) = v - J x, out[data, ...) = lambda P x, x = H^-1 J^T v; returns x.
   Eigen::VectorXd Fill(const Eigen::VectorXd& v, double* out, int data) const {
     Eigen::VectorXd x = Solution(v);
@@ -584,11 +653,16 @@ class Profile {
         model_.PriorResiduals(lambda_, x);
     return x;
   }
+  Eigen::VectorXd Fill(const Eigen::VectorXd& v, Eigen::VectorXd& out, int data) const {
+    out.resize(NumResiduals());
+    return Fill(v, out.data(), data);
+  }
 
   GravityModel& model_;
   BandedLdlt& ldlt_;
   double lambda_;
   mutable bool factored_ = false;
+  mutable Eigen::VectorXd last_theta_, last_x_, last_residuals_;
 };
 
 const char* StatusName(ceres::TinySolver<Profile>::Status status) {
@@ -627,13 +701,15 @@ ProfileSolve SolveProfile(GravityModel& model, BandedLdlt& ldlt, double lambda,
   out.iterations = summary.iterations;
   out.converged = summary.status != Solver::HIT_MAX_ITERATIONS && theta.allFinite();
   out.termination = StatusName(summary.status);
-  profile.Prepare(out.theta);
-  Eigen::VectorXd wy;
-  model.Targets(out.theta, wy, nullptr);
-  out.x = profile.Solution(wy);
-  const Eigen::VectorXd e = wy - model.Apply(out.x);
-  out.rss = e.squaredNorm();
-  out.cost = 0.5 * (out.rss + model.PriorResiduals(lambda, out.x).squaredNorm());
+  if (profile.last_theta() != out.theta) {  // the solver's last point was not its answer
+    Eigen::VectorXd unused(profile.NumResiduals());
+    profile(out.theta.data(), unused.data(), nullptr);
+  }
+  out.x = profile.last_x();
+  const int data = model.data_rows();
+  const Eigen::VectorXd& residuals = profile.last_residuals();
+  out.rss = residuals.head(data).squaredNorm();
+  out.cost = 0.5 * (out.rss + residuals.tail(residuals.size() - data).squaredNorm());
   if (!(std::isfinite(out.cost) && out.x.allFinite())) {
     throw RunFailure("gravity_batch: the solution at lambda " + std::to_string(lambda) +
                      " is not finite");
@@ -668,6 +744,16 @@ Eigen::VectorXd ApplyCorrelation(const std::vector<double>& row_rho, const Eigen
   return out;
 }
 
+double CorrelatedSquare(const std::vector<double>& row_rho, const Eigen::VectorXd& v) {
+  const Eigen::Index rows = v.size();
+  double off_diagonal = 0.0;
+  for (Eigen::Index lag = 1; lag < static_cast<Eigen::Index>(row_rho.size()) && lag < rows; ++lag) {
+    if (row_rho[lag] != 0.0)
+      off_diagonal += row_rho[lag] * v.head(rows - lag).dot(v.tail(rows - lag));
+  }
+  return row_rho[0] * v.squaredNorm() + 2.0 * off_diagonal;
+}
+
 double ResidualDegrees(const GravityModel& model, const BandedLdlt& ldlt,
                        const std::vector<double>& row_rho, double components,
                        double correlated_trace) {
@@ -683,7 +769,7 @@ double ResidualDegrees(const GravityModel& model, const BandedLdlt& ldlt,
       if (w[i / c] > 0.0) z[i] = heads ? 1.0 : -1.0;
     }
     const Eigen::VectorXd a = model.Apply(ldlt.Solve(model.ApplyTranspose(z)));  // A z
-    sum += a.dot(ApplyCorrelation(row_rho, a));
+    sum += CorrelatedSquare(row_rho, a);
   }
   return components - 2.0 * correlated_trace + sum / kResidualProbes;
 }

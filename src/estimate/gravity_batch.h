@@ -46,7 +46,13 @@
 // dx = H^-1 (J^T u + dJ^T e), u = d(W y) - dJ x, e the residuals). (Holding K at a
 // previous b and re-solving until b settles is not the same problem and does not converge in
 // 3-D: on the ball joint with a 0.02 rad/s bias it ran away to 1.5 rad/s in 30 rounds; with the
-// consistent profile the bias's magnitude comes out within 0.3 % on four seeds.) tr A and
+// consistent profile the bias's magnitude comes out within 0.3 % on four seeds.) With one sensor
+// the rows are quadratic in b: K's [omega - b]x^2 = [omega]x^2 - ([omega]x [b]x + [b]x [omega]x)
+// + [b]x^2 and the Coriolis term is linear, so
+//
+//   J(b) = J(0) + sum_j b_j dJ/db_j(0) + [b]x^2 at each frame's K entries,          (GB9)
+//
+// J(0) and its slopes built once a model; a bias step costs a few vector sums and J^T J. tr A and
 // tr(A R) come from the factorisation (batch_gcv.h, (G2)); the p <= 5 global unknowns are left
 // out of them (they add at most p to tr(A R), against c N of thousands).
 //

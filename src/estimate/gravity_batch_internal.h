@@ -166,13 +166,19 @@ class GravityModel {
   Vec3 Acceleration(int i, std::size_t k) const;
   // Writes sensor i's part at frame k into rows laid out as rows_'s.
   void Scatter(int i, std::size_t k, const Part& part, std::vector<double>& values) const;
+  // The rows (and z_target_) at bias_, frame by frame from KinematicPart.
+  void BuildRows();
+  // Adds w_k m's c x c block to each frame's entries at its stencil's centre (K's place) in
+  // values laid out as rows_'s, and w_k m[:, Z] z_fixed to z_target (one planar sensor).
+  void AddAtCentre(const Eigen::Matrix3d& m, std::vector<double>& values,
+                   std::vector<double>& z_target) const;
 
   const std::vector<double>& weights_;
   const GravityTrack& track_;
   std::size_t n_;
   int c_, s_, m_, b_;
   double z_;
-  std::array<Vec3, 2> bias_;
+  std::array<Vec3, 2> bias_ = {Vec3::Zero(), Vec3::Zero()};
   bool built_ = false;
   std::vector<double> coefficients_;  // the prior's, with 1/h^m
   std::vector<batch::KinematicStencil> stencils_;
@@ -185,6 +191,12 @@ class GravityModel {
   mutable std::array<std::vector<double>, 3> bias_rows_, bias_z_target_;
   mutable bool bias_rows_current_ = false;
   void UpdateBiasRows() const;
+  // One sensor, (GB9): the rows and z_target at b = 0, and their derivatives there in each
+  // bias unknown.
+  std::vector<double> base_rows_, base_z_target_;
+  std::array<std::vector<double>, 3> slope_rows_, slope_z_target_;
+  // Bias unknown j's dJ/db_j rows and d(z_target)/db_j at bias_, frame by frame.
+  void BiasRowsAt(int j, std::vector<double>& rows, std::vector<double>& z_target) const;
   // The rows' product with x and transposed product with v, for values laid out as rows_'s.
   Eigen::VectorXd Multiply(const std::vector<double>& values, const Eigen::VectorXd& x) const;
   Eigen::VectorXd MultiplyTranspose(const std::vector<double>& values,
@@ -227,8 +239,9 @@ double ResidualDegrees(const GravityModel& model, const BandedLdlt& ldlt,
 Eigen::MatrixXd ThetaCovariance(const ProfileSolve& solve, const std::vector<double>& row_rho,
                                 double degrees);
 
-// R v for rows correlated by row lag as row_rho says.
+// R v for rows correlated by row lag as row_rho says, and v^T R v.
 Eigen::VectorXd ApplyCorrelation(const std::vector<double>& row_rho, const Eigen::VectorXd& v);
+double CorrelatedSquare(const std::vector<double>& row_rho, const Eigen::VectorXd& v);
 
 // R per residual row for rows interleaved by component (row c k + a): rho at lags that are
 // multiples of c, 0 at the others (different components of any frames are uncorrelated).

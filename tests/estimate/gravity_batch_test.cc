@@ -22,6 +22,7 @@
 #include "estimate/batch_gcv.h"
 #include "estimate/batch_model.h"
 #include "estimate/gravity_batch_internal.h"
+#include "prep/prepare.h"
 #include "sim/sta.h"
 
 namespace jcsweep::estimate {
@@ -203,6 +204,28 @@ TEST(GravityBatchTest, ResidualIsGravityPlusForceLessTheKinematicAcceleration) {
       for (int a = 0; a < d; ++a) worst = std::max(worst, std::abs(e[d * k + a] - expected[a]));
     }
     EXPECT_LT(worst, 1e-12);
+  }
+}
+
+TEST(GravityBatchTest, CorrelationProductsMatchTheDenseMatrix) {
+  // R for two components a frame (InterleavedCorrelation: rho at even row lags, none between
+  // components) built densely; R v and v^T R v against it, for rows fewer and more than lags.
+  prep::PrepOptions preparation;
+  const std::vector<double> rho = batch::NoiseCorrelation(preparation, 100.0);
+  const std::vector<double> row_rho = gravity::InterleavedCorrelation(rho, 2);
+  ASSERT_GT(rho.size(), 10u);
+  for (int rows : {12, 3 * static_cast<int>(row_rho.size())}) {
+    Eigen::MatrixXd r = Eigen::MatrixXd::Zero(rows, rows);
+    for (int i = 0; i < rows; ++i) {
+      for (int j = 0; j < rows; ++j) {
+        const int lag = std::abs(i - j);
+        if (lag % 2 == 0 && lag / 2 < static_cast<int>(rho.size())) r(i, j) = rho[lag / 2];
+      }
+    }
+    const Eigen::VectorXd v = RandomVector(rows, 7);
+    const Eigen::VectorXd rv = r * v;
+    EXPECT_LT((gravity::ApplyCorrelation(row_rho, v) - rv).norm(), 1e-12 * rv.norm());
+    EXPECT_NEAR(gravity::CorrelatedSquare(row_rho, v), v.dot(rv), 1e-12 * v.squaredNorm());
   }
 }
 
