@@ -34,12 +34,25 @@
 // column is scaled by the record's half length T so that the minimum norm weighs d, c and
 // v T alike, all in metres.
 //
-// Two sensors across a joint (the double pendulum): the joint centre p_J(t) = p_k - R_k r_k
-// seen by both must be the same world point, and the family (C2) moves it by -(d + v t) for
-// both, so both sensors' series are fitted jointly with one d and v (each its own c), and the
-// three numbers pool both sensors' samples (the sums of (C3) and of the RMS run over both).
-// (With the joint accelerating, one sensor's readings alone do not satisfy (C1); the joint
-// fit is the family the pair leaves.)
+// Two sensors across a joint (the double pendulum): both see the joint centre, p_J(t) = p_k -
+// R_k r_k for each k, and neither's readings pin its path, since the joint accelerates. Adding
+// R_k(t)^T p(t) to both r_k, for ANY world path p(t), changes each side of each sensor's
+// equation by R_k^T p'', so the pair's equations (the norms' difference, or the vector form
+// with R_01 = R_0^T R_1) are unchanged (two_sensor_test TwoSensorFamilyTest). A second IMU
+// therefore narrows the family only to a path common to both, and (C3)'s d + v t is too narrow
+// for it. For two sensors FitConfound fits that family:
+//
+//   min over c_0, c_1, p_i of  sum_i sum_k || r_ki - c_k - R_ki^T p_i ||^2,            (C4)
+//
+// whose p_i, for given c, is p_i = (1/2) sum_k R_ki (r_ki - c_k), the least-squares common world
+// point; what is left, e_0i = (1/2) (r_0i - c_0 - R_0i^T R_1i (r_1i - c_1)) and e_1i = -R_1i^T
+// R_0i e_0i, is the sensors' disagreement, and c_0, c_1 are the least-squares (rank-revealing)
+// solution of R_0i (r_0i - c_0) = R_1i (r_1i - c_1). Its numbers pool both sensors' samples:
+//
+//   sta_rms_mm              = sqrt(1/(2N) sum_ik |r_ki - mean r_k|^2)
+//   sta_confounded_mm       = sqrt(1/N sum_i |p_i|^2)       the path's RMS size (|d| for a
+//                                                           constant p_i = d, as (C3) has)
+//   sta_identifiable_rms_mm = sqrt(1/(2N) sum_ik |e_ki|^2)
 //
 // Units: t in s, r in m (sensor frame), orientations sensor -> world; outputs in mm.
 //
@@ -68,10 +81,11 @@ struct StaSplit {
 
 struct ConfoundFit {
   std::vector<Vec3> c;    // per sensor, sensor frame, m (z = 0 in planar motion)
-  Vec3 d = Vec3::Zero();  // world, m (z = 0 in planar motion)
-  Vec3 v = Vec3::Zero();  // world, m/s
+  Vec3 d = Vec3::Zero();  // world, m (z = 0 in planar motion); one sensor
+  Vec3 v = Vec3::Zero();  // world, m/s; one sensor
+  Series3 path;           // two sensors: (C4)'s p_i, world, m
   double t_mid_s = 0.0;
-  int rank = 0;                   // of (C3)'s design matrix
+  int rank = 0;                   // of (C3)'s or (C4)'s design matrix
   std::vector<Series3> residual;  // e_i per sensor, m
   StaSplit sta;                   // sta_rms_mm, sta_confounded_mm, sta_identifiable_rms_mm
 };
@@ -80,7 +94,7 @@ struct ConfoundFit {
 // each per sample.
 bool HasConfoundTruth(const Recording& recording);
 
-// (C3) over one sensor or two (jointly, as above). Throws std::invalid_argument when
+// (C3) for one sensor, (C4) for two (proximal first). Throws std::invalid_argument when
 // `sensors` is empty or holds more than two, a sensor lacks the truth (HasConfoundTruth),
 // the sensors differ in length, or a record has fewer than 2 samples or non-finite values.
 ConfoundFit FitConfound(const std::vector<const Recording*>& sensors, bool planar);

@@ -167,33 +167,53 @@ TEST(ConfoundTest, MotionlessRecordGivesTheMinimumNormSplit) {
   EXPECT_LT((hanging.transpose() * fit.v - Vec3(0.001, 0.0, 0.0)).norm(), 1e-12);
 }
 
-TEST(ConfoundTest, TwoSensorsShareOneWorldShift) {
-  // Two sensors that see one world point (the same d, v, their own c) are fitted exactly;
-  // give the second sensor another d and the pair leaves a residual, which each sensor
-  // alone would not: the second IMU narrows the family.
+TEST(ConfoundTest, TwoSensorsShareOneWorldPath) {
+  // Two sensors that see one world point moving along any path p(t) (here a drift and a
+  // wobble no d + v t holds), each with its own c, are fitted exactly by (C4): the path, both
+  // c and sta_confounded_mm = RMS |p| come back (3-D and planar motion). Give the second
+  // sensor another world point and the pair leaves a residual, which that sensor alone (C3)
+  // would not.
+  auto path = [](double t) {
+    return Vec3(kD + kV * (t - 4.0) + Vec3(0.01 * std::sin(3.0 * t), -0.006 * std::cos(t), 0.004));
+  };
   const Vec3 c_other(0.0, -0.2, 0.05);
-  const Recording a = TruthRecording(100.0, 8.0, 0.3, [](double t, const Matrix3d& rs) {
-    return Vec3(kR0 + rs.transpose() * (kD + kV * (t - 4.0)));
-  });
-  // The other sensor on another swing: the orientation 0.4 s ahead.
-  const Recording b_other = TruthRecording(
-      100.0, 8.0, 0.3,
-      [&](double t, const Matrix3d& rs) {
-        return Vec3(c_other + rs.transpose() * (kD + kV * (t - 4.0)));
-      },
-      0.4);
-  const ConfoundFit joint = FitConfound({&a, &b_other}, false);
-  EXPECT_LT((joint.d - kD).norm(), 1e-12);
-  EXPECT_LT((joint.v - kV).norm(), 1e-12);
-  EXPECT_LT((joint.c[1] - c_other).norm(), 1e-12);
-  EXPECT_LT(joint.sta.identifiable_rms_mm, 1e-9);
+  // The second sensor on another swing: the orientation 0.4 s ahead.
+  auto pair = [&](double tilt) {
+    auto at = [&](const Vec3& c) {
+      return
+          [&path, c](double t, const Matrix3d& rs) { return Vec3(c + rs.transpose() * path(t)); };
+    };
+    return std::pair{TruthRecording(100.0, 8.0, tilt, at(kR0)),
+                     TruthRecording(100.0, 8.0, tilt, at(c_other), 0.4)};
+  };
+  for (bool planar : {false, true}) {
+    SCOPED_TRACE(planar ? "planar" : "3-D");
+    const int dims = planar ? 2 : 3;
+    const auto [a, b] = pair(planar ? 0.0 : 0.3);
+    const ConfoundFit joint = FitConfound({&a, &b}, planar);
+    EXPECT_EQ(joint.rank, 2 * dims);
+    EXPECT_LT((joint.c[0] - kR0).head(dims).norm(), 1e-12);
+    EXPECT_LT((joint.c[1] - c_other).head(dims).norm(), 1e-12);
+    ASSERT_EQ(joint.path.size(), a.size());
+    double worst = 0.0, squares = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      worst = std::max(worst, (joint.path[i] - path(a.t[i])).head(dims).norm());
+      squares += path(a.t[i]).head(dims).squaredNorm();
+    }
+    EXPECT_LT(worst, 1e-12);
+    EXPECT_NEAR(joint.sta.confounded_mm, 1000.0 * std::sqrt(squares / a.size()), 1e-9);
+    EXPECT_LT(joint.sta.identifiable_rms_mm, 1e-9);
+  }
 
-  Recording moved = b_other;
+  const auto [a, b] = pair(0.3);
+  Recording moved = b;
   for (std::size_t i = 0; i < moved.size(); ++i) {
     const Matrix3d rt = moved.true_orientation->at(i).toRotationMatrix().transpose();
     (*moved.true_r)[i] += rt * Vec3(0.02, 0.0, 0.0);  // another world point
   }
-  EXPECT_LT(FitConfound({&moved}, false).sta.identifiable_rms_mm, 1e-9);     // alone: in its family
+  // (C3) alone: moved's own d absorbs the shift, and its d + v t leave the wobble as b's do.
+  EXPECT_NEAR(FitConfound({&moved}, false).sta.identifiable_rms_mm,
+              FitConfound({&b}, false).sta.identifiable_rms_mm, 1e-9);
   EXPECT_GT(FitConfound({&a, &moved}, false).sta.identifiable_rms_mm, 1.0);  // together: not
 }
 
