@@ -177,6 +177,9 @@ void DrawPanel(cv::Mat& image, const Panel& panel, const PanelGeometry& geometry
   DrawData(plot, panel, geometry.layout);
   if (panel.show_legend) internal::DrawLegend(plot, before_data, panel, fonts);
   DrawFrame(image, panel, geometry, fonts);
+  if (panel.show_legend && panel.legend_position == LegendPosition::kOutsideRight) {
+    internal::DrawLegendOutside(image, geometry.layout.plot_rect, panel, fonts);
+  }
 }
 
 }  // namespace

@@ -73,6 +73,7 @@ enum class LegendPosition {
   kUpperLeft,
   kLowerRight,
   kLowerLeft,
+  kOutsideRight,  // right of the plot area, top-aligned: the plot narrows to make room
 };
 
 // One plot: its bands and series, axes and labels.

@@ -117,30 +117,50 @@ void DrawSample(cv::Mat& plot, const LegendEntry& entry, double x0, double centr
   BlendRect(plot, swatch, entry.band->colour, entry.band->opacity);
 }
 
+// The box at `box` in image (inside it), its rows.
+void DrawBox(cv::Mat& image, const cv::Rect& box, const std::vector<LegendEntry>& entries,
+             const LegendSize& size, const Fonts& fonts) {
+  const int pad = fonts.pad;
+  // Mostly opaque, so data under the legend stays faintly visible.
+  BlendRect(image, box, kWhite, 0.88);
+  cv::rectangle(image, box, ToScalar(kLegendBorder), 1, cv::LINE_8);
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const double centre_y = box.y + pad / 2.0 + (i + 0.5) * size.row_height + 1;
+    const double x0 = box.x + pad;
+    DrawSample(image, entries[i], x0, centre_y, size);
+    DrawText(image, entries[i].label(), {x0 + size.sample_length + pad, centre_y}, HAlign::kLeft,
+             VAlign::kCenter, fonts.legend, kBlack);
+  }
+}
+
 }  // namespace
 
 void DrawLegend(cv::Mat& plot, const cv::Mat& before_data, const Panel& panel, const Fonts& fonts) {
   const std::vector<LegendEntry> entries = Entries(panel);
-  if (entries.empty()) return;
-  const int pad = fonts.pad;
+  if (entries.empty() || panel.legend_position == LegendPosition::kOutsideRight) return;
   const LegendSize size = MeasureLegend(entries, fonts);
-  const int inset = pad;
+  const int inset = fonts.pad;
   const LegendPosition position = panel.legend_position == LegendPosition::kBest
                                       ? BestCorner(plot, before_data, size, inset)
                                       : panel.legend_position;
   const cv::Rect box = CornerRect(position, plot, size, inset);
-  if (box.empty()) return;
+  if (!box.empty()) DrawBox(plot, box, entries, size, fonts);
+}
 
-  // Mostly opaque, so data under the legend stays faintly visible.
-  BlendRect(plot, box, kWhite, 0.88);
-  cv::rectangle(plot, box, ToScalar(kLegendBorder), 1, cv::LINE_8);
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    const double centre_y = box.y + pad / 2.0 + (i + 0.5) * size.row_height + 1;
-    const double x0 = box.x + pad;
-    DrawSample(plot, entries[i], x0, centre_y, size);
-    DrawText(plot, entries[i].label(), {x0 + size.sample_length + pad, centre_y}, HAlign::kLeft,
-             VAlign::kCenter, fonts.legend, kBlack);
-  }
+int OutsideLegendWidth(const Panel& panel, const Fonts& fonts) {
+  const std::vector<LegendEntry> entries = Entries(panel);
+  return entries.empty() ? 0 : fonts.pad + MeasureLegend(entries, fonts).width;
+}
+
+void DrawLegendOutside(cv::Mat& image, const cv::Rect& plot_rect, const Panel& panel,
+                       const Fonts& fonts) {
+  const std::vector<LegendEntry> entries = Entries(panel);
+  if (entries.empty()) return;
+  const LegendSize size = MeasureLegend(entries, fonts);
+  const cv::Rect box =
+      cv::Rect(plot_rect.x + plot_rect.width + fonts.pad, plot_rect.y, size.width, size.height) &
+      cv::Rect(0, 0, image.cols, image.rows);
+  if (!box.empty()) DrawBox(image, box, entries, size, fonts);
 }
 
 }  // namespace jcsweep::plot::internal

@@ -4,7 +4,9 @@
 // and then per labelled band (a swatch at its opacity), in a mostly opaque
 // box with a grey border, inset from a corner of the plot area. For
 // LegendPosition::kBest the corner is the one where the data changed the
-// fewest pixels. Coordinates are those of the plot-area image.
+// fewest pixels. Coordinates are those of the plot-area image, but for
+// kOutsideRight: right of the plot area, in the figure image, in room the
+// panel layout keeps for it.
 #ifndef JCSWEEP_PLOT_LEGEND_H_
 #define JCSWEEP_PLOT_LEGEND_H_
 
@@ -24,6 +26,13 @@ inline constexpr Colour kLegendBorder{170, 170, 170};
 // data were drawn). Nothing if no series or band has a label or the box
 // does not fit.
 void DrawLegend(cv::Mat& plot, const cv::Mat& before_data, const Panel& panel, const Fonts& fonts);
+
+// LegendPosition::kOutsideRight: the room its box takes right of the plot area (0 without
+// labelled entries), and the box drawn into image, top-aligned with plot_rect, left of its
+// right edge + OutsideLegendWidth.
+int OutsideLegendWidth(const Panel& panel, const Fonts& fonts);
+void DrawLegendOutside(cv::Mat& image, const cv::Rect& plot_rect, const Panel& panel,
+                       const Fonts& fonts);
 
 }  // namespace jcsweep::plot::internal
 

@@ -11,6 +11,7 @@
 
 #include "plot/figure.h"
 #include "plot/figure_grid.h"
+#include "plot/legend.h"
 #include "plot/range.h"
 #include "plot/text.h"
 #include "plot/ticks.h"
@@ -180,6 +181,9 @@ Ticks FitPlotWidth(const Panel& panel, const cv::Rect& cell, int left, int top, 
                    bool rotate, int tick_line, const Fonts& fonts, PanelLayout& layout) {
   const int pad = fonts.pad;
   int right = 2 * pad;
+  if (panel.show_legend && panel.legend_position == LegendPosition::kOutsideRight) {
+    right += internal::OutsideLegendWidth(panel, fonts);
+  }
   Ticks x_ticks;
   for (int attempt = 0; attempt < 2; ++attempt) {
     layout.plot_rect =

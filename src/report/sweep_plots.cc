@@ -310,6 +310,13 @@ void AddMethodCurve(const SweepAxis& axis, const std::vector<std::vector<Pool>>&
   panel.series.push_back(std::move(series));
 }
 
+// The most legend rows a line figure keeps inside its plot area.
+constexpr std::size_t kMaxLegendInside = 9;
+
+// Below this, sta_confounded_mm is (C3)'s or (C4)'s rounding on STA-free runs (about 1e-13 mm):
+// no confounded STA, left undrawn rather than stretching a log axis down to it.
+constexpr double kNoConfoundMm = 1e-6;
+
 // The mean of sta_confounded_mm at each value of axis a, when any run has it: the floor that
 // the methods' curves are read against (no band: it is the same for every method).
 void AddConfoundedCurve(const SweepAxis& axis, const std::vector<SweepObservation>& observations,
@@ -327,15 +334,16 @@ void AddConfoundedCurve(const SweepAxis& axis, const std::vector<SweepObservatio
   for (std::size_t i = 0; i < axis.values.size(); ++i) {
     const Summary summary = pools[i].Summarise();
     const double x = IsCategorical(axis) ? static_cast<double>(i) : axis.values[i];
+    const double y = summary.mean >= kNoConfoundMm ? summary.mean : kNaN;
     // Categories: a short level per category, NaN-separated.
     if (IsCategorical(axis)) {
       series.x.insert(series.x.end(), {x - 0.4, x + 0.4, kNaN});
-      series.y.insert(series.y.end(), {summary.mean, summary.mean, kNaN});
+      series.y.insert(series.y.end(), {y, y, kNaN});
     } else {
       series.x.push_back(x);
-      series.y.push_back(summary.mean);
+      series.y.push_back(y);
     }
-    extent.Add({.mean = summary.mean, .half_width = 0.0}, summary.mean, summary.mean);
+    if (std::isfinite(y)) extent.Add({.mean = y, .half_width = 0.0}, y, y);
   }
   panel.series.push_back(std::move(series));
 }
@@ -379,7 +387,11 @@ SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
   AddConfoundedCurve(axis, observations, a, panel, extent);
   SetRmseAxis(extent, panel);
 
-  const FigureOptions options{.panel_width = 760, .panel_height = 500};
+  // Past kMaxLegendInside entries a legend in the plot covers a quarter of it, and so some
+  // curves wherever it goes: it moves out to the right, and the figure widens for it.
+  const bool outside = panel.series.size() > kMaxLegendInside;
+  if (outside) panel.legend_position = plot::LegendPosition::kOutsideRight;
+  const FigureOptions options{.panel_width = outside ? 960 : 760, .panel_height = 500};
   const std::string title = Prefix(sweep_name) + "RMSE against " + SplitUnit(axis.name).first;
   SweepFigure figure;
   figure.file_name = "rmse_vs_" + FileSafe(axis.name) + ".png";

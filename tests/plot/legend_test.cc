@@ -27,7 +27,9 @@ namespace {
 
 using test_util::HorizontalLine;
 using test_util::LinePanel;
+using test_util::MaybeWrite;
 using test_util::Render;
+using test_util::Rendered;
 
 cv::Mat White(int width, int height) { return cv::Mat(height, width, CV_8UC3, ToScalar(kWhite)); }
 
@@ -76,6 +78,35 @@ TEST(LegendTest, BoxFitsItsEntriesInTheCornerAsked) {
     EXPECT_NEAR(p[2], 255 * 0.5 + kOrange.r * 0.5, 2.0);
     EXPECT_NEAR(p[0], 255 * 0.5 + kOrange.b * 0.5, 2.0);
   }
+}
+
+TEST(LegendTest, OutsideRightTheLegendTakesRoomBesideThePlot) {
+  // kOutsideRight: the plot area narrows by the legend's width and a pad, and the box sits
+  // in that room, top-aligned with the plot area; no legend border inside the plot area.
+  Panel panel = LinePanel(HorizontalLine(1.0, 11, kBlack, LineStyle::kSolid));
+  panel.series[0].label = "SFO";
+  panel.series.push_back(HorizontalLine(2.0, 11, kBlue, LineStyle::kDashed));
+  panel.series[1].label = "a longer label";
+  panel.show_legend = true;
+  const Rendered inside = Render(panel);
+  panel.legend_position = LegendPosition::kOutsideRight;
+  const Rendered outside = Render(panel);
+  MaybeWrite(outside.image, "legend_outside.png");
+  const Fonts fonts = MakeFonts(1.0);
+  const int width = internal::OutsideLegendWidth(panel, fonts);
+  const cv::Rect& plot = outside.layout.plot_rect;
+  EXPECT_EQ(plot.width, inside.layout.plot_rect.width - width);
+  // The room right of the axes box (1 px around the plot area).
+  const int right = plot.x + plot.width + 1;
+  const cv::Rect room(right, 0, outside.image.cols - right, outside.image.rows);
+  cv::Rect box = BorderBox(outside.image(room));
+  box.x += right;
+  EXPECT_EQ(box.x, plot.x + plot.width + fonts.pad);
+  EXPECT_EQ(box.y, plot.y);
+  EXPECT_EQ(box.x + box.width, plot.x + plot.width + width);
+  EXPECT_EQ(BorderBox(outside.image(plot)).area(), 0);
+  // The default keeps it inside.
+  EXPECT_GT(BorderBox(inside.image(inside.layout.plot_rect)).area(), 0);
 }
 
 TEST(LegendTest, NothingWithoutLabelsOrRoom) {

@@ -16,6 +16,7 @@
 #include "plot/colour.h"
 #include "plot/figure.h"
 #include "plot/heat_map.h"
+#include "plot/legend.h"
 #include "plot/png.h"
 #include "score/stats.h"
 
@@ -272,6 +273,26 @@ TEST(SweepPlotsTest, TheConfoundedStaIsDrawnAtItsMeanWhenKnown) {
   EXPECT_EQ(std::count(plot.begin<cv::Vec3b>(), plot.end<cv::Vec3b>(), red), 0);
 }
 
+TEST(SweepPlotsTest, AConfoundAtRoundingLevelIsNotDrawn) {
+  // STA-free runs give sta_confounded_mm of about 1e-13 mm (rounding). Methods from 0.1 to
+  // 100 mm take a log axis; a level drawn at 1e-13 would stretch it twelve decades down. It
+  // is left out: the axis ends above 1e-3 mm, and the other values' levels are drawn.
+  const SweepAxis axis = NumericAxis("wobble_radial_gain", {0.0, 0.1, 0.2});
+  std::vector<SweepObservation> observations;
+  for (int i = 0; i < 3; ++i) {
+    observations.push_back({.value_index = {i},
+                            .sfo_rmse_mm = 0.1,
+                            .sfo_unfiltered_rmse_mm = 100.0,
+                            .som_rmse_mm = 50.0,
+                            .sta_confounded_mm = i == 0 ? 1e-13 : 4.0 * i});
+  }
+  const auto figures = RenderSweepFigures({axis}, observations, "floor");
+  const PanelLayout& layout = figures[0].panels[0];
+  const cv::Rect& rect = layout.plot_rect;
+  EXPECT_GT(layout.ToPixelY(1e-3), rect.y + rect.height);  // below the data area
+  EXPECT_TRUE(RedNear(figures[0].image, layout.ToPixelX(0.1) + 8, layout.ToPixelY(4.0), 8));
+}
+
 TEST(SweepPlotsTest, NineMethodsLookDistinct) {
   // SFO 10, SOM 20, unfiltered SFO 30, six further methods at 40 .. 90 mm:
   // a 9x span, linear, each method on its own row.
@@ -311,6 +332,45 @@ TEST(SweepPlotsTest, NineMethodsLookDistinct) {
   EXPECT_EQ(sfo_light, 0);
   EXPECT_GT(ninth_light, 0.15 * (to - from + 1));
   EXPECT_GT(ninth_dark, 0.15 * (to - from + 1));
+}
+
+TEST(SweepPlotsTest, PastNineCurvesTheLegendGoesBesideThePlot) {
+  // Twelve methods (as a two-sensor sweep has): the legend leaves the plot area for the room
+  // right of it, and the figure widens for it (960 px against 760); nine stay inside.
+  const SweepAxis axis = NumericAxis("sample_rate_hz", {50.0, 100.0, 150.0});
+  const auto figure = [&](int further) {
+    std::vector<std::string> names;
+    std::vector<double> rmse;
+    for (int m = 0; m < further; ++m) {
+      names.push_back("f" + std::to_string(m));
+      rmse.push_back(40.0 + 10.0 * m);
+    }
+    std::vector<SweepObservation> observations;
+    for (int i = 0; i < 3; ++i) {
+      observations.push_back({.value_index = {i},
+                              .sfo_rmse_mm = 10.0,
+                              .sfo_unfiltered_rmse_mm = 30.0,
+                              .som_rmse_mm = 20.0,
+                              .further_rmse_mm = rmse});
+    }
+    return RenderSweepFigures({axis}, observations, "many", names).at(0);
+  };
+  const cv::Vec3b border(plot::internal::kLegendBorder.b, plot::internal::kLegendBorder.g,
+                         plot::internal::kLegendBorder.r);
+  const auto border_pixels = [&](const cv::Mat& image) {
+    return std::count(image.begin<cv::Vec3b>(), image.end<cv::Vec3b>(), border);
+  };
+  const SweepFigure twelve = figure(9), nine = figure(6);
+  EXPECT_EQ(twelve.image.cols, 960);
+  EXPECT_EQ(nine.image.cols, 760);
+  // The box's border is some 700 px of the border grey; lines drawn through a plot area
+  // leave a few dozen of that grey by antialiasing.
+  const cv::Rect& plot = twelve.panels.at(0).plot_rect;
+  const int right = plot.x + plot.width + 1;
+  const cv::Rect room(right, plot.y, twelve.image.cols - right, plot.height);
+  EXPECT_GT(border_pixels(twelve.image(room)), 500);
+  EXPECT_LT(border_pixels(twelve.image(plot)), 100);
+  EXPECT_GT(border_pixels(nine.image(nine.panels.at(0).plot_rect)), 500);
 }
 
 TEST(SweepPlotsTest, WideNumericAxesAreLogAndCaseAxesCategorical) {

@@ -105,7 +105,9 @@ TEST(ResultsTest, HeaderAndRowHaveOneCellPerColumnForEveryMethodSet) {
         if (header[c] == "sfo_rmse_ratio_to_som" && outcome.ok) {
           EXPECT_EQ(cells[c], "0.5");
         }
-        if (header[c] == "sta_confounded_mm") EXPECT_EQ(cells[c], outcome.ok ? "1.5" : "");
+        if (header[c] == "sta_confounded_mm") {
+          EXPECT_EQ(cells[c], outcome.ok ? "1.5" : "");
+        }
         if (header[c] == "sta_identifiable_rms_mm") {
           EXPECT_EQ(cells[c], outcome.ok ? "0.25" : "");
         }
