@@ -524,9 +524,10 @@ TEST(GateTest, ShippedTable1GatesPassOnTheCommittedTable1) {
 }
 
 // The moving-STA gates on the committed reports/moving_sta/summary.csv give what a direct
-// computation from the file gives: the ratio of gravity_batch's to batch's mean RMSE summed over
-// the planar points with angle-driven STA, and the median over the planar points of
-// gravity_batch / (confounded + 0.5). Whether they pass is the report's finding
+// computation from the file gives, per mechanism: the ratio of the gravity-tracked batch's to
+// the batch's mean RMSE summed over the points with angle-driven STA, and the median over the
+// points of its RMSE / (confounded + 0.5) (planar: gravity_batch against batch; the double
+// pendulum: their two-sensor forms). Whether they pass is the report's finding
 // (reports/moving_sta/README.md), not this test's.
 TEST(GateTest, ShippedMovingStaGatesComputeTheirTargetsOnTheCommittedReport) {
   const SummaryTable summary = ReadSummaryCsv(SourceDir() / "reports/moving_sta/summary.csv");
@@ -539,37 +540,45 @@ TEST(GateTest, ShippedMovingStaGatesComputeTheirTargetsOnTheCommittedReport) {
   const std::size_t angle[] = {column("angle_sta_spring_cos1_m"), column("angle_sta_across_sin2_m"),
                                column("angle_sta_rotation_sin1_deg")};
   ASSERT_LT(angle[2], summary.parameters.size());
-  // Per planar point: gravity_batch, batch and the confounded STA, by axis values.
-  std::map<std::vector<std::string>, std::map<std::string, double>> points;
-  for (const SummaryRow& row : summary.rows) {
-    if (row.parameters[mechanism] != "planar" || row.mean.empty()) continue;
-    const std::string key = row.method + " " + row.metric;
-    if (key == "gravity_batch rmse_mm" || key == "batch rmse_mm" || key == "sta confounded_mm") {
-      points[row.parameters][key] = std::stod(row.mean);
+  // The two numbers for one mechanism's points: method, its reference and the confounded STA.
+  const auto targets = [&](const std::string& which, const std::string& method,
+                           const std::string& reference) {
+    std::map<std::vector<std::string>, std::map<std::string, double>> points;
+    for (const SummaryRow& row : summary.rows) {
+      if (row.parameters[mechanism] != which || row.mean.empty()) continue;
+      const std::string key = row.method + " " + row.metric;
+      if (key == method + " rmse_mm" || key == reference + " rmse_mm" ||
+          key == "sta confounded_mm") {
+        points[row.parameters][key] = std::stod(row.mean);
+      }
     }
-  }
-  ASSERT_EQ(points.size(), 384u);
-  double gravity = 0, batch = 0;
-  std::vector<double> ratios;
-  for (const auto& [parameters, v] : points) {
-    ASSERT_EQ(v.size(), 3u);
-    ratios.push_back(v.at("gravity_batch rmse_mm") / (v.at("sta confounded_mm") + 0.5));
-    bool moving = false;
-    for (std::size_t a : angle) moving = moving || std::stod(parameters[a]) != 0.0;
-    if (!moving) continue;
-    gravity += v.at("gravity_batch rmse_mm");
-    batch += v.at("batch rmse_mm");
-  }
-  std::sort(ratios.begin(), ratios.end());
-  const double median = 0.5 * (ratios[191] + ratios[192]);
+    EXPECT_EQ(points.size(), 384u) << which;
+    double sum = 0, reference_sum = 0;
+    std::vector<double> ratios;
+    for (const auto& [parameters, v] : points) {
+      EXPECT_EQ(v.size(), 3u) << which;
+      ratios.push_back(v.at(method + " rmse_mm") / (v.at("sta confounded_mm") + 0.5));
+      bool moving = false;
+      for (std::size_t a : angle) moving = moving || std::stod(parameters[a]) != 0.0;
+      if (!moving) continue;
+      sum += v.at(method + " rmse_mm");
+      reference_sum += v.at(reference + " rmse_mm");
+    }
+    std::sort(ratios.begin(), ratios.end());
+    return std::pair{sum / reference_sum, 0.5 * (ratios[191] + ratios[192])};
+  };
+  const auto planar = targets("planar", "gravity_batch", "batch");
+  const auto pair = targets("double_pendulum", "two_sensor_gravity_batch", "two_sensor_batch");
   const std::vector<Gate> gates = LoadGates(SourceDir() / "sweeps/gates/moving_sta.toml");
-  ASSERT_EQ(gates.size(), 2u);
+  ASSERT_EQ(gates.size(), 4u);
   const GateReport report = EvaluateGates(gates, summary);
-  ASSERT_EQ(report.rows.size(), 2u);
-  EXPECT_EQ(report.rows[0].point, "352 grid points");  // 384 planar, 32 without angle STA
-  EXPECT_NEAR(std::stod(report.rows[0].value), gravity / batch, 1e-5);
-  EXPECT_EQ(report.rows[1].point, "384 grid points");
-  EXPECT_NEAR(std::stod(report.rows[1].value), median, 1e-5);
+  ASSERT_EQ(report.rows.size(), 4u);
+  const double expected[] = {planar.first, planar.second, pair.first, pair.second};
+  for (std::size_t g = 0; g < 4; ++g) {
+    // 384 points a mechanism, 32 of them without angle-driven STA
+    EXPECT_EQ(report.rows[g].point, g % 2 == 0 ? "352 grid points" : "384 grid points") << g;
+    EXPECT_NEAR(std::stod(report.rows[g].value), expected[g], 1e-5) << g;
+  }
 }
 
 }  // namespace
