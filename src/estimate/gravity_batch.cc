@@ -378,9 +378,12 @@ bool GravityModel::SetBias(const Eigen::VectorXd& theta) {
     z_target_ = base_z_target_;
     for (int j = 0; j < track_.bias_parameters(); ++j) {
       const double b = bias_[0][track_.BiasAxis(j)];
-      for (std::size_t i = 0; i < rows_.values.size(); ++i)
+      for (std::size_t i = 0; i < rows_.values.size(); ++i) {
         rows_.values[i] += b * slope_rows_[j][i];
-      for (std::size_t i = 0; i < z_target_.size(); ++i) z_target_[i] += b * slope_z_target_[j][i];
+      }
+      for (std::size_t i = 0; i < z_target_.size(); ++i) {
+        z_target_[i] += b * slope_z_target_[j][i];
+      }
     }
     AddAtCentre(Skew(bias_[0]) * Skew(bias_[0]), rows_.values, z_target_);
   } else {
@@ -748,8 +751,9 @@ double CorrelatedSquare(const std::vector<double>& row_rho, const Eigen::VectorX
   const Eigen::Index rows = v.size();
   double off_diagonal = 0.0;
   for (Eigen::Index lag = 1; lag < static_cast<Eigen::Index>(row_rho.size()) && lag < rows; ++lag) {
-    if (row_rho[lag] != 0.0)
+    if (row_rho[lag] != 0.0) {
       off_diagonal += row_rho[lag] * v.head(rows - lag).dot(v.tail(rows - lag));
+    }
   }
   return row_rho[0] * v.squaredNorm() + 2.0 * off_diagonal;
 }
