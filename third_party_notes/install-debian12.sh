@@ -7,6 +7,8 @@ packages=(
   build-essential cmake ninja-build git pkg-config
   libeigen3-dev libceres-dev libsundials-dev libopencv-dev libtbb-dev
   libcli11-dev libtomlplusplus-dev libgtest-dev libgmock-dev libbenchmark-dev
+  # tests/sweep/gate_test reads a committed gzip report.
+  zlib1g-dev
   # The Slurm array test (tests/slurm) starts a single-node Slurm of its own.
   slurm-wlm slurmctld slurmd slurm-client munge
   # The fuzz targets (tests/fuzz, `cmake --preset fuzz`): Clang, its libFuzzer

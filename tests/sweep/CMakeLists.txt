@@ -2,7 +2,9 @@ jcsweep_add_test(spec_test.cc DEPS jcsweep_sweep)
 jcsweep_add_test(parameters_test.cc DEPS jcsweep_sweep)
 jcsweep_add_test(results_test.cc DEPS jcsweep_sweep)
 jcsweep_add_test(runner_test.cc DEPS jcsweep_sweep)
-jcsweep_add_test(gate_test.cc DEPS jcsweep_sweep)
+# gate_test reads the committed reports/moving_sta/summary.csv.gz through zlib.
+find_package(ZLIB REQUIRED)
+jcsweep_add_test(gate_test.cc DEPS jcsweep_sweep ZLIB::ZLIB)
 jcsweep_add_test(table1_cases_test.cc DEPS jcsweep_sweep)
 
 # kill -9 at several moments, then --resume: equal to an uninterrupted run.

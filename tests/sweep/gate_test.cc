@@ -6,10 +6,12 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 namespace jcsweep::sweep {
 namespace {
@@ -523,14 +525,29 @@ TEST(GateTest, ShippedTable1GatesPassOnTheCommittedTable1) {
   }
 }
 
-// The moving-STA gates on the committed reports/moving_sta/summary.csv give what a direct
+// The moving-STA gates on the committed reports/moving_sta/summary.csv.gz give what a direct
 // computation from the file gives, per mechanism: the ratio of the gravity-tracked batch's to
 // the batch's mean RMSE summed over the points with angle-driven STA, and the median over the
 // points of its RMSE / (confounded + 0.5) (planar: gravity_batch against batch; the double
 // pendulum: their two-sensor forms). Whether they pass is the report's finding
 // (reports/moving_sta/README.md), not this test's.
+// A gzip file's contents (the committed report's summary is kept compressed).
+std::string ReadGzip(const std::filesystem::path& path) {
+  gzFile file = gzopen(path.c_str(), "rb");
+  if (file == nullptr) throw std::runtime_error("cannot open " + path.string());
+  std::string text;
+  char buffer[1 << 16];
+  int got = 0;
+  while ((got = gzread(file, buffer, sizeof buffer)) > 0) text.append(buffer, got);
+  const bool ok = got == 0;
+  gzclose(file);
+  if (!ok) throw std::runtime_error("cannot decompress " + path.string());
+  return text;
+}
+
 TEST(GateTest, ShippedMovingStaGatesComputeTheirTargetsOnTheCommittedReport) {
-  const SummaryTable summary = ReadSummaryCsv(SourceDir() / "reports/moving_sta/summary.csv");
+  const SummaryTable summary = ParseSummaryCsv(
+      ReadGzip(SourceDir() / "reports/moving_sta/summary.csv.gz"), "summary.csv.gz");
   const auto column = [&](const std::string& name) {
     return static_cast<std::size_t>(
         std::find(summary.parameters.begin(), summary.parameters.end(), name) -
