@@ -36,7 +36,8 @@ struct SimulateOptions {
 };
 
 // The mechanism, after the checks that span options: planar-only options, --proximal-out
-// exactly for double_pendulum, a release angle that moves the pendulum.
+// exactly for the mechanisms with two IMUs (double_pendulum, arm), a release angle that moves the
+// pendulum.
 sim::Mechanism CheckedMechanism(const SimulateOptions& options,
                                 std::initializer_list<const CLI::Option*> planar_only) {
   const sim::Mechanism mechanism = ValueOf(sim::MechanismChoices(), options.mechanism);
@@ -47,11 +48,12 @@ sim::Mechanism CheckedMechanism(const SimulateOptions& options,
       }
     }
   }
-  if ((mechanism == sim::Mechanism::kDoublePendulum) == options.proximal_out.empty()) {
+  if (sim::HasTwoSensors(mechanism) == options.proximal_out.empty()) {
     throw UsageError(options.proximal_out.empty()
-                         ? "--proximal-out: double_pendulum has two IMUs: give a file "
-                           "for the proximal one"
-                         : "--proximal-out: only double_pendulum has a second IMU");
+                         ? "--proximal-out: " + options.mechanism +
+                               " has two IMUs: give a file for the proximal one"
+                         : std::string("--proximal-out: only a mechanism with two IMUs "
+                                       "(double_pendulum or arm) has a second IMU"));
   }
   if (options.release_angle_deg == 0.0) {
     throw UsageError(
@@ -125,16 +127,17 @@ Command RegisterSimulate(CLI::App& app) {
       ->check(Seed())
       ->capture_default_str();
   sub->add_option("--out", options->out,
-                  "recording CSV to write (double_pendulum: the distal IMU's)")
+                  "recording CSV to write (double_pendulum, arm: the distal IMU's)")
       ->required();
   sub->add_option("--mechanism", options->mechanism,
                   "planar (the paper's pendulum), spherical (a ball joint: 3-D motion, an "
-                  "off-axis, turned mount) or double_pendulum (an accelerating elbow, one IMU "
-                  "on each side); the case's STA moves every IMU")
+                  "off-axis, turned mount), double_pendulum (an accelerating elbow, one IMU "
+                  "on each side) or arm (a ball-joint upper arm and a driven elbow in 3-D, one "
+                  "IMU on each side); the case's STA moves every IMU")
       ->check(OneOfChoices(sim::MechanismChoices()))
       ->capture_default_str();
   sub->add_option("--proximal-out", options->proximal_out,
-                  "double_pendulum: CSV for the IMU on the other side of the elbow");
+                  "double_pendulum, arm: CSV for the IMU on the other side of the elbow");
   CLI::Option* planar_only =
       sub->add_option("--link-length-m", options->link_length_m, "planar: link length L")
           ->check(NumberIn(0.0, 100.0, true))

@@ -36,7 +36,8 @@ using Series3 = std::vector<Vec3>;
 // g_world = (0, -g, 0): the planar pendulum's R_s is psi = th + pi + phi about
 // Z (sim/imu.h), the double pendulum's each IMU's psi about Z
 // (sim/double_pendulum.h), the spherical pendulum's R q_mount
-// (sim/spherical.h (S9)). So that, with p the IMU's world position,
+// (sim/spherical.h (S9)), the arm's the same on each IMU's link (sim/arm.h).
+// So that, with p the IMU's world position,
 //   f = R_s^T (p'' - g_world),  omega = vee(R_s^T R_s').
 struct Recording {
   double sample_rate_hz = 0.0;

@@ -93,7 +93,8 @@ MethodRun RunEntry(const MethodEntry& entry, const MethodContext& context) {
   try {
     if (info.two_sensor() && context.second == nullptr) {
       throw std::invalid_argument(
-          "needs a second IMU across the joint (mechanism double_pendulum)");
+          "needs a second IMU across the joint (a mechanism with two IMUs: double_pendulum or "
+          "arm)");
     }
     if (!info.three_d && context.observability.observable.full()) {
       throw std::invalid_argument("does not estimate 3-D motion");
@@ -354,8 +355,7 @@ CaseResult RunSimulatedCase(const sim::Scenario& scenario, const EstimatorOption
   watch.Lap();
   result.scores = ScoreEstimates(result.estimates, *result.recording.true_r,
                                  proximal != nullptr ? &*proximal->true_r : nullptr);
-  result.scores.sta =
-      SplitSta(result.recording, proximal, scenario.mechanism != sim::Mechanism::kSpherical);
+  result.scores.sta = SplitSta(result.recording, proximal, scenario.planar_motion());
   result.timings.score_s = watch.Lap();
   return result;
 }

@@ -168,8 +168,8 @@ class TrajectoryCache {
 
 // The split of the true r into what one IMU (or the pair) cannot tell from a shifted joint
 // centre and the rest (score::FitConfound over the recording and, with two sensors, the
-// proximal one, planar unless the mechanism is spherical); nullopt when a recording lacks
-// true_r or true_orientation.
+// proximal one, planar when the mechanism's motion is, sim::Scenario::planar_motion); nullopt
+// when a recording lacks true_r or true_orientation.
 std::optional<score::StaSplit> SplitSta(const Recording& recording, const Recording* proximal,
                                         bool planar);
 

@@ -1,7 +1,7 @@
 // The one place jcsweep calls SUNDIALS CVODE: an explicit ODE y' = f(t, y)
 // integrated by the Adams method at tight tolerances and reported at given
-// times. Every simulated mechanism (planar, spherical and double pendulum)
-// supplies only its right-hand side.
+// times. Every simulated mechanism (planar, spherical and double pendulum; the arm
+// reuses the spherical one) supplies only its right-hand side.
 //
 // Usage (y' = -k y):
 //   std::vector<double> y(t.size());

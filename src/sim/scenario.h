@@ -5,6 +5,8 @@
 //                    and 3-D STA (sim/spherical.h)
 //   double_pendulum  an accelerating joint: one IMU on each side of the
 //                    elbow of a double pendulum (sim/double_pendulum.h)
+//   arm              an accelerating joint in 3-D: a ball-joint upper arm and a driven
+//                    two-axis elbow, one IMU on each side of the elbow (sim/arm.h)
 //
 // A Scenario is the planar simulation's parameters, whose sample grid, STA,
 // noise, sensor errors and integrator every mechanism shares, plus the
@@ -13,14 +15,17 @@
 // paper does (sliding along the link, turning about Z); on the ball joint
 // sliding along sta_translation_axis and turning about sta_rotation_axis
 // (body-frame unit vectors); on the double pendulum to both IMUs (each
-// sliding along its link and turning about Z). Angle-driven STA (StaModel's *_by_angle series)
-// follows the pendulum's angle in the plane, the elbow angle on the double pendulum and the
-// link's swing angle about world Z (or about X, spherical_sensor.swing_angle) on the ball joint
-// (sliding along the link and across it along x_b, turning about sta_rotation_axis;
-// sim/spherical.h (S15)-(S17)). The wobbling mass
+// sliding along its link and turning about Z); on the arm to both IMUs as on the ball joint,
+// each along and about those axes of its own link's frame. Angle-driven STA (StaModel's
+// *_by_angle series) follows the pendulum's angle in the plane, the elbow angle on the double
+// pendulum and the link's swing angle about world Z (or about X, spherical_sensor.swing_angle)
+// on the ball joint (sliding along the link and across it along x_b, turning about
+// sta_rotation_axis; sim/spherical.h (S15)-(S17)); on the arm each IMU follows its own link's
+// swing angle (arm_proximal.swing_angle, arm_distal.swing_angle). The wobbling mass
 // (SimulationParams::wobble, sim/wobble.h) moves the pendulum's IMU, both IMUs of the double
 // pendulum (each driven by its own link) and the ball joint's IMU (radially along its link,
-// tangentially along the link frame's two other axes, sim/spherical.h (S14)).
+// tangentially along the link frame's two other axes, sim/spherical.h (S14)); the arm has none,
+// and refuses one.
 //
 // Usage:
 //   Scenario scenario(PaperCase("4"));           // the paper's case 4 ...
@@ -36,15 +41,19 @@
 #include <string>
 
 #include "core/choices.h"
+#include "sim/arm.h"
 #include "sim/double_pendulum.h"
 #include "sim/imu.h"
 #include "sim/spherical.h"
 
 namespace jcsweep::sim {
 
-enum class Mechanism { kPlanar, kSpherical, kDoublePendulum };
-// Their names: planar, spherical, double_pendulum.
+enum class Mechanism { kPlanar, kSpherical, kDoublePendulum, kArm };
+// Their names: planar, spherical, double_pendulum, arm.
 const Choices<Mechanism>& MechanismChoices();
+// Whether the mechanism carries two IMUs, one on each side of its joint of interest
+// (double_pendulum, arm).
+bool HasTwoSensors(Mechanism mechanism);
 
 struct Scenario : SimulationParams {
   Mechanism mechanism = Mechanism::kPlanar;
@@ -54,17 +63,25 @@ struct Scenario : SimulationParams {
   Vec3 sta_rotation_axis = Vec3::UnitZ();
   DoublePendulumParams double_pendulum;
   TwoSensorMount mount;  // its STA fields are set from `sta`
+  ArmParams arm;         // its upper arm's gravity is set from pendulum.gravity_m_s2
+  SphericalSensorParams arm_proximal = ArmProximalDefaults();  // STA fields set from `sta`
+  SphericalSensorParams arm_distal = ArmDistalDefaults();      // likewise
 
   Scenario() = default;
   explicit Scenario(const SimulationParams& planar) : SimulationParams(planar) {}
 
-  bool two_sensor() const { return mechanism == Mechanism::kDoublePendulum; }
+  bool two_sensor() const { return HasTwoSensors(mechanism); }
+  // The motion stays in the world XY plane (planar, double_pendulum); else it is 3-D.
+  bool planar_motion() const {
+    return mechanism == Mechanism::kPlanar || mechanism == Mechanism::kDoublePendulum;
+  }
   // Empty when valid, else a message naming the violated constraint.
   std::string Validate() const;
-  // The ball joint's and the double pendulum's parameters with the STA
+  // The ball joint's, the double pendulum's and the arm's parameters with the STA
   // applied as the file comment says.
   SphericalSimulation SphericalCase() const;
   DoublePendulumSimulation DoublePendulumCase() const;
+  ArmSimulation ArmCase() const;
 };
 
 // A scenario's recordings: the sensor every one-sensor method uses (the only

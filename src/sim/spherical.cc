@@ -105,28 +105,6 @@ double SwingComponent(SwingAngle angle, const Vec3& v) {
   return angle == SwingAngle::kZ ? v.x() : -v.z();
 }
 
-// Empty when the swing angle (S15) is defined at every sample (or no series needs it), else a
-// message naming the parameters, the first sample that fails and the limit.
-std::string CheckSwingAngleDefined(const SphericalSensorParams& sensor,
-                                   const SphericalTrajectory& trajectory) {
-  if (!sensor.angle_driven()) return {};
-  const bool about_z = sensor.swing_angle == SwingAngle::kZ;
-  for (std::size_t i = 0; i < trajectory.t.size(); ++i) {
-    const Vec3 u = trajectory.rotation[i].col(1);
-    const double rho = std::hypot(SwingComponent(sensor.swing_angle, u), u.y());
-    if (rho >= kMinSwingPlaneNorm) continue;
-    std::ostringstream out;
-    out << "angle-driven STA (the angle_sta_* parameters) follows the swing angle "
-        << (about_z ? "swing_z = atan2(u_x, -u_y)" : "swing_x = atan2(-u_z, -u_y)")
-        << " of the link direction u, undefined where the link points along world "
-        << (about_z ? "Z" : "X") << ": at t = " << trajectory.t[i] << " s the link is "
-        << std::asin(std::min(rho, 1.0)) * 180.0 / std::numbers::pi << " deg from "
-        << (about_z ? "Z" : "X") << " (the limit is 5 deg)";
-    return out.str();
-  }
-  return {};
-}
-
 }  // namespace
 
 std::string SphericalPendulumParams::Validate() const {
@@ -194,6 +172,27 @@ StaSample SphericalSwingAngle(const Matrix3d& rotation, const Vec3& w, const Vec
   beta.rate = (x * y1 - y * x1) / rho2;
   beta.accel = (x * y2 - y * x2) / rho2 - 2.0 * beta.rate * (x * x1 + y * y1) / rho2;
   return beta;
+}
+
+std::string CheckSwingAngleDefined(const SphericalSensorParams& sensor,
+                                   const std::vector<double>& t,
+                                   const std::vector<Matrix3d>& rotation) {
+  if (!sensor.angle_driven()) return {};
+  const bool about_z = sensor.swing_angle == SwingAngle::kZ;
+  for (std::size_t i = 0; i < t.size() && i < rotation.size(); ++i) {
+    const Vec3 u = rotation[i].col(1);
+    const double rho = std::hypot(SwingComponent(sensor.swing_angle, u), u.y());
+    if (rho >= kMinSwingPlaneNorm) continue;
+    std::ostringstream out;
+    out << "angle-driven STA (the angle_sta_* parameters) follows the swing angle "
+        << (about_z ? "swing_z = atan2(u_x, -u_y)" : "swing_x = atan2(-u_z, -u_y)")
+        << " of the link direction u, undefined where the link points along world "
+        << (about_z ? "Z" : "X") << ": at t = " << t[i] << " s the link is "
+        << std::asin(std::min(rho, 1.0)) * 180.0 / std::numbers::pi << " deg from "
+        << (about_z ? "Z" : "X") << " (the limit is 5 deg)";
+    return out.str();
+  }
+  return {};
 }
 
 Matrix3d SphericalInertia(const SphericalPendulumParams& p) {
@@ -377,7 +376,7 @@ Recording SphericalTruthRecording(const SphericalPendulumParams& pendulum,
     for (std::size_t i = 0; i < n; ++i) radial[i].radial.value = trajectory.wobble_m[i].y();
     ThrowIfInvalid(CheckWobbleReach(sensor.wobble, radial, trajectory.t, sensor.offset_m.norm()));
   }
-  ThrowIfInvalid(CheckSwingAngleDefined(sensor, trajectory));
+  ThrowIfInvalid(CheckSwingAngleDefined(sensor, trajectory.t, trajectory.rotation));
   if (nominal_t.size() != n) {
     throw std::invalid_argument("SphericalTruthRecording: " + std::to_string(n) +
                                 " trajectory samples for " + std::to_string(nominal_t.size()) +

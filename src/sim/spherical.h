@@ -198,6 +198,13 @@ StaSample SphericalSwingAngle(const Eigen::Matrix3d& rotation, const Vec3& w, co
                               SwingAngle angle = SwingAngle::kZ);
 // rho of (S15), the norm of the link direction's part in the swing plane; refused below this.
 inline constexpr double kMinSwingPlaneNorm = 0.087155742747658166;  // sin(5 deg)
+// Empty when `sensor` has no angle-driven series or its swing angle (S15) is defined (rho at
+// least kMinSwingPlaneNorm) at every sample of a link at rotation[i] at time t[i], else a message
+// naming the parameters, the first sample that fails and the limit. SphericalTruthRecording's
+// check, for mechanisms that carry the sensor on another link (sim/arm.h).
+std::string CheckSwingAngleDefined(const SphericalSensorParams& sensor,
+                                   const std::vector<double>& t,
+                                   const std::vector<Eigen::Matrix3d>& rotation);
 
 // The sensor at one instant: (S7)-(S13), (S17).
 struct SphericalSensorState {

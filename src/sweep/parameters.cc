@@ -336,22 +336,24 @@ std::vector<Param> MechanismAndObservabilityParams() {
   using V = Value;
   return {
       {{"mechanism", ParamType::kString, "",
-        "planar (the paper's), spherical (ball joint, 3-D) or double_pendulum (two IMUs, "
-        "accelerating joint)"},
+        "planar (the paper's), spherical (ball joint, 3-D), double_pendulum (two IMUs, "
+        "accelerating joint) or arm (two IMUs across a driven elbow on a ball-joint upper arm, "
+        "3-D)"},
        [](const B&) { return V{std::string("planar")}; },
        [](const V& v, B& b) { b.spec.simulation.mechanism = ChoiceOf(sim::MechanismChoices(), v); },
        [](const V& v) { return CheckChoice(sim::MechanismChoices(), v); }},
       {{"sta_translation_axis", ParamType::kString, "",
-        "spherical: the spring STA's direction: link, across, normal or oblique (in time; the "
-        "angle-driven slides act along the link and across it, along x_b)"},
+        "spherical, arm: the spring STA's direction: link, across, normal or oblique (in time, "
+        "in each IMU's link frame; the angle-driven slides act along the link and across it, "
+        "along x_b)"},
        [](const B&) { return V{std::string("link")}; },
        [](const V& v, B& b) {
          b.spec.simulation.sta_translation_axis = ChoiceOf(AxisChoices(), v);
        },
        [](const V& v) { return CheckChoice(AxisChoices(), v); }},
       {{"sta_rotation_axis", ParamType::kString, "",
-        "spherical: the rotation STA's axis, in time and angle-driven: link, across, normal or "
-        "oblique"},
+        "spherical, arm: the rotation STA's axis, in time and angle-driven: link, across, normal "
+        "or oblique"},
        [](const B&) { return V{std::string("normal")}; },
        [](const V& v, B& b) { b.spec.simulation.sta_rotation_axis = ChoiceOf(AxisChoices(), v); },
        [](const V& v) { return CheckChoice(AxisChoices(), v); }},
@@ -501,11 +503,16 @@ std::vector<Param> MovingStaParams() {
   AddWobbleParams<false>(out);
   out.push_back(
       {{"angle_sta_angle", ParamType::kString, "",
-        "spherical: the joint angle beta the angle-driven STA follows: swing_z (the link's swing "
-        "about world Z, the planar angle) or swing_x (about world X, out of that plane)"},
+        "spherical, arm: the joint angle beta the angle-driven STA follows: swing_z (the link's "
+        "swing about world Z, the planar angle) or swing_x (about world X, out of that plane); on "
+        "the arm each IMU follows its own link's"},
        [](const Builder&) { return Value{std::string("swing_z")}; },
        [](const Value& v, Builder& b) {
-         b.spec.simulation.spherical_sensor.swing_angle = ChoiceOf(sim::SwingAngleChoices(), v);
+         const sim::SwingAngle angle = ChoiceOf(sim::SwingAngleChoices(), v);
+         sim::Scenario& s = b.spec.simulation;
+         s.spherical_sensor.swing_angle = angle;
+         s.arm_proximal.swing_angle = angle;
+         s.arm_distal.swing_angle = angle;
        },
        [](const Value& v) { return CheckChoice(sim::SwingAngleChoices(), v); }});
   out.push_back(
@@ -518,6 +525,31 @@ std::vector<Param> MovingStaParams() {
        },
        [](const Value& v) { return CheckChoice(estimate::GravityFamilyChoices(), v); }});
   return out;
+}
+
+// The arm's elbow (sim/arm.h (AR3)): its flexion about the mean beta_0, and its second rotation
+// about gamma_0.
+std::vector<Param> ArmElbowParams() {
+  using B = Builder;
+  using V = Value;
+  return {
+      {{"elbow_flexion_amplitude_deg", ParamType::kFloat, "deg",
+        "arm: amplitude A of the elbow's flexion beta_0 + A sin(2 pi f t), beta_0 = 30 deg"},
+       [](const B& b) { return V{b.spec.simulation.arm.flexion_amplitude_rad / kDeg}; },
+       [](const V& v, B& b) { b.spec.simulation.arm.flexion_amplitude_rad = D(v) * kDeg; },
+       [](const V& v) { return Both(NonNegative(v), Below(D(v), 90.0, false)); }},
+      {{"elbow_flexion_frequency_hz", ParamType::kFloat, "Hz",
+        "arm: frequency f of the elbow's flexion (0: a fixed elbow)"},
+       [](const B& b) { return V{b.spec.simulation.arm.flexion_frequency_hz}; },
+       [](const V& v, B& b) { b.spec.simulation.arm.flexion_frequency_hz = D(v); },
+       [](const V& v) { return Both(NonNegative(v), Below(D(v), 10.0, false)); }},
+      {{"elbow_second_amplitude_deg", ParamType::kFloat, "deg",
+        "arm: amplitude B of the elbow's second rotation gamma_0 + B sin(2 pi f_2 t) about the "
+        "forearm's z, gamma_0 = 0, f_2 = 0.37 Hz (0: a hinge, its axis left undetermined)"},
+       [](const B& b) { return V{b.spec.simulation.arm.second_amplitude_rad / kDeg}; },
+       [](const V& v, B& b) { b.spec.simulation.arm.second_amplitude_rad = D(v) * kDeg; },
+       [](const V& v) { return Both(NonNegative(v), Below(D(v), 90.0, false)); }},
+  };
 }
 
 // A wobble's gain needs its frequency: (W1) with w = 0 and G != 0 has no rest state.
@@ -535,7 +567,7 @@ std::string BelowNyquist(const char* name, double cutoff, double rate) {
          Num(rate / 2.0) + " Hz of sample_rate_hz = " + Num(rate);
 }
 
-// Parameters that only one mechanism reads.
+// Parameters that only some mechanisms read: one pair per mechanism that reads it.
 constexpr std::pair<const char*, const char*> kMechanismParams[] = {
     {"link_length_m", "planar"},
     {"release_angle_deg", "planar"},
@@ -547,6 +579,12 @@ constexpr std::pair<const char*, const char*> kMechanismParams[] = {
     {"double_release_scale", "double_pendulum"},
     {"proximal_distance_m", "double_pendulum"},
     {"distal_distance_m", "double_pendulum"},
+    {"sta_translation_axis", "arm"},
+    {"sta_rotation_axis", "arm"},
+    {"angle_sta_angle", "arm"},
+    {"elbow_flexion_amplitude_deg", "arm"},
+    {"elbow_flexion_frequency_hz", "arm"},
+    {"elbow_second_amplitude_deg", "arm"},
 };
 
 const CrossCheck kCrossChecks[] = {
@@ -572,7 +610,7 @@ const std::vector<Param>& Registry() {
     std::vector<Param> out;
     for (std::vector<Param> (*group)() :
          {CaseAndPendulumParams, MeasurementAndEstimatorParams, LaterScreeningParams,
-          SensorErrorParams, MechanismAndObservabilityParams, MovingStaParams}) {
+          SensorErrorParams, MechanismAndObservabilityParams, MovingStaParams, ArmElbowParams}) {
       for (Param& p : group()) out.push_back(std::move(p));
     }
     return out;
@@ -583,6 +621,22 @@ const std::vector<Param>& Registry() {
 std::span<const CrossCheck> CrossChecks() { return kCrossChecks; }
 
 std::span<const std::pair<const char*, const char*>> MechanismOwners() { return kMechanismParams; }
+
+std::vector<std::string> MechanismsReading(std::string_view param) {
+  std::vector<std::string> out;
+  for (const auto& [name, owner] : MechanismOwners()) {
+    if (param == name) out.emplace_back(owner);
+  }
+  return out;
+}
+
+std::string JoinMechanisms(const std::vector<std::string>& mechanisms) {
+  std::string out;
+  for (std::size_t i = 0; i < mechanisms.size(); ++i) {
+    out += (i == 0 ? "" : i + 1 == mechanisms.size() ? " or " : ", ") + mechanisms[i];
+  }
+  return out;
+}
 
 const std::vector<ParameterInfo>& Parameters() {
   static const std::vector<ParameterInfo> infos = [] {
@@ -648,14 +702,12 @@ std::vector<ParameterListing> ListParameters() {
   for (const Param& p : Registry()) {
     const Value value = p.get(b);
     p.set(value, b);
-    ParameterListing listing{p.info, FormatValue(value), AllowedValues(p), {}, ""};
+    ParameterListing listing{p.info, FormatValue(value), AllowedValues(p), {}, {}};
     for (const CrossCheck& x : CrossChecks()) {
       if (p.info.name == x.a) listing.checked_with.push_back(x.b);
       if (p.info.name == x.b) listing.checked_with.push_back(x.a);
     }
-    for (const auto& [param, owner] : MechanismOwners()) {
-      if (p.info.name == param) listing.mechanism = owner;
-    }
+    listing.mechanisms = MechanismsReading(p.info.name);
     out.push_back(std::move(listing));
   }
   return out;
@@ -674,7 +726,7 @@ std::string FormatParameterList() {
     for (std::size_t i = 0; i < p.checked_with.size(); ++i) {
       out << (i == 0 ? "; checked with " : ", ") << p.checked_with[i];
     }
-    if (!p.mechanism.empty()) out << "; mechanism " << p.mechanism << " only";
+    if (!p.mechanisms.empty()) out << "; mechanism " << JoinMechanisms(p.mechanisms) << " only";
     out << "\n    " << p.info.description << "\n";
   }
   return out.str();

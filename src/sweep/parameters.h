@@ -7,7 +7,7 @@
 // Defaults are read from sim::Scenario{} and pipeline::DefaultOptionsFor, the STA amplitudes'
 // from the selected paper case (`case` is set first). Checks between two parameters
 // (CrossChecks(): cutoffs below Nyquist, rate/2 > f_c; spring amplitude at most half the link
-// length) and parameters only one mechanism reads (MechanismOwners()) are applied by the spec
+// length) and parameters only some mechanisms read (MechanismOwners()) are applied by the spec
 // parser (sweep/spec.h) on every resolved case.
 //
 //   for (const ParameterListing& p : ListParameters())   // what --list-parameters prints
@@ -53,14 +53,14 @@ int ParameterIndex(std::string_view name);
 // A parameter as `jcsweep sweep --list-parameters` shows it, read from the registry: its
 // default (every other parameter at its default, so the STA amplitudes are case 1's zeros;
 // a spec's `case` sets them), the values its own check accepts, in the check's words
-// ("> 0 and <= 1e+05", "keep, hold, gap"), the parameters it is checked against, and the one
-// mechanism that reads it ("" for every mechanism).
+// ("> 0 and <= 1e+05", "keep, hold, gap"), the parameters it is checked against, and the
+// mechanisms that read it (none listed: every mechanism).
 struct ParameterListing {
   ParameterInfo info;
   std::string default_value;  // FormatValue text
   std::string allowed;        // "any" when the check accepts every value of the type
   std::vector<std::string> checked_with;
-  std::string mechanism;  // the one mechanism that reads it, "" for several
+  std::vector<std::string> mechanisms;  // MechanismsReading(info.name)
 };
 std::vector<ParameterListing> ListParameters();
 // ListParameters() as text for a terminal: a heading, then two lines per parameter.
@@ -110,8 +110,13 @@ struct CrossCheck {
 };
 std::span<const CrossCheck> CrossChecks();
 
-// Parameters that only one mechanism reads: {parameter, mechanism}.
+// Parameters that only some mechanisms read: {parameter, mechanism}, one pair per mechanism
+// that reads it.
 std::span<const std::pair<const char*, const char*>> MechanismOwners();
+// The mechanisms that read `param`, in MechanismOwners() order; empty when every one does.
+std::vector<std::string> MechanismsReading(std::string_view param);
+// "a", "a or b", "a, b or c".
+std::string JoinMechanisms(const std::vector<std::string>& mechanisms);
 
 }  // namespace jcsweep::sweep
 

@@ -338,11 +338,13 @@ class Parser {
     // A mechanism's own parameters, set for another mechanism, would be
     // ignored: refused instead.
     const std::string mechanism = std::get<std::string>(c.values[ParameterIndex("mechanism")]);
-    for (const auto& [param, owner] : MechanismOwners()) {
-      auto it = settings.find(ParameterIndex(param));
-      if (it == settings.end() || mechanism == owner) continue;
+    for (const auto& owned : MechanismOwners()) {
+      auto it = settings.find(ParameterIndex(owned.first));
+      if (it == settings.end()) continue;
+      const std::vector<std::string> readers = MechanismsReading(owned.first);
+      if (std::find(readers.begin(), readers.end(), mechanism) != readers.end()) continue;
       Fail(it->second.where, it->second.key,
-           std::string("applies to mechanism ") + owner + " only; this case's mechanism is " +
+           "applies to mechanism " + JoinMechanisms(readers) + " only; this case's mechanism is " +
                mechanism + point);
     }
     // Backstop: the stages' own validation, in case it knows more than the

@@ -92,6 +92,34 @@ TEST(CliTest, TwoSensorsRoundTripThroughSimulateAndEstimate) {
   EXPECT_EQ(series[0][1 + 10 * 3], "two_sensor_sfo_proximal_x_mm");
 }
 
+// The arm's two IMUs (sim/arm.h), written by simulate and read back by estimate --proximal: 3-D
+// motion, every component scored, and the elbow's two rotations (B = 12 deg) leave no point but
+// its centre fixed in both links, so the pair determine it in full: two_sensor_batch estimates.
+// (Case 1, rigid, 15 Hz: measured two_sensor_som 0.041 mm, two_sensor_batch 0.19 mm, from
+// summary.csv; as a hinge, B = 0, SOM missed by 19 mm along the axis and the batch refused.)
+TEST(CliTest, TheArmsTwoImusRoundTripAndDetermineTheElbowInFull) {
+  const auto dir = FreshDir("cli_arm");
+  const auto distal = dir / "distal.csv";
+  const auto proximal = dir / "proximal.csv";
+  const CommandResult sim = RunJcsweep("simulate --case 1 --mechanism arm --out " +
+                                       distal.string() + " --proximal-out " + proximal.string());
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  EXPECT_EQ(ReadCsv(distal).size(), ReadCsv(proximal).size());
+  const auto out = dir / "estimate";
+  const CommandResult est =
+      RunJcsweep("estimate --imu " + distal.string() + " --proximal " + proximal.string() +
+                 " --methods two_sensor --cutoff-hz 15 --out " + out.string());
+  ASSERT_EQ(est.exit_code, 0) << est.output;
+  EXPECT_NE(est.output.find("observable: every component (3-D motion)"), std::string::npos)
+      << est.output;
+  EXPECT_EQ(est.output.find("could not estimate"), std::string::npos) << est.output;
+  const auto summary = CsvByKey(ReadCsv(out / "summary.csv"));
+  for (const char* method : {"two_sensor_som", "two_sensor_batch"}) {
+    EXPECT_EQ(summary.at(method).at("scored_axes"), "xyz") << method;
+    EXPECT_LT(std::stod(summary.at(method).at("rmse_mm")), 1.0) << method;
+  }
+}
+
 TEST(CliTest, ThreeDimensionalRecordingsAreEstimatedAndScoredInFull) {
   const auto dir = FreshDir("cli_3d");
   const auto rec = dir / "ball.csv";

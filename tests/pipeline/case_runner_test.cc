@@ -66,8 +66,8 @@ TEST(CaseRunnerTest, SimulatedCasesSplitTheirStaIntoConfoundedAndIdentifiable) {
   EXPECT_LT(rigid.scores.sta->rms_mm, 1e-9);
   EXPECT_LT(rigid.scores.sta->confounded_mm, 1e-9);
   EXPECT_LT(rigid.scores.sta->identifiable_rms_mm, 1e-9);
-  for (sim::Mechanism mechanism :
-       {sim::Mechanism::kPlanar, sim::Mechanism::kSpherical, sim::Mechanism::kDoublePendulum}) {
+  for (sim::Mechanism mechanism : {sim::Mechanism::kPlanar, sim::Mechanism::kSpherical,
+                                   sim::Mechanism::kDoublePendulum, sim::Mechanism::kArm}) {
     sim::Scenario scenario(sim::PaperCase("4"));
     scenario.mechanism = mechanism;
     scenario.duration_s = 10.0;
@@ -75,8 +75,7 @@ TEST(CaseRunnerTest, SimulatedCasesSplitTheirStaIntoConfoundedAndIdentifiable) {
     ASSERT_TRUE(c.scores.sta.has_value());
     std::vector<const Recording*> sensors = {&c.recording};
     if (c.proximal) sensors.push_back(&*c.proximal);
-    const score::StaSplit direct =
-        score::FitConfound(sensors, mechanism != sim::Mechanism::kSpherical).sta;
+    const score::StaSplit direct = score::FitConfound(sensors, scenario.planar_motion()).sta;
     EXPECT_EQ(c.scores.sta->rms_mm, direct.rms_mm);
     EXPECT_EQ(c.scores.sta->confounded_mm, direct.confounded_mm);
     EXPECT_EQ(c.scores.sta->identifiable_rms_mm, direct.identifiable_rms_mm);

@@ -197,7 +197,8 @@ TEST(RegistryTest, AMethodWhoseRunThrowsLeavesEmptyCellsAndItsMessageWhileOthers
   options.methods = {Method::kTwoSensorSom};
   const CaseResult one_imu = RunSimulatedCase(simulation, options, 5);
   EXPECT_EQ(one_imu.estimates.Get(Method::kTwoSensorSom).error,
-            "needs a second IMU across the joint (mechanism double_pendulum)");
+            "needs a second IMU across the joint (a mechanism with two IMUs: double_pendulum or "
+            "arm)");
   EXPECT_EQ(one_imu.estimates.Get(Method::kTwoSensorSom).r_proximal.size(),
             one_imu.recording.size());
 }

@@ -2,10 +2,12 @@
 // mechanism's sensors, and what SimulateScenario returns for one and two sensors.
 #include "sim/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -25,8 +27,9 @@ Scenario ShortCase(Mechanism mechanism) {
 
 TEST(ScenarioTest, MechanismNamesRoundTrip) {
   EXPECT_EQ(ChoiceNames(MechanismChoices()),
-            (std::vector<std::string>{"planar", "spherical", "double_pendulum"}));
-  for (Mechanism m : {Mechanism::kPlanar, Mechanism::kSpherical, Mechanism::kDoublePendulum}) {
+            (std::vector<std::string>{"planar", "spherical", "double_pendulum", "arm"}));
+  for (Mechanism m :
+       {Mechanism::kPlanar, Mechanism::kSpherical, Mechanism::kDoublePendulum, Mechanism::kArm}) {
     bool found = false;
     for (const auto& [name, value] : MechanismChoices()) {
       if (value == m) {
@@ -38,7 +41,11 @@ TEST(ScenarioTest, MechanismNamesRoundTrip) {
   }
   EXPECT_FALSE(ChoiceValue(MechanismChoices(), "hinge").has_value());
   EXPECT_TRUE(ShortCase(Mechanism::kDoublePendulum).two_sensor());
+  EXPECT_TRUE(ShortCase(Mechanism::kArm).two_sensor());
   EXPECT_FALSE(ShortCase(Mechanism::kSpherical).two_sensor());
+  EXPECT_TRUE(ShortCase(Mechanism::kDoublePendulum).planar_motion());
+  EXPECT_FALSE(ShortCase(Mechanism::kArm).planar_motion());
+  EXPECT_FALSE(ShortCase(Mechanism::kSpherical).planar_motion());
 }
 
 // The ball joint slides the sensor along the unit axis u: the spring term a becomes a u_k on
@@ -195,6 +202,69 @@ TEST(ScenarioTest, TheDoublePendulumGivesBothSensorsAndTheElbowsRmsAcceleration)
   const double rms = std::sqrt(sum / static_cast<double>(trajectory.t.size()));
   EXPECT_GT(rms, 1.0);  // an accelerating joint, not a fixed one
   EXPECT_NEAR(out.joint_acceleration_rms_m_s2 / rms, 1.0, 1e-9);
+}
+
+// The arm (sim/arm.h): the case's STA on both IMUs as on the ball joint (along
+// sta_translation_axis in each link's frame, about sta_rotation_axis, the angle-driven series),
+// the scenario's gravity, and no wobbling mass.
+TEST(ScenarioTest, TheArmCarriesTheStaOnBothSensorsAndRefusesAWobble) {
+  Scenario scenario = ShortCase(Mechanism::kArm);
+  scenario.pendulum.gravity_m_s2 = 9.5;
+  scenario.sta_translation_axis = Vec3(0.0, 0.6, 0.8);
+  scenario.sta.spring_by_angle_m.cos[0] = 0.01;
+  const ArmSimulation s = scenario.ArmCase();
+  EXPECT_EQ(s.arm.upper.gravity_m_s2, 9.5);
+  EXPECT_EQ(s.duration_s, 2.0);
+  for (const SphericalSensorParams* sensor : {&s.proximal, &s.distal}) {
+    EXPECT_TRUE(sensor->translation_m[0].empty());
+    ASSERT_EQ(sensor->translation_m[2].size(), scenario.sta.spring_m.size());
+    EXPECT_EQ(sensor->translation_m[2][0].amplitude, 0.8 * scenario.sta.spring_m[0].amplitude);
+    EXPECT_EQ(sensor->rotation_axis, scenario.sta_rotation_axis);
+    EXPECT_EQ(sensor->rotation_rad.size(), scenario.sta.rotation_rad.size());
+    EXPECT_EQ(sensor->spring_by_angle_m.cos[0], 0.01);
+  }
+  EXPECT_EQ(s.proximal.offset_m, scenario.arm_proximal.offset_m);
+  EXPECT_EQ(s.distal.mount_rotation, scenario.arm_distal.mount_rotation);
+  EXPECT_EQ(scenario.Validate(), "");
+
+  scenario.wobble.radial = {3.0, 0.2, 1.0};
+  EXPECT_EQ(scenario.Validate(),
+            "the arm mechanism has no wobbling mass: the wobble_* parameters must be off (gain 0)");
+  EXPECT_THROW(SimulateScenario(scenario, 1), std::invalid_argument);
+  scenario.wobble = WobbleModel{};
+  scenario.sta_rotation_axis = Vec3(0.0, 0.0, 2.0);
+  EXPECT_EQ(scenario.Validate(), "the STA axes must be unit vectors");
+}
+
+// mechanism arm: two recordings of equal length on the nominal grid, the distal IMU the
+// recording, whose true_r stay near the mounts' nominal elbow distances (0.154 m and 0.252 m)
+// under case 4's STA (a 30 mm slide along each link, 5 deg of rotation), and the elbow's RMS
+// acceleration from SimulateArm's elbow_acc.
+TEST(ScenarioTest, TheArmGivesBothSensorsNearTheirElbowDistancesAndTheElbowsAcceleration) {
+  Scenario scenario = ShortCase(Mechanism::kArm);
+  const ScenarioRecordings out = SimulateScenario(scenario, 3);
+  ASSERT_TRUE(out.proximal.has_value());
+  ASSERT_EQ(out.recording.size(), out.proximal->size());
+  EXPECT_EQ(out.recording.t, out.proximal->t);
+  EXPECT_EQ(out.recording.t, UniformTimes(scenario.duration_s, scenario.sample_rate_hz));
+  const SensorPair pair = SimulateArm(scenario.ArmCase(), 3);
+  EXPECT_EQ(out.recording.acc, pair.distal.acc);
+  EXPECT_EQ(out.proximal->gyr, pair.proximal.gyr);
+
+  const Vec3 elbow(0.0, scenario.arm.upper.link_length_m, 0.0);
+  for (const auto& [rec, nominal] :
+       {std::pair{&*out.proximal, (scenario.arm_proximal.offset_m - elbow).norm()},
+        std::pair{&out.recording, scenario.arm_distal.offset_m.norm()}}) {
+    double worst = 0.0;
+    for (const Vec3& r : *rec->true_r) worst = std::max(worst, std::abs(r.norm() - nominal));
+    EXPECT_GT(worst, 1e-3);   // the STA moves it
+    EXPECT_LT(worst, 0.035);  // by about the slide: the turn leaves |r|
+  }
+  double sum = 0.0;
+  for (const Vec3& a : pair.elbow_acc) sum += a.squaredNorm();
+  const double rms = std::sqrt(sum / static_cast<double>(pair.elbow_acc.size()));
+  EXPECT_GT(rms, 1.0);  // an accelerating joint
+  EXPECT_EQ(out.joint_acceleration_rms_m_s2, rms);
 }
 
 }  // namespace

@@ -28,7 +28,7 @@ using test_util::ErrorOf;
 using test_util::Parse;
 
 TEST(ParametersTest, RegistryListsEveryParameter) {
-  EXPECT_EQ(Parameters().size(), 79u);
+  EXPECT_EQ(Parameters().size(), 82u);
   EXPECT_EQ(Parameters()[ParameterIndex("cutoff_hz")].unit, "Hz");
   EXPECT_EQ(ParameterIndex("nope"), -1);
   const SweepCase c = Parse("name = \"x\"\n").cases[0];
@@ -49,7 +49,7 @@ TEST(ParametersTest, CanonicalOrderLandmarks) {
   }
   EXPECT_EQ(Parameters().front().name, "case");
   EXPECT_EQ(ParameterIndex("som_max_iterations") + 1, ParameterIndex(kFirstLaterParameter));
-  EXPECT_EQ(Parameters().back().name, "gravity_batch_family");
+  EXPECT_EQ(Parameters().back().name, "elbow_second_amplitude_deg");
 }
 
 // Each default, read from a builder holding the defaults, passes its own check and survives
@@ -116,8 +116,12 @@ TEST(ParametersTest, ListParametersListsEveryRegistryParameterWithItsResolvedDef
   EXPECT_EQ(allowed("post_low_pass"), "true, false");
   EXPECT_EQ(listed[ParameterIndex("cutoff_hz")].checked_with,
             std::vector<std::string>{"sample_rate_hz"});
-  EXPECT_EQ(listed[ParameterIndex("distal_distance_m")].mechanism, "double_pendulum");
-  EXPECT_EQ(listed[ParameterIndex("cutoff_hz")].mechanism, "");
+  EXPECT_EQ(listed[ParameterIndex("distal_distance_m")].mechanisms,
+            std::vector<std::string>{"double_pendulum"});
+  EXPECT_EQ(listed[ParameterIndex("angle_sta_angle")].mechanisms,
+            (std::vector<std::string>{"spherical", "arm"}));
+  EXPECT_TRUE(listed[ParameterIndex("cutoff_hz")].mechanisms.empty());
+  EXPECT_NE(text.find("; mechanism spherical or arm only"), std::string::npos);
 }
 
 // Every numeric bound the listing states ("> 0", "<= 100000", ...) is one the parser enforces:
@@ -140,7 +144,7 @@ TEST(ParametersTest, ListedBoundsAreTheBoundsTheParserEnforces) {
       const std::string value =
           is_int ? std::to_string(static_cast<std::int64_t>(beyond)) : io::FormatExact(beyond);
       const std::string mechanism =
-          p.mechanism.empty() ? "" : "mechanism = \"" + p.mechanism + "\"\n";
+          p.mechanisms.empty() ? "" : "mechanism = \"" + p.mechanisms.front() + "\"\n";
       const std::string message =
           ErrorOf("name = \"x\"\n[base]\n" + mechanism + p.info.name + " = " + value + "\n");
       EXPECT_NE(message.find("key 'base." + p.info.name + "'"), std::string::npos)

@@ -282,8 +282,8 @@ TEST(SweepSpecTest, AngleDrivenStaReachesTheCaseAndKeepsDefaultIdsAlone) {
       "t.toml:4:19: key 'base.angle_sta_angle': unknown value 'swing_y'; did you mean "
       "'swing_z'?; valid values are swing_z, swing_x");
   EXPECT_REJECTED("name = \"x\"\n[base]\nangle_sta_angle = \"swing_x\"\n",
-                  "t.toml:3:19: key 'base.angle_sta_angle': applies to mechanism spherical only; "
-                  "this case's mechanism is planar");
+                  "t.toml:3:19: key 'base.angle_sta_angle': applies to mechanism spherical or arm "
+                  "only; this case's mechanism is planar");
   // Its slide along the link is held to half the mount's distance |p0| (0.181 m), not the link's.
   EXPECT_NE(ErrorOf("name = \"x\"\n[base]\nmechanism = \"spherical\"\n"
                     "angle_sta_spring_cos1_m = 0.15\nangle_sta_spring_sin3_m = -0.04\n")
@@ -473,6 +473,49 @@ TEST(SweepSpecTest, MechanismsAndTheirOwnParameters) {
       "link_length_m = [0.3, 0.4]\n",
       "t.toml:5:18: key 'grid.link_length_m': applies to mechanism planar only; this "
       "case's mechanism is spherical (grid point 0, link_length_m = 0.3)");
+  // The arm reads the ball joint's STA axes and swing angle (both IMUs), and its elbow's own.
+  const SweepSpec arm = Parse(
+      "name = \"x\"\n[base]\nmechanism = \"arm\"\nsta_translation_axis = \"across\"\n"
+      "angle_sta_angle = \"swing_x\"\nelbow_flexion_amplitude_deg = 10\n"
+      "[grid]\nelbow_second_amplitude_deg = [0, 20]\nelbow_flexion_frequency_hz = [0.6, 0.0]\n");
+  ASSERT_EQ(arm.cases.size(), 4u);
+  const sim::Scenario& a = arm.cases[1].spec.simulation;
+  EXPECT_TRUE(a.two_sensor());
+  EXPECT_EQ(a.sta_translation_axis, Vec3::UnitX());
+  EXPECT_EQ(a.ArmCase().proximal.swing_angle, sim::SwingAngle::kX);
+  EXPECT_EQ(a.ArmCase().distal.swing_angle, sim::SwingAngle::kX);
+  EXPECT_NEAR(a.arm.flexion_amplitude_rad, 10.0 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_EQ(a.arm.flexion_frequency_hz, 0.0);
+  EXPECT_EQ(a.arm.second_amplitude_rad, 0.0);  // the hinge
+  EXPECT_EQ(arm.cases[0].spec.simulation.arm.flexion_frequency_hz, 0.6);
+  EXPECT_NEAR(arm.cases[3].spec.simulation.arm.second_amplitude_rad,
+              20.0 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_EQ(arm.cases[3].spec.simulation.arm.flexion_frequency_hz, 0.0);
+  // Its default elbow is no part of a case's identity.
+  EXPECT_EQ(Parse("name = \"x\"\n[base]\nmechanism = \"arm\"\nelbow_flexion_frequency_hz = 0.6\n"
+                  "elbow_second_amplitude_deg = 12\n")
+                .cases[0]
+                .case_id,
+            Parse("name = \"x\"\n[base]\nmechanism = \"arm\"\n").cases[0].case_id);
+  EXPECT_REJECTED(
+      "name = \"x\"\n[base]\nmechanism = \"double_pendulum\"\n"
+      "sta_rotation_axis = \"link\"\n",
+      "t.toml:4:21: key 'base.sta_rotation_axis': applies to mechanism spherical or "
+      "arm only; this case's mechanism is double_pendulum");
+  EXPECT_REJECTED("name = \"x\"\n[base]\nelbow_flexion_amplitude_deg = 5\n",
+                  "t.toml:3:31: key 'base.elbow_flexion_amplitude_deg': applies to mechanism arm "
+                  "only; this case's mechanism is planar");
+  EXPECT_REJECTED(
+      "name = \"x\"\n[base]\nmechanism = \"spherical\"\n[grid]\n"
+      "elbow_second_amplitude_deg = [0, 5]\n",
+      "t.toml:5:31: key 'grid.elbow_second_amplitude_deg': applies to mechanism arm only; this "
+      "case's mechanism is spherical (grid point 0, elbow_second_amplitude_deg = 0)");
+  EXPECT_REJECTED("name = \"x\"\n[base]\nmechanism = \"arm\"\nelbow_second_amplitude_deg = -1\n",
+                  "t.toml:4:30: key 'base.elbow_second_amplitude_deg': must be >= 0 (got -1)");
+  EXPECT_REJECTED(
+      "name = \"x\"\n[base]\nmechanism = \"arm\"\nwobble_radial_gain = 1\n"
+      "wobble_radial_frequency_hz = 3\n",
+      "t.toml:1:1: key 'case': the arm mechanism has no wobbling mass");
   EXPECT_REJECTED("name = \"x\"\n[base]\nmechanism = \"spherica\"\n",
                   "t.toml:3:13: key 'base.mechanism': unknown value 'spherica'; did you mean "
                   "'spherical'?");
