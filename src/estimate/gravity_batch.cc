@@ -14,6 +14,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/QR>
+#include <Eigen/SVD>
 
 #include "core/errors.h"
 #include "estimate/batch_gcv.h"
@@ -84,6 +85,15 @@ Eigen::Matrix3d RightJacobian(const Vec3& phi) {
   return Eigen::Matrix3d::Identity() - a * s + b * s * s;
 }
 
+namespace {
+// SO(3)'s exponential: the rotation by |v| about v.
+Eigen::Matrix3d ExpMap(const Vec3& v) {
+  const double angle = v.norm();
+  return angle > 0.0 ? Eigen::Matrix3d(Eigen::AngleAxisd(angle, v / angle))
+                     : Eigen::Matrix3d::Identity();
+}
+}  // namespace
+
 GravityTrack::GravityTrack(const PreparedRecording& prepared, int c, double g, bool estimate_bias)
     : prepared_(&prepared), c_(c), g_(g), estimate_bias_(estimate_bias) {}
 
@@ -118,9 +128,18 @@ GravityTrack GravityTrack::Relative(const PreparedRecording& sensor0,
   return track;
 }
 
+GravityTrack GravityTrack::Relative3(const PreparedRecording& sensor0,
+                                     const PreparedRecording& sensor1, const Eigen::Matrix3d& start,
+                                     bool estimate_bias) {
+  GravityTrack track(sensor0, 3, 0.0, estimate_bias);
+  track.second_ = &sensor1;
+  track.relative_start_ = start;
+  return track;
+}
+
 Vec3 GravityTrack::Bias(const Eigen::VectorXd& theta, int sensor) const {
   if (!estimate_bias_) return Vec3::Zero();
-  if (c_ == 3) return theta.segment<3>(2);
+  if (c_ == 3) return theta.segment<3>(sensors() + 1 + 3 * (sensors() == 2 ? sensor : 0));
   return Vec3(0.0, 0.0, theta[1 + (sensors() == 2 ? sensor : 0)]);
 }
 
@@ -137,9 +156,8 @@ Vec3 GravityTrack::Direction(const Eigen::VectorXd& theta,
   return u;
 }
 
-void GravityTrack::Propagate(const Vec3& b, const Vec3& u, std::vector<Eigen::Matrix3d>& qt,
-                             std::vector<Eigen::Matrix3d>* sensitivity) const {
-  const PreparedRecording& p = *prepared_;
+void Propagate(const PreparedRecording& p, const Vec3& b, std::vector<Eigen::Matrix3d>& qt,
+               std::vector<Eigen::Matrix3d>* sensitivity) {
   const std::size_t n = p.size();
   const double h = 1.0 / p.sample_rate_hz;
   qt.assign(n, Eigen::Matrix3d::Identity());
@@ -147,17 +165,41 @@ void GravityTrack::Propagate(const Vec3& b, const Vec3& u, std::vector<Eigen::Ma
   for (std::size_t k = 0; k + 1 < n; ++k) {
     const Vec3 phi =
         StepRotation(p.omega[k] - b, p.omega[k + 1] - b, p.alpha[k], p.alpha[k + 1], h);
-    const double angle = phi.norm();
-    const Eigen::Matrix3d e = angle > 0.0 ? Eigen::Matrix3d(Eigen::AngleAxisd(-angle, phi / angle))
-                                          : Eigen::Matrix3d::Identity();  // Exp(-phi)
+    const Eigen::Matrix3d e = ExpMap(-phi);
     if (sensitivity != nullptr) {
-      // d/d phi [Exp(-phi) v] = Exp(-phi) [v]x J_r(-phi), v = Q_k^T u.
+      // Exp(-phi - dphi) = Exp(-phi) (I - [J_r(-phi) dphi]x) to first order, so
+      // Q_{k+1}^T + dQ_{k+1}^T = Exp(-phi) (I + [Z_k db - J_r(-phi) dphi]x) Q_k^T.
       (*sensitivity)[k + 1] =
-          e * ((*sensitivity)[k] + Skew(qt[k] * u) * RightJacobian(-phi) *
-                                       StepRotationBiasDerivative(p.alpha[k], p.alpha[k + 1], h));
+          e * ((*sensitivity)[k] -
+               RightJacobian(-phi) * StepRotationBiasDerivative(p.alpha[k], p.alpha[k + 1], h));
     }
     qt[k + 1] = e * qt[k];
   }
+}
+
+Eigen::Matrix3d GravityTrack::InitialRelativeRotation(const Eigen::VectorXd& theta) const {
+  return ExpMap(theta.head<3>()) * relative_start_;
+}
+
+std::vector<RelativeFrame> GravityTrack::RelativeFrames(const Eigen::VectorXd& theta) const {
+  if (sensors() != 2 || c_ != 3) {
+    throw std::logic_error("GravityTrack::RelativeFrames: two sensors in 3-D only");
+  }
+  std::vector<Eigen::Matrix3d> q0, q1, z0, z1;
+  Propagate(*prepared_, Bias(theta, 0), q0, estimate_bias_ ? &z0 : nullptr);
+  Propagate(*second_, Bias(theta, 1), q1, estimate_bias_ ? &z1 : nullptr);
+  const Eigen::Matrix3d start = InitialRelativeRotation(theta);
+  // Exp(delta + d) = Exp(J_l(delta) d) Exp(delta), J_l(delta) = J_r(-delta).
+  const Eigen::Matrix3d left_jacobian = RightJacobian(-Vec3(theta.head<3>()));
+  std::vector<RelativeFrame> out(q0.size());
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    RelativeFrame& f = out[k];
+    f.rotation = q0[k] * start * q1[k].transpose();
+    f.left.leftCols<3>() = q0[k] * left_jacobian;
+    f.left.rightCols<3>() = estimate_bias_ ? z0[k] : Eigen::Matrix3d::Zero();
+    f.right = estimate_bias_ ? z1[k] : Eigen::Matrix3d::Zero();
+  }
+  return out;
 }
 
 void GravityTrack::Gravity(const Eigen::VectorXd& theta, std::vector<Vec3>& g,
@@ -166,6 +208,21 @@ void GravityTrack::Gravity(const Eigen::VectorXd& theta, std::vector<Vec3>& g,
   const int p = parameters();
   g.resize(n);
   if (jacobian != nullptr) jacobian->resize(3 * n, p);
+  if (sensors() == 2 && c_ == 3) {
+    // -R_01k f_1k: v = R w moves by [left d]x v = -[v]x left d and, for b_1, by R [w]x right d.
+    const std::vector<RelativeFrame> frames = RelativeFrames(theta);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec3 w = -second_->f[k];
+      g[k] = frames[k].rotation * w;
+      if (jacobian == nullptr) continue;
+      const Eigen::Matrix3d minus_cross = -Skew(g[k]);
+      jacobian->block<3, 3>(3 * k, 0) = minus_cross * frames[k].left.leftCols<3>();
+      if (!estimate_bias_) continue;
+      jacobian->block<3, 3>(3 * k, 3) = minus_cross * frames[k].left.rightCols<3>();
+      jacobian->block<3, 3>(3 * k, 6) = frames[k].rotation * Skew(w) * frames[k].right;
+    }
+    return;
+  }
   if (sensors() == 2) {
     // -Rot(phi_k) f_1k and its derivatives: d phi_k / d(phi_0, b_0z, b_1z) = (1, t_k, -t_k).
     const double b0 = Bias(theta, 0).z(), b1 = Bias(theta, 1).z();
@@ -199,12 +256,14 @@ void GravityTrack::Gravity(const Eigen::VectorXd& theta, std::vector<Vec3>& g,
   Eigen::Matrix<double, 3, 2> du;
   const Vec3 u = Direction(theta, &du);
   std::vector<Eigen::Matrix3d> qt, sensitivity;
-  Propagate(Bias(theta), u, qt, jacobian != nullptr && estimate_bias_ ? &sensitivity : nullptr);
+  Propagate(*prepared_, Bias(theta), qt,
+            jacobian != nullptr && estimate_bias_ ? &sensitivity : nullptr);
   for (std::size_t k = 0; k < n; ++k) {
     g[k] = g_ * (qt[k] * u);
     if (jacobian == nullptr) continue;
     jacobian->block<3, 2>(3 * k, 0) = g_ * qt[k] * du;
-    if (estimate_bias_) jacobian->block<3, 3>(3 * k, 2) = g_ * sensitivity[k];
+    // g_k moves by [Z_k db]x g_k = -[g_k]x Z_k db.
+    if (estimate_bias_) jacobian->block<3, 3>(3 * k, 2) = -Skew(g[k]) * sensitivity[k];
   }
 }
 
@@ -222,7 +281,7 @@ std::vector<Eigen::Matrix3d> GravityTrack::Rotations(const Eigen::VectorXd& thet
     }
     return rt;
   }
-  Propagate(Bias(theta), u_start_, rt, nullptr);
+  Propagate(*prepared_, Bias(theta), rt, nullptr);
   return rt;
 }
 
@@ -242,6 +301,11 @@ double LargestSd(const Eigen::MatrixXd& covariance) {
 
 double GravityTrack::TiltSd(const Eigen::VectorXd& theta, const Eigen::MatrixXd& covariance) const {
   if (c_ == 2) return std::sqrt(std::max(covariance(0, 0), 0.0));
+  if (sensors() == 2) {
+    // R_01(t_0)'s turn J_l(delta) d delta: rad^2 about each axis.
+    const Eigen::Matrix3d left_jacobian = RightJacobian(-Vec3(theta.head<3>()));
+    return LargestSd(left_jacobian * covariance.topLeftCorner<3, 3>() * left_jacobian.transpose());
+  }
   // u's covariance du/d delta Cov(delta) du/d delta^T: rad^2 on the tangent plane (u is unit).
   Eigen::Matrix<double, 3, 2> du;
   Direction(theta, &du);
@@ -299,12 +363,12 @@ GravityModel::GravityModel(const std::vector<double>& weights, const BatchOption
 
 Vec3 GravityModel::Rate(int i, std::size_t k) const {
   const Vec3 omega = track_.prepared(i).omega[k] - bias_[i];
-  return s_ == 2 ? Vec3(0.0, 0.0, omega.z()) : omega;
+  return s_ == 2 && c_ == 2 ? Vec3(0.0, 0.0, omega.z()) : omega;
 }
 
 Vec3 GravityModel::Acceleration(int i, std::size_t k) const {
   const Vec3& alpha = track_.prepared(i).alpha[k];
-  return s_ == 2 ? Vec3(0.0, 0.0, alpha.z()) : alpha;
+  return s_ == 2 && c_ == 2 ? Vec3(0.0, 0.0, alpha.z()) : alpha;
 }
 
 namespace {
@@ -368,10 +432,12 @@ Eigen::Matrix2d RotDerivative(double phi) {
 }  // namespace
 
 bool GravityModel::SetBias(const Eigen::VectorXd& theta) {
-  const std::array<Vec3, 2> bias = {track_.Bias(theta, 0), track_.Bias(theta, 1)};
-  if (built_ && bias == bias_) return false;
+  const Eigen::VectorXd row_theta = theta.tail(track_.row_parameters());
+  if (built_ && row_theta == row_theta_) return false;
   built_ = true;
-  bias_ = bias;
+  row_theta_ = row_theta;
+  bias_ = {track_.Bias(theta, 0), track_.Bias(theta, 1)};
+  if (s_ == 2 && c_ == 3) relative_ = track_.RelativeFrames(theta);
   if (s_ == 1) {
     // (GB9): the base, its slopes and [b]x^2 at the centre.
     rows_.values = base_rows_;
@@ -410,7 +476,10 @@ bool GravityModel::SetBias(const Eigen::VectorXd& theta) {
 void GravityModel::BuildRows() {
   for (std::size_t k = 0; k < n_; ++k) {
     Scatter(0, k, KinematicPart(0, k), rows_.values);
-    if (s_ == 2) {
+    if (s_ == 2 && c_ == 3) {
+      // (GB10)'s second sensor: -R_01k times its (M2).
+      Scatter(1, k, Part(-relative_[k].rotation * KinematicPart(1, k)), rows_.values);
+    } else if (s_ == 2) {
       // (GB8)'s second sensor: -Rot(Delta_k) times its (M2).
       const Eigen::Matrix2d turn = -Rot(track_.RelativeTurn(k, bias_[0].z(), bias_[1].z()));
       Scatter(1, k, Part(turn * KinematicPart(1, k)), rows_.values);
@@ -467,7 +536,9 @@ void GravityModel::Targets(const Eigen::VectorXd& theta, Eigen::VectorXd& wy,
 void GravityModel::UpdateBiasRows() const {
   if (bias_rows_current_) return;
   bias_rows_current_ = true;
-  for (int j = 0; j < track_.bias_parameters(); ++j) FillBiasRows(j);
+  bias_rows_.resize(track_.row_parameters());
+  bias_z_target_.resize(track_.row_parameters());
+  for (int j = 0; j < track_.row_parameters(); ++j) FillBiasRows(j);
 }
 
 void GravityModel::FillBiasRows(int j) const {
@@ -484,9 +555,13 @@ void GravityModel::FillBiasRows(int j) const {
 
 void GravityModel::BiasRowsAt(int j, std::vector<double>& rows,
                               std::vector<double>& z_target) const {
-  const int sensor = track_.BiasSensor(j), axis = track_.BiasAxis(j);
   rows.assign(rows_.values.size(), 0.0);
   z_target.assign(data_rows(), 0.0);
+  if (s_ == 2 && c_ == 3) {
+    RelativeRowsAt(j, rows);
+    return;
+  }
+  const int sensor = track_.BiasSensor(j), axis = track_.BiasAxis(j);
   for (std::size_t k = 0; k < n_; ++k) {
     if (s_ == 1) {
       Scatter(0, k, KinematicPart(0, k, axis), rows);
@@ -507,6 +582,23 @@ void GravityModel::BiasRowsAt(int j, std::vector<double>& rows,
       second += Eigen::Matrix2d(-Rot(delta)) * KinematicPart(1, k, axis);
     }
     Scatter(1, k, second, rows);
+  }
+}
+
+void GravityModel::RelativeRowsAt(int j, std::vector<double>& rows) const {
+  // (GB10): sensor 1's rows -R_01k M_1k move with delta and b_0 by -[left_j]x R_01k M_1k, and
+  // with b_1 by R_01k [right_j]x M_1k - R_01k dM_1k/db_1j; sensor 0's M_0k with b_0.
+  for (std::size_t k = 0; k < n_; ++k) {
+    const RelativeFrame& f = relative_[k];
+    const Part m1 = KinematicPart(1, k);
+    if (j < 6) {
+      Scatter(1, k, Part(-Skew(Vec3(f.left.col(j))) * f.rotation * m1), rows);
+      if (j >= 3) Scatter(0, k, KinematicPart(0, k, j - 3), rows);
+    } else {
+      Scatter(1, k,
+              Part(f.rotation * (Skew(Vec3(f.right.col(j - 6))) * m1 - KinematicPart(1, k, j - 6))),
+              rows);
+    }
   }
 }
 
@@ -610,15 +702,16 @@ class Profile {
     Eigen::Map<Eigen::VectorXd>(residuals, rows) = last_residuals_;
     const Eigen::VectorXd& x = last_x_;
     if (jacobian != nullptr) {
-      const int first_bias = p - model_.track().bias_parameters();
-      for (int j = 0; j < first_bias; ++j) Fill(d_theta.col(j), jacobian + j * rows, data);
-      // The bias moves J (K and the Coriolis term) as well: with u = d(W y) - dJ x and
+      const int first_row = p - model_.track().row_parameters();
+      for (int j = 0; j < first_row; ++j) Fill(d_theta.col(j), jacobian + j * rows, data);
+      // The row parameters move J as well (the bias: K and the Coriolis term; with two sensors
+      // in 3-D every unknown, through R_01k): with u = d(W y) - dJ x and
       // e = W y - J x, dx = H^-1 (J^T u + dJ^T e), d(W e) = u - J dx, d(lambda P x) = lambda P dx.
       const Eigen::VectorXd e = Eigen::Map<const Eigen::VectorXd>(residuals, data);
-      for (int j = first_bias; j < p; ++j) {
-        const Eigen::VectorXd u = d_theta.col(j) - model_.ApplyBiasDerivative(j - first_bias, x);
+      for (int j = first_row; j < p; ++j) {
+        const Eigen::VectorXd u = d_theta.col(j) - model_.ApplyBiasDerivative(j - first_row, x);
         const Eigen::VectorXd dx = ldlt_.Solve(
-            model_.ApplyTranspose(u) + model_.ApplyBiasDerivativeTranspose(j - first_bias, e));
+            model_.ApplyTranspose(u) + model_.ApplyBiasDerivativeTranspose(j - first_row, e));
         Eigen::Map<Eigen::VectorXd>(jacobian + j * rows, data) = u - model_.Apply(dx);
         Eigen::Map<Eigen::VectorXd>(jacobian + j * rows + data, model_.prior_rows()) =
             model_.PriorResiduals(lambda_, dx);
@@ -927,6 +1020,26 @@ Vec3 SpatialStart(const PreparedRecording& prepared, const std::vector<Vec3>& im
   return sum.norm() > 0.0 ? Vec3(sum.normalized()) : Vec3(-Vec3::UnitY());
 }
 
+// (GB10)'s start C_s: the rotation that best turns sensor 1's vectors v1_k onto sensor 0's v0_k
+// (f - a on the start series) once each is carried back to t_0 by its unbiased gyro, Q_ik v_ik:
+// Wahba's problem, solved by the SVD (Kabsch), det = +1.
+Eigen::Matrix3d RelativeStart(const PreparedRecording& sensor0, const PreparedRecording& sensor1,
+                              const std::vector<Vec3>& v0, const std::vector<Vec3>& v1,
+                              const std::vector<double>& w) {
+  std::vector<Eigen::Matrix3d> q0, q1;  // Q_k^T
+  gravity::Propagate(sensor0, Vec3::Zero(), q0, nullptr);
+  gravity::Propagate(sensor1, Vec3::Zero(), q1, nullptr);
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+  for (std::size_t k = 0; k < v0.size(); ++k) {
+    if (w[k] > 0.0)
+      h += w[k] * w[k] * (q0[k].transpose() * v0[k]) * (q1[k].transpose() * v1[k]).transpose();
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d sign = Eigen::Matrix3d::Identity();
+  sign(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
+  return svd.matrixU() * sign * svd.matrixV().transpose();
+}
+
 // One grid point: H at lambda factored, theta by variable projection, (B2) over the c N
 // components.
 struct GravityPoint {
@@ -1031,10 +1144,15 @@ void FillResult(OrderChoice& choice, const std::vector<double>& rho, double comp
   const Eigen::VectorXd& theta = best.solve.theta;
   const int last = track.sensors() - 1;  // the (distal) sensor r is of
   result.initial_gravity_direction = track.InitialDirection(theta);
-  result.initial_tilt_rad =
-      track.dimensions() == 2
-          ? std::remainder(theta[0], 2.0 * std::numbers::pi)
-          : std::acos(std::clamp(-result.initial_gravity_direction.y(), -1.0, 1.0));
+  if (track.dimensions() == 2) {
+    result.initial_tilt_rad = std::remainder(theta[0], 2.0 * std::numbers::pi);
+  } else if (last == 1) {
+    result.initial_relative_rotation = track.InitialRelativeRotation(theta);
+    result.initial_tilt_rad = Eigen::AngleAxisd(result.initial_relative_rotation).angle();
+  } else {
+    result.initial_tilt_rad =
+        std::acos(std::clamp(-result.initial_gravity_direction.y(), -1.0, 1.0));
+  }
   result.gyro_bias_rad_s = track.Bias(theta, last);
   if (last == 1) result.proximal_gyro_bias_rad_s = track.Bias(theta, 0);
   const std::vector<double> row_rho = gravity::InterleavedCorrelation(rho, model.dimensions());
@@ -1053,8 +1171,16 @@ void FillResult(OrderChoice& choice, const std::vector<double>& rho, double comp
     for (std::size_t k = 0; k < n; ++k) result.r[k].head(c) = x.segment(d * k, c);
     return;
   }
-  // (GB8)'s unknowns: r_0 and Rot(phi_0) r_1.
   result.r_proximal = result.r;
+  if (c == 3) {  // (GB10)'s unknowns: r_0 and r_1
+    for (std::size_t k = 0; k < n; ++k) {
+      result.r_proximal[k] = x.segment<3>(d * k);
+      result.r[k] = x.segment<3>(d * k + 3);
+    }
+    return;
+  }
+  // (GB8)'s unknowns: r_0 and Rot(phi_0) r_1.
+  result.initial_relative_rotation = Eigen::AngleAxisd(theta[0], Vec3::UnitZ()).toRotationMatrix();
   const Eigen::Matrix2d back = Eigen::Rotation2Dd(-theta[0]).toRotationMatrix();
   for (std::size_t k = 0; k < n; ++k) {
     result.r_proximal[k].head<2>() = x.segment<2>(d * k);
@@ -1153,9 +1279,6 @@ GravityBatchResult RunTwoSensorGravityBatch(const PreparedRecording& proximal,
                                             std::span<const double> weights) {
   const std::string who = "RunTwoSensorGravityBatch";
   ThrowIfInvalid(options.Validate(proximal.sample_rate_hz));
-  if (options.batch.free_z) {
-    throw std::invalid_argument(who + ": built for planar motion only (free_z must be false)");
-  }
   if (options.family != GravityFamily::kPrior) {
     throw std::invalid_argument(who +
                                 ": only the prior's member of the family (family = prior); "
@@ -1181,28 +1304,41 @@ GravityBatchResult RunTwoSensorGravityBatch(const PreparedRecording& proximal,
   const int highest = HighestOrder(options);
   batch::CheckFrameCount(n, highest, who);
   const std::vector<double> w = batch::WeightsOrOnes(weights, n, highest, who.c_str());
-  CheckStart(initial_proximal, w, 2, who + ": the proximal start series");
-  CheckStart(initial_distal, w, 2, who + ": the distal start series");
+  const int c = options.batch.free_z ? 3 : 2;
+  CheckStart(initial_proximal, w, c, who + ": the proximal start series");
+  CheckStart(initial_distal, w, c, who + ": the distal start series");
 
   std::vector<Frame> proximal_frames(n), distal_frames(n);
   for (std::size_t k = 0; k < n; ++k) {
     proximal_frames[k] = frames[k].proximal;
     distal_frames[k] = frames[k].distal;
   }
-  const GravityTrack track = GravityTrack::Relative(proximal, distal, options.estimate_gyro_bias);
-  // The start: phi_k, the angle from the distal sensor's f - a to the proximal's on the start
-  // series, through a line as in the plane with one sensor (its slope b_1z - b_0z).
-  const std::vector<Vec3> v0 = ImpliedGravity(proximal, proximal_frames, initial_proximal, w, 2);
-  const std::vector<Vec3> v1 = ImpliedGravity(distal, distal_frames, initial_distal, w, 2);
-  std::vector<double> phi(n, 0.0), turn(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    turn[k] = track.RelativeTurn(k, 0.0, 0.0);
-    if (w[k] > 0.0) phi[k] = std::atan2(v0[k].y(), v0[k].x()) - std::atan2(v1[k].y(), v1[k].x());
+  // The start from f - a of each sensor on its start series, which both turn into each other.
+  const std::vector<Vec3> v0 = ImpliedGravity(proximal, proximal_frames, initial_proximal, w, c);
+  const std::vector<Vec3> v1 = ImpliedGravity(distal, distal_frames, initial_distal, w, c);
+  const bool bias = options.estimate_gyro_bias;
+  std::optional<GravityTrack> track;
+  Eigen::VectorXd theta;
+  if (c == 3) {
+    track =
+        GravityTrack::Relative3(proximal, distal, RelativeStart(proximal, distal, v0, v1, w), bias);
+    theta = Eigen::VectorXd::Zero(track->parameters());
+  } else {
+    // phi_k, the angle from the distal sensor's vector to the proximal's, through a line as in
+    // the plane with one sensor (its slope b_1z - b_0z).
+    track = GravityTrack::Relative(proximal, distal, bias);
+    std::vector<double> phi(n, 0.0), turn(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      turn[k] = track->RelativeTurn(k, 0.0, 0.0);
+      if (w[k] > 0.0) {
+        phi[k] = std::atan2(v0[k].y(), v0[k].x()) - std::atan2(v1[k].y(), v1[k].x());
+      }
+    }
+    const Eigen::Vector2d line = LineStart(proximal, phi, turn, w, bias);
+    theta = Eigen::VectorXd::Zero(track->parameters());
+    theta[0] = line[0];
+    if (bias) theta[2] = line[1];
   }
-  const Eigen::Vector2d line = LineStart(proximal, phi, turn, w, options.estimate_gyro_bias);
-  Eigen::VectorXd theta = Eigen::VectorXd::Zero(track.parameters());
-  theta[0] = line[0];
-  if (options.estimate_gyro_bias) theta[2] = line[1];
 
   const batch::DataTerm term{{batch::SensorTerm{&proximal_frames, &proximal.omega, 1.0},
                               batch::SensorTerm{&distal_frames, &distal.omega, -1.0}},
@@ -1210,7 +1346,7 @@ GravityBatchResult RunTwoSensorGravityBatch(const PreparedRecording& proximal,
                              proximal.sample_rate_hz};
   const double stiffness = batch::CheckedMedianStiffness(term, w, who);
   GravityBatchResult result;
-  SolveOrders(track, theta, w, stiffness, options, result);
+  SolveOrders(*track, theta, w, stiffness, options, result);
   return result;
 }
 

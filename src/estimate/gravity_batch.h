@@ -139,8 +139,21 @@
 // in the plane; the prior on s is the prior on r_1. theta = (phi_0, b_0z, b_1z), the rest as
 // above; tilt_sd_rad is phi_0's standard deviation. What the pair leaves free: any world path
 // p(t), r_i + R_i^T p(t) on both (both sides of (GB8) change by p''), so the prior picks the
-// member (family kLeastMoving is not offered). 3-D is not built (no 3-D two-sensor mechanism is
-// simulated; R_01's three angles would enter the rows).
+// member (family kLeastMoving is not offered).
+//
+// Two sensors in 3-D (batch.free_z): rotations no longer commute with K, so sensor 1's rows carry
+// the turn between the sensors,
+//
+//   e_k = f_0k - a_0k(r_0) - R_01k (f_1k - a_1k(r_1)),
+//   R_01k = Q_0k(b_0)^T Exp(delta) C_s Q_1k(b_1),                                    (GB10)
+//
+// Q_ik sensor i's turn from t_0 to t_k by its gyro less its bias ((GB7)'s Magnus steps), C_s the
+// start (Wahba's problem on the start series' f - a, carried back to t_0, solved by the SVD) and
+// delta a rotation vector about it. theta = (delta, b_0, b_1), nine unknowns; the unknowns are
+// r_0 and r_1 themselves, three equations a frame for six, and every entry of theta moves the
+// rows (through R_01k): H is rebuilt and factored whenever theta moves, and the profile's
+// Jacobian takes each through dJ as the bias does in one sensor. tilt_sd_rad is the standard
+// deviation of R_01(t_0)'s turn about its worst-determined axis, initial_tilt_rad its angle.
 //
 // Usage:
 //   const std::vector<Frame> frames = MakeFrames(prepared);
@@ -193,15 +206,18 @@ struct GravityBatchResult : BatchDiagnostics {
   Series3 r;            // two sensors: the distal sensor's r_1
   Series3 r_proximal;   // two sensors: the proximal sensor's r_0; one: empty
   int prior_order = 0;  // m of the solution (grid: every order's points, in order)
-  // gamma of (GB2), in (-pi, pi]; 3-D: angle of u from -Y; two sensors: phi_0 of (GB8).
+  // gamma of (GB2), in (-pi, pi]; 3-D: angle of u from -Y; two sensors: phi_0 of (GB8), in 3-D
+  // the angle of R_01(t_0) (GB10).
   double initial_tilt_rad = 0.0;
   double tilt_sd_rad = 0.0;  // its standard deviation, (GB5)
   bool tilt_poorly_determined = false;
   Vec3 initial_gravity_direction = Vec3::Zero();  // u: unit, the sensor frame at t_0 (two: 0)
-  Vec3 gyro_bias_rad_s = Vec3::Zero();            // b of (GB2) (about Z) or (GB7); two sensors: b_1
-  Vec3 proximal_gyro_bias_rad_s = Vec3::Zero();   // two sensors: b_0
-  double gyro_bias_sd_rad_s = 0.0;                // along the worst direction of the biases
-  double gravity_in_plane_m_s2 = 0.0;             // g_p (3-D: g; two sensors: 0, not used)
+  // Two sensors: R_01(t_0), sensor 1's frame -> sensor 0's at t_0 (planar: Rot(phi_0) about Z).
+  Eigen::Matrix3d initial_relative_rotation = Eigen::Matrix3d::Identity();
+  Vec3 gyro_bias_rad_s = Vec3::Zero();           // b of (GB2) (about Z) or (GB7); two sensors: b_1
+  Vec3 proximal_gyro_bias_rad_s = Vec3::Zero();  // two sensors: b_0
+  double gyro_bias_sd_rad_s = 0.0;               // along the worst direction of the biases
+  double gravity_in_plane_m_s2 = 0.0;            // g_p (3-D: g; two sensors: 0, not used)
   double family_shift_m = 0.0;  // kLeastMoving: |d| of (GB6), what was taken out (m); else 0
 };
 
@@ -216,11 +232,11 @@ GravityBatchResult RunGravityBatch(const PreparedRecording& prepared,
                                    double gravity_m_s2, const GravityBatchOptions& options,
                                    std::span<const double> weights = {});
 
-// (GB8) with two sensors across a joint, planar: frames from MakeSensorPairFrames(proximal,
-// distal); the starts (e.g. the two-sensor SOM's constant pair) set phi_0's and the biases'
-// start. The result's r is the distal sensor's, r_proximal the proximal's. Throws as
-// RunGravityBatch does, and std::invalid_argument for 3-D (free_z), family kLeastMoving, or
-// sensors of different sample rates or sizes.
+// (GB8) with two sensors across a joint, planar, or (GB10) in 3-D (options.batch.free_z): frames
+// from MakeSensorPairFrames(proximal, distal); the starts (e.g. the two-sensor SOM's constant
+// pair) set phi_0's (C_s's) and the biases' start. The result's r is the distal sensor's,
+// r_proximal the proximal's. Throws as RunGravityBatch does, and std::invalid_argument for
+// family kLeastMoving, or sensors of different sample rates or sizes.
 GravityBatchResult RunTwoSensorGravityBatch(const PreparedRecording& proximal,
                                             const PreparedRecording& distal,
                                             std::span<const SensorPairFrame> frames,

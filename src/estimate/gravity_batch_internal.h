@@ -8,11 +8,10 @@
 // blocks (batch::DataRows, stride 3 S c; row c k + a for component a): W e = W y(theta) - J x.
 //
 // Usage:
-//   const GravityTrack track = GravityTrack::Planar(prepared, g_p, true);  // Spatial, Relative
-//   GravityModel model(weights, options.batch, track);
-//   model.SetBias(theta);                       // K and Coriolis from omega - b
-//   BandedLdlt ldlt(model.NormalMatrix(lambda));
-//   ProfileSolve s = SolveProfile(model, ldlt, lambda, theta, options.batch);
+//   const GravityTrack track = GravityTrack::Planar(prepared, g_p, true);  // or Spatial,
+//   Relative(3) GravityModel model(weights, options.batch, track); model.SetBias(theta); // K and
+//   Coriolis from omega - b BandedLdlt ldlt(model.NormalMatrix(lambda)); ProfileSolve s =
+//   SolveProfile(model, ldlt, lambda, theta, options.batch);
 #ifndef JCSWEEP_ESTIMATE_GRAVITY_BATCH_INTERNAL_H_
 #define JCSWEEP_ESTIMATE_GRAVITY_BATCH_INTERNAL_H_
 
@@ -54,7 +53,17 @@ Eigen::Matrix3d RightJacobian(const Vec3& phi);
 //   Two sensors (c = 2, planar), (GB8): theta = (phi_0[, b_0z, b_1z]), sensor 1's angle from
 //   sensor 0's at t_0 and both gyros' biases; in place of g_k the known term of (GB8),
 //   -Rot(phi_k) f_1k, phi_k = phi_0 + Delta_k(b), Delta_k = Phi_1k - Phi_0k - (b_1z - b_0z) t_k.
+//   Two sensors in 3-D (c = 3), (GB10): theta = (delta[, b_0, b_1]), R_01(t_0) = Exp(delta) C_s
+//   about a start C_s; in place of g_k, -R_01k f_1k, R_01k = Q_0k(b_0)^T R_01(t_0) Q_1k(b_1).
 // Keeps references to the recordings.
+// (GB10)'s R_01k and its first-order change with theta: with theta's rotation and b_0 parts
+// moving R_01k to (I + [left dtheta]x) R_01k and b_1 to R_01k (I - [right db_1]x).
+struct RelativeFrame {
+  Eigen::Matrix3d rotation;          // R_01k, sensor 1 -> sensor 0 at frame k
+  Eigen::Matrix<double, 3, 6> left;  // columns for delta, then b_0 (zero without the bias)
+  Eigen::Matrix3d right;             // columns for b_1
+};
+
 class GravityTrack {
  public:
   static GravityTrack Planar(const PreparedRecording& prepared, double g_p, bool estimate_bias);
@@ -62,17 +71,26 @@ class GravityTrack {
                               bool estimate_bias);
   static GravityTrack Relative(const PreparedRecording& sensor0, const PreparedRecording& sensor1,
                                bool estimate_bias);
+  // (GB10) about the start C_s of sensor 1's turn to sensor 0's frame at t_0.
+  static GravityTrack Relative3(const PreparedRecording& sensor0, const PreparedRecording& sensor1,
+                                const Eigen::Matrix3d& start, bool estimate_bias);
 
   int dimensions() const { return c_; }
   int sensors() const { return second_ != nullptr ? 2 : 1; }
-  // The bias's unknowns, theta's last ones: b_z (planar), b (3-D), b_0z and b_1z (two sensors).
-  int bias_parameters() const { return estimate_bias_ ? (c_ == 3 ? 3 : sensors()) : 0; }
-  int parameters() const { return (c_ == 3 ? 2 : 1) + bias_parameters(); }
+  // The bias's unknowns, theta's last ones: b_z (planar), b (3-D), b_0z and b_1z (two sensors),
+  // b_0 and b_1 (two sensors in 3-D).
+  int bias_parameters() const { return estimate_bias_ ? (c_ == 3 ? 3 : 1) * sensors() : 0; }
+  int parameters() const { return (c_ == 3 ? sensors() + 1 : 1) + bias_parameters(); }
+  // theta's last unknowns that move the rows J (the model's "row parameters"): the biases, and
+  // with two sensors in 3-D every unknown (R_01k turns sensor 1's rows).
+  int row_parameters() const {
+    return c_ == 3 && sensors() == 2 ? parameters() : bias_parameters();
+  }
   bool estimate_bias() const { return estimate_bias_; }
   double magnitude() const { return g_; }  // g_p in the plane, g in 3-D, 0 with two sensors
   // The bias unknown j's (0 <= j < bias_parameters()) sensor and axis.
-  int BiasSensor(int j) const { return sensors() == 2 ? j : 0; }
-  int BiasAxis(int j) const { return c_ == 3 ? j : 2; }
+  int BiasSensor(int j) const { return sensors() == 2 ? (c_ == 3 ? j / 3 : j) : 0; }
+  int BiasAxis(int j) const { return c_ == 3 ? j % 3 : 2; }
   const PreparedRecording& prepared(int sensor) const {
     return sensor == 0 ? *prepared_ : *second_;
   }
@@ -85,6 +103,10 @@ class GravityTrack {
   double RelativeTurn(std::size_t k, double b0z, double b1z) const {
     return turn_[k] - (b1z - b0z) * tau_[k];
   }
+  // Two sensors in 3-D: (GB10)'s R_01k at every frame, with its derivatives, and
+  // R_01(t_0) = Exp(delta) C_s.
+  std::vector<RelativeFrame> RelativeFrames(const Eigen::VectorXd& theta) const;
+  Eigen::Matrix3d InitialRelativeRotation(const Eigen::VectorXd& theta) const;
   double Elapsed(std::size_t k) const { return tau_[k]; }
   // R_k^T, the turn from the reference frame to the sensor at frame k, c x c (in the top-left
   // of the 3 x 3): planar Rot(-psi_k), with the world as reference; 3-D Q_k^T, with the sensor
@@ -93,8 +115,8 @@ class GravityTrack {
   // Gravity's direction in the sensor frame at t_0 (unit).
   Vec3 InitialDirection(const Eigen::VectorXd& theta) const;
   // From theta's covariance: the tilt's standard deviation (rad; 3-D: along the worst direction
-  // on the tangent plane of u; two sensors: phi_0's) and the bias's (rad/s; along its worst
-  // direction).
+  // on the tangent plane of u; two sensors: phi_0's, in 3-D R_01(t_0)'s along its worst axis)
+  // and the bias's (rad/s; along its worst direction).
   double TiltSd(const Eigen::VectorXd& theta, const Eigen::MatrixXd& covariance) const;
   double BiasSd(const Eigen::MatrixXd& covariance) const;
 
@@ -102,9 +124,6 @@ class GravityTrack {
   GravityTrack(const PreparedRecording& prepared, int c, double g, bool estimate_bias);
   // u(delta) and du/d delta (3 x 2).
   Vec3 Direction(const Eigen::VectorXd& theta, Eigen::Matrix<double, 3, 2>* derivative) const;
-  // 3-D: Q_k^T for every frame at bias b; when sensitivity is non-null, d(Q_k^T u)/db too.
-  void Propagate(const Vec3& b, const Vec3& u, std::vector<Eigen::Matrix3d>& qt,
-                 std::vector<Eigen::Matrix3d>* sensitivity) const;
 
   const PreparedRecording* prepared_;
   const PreparedRecording* second_ = nullptr;  // two sensors: sensor 1
@@ -113,7 +132,14 @@ class GravityTrack {
   bool estimate_bias_;
   std::vector<double> turn_, tau_;  // planar: Phi_k (two sensors: Phi_1k - Phi_0k), t_k - t_0
   Vec3 u_start_ = Vec3::Zero(), e1_ = Vec3::Zero(), e2_ = Vec3::Zero();
+  Eigen::Matrix3d relative_start_ = Eigen::Matrix3d::Identity();  // C_s of (GB10)
 };
+
+// 3-D, (GB7): Q_k^T, the turn from the sensor frame at t_0 to that at t_k, for every frame at
+// gyro bias b; when sensitivity is non-null, Z_k too: Q_k^T at b + db is (I + [Z_k db]x) Q_k^T
+// to first order (Z_0 = 0, Z_{k+1} = Exp(-phi_k) (Z_k - J_r(-phi_k) d phi_k / db)).
+void Propagate(const PreparedRecording& prepared, const Vec3& b, std::vector<Eigen::Matrix3d>& qt,
+               std::vector<Eigen::Matrix3d>* sensitivity);
 
 // (GB1)'s or (GB8)'s rows and targets.
 class GravityModel {
@@ -134,16 +160,18 @@ class GravityModel {
   const std::vector<double>& weights() const { return weights_; }
   const batch::DataRows& rows() const { return rows_; }
 
-  // Rebuilds the rows (K, the Coriolis term and, with two sensors, Rot(Delta_k)) from theta's
-  // biases; true when they moved (or were never built).
+  // Rebuilds the rows (K, the Coriolis term and, with two sensors, Rot(Delta_k) or R_01k) from
+  // theta's row parameters (GravityTrack::row_parameters); true when they moved (or were never
+  // built).
   bool SetBias(const Eigen::VectorXd& theta);
   // (GB4) at lambda: the data part (kept from SetBias) plus lambda^2 P^T P.
   SymmetricBand NormalMatrix(double lambda) const;
   // W y(theta) (c n values), and, when non-null, its c n x p derivative.
   void Targets(const Eigen::VectorXd& theta, Eigen::VectorXd& wy, Eigen::MatrixXd* d_theta) const;
-  // The rows' derivative in the bias unknown j (0 <= j < track().bias_parameters()), at the
-  // current biases: dJ/db_j x (c n values) and (dJ/db_j)^T v (S c n values). Targets' bias
-  // columns hold d(W y)/db_j whole: through g_k (or Rot(phi_k)) and through K[:, Z] z_fixed.
+  // The rows' derivative in the row parameter j (0 <= j < track().row_parameters(), theta's
+  // entry parameters() - row_parameters() + j), at the current theta: dJ/d theta x (c n values)
+  // and (dJ/d theta)^T v (S c n values). Targets' columns hold d(W y)/d theta whole: through g_k
+  // (or Rot(phi_k), R_01k) and through K[:, Z] z_fixed.
   Eigen::VectorXd ApplyBiasDerivative(int j, const Eigen::VectorXd& x) const;
   Eigen::VectorXd ApplyBiasDerivativeTranspose(int j, const Eigen::VectorXd& v) const;
   // J x (c n values) and J^T v (S c n values).
@@ -160,8 +188,8 @@ class GravityModel {
   // current bias; with derivative_axis >= 0, the derivative of that in the bias's component.
   using Part = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 9>;
   Part KinematicPart(int i, std::size_t k, int derivative_axis = -1) const;
-  // Sensor i's rate and angular acceleration at frame k less its bias (two sensors: their Z
-  // components alone, the plane's kinematics, which commute with Rot(phi_0)).
+  // Sensor i's rate and angular acceleration at frame k less its bias (two planar sensors: their
+  // Z components alone, the plane's kinematics, which commute with Rot(phi_0)).
   Vec3 Rate(int i, std::size_t k) const;
   Vec3 Acceleration(int i, std::size_t k) const;
   // Writes sensor i's part at frame k into rows laid out as rows_'s.
@@ -179,6 +207,8 @@ class GravityModel {
   int c_, s_, m_, b_;
   double z_;
   std::array<Vec3, 2> bias_ = {Vec3::Zero(), Vec3::Zero()};
+  Eigen::VectorXd row_theta_;            // theta's row parameters the rows were built at
+  std::vector<RelativeFrame> relative_;  // two sensors in 3-D: R_01k there
   bool built_ = false;
   std::vector<double> coefficients_;  // the prior's, with 1/h^m
   std::vector<batch::KinematicStencil> stencils_;
@@ -186,17 +216,20 @@ class GravityModel {
   std::vector<double> z_target_;  // one planar sensor: K_k[:, Z] z_fixed's X-Y, weighted
   SymmetricBand data_normal_, prior_normal_;
 
-  // dJ/db_j's rows (as rows_'s values) and d(z_target)/db_j, per bias unknown j: computed at
-  // the first use after SetBias.
-  mutable std::array<std::vector<double>, 3> bias_rows_, bias_z_target_;
+  // dJ/d theta's rows (as rows_'s values) and d(z_target)/d theta, per row parameter j:
+  // computed at the first use after SetBias.
+  mutable std::vector<std::vector<double>> bias_rows_, bias_z_target_;
   mutable bool bias_rows_current_ = false;
   void UpdateBiasRows() const;
   // One sensor, (GB9): the rows and z_target at b = 0, and their derivatives there in each
   // bias unknown.
   std::vector<double> base_rows_, base_z_target_;
   std::array<std::vector<double>, 3> slope_rows_, slope_z_target_;
-  // Bias unknown j's dJ/db_j rows and d(z_target)/db_j at bias_, frame by frame.
+  // Row parameter j's dJ/d theta rows and d(z_target)/d theta at the current theta, frame by
+  // frame.
   void BiasRowsAt(int j, std::vector<double>& rows, std::vector<double>& z_target) const;
+  // Two sensors in 3-D: BiasRowsAt's rows for theta's entry j, from relative_.
+  void RelativeRowsAt(int j, std::vector<double>& rows) const;
   // The rows' product with x and transposed product with v, for values laid out as rows_'s.
   Eigen::VectorXd Multiply(const std::vector<double>& values, const Eigen::VectorXd& x) const;
   Eigen::VectorXd MultiplyTranspose(const std::vector<double>& values,

@@ -89,14 +89,19 @@ Eigen::VectorXd Theta(std::initializer_list<double> values) {
 
 // A model with weights varying by frame and a non-zero bias: planar on Turning data with
 // z_fixed non-zero (theta = (gamma, b_z)); 3-D on 2 s of the ball joint (theta = (delta, b),
-// about a start direction 0.3 rad from -Y); or two sensors (GB8) on two Turning recordings of
+// about a start direction 0.3 rad from -Y); two sensors (GB8) on two Turning recordings of
 // different rates, the second with a small out-of-plane rate the plane's kinematics drop
-// (theta = (phi_0, b_0z, b_1z)).
-enum class Kind { kPlanar, kSpatial, kPair };
+// (theta = (phi_0, b_0z, b_1z)); or two sensors in 3-D (GB10), the ball joint's and a second
+// sensor turning about all three axes (theta = (delta, b_0, b_1), about a start C_s).
+enum class Kind { kPlanar, kSpatial, kPair, kSpatialPair };
 const char* Name(Kind kind) {
-  return kind == Kind::kPlanar ? "planar" : kind == Kind::kSpatial ? "3-D" : "two sensors";
+  return kind == Kind::kPlanar    ? "planar"
+         : kind == Kind::kSpatial ? "3-D"
+         : kind == Kind::kPair    ? "two sensors"
+                                  : "two sensors in 3-D";
 }
-constexpr Kind kKinds[] = {Kind::kPlanar, Kind::kSpatial, Kind::kPair};
+constexpr Kind kKinds[] = {Kind::kPlanar, Kind::kSpatial, Kind::kPair, Kind::kSpatialPair};
+bool Spatial(Kind kind) { return kind == Kind::kSpatial || kind == Kind::kSpatialPair; }
 
 PreparedRecording SecondSensor() {
   PreparedRecording p = Turning(50.0, 2.0, 1.3, 2.1);
@@ -107,22 +112,45 @@ PreparedRecording SecondSensor() {
   return p;
 }
 
+// A sensor turning about all three axes on prepared's times: omega and alpha exact.
+PreparedRecording SpatialSecondSensor(const PreparedRecording& prepared) {
+  PreparedRecording p;
+  p.sample_rate_hz = prepared.sample_rate_hz;
+  p.t = prepared.t;
+  for (double t : p.t) {
+    p.omega.emplace_back(0.8 * std::sin(1.1 * t), 1.2 * std::cos(0.7 * t),
+                         0.5 * std::sin(2.0 * t) + 0.3);
+    p.alpha.emplace_back(0.88 * std::cos(1.1 * t), -0.84 * std::sin(0.7 * t), std::cos(2.0 * t));
+    p.f.emplace_back(-3.0 * std::cos(1.5 * t), 8.0 + std::sin(t), 1.0 + 0.5 * std::cos(0.9 * t));
+  }
+  return p;
+}
+
+// (GB10)'s start C_s of ModelCase.
+Eigen::Matrix3d RelativeStartOfCase() {
+  return Eigen::AngleAxisd(0.6, Vec3(0.3, -0.5, 0.2).normalized()).toRotationMatrix();
+}
+
 struct ModelCase {
   explicit ModelCase(Kind kind)
-      : prepared(kind == Kind::kSpatial ? testing::MakeBallJointData(true, 2.0, 50.0).prepared
-                                        : Turning(50.0, 2.0)),
-        second(SecondSensor()),
+      : prepared(Spatial(kind) ? testing::MakeBallJointData(true, 2.0, 50.0).prepared
+                               : Turning(50.0, 2.0)),
+        second(kind == Kind::kSpatialPair ? SpatialSecondSensor(prepared) : SecondSensor()),
         track(kind == Kind::kSpatial
                   ? GravityTrack::Spatial(prepared, 9.7, Vec3(std::sin(0.3), -std::cos(0.3), 0.0),
                                           true)
               : kind == Kind::kPair ? GravityTrack::Relative(prepared, second, true)
-                                    : GravityTrack::Planar(prepared, 9.7, true)),
+              : kind == Kind::kSpatialPair
+                  ? GravityTrack::Relative3(prepared, second, RelativeStartOfCase(), true)
+                  : GravityTrack::Planar(prepared, 9.7, true)),
         theta(kind == Kind::kSpatial ? Theta({0.02, -0.03, 0.01, -0.02, 0.015})
               : kind == Kind::kPair  ? Theta({0.7, 0.03, -0.04})
-                                     : Theta({0.4, 0.05})) {
+              : kind == Kind::kSpatialPair
+                  ? Theta({0.02, -0.01, 0.03, 0.01, -0.02, 0.015, -0.01, 0.02, 0.005})
+                  : Theta({0.4, 0.05})) {
     for (std::size_t k = 0; k < prepared.size(); ++k) w.push_back(0.5 + 0.01 * (k % 7));
-    options.free_z = kind == Kind::kSpatial;
-    options.z_fixed = kind == Kind::kSpatial ? 0.0 : 0.02;
+    options.free_z = Spatial(kind);
+    options.z_fixed = Spatial(kind) ? 0.0 : 0.02;
   }
   PreparedRecording prepared, second;
   GravityTrack track;
@@ -145,7 +173,9 @@ TEST(GravityBatchTest, ResidualIsGravityPlusForceLessTheKinematicAcceleration) {
   // g_k from psi_k = gamma + Phi_k - b t_k, in 3-D from the track (tested below against the
   // true rotation). Two sensors: (GB8), f_0 - a_0(r_0) - Rot(phi_k) (f_1 - a_1(r_1)) with the
   // plane's kinematics (omega and alpha's Z alone), phi_k = phi_0 + Phi_1k - Phi_0k -
-  // (b_1z - b_0z) t_k, and r_1 = Rot(-phi_0) s from the unknowns.
+  // (b_1z - b_0z) t_k, and r_1 = Rot(-phi_0) s from the unknowns. Two sensors in 3-D: (GB10),
+  // f_0 - a_0(r_0) - R_01k (f_1 - a_1(r_1)), R_01k = Q_0k^T Exp(delta) C_s Q_1k with each
+  // sensor's Q_k^T by its own biased gyro (Propagate, tested below against the true rotation).
   for (Kind kind : kKinds) {
     SCOPED_TRACE(Name(kind));
     ModelCase c(kind);
@@ -183,10 +213,24 @@ TEST(GravityBatchTest, ResidualIsGravityPlusForceLessTheKinematicAcceleration) {
       return KinematicAcceleration<double>(RigidKinematicsMatrix(omega, alpha), omega, r_at(k),
                                            r_dot, r_ddot);
     };
+    std::vector<Eigen::Matrix3d> q0, q1;
+    if (kind == Kind::kSpatialPair) {
+      gravity::Propagate(c.prepared, c.theta.segment<3>(3), q0, nullptr);
+      gravity::Propagate(c.second, c.theta.segment<3>(6), q1, nullptr);
+    }
+    const Eigen::Matrix3d start =
+        Eigen::AngleAxisd(c.theta.head<3>().norm(), c.theta.head<3>().normalized())
+            .toRotationMatrix() *
+        RelativeStartOfCase();
     double worst = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
       Vec3 expected = Vec3::Zero();
-      if (kind == Kind::kPair) {
+      if (kind == Kind::kSpatialPair) {
+        const Eigen::Matrix2d none = Eigen::Matrix2d::Identity();
+        const Vec3 v0 = c.prepared.f[k] - acceleration(c.prepared, 0, k, none, false);
+        const Vec3 v1 = c.second.f[k] - acceleration(c.second, 1, k, none, false);
+        expected = c.w[k] * (v0 - q0[k] * start * q1[k].transpose() * v1);
+      } else if (kind == Kind::kPair) {
         const double phi =
             c.theta[0] + turn1[k] - turn[k] - (c.theta[2] - c.theta[1]) * c.prepared.t[k];
         const Eigen::Matrix2d back = Eigen::Rotation2Dd(-c.theta[0]).toRotationMatrix();
@@ -309,18 +353,25 @@ TEST(GravityBatchTest, ProfileJacobianMatchesFiniteDifferences) {
     // Two sensors give two equations a frame for four unknowns, the rest held by the prior: H is
     // worse conditioned, and the differences' rounding (~ 1/h) passes the bound below 1e-4 (3.2e-4
     // of the column at h = 1e-5, 4.6e-5 at 1e-4, within 1e-5 at 1e-3, shrinking with h: rounding,
-    // not a missing term); so h = 1e-3 there, and M's bound 1e-8.
-    const bool pair = kind == Kind::kPair;
-    const double h = pair ? 1e-3 : 1e-4;
+    // not a missing term); so h = 1e-3 there, and M's bound 1e-8. In 3-D (three equations for six
+    // unknowns) the rounding is larger again, the worst column's error 6.5e-5, 2.3e-5 and 5.7e-6
+    // at h = 3e-4, 1e-3 and 3e-3 with the five-point stencil: that, at 3e-3.
+    const bool pair = kind == Kind::kPair || kind == Kind::kSpatialPair;
+    const bool five_point = kind == Kind::kSpatialPair;
+    const double h = five_point ? 3e-3 : pair ? 1e-3 : 1e-4;
     for (int j = 0; j < c.track.parameters(); ++j) {
-      Eigen::VectorXd plus = s.theta, minus = s.theta;
-      plus[j] += h;
-      minus[j] -= h;
-      const Eigen::VectorXd fd = (residual(plus) - residual(minus)) / (2 * h);
+      auto at = [&](double step) {
+        Eigen::VectorXd theta = s.theta;
+        theta[j] += step;
+        return residual(theta);
+      };
+      const Eigen::VectorXd fd =
+          five_point ? Eigen::VectorXd((8.0 * (at(h) - at(-h)) - at(2 * h) + at(-2 * h)) / (12 * h))
+                     : Eigen::VectorXd((at(h) - at(-h)) / (2 * h));
       EXPECT_LT((fd - s.g.col(j)).cwiseAbs().maxCoeff(), 1e-5 * s.g.col(j).cwiseAbs().maxCoeff())
           << "parameter " << j;
     }
-    const int tilt = c.track.parameters() - c.track.bias_parameters();
+    const int tilt = c.track.parameters() - c.track.row_parameters();  // 0 in 3-D pairs
     gravity::ProfileSolve unbiased = s;
     unbiased.theta.tail(c.track.parameters() - tilt).setZero();
     gravity::ProfileJacobian(model, ldlt, unbiased);  // leaves K and H at b = 0

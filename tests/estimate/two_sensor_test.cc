@@ -9,7 +9,9 @@
 // two-sensor SOM and the one-sensor batch cannot; its rigid model recovers
 // constant vectors exactly, gaps included; its banded solve agrees with
 // Ceres'; through the preparation it chooses a bandwidth and recovers both
-// vectors to a fraction of a millimetre; bad inputs are refused by name.
+// vectors to a fraction of a millimetre; bad inputs are refused by name. The vector form
+// (estimate/gravity_batch.h, (GB8) and in 3-D (GB10)): recovery on exact data, through the
+// preparation, and on the 3-D arm what it misses with STA is one common world path.
 #include "estimate/two_sensor.h"
 
 #include <algorithm>
@@ -31,6 +33,7 @@
 #include "estimate/gravity_batch.h"
 #include "estimate/som.h"
 #include "prep/prepare.h"
+#include "sim/arm.h"
 #include "sim/double_pendulum.h"
 #include "sim/paper_cases.h"
 #include "solver_comparison.h"
@@ -601,6 +604,101 @@ TEST(TwoSensorGravityBatchTest, ThroughThePreparationItBeatsTheNormsOfTheTwoSens
   EXPECT_LT(RmseMm(r.r, truth2), RmseMm(b.distal, truth2));
 }
 
+// The arm (sim/arm.h): a ball-joint upper arm and a two-axis elbow, noise-free, 12 s at 100 Hz;
+// with sta, STA in time on both IMUs (sliding on two axes, turning about a third).
+sim::SensorPair ArmCase(bool sta) {
+  sim::ArmSimulation s;
+  s.duration_s = 12.0;
+  s.noise = {0.0, 0.0};
+  for (sim::SphericalSensorParams* sensor : {&s.proximal, &s.distal}) {
+    if (!sta) break;
+    sensor->translation_m[0] = {{0.004, 1.3, sim::Wave::kSin}};
+    sensor->translation_m[1] = {{0.006, 0.7, sim::Wave::kCos}};
+    sensor->rotation_axis = Vec3(0.0, 0.6, 0.8);
+    sensor->rotation_rad = {{0.03, 0.9, sim::Wave::kSin}};
+  }
+  return sim::SimulateArm(s, 1);
+}
+
+struct ArmFit {
+  sim::SensorPair pair;
+  GravityBatchResult result;
+  Series3 start1, start2;
+};
+
+// (GB10) on the exact arm's frames with gyro biases on every axis of both IMUs, from the
+// two-sensor SOM's constant pair.
+ArmFit FitArm(bool sta, const Vec3& b0, const Vec3& b1) {
+  ArmFit fit;
+  fit.pair = ArmCase(sta);
+  std::vector<SensorPairFrame> frames = ExactFrames(fit.pair);
+  const std::size_t n = frames.size();
+  PreparedRecording proximal = ExactPrepared(fit.pair.proximal, fit.pair.proximal_alpha);
+  PreparedRecording distal = ExactPrepared(fit.pair.distal, fit.pair.distal_alpha);
+  for (std::size_t k = 0; k < n; ++k) {
+    proximal.omega[k] += b0;
+    distal.omega[k] += b1;
+    frames[k] = {Frame(proximal.f[k], proximal.omega[k], proximal.alpha[k]),
+                 Frame(distal.f[k], distal.omega[k], distal.alpha[k])};
+  }
+  TwoSensorSomOptions som_options;
+  som_options.fix_z = false;
+  const TwoSensorSomResult som = RunTwoSensorSom(frames, som_options);
+  fit.start1.assign(n, som.proximal);
+  fit.start2.assign(n, som.distal);
+  GravityBatchOptions options;
+  options.batch.free_z = true;
+  fit.result = RunTwoSensorGravityBatch(proximal, distal, frames, fit.start1, fit.start2, options);
+  return fit;
+}
+
+TEST(TwoSensorGravityBatchTest, RecoversBothVectorsTheRotationAndTheBiasesOnTheExactRigidArm) {
+  // Rigid mounts, biases 0.01, -0.006, 0.008 and -0.007, 0.009, 0.005 rad/s: the constant pair
+  // (the two-sensor SOM, which has no bias) is 0.37 and 0.12 mm off; (GB10) gives both vectors
+  // to 1e-4 mm at the worst frame, R_01(t_0) within 2.0e-8 rad and the biases within 2.7e-7 rad/s.
+  const Vec3 b0(0.01, -0.006, 0.008), b1(-0.007, 0.009, 0.005);
+  const ArmFit fit = FitArm(false, b0, b1);
+  const GravityBatchResult& r = fit.result;
+  const Series3 &truth1 = *fit.pair.proximal.true_r, &truth2 = *fit.pair.distal.true_r;
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_GT(RmseMm(fit.start1, truth1), 0.2);
+  EXPECT_LT(WorstMm(r.r_proximal, truth1), 1e-3);
+  EXPECT_LT(WorstMm(r.r, truth2), 1e-3);
+  const Eigen::Matrix3d true_rotation = ((*fit.pair.proximal.true_orientation)[0].conjugate() *
+                                         (*fit.pair.distal.true_orientation)[0])
+                                            .toRotationMatrix();
+  EXPECT_LT(Eigen::AngleAxisd(r.initial_relative_rotation.transpose() * true_rotation).angle(),
+            1e-6);
+  EXPECT_LT((r.proximal_gyro_bias_rad_s - b0).norm(), 2e-6);
+  EXPECT_LT((r.gyro_bias_rad_s - b1).norm(), 2e-6);
+  EXPECT_FALSE(r.tilt_poorly_determined);
+}
+
+TEST(TwoSensorGravityBatchTest, OnTheArmWithStaItMissesByACommonWorldPathAlone) {
+  // What the pair leaves free (gravity_batch.h, "Two sensors"): r_i + R_i^T p(t) for any world
+  // path p fits both IMUs exactly, and the prior picks the member. With STA on both IMUs of the
+  // exact arm (no bias) the estimate misses by 2.4 mm RMS, but the error seen in the world,
+  // p_i = R_i (estimate_i - truth_i), is one path for both: RMS |p_0| 2.53 mm, RMS |p_0 - p_1|
+  // 0.15 mm (the rest: R_01(t_0) off by 7.8e-5 rad, which the path's choice moves too).
+  const ArmFit fit = FitArm(true, Vec3::Zero(), Vec3::Zero());
+  const GravityBatchResult& r = fit.result;
+  const Series3 &truth1 = *fit.pair.proximal.true_r, &truth2 = *fit.pair.distal.true_r;
+  EXPECT_TRUE(r.converged) << r.termination;
+  double path = 0.0, mismatch = 0.0;
+  const std::size_t n = truth1.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3 p0 = (*fit.pair.proximal.true_orientation)[k] * (r.r_proximal[k] - truth1[k]);
+    const Vec3 p1 = (*fit.pair.distal.true_orientation)[k] * (r.r[k] - truth2[k]);
+    path += p0.squaredNorm();
+    mismatch += (p0 - p1).squaredNorm();
+  }
+  path = 1000.0 * std::sqrt(path / n);
+  mismatch = 1000.0 * std::sqrt(mismatch / n);
+  EXPECT_GT(path, 1.0);             // the STA is not recovered ...
+  EXPECT_LT(mismatch, 0.1 * path);  // ... but what is missed is one world path
+  EXPECT_LT(mismatch, 0.3);
+}
+
 // The message RunTwoSensorGravityBatch throws as std::invalid_argument, or "no exception".
 std::string GravityMessage(const NoisyPair& c, const GravityBatchOptions& options,
                            const PreparedRecording* distal = nullptr,
@@ -616,9 +714,6 @@ std::string GravityMessage(const NoisyPair& c, const GravityBatchOptions& option
 
 TEST(TwoSensorGravityBatchTest, RefusesWhatItDoesNotBuildAndBadInputs) {
   const NoisyPair c = MakeNoisyPair(3.0, 2);
-  GravityBatchOptions spatial;
-  spatial.batch.free_z = true;
-  EXPECT_NE(GravityMessage(c, spatial).find("planar motion only"), std::string::npos);
   GravityBatchOptions least;
   least.family = GravityFamily::kLeastMoving;
   EXPECT_NE(GravityMessage(c, least).find("family = prior"), std::string::npos);

@@ -45,8 +45,8 @@ TEST(MechanismsTest, EveryEstimatorRecoversTheVectorInThreeDimensionsOnRigidData
   const Vec3 truth = result.recording.true_r->front();
   EXPECT_GT(std::abs(truth.z()), 0.01);
   EXPECT_NEAR(result.estimates.Get(Method::kSom).r[0].z(), truth.z(), 1e-4);  // measured 2e-5 m
-  // The two-sensor methods need a second IMU, and the planar-only ones (gravity_batch) refuse
-  // 3-D motion: empty, with the reason.
+  // The two-sensor methods need a second IMU (and a method built for the plane alone,
+  // three_d false, would refuse 3-D motion): empty, with the reason.
   for (const MethodRun& e : result.estimates.runs) {
     EXPECT_EQ(Info(e.method).two_sensor() || !Info(e.method).three_d, !e.error.empty())
         << Info(e.method).name;
@@ -150,8 +150,47 @@ TEST(MechanismsTest, TheTwoSensorBatchFollowsTheStaOfBothSensors) {
   EXPECT_LT(vector_form.proximal->rmse_mm, batch->proximal->rmse_mm);
 }
 
+TEST(MechanismsTest, OnTheArmTheTwoSensorMethodsFollowTheStaOfBothSensorsIn3D) {
+  // The arm (sim/arm.h): the elbow accelerates in 3-D (RMS 9.4 m/s^2), case 4's STA on both IMUs
+  // (each sliding along its link and turning about its z_b), the default noise, prepared at
+  // 15 Hz, every component observable and scored. Measured (distal / proximal, mm): the
+  // one-sensor methods 248-489 on the distal vector; the two-sensor SOM 26.5 / 23.4, the batch
+  // 3.01 / 2.92, the vector form with the sensors' relative rotation (two_sensor_gravity_batch,
+  // (GB10)) 1.52 / 1.38. The STA's RMS is 24.8 mm, and what the data leave to the prior, (C4)'s
+  // common world path, 24.1 mm: the prior picks near the truth because case 4's STA is slower
+  // than the motion, not because the data decide it.
+  sim::Scenario scenario(sim::PaperCase("4"));
+  scenario.mechanism = sim::Mechanism::kArm;
+  EstimatorOptions options = AllMethods(scenario);
+  options.prep.cutoff_hz = 15.0;
+  const CaseResult result = RunSimulatedCase(scenario, options, 1);
+  ASSERT_TRUE(result.proximal.has_value());
+  EXPECT_TRUE(result.estimates.observability.observable.full());
+  EXPECT_NEAR(result.joint_acceleration_rms_m_s2, 9.39, 0.05);
+  for (const MethodRun& e : result.estimates.runs) EXPECT_TRUE(e.error.empty()) << e.error;
+  ASSERT_TRUE(result.scores.sta.has_value());
+  EXPECT_GT(result.scores.sta->confounded_mm, 10.0);
+  for (Method m :
+       {Method::kSfo, Method::kSom, Method::kWindowedSom, Method::kBatch, Method::kGravityBatch}) {
+    EXPECT_GT(Rmse(result.scores, m), 50.0) << Info(m).name;
+  }
+  const MethodScore& som = result.scores.Get(Method::kTwoSensorSom);
+  const MethodScore& batch = result.scores.Get(Method::kTwoSensorBatch);
+  const MethodScore& vector_form = result.scores.Get(Method::kTwoSensorGravityBatch);
+  ASSERT_TRUE(som.proximal && batch.proximal && vector_form.proximal);
+  EXPECT_GT(som.score.rmse_mm, 10.0);
+  EXPECT_GT(som.proximal->rmse_mm, 10.0);
+  EXPECT_LT(batch.score.rmse_mm, 5.0);
+  EXPECT_LT(batch.proximal->rmse_mm, 5.0);
+  EXPECT_LT(vector_form.score.rmse_mm, batch.score.rmse_mm);
+  EXPECT_LT(vector_form.proximal->rmse_mm, batch.proximal->rmse_mm);
+  EXPECT_LT(vector_form.score.rmse_mm, 2.5);
+  EXPECT_LT(vector_form.proximal->rmse_mm, 2.5);
+}
+
 TEST(MechanismsTest, SimulatedCasesAreReproducibleAndSeedDependent) {
-  for (sim::Mechanism mechanism : {sim::Mechanism::kSpherical, sim::Mechanism::kDoublePendulum}) {
+  for (sim::Mechanism mechanism :
+       {sim::Mechanism::kSpherical, sim::Mechanism::kDoublePendulum, sim::Mechanism::kArm}) {
     sim::Scenario scenario(sim::PaperCase("4"));
     scenario.mechanism = mechanism;
     scenario.errors.jitter_s = 1e-4;

@@ -63,15 +63,17 @@ MethodRun RunBoth(const MethodContext& c) {
   return run;
 }
 
-// (GB8) started from the pair: the sensors' relative angle from both gyros. Planar only
-// (three_d false: the runner refuses it in 3-D); the family option is the one-sensor
-// gravity_batch's (with two sensors the prior picks the member).
+// (GB8), or (GB10) in 3-D, started from the pair: the sensors' relative angle (rotation) from
+// both gyros; the family option is the one-sensor gravity_batch's (with two sensors the prior
+// picks the member). The biases: about the hinge's axis in the plane (signed), their
+// magnitudes in 3-D.
 MethodRun RunVectorForm(const MethodContext& c) {
   const estimate::TwoSensorSomResult pair = ConstantPair(c);
+  const bool full = c.observability.observable.full();
   estimate::GravityBatchOptions options = c.options.gravity_batch;
   options.batch = c.options.batch;
   options.batch.preparation = c.options.prep;
-  options.batch.free_z = false;
+  options.batch.free_z = full;
   options.family = estimate::GravityFamily::kPrior;
   const std::size_t n = c.frames.size();
   estimate::GravityBatchResult result = estimate::RunTwoSensorGravityBatch(
@@ -81,9 +83,10 @@ MethodRun RunVectorForm(const MethodContext& c) {
   MethodRun run;
   run.r = std::move(result.r);
   run.r_proximal = std::move(result.r_proximal);
+  auto bias = [full](const Vec3& b) { return kDeg * (full ? b.norm() : b.z()); };
   run.settings = {result.bandwidth_hz, static_cast<double>(result.prior_order),
-                  kDeg * result.tilt_sd_rad, kDeg * result.gyro_bias_rad_s.z(),
-                  kDeg * result.proximal_gyro_bias_rad_s.z()};
+                  kDeg * result.tilt_sd_rad, bias(result.gyro_bias_rad_s),
+                  bias(result.proximal_gyro_bias_rad_s)};
   if (result.tilt_poorly_determined) {
     std::ostringstream out;
     out << "the sensors' initial relative angle is poorly determined: its standard deviation is "
@@ -135,7 +138,6 @@ MethodEntry TwoSensorGravityBatch() {
   info.settings = {"bandwidth_hz", "prior_order", "angle_sd_deg", "gyro_bias_deg_s",
                    "proximal_gyro_bias_deg_s"};
   info.options = "batch, gravity_batch (but family), prep";
-  info.three_d = false;
   return {info, RunVectorForm};
 }
 
