@@ -257,27 +257,11 @@ std::string ArmSimulation::Validate() const {
 
 SensorPair SimulateArm(const ArmSimulation& params, std::uint64_t seed) {
   ThrowIfInvalid(params.Validate());
-  const std::vector<double> nominal = UniformTimes(params.duration_s, params.sample_rate_hz);
-  const std::uint64_t seeds[2] = {DeriveSeed(seed, "proximal"), DeriveSeed(seed, "distal")};
-  auto truth_at_instants = [&](std::uint64_t sensor_seed) {
+  return MeasureSensorPair(params, seed, [&params](const std::vector<double>& instants) {
     return ArmTruth(params.arm, params.proximal, params.distal,
-                    IntegrateSpherical(params.arm.upper,
-                                       SampleInstants(params.duration_s, params.sample_rate_hz,
-                                                      params.errors, sensor_seed),
-                                       params.integrator),
+                    IntegrateSpherical(params.arm.upper, instants, params.integrator),
                     params.sample_rate_hz);
-  };
-  SensorPair pair = truth_at_instants(seeds[0]);
-  if (params.errors.jitter_s != 0.0) {  // the distal sensor samples at its own instants
-    SensorPair distal = truth_at_instants(seeds[1]);
-    pair.distal = std::move(distal.distal);
-    pair.distal_alpha = std::move(distal.distal_alpha);
-  }
-  pair.proximal.t = nominal;
-  pair.distal.t = nominal;
-  MeasureTruth(params.noise, params.errors, seeds[0], &pair.proximal);
-  MeasureTruth(params.noise, params.errors, seeds[1], &pair.distal);
-  return pair;
+  });
 }
 
 }  // namespace jcsweep::sim

@@ -353,30 +353,37 @@ std::string DoublePendulumSimulation::Validate() const {
   return Measurement::Validate();
 }
 
-SensorPair SimulateDoublePendulum(const DoublePendulumSimulation& params, std::uint64_t seed) {
-  ThrowIfInvalid(params.Validate());
-  const std::vector<double> nominal = UniformTimes(params.duration_s, params.sample_rate_hz);
+SensorPair MeasureSensorPair(
+    const Measurement& measurement, std::uint64_t seed,
+    const std::function<SensorPair(const std::vector<double>&)>& truth_at) {
+  const std::vector<double> nominal =
+      UniformTimes(measurement.duration_s, measurement.sample_rate_hz);
   const std::uint64_t seeds[2] = {DeriveSeed(seed, "proximal"), DeriveSeed(seed, "distal")};
-  auto truth_at_instants = [&](std::uint64_t sensor_seed) {
-    return DoublePendulumTruth(
-        params.pendulum, params.mount,
-        IntegrateMountedDoublePendulum(
-            params.pendulum, params.mount,
-            SampleInstants(params.duration_s, params.sample_rate_hz, params.errors, sensor_seed),
-            params.integrator),
-        params.sample_rate_hz);
+  auto instants = [&](std::uint64_t sensor_seed) {
+    return SampleInstants(measurement.duration_s, measurement.sample_rate_hz, measurement.errors,
+                          sensor_seed);
   };
-  SensorPair pair = truth_at_instants(seeds[0]);
-  if (params.errors.jitter_s != 0.0) {  // the distal sensor samples at its own instants
-    SensorPair distal = truth_at_instants(seeds[1]);
+  SensorPair pair = truth_at(instants(seeds[0]));
+  if (measurement.errors.jitter_s != 0.0) {  // the distal sensor samples at its own instants
+    SensorPair distal = truth_at(instants(seeds[1]));
     pair.distal = std::move(distal.distal);
     pair.distal_alpha = std::move(distal.distal_alpha);
   }
   pair.proximal.t = nominal;
   pair.distal.t = nominal;
-  MeasureTruth(params.noise, params.errors, seeds[0], &pair.proximal);
-  MeasureTruth(params.noise, params.errors, seeds[1], &pair.distal);
+  MeasureTruth(measurement.noise, measurement.errors, seeds[0], &pair.proximal);
+  MeasureTruth(measurement.noise, measurement.errors, seeds[1], &pair.distal);
   return pair;
+}
+
+SensorPair SimulateDoublePendulum(const DoublePendulumSimulation& params, std::uint64_t seed) {
+  ThrowIfInvalid(params.Validate());
+  return MeasureSensorPair(params, seed, [&params](const std::vector<double>& instants) {
+    return DoublePendulumTruth(
+        params.pendulum, params.mount,
+        IntegrateMountedDoublePendulum(params.pendulum, params.mount, instants, params.integrator),
+        params.sample_rate_hz);
+  });
 }
 
 }  // namespace jcsweep::sim

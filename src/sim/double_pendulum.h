@@ -63,6 +63,8 @@
 #ifndef JCSWEEP_SIM_DOUBLE_PENDULUM_H_
 #define JCSWEEP_SIM_DOUBLE_PENDULUM_H_
 
+#include <cstdint>
+#include <functional>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -194,6 +196,14 @@ struct SensorPair {
 // that carries an IMU over half its mount's distance from the elbow (CheckWobbleReach).
 SensorPair DoublePendulumTruth(const DoublePendulumParams& params, const TwoSensorMount& mount,
                                const DoublePendulumTrajectory& trajectory, double sample_rate_hz);
+
+// What SimulateDoublePendulum and sim/arm.h's SimulateArm share: both sensors' noise-free pair
+// from truth_at(instants) (the mechanism integrated at those instants) at the proximal sensor's
+// SampleInstants, the distal one's replaced by a second pair at its own instants when the
+// sampling jitters, both stamped with the nominal grid and measured (MeasureTruth) from
+// DeriveSeed(seed, "proximal") and DeriveSeed(seed, "distal").
+SensorPair MeasureSensorPair(const Measurement& measurement, std::uint64_t seed,
+                             const std::function<SensorPair(const std::vector<double>&)>& truth_at);
 
 // A simulated two-sensor case: the double pendulum, the two mounts, the
 // sample grid, and each sensor's noise and errors (the same model for both,

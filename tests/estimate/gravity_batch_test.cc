@@ -214,14 +214,14 @@ TEST(GravityBatchTest, ResidualIsGravityPlusForceLessTheKinematicAcceleration) {
                                            r_dot, r_ddot);
     };
     std::vector<Eigen::Matrix3d> q0, q1;
+    Eigen::Matrix3d start = Eigen::Matrix3d::Identity();  // R_01(t_0) = Exp(delta) C_s
     if (kind == Kind::kSpatialPair) {
       gravity::Propagate(c.prepared, c.theta.segment<3>(3), q0, nullptr);
       gravity::Propagate(c.second, c.theta.segment<3>(6), q1, nullptr);
+      const Vec3 delta = c.theta.head<3>();
+      start = Eigen::AngleAxisd(delta.norm(), delta.normalized()).toRotationMatrix() *
+              RelativeStartOfCase();
     }
-    const Eigen::Matrix3d start =
-        Eigen::AngleAxisd(c.theta.head<3>().norm(), c.theta.head<3>().normalized())
-            .toRotationMatrix() *
-        RelativeStartOfCase();
     double worst = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
       Vec3 expected = Vec3::Zero();
