@@ -50,6 +50,26 @@ struct Recording {
   std::size_t size() const { return t.size(); }
 };
 
+// A simulator's recording before it is filled in: the sample times, and room for
+// the readings and both truths at each of them.
+inline Recording TruthRecording(const std::vector<double>& t, double sample_rate_hz) {
+  Recording rec;
+  rec.sample_rate_hz = sample_rate_hz;
+  rec.t = t;
+  rec.acc.resize(t.size());
+  rec.gyr.resize(t.size());
+  rec.true_r.emplace(t.size());
+  rec.true_orientation.emplace(t.size());
+  return rec;
+}
+
+// q or -q, one orientation: the one nearer previous, so that a series of them
+// stays continuous (for interpolation and differences).
+inline Eigen::Quaterniond SignContinuous(const Eigen::Quaterniond& previous,
+                                         const Eigen::Quaterniond& q) {
+  return previous.dot(q) < 0.0 ? Eigen::Quaterniond(-q.coeffs()) : q;
+}
+
 // A recording after preparation: low-passed f and omega, and alpha, the
 // analytic derivative of a spline through the low-passed omega.
 struct PreparedRecording {

@@ -238,9 +238,7 @@ class Reader {
                               ", not a unit quaternion (|norm - 1| <= 1e-06)");
       }
       // q and -q are one orientation: keep the series continuous for resampling.
-      orientation_.push_back(!orientation_.empty() && orientation_.back().dot(q) < 0.0
-                                 ? Eigen::Quaterniond(-q.coeffs())
-                                 : q);
+      orientation_.push_back(orientation_.empty() ? q : SignContinuous(orientation_.back(), q));
     }
     t_.push_back(v[0]);
     acc_.emplace_back(v[1], v[2], v[3]);

@@ -67,26 +67,14 @@ std::string ValidateArmSensor(const char* name, const SphericalSensorParams& sen
   return out.str();
 }
 
-Recording EmptyRecording(const std::vector<double>& t, double sample_rate_hz) {
-  Recording rec;
-  rec.sample_rate_hz = sample_rate_hz;
-  rec.t = t;
-  rec.acc.resize(t.size());
-  rec.gyr.resize(t.size());
-  rec.true_r.emplace(t.size());
-  rec.true_orientation.emplace(t.size());
-  return rec;
-}
-
 void FillSample(const SphericalSensorState& s, std::size_t i, Recording& rec, Series3& alpha) {
   rec.acc[i] = s.f;
   rec.gyr[i] = s.omega;
   (*rec.true_r)[i] = s.r;
   alpha[i] = s.alpha;
-  // q and -q are one orientation: the sign that keeps the series continuous.
   const Eigen::Quaterniond q = Eigen::Quaterniond(s.orientation).normalized();
   std::vector<Eigen::Quaterniond>& series = *rec.true_orientation;
-  series[i] = i > 0 && series[i - 1].dot(q) < 0.0 ? Eigen::Quaterniond(-q.coeffs()) : q;
+  series[i] = i > 0 ? SignContinuous(series[i - 1], q) : q;
 }
 
 }  // namespace
@@ -233,8 +221,8 @@ SensorPair ArmTruth(const ArmParams& arm, const SphericalSensorParams& proximal,
   }
 
   SensorPair pair;
-  pair.proximal = EmptyRecording(trajectory.t, sample_rate_hz);
-  pair.distal = EmptyRecording(trajectory.t, sample_rate_hz);
+  pair.proximal = TruthRecording(trajectory.t, sample_rate_hz);
+  pair.distal = TruthRecording(trajectory.t, sample_rate_hz);
   pair.proximal_alpha.resize(n);
   pair.distal_alpha.resize(n);
   pair.elbow_acc.resize(n);

@@ -98,17 +98,6 @@ WobbleState WobbleSampleAt(const std::vector<WobbleState>& states, std::size_t i
   return states.empty() ? WobbleState{} : states[i];
 }
 
-Recording EmptyRecording(const std::vector<double>& t, double sample_rate_hz) {
-  Recording rec;
-  rec.sample_rate_hz = sample_rate_hz;
-  rec.t = t;
-  rec.acc.resize(t.size());
-  rec.gyr.resize(t.size());
-  rec.true_r.emplace(t.size());
-  rec.true_orientation.emplace(t.size());
-  return rec;
-}
-
 }  // namespace
 
 std::string DoublePendulumParams::Validate() const {
@@ -329,8 +318,8 @@ SensorPair DoublePendulumTruth(const DoublePendulumParams& params, const TwoSens
   }
 
   SensorPair pair;
-  pair.proximal = EmptyRecording(trajectory.t, sample_rate_hz);
-  pair.distal = EmptyRecording(trajectory.t, sample_rate_hz);
+  pair.proximal = TruthRecording(trajectory.t, sample_rate_hz);
+  pair.distal = TruthRecording(trajectory.t, sample_rate_hz);
   pair.proximal_alpha.resize(n);
   pair.distal_alpha.resize(n);
   pair.elbow_acc.resize(n);

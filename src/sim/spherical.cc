@@ -382,13 +382,7 @@ Recording SphericalTruthRecording(const SphericalPendulumParams& pendulum,
                                 " trajectory samples for " + std::to_string(nominal_t.size()) +
                                 " sample times");
   }
-  Recording rec;
-  rec.sample_rate_hz = sample_rate_hz;
-  rec.t = nominal_t;
-  rec.acc.resize(n);
-  rec.gyr.resize(n);
-  rec.true_r.emplace(n);
-  rec.true_orientation.emplace(n);
+  Recording rec = TruthRecording(nominal_t, sample_rate_hz);
   for (std::size_t i = 0; i < n; ++i) {
     const SphericalSensorState s = EvaluateSphericalSensor(
         sensor, pendulum.gravity_m_s2, trajectory.t[i], trajectory.rotation[i],
@@ -399,10 +393,8 @@ Recording SphericalTruthRecording(const SphericalPendulumParams& pendulum,
     rec.acc[i] = s.f;
     rec.gyr[i] = s.omega;
     (*rec.true_r)[i] = s.r;
-    // q and -q are one orientation: the sign that keeps the series continuous.
     const Quaterniond q = Quaterniond(s.orientation).normalized();
-    (*rec.true_orientation)[i] =
-        i > 0 && (*rec.true_orientation)[i - 1].dot(q) < 0.0 ? Quaterniond(-q.coeffs()) : q;
+    (*rec.true_orientation)[i] = i > 0 ? SignContinuous((*rec.true_orientation)[i - 1], q) : q;
   }
   return rec;
 }

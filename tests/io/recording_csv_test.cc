@@ -136,7 +136,9 @@ TEST(RecordingCsvTest, OrientationSignsAreMadeContinuousAndResampledToUnitQuater
     const Eigen::Quaterniond& q = (*rec.true_orientation)[k];
     worst_unit = std::max(worst_unit, std::abs(q.norm() - 1.0));
     worst_angle = std::max(worst_angle, q.angularDistance(Swinging(rec.t[k])));
-    if (k > 0) EXPECT_GT(q.dot((*rec.true_orientation)[k - 1]), 0.0) << k;
+    if (k > 0) {
+      EXPECT_GT(q.dot((*rec.true_orientation)[k - 1]), 0.0) << k;
+    }
   }
   EXPECT_LT(worst_unit, 1e-12);
   EXPECT_LT(worst_angle, 1e-6);
