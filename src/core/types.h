@@ -24,6 +24,8 @@ namespace jcsweep {
 
 using Vec3 = Eigen::Vector3d;
 using Series3 = std::vector<Vec3>;
+// One 3 x 3 matrix per frame: an estimate's covariance, m^2, in its sensor's frame.
+using CovarianceSeries = std::vector<Eigen::Matrix3d>;
 
 // An IMU recording on a uniform time grid, t[i] = t[0] + i / sample_rate_hz.
 // acc is the accelerometer's specific force (acceleration minus gravity) and

@@ -8,6 +8,7 @@
 
 #include "core/errors.h"
 #include "estimate/diagnostics.h"
+#include "estimate/fit_covariance.h"
 #include "estimate/som_internal.h"
 
 namespace jcsweep::estimate {
@@ -103,6 +104,22 @@ SomResult RunSom(std::span<const Frame> frames, double gravity_m_s2, const SomOp
   result.termination = ceres::TerminationTypeToString(summary.termination_type);
   if (!summary.IsSolutionUsable() || !result.r.allFinite()) {
     throw RunFailure("SOM failed: " + summary.message);
+  }
+  // (F1) over the free coordinates, from (S1)'s rows at r_SOM.
+  const int free = options.fix_z ? 2 : 3;
+  Eigen::MatrixXd jacobian(frames.size(), free);
+  Eigen::VectorXd residuals(frames.size());
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const double w = weights.empty() ? 1.0 : weights[k];
+    Vec3 gradient;
+    residuals[k] = w * Eq2Residual(frames[k], result.r, gravity_m_s2, &gradient);
+    jacobian.row(k) = w * gradient.head(free).transpose();
+  }
+  const FitCovariance covariance = LeastSquaresCovariance(jacobian, residuals);
+  result.covariance_bandwidth = covariance.bandwidth;
+  if (covariance.ok) {
+    result.covariance.setZero();
+    result.covariance.topLeftCorner(free, free) = covariance.covariance;
   }
   return result;
 }

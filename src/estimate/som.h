@@ -11,6 +11,11 @@
 // it and an unconstrained solve lets Z wander metres away; jcsweep holds Z
 // fixed at the initial value (a Ceres SubsetManifold) unless fix_z is off.
 //
+// Its covariance: the HAC sandwich of estimate/fit_covariance.h (F1)-(F2) at
+// r_SOM over the free coordinates (X and Y with fix_z), since the prepared
+// frames' residuals are correlated over many frames. With fix_z, Z's row and
+// column are 0: Z is held, not estimated.
+//
 // Usage:
 //
 //   SomOptions options;                       // Z held at options.initial.z()
@@ -19,6 +24,7 @@
 #ifndef JCSWEEP_ESTIMATE_SOM_H_
 #define JCSWEEP_ESTIMATE_SOM_H_
 
+#include <limits>
 #include <span>
 #include <string>
 #include <string_view>
@@ -53,6 +59,9 @@ struct SomResult {
   double final_cost = 0.0;  // 1/2 sum e_k^2, (m/s^2)^2
   bool converged = false;   // Ceres reported CONVERGENCE
   std::string termination;  // Ceres' termination type, as text
+  // The covariance of r (fit_covariance.h (F1)), m^2; NaN when the frames do not fix r.
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double covariance_bandwidth = 0.0;  // its Bartlett bandwidth (F2), frames
 };
 
 // g in m/s^2. weights: w_k of (S1), one residual multiplier per frame

@@ -38,28 +38,49 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 struct SensorView {
   PreparedRecording prepared;  // turned when `turned`
   std::vector<estimate::Frame> frames;
+  // Prepared at the raised cutoff (EstimatorOptions::interval_cutoff_scale) and turned
+  // alike; empty when the preparation's share is off.
+  PreparedRecording check;
+  std::vector<estimate::Frame> check_frames;
   estimate::Observability observability;
   bool turned = false;
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // R: turned frame -> sensor frame
 };
+
+// The cutoff of SensorView::check: options' times the scale, at most 0.45 fs; 0 when the
+// share is off or that is no higher than the cutoff itself.
+double CheckCutoff(const EstimatorOptions& options, double sample_rate_hz) {
+  const double cutoff =
+      std::min(options.interval_cutoff_scale * options.prep.cutoff_hz, 0.45 * sample_rate_hz);
+  return cutoff > options.prep.cutoff_hz ? cutoff : 0.0;
+}
 
 SensorView ViewSensor(const Recording& recording, const EstimatorOptions& options) {
   SensorView view;
   view.prepared = prep::Prepare(recording, options.prep);
   view.frames = estimate::MakeFrames(view.prepared);
   view.observability = estimate::ResolveObservability(options.observability, view.frames);
-  const Observable& o = view.observability.observable;
-  if (o.full() || o.about_z()) return view;
-  view.turned = true;
-  view.rotation =
-      Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), o.unobservable).toRotationMatrix();
-  const Eigen::Matrix3d rt = view.rotation.transpose();
-  for (std::size_t i = 0; i < view.prepared.size(); ++i) {
-    view.prepared.f[i] = rt * view.prepared.f[i];
-    view.prepared.omega[i] = rt * view.prepared.omega[i];
-    view.prepared.alpha[i] = rt * view.prepared.alpha[i];
+  if (const double cutoff = CheckCutoff(options, recording.sample_rate_hz); cutoff > 0.0) {
+    prep::PrepOptions raised = options.prep;
+    raised.cutoff_hz = cutoff;
+    view.check = prep::Prepare(recording, raised);
   }
-  view.frames = estimate::MakeFrames(view.prepared);
+  const Observable& o = view.observability.observable;
+  if (!o.full() && !o.about_z()) {
+    view.turned = true;
+    view.rotation =
+        Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), o.unobservable).toRotationMatrix();
+    const Eigen::Matrix3d rt = view.rotation.transpose();
+    for (PreparedRecording* p : {&view.prepared, &view.check}) {
+      for (std::size_t i = 0; i < p->size(); ++i) {
+        p->f[i] = rt * p->f[i];
+        p->omega[i] = rt * p->omega[i];
+        p->alpha[i] = rt * p->alpha[i];
+      }
+    }
+    view.frames = estimate::MakeFrames(view.prepared);
+  }
+  if (!view.check.t.empty()) view.check_frames = estimate::MakeFrames(view.check);
   return view;
 }
 
@@ -75,7 +96,11 @@ void TurnBack(const Eigen::Matrix3d* distal, const Eigen::Matrix3d* proximal, Es
     turn(distal, run.r);
     turn(proximal, run.r_proximal);
     if (distal == nullptr) continue;
-    if (run.som) run.som->r = *distal * run.som->r;
+    for (Eigen::Matrix3d& c : run.covariance) c = *distal * c * distal->transpose();
+    if (run.som) {
+      run.som->r = *distal * run.som->r;
+      run.som->covariance = *distal * run.som->covariance * distal->transpose();
+    }
     if (run.vmm) run.vmm->start = *distal * run.vmm->start;
   }
   if (distal != nullptr) {
@@ -152,8 +177,17 @@ Estimates RunOnPrepared(const SensorView& view, const SecondSensor* second,
   if (second != nullptr) out.proximal_observability = second->observability;
   std::vector<MethodRun>& runs = out.runs;
   auto context = [&](const MethodRun* unscreened) {
-    return MethodContext{view.prepared,     view.frames,        options, options.gravity_m_s2,
-                         out.observability, out.screen.weights, second,  runs,
+    const bool check = !view.check_frames.empty();
+    return MethodContext{view.prepared,
+                         view.frames,
+                         options,
+                         options.gravity_m_s2,
+                         out.observability,
+                         out.screen.weights,
+                         check ? &view.check : nullptr,
+                         check ? &view.check_frames : nullptr,
+                         second,
+                         runs,
                          unscreened};
   };
   for (Method method : RunOrder(options.methods)) {
@@ -256,30 +290,36 @@ Scores ScoreEstimates(const Estimates& estimates, const Series3& truth,
   Scores scores;
   for (const MethodRun& run : estimates.runs) {
     if (!Info(run.method).scored) continue;
-    scores.methods.push_back({run.method, {}, {}, run.settings, run.error});
+    scores.methods.push_back({run.method, {}, {}, {}, run.settings, run.error});
   }
   // The frames scored: all of them, or those that are not gaps.
-  std::function<Series3(const Series3&)> pick = [](const Series3& s) { return s; };
+  std::vector<std::size_t> kept;
   if (estimates.screen.gapped) {
-    std::vector<std::size_t> kept;
     const auto& diagnostics = estimates.screen.frames.diagnostics;
     for (std::size_t i = 0; i < truth.size() && i < diagnostics.size(); ++i) {
       if (diagnostics[i].viable) kept.push_back(i);
     }
     if (kept.empty()) return scores;  // every frame a gap: NaN scores over 0 frames
-    pick = [kept](const Series3& series) {
-      Series3 out;
-      out.reserve(kept.size());
-      for (std::size_t i : kept) out.push_back(i < series.size() ? series[i] : Vec3::Constant(NAN));
-      return out;
-    };
   }
+  const auto pick_from = [&]<typename Series>(const Series& series, const auto& missing) {
+    if (!estimates.screen.gapped) return series;
+    Series out;
+    out.reserve(kept.size());
+    for (std::size_t i : kept) out.push_back(i < series.size() ? series[i] : missing);
+    return out;
+  };
+  const auto pick = [&](const Series3& series) { return pick_from(series, Vec3::Constant(NAN)); };
   const Series3 kept_truth = pick(truth);
   const Observable& observable = estimates.observability.observable;
   const Series3 kept_proximal_truth = proximal_truth != nullptr ? pick(*proximal_truth) : Series3{};
   for (MethodScore& m : scores.methods) {
     const MethodRun& run = estimates.Get(m.method);
     m.score = score::ScoreSeries(pick(run.r), kept_truth, observable);
+    if (!run.covariance.empty()) {
+      m.intervals = score::ScoreIntervals(pick(run.r),
+                                          pick_from(run.covariance, Eigen::Matrix3d::Constant(NAN)),
+                                          kept_truth, observable);
+    }
     if (!run.r_proximal.empty() && proximal_truth != nullptr) {
       m.proximal = score::ScoreSeries(pick(run.r_proximal), kept_proximal_truth,
                                       estimates.proximal_observability

@@ -50,6 +50,7 @@
 #include "pipeline/methods.h"
 #include "prep/prepare.h"
 #include "score/confound.h"
+#include "score/intervals.h"
 #include "score/score.h"
 #include "sim/imu.h"
 #include "sim/scenario.h"
@@ -100,6 +101,9 @@ struct MethodScore {
   Method method = Method::kSfo;
   score::Score score;                    // of r (the distal sensor's, for two sensors)
   std::optional<score::Score> proximal;  // two-sensor methods: of r_proximal
+  // Of r's stated uncertainty (score/intervals.h), where the method stated one
+  // (MethodRun::covariance); nullopt otherwise, and where it failed.
+  std::optional<score::IntervalScore> intervals;
   // The run's settings and error, copied, so that a table of scores needs
   // nothing else (report/score_columns.h).
   std::vector<double> settings;

@@ -202,6 +202,11 @@ std::string EstimatorOptions::Validate(double sample_rate_hz) const {
     return "gravity_batch tilt standard-deviation limit must be finite and > 0 rad, got " +
            std::to_string(gravity_batch.tilt_sd_limit_rad);
   }
+  if (!(interval_cutoff_scale == 0.0 ||
+        (interval_cutoff_scale > 1.0 && interval_cutoff_scale <= 10.0))) {
+    return "interval cutoff scale must be 0 (off) or in (1, 10], got " +
+           std::to_string(interval_cutoff_scale);
+  }
   for (Method m : methods) {
     const MethodInfo& info = Info(m);
     if (!info.scored) return "'" + std::string(info.name) + "' is a stage, not a method to select";

@@ -49,6 +49,25 @@
 // it needs before SFO has run, while the SOM that is scored and that
 // windowed SOM starts from is the screened one.
 //
+// Intervals. A method that states its uncertainty (MethodInfo::intervals; SOM
+// so far) fills MethodRun::covariance per frame with two parts:
+// - sampling: what the residuals' spread implies, from its own fit (SOM: the
+//   HAC sandwich of estimate/fit_covariance.h, which counts the prepared
+//   data's correlation over many frames);
+// - the preparation's share: the data are prepared once more with the
+//   low-pass cutoff raised (EstimatorOptions::interval_cutoff_scale, 1.5:
+//   6 -> 9 Hz), the method is solved there again from its estimate, and the
+//   shift delta is added as delta delta^T. The low-pass's bias on the motion's
+//   own harmonics falls steeply with the cutoff (SOM on the rigid paper case
+//   1 without noise: 0.76 mm at 4 Hz, 0.052 mm at 6 Hz, 0.005 mm at 10 Hz),
+//   so delta measures most of the bias at the cutoff used, which no spread of
+//   the residuals shows. Without the share SOM's region covered none of 50
+//   runs of case 1 at 0.3 x the paper's noise; with it 0.90 of 200 at 3 x
+//   (tests/pipeline/stated_uncertainty_test.cc).
+// score/intervals.h scores the covariance against the truth (coverage95,
+// z_rms), and its <name>_sd_mm, _coverage95 and _z_rms columns follow
+// (report/score_columns.h).
+//
 // Why VMM is an entry of its own (a stage: scored = false): it has its own
 // result that the reports print (IC_VMM, its iterations and evaluations in
 // table1.csv and results.csv), its own time column and its own dependency
@@ -67,11 +86,14 @@
 //      first line names it (tests/layering checks every unit has one).
 //   3. methods.cc: its entry in Registry()'s list, where its columns should
 //      go (registry order is column order).
-//   4. Its options, if it has any: a field of EstimatorOptions (below)
+//   4. If it states its uncertainty: intervals = true in its entry, and its
+//      Run fills MethodRun::covariance ("Intervals" above).
+//   5. Its options, if it has any: a field of EstimatorOptions (below)
 //      checked in EstimatorOptions::Validate, and a sweep parameter in
 //      sweep/spec.cc's table if a sweep should vary it.
 // Nothing else changes: table1.csv, results.csv, summary.csv and estimate's
-// summary.csv get its <foo>_rmse_mm, _r_x, _r_y (_r_z), _<setting> and
+// summary.csv get its <foo>_rmse_mm, _r_x, _r_y (_r_z), (_sd_mm, _coverage95,
+// _z_rms), _<setting> and
 // time_foo_s columns (report/score_columns.h), estimate.csv and case_<C>.csv
 // its series, the figures a line with its label (sweep plots: the next
 // palette colour; Table 1 figures: the default further-method style), the
@@ -145,6 +167,11 @@ struct EstimatorOptions {
   estimate::BatchOptions batch;
   // gravity_batch.batch is replaced by `batch` (its preparation by `prep`).
   estimate::GravityBatchOptions gravity_batch;
+  // The preparation's share of a stated uncertainty (MethodInfo::intervals): the data are
+  // prepared a second time with the low-pass cutoff times this (at most 0.45 fs), and the
+  // shift that makes in the estimate is added to its covariance ("Intervals" above). 0 leaves
+  // the share out; else in (1, 10].
+  double interval_cutoff_scale = 1.5;
 
   // "" when valid, else what is wrong.
   std::string Validate(double sample_rate_hz) const;
@@ -166,6 +193,7 @@ struct MethodInfo {
   bool provides_screen = false;      // its run carries the per-frame pass (MethodRun::frames)
   bool rerun_when_screened = false;  // runs unweighted first, again once there are weights
   bool constant = false;             // one vector for the recording: its series gets no gaps (kGap)
+  bool intervals = false;            // states its uncertainty (MethodRun::covariance)
   // What it chooses from the data, as column suffixes ("bandwidth_hz",
   // "window_s"): MethodRun::settings holds the values in this order.
   std::vector<std::string_view> settings = {};
@@ -192,7 +220,10 @@ struct MethodRun {
   // when the method could not estimate.
   Series3 r;
   Series3 r_proximal;  // two-sensor methods: the proximal sensor's vector (r is the distal's)
-  Series3 sd;          // per-frame standard deviation of r where the method has one (none yet)
+  // Per frame, the covariance of r, m^2, in r's frame, where the method states one
+  // (MethodInfo::intervals; empty otherwise): the observable part's (core/observable.h)
+  // entries; along an unobservable direction it is 0 (held, not estimated).
+  CovarianceSeries covariance;
   std::vector<double> settings;  // parallel to MethodInfo::settings; NaN when it failed
   // What the method noted about the data (gravity_batch: a poorly determined tilt); estimate
   // prints each as a warning.
@@ -227,9 +258,13 @@ struct MethodContext {
   double gravity_m_s2;
   const estimate::Observability& observability;  // what the data determine
   const std::vector<double>& frame_weights;      // empty: all 1 (always, before the screen)
-  const SecondSensor* second;                    // null without a second IMU
-  const std::vector<MethodRun>& earlier;         // the runs so far, in run order
-  const MethodRun* unscreened;                   // a rerun's first, unweighted run; else null
+  // The same sensor prepared with the cutoff raised (EstimatorOptions::interval_cutoff_scale)
+  // and turned as `prepared` is; null when the preparation's share is off.
+  const PreparedRecording* check_prepared;
+  const std::vector<estimate::Frame>* check_frames;
+  const SecondSensor* second;             // null without a second IMU
+  const std::vector<MethodRun>& earlier;  // the runs so far, in run order
+  const MethodRun* unscreened;            // a rerun's first, unweighted run; else null
 
   // One of `earlier`; throws std::logic_error when it has not run (a need
   // that was not declared).

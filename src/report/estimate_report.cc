@@ -127,20 +127,28 @@ std::vector<const pipeline::MethodRun*> SeriesRuns(const pipeline::Estimates& es
 std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
                           const pipeline::Estimates& estimates) {
   // Each series' three columns: its name and the vector per frame.
+  // and, for a method that states its uncertainty, the standard deviation of each axis
+  // (<name>_sd_x_mm ...; empty on an axis the data do not determine).
   struct Series {
     std::string name;
     const Series3* r;
+    const CovarianceSeries* covariance;  // null: none
   };
   std::vector<Series> series;
-  if (truth != nullptr) series.push_back({"true", truth});
+  if (truth != nullptr) series.push_back({"true", truth, nullptr});
   for (const pipeline::MethodRun* run : SeriesRuns(estimates)) {
     const std::string name(pipeline::Info(run->method).name);
-    series.push_back({name, &run->r});
-    if (!run->r_proximal.empty()) series.push_back({name + "_proximal", &run->r_proximal});
+    series.push_back({name, &run->r, run->covariance.empty() ? nullptr : &run->covariance});
+    if (!run->r_proximal.empty()) {
+      series.push_back({name + "_proximal", &run->r_proximal, nullptr});
+    }
   }
+  const std::array<bool, 3> observable = estimates.observability.observable.Axes();
   std::vector<std::string> header = {"t"};
   for (const Series& s : series) {
     for (const char* axis : {"x", "y", "z"}) header.push_back(s.name + "_" + axis + "_mm");
+    if (s.covariance == nullptr) continue;
+    for (const char* axis : {"x", "y", "z"}) header.push_back(s.name + "_sd_" + axis + "_mm");
   }
   header.push_back("sfo_residual_m_s2");
   header.push_back("sfo_iterations");
@@ -149,6 +157,10 @@ std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
     std::vector<std::string> row = {Num(t[i], 10)};
     for (const Series& s : series) {
       for (int a = 0; a < 3; ++a) row.push_back(Num(kMm * (*s.r)[i][a], 8));
+      if (s.covariance == nullptr) continue;
+      for (int a = 0; a < 3; ++a) {
+        row.push_back(observable[a] ? Num(kMm * std::sqrt((*s.covariance)[i](a, a)), 6) : "");
+      }
     }
     const estimate::FrameSolution& frame = estimates.screen.frames.frames[i];
     row.push_back(Num(frame.residual_m_s2, 6));

@@ -10,6 +10,9 @@ namespace jcsweep::report {
 namespace {
 
 constexpr const char* kAxes = "xyz";
+// The fields of score::IntervalScore that kIntervalMetrics name, in its order.
+constexpr std::array<double score::IntervalScore::*, kIntervalMetrics.size()> kIntervalFields = {
+    &score::IntervalScore::sd_mm, &score::IntervalScore::coverage95, &score::IntervalScore::z_rms};
 
 }  // namespace
 
@@ -31,6 +34,9 @@ std::vector<std::string> MethodMetrics(pipeline::Method method, const MetricSet&
   const pipeline::MethodInfo& info = pipeline::Info(method);
   std::vector<std::string> metrics = {"rmse_mm", "r_x", "r_y"};
   if (set.r_z) metrics.emplace_back("r_z");
+  if (set.intervals && info.intervals) {
+    for (const std::string_view metric : kIntervalMetrics) metrics.emplace_back(metric);
+  }
   if (set.settings) {
     for (std::string_view setting : info.settings) metrics.emplace_back(setting);
   }
@@ -54,6 +60,13 @@ std::string MetricCell(const pipeline::MethodScore& m, std::string_view metric,
   for (std::size_t i = 0; i < info.settings.size(); ++i) {
     if (metric != info.settings[i]) continue;
     return i < m.settings.size() ? FormatCell(m.settings[i], format) : std::string();
+  }
+  if (info.intervals) {
+    for (std::size_t i = 0; i < std::size(kIntervalMetrics); ++i) {
+      if (metric != kIntervalMetrics[i]) continue;
+      return m.intervals ? FormatCell((*m.intervals).*kIntervalFields[i], format)
+                         : FormatCell(NAN, format);
+    }
   }
   if (metric == "proximal_rmse_mm" && info.two_sensor()) {
     return m.proximal ? FormatCell(m.proximal->rmse_mm, format) : std::string();
@@ -135,6 +148,7 @@ std::string ScoreSummaryCsv(const pipeline::Scores& scores) {
   struct Row {
     std::string method;
     const score::Score* score;
+    const score::IntervalScore* intervals;  // null: none stated
   };
   const CellFormat format{.digits = 6};
   std::vector<Column<Row>> columns = {{"method", [](const Row& r) { return r.method; }}};
@@ -142,13 +156,19 @@ std::string ScoreSummaryCsv(const pipeline::Scores& scores) {
     columns.push_back(
         {metric, [metric, format](const Row& r) { return ScoreCell(*r.score, metric, format); }});
   }
+  for (std::size_t i = 0; i < kIntervalMetrics.size(); ++i) {
+    columns.push_back(
+        {std::string(kIntervalMetrics[i]), [field = kIntervalFields[i], format](const Row& r) {
+           return r.intervals ? FormatCell(r.intervals->*field, format) : std::string();
+         }});
+  }
   columns.push_back({"scored_axes", [](const Row& r) { return r.score->observable.AxesText(); }});
   columns.push_back({"frames", [](const Row& r) { return std::to_string(r.score->num_frames); }});
   io::CsvTable table(Header(columns));
   for (const pipeline::MethodScore& m : scores.methods) {
     const std::string name(pipeline::Info(m.method).name);
-    table.AddRow(Cells(columns, Row{name, &m.score}));
-    if (m.proximal) table.AddRow(Cells(columns, Row{name + "_proximal", &*m.proximal}));
+    table.AddRow(Cells(columns, Row{name, &m.score, m.intervals ? &*m.intervals : nullptr}));
+    if (m.proximal) table.AddRow(Cells(columns, Row{name + "_proximal", &*m.proximal, nullptr}));
   }
   return table.ToString();
 }

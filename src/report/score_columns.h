@@ -8,6 +8,10 @@
 //   <method>_r_x, _r_y, _r_z   Pearson's r of estimate and truth per axis, where the
 //                              paper would report it (ReportedR: defined and p < 0.05),
 //                              else empty; r_z only where a table asks for it (3-D)
+//   <method>_sd_mm, _coverage95, _z_rms
+//                              methods that state their uncertainty (MethodInfo::intervals):
+//                              its size and calibration against the truth (score/intervals.h
+//                              (I1)), empty where it has none
 //   <method>_<setting>         each setting it chose from the data
 //                              (MethodInfo::settings: bandwidth_hz, window_s)
 //   <method>_proximal_rmse_mm  two-sensor methods: the proximal vector's RMSE
@@ -29,6 +33,7 @@
 #ifndef JCSWEEP_REPORT_SCORE_COLUMNS_H_
 #define JCSWEEP_REPORT_SCORE_COLUMNS_H_
 
+#include <array>
 #include <functional>
 #include <optional>
 #include <string>
@@ -55,6 +60,7 @@ std::string FormatCell(double value, const CellFormat& format);
 // Which of a method's metrics a table shows (MethodMetrics).
 struct MetricSet {
   bool r_z = false;
+  bool intervals = true;
   bool settings = true;
   bool proximal = true;
 };
@@ -69,7 +75,13 @@ struct ScoreColumn {
   std::string Name() const { return method + "_" + metric; }
 };
 
-// rmse_mm, r_x, r_y (r_z), then the method's settings, then
+// The metrics of a method that states intervals (MethodInfo::intervals): score::IntervalScore's
+// fields, in this order.
+inline constexpr std::array<std::string_view, 3> kIntervalMetrics = {"sd_mm", "coverage95",
+                                                                     "z_rms"};
+
+// rmse_mm, r_x, r_y (r_z), sd_mm, coverage95 and z_rms where the method states
+// intervals, then the method's settings, then
 // proximal_rmse_mm for a two-sensor method, as `set` asks.
 std::vector<std::string> MethodMetrics(pipeline::Method method, const MetricSet& set);
 

@@ -126,7 +126,7 @@ std::vector<Method> FurtherMethodsOf(const pipeline::Table1Case& c) {
 }
 
 // table1.csv's columns, for cases that ran `further`: the required ones
-// first, then every further method's, what the data determine (StaColumns), the
+// first, SOM's intervals, then every further method's, what the data determine (StaColumns), the
 // diagnostics and the timings.
 std::vector<Table1Column> Table1Columns(const std::vector<Method>& further) {
   const CellFormat format{.digits = 6};
@@ -143,6 +143,11 @@ std::vector<Table1Column> Table1Columns(const std::vector<Method>& further) {
                        const std::optional<PaperRow> paper = PaperTable1Row(c.name);
                        return paper ? Num(paper->som_rmse_mm) : "";
                      }});
+  // SOM's stated uncertainty, after the required columns.
+  AddScoreColumns(columns, MetricColumns(Method::kSom,
+                                         std::vector<std::string>(kIntervalMetrics.begin(),
+                                                                  kIntervalMetrics.end()),
+                                         format));
   for (Method m : further) {
     AddScoreColumns(columns, MethodColumns(m, MetricSet{.proximal = false}, format));
   }

@@ -242,15 +242,23 @@ class Parser {
                                  "identifiable_rms_mm only (got '" +
                                      metric + "')");
     }
-    auto two_sensor = [](const std::string& name) {
-      for (const pipeline::MethodInfo& m : pipeline::AllMethods()) {
-        if (m.name == name) return m.two_sensor();
-      }
-      return false;
-    };
-    if (metric == "proximal_rmse_mm" && !two_sensor(method)) {
+    const pipeline::MethodInfo* info = nullptr;
+    std::vector<pipeline::Method> with_intervals;
+    for (const pipeline::MethodInfo& m : pipeline::AllMethods()) {
+      if (m.name == method) info = &m;
+      if (m.intervals) with_intervals.push_back(m.method);
+    }
+    if (metric == "proximal_rmse_mm" && !(info && info->two_sensor())) {
       Fail(at, dotted,
            "proximal_rmse_mm is defined for the two-sensor methods only (got '" + method + "')");
+    }
+    const bool interval_metric =
+        std::find(report::kIntervalMetrics.begin(), report::kIntervalMetrics.end(), metric) !=
+        report::kIntervalMetrics.end();
+    if (interval_metric && !(info && info->intervals)) {
+      Fail(at, dotted,
+           metric + " is defined for the methods that state intervals only (" +
+               pipeline::MethodNames(with_intervals, ", ") + "; got '" + method + "')");
     }
   }
 

@@ -50,8 +50,9 @@ TEST(CliTest, EstimateOnASimulatedRecordingReproducesItsTable1Row) {
           << c << " " << m;
     }
     const CsvRows series = ReadCsv(out / "estimate.csv");
-    EXPECT_EQ(series.size(), 2514u);              // header + 2513 frames
-    EXPECT_EQ(series[0].size(), 1u + 7 * 3 + 2);  // t, seven series, residual, iterations
+    EXPECT_EQ(series.size(), 2514u);  // header + 2513 frames
+    // t, seven series, SOM's standard deviations, residual, iterations
+    EXPECT_EQ(series[0].size(), 1u + 7 * 3 + 3 + 2);
   }
 }
 
@@ -86,10 +87,10 @@ TEST(CliTest, TwoSensorsRoundTripThroughSimulateAndEstimate) {
   }
   EXPECT_GT(std::stod(summary.at("som").at("rmse_mm")), 10.0);
   const CsvRows series = ReadCsv(out / "estimate.csv");
-  // t, seven one-sensor series, four two-sensor methods with two vectors
-  // each, residual, iterations.
-  EXPECT_EQ(series[0].size(), 1u + (7 + 8) * 3 + 2);
-  EXPECT_EQ(series[0][1 + 10 * 3], "two_sensor_sfo_proximal_x_mm");
+  // t, seven one-sensor series, SOM's standard deviations, four two-sensor methods with two
+  // vectors each, residual, iterations.
+  EXPECT_EQ(series[0].size(), 1u + (7 + 8) * 3 + 3 + 2);
+  EXPECT_EQ(series[0][1 + 10 * 3 + 3], "two_sensor_sfo_proximal_x_mm");
 }
 
 // The arm's two IMUs (sim/arm.h), written by simulate and read back by estimate --proximal: 3-D
@@ -344,7 +345,7 @@ TEST(CliTest, MethodsAreSelectedByNameInEveryCommand) {
   const CommandResult paper = RunJcsweep("estimate --imu " + rec.string() +
                                          " --methods paper --out " + (dir / "paper").string());
   ASSERT_EQ(paper.exit_code, 0) << paper.output;
-  EXPECT_EQ(ReadCsv(dir / "paper" / "estimate.csv")[0].size(), 1u + 3 * 3 + 2);
+  EXPECT_EQ(ReadCsv(dir / "paper" / "estimate.csv")[0].size(), 1u + 3 * 3 + 3 + 2);
   // Screening options reach every method: the suitability file records them.
   const CommandResult weighted = RunJcsweep(
       "estimate --imu " + rec.string() +

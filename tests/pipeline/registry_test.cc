@@ -114,8 +114,8 @@ TEST(RegistryTest, AnUndeclaredNeedIsAProgrammingError) {
   const std::vector<estimate::Frame> frames;
   const EstimatorOptions options;
   const estimate::Observability observability;
-  const MethodContext context{prepared, frames,  options, 9.8,    observability,
-                              weights,  nullptr, none,    nullptr};
+  const MethodContext context{prepared, frames,  options, 9.8,  observability, weights,
+                              nullptr,  nullptr, nullptr, none, nullptr};
   EXPECT_THROW(context.Need(Method::kSom), std::logic_error);
 }
 

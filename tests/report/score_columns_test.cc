@@ -163,19 +163,24 @@ TEST(ScoreColumnsTest, TimeColumnsAreThePaperStagesThenEachSelectedMethod) {
 
 TEST(ScoreColumnsTest, EstimatesSummaryHasARowPerScoredVectorAndOneCellPerColumn) {
   pipeline::Scores scores;
-  scores.methods = {Scored(Method::kSfo, 2.0), Scored(Method::kTwoSensorSom, 3.0)};
+  scores.methods = {Scored(Method::kSfo, 2.0), Scored(Method::kSom, 1.0),
+                    Scored(Method::kTwoSensorSom, 3.0)};
+  scores.methods[1].score.num_frames = 17;
+  scores.methods[1].score.observable = Observable::Full();
+  scores.methods[1].intervals = score::IntervalScore{0.5, 0.95, 1.25};
   scores.methods[0].score.num_frames = 17;
   scores.methods[0].score.observable = Observable::Full();  // 3-D: r_z is scored
   scores.methods[0].score.r_z = Correlation(0.8, 0.0);
-  scores.methods[1].proximal = score::Score{};
-  scores.methods[1].proximal->rmse_mm = 0.5;
-  scores.methods[1].proximal->observable = Observable::Full();
+  scores.methods[2].proximal = score::Score{};
+  scores.methods[2].proximal->rmse_mm = 0.5;
+  scores.methods[2].proximal->observable = Observable::Full();
   const std::string csv = ScoreSummaryCsv(scores);
   EXPECT_EQ(csv,
-            "method,rmse_mm,r_x,r_y,r_z,scored_axes,frames\n"
-            "sfo,2,,,0.8,xyz,17\n"
-            "two_sensor_som,3,,,,xy,0\n"
-            "two_sensor_som_proximal,0.5,,,,xyz,0\n");
+            "method,rmse_mm,r_x,r_y,r_z,sd_mm,coverage95,z_rms,scored_axes,frames\n"
+            "sfo,2,,,0.8,,,,xyz,17\n"
+            "som,1,,,,0.5,0.95,1.25,xyz,17\n"
+            "two_sensor_som,3,,,,,,,xy,0\n"
+            "two_sensor_som_proximal,0.5,,,,,,,xyz,0\n");
 }
 
 TEST(ScoreColumnsTest, HeaderAndCellsComeFromOneList) {

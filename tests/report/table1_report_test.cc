@@ -58,10 +58,14 @@ TEST(Table1ReportTest, HeaderAndRowsHaveOneCellPerColumnForEveryMethodSet) {
         pipeline::SelectMethods("all")}) {
     const auto lines = Lines(Table1Csv(ShortCases(further)));
     ASSERT_EQ(lines.size(), 3u);
-    // 8 required, per further method 3 + its settings, the 3 sta_* columns, 18
-    // diagnostics, 7 stage timings, one per further method, and the total.
-    std::size_t expected = 8 + 3 + 18 + 7 + 1;
-    for (Method m : further) expected += 3 + pipeline::Info(m).settings.size() + 1;
+    // 8 required, SOM's 3 interval columns, per further method 3 (and 3 more if it states
+    // intervals) + its settings, the 3 sta_* columns, 18 diagnostics, 7 stage timings, one
+    // per further method, and the total.
+    std::size_t expected = 8 + 3 + 3 + 18 + 7 + 1;
+    for (Method m : further) {
+      const pipeline::MethodInfo& info = pipeline::Info(m);
+      expected += 3 + (info.intervals ? 3 : 0) + info.settings.size() + 1;
+    }
     EXPECT_EQ(lines[0].size(), expected) << pipeline::MethodNames(further);
     for (const auto& row : lines) EXPECT_EQ(row.size(), lines[0].size());
   }
@@ -104,15 +108,38 @@ TEST(Table1ReportTest, TheSeriesCsvHasEveryRunInMillimetres) {
   const pipeline::CaseResult& r = cases[1].result;
   const auto lines = Lines(TimeSeriesCsv(r.recording.t, &*r.recording.true_r, r.estimates));
   ASSERT_EQ(lines.size(), r.recording.size() + 1);
-  const std::vector<std::string> prefixes = {"true", "sfo_unfiltered", "sfo", "som", "batch"};
-  ASSERT_EQ(lines[0].size(), 1 + 3 * prefixes.size() + 2);
-  for (std::size_t p = 0; p < prefixes.size(); ++p) {
-    EXPECT_EQ(lines[0][1 + 3 * p], prefixes[p] + "_x_mm");
-  }
+  // Each series' three columns, and after SOM's its three standard deviations (empty on
+  // Z, which the plane leaves undetermined).
+  const std::vector<std::string> header = {"t",
+                                           "true_x_mm",
+                                           "true_y_mm",
+                                           "true_z_mm",
+                                           "sfo_unfiltered_x_mm",
+                                           "sfo_unfiltered_y_mm",
+                                           "sfo_unfiltered_z_mm",
+                                           "sfo_x_mm",
+                                           "sfo_y_mm",
+                                           "sfo_z_mm",
+                                           "som_x_mm",
+                                           "som_y_mm",
+                                           "som_z_mm",
+                                           "som_sd_x_mm",
+                                           "som_sd_y_mm",
+                                           "som_sd_z_mm",
+                                           "batch_x_mm",
+                                           "batch_y_mm",
+                                           "batch_z_mm",
+                                           "sfo_residual_m_s2",
+                                           "sfo_iterations"};
+  ASSERT_EQ(lines[0], header);
+  const Eigen::Matrix3d& som_covariance = r.estimates.Get(Method::kSom).covariance.at(0);
+  EXPECT_NEAR(std::stod(lines[1][13]), 1000.0 * std::sqrt(som_covariance(0, 0)),
+              1e-5 * 1000.0 * std::sqrt(som_covariance(0, 0)));  // 6 significant digits
+  EXPECT_EQ(lines[1][15], "");
   const Series3& batch = r.estimates.Get(Method::kBatch).r;
   const Vec3 som = r.estimates.Get(Method::kSom).r[0];
   for (std::size_t i = 1; i < lines.size(); i += 97) {
-    EXPECT_NEAR(std::stod(lines[i][1 + 3 * 4 + 1]), 1000.0 * batch[i - 1].y(),
+    EXPECT_NEAR(std::stod(lines[i][1 + 3 * 4 + 3 + 1]), 1000.0 * batch[i - 1].y(),
                 1e-7 * std::abs(1000.0 * batch[i - 1].y()));  // 8 significant digits
     EXPECT_NEAR(std::stod(lines[i][1 + 3 * 3]), 1000.0 * som.x(),
                 1e-7 * std::abs(1000.0 * som.x()));

@@ -132,8 +132,11 @@ TEST(GateTest, RejectsEveryMistakeWithFileLineColumnAndKey) {
       {ok + ok + ok + "metric = \"rmse\"\n", "t.toml:13:10: "},  // a duplicate key is a TOML error
       {"[[gate]]\nmethod = \"sfo\"\nmetric = \"rmse\"\nmax = 1\n",
        "t.toml:3:10: key 'gate[1].metric': unknown metric 'rmse'; expected one of rmse_mm, r_x, "
-       "r_y, r_z, rmse_ratio_to_som, proximal_rmse_mm, rms_mm, confounded_mm, "
-       "identifiable_rms_mm; did you mean 'rmse_mm'?"},
+       "r_y, r_z, sd_mm, coverage95, z_rms, rmse_ratio_to_som, proximal_rmse_mm, rms_mm, "
+       "confounded_mm, identifiable_rms_mm; did you mean 'rmse_mm'?"},
+      {"[[gate]]\nmethod = \"sfo\"\nmetric = \"coverage95\"\nmin = 0.9\n",
+       "t.toml:3:10: key 'gate[1].metric': coverage95 is defined for the methods that state "
+       "intervals only (som; got 'sfo')"},
       {"[[gate]]\nmethod = \"som\"\nmetric = \"rmse_ratio_to_som\"\nmax = 1\n",
        "t.toml:3:10: key 'gate[1].metric': rmse_ratio_to_som is defined for method 'sfo' only"},
       {"[[gate]]\nmethod = \"batch\"\nmetric = \"proximal_rmse_mm\"\nmax = 1\n",

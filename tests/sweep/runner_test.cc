@@ -75,9 +75,10 @@ TEST(RunnerTest, WritesOrderedResultsSummaryAndProvenance) {
   }
   // The seed column is the replicate seed of the case id.
   EXPECT_EQ(results.rows[3][2], std::to_string(ReplicateSeed(7, results.rows[3][0], 1)));
-  // summary: 6 grid points x (10 method/metric rows + the 3 sta_* rows).
+  // summary: 6 grid points x (10 method/metric rows, SOM's 3 interval rows and the 3 sta_*
+  // rows).
   const ResultsFile summary = ReadResultsCsv(dir / "summary.csv");
-  EXPECT_EQ(summary.rows.size(), 78u);
+  EXPECT_EQ(summary.rows.size(), 6u * (10 + 3 + 3));
   const std::string provenance = Slurp(dir / "provenance.json");
   EXPECT_NE(provenance.find("\"spec_hash\": \"" + spec.spec_hash + "\""), std::string::npos);
   EXPECT_NE(provenance.find("\"end_time\": \"20"), std::string::npos);
@@ -123,9 +124,10 @@ spring_amplitude_m = [0.0, 0.02]
             io::FormatNumber(direct.estimates.Get(pipeline::Method::kBatch).settings.at(0), 10));
   EXPECT_EQ(results.rows[1][at("sta_confounded_mm")],
             io::FormatNumber(direct.scores.sta->confounded_mm, 10));
-  // summary: 2 grid points x (10 paper rows + 4 per further method + 3 sta_* rows).
+  // summary: 2 grid points x (10 paper rows + SOM's 3 interval rows + 4 per further method +
+  // 3 sta_* rows).
   const ResultsFile summary = ReadResultsCsv(dir / "summary.csv");
-  EXPECT_EQ(summary.rows.size(), 2u * (10 + 4 + 4 + 3));
+  EXPECT_EQ(summary.rows.size(), 2u * (10 + 3 + 4 + 4 + 3));
   // The plots are drawn (tests/report/sweep_plots_test.cc checks their lines).
   EXPECT_TRUE(std::filesystem::exists(dir / "plots" / "rmse_vs_spring_amplitude_m.png"));
 }

@@ -15,6 +15,18 @@ Vec3 ConstantOf(const MethodRun& run) {
   return run.r.front();
 }
 
+// The preparation's share of SOM's covariance ("Intervals", methods.h): delta delta^T, delta
+// the shift of the fit on the data prepared at the raised cutoff, started from r_SOM.
+Eigen::Matrix3d PreparationShare(const MethodContext& c, const estimate::SomResult& som) {
+  if (c.check_frames == nullptr) return Eigen::Matrix3d::Zero();
+  estimate::SomOptions options = c.options.som;
+  options.fix_z = !Full(c);
+  options.initial = som.r;
+  const Vec3 delta =
+      estimate::RunSom(*c.check_frames, c.gravity_m_s2, options, c.frame_weights).r - som.r;
+  return delta * delta.transpose();
+}
+
 // Unweighted first (VMM's seed), then, rerun once there are frame weights,
 // from that fit with the weights.
 MethodRun RunSomMethod(const MethodContext& c) {
@@ -24,6 +36,7 @@ MethodRun RunSomMethod(const MethodContext& c) {
   MethodRun run;
   run.som = estimate::RunSom(c.frames, c.gravity_m_s2, options, c.frame_weights);
   run.r.assign(c.frames.size(), run.som->r);
+  run.covariance.assign(c.frames.size(), run.som->covariance + PreparationShare(c, *run.som));
   return run;
 }
 
@@ -93,6 +106,7 @@ MethodEntry Som() {
   info.screened = false;
   info.rerun_when_screened = true;
   info.constant = true;
+  info.intervals = true;
   info.options = "som";
   info.time_column = "time_som_s";
   return {info, RunSomMethod};
