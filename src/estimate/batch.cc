@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -281,7 +282,7 @@ void SolveBatch(const DataTerm& term, const BatchOptions& options, const std::ve
   result.gcv = best.gcv;
   result.at_grid_edge = options.smoothing != BatchSmoothing::kFixedBandwidth &&
                         (choice.index == 0 || choice.index + 1 == grid.size());
-  if (banded) {
+  if (banded && options.final_ceres_solve) {
     FinishWithCeres(term, options, w, positive_frames, rho, *banded, choice, result);
   } else {
     result.final_cost = choice.best.final_cost;
@@ -289,6 +290,27 @@ void SolveBatch(const DataTerm& term, const BatchOptions& options, const std::ve
     result.termination = choice.best.termination;
   }
   x.swap(choice.x);
+  if (options.covariance) {
+    // (B5) at the result, kappa from the prepared noise's correlation whatever the smoothing.
+    if (!banded) banded = std::make_unique<batch::GaussNewton>(term, options, w, positive_frames);
+    double kappa = -1.0;
+    for (const double r : batch::NoiseCorrelation(options.preparation, term.sample_rate_hz)) {
+      kappa += 2.0 * r;
+    }
+    const double dof = positive_frames - best.correlated_trace;
+    const double scale =
+        dof > 0.0 ? best.rss / dof * kappa : std::numeric_limits<double>::quiet_NaN();
+    result.covariance_blocks = banded->InverseBlocks(best.lambda, x, scale);
+  }
+}
+
+// Sensor i's covariance series from (B5)'s blocks (d = 2: Z's row and column 0).
+CovarianceSeries CovarianceOf(const std::vector<Eigen::MatrixXd>& blocks, int sensor, int d) {
+  CovarianceSeries out(blocks.size(), Eigen::Matrix3d::Zero());
+  for (std::size_t k = 0; k < blocks.size(); ++k) {
+    out[k].topLeftCorner(d, d) = blocks[k].block(d * sensor, d * sensor, d, d);
+  }
+  return out;
 }
 
 // What RunBatch and RunTwoSensorBatch share once their inputs are checked:
@@ -338,6 +360,9 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
   const std::vector<double> x = EstimateSeries(term, options, w, {&initial},
                                                {"RunBatch: the start series"}, "RunBatch", result);
   result.r = SeriesOf(x, 0, 1, batch::BlockDimension(options), options.z_fixed);
+  if (!result.covariance_blocks.empty()) {
+    result.covariance = CovarianceOf(result.covariance_blocks, 0, batch::BlockDimension(options));
+  }
   return result;
 }
 
@@ -387,6 +412,10 @@ TwoSensorBatchResult RunTwoSensorBatch(const PreparedRecording& proximal,
   const int d = batch::BlockDimension(options);
   result.proximal = SeriesOf(x, 0, 2, d, options.z_fixed);
   result.distal = SeriesOf(x, 1, 2, d, options.z_fixed);
+  if (!result.covariance_blocks.empty()) {
+    result.proximal_covariance = CovarianceOf(result.covariance_blocks, 0, d);
+    result.distal_covariance = CovarianceOf(result.covariance_blocks, 1, d);
+  }
   return result;
 }
 

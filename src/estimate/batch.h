@@ -68,6 +68,34 @@
 // lambda from the mean of the two sensors' stiffness,
 // median_k w_k (s_1k + s_2k) / 2 / (2 pi bandwidth_hz)^m. Use m >= 2.
 //
+// Its uncertainty (BatchOptions::covariance): the Bayesian posterior of the
+// penalised least-squares problem at the solution (Wahba 1983, Nychka 1988),
+// widened for the prepared noise's correlation: per frame the block of the
+// frame's unknowns of
+//
+//   Cov(x) = kappa sigma^2 H^-1,   sigma^2 = RSS / (N - tr(A R)),
+//   kappa = sum_{l = -L}^{L} rho[|l|],                                   (B5)
+//
+// H the Gauss-Newton normal matrix (batch_gauss_newton.h (N1)) at the
+// result, RSS, tr(A R) those of the chosen grid point (B2) (tr A with plain
+// GCV or a stated bandwidth), N the frames of positive weight, rho the
+// prepared noise's correlation (batch_gcv.h (G3)) whatever the smoothing;
+// the blocks come from BandedLdlt's selected inverse, O(n b^2). With
+// independent frames (kappa = 1) this is Wahba's interval. kappa is the
+// long-run variance ratio of low-passed noise: what its average over many
+// correlation lengths keeps of sigma^2, relative to white noise (about fs /
+// (2 f_c) for the preparation's f_c; 9.3 at 100 Hz and 6 Hz, 37 at 400 Hz).
+// It is exact for the slow part of r(t), which averages over many correlation
+// lengths, and too large for what the estimate follows faster, and for a
+// residual that is misfit rather than noise: the intervals are conservative.
+// Measured (case 4, 10 seeds a point; reports/bench and the stop notes):
+// coverage 0.97-1.0 and z_rms 0.19-0.88 from 0.1 to 10 x the paper's noise at
+// 50, 100 and 400 Hz. The ratio tr(A R) / tr A, the other average at hand,
+// gave 0.32 at 400 Hz and 10 x noise (tr A = 3,071 of 10,049 frames there:
+// A follows the data far above the bandwidth, where R's spectrum is small).
+// The exact sandwich H^-1 (J_d^T R J_d + lambda^2 P^T P) H^-1 needs H^-1
+// beyond its band; it is not computed.
+//
 // Derivations, the selection study, accuracy and cost figures: batch.md
 // (and reports/bench/README.md). The units: banded_ldlt.h (factorisation
 // and selected inverse), batch_model.h (data terms, Jacobians, prior),
@@ -156,6 +184,10 @@ struct BatchOptions {
   // each solve starts close.
   double function_tolerance = 1e-8;
   double parameter_tolerance = 1e-10;
+  // kBanded: end with one Ceres solve at the chosen lambda from the Gauss-Newton solution
+  // (false: keep that solution).
+  bool final_ceres_solve = true;
+  bool covariance = true;  // compute (B5) (BatchResult::covariance)
 
   // Empty when valid for this sample rate, else a message naming the
   // violated constraint and the offending value.
@@ -196,10 +228,14 @@ struct BatchDiagnostics {
   // free_z needs >= kObservabilityThreshold (estimate/observability.h).
   double shift_information_ratio = 0.0;
   std::vector<BatchGridPoint> grid;  // every solve, in order (one for kFixed)
+  // (B5) per frame: the S d x S d block of the frame's unknowns (blocks of x: each sensor's
+  // X-Y, or X-Y-Z with free_z), m^2; empty unless BatchOptions::covariance.
+  std::vector<Eigen::MatrixXd> covariance_blocks;
 };
 
 struct BatchResult : BatchDiagnostics {
   Series3 r;
+  CovarianceSeries covariance;  // (B5) per frame, m^2 (Z's row and column 0 unless free_z)
 };
 
 // frames and prepared describe the same samples; initial is the start series
@@ -219,6 +255,8 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
 struct TwoSensorBatchResult : BatchDiagnostics {
   Series3 proximal;  // r_1(t): joint centre -> IMU 1, IMU 1's frame
   Series3 distal;    // r_2(t): joint centre -> IMU 2, IMU 2's frame
+  // (B5)'s blocks of each vector, as BatchResult::covariance.
+  CovarianceSeries proximal_covariance, distal_covariance;
 };
 
 // (B1) with the two-sensor residual (B4) ("Two sensors" above). frames (from

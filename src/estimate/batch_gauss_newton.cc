@@ -136,6 +136,24 @@ GridSolve GaussNewton::Score(double lambda, const std::vector<double>& x, double
   return out;
 }
 
+std::vector<Eigen::MatrixXd> GaussNewton::InverseBlocks(double lambda, const std::vector<double>& x,
+                                                        double scale) {
+  evaluated_ = false;
+  model_.Evaluate(x);
+  AssembleAndFactor(lambda);
+  const SymmetricBand z = ldlt_.SelectedInverse(d_ - 1);
+  std::vector<Eigen::MatrixXd> blocks(n_, Eigen::MatrixXd(d_, d_));
+  for (std::size_t k = 0; k < n_; ++k) {
+    const int first = static_cast<int>(k) * d_;
+    for (int i = 0; i < d_; ++i) {
+      for (int j = 0; j <= i; ++j) {
+        blocks[k](i, j) = blocks[k](j, i) = scale * z.at(first + i, first + j);
+      }
+    }
+  }
+  return blocks;
+}
+
 double GaussNewton::Cost(double lambda, const std::vector<double>& x) {
   evaluated_ = false;
   return model_.Evaluate(x) + lambda * lambda * PriorCost(x);

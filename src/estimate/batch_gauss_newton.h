@@ -58,6 +58,12 @@ class GaussNewton {
   // the step its convergence test found negligible.
   const std::vector<double>& last_step() const { return step_; }
 
+  // H^-1 of (N1) at lambda and x, block by block: per frame, the S d x S d block of its
+  // unknowns, times `scale` (batch.h (B5)). Throws std::runtime_error when H is not positive
+  // definite.
+  std::vector<Eigen::MatrixXd> InverseBlocks(double lambda, const std::vector<double>& x,
+                                             double scale);
+
   // (B1) at lambda and x.
   double Cost(double lambda, const std::vector<double>& x);
 

@@ -154,6 +154,7 @@ void LeaveGaps(Estimates& out) {
       if (diagnostics[i].viable) continue;
       run.r[i] = gap;
       if (i < run.r_proximal.size()) run.r_proximal[i] = gap;
+      if (i < run.covariance.size()) run.covariance[i] = Eigen::Matrix3d::Constant(kNaN);
     }
   }
   out.screen.gapped = true;

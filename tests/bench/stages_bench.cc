@@ -316,6 +316,50 @@ void BM_Batch(benchmark::State& state) {
 }
 BENCHMARK(BM_Batch)->ArgName("fixed")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// What stating batch's uncertainty costs (pipeline/methods.h, "Intervals"), as the pipeline
+// does it: RunBatch with (B5) (estimate/batch.h), then the preparation's share (the recording
+// prepared again at 1.5 x the cutoff, its frames, and batch there at the chosen bandwidth from
+// the estimate, Gauss-Newton only, without (B5)). ratio_to_batch: its mean time over that of
+// RunBatch without (B5), timed after the loop as BM_GravityBatch does. Target (issue 16): at
+// most 1.2.
+void BM_BatchIntervals(benchmark::State& state) {
+  const CaseData& c = Case4();
+  estimate::BatchOptions options;
+  options.preparation = c.options.prep;
+  prep::PrepOptions raised = c.options.prep;
+  raised.cutoff_hz *= c.options.interval_cutoff_scale;
+  const auto start_time = std::chrono::steady_clock::now();
+  for (auto _ : state) {
+    const estimate::BatchResult result =
+        estimate::RunBatch(c.prepared, c.frames, c.Sfo(), c.options.gravity_m_s2, options);
+    const PreparedRecording check = prep::Prepare(c.recording, raised);
+    estimate::BatchOptions fixed = options;
+    fixed.smoothing = estimate::BatchSmoothing::kFixedBandwidth;
+    fixed.bandwidth_hz = result.bandwidth_hz;
+    fixed.final_ceres_solve = false;
+    fixed.covariance = false;
+    benchmark::DoNotOptimize(estimate::RunBatch(check, estimate::MakeFrames(check), result.r,
+                                                c.options.gravity_m_s2, fixed)
+                                 .r.data());
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  const std::int64_t calls = std::max<std::int64_t>(state.iterations(), 5);
+  options.covariance = false;
+  const auto batch_start = std::chrono::steady_clock::now();
+  for (std::int64_t i = 0; i < calls; ++i) {
+    benchmark::DoNotOptimize(
+        estimate::RunBatch(c.prepared, c.frames, c.Sfo(), c.options.gravity_m_s2, options)
+            .r.data());
+  }
+  const double batch_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - batch_start).count();
+  state.SetItemsProcessed(state.iterations() * Frames(c));
+  state.counters["ratio_to_batch"] = (seconds / static_cast<double>(state.iterations())) /
+                                     (batch_seconds / static_cast<double>(calls));
+}
+BENCHMARK(BM_BatchIntervals)->Unit(benchmark::kMillisecond);
+
 // Case 4's shapes on the ball joint (sim/scenario.h's spherical mechanism), prepared and
 // estimated once as the pipeline does, for BM_GravityBatch's 3-D argument.
 struct BallJointCase {
@@ -360,6 +404,7 @@ void BM_GravityBatch(benchmark::State& state) {
     options.batch.smoothing = estimate::BatchSmoothing::kFixedBandwidth;
     options.batch.bandwidth_hz = 1.0;
   }
+  options.batch.covariance = false;  // the baseline's RunBatch: its estimate alone, as before
   estimate::GravityBatchResult last;
   const auto start_time = std::chrono::steady_clock::now();
   for (auto _ : state) {

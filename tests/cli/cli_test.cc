@@ -51,8 +51,9 @@ TEST(CliTest, EstimateOnASimulatedRecordingReproducesItsTable1Row) {
     }
     const CsvRows series = ReadCsv(out / "estimate.csv");
     EXPECT_EQ(series.size(), 2514u);  // header + 2513 frames
-    // t, seven series, SOM's standard deviations, residual, iterations
-    EXPECT_EQ(series[0].size(), 1u + 7 * 3 + 3 + 2);
+    // t, seven series, SOM's, batch's and batch_rigid's standard deviations, residual,
+    // iterations
+    EXPECT_EQ(series[0].size(), 1u + 7 * 3 + 3 * 3 + 2);
   }
 }
 
@@ -87,10 +88,10 @@ TEST(CliTest, TwoSensorsRoundTripThroughSimulateAndEstimate) {
   }
   EXPECT_GT(std::stod(summary.at("som").at("rmse_mm")), 10.0);
   const CsvRows series = ReadCsv(out / "estimate.csv");
-  // t, seven one-sensor series, SOM's standard deviations, four two-sensor methods with two
-  // vectors each, residual, iterations.
-  EXPECT_EQ(series[0].size(), 1u + (7 + 8) * 3 + 3 + 2);
-  EXPECT_EQ(series[0][1 + 10 * 3 + 3], "two_sensor_sfo_proximal_x_mm");
+  // t, seven one-sensor series, three of them with standard deviations (SOM, batch,
+  // batch_rigid), four two-sensor methods with two vectors each, residual, iterations.
+  EXPECT_EQ(series[0].size(), 1u + (7 + 8) * 3 + 3 * 3 + 2);
+  EXPECT_EQ(series[0][1 + 10 * 3 + 3 * 3], "two_sensor_sfo_proximal_x_mm");
 }
 
 // The arm's two IMUs (sim/arm.h), written by simulate and read back by estimate --proximal: 3-D

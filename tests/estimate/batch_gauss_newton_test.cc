@@ -4,11 +4,13 @@
 // models, least squares and Huber; and its own convergence on one problem.
 #include "estimate/batch_gauss_newton.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "batch_cases.h"
 #include "estimate/batch.h"
@@ -111,6 +113,33 @@ TEST(TwoSensorBatch3dTest, BandedSolveAgreesWithCeresAtTheSameLambda) {
   }
 }
 
+// (B1)'s Jacobian at x as a CRS matrix: the data model's rows, then lambda times the m = 2
+// prior's, for one planar sensor (blocks of 2).
+ceres::CRSMatrix CrsJacobian(batch::DataModel& model, const std::vector<double>& x, double lambda,
+                             double sample_rate_hz) {
+  ceres::CRSMatrix j;
+  j.num_cols = static_cast<int>(x.size());
+  j.rows.push_back(0);
+  model.Evaluate(x);
+  for (int k = 0; k < model.rows().size(); ++k) {
+    for (int p = 0; p < model.rows().stride; ++p) {
+      j.cols.push_back(model.rows().first[k] + p);
+      j.values.push_back(model.rows().row(k)[p]);
+    }
+    j.rows.push_back(static_cast<int>(j.cols.size()));
+  }
+  const DifferencePrior prior(2, lambda, 1.0 / sample_rate_hz);
+  for (int t = 0; t + 4 < j.num_cols; ++t) {
+    for (int i = 0; i <= 2; ++i) {
+      j.cols.push_back(t + 2 * i);
+      j.values.push_back(prior.coefficients()[i]);
+    }
+    j.rows.push_back(static_cast<int>(j.cols.size()));
+  }
+  j.num_rows = static_cast<int>(j.rows.size()) - 1;
+  return j;
+}
+
 TEST(BatchGaussNewtonTest, SolvesB1AndScoresItFromItsOwnFactorisation) {
   // GaussNewton alone at one lambda (the 1 Hz of case 4's median stiffness)
   // from the rigid vector: it converges, the gradient of (B1) at its
@@ -135,27 +164,8 @@ TEST(BatchGaussNewtonTest, SolvesB1AndScoresItFromItsOwnFactorisation) {
   EXPECT_GT(s.point.iterations, 1);
   EXPECT_LT(RelativeGradient(term, options, w, x, lambda), 1e-6);
 
-  ceres::CRSMatrix j;
-  j.num_cols = static_cast<int>(x.size());
-  j.rows.push_back(0);
   batch::DataModel model(term, options, w);
-  model.Evaluate(x);
-  for (int k = 0; k < model.rows().size(); ++k) {
-    for (int p = 0; p < model.rows().stride; ++p) {
-      j.cols.push_back(model.rows().first[k] + p);
-      j.values.push_back(model.rows().row(k)[p]);
-    }
-    j.rows.push_back(static_cast<int>(j.cols.size()));
-  }
-  const DifferencePrior prior(2, lambda, 1.0 / c.prepared.sample_rate_hz);
-  for (int t = 0; t + 4 < j.num_cols; ++t) {
-    for (int i = 0; i <= 2; ++i) {
-      j.cols.push_back(t + 2 * i);
-      j.values.push_back(prior.coefficients()[i]);
-    }
-    j.rows.push_back(static_cast<int>(j.cols.size()));
-  }
-  j.num_rows = static_cast<int>(j.rows.size()) - 1;
+  const ceres::CRSMatrix j = CrsJacobian(model, x, lambda, c.prepared.sample_rate_hz);
   const InfluenceTraces traces = BandedInfluenceTraces(j, model.rows().size(), rho);
   EXPECT_NEAR(s.point.influence_trace, traces.influence, 1e-9 * traces.influence);
   EXPECT_NEAR(s.point.correlated_trace, traces.correlated, 1e-9 * traces.correlated);
@@ -165,6 +175,41 @@ TEST(BatchGaussNewtonTest, SolvesB1AndScoresItFromItsOwnFactorisation) {
   EXPECT_EQ(again.point.iterations, 0);
   EXPECT_TRUE(again.point.converged);
   EXPECT_EQ(again.point.rss, s.point.rss);
+}
+
+TEST(BatchGaussNewtonTest, ItsCovarianceBlocksAreThoseOfTheDenseInverse) {
+  // (B5)'s blocks from the selected inverse against the dense inverse of J^T J, J (B1)'s
+  // Jacobian rebuilt as above, on 3 s of case 4 (300 frames, 600 unknowns): the 2 x 2 block
+  // of each frame, times the scale, to 1e-9 of the largest entry. For a linear-Gaussian
+  // problem this J^T J / sigma^2 is the posterior precision exactly.
+  const NoisyCase c = MakeNoisyCase("4", 3.0, 5);
+  BatchOptions options;
+  const batch::DataTerm term{
+      {batch::SensorTerm{&c.frames, &c.prepared.omega, 1.0}}, c.g, c.prepared.sample_rate_hz};
+  const std::vector<double> w(c.frames.size(), 1.0);
+  const double lambda = batch::LambdaOf(batch::MedianStiffness(term, w), 1.0, 2);
+  std::vector<double> x;
+  for (const Vec3& r : c.start) x.insert(x.end(), {r.x(), r.y()});
+  batch::GaussNewton solver(term, options, w, static_cast<double>(w.size()));
+  solver.SolveAt(lambda, x, {1.0});
+  const double scale = 2.5e-3;
+  const std::vector<Eigen::MatrixXd> blocks = solver.InverseBlocks(lambda, x, scale);
+  ASSERT_EQ(blocks.size(), c.frames.size());
+
+  batch::DataModel model(term, options, w);
+  const ceres::CRSMatrix crs = CrsJacobian(model, x, lambda, c.prepared.sample_rate_hz);
+  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int r = 0; r < crs.num_rows; ++r) {
+    for (int e = crs.rows[r]; e < crs.rows[r + 1]; ++e) j(r, crs.cols[e]) += crs.values[e];
+  }
+  const Eigen::MatrixXd dense =
+      scale * (j.transpose() * j).ldlt().solve(Eigen::MatrixXd::Identity(j.cols(), j.cols()));
+  double worst = 0.0;
+  for (std::size_t k = 0; k < blocks.size(); ++k) {
+    worst = std::max(worst, (blocks[k] - dense.block(2 * k, 2 * k, 2, 2)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-9 * dense.diagonal().maxCoeff());
+  EXPECT_GT(dense.diagonal().minCoeff(), 0.0);
 }
 
 }  // namespace

@@ -61,18 +61,24 @@ TEST(ScoreColumnsTest, AMethodsMetricsFollowFromItsEntry) {
   using V = std::vector<std::string>;
   EXPECT_EQ(MethodMetrics(Method::kSfo, {}), (V{"rmse_mm", "r_x", "r_y"}));
   EXPECT_EQ(MethodMetrics(Method::kSfo, {.r_z = true}), (V{"rmse_mm", "r_x", "r_y", "r_z"}));
-  EXPECT_EQ(MethodMetrics(Method::kBatch, {}), (V{"rmse_mm", "r_x", "r_y", "bandwidth_hz"}));
+  EXPECT_EQ(MethodMetrics(Method::kBatch, {}),
+            (V{"rmse_mm", "r_x", "r_y", "sd_mm", "coverage95", "z_rms", "bandwidth_hz"}));
+  EXPECT_EQ(MethodMetrics(Method::kBatch, {.intervals = false}),
+            (V{"rmse_mm", "r_x", "r_y", "bandwidth_hz"}));
   EXPECT_EQ(MethodMetrics(Method::kWindowedSom, {.settings = false}), (V{"rmse_mm", "r_x", "r_y"}));
   EXPECT_EQ(MethodMetrics(Method::kTwoSensorBatch, {}),
             (V{"rmse_mm", "r_x", "r_y", "bandwidth_hz", "proximal_rmse_mm"}));
   EXPECT_EQ(MethodMetrics(Method::kTwoSensorSom, {.proximal = false}),
             (V{"rmse_mm", "r_x", "r_y"}));
-  // Every setting of every method is one of its metrics, in entry order.
+  // Every setting of every method is one of its metrics, in entry order, after the interval
+  // metrics of a method that states them.
   for (const pipeline::MethodInfo& m : pipeline::AllMethods()) {
     const V metrics = MethodMetrics(m.method, {});
-    ASSERT_GE(metrics.size(), 3 + m.settings.size()) << m.name;
+    const std::size_t first = m.intervals ? 6 : 3;
+    ASSERT_GE(metrics.size(), first + m.settings.size()) << m.name;
+    if (m.intervals) EXPECT_EQ(metrics[3], "sd_mm") << m.name;
     for (std::size_t i = 0; i < m.settings.size(); ++i) {
-      EXPECT_EQ(metrics[3 + i], m.settings[i]) << m.name;
+      EXPECT_EQ(metrics[first + i], m.settings[i]) << m.name;
     }
   }
 }
@@ -91,6 +97,12 @@ TEST(ScoreColumnsTest, MetricCellsReadTheScoreTheSettingsAndTheProximalScore) {
   EXPECT_THROW(MetricCell(batch, "proximal_rmse_mm", f), std::invalid_argument);
   batch.settings.clear();  // a hand-made score without its settings: empty
   EXPECT_EQ(MetricCell(batch, "bandwidth_hz", f), "");
+  EXPECT_EQ(MetricCell(batch, "coverage95", f), "");  // no intervals scored
+  batch.intervals = score::IntervalScore{0.25, 0.875, 1.5};
+  EXPECT_EQ(MetricCell(batch, "sd_mm", f), "0.25");
+  EXPECT_EQ(MetricCell(batch, "coverage95", f), "0.875");
+  EXPECT_EQ(MetricCell(batch, "z_rms", f), "1.5");
+  EXPECT_THROW(MetricCell(Scored(Method::kSfo, 1.0), "coverage95", f), std::invalid_argument);
 
   pipeline::MethodScore pair = Scored(Method::kTwoSensorSom, 3.0);
   EXPECT_EQ(MetricCell(pair, "proximal_rmse_mm", f), "");  // not scored (no proximal truth)
@@ -104,11 +116,13 @@ TEST(ScoreColumnsTest, ColumnsAreNamedMethodUnderscoreMetricAndReadTheirMethod) 
   scores.methods = {Scored(Method::kSfo, 2.0), Scored(Method::kSom, 4.0),
                     Scored(Method::kBatch, 0.5)};
   const std::vector<ScoreColumn> columns = MethodColumns(Method::kBatch, MetricSet{}, {});
-  ASSERT_EQ(columns.size(), 4u);
+  ASSERT_EQ(columns.size(), 7u);
   EXPECT_EQ(columns[0].Name(), "batch_rmse_mm");
-  EXPECT_EQ(columns[3].Name(), "batch_bandwidth_hz");
+  EXPECT_EQ(columns[4].Name(), "batch_coverage95");
+  EXPECT_EQ(columns[6].Name(), "batch_bandwidth_hz");
   EXPECT_EQ(columns[0].cell(scores), "0.5");
-  EXPECT_EQ(columns[3].cell(scores), "0.75");
+  EXPECT_EQ(columns[6].cell(scores), "0.75");
+  EXPECT_EQ(columns[3].cell(scores), "");  // no intervals scored
   const ScoreColumn ratio = RatioColumn(Method::kSfo, Method::kSom, {});
   EXPECT_EQ(ratio.Name(), "sfo_rmse_ratio_to_som");
   EXPECT_EQ(ratio.cell(scores), "0.5");

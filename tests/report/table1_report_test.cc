@@ -108,8 +108,8 @@ TEST(Table1ReportTest, TheSeriesCsvHasEveryRunInMillimetres) {
   const pipeline::CaseResult& r = cases[1].result;
   const auto lines = Lines(TimeSeriesCsv(r.recording.t, &*r.recording.true_r, r.estimates));
   ASSERT_EQ(lines.size(), r.recording.size() + 1);
-  // Each series' three columns, and after SOM's its three standard deviations (empty on
-  // Z, which the plane leaves undetermined).
+  // Each series' three columns, and after SOM's and batch's their three standard deviations
+  // (empty on Z, which the plane leaves undetermined).
   const std::vector<std::string> header = {"t",
                                            "true_x_mm",
                                            "true_y_mm",
@@ -129,6 +129,9 @@ TEST(Table1ReportTest, TheSeriesCsvHasEveryRunInMillimetres) {
                                            "batch_x_mm",
                                            "batch_y_mm",
                                            "batch_z_mm",
+                                           "batch_sd_x_mm",
+                                           "batch_sd_y_mm",
+                                           "batch_sd_z_mm",
                                            "sfo_residual_m_s2",
                                            "sfo_iterations"};
   ASSERT_EQ(lines[0], header);

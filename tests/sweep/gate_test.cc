@@ -136,7 +136,7 @@ TEST(GateTest, RejectsEveryMistakeWithFileLineColumnAndKey) {
        "confounded_mm, identifiable_rms_mm; did you mean 'rmse_mm'?"},
       {"[[gate]]\nmethod = \"sfo\"\nmetric = \"coverage95\"\nmin = 0.9\n",
        "t.toml:3:10: key 'gate[1].metric': coverage95 is defined for the methods that state "
-       "intervals only (som; got 'sfo')"},
+       "intervals only (som, batch, batch_rigid; got 'sfo')"},
       {"[[gate]]\nmethod = \"som\"\nmetric = \"rmse_ratio_to_som\"\nmax = 1\n",
        "t.toml:3:10: key 'gate[1].metric': rmse_ratio_to_som is defined for method 'sfo' only"},
       {"[[gate]]\nmethod = \"batch\"\nmetric = \"proximal_rmse_mm\"\nmax = 1\n",

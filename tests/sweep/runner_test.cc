@@ -107,7 +107,8 @@ spring_amplitude_m = [0.0, 0.02]
   EXPECT_EQ(at("windowed_som_rmse_mm"), at("sfo_rmse_ratio_to_som") + 1);
   EXPECT_EQ(at("windowed_som_window_s"), at("windowed_som_rmse_mm") + 3);
   EXPECT_EQ(at("batch_rmse_mm"), at("windowed_som_window_s") + 1);
-  EXPECT_EQ(at("batch_bandwidth_hz"), at("batch_rmse_mm") + 3);
+  EXPECT_EQ(at("batch_sd_mm"), at("batch_rmse_mm") + 3);
+  EXPECT_EQ(at("batch_bandwidth_hz"), at("batch_rmse_mm") + 6);
   EXPECT_EQ(at("sta_rms_mm"), at("batch_bandwidth_hz") + 1);
   EXPECT_EQ(at("sta_identifiable_rms_mm"), at("sta_rms_mm") + 2);
   EXPECT_EQ(at("vmm_iterations"), at("sta_identifiable_rms_mm") + 1);
@@ -120,14 +121,17 @@ spring_amplitude_m = [0.0, 0.02]
       point.spec.simulation, point.spec.options, ReplicateSeed(3, point.case_id, 0));
   EXPECT_EQ(results.rows[1][at("batch_rmse_mm")],
             io::FormatNumber(direct.scores.Get(pipeline::Method::kBatch).score.rmse_mm, 10));
+  EXPECT_EQ(
+      results.rows[1][at("batch_coverage95")],
+      io::FormatNumber(direct.scores.Get(pipeline::Method::kBatch).intervals->coverage95, 10));
   EXPECT_EQ(results.rows[1][at("batch_bandwidth_hz")],
             io::FormatNumber(direct.estimates.Get(pipeline::Method::kBatch).settings.at(0), 10));
   EXPECT_EQ(results.rows[1][at("sta_confounded_mm")],
             io::FormatNumber(direct.scores.sta->confounded_mm, 10));
-  // summary: 2 grid points x (10 paper rows + SOM's 3 interval rows + 4 per further method +
-  // 3 sta_* rows).
+  // summary: 2 grid points x (10 paper rows + SOM's 3 interval rows + 4 for windowed SOM,
+  // 7 for batch (its intervals) + 3 sta_* rows).
   const ResultsFile summary = ReadResultsCsv(dir / "summary.csv");
-  EXPECT_EQ(summary.rows.size(), 2u * (10 + 3 + 4 + 4 + 3));
+  EXPECT_EQ(summary.rows.size(), 2u * (10 + 3 + 4 + 7 + 3));
   // The plots are drawn (tests/report/sweep_plots_test.cc checks their lines).
   EXPECT_TRUE(std::filesystem::exists(dir / "plots" / "rmse_vs_spring_amplitude_m.png"));
 }

@@ -10,6 +10,11 @@
 namespace jcsweep::pipeline::entries {
 
 // methods/paper.cc: the paper's methods and VMM, their stage.
+// Adds the preparation's share ("Intervals", methods.h) to a run's covariance: per frame
+// delta delta^T, delta = moved - r, `moved` the estimate on the data prepared at the raised
+// cutoff. Throws std::logic_error when the sizes differ.
+void AddPreparationShare(const Series3& moved, const Series3& r, CovarianceSeries& covariance);
+
 MethodEntry Sfo();
 MethodEntry SfoUnfiltered();
 MethodEntry Som();

@@ -35,7 +35,18 @@ MethodRun RunBatchModel(const MethodContext& c, bool kinematic) {
                                                     c.gravity_m_s2, options, c.frame_weights);
   MethodRun run;
   run.r = std::move(result.r);
+  run.covariance = std::move(result.covariance);
   run.settings = {result.bandwidth_hz};
+  if (c.check_frames != nullptr) {
+    // The preparation's share: the same model at the bandwidth chosen, from the estimate.
+    options.smoothing = estimate::BatchSmoothing::kFixedBandwidth;
+    options.bandwidth_hz = result.bandwidth_hz;
+    options.final_ceres_solve = false;
+    options.covariance = false;
+    const estimate::BatchResult moved = estimate::RunBatch(
+        *c.check_prepared, *c.check_frames, run.r, c.gravity_m_s2, options, c.frame_weights);
+    AddPreparationShare(moved.r, run.r, run.covariance);
+  }
   return run;
 }
 
@@ -89,6 +100,7 @@ MethodEntry Batch() {
       .label = "batch",
       .description = "all frames jointly, kinematic STA model, smoothing by correlated GCV"};
   info.needs = {Method::kSfo};
+  info.intervals = true;
   info.settings = {"bandwidth_hz"};
   info.options = "batch, prep";
   return {info, RunKinematicBatch};
@@ -101,6 +113,7 @@ MethodEntry BatchRigid() {
       .label = "batch rigid",
       .description = "all frames jointly, rigid Eq. (1) model, smoothing by correlated GCV"};
   info.needs = {Method::kSfo};
+  info.intervals = true;
   info.settings = {"bandwidth_hz"};
   info.options = "batch, prep";
   return {info, RunRigidBatch};

@@ -15,18 +15,6 @@ Vec3 ConstantOf(const MethodRun& run) {
   return run.r.front();
 }
 
-// The preparation's share of SOM's covariance ("Intervals", methods.h): delta delta^T, delta
-// the shift of the fit on the data prepared at the raised cutoff, started from r_SOM.
-Eigen::Matrix3d PreparationShare(const MethodContext& c, const estimate::SomResult& som) {
-  if (c.check_frames == nullptr) return Eigen::Matrix3d::Zero();
-  estimate::SomOptions options = c.options.som;
-  options.fix_z = !Full(c);
-  options.initial = som.r;
-  const Vec3 delta =
-      estimate::RunSom(*c.check_frames, c.gravity_m_s2, options, c.frame_weights).r - som.r;
-  return delta * delta.transpose();
-}
-
 // Unweighted first (VMM's seed), then, rerun once there are frame weights,
 // from that fit with the weights.
 MethodRun RunSomMethod(const MethodContext& c) {
@@ -36,7 +24,13 @@ MethodRun RunSomMethod(const MethodContext& c) {
   MethodRun run;
   run.som = estimate::RunSom(c.frames, c.gravity_m_s2, options, c.frame_weights);
   run.r.assign(c.frames.size(), run.som->r);
-  run.covariance.assign(c.frames.size(), run.som->covariance + PreparationShare(c, *run.som));
+  run.covariance.assign(c.frames.size(), run.som->covariance);
+  if (c.check_frames != nullptr) {
+    options.initial = run.som->r;
+    const Vec3 moved =
+        estimate::RunSom(*c.check_frames, c.gravity_m_s2, options, c.frame_weights).r;
+    AddPreparationShare(Series3(run.r.size(), moved), run.r, run.covariance);
+  }
   return run;
 }
 
@@ -70,6 +64,18 @@ MethodRun RunSfoFiltered(const MethodContext& c) {
 }
 
 }  // namespace
+
+void AddPreparationShare(const Series3& moved, const Series3& r, CovarianceSeries& covariance) {
+  if (moved.size() != r.size() || covariance.size() != r.size()) {
+    throw std::logic_error("AddPreparationShare: " + std::to_string(moved.size()) + ", " +
+                           std::to_string(r.size()) + " and " + std::to_string(covariance.size()) +
+                           " frames");
+  }
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    const Vec3 delta = moved[k] - r[k];
+    covariance[k] += delta * delta.transpose();
+  }
+}
 
 MethodEntry Sfo() {
   MethodInfo info{.method = Method::kSfo,

@@ -52,6 +52,7 @@ MethodRun RunBoth(const MethodContext& c) {
   options.preparation = c.options.prep;
   options.kinematic = true;
   options.free_z = c.observability.observable.full();
+  options.covariance = false;  // not stated yet: the pair's preparation share needs both sensors
   const std::size_t n = c.frames.size();
   estimate::TwoSensorBatchResult result = estimate::RunTwoSensorBatch(
       c.second->prepared, c.prepared, c.second->frames, Series3(n, pair.proximal),
