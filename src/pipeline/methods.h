@@ -49,15 +49,18 @@
 // it needs before SFO has run, while the SOM that is scored and that
 // windowed SOM starts from is the screened one.
 //
-// Intervals. A method that states its uncertainty (MethodInfo::intervals; SOM
-// so far) fills MethodRun::covariance per frame with two parts:
+// Intervals. A method that states its uncertainty (MethodInfo::intervals: som,
+// batch and batch_rigid so far) fills MethodRun::covariance per frame with two
+// parts:
 // - sampling: what the residuals' spread implies, from its own fit (SOM: the
 //   HAC sandwich of estimate/fit_covariance.h, which counts the prepared
-//   data's correlation over many frames);
+//   data's correlation over many frames; the batch methods: the posterior
+//   (B5) of estimate/batch.h);
 // - the preparation's share: the data are prepared once more with the
 //   low-pass cutoff raised (EstimatorOptions::interval_cutoff_scale, 1.5:
 //   6 -> 9 Hz), the method is solved there again from its estimate, and the
-//   shift delta is added as delta delta^T. The low-pass's bias on the motion's
+//   shift delta is added as delta delta^T (the batch methods: at the
+//   bandwidth they chose). The low-pass's bias on the motion's
 //   own harmonics falls steeply with the cutoff (SOM on the rigid paper case
 //   1 without noise: 0.76 mm at 4 Hz, 0.052 mm at 6 Hz, 0.005 mm at 10 Hz),
 //   so delta measures most of the bias at the cutoff used, which no spread of

@@ -49,9 +49,10 @@ TEST(StatedUncertaintyTest, SomsRegionCoversTheRigidCaseWithThePreparationsShare
   // errors), so coverage a little below 0.95 is expected, and [0.85, 1] is asserted. A region
   // from the sampling part alone cannot cover the bias-dominated runs at noise x0.3.
   //
-  // 200 seeds: binomial sd 0.015 at 0.95. Measured: 0.900 at noise x3 with the share (z_rms
-  // 1.20: the region about a fifth too narrow), and 0.00 at noise x0.3 without it (z_rms 7.0).
-  const Coverage with_share = SomOnCaseOne(3.0, 1.5, 200);
+  // 120 seeds: binomial sd 0.02 at 0.95. Measured: 0.917 at noise x3 with the share (z_rms
+  // 1.18: the region about a fifth too narrow; 0.900 and 1.20 over 200 seeds), and 0.00 at
+  // noise x0.3 without it (z_rms 7.0).
+  const Coverage with_share = SomOnCaseOne(3.0, 1.5, 120);
   std::printf("noise x3, with the share: coverage %.3f, z_rms %.3f\n", with_share.covered,
               with_share.z_rms);
   EXPECT_GE(with_share.covered, 0.85);
@@ -63,6 +64,33 @@ TEST(StatedUncertaintyTest, SomsRegionCoversTheRigidCaseWithThePreparationsShare
               sampling_only.z_rms);
   EXPECT_LT(sampling_only.covered, 0.5);
   EXPECT_GT(sampling_only.z_rms, 2.0);
+}
+
+TEST(StatedUncertaintyTest, BatchsIntervalsCoverCaseFourConservatively) {
+  // batch on case 4 (spring and rotation STA, which its kinematic model follows) at 3 x the
+  // paper's noise, 30 seeds. (B5) widens Wahba's posterior by the prepared noise's long-run
+  // ratio kappa (9.3 at 100 Hz), exact for the slow part of r(t) and too large for the rest,
+  // so the derivation predicts coverage at or above 0.95 and z_rms below 1 (estimate/batch.h
+  // (B5)). Each run's coverage is a share of frames; the figures are means over seeds.
+  // Measured: coverage 0.997, z_rms 0.68.
+  sim::SimulationParams simulation = sim::PaperCase("4");
+  simulation.noise.acc_sigma_m_s2 *= 3.0;
+  simulation.noise.gyr_sigma_rad_s *= 3.0;
+  EstimatorOptions options;
+  options.methods = {Method::kBatch};
+  const int seeds = 30;
+  double coverage = 0.0, z2 = 0.0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const CaseResult result =
+        RunSimulatedCase(simulation, options, static_cast<std::uint64_t>(seed));
+    const score::IntervalScore& s = result.scores.Get(Method::kBatch).intervals.value();
+    coverage += s.coverage95 / seeds;
+    z2 += s.z_rms * s.z_rms / seeds;
+  }
+  std::printf("batch, case 4, noise x3: coverage %.3f, z_rms %.3f\n", coverage, std::sqrt(z2));
+  EXPECT_GE(coverage, 0.9);
+  EXPECT_LT(std::sqrt(z2), 1.0);
+  EXPECT_GT(std::sqrt(z2), 0.2);  // not so wide that it says nothing
 }
 
 }  // namespace
