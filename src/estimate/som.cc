@@ -105,6 +105,7 @@ SomResult RunSom(std::span<const Frame> frames, double gravity_m_s2, const SomOp
   if (!summary.IsSolutionUsable() || !result.r.allFinite()) {
     throw RunFailure("SOM failed: " + summary.message);
   }
+  if (!options.covariance) return result;
   // (F1) over the free coordinates, from (S1)'s rows at r_SOM.
   const int free = options.fix_z ? 2 : 3;
   Eigen::MatrixXd jacobian(frames.size(), free);

@@ -48,6 +48,7 @@ struct SolveStopping {
 struct SomOptions : SolveStopping {
   Vec3 initial = Vec3::Zero();  // the solve's start, m, sensor frame
   bool fix_z = true;            // hold Z at initial.z() (planar motion)
+  bool covariance = true;       // compute SomResult::covariance
 
   // Empty when valid, else a message naming the violated constraint.
   std::string Validate() const;
@@ -61,7 +62,7 @@ struct SomResult {
   std::string termination;  // Ceres' termination type, as text
   // The covariance of r (fit_covariance.h (F1)), m^2; NaN when the frames do not fix r.
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
-  double covariance_bandwidth = 0.0;  // its Bartlett bandwidth (F2), frames
+  double covariance_bandwidth = 0.0;  // its kernel's bandwidth (F2), frames
 };
 
 // g in m/s^2. weights: w_k of (S1), one residual multiplier per frame

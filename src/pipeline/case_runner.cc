@@ -55,12 +55,14 @@ double CheckCutoff(const EstimatorOptions& options, double sample_rate_hz) {
   return cutoff > options.prep.cutoff_hz ? cutoff : 0.0;
 }
 
-SensorView ViewSensor(const Recording& recording, const EstimatorOptions& options) {
+// check: prepare SensorView::check too (the distal sensor: the methods that state intervals
+// estimate its vector).
+SensorView ViewSensor(const Recording& recording, const EstimatorOptions& options, bool check) {
   SensorView view;
   view.prepared = prep::Prepare(recording, options.prep);
   view.frames = estimate::MakeFrames(view.prepared);
   view.observability = estimate::ResolveObservability(options.observability, view.frames);
-  if (const double cutoff = CheckCutoff(options, recording.sample_rate_hz); cutoff > 0.0) {
+  if (const double cutoff = CheckCutoff(options, recording.sample_rate_hz); check && cutoff > 0.0) {
     prep::PrepOptions raised = options.prep;
     raised.cutoff_hz = cutoff;
     view.check = prep::Prepare(recording, raised);
@@ -248,11 +250,11 @@ Estimates RunEstimators(const Recording& recording, const EstimatorOptions& opti
   StageTimings& time = timings != nullptr ? *timings : local;
   Stopwatch watch;
 
-  const SensorView distal = ViewSensor(recording, options);
+  const SensorView distal = ViewSensor(recording, options, true);
   std::optional<SensorView> proximal_view;
   std::optional<SecondSensor> second;
   if (proximal != nullptr) {
-    proximal_view = ViewSensor(*proximal, options);
+    proximal_view = ViewSensor(*proximal, options, false);
     second.emplace();
     second->prepared = proximal_view->prepared;
     second->frames = estimate::MakeSensorPairFrames(second->prepared, distal.prepared);

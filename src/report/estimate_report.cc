@@ -132,22 +132,23 @@ std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
   struct Series {
     std::string name;
     const Series3* r;
-    const CovarianceSeries* covariance;  // null: none
+    const CovarianceSeries* covariance;  // empty where the method failed
+    bool intervals;                      // the method states its uncertainty: sd columns
   };
   std::vector<Series> series;
-  if (truth != nullptr) series.push_back({"true", truth, nullptr});
+  if (truth != nullptr) series.push_back({"true", truth, nullptr, false});
   for (const pipeline::MethodRun* run : SeriesRuns(estimates)) {
     const std::string name(pipeline::Info(run->method).name);
-    series.push_back({name, &run->r, run->covariance.empty() ? nullptr : &run->covariance});
+    series.push_back({name, &run->r, &run->covariance, pipeline::Info(run->method).intervals});
     if (!run->r_proximal.empty()) {
-      series.push_back({name + "_proximal", &run->r_proximal, nullptr});
+      series.push_back({name + "_proximal", &run->r_proximal, nullptr, false});
     }
   }
   const std::array<bool, 3> observable = estimates.observability.observable.Axes();
   std::vector<std::string> header = {"t"};
   for (const Series& s : series) {
     for (const char* axis : {"x", "y", "z"}) header.push_back(s.name + "_" + axis + "_mm");
-    if (s.covariance == nullptr) continue;
+    if (!s.intervals) continue;
     for (const char* axis : {"x", "y", "z"}) header.push_back(s.name + "_sd_" + axis + "_mm");
   }
   header.push_back("sfo_residual_m_s2");
@@ -157,9 +158,10 @@ std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
     std::vector<std::string> row = {Num(t[i], 10)};
     for (const Series& s : series) {
       for (int a = 0; a < 3; ++a) row.push_back(Num(kMm * (*s.r)[i][a], 8));
-      if (s.covariance == nullptr) continue;
+      if (!s.intervals) continue;
       for (int a = 0; a < 3; ++a) {
-        row.push_back(observable[a] ? Num(kMm * std::sqrt((*s.covariance)[i](a, a)), 6) : "");
+        const bool stated = observable[a] && i < s.covariance->size();
+        row.push_back(stated ? Num(kMm * std::sqrt((*s.covariance)[i](a, a)), 6) : "");
       }
     }
     const estimate::FrameSolution& frame = estimates.screen.frames.frames[i];

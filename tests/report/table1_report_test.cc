@@ -151,6 +151,15 @@ TEST(Table1ReportTest, TheSeriesCsvHasEveryRunInMillimetres) {
   // Without truth (estimate on real data) the true columns go.
   EXPECT_EQ(Lines(TimeSeriesCsv(r.recording.t, nullptr, r.estimates))[0].size(),
             lines[0].size() - 3);
+  // A method that states intervals but failed (no covariance) keeps its columns, empty.
+  pipeline::Estimates failed = r.estimates;
+  for (pipeline::MethodRun& run : failed.runs) {
+    if (run.method == Method::kBatch) run.covariance.clear();
+  }
+  const auto without = Lines(TimeSeriesCsv(r.recording.t, &*r.recording.true_r, failed));
+  EXPECT_EQ(without[0], header);
+  EXPECT_EQ(without[1][19], "");
+  EXPECT_EQ(without[1][13], lines[1][13]);
 }
 
 TEST(Table1ReportTest, FillTemplateReplacesEveryPlaceholderOnce) {

@@ -27,6 +27,7 @@ MethodRun RunSomMethod(const MethodContext& c) {
   run.covariance.assign(c.frames.size(), run.som->covariance);
   if (c.check_frames != nullptr) {
     options.initial = run.som->r;
+    options.covariance = false;
     const Vec3 moved =
         estimate::RunSom(*c.check_frames, c.gravity_m_s2, options, c.frame_weights).r;
     AddPreparationShare(Series3(run.r.size(), moved), run.r, run.covariance);
