@@ -7,6 +7,7 @@
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "core/errors.h"
 #include "estimate/batch_ceres.h"
@@ -251,15 +252,19 @@ void FinishWithCeres(const DataTerm& term, const BatchOptions& options,
 // share. x, the start (blocks of S d values), is left holding the solution;
 // fills every field of `result` but shift_information_ratio.
 void SolveBatch(const DataTerm& term, const BatchOptions& options, const std::vector<double>& w,
-                double stiffness, std::vector<double>& x, BatchDiagnostics& result) {
+                double stiffness, std::vector<double>& x, BatchDiagnostics& result,
+                std::vector<Eigen::MatrixXd>& covariance_blocks) {
   const double positive_frames =
       static_cast<double>(std::count_if(w.begin(), w.end(), [](double v) { return v > 0.0; }));
   const std::vector<double> grid = batch::BandwidthGrid(options);
-  // R = I for plain GCV (and a fixed bandwidth, which reports the same V).
-  const std::vector<double> rho =
-      options.smoothing == BatchSmoothing::kCorrelatedGcv
+  // The prepared noise's correlation: R of correlated GCV, and (B5)'s kappa.
+  const bool correlated = options.smoothing == BatchSmoothing::kCorrelatedGcv;
+  const std::vector<double> noise =
+      correlated || options.covariance
           ? batch::NoiseCorrelation(options.preparation, term.sample_rate_hz)
-          : std::vector<double>{1.0};
+          : std::vector<double>{};
+  // R = I for plain GCV (and a fixed bandwidth, which reports the same V).
+  const std::vector<double> rho = correlated ? noise : std::vector<double>{1.0};
   GridChoice choice;
   std::unique_ptr<batch::GaussNewton> banded;
   if (options.grid_solver == BatchGridSolver::kBanded) {
@@ -294,13 +299,11 @@ void SolveBatch(const DataTerm& term, const BatchOptions& options, const std::ve
     // (B5) at the result, kappa from the prepared noise's correlation whatever the smoothing.
     if (!banded) banded = std::make_unique<batch::GaussNewton>(term, options, w, positive_frames);
     double kappa = -1.0;
-    for (const double r : batch::NoiseCorrelation(options.preparation, term.sample_rate_hz)) {
-      kappa += 2.0 * r;
-    }
+    for (const double r : noise) kappa += 2.0 * r;
     const double dof = positive_frames - best.correlated_trace;
     const double scale =
         dof > 0.0 ? best.rss / dof * kappa : std::numeric_limits<double>::quiet_NaN();
-    result.covariance_blocks = banded->InverseBlocks(best.lambda, x, scale);
+    covariance_blocks = banded->InverseBlocks(best.lambda, x, scale);
   }
 }
 
@@ -316,19 +319,25 @@ CovarianceSeries CovarianceOf(const std::vector<Eigen::MatrixXd>& blocks, int se
 // What RunBatch and RunTwoSensorBatch share once their inputs are checked:
 // the start from `starts` (named by `names` in messages), lambda's
 // stiffness, the free_z check and the solve; returns the solution (blocks of
-// S d values).
+// S d values) and, with BatchOptions::covariance, each sensor's (B5) in
+// covariances (else empty).
 std::vector<double> EstimateSeries(const DataTerm& term, const BatchOptions& options,
                                    const std::vector<double>& w,
                                    const std::vector<const Series3*>& starts,
                                    const std::vector<std::string>& names, const std::string& who,
-                                   BatchDiagnostics& result) {
+                                   BatchDiagnostics& result,
+                                   std::vector<CovarianceSeries>& covariances) {
   const int d = batch::BlockDimension(options);
   std::vector<double> x = StartOf(starts, names, w, d);
   const double stiffness = batch::CheckedMedianStiffness(term, w, who);
   const ShiftObservability information = ShiftInformationAt(term, w, x, d, options.z_fixed);
   if (options.free_z) CheckShiftObservable(information, term.sensor_count(), d, who);
   result.shift_information_ratio = information.ratio;
-  SolveBatch(term, options, w, stiffness, x, result);
+  std::vector<Eigen::MatrixXd> blocks;
+  SolveBatch(term, options, w, stiffness, x, result, blocks);
+  if (!blocks.empty()) {
+    for (int s = 0; s < term.sensor_count(); ++s) covariances.push_back(CovarianceOf(blocks, s, d));
+  }
   return x;
 }
 
@@ -357,12 +366,12 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
   const DataTerm term{
       {SensorTerm{&frames, &prepared.omega, 1.0}}, gravity_m_s2, prepared.sample_rate_hz};
   BatchResult result;
-  const std::vector<double> x = EstimateSeries(term, options, w, {&initial},
-                                               {"RunBatch: the start series"}, "RunBatch", result);
+  std::vector<CovarianceSeries> covariances;
+  const std::vector<double> x =
+      EstimateSeries(term, options, w, {&initial}, {"RunBatch: the start series"}, "RunBatch",
+                     result, covariances);
   result.r = SeriesOf(x, 0, 1, batch::BlockDimension(options), options.z_fixed);
-  if (!result.covariance_blocks.empty()) {
-    result.covariance = CovarianceOf(result.covariance_blocks, 0, batch::BlockDimension(options));
-  }
+  if (!covariances.empty()) result.covariance = std::move(covariances[0]);
   return result;
 }
 
@@ -404,17 +413,18 @@ TwoSensorBatchResult RunTwoSensorBatch(const PreparedRecording& proximal,
                       0.0,
                       proximal.sample_rate_hz};
   TwoSensorBatchResult result;
+  std::vector<CovarianceSeries> covariances;
   const std::vector<double> x =
       EstimateSeries(term, options, w, {&initial_proximal, &initial_distal},
                      {"RunTwoSensorBatch: the proximal start series",
                       "RunTwoSensorBatch: the distal start series"},
-                     "RunTwoSensorBatch", result);
+                     "RunTwoSensorBatch", result, covariances);
   const int d = batch::BlockDimension(options);
   result.proximal = SeriesOf(x, 0, 2, d, options.z_fixed);
   result.distal = SeriesOf(x, 1, 2, d, options.z_fixed);
-  if (!result.covariance_blocks.empty()) {
-    result.proximal_covariance = CovarianceOf(result.covariance_blocks, 0, d);
-    result.distal_covariance = CovarianceOf(result.covariance_blocks, 1, d);
+  if (!covariances.empty()) {
+    result.proximal_covariance = std::move(covariances[0]);
+    result.distal_covariance = std::move(covariances[1]);
   }
   return result;
 }

@@ -228,14 +228,13 @@ struct BatchDiagnostics {
   // free_z needs >= kObservabilityThreshold (estimate/observability.h).
   double shift_information_ratio = 0.0;
   std::vector<BatchGridPoint> grid;  // every solve, in order (one for kFixed)
-  // (B5) per frame: the S d x S d block of the frame's unknowns (blocks of x: each sensor's
-  // X-Y, or X-Y-Z with free_z), m^2; empty unless BatchOptions::covariance.
-  std::vector<Eigen::MatrixXd> covariance_blocks;
 };
 
 struct BatchResult : BatchDiagnostics {
   Series3 r;
-  CovarianceSeries covariance;  // (B5) per frame, m^2 (Z's row and column 0 unless free_z)
+  // (B5) per frame, m^2 (Z's row and column 0 unless free_z); empty unless
+  // BatchOptions::covariance.
+  CovarianceSeries covariance;
 };
 
 // frames and prepared describe the same samples; initial is the start series
