@@ -12,6 +12,16 @@ endif()
 option(JCSWEEP_BUILD_TESTS "Build the test suite" ON)
 option(JCSWEEP_BUILD_BENCHMARKS "Build the benchmark target (tests/bench)" ON)
 option(JCSWEEP_BUILD_FUZZERS "Build the libFuzzer targets (tests/fuzz); Clang only" OFF)
+option(JCSWEEP_CCACHE "Compile through ccache when it is installed" ON)
+
+# ccache (Debian's `ccache`) makes a rebuild of unchanged files, in any build
+# directory of this machine, a cache lookup; a launcher named by the user wins.
+if(JCSWEEP_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(JCSWEEP_CCACHE_PROGRAM ccache)
+  if(JCSWEEP_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER "${JCSWEEP_CCACHE_PROGRAM}")
+  endif()
+endif()
 
 # The tsan preset names a ThreadSanitizer-instrumented oneTBB
 # (third_party_notes/onetbb-tsan.md); never fall back to the system one there.

@@ -5,6 +5,8 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build git pkg-config
+  # Used by CMakeLists.txt when present: rebuilds of unchanged files are cache hits.
+  ccache
   libeigen3-dev libceres-dev libsundials-dev libopencv-dev libtbb-dev
   libcli11-dev libtomlplusplus-dev libgtest-dev libgmock-dev libbenchmark-dev
   # tests/sweep/gate_test reads a committed gzip report.

@@ -114,7 +114,11 @@ TEST(RenderTest, NonFinitePointsLeaveGaps) {
     }
     Panel panel = LinePanel(series);
     panel.y_range = {{0.0, 2.0}};
-    const auto [image, layout] = Render(panel);
+    // Named references, not a structured binding: Clang 14 (the asan build)
+    // cannot capture one in a lambda.
+    const Rendered rendered = Render(panel);
+    const cv::Mat& image = rendered.image;
+    const PanelLayout& layout = rendered.layout;
     const double row = layout.ToPixelY(1.0);
     const auto red_at = [&](double x) {
       return ColumnHas(image, static_cast<int>(std::lround(layout.ToPixelX(x))), row, 3, IsRed);
@@ -134,7 +138,9 @@ TEST(RenderTest, LogYLeavesGapsAtNonPositivePoints) {
     Panel panel = LinePanel(series);
     panel.log_y = true;
     panel.y_range = {{1.0, 100.0}};
-    const auto [image, layout] = Render(panel);
+    const Rendered rendered = Render(panel);
+    const cv::Mat& image = rendered.image;
+    const PanelLayout& layout = rendered.layout;
     const double row = layout.ToPixelY(10.0);
     // 10 sits halfway up the two decades.
     ASSERT_NEAR(row, layout.plot_rect.y + (layout.plot_rect.height - 1) / 2.0, 1e-9);
@@ -162,7 +168,9 @@ TEST(RenderTest, LogYGridAndLabelsSitAtTheLogTicks) {
   panel.log_y = true;
   panel.x_range = {{0.0, 10.0}};
   panel.y_range = {{1.0, 1000.0}};
-  const auto [image, layout] = Render(panel);
+  const Rendered rendered = Render(panel);
+  const cv::Mat& image = rendered.image;
+  const PanelLayout& layout = rendered.layout;
   const cv::Rect& plot = layout.plot_rect;
   ASSERT_EQ(layout.y_ticks, (std::vector<double>{1.0, 10.0, 100.0, 1000.0}));
   const cv::Vec3b white(255, 255, 255);
@@ -209,7 +217,9 @@ TEST(RenderTest, LogYBandWithLowerEdgeAtOrBelowZeroRunsToTheAxisBottom) {
     band.upper.push_back(20.0);
   }
   panel.bands.push_back(band);
-  const auto [image, layout] = Render(panel);
+  const Rendered rendered = Render(panel);
+  const cv::Mat& image = rendered.image;
+  const PanelLayout& layout = rendered.layout;
   const cv::Rect& plot = layout.plot_rect;
   const int bottom = plot.y + plot.height - 1;
 
@@ -259,7 +269,9 @@ TEST(RenderTest, BandFillsBetweenLowerAndUpperTranslucently) {
                          .upper = std::vector<double>(200, 3.0),
                          .colour = colour,
                          .opacity = 0.3});
-  const auto [image, layout] = Render(panel);
+  const Rendered rendered = Render(panel);
+  const cv::Mat& image = rendered.image;
+  const PanelLayout& layout = rendered.layout;
   const auto pixel = [&](double x, double y) {
     return image.at<cv::Vec3b>(static_cast<int>(std::lround(layout.ToPixelY(y))),
                                static_cast<int>(std::lround(layout.ToPixelX(x))));
