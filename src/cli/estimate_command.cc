@@ -92,6 +92,7 @@ struct EstimateOptions {
   std::string observability = "auto";
   std::string gravity_batch_family = "prior";
   double som_window_s = 0.0;
+  double max_half_width_mm = pipeline::kDefaultMaxHalfWidthMm;
   estimate::ViabilityOptions viability;
 };
 
@@ -141,6 +142,7 @@ int RunEstimate(const EstimateOptions& o) {
   // Options invalid at a segment's rate throw std::invalid_argument: exit 2.
   const std::vector<pipeline::SegmentEstimate> segments = pipeline::EstimateRecording(
       {file.segments, file.segment_lines}, o.imu, proximal ? &proximal->segments : nullptr, est,
+      o.max_half_width_mm,
       [](const std::string& warning) { std::cerr << "warning: " << warning << "\n"; });
   std::vector<report::EstimateOutput> outputs;
   for (const pipeline::SegmentEstimate& s : segments) {
@@ -238,6 +240,11 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
   sub->add_option("--som-window-s", options->som_window_s,
                   "windowed SOM's window (0: one swing period from the gyro)")
       ->check(NonNegativeNumber())
+      ->capture_default_str();
+  sub->add_option("--max-half-width-mm", options->max_half_width_mm,
+                  "warn (and say in suitability.csv) when a method's 95 % half-width on an axis "
+                  "exceeds this: the data do not decide that axis")
+      ->check(PositiveNumber())
       ->capture_default_str();
   AddThreadsOption(*sub, global);
 

@@ -1,9 +1,19 @@
 #include "pipeline/estimate_recording.h"
 
+#include <sstream>
 #include <stdexcept>
+
+#include "score/intervals.h"
 
 namespace jcsweep::pipeline {
 namespace {
+
+std::string Mm(double value) {
+  std::ostringstream text;
+  text.precision(4);
+  text << value << " mm";
+  return text.str();
+}
 
 std::string Where(const Segments& file, const std::string& name, std::size_t s) {
   if (file.recordings.size() <= 1) return name;
@@ -11,7 +21,8 @@ std::string Where(const Segments& file, const std::string& name, std::size_t s) 
          std::to_string(file.first_lines.at(s)) + ")";
 }
 
-void WarnAbout(const SegmentEstimate& e, const std::function<void(const std::string&)>& warn) {
+void WarnAbout(const SegmentEstimate& e, double max_half_width_mm,
+               const std::function<void(const std::string&)>& warn) {
   if (!e.suitability.supported) {
     // In 3-D a frame's solution set is a surface, not a small circle: the
     // per-frame solutions are loose even when the methods that pool frames
@@ -31,13 +42,40 @@ void WarnAbout(const SegmentEstimate& e, const std::function<void(const std::str
     warn(e.where + ": " + std::string(Info(m.method).name) +
          " could not estimate (its columns are empty): " + m.error);
   }
+  for (const Undecided& u : e.undecided) {
+    warn(e.where + ": " + std::string(Info(u.method).name) + ": the data do not decide " +
+         "xyz"[u.axis] + ": its 95 % half-width is " + Mm(u.half_width_mm) + ", above " +
+         Mm(max_half_width_mm) + " (--max-half-width-mm)");
+  }
+}
+
+// (I2) for every method that stated its uncertainty and ran, and the axes
+// above the threshold.
+void StateWidths(SegmentEstimate& e, double max_half_width_mm) {
+  e.max_half_width_mm = max_half_width_mm;
+  for (const MethodRun& m : e.estimates.runs) {
+    if (!Info(m.method).intervals || !m.error.empty() || m.covariance.empty()) continue;
+    const StatedWidth w{m.method,
+                        score::HalfWidth95Mm(m.covariance, e.estimates.observability.observable)};
+    for (int a = 0; a < 3; ++a) {
+      if (w.half_width_mm[a] > max_half_width_mm) {
+        e.undecided.push_back({m.method, a, w.half_width_mm[a]});
+      }
+    }
+    e.widths.push_back(w);
+  }
 }
 
 }  // namespace
 
 std::vector<SegmentEstimate> EstimateRecording(
     const Segments& file, const std::string& name, const std::vector<Recording>* proximal,
-    const EstimatorOptions& options, const std::function<void(const std::string&)>& warn) {
+    const EstimatorOptions& options, double max_half_width_mm,
+    const std::function<void(const std::string&)>& warn) {
+  if (!(max_half_width_mm > 0.0)) {
+    throw std::invalid_argument(name + ": the 95 % half-width threshold must be positive, got " +
+                                Mm(max_half_width_mm));
+  }
   std::vector<SegmentEstimate> out;
   for (std::size_t s = 0; s < file.recordings.size(); ++s) {
     const Recording& rec = file.recordings[s];
@@ -51,7 +89,8 @@ std::vector<SegmentEstimate> EstimateRecording(
     e.estimates = RunEstimators(rec, options, nullptr, other);
     e.suitability =
         estimate::Summarise(e.estimates.screen.frames.diagnostics, rec.t, rec.sample_rate_hz);
-    WarnAbout(e, warn);
+    StateWidths(e, max_half_width_mm);
+    WarnAbout(e, max_half_width_mm, warn);
     if (rec.true_r) {
       const Series3* other_truth = other != nullptr && other->true_r ? &*other->true_r : nullptr;
       e.scores = ScoreEstimates(e.estimates, *rec.true_r, other_truth);

@@ -1,9 +1,14 @@
 #include "report/estimate_report.h"
 
+#include <array>
+#include <cmath>
 #include <sstream>
+#include <string>
 
 #include "io/atomic_file.h"
 #include "io/csv.h"
+#include "plot/png.h"
+#include "report/component_figure.h"
 #include "report/score_columns.h"
 
 namespace jcsweep::report {
@@ -27,9 +32,20 @@ std::string DiagnosticsCsv(const Recording& rec, const estimate::SfoResult& sfo)
   return table.ToString();
 }
 
-std::string SuitabilityCsv(const estimate::Suitability& s, const estimate::ViabilityOptions& v,
-                           const io::RecordingFile& file, const EstimateNames& names,
-                           const estimate::Observability& o) {
+// The axes of (I2) as "x y z" (mm; "-" where not observable).
+std::string WidthsText(const std::array<double, 3>& h) {
+  std::string out;
+  for (int a = 0; a < 3; ++a) {
+    out += (a ? " " : "") + (std::isnan(h[a]) ? std::string("-") : io::FormatNumber(h[a], 6));
+  }
+  return out;
+}
+
+std::string SuitabilityCsv(const pipeline::SegmentEstimate& segment,
+                           const estimate::ViabilityOptions& v, const io::RecordingFile& file,
+                           const EstimateNames& names) {
+  const estimate::Suitability& s = segment.suitability;
+  const estimate::Observability& o = segment.estimates.observability;
   io::CsvTable table({"key", "value"});
   auto add = [&table](const char* key, const std::string& value) { table.AddRow({key, value}); };
   add("frames", std::to_string(s.frames));
@@ -58,6 +74,17 @@ std::string SuitabilityCsv(const estimate::Suitability& s, const estimate::Viabi
   add("resampled", file.resampled ? "yes" : "no");
   add("dropouts_interpolated", std::to_string(file.time_base.dropouts));
   add("gaps", std::to_string(file.time_base.gaps.size()));
+  add("max_half_width_mm", io::FormatNumber(segment.max_half_width_mm, 6));
+  std::string undecided;
+  for (const pipeline::Undecided& u : segment.undecided) {
+    undecided += (undecided.empty() ? "" : " ") + std::string(pipeline::Info(u.method).name) + ":" +
+                 "xyz"[u.axis];
+  }
+  add("undecided", undecided.empty() ? "none" : undecided);
+  for (const pipeline::StatedWidth& w : segment.widths) {
+    add((std::string(pipeline::Info(w.method).name) + "_half_width95_mm").c_str(),
+        WidthsText(w.half_width_mm));
+  }
   return table.ToString();
 }
 
@@ -181,8 +208,10 @@ EstimateOutput EstimateFiles(const io::RecordingFile& file, const pipeline::Segm
       file.segments.size() > 1 ? out_dir / ("segment_" + std::to_string(s.segment + 1)) : out_dir;
   out.files.emplace_back("estimate.csv", TimeSeriesCsv(rec.t, nullptr, s.estimates));
   out.files.emplace_back("diagnostics.csv", DiagnosticsCsv(rec, s.estimates.screen.frames));
-  out.files.emplace_back("suitability.csv", SuitabilityCsv(s.suitability, options.viability, file,
-                                                           names, s.estimates.observability));
+  out.files.emplace_back("suitability.csv", SuitabilityCsv(s, options.viability, file, names));
+  const std::vector<unsigned char> png = plot::EncodePng(EstimateFigure(
+      rec.t, rec.true_r ? &*rec.true_r : nullptr, s.estimates, s.where + ": r per method"));
+  out.files.emplace_back("estimate.png", std::string(png.begin(), png.end()));
   out.report = ReportLines(file, s, names);
   if (s.scores) {
     const std::string summary = ScoreSummaryCsv(*s.scores);

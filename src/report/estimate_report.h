@@ -7,7 +7,12 @@
 //                    (estimate/diagnostics.h)
 //   suitability.csv  the summary (fraction informative, longest
 //                    uninformative span, verdict), the observability found
-//                    and the time base read
+//                    and the time base read, and what the data do not
+//                    decide: each stating method's 95 % half-widths
+//                    (score/intervals.h: (I2)) and the axes above the
+//                    threshold
+//   estimate.png     every method's r components against time, with the
+//                    95 % bands (report/component_figure.h)
 //   summary.csv      where the file has truth: every method's scores
 //                    (report/score_columns.h: ScoreSummaryCsv)
 // and the lines it prints: what is observable, IC_VMM and SOM's vector,

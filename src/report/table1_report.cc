@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <functional>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -12,6 +11,7 @@
 #include "plot/colour.h"
 #include "plot/figure.h"
 #include "plot/png.h"
+#include "report/component_figure.h"
 #include "report/paper_table1.h"
 #include "report/score_columns.h"
 #include "report/sweep_plots.h"
@@ -25,11 +25,7 @@ using plot::Colour;
 using plot::EncodePng;
 using plot::kBlack;
 using plot::kBlue;
-using plot::kBluishGreen;
 using plot::kRed;
-using plot::kReddishPurple;
-using plot::kSkyBlue;
-using plot::kVermillion;
 using plot::LineStyle;
 using plot::Panel;
 using plot::RenderFigure;
@@ -56,12 +52,6 @@ double RmsResidual(const estimate::SfoResult& sfo) {
   double sum = 0.0;
   for (const auto& f : sfo.frames) sum += f.residual_m_s2 * f.residual_m_s2;
   return sfo.frames.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(sfo.frames.size()));
-}
-
-std::vector<double> Component(const Series3& s, int axis, double scale = kMm) {
-  std::vector<double> out(s.size());
-  for (std::size_t i = 0; i < s.size(); ++i) out[i] = scale * s[i][axis];
-  return out;
 }
 
 std::string Fixed(double v, int decimals) {
@@ -180,16 +170,6 @@ std::string Table1Csv(const std::vector<pipeline::Table1Case>& cases) {
 
 namespace {
 
-// The further methods' lines, after the paper's: colour-blind-safe colours.
-std::pair<Colour, LineStyle> FurtherStyle(Method m) {
-  switch (m) {
-    case Method::kBatch: return {kVermillion, LineStyle::kSolid};
-    case Method::kWindowedSom: return {kBluishGreen, LineStyle::kDashed};
-    case Method::kGravityBatch: return {kSkyBlue, LineStyle::kSolid};
-    default: return {kReddishPurple, LineStyle::kDashDot};
-  }
-}
-
 // "Case 4: RMSE SFO 1.234 mm, SOM 5.678 mm" and each further method's.
 std::string FigureTitle(const pipeline::Table1Case& c) {
   char buffer[160];
@@ -218,31 +198,8 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c) {
   const Series3& som = e.Get(Method::kSom).r;
   const Series3& sfo = e.Get(Method::kSfo).r;
   const Series3& sfo_unfiltered = e.Get(Method::kSfoUnfiltered).r;
-  auto add_further = [&](Panel& p, const std::function<std::vector<double>(const Series3&)>& y) {
-    for (const pipeline::MethodRun* m : SeriesRuns(e)) {
-      if (pipeline::Info(m->method).always_runs) continue;
-      const auto [colour, style] = FurtherStyle(m->method);
-      p.series.push_back(
-          {std::string(pipeline::Info(m->method).label), rec.t, y(m->r), colour, style, 2});
-    }
-  };
-
-  auto component_panel = [&](int axis, const std::string& name,
-                             std::optional<std::pair<double, double>> x_range) {
-    Panel p;
-    p.title = name + " component of r";
-    p.x_label = "t (s)";
-    p.y_label = name + " (mm)";
-    p.x_range = x_range;
-    p.series = {
-        {"SFO unfiltered", rec.t, Component(sfo_unfiltered, axis), Colour{190, 190, 190},
-         LineStyle::kSolid, 1},
-        {"truth", rec.t, Component(truth, axis), kRed, LineStyle::kDashed, 2},
-        {"SFO", rec.t, Component(sfo, axis), kBlack, LineStyle::kDotted, 2},
-        {"SOM", rec.t, Component(som, axis), kBlue, LineStyle::kDashDot, 2},
-    };
-    add_further(p, [axis](const Series3& r) { return Component(r, axis); });
-    return p;
+  auto component_panel = [&](int axis, std::optional<std::pair<double, double>> x_range) {
+    return ComponentPanel(rec.t, &truth, e, axis, x_range);
   };
   auto error_panel = [&](std::optional<std::pair<double, double>> x_range) {
     Panel p;
@@ -256,16 +213,21 @@ cv::Mat CaseFigure(const pipeline::Table1Case& c) {
         {"SFO", rec.t, score::ErrorNormMm(sfo, truth), kBlack, LineStyle::kDotted, 2},
         {"SOM", rec.t, score::ErrorNormMm(som, truth), kBlue, LineStyle::kDashDot, 2},
     };
-    add_further(p, [&truth](const Series3& r) { return score::ErrorNormMm(r, truth); });
+    for (const pipeline::MethodRun* m : SeriesRuns(e)) {
+      if (pipeline::Info(m->method).always_runs) continue;
+      const auto [colour, style] = MethodStyle(m->method);
+      p.series.push_back({std::string(pipeline::Info(m->method).label), rec.t,
+                          score::ErrorNormMm(m->r, truth), colour, style, 2});
+    }
     return p;
   };
 
-  std::vector<Panel> panels = {component_panel(0, "X", std::nullopt),
-                               component_panel(1, "Y", std::nullopt), error_panel(std::nullopt)};
+  std::vector<Panel> panels = {component_panel(0, std::nullopt), component_panel(1, std::nullopt),
+                               error_panel(std::nullopt)};
   if (const std::optional<double> zoom_s = CaseText(c.name).zoom_s) {
     const std::pair<double, double> zoom{0.0, *zoom_s};
-    panels.push_back(component_panel(0, "X", zoom));
-    panels.push_back(component_panel(1, "Y", zoom));
+    panels.push_back(component_panel(0, zoom));
+    panels.push_back(component_panel(1, zoom));
     panels.push_back(error_panel(zoom));
     for (std::size_t i = 3; i < panels.size(); ++i) {
       panels[i].title += ", first " + io::FormatNumber(*zoom_s, 2) + " s";

@@ -40,6 +40,26 @@ double IntervalSdMm(const CovarianceSeries& covariance, const Observable& observ
   return kMmPerMetre * std::sqrt(sum / static_cast<double>(covariance.size()));
 }
 
+std::array<double, 3> HalfWidth95Mm(const CovarianceSeries& covariance,
+                                    const Observable& observable) {
+  if (covariance.empty()) throw std::invalid_argument("HalfWidth95Mm: no frames");
+  const std::array<bool, 3> axes = observable.Axes();
+  std::array<double, 3> out;
+  out.fill(std::numeric_limits<double>::quiet_NaN());
+  for (int a = 0; a < 3; ++a) {
+    if (!axes[a]) continue;
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (const Eigen::Matrix3d& c : covariance) {
+      if (!std::isfinite(c(a, a))) continue;
+      sum += c(a, a);
+      ++n;
+    }
+    if (n > 0) out[a] = kZ975 * kMmPerMetre * std::sqrt(sum / static_cast<double>(n));
+  }
+  return out;
+}
+
 IntervalScore ScoreIntervals(const Series3& estimate, const CovarianceSeries& covariance,
                              const Series3& truth, const Observable& observable) {
   if (estimate.empty() || estimate.size() != covariance.size() || estimate.size() != truth.size()) {

@@ -22,6 +22,15 @@
 // input is not dropped: one non-finite estimate or covariance entry makes
 // every figure NaN.
 //
+// Without truth, what the data decide: on each sensor axis a that is
+// observable (Observable::Axes), the 95 % half-width of the stated interval,
+//
+//   h_a = z_0.975 1000 sqrt(mean_k Sigma_k(a, a)),   z_0.975 = 1.959963984540054,   (I2)
+//
+// in mm, the mean over the frames whose entry is finite (a frame left as a
+// gap is NaN): a constant vector's half-width, or a time-varying one's RMS
+// over frames. `estimate` warns when h_a exceeds its threshold.
+//
 // chi2_q(0.95), the 95 % quantile of the chi-square distribution with q
 // degrees of freedom: 3.841458820694124 (q = 1), 5.991464547107979 = -2 ln
 // 0.05 (q = 2), 7.814727903251178 (q = 3); tests/score/intervals_test.cc
@@ -33,6 +42,7 @@
 #ifndef JCSWEEP_SCORE_INTERVALS_H_
 #define JCSWEEP_SCORE_INTERVALS_H_
 
+#include <array>
 #include <limits>
 
 #include <Eigen/Core>
@@ -41,6 +51,9 @@
 #include "core/types.h"
 
 namespace jcsweep::score {
+
+// z_0.975, the normal distribution's two-sided 95 % point, of (I2).
+inline constexpr double kZ975 = 1.959963984540054;
 
 struct IntervalScore {
   double sd_mm = std::numeric_limits<double>::quiet_NaN();
@@ -58,6 +71,11 @@ Eigen::MatrixXd ObservableBasis(const Observable& observable);
 // sd_mm of (I1) alone, for estimates without truth. Throws
 // std::invalid_argument for an empty series.
 double IntervalSdMm(const CovarianceSeries& covariance, const Observable& observable);
+
+// (I2): h_a per axis, NaN on an axis that is not observable or has no
+// finite entry. Throws std::invalid_argument for an empty series.
+std::array<double, 3> HalfWidth95Mm(const CovarianceSeries& covariance,
+                                    const Observable& observable);
 
 // (I1). Throws std::invalid_argument, naming the sizes, unless estimate,
 // covariance and truth have the same non-zero size, or when nothing is

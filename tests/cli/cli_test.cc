@@ -210,10 +210,24 @@ TEST(CliTest, EstimateReadsOtherUnitsJitterAndGaps) {
   const auto dir = FreshDir("cli_units");
   const auto si = dir / "si.csv";
   ASSERT_EQ(RunJcsweep("simulate --case 4 --out " + si.string()).exit_code, 0);
-  const CommandResult base =
-      RunJcsweep("estimate --imu " + si.string() + " --out " + (dir / "si").string());
+  // SOM's constant vector on case 4's moving STA is warned about (its 95 %
+  // half-width is about 17 mm): the threshold is raised here, where only the
+  // units' warnings are looked for.
+  const CommandResult base = RunJcsweep("estimate --imu " + si.string() +
+                                        " --max-half-width-mm 100 --out " + (dir / "si").string());
   ASSERT_EQ(base.exit_code, 0) << base.output;
   EXPECT_FALSE(Contains(base.output, "warning")) << base.output;
+  // With the default 10 mm: said, and recorded in suitability.csv.
+  const CommandResult flagged =
+      RunJcsweep("estimate --imu " + si.string() + " --out " + (dir / "flagged").string());
+  ASSERT_EQ(flagged.exit_code, 0) << flagged.output;
+  EXPECT_TRUE(Contains(flagged.output, "warning: " + si.string() +
+                                           ": som: the data do not decide x: its 95 % half-width "
+                                           "is "))
+      << flagged.output;
+  const auto flagged_suitability = CsvByKey(ReadCsv(dir / "flagged" / "suitability.csv"));
+  EXPECT_EQ(flagged_suitability.at("undecided").at("value").rfind("som:x som:y", 0), 0u);
+  EXPECT_EQ(flagged_suitability.at("max_half_width_mm").at("value"), "10");
   const auto expected = CsvByKey(ReadCsv(dir / "si" / "summary.csv"));
   auto near = [](const std::string& a, const std::string& b, double tolerance) {
     return std::abs(std::stod(a) - std::stod(b)) <= tolerance;

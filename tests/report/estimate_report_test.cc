@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "io/csv.h"
 #include "pipeline/table1.h"
 #include "report/score_columns.h"
 #include "sim/paper_cases.h"
@@ -39,7 +40,8 @@ Estimated EstimateSegments(std::size_t count, bool truth) {
   }
   e.options.methods = {pipeline::Method::kBatch};
   e.segments = pipeline::EstimateRecording({e.file.segments, e.file.segment_lines}, "imu.csv",
-                                           nullptr, e.options, [](const std::string&) {});
+                                           nullptr, e.options, pipeline::kDefaultMaxHalfWidthMm,
+                                           [](const std::string&) {});
   return e;
 }
 
@@ -48,17 +50,39 @@ TEST(EstimateReportTest, ASegmentsFilesAreItsSeriesDiagnosticsSuitabilityAndScor
   const EstimateOutput out =
       EstimateFiles(e.file, e.segments[0], e.options, {"keep", "none"}, "dir");
   EXPECT_EQ(out.dir, std::filesystem::path("dir"));
-  ASSERT_EQ(out.files.size(), 4u);
+  ASSERT_EQ(out.files.size(), 5u);
   EXPECT_EQ(out.files[0].first, "estimate.csv");
   EXPECT_EQ(out.files[1].first, "diagnostics.csv");
   EXPECT_EQ(out.files[2].first, "suitability.csv");
-  EXPECT_EQ(out.files[3].first, "summary.csv");
+  EXPECT_EQ(out.files[3].first, "estimate.png");
+  EXPECT_EQ(out.files[4].first, "summary.csv");
+  EXPECT_EQ(out.files[3].second.substr(0, 8), "\x89PNG\r\n\x1a\n");
   const std::size_t frames = e.file.segments[0].size();
   EXPECT_EQ(LineCount(out.files[0].second), frames + 1);
   EXPECT_EQ(LineCount(out.files[1].second), frames + 1);
   EXPECT_NE(out.files[2].second.find("non_viable_policy,keep\n"), std::string::npos);
   EXPECT_NE(out.files[2].second.find("frames," + std::to_string(frames) + "\n"), std::string::npos);
-  EXPECT_EQ(out.files[3].second, ScoreSummaryCsv(*e.segments[0].scores));
+  // What the data decide: the threshold, the undecided axes (method:axis)
+  // and each stated method's half-widths, x y z ("-" on the hinge's axis).
+  const pipeline::SegmentEstimate& s = e.segments[0];
+  EXPECT_NE(out.files[2].second.find("\nmax_half_width_mm,10\n"), std::string::npos);
+  std::string undecided;
+  for (const pipeline::Undecided& u : s.undecided) {
+    undecided += (undecided.empty() ? "" : " ") + std::string(pipeline::Info(u.method).name) + ":" +
+                 "xyz"[u.axis];
+  }
+  EXPECT_NE(
+      out.files[2].second.find("\nundecided," + (undecided.empty() ? "none" : undecided) + "\n"),
+      std::string::npos)
+      << out.files[2].second;
+  ASSERT_EQ(s.widths.size(), 2u);  // som and batch
+  for (const pipeline::StatedWidth& w : s.widths) {
+    const std::string row = "\n" + std::string(pipeline::Info(w.method).name) +
+                            "_half_width95_mm," + io::FormatNumber(w.half_width_mm[0], 6) + " " +
+                            io::FormatNumber(w.half_width_mm[1], 6) + " -\n";
+    EXPECT_NE(out.files[2].second.find(row), std::string::npos) << row << out.files[2].second;
+  }
+  EXPECT_EQ(out.files[4].second, ScoreSummaryCsv(*e.segments[0].scores));
   // The printed lines: observability, seeds, the further method, the
   // suitability, then the summary.
   EXPECT_EQ(out.report.rfind("observable: x and y (a hinge about the sensor's z)\nIC_VMM = (", 0),
@@ -67,7 +91,7 @@ TEST(EstimateReportTest, ASegmentsFilesAreItsSeriesDiagnosticsSuitabilityAndScor
   EXPECT_NE(out.report.find("\nbatch: bandwidth_hz = "), std::string::npos) << out.report;
   EXPECT_NE(out.report.find(" % of " + std::to_string(frames) + " frames informative"),
             std::string::npos);
-  EXPECT_EQ(out.report.substr(out.report.size() - out.files[3].second.size()), out.files[3].second);
+  EXPECT_EQ(out.report.substr(out.report.size() - out.files[4].second.size()), out.files[4].second);
 }
 
 TEST(EstimateReportTest, SplitFilesGoToSegmentFoldersAndAreWrittenAsListed) {
@@ -80,7 +104,7 @@ TEST(EstimateReportTest, SplitFilesGoToSegmentFoldersAndAreWrittenAsListed) {
   }
   ASSERT_EQ(outputs.size(), 2u);
   EXPECT_EQ(outputs[1].dir, dir / "segment_2");
-  EXPECT_EQ(outputs[1].files.size(), 3u);  // no truth: no summary
+  EXPECT_EQ(outputs[1].files.size(), 4u);  // no truth: no summary
   EXPECT_EQ(outputs[1].report.rfind("segment 2: t = ", 0), 0u) << outputs[1].report;
   std::ostringstream printed;
   WriteEstimateOutputs(outputs, printed);
@@ -92,7 +116,7 @@ TEST(EstimateReportTest, SplitFilesGoToSegmentFoldersAndAreWrittenAsListed) {
       EXPECT_EQ(read.str(), text) << name;
     }
     EXPECT_NE(printed.str().find(o.report + "wrote " + o.dir.string() +
-                                 "/{estimate.csv,diagnostics.csv,suitability.csv}\n"),
+                                 "/{estimate.csv,diagnostics.csv,suitability.csv,estimate.png}\n"),
               std::string::npos);
   }
 }

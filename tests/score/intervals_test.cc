@@ -1,9 +1,11 @@
 // ScoreIntervals (score/intervals.h): the chi-square quantiles against the
 // closed-form distribution functions, (I1)'s coverage and z on Gaussian errors
 // drawn with the stated covariance (and with a covariance too small or too
-// large), only the observable part scored, and the failure rules.
+// large), only the observable part scored, (I2)'s half-widths against the
+// normal distribution function, and the failure rules.
 #include "score/intervals.h"
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -113,6 +115,36 @@ TEST(IntervalsTest, OnlyTheObservablePartIsScored) {
   EXPECT_EQ(a.coverage95, s.coverage95);
   EXPECT_NEAR(a.z_rms, s.z_rms, 1e-9);
   EXPECT_NEAR(a.sd_mm, s.sd_mm, 1e-6);
+}
+
+TEST(IntervalsTest, HalfWidthsAreTheNinetyFivePercentPointsOfEachObservableAxis) {
+  // A constant covariance diag(sx^2, sy^2, 0) on the paper's hinge: h_a is the
+  // 95 % point of |N(0, s_a^2)|, erf(h_a / (s_a sqrt 2)) = 0.95, and z has none.
+  const double sx = 0.004, sy = 0.012;
+  const CovarianceSeries constant(50, Vec3(sx * sx, sy * sy, 0.0).asDiagonal());
+  const std::array<double, 3> h = HalfWidth95Mm(constant, Observable::Planar());
+  EXPECT_NEAR(std::erf(h[0] / (1000.0 * sx * std::numbers::sqrt2)), 0.95, 1e-14);
+  EXPECT_NEAR(std::erf(h[1] / (1000.0 * sy * std::numbers::sqrt2)), 0.95, 1e-14);
+  EXPECT_TRUE(std::isnan(h[2]));
+  // A time-varying one: the RMS of the frames' standard deviations, over the
+  // finite frames only (a gap's NaN frame is skipped).
+  CovarianceSeries varying;
+  double sum = 0.0;
+  for (int k = 1; k <= 9; ++k) {
+    const double s = 0.001 * k;
+    varying.push_back(Eigen::Matrix3d::Identity() * s * s);
+    sum += s * s;
+  }
+  varying.push_back(Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  const std::array<double, 3> v = HalfWidth95Mm(varying, Observable::Full());
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(v[a], kZ975 * 1000.0 * std::sqrt(sum / 9.0), 1e-12) << a;
+  }
+  // A tilted hinge's axes are none of x, y, z: nothing is stated.
+  const std::array<double, 3> tilted =
+      HalfWidth95Mm(constant, Observable{Vec3(1.0, 2.0, 2.0) / 3.0});
+  for (double t : tilted) EXPECT_TRUE(std::isnan(t));
+  EXPECT_THROW(HalfWidth95Mm({}, Observable::Full()), std::invalid_argument);
 }
 
 TEST(IntervalsTest, FailsLoudly) {
