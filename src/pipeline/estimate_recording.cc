@@ -21,8 +21,7 @@ std::string Where(const Segments& file, const std::string& name, std::size_t s) 
          std::to_string(file.first_lines.at(s)) + ")";
 }
 
-void WarnAbout(const SegmentEstimate& e, double max_half_width_mm,
-               const std::function<void(const std::string&)>& warn) {
+void WarnAbout(const SegmentEstimate& e, const std::function<void(const std::string&)>& warn) {
   if (!e.suitability.supported) {
     // In 3-D a frame's solution set is a surface, not a small circle: the
     // per-frame solutions are loose even when the methods that pool frames
@@ -45,7 +44,7 @@ void WarnAbout(const SegmentEstimate& e, double max_half_width_mm,
   for (const Undecided& u : e.undecided) {
     warn(e.where + ": " + std::string(Info(u.method).name) + ": the data do not decide " +
          "xyz"[u.axis] + ": its 95 % half-width is " + Mm(u.half_width_mm) + ", above " +
-         Mm(max_half_width_mm) + " (--max-half-width-mm)");
+         Mm(e.max_half_width_mm) + " (--max-half-width-mm)");
   }
 }
 
@@ -90,7 +89,7 @@ std::vector<SegmentEstimate> EstimateRecording(
     e.suitability =
         estimate::Summarise(e.estimates.screen.frames.diagnostics, rec.t, rec.sample_rate_hz);
     StateWidths(e, max_half_width_mm);
-    WarnAbout(e, max_half_width_mm, warn);
+    WarnAbout(e, warn);
     if (rec.true_r) {
       const Series3* other_truth = other != nullptr && other->true_r ? &*other->true_r : nullptr;
       e.scores = ScoreEstimates(e.estimates, *rec.true_r, other_truth);

@@ -55,14 +55,10 @@ plot::Panel ComponentPanel(const std::vector<double>& t, const Series3* truth,
     const pipeline::MethodInfo& info = pipeline::Info(m->method);
     if (m->method == Method::kSfo || m->method == Method::kSfoUnfiltered) continue;
     const auto [colour, style] = MethodStyle(m->method);
-    p.series.push_back({std::string(info.label), t, Component(m->r, axis), colour, style, 2});
+    const std::vector<double> y = Component(m->r, axis);
+    p.series.push_back({std::string(info.label), t, y, colour, style, 2});
     if (!info.intervals || m->covariance.size() != t.size()) continue;
-    plot::Band band{std::string(info.label) + " 95 %",
-                    t,
-                    Component(m->r, axis),
-                    Component(m->r, axis),
-                    colour,
-                    0.2};
+    plot::Band band{std::string(info.label) + " 95 %", t, y, y, colour, 0.2};
     for (std::size_t i = 0; i < t.size(); ++i) {
       const double half = score::kZ975 * kMm * std::sqrt(m->covariance[i](axis, axis));
       band.lower[i] -= half;
