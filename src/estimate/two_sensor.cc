@@ -3,12 +3,14 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include <ceres/ceres.h>
 #include <ceres/tiny_solver.h>
 
 #include "core/errors.h"
 #include "estimate/diagnostics.h"
+#include "estimate/fit_covariance.h"
 #include "estimate/som_internal.h"
 
 namespace jcsweep::estimate {
@@ -136,6 +138,29 @@ TwoSensorSomResult RunTwoSensorSom(std::span<const SensorPairFrame> frames,
   result.termination = ceres::TerminationTypeToString(summary.termination_type);
   if (!summary.IsSolutionUsable() || !result.proximal.allFinite() || !result.distal.allFinite()) {
     throw RunFailure("two-sensor SOM failed: " + summary.message);
+  }
+  if (!options.covariance) return result;
+  // (F1) over the free coordinates, from (T1)'s rows at the solution.
+  const std::vector<int> free =
+      options.fix_z ? std::vector<int>{0, 1, 3, 4} : std::vector<int>{0, 1, 2, 3, 4, 5};
+  const auto p = static_cast<Eigen::Index>(free.size());
+  Eigen::MatrixXd jacobian(frames.size(), p);
+  Eigen::VectorXd residuals(frames.size());
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const double w = weights.empty() ? 1.0 : weights[k];
+    Vec6 gradient;
+    residuals[k] = w * TwoSensorResidual(frames[k], result.proximal, result.distal, &gradient);
+    for (Eigen::Index j = 0; j < p; ++j) jacobian(k, j) = w * gradient[free[j]];
+  }
+  const FitCovariance covariance = LeastSquaresCovariance(jacobian, residuals);
+  result.covariance_bandwidth = covariance.bandwidth;
+  if (covariance.ok) {
+    result.covariance.setZero();
+    for (Eigen::Index i = 0; i < p; ++i) {
+      for (Eigen::Index j = 0; j < p; ++j) {
+        result.covariance(free[i], free[j]) = covariance.covariance(i, j);
+      }
+    }
   }
   return result;
 }

@@ -24,7 +24,13 @@
 // Estimators on (T1), each estimating both vectors:
 //   - RunTwoSensorSom: Seel's constant pair, argmin sum_k w_k^2 e_k^2, by
 //     Levenberg-Marquardt (ceres::Problem, analytic Jacobian), the Z
-//     components held at their start when fix_z (planar motion);
+//     components held at their start when fix_z (planar motion); its
+//     covariance is the HAC sandwich of estimate/fit_covariance.h (F1)-(F2)
+//     over the free coordinates, as SOM's (som.h), its rows the (T1)
+//     residuals' gradients. Where the data leave a direction of (r_1, r_2)
+//     nearly free (a flat valley of the cost, as on recordings with little
+//     turning about some axis), H is nearly singular along it and the
+//     covariance says so: a large variance, not a point;
 //   - RunTwoSensorSfo: the SFO-style per-frame variant, the minimal-change
 //     realisation of (F1) (frame_solver.h) with (T1) for Eq. (2):
 //       x_k = argmin_x  e_k(x)^2 + lambda^2 || x - x_{k-1} ||^2,  x = (r_1, r_2),
@@ -48,6 +54,7 @@
 #ifndef JCSWEEP_ESTIMATE_TWO_SENSOR_H_
 #define JCSWEEP_ESTIMATE_TWO_SENSOR_H_
 
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -83,10 +90,13 @@ struct TwoSensorSomOptions : SolveStopping {  // SOM's stopping rules (estimate/
   Vec3 initial_proximal = Vec3::Zero();       // r_1's start, m, proximal sensor frame
   Vec3 initial_distal = Vec3::Zero();         // r_2's start, m, distal sensor frame
   bool fix_z = true;                          // hold both Z components (planar motion)
+  bool covariance = true;                     // compute TwoSensorSomResult::covariance
 
   // Empty when valid, else a message naming the violated constraint.
   std::string Validate() const;
 };
+
+using Mat6 = Eigen::Matrix<double, 6, 6>;
 
 struct TwoSensorSomResult {
   Vec3 proximal = Vec3::Zero();  // r_1, m, proximal sensor frame
@@ -95,6 +105,10 @@ struct TwoSensorSomResult {
   double final_cost = 0.0;  // 1/2 sum w_k^2 e_k^2, (m/s^2)^2
   bool converged = false;   // Ceres reported CONVERGENCE
   std::string termination;  // Ceres' termination type, as text
+  // The covariance of x = (r_1, r_2) (fit_covariance.h (F1)), m^2; with fix_z the Z rows and
+  // columns are 0 (held, not estimated); NaN when the frames do not fix x, or not computed.
+  Mat6 covariance = Mat6::Constant(std::numeric_limits<double>::quiet_NaN());
+  double covariance_bandwidth = 0.0;  // its kernel's bandwidth (F2), frames
 };
 
 // weights: one residual multiplier per frame (0 leaves it out), empty: all

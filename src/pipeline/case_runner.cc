@@ -55,8 +55,7 @@ double CheckCutoff(const EstimatorOptions& options, double sample_rate_hz) {
   return cutoff > options.prep.cutoff_hz ? cutoff : 0.0;
 }
 
-// check: prepare SensorView::check too (the distal sensor: the methods that state intervals
-// estimate its vector).
+// check: prepare SensorView::check too.
 SensorView ViewSensor(const Recording& recording, const EstimatorOptions& options, bool check) {
   SensorView view;
   view.prepared = prep::Prepare(recording, options.prep);
@@ -97,6 +96,9 @@ void TurnBack(const Eigen::Matrix3d* distal, const Eigen::Matrix3d* proximal, Es
   for (MethodRun& run : out.runs) {
     turn(distal, run.r);
     turn(proximal, run.r_proximal);
+    if (proximal != nullptr) {
+      for (Eigen::Matrix3d& c : run.proximal_covariance) c = *proximal * c * proximal->transpose();
+    }
     if (distal == nullptr) continue;
     for (Eigen::Matrix3d& c : run.covariance) c = *distal * c * distal->transpose();
     if (run.som) {
@@ -156,7 +158,9 @@ void LeaveGaps(Estimates& out) {
       if (diagnostics[i].viable) continue;
       run.r[i] = gap;
       if (i < run.r_proximal.size()) run.r_proximal[i] = gap;
-      if (i < run.covariance.size()) run.covariance[i] = Eigen::Matrix3d::Constant(kNaN);
+      for (CovarianceSeries* c : {&run.covariance, &run.proximal_covariance}) {
+        if (i < c->size()) (*c)[i] = Eigen::Matrix3d::Constant(kNaN);
+      }
     }
   }
   out.screen.gapped = true;
@@ -254,10 +258,13 @@ Estimates RunEstimators(const Recording& recording, const EstimatorOptions& opti
   std::optional<SensorView> proximal_view;
   std::optional<SecondSensor> second;
   if (proximal != nullptr) {
-    proximal_view = ViewSensor(*proximal, options, false);
+    proximal_view = ViewSensor(*proximal, options, true);
     second.emplace();
     second->prepared = proximal_view->prepared;
     second->frames = estimate::MakeSensorPairFrames(second->prepared, distal.prepared);
+    if (!distal.check.t.empty()) {
+      second->check_frames = estimate::MakeSensorPairFrames(proximal_view->check, distal.check);
+    }
     second->observability = proximal_view->observability;
     if (proximal_view->turned) second->turn_back = &proximal_view->rotation;
   }
@@ -293,7 +300,7 @@ Scores ScoreEstimates(const Estimates& estimates, const Series3& truth,
   Scores scores;
   for (const MethodRun& run : estimates.runs) {
     if (!Info(run.method).scored) continue;
-    scores.methods.push_back({run.method, {}, {}, {}, run.settings, run.error});
+    scores.methods.push_back({run.method, {}, {}, {}, {}, run.settings, run.error});
   }
   // The frames scored: all of them, or those that are not gaps.
   std::vector<std::size_t> kept;
@@ -324,10 +331,17 @@ Scores ScoreEstimates(const Estimates& estimates, const Series3& truth,
                                           kept_truth, observable);
     }
     if (!run.r_proximal.empty() && proximal_truth != nullptr) {
-      m.proximal = score::ScoreSeries(pick(run.r_proximal), kept_proximal_truth,
-                                      estimates.proximal_observability
-                                          ? estimates.proximal_observability->observable
-                                          : observable);
+      const Observable& proximal_observable = estimates.proximal_observability
+                                                  ? estimates.proximal_observability->observable
+                                                  : observable;
+      m.proximal =
+          score::ScoreSeries(pick(run.r_proximal), kept_proximal_truth, proximal_observable);
+      if (!run.proximal_covariance.empty()) {
+        m.proximal_intervals = score::ScoreIntervals(
+            pick(run.r_proximal),
+            pick_from(run.proximal_covariance, Eigen::Matrix3d::Constant(NAN)), kept_proximal_truth,
+            proximal_observable);
+      }
     }
   }
   return scores;

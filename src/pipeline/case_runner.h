@@ -104,6 +104,8 @@ struct MethodScore {
   // Of r's stated uncertainty (score/intervals.h), where the method stated one
   // (MethodRun::covariance); nullopt otherwise, and where it failed.
   std::optional<score::IntervalScore> intervals;
+  // The same of r_proximal's (MethodRun::proximal_covariance), where stated.
+  std::optional<score::IntervalScore> proximal_intervals;
   // The run's settings and error, copied, so that a table of scores needs
   // nothing else (report/score_columns.h).
   std::vector<double> settings;

@@ -42,30 +42,42 @@ void WarnAbout(const SegmentEstimate& e, const std::function<void(const std::str
          " could not estimate (its columns are empty): " + m.error);
   }
   for (const Undecided& u : e.undecided) {
-    warn(e.where + ": " + std::string(Info(u.method).name) + ": the data do not decide " +
-         "xyz"[u.axis] + ": its 95 % half-width is " + Mm(u.half_width_mm) + ", above " +
+    warn(e.where + ": " + u.vector.Vector() + ": the data do not decide " + "xyz"[u.axis] +
+         ": its 95 % half-width is " + Mm(u.half_width_mm()) + ", above " +
          Mm(e.max_half_width_mm) + " (--max-half-width-mm)");
   }
 }
 
-// (I2) for every method that stated its uncertainty and ran, and the axes
-// above the threshold.
+// (I2) for every vector whose method stated its uncertainty and ran, and the axes above the
+// threshold.
 void StateWidths(SegmentEstimate& e, double max_half_width_mm) {
   e.max_half_width_mm = max_half_width_mm;
-  for (const MethodRun& m : e.estimates.runs) {
-    if (!Info(m.method).intervals || !m.error.empty() || m.covariance.empty()) continue;
-    const StatedWidth w{m.method,
-                        score::HalfWidth95Mm(m.covariance, e.estimates.observability.observable)};
+  const Estimates& estimates = e.estimates;
+  auto state = [&e, max_half_width_mm](Method method, bool proximal,
+                                       const CovarianceSeries& covariance,
+                                       const Observable& observable) {
+    const StatedWidth w{method, proximal, score::HalfWidth95Mm(covariance, observable)};
     for (int a = 0; a < 3; ++a) {
-      if (w.half_width_mm[a] > max_half_width_mm) {
-        e.undecided.push_back({m.method, a, w.half_width_mm[a]});
-      }
+      if (w.half_width_mm[a] > max_half_width_mm) e.undecided.push_back({w, a});
     }
     e.widths.push_back(w);
+  };
+  for (const MethodRun& m : estimates.runs) {
+    if (!Info(m.method).intervals || !m.error.empty()) continue;
+    if (!m.covariance.empty()) {
+      state(m.method, false, m.covariance, estimates.observability.observable);
+    }
+    if (!m.proximal_covariance.empty() && estimates.proximal_observability) {
+      state(m.method, true, m.proximal_covariance, estimates.proximal_observability->observable);
+    }
   }
 }
 
 }  // namespace
+
+std::string StatedWidth::Vector() const {
+  return std::string(Info(method).name) + (proximal ? "_proximal" : "");
+}
 
 std::vector<SegmentEstimate> EstimateRecording(
     const Segments& file, const std::string& name, const std::vector<Recording>* proximal,

@@ -48,18 +48,23 @@ struct Segments {
 // vector's axis (its --max-half-width-mm).
 inline constexpr double kDefaultMaxHalfWidthMm = 10.0;
 
-// One method's stated 95 % half-widths (score/intervals.h: (I2)), mm per
-// sensor axis, NaN on an axis that is not observable.
+// One method's stated 95 % half-widths (score/intervals.h: (I2)) of one of
+// its vectors, mm per sensor axis, NaN on an axis that is not observable.
 struct StatedWidth {
   Method method = Method::kSom;
+  bool proximal = false;  // a two-sensor method's r_proximal (else r)
   std::array<double, 3> half_width_mm{};
+
+  // How outputs name the vector: the method's name, "_proximal" appended for r_proximal (as
+  // estimate.csv's series are named).
+  std::string Vector() const;
 };
 
 // An axis of a method's vector whose half-width exceeds the threshold.
 struct Undecided {
-  Method method = Method::kSom;
-  int axis = 0;  // 0, 1, 2: x, y, z
-  double half_width_mm = 0.0;
+  StatedWidth vector;  // the vector's widths
+  int axis = 0;        // 0, 1, 2: x, y, z
+  double half_width_mm() const { return vector.half_width_mm[axis]; }
 };
 
 struct SegmentEstimate {

@@ -50,17 +50,18 @@
 // windowed SOM starts from is the screened one.
 //
 // Intervals. A method that states its uncertainty (MethodInfo::intervals: som,
-// batch and batch_rigid so far) fills MethodRun::covariance per frame with two
-// parts:
-// - sampling: what the residuals' spread implies, from its own fit (SOM: the
-//   HAC sandwich of estimate/fit_covariance.h, which counts the prepared
-//   data's correlation over many frames; the batch methods: the posterior
-//   (B5) of estimate/batch.h);
+// batch, batch_rigid and two_sensor_som so far) fills MethodRun::covariance per
+// frame (a two-sensor method MethodRun::proximal_covariance too) with two parts:
+// - sampling: what the residuals' spread implies, from its own fit (SOM and
+//   two-sensor SOM: the HAC sandwich of estimate/fit_covariance.h, which
+//   counts the prepared data's correlation over many frames; the batch
+//   methods: the posterior (B5) of estimate/batch.h);
 // - the preparation's share: the data are prepared once more with the
 //   low-pass cutoff raised (EstimatorOptions::interval_cutoff_scale, 1.5:
 //   6 -> 9 Hz), the method is solved there again from its estimate, and the
 //   shift delta is added as delta delta^T (the batch methods: at the
-//   bandwidth they chose). The low-pass's bias on the motion's
+//   bandwidth they chose; a two-sensor method: both sensors prepared again,
+//   each vector's own shift). The low-pass's bias on the motion's
 //   own harmonics falls steeply with the cutoff (SOM on the rigid paper case
 //   1 without noise: 0.76 mm at 4 Hz, 0.052 mm at 6 Hz, 0.005 mm at 10 Hz),
 //   so delta measures most of the bias at the cutoff used, which no spread of
@@ -227,7 +228,8 @@ struct MethodRun {
   // (MethodInfo::intervals; empty otherwise): the observable part's (core/observable.h)
   // entries; along an unobservable direction it is 0 (held, not estimated).
   CovarianceSeries covariance;
-  std::vector<double> settings;  // parallel to MethodInfo::settings; NaN when it failed
+  CovarianceSeries proximal_covariance;  // two-sensor methods that state it: r_proximal's
+  std::vector<double> settings;          // parallel to MethodInfo::settings; NaN when it failed
   // What the method noted about the data (gravity_batch: a poorly determined tilt); estimate
   // prints each as a warning.
   std::vector<std::string> messages;
@@ -248,8 +250,11 @@ struct MethodRun {
 struct SecondSensor {
   PreparedRecording prepared;                     // the proximal sensor's, as it is viewed
   std::vector<estimate::SensorPairFrame> frames;  // each sensor's frames as it is viewed
-  estimate::Observability observability;          // the proximal sensor's own
-  const Eigen::Matrix3d* turn_back = nullptr;     // its rotation, when it was turned
+  // Both sensors prepared at the raised cutoff, as MethodContext::check_frames; empty when
+  // the preparation's share is off.
+  std::vector<estimate::SensorPairFrame> check_frames;
+  estimate::Observability observability;       // the proximal sensor's own
+  const Eigen::Matrix3d* turn_back = nullptr;  // its rotation, when it was turned
 };
 
 // What a Run gets: the distal sensor as the estimators see it (a tilted

@@ -77,13 +77,11 @@ std::string SuitabilityCsv(const pipeline::SegmentEstimate& segment,
   add("max_half_width_mm", io::FormatNumber(segment.max_half_width_mm, 6));
   std::string undecided;
   for (const pipeline::Undecided& u : segment.undecided) {
-    undecided += (undecided.empty() ? "" : " ") + std::string(pipeline::Info(u.method).name) + ":" +
-                 "xyz"[u.axis];
+    undecided += (undecided.empty() ? "" : " ") + u.vector.Vector() + ":" + "xyz"[u.axis];
   }
   add("undecided", undecided.empty() ? "none" : undecided);
   for (const pipeline::StatedWidth& w : segment.widths) {
-    add((std::string(pipeline::Info(w.method).name) + "_half_width95_mm").c_str(),
-        WidthsText(w.half_width_mm));
+    add((w.Vector() + "_half_width95_mm").c_str(), WidthsText(w.half_width_mm));
   }
   return table.ToString();
 }
@@ -161,17 +159,23 @@ std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
     const Series3* r;
     const CovarianceSeries* covariance;  // empty where the method failed
     bool intervals;                      // the method states its uncertainty: sd columns
+    std::array<bool, 3> observable;      // the axes its sensor's data determine
   };
+  const std::array<bool, 3> distal = estimates.observability.observable.Axes();
+  const std::array<bool, 3> proximal = estimates.proximal_observability
+                                           ? estimates.proximal_observability->observable.Axes()
+                                           : distal;
   std::vector<Series> series;
-  if (truth != nullptr) series.push_back({"true", truth, nullptr, false});
+  if (truth != nullptr) series.push_back({"true", truth, nullptr, false, distal});
   for (const pipeline::MethodRun* run : SeriesRuns(estimates)) {
     const std::string name(pipeline::Info(run->method).name);
-    series.push_back({name, &run->r, &run->covariance, pipeline::Info(run->method).intervals});
+    const bool intervals = pipeline::Info(run->method).intervals;
+    series.push_back({name, &run->r, &run->covariance, intervals, distal});
     if (!run->r_proximal.empty()) {
-      series.push_back({name + "_proximal", &run->r_proximal, nullptr, false});
+      series.push_back(
+          {name + "_proximal", &run->r_proximal, &run->proximal_covariance, intervals, proximal});
     }
   }
-  const std::array<bool, 3> observable = estimates.observability.observable.Axes();
   std::vector<std::string> header = {"t"};
   for (const Series& s : series) {
     for (const char* axis : {"x", "y", "z"}) header.push_back(s.name + "_" + axis + "_mm");
@@ -187,7 +191,7 @@ std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,
       for (int a = 0; a < 3; ++a) row.push_back(Num(kMm * (*s.r)[i][a], 8));
       if (!s.intervals) continue;
       for (int a = 0; a < 3; ++a) {
-        const bool stated = observable[a] && i < s.covariance->size();
+        const bool stated = s.observable[a] && i < s.covariance->size();
         row.push_back(stated ? Num(kMm * std::sqrt((*s.covariance)[i](a, a)), 6) : "");
       }
     }

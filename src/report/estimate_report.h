@@ -49,9 +49,10 @@ std::vector<const pipeline::MethodRun*> SeriesRuns(const pipeline::Estimates& es
 
 // Per frame: t (s), the r series in mm, sensor frame (truth, when known,
 // then SeriesRuns', a two-sensor method's proximal vector after its own as
-// <method>_proximal_*; after a method that states its uncertainty, its
-// per-axis standard deviations <method>_sd_x_mm ..., empty on an axis the
-// data do not determine) and each SFO frame's final Eq. (2) residual (m/s^2)
+// <method>_proximal_*; after each vector of a method that states its
+// uncertainty, its per-axis standard deviations <method>_sd_x_mm ... and
+// <method>_proximal_sd_x_mm ..., empty on an axis its sensor's data do not
+// determine) and each SFO frame's final Eq. (2) residual (m/s^2)
 // and iteration count, as CSV text. truth may be null (estimate on real
 // data); t, truth and the series have one entry per frame.
 std::string TimeSeriesCsv(const std::vector<double>& t, const Series3* truth,

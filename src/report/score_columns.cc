@@ -40,7 +40,14 @@ std::vector<std::string> MethodMetrics(pipeline::Method method, const MetricSet&
   if (set.settings) {
     for (std::string_view setting : info.settings) metrics.emplace_back(setting);
   }
-  if (set.proximal && info.two_sensor()) metrics.emplace_back("proximal_rmse_mm");
+  if (set.proximal && info.two_sensor()) {
+    metrics.emplace_back("proximal_rmse_mm");
+    if (set.intervals && info.intervals) {
+      for (const std::string_view metric : kIntervalMetrics) {
+        metrics.push_back("proximal_" + std::string(metric));
+      }
+    }
+  }
   return metrics;
 }
 
@@ -63,9 +70,13 @@ std::string MetricCell(const pipeline::MethodScore& m, std::string_view metric,
   }
   if (info.intervals) {
     for (std::size_t i = 0; i < std::size(kIntervalMetrics); ++i) {
-      if (metric != kIntervalMetrics[i]) continue;
-      return m.intervals ? FormatCell((*m.intervals).*kIntervalFields[i], format)
-                         : FormatCell(NAN, format);
+      if (metric == kIntervalMetrics[i]) {
+        return FormatCell(m.intervals ? (*m.intervals).*kIntervalFields[i] : NAN, format);
+      }
+      if (info.two_sensor() && metric == "proximal_" + std::string(kIntervalMetrics[i])) {
+        return FormatCell(m.proximal_intervals ? (*m.proximal_intervals).*kIntervalFields[i] : NAN,
+                          format);
+      }
     }
   }
   if (metric == "proximal_rmse_mm" && info.two_sensor()) {
@@ -168,7 +179,10 @@ std::string ScoreSummaryCsv(const pipeline::Scores& scores) {
   for (const pipeline::MethodScore& m : scores.methods) {
     const std::string name(pipeline::Info(m.method).name);
     table.AddRow(Cells(columns, Row{name, &m.score, m.intervals ? &*m.intervals : nullptr}));
-    if (m.proximal) table.AddRow(Cells(columns, Row{name + "_proximal", &*m.proximal, nullptr}));
+    if (m.proximal) {
+      table.AddRow(Cells(columns, Row{name + "_proximal", &*m.proximal,
+                                      m.proximal_intervals ? &*m.proximal_intervals : nullptr}));
+    }
   }
   return table.ToString();
 }

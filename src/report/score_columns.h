@@ -14,7 +14,9 @@
 //                              (I1)), empty where it has none
 //   <method>_<setting>         each setting it chose from the data
 //                              (MethodInfo::settings: bandwidth_hz, window_s)
-//   <method>_proximal_rmse_mm  two-sensor methods: the proximal vector's RMSE
+//   <method>_proximal_rmse_mm  two-sensor methods: the proximal vector's RMSE, and where it
+//                              states its uncertainty _proximal_sd_mm, _proximal_coverage95,
+//                              _proximal_z_rms
 //   sfo_rmse_ratio_to_som      RatioColumn: SFO's RMSE over SOM's
 //   sta_rms_mm, sta_confounded_mm, sta_identifiable_rms_mm
 //                              StaColumns: what the data determine of the true r

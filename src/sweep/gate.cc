@@ -248,12 +248,14 @@ class Parser {
       if (m.name == method) info = &m;
       if (m.intervals) with_intervals.push_back(m.method);
     }
-    if (metric == "proximal_rmse_mm" && !(info && info->two_sensor())) {
+    const bool proximal = metric.starts_with("proximal_");
+    if (proximal && !(info && info->two_sensor())) {
       Fail(at, dotted,
-           "proximal_rmse_mm is defined for the two-sensor methods only (got '" + method + "')");
+           metric + " is defined for the two-sensor methods only (got '" + method + "')");
     }
+    const std::string_view own = proximal ? std::string_view(metric).substr(9) : metric;
     const bool interval_metric =
-        std::find(report::kIntervalMetrics.begin(), report::kIntervalMetrics.end(), metric) !=
+        std::find(report::kIntervalMetrics.begin(), report::kIntervalMetrics.end(), own) !=
         report::kIntervalMetrics.end();
     if (interval_metric && !(info && info->intervals)) {
       Fail(at, dotted,

@@ -89,9 +89,21 @@ TEST(CliTest, TwoSensorsRoundTripThroughSimulateAndEstimate) {
   EXPECT_GT(std::stod(summary.at("som").at("rmse_mm")), 10.0);
   const CsvRows series = ReadCsv(out / "estimate.csv");
   // t, seven one-sensor series, three of them with standard deviations (SOM, batch,
-  // batch_rigid), four two-sensor methods with two vectors each, residual, iterations.
-  EXPECT_EQ(series[0].size(), 1u + (7 + 8) * 3 + 3 * 3 + 2);
-  EXPECT_EQ(series[0][1 + 10 * 3 + 3 * 3], "two_sensor_sfo_proximal_x_mm");
+  // batch_rigid), four two-sensor methods with two vectors each (two-sensor SOM's both with
+  // standard deviations), residual, iterations.
+  EXPECT_EQ(series[0].size(), 1u + (7 + 8) * 3 + 5 * 3 + 2);
+  EXPECT_EQ(series[0][1 + 8 * 3 + 3 * 3], "two_sensor_som_sd_x_mm");
+  EXPECT_EQ(series[0][1 + 9 * 3 + 4 * 3], "two_sensor_som_proximal_sd_x_mm");
+  EXPECT_EQ(series[0][1 + 10 * 3 + 5 * 3], "two_sensor_sfo_proximal_x_mm");
+  // Both of its vectors state their uncertainty, scored against the truth (a constant: each
+  // covered or not), and its half-widths are in suitability.csv.
+  for (const std::string m : {"two_sensor_som", "two_sensor_som_proximal"}) {
+    const double coverage = std::stod(summary.at(m).at("coverage95"));
+    EXPECT_TRUE(coverage == 0.0 || coverage == 1.0) << m;
+    EXPECT_GT(std::stod(summary.at(m).at("sd_mm")), 0.0) << m;
+  }
+  const auto suitability = CsvByKey(ReadCsv(out / "suitability.csv"));
+  EXPECT_EQ(suitability.count("two_sensor_som_proximal_half_width95_mm"), 1u);
 }
 
 // The arm's two IMUs (sim/arm.h), written by simulate and read back by estimate --proximal: 3-D

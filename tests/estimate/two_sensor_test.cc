@@ -3,7 +3,8 @@
 // differences; on exact rigid data the true pair makes every residual
 // vanish, and the two-sensor SOM and SFO recover both vectors, where the
 // one-sensor SOM on either sensor alone cannot; through the preparation's
-// filters (at a cutoff above the motion) the recovery holds to 0.1 mm. The
+// filters (at a cutoff above the motion) the recovery holds to 0.1 mm; the
+// pair's covariance is the sandwich of its residual rows. The
 // two-sensor batch estimator (estimate/batch.h, (B4)): on exact data with
 // STA on both IMUs it recovers both time-varying vectors, where the
 // two-sensor SOM and the one-sensor batch cannot; its rigid model recovers
@@ -30,6 +31,7 @@
 
 #include "estimate/batch.h"
 #include "estimate/batch_model.h"
+#include "estimate/fit_covariance.h"
 #include "estimate/gravity_batch.h"
 #include "estimate/som.h"
 #include "prep/prepare.h"
@@ -134,6 +136,67 @@ TEST(TwoSensorTest, ThroughThePreparationTheRecoveryHoldsToAFractionOfAMillimetr
   const TwoSensorSomResult som = RunTwoSensorSom(frames, TwoSensorSomOptions{});
   EXPECT_LT((som.proximal - pair.proximal.true_r->front()).head<2>().norm(), 1e-4);
   EXPECT_LT((som.distal - pair.distal.true_r->front()).head<2>().norm(), 1e-4);
+}
+
+TEST(TwoSensorTest, CovarianceIsTheSandwichOfTheResidualRowsOverTheFreeCoordinates) {
+  // The covariance of the pair (the HAC sandwich of fit_covariance.h), against the same
+  // sandwich built here from central-difference rows of (T1) at the solution (h = 1e-7 m:
+  // rows to ~1e-8 relative, the covariance to 1e-6). With fix_z the Z rows and columns are
+  // 0; with Z free in planar motion only the gyros' noise ties Z to the data, and the
+  // covariance says so: standard deviations of metres, not a point.
+  sim::DoublePendulumSimulation s;
+  const sim::SensorPair pair = sim::SimulateDoublePendulum(s, 5);
+  prep::PrepOptions prep_options;
+  prep_options.cutoff_hz = 15.0;
+  const std::vector<SensorPairFrame> frames = MakeSensorPairFrames(
+      prep::Prepare(pair.proximal, prep_options), prep::Prepare(pair.distal, prep_options));
+  std::vector<double> weights(frames.size(), 1.0);
+  for (std::size_t k = 0; k < weights.size(); k += 7) weights[k] = 0.5;
+  const TwoSensorSomResult som = RunTwoSensorSom(frames, TwoSensorSomOptions{}, weights);
+  const int free[] = {0, 1, 3, 4};
+  Eigen::MatrixXd jacobian(frames.size(), 4);
+  Eigen::VectorXd residuals(frames.size());
+  Vec6 x;
+  x << som.proximal, som.distal;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    residuals[k] = weights[k] * TwoSensorResidual(frames[k], x.head<3>(), x.tail<3>());
+    for (int j = 0; j < 4; ++j) {
+      const double h = 1e-7;
+      Vec6 up = x, down = x;
+      up[free[j]] += h;
+      down[free[j]] -= h;
+      jacobian(k, j) = weights[k] *
+                       (TwoSensorResidual(frames[k], up.head<3>(), up.tail<3>()) -
+                        TwoSensorResidual(frames[k], down.head<3>(), down.tail<3>())) /
+                       (2.0 * h);
+    }
+  }
+  const FitCovariance expected = LeastSquaresCovariance(jacobian, residuals);
+  ASSERT_TRUE(expected.ok);
+  EXPECT_NEAR(som.covariance_bandwidth, expected.bandwidth, 1e-6 * expected.bandwidth);
+  const double scale = expected.covariance.cwiseAbs().maxCoeff();
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      EXPECT_NEAR(som.covariance(free[i], free[j]), expected.covariance(i, j), 1e-6 * scale)
+          << i << ", " << j;
+    }
+  }
+  for (int z : {2, 5}) {
+    EXPECT_EQ(som.covariance.row(z).norm(), 0.0);
+    EXPECT_EQ(som.covariance.col(z).norm(), 0.0);
+  }
+  // Both vectors' standard deviations: tenths of a millimetre or less at this noise.
+  for (int a : {0, 1, 3, 4}) {
+    EXPECT_GT(som.covariance(a, a), 0.0) << a;
+    EXPECT_LT(std::sqrt(som.covariance(a, a)), 1e-3) << a;
+  }
+  TwoSensorSomOptions free_z;
+  free_z.fix_z = false;
+  const Mat6 loose = RunTwoSensorSom(frames, free_z).covariance;
+  for (int z : {2, 5}) EXPECT_GT(std::sqrt(loose(z, z)), 0.1) << z;  // measured 0.63, 0.48 m
+  TwoSensorSomOptions none;
+  none.covariance = false;
+  EXPECT_TRUE(RunTwoSensorSom(frames, none).covariance.array().isNaN().all());
 }
 
 TEST(TwoSensorTest, RejectsBadInputs) {

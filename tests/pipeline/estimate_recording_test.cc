@@ -101,7 +101,7 @@ TEST(EstimateRecordingTest, AxesTheDataDoNotDecideAreNamedAndWarnedAbout) {
   std::vector<StatedWidth> expected;
   for (const MethodRun& m : direct.runs) {
     if (!Info(m.method).intervals) continue;
-    expected.push_back({m.method, score::HalfWidth95Mm(m.covariance, observable)});
+    expected.push_back({m.method, false, score::HalfWidth95Mm(m.covariance, observable)});
   }
   ASSERT_EQ(expected.size(), 2u);  // som and batch
   const double som_x = expected[0].half_width_mm[0], som_y = expected[0].half_width_mm[1];
@@ -137,9 +137,10 @@ TEST(EstimateRecordingTest, AxesTheDataDoNotDecideAreNamedAndWarnedAbout) {
   }
   ASSERT_EQ(mid.undecided.size(), count);
   ASSERT_EQ(warnings.size(), count);
-  EXPECT_EQ(mid.undecided[0].method, Method::kSom);
+  EXPECT_EQ(mid.undecided[0].vector.method, Method::kSom);
+  EXPECT_EQ(mid.undecided[0].vector.Vector(), "som");
   EXPECT_EQ(mid.undecided[0].axis, som_x > som_y ? 0 : 1);
-  EXPECT_EQ(mid.undecided[0].half_width_mm, std::max(som_x, som_y));
+  EXPECT_EQ(mid.undecided[0].half_width_mm(), std::max(som_x, som_y));
   EXPECT_EQ(warnings[0].rfind(std::string("imu.csv: som: the data do not decide ") +
                                   (som_x > som_y ? "x" : "y") + ": its 95 % half-width is ",
                               0),

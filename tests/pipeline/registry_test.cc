@@ -151,7 +151,7 @@ TEST(RegistryTest, EveryScoredMethodHasItsColumnsInEveryTable) {
       EXPECT_TRUE(in_results(column.Name())) << column.Name();
       // Table 1 shows the paper's methods' required metrics only, and no
       // proximal vectors (one IMU).
-      if (!m.always_runs && column.metric != "proximal_rmse_mm") {
+      if (!m.always_runs && !column.metric.starts_with("proximal_")) {
         EXPECT_TRUE(in_table1(column.Name())) << column.Name();
       }
     }

@@ -1,6 +1,8 @@
 // The stated uncertainty of the methods that have one (pipeline/methods.h,
 // "Intervals"), over many seeds of one simulated case: SOM's 95 % region on
-// the rigid paper case, with and without the preparation's share.
+// the rigid paper case, with and without the preparation's share; batch's on
+// case 4; two-sensor SOM's regions of both vectors on the rigid double
+// pendulum, at the default cutoff and at 15 Hz.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -9,6 +11,7 @@
 
 #include "pipeline/case_runner.h"
 #include "sim/paper_cases.h"
+#include "sim/scenario.h"
 
 namespace jcsweep::pipeline {
 namespace {
@@ -91,6 +94,77 @@ TEST(StatedUncertaintyTest, BatchsIntervalsCoverCaseFourConservatively) {
   EXPECT_GE(coverage, 0.9);
   EXPECT_LT(std::sqrt(z2), 1.0);
   EXPECT_GT(std::sqrt(z2), 0.2);  // not so wide that it says nothing
+}
+
+// Two-sensor SOM on the rigid double pendulum (sim/double_pendulum.h) with the paper's noise
+// times noise_scale on both IMUs, prepared at cutoff_hz, over `seeds` seeds: both vectors'
+// coverage (each run covered or not) and z_rms.
+struct PairCoverage {
+  Coverage distal, proximal;
+};
+PairCoverage TwoSensorSomOnTheDoublePendulum(double noise_scale, double cutoff_hz, int seeds,
+                                             double interval_cutoff_scale = 1.5) {
+  sim::Scenario scenario(sim::PaperCase("1"));
+  scenario.mechanism = sim::Mechanism::kDoublePendulum;
+  scenario.noise.acc_sigma_m_s2 *= noise_scale;
+  scenario.noise.gyr_sigma_rad_s *= noise_scale;
+  EstimatorOptions options;
+  options.methods = {Method::kTwoSensorSom};
+  options.prep.cutoff_hz = cutoff_hz;
+  options.interval_cutoff_scale = interval_cutoff_scale;
+  PairCoverage c;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const CaseResult result = RunSimulatedCase(scenario, options, static_cast<std::uint64_t>(seed));
+    const MethodScore& m = result.scores.Get(Method::kTwoSensorSom);
+    for (auto [s, into] : {std::pair{&m.intervals.value(), &c.distal},
+                           std::pair{&m.proximal_intervals.value(), &c.proximal}}) {
+      EXPECT_TRUE(s->coverage95 == 0.0 || s->coverage95 == 1.0) << seed;
+      into->covered += s->coverage95 / seeds;
+      into->z_rms += s->z_rms * s->z_rms / seeds;
+    }
+  }
+  c.distal.z_rms = std::sqrt(c.distal.z_rms);
+  c.proximal.z_rms = std::sqrt(c.proximal.z_rms);
+  return c;
+}
+
+TEST(StatedUncertaintyTest, TwoSensorSomsRegionsCoverTheRigidDoublePendulumAtEitherCutoff) {
+  // Two regimes, as for SOM above.
+  // - At the default 6 Hz the low-pass biases the pair (the distal link moves faster than the
+  //   paper's pendulum: 5.7 mm, two_sensor_test), far beyond the noise's part: the sampling
+  //   part alone covers no run (measured 0 of 10, z_rms 64 distal and 5.0 proximal), the
+  //   preparation's share (6 -> 9 Hz) moves the pair by more than the bias that is left, so
+  //   the derivation predicts coverage near 1 and z_rms below 1 (measured 1.0 and 1.0 of 20,
+  //   z_rms 0.87 and 0.67).
+  // - At 15 Hz (reports/two_sensor's cutoff) the bias is below the noise's part, the share
+  //   is small, and the HAC sandwich alone sets the region: coverage near 0.95, a little
+  //   below within its HAC error (fit_covariance.h), z_rms near 1 (measured 0.975 and 0.90
+  //   of 40, z_rms 0.93 and 1.08; the same at 10 and 30 x the noise: z does not depend on
+  //   the noise's scale once it dominates). 40 seeds: binomial sd 0.035 at 0.95.
+  const PairCoverage biased = TwoSensorSomOnTheDoublePendulum(1.0, 6.0, 20);
+  const PairCoverage sampling_only = TwoSensorSomOnTheDoublePendulum(1.0, 6.0, 10, 0.0);
+  const PairCoverage noisy = TwoSensorSomOnTheDoublePendulum(3.0, 15.0, 40);
+  auto print = [](const char* what, const PairCoverage& c) {
+    std::printf("%s: distal %.3f (z_rms %.2f), proximal %.3f (z_rms %.2f)\n", what,
+                c.distal.covered, c.distal.z_rms, c.proximal.covered, c.proximal.z_rms);
+  };
+  print("6 Hz, with the share", biased);
+  print("6 Hz, sampling part only", sampling_only);
+  print("15 Hz, noise x3", noisy);
+  for (const Coverage& c : {biased.distal, biased.proximal}) {
+    EXPECT_GE(c.covered, 0.9);
+    EXPECT_GT(c.z_rms, 0.3);  // not so wide that it says nothing
+    EXPECT_LT(c.z_rms, 1.0);
+  }
+  for (const Coverage& c : {sampling_only.distal, sampling_only.proximal}) {
+    EXPECT_LT(c.covered, 0.5);
+    EXPECT_GT(c.z_rms, 2.0);
+  }
+  for (const Coverage& c : {noisy.distal, noisy.proximal}) {
+    EXPECT_GE(c.covered, 0.8);
+    EXPECT_GT(c.z_rms, 0.7);
+    EXPECT_LT(c.z_rms, 1.4);
+  }
 }
 
 }  // namespace

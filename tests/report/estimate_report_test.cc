@@ -68,8 +68,7 @@ TEST(EstimateReportTest, ASegmentsFilesAreItsSeriesDiagnosticsSuitabilityAndScor
   EXPECT_NE(out.files[2].second.find("\nmax_half_width_mm,10\n"), std::string::npos);
   std::string undecided;
   for (const pipeline::Undecided& u : s.undecided) {
-    undecided += (undecided.empty() ? "" : " ") + std::string(pipeline::Info(u.method).name) + ":" +
-                 "xyz"[u.axis];
+    undecided += (undecided.empty() ? "" : " ") + u.vector.Vector() + ":" + "xyz"[u.axis];
   }
   EXPECT_NE(
       out.files[2].second.find("\nundecided," + (undecided.empty() ? "none" : undecided) + "\n"),
@@ -77,8 +76,8 @@ TEST(EstimateReportTest, ASegmentsFilesAreItsSeriesDiagnosticsSuitabilityAndScor
       << out.files[2].second;
   ASSERT_EQ(s.widths.size(), 2u);  // som and batch
   for (const pipeline::StatedWidth& w : s.widths) {
-    const std::string row = "\n" + std::string(pipeline::Info(w.method).name) +
-                            "_half_width95_mm," + io::FormatNumber(w.half_width_mm[0], 6) + " " +
+    const std::string row = "\n" + w.Vector() + "_half_width95_mm," +
+                            io::FormatNumber(w.half_width_mm[0], 6) + " " +
                             io::FormatNumber(w.half_width_mm[1], 6) + " -\n";
     EXPECT_NE(out.files[2].second.find(row), std::string::npos) << row << out.files[2].second;
   }

@@ -69,7 +69,12 @@ TEST(ScoreColumnsTest, AMethodsMetricsFollowFromItsEntry) {
   EXPECT_EQ(MethodMetrics(Method::kTwoSensorBatch, {}),
             (V{"rmse_mm", "r_x", "r_y", "bandwidth_hz", "proximal_rmse_mm"}));
   EXPECT_EQ(MethodMetrics(Method::kTwoSensorSom, {.proximal = false}),
-            (V{"rmse_mm", "r_x", "r_y"}));
+            (V{"rmse_mm", "r_x", "r_y", "sd_mm", "coverage95", "z_rms"}));
+  EXPECT_EQ(MethodMetrics(Method::kTwoSensorSom, {}),
+            (V{"rmse_mm", "r_x", "r_y", "sd_mm", "coverage95", "z_rms", "proximal_rmse_mm",
+               "proximal_sd_mm", "proximal_coverage95", "proximal_z_rms"}));
+  EXPECT_EQ(MethodMetrics(Method::kTwoSensorSom, {.intervals = false}),
+            (V{"rmse_mm", "r_x", "r_y", "proximal_rmse_mm"}));
   // Every setting of every method is one of its metrics, in entry order, after the interval
   // metrics of a method that states them.
   for (const pipeline::MethodInfo& m : pipeline::AllMethods()) {

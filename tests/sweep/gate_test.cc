@@ -132,16 +132,23 @@ TEST(GateTest, RejectsEveryMistakeWithFileLineColumnAndKey) {
       {ok + ok + ok + "metric = \"rmse\"\n", "t.toml:13:10: "},  // a duplicate key is a TOML error
       {"[[gate]]\nmethod = \"sfo\"\nmetric = \"rmse\"\nmax = 1\n",
        "t.toml:3:10: key 'gate[1].metric': unknown metric 'rmse'; expected one of rmse_mm, r_x, "
-       "r_y, r_z, sd_mm, coverage95, z_rms, rmse_ratio_to_som, proximal_rmse_mm, rms_mm, "
+       "r_y, r_z, sd_mm, coverage95, z_rms, rmse_ratio_to_som, proximal_rmse_mm, proximal_sd_mm, "
+       "proximal_coverage95, proximal_z_rms, rms_mm, "
        "confounded_mm, identifiable_rms_mm; did you mean 'rmse_mm'?"},
       {"[[gate]]\nmethod = \"sfo\"\nmetric = \"coverage95\"\nmin = 0.9\n",
        "t.toml:3:10: key 'gate[1].metric': coverage95 is defined for the methods that state "
-       "intervals only (som, batch, batch_rigid; got 'sfo')"},
+       "intervals only (som, batch, batch_rigid, two_sensor_som; got 'sfo')"},
       {"[[gate]]\nmethod = \"som\"\nmetric = \"rmse_ratio_to_som\"\nmax = 1\n",
        "t.toml:3:10: key 'gate[1].metric': rmse_ratio_to_som is defined for method 'sfo' only"},
       {"[[gate]]\nmethod = \"batch\"\nmetric = \"proximal_rmse_mm\"\nmax = 1\n",
        "t.toml:3:10: key 'gate[1].metric': proximal_rmse_mm is defined for the two-sensor methods "
        "only (got 'batch')"},
+      {"[[gate]]\nmethod = \"batch\"\nmetric = \"proximal_coverage95\"\nmin = 0.9\n",
+       "t.toml:3:10: key 'gate[1].metric': proximal_coverage95 is defined for the two-sensor "
+       "methods only (got 'batch')"},
+      {"[[gate]]\nmethod = \"two_sensor_sfo\"\nmetric = \"proximal_z_rms\"\nmax = 2\n",
+       "t.toml:3:10: key 'gate[1].metric': proximal_z_rms is defined for the methods that state "
+       "intervals only (som, batch, batch_rigid, two_sensor_som; got 'two_sensor_sfo')"},
       {ok + "statistic = \"median\"\n",
        "t.toml:5:13: key 'gate[1].statistic': unknown statistic 'median'; expected one of mean, "
        "max, min"},

@@ -10,9 +10,9 @@
 namespace jcsweep::pipeline::entries {
 namespace {
 
-// Seel's constant pair, where every two-sensor method starts. Each sensor
-// is viewed with its hinge axis (if any) as Z.
-estimate::TwoSensorSomResult ConstantPair(const MethodContext& c) {
+// Seel's constant pair, where every two-sensor method starts (its covariance
+// when `covariance`). Each sensor is viewed with its hinge axis (if any) as Z.
+estimate::TwoSensorSomResult ConstantPair(const MethodContext& c, bool covariance = false) {
   const bool full = c.observability.observable.full();
   if (c.second->observability.observable.full() != full) {
     throw std::invalid_argument(
@@ -20,14 +20,31 @@ estimate::TwoSensorSomResult ConstantPair(const MethodContext& c) {
   }
   estimate::TwoSensorSomOptions options;
   options.fix_z = !full;
+  options.covariance = covariance;
   return estimate::RunTwoSensorSom(c.second->frames, options, c.frame_weights);
 }
 
+// With each vector's covariance: its block of the pair's, plus the preparation's share, the
+// pair solved again from itself on both sensors prepared at the raised cutoff.
 MethodRun RunPair(const MethodContext& c) {
-  const estimate::TwoSensorSomResult pair = ConstantPair(c);
+  const estimate::TwoSensorSomResult pair = ConstantPair(c, true);
+  const std::size_t n = c.frames.size();
   MethodRun run;
-  run.r.assign(c.frames.size(), pair.distal);
-  run.r_proximal.assign(c.frames.size(), pair.proximal);
+  run.r.assign(n, pair.distal);
+  run.r_proximal.assign(n, pair.proximal);
+  run.covariance.assign(n, pair.covariance.bottomRightCorner<3, 3>());
+  run.proximal_covariance.assign(n, pair.covariance.topLeftCorner<3, 3>());
+  if (!c.second->check_frames.empty()) {
+    estimate::TwoSensorSomOptions options;
+    options.fix_z = !c.observability.observable.full();
+    options.covariance = false;
+    options.initial_proximal = pair.proximal;
+    options.initial_distal = pair.distal;
+    const estimate::TwoSensorSomResult moved =
+        estimate::RunTwoSensorSom(c.second->check_frames, options, c.frame_weights);
+    AddPreparationShare(Series3(n, moved.distal), run.r, run.covariance);
+    AddPreparationShare(Series3(n, moved.proximal), run.r_proximal, run.proximal_covariance);
+  }
   return run;
 }
 
@@ -110,6 +127,7 @@ MethodInfo TwoSensorInfo(Method method, std::string_view name, std::string_view 
 MethodEntry TwoSensorSom() {
   MethodInfo info = TwoSensorInfo(Method::kTwoSensorSom, "two_sensor_som", "two-sensor SOM",
                                   "Seel's two-sensor constant pair (joint may accelerate)");
+  info.intervals = true;
   info.options = "-";
   return {info, RunPair};
 }
