@@ -79,4 +79,44 @@ FitCovariance LeastSquaresCovariance(const Eigen::MatrixXd& jacobian,
   return out;
 }
 
+FitCovariance KnownCorrelationCovariance(const Eigen::MatrixXd& jacobian,
+                                         const Eigen::VectorXd& residuals,
+                                         const std::vector<double>& rho) {
+  if (jacobian.rows() != residuals.size() || jacobian.cols() == 0 || rho.empty()) {
+    throw std::invalid_argument("KnownCorrelationCovariance: a " + std::to_string(jacobian.rows()) +
+                                " x " + std::to_string(jacobian.cols()) + " Jacobian for " +
+                                std::to_string(residuals.size()) + " residuals and " +
+                                std::to_string(rho.size()) + " correlations");
+  }
+  const Eigen::Index n = jacobian.rows();
+  const Eigen::Index p = jacobian.cols();
+  FitCovariance out;
+  out.covariance = Eigen::MatrixXd::Constant(p, p, std::numeric_limits<double>::quiet_NaN());
+  out.bandwidth = static_cast<double>(rho.size());
+  double rss = 0.0;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    if (jacobian.row(k).squaredNorm() == 0.0) continue;
+    out.frames += 1.0;
+    rss += residuals[k] * residuals[k];
+  }
+  if (!(out.frames > static_cast<double>(p))) return out;
+  const Eigen::MatrixXd h = jacobian.transpose() * jacobian;
+  const Eigen::LLT<Eigen::MatrixXd> llt(h);
+  if (llt.info() != Eigen::Success) return out;
+  const Eigen::MatrixXd h_inv = llt.solve(Eigen::MatrixXd::Identity(p, p));
+  if (!h_inv.allFinite()) return out;
+  Eigen::MatrixXd m = h;
+  for (Eigen::Index l = 1; l < n && l < static_cast<Eigen::Index>(rho.size()); ++l) {
+    const Eigen::MatrixXd gamma = jacobian.bottomRows(n - l).transpose() * jacobian.topRows(n - l);
+    m += rho[l] * (gamma + gamma.transpose());
+  }
+  // E RSS = sigma^2 tr((I - P) R), P = J H^-1 J^T, and tr(P R) = tr(H^-1 M).
+  const double dof = out.frames - (h_inv * m).trace();
+  if (!(dof > 0.0)) return out;
+  const double sigma2 = rss / dof;
+  out.covariance = sigma2 * h_inv * m * h_inv;
+  out.ok = out.covariance.allFinite();
+  return out;
+}
+
 }  // namespace jcsweep::estimate

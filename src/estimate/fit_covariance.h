@@ -50,6 +50,8 @@
 #ifndef JCSWEEP_ESTIMATE_FIT_COVARIANCE_H_
 #define JCSWEEP_ESTIMATE_FIT_COVARIANCE_H_
 
+#include <vector>
+
 #include <Eigen/Core>
 
 namespace jcsweep::estimate {
@@ -65,6 +67,23 @@ struct FitCovariance {
 // Throws std::invalid_argument when their sizes differ or p is 0.
 FitCovariance LeastSquaresCovariance(const Eigen::MatrixXd& jacobian,
                                      const Eigen::VectorXd& residuals);
+
+// The same fit when the residuals' correlation is known up to scale, rho[l] at lag l frames
+// (rho[0] = 1, 0 beyond its last lag):
+//
+//   Cov(x) = sigma^2 H^-1 M H^-1,  M = sum_k sum_l rho[|k - l|] J_k^T J_l,
+//   sigma^2 = sum_k e_k^2 / (N - tr(H^-1 M)),                           (F3)
+//
+// the denominator tr((I - P) R), P = J H^-1 J^T, making sigma^2 unbiased under that
+// correlation (N - p only for independent frames: with few independent stretches RSS keeps
+// far less than N - p of sigma^2). Exact for e = (correlated noise) + J dx to first order;
+// it needs no bandwidth, so it holds
+// on short fits where (F2)'s bandwidth reaches N and the HAC sum collapses (at the minimiser
+// sum_k g_k = 0). FitCovariance::bandwidth is rho's length. Throws as above, and for an
+// empty rho.
+FitCovariance KnownCorrelationCovariance(const Eigen::MatrixXd& jacobian,
+                                         const Eigen::VectorXd& residuals,
+                                         const std::vector<double>& rho);
 
 }  // namespace jcsweep::estimate
 

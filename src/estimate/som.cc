@@ -116,7 +116,10 @@ SomResult RunSom(std::span<const Frame> frames, double gravity_m_s2, const SomOp
     residuals[k] = w * Eq2Residual(frames[k], result.r, gravity_m_s2, &gradient);
     jacobian.row(k) = w * gradient.head(free).transpose();
   }
-  const FitCovariance covariance = LeastSquaresCovariance(jacobian, residuals);
+  const FitCovariance covariance =
+      options.noise_correlation.empty()
+          ? LeastSquaresCovariance(jacobian, residuals)
+          : KnownCorrelationCovariance(jacobian, residuals, options.noise_correlation);
   result.covariance_bandwidth = covariance.bandwidth;
   if (covariance.ok) {
     result.covariance.setZero();

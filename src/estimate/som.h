@@ -28,6 +28,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "estimate/eq2.h"
 
@@ -49,6 +50,9 @@ struct SomOptions : SolveStopping {
   Vec3 initial = Vec3::Zero();  // the solve's start, m, sensor frame
   bool fix_z = true;            // hold Z at initial.z() (planar motion)
   bool covariance = true;       // compute SomResult::covariance
+  // The prepared noise's correlation (batch_gcv.h (G3)): when given, the covariance is
+  // fit_covariance.h (F3) with it, else the HAC sandwich (F1)-(F2).
+  std::vector<double> noise_correlation;
 
   // Empty when valid, else a message naming the violated constraint.
   std::string Validate() const;

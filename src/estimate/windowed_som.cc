@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -59,7 +60,9 @@ WindowedSomResult RunWindowedSom(const PreparedRecording& prepared, std::span<co
   for (std::size_t c = 0; c < n; c += hop) centres.push_back(c);
   if (centres.back() != n - 1) centres.push_back(n - 1);
   std::vector<Vec3> fits;
+  std::vector<Eigen::Matrix3d> covariances;  // of each fit, when options.som.covariance
   fits.reserve(centres.size());
+  Eigen::Matrix3d held = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
   SomOptions som = options.som;
   for (std::size_t c : centres) {
     const std::size_t half = length / 2;
@@ -67,24 +70,33 @@ WindowedSomResult RunWindowedSom(const PreparedRecording& prepared, std::span<co
     std::span<const double> w = weights.empty() ? weights : weights.subspan(start, length);
     if (!w.empty() && std::count_if(w.begin(), w.end(), [](double x) { return x > 0.0; }) < 3) {
       fits.push_back(som.initial);  // nothing to fit: hold
+      covariances.push_back(held);
       ++result.held_windows;
       continue;
     }
     const SomResult fit = RunSom(frames.subspan(start, length), gravity_m_s2, som, w);
     fits.push_back(fit.r);
+    covariances.push_back(fit.covariance);
+    held = fit.covariance;
     som.initial = fit.r;  // warm start
   }
   result.windows = static_cast<int>(centres.size());
 
-  result.r.resize(n);
-  for (std::size_t j = 0; j + 1 < centres.size(); ++j) {
-    const std::size_t a = centres[j], b = centres[j + 1];
-    for (std::size_t k = a; k <= b; ++k) {
-      const double u = static_cast<double>(k - a) / static_cast<double>(b - a);
-      result.r[k] = (1.0 - u) * fits[j] + u * fits[j + 1];
+  // Linear between centres, for the fits and their covariances alike.
+  auto interpolate = [&centres, n]<typename T>(const std::vector<T>& at_centres) {
+    std::vector<T> out(n, at_centres.back());
+    for (std::size_t j = 0; j + 1 < centres.size(); ++j) {
+      const std::size_t a = centres[j], b = centres[j + 1];
+      out[a] = at_centres[j];  // exactly: a held (NaN) neighbour must not reach a centre
+      for (std::size_t k = a + 1; k < b; ++k) {
+        const double u = static_cast<double>(k - a) / static_cast<double>(b - a);
+        out[k] = (1.0 - u) * at_centres[j] + u * at_centres[j + 1];
+      }
     }
-  }
-  if (centres.size() == 1) result.r.assign(n, fits.front());
+    return out;
+  };
+  result.r = interpolate(fits);
+  if (options.som.covariance) result.covariance = interpolate(covariances);
   return result;
 }
 

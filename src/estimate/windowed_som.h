@@ -9,7 +9,15 @@
 // last frame. Each window holds window_s of frames (shifted inwards at the
 // ends, never shrunk, so every fit sees the same amount of motion), is
 // started from the previous window's solution, and the per-frame series
-// interpolates linearly between window centres. With window_s = 0 the window
+// interpolates linearly between window centres. Its covariance: each
+// window's own (som.h, the HAC sandwich over the window's frames), linearly
+// interpolated between centres too. For r_k = (1 - u) a + u b that is an
+// upper bound of Var r_k whatever the two fits' correlation, since
+// ((1 - u) s_a + u s_b)^2 <= (1 - u) s_a^2 + u s_b^2 along any direction
+// (exact at the centres and when neighbouring windows, which overlap in all
+// but a hop, are fully correlated). It states the spread of each window's
+// fit, not how far a window's constant is from an r(t) that moves within
+// the window. With window_s = 0 the window
 // is one swing period estimated from the gyro (post_filter.h:
 // EstimateSwingPeriod), the shortest window that covers the whole range of
 // motion. Z is held as in SOM.
@@ -42,7 +50,10 @@ struct WindowedSomOptions {
 };
 
 struct WindowedSomResult {
-  Series3 r;              // one vector per frame
+  Series3 r;  // one vector per frame
+  // Per frame, r's covariance (m^2) as above, when som.covariance; NaN where a window's
+  // frames did not fix its fit, and before the first fit while windows are held.
+  CovarianceSeries covariance;
   double window_s = 0.0;  // the window used
   int windows = 0;        // window centres
   int held_windows = 0;   // of those, too few weighted frames: previous fit kept

@@ -50,12 +50,15 @@
 // windowed SOM starts from is the screened one.
 //
 // Intervals. A method that states its uncertainty (MethodInfo::intervals: som,
-// batch, batch_rigid and two_sensor_som so far) fills MethodRun::covariance per
-// frame (a two-sensor method MethodRun::proximal_covariance too) with two parts:
+// windowed_som, batch, batch_rigid and two_sensor_som so far) fills
+// MethodRun::covariance per frame (a two-sensor method
+// MethodRun::proximal_covariance too) with two parts:
 // - sampling: what the residuals' spread implies, from its own fit (SOM and
 //   two-sensor SOM: the HAC sandwich of estimate/fit_covariance.h, which
-//   counts the prepared data's correlation over many frames; the batch
-//   methods: the posterior (B5) of estimate/batch.h);
+//   counts the prepared data's correlation over many frames; windowed SOM:
+//   each window's fit with the prepared noise's known correlation, (F3)
+//   there, since one swing is too short for a HAC; the batch methods: the
+//   posterior (B5) of estimate/batch.h);
 // - the preparation's share: the data are prepared once more with the
 //   low-pass cutoff raised (EstimatorOptions::interval_cutoff_scale, 1.5:
 //   6 -> 9 Hz), the method is solved there again from its estimate, and the

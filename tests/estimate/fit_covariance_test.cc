@@ -2,9 +2,12 @@
 // computation of the same sums, the white-noise limit, and the coverage of its
 // 95 % region over many seeds of a linear fit with AR(1) errors, where the
 // independent-frame covariance sigma^2 H^-1 covers far less.
+// KnownCorrelationCovariance: (F3) against the dense sandwich, and its
+// coverage on short fits where the HAC's collapses.
 #include "estimate/fit_covariance.h"
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -121,6 +124,70 @@ TEST(FitCovarianceTest, ItsRegionCoversAboutNinetyFivePercentUnderAr1Errors) {
   EXPECT_GE(coverage, 0.90);
   EXPECT_LE(coverage, 0.99);
   EXPECT_LT(coverage_plain, 0.5) << coverage;
+}
+
+// rho[l] = phi^l, the correlation of an AR(1) of coefficient phi, to lag `lags`.
+std::vector<double> Ar1Correlation(double phi, int lags) {
+  std::vector<double> rho(lags + 1, 1.0);
+  for (int l = 1; l <= lags; ++l) rho[l] = rho[l - 1] * phi;
+  return rho;
+}
+
+TEST(KnownCorrelationCovarianceTest, EqualsTheDenseSandwichWithTheToeplitzCorrelation) {
+  // (F3) against sigma^2 H^-1 J^T R J H^-1 with R formed densely, R_kl = rho[|k - l|]
+  // (0 beyond rho's last lag), and sigma^2 = RSS / tr((I - P) R) over the frames of
+  // positive weight (P's row and column of the zero-weight frame are 0: it adds nothing).
+  LineFit fit = MakeLine(200, 0.8, 11);
+  fit.design.row(5).setZero();
+  const Solved solved = Solve(fit);
+  const std::vector<double> rho = Ar1Correlation(0.8, 40);
+  const FitCovariance c = KnownCorrelationCovariance(fit.design, solved.residuals, rho);
+  ASSERT_TRUE(c.ok);
+  EXPECT_EQ(c.frames, 199.0);
+  Eigen::MatrixXd r = Eigen::MatrixXd::Zero(200, 200);
+  for (int k = 0; k < 200; ++k) {
+    for (int l = 0; l < 200; ++l) {
+      if (std::abs(k - l) < 41) r(k, l) = rho[std::abs(k - l)];
+    }
+  }
+  double rss = 0.0;
+  for (int k = 0; k < 200; ++k) rss += k == 5 ? 0.0 : solved.residuals[k] * solved.residuals[k];
+  const Eigen::Matrix2d h_inv = (fit.design.transpose() * fit.design).inverse();
+  const Eigen::MatrixXd projection = fit.design * h_inv * fit.design.transpose();
+  const double dof = 199.0 - (projection * r).trace();  // tr((I - P) R) over the 199 frames
+  const Eigen::Matrix2d expected =
+      rss / dof * h_inv * fit.design.transpose() * r * fit.design * h_inv;
+  EXPECT_LT((c.covariance - expected).norm(), 1e-9 * expected.norm());
+  EXPECT_THROW(KnownCorrelationCovariance(fit.design, solved.residuals, {}), std::invalid_argument);
+}
+
+TEST(KnownCorrelationCovarianceTest, ItsRegionCoversShortFitsWhereTheHacsCollapses) {
+  // 400 seeds of a line fitted to 250 frames of AR(1) errors, phi = 0.95: about 6
+  // independent stretches, as in one window of windowed SOM. With the correlation known,
+  // (F3) is exact up to sigma^2's estimate, and the derivation predicts 0.95 less a little
+  // for that estimate's few effective degrees of freedom. The HAC (F1)-(F2) must estimate
+  // the correlation too: its bandwidth nears N, where the scores sum to 0, and it covers far
+  // less. Measured: 0.9325 against the HAC's 0.52 (0.8675 with sigma^2 over N - p).
+  // Asserted: [0.90, 0.98] and below 0.85.
+  const int seeds = 400, n = 250;
+  const std::vector<double> rho = Ar1Correlation(0.95, 400);
+  int covered = 0, covered_hac = 0;
+  for (int seed = 0; seed < seeds; ++seed) {
+    const LineFit fit = MakeLine(n, 0.95, 5000 + seed);
+    const Solved solved = Solve(fit);
+    const FitCovariance c = KnownCorrelationCovariance(fit.design, solved.residuals, rho);
+    const FitCovariance hac = LeastSquaresCovariance(fit.design, solved.residuals);
+    ASSERT_TRUE(c.ok && hac.ok) << seed;
+    const Eigen::Vector2d e = solved.error;
+    if (e.dot(c.covariance.ldlt().solve(e)) <= kChi2Of95With2) ++covered;
+    if (e.dot(hac.covariance.ldlt().solve(e)) <= kChi2Of95With2) ++covered_hac;
+  }
+  const double coverage = static_cast<double>(covered) / seeds;
+  const double coverage_hac = static_cast<double>(covered_hac) / seeds;
+  std::printf("known correlation %.4f, HAC %.4f\n", coverage, coverage_hac);
+  EXPECT_GE(coverage, 0.90);
+  EXPECT_LE(coverage, 0.98);
+  EXPECT_LT(coverage_hac, 0.85);
 }
 
 TEST(FitCovarianceTest, ReportsWhatItCannotDo) {

@@ -1,9 +1,12 @@
 // Moving-window SOM: exact on a rigid link, follows a slow STA that the
-// global fit averages away, interpolates between window centres, and refuses
-// bad options.
+// global fit averages away, interpolates between window centres (its
+// covariance too, each window's its own fit's), and refuses bad options.
 #include "estimate/windowed_som.h"
 
+#include <algorithm>
 #include <cmath>
+#include <span>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -62,6 +65,45 @@ TEST(WindowedSomTest, InterpolatesLinearlyBetweenWindowCentres) {
     const double u = (k - a) / 50.0;
     EXPECT_NEAR((w.r[k] - ((1 - u) * w.r[a] + u * w.r[b])).norm(), 0.0, 1e-15) << k;
   }
+}
+
+TEST(WindowedSomTest, EachWindowStatesItsOwnFitsCovarianceInterpolatedBetweenCentres) {
+  // Case 2 (a spring STA: the rigid fit leaves residuals), 8 s, centres 50 frames apart: at a
+  // centre the covariance is that of SOM's fit on the window's frames (som.h, here with the
+  // AR(1)-like correlation rho[l] = 0.9^l given), between centres the linear blend of its
+  // neighbours'. Frames whose weight is 0 hold the first windows: no fit, so no covariance
+  // (NaN) until the first window that fits.
+  const testing::ExactData d = testing::MakeExactData("2", 8.0);
+  WindowedSomOptions options;
+  options.som.initial = Vec3(0.0, 0.4, 0.0);
+  options.hop_s = 0.5;
+  for (int l = 0; l <= 60; ++l) options.som.noise_correlation.push_back(std::pow(0.9, l));
+  std::vector<double> weights(d.frames.size(), 1.0);
+  std::fill(weights.begin(), weights.begin() + 300, 0.0);
+  const WindowedSomResult w =
+      RunWindowedSom(testing::AsPrepared(d.recording), d.frames, kG, options, weights);
+  ASSERT_EQ(w.covariance.size(), d.frames.size());
+  const std::size_t length = static_cast<std::size_t>(std::lround(w.window_s * 100.0));
+  for (std::size_t c : {400u, 500u}) {
+    SomOptions som = options.som;
+    som.initial = w.r[c];
+    const std::size_t start = c - length / 2;
+    const SomResult fit = RunSom(std::span(d.frames).subspan(start, length), kG, som,
+                                 std::span<const double>(weights).subspan(start, length));
+    ASSERT_TRUE(fit.covariance.allFinite());
+    EXPECT_LT((w.covariance[c] - fit.covariance).norm(), 1e-6 * fit.covariance.norm()) << c;
+  }
+  for (int k : {410, 475}) {
+    const int a = k / 50 * 50, b = a + 50;
+    const double u = (k - a) / 50.0;
+    const Eigen::Matrix3d blend = (1 - u) * w.covariance[a] + u * w.covariance[b];
+    EXPECT_LT((w.covariance[k] - blend).norm(), 1e-12 * blend.norm()) << k;
+  }
+  EXPECT_GT(w.held_windows, 0);
+  EXPECT_TRUE(w.covariance[0].array().isNaN().all());
+  options.som.covariance = false;
+  EXPECT_TRUE(
+      RunWindowedSom(testing::AsPrepared(d.recording), d.frames, kG, options).covariance.empty());
 }
 
 TEST(WindowedSomTest, RefusesBadOptions) {

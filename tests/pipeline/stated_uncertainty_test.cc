@@ -1,8 +1,9 @@
 // The stated uncertainty of the methods that have one (pipeline/methods.h,
 // "Intervals"), over many seeds of one simulated case: SOM's 95 % region on
 // the rigid paper case, with and without the preparation's share; batch's on
-// case 4; two-sensor SOM's regions of both vectors on the rigid double
-// pendulum, at the default cutoff and at 15 Hz.
+// case 4; windowed SOM's on case 1 and case 4; two-sensor SOM's regions of
+// both vectors on the rigid double pendulum, at the default cutoff and at
+// 15 Hz.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -164,6 +165,40 @@ TEST(StatedUncertaintyTest, TwoSensorSomsRegionsCoverTheRigidDoublePendulumAtEit
     EXPECT_GE(c.covered, 0.8);
     EXPECT_GT(c.z_rms, 0.7);
     EXPECT_LT(c.z_rms, 1.4);
+  }
+}
+
+TEST(StatedUncertaintyTest, WindowedSomsIntervalsCoverTheRigidCaseAndCaseFour) {
+  // Each window's fit holds one swing (about 250 frames at 100 Hz, 30 correlation lengths of
+  // the 6 Hz-low-passed noise). Measured, the HAC sandwich of a window was far too narrow
+  // there (z_rms 4.1-4.6 on case 1 at 1-10 x the noise without the preparation's share): its
+  // bandwidth reaches the window's length, where the scores sum to 0 at the fit. With the
+  // prepared noise's own correlation (fit_covariance.h (F3)) the sampling part is
+  // calibrated when the noise dominates: the derivation predicts coverage 0.95 and z_rms 1
+  // (measured over 10 seeds: case 1 at 10 x the noise 0.925, 1.01; case 4 at 3 x, whose STA
+  // moves little within one swing, 0.964, 0.86). Each run's coverage is a share of frames;
+  // the figures are means over seeds. [0.8, 1] and (0.7, 1.3) are asserted.
+  for (const char* name : {"1", "4"}) {
+    sim::SimulationParams simulation = sim::PaperCase(name);
+    const double noise = name[0] == '1' ? 10.0 : 3.0;
+    simulation.noise.acc_sigma_m_s2 *= noise;
+    simulation.noise.gyr_sigma_rad_s *= noise;
+    EstimatorOptions options;
+    options.methods = {Method::kWindowedSom};
+    const int seeds = 10;
+    double coverage = 0.0, z2 = 0.0;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      const CaseResult result =
+          RunSimulatedCase(simulation, options, static_cast<std::uint64_t>(seed));
+      const score::IntervalScore& s = result.scores.Get(Method::kWindowedSom).intervals.value();
+      coverage += s.coverage95 / seeds;
+      z2 += s.z_rms * s.z_rms / seeds;
+    }
+    std::printf("windowed SOM, case %s, noise x%g: coverage %.3f, z_rms %.3f\n", name, noise,
+                coverage, std::sqrt(z2));
+    EXPECT_GE(coverage, 0.8) << name;
+    EXPECT_GT(std::sqrt(z2), 0.7) << name;
+    EXPECT_LT(std::sqrt(z2), 1.3) << name;
   }
 }
 

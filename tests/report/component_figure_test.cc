@@ -50,18 +50,19 @@ TEST(ComponentFigureTest, SeriesInOrderAndABandForEachMethodThatStatesItsUncerta
   // The truth and each series in mm.
   EXPECT_DOUBLE_EQ(y.series[1].y[7], 1000.0 * (*c.recording.true_r)[7].y());
   EXPECT_DOUBLE_EQ(y.series[5].y[7], 1000.0 * c.estimates.Get(Method::kBatch).r[7].y());
-  // SOM and batch state their uncertainty, windowed SOM does not.
-  ASSERT_EQ(y.bands.size(), 2u);
+  // SOM, windowed SOM and batch state their uncertainty, SFO does not.
+  ASSERT_EQ(y.bands.size(), 3u);
   EXPECT_EQ(y.bands[0].label, "SOM 95 %");
-  EXPECT_EQ(y.bands[1].label, "batch 95 %");
+  EXPECT_EQ(y.bands[1].label, "windowed SOM 95 %");
+  EXPECT_EQ(y.bands[2].label, "batch 95 %");
   const pipeline::MethodRun& batch = c.estimates.Get(Method::kBatch);
   for (std::size_t k : {std::size_t{0}, t.size() / 2, t.size() - 1}) {
     const double centre = 1000.0 * batch.r[k].y();
     const double half = score::kZ975 * 1000.0 * std::sqrt(batch.covariance[k](1, 1));
-    EXPECT_NEAR(y.bands[1].lower[k], centre - half, 1e-9) << k;
-    EXPECT_NEAR(y.bands[1].upper[k], centre + half, 1e-9) << k;
+    EXPECT_NEAR(y.bands[2].lower[k], centre - half, 1e-9) << k;
+    EXPECT_NEAR(y.bands[2].upper[k], centre + half, 1e-9) << k;
   }
-  EXPECT_EQ(y.bands[1].colour, MethodStyle(Method::kBatch).first);
+  EXPECT_EQ(y.bands[2].colour, MethodStyle(Method::kBatch).first);
   // Without truth (real data): the same, but for the truth's line.
   const plot::Panel blind = ComponentPanel(t, nullptr, c.estimates, 1, std::nullopt);
   EXPECT_EQ(Labels(blind),

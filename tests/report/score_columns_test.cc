@@ -65,7 +65,8 @@ TEST(ScoreColumnsTest, AMethodsMetricsFollowFromItsEntry) {
             (V{"rmse_mm", "r_x", "r_y", "sd_mm", "coverage95", "z_rms", "bandwidth_hz"}));
   EXPECT_EQ(MethodMetrics(Method::kBatch, {.intervals = false}),
             (V{"rmse_mm", "r_x", "r_y", "bandwidth_hz"}));
-  EXPECT_EQ(MethodMetrics(Method::kWindowedSom, {.settings = false}), (V{"rmse_mm", "r_x", "r_y"}));
+  EXPECT_EQ(MethodMetrics(Method::kWindowedSom, {.settings = false}),
+            (V{"rmse_mm", "r_x", "r_y", "sd_mm", "coverage95", "z_rms"}));
   EXPECT_EQ(MethodMetrics(Method::kTwoSensorBatch, {}),
             (V{"rmse_mm", "r_x", "r_y", "bandwidth_hz", "proximal_rmse_mm"}));
   EXPECT_EQ(MethodMetrics(Method::kTwoSensorSom, {.proximal = false}),

@@ -105,7 +105,8 @@ spring_amplitude_m = [0.0, 0.02]
   };
   // After the paper methods' metrics, in registry order; timings before the total.
   EXPECT_EQ(at("windowed_som_rmse_mm"), at("sfo_rmse_ratio_to_som") + 1);
-  EXPECT_EQ(at("windowed_som_window_s"), at("windowed_som_rmse_mm") + 3);
+  EXPECT_EQ(at("windowed_som_coverage95"), at("windowed_som_rmse_mm") + 4);
+  EXPECT_EQ(at("windowed_som_window_s"), at("windowed_som_rmse_mm") + 6);
   EXPECT_EQ(at("batch_rmse_mm"), at("windowed_som_window_s") + 1);
   EXPECT_EQ(at("batch_sd_mm"), at("batch_rmse_mm") + 3);
   EXPECT_EQ(at("batch_bandwidth_hz"), at("batch_rmse_mm") + 6);
@@ -128,10 +129,10 @@ spring_amplitude_m = [0.0, 0.02]
             io::FormatNumber(direct.estimates.Get(pipeline::Method::kBatch).settings.at(0), 10));
   EXPECT_EQ(results.rows[1][at("sta_confounded_mm")],
             io::FormatNumber(direct.scores.sta->confounded_mm, 10));
-  // summary: 2 grid points x (10 paper rows + SOM's 3 interval rows + 4 for windowed SOM,
-  // 7 for batch (its intervals) + 3 sta_* rows).
+  // summary: 2 grid points x (10 paper rows + SOM's 3 interval rows + 7 for windowed SOM and
+  // 7 for batch (their intervals) + 3 sta_* rows).
   const ResultsFile summary = ReadResultsCsv(dir / "summary.csv");
-  EXPECT_EQ(summary.rows.size(), 2u * (10 + 3 + 4 + 7 + 3));
+  EXPECT_EQ(summary.rows.size(), 2u * (10 + 3 + 7 + 7 + 3));
   // The plots are drawn (tests/report/sweep_plots_test.cc checks their lines).
   EXPECT_TRUE(std::filesystem::exists(dir / "plots" / "rmse_vs_spring_amplitude_m.png"));
 }

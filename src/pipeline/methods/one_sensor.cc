@@ -4,6 +4,8 @@
 // (estimate/gravity_batch.h).
 #include "pipeline/methods/entries.h"
 
+#include "estimate/batch_gcv.h"
+
 #include <numbers>
 #include <sstream>
 
@@ -12,16 +14,28 @@ namespace {
 
 bool Full(const MethodContext& c) { return c.observability.observable.full(); }
 
-// Started from SOM's (screened) vector.
+// Started from SOM's (screened) vector. The preparation's share: the same windows (the
+// window it chose) on the data prepared at the raised cutoff.
 MethodRun RunWindowed(const MethodContext& c) {
   estimate::WindowedSomOptions options = c.options.windowed_som;
   options.som.fix_z = !Full(c);
   options.som.initial = c.Need(Method::kSom).r.at(0);
+  options.som.covariance = true;
+  options.som.noise_correlation =
+      estimate::batch::NoiseCorrelation(c.options.prep, c.prepared.sample_rate_hz);
   estimate::WindowedSomResult result =
       estimate::RunWindowedSom(c.prepared, c.frames, c.gravity_m_s2, options, c.frame_weights);
   MethodRun run;
   run.r = std::move(result.r);
+  run.covariance = std::move(result.covariance);
   run.settings = {result.window_s};
+  if (c.check_frames != nullptr) {
+    options.window_s = result.window_s;
+    options.som.covariance = false;
+    const estimate::WindowedSomResult moved = estimate::RunWindowedSom(
+        *c.check_prepared, *c.check_frames, c.gravity_m_s2, options, c.frame_weights);
+    AddPreparationShare(moved.r, run.r, run.covariance);
+  }
   return run;
 }
 
@@ -88,6 +102,7 @@ MethodEntry WindowedSom() {
                   .label = "windowed SOM",
                   .description = "Seel's fit over a sliding one-swing window"};
   info.needs = {Method::kSom};
+  info.intervals = true;
   info.settings = {"window_s"};
   info.options = "windowed_som";
   return {info, RunWindowed};
