@@ -201,16 +201,25 @@ std::string Prefix(const std::string& sweep_name) {
 
 // --- RMSE against one axis --------------------------------------------------
 
-// Pools of the RMSE of each method (inner index) at each value of axis a (outer index), over the
-// successful observations.
+double Coverage(const SweepObservation& observation, int method) {
+  const auto m = static_cast<std::size_t>(method);
+  return m < observation.coverage95.size() ? observation.coverage95[m] : kNaN;
+}
+
+// What a figure pools of one observation for method m: Rmse or Coverage.
+using Metric = double (*)(const SweepObservation&, int);
+
+// Pools of `metric` of each method (inner index) at each value of axis a (outer index), over
+// the successful observations.
 std::vector<std::vector<Pool>> PoolsAlongAxis(const std::vector<SweepObservation>& observations,
-                                              std::size_t a, std::size_t values, int methods) {
+                                              std::size_t a, std::size_t values, int methods,
+                                              Metric metric = Rmse) {
   std::vector<std::vector<Pool>> pools(values,
                                        std::vector<Pool>(static_cast<std::size_t>(methods)));
   for (const SweepObservation& observation : observations) {
     if (!observation.ok) continue;
     auto& pool = pools[static_cast<std::size_t>(observation.value_index[a])];
-    for (int m = 0; m < methods; ++m) pool[m].Add(Rmse(observation, m));
+    for (int m = 0; m < methods; ++m) pool[m].Add(metric(observation, m));
   }
   return pools;
 }
@@ -400,6 +409,56 @@ SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
   return figure;
 }
 
+// --- Coverage against one axis ----------------------------------------------
+
+// The nominal coverage that a calibrated 95 % region reaches.
+constexpr double kNominalCoverage = 0.95;
+
+// Whether any ok observation states a coverage for method m.
+bool HasCoverage(const std::vector<SweepObservation>& observations, int m) {
+  return std::any_of(observations.begin(), observations.end(), [m](const SweepObservation& o) {
+    return o.ok && std::isfinite(Coverage(o, m));
+  });
+}
+
+SweepFigure CoverageFigure(const std::vector<SweepAxis>& axes,
+                           const std::vector<SweepObservation>& observations, std::size_t a,
+                           const std::string& sweep_name, const std::vector<std::string>& labels) {
+  const SweepAxis& axis = axes[a];
+  const int methods = static_cast<int>(labels.size());
+  const std::vector<std::vector<Pool>> pools =
+      PoolsAlongAxis(observations, a, axis.values.size(), methods, Coverage);
+  Panel panel{.title = "Mean over replicates and other axes; shaded: 95% CI",
+              .x_label = AxisTitle(axis.name),
+              .y_label = "coverage of the stated 95 % region"};
+  panel.log_x = WantsLogX(axis);
+  if (IsCategorical(axis)) panel.x_categories = axis.labels;
+  RmseExtent unused;
+  for (int m = 0; m < methods; ++m) {
+    if (!HasCoverage(observations, m)) continue;
+    AddMethodCurve(axis, pools, m, methods, labels[static_cast<std::size_t>(m)], panel, unused);
+  }
+  const bool categorical = IsCategorical(axis);
+  const auto [lo, hi] = std::minmax_element(axis.values.begin(), axis.values.end());
+  const std::vector<double> x = categorical ? std::vector<double>{-0.5, axis.values.size() - 0.5}
+                                            : std::vector<double>{*lo, *hi};
+  panel.series.push_back({.label = "nominal 0.95",
+                          .x = x,
+                          .y = {kNominalCoverage, kNominalCoverage},
+                          .colour = kRed,
+                          .style = LineStyle::kDashed,
+                          .thickness = 2});
+  panel.y_range = {{0.0, 1.04}};
+  const FigureOptions options{.panel_width = 760, .panel_height = 500};
+  const std::string title = Prefix(sweep_name) + "coverage of the stated 95 % region against " +
+                            SplitUnit(axis.name).first;
+  SweepFigure figure;
+  figure.file_name = "coverage_vs_" + FileSafe(axis.name) + ".png";
+  figure.image = RenderFigure({panel}, 1, title, options);
+  figure.panels = LayoutFigure({panel}, 1, title, options).panels;
+  return figure;
+}
+
 // --- Heat maps over two axes ------------------------------------------------
 
 SweepFigure HeatFigure(const std::vector<SweepAxis>& axes,
@@ -485,6 +544,13 @@ std::vector<SweepFigure> RenderSweepFigures(const std::vector<SweepAxis>& axes,
   std::vector<SweepFigure> figures;
   for (std::size_t a = 0; a < axes.size(); ++a) {
     figures.push_back(LineFigure(axes, observations, a, sweep_name, labels));
+  }
+  bool coverage = false;
+  for (int m = 0; m < static_cast<int>(labels.size()); ++m) {
+    coverage = coverage || HasCoverage(observations, m);
+  }
+  for (std::size_t a = 0; coverage && a < axes.size(); ++a) {
+    figures.push_back(CoverageFigure(axes, observations, a, sweep_name, labels));
   }
   for (std::size_t a = 0; a < axes.size(); ++a) {
     for (std::size_t b = a + 1; b < axes.size(); ++b) {

@@ -1,6 +1,7 @@
-// Figures of a parameter sweep: RMSE against each swept parameter, and heat
-// maps of RMSE over each pair of swept parameters, for SFO, SOM, unfiltered
-// SFO and the further methods of the registry. Drawn with the plot library
+// Figures of a parameter sweep: RMSE against each swept parameter, the
+// coverage of the stated 95 % regions against each, and heat maps of RMSE
+// over each pair of swept parameters, for SFO, SOM, unfiltered SFO and the
+// further methods of the registry. Drawn with the plot library
 // (src/plot/); this unit decides what is drawn.
 //
 // Every figure pools observations: a point of "RMSE against noise scale" at
@@ -69,6 +70,10 @@ struct SweepObservation {
   std::vector<double> further_rmse_mm = {};
   // What no method can tell from a shifted joint centre (score/confound.h), NaN when not known.
   double sta_confounded_mm = std::numeric_limits<double>::quiet_NaN();
+  // The coverage of each method's stated 95 % region (score/intervals.h), in the figures'
+  // method order: SFO, SOM, SFO unfiltered, then further_rmse_mm's; NaN for a method that
+  // states none (missing entries count as NaN).
+  std::vector<double> coverage95 = {};
 };
 
 struct SweepFigure {
@@ -96,6 +101,13 @@ struct SweepFigure {
 //    axis is linear from 0. When observations carry sta_confounded_mm, its
 //    mean is drawn too (red, dashed, no markers, "confounded STA"): the part
 //    of the error that no method can remove.
+//  - per axis a, when any observation has a finite coverage95:
+//    "coverage_vs_<a>.png", the mean coverage of each method's stated 95 %
+//    region against a's values (the methods with any finite coverage, in
+//    their RMSE figure's styles), its 95 % CI shaded as (SP1), on a linear
+//    axis from 0 to 1, with the nominal 0.95 as a red dashed line: a
+//    calibrated method's curve lies on it, one that states too narrow a
+//    region below it.
 //  - per pair a < b: "heatmap_<a>_<b>.png", heat maps with a across and b
 //    up (two per row, three with further methods): mean SFO, SOM, unfiltered
 //    SFO and each further method's RMSE on one shared colour range (log if

@@ -281,13 +281,19 @@ PlotInputs ReadPlotInputs(const SweepSpec& spec, const ResultsFile& results) {
   };
   // The plotted methods' RMSE columns: the paper's three in the figures'
   // order (report/sweep_plots.h), then the spec's further methods.
-  std::vector<std::size_t> rmse;
+  // Their coverage columns where they state intervals (else past the header: NaN).
+  std::vector<std::size_t> rmse, coverage;
+  auto add = [&](pipeline::Method m) {
+    const std::string name(pipeline::Info(m).name);
+    rmse.push_back(column(name + "_rmse_mm"));
+    coverage.push_back(column(name + "_coverage95"));
+  };
   for (pipeline::Method m :
        {pipeline::Method::kSfo, pipeline::Method::kSom, pipeline::Method::kSfoUnfiltered}) {
-    rmse.push_back(column(std::string(pipeline::Info(m).name) + "_rmse_mm"));
+    add(m);
   }
   for (pipeline::Method m : spec.methods) {
-    rmse.push_back(column(std::string(pipeline::Info(m).name) + "_rmse_mm"));
+    add(m);
     in.further_labels.emplace_back(pipeline::Info(m).label);
   }
   const std::size_t status = column("status");
@@ -309,6 +315,7 @@ PlotInputs ReadPlotInputs(const SweepSpec& spec, const ResultsFile& results) {
         o.further_rmse_mm.push_back(number(row[rmse[f]]));
       }
       if (confounded < row.size()) o.sta_confounded_mm = number(row[confounded]);
+      for (std::size_t c : coverage) o.coverage95.push_back(c < row.size() ? number(row[c]) : NAN);
     }
     in.observations.push_back(std::move(o));
   }
@@ -344,12 +351,19 @@ PlotInputs WithoutEmptyMethods(PlotInputs in) {
     if (keep[f]) labels.push_back(in.further_labels[f]);
   }
   in.further_labels = std::move(labels);
+  // coverage95 holds the paper's three first.
+  constexpr std::size_t kPaper = 3;
   for (report::SweepObservation& o : in.observations) {
     std::vector<double> kept;
+    std::vector<double> coverage(o.coverage95.begin(),
+                                 o.coverage95.begin() + std::min(kPaper, o.coverage95.size()));
     for (std::size_t f = 0; f < keep.size() && f < o.further_rmse_mm.size(); ++f) {
-      if (keep[f]) kept.push_back(o.further_rmse_mm[f]);
+      if (!keep[f]) continue;
+      kept.push_back(o.further_rmse_mm[f]);
+      if (kPaper + f < o.coverage95.size()) coverage.push_back(o.coverage95[kPaper + f]);
     }
     o.further_rmse_mm = std::move(kept);
+    o.coverage95 = std::move(coverage);
   }
   return in;
 }

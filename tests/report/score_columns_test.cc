@@ -82,7 +82,9 @@ TEST(ScoreColumnsTest, AMethodsMetricsFollowFromItsEntry) {
     const V metrics = MethodMetrics(m.method, {});
     const std::size_t first = m.intervals ? 6 : 3;
     ASSERT_GE(metrics.size(), first + m.settings.size()) << m.name;
-    if (m.intervals) EXPECT_EQ(metrics[3], "sd_mm") << m.name;
+    if (m.intervals) {
+      EXPECT_EQ(metrics[3], "sd_mm") << m.name;
+    }
     for (std::size_t i = 0; i < m.settings.size(); ++i) {
       EXPECT_EQ(metrics[first + i], m.settings[i]) << m.name;
     }

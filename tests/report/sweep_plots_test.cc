@@ -235,6 +235,45 @@ bool RedNear(const cv::Mat& image, double x, double y, int reach) {
   return false;
 }
 
+TEST(SweepPlotsTest, CoverageIsDrawnAgainstEachAxisWithTheNominalLine) {
+  // SOM states intervals (coverage 0.9 and 1.0 at noise 1, mean 0.95; 0.5 and 0.7 at noise 3,
+  // mean 0.6), batch too (0.8 everywhere), SFO and unfiltered SFO do not (NaN).
+  const SweepAxis axis = NumericAxis("noise_scale", {1.0, 3.0});
+  std::vector<SweepObservation> observations;
+  for (int i = 0; i < 2; ++i) {
+    for (double som : i == 0 ? std::vector<double>{0.9, 1.0} : std::vector<double>{0.5, 0.7}) {
+      observations.push_back({.value_index = {i},
+                              .sfo_rmse_mm = 5.0,
+                              .sfo_unfiltered_rmse_mm = 9.0,
+                              .som_rmse_mm = 20.0,
+                              .further_rmse_mm = {1.0},
+                              .coverage95 = {kNaN, som, kNaN, 0.8}});
+    }
+  }
+  const auto figures = RenderSweepFigures({axis}, observations, "cov", {"batch"});
+  ASSERT_EQ(figures.size(), 2u);
+  EXPECT_EQ(figures[0].file_name, "rmse_vs_noise_scale.png");
+  EXPECT_EQ(figures[1].file_name, "coverage_vs_noise_scale.png");
+  const cv::Mat& image = figures[1].image;
+  const PanelLayout& layout = figures[1].panels.at(0);
+  auto colour_at = [&](double x, double y) {
+    return image.at<cv::Vec3b>(static_cast<int>(std::lround(layout.ToPixelY(y))),
+                               static_cast<int>(std::lround(layout.ToPixelX(x))));
+  };
+  // SOM's markers (blue squares) at its means, batch's (bluish-green crosses) at 0.8.
+  const cv::Vec3b blue(plot::kBlue.b, plot::kBlue.g, plot::kBlue.r);
+  EXPECT_EQ(colour_at(3.0, 0.6), blue);
+  EXPECT_EQ(colour_at(3.0, 0.8), cv::Vec3b(kBluishGreen.b, kBluishGreen.g, kBluishGreen.r));
+  // The nominal line, red, at 0.95 across the axis (the legend sits in a corner).
+  EXPECT_TRUE(RedNear(image, layout.ToPixelX(2.0), layout.ToPixelY(0.95), 2));
+  EXPECT_FALSE(RedNear(image, layout.ToPixelX(2.0), layout.ToPixelY(0.4), 2));
+  // The axis runs from 0 to just above 1.
+  EXPECT_NEAR(layout.ToPixelY(0.0), layout.plot_rect.y + layout.plot_rect.height, 1.5);
+  // Without any coverage, no coverage figure.
+  for (SweepObservation& o : observations) o.coverage95.clear();
+  EXPECT_EQ(RenderSweepFigures({axis}, observations, "cov", {"batch"}).size(), 1u);
+}
+
 TEST(SweepPlotsTest, TheConfoundedStaIsDrawnAtItsMeanWhenKnown) {
   const SweepAxis axis = NumericAxis("wobble_radial_gain", {0.0, 0.1, 0.2});
   // At value i the confounded STA is 2 + 4i and 6 + 4i mm (mean 4 + 4i), under every method.

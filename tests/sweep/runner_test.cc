@@ -150,14 +150,18 @@ noise_scale = [0.5, 1.0]
                                         "mechanisms.toml");
   const auto dir = FreshDir("mechanisms");
   EXPECT_EQ(RunIn(spec, dir, false, 2).runs_failed, 0u);
-  // One directory per mechanism, each with the other axis's line plot and no heat map (one axis
-  // is left); nothing pooled over the mechanisms.
+  // One directory per mechanism, each with the other axis's line plots (RMSE, and coverage:
+  // SOM states intervals on both, two-sensor SOM on the double pendulum) and no heat map (one
+  // axis is left); nothing pooled over the mechanisms.
   for (const char* mechanism : {"planar", "double_pendulum"}) {
     std::vector<std::string> files;
     for (const auto& e : std::filesystem::directory_iterator(dir / "plots" / mechanism)) {
       files.push_back(e.path().filename().string());
     }
-    EXPECT_EQ(files, std::vector<std::string>{"rmse_vs_noise_scale.png"}) << mechanism;
+    std::sort(files.begin(), files.end());
+    EXPECT_EQ(files, (std::vector<std::string>{"coverage_vs_noise_scale.png",
+                                               "rmse_vs_noise_scale.png"}))
+        << mechanism;
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "plots" / "rmse_vs_mechanism.png"));
   EXPECT_FALSE(std::filesystem::exists(dir / "plots" / "rmse_vs_noise_scale.png"));

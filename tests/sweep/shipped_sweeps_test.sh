@@ -16,9 +16,9 @@ for f in results.csv summary.csv provenance.json; do
 done
 rows=$(($(wc -l < "$work/smoke/results.csv") - 1))
 [ "$rows" -eq 8 ] || fail "smoke results.csv has $rows rows, expected 4 grid points x 2 replicates"
-# 2 axes: a line plot per axis and one heat-map figure.
+# 2 axes: an RMSE and a coverage (SOM states intervals) plot per axis and one heat-map figure.
 plots=$(ls "$work/smoke/plots"/*.png 2> /dev/null | wc -l)
-[ "$plots" -eq 3 ] || fail "smoke sweep drew $plots plots, expected 3"
+[ "$plots" -eq 5 ] || fail "smoke sweep drew $plots plots, expected 5"
 echo "smoke: $rows rows, $plots plots"
 
 # sweeps/table1.toml against `jcsweep table1`, at table1.csv's 6 digits.
