@@ -263,7 +263,8 @@ Estimates RunEstimators(const Recording& recording, const EstimatorOptions& opti
     second->prepared = proximal_view->prepared;
     second->frames = estimate::MakeSensorPairFrames(second->prepared, distal.prepared);
     if (!distal.check.t.empty()) {
-      second->check_frames = estimate::MakeSensorPairFrames(proximal_view->check, distal.check);
+      second->check_prepared = proximal_view->check;
+      second->check_frames = estimate::MakeSensorPairFrames(second->check_prepared, distal.check);
     }
     second->observability = proximal_view->observability;
     if (proximal_view->turned) second->turn_back = &proximal_view->rotation;

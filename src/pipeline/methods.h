@@ -50,7 +50,7 @@
 // windowed SOM starts from is the screened one.
 //
 // Intervals. A method that states its uncertainty (MethodInfo::intervals: som,
-// windowed_som, batch, batch_rigid and two_sensor_som so far) fills
+// windowed_som, batch, batch_rigid, two_sensor_som and two_sensor_batch so far) fills
 // MethodRun::covariance per frame (a two-sensor method
 // MethodRun::proximal_covariance too) with two parts:
 // - sampling: what the residuals' spread implies, from its own fit (SOM and
@@ -64,13 +64,17 @@
 //   6 -> 9 Hz), the method is solved there again from its estimate, and the
 //   shift delta is added as delta delta^T (the batch methods: at the
 //   bandwidth they chose; a two-sensor method: both sensors prepared again,
-//   each vector's own shift). The low-pass's bias on the motion's
+//   each vector's own shift, SecondSensor::check_frames). The low-pass's bias on the motion's
 //   own harmonics falls steeply with the cutoff (SOM on the rigid paper case
 //   1 without noise: 0.76 mm at 4 Hz, 0.052 mm at 6 Hz, 0.005 mm at 10 Hz),
 //   so delta measures most of the bias at the cutoff used, which no spread of
 //   the residuals shows. Without the share SOM's region covered none of 50
 //   runs of case 1 at 0.3 x the paper's noise; with it 0.90 of 200 at 3 x
 //   (tests/pipeline/stated_uncertainty_test.cc).
+// SFO (and its two-sensor variant) states none: a frame fixes r only to its
+// solution set, a circle of radius g / sigma(K) (estimate/diagnostics.h: 205-400
+// mm on case 4, where SFO's RMSE is 7.3 mm), and SFO's error is where along it
+// the chain sits, which no per-frame figure at hand measures.
 // score/intervals.h scores the covariance against the truth (coverage95,
 // z_rms), and its <name>_sd_mm, _coverage95 and _z_rms columns follow
 // (report/score_columns.h).
@@ -253,8 +257,9 @@ struct MethodRun {
 struct SecondSensor {
   PreparedRecording prepared;                     // the proximal sensor's, as it is viewed
   std::vector<estimate::SensorPairFrame> frames;  // each sensor's frames as it is viewed
-  // Both sensors prepared at the raised cutoff, as MethodContext::check_frames; empty when
-  // the preparation's share is off.
+  // The proximal sensor prepared at the raised cutoff and both sensors' frames there, as
+  // MethodContext::check_prepared and check_frames; empty when the preparation's share is off.
+  PreparedRecording check_prepared;
   std::vector<estimate::SensorPairFrame> check_frames;
   estimate::Observability observability;       // the proximal sensor's own
   const Eigen::Matrix3d* turn_back = nullptr;  // its rotation, when it was turned

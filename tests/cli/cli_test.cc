@@ -90,8 +90,8 @@ TEST(CliTest, TwoSensorsRoundTripThroughSimulateAndEstimate) {
   const CsvRows series = ReadCsv(out / "estimate.csv");
   // t, seven one-sensor series, four of them with standard deviations (SOM, windowed SOM,
   // batch, batch_rigid), four two-sensor methods with two vectors each (two-sensor SOM's
-  // both with standard deviations), residual, iterations.
-  EXPECT_EQ(series[0].size(), 1u + (7 + 8) * 3 + 6 * 3 + 2);
+  // and two-sensor batch's both with standard deviations), residual, iterations.
+  EXPECT_EQ(series[0].size(), 1u + (7 + 8) * 3 + 8 * 3 + 2);
   EXPECT_EQ(series[0][1 + 8 * 3 + 4 * 3], "two_sensor_som_sd_x_mm");
   EXPECT_EQ(series[0][1 + 9 * 3 + 5 * 3], "two_sensor_som_proximal_sd_x_mm");
   EXPECT_EQ(series[0][1 + 10 * 3 + 6 * 3], "two_sensor_sfo_proximal_x_mm");

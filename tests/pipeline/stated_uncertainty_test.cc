@@ -3,7 +3,7 @@
 // the rigid paper case, with and without the preparation's share; batch's on
 // case 4; windowed SOM's on case 1 and case 4; two-sensor SOM's regions of
 // both vectors on the rigid double pendulum, at the default cutoff and at
-// 15 Hz.
+// 15 Hz; two-sensor batch's on the double pendulum with case 4's STA.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -199,6 +199,44 @@ TEST(StatedUncertaintyTest, WindowedSomsIntervalsCoverTheRigidCaseAndCaseFour) {
     EXPECT_GE(coverage, 0.8) << name;
     EXPECT_GT(std::sqrt(z2), 0.7) << name;
     EXPECT_LT(std::sqrt(z2), 1.3) << name;
+  }
+}
+
+TEST(StatedUncertaintyTest, TwoSensorBatchsIntervalsCoverBothSeriesOfCaseFourConservatively) {
+  // Case 4's STA on both IMUs of the double pendulum at 3 x the paper's noise, 4 seeds per
+  // cutoff. (B5) for both series as for batch: exact for their slow part and too wide for
+  // the rest, so the derivation predicts coverage at or above 0.95 and z_rms below 1. At
+  // 6 Hz the low-pass's bias on the distal link (5.7 mm) dominates and the preparation's
+  // share covers it. Measured over these seeds: at 15 Hz distal 1.0 (z_rms 0.77), proximal
+  // 0.965 (1.00); at 6 Hz 1.0 (0.87) and 1.0 (0.41).
+  sim::Scenario scenario(sim::PaperCase("4"));
+  scenario.mechanism = sim::Mechanism::kDoublePendulum;
+  scenario.noise.acc_sigma_m_s2 *= 3.0;
+  scenario.noise.gyr_sigma_rad_s *= 3.0;
+  for (double cutoff : {6.0, 15.0}) {
+    EstimatorOptions options;
+    options.methods = {Method::kTwoSensorBatch};
+    options.prep.cutoff_hz = cutoff;
+    const int seeds = 4;
+    Coverage distal, proximal;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      const CaseResult result =
+          RunSimulatedCase(scenario, options, static_cast<std::uint64_t>(seed));
+      const MethodScore& m = result.scores.Get(Method::kTwoSensorBatch);
+      for (auto [s, into] : {std::pair{&m.intervals.value(), &distal},
+                             std::pair{&m.proximal_intervals.value(), &proximal}}) {
+        into->covered += s->coverage95 / seeds;
+        into->z_rms += s->z_rms * s->z_rms / seeds;
+      }
+    }
+    for (auto [c, vector] : {std::pair{&distal, "distal"}, std::pair{&proximal, "proximal"}}) {
+      c->z_rms = std::sqrt(c->z_rms);
+      std::printf("two-sensor batch, case 4, %g Hz, %s: coverage %.3f, z_rms %.2f\n", cutoff,
+                  vector, c->covered, c->z_rms);
+      EXPECT_GE(c->covered, 0.9) << cutoff << " " << vector;
+      EXPECT_LT(c->z_rms, 1.2) << cutoff << " " << vector;
+      EXPECT_GT(c->z_rms, 0.2) << cutoff << " " << vector;
+    }
   }
 }
 

@@ -68,7 +68,8 @@ TEST(ScoreColumnsTest, AMethodsMetricsFollowFromItsEntry) {
   EXPECT_EQ(MethodMetrics(Method::kWindowedSom, {.settings = false}),
             (V{"rmse_mm", "r_x", "r_y", "sd_mm", "coverage95", "z_rms"}));
   EXPECT_EQ(MethodMetrics(Method::kTwoSensorBatch, {}),
-            (V{"rmse_mm", "r_x", "r_y", "bandwidth_hz", "proximal_rmse_mm"}));
+            (V{"rmse_mm", "r_x", "r_y", "sd_mm", "coverage95", "z_rms", "bandwidth_hz",
+               "proximal_rmse_mm", "proximal_sd_mm", "proximal_coverage95", "proximal_z_rms"}));
   EXPECT_EQ(MethodMetrics(Method::kTwoSensorSom, {.proximal = false}),
             (V{"rmse_mm", "r_x", "r_y", "sd_mm", "coverage95", "z_rms"}));
   EXPECT_EQ(MethodMetrics(Method::kTwoSensorSom, {}),

@@ -159,8 +159,8 @@ noise_scale = [0.5, 1.0]
       files.push_back(e.path().filename().string());
     }
     std::sort(files.begin(), files.end());
-    EXPECT_EQ(files, (std::vector<std::string>{"coverage_vs_noise_scale.png",
-                                               "rmse_vs_noise_scale.png"}))
+    EXPECT_EQ(files,
+              (std::vector<std::string>{"coverage_vs_noise_scale.png", "rmse_vs_noise_scale.png"}))
         << mechanism;
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "plots" / "rmse_vs_mechanism.png"));

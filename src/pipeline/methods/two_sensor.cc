@@ -62,14 +62,16 @@ MethodRun RunPerFrame(const MethodContext& c) {
   return run;
 }
 
-// Started from the pair.
+// Started from the pair. The preparation's share as batch's (methods/one_sensor.cc): the same
+// model at the bandwidth chosen, from the estimate, on both sensors prepared at the raised
+// cutoff.
 MethodRun RunBoth(const MethodContext& c) {
   const estimate::TwoSensorSomResult pair = ConstantPair(c);
   estimate::BatchOptions options = c.options.batch;
   options.preparation = c.options.prep;
   options.kinematic = true;
   options.free_z = c.observability.observable.full();
-  options.covariance = false;  // not stated yet: the pair's preparation share needs both sensors
+  options.covariance = true;
   const std::size_t n = c.frames.size();
   estimate::TwoSensorBatchResult result = estimate::RunTwoSensorBatch(
       c.second->prepared, c.prepared, c.second->frames, Series3(n, pair.proximal),
@@ -77,7 +79,20 @@ MethodRun RunBoth(const MethodContext& c) {
   MethodRun run;
   run.r = std::move(result.distal);
   run.r_proximal = std::move(result.proximal);
+  run.covariance = std::move(result.distal_covariance);
+  run.proximal_covariance = std::move(result.proximal_covariance);
   run.settings = {result.bandwidth_hz};
+  if (!c.second->check_frames.empty()) {
+    options.smoothing = estimate::BatchSmoothing::kFixedBandwidth;
+    options.bandwidth_hz = result.bandwidth_hz;
+    options.final_ceres_solve = false;
+    options.covariance = false;
+    const estimate::TwoSensorBatchResult moved = estimate::RunTwoSensorBatch(
+        c.second->check_prepared, *c.check_prepared, c.second->check_frames, run.r_proximal, run.r,
+        options, c.frame_weights);
+    AddPreparationShare(moved.distal, run.r, run.covariance);
+    AddPreparationShare(moved.proximal, run.r_proximal, run.proximal_covariance);
+  }
   return run;
 }
 
@@ -143,6 +158,7 @@ MethodEntry TwoSensorBatch() {
   MethodInfo info = TwoSensorInfo(
       Method::kTwoSensorBatch, "two_sensor_batch", "two-sensor batch",
       "both sensors' series jointly, kinematic STA model, smoothing by correlated GCV");
+  info.intervals = true;
   info.settings = {"bandwidth_hz"};
   info.options = "batch, prep";
   return {info, RunBoth};
