@@ -42,6 +42,7 @@ Command RegisterMerge(CLI::App& app);
 // Option checks whose messages name what was expected ("--cutoff-hz: must
 // be positive, got -1"); all refuse NaN and infinities.
 CLI::Validator PositiveNumber();
+CLI::Validator ZeroOrNumberIn(double lo, double hi);  // 0, or in (lo, hi]
 CLI::Validator NonNegativeNumber();
 CLI::Validator NumberIn(double lo, double hi, bool lo_open = false);  // [lo, hi] or (lo, hi]
 CLI::Validator Seed();  // an integer in [0, 2^64): no sign, no wrap-around

@@ -92,6 +92,7 @@ struct EstimateOptions {
   std::string observability = "auto";
   std::string gravity_batch_family = "prior";
   double som_window_s = 0.0;
+  double interval_cutoff_scale = pipeline::EstimatorOptions{}.interval_cutoff_scale;
   double max_half_width_mm = pipeline::kDefaultMaxHalfWidthMm;
   estimate::ViabilityOptions viability;
 };
@@ -108,6 +109,7 @@ pipeline::EstimatorOptions EstimatorOptionsOf(const EstimateOptions& o) {
   est.weighting = ValueOf(kWeightings, o.weighting);
   est.methods = pipeline::SelectMethods(o.methods);
   est.windowed_som.window_s = o.som_window_s;
+  est.interval_cutoff_scale = o.interval_cutoff_scale;
   est.observability = ValueOf(estimate::ObservabilityModeChoices(), o.observability);
   est.gravity_batch.family = ValueOf(estimate::GravityFamilyChoices(), o.gravity_batch_family);
   for (pipeline::Method m : est.methods) {
@@ -240,6 +242,12 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
   sub->add_option("--som-window-s", options->som_window_s,
                   "windowed SOM's window (0: one swing period from the gyro)")
       ->check(NonNegativeNumber())
+      ->capture_default_str();
+  sub->add_option("--interval-cutoff-scale", options->interval_cutoff_scale,
+                  "the preparation's share of each stated uncertainty: the data are prepared "
+                  "again with the cutoff times this and the estimate's shift is added (0: left "
+                  "out; else in (1, 10])")
+      ->check(ZeroOrNumberIn(1.0, 10.0))
       ->capture_default_str();
   sub->add_option("--max-half-width-mm", options->max_half_width_mm,
                   "warn (and say in suitability.csv) when a method's 95 % half-width on an axis "

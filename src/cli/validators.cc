@@ -42,6 +42,18 @@ CLI::Validator NumberIn(double lo, double hi, bool lo_open) {
       "in " + range);
 }
 
+CLI::Validator ZeroOrNumberIn(double lo, double hi) {
+  const std::string range = "0 or in (" + Shown(lo) + ", " + Shown(hi) + "]";
+  return CLI::Validator(
+      [lo, hi, range](std::string& text) -> std::string {
+        double v = 0.0;
+        if (std::string e = ParseFinite(text, v); !e.empty()) return e;
+        if (v == 0.0 || (v > lo && v <= hi)) return "";
+        return "must be " + range + ", got " + text;
+      },
+      range);
+}
+
 CLI::Validator PositiveNumber() {
   return CLI::Validator(
       [](std::string& text) -> std::string {

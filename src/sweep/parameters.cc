@@ -46,6 +46,11 @@ std::string CountAtMost(const Value& v, std::int64_t limit) {
 }
 std::string AnyValue(const Value&) { return ""; }
 std::string Both(std::string a, std::string b) { return a.empty() ? b : a; }
+// EstimatorOptions::interval_cutoff_scale: 0 (the share left out) or in (1, 10].
+std::string CutoffScale(const Value& v) {
+  if (D(v) == 0.0 || (D(v) > 1.0 && D(v) <= 10.0)) return "";
+  return "must be 0 or in (1, 10] (got " + Num(D(v)) + ")";
+}
 
 std::string JoinCaseNames() {
   std::string out;
@@ -267,6 +272,12 @@ std::vector<Param> LaterScreeningParams() {
        [](const B& b) { return V{b.spec.options.windowed_som.window_s}; },
        [](const V& v, B& b) { b.spec.options.windowed_som.window_s = D(v); },
        NonNegative},
+      {{"interval_cutoff_scale", ParamType::kFloat, "",
+        "the preparation's share of a stated uncertainty: prepared again at the cutoff times "
+        "this (0: left out)"},
+       [](const B& b) { return V{b.spec.options.interval_cutoff_scale}; },
+       [](const V& v, B& b) { b.spec.options.interval_cutoff_scale = D(v); },
+       CutoffScale},
   };
 }
 

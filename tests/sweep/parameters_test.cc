@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -28,7 +29,7 @@ using test_util::ErrorOf;
 using test_util::Parse;
 
 TEST(ParametersTest, RegistryListsEveryParameter) {
-  EXPECT_EQ(Parameters().size(), 82u);
+  EXPECT_EQ(Parameters().size(), 83u);
   EXPECT_EQ(Parameters()[ParameterIndex("cutoff_hz")].unit, "Hz");
   EXPECT_EQ(ParameterIndex("nope"), -1);
   const SweepCase c = Parse("name = \"x\"\n").cases[0];
@@ -131,6 +132,23 @@ TEST(ParametersTest, ListedBoundsAreTheBoundsTheParserEnforces) {
   for (const ParameterListing& p : ListParameters()) {
     const bool is_int = p.info.type == ParamType::kInt;
     if (!is_int && p.info.type != ParamType::kFloat) continue;
+    const std::string mechanism =
+        p.mechanisms.empty() ? "" : "mechanism = \"" + p.mechanisms.front() + "\"\n";
+    auto error_at = [&](const std::string& value) {
+      return ErrorOf("name = \"x\"\n[base]\n" + mechanism + p.info.name + " = " + value + "\n");
+    };
+    // "0 or in (lo, hi]": lo itself, just above hi and just below 0 are refused, 0 is not.
+    double lo = 0.0, hi = 0.0;
+    if (std::sscanf(p.allowed.c_str(), "0 or in (%lf, %lf]", &lo, &hi) == 2) {
+      for (double beyond : {lo, hi * (1.0 + 1e-9), -1e-9}) {
+        EXPECT_NE(error_at(io::FormatExact(beyond)).find("key 'base." + p.info.name + "'"),
+                  std::string::npos)
+            << p.info.name << " = " << beyond;
+        ++bounds;
+      }
+      EXPECT_EQ(error_at("0.0"), "") << p.info.name;
+      continue;
+    }
     std::stringstream clauses(p.allowed);
     std::string op, number, conjunction;
     while (clauses >> op >> number) {
@@ -143,10 +161,7 @@ TEST(ParametersTest, ListedBoundsAreTheBoundsTheParserEnforces) {
       if (op == "<=") beyond = bound + step;
       const std::string value =
           is_int ? std::to_string(static_cast<std::int64_t>(beyond)) : io::FormatExact(beyond);
-      const std::string mechanism =
-          p.mechanisms.empty() ? "" : "mechanism = \"" + p.mechanisms.front() + "\"\n";
-      const std::string message =
-          ErrorOf("name = \"x\"\n[base]\n" + mechanism + p.info.name + " = " + value + "\n");
+      const std::string message = error_at(value);
       EXPECT_NE(message.find("key 'base." + p.info.name + "'"), std::string::npos)
           << p.info.name << " = " << value << " (allowed " << p.allowed << "): " << message;
       ++bounds;
