@@ -827,6 +827,24 @@ void ProfileJacobian(GravityModel& model, BandedLdlt& ldlt, ProfileSolve& solve)
         gd -
         model.Apply(ldlt.Solve(model.ApplyTranspose(gd) - model.PriorTranspose(solve.lambda, gp)));
   }
+  // dx/dtheta as Profile's Jacobian has it: H^-1 J^T d(W y) for the target parameters; for the
+  // row parameters H^-1 (J^T u + dJ^T e), u = d(W y) - dJ x, e = W y - J x.
+  Eigen::VectorXd wy;
+  Eigen::MatrixXd d_theta;
+  model.Targets(solve.theta, wy, &d_theta);
+  const Eigen::VectorXd& x = profile.last_x();  // x(theta), as residuals were computed at
+  const Eigen::VectorXd e = wy - model.Apply(x);
+  const int first_row = p - model.track().row_parameters();
+  solve.dx.resize(x.size(), p);
+  for (int j = 0; j < p; ++j) {
+    if (j < first_row) {
+      solve.dx.col(j) = ldlt.Solve(model.ApplyTranspose(d_theta.col(j)));
+      continue;
+    }
+    const Eigen::VectorXd u = d_theta.col(j) - model.ApplyBiasDerivative(j - first_row, x);
+    solve.dx.col(j) =
+        ldlt.Solve(model.ApplyTranspose(u) + model.ApplyBiasDerivativeTranspose(j - first_row, e));
+  }
 }
 
 Eigen::VectorXd ApplyCorrelation(const std::vector<double>& row_rho, const Eigen::VectorXd& v) {
@@ -1156,9 +1174,9 @@ void FillResult(OrderChoice& choice, const std::vector<double>& rho, double comp
   result.gyro_bias_rad_s = track.Bias(theta, last);
   if (last == 1) result.proximal_gyro_bias_rad_s = track.Bias(theta, 0);
   const std::vector<double> row_rho = gravity::InterleavedCorrelation(rho, model.dimensions());
-  const Eigen::MatrixXd cov = gravity::ThetaCovariance(
-      best.solve, row_rho,
-      gravity::ResidualDegrees(model, ldlt, row_rho, components, p.correlated_trace));
+  const double degrees =
+      gravity::ResidualDegrees(model, ldlt, row_rho, components, p.correlated_trace);
+  const Eigen::MatrixXd cov = gravity::ThetaCovariance(best.solve, row_rho, degrees);
   result.tilt_sd_rad = track.TiltSd(theta, cov);
   result.gyro_bias_sd_rad_s = track.BiasSd(cov);
   result.tilt_poorly_determined =
@@ -1166,25 +1184,60 @@ void FillResult(OrderChoice& choice, const std::vector<double>& rho, double comp
   const std::size_t n = model.frames();
   const int c = model.dimensions(), d = model.block();
   const Eigen::VectorXd& x = best.solve.x;
-  result.r.assign(n, Vec3(0.0, 0.0, options.batch.z_fixed));
-  if (last == 0) {
-    for (std::size_t k = 0; k < n; ++k) result.r[k].head(c) = x.segment(d * k, c);
-    return;
-  }
-  result.r_proximal = result.r;
-  if (c == 3) {  // (GB10)'s unknowns: r_0 and r_1
-    for (std::size_t k = 0; k < n; ++k) {
-      result.r_proximal[k] = x.segment<3>(d * k);
-      result.r[k] = x.segment<3>(d * k + 3);
-    }
-    return;
-  }
-  // (GB8)'s unknowns: r_0 and Rot(phi_0) r_1.
-  result.initial_relative_rotation = Eigen::AngleAxisd(theta[0], Vec3::UnitZ()).toRotationMatrix();
+  // Each vector of frame k as A x_k (x_k its d unknowns) plus, for (GB8)'s distal vector, the
+  // turn back by -phi_0, whose derivative in theta[0] is `turn` x_k: A (c x d) and that term
+  // make (GB11) below.
   const Eigen::Matrix2d back = Eigen::Rotation2Dd(-theta[0]).toRotationMatrix();
+  const Eigen::Matrix2d turn = back * (Eigen::Matrix2d() << 0.0, 1.0, -1.0, 0.0).finished();
+  const bool planar_pair = last == 1 && c == 2;
+  auto select = [&](int sensor) {
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(c, d);
+    a.middleCols(sensor * c, c).setIdentity();
+    if (planar_pair && sensor == 1) a.middleCols(c, c) = back;
+    return a;
+  };
+  const std::vector<Eigen::MatrixXd> selects =
+      last == 0 ? std::vector<Eigen::MatrixXd>{select(0)}
+                : std::vector<Eigen::MatrixXd>{select(0), select(1)};
+  std::vector<Series3*> outputs = {&result.r};
+  if (last == 1) outputs = {&result.r_proximal, &result.r};
+  result.r.assign(n, Vec3(0.0, 0.0, options.batch.z_fixed));
+  if (last == 1) result.r_proximal = result.r;
+  if (planar_pair) {
+    result.initial_relative_rotation =
+        Eigen::AngleAxisd(theta[0], Vec3::UnitZ()).toRotationMatrix();
+  }
   for (std::size_t k = 0; k < n; ++k) {
-    result.r_proximal[k].head<2>() = x.segment<2>(d * k);
-    result.r[k].head<2>() = back * x.segment<2>(d * k + 2);
+    for (std::size_t s = 0; s < selects.size(); ++s) {
+      (*outputs[s])[k].head(c) = selects[s] * x.segment(d * k, d);
+    }
+  }
+  // (GB11): per frame and vector, kappa sigma^2 A [H^-1]_kk A^T, (B5) with (GB5)'s sigma^2,
+  // plus the tilt's and the biases' share D_k Cov(theta) D_k^T, D_k = A dx_k/dtheta (and
+  // (GB8)'s turn).
+  if (!options.batch.covariance || options.family != GravityFamily::kPrior) return;
+  double kappa = -1.0;
+  for (const double r : rho) kappa += 2.0 * r;
+  const double scale =
+      degrees > 0.0 ? best.solve.rss / degrees * kappa : std::numeric_limits<double>::quiet_NaN();
+  const SymmetricBand inverse = ldlt.SelectedInverse(d - 1);
+  std::vector<CovarianceSeries*> covariances = {&result.covariance};
+  if (last == 1) covariances = {&result.proximal_covariance, &result.covariance};
+  for (CovarianceSeries* series : covariances) series->assign(n, Eigen::Matrix3d::Zero());
+  Eigen::MatrixXd block(d, d);
+  for (std::size_t k = 0; k < n; ++k) {
+    const int first = static_cast<int>(k) * d;
+    for (int i = 0; i < d; ++i) {
+      for (int j = 0; j <= i; ++j) block(i, j) = block(j, i) = inverse.at(first + i, first + j);
+    }
+    const Eigen::MatrixXd dx = best.solve.dx.middleRows(first, d);
+    for (std::size_t s = 0; s < selects.size(); ++s) {
+      Eigen::MatrixXd jacobian = selects[s] * dx;  // c x p
+      if (planar_pair && s == 1) jacobian.col(0) += turn * x.segment<2>(first + c);
+      (*covariances[s])[k].topLeftCorner(c, c) =
+          scale * selects[s] * block * selects[s].transpose() +
+          jacobian * cov * jacobian.transpose();
+    }
   }
 }
 

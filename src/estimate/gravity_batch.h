@@ -77,6 +77,18 @@
 // have to absorb). A record that hardly turns, or too short for the integrated gyro to tell gamma
 // from a slow drift of r, gets it.
 //
+// The series' uncertainty (batch.covariance). x = x(theta) depends on the data twice: through
+// the linear solve at the fitted theta, and through theta itself. Per frame k and vector
+// (r_k = A x_k, x_k the frame's d unknowns; A also turns (GB8)'s distal vector back by -phi_0),
+//
+//   Cov(r_k) = kappa sigma^2 A [H^-1]_kk A^T + D_k Cov(theta) D_k^T,  D_k = d r_k / d theta, (GB11)
+//
+// the first term batch.h's (B5) with (GB5)'s sigma^2 (kappa the prepared noise's long-run
+// ratio, [H^-1]_kk from the banded selected inverse), the second the tilt's and the biases'
+// share through the profile's exact dx/dtheta (ProfileJacobian). The cross term between the two
+// is left out. Like (B5) it counts the preparation's misfit in RSS as noise: conservative on
+// prepared recordings.
+//
 // What no method can do: a fixed world point seen from the sensor satisfies (GB1) as the
 // joint centre does, so r(t) + R_s(t)^T (d + v t) fits the data exactly as r(t) does
 // (README.md, "What one IMU can determine"); the prior picks among them.
@@ -203,8 +215,11 @@ struct GravityBatchOptions {
 };
 
 struct GravityBatchResult : BatchDiagnostics {
-  Series3 r;            // two sensors: the distal sensor's r_1
-  Series3 r_proximal;   // two sensors: the proximal sensor's r_0; one: empty
+  Series3 r;           // two sensors: the distal sensor's r_1
+  Series3 r_proximal;  // two sensors: the proximal sensor's r_0; one: empty
+  // (GB11) per frame, m^2, of r and r_proximal (Z's row and column 0 in the plane); empty
+  // unless batch.covariance, and with family kLeastMoving ((GB6) moves r after the fit).
+  CovarianceSeries covariance, proximal_covariance;
   int prior_order = 0;  // m of the solution (grid: every order's points, in order)
   // gamma of (GB2), in (-pi, pi]; 3-D: angle of u from -Y; two sensors: phi_0 of (GB8), in 3-D
   // the angle of R_01(t_0) (GB10).

@@ -248,14 +248,15 @@ struct ProfileSolve {
   std::string termination;
   double lambda = 0.0;
   // ProfileJacobian's: G, the derivative of (GB3)'s stacked residuals (data, then prior) in
-  // theta at the solution, and M of (GB5), c n x p.
-  Eigen::MatrixXd g, m;
+  // theta at the solution, M of (GB5), c n x p, and dx/dtheta, the series' (x(theta)'s)
+  // derivative, d n x p (d = GravityModel::block()).
+  Eigen::MatrixXd g, m, dx;
 };
 ProfileSolve SolveProfile(GravityModel& model, BandedLdlt& ldlt, double lambda,
                           const Eigen::VectorXd& theta, const BatchOptions& options);
 
-// Fills solve.g and solve.m at solve.theta: sets the model's bias and factors H at solve.lambda
-// in ldlt (left there).
+// Fills solve.g, solve.m and solve.dx at solve.theta: sets the model's bias and factors H at
+// solve.lambda in ldlt (left there).
 void ProfileJacobian(GravityModel& model, BandedLdlt& ldlt, ProfileSolve& solve);
 
 // (GB5)'s residual degrees of freedom, E[RSS] / sigma^2 for noise of correlation R on the

@@ -13,7 +13,9 @@
 //
 // Its covariance: the HAC sandwich of estimate/fit_covariance.h (F1)-(F2) at
 // r_SOM over the free coordinates (X and Y with fix_z), since the prepared
-// frames' residuals are correlated over many frames. With fix_z, Z's row and
+// frames' residuals are correlated over many frames; or, given the prepared
+// noise's correlation (SomOptions::noise_correlation), (F3) there, which
+// holds on fits too short for a HAC (windowed SOM's). With fix_z, Z's row and
 // column are 0: Z is held, not estimated.
 //
 // Usage:

@@ -10,8 +10,9 @@
 // ends, never shrunk, so every fit sees the same amount of motion), is
 // started from the previous window's solution, and the per-frame series
 // interpolates linearly between window centres. Its covariance: each
-// window's own (som.h, the HAC sandwich over the window's frames), linearly
-// interpolated between centres too. For r_k = (1 - u) a + u b that is an
+// window's own (som.h: with som.noise_correlation, as the pipeline gives it,
+// fit_covariance.h (F3); a one-swing window is too short for the HAC
+// sandwich), linearly interpolated between centres too. For r_k = (1 - u) a + u b that is an
 // upper bound of Var r_k whatever the two fits' correlation, since
 // ((1 - u) s_a + u s_b)^2 <= (1 - u) s_a^2 + u s_b^2 along any direction
 // (exact at the centres and when neighbouring windows, which overlap in all

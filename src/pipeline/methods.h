@@ -49,8 +49,8 @@
 // it needs before SFO has run, while the SOM that is scored and that
 // windowed SOM starts from is the screened one.
 //
-// Intervals. A method that states its uncertainty (MethodInfo::intervals: som,
-// windowed_som, batch, batch_rigid, two_sensor_som and two_sensor_batch so far) fills
+// Intervals. A method that states its uncertainty (MethodInfo::intervals: every
+// method that pools frames; not SFO, below) fills
 // MethodRun::covariance per frame (a two-sensor method
 // MethodRun::proximal_covariance too) with two parts:
 // - sampling: what the residuals' spread implies, from its own fit (SOM and
@@ -58,14 +58,15 @@
 //   counts the prepared data's correlation over many frames; windowed SOM:
 //   each window's fit with the prepared noise's known correlation, (F3)
 //   there, since one swing is too short for a HAC; the batch methods: the
-//   posterior (B5) of estimate/batch.h);
+//   posterior (B5) of estimate/batch.h; the gravity batches (GB11) of
+//   estimate/gravity_batch.h, (B5) plus the tilt's and biases' share);
 // - the preparation's share: the data are prepared once more with the
 //   low-pass cutoff raised (EstimatorOptions::interval_cutoff_scale, 1.5:
 //   6 -> 9 Hz), the method is solved there again from its estimate, and the
 //   shift delta is added as delta delta^T (the batch methods: at the
 //   bandwidth they chose; a two-sensor method: both sensors prepared again,
-//   each vector's own shift, SecondSensor::check_frames). The low-pass's bias on the motion's
-//   own harmonics falls steeply with the cutoff (SOM on the rigid paper case
+//   SecondSensor::check_frames, each vector's own shift). The low-pass's bias
+//   on the motion's own harmonics falls steeply with the cutoff (SOM on the rigid paper case
 //   1 without noise: 0.76 mm at 4 Hz, 0.052 mm at 6 Hz, 0.005 mm at 10 Hz),
 //   so delta measures most of the bias at the cutoff used, which no spread of
 //   the residuals shows. Without the share SOM's region covered none of 50

@@ -51,9 +51,9 @@ TEST(CliTest, EstimateOnASimulatedRecordingReproducesItsTable1Row) {
     }
     const CsvRows series = ReadCsv(out / "estimate.csv");
     EXPECT_EQ(series.size(), 2514u);  // header + 2513 frames
-    // t, seven series, SOM's, windowed SOM's, batch's and batch_rigid's standard
-    // deviations, residual, iterations
-    EXPECT_EQ(series[0].size(), 1u + 7 * 3 + 4 * 3 + 2);
+    // t, seven series, SOM's, windowed SOM's, batch's, batch_rigid's and gravity_batch's
+    // standard deviations, residual, iterations
+    EXPECT_EQ(series[0].size(), 1u + 7 * 3 + 5 * 3 + 2);
   }
 }
 
@@ -88,13 +88,13 @@ TEST(CliTest, TwoSensorsRoundTripThroughSimulateAndEstimate) {
   }
   EXPECT_GT(std::stod(summary.at("som").at("rmse_mm")), 10.0);
   const CsvRows series = ReadCsv(out / "estimate.csv");
-  // t, seven one-sensor series, four of them with standard deviations (SOM, windowed SOM,
-  // batch, batch_rigid), four two-sensor methods with two vectors each (two-sensor SOM's
-  // and two-sensor batch's both with standard deviations), residual, iterations.
-  EXPECT_EQ(series[0].size(), 1u + (7 + 8) * 3 + 8 * 3 + 2);
-  EXPECT_EQ(series[0][1 + 8 * 3 + 4 * 3], "two_sensor_som_sd_x_mm");
-  EXPECT_EQ(series[0][1 + 9 * 3 + 5 * 3], "two_sensor_som_proximal_sd_x_mm");
-  EXPECT_EQ(series[0][1 + 10 * 3 + 6 * 3], "two_sensor_sfo_proximal_x_mm");
+  // t, seven one-sensor series, five of them with standard deviations (SOM, windowed SOM,
+  // batch, batch_rigid, gravity_batch), four two-sensor methods with two vectors each (all
+  // but two-sensor SFO's with standard deviations), residual, iterations.
+  EXPECT_EQ(series[0].size(), 1u + (7 + 8) * 3 + 11 * 3 + 2);
+  EXPECT_EQ(series[0][1 + 8 * 3 + 5 * 3], "two_sensor_som_sd_x_mm");
+  EXPECT_EQ(series[0][1 + 9 * 3 + 6 * 3], "two_sensor_som_proximal_sd_x_mm");
+  EXPECT_EQ(series[0][1 + 10 * 3 + 7 * 3], "two_sensor_sfo_proximal_x_mm");
   // Both of its vectors state their uncertainty, scored against the truth (a constant: each
   // covered or not), and its half-widths are in suitability.csv.
   for (const std::string m : {"two_sensor_som", "two_sensor_som_proximal"}) {

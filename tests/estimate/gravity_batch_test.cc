@@ -326,7 +326,8 @@ TEST(GravityBatchTest, GravityJacobianMatchesFiniteDifferences) {
 }
 
 TEST(GravityBatchTest, ProfileJacobianMatchesFiniteDifferences) {
-  // G of (GB5), the stacked residuals' derivative in theta with x = x(theta) re-solved and, for
+  // G of (GB5), and dx/dtheta, the stacked residuals' and the series' derivatives in theta with
+  // x = x(theta) re-solved and, for
   // the bias, K, the Coriolis term (two sensors: and Rot(Delta_k)) and H rebuilt, against
   // central differences of step 1e-4. And M at a bias-free theta, where H does not move:
   // M = (I - A) W Y, the fixed-H form.
@@ -340,14 +341,15 @@ TEST(GravityBatchTest, ProfileJacobianMatchesFiniteDifferences) {
     options.max_iterations = 1;  // where it stops does not matter: G is evaluated there
     gravity::ProfileSolve s = gravity::SolveProfile(model, ldlt, lambda, c.theta, options);
     gravity::ProfileJacobian(model, ldlt, s);
+    // The stacked residuals and, after them, x(theta).
     auto residual = [&](const Eigen::VectorXd& theta) {
       model.SetBias(theta);
       const BandedLdlt h(model.NormalMatrix(lambda));
       Eigen::VectorXd wy;
       model.Targets(theta, wy, nullptr);
       const Eigen::VectorXd x = h.Solve(model.ApplyTranspose(wy));
-      Eigen::VectorXd out(model.data_rows() + model.prior_rows());
-      out << wy - model.Apply(x), model.PriorResiduals(lambda, x);
+      Eigen::VectorXd out(model.data_rows() + model.prior_rows() + x.size());
+      out << wy - model.Apply(x), model.PriorResiduals(lambda, x), x;
       return out;
     };
     // Two sensors give two equations a frame for four unknowns, the rest held by the prior: H is
@@ -365,10 +367,16 @@ TEST(GravityBatchTest, ProfileJacobianMatchesFiniteDifferences) {
         theta[j] += step;
         return residual(theta);
       };
-      const Eigen::VectorXd fd =
+      const Eigen::VectorXd both =
           five_point ? Eigen::VectorXd((8.0 * (at(h) - at(-h)) - at(2 * h) + at(-2 * h)) / (12 * h))
                      : Eigen::VectorXd((at(h) - at(-h)) / (2 * h));
+      const Eigen::VectorXd fd = both.head(s.g.rows());
       EXPECT_LT((fd - s.g.col(j)).cwiseAbs().maxCoeff(), 1e-5 * s.g.col(j).cwiseAbs().maxCoeff())
+          << "parameter " << j;
+      // dx/dtheta, the series' own derivative (its covariance's theta part).
+      const Eigen::VectorXd fd_x = both.tail(s.dx.rows());
+      EXPECT_LT((fd_x - s.dx.col(j)).cwiseAbs().maxCoeff(),
+                1e-5 * s.dx.col(j).cwiseAbs().maxCoeff())
           << "parameter " << j;
     }
     const int tilt = c.track.parameters() - c.track.row_parameters();  // 0 in 3-D pairs

@@ -3,7 +3,8 @@
 // the rigid paper case, with and without the preparation's share; batch's on
 // case 4; windowed SOM's on case 1 and case 4; two-sensor SOM's regions of
 // both vectors on the rigid double pendulum, at the default cutoff and at
-// 15 Hz; two-sensor batch's on the double pendulum with case 4's STA.
+// 15 Hz; two-sensor batch's on the double pendulum with case 4's STA; the
+// gravity batches' on case 4.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -237,6 +238,48 @@ TEST(StatedUncertaintyTest, TwoSensorBatchsIntervalsCoverBothSeriesOfCaseFourCon
       EXPECT_LT(c->z_rms, 1.2) << cutoff << " " << vector;
       EXPECT_GT(c->z_rms, 0.2) << cutoff << " " << vector;
     }
+  }
+}
+
+TEST(StatedUncertaintyTest, TheGravityBatchesIntervalsCoverCaseFourConservatively) {
+  // (GB11): (B5) with (GB5)'s sigma^2 plus the tilt's and biases' share. Like (B5) it counts
+  // the preparation's misfit as noise, so the derivation predicts coverage at or above 0.95
+  // and z_rms below 1. Measured over 4 seeds: gravity_batch on case 4 at 3 x the noise 1.0
+  // (z_rms 0.27; case 1: 1.0, 0.45); the two-sensor form on the double pendulum with case 4's
+  // STA at 15 Hz, distal 0.989 (0.67) and proximal 0.961 (0.88).
+  const int seeds = 4;
+  sim::SimulationParams simulation = sim::PaperCase("4");
+  simulation.noise.acc_sigma_m_s2 *= 3.0;
+  simulation.noise.gyr_sigma_rad_s *= 3.0;
+  EstimatorOptions one;
+  one.methods = {Method::kGravityBatch};
+  sim::Scenario pendulum(sim::PaperCase("4"));
+  pendulum.mechanism = sim::Mechanism::kDoublePendulum;
+  EstimatorOptions two;
+  two.methods = {Method::kTwoSensorGravityBatch};
+  two.prep.cutoff_hz = 15.0;
+  Coverage single, distal, proximal;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const auto s = static_cast<std::uint64_t>(seed);
+    const score::IntervalScore& a =
+        RunSimulatedCase(simulation, one, s).scores.Get(Method::kGravityBatch).intervals.value();
+    single.covered += a.coverage95 / seeds;
+    single.z_rms += a.z_rms * a.z_rms / seeds;
+    const CaseResult pair = RunSimulatedCase(pendulum, two, s);
+    const MethodScore& m = pair.scores.Get(Method::kTwoSensorGravityBatch);
+    for (auto [score, into] : {std::pair{&m.intervals.value(), &distal},
+                               std::pair{&m.proximal_intervals.value(), &proximal}}) {
+      into->covered += score->coverage95 / seeds;
+      into->z_rms += score->z_rms * score->z_rms / seeds;
+    }
+  }
+  for (auto [c, what] : {std::pair{&single, "gravity_batch"}, std::pair{&distal, "pair, distal"},
+                         std::pair{&proximal, "pair, proximal"}}) {
+    c->z_rms = std::sqrt(c->z_rms);
+    std::printf("%s: coverage %.3f, z_rms %.2f\n", what, c->covered, c->z_rms);
+    EXPECT_GE(c->covered, 0.9) << what;
+    EXPECT_LT(c->z_rms, 1.1) << what;
+    EXPECT_GT(c->z_rms, 0.1) << what;
   }
 }
 

@@ -137,8 +137,8 @@ TEST(GateTest, RejectsEveryMistakeWithFileLineColumnAndKey) {
        "confounded_mm, identifiable_rms_mm; did you mean 'rmse_mm'?"},
       {"[[gate]]\nmethod = \"sfo\"\nmetric = \"coverage95\"\nmin = 0.9\n",
        "t.toml:3:10: key 'gate[1].metric': coverage95 is defined for the methods that state "
-       "intervals only (som, windowed_som, batch, batch_rigid, two_sensor_som, two_sensor_batch; "
-       "got 'sfo')"},
+       "intervals only (som, windowed_som, batch, batch_rigid, gravity_batch, two_sensor_som, "
+       "two_sensor_batch, two_sensor_gravity_batch; got 'sfo')"},
       {"[[gate]]\nmethod = \"som\"\nmetric = \"rmse_ratio_to_som\"\nmax = 1\n",
        "t.toml:3:10: key 'gate[1].metric': rmse_ratio_to_som is defined for method 'sfo' only"},
       {"[[gate]]\nmethod = \"batch\"\nmetric = \"proximal_rmse_mm\"\nmax = 1\n",
@@ -149,9 +149,8 @@ TEST(GateTest, RejectsEveryMistakeWithFileLineColumnAndKey) {
        "methods only (got 'batch')"},
       {"[[gate]]\nmethod = \"two_sensor_sfo\"\nmetric = \"proximal_z_rms\"\nmax = 2\n",
        "t.toml:3:10: key 'gate[1].metric': proximal_z_rms is defined for the methods that state "
-       "intervals only (som, windowed_som, batch, batch_rigid, two_sensor_som, two_sensor_batch; "
-       "got "
-       "'two_sensor_sfo')"},
+       "intervals only (som, windowed_som, batch, batch_rigid, gravity_batch, two_sensor_som, "
+       "two_sensor_batch, two_sensor_gravity_batch; got 'two_sensor_sfo')"},
       {ok + "statistic = \"median\"\n",
        "t.toml:5:13: key 'gate[1].statistic': unknown statistic 'median'; expected one of mean, "
        "max, min"},

@@ -4,10 +4,10 @@
 // (estimate/gravity_batch.h).
 #include "pipeline/methods/entries.h"
 
-#include "estimate/batch_gcv.h"
-
 #include <numbers>
 #include <sstream>
+
+#include "estimate/batch_gcv.h"
 
 namespace jcsweep::pipeline::entries {
 namespace {
@@ -80,9 +80,20 @@ MethodRun RunGravityBatchEntry(const MethodContext& c) {
   constexpr double kDeg = 180.0 / std::numbers::pi;
   MethodRun run;
   run.r = std::move(result.r);
+  run.covariance = std::move(result.covariance);
   run.settings = {result.bandwidth_hz, static_cast<double>(result.prior_order),
                   kDeg * result.tilt_sd_rad,
                   kDeg * (Full(c) ? result.gyro_bias_rad_s.norm() : result.gyro_bias_rad_s.z())};
+  if (c.check_frames != nullptr && !run.covariance.empty()) {
+    // The preparation's share: the same order and bandwidth, from the estimate.
+    options.batch.smoothing = estimate::BatchSmoothing::kFixedBandwidth;
+    options.batch.bandwidth_hz = result.bandwidth_hz;
+    options.batch.covariance = false;
+    options.prior_orders = {result.prior_order};
+    const estimate::GravityBatchResult moved = estimate::RunGravityBatch(
+        *c.check_prepared, *c.check_frames, run.r, c.gravity_m_s2, options, c.frame_weights);
+    AddPreparationShare(moved.r, run.r, run.covariance);
+  }
   if (result.tilt_poorly_determined) {
     std::ostringstream out;
     out << "the initial tilt is poorly determined: its standard deviation is "
@@ -142,6 +153,7 @@ MethodEntry GravityBatch() {
                       "all frames jointly, gravity's direction from the integrated gyro (tilt and "
                       "gyro bias estimated), smoothing by correlated GCV"};
   info.needs = {Method::kSfo};
+  info.intervals = true;
   info.settings = {"bandwidth_hz", "prior_order", "tilt_sd_deg", "gyro_bias_deg_s"};
   info.options = "batch, gravity_batch, prep";
   return {info, RunGravityBatchEntry};

@@ -116,6 +116,21 @@ MethodRun RunVectorForm(const MethodContext& c) {
   MethodRun run;
   run.r = std::move(result.r);
   run.r_proximal = std::move(result.r_proximal);
+  run.covariance = std::move(result.covariance);
+  run.proximal_covariance = std::move(result.proximal_covariance);
+  if (!c.second->check_frames.empty()) {
+    // The preparation's share: the same order and bandwidth, from the estimate.
+    estimate::GravityBatchOptions check = options;
+    check.batch.smoothing = estimate::BatchSmoothing::kFixedBandwidth;
+    check.batch.bandwidth_hz = result.bandwidth_hz;
+    check.batch.covariance = false;
+    check.prior_orders = {result.prior_order};
+    const estimate::GravityBatchResult moved = estimate::RunTwoSensorGravityBatch(
+        c.second->check_prepared, *c.check_prepared, c.second->check_frames, run.r_proximal, run.r,
+        check, c.frame_weights);
+    AddPreparationShare(moved.r, run.r, run.covariance);
+    AddPreparationShare(moved.r_proximal, run.r_proximal, run.proximal_covariance);
+  }
   auto bias = [full](const Vec3& b) { return kDeg * (full ? b.norm() : b.z()); };
   run.settings = {result.bandwidth_hz, static_cast<double>(result.prior_order),
                   kDeg * result.tilt_sd_rad, bias(result.gyro_bias_rad_s),
@@ -170,6 +185,7 @@ MethodEntry TwoSensorGravityBatch() {
                                   "both series jointly on the vector equation, the sensors' "
                                   "relative angle from both gyros (initial angle and gyro biases "
                                   "estimated), smoothing by correlated GCV");
+  info.intervals = true;
   info.settings = {"bandwidth_hz", "prior_order", "angle_sd_deg", "gyro_bias_deg_s",
                    "proximal_gyro_bias_deg_s"};
   info.options = "batch, gravity_batch (but family), prep";
