@@ -17,7 +17,14 @@ function(jcsweep_add_test source)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
   # Tests that read shipped files (sweeps/, reports/) find them from here.
   target_compile_definitions(${name} PRIVATE JCSWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # One label: "unit", or the one given. (gtest_discover_tests loses a list's escaping: the
+  # generated set_tests_properties would read a second label as a property name, and
+  # `ctest -L` would never see it.)
+  set(label unit)
+  if(ARG_LABELS)
+    set(label ${ARG_LABELS})
+  endif()
   gtest_discover_tests(${name}
-    PROPERTIES LABELS "unit;${ARG_LABELS}"
+    PROPERTIES LABELS ${label}
     DISCOVERY_TIMEOUT 60)
 endfunction()

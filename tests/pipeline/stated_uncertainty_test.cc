@@ -134,18 +134,20 @@ TEST(StatedUncertaintyTest, TwoSensorSomsRegionsCoverTheRigidDoublePendulumAtEit
   // Two regimes, as for SOM above.
   // - At the default 6 Hz the low-pass biases the pair (the distal link moves faster than the
   //   paper's pendulum: 5.7 mm, two_sensor_test), far beyond the noise's part: the sampling
-  //   part alone covers no run (measured 0 of 10, z_rms 64 distal and 5.0 proximal), the
+  //   part alone covers no run (measured 0 of 5, z_rms 63 distal and 4.9 proximal), the
   //   preparation's share (6 -> 9 Hz) moves the pair by more than the bias that is left, so
-  //   the derivation predicts coverage near 1 and z_rms below 1 (measured 1.0 and 1.0 of 20,
-  //   z_rms 0.87 and 0.67).
+  //   the derivation predicts coverage near 1 and z_rms below 1 (measured 1.0 and 1.0 of 10,
+  //   z_rms 0.87 and 0.67; the same of 20). The bias, not the noise, decides here: few seeds
+  //   suffice.
   // - At 15 Hz (reports/two_sensor's cutoff) the bias is below the noise's part, the share
   //   is small, and the HAC sandwich alone sets the region: coverage near 0.95, a little
-  //   below within its HAC error (fit_covariance.h), z_rms near 1 (measured 0.975 and 0.90
-  //   of 40, z_rms 0.93 and 1.08; the same at 10 and 30 x the noise: z does not depend on
-  //   the noise's scale once it dominates). 40 seeds: binomial sd 0.035 at 0.95.
-  const PairCoverage biased = TwoSensorSomOnTheDoublePendulum(1.0, 6.0, 20);
-  const PairCoverage sampling_only = TwoSensorSomOnTheDoublePendulum(1.0, 6.0, 10, 0.0);
-  const PairCoverage noisy = TwoSensorSomOnTheDoublePendulum(3.0, 15.0, 40);
+  //   below within its HAC error (fit_covariance.h), z_rms near 1 (measured 1.0 and 0.90 of
+  //   30, z_rms 0.90 and 1.07; 0.975 and 0.90 of 40; the same at 10 and 30 x the noise: z
+  //   does not depend on the noise's scale once it dominates). 30 seeds: binomial sd 0.04 at
+  //   0.95.
+  const PairCoverage biased = TwoSensorSomOnTheDoublePendulum(1.0, 6.0, 10);
+  const PairCoverage sampling_only = TwoSensorSomOnTheDoublePendulum(1.0, 6.0, 5, 0.0);
+  const PairCoverage noisy = TwoSensorSomOnTheDoublePendulum(3.0, 15.0, 30);
   auto print = [](const char* what, const PairCoverage& c) {
     std::printf("%s: distal %.3f (z_rms %.2f), proximal %.3f (z_rms %.2f)\n", what,
                 c.distal.covered, c.distal.z_rms, c.proximal.covered, c.proximal.z_rms);
