@@ -43,6 +43,31 @@ double AndrewsBandwidth(const Eigen::MatrixXd& g, double frames) {
   return std::clamp(b, 1.0, frames);
 }
 
+// A result with NaN covariance (p x p), for a fit of `jacobian`'s columns.
+FitCovariance Unsolved(const Eigen::MatrixXd& jacobian) {
+  FitCovariance out;
+  out.covariance = Eigen::MatrixXd::Constant(jacobian.cols(), jacobian.cols(),
+                                             std::numeric_limits<double>::quiet_NaN());
+  return out;
+}
+
+// What (F1) and (F3) share: N, the rows that carry weight, and H = J^T J with its inverse;
+// false when N <= p or H is not positive definite.
+bool NormalInverse(const Eigen::MatrixXd& jacobian, double& frames, Eigen::MatrixXd& h,
+                   Eigen::MatrixXd& h_inv) {
+  const Eigen::Index p = jacobian.cols();
+  frames = 0.0;
+  for (Eigen::Index k = 0; k < jacobian.rows(); ++k) {
+    if (jacobian.row(k).squaredNorm() > 0.0) frames += 1.0;
+  }
+  if (!(frames > static_cast<double>(p))) return false;
+  h = jacobian.transpose() * jacobian;
+  const Eigen::LLT<Eigen::MatrixXd> llt(h);
+  if (llt.info() != Eigen::Success) return false;
+  h_inv = llt.solve(Eigen::MatrixXd::Identity(p, p));
+  return h_inv.allFinite();
+}
+
 }  // namespace
 
 FitCovariance LeastSquaresCovariance(const Eigen::MatrixXd& jacobian,
@@ -54,18 +79,9 @@ FitCovariance LeastSquaresCovariance(const Eigen::MatrixXd& jacobian,
   }
   const Eigen::Index n = jacobian.rows();
   const Eigen::Index p = jacobian.cols();
-  FitCovariance out;
-  out.covariance = Eigen::MatrixXd::Constant(p, p, std::numeric_limits<double>::quiet_NaN());
-  for (Eigen::Index k = 0; k < n; ++k) {
-    if (jacobian.row(k).squaredNorm() > 0.0) out.frames += 1.0;
-  }
-  if (!(out.frames > static_cast<double>(p))) return out;
-
-  const Eigen::MatrixXd h = jacobian.transpose() * jacobian;
-  const Eigen::LLT<Eigen::MatrixXd> llt(h);
-  if (llt.info() != Eigen::Success) return out;
-  const Eigen::MatrixXd h_inv = llt.solve(Eigen::MatrixXd::Identity(p, p));
-  if (!h_inv.allFinite()) return out;
+  FitCovariance out = Unsolved(jacobian);
+  Eigen::MatrixXd h, h_inv;
+  if (!NormalInverse(jacobian, out.frames, h, h_inv)) return out;
 
   const Eigen::MatrixXd g = jacobian.array().colwise() * residuals.array();
   out.bandwidth = AndrewsBandwidth(g, out.frames);
@@ -89,22 +105,14 @@ FitCovariance KnownCorrelationCovariance(const Eigen::MatrixXd& jacobian,
                                 std::to_string(rho.size()) + " correlations");
   }
   const Eigen::Index n = jacobian.rows();
-  const Eigen::Index p = jacobian.cols();
-  FitCovariance out;
-  out.covariance = Eigen::MatrixXd::Constant(p, p, std::numeric_limits<double>::quiet_NaN());
+  FitCovariance out = Unsolved(jacobian);
   out.bandwidth = static_cast<double>(rho.size());
+  Eigen::MatrixXd h, h_inv;
+  if (!NormalInverse(jacobian, out.frames, h, h_inv)) return out;
   double rss = 0.0;
   for (Eigen::Index k = 0; k < n; ++k) {
-    if (jacobian.row(k).squaredNorm() == 0.0) continue;
-    out.frames += 1.0;
-    rss += residuals[k] * residuals[k];
+    if (jacobian.row(k).squaredNorm() > 0.0) rss += residuals[k] * residuals[k];
   }
-  if (!(out.frames > static_cast<double>(p))) return out;
-  const Eigen::MatrixXd h = jacobian.transpose() * jacobian;
-  const Eigen::LLT<Eigen::MatrixXd> llt(h);
-  if (llt.info() != Eigen::Success) return out;
-  const Eigen::MatrixXd h_inv = llt.solve(Eigen::MatrixXd::Identity(p, p));
-  if (!h_inv.allFinite()) return out;
   Eigen::MatrixXd m = h;
   for (Eigen::Index l = 1; l < n && l < static_cast<Eigen::Index>(rho.size()); ++l) {
     const Eigen::MatrixXd gamma = jacobian.bottomRows(n - l).transpose() * jacobian.topRows(n - l);
@@ -113,8 +121,7 @@ FitCovariance KnownCorrelationCovariance(const Eigen::MatrixXd& jacobian,
   // E RSS = sigma^2 tr((I - P) R), P = J H^-1 J^T, and tr(P R) = tr(H^-1 M).
   const double dof = out.frames - (h_inv * m).trace();
   if (!(dof > 0.0)) return out;
-  const double sigma2 = rss / dof;
-  out.covariance = sigma2 * h_inv * m * h_inv;
+  out.covariance = rss / dof * h_inv * m * h_inv;
   out.ok = out.covariance.allFinite();
   return out;
 }

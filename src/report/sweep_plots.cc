@@ -377,6 +377,26 @@ void SetRmseAxis(const RmseExtent& extent, Panel& panel) {
   }
 }
 
+// A panel of pooled means against `axis` (its x scale and categories set), y labelled.
+Panel AxisPanel(const SweepAxis& axis, const std::string& y_label) {
+  Panel panel{.title = "Mean over replicates and other axes; shaded: 95% CI",
+              .x_label = AxisTitle(axis.name),
+              .y_label = y_label};
+  panel.log_x = WantsLogX(axis);
+  if (IsCategorical(axis)) panel.x_categories = axis.labels;
+  return panel;
+}
+
+// A one-panel figure and where its panel landed.
+SweepFigure PanelFigure(const Panel& panel, const std::string& file_name, const std::string& title,
+                        const FigureOptions& options) {
+  SweepFigure figure;
+  figure.file_name = file_name;
+  figure.image = RenderFigure({panel}, 1, title, options);
+  figure.panels = LayoutFigure({panel}, 1, title, options).panels;
+  return figure;
+}
+
 SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
                        const std::vector<SweepObservation>& observations, std::size_t a,
                        const std::string& sweep_name, const std::vector<std::string>& labels) {
@@ -384,11 +404,7 @@ SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
   const int methods = static_cast<int>(labels.size());
   const std::vector<std::vector<Pool>> pools =
       PoolsAlongAxis(observations, a, axis.values.size(), methods);
-  Panel panel{.title = "Mean over replicates and other axes; shaded: 95% CI",
-              .x_label = AxisTitle(axis.name),
-              .y_label = "RMSE (mm)"};
-  panel.log_x = WantsLogX(axis);
-  if (IsCategorical(axis)) panel.x_categories = axis.labels;
+  Panel panel = AxisPanel(axis, "RMSE (mm)");
   RmseExtent extent;
   for (int m = 0; m < methods; ++m) {
     AddMethodCurve(axis, pools, m, methods, labels[static_cast<std::size_t>(m)], panel, extent);
@@ -400,13 +416,9 @@ SweepFigure LineFigure(const std::vector<SweepAxis>& axes,
   // curves wherever it goes: it moves out to the right, and the figure widens for it.
   const bool outside = panel.series.size() > kMaxLegendInside;
   if (outside) panel.legend_position = plot::LegendPosition::kOutsideRight;
-  const FigureOptions options{.panel_width = outside ? 960 : 760, .panel_height = 500};
-  const std::string title = Prefix(sweep_name) + "RMSE against " + SplitUnit(axis.name).first;
-  SweepFigure figure;
-  figure.file_name = "rmse_vs_" + FileSafe(axis.name) + ".png";
-  figure.image = RenderFigure({panel}, 1, title, options);
-  figure.panels = LayoutFigure({panel}, 1, title, options).panels;
-  return figure;
+  return PanelFigure(panel, "rmse_vs_" + FileSafe(axis.name) + ".png",
+                     Prefix(sweep_name) + "RMSE against " + SplitUnit(axis.name).first,
+                     {.panel_width = outside ? 960 : 760, .panel_height = 500});
 }
 
 // --- Coverage against one axis ----------------------------------------------
@@ -428,11 +440,7 @@ SweepFigure CoverageFigure(const std::vector<SweepAxis>& axes,
   const int methods = static_cast<int>(labels.size());
   const std::vector<std::vector<Pool>> pools =
       PoolsAlongAxis(observations, a, axis.values.size(), methods, Coverage);
-  Panel panel{.title = "Mean over replicates and other axes; shaded: 95% CI",
-              .x_label = AxisTitle(axis.name),
-              .y_label = "coverage of the stated 95 % region"};
-  panel.log_x = WantsLogX(axis);
-  if (IsCategorical(axis)) panel.x_categories = axis.labels;
+  Panel panel = AxisPanel(axis, "coverage of the stated 95 % region");
   RmseExtent unused;
   for (int m = 0; m < methods; ++m) {
     if (!HasCoverage(observations, m)) continue;
@@ -449,14 +457,10 @@ SweepFigure CoverageFigure(const std::vector<SweepAxis>& axes,
                           .style = LineStyle::kDashed,
                           .thickness = 2});
   panel.y_range = {{0.0, 1.04}};
-  const FigureOptions options{.panel_width = 760, .panel_height = 500};
-  const std::string title = Prefix(sweep_name) + "coverage of the stated 95 % region against " +
-                            SplitUnit(axis.name).first;
-  SweepFigure figure;
-  figure.file_name = "coverage_vs_" + FileSafe(axis.name) + ".png";
-  figure.image = RenderFigure({panel}, 1, title, options);
-  figure.panels = LayoutFigure({panel}, 1, title, options).panels;
-  return figure;
+  return PanelFigure(panel, "coverage_vs_" + FileSafe(axis.name) + ".png",
+                     Prefix(sweep_name) + "coverage of the stated 95 % region against " +
+                         SplitUnit(axis.name).first,
+                     {.panel_width = 760, .panel_height = 500});
 }
 
 // --- Heat maps over two axes ------------------------------------------------

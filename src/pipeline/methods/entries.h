@@ -14,6 +14,11 @@ namespace jcsweep::pipeline::entries {
 // delta delta^T, delta = moved - r, `moved` the estimate on the data prepared at the raised
 // cutoff. Throws std::logic_error when the sizes differ.
 void AddPreparationShare(const Series3& moved, const Series3& r, CovarianceSeries& covariance);
+// The options of the share's solve for a batch method: the same model at the bandwidth it
+// chose, Gauss-Newton only, no covariance; for a gravity batch also at the prior order it chose.
+estimate::BatchOptions AtChosenBandwidth(estimate::BatchOptions options, double bandwidth_hz);
+estimate::GravityBatchOptions AtChosenFit(estimate::GravityBatchOptions options,
+                                          double bandwidth_hz, int prior_order);
 
 MethodEntry Sfo();
 MethodEntry SfoUnfiltered();

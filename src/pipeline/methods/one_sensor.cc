@@ -53,12 +53,9 @@ MethodRun RunBatchModel(const MethodContext& c, bool kinematic) {
   run.settings = {result.bandwidth_hz};
   if (c.check_frames != nullptr) {
     // The preparation's share: the same model at the bandwidth chosen, from the estimate.
-    options.smoothing = estimate::BatchSmoothing::kFixedBandwidth;
-    options.bandwidth_hz = result.bandwidth_hz;
-    options.final_ceres_solve = false;
-    options.covariance = false;
-    const estimate::BatchResult moved = estimate::RunBatch(
-        *c.check_prepared, *c.check_frames, run.r, c.gravity_m_s2, options, c.frame_weights);
+    const estimate::BatchResult moved =
+        estimate::RunBatch(*c.check_prepared, *c.check_frames, run.r, c.gravity_m_s2,
+                           AtChosenBandwidth(options, result.bandwidth_hz), c.frame_weights);
     AddPreparationShare(moved.r, run.r, run.covariance);
   }
   return run;
@@ -86,12 +83,9 @@ MethodRun RunGravityBatchEntry(const MethodContext& c) {
                   kDeg * (Full(c) ? result.gyro_bias_rad_s.norm() : result.gyro_bias_rad_s.z())};
   if (c.check_frames != nullptr && !run.covariance.empty()) {
     // The preparation's share: the same order and bandwidth, from the estimate.
-    options.batch.smoothing = estimate::BatchSmoothing::kFixedBandwidth;
-    options.batch.bandwidth_hz = result.bandwidth_hz;
-    options.batch.covariance = false;
-    options.prior_orders = {result.prior_order};
     const estimate::GravityBatchResult moved = estimate::RunGravityBatch(
-        *c.check_prepared, *c.check_frames, run.r, c.gravity_m_s2, options, c.frame_weights);
+        *c.check_prepared, *c.check_frames, run.r, c.gravity_m_s2,
+        AtChosenFit(options, result.bandwidth_hz, result.prior_order), c.frame_weights);
     AddPreparationShare(moved.r, run.r, run.covariance);
   }
   if (result.tilt_poorly_determined) {

@@ -66,6 +66,21 @@ MethodRun RunSfoFiltered(const MethodContext& c) {
 
 }  // namespace
 
+estimate::BatchOptions AtChosenBandwidth(estimate::BatchOptions options, double bandwidth_hz) {
+  options.smoothing = estimate::BatchSmoothing::kFixedBandwidth;
+  options.bandwidth_hz = bandwidth_hz;
+  options.final_ceres_solve = false;
+  options.covariance = false;
+  return options;
+}
+
+estimate::GravityBatchOptions AtChosenFit(estimate::GravityBatchOptions options,
+                                          double bandwidth_hz, int prior_order) {
+  options.batch = AtChosenBandwidth(options.batch, bandwidth_hz);
+  options.prior_orders = {prior_order};
+  return options;
+}
+
 void AddPreparationShare(const Series3& moved, const Series3& r, CovarianceSeries& covariance) {
   if (moved.size() != r.size() || covariance.size() != r.size()) {
     throw std::logic_error("AddPreparationShare: " + std::to_string(moved.size()) + ", " +

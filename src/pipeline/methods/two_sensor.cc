@@ -83,13 +83,9 @@ MethodRun RunBoth(const MethodContext& c) {
   run.proximal_covariance = std::move(result.proximal_covariance);
   run.settings = {result.bandwidth_hz};
   if (!c.second->check_frames.empty()) {
-    options.smoothing = estimate::BatchSmoothing::kFixedBandwidth;
-    options.bandwidth_hz = result.bandwidth_hz;
-    options.final_ceres_solve = false;
-    options.covariance = false;
     const estimate::TwoSensorBatchResult moved = estimate::RunTwoSensorBatch(
         c.second->check_prepared, *c.check_prepared, c.second->check_frames, run.r_proximal, run.r,
-        options, c.frame_weights);
+        AtChosenBandwidth(options, result.bandwidth_hz), c.frame_weights);
     AddPreparationShare(moved.distal, run.r, run.covariance);
     AddPreparationShare(moved.proximal, run.r_proximal, run.proximal_covariance);
   }
@@ -120,14 +116,9 @@ MethodRun RunVectorForm(const MethodContext& c) {
   run.proximal_covariance = std::move(result.proximal_covariance);
   if (!c.second->check_frames.empty()) {
     // The preparation's share: the same order and bandwidth, from the estimate.
-    estimate::GravityBatchOptions check = options;
-    check.batch.smoothing = estimate::BatchSmoothing::kFixedBandwidth;
-    check.batch.bandwidth_hz = result.bandwidth_hz;
-    check.batch.covariance = false;
-    check.prior_orders = {result.prior_order};
     const estimate::GravityBatchResult moved = estimate::RunTwoSensorGravityBatch(
         c.second->check_prepared, *c.check_prepared, c.second->check_frames, run.r_proximal, run.r,
-        check, c.frame_weights);
+        AtChosenFit(options, result.bandwidth_hz, result.prior_order), c.frame_weights);
     AddPreparationShare(moved.r, run.r, run.covariance);
     AddPreparationShare(moved.r_proximal, run.r_proximal, run.proximal_covariance);
   }
