@@ -93,6 +93,7 @@ struct EstimateOptions {
   std::string gravity_batch_family = "prior";
   double som_window_s = 0.0;
   double interval_cutoff_scale = pipeline::EstimatorOptions{}.interval_cutoff_scale;
+  bool interval_measured_noise = false;
   double max_half_width_mm = pipeline::kDefaultMaxHalfWidthMm;
   estimate::ViabilityOptions viability;
 };
@@ -110,6 +111,7 @@ pipeline::EstimatorOptions EstimatorOptionsOf(const EstimateOptions& o) {
   est.methods = pipeline::SelectMethods(o.methods);
   est.windowed_som.window_s = o.som_window_s;
   est.interval_cutoff_scale = o.interval_cutoff_scale;
+  est.interval_measured_noise = o.interval_measured_noise;
   est.observability = ValueOf(estimate::ObservabilityModeChoices(), o.observability);
   est.gravity_batch.family = ValueOf(estimate::GravityFamilyChoices(), o.gravity_batch_family);
   for (pipeline::Method m : est.methods) {
@@ -249,6 +251,9 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
                   "out; else in (1, 10])")
       ->check(ZeroOrNumberIn(1.0, 10.0))
       ->capture_default_str();
+  sub->add_flag("--interval-measured-noise", options->interval_measured_noise,
+                "the batch methods' intervals count the accelerometer's white noise measured "
+                "from the record (suitability.csv), not the fit's residual");
   sub->add_option("--max-half-width-mm", options->max_half_width_mm,
                   "warn (and say in suitability.csv) when a method's 95 % half-width on an axis "
                   "exceeds this: the data do not decide that axis")

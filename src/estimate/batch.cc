@@ -50,6 +50,8 @@ std::string BatchOptions::Validate(double sample_rate_hz) const {
     out << "batch preparation: " << e;
   } else if (!(std::isfinite(robust_scale_m_s2) && robust_scale_m_s2 >= 0.0)) {
     out << "batch robust scale must be finite and >= 0, got " << robust_scale_m_s2;
+  } else if (!(std::isfinite(noise_variance) && noise_variance >= 0.0)) {
+    out << "batch noise variance must be finite and >= 0 (0: from the fit), got " << noise_variance;
   } else if (!free_z && !std::isfinite(z_fixed)) {
     out << "batch fixed Z must be finite, got " << z_fixed;
   } else if (grid_solver != BatchGridSolver::kBanded && grid_solver != BatchGridSolver::kCeres) {
@@ -296,13 +298,13 @@ void SolveBatch(const DataTerm& term, const BatchOptions& options, const std::ve
   }
   x.swap(choice.x);
   if (options.covariance) {
-    // (B5) at the result, kappa from the prepared noise's correlation whatever the smoothing.
+    // (B5) at the result: the measured noise, else kappa (from the prepared noise's
+    // correlation whatever the smoothing) times the fit's residual variance.
     if (!banded) banded = std::make_unique<batch::GaussNewton>(term, options, w, positive_frames);
-    double kappa = -1.0;
-    for (const double r : noise) kappa += 2.0 * r;
     const double dof = positive_frames - best.correlated_trace;
-    const double scale =
-        dof > 0.0 ? best.rss / dof * kappa : std::numeric_limits<double>::quiet_NaN();
+    const double scale = options.noise_variance > 0.0 ? options.noise_variance
+                         : dof > 0.0                  ? best.rss / dof * batch::LongRunRatio(noise)
+                                                      : std::numeric_limits<double>::quiet_NaN();
     covariance_blocks = banded->InverseBlocks(best.lambda, x, scale);
   }
 }

@@ -73,25 +73,30 @@
 // widened for the prepared noise's correlation: per frame the block of the
 // frame's unknowns of
 //
-//   Cov(x) = kappa sigma^2 H^-1,   sigma^2 = RSS / (N - tr(A R)),
-//   kappa = sum_{l = -L}^{L} rho[|l|],                                   (B5)
+//   Cov(x) = s^2 H^-1,                                                   (B5)
+//   s^2 = BatchOptions::noise_variance when set (> 0), else
+//   s^2 = kappa sigma^2,  sigma^2 = RSS / (N - tr(A R)),  kappa = sum_{l = -L}^{L} rho[|l|],
 //
 // H the Gauss-Newton normal matrix (batch_gauss_newton.h (N1)) at the
 // result, RSS, tr(A R) those of the chosen grid point (B2) (tr A with plain
 // GCV or a stated bandwidth), N the frames of positive weight, rho the
 // prepared noise's correlation (batch_gcv.h (G3)) whatever the smoothing;
 // the blocks come from BandedLdlt's selected inverse, O(n b^2). With
-// independent frames (kappa = 1) this is Wahba's interval. kappa is the
-// long-run variance ratio of low-passed noise: what its average over many
-// correlation lengths keeps of sigma^2, relative to white noise (about fs /
-// (2 f_c) for the preparation's f_c; 9.3 at 100 Hz and 6 Hz, 37 at 400 Hz).
-// It is exact for the slow part of r(t), which averages over many correlation
-// lengths, and too large for what the estimate follows faster, and for a
-// residual that is misfit rather than noise: the intervals are conservative.
-// Measured (case 4, 10 seeds a point; reports/bench and the stop notes):
-// coverage 0.97-1.0 and z_rms 0.19-0.88 from 0.1 to 10 x the paper's noise at
-// 50, 100 and 400 Hz. The ratio tr(A R) / tr A, the other average at hand,
-// gave 0.32 at 400 Hz and 10 x noise (tr A = 3,071 of 10,049 frames there:
+// independent frames (kappa = 1) this is Wahba's interval. s^2 is the long-run
+// variance of the prepared noise in a data row: what its average over many
+// correlation lengths keeps. For white sensor noise of variance s_w^2 low-passed
+// with unit gain at 0 Hz it is s_w^2 itself, whatever the cutoff (kappa sigma^2
+// = s_w^2 (sum_l h_l)^2, h the filter's impulse response): the sensors' noise,
+// measured from the raw record above the motion (prep/noise_level.h (W1); two
+// sensors: the sum of theirs), is what the pipeline passes. From the fit instead,
+// kappa (about fs / (2 f_c): 9.3 at 100 Hz and 6 Hz, 37 at 400 Hz) times the
+// residual variance: RSS also holds the preparation's misfit (the low-pass's
+// bias on the motion's own harmonics, the edges), which is no noise: on case 1
+// at 0.1 x the paper's noise and 50 Hz it made the standard deviations 0.10-0.12
+// mm where the errors were 0.01 mm. Either form is exact for the slow part of
+// r(t), which averages over many correlation lengths, and too large for what
+// the estimate follows faster. The ratio tr(A R) / tr A, the other average at
+// hand, gave 0.32 at 400 Hz and 10 x noise (tr A = 3,071 of 10,049 frames there:
 // A follows the data far above the bandwidth, where R's spectrum is small).
 // The exact sandwich H^-1 (J_d^T R J_d + lambda^2 P^T P) H^-1 needs H^-1
 // beyond its band; it is not computed.
@@ -188,6 +193,10 @@ struct BatchOptions {
   // (false: keep that solution).
   bool final_ceres_solve = true;
   bool covariance = true;  // compute (B5) (BatchResult::covariance)
+  // (B5)'s noise: the sensors' white-noise variance per data row, (m/s^2)^2, measured from
+  // the raw recording (prep/noise_level.h; two sensors: the sum of theirs). 0: from the fit,
+  // kappa RSS / (N - tr(A R)).
+  double noise_variance = 0.0;
 
   // Empty when valid for this sample rate, else a message naming the
   // violated constraint and the offending value.

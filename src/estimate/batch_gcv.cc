@@ -229,6 +229,12 @@ std::vector<double> NoiseCorrelation(const prep::PrepOptions& preparation, doubl
   return rho;
 }
 
+double LongRunRatio(const std::vector<double>& rho) {
+  double kappa = -1.0;
+  for (const double r : rho) kappa += 2.0 * r;
+  return kappa;
+}
+
 double Gcv(double rss, double correlated_trace, double frames) {
   const double fraction = correlated_trace / frames;
   return std::isfinite(fraction) && fraction < 1.0

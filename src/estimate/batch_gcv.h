@@ -88,6 +88,10 @@ InfluenceTraces TracesFromFactor(const BandedLdlt& ldlt, const DataRows& data,
 // (G3): rho[0] = 1, rho[l] at lag l samples.
 std::vector<double> NoiseCorrelation(const prep::PrepOptions& preparation, double fs);
 
+// (B5)'s kappa = sum_{l = -L}^{L} rho[|l|]: the long-run variance of noise correlated as rho
+// over its per-sample variance.
+double LongRunRatio(const std::vector<double>& rho);
+
 // (B2); +inf where tr(A R) >= N.
 double Gcv(double rss, double correlated_trace, double frames);
 

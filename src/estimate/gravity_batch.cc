@@ -890,13 +890,11 @@ double ResidualDegrees(const GravityModel& model, const BandedLdlt& ldlt,
 }
 
 Eigen::MatrixXd ThetaCovariance(const ProfileSolve& solve, const std::vector<double>& row_rho,
-                                double degrees) {
+                                double sigma2) {
   const Eigen::MatrixXd& m = solve.m;
   Eigen::MatrixXd rm(m.rows(), m.cols());
   for (Eigen::Index j = 0; j < m.cols(); ++j) rm.col(j) = ApplyCorrelation(row_rho, m.col(j));
   const Eigen::MatrixXd s_inverse = (solve.g.transpose() * solve.g).inverse();
-  const double sigma2 =
-      degrees > 0.0 ? solve.rss / degrees : std::numeric_limits<double>::infinity();
   return sigma2 * s_inverse * (m.transpose() * rm) * s_inverse.transpose();
 }
 
@@ -1176,7 +1174,13 @@ void FillResult(OrderChoice& choice, const std::vector<double>& rho, double comp
   const std::vector<double> row_rho = gravity::InterleavedCorrelation(rho, model.dimensions());
   const double degrees =
       gravity::ResidualDegrees(model, ldlt, row_rho, components, p.correlated_trace);
-  const Eigen::MatrixXd cov = gravity::ThetaCovariance(best.solve, row_rho, degrees);
+  // The prepared noise's per-row variance: the measured noise's long-run variance over kappa
+  // (batch.h (B5)), else the fit's residual variance.
+  const double kappa = batch::LongRunRatio(rho);
+  const double sigma2 = options.batch.noise_variance > 0.0 ? options.batch.noise_variance / kappa
+                        : degrees > 0.0                    ? best.solve.rss / degrees
+                                        : std::numeric_limits<double>::infinity();
+  const Eigen::MatrixXd cov = gravity::ThetaCovariance(best.solve, row_rho, sigma2);
   result.tilt_sd_rad = track.TiltSd(theta, cov);
   result.gyro_bias_sd_rad_s = track.BiasSd(cov);
   result.tilt_poorly_determined =
@@ -1216,10 +1220,8 @@ void FillResult(OrderChoice& choice, const std::vector<double>& rho, double comp
   // plus the tilt's and the biases' share D_k Cov(theta) D_k^T, D_k = A dx_k/dtheta (and
   // (GB8)'s turn).
   if (!options.batch.covariance || options.family != GravityFamily::kPrior) return;
-  double kappa = -1.0;
-  for (const double r : rho) kappa += 2.0 * r;
   const double scale =
-      degrees > 0.0 ? best.solve.rss / degrees * kappa : std::numeric_limits<double>::quiet_NaN();
+      std::isfinite(sigma2) ? kappa * sigma2 : std::numeric_limits<double>::quiet_NaN();
   const SymmetricBand inverse = ldlt.SelectedInverse(d - 1);
   std::vector<CovarianceSeries*> covariances = {&result.covariance};
   if (last == 1) covariances = {&result.proximal_covariance, &result.covariance};

@@ -269,9 +269,9 @@ double ResidualDegrees(const GravityModel& model, const BandedLdlt& ldlt,
                        double correlated_trace);
 
 // (GB5): theta's covariance from a solve (ProfileJacobian's g and m filled), the rows'
-// correlation row_rho and the residual degrees of freedom.
+// correlation row_rho and the prepared noise's per-row variance sigma2.
 Eigen::MatrixXd ThetaCovariance(const ProfileSolve& solve, const std::vector<double>& row_rho,
-                                double degrees);
+                                double sigma2);
 
 // R v for rows correlated by row lag as row_rho says, and v^T R v.
 Eigen::VectorXd ApplyCorrelation(const std::vector<double>& row_rho, const Eigen::VectorXd& v);

@@ -43,6 +43,7 @@ struct SensorView {
   PreparedRecording check;
   std::vector<estimate::Frame> check_frames;
   estimate::Observability observability;
+  prep::NoiseLevel noise;  // the accelerometer's, from the raw record (prep/noise_level.h)
   bool turned = false;
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // R: turned frame -> sensor frame
 };
@@ -61,6 +62,7 @@ SensorView ViewSensor(const Recording& recording, const EstimatorOptions& option
   view.prepared = prep::Prepare(recording, options.prep);
   view.frames = estimate::MakeFrames(view.prepared);
   view.observability = estimate::ResolveObservability(options.observability, view.frames);
+  view.noise = prep::MeasureWhiteNoise(recording.acc, recording.sample_rate_hz, options.prep);
   if (const double cutoff = CheckCutoff(options, recording.sample_rate_hz); check && cutoff > 0.0) {
     prep::PrepOptions raised = options.prep;
     raised.cutoff_hz = cutoff;
@@ -181,7 +183,11 @@ Estimates RunOnPrepared(const SensorView& view, const SecondSensor* second,
                         const EstimatorOptions& options, StageTimings& time) {
   Estimates out;
   out.observability = view.observability;
-  if (second != nullptr) out.proximal_observability = second->observability;
+  out.noise = view.noise;
+  if (second != nullptr) {
+    out.proximal_observability = second->observability;
+    out.proximal_noise = second->noise;
+  }
   std::vector<MethodRun>& runs = out.runs;
   auto context = [&](const MethodRun* unscreened) {
     const bool check = !view.check_frames.empty();
@@ -191,6 +197,7 @@ Estimates RunOnPrepared(const SensorView& view, const SecondSensor* second,
                          options.gravity_m_s2,
                          out.observability,
                          out.screen.weights,
+                         view.noise,
                          check ? &view.check : nullptr,
                          check ? &view.check_frames : nullptr,
                          second,
@@ -267,6 +274,7 @@ Estimates RunEstimators(const Recording& recording, const EstimatorOptions& opti
       second->check_frames = estimate::MakeSensorPairFrames(second->check_prepared, distal.check);
     }
     second->observability = proximal_view->observability;
+    second->noise = proximal_view->noise;
     if (proximal_view->turned) second->turn_back = &proximal_view->rotation;
   }
   time.prepare_s = watch.Lap();

@@ -48,6 +48,7 @@
 #include "estimate/observability.h"
 #include "estimate/sfo.h"
 #include "pipeline/methods.h"
+#include "prep/noise_level.h"
 #include "prep/prepare.h"
 #include "score/confound.h"
 #include "score/intervals.h"
@@ -88,6 +89,10 @@ struct Estimates {
   estimate::Observability observability;  // what the data determine: what was estimated
   // With a second sensor: the same for it (its two-sensor vectors).
   std::optional<estimate::Observability> proximal_observability;
+  // The accelerometers' white noise, measured from the raw records (prep/noise_level.h):
+  // what the batch methods' intervals count as noise (methods.h, "Intervals").
+  prep::NoiseLevel noise;
+  std::optional<prep::NoiseLevel> proximal_noise;  // with a second sensor
   FrameScreen screen;
   PostFilterWindow window;  // the post-filter's moving-average window
 

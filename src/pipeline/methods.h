@@ -141,6 +141,7 @@
 #include "estimate/two_sensor.h"
 #include "estimate/vmm.h"
 #include "estimate/windowed_som.h"
+#include "prep/noise_level.h"
 #include "prep/prepare.h"
 
 namespace jcsweep::pipeline {
@@ -184,6 +185,11 @@ struct EstimatorOptions {
   // shift that makes in the estimate is added to its covariance ("Intervals" above). 0 leaves
   // the share out; else in (1, 10].
   double interval_cutoff_scale = 1.5;
+  // The noise of the one-sensor batch methods' intervals (estimate/batch.h (B5)): false, from
+  // the fit's residual (which also holds the preparation's and the model's misfit); true, the
+  // accelerometer's white noise measured from the raw record (prep/noise_level.h), from the
+  // fit where it cannot be measured. Not yet the default: see BatchFor (methods/entries.h).
+  bool interval_measured_noise = false;
 
   // "" when valid, else what is wrong.
   std::string Validate(double sample_rate_hz) const;
@@ -263,6 +269,7 @@ struct SecondSensor {
   PreparedRecording check_prepared;
   std::vector<estimate::SensorPairFrame> check_frames;
   estimate::Observability observability;       // the proximal sensor's own
+  prep::NoiseLevel noise;                      // its accelerometer's, as MethodContext::noise
   const Eigen::Matrix3d* turn_back = nullptr;  // its rotation, when it was turned
 };
 
@@ -275,6 +282,7 @@ struct MethodContext {
   double gravity_m_s2;
   const estimate::Observability& observability;  // what the data determine
   const std::vector<double>& frame_weights;      // empty: all 1 (always, before the screen)
+  const prep::NoiseLevel& noise;  // the accelerometer's white noise, raw (prep/noise_level.h)
   // The same sensor prepared with the cutoff raised (EstimatorOptions::interval_cutoff_scale)
   // and turned as `prepared` is; null when the preparation's share is off.
   const PreparedRecording* check_prepared;

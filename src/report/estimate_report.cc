@@ -74,6 +74,15 @@ std::string SuitabilityCsv(const pipeline::SegmentEstimate& segment,
   add("resampled", file.resampled ? "yes" : "no");
   add("dropouts_interpolated", std::to_string(file.time_base.dropouts));
   add("gaps", std::to_string(file.time_base.gaps.size()));
+  // The accelerometers' white noise that the batch methods' intervals count (prep/noise_level.h).
+  auto noise = [&add](const std::string& prefix, const prep::NoiseLevel& n) {
+    add((prefix + "accelerometer_noise_m_s2").c_str(),
+        std::isfinite(n.variance) ? io::FormatNumber(std::sqrt(n.variance), 6) : "not measured");
+    add((prefix + "accelerometer_noise_note").c_str(),
+        n.reason.empty() ? "white above " + io::FormatNumber(n.band_low_hz, 6) + " Hz" : n.reason);
+  };
+  noise("", segment.estimates.noise);
+  if (segment.estimates.proximal_noise) noise("proximal_", *segment.estimates.proximal_noise);
   add("max_half_width_mm", io::FormatNumber(segment.max_half_width_mm, 6));
   std::string undecided;
   for (const pipeline::Undecided& u : segment.undecided) {

@@ -114,8 +114,9 @@ TEST(RegistryTest, AnUndeclaredNeedIsAProgrammingError) {
   const std::vector<estimate::Frame> frames;
   const EstimatorOptions options;
   const estimate::Observability observability;
-  const MethodContext context{prepared, frames,  options, 9.8,  observability, weights,
-                              nullptr,  nullptr, nullptr, none, nullptr};
+  const prep::NoiseLevel noise;
+  const MethodContext context{prepared, frames,  options, 9.8,     observability, weights,
+                              noise,    nullptr, nullptr, nullptr, none,          nullptr};
   EXPECT_THROW(context.Need(Method::kSom), std::logic_error);
 }
 

@@ -5,6 +5,7 @@
 // both vectors on the rigid double pendulum, at the default cutoff and at
 // 15 Hz; two-sensor batch's on the double pendulum with case 4's STA; the
 // gravity batches' on case 4.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -73,11 +74,12 @@ TEST(StatedUncertaintyTest, SomsRegionCoversTheRigidCaseWithThePreparationsShare
 
 TEST(StatedUncertaintyTest, BatchsIntervalsCoverCaseFourConservatively) {
   // batch on case 4 (spring and rotation STA, which its kinematic model follows) at 3 x the
-  // paper's noise, 30 seeds. (B5) widens Wahba's posterior by the prepared noise's long-run
-  // ratio kappa (9.3 at 100 Hz), exact for the slow part of r(t) and too large for the rest,
-  // so the derivation predicts coverage at or above 0.95 and z_rms below 1 (estimate/batch.h
-  // (B5)). Each run's coverage is a share of frames; the figures are means over seeds.
-  // Measured: coverage 0.997, z_rms 0.68.
+  // paper's noise, 30 seeds. (B5) is Wahba's posterior with the prepared noise's long-run
+  // variance (kappa times the fit's residual variance), exact for the slow part of r(t) and
+  // too large for what the estimate follows faster, so the derivation predicts coverage at or
+  // above 0.95 and z_rms below 1 (estimate/batch.h (B5)). Each run's coverage is a share of
+  // frames; the figures are means over seeds. Measured: coverage 0.997, z_rms 0.68 (with the
+  // measured noise, EstimatorOptions::interval_measured_noise: 0.995 and 0.74).
   sim::SimulationParams simulation = sim::PaperCase("4");
   simulation.noise.acc_sigma_m_s2 *= 3.0;
   simulation.noise.gyr_sigma_rad_s *= 3.0;
@@ -96,6 +98,56 @@ TEST(StatedUncertaintyTest, BatchsIntervalsCoverCaseFourConservatively) {
   EXPECT_GE(coverage, 0.9);
   EXPECT_LT(std::sqrt(z2), 1.0);
   EXPECT_GT(std::sqrt(z2), 0.2);  // not so wide that it says nothing
+}
+
+TEST(StatedUncertaintyTest, BatchsIntervalsAtLowNoiseWithTheMeasuredNoise) {
+  // The rigid case 1 at 50 Hz and 0.1 x the paper's noise, 20 seeds. The fit's residual there
+  // is mostly the preparation's misfit, not noise: taken as noise (kappa RSS / (N - tr(A R)),
+  // estimate/batch.h (B5), the default) it makes the standard deviations about 0.1 mm where the
+  // errors are about 0.01 mm away from the record's ends: z_rms far below 1 (asserted below
+  // 0.4). With EstimatorOptions::interval_measured_noise the noise must be the simulation's:
+  // unbiased (the mean ratio within 5 %) and each seed's within 25 % (the median estimator's
+  // sd is about 2.33 / sqrt(n) per axis for n independent samples, 7 % at n = 1,257; the band's
+  // samples are correlated, so more); and the intervals are then no longer several times too
+  // wide: z_rms above 0.5, coverage at least 0.9 (the preparation's share covers the low-pass's
+  // bias and the ends). Measured: from the fit coverage 1.000, z_rms 0.18; measured noise
+  // coverage 0.989, z_rms 0.85, the noise's mean ratio 1.013, the worst seed 11.5 % off.
+  sim::SimulationParams simulation = sim::PaperCase("1");
+  simulation.sample_rate_hz = 50.0;
+  simulation.noise.acc_sigma_m_s2 *= 0.1;
+  simulation.noise.gyr_sigma_rad_s *= 0.1;
+  const int seeds = 20;
+  const double variance = simulation.noise.acc_sigma_m_s2 * simulation.noise.acc_sigma_m_s2;
+  for (const bool measured : {false, true}) {
+    EstimatorOptions options;
+    options.methods = {Method::kBatch};
+    options.interval_measured_noise = measured;
+    double coverage = 0.0, z2 = 0.0, worst_noise = 0.0, mean_noise = 0.0;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      const CaseResult result =
+          RunSimulatedCase(simulation, options, static_cast<std::uint64_t>(seed));
+      const double noise = result.estimates.noise.variance;
+      EXPECT_NEAR(noise, variance, 0.25 * variance) << "seed " << seed;
+      worst_noise = std::max(worst_noise, std::abs(noise / variance - 1.0));
+      mean_noise += noise / variance / seeds;
+      const score::IntervalScore& s = result.scores.Get(Method::kBatch).intervals.value();
+      coverage += s.coverage95 / seeds;
+      z2 += s.z_rms * s.z_rms / seeds;
+    }
+    std::printf(
+        "batch, case 1, 50 Hz, noise x0.1, %s: coverage %.3f, z_rms %.3f; noise within %.1f %%, "
+        "mean ratio %.3f\n",
+        measured ? "measured noise" : "noise from the fit", coverage, std::sqrt(z2),
+        100.0 * worst_noise, mean_noise);
+    EXPECT_NEAR(mean_noise, 1.0, 0.05);
+    if (!measured) {
+      EXPECT_LT(std::sqrt(z2), 0.4);
+      continue;
+    }
+    EXPECT_GE(coverage, 0.9);
+    EXPECT_GT(std::sqrt(z2), 0.5);
+    EXPECT_LT(std::sqrt(z2), 1.3);
+  }
 }
 
 // Two-sensor SOM on the rigid double pendulum (sim/double_pendulum.h) with the paper's noise

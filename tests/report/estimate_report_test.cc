@@ -66,6 +66,14 @@ TEST(EstimateReportTest, ASegmentsFilesAreItsSeriesDiagnosticsSuitabilityAndScor
   // and each stated method's half-widths, x y z ("-" on the hinge's axis).
   const pipeline::SegmentEstimate& s = e.segments[0];
   EXPECT_NE(out.files[2].second.find("\nmax_half_width_mm,10\n"), std::string::npos);
+  // The accelerometer's white noise the batch's intervals count: the simulation's 0.0076 m/s^2
+  // (each axis' median of 401 samples: about 12 % on the variance, 6 % on its root).
+  const std::string noise_key = "\naccelerometer_noise_m_s2,";
+  const std::size_t at = out.files[2].second.find(noise_key);
+  ASSERT_NE(at, std::string::npos) << out.files[2].second;
+  EXPECT_NEAR(std::stod(out.files[2].second.substr(at + noise_key.size())), 0.0076, 0.0015);
+  EXPECT_NE(out.files[2].second.find("\naccelerometer_noise_note,white above 12 Hz\n"),
+            std::string::npos);
   std::string undecided;
   for (const pipeline::Undecided& u : s.undecided) {
     undecided += (undecided.empty() ? "" : " ") + u.vector.Vector() + ":" + "xyz"[u.axis];

@@ -29,7 +29,7 @@ using test_util::ErrorOf;
 using test_util::Parse;
 
 TEST(ParametersTest, RegistryListsEveryParameter) {
-  EXPECT_EQ(Parameters().size(), 83u);
+  EXPECT_EQ(Parameters().size(), 84u);
   EXPECT_EQ(Parameters()[ParameterIndex("cutoff_hz")].unit, "Hz");
   EXPECT_EQ(ParameterIndex("nope"), -1);
   const SweepCase c = Parse("name = \"x\"\n").cases[0];

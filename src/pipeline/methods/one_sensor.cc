@@ -41,8 +41,7 @@ MethodRun RunWindowed(const MethodContext& c) {
 
 // Started from the post-filtered SFO series.
 MethodRun RunBatchModel(const MethodContext& c, bool kinematic) {
-  estimate::BatchOptions options = c.options.batch;
-  options.preparation = c.options.prep;
+  estimate::BatchOptions options = BatchFor(c, true);
   options.kinematic = kinematic;
   options.free_z = Full(c);
   estimate::BatchResult result = estimate::RunBatch(c.prepared, c.frames, c.Need(Method::kSfo).r,
@@ -69,8 +68,7 @@ MethodRun RunRigidBatch(const MethodContext& c) { return RunBatchModel(c, false)
 // magnitude in 3-D.
 MethodRun RunGravityBatchEntry(const MethodContext& c) {
   estimate::GravityBatchOptions options = c.options.gravity_batch;
-  options.batch = c.options.batch;
-  options.batch.preparation = c.options.prep;
+  options.batch = BatchFor(c, true);
   options.batch.free_z = Full(c);
   estimate::GravityBatchResult result = estimate::RunGravityBatch(
       c.prepared, c.frames, c.Need(Method::kSfo).r, c.gravity_m_s2, options, c.frame_weights);

@@ -1,6 +1,7 @@
 // The paper's methods (Frick & Rahmatalla 2018) and VMM, their stage:
 // SOM (Sec. 2.5), VMM (Sec. 2.3), SFO's per-frame solutions of Eq. (2)
 // (Sec. 2.2) and SFO post-filtered.
+#include <cmath>
 #include <stdexcept>
 
 #include "pipeline/methods/entries.h"
@@ -65,6 +66,15 @@ MethodRun RunSfoFiltered(const MethodContext& c) {
 }
 
 }  // namespace
+
+estimate::BatchOptions BatchFor(const MethodContext& c, bool measured_noise) {
+  estimate::BatchOptions options = c.options.batch;
+  options.preparation = c.options.prep;
+  const double noise = c.noise.variance;
+  options.noise_variance =
+      measured_noise && c.options.interval_measured_noise && std::isfinite(noise) ? noise : 0.0;
+  return options;
+}
 
 estimate::BatchOptions AtChosenBandwidth(estimate::BatchOptions options, double bandwidth_hz) {
   options.smoothing = estimate::BatchSmoothing::kFixedBandwidth;

@@ -67,8 +67,7 @@ MethodRun RunPerFrame(const MethodContext& c) {
 // cutoff.
 MethodRun RunBoth(const MethodContext& c) {
   const estimate::TwoSensorSomResult pair = ConstantPair(c);
-  estimate::BatchOptions options = c.options.batch;
-  options.preparation = c.options.prep;
+  estimate::BatchOptions options = BatchFor(c, false);
   options.kinematic = true;
   options.free_z = c.observability.observable.full();
   options.covariance = true;
@@ -100,8 +99,7 @@ MethodRun RunVectorForm(const MethodContext& c) {
   const estimate::TwoSensorSomResult pair = ConstantPair(c);
   const bool full = c.observability.observable.full();
   estimate::GravityBatchOptions options = c.options.gravity_batch;
-  options.batch = c.options.batch;
-  options.batch.preparation = c.options.prep;
+  options.batch = BatchFor(c, false);
   options.batch.free_z = full;
   options.family = estimate::GravityFamily::kPrior;
   const std::size_t n = c.frames.size();
