@@ -298,13 +298,29 @@ void SolveBatch(const DataTerm& term, const BatchOptions& options, const std::ve
   }
   x.swap(choice.x);
   if (options.covariance) {
-    // (B5) at the result: the measured noise, else kappa (from the prepared noise's
-    // correlation whatever the smoothing) times the fit's residual variance.
+    // (B5) at the result: kappa (from the prepared noise's correlation whatever the smoothing)
+    // times the fit's residual variance; with a measured noise, (B6).
+    batch::DataModel model(term, options, w);
+    model.Evaluate(x);
+    std::vector<double> squares;
+    for (std::size_t k = 0; k < w.size(); ++k) {
+      if (w[k] > 0.0) squares.push_back(model.residuals()[k] * model.residuals()[k]);
+    }
+    const auto middle = squares.begin() + static_cast<std::ptrdiff_t>(squares.size() / 2);
+    std::nth_element(squares.begin(), middle, squares.end());
+    result.median_square_residual = squares.empty() ? 0.0 : *middle;
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
     if (!banded) banded = std::make_unique<batch::GaussNewton>(term, options, w, positive_frames);
     const double dof = positive_frames - best.correlated_trace;
-    const double scale = options.noise_variance > 0.0 ? options.noise_variance
-                         : dof > 0.0                  ? best.rss / dof * batch::LongRunRatio(noise)
-                                                      : std::numeric_limits<double>::quiet_NaN();
+    const double kappa = batch::LongRunRatio(noise);
+    const double fit = dof > 0.0 ? best.rss / dof * kappa : kNaN;
+    // (B6): the residual's level without the frames that dominate RSS, at least the noise.
+    constexpr double kChiSquare1Median = 0.45493642311957283;
+    const double robust = dof > 0.0 ? result.median_square_residual / kChiSquare1Median *
+                                          positive_frames / dof * kappa
+                                    : kNaN;
+    const double scale =
+        options.noise_variance > 0.0 ? std::max(options.noise_variance, robust) : fit;
     covariance_blocks = banded->InverseBlocks(best.lambda, x, scale);
   }
 }

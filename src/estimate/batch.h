@@ -74,7 +74,6 @@
 // frame's unknowns of
 //
 //   Cov(x) = s^2 H^-1,                                                   (B5)
-//   s^2 = BatchOptions::noise_variance when set (> 0), else
 //   s^2 = kappa sigma^2,  sigma^2 = RSS / (N - tr(A R)),  kappa = sum_{l = -L}^{L} rho[|l|],
 //
 // H the Gauss-Newton normal matrix (batch_gauss_newton.h (N1)) at the
@@ -83,19 +82,28 @@
 // prepared noise's correlation (batch_gcv.h (G3)) whatever the smoothing;
 // the blocks come from BandedLdlt's selected inverse, O(n b^2). With
 // independent frames (kappa = 1) this is Wahba's interval. s^2 is the long-run
-// variance of the prepared noise in a data row: what its average over many
-// correlation lengths keeps. For white sensor noise of variance s_w^2 low-passed
-// with unit gain at 0 Hz it is s_w^2 itself, whatever the cutoff (kappa sigma^2
-// = s_w^2 (sum_l h_l)^2, h the filter's impulse response): the sensors' noise,
-// measured from the raw record above the motion (prep/noise_level.h (W1); two
-// sensors: the sum of theirs), is what the pipeline passes. From the fit instead,
-// kappa (about fs / (2 f_c): 9.3 at 100 Hz and 6 Hz, 37 at 400 Hz) times the
-// residual variance: RSS also holds the preparation's misfit (the low-pass's
-// bias on the motion's own harmonics, the edges), which is no noise: on case 1
-// at 0.1 x the paper's noise and 50 Hz it made the standard deviations 0.10-0.12
-// mm where the errors were 0.01 mm. Either form is exact for the slow part of
-// r(t), which averages over many correlation lengths, and too large for what
-// the estimate follows faster. The ratio tr(A R) / tr A, the other average at
+// variance of the prepared residual: kappa is the long-run variance ratio of
+// low-passed noise, what its average over many correlation lengths keeps of
+// sigma^2 (about fs / (2 f_c): 9.3 at 100 Hz and 6 Hz, 37 at 400 Hz); for white
+// sensor noise of variance s_w^2 low-passed with unit gain at 0 Hz, kappa sigma^2
+// = s_w^2 (sum_l h_l)^2 = s_w^2 whatever the cutoff. It is exact for the slow
+// part of r(t), which averages over many correlation lengths, and too large for
+// what the estimate follows faster. RSS also holds misfit, which is no noise:
+// on quiet data the preparation's, mostly at the record's ends, where the
+// low-pass's edge leaves residuals of several 0.01 m/s^2 (case 1 at 0.1 x the
+// paper's noise and 50 Hz, one seed: prepared at 9 Hz, RSS / N was 18 times the
+// noise's per-row variance; at 6 Hz the median of w_k^2 e_k^2 over m_1 below was
+// 1.1 times it; the standard deviations 0.10-0.12 mm where the errors were 0.01
+// mm away from the ends); where the model cannot follow the STA (Table
+// 1's case 5hz), the model's, over the whole record, and that misfit is the
+// estimate's error. With the sensors' white noise measured from the raw record
+// (BatchOptions::noise_variance; prep/noise_level.h (W1)):
+//
+//   s^2 = max(s_w^2, kappa N / (N - tr(A R)) median_k(w_k^2 e_k^2) / m_1),           (B6)
+//
+// m_1 = 0.454936 the median of chi-square(1): the residual's level without the
+// few frames that dominate RSS, at least the noise (which the median of a short
+// or smooth fit can undershoot). The ratio tr(A R) / tr A, the other average at
 // hand, gave 0.32 at 400 Hz and 10 x noise (tr A = 3,071 of 10,049 frames there:
 // A follows the data far above the bandwidth, where R's spectrum is small).
 // The exact sandwich H^-1 (J_d^T R J_d + lambda^2 P^T P) H^-1 needs H^-1
@@ -193,9 +201,8 @@ struct BatchOptions {
   // (false: keep that solution).
   bool final_ceres_solve = true;
   bool covariance = true;  // compute (B5) (BatchResult::covariance)
-  // (B5)'s noise: the sensors' white-noise variance per data row, (m/s^2)^2, measured from
-  // the raw recording (prep/noise_level.h; two sensors: the sum of theirs). 0: from the fit,
-  // kappa RSS / (N - tr(A R)).
+  // The sensors' white-noise variance per data row, (m/s^2)^2, measured from the raw
+  // recording (prep/noise_level.h): (B5) then takes (B6)'s s^2. 0: (B5) from the fit.
   double noise_variance = 0.0;
 
   // Empty when valid for this sample rate, else a message naming the
@@ -236,6 +243,9 @@ struct BatchDiagnostics {
   // the estimated coordinates (X-Y, or all three with free_z), at the start;
   // free_z needs >= kObservabilityThreshold (estimate/observability.h).
   double shift_information_ratio = 0.0;
+  // The median over the frames of positive weight of w_k^2 e_k^2 at the result, (m/s^2)^2, of
+  // (B6); 0 unless BatchOptions::covariance.
+  double median_square_residual = 0.0;
   std::vector<BatchGridPoint> grid;  // every solve, in order (one for kFixed)
 };
 

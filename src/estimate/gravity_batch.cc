@@ -1174,12 +1174,9 @@ void FillResult(OrderChoice& choice, const std::vector<double>& rho, double comp
   const std::vector<double> row_rho = gravity::InterleavedCorrelation(rho, model.dimensions());
   const double degrees =
       gravity::ResidualDegrees(model, ldlt, row_rho, components, p.correlated_trace);
-  // The prepared noise's per-row variance: the measured noise's long-run variance over kappa
-  // (batch.h (B5)), else the fit's residual variance.
   const double kappa = batch::LongRunRatio(rho);
-  const double sigma2 = options.batch.noise_variance > 0.0 ? options.batch.noise_variance / kappa
-                        : degrees > 0.0                    ? best.solve.rss / degrees
-                                        : std::numeric_limits<double>::infinity();
+  const double sigma2 =
+      degrees > 0.0 ? best.solve.rss / degrees : std::numeric_limits<double>::infinity();
   const Eigen::MatrixXd cov = gravity::ThetaCovariance(best.solve, row_rho, sigma2);
   result.tilt_sd_rad = track.TiltSd(theta, cov);
   result.gyro_bias_sd_rad_s = track.BiasSd(cov);

@@ -70,9 +70,8 @@
 // tr(A R)) assumes tr(A R A) = tr(A R), far off when tr A is most of c N (0.6-0.7 x at the
 // bandwidths chosen here): it made the tilt's sd 1.56 x too small against the spread over
 // noise seeds in 3-D. On prepared recordings RSS also holds the preparation's misfit (case 1,
-// 6 s, 1 Hz: 90 % of it without any noise), so tilt_sd_rad is then larger than the spread;
-// with batch.noise_variance set (the sensors' measured noise, prep/noise_level.h), sigma^2 is
-// that over kappa below (the prepared noise's per-row variance) instead.
+// 6 s, 1 Hz: 90 % of it without any noise), so tilt_sd_rad is then larger than the spread
+// (batch.noise_variance, batch.h's (B6), is not used here).
 // tilt_sd_rad is gamma's standard deviation; tilt_poorly_determined when it exceeds
 // tilt_sd_limit_rad (1 deg by default: gravity misdirected by 1 deg errs by g sin 1 deg = 0.17
 // m/s^2, twenty times the accelerometer noise of the paper's sensor, which the series would then
@@ -88,9 +87,8 @@
 // the first term batch.h's (B5) with (GB5)'s sigma^2 (kappa the prepared noise's long-run
 // ratio, [H^-1]_kk from the banded selected inverse), the second the tilt's and the biases'
 // share through the profile's exact dx/dtheta (ProfileJacobian). The cross term between the two
-// is left out. sigma^2 as in (GB5): from the measured noise when batch.noise_variance is set
-// (kappa sigma^2 is then that variance), else from RSS, which counts the preparation's misfit
-// as noise, conservative on prepared recordings.
+// is left out. Like (B5) from the fit it counts the preparation's misfit in RSS as noise:
+// conservative on prepared recordings.
 //
 // What no method can do: a fixed world point seen from the sensor satisfies (GB1) as the
 // joint centre does, so r(t) + R_s(t)^T (d + v t) fits the data exactly as r(t) does

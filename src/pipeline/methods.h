@@ -185,10 +185,11 @@ struct EstimatorOptions {
   // shift that makes in the estimate is added to its covariance ("Intervals" above). 0 leaves
   // the share out; else in (1, 10].
   double interval_cutoff_scale = 1.5;
-  // The noise of the one-sensor batch methods' intervals (estimate/batch.h (B5)): false, from
-  // the fit's residual (which also holds the preparation's and the model's misfit); true, the
-  // accelerometer's white noise measured from the raw record (prep/noise_level.h), from the
-  // fit where it cannot be measured. Not yet the default: see BatchFor (methods/entries.h).
+  // The noise of the batch and batch_rigid intervals (estimate/batch.h): false, (B5) from the
+  // fit's residual (which also holds the preparation's and the model's misfit); true, (B6):
+  // the accelerometer's white noise measured from the raw record (prep/noise_level.h) or the
+  // residual's median level, whichever is larger ((B5) from the fit where the noise cannot be
+  // measured). Not the default: see BatchFor (methods/entries.h).
   bool interval_measured_noise = false;
 
   // "" when valid, else what is wrong.

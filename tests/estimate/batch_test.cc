@@ -21,6 +21,7 @@
 #include <Eigen/Dense>
 
 #include "batch_cases.h"
+#include "estimate/batch_gcv.h"
 #include "estimate/batch_model.h"  // KinematicAcceleration
 #include "estimate/two_sensor.h"
 #include "solver_comparison.h"
@@ -411,6 +412,43 @@ TEST(BatchTest, SameInputGivesBitIdenticalOutput) {
   }
   EXPECT_EQ(a.bandwidth_hz, b.bandwidth_hz);
   EXPECT_EQ(a.iterations, b.iterations);
+}
+
+// (B5) from the fit against (B6) with a measured noise: the same solve and normal matrix, so
+// every block scales by s^2 over the fit's kappa RSS / (N - tr(A R)); a noise above the
+// residual's robust level is taken as it is, one below it gives way to that level,
+// kappa N / (N - tr(A R)) median(w^2 e^2) / m_1.
+TEST(BatchTest, AMeasuredNoiseScalesTheCovarianceAsB6Says) {
+  const NoisyCase c = MakeNoisyCase("4", 8.0, 3);
+  const BatchOptions fit_options;
+  const BatchResult fit = RunBatch(c.prepared, c.frames, c.start, c.g, fit_options);
+  const auto chosen = std::find_if(fit.grid.begin(), fit.grid.end(), [&](const BatchGridPoint& p) {
+    return p.bandwidth_hz == fit.bandwidth_hz;
+  });
+  ASSERT_NE(chosen, fit.grid.end());
+  const double n = static_cast<double>(c.frames.size());
+  const double kappa = batch::LongRunRatio(
+      batch::NoiseCorrelation(fit_options.preparation, c.prepared.sample_rate_hz));
+  const double dof = n - fit.correlated_trace;
+  const double s2_fit = chosen->rss / dof * kappa;
+  const double robust = kappa * n / dof * fit.median_square_residual / 0.45493642311957283;
+  ASSERT_GT(fit.median_square_residual, 0.0);
+  EXPECT_LT(robust, s2_fit);  // the record's ends dominate RSS
+  for (const double noise : {10.0 * robust, 0.1 * robust}) {
+    BatchOptions options;
+    options.noise_variance = noise;
+    const BatchResult measured = RunBatch(c.prepared, c.frames, c.start, c.g, options);
+    const double ratio = std::max(noise, robust) / s2_fit;
+    ASSERT_EQ(measured.covariance.size(), fit.covariance.size());
+    for (std::size_t k = 0; k < fit.covariance.size(); ++k) {
+      EXPECT_LT((measured.covariance[k] - ratio * fit.covariance[k]).norm(),
+                1e-9 * ratio * fit.covariance[k].norm())
+          << "frame " << k << ", noise " << noise;
+    }
+  }
+  BatchOptions bad;
+  bad.noise_variance = -1.0;
+  EXPECT_NE(bad.Validate(100.0).find("noise variance must be finite and >= 0"), std::string::npos);
 }
 
 // --- (f) 3-D mode (free_z) ------------------------------------------------------

@@ -108,10 +108,12 @@ TEST(StatedUncertaintyTest, BatchsIntervalsAtLowNoiseWithTheMeasuredNoise) {
   // 0.4). With EstimatorOptions::interval_measured_noise the noise must be the simulation's:
   // unbiased (the mean ratio within 5 %) and each seed's within 25 % (the median estimator's
   // sd is about 2.33 / sqrt(n) per axis for n independent samples, 7 % at n = 1,257; the band's
-  // samples are correlated, so more); and the intervals are then no longer several times too
-  // wide: z_rms above 0.5, coverage at least 0.9 (the preparation's share covers the low-pass's
-  // bias and the ends). Measured: from the fit coverage 1.000, z_rms 0.18; measured noise
-  // coverage 0.989, z_rms 0.85, the noise's mean ratio 1.013, the worst seed 11.5 % off.
+  // samples are correlated, so more); and (B6) takes the residual's median level, which the
+  // ends do not reach, at least that noise: the intervals are then no longer several times too
+  // wide, z_rms above 0.4 and below 1.3, coverage at least 0.9 (the preparation's share covers
+  // the low-pass's bias and the ends). Measured: from the fit coverage 1.000, z_rms 0.19; with
+  // the measured noise coverage 0.996, z_rms 0.58 (0.85 with the noise alone, which fails case
+  // 5hz, below); the noise's mean ratio 1.013, the worst seed 11.5 % off.
   sim::SimulationParams simulation = sim::PaperCase("1");
   simulation.sample_rate_hz = 50.0;
   simulation.noise.acc_sigma_m_s2 *= 0.1;
@@ -145,9 +147,36 @@ TEST(StatedUncertaintyTest, BatchsIntervalsAtLowNoiseWithTheMeasuredNoise) {
       continue;
     }
     EXPECT_GE(coverage, 0.9);
-    EXPECT_GT(std::sqrt(z2), 0.5);
+    EXPECT_GT(std::sqrt(z2), 0.4);
     EXPECT_LT(std::sqrt(z2), 1.3);
   }
+}
+
+TEST(StatedUncertaintyTest, BatchsIntervalsWithTheMeasuredNoiseStillCoverWhatTheModelMisses) {
+  // Table 1's case 5hz (STA at 5 Hz, faster than batch's chosen bandwidth follows) at the
+  // paper's settings, 10 seeds: batch errs by about 3.7 mm, and only the residual shows it,
+  // over the whole record. With the measured noise, (B6)'s median level keeps that misfit:
+  // the derivation predicts the fit's intervals (coverage 0.94, z_rms 0.94 on Table 1's seed),
+  // and coverage at least 0.85 with z_rms below 1.3 is asserted. Counting the measured noise
+  // alone made it coverage 0.002 and z_rms 12.4 there. Measured: coverage 0.999, z_rms 0.80.
+  const sim::SimulationParams simulation = sim::PaperCase("5hz");
+  EstimatorOptions options;
+  options.methods = {Method::kBatch};
+  options.interval_measured_noise = true;
+  const int seeds = 10;
+  double coverage = 0.0, z2 = 0.0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const CaseResult result =
+        RunSimulatedCase(simulation, options, static_cast<std::uint64_t>(seed));
+    ASSERT_TRUE(std::isfinite(result.estimates.noise.variance)) << result.estimates.noise.reason;
+    const score::IntervalScore& s = result.scores.Get(Method::kBatch).intervals.value();
+    coverage += s.coverage95 / seeds;
+    z2 += s.z_rms * s.z_rms / seeds;
+  }
+  std::printf("batch, case 5hz, measured noise: coverage %.3f, z_rms %.3f\n", coverage,
+              std::sqrt(z2));
+  EXPECT_GE(coverage, 0.85);
+  EXPECT_LT(std::sqrt(z2), 1.3);
 }
 
 // Two-sensor SOM on the rigid double pendulum (sim/double_pendulum.h) with the paper's noise

@@ -20,13 +20,16 @@ void AddPreparationShare(const Series3& moved, const Series3& r, CovarianceSerie
 // measured); otherwise from the fit. The two-sensor batches take theirs from the fit: at the
 // 6 Hz default the low-pass biases their vectors by millimetres (issue 17), more than the
 // preparation's share shows, and only the fit's residual, which holds that misfit, covered it
-// (case 4 at 6 Hz, measured noise: coverage 0.19 and z_rms 4.3 on the distal vector; from the
-// fit, at least 0.90). Why the measured noise is not the default for one sensor either: where
-// the model cannot follow the STA (Table 1's case 5hz) the residual's misfit is what shows the
-// estimate's bias (batch, from the fit: coverage 0.94, z_rms 0.94; measured: 0.002 and 12.4),
-// while where it can, on quiet data, the misfit is the preparation's and the fit's intervals
-// are several times too wide (case 1, 50 Hz, 0.1 x noise: z_rms 0.18 from the fit, 0.85
-// measured). The interval that knows which misfit is which is issue 16's open part.
+// (case 4 at 6 Hz, with the measured noise alone: coverage 0.19 and z_rms 4.3 on the distal
+// vector; from the fit, at least 0.90); (B6) is not tried on them yet, nor on the gravity
+// batches, which take their noise from the fit. For batch and batch_rigid, why the measured
+// noise alone would not do, and what (B6) makes of it: where the model cannot follow the STA
+// (Table 1's case 5hz) the residual's misfit is what shows the estimate's bias (from the fit:
+// coverage 0.94, z_rms 0.94; the noise alone: 0.002 and 12.4; (B6) keeps the misfit: 0.999 and
+// 0.80 over 10 seeds), while on quiet data the misfit is the low-pass's edge and the fit's
+// intervals are several times too wide (case 1, 50 Hz, 0.1 x noise: z_rms 0.19 from the fit,
+// 0.85 with the noise alone, 0.58 with (B6)). Over the sensitivity grid neither way meets issue
+// 16's calibration target yet (reports/sensitivity/README.md, "Stated uncertainty").
 estimate::BatchOptions BatchFor(const MethodContext& c, bool measured_noise);
 // The options of the share's solve for a batch method: the same model at the bandwidth it
 // chose, Gauss-Newton only, no covariance; for a gravity batch also at the prior order it chose.

@@ -68,7 +68,7 @@ MethodRun RunRigidBatch(const MethodContext& c) { return RunBatchModel(c, false)
 // magnitude in 3-D.
 MethodRun RunGravityBatchEntry(const MethodContext& c) {
   estimate::GravityBatchOptions options = c.options.gravity_batch;
-  options.batch = BatchFor(c, true);
+  options.batch = BatchFor(c, false);
   options.batch.free_z = Full(c);
   estimate::GravityBatchResult result = estimate::RunGravityBatch(
       c.prepared, c.frames, c.Need(Method::kSfo).r, c.gravity_m_s2, options, c.frame_weights);
