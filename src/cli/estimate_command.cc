@@ -252,8 +252,9 @@ Command RegisterEstimate(CLI::App& app, GlobalOptions& global) {
       ->check(ZeroOrNumberIn(1.0, 10.0))
       ->capture_default_str();
   sub->add_flag("--interval-measured-noise", options->interval_measured_noise,
-                "the batch methods' intervals count the accelerometer's white noise measured "
-                "from the record (suitability.csv), not the fit's residual");
+                "batch's and batch_rigid's intervals count the accelerometer's white noise "
+                "measured from the record (suitability.csv) and the misfit the residual still "
+                "holds when prepared at the raised cutoff, not the whole residual");
   sub->add_option("--max-half-width-mm", options->max_half_width_mm,
                   "warn (and say in suitability.csv) when a method's 95 % half-width on an axis "
                   "exceeds this: the data do not decide that axis")

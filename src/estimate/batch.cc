@@ -297,9 +297,8 @@ void SolveBatch(const DataTerm& term, const BatchOptions& options, const std::ve
     result.termination = choice.best.termination;
   }
   x.swap(choice.x);
-  if (options.covariance) {
-    // (B5) at the result: kappa (from the prepared noise's correlation whatever the smoothing)
-    // times the fit's residual variance; with a measured noise, (B6).
+  {
+    // BatchDiagnostics::median_square_residual, at the result.
     batch::DataModel model(term, options, w);
     model.Evaluate(x);
     std::vector<double> squares;
@@ -309,18 +308,19 @@ void SolveBatch(const DataTerm& term, const BatchOptions& options, const std::ve
     const auto middle = squares.begin() + static_cast<std::ptrdiff_t>(squares.size() / 2);
     std::nth_element(squares.begin(), middle, squares.end());
     result.median_square_residual = squares.empty() ? 0.0 : *middle;
-    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  }
+  if (options.covariance) {
+    // (B5) at the result: the measured noise, else kappa (from the prepared noise's
+    // correlation whatever the smoothing) times the fit's residual variance.
     if (!banded) banded = std::make_unique<batch::GaussNewton>(term, options, w, positive_frames);
     const double dof = positive_frames - best.correlated_trace;
-    const double kappa = batch::LongRunRatio(noise);
-    const double fit = dof > 0.0 ? best.rss / dof * kappa : kNaN;
-    // (B6): the residual's level without the frames that dominate RSS, at least the noise.
-    constexpr double kChiSquare1Median = 0.45493642311957283;
-    const double robust = dof > 0.0 ? result.median_square_residual / kChiSquare1Median *
-                                          positive_frames / dof * kappa
-                                    : kNaN;
     const double scale =
-        options.noise_variance > 0.0 ? std::max(options.noise_variance, robust) : fit;
+        options.noise_variance > 0.0
+            ? options.noise_variance *
+                  batch::SmoothedNoiseRatio(options.preparation, term.sample_rate_hz,
+                                            best.bandwidth_hz, options.prior_order)
+        : dof > 0.0 ? best.rss / dof * batch::LongRunRatio(noise)
+                    : std::numeric_limits<double>::quiet_NaN();
     covariance_blocks = banded->InverseBlocks(best.lambda, x, scale);
   }
 }
@@ -360,6 +360,21 @@ std::vector<double> EstimateSeries(const DataTerm& term, const BatchOptions& opt
 }
 
 }  // namespace
+
+double NoiseWithModelMisfit(double noise_variance, const BatchDiagnostics& raised, double frames,
+                            double kappa, double raised_kappa) {
+  if (!(noise_variance > 0.0 && kappa > 0.0 && raised_kappa > 0.0 && frames > 0.0)) {
+    std::ostringstream out;
+    out << "NoiseWithModelMisfit: noise variance " << noise_variance << ", frames " << frames
+        << " and ratios " << kappa << ", " << raised_kappa << " must be positive";
+    throw std::invalid_argument(out.str());
+  }
+  constexpr double kChiSquare1Median = 0.45493642311957283;
+  const double dof = frames - raised.correlated_trace;
+  if (!(dof > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  const double level = raised.median_square_residual / kChiSquare1Median * frames / dof;
+  return noise_variance + kappa * std::max(0.0, level - noise_variance / raised_kappa);
+}
 
 BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>& frames,
                      const Series3& initial, double gravity_m_s2, const BatchOptions& options,

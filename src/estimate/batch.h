@@ -96,14 +96,22 @@
 // 1.1 times it; the standard deviations 0.10-0.12 mm where the errors were 0.01
 // mm away from the ends); where the model cannot follow the STA (Table
 // 1's case 5hz), the model's, over the whole record, and that misfit is the
-// estimate's error. With the sensors' white noise measured from the raw record
-// (BatchOptions::noise_variance; prep/noise_level.h (W1)):
+// estimate's error. With the sensors' white noise s_w^2 measured from the raw
+// record (BatchOptions::noise_variance; prep/noise_level.h (W1)), s^2 = s_w^2 times
+// (B7)'s ratio (batch_gcv.h: what of the long-run variance reaches an estimate
+// that follows the data up to the bandwidth chosen; 0.998 at 1 Hz, 0.58 at 8 Hz,
+// 100 Hz and the 6 Hz cutoff), and the model's misfit is told from the preparation's by preparing
+// again with the cutoff raised (as the pipeline's preparation's share does: the low-pass's own
+// misfit falls steeply with the cutoff, the model's stays) and solving there at the
+// bandwidth chosen; from that solve's median of w_k^2 e_k^2 and tr A',
 //
-//   s^2 = max(s_w^2, kappa N / (N - tr(A R)) median_k(w_k^2 e_k^2) / m_1),           (B6)
+//   s^2 = s_w^2 + kappa max(0, N / (N - tr A') median_k(w_k^2 e_k^2) / m_1 - s_w^2 / kappa'), (B6)
 //
-// m_1 = 0.454936 the median of chi-square(1): the residual's level without the
-// few frames that dominate RSS, at least the noise (which the median of a short
-// or smooth fit can undershoot). The ratio tr(A R) / tr A, the other average at
+// m_1 = 0.454936 the median of chi-square(1), kappa' the long-run ratio at the
+// raised cutoff (s_w^2 / kappa' the noise's per-row variance there): what the
+// residual holds beyond the noise in most frames (the median leaves out the ends,
+// where the low-pass's edge persists), counted as (B5) from the fit counts it
+// (NoiseWithModelMisfit). The ratio tr(A R) / tr A, the other average at
 // hand, gave 0.32 at 400 Hz and 10 x noise (tr A = 3,071 of 10,049 frames there:
 // A follows the data far above the bandwidth, where R's spectrum is small).
 // The exact sandwich H^-1 (J_d^T R J_d + lambda^2 P^T P) H^-1 needs H^-1
@@ -202,7 +210,7 @@ struct BatchOptions {
   bool final_ceres_solve = true;
   bool covariance = true;  // compute (B5) (BatchResult::covariance)
   // The sensors' white-noise variance per data row, (m/s^2)^2, measured from the raw
-  // recording (prep/noise_level.h): (B5) then takes (B6)'s s^2. 0: (B5) from the fit.
+  // recording (prep/noise_level.h): (B5)'s s^2 (and (B6)'s s_w^2). 0: (B5) from the fit.
   double noise_variance = 0.0;
 
   // Empty when valid for this sample rate, else a message naming the
@@ -243,8 +251,8 @@ struct BatchDiagnostics {
   // the estimated coordinates (X-Y, or all three with free_z), at the start;
   // free_z needs >= kObservabilityThreshold (estimate/observability.h).
   double shift_information_ratio = 0.0;
-  // The median over the frames of positive weight of w_k^2 e_k^2 at the result, (m/s^2)^2, of
-  // (B6); 0 unless BatchOptions::covariance.
+  // The median over the frames of positive weight of w_k^2 e_k^2 at the result, (m/s^2)^2
+  // ((B6)).
   double median_square_residual = 0.0;
   std::vector<BatchGridPoint> grid;  // every solve, in order (one for kFixed)
 };
@@ -255,6 +263,14 @@ struct BatchResult : BatchDiagnostics {
   // BatchOptions::covariance.
   CovarianceSeries covariance;
 };
+
+// (B6): s^2 from the measured noise (> 0), `raised` (a solve of the data prepared with the
+// cutoff raised, at the bandwidth chosen: its median_square_residual and correlated_trace,
+// tr A for a stated bandwidth), the frames of positive weight and the long-run ratios
+// (batch_gcv.h LongRunRatio) at the cutoff and at the raised one; NaN when tr A' >= frames.
+// Throws std::invalid_argument for a non-positive noise, frame count or ratio.
+double NoiseWithModelMisfit(double noise_variance, const BatchDiagnostics& raised, double frames,
+                            double kappa, double raised_kappa);
 
 // frames and prepared describe the same samples; initial is the start series
 // (e.g. the post-filtered SFO), one vector per frame, finite wherever the

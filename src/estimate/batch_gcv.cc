@@ -229,6 +229,20 @@ std::vector<double> NoiseCorrelation(const prep::PrepOptions& preparation, doubl
   return rho;
 }
 
+double SmoothedNoiseRatio(const prep::PrepOptions& preparation, double fs, double bandwidth_hz,
+                          int prior_order) {
+  const prep::SosFilter low_pass =
+      prep::SosFilter::ButterworthLowPass(preparation.filter_order, preparation.cutoff_hz, fs);
+  double coloured = 0.0, white = 0.0;
+  for (int i = 0; i < kFrequencies; ++i) {
+    const double f = (i + 0.5) * (fs / 2.0) / kFrequencies;
+    const double s = 1.0 / (1.0 + std::pow(f / bandwidth_hz, 2 * prior_order));
+    coloured += s * std::pow(low_pass.Magnitude(f), 4);
+    white += s;
+  }
+  return coloured / white;
+}
+
 double LongRunRatio(const std::vector<double>& rho) {
   double kappa = -1.0;
   for (const double r : rho) kappa += 2.0 * r;

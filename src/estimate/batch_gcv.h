@@ -88,6 +88,20 @@ InfluenceTraces TracesFromFactor(const BandedLdlt& ldlt, const DataRows& data,
 // (G3): rho[0] = 1, rho[l] at lag l samples.
 std::vector<double> NoiseCorrelation(const prep::PrepOptions& preparation, double fs);
 
+// (B7): what of the prepared noise's long-run variance reaches an estimate that follows the
+// data up to about bandwidth_hz, under (B1)'s prior of order m: with S(f) = 1 / (1 + (f / b)^(2
+// m)) the smoother's response at a frame of median stiffness (batch.h: lambda is set so that
+// prior and data weigh alike at b) and P(f) = |H(f)|^4 the prepared noise's spectrum over its
+// value at 0 Hz (H the preparation's low-pass),
+//
+//   ratio = int_0^{fs/2} S P df / int_0^{fs/2} S df,                          (B7)
+//
+// the posterior's int S for noise of that spectrum over its int S for white noise of the same
+// long-run variance: about 1 for b well below the cutoff, falling towards the cutoff over b
+// above it. By quadrature on 4,096 points.
+double SmoothedNoiseRatio(const prep::PrepOptions& preparation, double fs, double bandwidth_hz,
+                          int prior_order);
+
 // (B5)'s kappa = sum_{l = -L}^{L} rho[|l|]: the long-run variance of noise correlated as rho
 // over its per-sample variance.
 double LongRunRatio(const std::vector<double>& rho);

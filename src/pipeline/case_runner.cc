@@ -48,14 +48,6 @@ struct SensorView {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // R: turned frame -> sensor frame
 };
 
-// The cutoff of SensorView::check: options' times the scale, at most 0.45 fs; 0 when the
-// share is off or that is no higher than the cutoff itself.
-double CheckCutoff(const EstimatorOptions& options, double sample_rate_hz) {
-  const double cutoff =
-      std::min(options.interval_cutoff_scale * options.prep.cutoff_hz, 0.45 * sample_rate_hz);
-  return cutoff > options.prep.cutoff_hz ? cutoff : 0.0;
-}
-
 // check: prepare SensorView::check too.
 SensorView ViewSensor(const Recording& recording, const EstimatorOptions& options, bool check) {
   SensorView view;
@@ -63,7 +55,8 @@ SensorView ViewSensor(const Recording& recording, const EstimatorOptions& option
   view.frames = estimate::MakeFrames(view.prepared);
   view.observability = estimate::ResolveObservability(options.observability, view.frames);
   view.noise = prep::MeasureWhiteNoise(recording.acc, recording.sample_rate_hz, options.prep);
-  if (const double cutoff = CheckCutoff(options, recording.sample_rate_hz); check && cutoff > 0.0) {
+  if (const double cutoff = CheckCutoffHz(options, recording.sample_rate_hz);
+      check && cutoff > 0.0) {
     prep::PrepOptions raised = options.prep;
     raised.cutoff_hz = cutoff;
     view.check = prep::Prepare(recording, raised);

@@ -90,7 +90,7 @@ struct Estimates {
   // With a second sensor: the same for it (its two-sensor vectors).
   std::optional<estimate::Observability> proximal_observability;
   // The accelerometers' white noise, measured from the raw records (prep/noise_level.h):
-  // what the batch methods' intervals count as noise (methods.h, "Intervals").
+  // what batch's intervals count with EstimatorOptions::interval_measured_noise.
   prep::NoiseLevel noise;
   std::optional<prep::NoiseLevel> proximal_noise;  // with a second sensor
   FrameScreen screen;

@@ -218,4 +218,10 @@ std::string EstimatorOptions::Validate(double sample_rate_hz) const {
   return post.Validate(sample_rate_hz);
 }
 
+double CheckCutoffHz(const EstimatorOptions& options, double sample_rate_hz) {
+  const double cutoff =
+      std::min(options.interval_cutoff_scale * options.prep.cutoff_hz, 0.45 * sample_rate_hz);
+  return cutoff > options.prep.cutoff_hz ? cutoff : 0.0;
+}
+
 }  // namespace jcsweep::pipeline

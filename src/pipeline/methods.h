@@ -186,10 +186,11 @@ struct EstimatorOptions {
   // the share out; else in (1, 10].
   double interval_cutoff_scale = 1.5;
   // The noise of the batch and batch_rigid intervals (estimate/batch.h): false, (B5) from the
-  // fit's residual (which also holds the preparation's and the model's misfit); true, (B6):
-  // the accelerometer's white noise measured from the raw record (prep/noise_level.h) or the
-  // residual's median level, whichever is larger ((B5) from the fit where the noise cannot be
-  // measured). Not the default: see BatchFor (methods/entries.h).
+  // fit's residual (which also holds the preparation's and the model's misfit); true: the
+  // accelerometer's white noise measured from the raw record (prep/noise_level.h), (B7), plus
+  // (B6), the misfit the residual still holds in most frames at the raised cutoff of the
+  // preparation's share ((B5) from the fit where the noise cannot be measured or the share is
+  // off). Not the default: see BatchFor (methods/entries.h).
   bool interval_measured_noise = false;
 
   // "" when valid, else what is wrong.
@@ -336,6 +337,11 @@ std::vector<Method> SelectMethods(std::string_view comma_separated);
 // items). "" for none.
 std::string MethodNames(const std::vector<Method>& methods, std::string_view separator = ",",
                         std::string_view quote = "");
+
+// The raised cutoff of the preparation's share (MethodContext::check_prepared): the cutoff
+// times EstimatorOptions::interval_cutoff_scale, at most 0.45 fs; 0 when the share is off or
+// that is no higher than the cutoff itself.
+double CheckCutoffHz(const EstimatorOptions& options, double sample_rate_hz);
 
 // The run of `method` in `runs`, or null.
 const MethodRun* FindRun(const std::vector<MethodRun>& runs, Method method);

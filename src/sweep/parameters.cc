@@ -279,8 +279,8 @@ std::vector<Param> LaterScreeningParams() {
        [](const V& v, B& b) { b.spec.options.interval_cutoff_scale = D(v); },
        CutoffScale},
       {{"interval_measured_noise", ParamType::kBool, "",
-        "the one-sensor batch methods' intervals count the accelerometer's measured white "
-        "noise, not the fit's residual"},
+        "batch's and batch_rigid's intervals count the accelerometer's measured white noise and "
+        "the misfit left at the raised cutoff, not the whole residual"},
        [](const B& b) { return V{b.spec.options.interval_measured_noise}; },
        [](const V& v, B& b) { b.spec.options.interval_measured_noise = std::get<bool>(v); },
        AnyValue},

@@ -214,6 +214,44 @@ TEST(BatchNoiseCorrelationTest, MatchesTheAutocorrelationOfFilteredWhiteNoise) {
   EXPECT_GT(rho[3], 0.5);
 }
 
+TEST(BatchNoiseCorrelationTest, TheSmoothedRatioB7IsItsCorrelationsTransformAgainstTheSmoother) {
+  // (B7) in the time domain: the prepared noise's spectrum over its value at 0 Hz is
+  // sum_l rho[|l|] cos(2 pi f l / fs) / kappa, so int S P = sum_l rho[|l|] int S cos(...) /
+  // kappa, from (G3)'s rho (tested above against filtered noise) instead of the filter's
+  // magnitude. rho is cut where it falls below 1e-3: agreement to 5e-3. And its limits: 1 for
+  // a bandwidth far below the cutoff, falling as the bandwidth passes it.
+  const prep::PrepOptions preparation;
+  for (const double fs : {50.0, 100.0, 400.0}) {
+    const std::vector<double> rho = batch::NoiseCorrelation(preparation, fs);
+    const double kappa = batch::LongRunRatio(rho);
+    double previous = 1.0;
+    for (const double b : {0.25, 1.0, 2.0, 4.0, 8.0, 16.0}) {
+      for (const int m : {1, 2}) {
+        const int points = 20000;
+        double coloured = 0.0, white = 0.0;
+        for (int i = 0; i < points; ++i) {
+          const double f = (i + 0.5) * (fs / 2.0) / points;
+          const double smoother = 1.0 / (1.0 + std::pow(f / b, 2 * m));
+          double spectrum = rho[0];
+          for (std::size_t l = 1; l < rho.size(); ++l) {
+            spectrum += 2.0 * rho[l] * std::cos(2.0 * std::numbers::pi * f * l / fs);
+          }
+          coloured += smoother * spectrum / kappa;
+          white += smoother;
+        }
+        const double ratio = batch::SmoothedNoiseRatio(preparation, fs, b, m);
+        EXPECT_NEAR(ratio, coloured / white, 5e-3) << fs << " Hz, b " << b << ", m " << m;
+        if (m == 2) {
+          EXPECT_LE(ratio, previous + 1e-12) << fs << " Hz, b " << b;
+          previous = ratio;
+        }
+      }
+    }
+    EXPECT_GT(batch::SmoothedNoiseRatio(preparation, fs, 0.05, 2), 0.999);
+    EXPECT_LT(batch::SmoothedNoiseRatio(preparation, fs, 16.0, 2), 0.6);
+  }
+}
+
 TEST(BatchGcvTest, IsTheCriterionB2) {
   // V = (RSS / N) / (1 - tr / N)^2, and +inf once tr(A R) reaches N.
   EXPECT_DOUBLE_EQ(batch::Gcv(2.0, 25.0, 100.0), (2.0 / 100.0) / (0.75 * 0.75));

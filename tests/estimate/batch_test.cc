@@ -414,11 +414,9 @@ TEST(BatchTest, SameInputGivesBitIdenticalOutput) {
   EXPECT_EQ(a.iterations, b.iterations);
 }
 
-// (B5) from the fit against (B6) with a measured noise: the same solve and normal matrix, so
-// every block scales by s^2 over the fit's kappa RSS / (N - tr(A R)); a noise above the
-// residual's robust level is taken as it is, one below it gives way to that level,
-// kappa N / (N - tr(A R)) median(w^2 e^2) / m_1.
-TEST(BatchTest, AMeasuredNoiseScalesTheCovarianceAsB6Says) {
+// (B5) from the fit against (B5) with a measured noise: the same solve and normal matrix, so
+// every block scales by s_w^2 times (B7)'s ratio over the fit's kappa RSS / (N - tr(A R)).
+TEST(BatchTest, AMeasuredNoiseScalesTheCovarianceByB7sRatio) {
   const NoisyCase c = MakeNoisyCase("4", 8.0, 3);
   const BatchOptions fit_options;
   const BatchResult fit = RunBatch(c.prepared, c.frames, c.start, c.g, fit_options);
@@ -426,29 +424,51 @@ TEST(BatchTest, AMeasuredNoiseScalesTheCovarianceAsB6Says) {
     return p.bandwidth_hz == fit.bandwidth_hz;
   });
   ASSERT_NE(chosen, fit.grid.end());
+  const double fs = c.prepared.sample_rate_hz;
   const double n = static_cast<double>(c.frames.size());
-  const double kappa = batch::LongRunRatio(
-      batch::NoiseCorrelation(fit_options.preparation, c.prepared.sample_rate_hz));
-  const double dof = n - fit.correlated_trace;
-  const double s2_fit = chosen->rss / dof * kappa;
-  const double robust = kappa * n / dof * fit.median_square_residual / 0.45493642311957283;
-  ASSERT_GT(fit.median_square_residual, 0.0);
-  EXPECT_LT(robust, s2_fit);  // the record's ends dominate RSS
-  for (const double noise : {10.0 * robust, 0.1 * robust}) {
-    BatchOptions options;
-    options.noise_variance = noise;
-    const BatchResult measured = RunBatch(c.prepared, c.frames, c.start, c.g, options);
-    const double ratio = std::max(noise, robust) / s2_fit;
-    ASSERT_EQ(measured.covariance.size(), fit.covariance.size());
-    for (std::size_t k = 0; k < fit.covariance.size(); ++k) {
-      EXPECT_LT((measured.covariance[k] - ratio * fit.covariance[k]).norm(),
-                1e-9 * ratio * fit.covariance[k].norm())
-          << "frame " << k << ", noise " << noise;
-    }
+  const double kappa = batch::LongRunRatio(batch::NoiseCorrelation(fit_options.preparation, fs));
+  const double s2_fit = chosen->rss / (n - fit.correlated_trace) * kappa;
+  const double ratio = batch::SmoothedNoiseRatio(fit_options.preparation, fs, fit.bandwidth_hz,
+                                                 fit_options.prior_order);
+  BatchOptions options;
+  options.noise_variance = 0.01 * s2_fit;
+  const BatchResult measured = RunBatch(c.prepared, c.frames, c.start, c.g, options);
+  const double scale = options.noise_variance * ratio / s2_fit;
+  ASSERT_EQ(measured.covariance.size(), fit.covariance.size());
+  for (std::size_t k = 0; k < fit.covariance.size(); ++k) {
+    EXPECT_LT((measured.covariance[k] - scale * fit.covariance[k]).norm(),
+              1e-9 * scale * fit.covariance[k].norm())
+        << "frame " << k;
   }
+  EXPECT_GT(fit.median_square_residual, 0.0);
+  EXPECT_EQ(measured.median_square_residual, fit.median_square_residual);
   BatchOptions bad;
   bad.noise_variance = -1.0;
   EXPECT_NE(bad.Validate(100.0).find("noise variance must be finite and >= 0"), std::string::npos);
+}
+
+// (B6) on stated figures: a raised solve whose median level is the noise's per-row variance
+// adds nothing; beyond it, kappa times the excess; the median's level is m_1 times a
+// chi-square(1) variable's, and N / (N - tr A') undoes the fit's share.
+TEST(BatchTest, B6AddsOnlyTheMisfitBeyondTheNoise) {
+  constexpr double kM1 = 0.45493642311957283;
+  const double noise = 1e-4, kappa = 9.0, raised_kappa = 6.0, frames = 1000.0;
+  BatchDiagnostics raised;
+  raised.correlated_trace = 200.0;
+  const double dof_share = (frames - raised.correlated_trace) / frames;
+  raised.median_square_residual = noise / raised_kappa * kM1 * dof_share;
+  EXPECT_NEAR(NoiseWithModelMisfit(noise, raised, frames, kappa, raised_kappa), noise, 1e-15);
+  raised.median_square_residual *= 0.5;  // below the noise: never less than the noise
+  EXPECT_EQ(NoiseWithModelMisfit(noise, raised, frames, kappa, raised_kappa), noise);
+  const double misfit = 3e-4;  // per row, beyond the noise
+  raised.median_square_residual = (noise / raised_kappa + misfit) * kM1 * dof_share;
+  EXPECT_NEAR(NoiseWithModelMisfit(noise, raised, frames, kappa, raised_kappa),
+              noise + kappa * misfit, 1e-12);
+  raised.correlated_trace = frames;
+  EXPECT_TRUE(std::isnan(NoiseWithModelMisfit(noise, raised, frames, kappa, raised_kappa)));
+  EXPECT_THROW(NoiseWithModelMisfit(0.0, raised, frames, kappa, raised_kappa),
+               std::invalid_argument);
+  EXPECT_THROW(NoiseWithModelMisfit(noise, raised, frames, kappa, -1.0), std::invalid_argument);
 }
 
 // --- (f) 3-D mode (free_z) ------------------------------------------------------

@@ -108,12 +108,13 @@ TEST(StatedUncertaintyTest, BatchsIntervalsAtLowNoiseWithTheMeasuredNoise) {
   // 0.4). With EstimatorOptions::interval_measured_noise the noise must be the simulation's:
   // unbiased (the mean ratio within 5 %) and each seed's within 25 % (the median estimator's
   // sd is about 2.33 / sqrt(n) per axis for n independent samples, 7 % at n = 1,257; the band's
-  // samples are correlated, so more); and (B6) takes the residual's median level, which the
-  // ends do not reach, at least that noise: the intervals are then no longer several times too
-  // wide, z_rms above 0.4 and below 1.3, coverage at least 0.9 (the preparation's share covers
-  // the low-pass's bias and the ends). Measured: from the fit coverage 1.000, z_rms 0.19; with
-  // the measured noise coverage 0.996, z_rms 0.58 (0.85 with the noise alone, which fails case
-  // 5hz, below); the noise's mean ratio 1.013, the worst seed 11.5 % off.
+  // samples are correlated, so more); and (B6) adds only what the residual holds beyond that
+  // noise in most frames when the data are prepared at 9 Hz, where the low-pass's own misfit
+  // is gone: nothing here. The intervals are then no longer several times too wide: z_rms
+  // above 0.4 and below 1.3, coverage at least 0.9 (the preparation's share covers the
+  // low-pass's bias and the ends). Measured: from the fit coverage 1.000, z_rms 0.19; with the
+  // measured noise coverage 0.989, z_rms 0.85; the noise's mean ratio 1.013, the worst seed
+  // 11.5 % off.
   sim::SimulationParams simulation = sim::PaperCase("1");
   simulation.sample_rate_hz = 50.0;
   simulation.noise.acc_sigma_m_s2 *= 0.1;
@@ -155,10 +156,11 @@ TEST(StatedUncertaintyTest, BatchsIntervalsAtLowNoiseWithTheMeasuredNoise) {
 TEST(StatedUncertaintyTest, BatchsIntervalsWithTheMeasuredNoiseStillCoverWhatTheModelMisses) {
   // Table 1's case 5hz (STA at 5 Hz, faster than batch's chosen bandwidth follows) at the
   // paper's settings, 10 seeds: batch errs by about 3.7 mm, and only the residual shows it,
-  // over the whole record. With the measured noise, (B6)'s median level keeps that misfit:
-  // the derivation predicts the fit's intervals (coverage 0.94, z_rms 0.94 on Table 1's seed),
-  // and coverage at least 0.85 with z_rms below 1.3 is asserted. Counting the measured noise
-  // alone made it coverage 0.002 and z_rms 12.4 there. Measured: coverage 0.999, z_rms 0.80.
+  // over the whole record, and at 9 Hz as at 6 Hz. With the measured noise, (B6) keeps that
+  // misfit: the derivation predicts about the fit's intervals (coverage 0.94, z_rms 0.94 on
+  // Table 1's seed), and coverage at least 0.85 with z_rms below 1.3 is asserted. Counting the
+  // measured noise alone made it coverage 0.002 and z_rms 12.4 there. Measured: coverage
+  // 1.000, z_rms 0.58.
   const sim::SimulationParams simulation = sim::PaperCase("5hz");
   EstimatorOptions options;
   options.methods = {Method::kBatch};

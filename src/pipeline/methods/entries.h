@@ -15,9 +15,10 @@ namespace jcsweep::pipeline::entries {
 // cutoff. Throws std::logic_error when the sizes differ.
 void AddPreparationShare(const Series3& moved, const Series3& r, CovarianceSeries& covariance);
 // c.options.batch for c's data: prepared as they were (c.options.prep), and, with
-// measured_noise and EstimatorOptions::interval_measured_noise, (B5)'s noise (estimate/batch.h)
-// the measured white noise of the sensor's accelerometer (0, from the fit, where it was not
-// measured); otherwise from the fit. The two-sensor batches take theirs from the fit: at the
+// measured_noise, EstimatorOptions::interval_measured_noise and the preparation's share on,
+// (B5)'s noise (estimate/batch.h) the measured white noise of the sensor's accelerometer (0,
+// from the fit, where it was not measured); otherwise from the fit. The caller then adds
+// (B6), from its share's solve. The two-sensor batches take theirs from the fit: at the
 // 6 Hz default the low-pass biases their vectors by millimetres (issue 17), more than the
 // preparation's share shows, and only the fit's residual, which holds that misfit, covered it
 // (case 4 at 6 Hz, with the measured noise alone: coverage 0.19 and z_rms 4.3 on the distal
@@ -25,10 +26,10 @@ void AddPreparationShare(const Series3& moved, const Series3& r, CovarianceSerie
 // batches, which take their noise from the fit. For batch and batch_rigid, why the measured
 // noise alone would not do, and what (B6) makes of it: where the model cannot follow the STA
 // (Table 1's case 5hz) the residual's misfit is what shows the estimate's bias (from the fit:
-// coverage 0.94, z_rms 0.94; the noise alone: 0.002 and 12.4; (B6) keeps the misfit: 0.999 and
-// 0.80 over 10 seeds), while on quiet data the misfit is the low-pass's edge and the fit's
-// intervals are several times too wide (case 1, 50 Hz, 0.1 x noise: z_rms 0.19 from the fit,
-// 0.85 with the noise alone, 0.58 with (B6)). Over the sensitivity grid neither way meets issue
+// coverage 0.94, z_rms 0.94; the noise alone: 0.002 and 12.4; with (B6): 1.000 and 0.58 over
+// 10 seeds), while on quiet data the misfit is the low-pass's edge and the fit's intervals are
+// several times too wide (case 1, 50 Hz, 0.1 x noise: z_rms 0.19 from the fit, 0.85 with the
+// measured noise and (B6)). Over the sensitivity grid neither way meets issue
 // 16's calibration target yet (reports/sensitivity/README.md, "Stated uncertainty").
 estimate::BatchOptions BatchFor(const MethodContext& c, bool measured_noise);
 // The options of the share's solve for a batch method: the same model at the bandwidth it

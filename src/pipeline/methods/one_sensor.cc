@@ -4,6 +4,7 @@
 // (estimate/gravity_batch.h).
 #include "pipeline/methods/entries.h"
 
+#include <algorithm>
 #include <numbers>
 #include <sstream>
 
@@ -39,6 +40,27 @@ MethodRun RunWindowed(const MethodContext& c) {
   return run;
 }
 
+// (B6) of estimate/batch.h: the run's (B5), stated with the measured noise s_w^2
+// (options.noise_variance), rescaled to s_w^2 plus the model's misfit that `raised`, the
+// preparation's share's solve, still shows.
+void AddModelMisfit(const MethodContext& c, const estimate::BatchOptions& options,
+                    const estimate::BatchResult& raised, CovarianceSeries& covariance) {
+  namespace batch = estimate::batch;
+  const double fs = c.prepared.sample_rate_hz;
+  prep::PrepOptions raised_preparation = options.preparation;
+  raised_preparation.cutoff_hz = CheckCutoffHz(c.options, fs);
+  const double frames =
+      c.frame_weights.empty()
+          ? static_cast<double>(c.frames.size())
+          : static_cast<double>(std::count_if(c.frame_weights.begin(), c.frame_weights.end(),
+                                              [](double w) { return w > 0.0; }));
+  const double s2 = estimate::NoiseWithModelMisfit(
+      options.noise_variance, raised, frames,
+      batch::LongRunRatio(batch::NoiseCorrelation(options.preparation, fs)),
+      batch::LongRunRatio(batch::NoiseCorrelation(raised_preparation, fs)));
+  for (Eigen::Matrix3d& block : covariance) block *= s2 / options.noise_variance;
+}
+
 // Started from the post-filtered SFO series.
 MethodRun RunBatchModel(const MethodContext& c, bool kinematic) {
   estimate::BatchOptions options = BatchFor(c, true);
@@ -55,6 +77,7 @@ MethodRun RunBatchModel(const MethodContext& c, bool kinematic) {
     const estimate::BatchResult moved =
         estimate::RunBatch(*c.check_prepared, *c.check_frames, run.r, c.gravity_m_s2,
                            AtChosenBandwidth(options, result.bandwidth_hz), c.frame_weights);
+    if (options.noise_variance > 0.0) AddModelMisfit(c, options, moved, run.covariance);
     AddPreparationShare(moved.r, run.r, run.covariance);
   }
   return run;

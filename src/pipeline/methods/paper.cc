@@ -71,8 +71,10 @@ estimate::BatchOptions BatchFor(const MethodContext& c, bool measured_noise) {
   estimate::BatchOptions options = c.options.batch;
   options.preparation = c.options.prep;
   const double noise = c.noise.variance;
-  options.noise_variance =
-      measured_noise && c.options.interval_measured_noise && std::isfinite(noise) ? noise : 0.0;
+  options.noise_variance = measured_noise && c.options.interval_measured_noise &&
+                                   c.check_frames != nullptr && std::isfinite(noise)
+                               ? noise
+                               : 0.0;
   return options;
 }
 
