@@ -15,6 +15,7 @@
 #include "estimate/batch_gcv.h"
 #include "estimate/batch_model.h"
 #include "estimate/observability.h"
+#include "prep/noise_level.h"
 
 namespace jcsweep::estimate {
 
@@ -301,13 +302,11 @@ void SolveBatch(const DataTerm& term, const BatchOptions& options, const std::ve
     // BatchDiagnostics::median_square_residual, at the result.
     batch::DataModel model(term, options, w);
     model.Evaluate(x);
-    std::vector<double> squares;
+    std::vector<double> residuals;
     for (std::size_t k = 0; k < w.size(); ++k) {
-      if (w[k] > 0.0) squares.push_back(model.residuals()[k] * model.residuals()[k]);
+      if (w[k] > 0.0) residuals.push_back(model.residuals()[k]);
     }
-    const auto middle = squares.begin() + static_cast<std::ptrdiff_t>(squares.size() / 2);
-    std::nth_element(squares.begin(), middle, squares.end());
-    result.median_square_residual = squares.empty() ? 0.0 : *middle;
+    result.median_square_residual = prep::MedianOfSquares(std::move(residuals));
   }
   if (options.covariance) {
     // (B5) at the result: the measured noise, else kappa (from the prepared noise's
@@ -369,10 +368,9 @@ double NoiseWithModelMisfit(double noise_variance, const BatchDiagnostics& raise
         << " and ratios " << kappa << ", " << raised_kappa << " must be positive";
     throw std::invalid_argument(out.str());
   }
-  constexpr double kChiSquare1Median = 0.45493642311957283;
   const double dof = frames - raised.correlated_trace;
   if (!(dof > 0.0)) return std::numeric_limits<double>::quiet_NaN();
-  const double level = raised.median_square_residual / kChiSquare1Median * frames / dof;
+  const double level = raised.median_square_residual / prep::kChiSquare1Median * frames / dof;
   return noise_variance + kappa * std::max(0.0, level - noise_variance / raised_kappa);
 }
 

@@ -12,7 +12,6 @@
 namespace jcsweep::prep {
 namespace {
 
-constexpr double kChiSquare1Median = 0.45493642311957283;
 constexpr int kQuadraturePoints = 4096;
 
 // |H_c(f)|^2 of the forward-backward low-pass at c; c at or above Nyquist: 1 (no filter).
@@ -20,13 +19,6 @@ double PassPower(const SosFilter* filter, double f) {
   if (filter == nullptr) return 1.0;
   const double m = filter->Magnitude(f);
   return m * m;
-}
-
-double MedianOfSquares(std::vector<double> d) {
-  for (double& v : d) v *= v;
-  const auto middle = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
-  std::nth_element(d.begin(), middle, d.end());
-  return *middle;
 }
 
 // s^2 of (W1) for each axis of a band signal `d` (per axis) of gain `gain`.
@@ -47,6 +39,14 @@ Series3 Difference(const Series3& a, const Series3& b) {
 }
 
 }  // namespace
+
+double MedianOfSquares(std::vector<double> x) {
+  if (x.empty()) return 0.0;
+  for (double& v : x) v *= v;
+  const auto middle = x.begin() + static_cast<std::ptrdiff_t>(x.size() / 2);
+  std::nth_element(x.begin(), middle, x.end());
+  return *middle;
+}
 
 double BandNoiseGain(int order, double low_hz, double high_hz, double sample_rate_hz) {
   const double nyquist = 0.5 * sample_rate_hz;

@@ -41,6 +41,7 @@
 
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "core/types.h"
 #include "prep/prepare.h"
@@ -51,6 +52,11 @@ inline constexpr double kBandScale = 2.0;        // b = 2 x the preparation's cu
 inline constexpr double kMaxBandFraction = 0.8;  // b at most 0.8 x Nyquist
 inline constexpr double kWhitenessRatio = 2.0;   // the halves' s^2 within a factor of 2
 inline constexpr int kMinSamples = 200;
+// m_1 of (W1): the median of chi-square with one degree of freedom.
+inline constexpr double kChiSquare1Median = 0.45493642311957283;
+
+// The median of x_k^2 (the upper median for an even count; 0 for none).
+double MedianOfSquares(std::vector<double> x);
 
 struct NoiseLevel {
   double variance = std::numeric_limits<double>::quiet_NaN();     // s^2 per axis, x's unit squared

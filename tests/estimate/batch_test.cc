@@ -24,6 +24,7 @@
 #include "estimate/batch_gcv.h"
 #include "estimate/batch_model.h"  // KinematicAcceleration
 #include "estimate/two_sensor.h"
+#include "prep/noise_level.h"
 #include "solver_comparison.h"
 
 namespace jcsweep::estimate {
@@ -451,7 +452,7 @@ TEST(BatchTest, AMeasuredNoiseScalesTheCovarianceByB7sRatio) {
 // adds nothing; beyond it, kappa times the excess; the median's level is m_1 times a
 // chi-square(1) variable's, and N / (N - tr A') undoes the fit's share.
 TEST(BatchTest, B6AddsOnlyTheMisfitBeyondTheNoise) {
-  constexpr double kM1 = 0.45493642311957283;
+  constexpr double kM1 = prep::kChiSquare1Median;
   const double noise = 1e-4, kappa = 9.0, raised_kappa = 6.0, frames = 1000.0;
   BatchDiagnostics raised;
   raised.correlated_trace = 200.0;
