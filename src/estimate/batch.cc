@@ -69,6 +69,10 @@ std::string BatchOptions::Validate(double sample_rate_hz) const {
 
 namespace {
 
+// (B8)'s probes: its ratio's relative standard error is about (2 / (probes x the record's
+// lengths of 1 / bandwidth))^(1/2), 4 % for a 25 s record at 1 Hz.
+constexpr int kProbes = 32;
+
 using batch::DataTerm;
 using batch::GridSolve;
 using batch::SensorTerm;
@@ -256,7 +260,8 @@ void FinishWithCeres(const DataTerm& term, const BatchOptions& options,
 // fills every field of `result` but shift_information_ratio.
 void SolveBatch(const DataTerm& term, const BatchOptions& options, const std::vector<double>& w,
                 double stiffness, std::vector<double>& x, BatchDiagnostics& result,
-                std::vector<Eigen::MatrixXd>& covariance_blocks) {
+                std::vector<Eigen::MatrixXd>& covariance_blocks,
+                std::vector<Eigen::MatrixXd>& bias_blocks) {
   const double positive_frames =
       static_cast<double>(std::count_if(w.begin(), w.end(), [](double v) { return v > 0.0; }));
   const std::vector<double> grid = batch::BandwidthGrid(options);
@@ -309,18 +314,25 @@ void SolveBatch(const DataTerm& term, const BatchOptions& options, const std::ve
     result.median_square_residual = prep::MedianOfSquares(std::move(residuals));
   }
   if (options.covariance) {
-    // (B5) at the result: the measured noise, else kappa (from the prepared noise's
+    // (B8) and (B9) at the result: s^2 the measured noise, else kappa (from the prepared noise's
     // correlation whatever the smoothing) times the fit's residual variance.
     if (!banded) banded = std::make_unique<batch::GaussNewton>(term, options, w, positive_frames);
     const double dof = positive_frames - best.correlated_trace;
-    const double scale =
-        options.noise_variance > 0.0
-            ? options.noise_variance *
-                  batch::SmoothedNoiseRatio(options.preparation, term.sample_rate_hz,
-                                            best.bandwidth_hz, options.prior_order)
-        : dof > 0.0 ? best.rss / dof * batch::LongRunRatio(noise)
-                    : std::numeric_limits<double>::quiet_NaN();
-    covariance_blocks = banded->InverseBlocks(best.lambda, x, scale);
+    const double scale = options.noise_variance > 0.0 ? options.noise_variance
+                         : dof > 0.0                  ? best.rss / dof * batch::LongRunRatio(noise)
+                                                      : std::numeric_limits<double>::quiet_NaN();
+    covariance_blocks = banded->InverseBlocks(best.lambda, x);
+    const double ratio = result.sandwich_ratio = banded->SandwichRatio(
+        covariance_blocks, w,
+        batch::NoiseProbes(options.preparation, term.sample_rate_hz, w.size(), kProbes));
+    bias_blocks =
+        batch::SmoothedBias(banded->ResponseTo(banded->residuals()), covariance_blocks[0].rows(),
+                            term.sample_rate_hz / best.bandwidth_hz);
+    // From the fit, s^2 holds the model's misfit too, which (B8) counts as (B5) does.
+    const double noise_scale = options.noise_variance > 0.0 ? ratio * scale : scale;
+    for (std::size_t k = 0; k < covariance_blocks.size(); ++k) {
+      covariance_blocks[k] = noise_scale * covariance_blocks[k] + bias_blocks[k];
+    }
   }
 }
 
@@ -336,24 +348,26 @@ CovarianceSeries CovarianceOf(const std::vector<Eigen::MatrixXd>& blocks, int se
 // What RunBatch and RunTwoSensorBatch share once their inputs are checked:
 // the start from `starts` (named by `names` in messages), lambda's
 // stiffness, the free_z check and the solve; returns the solution (blocks of
-// S d values) and, with BatchOptions::covariance, each sensor's (B5) in
-// covariances (else empty).
+// S d values) and, with BatchOptions::covariance, each sensor's (B8) in
+// covariances and its (B9) part in biases (else both empty).
 std::vector<double> EstimateSeries(const DataTerm& term, const BatchOptions& options,
                                    const std::vector<double>& w,
                                    const std::vector<const Series3*>& starts,
                                    const std::vector<std::string>& names, const std::string& who,
                                    BatchDiagnostics& result,
-                                   std::vector<CovarianceSeries>& covariances) {
+                                   std::vector<CovarianceSeries>& covariances,
+                                   std::vector<CovarianceSeries>& biases) {
   const int d = batch::BlockDimension(options);
   std::vector<double> x = StartOf(starts, names, w, d);
   const double stiffness = batch::CheckedMedianStiffness(term, w, who);
   const ShiftObservability information = ShiftInformationAt(term, w, x, d, options.z_fixed);
   if (options.free_z) CheckShiftObservable(information, term.sensor_count(), d, who);
   result.shift_information_ratio = information.ratio;
-  std::vector<Eigen::MatrixXd> blocks;
-  SolveBatch(term, options, w, stiffness, x, result, blocks);
-  if (!blocks.empty()) {
-    for (int s = 0; s < term.sensor_count(); ++s) covariances.push_back(CovarianceOf(blocks, s, d));
+  std::vector<Eigen::MatrixXd> blocks, bias_blocks;
+  SolveBatch(term, options, w, stiffness, x, result, blocks, bias_blocks);
+  for (int s = 0; s < term.sensor_count() && !blocks.empty(); ++s) {
+    covariances.push_back(CovarianceOf(blocks, s, d));
+    biases.push_back(CovarianceOf(bias_blocks, s, d));
   }
   return x;
 }
@@ -397,12 +411,15 @@ BatchResult RunBatch(const PreparedRecording& prepared, const std::vector<Frame>
   const DataTerm term{
       {SensorTerm{&frames, &prepared.omega, 1.0}}, gravity_m_s2, prepared.sample_rate_hz};
   BatchResult result;
-  std::vector<CovarianceSeries> covariances;
+  std::vector<CovarianceSeries> covariances, biases;
   const std::vector<double> x =
       EstimateSeries(term, options, w, {&initial}, {"RunBatch: the start series"}, "RunBatch",
-                     result, covariances);
+                     result, covariances, biases);
   result.r = SeriesOf(x, 0, 1, batch::BlockDimension(options), options.z_fixed);
-  if (!covariances.empty()) result.covariance = std::move(covariances[0]);
+  if (!covariances.empty()) {
+    result.covariance = std::move(covariances[0]);
+    result.bias_covariance = std::move(biases[0]);
+  }
   return result;
 }
 
@@ -444,12 +461,12 @@ TwoSensorBatchResult RunTwoSensorBatch(const PreparedRecording& proximal,
                       0.0,
                       proximal.sample_rate_hz};
   TwoSensorBatchResult result;
-  std::vector<CovarianceSeries> covariances;
+  std::vector<CovarianceSeries> covariances, biases;
   const std::vector<double> x =
       EstimateSeries(term, options, w, {&initial_proximal, &initial_distal},
                      {"RunTwoSensorBatch: the proximal start series",
                       "RunTwoSensorBatch: the distal start series"},
-                     "RunTwoSensorBatch", result, covariances);
+                     "RunTwoSensorBatch", result, covariances, biases);
   const int d = batch::BlockDimension(options);
   result.proximal = SeriesOf(x, 0, 2, d, options.z_fixed);
   result.distal = SeriesOf(x, 1, 2, d, options.z_fixed);

@@ -68,54 +68,67 @@
 // lambda from the mean of the two sensors' stiffness,
 // median_k w_k (s_1k + s_2k) / 2 / (2 pi bandwidth_hz)^m. Use m >= 2.
 //
-// Its uncertainty (BatchOptions::covariance): the Bayesian posterior of the
-// penalised least-squares problem at the solution (Wahba 1983, Nychka 1988),
-// widened for the prepared noise's correlation: per frame the block of the
-// frame's unknowns of
+// Its uncertainty (BatchOptions::covariance) starts from the Bayesian posterior of the
+// penalised least-squares problem at the solution (Wahba 1983, Nychka 1988), widened for the
+// prepared noise's correlation,
 //
 //   Cov(x) = s^2 H^-1,                                                   (B5)
 //   s^2 = kappa sigma^2,  sigma^2 = RSS / (N - tr(A R)),  kappa = sum_{l = -L}^{L} rho[|l|],
 //
-// H the Gauss-Newton normal matrix (batch_gauss_newton.h (N1)) at the
-// result, RSS, tr(A R) those of the chosen grid point (B2) (tr A with plain
-// GCV or a stated bandwidth), N the frames of positive weight, rho the
-// prepared noise's correlation (batch_gcv.h (G3)) whatever the smoothing;
-// the blocks come from BandedLdlt's selected inverse, O(n b^2). With
-// independent frames (kappa = 1) this is Wahba's interval. s^2 is the long-run
-// variance of the prepared residual: kappa is the long-run variance ratio of
-// low-passed noise, what its average over many correlation lengths keeps of
-// sigma^2 (about fs / (2 f_c): 9.3 at 100 Hz and 6 Hz, 37 at 400 Hz); for white
-// sensor noise of variance s_w^2 low-passed with unit gain at 0 Hz, kappa sigma^2
-// = s_w^2 (sum_l h_l)^2 = s_w^2 whatever the cutoff. It is exact for the slow
-// part of r(t), which averages over many correlation lengths, and too large for
-// what the estimate follows faster. RSS also holds misfit, which is no noise:
-// on quiet data the preparation's, mostly at the record's ends, where the
-// low-pass's edge leaves residuals of several 0.01 m/s^2 (case 1 at 0.1 x the
-// paper's noise and 50 Hz, one seed: prepared at 9 Hz, RSS / N was 18 times the
-// noise's per-row variance; at 6 Hz the median of w_k^2 e_k^2 over m_1 below was
-// 1.1 times it; the standard deviations 0.10-0.12 mm where the errors were 0.01
-// mm away from the ends); where the model cannot follow the STA (Table
-// 1's case 5hz), the model's, over the whole record, and that misfit is the
-// estimate's error. With the sensors' white noise s_w^2 measured from the raw
-// record (BatchOptions::noise_variance; prep/noise_level.h (W1)), s^2 = s_w^2 times
-// (B7)'s ratio (batch_gcv.h: what of the long-run variance reaches an estimate
-// that follows the data up to the bandwidth chosen; 0.998 at 1 Hz, 0.58 at 8 Hz,
-// 100 Hz and the 6 Hz cutoff), and the model's misfit is told from the preparation's by preparing
-// again with the cutoff raised (as the pipeline's preparation's share does: the low-pass's own
-// misfit falls steeply with the cutoff, the model's stays) and solving there at the
-// bandwidth chosen; from that solve's median of w_k^2 e_k^2 and tr A',
+// H the Gauss-Newton normal matrix (batch_gauss_newton.h (N1)) at the result, RSS, tr(A R)
+// those of the chosen grid point (B2) (tr A with plain GCV or a stated bandwidth), N the
+// frames of positive weight, rho the prepared noise's correlation (batch_gcv.h (G3)) whatever
+// the smoothing: s^2 is the long-run variance of the prepared residual (kappa, about
+// fs / (2 f_c), is what an average over many correlation lengths keeps of sigma^2: 9.3 at 100
+// Hz and 6 Hz; for white sensor noise of variance s_w^2 low-passed with unit gain at 0 Hz,
+// kappa sigma^2 = s_w^2 whatever the cutoff). What RunBatch states is, per frame, the block of
+// the frame's unknowns of
 //
-//   s^2 = s_w^2 + kappa max(0, N / (N - tr A') median_k(w_k^2 e_k^2) / m_1 - s_w^2 / kappa'), (B6)
+//   Cov(x_k) = c s^2 [H^-1]_kk + beta_k,                                (B8)
 //
-// m_1 = 0.454936 the median of chi-square(1), kappa' the long-run ratio at the
-// raised cutoff (s_w^2 / kappa' the noise's per-row variance there): what the
-// residual holds beyond the noise in most frames (the median leaves out the ends,
-// where the low-pass's edge persists), counted as (B5) from the fit counts it
-// (NoiseWithModelMisfit). The ratio tr(A R) / tr A, the other average at
-// hand, gave 0.32 at 400 Hz and 10 x noise (tr A = 3,071 of 10,049 frames there:
-// A follows the data far above the bandwidth, where R's spectrum is small).
-// The exact sandwich H^-1 (J_d^T R J_d + lambda^2 P^T P) H^-1 needs H^-1
-// beyond its band; it is not computed.
+// [H^-1]_kk from BandedLdlt's selected inverse (O(n b^2)), and two corrections to (B5) (the
+// first, c, only with a measured noise below; from the fit c = 1, as s^2 then holds the
+// model's misfit too, which (B8) counts as (B5) does; BatchDiagnostics::sandwich_ratio reports
+// c either way):
+// - c, the share of the posterior that is the noise's own, frequentist variance
+//   s^2 H^-1 J_d^T R~ J_d H^-1 (R~ the prepared noise's covariance at long-run variance 1),
+//   pooled over the frames of positive weight,
+//     c = sum_k E|delta_k|^2 / sum_k tr [H^-1]_kk,  delta = H^-1 J_d^T (w eps),
+//   by 32 probes eps (batch_gcv.h NoiseProbes: the preparation's zero-phase low-pass of +-1
+//   sequences at a fixed seed; c's relative standard error about 4 % on 25 s at 1 Hz). The rest
+//   of the posterior, s^2 H^-1 lambda^2 P^T P H^-1, is the prior's allowance for the smoother's
+//   bias, and where the data fix one direction of x_k per frame (planar motion) it is most of
+//   it: c = 0.29 on Table 1's case 1 at 100 Hz (1 Hz chosen), where the posterior's standard
+//   deviations were 1.6-2.0 times the errors' over 16 seeds;
+// - beta_k, that bias itself, estimated by the plug-in
+//     b = H^-1 J_d^T r = -H^-1 lambda^2 P^T P x^,                                    (B9)
+//   (r the data rows' residuals at the solution, where the gradient vanishes: the linear
+//   smoother's bias with the estimate for the truth), beta_k the mean of b_j b_j^T over the
+//   frames j within half a period of the bandwidth chosen (fs / (2 b)) of k (SmoothedBias). It
+//   is the bias of a smoothed truth, so short of the bias: on case 1 at 0.1 x the paper's noise
+//   it held 0.0038 / 0.0058 mm per axis in the record's interior where the errors' mean over 16
+//   seeds was 0.0098 / 0.0060 mm; it includes the noise's share of the residual (at the
+//   paper's noise 40 % of sum |b_k|^2, there a small part of (B8)).
+//
+// RSS also holds misfit, which is no noise: on quiet data the preparation's, mostly at the
+// record's ends, where the low-pass's edge leaves residuals of several 0.01 m/s^2 (case 1 at
+// 0.1 x the paper's noise and 50 Hz, one seed: prepared at 9 Hz, RSS / N was 18 times the
+// noise's per-row variance); where the model cannot follow the STA (Table 1's case 5hz), the
+// model's, over the whole record, and that misfit is the estimate's error. With the sensors'
+// white noise s_w^2 measured from the raw record (BatchOptions::noise_variance;
+// prep/noise_level.h (W1)), s^2 = s_w^2, and the model's misfit is told from the
+// preparation's by preparing again with the cutoff raised (as the pipeline's preparation's
+// share does: the low-pass's own misfit falls steeply with the cutoff, the model's stays) and
+// solving there at the bandwidth chosen; from that solve's median of w_k^2 e_k^2 and tr A',
+//
+//   s'^2 = s_w^2 + kappa max(0, N / (N - tr A') median_k(w_k^2 e_k^2) / m_1 - s_w^2 / kappa'), (B6)
+//
+// m_1 = 0.454936 the median of chi-square(1), kappa' the long-run ratio at the raised cutoff
+// (s_w^2 / kappa' the noise's per-row variance there): what the residual holds beyond the
+// noise in most frames (the median leaves out the ends, where the low-pass's edge persists)
+// (NoiseWithModelMisfit). That misfit is systematic, not noise through the smoother, and is
+// counted as (B5) counts it: the pipeline states (c s_w^2 + s'^2 - s_w^2) [H^-1]_kk + beta_k
+// (through c alone it gave case 5hz coverage 0.74, z_rms 1.60; as (B5), 1.000 and 0.57).
 //
 // Derivations, the selection study, accuracy and cost figures: batch.md
 // (and reports/bench/README.md). The units: banded_ldlt.h (factorisation
@@ -148,6 +161,7 @@
 #ifndef JCSWEEP_ESTIMATE_BATCH_H_
 #define JCSWEEP_ESTIMATE_BATCH_H_
 
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -254,14 +268,18 @@ struct BatchDiagnostics {
   // The median over the frames of positive weight of w_k^2 e_k^2 at the result, (m/s^2)^2
   // ((B6)).
   double median_square_residual = 0.0;
+  // (B8)'s c (NaN unless BatchOptions::covariance).
+  double sandwich_ratio = std::numeric_limits<double>::quiet_NaN();
   std::vector<BatchGridPoint> grid;  // every solve, in order (one for kFixed)
 };
 
 struct BatchResult : BatchDiagnostics {
   Series3 r;
-  // (B5) per frame, m^2 (Z's row and column 0 unless free_z); empty unless
+  // (B8) per frame, m^2 (Z's row and column 0 unless free_z); empty unless
   // BatchOptions::covariance.
   CovarianceSeries covariance;
+  // Its (B9) part, the plug-in bias's (included in covariance); empty with it.
+  CovarianceSeries bias_covariance;
 };
 
 // (B6): s^2 from the measured noise (> 0), `raised` (a solve of the data prepared with the

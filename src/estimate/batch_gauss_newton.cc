@@ -136,8 +136,8 @@ GridSolve GaussNewton::Score(double lambda, const std::vector<double>& x, double
   return out;
 }
 
-std::vector<Eigen::MatrixXd> GaussNewton::InverseBlocks(double lambda, const std::vector<double>& x,
-                                                        double scale) {
+std::vector<Eigen::MatrixXd> GaussNewton::InverseBlocks(double lambda,
+                                                        const std::vector<double>& x) {
   evaluated_ = false;
   model_.Evaluate(x);
   AssembleAndFactor(lambda);
@@ -147,11 +147,41 @@ std::vector<Eigen::MatrixXd> GaussNewton::InverseBlocks(double lambda, const std
     const int first = static_cast<int>(k) * d_;
     for (int i = 0; i < d_; ++i) {
       for (int j = 0; j <= i; ++j) {
-        blocks[k](i, j) = blocks[k](j, i) = scale * z.at(first + i, first + j);
+        blocks[k](i, j) = blocks[k](j, i) = z.at(first + i, first + j);
       }
     }
   }
   return blocks;
+}
+
+std::vector<double> GaussNewton::ResponseTo(const std::vector<double>& v) const {
+  std::vector<double> response(cols_, 0.0);
+  const DataRows& rows = model_.rows();
+  for (int k = 0; k < rows.size(); ++k) {
+    const double* row = rows.row(k);
+    for (int p = 0; p < rows.stride; ++p) response[rows.first[k] + p] += row[p] * v[k];
+  }
+  ldlt_.SolveInPlace(response);
+  return response;
+}
+
+double GaussNewton::SandwichRatio(const std::vector<Eigen::MatrixXd>& inverse_blocks,
+                                  const std::vector<double>& weights,
+                                  const std::vector<std::vector<double>>& probes) const {
+  double sandwich = 0.0, posterior = 0.0;
+  std::vector<double> v(n_);
+  for (const std::vector<double>& probe : probes) {
+    for (std::size_t k = 0; k < n_; ++k) v[k] = weights[k] * probe[k];
+    const std::vector<double> delta = ResponseTo(v);
+    for (std::size_t k = 0; k < n_; ++k) {
+      if (!(weights[k] > 0.0)) continue;
+      for (int i = 0; i < d_; ++i) sandwich += delta[k * d_ + i] * delta[k * d_ + i];
+    }
+  }
+  for (std::size_t k = 0; k < n_; ++k) {
+    if (weights[k] > 0.0) posterior += inverse_blocks[k].trace();
+  }
+  return sandwich / static_cast<double>(probes.size()) / posterior;
 }
 
 double GaussNewton::Cost(double lambda, const std::vector<double>& x) {

@@ -59,10 +59,21 @@ class GaussNewton {
   const std::vector<double>& last_step() const { return step_; }
 
   // H^-1 of (N1) at lambda and x, block by block: per frame, the S d x S d block of its
-  // unknowns, times `scale` (batch.h (B5)). Throws std::runtime_error when H is not positive
-  // definite.
-  std::vector<Eigen::MatrixXd> InverseBlocks(double lambda, const std::vector<double>& x,
-                                             double scale);
+  // unknowns (batch.h (B5), (B8)). Throws std::runtime_error when H is not positive definite.
+  std::vector<Eigen::MatrixXd> InverseBlocks(double lambda, const std::vector<double>& x);
+
+  // H^-1 J_d^T v at the lambda and x of the last InverseBlocks: the solution's linear
+  // response to a change v_k of data row k's residual (batch.h (B8), (B9)); v has one value
+  // per frame.
+  std::vector<double> ResponseTo(const std::vector<double>& v) const;
+  // (B8)'s c from the blocks of H^-1 at the last InverseBlocks and the probes
+  // (NoiseProbes: one value per frame each): sum_k mean_p |delta_pk|^2 / sum_k tr [H^-1]_kk
+  // over the frames of positive weight w_k, delta_p = ResponseTo(w * probe p).
+  double SandwichRatio(const std::vector<Eigen::MatrixXd>& inverse_blocks,
+                       const std::vector<double>& weights,
+                       const std::vector<std::vector<double>>& probes) const;
+  // The data rows' residuals w_k e_k at the x of the last InverseBlocks (DataModel).
+  const std::vector<double>& residuals() const { return model_.residuals(); }
 
   // (B1) at lambda and x.
   double Cost(double lambda, const std::vector<double>& x);

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 
@@ -12,6 +14,9 @@
 namespace jcsweep::estimate {
 namespace batch {
 namespace {
+
+// NoiseProbes' seed (any fixed value).
+constexpr std::uint64_t kProbeSeed = 0x6a63737765657031;  // "jcsweep1"
 
 // Z's rows in a ring: row i's upper band, Z_ij at row(i)[j - i] for
 // i <= j <= i + w, in slot i mod `rows` (a power of two: a mask, not a
@@ -229,18 +234,35 @@ std::vector<double> NoiseCorrelation(const prep::PrepOptions& preparation, doubl
   return rho;
 }
 
-double SmoothedNoiseRatio(const prep::PrepOptions& preparation, double fs, double bandwidth_hz,
-                          int prior_order) {
+std::vector<std::vector<double>> NoiseProbes(const prep::PrepOptions& preparation, double fs,
+                                             std::size_t n, int count) {
   const prep::SosFilter low_pass =
       prep::SosFilter::ButterworthLowPass(preparation.filter_order, preparation.cutoff_hz, fs);
-  double coloured = 0.0, white = 0.0;
-  for (int i = 0; i < kFrequencies; ++i) {
-    const double f = (i + 0.5) * (fs / 2.0) / kFrequencies;
-    const double s = 1.0 / (1.0 + std::pow(f / bandwidth_hz, 2 * prior_order));
-    coloured += s * std::pow(low_pass.Magnitude(f), 4);
-    white += s;
+  std::mt19937_64 bits(kProbeSeed);
+  std::vector<std::vector<double>> probes;
+  std::vector<double> signs(n);
+  for (int p = 0; p < count; ++p) {
+    for (double& v : signs) v = (bits() >> 63) != 0 ? 1.0 : -1.0;
+    probes.push_back(prep::FiltFilt(low_pass, signs));
   }
-  return coloured / white;
+  return probes;
+}
+
+std::vector<Eigen::MatrixXd> SmoothedBias(const std::vector<double>& bias, int d, double span) {
+  const long n = static_cast<long>(bias.size()) / d;
+  const long half = static_cast<long>(span / 2.0);
+  // Prefix sums of b_j b_j^T: frames [a, b) sum to sums[b] - sums[a].
+  std::vector<Eigen::MatrixXd> sums(n + 1, Eigen::MatrixXd::Zero(d, d));
+  for (long j = 0; j < n; ++j) {
+    const Eigen::Map<const Eigen::VectorXd> b(bias.data() + j * d, d);
+    sums[j + 1] = sums[j] + b * b.transpose();
+  }
+  std::vector<Eigen::MatrixXd> out(n);
+  for (long k = 0; k < n; ++k) {
+    const long first = std::max(0L, k - half), end = std::min(n, k + half + 1);
+    out[k] = (sums[end] - sums[first]) / static_cast<double>(end - first);
+  }
+  return out;
 }
 
 double LongRunRatio(const std::vector<double>& rho) {

@@ -88,19 +88,16 @@ InfluenceTraces TracesFromFactor(const BandedLdlt& ldlt, const DataRows& data,
 // (G3): rho[0] = 1, rho[l] at lag l samples.
 std::vector<double> NoiseCorrelation(const prep::PrepOptions& preparation, double fs);
 
-// (B7): what of the prepared noise's long-run variance reaches an estimate that follows the
-// data up to about bandwidth_hz, under (B1)'s prior of order m: with S(f) = 1 / (1 + (f / b)^(2
-// m)) the smoother's response at a frame of median stiffness (batch.h: lambda is set so that
-// prior and data weigh alike at b) and P(f) = |H(f)|^4 the prepared noise's spectrum over its
-// value at 0 Hz (H the preparation's low-pass),
-//
-//   ratio = int_0^{fs/2} S P df / int_0^{fs/2} S df,                          (B7)
-//
-// the posterior's int S for noise of that spectrum over its int S for white noise of the same
-// long-run variance: about 1 for b well below the cutoff, falling towards the cutoff over b
-// above it. By quadrature on 4,096 points.
-double SmoothedNoiseRatio(const prep::PrepOptions& preparation, double fs, double bandwidth_hz,
-                          int prior_order);
+// (B8)'s probes: `count` series of n values, each the preparation's zero-phase low-pass
+// (prep::FiltFilt, as the data were prepared) of independent +-1 values (from
+// std::mt19937_64's bits at a fixed seed: the same probes on every platform and thread
+// count): noise of long-run variance 1, correlated as (G3)'s rho. n >= 2.
+std::vector<std::vector<double>> NoiseProbes(const prep::PrepOptions& preparation, double fs,
+                                             std::size_t n, int count);
+
+// (B9): per frame, the mean of b_j b_j^T over the frames j within span / 2 of it (clipped at the
+// record's ends), b_j the d values of frame j in `bias` (blocks of d).
+std::vector<Eigen::MatrixXd> SmoothedBias(const std::vector<double>& bias, int d, double span);
 
 // (B5)'s kappa = sum_{l = -L}^{L} rho[|l|]: the long-run variance of noise correlated as rho
 // over its per-sample variance.

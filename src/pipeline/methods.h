@@ -185,12 +185,13 @@ struct EstimatorOptions {
   // shift that makes in the estimate is added to its covariance ("Intervals" above). 0 leaves
   // the share out; else in (1, 10].
   double interval_cutoff_scale = 1.5;
-  // The noise of the batch and batch_rigid intervals (estimate/batch.h): false, (B5) from the
-  // fit's residual (which also holds the preparation's and the model's misfit); true: the
-  // accelerometer's white noise measured from the raw record (prep/noise_level.h), (B7), plus
-  // (B6), the misfit the residual still holds in most frames at the raised cutoff of the
-  // preparation's share ((B5) from the fit where the noise cannot be measured or the share is
-  // off). Not the default: see BatchFor (methods/entries.h).
+  // The noise of the batch and batch_rigid intervals (estimate/batch.h): false (default), (B5)
+  // from the fit's residual (which also holds the preparation's and the model's misfit), with
+  // (B8)'s plug-in bias added; true: the accelerometer's white noise measured from the raw
+  // record (prep/noise_level.h) through (B8)'s sandwich ratio, plus (B6), the misfit the
+  // residual still holds in most frames at the raised cutoff of the preparation's share ((B5)
+  // from the fit where the noise cannot be measured or the share is off). Not the default:
+  // see BatchFor (methods/entries.h).
   bool interval_measured_noise = false;
 
   // "" when valid, else what is wrong.

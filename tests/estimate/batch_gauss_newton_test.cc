@@ -180,10 +180,12 @@ TEST(BatchGaussNewtonTest, SolvesB1AndScoresItFromItsOwnFactorisation) {
 TEST(BatchGaussNewtonTest, ItsCovarianceBlocksAreThoseOfTheDenseInverse) {
   // (B5)'s blocks from the selected inverse against the dense inverse of J^T J, J (B1)'s
   // Jacobian rebuilt as above, on 3 s of case 4 (300 frames, 600 unknowns): the 2 x 2 block
-  // of each frame, times the scale, to 1e-9 of the largest entry. For a linear-Gaussian
+  // of each frame, to 1e-9 of the largest entry. For a linear-Gaussian
   // problem this J^T J / sigma^2 is the posterior precision exactly.
   const NoisyCase c = MakeNoisyCase("4", 3.0, 5);
   BatchOptions options;
+  options.function_tolerance = 1e-14;  // converged to round-off (the plug-in bias below)
+  options.parameter_tolerance = 1e-14;
   const batch::DataTerm term{
       {batch::SensorTerm{&c.frames, &c.prepared.omega, 1.0}}, c.g, c.prepared.sample_rate_hz};
   const std::vector<double> w(c.frames.size(), 1.0);
@@ -192,8 +194,7 @@ TEST(BatchGaussNewtonTest, ItsCovarianceBlocksAreThoseOfTheDenseInverse) {
   for (const Vec3& r : c.start) x.insert(x.end(), {r.x(), r.y()});
   batch::GaussNewton solver(term, options, w, static_cast<double>(w.size()));
   solver.SolveAt(lambda, x, {1.0});
-  const double scale = 2.5e-3;
-  const std::vector<Eigen::MatrixXd> blocks = solver.InverseBlocks(lambda, x, scale);
+  const std::vector<Eigen::MatrixXd> blocks = solver.InverseBlocks(lambda, x);
   ASSERT_EQ(blocks.size(), c.frames.size());
 
   batch::DataModel model(term, options, w);
@@ -203,13 +204,51 @@ TEST(BatchGaussNewtonTest, ItsCovarianceBlocksAreThoseOfTheDenseInverse) {
     for (int e = crs.rows[r]; e < crs.rows[r + 1]; ++e) j(r, crs.cols[e]) += crs.values[e];
   }
   const Eigen::MatrixXd dense =
-      scale * (j.transpose() * j).ldlt().solve(Eigen::MatrixXd::Identity(j.cols(), j.cols()));
+      (j.transpose() * j).ldlt().solve(Eigen::MatrixXd::Identity(j.cols(), j.cols()));
   double worst = 0.0;
   for (std::size_t k = 0; k < blocks.size(); ++k) {
     worst = std::max(worst, (blocks[k] - dense.block(2 * k, 2 * k, 2, 2)).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst, 1e-9 * dense.diagonal().maxCoeff());
   EXPECT_GT(dense.diagonal().minCoeff(), 0.0);
+
+  // (B8) and (B9)'s pieces against the same dense algebra, J's first n rows J_d (the data),
+  // the rest lambda P. The response to v is H^-1 J_d^T v (to 1e-9 of its largest value), and
+  // (B8)'s c, from given probes, sum_p |H^-1 J_d^T (w * p)|^2 / P over tr H^-1 (to 1e-9).
+  const int n = static_cast<int>(c.frames.size());
+  const Eigen::MatrixXd& h_inverse = dense;
+  const Eigen::MatrixXd j_data = j.topRows(n);
+  std::vector<double> v(n);
+  for (int k = 0; k < n; ++k) v[k] = std::sin(0.05 * k) + 0.3 * std::cos(0.31 * k);
+  const Eigen::VectorXd expected =
+      h_inverse * j_data.transpose() * Eigen::Map<Eigen::VectorXd>(v.data(), n);
+  const std::vector<double> response = solver.ResponseTo(v);
+  ASSERT_EQ(response.size(), static_cast<std::size_t>(2 * n));
+  EXPECT_LT(
+      (Eigen::Map<const Eigen::VectorXd>(response.data(), 2 * n) - expected).cwiseAbs().maxCoeff(),
+      1e-9 * expected.cwiseAbs().maxCoeff());
+  const std::vector<std::vector<double>> probes =
+      batch::NoiseProbes(options.preparation, c.prepared.sample_rate_hz, n, 3);
+  double sandwich = 0.0;
+  for (const std::vector<double>& p : probes) {
+    sandwich += (h_inverse * j_data.transpose() * Eigen::Map<const Eigen::VectorXd>(p.data(), n))
+                    .squaredNorm();
+  }
+  const double c_dense = sandwich / 3.0 / h_inverse.trace();
+  EXPECT_NEAR(solver.SandwichRatio(blocks, w, probes), c_dense, 1e-9 * c_dense);
+  EXPECT_GT(c_dense, 0.0);
+  EXPECT_LT(c_dense, 1.0);  // the posterior holds the sandwich and the prior's part
+
+  // (B9)'s plug-in bias: at the solution the gradient vanishes, J_d^T r = -lambda^2 P^T P x, so
+  // the response to the residuals is -H^-1 lambda^2 P^T P x, the bias of a linear smoother with
+  // x for the truth (to 1e-6 of its largest value: the solve's convergence; seen 4e-6 at
+  // Ceres' default tolerances).
+  const Eigen::MatrixXd j_prior = j.bottomRows(j.rows() - n);
+  const Eigen::VectorXd plug_in = -h_inverse * j_prior.transpose() *
+                                  (j_prior * Eigen::Map<const Eigen::VectorXd>(x.data(), 2 * n));
+  const std::vector<double> bias = solver.ResponseTo(solver.residuals());
+  EXPECT_LT((Eigen::Map<const Eigen::VectorXd>(bias.data(), 2 * n) - plug_in).cwiseAbs().maxCoeff(),
+            1e-6 * plug_in.cwiseAbs().maxCoeff());
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // grid and the search rule, and the selection on noisy data.
 #include "estimate/batch_gcv.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -214,41 +215,46 @@ TEST(BatchNoiseCorrelationTest, MatchesTheAutocorrelationOfFilteredWhiteNoise) {
   EXPECT_GT(rho[3], 0.5);
 }
 
-TEST(BatchNoiseCorrelationTest, TheSmoothedRatioB7IsItsCorrelationsTransformAgainstTheSmoother) {
-  // (B7) in the time domain: the prepared noise's spectrum over its value at 0 Hz is
-  // sum_l rho[|l|] cos(2 pi f l / fs) / kappa, so int S P = sum_l rho[|l|] int S cos(...) /
-  // kappa, from (G3)'s rho (tested above against filtered noise) instead of the filter's
-  // magnitude. rho is cut where it falls below 1e-3: agreement to 5e-3. And its limits: 1 for
-  // a bandwidth far below the cutoff, falling as the bandwidth passes it.
+TEST(BatchNoiseProbesTest, AreNoiseOfUnitLongRunVarianceCorrelatedAsRho) {
+  // (B8)'s probes: 32 series of 20,000 values; their sample correlation at lags 0..L against
+  // (G3)'s rho / kappa (the per-sample variance of noise of long-run variance 1 is 1 / kappa).
+  // At 100 Hz and the 6 Hz cutoff the correlation length is about 9 samples: 640,000 values
+  // hold ~70,000 independent ones, a standard error of ~0.006 on each normalised lag; bound
+  // 0.03 (5 standard errors). The same call gives the same probes, bit for bit.
   const prep::PrepOptions preparation;
-  for (const double fs : {50.0, 100.0, 400.0}) {
-    const std::vector<double> rho = batch::NoiseCorrelation(preparation, fs);
-    const double kappa = batch::LongRunRatio(rho);
-    double previous = 1.0;
-    for (const double b : {0.25, 1.0, 2.0, 4.0, 8.0, 16.0}) {
-      for (const int m : {1, 2}) {
-        const int points = 20000;
-        double coloured = 0.0, white = 0.0;
-        for (int i = 0; i < points; ++i) {
-          const double f = (i + 0.5) * (fs / 2.0) / points;
-          const double smoother = 1.0 / (1.0 + std::pow(f / b, 2 * m));
-          double spectrum = rho[0];
-          for (std::size_t l = 1; l < rho.size(); ++l) {
-            spectrum += 2.0 * rho[l] * std::cos(2.0 * std::numbers::pi * f * l / fs);
-          }
-          coloured += smoother * spectrum / kappa;
-          white += smoother;
-        }
-        const double ratio = batch::SmoothedNoiseRatio(preparation, fs, b, m);
-        EXPECT_NEAR(ratio, coloured / white, 5e-3) << fs << " Hz, b " << b << ", m " << m;
-        if (m == 2) {
-          EXPECT_LE(ratio, previous + 1e-12) << fs << " Hz, b " << b;
-          previous = ratio;
-        }
-      }
+  const double fs = 100.0;
+  const std::size_t n = 20000;
+  const std::vector<std::vector<double>> probes = batch::NoiseProbes(preparation, fs, n, 32);
+  ASSERT_EQ(probes.size(), 32u);
+  const std::vector<double> rho = batch::NoiseCorrelation(preparation, fs);
+  const double kappa = batch::LongRunRatio(rho);
+  const std::size_t pad = 500;  // away from the ends, where FiltFilt's padding acts
+  for (std::size_t lag = 0; lag < std::min<std::size_t>(rho.size(), 12); ++lag) {
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (const std::vector<double>& p : probes) {
+      ASSERT_EQ(p.size(), n);
+      for (std::size_t k = pad; k + lag < n - pad; ++k, ++count) sum += p[k] * p[k + lag];
     }
-    EXPECT_GT(batch::SmoothedNoiseRatio(preparation, fs, 0.05, 2), 0.999);
-    EXPECT_LT(batch::SmoothedNoiseRatio(preparation, fs, 16.0, 2), 0.6);
+    EXPECT_NEAR(sum / count * kappa, rho[lag], 0.03) << "lag " << lag;
+  }
+  EXPECT_EQ(batch::NoiseProbes(preparation, fs, n, 2)[1], probes[1]);
+}
+
+TEST(BatchSmoothedBiasTest, IsTheWindowedMeanOfTheOuterProducts) {
+  // (B9) against its definition, computed directly: 2-vectors, a window of 2 frames each side,
+  // clipped at either end.
+  const std::vector<double> bias = {1.0, 0.0, 2.0, -1.0, 0.5, 3.0, -2.0, 1.0, 0.0, 4.0, 1.5, 2.5};
+  const std::vector<Eigen::MatrixXd> out = batch::SmoothedBias(bias, 2, 4.0);
+  ASSERT_EQ(out.size(), 6u);
+  for (int k = 0; k < 6; ++k) {
+    Eigen::Matrix2d expected = Eigen::Matrix2d::Zero();
+    int count = 0;
+    for (int j = std::max(0, k - 2); j <= std::min(5, k + 2); ++j, ++count) {
+      const Eigen::Vector2d b(bias[2 * j], bias[2 * j + 1]);
+      expected += b * b.transpose();
+    }
+    EXPECT_LT((out[k] - expected / count).norm(), 1e-14) << "frame " << k;
   }
 }
 

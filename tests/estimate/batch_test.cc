@@ -415,9 +415,11 @@ TEST(BatchTest, SameInputGivesBitIdenticalOutput) {
   EXPECT_EQ(a.iterations, b.iterations);
 }
 
-// (B5) from the fit against (B5) with a measured noise: the same solve and normal matrix, so
-// every block scales by s_w^2 times (B7)'s ratio over the fit's kappa RSS / (N - tr(A R)).
-TEST(BatchTest, AMeasuredNoiseScalesTheCovarianceByB7sRatio) {
+// (B8) from the fit against (B8) with a measured noise: the same solve, normal matrix and
+// probes, so the same c, in (0, 1), and the part beyond (B9)'s scales by c s_w^2 over the fit's
+// kappa RSS / (N - tr(A R)) (which (B8) counts without c: it holds the model's misfit too);
+// (B9)'s part is the same, positive semi-definite and part of the whole.
+TEST(BatchTest, AMeasuredNoiseScalesOnlyTheNoisePartOfTheCovariance) {
   const NoisyCase c = MakeNoisyCase("4", 8.0, 3);
   const BatchOptions fit_options;
   const BatchResult fit = RunBatch(c.prepared, c.frames, c.start, c.g, fit_options);
@@ -429,18 +431,32 @@ TEST(BatchTest, AMeasuredNoiseScalesTheCovarianceByB7sRatio) {
   const double n = static_cast<double>(c.frames.size());
   const double kappa = batch::LongRunRatio(batch::NoiseCorrelation(fit_options.preparation, fs));
   const double s2_fit = chosen->rss / (n - fit.correlated_trace) * kappa;
-  const double ratio = batch::SmoothedNoiseRatio(fit_options.preparation, fs, fit.bandwidth_hz,
-                                                 fit_options.prior_order);
   BatchOptions options;
   options.noise_variance = 0.01 * s2_fit;
   const BatchResult measured = RunBatch(c.prepared, c.frames, c.start, c.g, options);
-  const double scale = options.noise_variance * ratio / s2_fit;
+  EXPECT_EQ(measured.sandwich_ratio, fit.sandwich_ratio);
+  EXPECT_GT(fit.sandwich_ratio, 0.0);
+  EXPECT_LT(fit.sandwich_ratio, 1.0);
+  const double scale = options.noise_variance * measured.sandwich_ratio / s2_fit;
   ASSERT_EQ(measured.covariance.size(), fit.covariance.size());
+  ASSERT_EQ(fit.bias_covariance.size(), fit.covariance.size());
+  double bias_share = 0.0, total = 0.0;
   for (std::size_t k = 0; k < fit.covariance.size(); ++k) {
-    EXPECT_LT((measured.covariance[k] - scale * fit.covariance[k]).norm(),
-              1e-9 * scale * fit.covariance[k].norm())
+    const Eigen::Matrix3d noise_fit = fit.covariance[k] - fit.bias_covariance[k];
+    const Eigen::Matrix3d noise_measured = measured.covariance[k] - measured.bias_covariance[k];
+    EXPECT_LT((noise_measured - scale * noise_fit).norm(), 1e-9 * scale * noise_fit.norm())
         << "frame " << k;
+    EXPECT_EQ(measured.bias_covariance[k], fit.bias_covariance[k]) << "frame " << k;
+    EXPECT_GE(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(fit.bias_covariance[k])
+                  .eigenvalues()
+                  .minCoeff(),
+              -1e-20)
+        << "frame " << k;
+    bias_share += fit.bias_covariance[k].trace();
+    total += fit.covariance[k].trace();
   }
+  EXPECT_GT(bias_share, 0.0);
+  EXPECT_LT(bias_share, total);
   EXPECT_GT(fit.median_square_residual, 0.0);
   EXPECT_EQ(measured.median_square_residual, fit.median_square_residual);
   BatchOptions bad;

@@ -72,32 +72,45 @@ TEST(StatedUncertaintyTest, SomsRegionCoversTheRigidCaseWithThePreparationsShare
   EXPECT_GT(sampling_only.z_rms, 2.0);
 }
 
-TEST(StatedUncertaintyTest, BatchsIntervalsCoverCaseFourConservatively) {
+TEST(StatedUncertaintyTest, BatchsIntervalsAreCalibratedOnCaseFour) {
   // batch on case 4 (spring and rotation STA, which its kinematic model follows) at 3 x the
-  // paper's noise, 30 seeds. (B5) is Wahba's posterior with the prepared noise's long-run
-  // variance (kappa times the fit's residual variance), exact for the slow part of r(t) and
-  // too large for what the estimate follows faster, so the derivation predicts coverage at or
-  // above 0.95 and z_rms below 1 (estimate/batch.h (B5)). Each run's coverage is a share of
-  // frames; the figures are means over seeds. Measured: coverage 0.997, z_rms 0.68 (with the
-  // measured noise, EstimatorOptions::interval_measured_noise: 0.995 and 0.74).
+  // paper's noise, 30 seeds. By default (the measured noise) (B8) states the noise's own
+  // variance through the sandwich ratio c plus the plug-in bias (estimate/batch.h): with the
+  // noise dominating the error, the derivation predicts coverage near 0.95 and z_rms near 1
+  // (asserted: coverage in [0.90, 0.99], z_rms in [0.8, 1.25]). From the fit, (B8) counts the
+  // whole residual as (B5) does, the posterior that also allows for the smoothing's bias:
+  // coverage at or above 0.95 and z_rms below 1 predicted. Each run's coverage is a share of
+  // frames; the figures are means over seeds. Measured: 0.953 and 1.000 with the measured
+  // noise; from the fit 0.998 and 0.66 ((B5) alone: 0.997 and 0.68).
   sim::SimulationParams simulation = sim::PaperCase("4");
   simulation.noise.acc_sigma_m_s2 *= 3.0;
   simulation.noise.gyr_sigma_rad_s *= 3.0;
-  EstimatorOptions options;
-  options.methods = {Method::kBatch};
-  const int seeds = 30;
-  double coverage = 0.0, z2 = 0.0;
-  for (int seed = 1; seed <= seeds; ++seed) {
-    const CaseResult result =
-        RunSimulatedCase(simulation, options, static_cast<std::uint64_t>(seed));
-    const score::IntervalScore& s = result.scores.Get(Method::kBatch).intervals.value();
-    coverage += s.coverage95 / seeds;
-    z2 += s.z_rms * s.z_rms / seeds;
+  for (const bool measured : {true, false}) {
+    EstimatorOptions options;
+    options.methods = {Method::kBatch};
+    options.interval_measured_noise = measured;
+    const int seeds = 30;
+    double coverage = 0.0, z2 = 0.0;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      const CaseResult result =
+          RunSimulatedCase(simulation, options, static_cast<std::uint64_t>(seed));
+      const score::IntervalScore& s = result.scores.Get(Method::kBatch).intervals.value();
+      coverage += s.coverage95 / seeds;
+      z2 += s.z_rms * s.z_rms / seeds;
+    }
+    std::printf("batch, case 4, noise x3, %s: coverage %.3f, z_rms %.3f\n",
+                measured ? "measured noise" : "noise from the fit", coverage, std::sqrt(z2));
+    if (measured) {
+      EXPECT_GE(coverage, 0.90);
+      EXPECT_LE(coverage, 0.99);
+      EXPECT_GT(std::sqrt(z2), 0.8);
+      EXPECT_LT(std::sqrt(z2), 1.25);
+    } else {
+      EXPECT_GE(coverage, 0.95);
+      EXPECT_LT(std::sqrt(z2), 1.0);
+      EXPECT_GT(std::sqrt(z2), 0.2);  // not so wide that it says nothing
+    }
   }
-  std::printf("batch, case 4, noise x3: coverage %.3f, z_rms %.3f\n", coverage, std::sqrt(z2));
-  EXPECT_GE(coverage, 0.9);
-  EXPECT_LT(std::sqrt(z2), 1.0);
-  EXPECT_GT(std::sqrt(z2), 0.2);  // not so wide that it says nothing
 }
 
 TEST(StatedUncertaintyTest, BatchsIntervalsAtLowNoiseWithTheMeasuredNoise) {
@@ -112,9 +125,9 @@ TEST(StatedUncertaintyTest, BatchsIntervalsAtLowNoiseWithTheMeasuredNoise) {
   // noise in most frames when the data are prepared at 9 Hz, where the low-pass's own misfit
   // is gone: nothing here. The intervals are then no longer several times too wide: z_rms
   // above 0.4 and below 1.3, coverage at least 0.9 (the preparation's share covers the
-  // low-pass's bias and the ends). Measured: from the fit coverage 1.000, z_rms 0.19; with the
-  // measured noise coverage 0.989, z_rms 0.85; the noise's mean ratio 1.013, the worst seed
-  // 11.5 % off.
+  // low-pass's bias and the ends). Measured: from the fit coverage 1.000, z_rms 0.18; with the
+  // measured noise ((B8)'s sandwich ratio and plug-in bias) coverage 0.967, z_rms 0.98; the
+  // noise's mean ratio 1.013, the worst seed 11.5 % off.
   sim::SimulationParams simulation = sim::PaperCase("1");
   simulation.sample_rate_hz = 50.0;
   simulation.noise.acc_sigma_m_s2 *= 0.1;
@@ -159,8 +172,9 @@ TEST(StatedUncertaintyTest, BatchsIntervalsWithTheMeasuredNoiseStillCoverWhatThe
   // over the whole record, and at 9 Hz as at 6 Hz. With the measured noise, (B6) keeps that
   // misfit: the derivation predicts about the fit's intervals (coverage 0.94, z_rms 0.94 on
   // Table 1's seed), and coverage at least 0.85 with z_rms below 1.3 is asserted. Counting the
-  // measured noise alone made it coverage 0.002 and z_rms 12.4 there. Measured: coverage
-  // 1.000, z_rms 0.58.
+  // measured noise alone made it coverage 0.002 and z_rms 12.4 there, and the misfit through
+  // (B8)'s sandwich ratio as if it were noise 0.74 and 1.60. Measured: coverage 1.000, z_rms
+  // 0.57.
   const sim::SimulationParams simulation = sim::PaperCase("5hz");
   EstimatorOptions options;
   options.methods = {Method::kBatch};

@@ -40,11 +40,13 @@ MethodRun RunWindowed(const MethodContext& c) {
   return run;
 }
 
-// (B6) of estimate/batch.h: the run's (B5), stated with the measured noise s_w^2
-// (options.noise_variance), rescaled to s_w^2 plus the model's misfit that `raised`, the
-// preparation's share's solve, still shows.
+// (B6) of estimate/batch.h: the run's (B8), stated with the measured noise s_w^2
+// (options.noise_variance), with the model's misfit that `raised`, the preparation's share's
+// solve, still shows, s^2 - s_w^2, added as (B5) counts it: to c s_w^2 H^-1 (the covariance
+// without `bias`, its (B9) part; c = sandwich_ratio), (s^2 - s_w^2) H^-1.
 void AddModelMisfit(const MethodContext& c, const estimate::BatchOptions& options,
-                    const estimate::BatchResult& raised, CovarianceSeries& covariance) {
+                    const estimate::BatchResult& raised, double sandwich_ratio,
+                    const CovarianceSeries& bias, CovarianceSeries& covariance) {
   namespace batch = estimate::batch;
   const double fs = c.prepared.sample_rate_hz;
   prep::PrepOptions raised_preparation = options.preparation;
@@ -58,7 +60,11 @@ void AddModelMisfit(const MethodContext& c, const estimate::BatchOptions& option
       options.noise_variance, raised, frames,
       batch::LongRunRatio(batch::NoiseCorrelation(options.preparation, fs)),
       batch::LongRunRatio(batch::NoiseCorrelation(raised_preparation, fs)));
-  for (Eigen::Matrix3d& block : covariance) block *= s2 / options.noise_variance;
+  const double c_noise = sandwich_ratio * options.noise_variance;
+  for (std::size_t k = 0; k < covariance.size(); ++k) {
+    covariance[k] =
+        bias[k] + (covariance[k] - bias[k]) * ((c_noise + s2 - options.noise_variance) / c_noise);
+  }
 }
 
 // Started from the post-filtered SFO series.
@@ -77,7 +83,10 @@ MethodRun RunBatchModel(const MethodContext& c, bool kinematic) {
     const estimate::BatchResult moved =
         estimate::RunBatch(*c.check_prepared, *c.check_frames, run.r, c.gravity_m_s2,
                            AtChosenBandwidth(options, result.bandwidth_hz), c.frame_weights);
-    if (options.noise_variance > 0.0) AddModelMisfit(c, options, moved, run.covariance);
+    if (options.noise_variance > 0.0) {
+      AddModelMisfit(c, options, moved, result.sandwich_ratio, result.bias_covariance,
+                     run.covariance);
+    }
     AddPreparationShare(moved.r, run.r, run.covariance);
   }
   return run;
