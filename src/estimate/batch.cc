@@ -70,8 +70,9 @@ std::string BatchOptions::Validate(double sample_rate_hz) const {
 namespace {
 
 // (B8)'s probes: its ratio's relative standard error is about (2 / (probes x the record's
-// lengths of 1 / bandwidth))^(1/2), 4 % for a 25 s record at 1 Hz.
-constexpr int kProbes = 32;
+// lengths of 1 / bandwidth))^(1/2), 6 % for a 25 s record at 1 Hz (3 % on the standard
+// deviations). 32 probes cost 2.7 ms of a 30 ms batch solve on case 4.
+constexpr int kProbes = 16;
 
 using batch::DataTerm;
 using batch::GridSolve;

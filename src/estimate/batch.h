@@ -94,8 +94,8 @@
 //   s^2 H^-1 J_d^T R~ J_d H^-1 (R~ the prepared noise's covariance at long-run variance 1),
 //   pooled over the frames of positive weight,
 //     c = sum_k E|delta_k|^2 / sum_k tr [H^-1]_kk,  delta = H^-1 J_d^T (w eps),
-//   by 32 probes eps (batch_gcv.h NoiseProbes: the preparation's zero-phase low-pass of +-1
-//   sequences at a fixed seed; c's relative standard error about 4 % on 25 s at 1 Hz). The rest
+//   by 16 probes eps (batch_gcv.h NoiseProbes: the preparation's zero-phase low-pass of +-1
+//   sequences at a fixed seed; c's relative standard error about 6 % on 25 s at 1 Hz). The rest
 //   of the posterior, s^2 H^-1 lambda^2 P^T P H^-1, is the prior's allowance for the smoother's
 //   bias, and where the data fix one direction of x_k per frame (planar motion) it is most of
 //   it: c = 0.29 on Table 1's case 1 at 100 Hz (1 Hz chosen), where the posterior's standard

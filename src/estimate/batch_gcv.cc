@@ -251,16 +251,19 @@ std::vector<std::vector<double>> NoiseProbes(const prep::PrepOptions& preparatio
 std::vector<Eigen::MatrixXd> SmoothedBias(const std::vector<double>& bias, int d, double span) {
   const long n = static_cast<long>(bias.size()) / d;
   const long half = static_cast<long>(span / 2.0);
-  // Prefix sums of b_j b_j^T: frames [a, b) sum to sums[b] - sums[a].
-  std::vector<Eigen::MatrixXd> sums(n + 1, Eigen::MatrixXd::Zero(d, d));
+  const long dd = static_cast<long>(d) * d;
+  // Prefix sums of b_j b_j^T, d x d each, flat: frames [a, b) sum to sums[b] - sums[a].
+  std::vector<double> sums(static_cast<std::size_t>((n + 1) * dd), 0.0);
   for (long j = 0; j < n; ++j) {
-    const Eigen::Map<const Eigen::VectorXd> b(bias.data() + j * d, d);
-    sums[j + 1] = sums[j] + b * b.transpose();
+    const double* b = bias.data() + j * d;
+    for (long e = 0; e < dd; ++e) sums[(j + 1) * dd + e] = sums[j * dd + e] + b[e / d] * b[e % d];
   }
-  std::vector<Eigen::MatrixXd> out(n);
+  std::vector<Eigen::MatrixXd> out(n, Eigen::MatrixXd(d, d));
   for (long k = 0; k < n; ++k) {
     const long first = std::max(0L, k - half), end = std::min(n, k + half + 1);
-    out[k] = (sums[end] - sums[first]) / static_cast<double>(end - first);
+    const double count = static_cast<double>(end - first);
+    for (long e = 0; e < dd; ++e)
+      out[k](e / d, e % d) = (sums[end * dd + e] - sums[first * dd + e]) / count;
   }
   return out;
 }

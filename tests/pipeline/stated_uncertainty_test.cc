@@ -80,7 +80,7 @@ TEST(StatedUncertaintyTest, BatchsIntervalsAreCalibratedOnCaseFour) {
   // (asserted: coverage in [0.90, 0.99], z_rms in [0.8, 1.25]). From the fit, (B8) counts the
   // whole residual as (B5) does, the posterior that also allows for the smoothing's bias:
   // coverage at or above 0.95 and z_rms below 1 predicted. Each run's coverage is a share of
-  // frames; the figures are means over seeds. Measured: 0.953 and 1.000 with the measured
+  // frames; the figures are means over seeds. Measured: 0.948 and 1.019 with the measured
   // noise; from the fit 0.998 and 0.66 ((B5) alone: 0.997 and 0.68).
   sim::SimulationParams simulation = sim::PaperCase("4");
   simulation.noise.acc_sigma_m_s2 *= 3.0;
@@ -126,7 +126,7 @@ TEST(StatedUncertaintyTest, BatchsIntervalsAtLowNoiseWithTheMeasuredNoise) {
   // is gone: nothing here. The intervals are then no longer several times too wide: z_rms
   // above 0.4 and below 1.3, coverage at least 0.9 (the preparation's share covers the
   // low-pass's bias and the ends). Measured: from the fit coverage 1.000, z_rms 0.18; with the
-  // measured noise ((B8)'s sandwich ratio and plug-in bias) coverage 0.967, z_rms 0.98; the
+  // measured noise ((B8)'s sandwich ratio and plug-in bias) coverage 0.968, z_rms 0.97; the
   // noise's mean ratio 1.013, the worst seed 11.5 % off.
   sim::SimulationParams simulation = sim::PaperCase("1");
   simulation.sample_rate_hz = 50.0;
