@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 
 #include <gtest/gtest.h>
 
@@ -20,29 +21,52 @@ namespace jcsweep::pipeline {
 namespace {
 
 struct Coverage {
-  double covered = 0.0;  // share of seeds whose truth lies in the 95 % region
+  double covered = 0.0;  // mean over seeds of each run's coverage95
   double z_rms = 0.0;    // RMS over seeds of each run's z_rms
 };
+
+// Coverage over runs, one score added per seed. A run's coverage95 is a share of frames,
+// or 0 / 1 where the estimate and the truth are constant.
+class CoverageOverSeeds {
+ public:
+  void Add(const score::IntervalScore& s) {
+    covered_ += s.coverage95;
+    z2_ += s.z_rms * s.z_rms;
+    ++runs_;
+  }
+  Coverage Get() const { return {covered_ / runs_, std::sqrt(z2_ / runs_)}; }
+
+ private:
+  double covered_ = 0.0, z2_ = 0.0;
+  int runs_ = 0;
+};
+
+// `method`'s coverage on `scenario` over seeds 1 .. seeds; per_seed, if given, checks each run.
+Coverage MethodOverSeeds(const sim::Scenario& scenario, const EstimatorOptions& options,
+                         Method method, int seeds,
+                         const std::function<void(int, const CaseResult&)>& per_seed = {}) {
+  CoverageOverSeeds c;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const CaseResult result = RunSimulatedCase(scenario, options, static_cast<std::uint64_t>(seed));
+    if (per_seed) per_seed(seed, result);
+    c.Add(result.scores.Get(method).intervals.value());
+  }
+  return c.Get();
+}
 
 // SOM on case 1 (rigid, no STA) with the paper's noise times noise_scale, over `seeds`
 // seeds: the estimate and the truth are constant, so each run is covered or not.
 Coverage SomOnCaseOne(double noise_scale, double interval_cutoff_scale, int seeds) {
-  sim::SimulationParams simulation = sim::PaperCase("1");
-  simulation.noise.acc_sigma_m_s2 *= noise_scale;
-  simulation.noise.gyr_sigma_rad_s *= noise_scale;
+  sim::Scenario scenario(sim::PaperCase("1"));
+  scenario.noise.acc_sigma_m_s2 *= noise_scale;
+  scenario.noise.gyr_sigma_rad_s *= noise_scale;
   EstimatorOptions options;
   options.interval_cutoff_scale = interval_cutoff_scale;
-  Coverage c;
-  for (int seed = 1; seed <= seeds; ++seed) {
-    const CaseResult result =
-        RunSimulatedCase(simulation, options, static_cast<std::uint64_t>(seed));
-    const score::IntervalScore& s = result.scores.Get(Method::kSom).intervals.value();
-    EXPECT_TRUE(s.coverage95 == 0.0 || s.coverage95 == 1.0) << seed;
-    c.covered += s.coverage95 / seeds;
-    c.z_rms += s.z_rms * s.z_rms / seeds;
-  }
-  c.z_rms = std::sqrt(c.z_rms);
-  return c;
+  return MethodOverSeeds(scenario, options, Method::kSom, seeds,
+                         [](int seed, const CaseResult& result) {
+                           const double c = result.scores.Get(Method::kSom).intervals->coverage95;
+                           EXPECT_TRUE(c == 0.0 || c == 1.0) << seed;
+                         });
 }
 
 TEST(StatedUncertaintyTest, SomsRegionCoversTheRigidCaseWithThePreparationsShare) {
@@ -82,33 +106,25 @@ TEST(StatedUncertaintyTest, BatchsIntervalsAreCalibratedOnCaseFour) {
   // coverage at or above 0.95 and z_rms below 1 predicted. Each run's coverage is a share of
   // frames; the figures are means over seeds. Measured: 0.948 and 1.019 with the measured
   // noise; from the fit 0.998 and 0.66 ((B5) alone: 0.997 and 0.68).
-  sim::SimulationParams simulation = sim::PaperCase("4");
-  simulation.noise.acc_sigma_m_s2 *= 3.0;
-  simulation.noise.gyr_sigma_rad_s *= 3.0;
+  sim::Scenario scenario(sim::PaperCase("4"));
+  scenario.noise.acc_sigma_m_s2 *= 3.0;
+  scenario.noise.gyr_sigma_rad_s *= 3.0;
   for (const bool measured : {true, false}) {
     EstimatorOptions options;
     options.methods = {Method::kBatch};
     options.interval_measured_noise = measured;
-    const int seeds = 30;
-    double coverage = 0.0, z2 = 0.0;
-    for (int seed = 1; seed <= seeds; ++seed) {
-      const CaseResult result =
-          RunSimulatedCase(simulation, options, static_cast<std::uint64_t>(seed));
-      const score::IntervalScore& s = result.scores.Get(Method::kBatch).intervals.value();
-      coverage += s.coverage95 / seeds;
-      z2 += s.z_rms * s.z_rms / seeds;
-    }
+    const Coverage c = MethodOverSeeds(scenario, options, Method::kBatch, 30);
     std::printf("batch, case 4, noise x3, %s: coverage %.3f, z_rms %.3f\n",
-                measured ? "measured noise" : "noise from the fit", coverage, std::sqrt(z2));
+                measured ? "measured noise" : "noise from the fit", c.covered, c.z_rms);
     if (measured) {
-      EXPECT_GE(coverage, 0.90);
-      EXPECT_LE(coverage, 0.99);
-      EXPECT_GT(std::sqrt(z2), 0.8);
-      EXPECT_LT(std::sqrt(z2), 1.25);
+      EXPECT_GE(c.covered, 0.90);
+      EXPECT_LE(c.covered, 0.99);
+      EXPECT_GT(c.z_rms, 0.8);
+      EXPECT_LT(c.z_rms, 1.25);
     } else {
-      EXPECT_GE(coverage, 0.95);
-      EXPECT_LT(std::sqrt(z2), 1.0);
-      EXPECT_GT(std::sqrt(z2), 0.2);  // not so wide that it says nothing
+      EXPECT_GE(c.covered, 0.95);
+      EXPECT_LT(c.z_rms, 1.0);
+      EXPECT_GT(c.z_rms, 0.2);  // not so wide that it says nothing
     }
   }
 }
@@ -128,41 +144,37 @@ TEST(StatedUncertaintyTest, BatchsIntervalsAtLowNoiseWithTheMeasuredNoise) {
   // low-pass's bias and the ends). Measured: from the fit coverage 1.000, z_rms 0.18; with the
   // measured noise ((B8)'s sandwich ratio and plug-in bias) coverage 0.968, z_rms 0.97; the
   // noise's mean ratio 1.013, the worst seed 11.5 % off.
-  sim::SimulationParams simulation = sim::PaperCase("1");
-  simulation.sample_rate_hz = 50.0;
-  simulation.noise.acc_sigma_m_s2 *= 0.1;
-  simulation.noise.gyr_sigma_rad_s *= 0.1;
+  sim::Scenario scenario(sim::PaperCase("1"));
+  scenario.sample_rate_hz = 50.0;
+  scenario.noise.acc_sigma_m_s2 *= 0.1;
+  scenario.noise.gyr_sigma_rad_s *= 0.1;
   const int seeds = 20;
-  const double variance = simulation.noise.acc_sigma_m_s2 * simulation.noise.acc_sigma_m_s2;
+  const double variance = scenario.noise.acc_sigma_m_s2 * scenario.noise.acc_sigma_m_s2;
   for (const bool measured : {false, true}) {
     EstimatorOptions options;
     options.methods = {Method::kBatch};
     options.interval_measured_noise = measured;
-    double coverage = 0.0, z2 = 0.0, worst_noise = 0.0, mean_noise = 0.0;
-    for (int seed = 1; seed <= seeds; ++seed) {
-      const CaseResult result =
-          RunSimulatedCase(simulation, options, static_cast<std::uint64_t>(seed));
-      const double noise = result.estimates.noise.variance;
-      EXPECT_NEAR(noise, variance, 0.25 * variance) << "seed " << seed;
-      worst_noise = std::max(worst_noise, std::abs(noise / variance - 1.0));
-      mean_noise += noise / variance / seeds;
-      const score::IntervalScore& s = result.scores.Get(Method::kBatch).intervals.value();
-      coverage += s.coverage95 / seeds;
-      z2 += s.z_rms * s.z_rms / seeds;
-    }
+    double worst_noise = 0.0, mean_noise = 0.0;
+    const Coverage c = MethodOverSeeds(
+        scenario, options, Method::kBatch, seeds, [&](int seed, const CaseResult& result) {
+          const double noise = result.estimates.noise.variance;
+          EXPECT_NEAR(noise, variance, 0.25 * variance) << "seed " << seed;
+          worst_noise = std::max(worst_noise, std::abs(noise / variance - 1.0));
+          mean_noise += noise / variance / seeds;
+        });
     std::printf(
         "batch, case 1, 50 Hz, noise x0.1, %s: coverage %.3f, z_rms %.3f; noise within %.1f %%, "
         "mean ratio %.3f\n",
-        measured ? "measured noise" : "noise from the fit", coverage, std::sqrt(z2),
-        100.0 * worst_noise, mean_noise);
+        measured ? "measured noise" : "noise from the fit", c.covered, c.z_rms, 100.0 * worst_noise,
+        mean_noise);
     EXPECT_NEAR(mean_noise, 1.0, 0.05);
     if (!measured) {
-      EXPECT_LT(std::sqrt(z2), 0.4);
+      EXPECT_LT(c.z_rms, 0.4);
       continue;
     }
-    EXPECT_GE(coverage, 0.9);
-    EXPECT_GT(std::sqrt(z2), 0.4);
-    EXPECT_LT(std::sqrt(z2), 1.3);
+    EXPECT_GE(c.covered, 0.9);
+    EXPECT_GT(c.z_rms, 0.4);
+    EXPECT_LT(c.z_rms, 1.3);
   }
 }
 
@@ -175,24 +187,18 @@ TEST(StatedUncertaintyTest, BatchsIntervalsWithTheMeasuredNoiseStillCoverWhatThe
   // measured noise alone made it coverage 0.002 and z_rms 12.4 there, and the misfit through
   // (B8)'s sandwich ratio as if it were noise 0.74 and 1.60. Measured: coverage 1.000, z_rms
   // 0.57.
-  const sim::SimulationParams simulation = sim::PaperCase("5hz");
   EstimatorOptions options;
   options.methods = {Method::kBatch};
   options.interval_measured_noise = true;
-  const int seeds = 10;
-  double coverage = 0.0, z2 = 0.0;
-  for (int seed = 1; seed <= seeds; ++seed) {
-    const CaseResult result =
-        RunSimulatedCase(simulation, options, static_cast<std::uint64_t>(seed));
-    ASSERT_TRUE(std::isfinite(result.estimates.noise.variance)) << result.estimates.noise.reason;
-    const score::IntervalScore& s = result.scores.Get(Method::kBatch).intervals.value();
-    coverage += s.coverage95 / seeds;
-    z2 += s.z_rms * s.z_rms / seeds;
-  }
-  std::printf("batch, case 5hz, measured noise: coverage %.3f, z_rms %.3f\n", coverage,
-              std::sqrt(z2));
-  EXPECT_GE(coverage, 0.85);
-  EXPECT_LT(std::sqrt(z2), 1.3);
+  const Coverage c = MethodOverSeeds(sim::Scenario(sim::PaperCase("5hz")), options, Method::kBatch,
+                                     10, [](int seed, const CaseResult& result) {
+                                       ASSERT_TRUE(std::isfinite(result.estimates.noise.variance))
+                                           << "seed " << seed << ": "
+                                           << result.estimates.noise.reason;
+                                     });
+  std::printf("batch, case 5hz, measured noise: coverage %.3f, z_rms %.3f\n", c.covered, c.z_rms);
+  EXPECT_GE(c.covered, 0.85);
+  EXPECT_LT(c.z_rms, 1.3);
 }
 
 // Two-sensor SOM on the rigid double pendulum (sim/double_pendulum.h) with the paper's noise
@@ -211,20 +217,17 @@ PairCoverage TwoSensorSomOnTheDoublePendulum(double noise_scale, double cutoff_h
   options.methods = {Method::kTwoSensorSom};
   options.prep.cutoff_hz = cutoff_hz;
   options.interval_cutoff_scale = interval_cutoff_scale;
-  PairCoverage c;
+  CoverageOverSeeds distal, proximal;
   for (int seed = 1; seed <= seeds; ++seed) {
     const CaseResult result = RunSimulatedCase(scenario, options, static_cast<std::uint64_t>(seed));
     const MethodScore& m = result.scores.Get(Method::kTwoSensorSom);
-    for (auto [s, into] : {std::pair{&m.intervals.value(), &c.distal},
-                           std::pair{&m.proximal_intervals.value(), &c.proximal}}) {
+    for (auto [s, into] : {std::pair{&m.intervals.value(), &distal},
+                           std::pair{&m.proximal_intervals.value(), &proximal}}) {
       EXPECT_TRUE(s->coverage95 == 0.0 || s->coverage95 == 1.0) << seed;
-      into->covered += s->coverage95 / seeds;
-      into->z_rms += s->z_rms * s->z_rms / seeds;
+      into->Add(*s);
     }
   }
-  c.distal.z_rms = std::sqrt(c.distal.z_rms);
-  c.proximal.z_rms = std::sqrt(c.proximal.z_rms);
-  return c;
+  return {distal.Get(), proximal.Get()};
 }
 
 TEST(StatedUncertaintyTest, TwoSensorSomsRegionsCoverTheRigidDoublePendulumAtEitherCutoff) {
@@ -285,20 +288,13 @@ TEST(StatedUncertaintyTest, WindowedSomsIntervalsCoverTheRigidCaseAndCaseFour) {
     simulation.noise.gyr_sigma_rad_s *= noise;
     EstimatorOptions options;
     options.methods = {Method::kWindowedSom};
-    const int seeds = 10;
-    double coverage = 0.0, z2 = 0.0;
-    for (int seed = 1; seed <= seeds; ++seed) {
-      const CaseResult result =
-          RunSimulatedCase(simulation, options, static_cast<std::uint64_t>(seed));
-      const score::IntervalScore& s = result.scores.Get(Method::kWindowedSom).intervals.value();
-      coverage += s.coverage95 / seeds;
-      z2 += s.z_rms * s.z_rms / seeds;
-    }
+    const Coverage c =
+        MethodOverSeeds(sim::Scenario(simulation), options, Method::kWindowedSom, 10);
     std::printf("windowed SOM, case %s, noise x%g: coverage %.3f, z_rms %.3f\n", name, noise,
-                coverage, std::sqrt(z2));
-    EXPECT_GE(coverage, 0.8) << name;
-    EXPECT_GT(std::sqrt(z2), 0.7) << name;
-    EXPECT_LT(std::sqrt(z2), 1.3) << name;
+                c.covered, c.z_rms);
+    EXPECT_GE(c.covered, 0.8) << name;
+    EXPECT_GT(c.z_rms, 0.7) << name;
+    EXPECT_LT(c.z_rms, 1.3) << name;
   }
 }
 
@@ -317,25 +313,21 @@ TEST(StatedUncertaintyTest, TwoSensorBatchsIntervalsCoverBothSeriesOfCaseFourCon
     EstimatorOptions options;
     options.methods = {Method::kTwoSensorBatch};
     options.prep.cutoff_hz = cutoff;
-    const int seeds = 4;
-    Coverage distal, proximal;
-    for (int seed = 1; seed <= seeds; ++seed) {
+    CoverageOverSeeds distal, proximal;
+    for (int seed = 1; seed <= 4; ++seed) {
       const CaseResult result =
           RunSimulatedCase(scenario, options, static_cast<std::uint64_t>(seed));
       const MethodScore& m = result.scores.Get(Method::kTwoSensorBatch);
-      for (auto [s, into] : {std::pair{&m.intervals.value(), &distal},
-                             std::pair{&m.proximal_intervals.value(), &proximal}}) {
-        into->covered += s->coverage95 / seeds;
-        into->z_rms += s->z_rms * s->z_rms / seeds;
-      }
+      distal.Add(m.intervals.value());
+      proximal.Add(m.proximal_intervals.value());
     }
-    for (auto [c, vector] : {std::pair{&distal, "distal"}, std::pair{&proximal, "proximal"}}) {
-      c->z_rms = std::sqrt(c->z_rms);
+    for (auto [c, vector] :
+         {std::pair{distal.Get(), "distal"}, std::pair{proximal.Get(), "proximal"}}) {
       std::printf("two-sensor batch, case 4, %g Hz, %s: coverage %.3f, z_rms %.2f\n", cutoff,
-                  vector, c->covered, c->z_rms);
-      EXPECT_GE(c->covered, 0.9) << cutoff << " " << vector;
-      EXPECT_LT(c->z_rms, 1.2) << cutoff << " " << vector;
-      EXPECT_GT(c->z_rms, 0.2) << cutoff << " " << vector;
+                  vector, c.covered, c.z_rms);
+      EXPECT_GE(c.covered, 0.9) << cutoff << " " << vector;
+      EXPECT_LT(c.z_rms, 1.2) << cutoff << " " << vector;
+      EXPECT_GT(c.z_rms, 0.2) << cutoff << " " << vector;
     }
   }
 }
@@ -346,7 +338,6 @@ TEST(StatedUncertaintyTest, TheGravityBatchesIntervalsCoverCaseFourConservativel
   // and z_rms below 1. Measured over 4 seeds: gravity_batch on case 4 at 3 x the noise 1.0
   // (z_rms 0.27; case 1: 1.0, 0.45); the two-sensor form on the double pendulum with case 4's
   // STA at 15 Hz, distal 0.989 (0.67) and proximal 0.961 (0.88).
-  const int seeds = 4;
   sim::SimulationParams simulation = sim::PaperCase("4");
   simulation.noise.acc_sigma_m_s2 *= 3.0;
   simulation.noise.gyr_sigma_rad_s *= 3.0;
@@ -357,28 +348,23 @@ TEST(StatedUncertaintyTest, TheGravityBatchesIntervalsCoverCaseFourConservativel
   EstimatorOptions two;
   two.methods = {Method::kTwoSensorGravityBatch};
   two.prep.cutoff_hz = 15.0;
-  Coverage single, distal, proximal;
-  for (int seed = 1; seed <= seeds; ++seed) {
+  CoverageOverSeeds single, distal, proximal;
+  for (int seed = 1; seed <= 4; ++seed) {
     const auto s = static_cast<std::uint64_t>(seed);
-    const score::IntervalScore& a =
-        RunSimulatedCase(simulation, one, s).scores.Get(Method::kGravityBatch).intervals.value();
-    single.covered += a.coverage95 / seeds;
-    single.z_rms += a.z_rms * a.z_rms / seeds;
+    single.Add(
+        RunSimulatedCase(simulation, one, s).scores.Get(Method::kGravityBatch).intervals.value());
     const CaseResult pair = RunSimulatedCase(pendulum, two, s);
     const MethodScore& m = pair.scores.Get(Method::kTwoSensorGravityBatch);
-    for (auto [score, into] : {std::pair{&m.intervals.value(), &distal},
-                               std::pair{&m.proximal_intervals.value(), &proximal}}) {
-      into->covered += score->coverage95 / seeds;
-      into->z_rms += score->z_rms * score->z_rms / seeds;
-    }
+    distal.Add(m.intervals.value());
+    proximal.Add(m.proximal_intervals.value());
   }
-  for (auto [c, what] : {std::pair{&single, "gravity_batch"}, std::pair{&distal, "pair, distal"},
-                         std::pair{&proximal, "pair, proximal"}}) {
-    c->z_rms = std::sqrt(c->z_rms);
-    std::printf("%s: coverage %.3f, z_rms %.2f\n", what, c->covered, c->z_rms);
-    EXPECT_GE(c->covered, 0.9) << what;
-    EXPECT_LT(c->z_rms, 1.1) << what;
-    EXPECT_GT(c->z_rms, 0.1) << what;
+  for (auto [c, what] :
+       {std::pair{single.Get(), "gravity_batch"}, std::pair{distal.Get(), "pair, distal"},
+        std::pair{proximal.Get(), "pair, proximal"}}) {
+    std::printf("%s: coverage %.3f, z_rms %.2f\n", what, c.covered, c.z_rms);
+    EXPECT_GE(c.covered, 0.9) << what;
+    EXPECT_LT(c.z_rms, 1.1) << what;
+    EXPECT_GT(c.z_rms, 0.1) << what;
   }
 }
 
