@@ -323,14 +323,17 @@ void SolveBatch(const DataTerm& term, const BatchOptions& options, const std::ve
                          : dof > 0.0                  ? best.rss / dof * batch::LongRunRatio(noise)
                                                       : std::numeric_limits<double>::quiet_NaN();
     covariance_blocks = banded->InverseBlocks(best.lambda, x);
-    const double ratio = result.sandwich_ratio = banded->SandwichRatio(
-        covariance_blocks, w,
-        batch::NoiseProbes(options.preparation, term.sample_rate_hz, w.size(), kProbes));
+    // From the fit, s^2 holds the model's misfit too, which (B8) counts as (B5) does: c = 1,
+    // and its probes are not run.
+    if (options.noise_variance > 0.0) {
+      result.sandwich_ratio = banded->SandwichRatio(
+          covariance_blocks, w,
+          batch::NoiseProbes(options.preparation, term.sample_rate_hz, w.size(), kProbes));
+    }
     bias_blocks =
         batch::SmoothedBias(banded->ResponseTo(banded->residuals()), covariance_blocks[0].rows(),
                             term.sample_rate_hz / best.bandwidth_hz);
-    // From the fit, s^2 holds the model's misfit too, which (B8) counts as (B5) does.
-    const double noise_scale = options.noise_variance > 0.0 ? ratio * scale : scale;
+    const double noise_scale = options.noise_variance > 0.0 ? result.sandwich_ratio * scale : scale;
     for (std::size_t k = 0; k < covariance_blocks.size(); ++k) {
       covariance_blocks[k] = noise_scale * covariance_blocks[k] + bias_blocks[k];
     }

@@ -87,9 +87,9 @@
 //   Cov(x_k) = c s^2 [H^-1]_kk + beta_k,                                (B8)
 //
 // [H^-1]_kk from BandedLdlt's selected inverse (O(n b^2)), and two corrections to (B5) (the
-// first, c, only with a measured noise below; from the fit c = 1, as s^2 then holds the
-// model's misfit too, which (B8) counts as (B5) does; BatchDiagnostics::sandwich_ratio reports
-// c either way):
+// first, c, only with a measured noise below (BatchDiagnostics::sandwich_ratio); from the fit
+// c = 1, as s^2 then holds the model's misfit too, which (B8) counts as (B5) does, and the
+// probes are not run):
 // - c, the share of the posterior that is the noise's own, frequentist variance
 //   s^2 H^-1 J_d^T R~ J_d H^-1 (R~ the prepared noise's covariance at long-run variance 1),
 //   pooled over the frames of positive weight,
@@ -268,7 +268,7 @@ struct BatchDiagnostics {
   // The median over the frames of positive weight of w_k^2 e_k^2 at the result, (m/s^2)^2
   // ((B6)).
   double median_square_residual = 0.0;
-  // (B8)'s c (NaN unless BatchOptions::covariance).
+  // (B8)'s c (NaN unless BatchOptions::covariance with a measured noise_variance).
   double sandwich_ratio = std::numeric_limits<double>::quiet_NaN();
   std::vector<BatchGridPoint> grid;  // every solve, in order (one for kFixed)
 };

@@ -415,10 +415,11 @@ TEST(BatchTest, SameInputGivesBitIdenticalOutput) {
   EXPECT_EQ(a.iterations, b.iterations);
 }
 
-// (B8) from the fit against (B8) with a measured noise: the same solve, normal matrix and
-// probes, so the same c, in (0, 1), and the part beyond (B9)'s scales by c s_w^2 over the fit's
-// kappa RSS / (N - tr(A R)) (which (B8) counts without c: it holds the model's misfit too);
-// (B9)'s part is the same, positive semi-definite and part of the whole.
+// (B8) from the fit against (B8) with a measured noise: the same solve and normal matrix; c, in
+// (0, 1), only with the measured noise (from the fit c = 1 and the probes are not run), and
+// the part beyond (B9)'s scales by c s_w^2 over the fit's kappa RSS / (N - tr(A R)) (which (B8)
+// counts without c: it holds the model's misfit too); (B9)'s part is the same, positive
+// semi-definite and part of the whole.
 TEST(BatchTest, AMeasuredNoiseScalesOnlyTheNoisePartOfTheCovariance) {
   const NoisyCase c = MakeNoisyCase("4", 8.0, 3);
   const BatchOptions fit_options;
@@ -434,9 +435,9 @@ TEST(BatchTest, AMeasuredNoiseScalesOnlyTheNoisePartOfTheCovariance) {
   BatchOptions options;
   options.noise_variance = 0.01 * s2_fit;
   const BatchResult measured = RunBatch(c.prepared, c.frames, c.start, c.g, options);
-  EXPECT_EQ(measured.sandwich_ratio, fit.sandwich_ratio);
-  EXPECT_GT(fit.sandwich_ratio, 0.0);
-  EXPECT_LT(fit.sandwich_ratio, 1.0);
+  EXPECT_TRUE(std::isnan(fit.sandwich_ratio));
+  EXPECT_GT(measured.sandwich_ratio, 0.0);
+  EXPECT_LT(measured.sandwich_ratio, 1.0);
   const double scale = options.noise_variance * measured.sandwich_ratio / s2_fit;
   ASSERT_EQ(measured.covariance.size(), fit.covariance.size());
   ASSERT_EQ(fit.bias_covariance.size(), fit.covariance.size());
