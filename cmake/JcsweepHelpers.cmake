@@ -24,7 +24,13 @@ function(jcsweep_add_test source)
   if(ARG_LABELS)
     set(label ${ARG_LABELS})
   endif()
+  # The statistics tests (many seeds) are the longest: ctest -j starts them first (COST), as a
+  # fresh build has no timings of its own to schedule by.
+  set(cost 0)
+  if(label STREQUAL "statistics")
+    set(cost 1000)
+  endif()
   gtest_discover_tests(${name}
-    PROPERTIES LABELS ${label}
+    PROPERTIES LABELS ${label} COST ${cost}
     DISCOVERY_TIMEOUT 60)
 endfunction()

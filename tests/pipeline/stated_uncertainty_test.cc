@@ -4,7 +4,8 @@
 // case 4; windowed SOM's on case 1 and case 4; two-sensor SOM's regions of
 // both vectors on the rigid double pendulum, at the default cutoff and at
 // 15 Hz; two-sensor batch's on the double pendulum with case 4's STA; the
-// gravity batches' on case 4.
+// gravity batches' on case 4. Each method's main check runs kSeeds (200)
+// seeds of one case.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -19,6 +20,12 @@
 
 namespace jcsweep::pipeline {
 namespace {
+
+// The seeds of each method's main check: its coverage over many runs of one simulated case
+// against what the derivation in the test's comment predicts. For a constant estimate each run
+// is covered or not, a binomial standard deviation of 0.015 at 0.95; a series' per-run
+// coverage is a share of frames and varies less.
+constexpr int kSeeds = 200;
 
 struct Coverage {
   double covered = 0.0;  // mean over seeds of each run's coverage95
@@ -79,10 +86,10 @@ TEST(StatedUncertaintyTest, SomsRegionCoversTheRigidCaseWithThePreparationsShare
   // errors), so coverage a little below 0.95 is expected, and [0.85, 1] is asserted. A region
   // from the sampling part alone cannot cover the bias-dominated runs at noise x0.3.
   //
-  // 120 seeds: binomial sd 0.02 at 0.95. Measured: 0.917 at noise x3 with the share (z_rms
-  // 1.18: the region about a fifth too narrow; 0.900 and 1.20 over 200 seeds), and 0.00 at
-  // noise x0.3 without it (z_rms 7.0).
-  const Coverage with_share = SomOnCaseOne(3.0, 1.5, 120);
+  // kSeeds seeds. Measured: 0.900 at noise x3 with the share (z_rms 1.20: the region about a
+  // fifth too narrow; 0.917 and 1.18 over 120 seeds), and 0.00 at noise x0.3 without it over
+  // 50 (z_rms 7.0).
+  const Coverage with_share = SomOnCaseOne(3.0, 1.5, kSeeds);
   std::printf("noise x3, with the share: coverage %.3f, z_rms %.3f\n", with_share.covered,
               with_share.z_rms);
   EXPECT_GE(with_share.covered, 0.85);
@@ -98,14 +105,14 @@ TEST(StatedUncertaintyTest, SomsRegionCoversTheRigidCaseWithThePreparationsShare
 
 TEST(StatedUncertaintyTest, BatchsIntervalsAreCalibratedOnCaseFour) {
   // batch on case 4 (spring and rotation STA, which its kinematic model follows) at 3 x the
-  // paper's noise, 30 seeds. By default (the measured noise) (B8) states the noise's own
+  // paper's noise, kSeeds seeds. With the measured noise (B8) states the noise's own
   // variance through the sandwich ratio c plus the plug-in bias (estimate/batch.h): with the
   // noise dominating the error, the derivation predicts coverage near 0.95 and z_rms near 1
   // (asserted: coverage in [0.90, 0.99], z_rms in [0.8, 1.25]). From the fit, (B8) counts the
   // whole residual as (B5) does, the posterior that also allows for the smoothing's bias:
   // coverage at or above 0.95 and z_rms below 1 predicted. Each run's coverage is a share of
-  // frames; the figures are means over seeds. Measured: 0.948 and 1.019 with the measured
-  // noise; from the fit 0.998 and 0.66 ((B5) alone: 0.997 and 0.68).
+  // frames; the figures are means over seeds. Measured: 0.939 and 1.043 with the measured
+  // noise; from the fit 0.997 and 0.68 (over 30 seeds 0.948 and 1.019, 0.998 and 0.66).
   sim::Scenario scenario(sim::PaperCase("4"));
   scenario.noise.acc_sigma_m_s2 *= 3.0;
   scenario.noise.gyr_sigma_rad_s *= 3.0;
@@ -113,7 +120,7 @@ TEST(StatedUncertaintyTest, BatchsIntervalsAreCalibratedOnCaseFour) {
     EstimatorOptions options;
     options.methods = {Method::kBatch};
     options.interval_measured_noise = measured;
-    const Coverage c = MethodOverSeeds(scenario, options, Method::kBatch, 30);
+    const Coverage c = MethodOverSeeds(scenario, options, Method::kBatch, kSeeds);
     std::printf("batch, case 4, noise x3, %s: coverage %.3f, z_rms %.3f\n",
                 measured ? "measured noise" : "noise from the fit", c.covered, c.z_rms);
     if (measured) {
@@ -241,13 +248,14 @@ TEST(StatedUncertaintyTest, TwoSensorSomsRegionsCoverTheRigidDoublePendulumAtEit
   //   suffice.
   // - At 15 Hz (reports/two_sensor's cutoff) the bias is below the noise's part, the share
   //   is small, and the HAC sandwich alone sets the region: coverage near 0.95, a little
-  //   below within its HAC error (fit_covariance.h), z_rms near 1 (measured 1.0 and 0.90 of
-  //   30, z_rms 0.90 and 1.07; 0.975 and 0.90 of 40; the same at 10 and 30 x the noise: z
-  //   does not depend on the noise's scale once it dominates). 30 seeds: binomial sd 0.04 at
-  //   0.95.
+  //   below within its HAC error (fit_covariance.h; 0.91 on AR(1) errors), z_rms near 1:
+  //   coverage at least 0.85 (0.91 less 3 binomial sd at kSeeds seeds) and z_rms in (0.7,
+  //   1.4) are asserted. Measured over kSeeds seeds 0.985 and 0.920, z_rms 1.00 and 1.09
+  //   (over 30: 1.0 and 0.90; the same at 10 and 30 x the noise: z does not depend on the
+  //   noise's scale once it dominates).
   const PairCoverage biased = TwoSensorSomOnTheDoublePendulum(1.0, 6.0, 10);
   const PairCoverage sampling_only = TwoSensorSomOnTheDoublePendulum(1.0, 6.0, 5, 0.0);
-  const PairCoverage noisy = TwoSensorSomOnTheDoublePendulum(3.0, 15.0, 30);
+  const PairCoverage noisy = TwoSensorSomOnTheDoublePendulum(3.0, 15.0, kSeeds);
   auto print = [](const char* what, const PairCoverage& c) {
     std::printf("%s: distal %.3f (z_rms %.2f), proximal %.3f (z_rms %.2f)\n", what,
                 c.distal.covered, c.distal.z_rms, c.proximal.covered, c.proximal.z_rms);
@@ -265,7 +273,7 @@ TEST(StatedUncertaintyTest, TwoSensorSomsRegionsCoverTheRigidDoublePendulumAtEit
     EXPECT_GT(c.z_rms, 2.0);
   }
   for (const Coverage& c : {noisy.distal, noisy.proximal}) {
-    EXPECT_GE(c.covered, 0.8);
+    EXPECT_GE(c.covered, 0.85);
     EXPECT_GT(c.z_rms, 0.7);
     EXPECT_LT(c.z_rms, 1.4);
   }
@@ -278,9 +286,10 @@ TEST(StatedUncertaintyTest, WindowedSomsIntervalsCoverTheRigidCaseAndCaseFour) {
   // bandwidth reaches the window's length, where the scores sum to 0 at the fit. With the
   // prepared noise's own correlation (fit_covariance.h (F3)) the sampling part is
   // calibrated when the noise dominates: the derivation predicts coverage 0.95 and z_rms 1
-  // (measured over 10 seeds: case 1 at 10 x the noise 0.925, 1.01; case 4 at 3 x, whose STA
-  // moves little within one swing, 0.964, 0.86). Each run's coverage is a share of frames;
-  // the figures are means over seeds. [0.8, 1] and (0.7, 1.3) are asserted.
+  // (measured over kSeeds seeds: case 1 at 10 x the noise 0.932, 1.04; case 4 at 3 x, whose
+  // STA moves little within one swing, 0.964, 0.86; over 10 seeds 0.925, 1.01 and 0.964,
+  // 0.86). Each run's coverage is a share of frames; the figures are means over seeds.
+  // [0.88, 0.99] and (0.7, 1.3) are asserted.
   for (const char* name : {"1", "4"}) {
     sim::SimulationParams simulation = sim::PaperCase(name);
     const double noise = name[0] == '1' ? 10.0 : 3.0;
@@ -289,22 +298,24 @@ TEST(StatedUncertaintyTest, WindowedSomsIntervalsCoverTheRigidCaseAndCaseFour) {
     EstimatorOptions options;
     options.methods = {Method::kWindowedSom};
     const Coverage c =
-        MethodOverSeeds(sim::Scenario(simulation), options, Method::kWindowedSom, 10);
+        MethodOverSeeds(sim::Scenario(simulation), options, Method::kWindowedSom, kSeeds);
     std::printf("windowed SOM, case %s, noise x%g: coverage %.3f, z_rms %.3f\n", name, noise,
                 c.covered, c.z_rms);
-    EXPECT_GE(c.covered, 0.8) << name;
+    EXPECT_GE(c.covered, 0.88) << name;
+    EXPECT_LE(c.covered, 0.99) << name;
     EXPECT_GT(c.z_rms, 0.7) << name;
     EXPECT_LT(c.z_rms, 1.3) << name;
   }
 }
 
 TEST(StatedUncertaintyTest, TwoSensorBatchsIntervalsCoverBothSeriesOfCaseFourConservatively) {
-  // Case 4's STA on both IMUs of the double pendulum at 3 x the paper's noise, 4 seeds per
-  // cutoff. (B5) for both series as for batch: exact for their slow part and too wide for
-  // the rest, so the derivation predicts coverage at or above 0.95 and z_rms below 1. At
-  // 6 Hz the low-pass's bias on the distal link (5.7 mm) dominates and the preparation's
-  // share covers it. Measured over these seeds: at 15 Hz distal 1.0 (z_rms 0.77), proximal
-  // 0.965 (1.00); at 6 Hz 1.0 (0.87) and 1.0 (0.41).
+  // Case 4's STA on both IMUs of the double pendulum at 3 x the paper's noise, kSeeds seeds
+  // at 15 Hz. (B5) for both series as for batch: exact for their slow part and too wide for
+  // the rest, so the derivation predicts coverage at or above 0.95 and z_rms below 1
+  // (asserted, with z_rms above 0.2). At 6 Hz the low-pass's bias on the distal link
+  // (5.7 mm) dominates and the preparation's share covers it; the bias decides there, and 4
+  // seeds suffice. Measured: at 15 Hz distal 0.995 (z_rms 0.74), proximal 0.990 (0.82); at
+  // 6 Hz 1.0 (0.87) and 1.0 (0.38).
   sim::Scenario scenario(sim::PaperCase("4"));
   scenario.mechanism = sim::Mechanism::kDoublePendulum;
   scenario.noise.acc_sigma_m_s2 *= 3.0;
@@ -314,7 +325,7 @@ TEST(StatedUncertaintyTest, TwoSensorBatchsIntervalsCoverBothSeriesOfCaseFourCon
     options.methods = {Method::kTwoSensorBatch};
     options.prep.cutoff_hz = cutoff;
     CoverageOverSeeds distal, proximal;
-    for (int seed = 1; seed <= 4; ++seed) {
+    for (int seed = 1; seed <= (cutoff == 15.0 ? kSeeds : 4); ++seed) {
       const CaseResult result =
           RunSimulatedCase(scenario, options, static_cast<std::uint64_t>(seed));
       const MethodScore& m = result.scores.Get(Method::kTwoSensorBatch);
@@ -325,47 +336,52 @@ TEST(StatedUncertaintyTest, TwoSensorBatchsIntervalsCoverBothSeriesOfCaseFourCon
          {std::pair{distal.Get(), "distal"}, std::pair{proximal.Get(), "proximal"}}) {
       std::printf("two-sensor batch, case 4, %g Hz, %s: coverage %.3f, z_rms %.2f\n", cutoff,
                   vector, c.covered, c.z_rms);
-      EXPECT_GE(c.covered, 0.9) << cutoff << " " << vector;
-      EXPECT_LT(c.z_rms, 1.2) << cutoff << " " << vector;
+      EXPECT_GE(c.covered, 0.95) << cutoff << " " << vector;
+      EXPECT_LT(c.z_rms, 1.0) << cutoff << " " << vector;
       EXPECT_GT(c.z_rms, 0.2) << cutoff << " " << vector;
     }
   }
 }
 
-TEST(StatedUncertaintyTest, TheGravityBatchesIntervalsCoverCaseFourConservatively) {
-  // (GB11): (B5) with (GB5)'s sigma^2 plus the tilt's and biases' share. Like (B5) it counts
-  // the preparation's misfit as noise, so the derivation predicts coverage at or above 0.95
-  // and z_rms below 1. Measured over 4 seeds: gravity_batch on case 4 at 3 x the noise 1.0
-  // (z_rms 0.27; case 1: 1.0, 0.45); the two-sensor form on the double pendulum with case 4's
-  // STA at 15 Hz, distal 0.989 (0.67) and proximal 0.961 (0.88).
-  sim::SimulationParams simulation = sim::PaperCase("4");
-  simulation.noise.acc_sigma_m_s2 *= 3.0;
-  simulation.noise.gyr_sigma_rad_s *= 3.0;
-  EstimatorOptions one;
-  one.methods = {Method::kGravityBatch};
+// (GB11): (B5) with (GB5)'s sigma^2 plus the tilt's and biases' share. Like (B5) it counts the
+// preparation's misfit as noise, so the derivation predicts coverage at or above 0.95 and z_rms
+// below 1 (asserted, with z_rms above 0.1). kSeeds seeds each.
+void ExpectConservative(const Coverage& c, const char* what) {
+  std::printf("%s: coverage %.3f, z_rms %.2f\n", what, c.covered, c.z_rms);
+  EXPECT_GE(c.covered, 0.95) << what;
+  EXPECT_LT(c.z_rms, 1.0) << what;
+  EXPECT_GT(c.z_rms, 0.1) << what;
+}
+
+TEST(StatedUncertaintyTest, GravityBatchsIntervalsCoverCaseFourConservatively) {
+  // Case 4 at 3 x the paper's noise. Measured: coverage 1.000, z_rms 0.28 (over 4 seeds 1.0,
+  // 0.27; case 1: 1.0, 0.45).
+  sim::Scenario scenario(sim::PaperCase("4"));
+  scenario.noise.acc_sigma_m_s2 *= 3.0;
+  scenario.noise.gyr_sigma_rad_s *= 3.0;
+  EstimatorOptions options;
+  options.methods = {Method::kGravityBatch};
+  ExpectConservative(MethodOverSeeds(scenario, options, Method::kGravityBatch, kSeeds),
+                     "gravity_batch");
+}
+
+TEST(StatedUncertaintyTest, TwoSensorGravityBatchsIntervalsCoverCaseFourConservatively) {
+  // The double pendulum with case 4's STA at 15 Hz. Measured: distal 0.992 (z_rms 0.64),
+  // proximal 0.978 (0.82) (over 4 seeds 0.989, 0.67 and 0.961, 0.88).
   sim::Scenario pendulum(sim::PaperCase("4"));
   pendulum.mechanism = sim::Mechanism::kDoublePendulum;
-  EstimatorOptions two;
-  two.methods = {Method::kTwoSensorGravityBatch};
-  two.prep.cutoff_hz = 15.0;
-  CoverageOverSeeds single, distal, proximal;
-  for (int seed = 1; seed <= 4; ++seed) {
-    const auto s = static_cast<std::uint64_t>(seed);
-    single.Add(
-        RunSimulatedCase(simulation, one, s).scores.Get(Method::kGravityBatch).intervals.value());
-    const CaseResult pair = RunSimulatedCase(pendulum, two, s);
+  EstimatorOptions options;
+  options.methods = {Method::kTwoSensorGravityBatch};
+  options.prep.cutoff_hz = 15.0;
+  CoverageOverSeeds distal, proximal;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const CaseResult pair = RunSimulatedCase(pendulum, options, static_cast<std::uint64_t>(seed));
     const MethodScore& m = pair.scores.Get(Method::kTwoSensorGravityBatch);
     distal.Add(m.intervals.value());
     proximal.Add(m.proximal_intervals.value());
   }
-  for (auto [c, what] :
-       {std::pair{single.Get(), "gravity_batch"}, std::pair{distal.Get(), "pair, distal"},
-        std::pair{proximal.Get(), "pair, proximal"}}) {
-    std::printf("%s: coverage %.3f, z_rms %.2f\n", what, c.covered, c.z_rms);
-    EXPECT_GE(c.covered, 0.9) << what;
-    EXPECT_LT(c.z_rms, 1.1) << what;
-    EXPECT_GT(c.z_rms, 0.1) << what;
-  }
+  ExpectConservative(distal.Get(), "two-sensor gravity batch, distal");
+  ExpectConservative(proximal.Get(), "two-sensor gravity batch, proximal");
 }
 
 }  // namespace
