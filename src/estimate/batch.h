@@ -105,10 +105,13 @@
 //   (r the data rows' residuals at the solution, where the gradient vanishes: the linear
 //   smoother's bias with the estimate for the truth), beta_k the mean of b_j b_j^T over the
 //   frames j within half a period of the bandwidth chosen (fs / (2 b)) of k (SmoothedBias). It
-//   is the bias of a smoothed truth, so short of the bias: on case 1 at 0.1 x the paper's noise
-//   it held 0.0038 / 0.0058 mm per axis in the record's interior where the errors' mean over 16
-//   seeds was 0.0098 / 0.0060 mm; it includes the noise's share of the residual (at the
-//   paper's noise 40 % of sum |b_k|^2, there a small part of (B8)).
+//   is the bias of a smoothed truth, S (S - I) x for (S - I) x, so short of the bias: on case
+//   1 at 0.1 x the paper's noise it held 0.0038 / 0.0058 mm per axis in the record's interior
+//   where the errors' mean over 16 seeds was 0.0098 / 0.0060 mm, and with case 4's spring at 4
+//   x its frequency (50 mm, no rotation) 0.03-0.04 mm RMS of a 0.26 mm error that is the
+//   smoother's (reports/sensitivity/README.md, "Stated uncertainty", with the remedies tried);
+//   it includes the noise's share of the residual (at the paper's noise 40 % of sum |b_k|^2,
+//   there a small part of (B8)).
 //
 // RSS also holds misfit, which is no noise: on quiet data the preparation's, mostly at the
 // record's ends, where the low-pass's edge leaves residuals of several 0.01 m/s^2 (case 1 at
