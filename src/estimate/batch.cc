@@ -325,15 +325,16 @@ void SolveBatch(const DataTerm& term, const BatchOptions& options, const std::ve
     covariance_blocks = banded->InverseBlocks(best.lambda, x);
     // From the fit, s^2 holds the model's misfit too, which (B8) counts as (B5) does: c = 1,
     // and its probes are not run.
+    double noise_scale = scale;
     if (options.noise_variance > 0.0) {
       result.sandwich_ratio = banded->SandwichRatio(
           covariance_blocks, w,
           batch::NoiseProbes(options.preparation, term.sample_rate_hz, w.size(), kProbes));
+      noise_scale *= result.sandwich_ratio;
     }
     bias_blocks =
         batch::SmoothedBias(banded->ResponseTo(banded->residuals()), covariance_blocks[0].rows(),
                             term.sample_rate_hz / best.bandwidth_hz);
-    const double noise_scale = options.noise_variance > 0.0 ? result.sandwich_ratio * scale : scale;
     for (std::size_t k = 0; k < covariance_blocks.size(); ++k) {
       covariance_blocks[k] = noise_scale * covariance_blocks[k] + bias_blocks[k];
     }

@@ -208,12 +208,28 @@ TEST(StatedUncertaintyTest, BatchsIntervalsWithTheMeasuredNoiseStillCoverWhatThe
   EXPECT_LT(c.z_rms, 1.3);
 }
 
-// Two-sensor SOM on the rigid double pendulum (sim/double_pendulum.h) with the paper's noise
-// times noise_scale on both IMUs, prepared at cutoff_hz, over `seeds` seeds: both vectors'
-// coverage (each run covered or not) and z_rms.
 struct PairCoverage {
   Coverage distal, proximal;
 };
+
+// A two-sensor method's coverage of both vectors, as MethodOverSeeds.
+PairCoverage PairOverSeeds(const sim::Scenario& scenario, const EstimatorOptions& options,
+                           Method method, int seeds,
+                           const std::function<void(int, const MethodScore&)>& per_seed = {}) {
+  CoverageOverSeeds distal, proximal;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const CaseResult result = RunSimulatedCase(scenario, options, static_cast<std::uint64_t>(seed));
+    const MethodScore& m = result.scores.Get(method);
+    if (per_seed) per_seed(seed, m);
+    distal.Add(m.intervals.value());
+    proximal.Add(m.proximal_intervals.value());
+  }
+  return {distal.Get(), proximal.Get()};
+}
+
+// Two-sensor SOM on the rigid double pendulum (sim/double_pendulum.h) with the paper's noise
+// times noise_scale on both IMUs, prepared at cutoff_hz, over `seeds` seeds: both vectors'
+// coverage (each run covered or not) and z_rms.
 PairCoverage TwoSensorSomOnTheDoublePendulum(double noise_scale, double cutoff_hz, int seeds,
                                              double interval_cutoff_scale = 1.5) {
   sim::Scenario scenario(sim::PaperCase("1"));
@@ -224,17 +240,11 @@ PairCoverage TwoSensorSomOnTheDoublePendulum(double noise_scale, double cutoff_h
   options.methods = {Method::kTwoSensorSom};
   options.prep.cutoff_hz = cutoff_hz;
   options.interval_cutoff_scale = interval_cutoff_scale;
-  CoverageOverSeeds distal, proximal;
-  for (int seed = 1; seed <= seeds; ++seed) {
-    const CaseResult result = RunSimulatedCase(scenario, options, static_cast<std::uint64_t>(seed));
-    const MethodScore& m = result.scores.Get(Method::kTwoSensorSom);
-    for (auto [s, into] : {std::pair{&m.intervals.value(), &distal},
-                           std::pair{&m.proximal_intervals.value(), &proximal}}) {
-      EXPECT_TRUE(s->coverage95 == 0.0 || s->coverage95 == 1.0) << seed;
-      into->Add(*s);
-    }
-  }
-  return {distal.Get(), proximal.Get()};
+  return PairOverSeeds(scenario, options, Method::kTwoSensorSom, seeds,
+                       [](int seed, const MethodScore& m) {
+                         for (const auto* s : {&m.intervals.value(), &m.proximal_intervals.value()})
+                           EXPECT_TRUE(s->coverage95 == 0.0 || s->coverage95 == 1.0) << seed;
+                       });
 }
 
 TEST(StatedUncertaintyTest, TwoSensorSomsRegionsCoverTheRigidDoublePendulumAtEitherCutoff) {
@@ -324,16 +334,10 @@ TEST(StatedUncertaintyTest, TwoSensorBatchsIntervalsCoverBothSeriesOfCaseFourCon
     EstimatorOptions options;
     options.methods = {Method::kTwoSensorBatch};
     options.prep.cutoff_hz = cutoff;
-    CoverageOverSeeds distal, proximal;
-    for (int seed = 1; seed <= (cutoff == 15.0 ? kSeeds : 4); ++seed) {
-      const CaseResult result =
-          RunSimulatedCase(scenario, options, static_cast<std::uint64_t>(seed));
-      const MethodScore& m = result.scores.Get(Method::kTwoSensorBatch);
-      distal.Add(m.intervals.value());
-      proximal.Add(m.proximal_intervals.value());
-    }
+    const PairCoverage pair =
+        PairOverSeeds(scenario, options, Method::kTwoSensorBatch, cutoff == 15.0 ? kSeeds : 4);
     for (auto [c, vector] :
-         {std::pair{distal.Get(), "distal"}, std::pair{proximal.Get(), "proximal"}}) {
+         {std::pair{pair.distal, "distal"}, std::pair{pair.proximal, "proximal"}}) {
       std::printf("two-sensor batch, case 4, %g Hz, %s: coverage %.3f, z_rms %.2f\n", cutoff,
                   vector, c.covered, c.z_rms);
       EXPECT_GE(c.covered, 0.95) << cutoff << " " << vector;
@@ -373,15 +377,10 @@ TEST(StatedUncertaintyTest, TwoSensorGravityBatchsIntervalsCoverCaseFourConserva
   EstimatorOptions options;
   options.methods = {Method::kTwoSensorGravityBatch};
   options.prep.cutoff_hz = 15.0;
-  CoverageOverSeeds distal, proximal;
-  for (int seed = 1; seed <= kSeeds; ++seed) {
-    const CaseResult pair = RunSimulatedCase(pendulum, options, static_cast<std::uint64_t>(seed));
-    const MethodScore& m = pair.scores.Get(Method::kTwoSensorGravityBatch);
-    distal.Add(m.intervals.value());
-    proximal.Add(m.proximal_intervals.value());
-  }
-  ExpectConservative(distal.Get(), "two-sensor gravity batch, distal");
-  ExpectConservative(proximal.Get(), "two-sensor gravity batch, proximal");
+  const PairCoverage pair =
+      PairOverSeeds(pendulum, options, Method::kTwoSensorGravityBatch, kSeeds);
+  ExpectConservative(pair.distal, "two-sensor gravity batch, distal");
+  ExpectConservative(pair.proximal, "two-sensor gravity batch, proximal");
 }
 
 }  // namespace
